@@ -1,0 +1,13 @@
+# Google Benchmark binary: speed is measured here, side by side in one run, never in
+# timed tests.  Run, for example:
+#   build/bin/heli_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+add_executable(heli_bench
+  model_jacobian_benchmark.cc)
+target_include_directories(heli_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(heli_bench PRIVATE heli_runtime benchmark::benchmark_main heli_warnings)
+
+# The benchmarks run (briefly) in the test suite so that they keep working; their times
+# are not checked there.
+add_test(NAME bench_smoke COMMAND heli_bench --benchmark_min_time=0.001)
+set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 600
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""Unit test of the C++ printer (CTest: codegen_printer).
+
+Random expression trees are printed with ScalarCxxPrinter and the printed text is
+evaluated as Python arithmetic (C++ and Python agree on +, -, *, / precedence for
+floating point), then compared with SymPy's own numerical value.  A precedence or
+parenthesisation mistake in the printer changes the value.  Also checks that constructs
+which are not smooth or not ceres::Jet-safe are refused.
+"""
+
+import math
+import os
+import random
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import sympy as sp  # noqa: E402
+
+from codegen.printer import ScalarCxxPrinter  # noqa: E402
+
+SYMBOLS = sp.symbols('a b c d', positive=True)
+NAMES = {s: 'v[%d]' % i for i, s in enumerate(SYMBOLS)}
+PYTHON_NAMES = {'Scalar': float, 'sqrt': math.sqrt, 'sin': math.sin, 'cos': math.cos,
+                'tan': math.tan, 'exp': math.exp, 'log': math.log, 'pow': math.pow}
+
+
+def random_expression(rng, depth):
+    if depth == 0 or rng.random() < 0.2:
+        if rng.random() < 0.7:
+            return rng.choice(SYMBOLS)
+        return sp.Rational(rng.randint(1, 9), rng.randint(1, 5))
+    kind = rng.randrange(8)
+    a = random_expression(rng, depth - 1)
+    b = random_expression(rng, depth - 1)
+    if kind == 0:
+        return a + b
+    if kind == 1:
+        return a - b
+    if kind == 2:
+        return a * b
+    if kind == 3:
+        return a / (b * b + 1)
+    if kind == 4:
+        return (a * a + 1) ** rng.choice([-7, -4, -3, -2, -1, 2, 3, 4, 5, 7])
+    if kind == 5:
+        return (a * a + 1) ** sp.Rational(rng.choice([-3, -1, 1, 3, 5]), 2)
+    if kind == 6:
+        return rng.choice([sp.sin, sp.cos, sp.exp])(a / 4)
+    return -a * b / 3
+
+
+class PrinterTest(unittest.TestCase):
+    def test_printed_code_evaluates_like_sympy(self):
+        rng = random.Random(1213)
+        printer = ScalarCxxPrinter(NAMES)
+        for trial in range(400):
+            expr = random_expression(rng, 4)
+            values = [rng.uniform(0.5, 2.0) for _ in SYMBOLS]
+            code = printer.doprint(expr)
+            self.assertNotIn('std::', code)
+            self.assertNotIn('fabs', code)
+            self.assertNotIn('M_PI', code)
+            printed_value = eval(code, dict(PYTHON_NAMES, v=values))  # noqa: S307
+            exact = float(expr.subs(dict(zip(SYMBOLS, values))).evalf(30))
+            self.assertAlmostEqual(printed_value, exact, delta=1e-9 * max(1.0, abs(exact)),
+                                   msg='trial %d: %s printed as %s' % (trial, expr, code))
+
+    def test_integer_literals_are_scalars(self):
+        code = ScalarCxxPrinter(NAMES).doprint(2 * SYMBOLS[0] + 3)
+        self.assertEqual(code, 'Scalar(2)*v[0] + Scalar(3)')
+
+    def test_non_smooth_constructs_are_refused(self):
+        printer = ScalarCxxPrinter(NAMES)
+        x = sp.Symbol('x', real=True)
+        for expr in [sp.Abs(x), sp.sign(x), sp.Max(x, 0), sp.Min(x, 1),
+                     sp.Piecewise((x, x > 0), (0, True))]:
+            with self.assertRaises(ValueError, msg=str(expr)):
+                printer.doprint(expr)
+
+
+if __name__ == '__main__':
+    unittest.main()

@@ -1,0 +1,15 @@
+// Subcommands of the `heli` executable.  Each Add*Command registers one subcommand with
+// its options and its callback; the callback throws InputError or NumericalError on
+// failure, which main() turns into a message and a non-zero exit status.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace heli {
+namespace cli {
+
+void AddModelInfoCommand(CLI::App& app);
+void AddTrimCommand(CLI::App& app);
+
+}  // namespace cli
+}  // namespace heli

@@ -1,0 +1,91 @@
+#include "heli/parameter_set.h"
+
+#include <sstream>
+
+#include "heli/errors.h"
+#include "heli/yaml_input.h"
+
+#ifndef HELI_PARAMS_DIR
+#error "HELI_PARAMS_DIR must be defined by the build (the params/ directory)"
+#endif
+
+namespace heli {
+
+std::string BuiltinParameterDirectory() { return HELI_PARAMS_DIR; }
+
+std::string ResolveParameterFile(const std::string& name_or_path) {
+  const bool is_name = name_or_path.find('/') == std::string::npos &&
+                       name_or_path.find(".yaml") == std::string::npos;
+  if (is_name) return BuiltinParameterDirectory() + "/" + name_or_path + ".yaml";
+  return name_or_path;
+}
+
+int FindParameter(const std::string& name) {
+  for (int i = 0; i < kNumParameters; ++i) {
+    if (name == plant::parameter::kInfo[i].name) return i;
+  }
+  return -1;
+}
+
+void CheckParameterRange(int index, double value, const std::string& where,
+                         const std::string& key) {
+  const gen::ParameterInfo& info = plant::parameter::kInfo[index];
+  std::ostringstream problem;
+  problem.precision(17);
+  if (info.has_lower && (info.lower_strict ? !(value > info.lower) : !(value >= info.lower))) {
+    problem << value << " " << info.unit << " is not physical: must be "
+            << (info.lower_strict ? "> " : ">= ") << info.lower << " " << info.unit;
+  } else if (info.has_upper && !(value <= info.upper)) {
+    problem << value << " " << info.unit << " is out of range: must be <= " << info.upper
+            << " " << info.unit;
+  } else {
+    return;
+  }
+  problem << " (" << info.description << ")";
+  throw InputError(where + ": " + key + ": " + problem.str());
+}
+
+ParameterSet LoadParameterSet(const std::string& name_or_path) {
+  const std::string path = ResolveParameterFile(name_or_path);
+  const YamlDocument doc = LoadYamlFile(path);
+  RequireMapWithKeys(path, doc.root, "", {"name", "description", "parameters"});
+
+  ParameterSet set;
+  set.path = path;
+  set.name = ReadString(path, RequireKey(path, doc.root, "", "name"), "name");
+  if (doc.root["description"]) {
+    set.description = ReadString(path, doc.root["description"], "description");
+  }
+
+  const YAML::Node entries = RequireKey(path, doc.root, "", "parameters");
+  std::vector<std::string> names;
+  for (int i = 0; i < kNumParameters; ++i) names.push_back(plant::parameter::kInfo[i].name);
+  RequireMapWithKeys(path, entries, "parameters", names);
+
+  for (int i = 0; i < kNumParameters; ++i) {
+    const gen::ParameterInfo& info = plant::parameter::kInfo[i];
+    const std::string key = std::string("parameters.") + info.name;
+    const YAML::Node entry = RequireKey(path, entries, "parameters", info.name);
+    RequireMapWithKeys(path, entry, key, {"value", "unit", "source"});
+
+    const YAML::Node unit_node = RequireKey(path, entry, key, "unit");
+    const std::string unit = ReadString(path, unit_node, key + ".unit");
+    if (unit != info.unit) {
+      ThrowYamlError(path, unit_node, key + ".unit",
+                     "wrong unit '" + unit + "', expected '" + info.unit + "' (" +
+                         info.description + ")");
+    }
+    const YAML::Node value_node = RequireKey(path, entry, key, "value");
+    const double value = ReadFiniteDouble(path, value_node, key + ".value");
+    CheckParameterRange(i, value, YamlLocation(path, value_node), key + ".value");
+    const YAML::Node source_node = RequireKey(path, entry, key, "source");
+    const std::string source = ReadString(path, source_node, key + ".source");
+    if (source.empty()) ThrowYamlError(path, source_node, key + ".source", "must not be empty");
+
+    set.values(i) = value;
+    set.sources[i] = source;
+  }
+  return set;
+}
+
+}  // namespace heli

@@ -1,0 +1,49 @@
+// Parameter sets of the helicopter model, loaded from YAML files that carry a unit and a
+// source (provenance) for every value.
+//
+// File format (docs/parameter-files.md):
+//   name: zhou2017_reconstructed
+//   description: ...
+//   parameters:
+//     mass: {value: 7.495, unit: kg, source: "[Z] Zhou et al. 2017, Sect. 5.1"}
+//     ...
+// Every model parameter must appear exactly once, with the model's unit string, a finite
+// number inside the parameter's physical range, and a non-empty source.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "heli/plant_types.h"
+
+namespace heli {
+
+// Name of the parameter set used when none is given.
+inline constexpr const char* kDefaultParameterSet = "zhou2017_reconstructed";
+
+struct ParameterSet {
+  std::string name;
+  std::string description;
+  std::string path;  // file it was loaded from
+  ParameterVector values = ParameterVector::Zero();
+  std::array<std::string, kNumParameters> sources;
+};
+
+// Directory of the parameter sets shipped with the project (params/).
+std::string BuiltinParameterDirectory();
+
+// A file path is returned as is; a bare name (no '/', no ".yaml") names a shipped set.
+std::string ResolveParameterFile(const std::string& name_or_path);
+
+// Loads and validates a parameter file; throws InputError naming file, line and key.
+ParameterSet LoadParameterSet(const std::string& name_or_path);
+
+// Throws InputError "<where>: <name>: ..." if `value` is outside parameter `index`'s
+// physical range (for example a negative mass or a zero rotor radius).
+void CheckParameterRange(int index, double value, const std::string& where,
+                         const std::string& key);
+
+// Index of the parameter called `name`, or -1.
+int FindParameter(const std::string& name);
+
+}  // namespace heli

@@ -1,0 +1,83 @@
+#include "heli/yaml_input.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "heli/errors.h"
+
+namespace heli {
+
+YamlDocument LoadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file for reading");
+  try {
+    return YamlDocument{path, YAML::Load(in)};
+  } catch (const YAML::Exception& e) {
+    std::ostringstream message;
+    message << path;
+    if (!e.mark.is_null()) message << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
+    message << ": invalid YAML: " << e.msg;
+    throw InputError(message.str());
+  }
+}
+
+std::string YamlLocation(const std::string& path, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return path;
+  return path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::string& key,
+                    const std::string& message) {
+  throw InputError(YamlLocation(path, node) + ": " + key + ": " + message);
+}
+
+YAML::Node RequireKey(const std::string& path, const YAML::Node& node,
+                      const std::string& key_path, const std::string& name) {
+  const std::string key = key_path.empty() ? name : key_path + "." + name;
+  const YAML::Node child = node[name];
+  if (!child.IsDefined() || child.IsNull()) ThrowYamlError(path, node, key, "missing");
+  return child;
+}
+
+void RequireMapWithKeys(const std::string& path, const YAML::Node& node,
+                        const std::string& key_path, const std::vector<std::string>& allowed) {
+  const std::string key = key_path.empty() ? "(top level)" : key_path;
+  if (!node.IsMap()) ThrowYamlError(path, node, key, "expected a map of keys");
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    bool known = false;
+    for (const auto& a : allowed) known = known || a == name;
+    if (!known) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      ThrowYamlError(path, item.first, key_path.empty() ? name : key_path + "." + name,
+                     "unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
+                        const std::string& key_path) {
+  if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a number");
+  const std::string text = node.Scalar();
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0') {
+    ThrowYamlError(path, node, key_path, "expected a number, got '" + text + "'");
+  }
+  if (!std::isfinite(value)) {
+    ThrowYamlError(path, node, key_path, "expected a finite number, got '" + text + "'");
+  }
+  return value;
+}
+
+std::string ReadString(const std::string& path, const YAML::Node& node,
+                       const std::string& key_path) {
+  if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a string");
+  return node.Scalar();
+}
+
+}  // namespace heli

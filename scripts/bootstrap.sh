@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# All set-up on a fresh Debian 12 machine, as root: installs every Debian package the
+# project needs (by name), then configures and builds everything into build/.
+# Safe to re-run: packages already installed are not fetched again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake git            # compiler and build
+  libeigen3-dev libceres-dev           # Eigen 3.4, Ceres 2.1
+  libgtest-dev libgmock-dev            # GoogleTest
+  libbenchmark-dev                     # Google Benchmark
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev   # parameter files, CLI, JSON
+  libmatio-dev                         # MATLAB .mat flight logs
+  python3 python3-sympy                # derivation (SymPy 1.11.1, run as /usr/bin/python3)
+  python3-numpy python3-matplotlib     # plots
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "bootstrap: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update
+  apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j "$(nproc)"

@@ -1,0 +1,20 @@
+# GoogleTest suites, run through CTest.  Each test holds the code against an independent
+# reference: automatic differentiation, central differences, the reference's sanity
+# figures, or known-bad input.
+include(GoogleTest)
+
+function(heli_add_test name)
+  add_executable(${name} ${name}.cc)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE heli_runtime GTest::gtest_main heli_warnings ${ARGN})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+heli_add_test(generated_jacobians_test)
+heli_add_test(inflow_test)
+heli_add_test(physics_test)
+heli_add_test(parameter_set_test)
+target_compile_definitions(parameter_set_test PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
+add_dependencies(parameter_set_test heli)
+
+add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_ci_test.sh)
