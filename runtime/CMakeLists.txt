@@ -1,6 +1,8 @@
 # Model library (parameter sets, inflow, total Jacobians, trim, modes) and the `heli`
 # command-line tool.
 add_library(heli_runtime
+  heli/atomic_file.cc
+  heli/csv_table.cc
   heli/linear_modes.cc
   heli/parameter_set.cc
   heli/plant_model.cc

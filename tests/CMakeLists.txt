@@ -14,6 +14,8 @@ heli_add_test(generated_jacobians_test)
 heli_add_test(inflow_test)
 heli_add_test(physics_test)
 heli_add_test(parameter_set_test)
+heli_add_test(io_test)
+heli_add_test(rk4_test)
 target_compile_definitions(parameter_set_test PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
 add_dependencies(parameter_set_test heli)
 
