@@ -2,6 +2,15 @@
 # command-line tool.
 add_library(heli_runtime
   heli/atomic_file.cc
+  heli/controller_registry.cc
+  heli/flight_log.cc
+  heli/nelder_mead.cc
+  heli/pid_controller.cc
+  heli/pid_tuning.cc
+  heli/reference_trajectory.cc
+  heli/scenario.cc
+  heli/simulator.cc
+  heli/wind_field.cc
   heli/csv_table.cc
   heli/linear_modes.cc
   heli/parameter_set.cc
@@ -15,7 +24,11 @@ target_link_libraries(heli_runtime
 target_compile_definitions(heli_runtime PRIVATE HELI_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")
 
 add_executable(heli
+  cli/gust_sweep_command.cc
   cli/heli_main.cc
   cli/model_info_command.cc
-  cli/trim_command.cc)
-target_link_libraries(heli PRIVATE heli_runtime CLI11::CLI11 nlohmann_json::nlohmann_json heli_warnings)
+  cli/sim_command.cc
+  cli/simulation_json.cc
+  cli/trim_command.cc
+  cli/tune_pid_command.cc)
+target_link_libraries(heli PRIVATE heli_runtime CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads heli_warnings)

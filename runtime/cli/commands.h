@@ -10,6 +10,9 @@ namespace cli {
 
 void AddModelInfoCommand(CLI::App& app);
 void AddTrimCommand(CLI::App& app);
+void AddSimCommand(CLI::App& app);
+void AddTunePidCommand(CLI::App& app);
+void AddGustSweepCommand(CLI::App& app);
 
 }  // namespace cli
 }  // namespace heli

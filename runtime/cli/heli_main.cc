@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   heli::cli::AddModelInfoCommand(app);
   heli::cli::AddTrimCommand(app);
+  heli::cli::AddSimCommand(app);
+  heli::cli::AddTunePidCommand(app);
+  heli::cli::AddGustSweepCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

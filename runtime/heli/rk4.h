@@ -1,5 +1,6 @@
-// One classical fourth-order Runge-Kutta step, templated on the scalar type so that the
-// same integrator runs in simulation (double) and inside Ceres cost functions (Jet).
+// One classical fourth-order Runge-Kutta step, generic in the vector type: fixed-size or
+// dynamic Eigen vectors of double (simulation) or ceres::Jet (inside Ceres cost
+// functions).
 //
 //   x_next = Rk4Step(derivative, t, x, h);   derivative(t, x) returns x_dot
 #pragma once
@@ -8,14 +9,14 @@
 
 namespace heli {
 
-template <typename Scalar, int N, typename Derivative>
-Eigen::Matrix<Scalar, N, 1> Rk4Step(const Derivative& derivative, double t,
-                                    const Eigen::Matrix<Scalar, N, 1>& x, double h) {
+template <typename Vector, typename Derivative>
+Vector Rk4Step(const Derivative& derivative, double t, const Vector& x, double h) {
+  using Scalar = typename Vector::Scalar;
   const Scalar half(0.5 * h);
-  const Eigen::Matrix<Scalar, N, 1> k1 = derivative(t, x);
-  const Eigen::Matrix<Scalar, N, 1> k2 = derivative(t + 0.5 * h, (x + half * k1).eval());
-  const Eigen::Matrix<Scalar, N, 1> k3 = derivative(t + 0.5 * h, (x + half * k2).eval());
-  const Eigen::Matrix<Scalar, N, 1> k4 = derivative(t + h, (x + Scalar(h) * k3).eval());
+  const Vector k1 = derivative(t, x);
+  const Vector k2 = derivative(t + 0.5 * h, Vector(x + half * k1));
+  const Vector k3 = derivative(t + 0.5 * h, Vector(x + half * k2));
+  const Vector k4 = derivative(t + h, Vector(x + Scalar(h) * k3));
   return x + Scalar(h / 6.0) * (k1 + Scalar(2.0) * k2 + Scalar(2.0) * k3 + k4);
 }
 

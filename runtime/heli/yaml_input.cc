@@ -74,6 +74,54 @@ double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
   return value;
 }
 
+double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                         double min, bool strict, double max) {
+  const double value = ReadFiniteDouble(path, node, key_path);
+  if (strict ? !(value > min) : !(value >= min)) {
+    std::ostringstream s;
+    s << "must be " << (strict ? "> " : ">= ") << min << ", got " << node.Scalar();
+    ThrowYamlError(path, node, key_path, s.str());
+  }
+  if (!(value <= max)) {
+    std::ostringstream s;
+    s << "must be <= " << max << ", got " << node.Scalar();
+    ThrowYamlError(path, node, key_path, s.str());
+  }
+  return value;
+}
+
+int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path, int min,
+                   int max) {
+  const double value = ReadFiniteDouble(path, node, key_path);
+  if (value != std::floor(value) || value < min || value > max) {
+    ThrowYamlError(path, node, key_path,
+                   "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                       node.Scalar());
+  }
+  return static_cast<int>(value);
+}
+
+bool ReadBool(const std::string& path, const YAML::Node& node, const std::string& key_path) {
+  if (node.IsScalar()) {
+    const std::string text = node.Scalar();
+    if (text == "true") return true;
+    if (text == "false") return false;
+  }
+  ThrowYamlError(path, node, key_path, "expected true or false");
+}
+
+std::vector<double> ReadDoubleList(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                                   int size) {
+  if (!node.IsSequence() || static_cast<int>(node.size()) != size) {
+    ThrowYamlError(path, node, key_path, "expected a list of " + std::to_string(size) + " numbers");
+  }
+  std::vector<double> values;
+  for (int i = 0; i < size; ++i) {
+    values.push_back(ReadFiniteDouble(path, node[i], key_path + "[" + std::to_string(i) + "]"));
+  }
+  return values;
+}
+
 std::string ReadString(const std::string& path, const YAML::Node& node,
                        const std::string& key_path) {
   if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a string");

@@ -40,6 +40,21 @@ void RequireMapWithKeys(const std::string& path, const YAML::Node& node,
 double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
                         const std::string& key_path);
 
+// A finite number >= min (> min when `strict`), and optionally <= max.
+double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                         double min, bool strict, double max = 1e300);
+
+// An integer in [min, max].
+int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                   int min, int max);
+
+// true/false.
+bool ReadBool(const std::string& path, const YAML::Node& node, const std::string& key_path);
+
+// A list of exactly `size` finite numbers.
+std::vector<double> ReadDoubleList(const std::string& path, const YAML::Node& node,
+                                   const std::string& key_path, int size);
+
 // A scalar string.
 std::string ReadString(const std::string& path, const YAML::Node& node,
                        const std::string& key_path);

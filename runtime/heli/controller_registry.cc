@@ -1,0 +1,99 @@
+#include "heli/controller_registry.h"
+
+#include "heli/errors.h"
+#include "heli/pid_controller.h"
+#include "heli/yaml_input.h"
+
+namespace heli {
+namespace {
+
+std::string Directory(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+std::unique_ptr<Controller> MakePid(const ControllerGains& g, const ControllerContext& context) {
+  PidGains gains;
+  for (const PidGainField& field : PidGainFields()) gains.*field.member = g.Number(field.key);
+  g.RejectUnused();
+  return std::make_unique<PidController>(gains, context.input_limit);
+}
+
+}  // namespace
+
+ControllerGains ControllerGains::Load(const std::string& scenario_path, const YAML::Node& node,
+                                      const std::string& key_path) {
+  ControllerGains gains;
+  gains.where_ = scenario_path + ": " + key_path;
+  if (!node.IsDefined() || node.IsNull()) return gains;
+  if (!node.IsMap()) ThrowYamlError(scenario_path, node, key_path, "expected a map of gains (and optionally file:)");
+  if (node["file"]) {
+    const std::string file = ReadString(scenario_path, node["file"], key_path + ".file");
+    const std::string path = file.empty() || file[0] == '/' ? file : Directory(scenario_path) + "/" + file;
+    const YamlDocument doc = LoadYamlFile(path);
+    if (!doc.root.IsMap()) ThrowYamlError(path, doc.root, "(top level)", "expected a map of gains");
+    for (const auto& item : doc.root) {
+      const std::string key = item.first.as<std::string>();
+      gains.entries_[key] = Entry{path, key, item.second};
+    }
+    gains.where_ += " (and " + path + ")";
+  }
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    if (key == "file") continue;
+    gains.entries_[key] = Entry{scenario_path, key_path + "." + key, item.second};
+  }
+  return gains;
+}
+
+const ControllerGains::Entry& ControllerGains::Require(const std::string& key) const {
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) throw InputError(where_ + ": missing gain '" + key + "'");
+  used_[key] = true;
+  return it->second;
+}
+
+double ControllerGains::Number(const std::string& key) const {
+  const Entry& e = Require(key);
+  return ReadFiniteDouble(e.path, e.node, e.key_path);
+}
+
+double ControllerGains::Number(const std::string& key, double fallback) const {
+  return Has(key) ? Number(key) : fallback;
+}
+
+std::vector<double> ControllerGains::Numbers(const std::string& key, int size) const {
+  const Entry& e = Require(key);
+  return ReadDoubleList(e.path, e.node, e.key_path, size);
+}
+
+std::string ControllerGains::Text(const std::string& key, const std::string& fallback) const {
+  if (!Has(key)) return fallback;
+  const Entry& e = Require(key);
+  return ReadString(e.path, e.node, e.key_path);
+}
+
+void ControllerGains::RejectUnused() const {
+  for (const auto& [key, entry] : entries_) {
+    if (!used_.count(key)) ThrowYamlError(entry.path, entry.node, entry.key_path, "unknown gain for this controller");
+  }
+}
+
+const std::vector<ControllerEntry>& ControllerCatalog() {
+  static const std::vector<ControllerEntry> catalog = {
+      {"pid", "four-loop PID baseline with attitude damping (controller-reconstruction.md 7)", MakePid},
+  };
+  return catalog;
+}
+
+std::unique_ptr<Controller> MakeController(const std::string& name, const ControllerGains& gains,
+                                           const ControllerContext& context) {
+  std::string known;
+  for (const ControllerEntry& entry : ControllerCatalog()) {
+    if (entry.name == name) return entry.make(gains, context);
+    known += (known.empty() ? "" : ", ") + entry.name;
+  }
+  throw InputError("unknown controller '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace heli

@@ -1,0 +1,117 @@
+// Reference trajectories with analytic time derivatives.
+//
+// Position derivatives go up to the fourth (snap): the backstepping controller's
+// analytic virtual-control derivatives need the reference's acceleration in alpha_P_dot,
+// its jerk in alpha_V_dot and its snap in alpha_R_dot.  Heading references carry rate,
+// acceleration and jerk.  Heading is unwrapped (continuous, e.g. 0 -> 3 pi / 2 around a
+// square); controllers wrap the heading error with WrapAngle.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace heli {
+
+struct ReferenceSample {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // NED [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // [m/s]
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // [m/s^2]
+  Eigen::Vector3d jerk = Eigen::Vector3d::Zero();          // [m/s^3]
+  Eigen::Vector3d snap = Eigen::Vector3d::Zero();          // [m/s^4]
+  double yaw = 0.0;               // [rad], unwrapped
+  double yaw_rate = 0.0;          // [rad/s]
+  double yaw_acceleration = 0.0;  // [rad/s^2]
+  double yaw_jerk = 0.0;          // [rad/s^3]
+};
+
+// Angle wrapped into (-pi, pi].
+double WrapAngle(double angle);
+
+class ReferenceTrajectory {
+ public:
+  virtual ~ReferenceTrajectory() = default;
+  virtual ReferenceSample Evaluate(double t) const = 0;
+  virtual std::string Describe() const = 0;
+};
+
+// Rest-to-rest minimum-jerk profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 on [0, 1] and
+// its derivatives d^k s / d tau^k, k = 0..4 (constant outside [0, 1]).
+void MinimumJerk(double tau, double derivatives[5]);
+
+// Holds a point and a heading.
+class HoverReference : public ReferenceTrajectory {
+ public:
+  HoverReference(const Eigen::Vector3d& position, double yaw);
+  ReferenceSample Evaluate(double t) const override;
+  std::string Describe() const override;
+
+ private:
+  ReferenceSample sample_;
+};
+
+// A sequence of (time, position, heading) waypoints joined by rest-to-rest minimum-jerk
+// segments in position and heading; held before the first and after the last.  The
+// heading between waypoints turns the short way (the wrapped difference).
+class WaypointReference : public ReferenceTrajectory {
+ public:
+  struct Waypoint {
+    double time_s;
+    Eigen::Vector3d position;
+    double yaw;
+  };
+  // Throws InputError unless there is at least one waypoint and times increase.
+  explicit WaypointReference(std::vector<Waypoint> waypoints);
+  ReferenceSample Evaluate(double t) const override;
+  std::string Describe() const override;
+  const std::vector<Waypoint>& waypoints() const { return waypoints_; }
+
+ private:
+  std::vector<Waypoint> waypoints_;  // headings unwrapped
+};
+
+// Simulation 1 of Zhou et al. (reference controller-reconstruction.md 5.2, eq. 84'):
+// hover, then four minimum-jerk legs of a square at constant altitude, stopping at each
+// corner; the nose points along the leg (eq. 85': heading of the current or last leg,
+// held while hovering), each heading change blended with a minimum-jerk turn of
+// `heading_blend_s` centred on the corner.
+class SquareReference : public ReferenceTrajectory {
+ public:
+  struct Options {
+    double side_m = 20.0;
+    double altitude_m = 10.0;        // above the origin (NED down = -altitude)
+    double start_s = 5.0;            // hover before the first leg
+    double leg_duration_s = 10.0;
+    double heading_blend_s = 1.5;
+  };
+  explicit SquareReference(const Options& options);
+  ReferenceSample Evaluate(double t) const override;
+  std::string Describe() const override;
+
+ private:
+  Options options_;
+  WaypointReference path_;
+};
+
+// Simulation 2 (eq. 86'): descending spiral x = R sin(w t), y = R (1 - cos(w t)),
+// z = z0 + v_d t (NED, descending), constant heading.
+class SpiralReference : public ReferenceTrajectory {
+ public:
+  struct Options {
+    double radius_m = 5.0;
+    double period_s = 10.0;
+    double start_altitude_m = 20.0;
+    double descent_rate_mps = 0.2;
+    double yaw_rad = 0.0;
+  };
+  explicit SpiralReference(const Options& options);
+  ReferenceSample Evaluate(double t) const override;
+  std::string Describe() const override;
+
+ private:
+  Options options_;
+};
+
+}  // namespace heli

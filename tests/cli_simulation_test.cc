@@ -1,0 +1,133 @@
+// `heli sim`, `heli gust-sweep` and `heli tune-pid` end to end: the log has one row per
+// control step with names and units, the summary has the documented keys, the sweep is
+// the same on one core as on two, and tuning lowers the cost.
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "heli/csv_table.h"
+#include "heli/pid_tuning.h"
+#include "heli/scenario.h"
+#include "support/source_paths.h"
+
+#ifndef HELI_CLI_PATH
+#error "HELI_CLI_PATH must name the heli executable"
+#endif
+
+namespace heli {
+namespace {
+
+using testing::SourcePath;
+
+int RunHeli(const std::string& args) {
+  const std::string command = std::string(HELI_CLI_PATH) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(CliSimulationTest, SimWritesLogAndSummary) {
+  const std::string log = ::testing::TempDir() + "heli_cli_sim.csv", summary = ::testing::TempDir() + "heli_cli_sim.json";
+  ASSERT_EQ(RunHeli("sim " + SourcePath("scenarios/simulation_1.yaml") + " --controller pid --log " + log +
+                    " --summary " + summary + " --set duration_s=10"),
+            0);
+  const CsvTable table = ReadCsvTable(log);
+  EXPECT_EQ(table.rows(), 1001u);  // 0..10 s at 100 Hz
+  for (const auto& [name, unit] : std::vector<std::pair<std::string, std::string>>{
+           {"time", "s"}, {"north", "m"}, {"yaw_rate", "rad/s"}, {"ref_north", "m"}, {"ref_yaw", "rad"},
+           {"delta_col", "1"}, {"delta_col_cmd", "1"}, {"mass", "kg"}, {"wind_body_x", "m/s"},
+           {"thrust", "N"}, {"position_error", "m"}, {"pid_int_z", "m*s"}}) {
+    const int c = table.Find(name);
+    ASSERT_GE(c, 0) << name;
+    EXPECT_EQ(table.columns[c].unit, unit) << name;
+  }
+  EXPECT_DOUBLE_EQ(table.columns[table.Find("time")].values[1000], 10.0);
+  const nlohmann::json j = ReadJson(summary);
+  for (const char* key : {"scenario", "controller", "duration_s", "diverged", "divergence_time_s", "rms_position_error_m",
+                          "max_position_error_m", "rms_altitude_error_m", "rms_yaw_error_rad", "max_yaw_error_rad",
+                          "wall_time_s", "metrics_window"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["scenario"], "simulation_1");
+  EXPECT_EQ(j["controller"], "pid");
+  EXPECT_EQ(j["diverged"], false);
+  EXPECT_TRUE(j["divergence_time_s"].is_null());
+  EXPECT_EQ(j["metrics_window"]["start_s"], 5.0);
+  EXPECT_EQ(j["metrics_window"]["end_s"], 10.0);
+
+  // Deterministic: the same run writes the same log, byte for byte.
+  const std::string again = ::testing::TempDir() + "heli_cli_sim_again.csv";
+  ASSERT_EQ(RunHeli("sim " + SourcePath("scenarios/simulation_1.yaml") + " --log " + again + " --set duration_s=10"), 0);
+  std::ifstream a(log), b(again);
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+}
+
+TEST(CliSimulationTest, DivergedRunStillWritesItsRecordAndExitsThree) {
+  const std::string summary = ::testing::TempDir() + "heli_cli_diverged.json";
+  std::remove(summary.c_str());
+  // No heave loop and the collective far below trim: it falls out of the envelope.
+  EXPECT_EQ(RunHeli("sim " + SourcePath("scenarios/hover.yaml") + " --summary " + summary +
+                    " --set controller.gains.pid.collective_trim=-1 --set controller.gains.pid.kp_z_per_m=0"
+                    " --set controller.gains.pid.ki_z_per_m_s=0 --set controller.gains.pid.kd_z_s_per_m=0"
+                    " --set envelope.max_position_error_m=5"),
+            3);
+  const nlohmann::json j = ReadJson(summary);
+  EXPECT_EQ(j["diverged"], true);
+  EXPECT_GT(j["divergence_time_s"].get<double>(), 0.0);
+  EXPECT_NE(j["divergence_cause"].get<std::string>().find("position error"), std::string::npos);
+}
+
+TEST(CliSimulationTest, GustSweepIsTheSameOnOneCoreAndOnTwo) {
+  const std::string one = ::testing::TempDir() + "heli_sweep_1.json", two = ::testing::TempDir() + "heli_sweep_2.json";
+  const std::string common = "gust-sweep " + SourcePath("scenarios/simulation_2.yaml") +
+                             " --controller pid --from 8 --to 12 --step 2 --set duration_s=40";
+  ASSERT_EQ(RunHeli(common + " --jobs 1 --json " + one), 0);
+  ASSERT_EQ(RunHeli(common + " --jobs 2 --json " + two), 0);
+  nlohmann::json a = ReadJson(one), b = ReadJson(two);
+  ASSERT_EQ(a["runs"].size(), 3u);
+  for (auto* j : {&a, &b}) {
+    for (auto& run : (*j)["runs"]) {
+      run.erase("wall_time_s");
+      run.erase("real_time_factor");
+    }
+  }
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a["runs"][0]["gust_magnitude_mps"], 8.0);
+  EXPECT_EQ(a["runs"][2]["gust_magnitude_mps"], 12.0);
+  EXPECT_TRUE(a.contains("largest_magnitude_meeting_criterion_mps"));
+  EXPECT_TRUE(a["criterion"].contains("max_position_error_m"));
+  // Errors grow with the gust.
+  EXPECT_LT(a["runs"][0]["max_position_error_m"].get<double>(), a["runs"][1]["max_position_error_m"].get<double>());
+}
+
+TEST(CliSimulationTest, TuningLowersTheCost) {
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
+                                  {"events=[]", "duration_s=20", "controller.gains.pid.file=gains/pid_start.yaml"});
+  const PidGains start = static_cast<const PidController&>(*MakeScenarioController(s, "pid")).gains();
+  PidTuningOptions options;
+  options.max_evaluations = 40;
+  const PidTuningResult r = TunePid(s, start, options);
+  EXPECT_LT(r.tuned_cost, r.start_cost);
+  EXPECT_FALSE(r.tuned_run.diverged);
+  EXPECT_DOUBLE_EQ(r.tuned.collective_trim, start.collective_trim);  // not tuned
+  EXPECT_DOUBLE_EQ(r.tuned.kp_x / start.kp_x, r.tuned.kp_y / start.kp_y);  // tied groups
+  // The gains file round-trips through the loader.
+  const std::string path = ::testing::TempDir() + "heli_tuned_pid.yaml";
+  std::ofstream(path) << PidGainsYaml(r.tuned, {"test"});
+  const Scenario reloaded = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"controller.gains.pid.file=" + path});
+  EXPECT_EQ(static_cast<const PidController&>(*MakeScenarioController(reloaded, "pid")).gains().kd_yaw, r.tuned.kd_yaw);
+}
+
+}  // namespace
+}  // namespace heli

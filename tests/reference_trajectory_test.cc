@@ -1,0 +1,111 @@
+// Reference trajectories: each analytic derivative against a central difference of the
+// one below it, continuity, the shapes the paper's scenarios need, and heading wrap.
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "heli/errors.h"
+#include "heli/reference_trajectory.h"
+
+namespace heli {
+namespace {
+
+// Each derivative level against the central difference of the level below, at many
+// times (away from segment joints, where the higher derivatives jump).
+void ExpectDerivativesConsistent(const ReferenceTrajectory& ref, double t0, double t1,
+                                 const std::vector<double>& joints) {
+  const double h = 1e-5;
+  for (double t = t0; t <= t1; t += 0.0731) {
+    bool near_joint = false;
+    for (const double j : joints) near_joint = near_joint || std::abs(t - j) < 2 * h;
+    if (near_joint) continue;
+    const ReferenceSample a = ref.Evaluate(t - h), b = ref.Evaluate(t + h), r = ref.Evaluate(t);
+    const double tol = 1e-5;
+    EXPECT_TRUE(((b.position - a.position) / (2 * h) - r.velocity).cwiseAbs().maxCoeff() < tol) << "t " << t;
+    EXPECT_TRUE(((b.velocity - a.velocity) / (2 * h) - r.acceleration).cwiseAbs().maxCoeff() < tol) << "t " << t;
+    EXPECT_TRUE(((b.acceleration - a.acceleration) / (2 * h) - r.jerk).cwiseAbs().maxCoeff() < 10 * tol) << "t " << t;
+    EXPECT_TRUE(((b.jerk - a.jerk) / (2 * h) - r.snap).cwiseAbs().maxCoeff() < 100 * tol) << "t " << t;
+    EXPECT_NEAR((b.yaw - a.yaw) / (2 * h), r.yaw_rate, tol) << "t " << t;
+    EXPECT_NEAR((b.yaw_rate - a.yaw_rate) / (2 * h), r.yaw_acceleration, 10 * tol) << "t " << t;
+    EXPECT_NEAR((b.yaw_acceleration - a.yaw_acceleration) / (2 * h), r.yaw_jerk, 100 * tol) << "t " << t;
+  }
+}
+
+TEST(ReferenceTrajectoryTest, MinimumJerkProfile) {
+  double d[5];
+  MinimumJerk(0.5, d);
+  EXPECT_DOUBLE_EQ(d[0], 0.5);
+  EXPECT_DOUBLE_EQ(d[1], 1.875);  // peak speed 1.875 L / T (reference 5.2)
+  EXPECT_DOUBLE_EQ(d[2], 0.0);
+  MinimumJerk(1.0, d);
+  EXPECT_EQ(d[0], 1.0);
+  EXPECT_EQ(d[1], 0.0);
+}
+
+TEST(ReferenceTrajectoryTest, SquareMatchesSimulationOne) {
+  const SquareReference square(SquareReference::Options{});
+  ExpectDerivativesConsistent(square, 0.0, 55.0, {5, 15, 25, 35, 45, 14.25, 15.75, 24.25, 25.75, 34.25, 35.75});
+  // Corners at 15, 25, 35 and 45 s; stopped there; the airdrop (25 s) is at corner P2.
+  const ReferenceSample p2 = square.Evaluate(25.0);
+  EXPECT_TRUE(p2.position.isApprox(Eigen::Vector3d(20, 20, -10)));
+  EXPECT_NEAR(p2.velocity.norm(), 0.0, 1e-12);
+  EXPECT_TRUE(square.Evaluate(45.0).position.isApprox(Eigen::Vector3d(0, 0, -10)));
+  // Peak leg speed 1.875 L / T = 3.75 m/s.
+  EXPECT_NEAR(square.Evaluate(10.0).velocity.norm(), 3.75, 1e-12);
+  // Nose along each leg: 0, pi/2, pi, 3 pi/2, unwrapped, held after the last leg.
+  EXPECT_NEAR(square.Evaluate(10.0).yaw, 0.0, 1e-12);
+  EXPECT_NEAR(square.Evaluate(20.0).yaw, 0.5 * M_PI, 1e-12);
+  EXPECT_NEAR(square.Evaluate(30.0).yaw, M_PI, 1e-12);
+  EXPECT_NEAR(square.Evaluate(40.0).yaw, 1.5 * M_PI, 1e-12);
+  EXPECT_NEAR(square.Evaluate(55.0).yaw, 1.5 * M_PI, 1e-12);
+  // The heading turn is centred on the corner and smooth.
+  EXPECT_NEAR(square.Evaluate(15.0).yaw, 0.25 * M_PI, 1e-12);
+  EXPECT_NEAR(square.Evaluate(14.25).yaw_rate, 0.0, 1e-12);
+}
+
+TEST(ReferenceTrajectoryTest, SpiralMatchesSimulationTwo) {
+  const SpiralReference spiral(SpiralReference::Options{});
+  ExpectDerivativesConsistent(spiral, 0.0, 60.0, {});
+  const ReferenceSample r = spiral.Evaluate(7.3);
+  // Radius 5 m about (0, 5), 10 s per revolution: speed 3.14 m/s, centripetal 1.97 m/s^2.
+  EXPECT_NEAR((r.position.head<2>() - Eigen::Vector2d(0, 5)).norm(), 5.0, 1e-12);
+  EXPECT_NEAR(r.velocity.head<2>().norm(), M_PI, 1e-12);
+  EXPECT_NEAR(r.acceleration.head<2>().norm(), 5.0 * std::pow(2 * M_PI / 10, 2), 1e-12);
+  EXPECT_NEAR(spiral.Evaluate(10.0).position(2) - spiral.Evaluate(0.0).position(2), 2.0, 1e-12);  // descends
+  EXPECT_TRUE(spiral.Evaluate(10.0).position.head<2>().isZero(1e-12));
+}
+
+TEST(ReferenceTrajectoryTest, WaypointsJoinedByMinimumJerkAndTurnTheShortWay) {
+  const WaypointReference path({{0.0, {0, 0, -5}, 0.0},
+                                {4.0, {8, 2, -6}, M_PI - 0.1},
+                                {9.0, {8, 10, -6}, -M_PI + 0.1}});
+  ExpectDerivativesConsistent(path, -1.0, 10.0, {0.0, 4.0, 9.0});
+  EXPECT_TRUE(path.Evaluate(4.0).position.isApprox(Eigen::Vector3d(8, 2, -6)));
+  EXPECT_TRUE(path.Evaluate(-3.0).position.isApprox(Eigen::Vector3d(0, 0, -5)));
+  EXPECT_TRUE(path.Evaluate(20.0).position.isApprox(Eigen::Vector3d(8, 10, -6)));
+  // From pi - 0.1 to -pi + 0.1 is a turn of +0.2 rad across +-pi, not -6.08 rad.
+  EXPECT_NEAR(path.Evaluate(20.0).yaw - path.Evaluate(4.0).yaw, 0.2, 1e-12);
+  EXPECT_NEAR(WrapAngle(path.Evaluate(20.0).yaw), -M_PI + 0.1, 1e-12);
+  EXPECT_THROW(WaypointReference({{1.0, {0, 0, 0}, 0.0}, {1.0, {1, 0, 0}, 0.0}}), InputError);
+  EXPECT_THROW(WaypointReference({}), InputError);
+}
+
+TEST(ReferenceTrajectoryTest, WrapAngleIsInHalfOpenInterval) {
+  EXPECT_DOUBLE_EQ(WrapAngle(M_PI), M_PI);
+  EXPECT_DOUBLE_EQ(WrapAngle(-M_PI), M_PI);
+  EXPECT_NEAR(WrapAngle(1.5 * M_PI), -0.5 * M_PI, 1e-15);
+  EXPECT_NEAR(WrapAngle(-1.5 * M_PI), 0.5 * M_PI, 1e-15);
+  EXPECT_NEAR(WrapAngle(7.0), 7.0 - 2 * M_PI, 1e-15);
+  for (double a = -20.0; a < 20.0; a += 0.37) {
+    const double w = WrapAngle(a);
+    EXPECT_GT(w, -M_PI);
+    EXPECT_LE(w, M_PI);
+    EXPECT_NEAR(std::cos(w), std::cos(a), 1e-12);
+    EXPECT_NEAR(std::sin(w), std::sin(a), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace heli

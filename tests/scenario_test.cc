@@ -1,0 +1,188 @@
+// Scenario files: the shipped scenarios say what the paper's simulations are; --set
+// overrides any field; bad files and bad overrides give errors naming the file, the key
+// and what was expected; and `heli sim` writes no output when its input is bad.
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "heli/errors.h"
+#include "heli/scenario.h"
+#include "support/source_paths.h"
+
+#ifndef HELI_CLI_PATH
+#error "HELI_CLI_PATH must name the heli executable"
+#endif
+
+namespace heli {
+namespace {
+
+using testing::SourcePath;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool Exists(const std::string& path) { return std::ifstream(path).good(); }
+
+TEST(ScenarioTest, ShippedScenariosAreThePapersSimulations) {
+  const Scenario s1 = LoadScenario(SourcePath("scenarios/simulation_1.yaml"));
+  EXPECT_EQ(s1.reference_type, "square");
+  ASSERT_EQ(s1.simulation.mass_changes.size(), 1u);
+  EXPECT_EQ(s1.simulation.mass_changes[0].time_s, 25.0);
+  EXPECT_EQ(s1.simulation.mass_changes[0].mass_kg, 6.0);
+  EXPECT_EQ(s1.parameters.values(plant::parameter::kMass), 7.495);
+  EXPECT_EQ(s1.simulation.control_period_s, 0.01);
+  EXPECT_TRUE(s1.initial_state.segment<3>(plant::state::kNorth).isApprox(Eigen::Vector3d(0, 0, -10)));
+
+  const Scenario s2 = LoadScenario(SourcePath("scenarios/simulation_2.yaml"));
+  EXPECT_EQ(s2.reference_type, "spiral");
+  EXPECT_TRUE(s2.wind.gust.enabled);
+  EXPECT_EQ(s2.wind.gust.magnitude_mps, 9.0);
+  EXPECT_EQ(s2.wind.gust.start_s, 30.0);
+  EXPECT_TRUE(s2.wind.gust.axes == GustOptions::Axes::kBody);
+  EXPECT_TRUE(s2.wind.gust.direction.isApprox(Eigen::Vector3d::Ones()));
+  // Started trimmed on the spiral: 3.14 m/s north, descending 0.2 m/s.
+  EXPECT_NEAR(s2.initial_state(plant::state::kVNorth), M_PI, 1e-12);
+  EXPECT_NEAR(s2.initial_state(plant::state::kVDown), 0.2, 1e-12);
+  EXPECT_NO_THROW(LoadScenario(SourcePath("scenarios/hover.yaml")));
+}
+
+TEST(ScenarioTest, OverridesReplaceAnyField) {
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_2.yaml"),
+                                  {"wind.gust.magnitude=11", "wind.gust.shape=one_minus_cosine",
+                                   "wind.gust.duration_s=3", "controller.derivatives=analytic",
+                                   "controller.gains.pid.kp_z_per_m=0.5", "reference.radius_m=7"});
+  EXPECT_EQ(s.wind.gust.magnitude_mps, 11.0);
+  EXPECT_TRUE(s.wind.gust.shape == GustOptions::Shape::kOneMinusCosine);
+  EXPECT_EQ(s.derivatives, "analytic");
+  EXPECT_NEAR(s.reference->Evaluate(0.0).velocity(0), 7.0 * 2 * M_PI / 10, 1e-12);
+  const Scenario no_drop = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"events=[]"});
+  EXPECT_TRUE(no_drop.simulation.mass_changes.empty());
+  const Scenario indexed = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"events.0.mass_kg=5.5"});
+  EXPECT_EQ(indexed.simulation.mass_changes[0].mass_kg, 5.5);
+}
+
+// Writes the shipped simulation 1 with `from` replaced by `to`.
+std::string Variant(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = ReadFile(SourcePath("scenarios/simulation_1.yaml"));
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not found";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  // Keep relative references (gains/) working from the temporary directory.
+  const size_t gains = text.find("gains/pid.yaml");
+  if (gains != std::string::npos) text.replace(gains, 14, SourcePath("scenarios/gains/pid.yaml"));
+  const std::string path = ::testing::TempDir() + "heli_scenario_" + name + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string LoadError(const std::string& path, const std::vector<std::string>& overrides = {}) {
+  try {
+    LoadScenario(path, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct BadScenario {
+  const char* name;
+  const char* from;
+  const char* to;
+  const char* key;
+  const char* problem;
+};
+
+void PrintTo(const BadScenario& c, std::ostream* os) { *os << c.name; }
+
+class BadScenarioTest : public ::testing::TestWithParam<BadScenario> {};
+
+TEST_P(BadScenarioTest, ErrorNamesFileLineKeyAndExpectation) {
+  const BadScenario& c = GetParam();
+  const std::string path = Variant(c.name, c.from, c.to);
+  const std::string message = LoadError(path);
+  ASSERT_FALSE(message.empty());
+  EXPECT_NE(message.find(path + ":"), std::string::npos) << message;
+  EXPECT_TRUE(std::regex_search(message, std::regex(":[0-9]+:[0-9]+: "))) << message;
+  EXPECT_NE(message.find(c.key), std::string::npos) << message;
+  EXPECT_NE(message.find(c.problem), std::string::npos) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadScenarioTest,
+    ::testing::Values(
+        BadScenario{"unknown_key", "duration_s: 50", "duration_s: 50\nduraton_s: 40", "duraton_s", "unknown key"},
+        BadScenario{"unknown_nested_key", "  side_m: 20", "  side_mm: 20", "reference.side_mm", "unknown key"},
+        BadScenario{"wrong_type", "duration_s: 50", "duration_s: fifty", "duration_s", "expected a number, got 'fifty'"},
+        BadScenario{"list_expected", "{type: mass_change, time_s: 25, mass_kg: 6.0}", "{type: mass_change, time_s: [25], mass_kg: 6.0}",
+                    "events[0].time_s", "expected a number"},
+        BadScenario{"missing_field", "  leg_duration_s: 10\n", "", "reference.leg_duration_s", "missing"},
+        BadScenario{"impossible_mass", "mass_kg: 6.0", "mass_kg: -6.0", "events[0].mass_kg", "must be > 0"},
+        BadScenario{"impossible_period", "  control_period_s: 0.01", "  control_period_s: 0", "simulation.control_period_s",
+                    "must be > 0"},
+        BadScenario{"bad_choice", "type: square", "type: circle", "reference.type", "'circle' is not one of"},
+        BadScenario{"bad_substeps", "plant_substeps: 2", "plant_substeps: 2.5", "simulation.plant_substeps",
+                    "expected an integer"},
+        BadScenario{"unknown_controller_gains", "    pid: {file:", "    pidd: {file:", "controller.gains.pidd",
+                    "unknown key"}),
+    [](const ::testing::TestParamInfo<BadScenario>& info) { return std::string(info.param.name); });
+
+TEST(ScenarioTest, BadOverridesAreNamed) {
+  const std::string s1 = SourcePath("scenarios/simulation_2.yaml");
+  std::string m = LoadError(s1, {"wind.gust.magnitud=11"});
+  EXPECT_NE(m.find("--set wind.gust.magnitud=11"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown key (expected one of: shape, axes, start_s, magnitude"), std::string::npos) << m;
+  m = LoadError(s1, {"wind.gust.magnitude=strong"});
+  EXPECT_NE(m.find("--set wind.gust.magnitude=strong"), std::string::npos) << m;
+  EXPECT_NE(m.find("expected a number, got 'strong'"), std::string::npos) << m;
+  m = LoadError(s1, {"duration_s"});
+  EXPECT_NE(m.find("expected KEY=VALUE"), std::string::npos) << m;
+  m = LoadError(s1, {"events.3.time_s=1"});
+  EXPECT_FALSE(m.empty());
+  m = LoadError(s1, {"no_such_section.value=1"});
+  EXPECT_NE(m.find("--set no_such_section.value=1"), std::string::npos) << m;
+  // Gains are checked when the controller is built.
+  const Scenario s = LoadScenario(s1, {"controller.gains.pid.kp_zz_per_m=1"});
+  try {
+    MakeScenarioController(s, "pid");
+    ADD_FAILURE() << "no error for an unknown gain";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.gains.pid.kp_zz_per_m: unknown gain"), std::string::npos) << e.what();
+  }
+}
+
+int RunHeli(const std::string& args, std::string* err) {
+  const std::string err_path = ::testing::TempDir() + "heli_scenario_stderr.txt";
+  const std::string command = std::string(HELI_CLI_PATH) + " " + args + " > /dev/null 2> " + err_path;
+  const int status = std::system(command.c_str());
+  *err = ReadFile(err_path);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ScenarioTest, HeliSimWritesNoOutputOnBadInput) {
+  const std::string log = ::testing::TempDir() + "heli_bad.csv", summary = ::testing::TempDir() + "heli_bad.json";
+  const std::string outputs = " --log " + log + " --summary " + summary;
+  const std::string bad = Variant("cli_bad", "duration_s: 50", "duration_s: -1");
+  for (const std::string& args :
+       {"sim " + bad + outputs, "sim " + SourcePath("scenarios/simulation_1.yaml") + " --set wind.gust.magnitud=3" + outputs,
+        "sim " + SourcePath("scenarios/simulation_1.yaml") + " --controller nope" + outputs,
+        "gust-sweep " + SourcePath("scenarios/simulation_1.yaml") + " --json " + summary}) {
+    std::remove(log.c_str());
+    std::remove(summary.c_str());
+    std::string err;
+    EXPECT_EQ(RunHeli(args, &err), 2) << args;
+    EXPECT_FALSE(err.empty());
+    EXPECT_FALSE(Exists(log)) << args;
+    EXPECT_FALSE(Exists(summary)) << args;
+  }
+}
+
+}  // namespace
+}  // namespace heli
