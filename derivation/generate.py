@@ -10,6 +10,7 @@ header behind.  Output is deterministic: same models, same SymPy, same bytes.
 
 import argparse
 import json
+import multiprocessing
 import os
 import sys
 import tempfile
@@ -27,12 +28,36 @@ MANIFEST = 'manifest.json'
 
 def model_modules():
     """Every derivation model, in the order their files are written."""
-    from models import helicopter
-    return [helicopter]
+    from models import backstepping, helicopter
+    return [helicopter, backstepping]
+
+
+def render_model(module):
+    """Returns ({relative path: contents}, manifest entry) of one model."""
+    from codegen import emit
+    started = time.perf_counter()
+    model = module.build()
+    files, entries = {}, []
+    for spec in model.functions:
+        text, entry = emit.generate_function(model, spec)
+        files[entry['header']] = text
+        entries.append(entry)
+    files['%s/model_info.h' % model.name] = emit.generate_model_info(model, entries)
+    print('  %-12s %d functions, %.1f s' % (model.name, len(entries), time.perf_counter() - started),
+          file=sys.stderr)
+    return files, {'name': model.name, 'source': model.source, 'description': model.description,
+                   'functions': entries}
+
+
+def _render_by_index(index):
+    return render_model(model_modules()[index])
 
 
 def render_all():
-    """Returns {relative path: file contents} for the whole generated tree."""
+    """Returns {relative path: file contents} for the whole generated tree.
+
+    Models are independent, so they are rendered in parallel processes; the results are
+    assembled in the fixed model order, so the output does not depend on scheduling."""
     from codegen import emit
     files = {'common/model_info_types.h': emit.generate_common_types()}
     manifest = {
@@ -41,23 +66,12 @@ def render_all():
         'regenerate': 'cmake --build build --target regenerate',
         'models': [],
     }
-    for module in model_modules():
-        started = time.perf_counter()
-        model = module.build()
-        entries = []
-        for spec in model.functions:
-            text, entry = emit.generate_function(model, spec)
-            files[entry['header']] = text
-            entries.append(entry)
-        files['%s/model_info.h' % model.name] = emit.generate_model_info(model, entries)
-        manifest['models'].append({
-            'name': model.name,
-            'source': model.source,
-            'description': model.description,
-            'functions': entries,
-        })
-        print('  %-12s %d functions, %.1f s' % (
-            model.name, len(entries), time.perf_counter() - started), file=sys.stderr)
+    count = len(model_modules())
+    with multiprocessing.get_context('fork').Pool(min(count, os.cpu_count() or 1)) as pool:
+        results = pool.map(_render_by_index, range(count))
+    for model_files, entry in results:
+        files.update(model_files)
+        manifest['models'].append(entry)
     files[MANIFEST] = json.dumps(manifest, indent=2, sort_keys=False) + '\n'
     return files
 

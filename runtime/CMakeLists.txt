@@ -2,6 +2,7 @@
 # command-line tool.
 add_library(heli_runtime
   heli/atomic_file.cc
+  heli/backstepping_controller.cc
   heli/controller_registry.cc
   heli/flight_log.cc
   heli/nelder_mead.cc

@@ -13,3 +13,5 @@ controller:
   name: pid
   gains:
     pid: {file: gains/pid.yaml}
+    backstepping: {file: gains/backstepping.yaml}
+    backstepping_full_weights: {file: [gains/backstepping.yaml, gains/full_weights.yaml]}

@@ -27,6 +27,8 @@ controller:
   derivatives: filter
   gains:
     pid: {file: gains/pid.yaml}
+    backstepping: {file: gains/backstepping.yaml}
+    backstepping_full_weights: {file: [gains/backstepping.yaml, gains/full_weights.yaml]}
 metrics:
   window_start_s: 5           # after the first 5 s of hover (settling of the mass estimate)
   window_end_s: 50

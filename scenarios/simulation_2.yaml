@@ -33,6 +33,17 @@ controller:
   derivatives: filter
   gains:
     pid: {file: gains/pid.yaml}
+    backstepping:               # the paper's adaptive constants of simulation 2 (Sect. 5.2)
+      file: gains/backstepping.yaml
+      epsilon_1: 0.5
+      epsilon_2: 1.5
+      zeta_1: 300
+      xi_1: 0.1
+      xi_3: 0.001
+      mass_leakage: 0.001
+    backstepping_full_weights:
+      file: [gains/backstepping.yaml, gains/full_weights.yaml]
+      mass_leakage: 0.001
 metrics:
   window_start_s: 5
   window_end_s: 60

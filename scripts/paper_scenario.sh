@@ -14,7 +14,7 @@ out="out/${scenario}"
 mkdir -p "$out"
 
 # Controller runs: "name" or "name:derivative-source".
-runs=(pid)
+runs=(pid backstepping:filter backstepping:analytic backstepping_full_weights)
 logs=()
 for run in "${runs[@]}"; do
   controller="${run%%:*}"

@@ -1,5 +1,6 @@
 #include "heli/controller_registry.h"
 
+#include "heli/backstepping_controller.h"
 #include "heli/errors.h"
 #include "heli/pid_controller.h"
 #include "heli/yaml_input.h"
@@ -27,8 +28,18 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
   gains.where_ = scenario_path + ": " + key_path;
   if (!node.IsDefined() || node.IsNull()) return gains;
   if (!node.IsMap()) ThrowYamlError(scenario_path, node, key_path, "expected a map of gains (and optionally file:)");
-  if (node["file"]) {
-    const std::string file = ReadString(scenario_path, node["file"], key_path + ".file");
+  // `file:` is one gains file or a list of them, merged in order (later ones override).
+  std::vector<std::string> files;
+  if (const YAML::Node file = node["file"]) {
+    if (file.IsSequence()) {
+      for (size_t i = 0; i < file.size(); ++i) {
+        files.push_back(ReadString(scenario_path, file[i], key_path + ".file[" + std::to_string(i) + "]"));
+      }
+    } else {
+      files.push_back(ReadString(scenario_path, file, key_path + ".file"));
+    }
+  }
+  for (const std::string& file : files) {
     const std::string path = file.empty() || file[0] == '/' ? file : Directory(scenario_path) + "/" + file;
     const YamlDocument doc = LoadYamlFile(path);
     if (!doc.root.IsMap()) ThrowYamlError(path, doc.root, "(top level)", "expected a map of gains");
@@ -73,6 +84,13 @@ std::string ControllerGains::Text(const std::string& key, const std::string& fal
   return ReadString(e.path, e.node, e.key_path);
 }
 
+std::string ControllerGains::Where(const std::string& key) const {
+  const Entry& e = Require(key);
+  return YamlLocation(e.path, e.node);
+}
+
+std::string ControllerGains::KeyPath(const std::string& key) const { return Require(key).key_path; }
+
 void ControllerGains::RejectUnused() const {
   for (const auto& [key, entry] : entries_) {
     if (!used_.count(key)) ThrowYamlError(entry.path, entry.node, entry.key_path, "unknown gain for this controller");
@@ -82,6 +100,10 @@ void ControllerGains::RejectUnused() const {
 const std::vector<ControllerEntry>& ControllerCatalog() {
   static const std::vector<ControllerEntry> catalog = {
       {"pid", "four-loop PID baseline with attitude damping (controller-reconstruction.md 7)", MakePid},
+      {"backstepping", "adaptive backstepping, least-parameter RBF networks, mass estimator (Zhou et al. 2017)",
+       MakeBackstepping},
+      {"backstepping_full_weights", "the same with classical RBF networks adapting every weight",
+       MakeBacksteppingFullWeights},
   };
   return catalog;
 }

@@ -1,8 +1,8 @@
 // Controllers by name, and the gains they read from scenario files.
 //
 // A scenario's `controller.gains.<name>` entry is a map of gains, optionally with a
-// `file:` key naming a YAML gains file (relative to the scenario) whose entries the
-// inline ones override.  Controllers read their gains through ControllerGains, which
+// `file:` key naming a YAML gains file, or a list of them merged in order (relative to
+// the scenario), whose entries the inline ones override.  Controllers read their gains through ControllerGains, which
 // reports a missing, malformed or unknown gain with the file, line and key it came from.
 #pragma once
 
@@ -43,6 +43,9 @@ class ControllerGains {
   double Number(const std::string& key, double fallback) const;  // optional
   std::vector<double> Numbers(const std::string& key, int size) const;  // a list of `size`
   std::string Text(const std::string& key, const std::string& fallback) const;
+  // "file:line:column" and the key path of gain `key` (for range errors).
+  std::string Where(const std::string& key) const;
+  std::string KeyPath(const std::string& key) const;
   // Throws for every gain the controller did not read (a misspelt gain is an error).
   void RejectUnused() const;
 

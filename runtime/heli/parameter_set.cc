@@ -27,9 +27,8 @@ int FindParameter(const std::string& name) {
   return -1;
 }
 
-void CheckParameterRange(int index, double value, const std::string& where,
+void CheckParameterRange(const gen::ParameterInfo& info, double value, const std::string& where,
                          const std::string& key) {
-  const gen::ParameterInfo& info = plant::parameter::kInfo[index];
   std::ostringstream problem;
   problem.precision(17);
   if (info.has_lower && (info.lower_strict ? !(value > info.lower) : !(value >= info.lower))) {
@@ -77,7 +76,7 @@ ParameterSet LoadParameterSet(const std::string& name_or_path) {
     }
     const YAML::Node value_node = RequireKey(path, entry, key, "value");
     const double value = ReadFiniteDouble(path, value_node, key + ".value");
-    CheckParameterRange(i, value, YamlLocation(path, value_node), key + ".value");
+    CheckParameterRange(info, value, YamlLocation(path, value_node), key + ".value");
     const YAML::Node source_node = RequireKey(path, entry, key, "source");
     const std::string source = ReadString(path, source_node, key + ".source");
     if (source.empty()) ThrowYamlError(path, source_node, key + ".source", "must not be empty");

@@ -38,9 +38,9 @@ std::string ResolveParameterFile(const std::string& name_or_path);
 // Loads and validates a parameter file; throws InputError naming file, line and key.
 ParameterSet LoadParameterSet(const std::string& name_or_path);
 
-// Throws InputError "<where>: <name>: ..." if `value` is outside parameter `index`'s
-// physical range (for example a negative mass or a zero rotor radius).
-void CheckParameterRange(int index, double value, const std::string& where,
+// Throws InputError "<where>: <key>: ..." if `value` is outside the range of the
+// parameter described by `info` (for example a negative mass or a zero rotor radius).
+void CheckParameterRange(const gen::ParameterInfo& info, double value, const std::string& where,
                          const std::string& key);
 
 // Index of the parameter called `name`, or -1.
