@@ -3,6 +3,7 @@
 #   build/bin/heli_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 add_executable(heli_bench
   closed_loop_benchmark.cc
+  controller_benchmark.cc
   model_jacobian_benchmark.cc)
 target_include_directories(heli_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(heli_bench PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

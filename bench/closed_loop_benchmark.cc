@@ -33,7 +33,9 @@ void RunClosedLoop(benchmark::State& state, const std::string& controller_name) 
 }
 
 void BM_ClosedLoopSimPid(benchmark::State& state) { RunClosedLoop(state, "pid"); }
+void BM_ClosedLoopSimBackstepping(benchmark::State& state) { RunClosedLoop(state, "backstepping"); }
 BENCHMARK(BM_ClosedLoopSimPid)->Name("BM_ClosedLoopSim/pid")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopSimBackstepping)->Name("BM_ClosedLoopSim/backstepping")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace heli

@@ -4,6 +4,7 @@ add_library(heli_runtime
   heli/atomic_file.cc
   heli/backstepping_controller.cc
   heli/controller_registry.cc
+  heli/derivative_study.cc
   heli/flight_log.cc
   heli/nelder_mead.cc
   heli/pid_controller.cc
@@ -25,6 +26,7 @@ target_link_libraries(heli_runtime
 target_compile_definitions(heli_runtime PRIVATE HELI_PARAMS_DIR="${PROJECT_SOURCE_DIR}/params")
 
 add_executable(heli
+  cli/derivatives_command.cc
   cli/gust_sweep_command.cc
   cli/heli_main.cc
   cli/model_info_command.cc

@@ -44,6 +44,28 @@ TEST(ReferenceTrajectoryTest, MinimumJerkProfile) {
   EXPECT_EQ(d[1], 0.0);
 }
 
+TEST(ReferenceTrajectoryTest, MinimumSnapLegsKeepTheJerkContinuous) {
+  double d[5];
+  MinimumSnap(0.5, d);
+  EXPECT_DOUBLE_EQ(d[0], 0.5);
+  EXPECT_DOUBLE_EQ(d[1], 2.1875);  // peak speed 35/16 L / T
+  for (const double tau : {1e-9, 1.0 - 1e-9}) {
+    MinimumSnap(tau, d);
+    EXPECT_NEAR(d[1], 0.0, 1e-6);
+    EXPECT_NEAR(d[2], 0.0, 1e-6);
+    EXPECT_NEAR(d[3], 0.0, 1e-5);  // the jerk starts and ends at zero (minimum jerk: 60)
+  }
+  SquareReference::Options o;
+  o.profile = LegProfile::kMinimumSnap;
+  const SquareReference square(o);
+  ExpectDerivativesConsistent(square, 0.0, 55.0, {5, 15, 25, 35, 45, 14.25, 15.75, 24.25, 25.75, 34.25, 35.75});
+  for (const double corner : {5.0, 15.0, 25.0}) {
+    EXPECT_NEAR(square.Evaluate(corner - 1e-7).jerk.norm(), square.Evaluate(corner + 1e-7).jerk.norm(), 1e-4);
+  }
+  const SquareReference jerky{SquareReference::Options{}};
+  EXPECT_GT(std::abs(jerky.Evaluate(5.0 + 1e-7).jerk.norm() - jerky.Evaluate(5.0 - 1e-7).jerk.norm()), 1.0);
+}
+
 TEST(ReferenceTrajectoryTest, SquareMatchesSimulationOne) {
   const SquareReference square(SquareReference::Options{});
   ExpectDerivativesConsistent(square, 0.0, 55.0, {5, 15, 25, 35, 45, 14.25, 15.75, 24.25, 25.75, 34.25, 35.75});

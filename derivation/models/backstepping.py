@@ -79,6 +79,10 @@ ADAPTIVE = [
     Variable('gamma_hat_2', '1', 'network 2 (body rates) parameter', 'Gamma_hat_2'),
     Variable('gamma_hat_3', '1', 'network 3 (heave) parameter', 'Gamma_hat_3'),
     Variable('gamma_hat_4', '1', 'network 4 (yaw rate) parameter', 'Gamma_hat_4'),
+    # Not in the paper: an optional heave-disturbance estimate (heave_bias_gain = 0 keeps
+    # the paper's design).  The mass estimate is the paper's only heave-bias absorber and
+    # cannot absorb an updraft worth more than the weight (it would have to go negative).
+    Variable('heave_bias', 'N', 'heave disturbance estimate d_hat_z (zero in the paper)', 'd_hat_z'),
 ]
 
 # Derivative estimates of the command filters (the "filter" source).
@@ -133,7 +137,8 @@ PARAMETERS = (
     + [_gain('xi_%d' % i, '1', 'network %d leakage xi_%d (sigma modification)' % (i, i), 'xi_%d' % i, **NONNEG)
        for i in range(1, 5)]
     + [_gain('mass_gain', 'kg^2/(N*m)', 'mass-estimator gain gamma', 'gamma', **NONNEG),
-       _gain('mass_leakage', '1', 'mass-estimator leakage eta', 'eta', **NONNEG)]
+       _gain('mass_leakage', '1', 'mass-estimator leakage eta', 'eta', **NONNEG),
+       _gain('heave_bias_gain', 'N/m', 'heave-disturbance estimator gain (0 = the paper)', 'gamma_d', **NONNEG)]
     + [_gain('rbf_%d_centre_%d' % (i + 1, j + 1), ('m/s', 'rad/s', 'm/s', 'rad/s')[i],
              'network %d RBF centre %d (on every input axis)' % (i + 1, j + 1), 'c')
        for i in range(4) for j in range(NODES[i])]
@@ -249,9 +254,13 @@ def laws(networks, alpha_v_dot):
     z_e_dot = vd - S['ref_v_down']
     delta_z = z_e_dot + K['k_z'] * z_e
     nu = S['ref_a_down'] - 2 * K['k_z'] * z_e_dot - K['k_z']**2 * z_e
-    thrust_raw = (m_hat * (g - nu) + z_e + networks.term(3, delta_z)) / R33_guarded
+    thrust_raw = (m_hat * (g - nu) + z_e + S['heave_bias'] + networks.term(3, delta_z)) / R33_guarded
+    # The floor guards the divisions by T_int below; the collective follows the raw demand
+    # (which may be below the floor, or negative, in an updraft).
     thrust = smooth_max(thrust_raw, K['min_thrust_fraction'] * m_hat * g, sp.Float(GUARD_SMOOTHING[1][1]))
-    out.update(z_e=z_e, delta_z=delta_z, nu=nu, thrust=thrust)
+    out.update(z_e=z_e, delta_z=delta_z, nu=nu, thrust=thrust, thrust_demand=thrust_raw)
+    # Heave-disturbance estimate: V_d = (D_z - d_hat)^2 / (2 gamma_d) cancels delta_z (D_z - d_hat).
+    out['heave_bias_dot'] = K['heave_bias_gain'] * delta_z
 
     # Step 1, position (L1)-(L3).
     P_e = sp.Matrix([x - S['ref_north'], y - S['ref_east']])
@@ -332,6 +341,7 @@ def design_rates(networks, law, adaptation):
     }
     for i, rate in enumerate(adaptation, 1):
         rates[S['gamma_hat_%d' % i]] = rate
+    rates[S['heave_bias']] = law['heave_bias_dot']
     # The reference's derivatives chain up to the fourth (snap) and third (heading jerk).
     for axis in ('north', 'east', 'down'):
         chain = ['ref_%s', 'ref_v_%s', 'ref_a_%s', 'ref_j_%s', 'ref_s_%s']
@@ -460,8 +470,9 @@ def build():
     # Filter source: the rate derivatives follow directly.
     rate_command_filter = sp.Matrix([f_[2], f_[3], f_[4]]) + law['rate_feedback']
 
-    adaptation_vector = sp.Matrix([law['mass_estimate_dot']] + adaptation)
-    adaptation_vector_analytic = sp.Matrix([law_analytic['mass_estimate_dot']] + adaptation_analytic)
+    adaptation_vector = sp.Matrix([law['mass_estimate_dot']] + adaptation + [law['heave_bias_dot']])
+    adaptation_vector_analytic = sp.Matrix([law_analytic['mass_estimate_dot']] + adaptation_analytic
+                                           + [law_analytic['heave_bias_dot']])
     norms = sp.Matrix(nets.h_norm2)
 
     common_doc = 'Adaptive backstepping with least-parameter RBF networks (Zhou et al. 2017).\n'
@@ -472,11 +483,12 @@ def build():
             'virtual-control derivatives taken from the command filters ("filter" source).',
             _arguments(with_filtered=True),
             [Output('thrust', sp.Matrix([law['thrust']]), 'thrust T_int [N] (guarded)', scalar=True),
+             Output('thrust_demand', sp.Matrix([law['thrust_demand']]), 'heave demand for the collective [N]', scalar=True),
              Output('alpha_v', law['alpha_V'], 'alpha_V: desired [R13, R23]'),
              Output('alpha_r', law['alpha_R'], 'alpha_R: desired [p, q] [rad/s]'),
              Output('alpha_psi', sp.Matrix([law['alpha_psi']]), 'alpha_psi: desired r [rad/s]', scalar=True),
              Output('rate_command', rate_command_filter, 'body-rate derivatives to produce [rad/s^2]'),
-             Output('adaptation', adaptation_vector, 'd/dt [m_hat, Gamma_hat_1..4]'),
+             Output('adaptation', adaptation_vector, 'd/dt [m_hat, Gamma_hat_1..4, d_hat_z]'),
              Output('errors', _errors(law), 'tracking errors: ' + ', '.join(ERROR_NAMES)),
              Output('network_norms', norms, '||H_i||^2 of the four networks')]),
         FunctionSpec(
@@ -486,6 +498,8 @@ def build():
             '(I - rate_gain) omega_dot = alpha_dot_offset + rate_feedback.',
             _arguments(),
             [Output('thrust', sp.Matrix([law_analytic['thrust']]), 'thrust T_int [N] (guarded)', scalar=True),
+             Output('thrust_demand', sp.Matrix([law_analytic['thrust_demand']]), 'heave demand for the collective [N]',
+                    scalar=True),
              Output('alpha_v', law_analytic['alpha_V'], 'alpha_V'),
              Output('alpha_v_dot', alpha_v_dot, 'analytic d alpha_V / dt [1/s]'),
              Output('alpha_r', law_analytic['alpha_R'], 'alpha_R (built on the analytic alpha_V_dot)'),
@@ -494,7 +508,7 @@ def build():
              Output('rate_gain', rate_gain, 'G = d [alpha_R_dot; alpha_psi_dot] / d omega_dot'),
              Output('rate_feedback', law_analytic['rate_feedback'],
                     'feedback: omega_dot = alpha_dot + feedback, so (I - G) omega_dot = a0 + feedback'),
-             Output('adaptation', adaptation_vector_analytic, 'd/dt [m_hat, Gamma_hat_1..4]'),
+             Output('adaptation', adaptation_vector_analytic, 'd/dt [m_hat, Gamma_hat_1..4, d_hat_z]'),
              Output('errors', _errors(law_analytic), 'tracking errors: ' + ', '.join(ERROR_NAMES)),
              Output('network_norms', norms, '||H_i||^2 of the four networks')]),
         FunctionSpec(
@@ -547,12 +561,15 @@ def build():
         'networks), virtual-control derivatives from the command filters.',
         _arguments(with_filtered=True, with_networks=True),
         [Output('thrust', sp.Matrix([law_given['thrust']]), 'thrust T_int [N] (guarded)', scalar=True),
+         Output('thrust_demand', sp.Matrix([law_given['thrust_demand']]), 'heave demand for the collective [N]',
+                scalar=True),
          Output('alpha_v', law_given['alpha_V'], 'alpha_V'),
          Output('alpha_r', law_given['alpha_R'], 'alpha_R'),
          Output('alpha_psi', sp.Matrix([law_given['alpha_psi']]), 'alpha_psi', scalar=True),
          Output('rate_command', sp.Matrix([f_[2], f_[3], f_[4]]) + law_given['rate_feedback'],
                 'body-rate derivatives to produce [rad/s^2]'),
          Output('mass_estimate_dot', sp.Matrix([law_given['mass_estimate_dot']]), 'd m_hat / dt [kg/s]', scalar=True),
+         Output('heave_bias_dot', sp.Matrix([law_given['heave_bias_dot']]), 'd d_hat_z / dt [N/s]', scalar=True),
          Output('errors', _errors(law_given), 'tracking errors: ' + ', '.join(ERROR_NAMES))]))
     activations = [rbf(zi, i + 1) for i, zi in enumerate(network_inputs())]
     functions.append(FunctionSpec(

@@ -25,8 +25,8 @@ namespace backstepping {
  *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
  *   ref: (19x1) reference and its derivatives
  *     [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north, ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down, ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk]
- *   k: (74x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
+ *   k: (75x1) controller parameters
+ *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
  * Outputs (each is computed only when its pointer is non-null):
  *   h1: (7x1) H_1(v_north, v_east)
  *   h2: (7x1) H_2(p, q)
@@ -38,7 +38,7 @@ namespace backstepping {
 template <typename Scalar>
 void NetworkActivations(const Eigen::Matrix<Scalar, 16, 1>& m,
                         const Eigen::Matrix<Scalar, 19, 1>& ref,
-                        const Eigen::Matrix<Scalar, 74, 1>& k,
+                        const Eigen::Matrix<Scalar, 75, 1>& k,
                         Eigen::Matrix<Scalar, 7, 1>* const h1 = nullptr,
                         Eigen::Matrix<Scalar, 7, 1>* const h2 = nullptr,
                         Eigen::Matrix<Scalar, 7, 1>* const h3 = nullptr,
@@ -54,53 +54,53 @@ void NetworkActivations(const Eigen::Matrix<Scalar, 16, 1>& m,
   // Intermediate terms (16)
   Scalar _tmp0{}, _tmp1{}, _tmp2{};
   if (want_h1) {
-    _tmp0 = Scalar(1)/(k(52)*k(52));
+    _tmp0 = Scalar(1)/(k(53)*k(53));
     _tmp1 = -m(4);
     _tmp2 = -m(3);
   }
   Scalar _tmp3{}, _tmp4{};
   if (want_h2) {
-    _tmp3 = Scalar(1)/(k(53)*k(53));
+    _tmp3 = Scalar(1)/(k(54)*k(54));
     _tmp4 = -m(9);
   }
   Scalar _tmp5{}, _tmp6{}, _tmp7{}, _tmp8{}, _tmp9{}, _tmp10{}, _tmp11{}, _tmp12{}, _tmp13{};
   if (want_h3) {
-    _tmp5 = Scalar(1)/(k(54)*k(54));
+    _tmp5 = Scalar(1)/(k(55)*k(55));
     _tmp6 = -m(5);
-    _tmp7 = _tmp6 + k(40);
-    _tmp8 = _tmp6 + k(41);
-    _tmp9 = _tmp6 + k(42);
-    _tmp10 = _tmp6 + k(43);
-    _tmp11 = _tmp6 + k(44);
-    _tmp12 = _tmp6 + k(45);
-    _tmp13 = _tmp6 + k(46);
+    _tmp7 = _tmp6 + k(41);
+    _tmp8 = _tmp6 + k(42);
+    _tmp9 = _tmp6 + k(43);
+    _tmp10 = _tmp6 + k(44);
+    _tmp11 = _tmp6 + k(45);
+    _tmp12 = _tmp6 + k(46);
+    _tmp13 = _tmp6 + k(47);
   }
   Scalar _tmp14{}, _tmp15{};
   if (want_h4) {
-    _tmp14 = Scalar(1)/(k(55)*k(55));
+    _tmp14 = Scalar(1)/(k(56)*k(56));
     _tmp15 = -m(11);
   }
 
   // Output terms (4)
   if (want_h1) {
     Eigen::Matrix<Scalar, 7, 1>& _h1 = *h1;
-    _h1(0) = exp(_tmp0*(-((-_tmp1 - k(26))*(-_tmp1 - k(26))) - ((-_tmp2 - k(26))*(-_tmp2 - k(26)))));
-    _h1(1) = exp(_tmp0*(-((-_tmp1 - k(27))*(-_tmp1 - k(27))) - ((-_tmp2 - k(27))*(-_tmp2 - k(27)))));
-    _h1(2) = exp(_tmp0*(-((-_tmp1 - k(28))*(-_tmp1 - k(28))) - ((-_tmp2 - k(28))*(-_tmp2 - k(28)))));
-    _h1(3) = exp(_tmp0*(-((-_tmp1 - k(29))*(-_tmp1 - k(29))) - ((-_tmp2 - k(29))*(-_tmp2 - k(29)))));
-    _h1(4) = exp(_tmp0*(-((-_tmp1 - k(30))*(-_tmp1 - k(30))) - ((-_tmp2 - k(30))*(-_tmp2 - k(30)))));
-    _h1(5) = exp(_tmp0*(-((-_tmp1 - k(31))*(-_tmp1 - k(31))) - ((-_tmp2 - k(31))*(-_tmp2 - k(31)))));
-    _h1(6) = exp(_tmp0*(-((-_tmp1 - k(32))*(-_tmp1 - k(32))) - ((-_tmp2 - k(32))*(-_tmp2 - k(32)))));
+    _h1(0) = exp(_tmp0*(-((-_tmp1 - k(27))*(-_tmp1 - k(27))) - ((-_tmp2 - k(27))*(-_tmp2 - k(27)))));
+    _h1(1) = exp(_tmp0*(-((-_tmp1 - k(28))*(-_tmp1 - k(28))) - ((-_tmp2 - k(28))*(-_tmp2 - k(28)))));
+    _h1(2) = exp(_tmp0*(-((-_tmp1 - k(29))*(-_tmp1 - k(29))) - ((-_tmp2 - k(29))*(-_tmp2 - k(29)))));
+    _h1(3) = exp(_tmp0*(-((-_tmp1 - k(30))*(-_tmp1 - k(30))) - ((-_tmp2 - k(30))*(-_tmp2 - k(30)))));
+    _h1(4) = exp(_tmp0*(-((-_tmp1 - k(31))*(-_tmp1 - k(31))) - ((-_tmp2 - k(31))*(-_tmp2 - k(31)))));
+    _h1(5) = exp(_tmp0*(-((-_tmp1 - k(32))*(-_tmp1 - k(32))) - ((-_tmp2 - k(32))*(-_tmp2 - k(32)))));
+    _h1(6) = exp(_tmp0*(-((-_tmp1 - k(33))*(-_tmp1 - k(33))) - ((-_tmp2 - k(33))*(-_tmp2 - k(33)))));
   }
   if (want_h2) {
     Eigen::Matrix<Scalar, 7, 1>& _h2 = *h2;
-    _h2(0) = exp(_tmp3*(-((-_tmp4 - k(33))*(-_tmp4 - k(33))) - ((m(10) - k(33))*(m(10) - k(33)))));
-    _h2(1) = exp(_tmp3*(-((-_tmp4 - k(34))*(-_tmp4 - k(34))) - ((m(10) - k(34))*(m(10) - k(34)))));
-    _h2(2) = exp(_tmp3*(-((-_tmp4 - k(35))*(-_tmp4 - k(35))) - ((m(10) - k(35))*(m(10) - k(35)))));
-    _h2(3) = exp(_tmp3*(-((-_tmp4 - k(36))*(-_tmp4 - k(36))) - ((m(10) - k(36))*(m(10) - k(36)))));
-    _h2(4) = exp(_tmp3*(-((-_tmp4 - k(37))*(-_tmp4 - k(37))) - ((m(10) - k(37))*(m(10) - k(37)))));
-    _h2(5) = exp(_tmp3*(-((-_tmp4 - k(38))*(-_tmp4 - k(38))) - ((m(10) - k(38))*(m(10) - k(38)))));
-    _h2(6) = exp(_tmp3*(-((-_tmp4 - k(39))*(-_tmp4 - k(39))) - ((m(10) - k(39))*(m(10) - k(39)))));
+    _h2(0) = exp(_tmp3*(-((-_tmp4 - k(34))*(-_tmp4 - k(34))) - ((m(10) - k(34))*(m(10) - k(34)))));
+    _h2(1) = exp(_tmp3*(-((-_tmp4 - k(35))*(-_tmp4 - k(35))) - ((m(10) - k(35))*(m(10) - k(35)))));
+    _h2(2) = exp(_tmp3*(-((-_tmp4 - k(36))*(-_tmp4 - k(36))) - ((m(10) - k(36))*(m(10) - k(36)))));
+    _h2(3) = exp(_tmp3*(-((-_tmp4 - k(37))*(-_tmp4 - k(37))) - ((m(10) - k(37))*(m(10) - k(37)))));
+    _h2(4) = exp(_tmp3*(-((-_tmp4 - k(38))*(-_tmp4 - k(38))) - ((m(10) - k(38))*(m(10) - k(38)))));
+    _h2(5) = exp(_tmp3*(-((-_tmp4 - k(39))*(-_tmp4 - k(39))) - ((m(10) - k(39))*(m(10) - k(39)))));
+    _h2(6) = exp(_tmp3*(-((-_tmp4 - k(40))*(-_tmp4 - k(40))) - ((m(10) - k(40))*(m(10) - k(40)))));
   }
   if (want_h3) {
     Eigen::Matrix<Scalar, 7, 1>& _h3 = *h3;
@@ -114,11 +114,11 @@ void NetworkActivations(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
   if (want_h4) {
     Eigen::Matrix<Scalar, 5, 1>& _h4 = *h4;
-    _h4(0) = exp(-_tmp14*((-_tmp15 - k(47))*(-_tmp15 - k(47))));
-    _h4(1) = exp(-_tmp14*((-_tmp15 - k(48))*(-_tmp15 - k(48))));
-    _h4(2) = exp(-_tmp14*((-_tmp15 - k(49))*(-_tmp15 - k(49))));
-    _h4(3) = exp(-_tmp14*((-_tmp15 - k(50))*(-_tmp15 - k(50))));
-    _h4(4) = exp(-_tmp14*((-_tmp15 - k(51))*(-_tmp15 - k(51))));
+    _h4(0) = exp(-_tmp14*((-_tmp15 - k(48))*(-_tmp15 - k(48))));
+    _h4(1) = exp(-_tmp14*((-_tmp15 - k(49))*(-_tmp15 - k(49))));
+    _h4(2) = exp(-_tmp14*((-_tmp15 - k(50))*(-_tmp15 - k(50))));
+    _h4(3) = exp(-_tmp14*((-_tmp15 - k(51))*(-_tmp15 - k(51))));
+    _h4(4) = exp(-_tmp14*((-_tmp15 - k(52))*(-_tmp15 - k(52))));
   }
 }  // NOLINT(readability/fn_size)
 

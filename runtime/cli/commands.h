@@ -13,6 +13,7 @@ void AddTrimCommand(CLI::App& app);
 void AddSimCommand(CLI::App& app);
 void AddTunePidCommand(CLI::App& app);
 void AddGustSweepCommand(CLI::App& app);
+void AddDerivativesCommand(CLI::App& app);
 
 }  // namespace cli
 }  // namespace heli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   heli::cli::AddSimCommand(app);
   heli::cli::AddTunePidCommand(app);
   heli::cli::AddGustSweepCommand(app);
+  heli::cli::AddDerivativesCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

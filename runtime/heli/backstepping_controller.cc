@@ -1,5 +1,6 @@
 #include "heli/backstepping_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -24,12 +25,13 @@ namespace {
 namespace st = plant::state;
 namespace kp = bs::parameter;
 
-constexpr int kNumAdaptive = bs::adaptive::kSize;  // m_hat, Gamma_hat_1..4
+constexpr int kNumAdaptive = bs::adaptive::kSize;  // m_hat, Gamma_hat_1..4, d_hat_z
 constexpr int kNumNodes[4] = {7, 7, 7, 5};
 constexpr int kNetworkOutputs[4] = {2, 2, 1, 1};
-// Full-weight layout: m_hat, then W_1 (7x2), W_2 (7x2), W_3 (7x1), W_4 (5x1), row by row.
-constexpr int kWeightOffset[4] = {1, 15, 29, 36};
-constexpr int kNumFullAdaptive = 41;
+// Full-weight layout: m_hat, d_hat_z, then W_1 (7x2), W_2 (7x2), W_3 (7x1), W_4 (5x1), row by row.
+constexpr int kFullHeaveBias = 1;
+constexpr int kWeightOffset[4] = {2, 16, 30, 37};
+constexpr int kNumFullAdaptive = 42;
 constexpr int kNumFilterStates = 10;  // three filters: alpha_V (2 x 2), alpha_R (2 x 2), alpha_psi (2)
 // A near-singular (I - G) of the analytic rate equation falls back to G = 0.
 constexpr double kMinRateSolveDeterminant = 1e-3;
@@ -51,8 +53,13 @@ BacksteppingController::BacksteppingController(const BacksteppingSettings& setti
           "the design model's pedal authority N_1 K_r must not be zero");
   require(k(kp::kHubHeight) >= 0.0 && k(kp::kHubStiffness) + k(kp::kHubHeight) > 0.0,
           "the hub moment k_beta + T H_mr must stay positive (hub_height >= 0, and k_beta or H_mr > 0)");
-  require(settings_.initial_mass_estimate_kg >= settings_.min_mass_estimate_kg && settings_.min_mass_estimate_kg > 0.0,
-          "need initial_mass_estimate_kg >= min_mass_estimate_kg > 0");
+  require(settings_.min_mass_estimate_kg > 0.0 && settings_.initial_mass_estimate_kg >= settings_.min_mass_estimate_kg &&
+              settings_.max_mass_estimate_kg >= settings_.initial_mass_estimate_kg,
+          "need 0 < min_mass_estimate_kg <= initial_mass_estimate_kg <= max_mass_estimate_kg");
+  require((settings_.max_gamma_hat.array() > 0.0).all() &&
+              (settings_.initial_gamma_hat.array() >= 0.0).all() &&
+              (settings_.initial_gamma_hat.array() <= settings_.max_gamma_hat.array()).all(),
+          "need 0 <= initial_gamma_hat <= max_gamma_hat, max_gamma_hat > 0");
   require(k(kp::kMinThrustDirectionCosine) < 1.0 && k(kp::kMinThrustFraction) < 1.0,
           "min_thrust_direction_cosine and min_thrust_fraction must be below 1");
   for (const CommandFilterOptions* f : {&settings_.filter_v, &settings_.filter_r, &settings_.filter_psi}) {
@@ -92,11 +99,16 @@ BacksteppingController::Reference BacksteppingController::ReferenceVector(const 
 }
 
 BacksteppingController::Adaptive BacksteppingController::AdaptiveVector(const InternalVector& z) const {
+  // The laws see the projected estimates: an integration step may overshoot a bound
+  // before the projection of the derivative acts.
   Adaptive a = Adaptive::Zero();
+  a(bs::adaptive::kMassEstimate) =
+      std::clamp(z(0), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg);
   if (settings_.networks == NetworkKind::kLeastParameter) {
-    a = z.head<kNumAdaptive>();
+    for (int i = 0; i < 4; ++i) a(1 + i) = std::clamp(z(1 + i), 0.0, settings_.max_gamma_hat(i));
+    a(bs::adaptive::kHeaveBias) = z(bs::adaptive::kHeaveBias);
   } else {
-    a(bs::adaptive::kMassEstimate) = z(0);
+    a(bs::adaptive::kHeaveBias) = z(kFullHeaveBias);
   }
   return a;
 }
@@ -135,15 +147,16 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
   if (settings_.networks == NetworkKind::kLeastParameter) {
     Adaptive adaptation;
     if (settings_.derivatives == DerivativeSource::kFilter) {
-      bs::LeastParameterFilterLaw<double>(m, ref, adapt, filtered, k, &e.thrust, &e.alpha_v, &e.alpha_r, &e.alpha_psi,
-                                          &rate_command, &adaptation, &e.errors, &e.network_norms);
+      bs::LeastParameterFilterLaw<double>(m, ref, adapt, filtered, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
+                                          &e.alpha_r, &e.alpha_psi, &rate_command, &adaptation, &e.errors,
+                                          &e.network_norms);
       e.omega_dot = rate_command;
     } else {
       Eigen::Vector3d offset, feedback;
       Eigen::Matrix3d gain;
-      bs::LeastParameterAnalyticLaw<double>(m, ref, adapt, k, &e.thrust, &e.alpha_v, &e.alpha_v_dot, &e.alpha_r,
-                                            &e.alpha_psi, &offset, &gain, &feedback, &adaptation, &e.errors,
-                                            &e.network_norms);
+      bs::LeastParameterAnalyticLaw<double>(m, ref, adapt, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
+                                            &e.alpha_v_dot, &e.alpha_r, &e.alpha_psi, &offset, &gain, &feedback,
+                                            &adaptation, &e.errors, &e.network_norms);
       // omega_dot = alpha_dot + feedback with alpha_dot = a0 + G omega_dot.
       const Eigen::Matrix3d system = Eigen::Matrix3d::Identity() - gain;
       const Eigen::Vector3d rhs = offset + feedback;
@@ -194,9 +207,9 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
         }
       }
     }
-    double mass_dot = 0.0;
-    bs::GivenNetworksFilterLaw<double>(m, ref, adapt, filtered, outputs, k, &e.thrust, &e.alpha_v, &e.alpha_r,
-                                       &e.alpha_psi, &rate_command, &mass_dot, &e.errors);
+    double mass_dot = 0.0, heave_bias_dot = 0.0;
+    bs::GivenNetworksFilterLaw<double>(m, ref, adapt, filtered, outputs, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
+                                       &e.alpha_r, &e.alpha_psi, &rate_command, &mass_dot, &heave_bias_dot, &e.errors);
     e.omega_dot = rate_command;
     e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
     e.network_norms << h1.squaredNorm(), h2.squaredNorm(), h3.squaredNorm(), h4.squaredNorm();
@@ -205,6 +218,7 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
                                          {e.errors(10), 0.0}};
     e.adaptation = InternalVector::Zero(kNumFullAdaptive);
     e.adaptation(0) = mass_dot;
+    e.adaptation(kFullHeaveBias) = heave_bias_dot;
     for (int i = 0; i < 4; ++i) {
       for (int j = 0; j < kNumNodes[i]; ++j) {
         for (int o = 0; o < kNetworkOutputs[i]; ++o) {
@@ -214,8 +228,14 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
       }
     }
   }
-  // Projection: the mass estimate does not go below its minimum.
-  if (z(0) <= settings_.min_mass_estimate_kg && e.adaptation(0) < 0.0) e.adaptation(0) = 0.0;
+  // Projection: the adaptation stops at the bounds.
+  auto project = [](double value, double lower, double upper, double* rate) {
+    if ((value <= lower && *rate < 0.0) || (value >= upper && *rate > 0.0)) *rate = 0.0;
+  };
+  project(z(0), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg, &e.adaptation(0));
+  if (settings_.networks == NetworkKind::kLeastParameter) {
+    for (int i = 0; i < 4; ++i) project(z(1 + i), 0.0, settings_.max_gamma_hat(i), &e.adaptation(1 + i));
+  }
   return e;
 }
 
@@ -252,7 +272,9 @@ InputVector BacksteppingController::Output(double, const StateVector& x, const I
                                 .toRotationMatrix();
   const Eigen::Vector3d body_velocity = R.transpose() * x.segment<3>(st::kVNorth);
   InputVector u;
-  u << lat_lon_ped(0), lat_lon_ped(1), CollectiveForThrust(e.thrust, body_velocity), lat_lon_ped(2);
+  // The collective follows the raw heave demand: the thrust floor guards only the
+  // divisions of the other laws (in an updraft the demand is below it, even negative).
+  u << lat_lon_ped(0), lat_lon_ped(1), CollectiveForThrust(e.thrust_demand, body_velocity), lat_lon_ped(2);
   return u;
 }
 
@@ -271,7 +293,10 @@ void BacksteppingController::InternalDerivative(double, const StateVector& x, co
   const bool collective = std::abs(applied(in::kDeltaCol)) >= limit;
   const bool pedal = std::abs(applied(in::kDeltaPed)) >= limit;
   const bool frozen[4] = {cyclic, cyclic, collective, pedal};
-  if (collective) (*z_dot)(0) = std::min((*z_dot)(0), 0.0);
+  if (collective) {
+    (*z_dot)(0) = std::min((*z_dot)(0), 0.0);
+    (*z_dot)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias} : kFullHeaveBias) = 0.0;
+  }
   for (int i = 0; i < 4; ++i) {
     if (!frozen[i]) continue;
     if (settings_.networks == NetworkKind::kLeastParameter) {
@@ -363,7 +388,8 @@ const char* const kErrorNames[11] = {"error_position_north", "error_position_eas
 }  // namespace
 
 std::vector<LogChannel> BacksteppingController::InternalChannels() const {
-  std::vector<LogChannel> c = {{"thrust_command", "N"}, {"mass_estimate", "kg"}};
+  std::vector<LogChannel> c = {{"thrust_command", "N"}, {"thrust_demand", "N"}, {"mass_estimate", "kg"},
+                               {"heave_bias", "N"}};
   const bool least = settings_.networks == NetworkKind::kLeastParameter;
   for (int i = 1; i <= 4; ++i) c.push_back({(least ? "gamma_hat_" : "weight_norm_") + std::to_string(i), "1"});
   for (int i = 1; i <= 4; ++i) c.push_back({"network_activation_norm_" + std::to_string(i), "1"});
@@ -384,7 +410,9 @@ void BacksteppingController::InternalValues(const ControllerSnapshot& s, double*
   const DerivativeReport d = Derivatives(s);
   int c = 0;
   values[c++] = e.thrust;
+  values[c++] = e.thrust_demand;
   values[c++] = s.internal(0);
+  values[c++] = AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias);
   for (int i = 0; i < 4; ++i) {
     if (settings_.networks == NetworkKind::kLeastParameter) {
       values[c++] = s.internal(1 + i);
@@ -468,6 +496,7 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
   s.input_limit = context.input_limit;
   s.initial_mass_estimate_kg = g.Number("initial_mass_estimate_kg");
   s.min_mass_estimate_kg = g.Number("min_mass_estimate_kg");
+  s.max_mass_estimate_kg = g.Number("max_mass_estimate_kg");
   auto filter = [&](const std::string& prefix, const char* magnitude_unit, const char* rate_unit) {
     CommandFilterOptions o;
     o.natural_frequency_rad_s = g.Number(prefix + "_natural_frequency_rad_s");
@@ -480,13 +509,16 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
   s.filter_r = filter("filter_r", "_rad_s", "_rad_s2");
   s.filter_psi = filter("filter_psi", "_rad_s", "_rad_s2");
   if (networks == NetworkKind::kLeastParameter) {
-    const std::vector<double> gamma = g.Numbers("initial_gamma_hat", 4);
+    const std::vector<double> gamma = g.Numbers("initial_gamma_hat", 4), bound = g.Numbers("max_gamma_hat", 4);
     s.initial_gamma_hat = Eigen::Vector4d(gamma[0], gamma[1], gamma[2], gamma[3]);
+    s.max_gamma_hat = Eigen::Vector4d(bound[0], bound[1], bound[2], bound[3]);
   } else {
     const std::vector<double> rate = g.Numbers("weight_rate", 4), leakage = g.Numbers("weight_leakage", 4);
     s.weight_rate = Eigen::Vector4d(rate[0], rate[1], rate[2], rate[3]);
     s.weight_leakage = Eigen::Vector4d(leakage[0], leakage[1], leakage[2], leakage[3]);
-    if (g.Has("initial_gamma_hat")) g.Numbers("initial_gamma_hat", 4);  // shared file; unused here
+    for (const char* unused : {"initial_gamma_hat", "max_gamma_hat"}) {  // shared file; unused here
+      if (g.Has(unused)) g.Numbers(unused, 4);
+    }
   }
   g.RejectUnused();
   return s;

@@ -1,8 +1,8 @@
 // The adaptive backstepping controller of Zhou et al. 2017 (controller-reconstruction.md
 // sections 2-4), on the laws generated from derivation/models/backstepping.py.
 //
-// Per sample: heave law -> T_int -> collective (inverting the design model's blade-element
-// and momentum thrust); position, velocity, thrust-direction and body-rate steps ->
+// Per sample: heave law -> T_int (floored, for the other laws) and the raw heave demand ->
+// collective (inverting the design model's blade-element and momentum thrust); position, velocity, thrust-direction and body-rate steps ->
 // cyclic; heading -> pedal.  Internal states, integrated with the plant: the mass estimate
 // and the four network parameters (least-parameter networks) or every weight (full-weight
 // networks), and three second-order command filters on alpha_V, alpha_R, alpha_psi.
@@ -21,10 +21,12 @@
 //
 // Guards (docs/backstepping.md): R33 and cos^2(theta) bounded below and the thrust bounded
 // below by a fraction of m_hat g, as smooth parts of the generated laws; the mass
-// estimate kept above a minimum by projection; a near-singular (I - G) falls back to
+// estimate and the network parameters kept in known bounds by projection (the laws use
+// the bounded values, the adaptation stops at the bounds); a near-singular (I - G) falls back to
 // G = 0 for that evaluation (its determinant is logged).  Adaptation stops growing while
 // the inputs it acts through are saturated (anti-windup): cyclic for networks 1 and 2,
-// collective for network 3 and the mass estimate, pedal for network 4.
+// collective for network 3 and the mass estimate, pedal for network 4; and the mass
+// estimate and network 3 stop while the thrust is held at its floor.
 #pragma once
 
 #include <string>
@@ -50,8 +52,12 @@ struct BacksteppingSettings {
   DerivativeSource derivatives = DerivativeSource::kFilter;
   ControllerParameterVector parameters = ControllerParameterVector::Zero();  // gains + design model
   double initial_mass_estimate_kg = 0.5;
+  // Projection onto a known compact set: the laws use m_hat in [min, max] and each
+  // Gamma_hat_i in [0, max_gamma_hat_i], and the adaptation stops at the bounds.
   double min_mass_estimate_kg = 0.2;
+  double max_mass_estimate_kg = 30.0;
   Eigen::Vector4d initial_gamma_hat = Eigen::Vector4d::Zero();
+  Eigen::Vector4d max_gamma_hat = Eigen::Vector4d::Constant(1e6);
   // Full-weight networks: W_dot = rate (H e^T - leakage W).
   Eigen::Vector4d weight_rate = Eigen::Vector4d::Zero();
   Eigen::Vector4d weight_leakage = Eigen::Vector4d::Zero();
@@ -83,7 +89,8 @@ class BacksteppingController : public Controller {
 
   // One evaluation of the laws (public for tests and the derivative report).
   struct Evaluation {
-    double thrust = 0.0;
+    double thrust = 0.0;         // T_int used by the laws (guarded)
+    double thrust_demand = 0.0;  // raw heave demand, for the collective
     Eigen::Vector2d alpha_v = Eigen::Vector2d::Zero(), alpha_r = Eigen::Vector2d::Zero();
     double alpha_psi = 0.0;
     Eigen::Vector3d omega_dot = Eigen::Vector3d::Zero();  // rate derivatives the control produces

@@ -27,6 +27,28 @@ void MinimumJerk(double tau, double d[5]) {
   d[4] = -360.0 + 720.0 * tau;
 }
 
+void MinimumSnap(double tau, double d[5]) {
+  if (tau <= 0.0 || tau >= 1.0) {
+    d[0] = tau <= 0.0 ? 0.0 : 1.0;
+    d[1] = d[2] = d[3] = d[4] = 0.0;
+    return;
+  }
+  const double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau, t6 = t5 * tau, t7 = t6 * tau;
+  d[0] = 35.0 * t4 - 84.0 * t5 + 70.0 * t6 - 20.0 * t7;
+  d[1] = 140.0 * t3 - 420.0 * t4 + 420.0 * t5 - 140.0 * t6;
+  d[2] = 420.0 * t2 - 1680.0 * t3 + 2100.0 * t4 - 840.0 * t5;
+  d[3] = 840.0 * tau - 5040.0 * t2 + 8400.0 * t3 - 4200.0 * t4;
+  d[4] = 840.0 - 10080.0 * tau + 25200.0 * t2 - 16800.0 * t3;
+}
+
+void RestToRestProfile(LegProfile profile, double tau, double d[5]) {
+  if (profile == LegProfile::kMinimumSnap) {
+    MinimumSnap(tau, d);
+  } else {
+    MinimumJerk(tau, d);
+  }
+}
+
 HoverReference::HoverReference(const Eigen::Vector3d& position, double yaw) {
   sample_.position = position;
   sample_.yaw = yaw;
@@ -40,8 +62,8 @@ std::string HoverReference::Describe() const {
   return s.str();
 }
 
-WaypointReference::WaypointReference(std::vector<Waypoint> waypoints)
-    : waypoints_(std::move(waypoints)) {
+WaypointReference::WaypointReference(std::vector<Waypoint> waypoints, LegProfile profile)
+    : waypoints_(std::move(waypoints)), profile_(profile) {
   if (waypoints_.empty()) throw InputError("waypoint reference: needs at least one waypoint");
   for (size_t i = 1; i < waypoints_.size(); ++i) {
     if (!(waypoints_[i].time_s > waypoints_[i - 1].time_s)) {
@@ -71,7 +93,7 @@ ReferenceSample WaypointReference::Evaluate(double t) const {
   const Waypoint& b = waypoints_[k + 1];
   const double duration = b.time_s - a.time_s;
   double s[5];
-  MinimumJerk((t - a.time_s) / duration, s);
+  RestToRestProfile(profile_, (t - a.time_s) / duration, s);
   const Eigen::Vector3d delta = b.position - a.position;
   const double dyaw = b.yaw - a.yaw;
   const double inv = 1.0 / duration, inv2 = inv * inv, inv3 = inv2 * inv, inv4 = inv3 * inv;
@@ -108,7 +130,7 @@ std::vector<WaypointReference::Waypoint> SquareCorners(const SquareReference::Op
 }  // namespace
 
 SquareReference::SquareReference(const Options& options)
-    : options_(options), path_(SquareCorners(options)) {
+    : options_(options), path_(SquareCorners(options), options.profile) {
   if (!(options.side_m > 0.0) || !(options.leg_duration_s > 0.0) || !(options.heading_blend_s >= 0.0) ||
       !(options.heading_blend_s < options.leg_duration_s) || !(options.start_s >= 0.0)) {
     throw InputError("square reference: need side_m > 0, leg_duration_s > 0, start_s >= 0 and "
@@ -129,7 +151,7 @@ ReferenceSample SquareReference::Evaluate(double t) const {
       continue;
     }
     double s[5];
-    MinimumJerk((t - (corner - 0.5 * blend)) / blend, s);
+    RestToRestProfile(options_.profile, (t - (corner - 0.5 * blend)) / blend, s);
     r.yaw += 0.5 * M_PI * s[0];
     r.yaw_rate += 0.5 * M_PI * s[1] / blend;
     r.yaw_acceleration += 0.5 * M_PI * s[2] / (blend * blend);
@@ -140,7 +162,8 @@ ReferenceSample SquareReference::Evaluate(double t) const {
 
 std::string SquareReference::Describe() const {
   std::ostringstream s;
-  s << "square, side " << options_.side_m << " m at " << options_.altitude_m << " m altitude, legs of "
+  s << (options_.profile == LegProfile::kMinimumSnap ? "minimum-snap " : "minimum-jerk ") << "square, side "
+    << options_.side_m << " m at " << options_.altitude_m << " m altitude, legs of "
     << options_.leg_duration_s << " s from t = " << options_.start_s << " s, heading blend "
     << options_.heading_blend_s << " s";
   return s.str();

@@ -37,9 +37,17 @@ class ReferenceTrajectory {
   virtual std::string Describe() const = 0;
 };
 
-// Rest-to-rest minimum-jerk profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 on [0, 1] and
-// its derivatives d^k s / d tau^k, k = 0..4 (constant outside [0, 1]).
+// Rest-to-rest profiles s(tau) on [0, 1] (constant outside) and their derivatives
+// d^k s / d tau^k, k = 0..4:
+//   minimum jerk  s = 10 tau^3 - 15 tau^4 + 6 tau^5: velocity and acceleration continuous,
+//                 the jerk steps at the ends;
+//   minimum snap  s = 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7: the jerk is continuous
+//                 too (what the analytic backstepping derivatives need to stay continuous:
+//                 alpha_R holds the reference's jerk).
+enum class LegProfile { kMinimumJerk, kMinimumSnap };
 void MinimumJerk(double tau, double derivatives[5]);
+void MinimumSnap(double tau, double derivatives[5]);
+void RestToRestProfile(LegProfile profile, double tau, double derivatives[5]);
 
 // Holds a point and a heading.
 class HoverReference : public ReferenceTrajectory {
@@ -63,20 +71,21 @@ class WaypointReference : public ReferenceTrajectory {
     double yaw;
   };
   // Throws InputError unless there is at least one waypoint and times increase.
-  explicit WaypointReference(std::vector<Waypoint> waypoints);
+  explicit WaypointReference(std::vector<Waypoint> waypoints, LegProfile profile = LegProfile::kMinimumJerk);
   ReferenceSample Evaluate(double t) const override;
   std::string Describe() const override;
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
 
  private:
   std::vector<Waypoint> waypoints_;  // headings unwrapped
+  LegProfile profile_;
 };
 
 // Simulation 1 of Zhou et al. (reference controller-reconstruction.md 5.2, eq. 84'):
-// hover, then four minimum-jerk legs of a square at constant altitude, stopping at each
-// corner; the nose points along the leg (eq. 85': heading of the current or last leg,
-// held while hovering), each heading change blended with a minimum-jerk turn of
-// `heading_blend_s` centred on the corner.
+// hover, then four rest-to-rest legs (minimum jerk, or minimum snap) of a square at
+// constant altitude, stopping at each corner; the nose points along the leg (eq. 85':
+// heading of the current or last leg, held while hovering), each heading change blended
+// with a turn of the same profile lasting `heading_blend_s`, centred on the corner.
 class SquareReference : public ReferenceTrajectory {
  public:
   struct Options {
@@ -85,6 +94,7 @@ class SquareReference : public ReferenceTrajectory {
     double start_s = 5.0;            // hover before the first leg
     double leg_duration_s = 10.0;
     double heading_blend_s = 1.5;
+    LegProfile profile = LegProfile::kMinimumJerk;  // legs and heading turns
   };
   explicit SquareReference(const Options& options);
   ReferenceSample Evaluate(double t) const override;

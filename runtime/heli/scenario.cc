@@ -121,9 +121,16 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     return std::make_shared<HoverReference>(r.Vector3(node, key, "position_m"),
                                             r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false));
   }
+  auto profile = [&]() {
+    if (!node["leg_profile"]) return LegProfile::kMinimumJerk;
+    return r.Choice(node, key, "leg_profile", {"minimum_jerk", "minimum_snap"}) == "minimum_snap"
+               ? LegProfile::kMinimumSnap
+               : LegProfile::kMinimumJerk;
+  };
   if (*type == "square") {
-    r.Keys(node, key, {"type", "side_m", "altitude_m", "start_s", "leg_duration_s", "heading_blend_s"});
+    r.Keys(node, key, {"type", "side_m", "altitude_m", "start_s", "leg_duration_s", "heading_blend_s", "leg_profile"});
     SquareReference::Options o;
+    o.profile = profile();
     o.side_m = r.Number(node, key, "side_m", 0.0, true);
     o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
     o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
@@ -142,7 +149,7 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     o.yaw_rad = r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false);
     return std::make_shared<SpiralReference>(o);
   }
-  r.Keys(node, key, {"type", "points"});
+  r.Keys(node, key, {"type", "points", "leg_profile"});
   const YAML::Node points = r.Child(node, key, "points");
   if (!points.IsSequence() || points.size() == 0) {
     ThrowYamlError(r.path(), points, "reference.points", "expected a non-empty list of waypoints");
@@ -157,7 +164,7 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     }
     waypoints.push_back({time, r.Vector3(points[i], k, "position_m"), r.NumberOr(points[i], k, "yaw_rad", 0.0, -1e6, false)});
   }
-  return std::make_shared<WaypointReference>(waypoints);
+  return std::make_shared<WaypointReference>(waypoints, profile());
 }
 
 void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind) {

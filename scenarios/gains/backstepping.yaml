@@ -30,9 +30,12 @@ xi_3: 0.0001
 xi_4: 0.5
 mass_gain: 10.0                # gamma [kg^2/(N*m)]
 mass_leakage: 0.005            # eta, Sect. 5.1
+heave_bias_gain: 0.0           # not in the paper: heave-disturbance estimator gain [N/m]; 0 = the paper
 initial_mass_estimate_kg: 0.5  # Sect. 5.1
-min_mass_estimate_kg: 0.2      # guard: projection keeps m_hat above this
+min_mass_estimate_kg: 0.2      # guard: projection keeps m_hat in [min, max]
+max_mass_estimate_kg: 30.0
 initial_gamma_hat: [0, 0, 0, 0]
+max_gamma_hat: [1000, 1000, 1000, 1000]   # guard: projection keeps each Gamma_hat_i in [0, max]
 rbf_1_centres: [-6, -4, -2, 0, 2, 4, 6]          # H_1(v_north, v_east) [m/s]
 rbf_1_width: 3.0
 rbf_2_centres: [-1.5, -1, -0.5, 0, 0.5, 1, 1.5]  # H_2(p, q) [rad/s]
