@@ -13,7 +13,8 @@ file="scenarios/${scenario}.yaml"
 out="out/${scenario}"
 mkdir -p "$out"
 
-# Controller runs: "name" or "name:derivative-source".
+# Controller runs: "name" or "name:derivative-source".  Afterwards the derivative study of
+# the backstepping controller (what the command filter costs) and its figures.
 runs=(pid backstepping:filter backstepping:analytic backstepping_full_weights)
 logs=()
 for run in "${runs[@]}"; do
@@ -29,4 +30,7 @@ for run in "${runs[@]}"; do
   logs+=("$out/$label.csv")
 done
 /usr/bin/python3 scripts/plot_flight.py "${logs[@]}" --out "$out"
-echo "figures and logs in $out/"
+
+build/bin/heli derivatives "$file" --summary "$out/derivatives.json" --series "$out/derivatives.csv" > "$out/derivatives.txt"
+/usr/bin/python3 scripts/plot_derivatives.py "$out/derivatives.json" "$out/derivatives.csv" --out "$out"
+echo "figures, logs and the derivative study in $out/"
