@@ -27,8 +27,8 @@ MANIFEST = 'manifest.json'
 
 def model_modules():
     """Every derivation model, in the order their files are written."""
-    from models import helicopter
-    return [helicopter]
+    from models import helicopter, kinematics, mettler_r50
+    return [helicopter, mettler_r50, kinematics]
 
 
 def render_all():
