@@ -40,5 +40,6 @@ enable_testing()
 
 add_subdirectory(derivation)
 add_subdirectory(runtime)
+add_subdirectory(identification)
 add_subdirectory(tests)
 add_subdirectory(bench)

@@ -10,6 +10,9 @@ namespace cli {
 
 void AddModelInfoCommand(CLI::App& app);
 void AddTrimCommand(CLI::App& app);
+// Identification (implemented in identification/cli/).
+void AddCheckLogCommand(CLI::App& app);
+void AddIdentifyCommand(CLI::App& app);
 
 }  // namespace cli
 }  // namespace heli

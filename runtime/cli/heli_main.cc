@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   heli::cli::AddModelInfoCommand(app);
   heli::cli::AddTrimCommand(app);
+  heli::cli::AddCheckLogCommand(app);
+  heli::cli::AddIdentifyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -91,6 +91,7 @@ CsvTable ReadCsvTable(const std::string& path, const CsvReadOptions& options) {
       }
       table.columns[c].values.push_back(value);
     }
+    table.line_numbers.push_back(line_number);
   }
   if (!have_header) throw InputError(path + ": no header line");
   return table;

@@ -23,6 +23,7 @@ struct CsvColumn {
 struct CsvTable {
   std::string path;
   std::vector<CsvColumn> columns;
+  std::vector<int> line_numbers;  // line in the file of each data row, for messages
 
   // Index of column `name`, or -1.
   int Find(const std::string& name) const;

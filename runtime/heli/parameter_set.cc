@@ -29,7 +29,11 @@ int FindParameter(const std::string& name) {
 
 void CheckParameterRange(int index, double value, const std::string& where,
                          const std::string& key) {
-  const gen::ParameterInfo& info = plant::parameter::kInfo[index];
+  CheckParameterRange(plant::parameter::kInfo[index], value, where, key);
+}
+
+void CheckParameterRange(const gen::ParameterInfo& info, double value, const std::string& where,
+                         const std::string& key) {
   std::ostringstream problem;
   problem.precision(17);
   if (info.has_lower && (info.lower_strict ? !(value > info.lower) : !(value >= info.lower))) {
@@ -45,45 +49,70 @@ void CheckParameterRange(int index, double value, const std::string& where,
   throw InputError(where + ": " + key + ": " + problem.str());
 }
 
-ParameterSet LoadParameterSet(const std::string& name_or_path) {
+ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,
+                                          const std::string& model_name,
+                                          const gen::ParameterInfo* info, int count) {
   const std::string path = ResolveParameterFile(name_or_path);
   const YamlDocument doc = LoadYamlFile(path);
-  RequireMapWithKeys(path, doc.root, "", {"name", "description", "parameters"});
+  RequireMapWithKeys(path, doc.root, "", {"name", "model", "description", "parameters"});
 
-  ParameterSet set;
+  ModelParameterFile set;
   set.path = path;
   set.name = ReadString(path, RequireKey(path, doc.root, "", "name"), "name");
+  if (doc.root["model"]) {
+    const std::string model = ReadString(path, doc.root["model"], "model");
+    if (model != model_name) {
+      ThrowYamlError(path, doc.root["model"], "model",
+                     "this parameter file is for model '" + model + "', expected '" +
+                         model_name + "'");
+    }
+  }
   if (doc.root["description"]) {
     set.description = ReadString(path, doc.root["description"], "description");
   }
 
   const YAML::Node entries = RequireKey(path, doc.root, "", "parameters");
   std::vector<std::string> names;
-  for (int i = 0; i < kNumParameters; ++i) names.push_back(plant::parameter::kInfo[i].name);
+  for (int i = 0; i < count; ++i) names.push_back(info[i].name);
   RequireMapWithKeys(path, entries, "parameters", names);
 
-  for (int i = 0; i < kNumParameters; ++i) {
-    const gen::ParameterInfo& info = plant::parameter::kInfo[i];
-    const std::string key = std::string("parameters.") + info.name;
-    const YAML::Node entry = RequireKey(path, entries, "parameters", info.name);
+  set.values.assign(count, 0.0);
+  set.sources.assign(count, "");
+  for (int i = 0; i < count; ++i) {
+    const std::string key = std::string("parameters.") + info[i].name;
+    const YAML::Node entry = RequireKey(path, entries, "parameters", info[i].name);
     RequireMapWithKeys(path, entry, key, {"value", "unit", "source"});
 
     const YAML::Node unit_node = RequireKey(path, entry, key, "unit");
     const std::string unit = ReadString(path, unit_node, key + ".unit");
-    if (unit != info.unit) {
+    if (unit != info[i].unit) {
       ThrowYamlError(path, unit_node, key + ".unit",
-                     "wrong unit '" + unit + "', expected '" + info.unit + "' (" +
-                         info.description + ")");
+                     "wrong unit '" + unit + "', expected '" + info[i].unit + "' (" +
+                         info[i].description + ")");
     }
     const YAML::Node value_node = RequireKey(path, entry, key, "value");
     const double value = ReadFiniteDouble(path, value_node, key + ".value");
-    CheckParameterRange(i, value, YamlLocation(path, value_node), key + ".value");
+    CheckParameterRange(info[i], value, YamlLocation(path, value_node), key + ".value");
     const YAML::Node source_node = RequireKey(path, entry, key, "source");
     const std::string source = ReadString(path, source_node, key + ".source");
     if (source.empty()) ThrowYamlError(path, source_node, key + ".source", "must not be empty");
 
-    set.values(i) = value;
+    set.values[i] = value;
     set.sources[i] = source;
+  }
+  return set;
+}
+
+ParameterSet LoadParameterSet(const std::string& name_or_path) {
+  const ModelParameterFile file = LoadModelParameterFile(
+      name_or_path, plant::kModelName, plant::parameter::kInfo, kNumParameters);
+  ParameterSet set;
+  set.name = file.name;
+  set.description = file.description;
+  set.path = file.path;
+  for (int i = 0; i < kNumParameters; ++i) {
+    set.values(i) = file.values[i];
+    set.sources[i] = file.sources[i];
   }
   return set;
 }

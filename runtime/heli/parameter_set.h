@@ -13,7 +13,9 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
+#include "common/model_info_types.h"
 #include "heli/plant_types.h"
 
 namespace heli {
@@ -38,9 +40,29 @@ std::string ResolveParameterFile(const std::string& name_or_path);
 // Loads and validates a parameter file; throws InputError naming file, line and key.
 ParameterSet LoadParameterSet(const std::string& name_or_path);
 
+// A parameter file of any generated model (the helicopter, or another model such as
+// mettler_r50), in the same format; an optional top-level `model:` key names the model
+// the file is for, and a file for another model is refused.
+struct ModelParameterFile {
+  std::string name;
+  std::string description;
+  std::string path;
+  std::vector<double> values;         // in the order of the model's parameter table
+  std::vector<std::string> sources;
+};
+
+// Loads and validates a parameter file of model `model_name`, whose parameters are
+// info[0], ..., info[count - 1]; throws InputError naming file, line and key.
+ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,
+                                          const std::string& model_name,
+                                          const gen::ParameterInfo* info, int count);
+
 // Throws InputError "<where>: <name>: ..." if `value` is outside parameter `index`'s
 // physical range (for example a negative mass or a zero rotor radius).
 void CheckParameterRange(int index, double value, const std::string& where,
+                         const std::string& key);
+// The same for a parameter of any model.
+void CheckParameterRange(const gen::ParameterInfo& info, double value, const std::string& where,
                          const std::string& key);
 
 // Index of the parameter called `name`, or -1.

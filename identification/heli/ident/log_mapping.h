@@ -1,0 +1,63 @@
+// A log mapping file: which column (CSV) or variable (MATLAB .mat) of a foreign flight
+// log holds which signal, in which unit and axis convention, so that a log loads without
+// being edited.  Format (docs/identification.md, "Mapping files"):
+//
+//   name: trex550_hover_csv
+//   format: csv                          # csv | mat; default from the log's extension
+//   time: {column: t_s, unit: s}         # mat: {variable: t}
+//   signals:
+//     roll_rate: {column: y3_p, unit: rad/s, frame: frd}
+//     v_east:    {column: y1_u, unit: m/s, frame: ned}
+//     delta_lon: {column: d_lon, unit: "1", sign: -1}
+//     mass:      {column: mass, unit: kg, optional: true}
+//   ignore: [y7_a_proxy, y8_b_proxy]     # columns deliberately not used (documentation)
+//
+// The SI value of a signal is  frame( sign * scale * unit(raw) + offset ): unit() converts
+// to SI (deg -> rad, ft -> m, ...), and frame() converts the log's axis convention (FLU
+// body axes, ENU, FLU/ENU Euler angles) to the project's FRD/NED one.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace heli {
+namespace ident {
+
+enum class LogFormat { kFromExtension, kCsv, kMat };
+
+struct SignalSource {
+  std::string signal;    // known signal name (signals.h); "time" for the time stamps
+  std::string column;    // CSV: column name; MAT: 1-based column number of `variable`
+  std::string variable;  // MAT: variable name (struct fields as a.b); empty for CSV
+  std::string unit;      // unit of the raw values; empty: take the CSV header's unit
+  std::string frame;     // axis convention; empty: the project's (FRD body, NED)
+  double sign = 1.0;
+  double scale = 1.0;
+  double offset = 0.0;   // SI units, added after scaling
+  bool optional = false; // a missing column is then not an error
+  std::string where;     // "mapping.yaml:12:5", for error messages
+};
+
+struct LogMapping {
+  std::string path;
+  std::string name;
+  std::string description;
+  LogFormat format = LogFormat::kFromExtension;
+  SignalSource time;
+  double sample_rate_hz = 0.0;  // resampling rate; 0: from the median time step
+  std::vector<SignalSource> signals;
+  std::vector<std::string> ignored_columns;
+};
+
+// Loads and validates a mapping file; throws InputError naming the file, line, column and
+// key (an unknown signal, unit or frame is an error that lists the known ones).
+LogMapping LoadLogMapping(const std::string& path);
+
+// The sign and the additive constant that convert a value in axis convention `frame` to
+// the project's convention for `signal` (yaw in ENU: psi_NED = pi/2 - psi_ENU); throws
+// InputError "<where>: ..." if the frame does not apply to the signal.
+void FrameConversion(const std::string& signal, const std::string& frame, const std::string& where,
+                     double* sign, double* constant);
+
+}  // namespace ident
+}  // namespace heli

@@ -1,0 +1,127 @@
+// Uncertainty of output-error estimates that can be trusted.
+//
+//  * Covariance from ceres::Covariance (DENSE_SVD; SPARSE_QR when the dense Jacobian
+//    would not fit in memory) of every free block, initial states included, so that the
+//    parameter covariance is marginalised over them.  Residuals are divided by their
+//    noise standard deviation, so the covariance is the Cramer-Rao bound.  A failed
+//    Compute is reported (and retried as a pseudo-inverse), never read from.
+//  * Parameters at a bound: the covariance ignores bounds, so they are flagged, held
+//    fixed (ceres::SubsetManifold) and the covariance recomputed for the others.
+//  * Residual whiteness: Ljung-Box test per output on the autocorrelation within
+//    segments.  When residuals are coloured the bound is too optimistic (the reference
+//    prototype: 3-4x with AR(1) noise); the covariance is then corrected for the measured
+//    autocorrelation (Morelli & Klein, JGCD 1997: C J^T R J C with R from the residual
+//    autocovariance, Bartlett-weighted so that the estimate stays positive semidefinite).
+//  * Identifiability: eigen-decomposition of the information matrix of the reported
+//    unknowns with the initial states eliminated (Schur complement), scaled by the
+//    estimates' magnitudes; directions whose relative standard deviation exceeds a limit
+//    are the unidentifiable parameter combinations.  CIFER-style figures: CR% (Cramer-Rao
+//    percent) and insensitivity percent.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/problem.h>
+
+namespace heli {
+namespace ident {
+
+struct UncertaintyOptions {
+  double whiteness_alpha = 0.01;     // residuals are coloured when the Ljung-Box p < alpha
+  int whiteness_lags = 20;
+  bool correct_coloured = true;      // apply the coloured-residual correction when coloured
+  double cr_percent_limit = 20.0;    // CIFER acceptance: CR% <= 20
+  double insensitivity_percent_limit = 10.0;  // and insensitivity <= 10 %
+  double correlation_limit = 0.9;
+  double unidentifiable_relative_std = 1.0;   // relative std of a combination above this
+  double dense_covariance_limit_bytes = 512.0 * 1024 * 1024;
+};
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One reported unknown: a model parameter, an input delay or an output bias.
+struct Estimate {
+  std::string name;
+  std::string unit;
+  std::string kind;  // "parameter", "delay", "output_bias"
+  double initial = 0.0;
+  double estimate = 0.0;
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  std::optional<std::pair<double, double>> prior;  // (mean, std)
+  bool at_bound = false;
+  double std = kNaN;            // reported: corrected when residuals are coloured
+  double std_crb = kNaN;        // Cramer-Rao bound (white-residual covariance)
+  double std_corrected = kNaN;  // coloured-residual corrected
+  double cr_percent = kNaN;     // 100 std / |estimate|
+  double insensitivity_percent = kNaN;  // 100 / (|estimate| sqrt(H_ii)), x0 eliminated
+  double scale = 1.0;           // magnitude for relative sensitivities (|estimate| or 1)
+};
+
+struct WhitenessTest {
+  int samples = 0;
+  int lags = 0;
+  double lag1_autocorrelation = 0.0;
+  double ljung_box_q = 0.0;
+  double p_value = 1.0;
+  bool white = true;
+};
+
+struct Combination {
+  double relative_std = 0.0;  // of the scaled combination
+  std::vector<std::pair<std::string, double>> components;  // unit vector, largest first
+};
+
+struct UncertaintyResult {
+  bool available = false;      // a covariance was computed
+  bool pseudo_inverse = false; // from a rank-deficient information matrix
+  bool corrected = false;      // the coloured-residual correction was applied
+  std::string method;          // "dense_svd" or "sparse_qr"
+  Eigen::MatrixXd covariance;  // of the estimates, as reported
+  Eigen::MatrixXd correlation;
+  std::vector<double> information_eigenvalues;  // scaled, reduced; ascending
+  double condition_number = kNaN;
+  std::vector<Combination> unidentifiable;
+  std::vector<WhitenessTest> whiteness;  // per output
+  double residual_variance_factor = kNaN;  // 2 cost / (residuals - unknowns)
+  std::vector<std::string> warnings;
+};
+
+// What the computation needs to know about the Ceres problem of a fit.
+struct CovarianceProblem {
+  ceres::Problem* problem = nullptr;
+  // Blocks of the reported unknowns, in the order of the estimates (sizes add up to it).
+  std::vector<double*> reported_blocks;
+  // Per segment the blocks only it uses (initial state, input biases).
+  std::vector<std::vector<double*>> segment_blocks;
+  // Residual blocks of the samples, segment by segment, sample by sample; each has one
+  // residual per output.
+  std::vector<ceres::ResidualBlockId> sample_blocks;
+  std::vector<int> segment_samples;
+  int num_outputs = 0;
+  // Other residual blocks (continuity defects, priors): white by construction.
+  std::vector<ceres::ResidualBlockId> other_blocks;
+};
+
+// Fills std, std_crb, std_corrected, cr_percent, insensitivity_percent and at_bound of
+// `estimates`.  The problem is left with at-bound entries held constant.
+UncertaintyResult ComputeUncertainty(const CovarianceProblem& problem,
+                                     const std::vector<std::string>& output_names,
+                                     const UncertaintyOptions& options,
+                                     std::vector<Estimate>* estimates);
+
+// Ljung-Box statistic of `lags` autocorrelations from `samples` residuals, with its
+// p-value under white residuals (chi-square with `lags` degrees of freedom).
+WhitenessTest LjungBoxTest(const std::vector<double>& autocorrelation, int samples, int lags,
+                           double alpha);
+
+// Upper tail Q(k/2, x/2) of the chi-square distribution with k degrees of freedom.
+double ChiSquareSurvival(double x, int k);
+
+}  // namespace ident
+}  // namespace heli
