@@ -20,3 +20,12 @@ target_compile_definitions(parameter_set_test PRIVATE HELI_CLI_PATH="$<TARGET_FI
 add_dependencies(parameter_set_test heli)
 
 add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_ci_test.sh)
+
+# Identification (issue 5).  Real data are read from ../shared/data beside the project,
+# never copied into it.
+foreach(test identification_log_test identification_models_test identification_sensitivity_test)
+  heli_add_test(${test} heli_identification)
+  target_compile_definitions(${test} PRIVATE
+    HELI_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    HELI_MAPPINGS_DIR="${PROJECT_SOURCE_DIR}/identification/mappings")
+endforeach()

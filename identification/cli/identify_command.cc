@@ -20,7 +20,7 @@ namespace {
 struct IdentifyArgs {
   std::string log, mapping, params, model = "helicopter", init;
   std::string simulate, outputs, assume, delays, output_bias, segment_input_bias;
-  std::vector<std::string> bounds, priors, windows, noise, initial_states;
+  std::vector<std::string> bounds, priors, windows, noise, initial_states, set_values;
   std::string loss = "none", derivatives = "analytic", remove_trim = "auto";
   double delay_init_s = 0.0, delay_max_s = 0.2, segment_s = 2.0, continuity = 0.0;
   double lowpass_hz = 0.0, sample_rate_hz = 0.0;
@@ -46,6 +46,7 @@ void Run(const IdentifyArgs& args) {
   for (const std::string& w : args.windows) request.log.windows.push_back(ident::ParseWindow(w));
   request.model = args.model;
   request.init = args.init;
+  for (const std::string& v : args.set_values) request.set_values.push_back(ParseNamedValue(v, "--set"));
   request.check = !args.no_check;
   if (args.remove_trim == "on") {
     request.remove_trim = true;
@@ -147,6 +148,7 @@ void AddIdentifyCommand(CLI::App& app) {
   command->add_option("--params", args->params, "parameters to estimate, NAME,NAME,... (others stay fixed)")->required();
   command->add_option("--model", args->model, "model: helicopter, mettler_r50, kinematics")->capture_default_str();
   command->add_option("--init", args->init, "parameter file with start and fixed values (default: the model's set)");
+  command->add_option("--set", args->set_values, "start value NAME=VALUE overriding --init (repeatable)");
   command->add_option("--simulate", args->simulate,
                       "simulated states: a preset (rates_flapping, roll, pitch, yaw, heave, full) or NAME,...; "
                       "other states come from the log (default: every state that affects an output)");

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "heli/errors.h"
+#include "heli/parameter_set.h"
 
 namespace heli {
 namespace ident {
@@ -50,7 +51,9 @@ std::vector<std::string> SimulationPreset(const IdentModel& model, const std::st
   } else if (name == "yaw" && m == "mettler_r50") {
     states = {"yaw_rate", "yaw_rate_feedback"};
   } else if (name == "heave" && m == "helicopter") {
-    states = {"v_down"};
+    // The thrust tilts with the flapping, so the flapping states (observable through the
+    // rates) come along.
+    states = {"v_down", "roll_rate", "pitch_rate", "flap_lon", "flap_lat", "flybar_lon", "flybar_lat"};
   } else if (name == "heave" && m == "mettler_r50") {
     states = {"w_body"};
   } else if (name == "attitude" && m == "kinematics") {
@@ -93,6 +96,13 @@ IdentifyReport RunIdentification(const IdentifyRequest& request) {
   const std::unique_ptr<IdentModel> model = MakeIdentModel(request.model);
   report.init = LoadIdentModelParameters(*model, request.init.empty() ? model->default_parameter_set() : request.init);
   for (int i = 0; i < model->num_parameters(); ++i) report.parameter_units.push_back(model->parameter(i).unit);
+  for (const auto& [name, value] : request.set_values) {
+    const int i = model->FindParameter(name);
+    if (i < 0) throw InputError("--set: '" + name + "' is not a parameter of model " + request.model);
+    CheckParameterRange(model->parameter(i), value, "--set", name);
+    report.init.values[i] = value;
+    report.init.sources[i] = "start value set on the command line (--set " + name + "=" + Format(value, 10) + ")";
+  }
   report.log = PrepareLog(request.log);
   report.notes = report.log.notes;
 

@@ -41,6 +41,7 @@ struct IdentifyRequest {
   LogRequest log;
   std::string model = "helicopter";
   std::string init;                 // parameter file or shipped set; empty: the model's default
+  std::vector<std::pair<std::string, double>> set_values;  // start values overriding `init`
   OutputErrorOptions fit;           // initial_parameters and runs are filled in
   std::optional<bool> remove_trim;  // default: for perturbation models
   bool check = true;                // run the compatibility check first (when possible)

@@ -1,0 +1,81 @@
+// Helpers of the identification tests: temporary files, the message of an expected
+// error, paths of the shared real data and of the shipped log mappings, and a fit of a
+// log file through the same pipeline as `heli identify`.
+#pragma once
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "heli/errors.h"
+#include "heli/ident/identify.h"
+
+#ifndef HELI_SHARED_DATA_DIR
+#error "HELI_SHARED_DATA_DIR must be defined by the build (../shared/data of the project)"
+#endif
+#ifndef HELI_MAPPINGS_DIR
+#error "HELI_MAPPINGS_DIR must be defined by the build (identification/mappings)"
+#endif
+
+namespace heli {
+namespace testing {
+
+inline std::string TempPath(const std::string& name) { return ::testing::TempDir() + "heli_ident_" + name; }
+
+inline std::string WriteText(const std::string& name, const std::string& text) {
+  const std::string path = TempPath(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+inline std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+inline bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+inline std::string SharedData(const std::string& file) { return std::string(HELI_SHARED_DATA_DIR) + "/" + file; }
+inline std::string Mapping(const std::string& file) { return std::string(HELI_MAPPINGS_DIR) + "/" + file; }
+
+// The message of the InputError (or NumericalError) that `f` throws; "" if none.
+inline std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const NumericalError& e) {
+    return std::string("numerical: ") + e.what();
+  }
+  return "";
+}
+
+// Fits `log_path` (read through `mapping`) as `heli identify` would, without the
+// compatibility check.
+inline ident::IdentifyReport FitLog(const std::string& log_path, const std::string& mapping,
+                                    const std::string& model,
+                                    const std::vector<std::pair<std::string, double>>& start_values,
+                                    const ident::OutputErrorOptions& fit) {
+  ident::IdentifyRequest request;
+  request.log.log_path = log_path;
+  request.log.mapping_path = mapping;
+  request.model = model;
+  request.set_values = start_values;
+  request.fit = fit;
+  request.check = false;
+  return ident::RunIdentification(request);
+}
+
+inline ident::FreeParameter Free(const std::string& name) {
+  ident::FreeParameter p;
+  p.name = name;
+  return p;
+}
+
+}  // namespace testing
+}  // namespace heli
