@@ -23,7 +23,9 @@ add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_
 
 # Identification (issue 5).  Real data are read from ../shared/data beside the project,
 # never copied into it.
-foreach(test identification_log_test identification_models_test identification_sensitivity_test)
+foreach(test identification_log_test identification_models_test identification_sensitivity_test
+             identification_recovery_test identification_delay_test identification_mettler_test
+             identification_trex550_test identification_compatibility_test)
   heli_add_test(${test} heli_identification)
   target_compile_definitions(${test} PRIVATE
     HELI_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -68,22 +68,32 @@ void Run(const CheckLogArgs& args) {
                 PlusMinus(ch.time_shift_s, ch.time_shift_s_std, 1000.0, 1).c_str());
   }
   std::printf("\nreconstruction of the integrated outputs\n");
-  for (const ident::OutputFit& o : check.fit.outputs) {
+  std::vector<ident::OutputFit> outputs = check.fit.outputs;
+  if (check.velocity_fit) outputs.insert(outputs.end(), check.velocity_fit->outputs.begin(), check.velocity_fit->outputs.end());
+  for (const ident::OutputFit& o : outputs) {
     std::printf("  %-9s RMS %.4g %s, variance accounted for %.4g %%\n", o.name.c_str(), o.rms, o.unit.c_str(),
                 o.vaf_percent);
   }
   for (const std::string& n : log.notes) std::printf("note: %s\n", n.c_str());
   for (const std::string& n : check.notes) std::printf("note: %s\n", n.c_str());
-  for (const std::string& w : check.fit.warnings) std::printf("note (fit): %s\n", w.c_str());
+  for (const std::string& w : check.fit.warnings) std::printf("note (attitude fit): %s\n", w.c_str());
+  if (check.velocity_fit) {
+    for (const std::string& w : check.velocity_fit->warnings) std::printf("note (velocity fit): %s\n", w.c_str());
+  }
   for (const std::string& w : check.warnings) std::printf("WARNING: %s\n", w.c_str());
   std::printf("\nresult: %s\n", check.consistent ? "consistent" : "INCONSISTENT (see warnings)");
 
   const ident::Json json = ident::CompatibilityJson(check, log);
   if (!args.json.empty()) WriteFileAtomically(args.json, json.dump(2) + "\n");
   if (!args.report.empty()) {
-    for (const std::string& w : ident::WriteReport(args.report, check.fit, json, "Compatibility check of " + args.log)) {
-      std::printf("WARNING: %s\n", w.c_str());
+    std::vector<std::string> warnings =
+        ident::WriteReport(args.report, check.fit, json, "Compatibility check of " + args.log + ": attitude");
+    if (check.velocity_fit) {
+      const std::vector<std::string> more = ident::WriteReport(args.report + "/velocity", *check.velocity_fit, json,
+                                                               "Compatibility check of " + args.log + ": velocity");
+      warnings.insert(warnings.end(), more.begin(), more.end());
     }
+    for (const std::string& w : warnings) std::printf("WARNING: %s\n", w.c_str());
   }
 }
 

@@ -22,7 +22,7 @@ struct IdentifyArgs {
   std::string simulate, outputs, assume, delays, output_bias, segment_input_bias;
   std::vector<std::string> bounds, priors, windows, noise, initial_states, set_values;
   std::string loss = "none", derivatives = "analytic", remove_trim = "auto";
-  double delay_init_s = 0.0, delay_max_s = 0.2, segment_s = 2.0, continuity = 0.0;
+  double delay_init_s = 0.0, delay_min_s = 0.0, delay_max_s = 0.2, segment_s = 2.0, continuity = 0.0;
   double lowpass_hz = 0.0, sample_rate_hz = 0.0;
   int substeps = 1, threads = 1, max_iterations = 100;
   bool hold_inputs = false, no_check = false;
@@ -88,6 +88,7 @@ void Run(const IdentifyArgs& args) {
   for (const std::string& s : args.initial_states) fit.initial_states.push_back(ParseNamedValue(s, "--initial-state"));
   if (!args.delays.empty()) fit.delayed_inputs = SplitList(args.delays, "--delays");
   fit.initial_delay_s = args.delay_init_s;
+  fit.delay_lower_s = args.delay_min_s;
   fit.delay_upper_s = args.delay_max_s;
   if (!args.output_bias.empty()) fit.output_biases = SplitList(args.output_bias, "--output-bias");
   if (!args.segment_input_bias.empty()) {
@@ -157,6 +158,8 @@ void AddIdentifyCommand(CLI::App& app) {
   command->add_option("--initial-state", args->initial_states, "start guess NAME=VALUE of an unlogged simulated state");
   command->add_option("--delays", args->delays, "inputs whose delay is estimated, NAME,...");
   command->add_option("--delay-init", args->delay_init_s, "start value of the delays [s]")->capture_default_str();
+  command->add_option("--delay-min", args->delay_min_s, "lower bound of the delays [s] (negative: the input "
+                      "leads the response, a sign of misaligned channels)")->capture_default_str();
   command->add_option("--delay-max", args->delay_max_s, "upper bound of the delays [s]")->capture_default_str();
   command->add_option("--output-bias", args->output_bias, "outputs with a measurement bias, NAME,...");
   command->add_option("--segment-input-bias", args->segment_input_bias, "inputs with a free bias per segment");

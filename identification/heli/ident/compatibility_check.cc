@@ -87,48 +87,68 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
     throw InputError(log.path + ": the attitude kinematics need yaw_rate as well as roll_rate and pitch_rate");
   }
 
-  OutputErrorOptions fit;
-  fit.initial_parameters = sensors.values;
-  fit.simulated_states = {"roll", "pitch"};
-  if (result.channels[2].checked) fit.simulated_states.push_back("yaw");
+  for (const ChannelCheck& ch : result.channels) {
+    if (!ch.checked) result.notes.push_back(ch.name + " not checked: " + ch.reason);
+  }
+  // One fit per kind of channel: the attitude from the rates, then the velocity from the
+  // specific forces rotated with the logged attitude, so that gyro errors integrated into
+  // the attitude do not leak into the accelerometer estimates.
+  auto fit_channels = [&](int first, int last, const std::vector<std::string>& simulated) {
+    OutputErrorOptions fit;
+    fit.initial_parameters = sensors.values;
+    fit.simulated_states = simulated;
+    fit.outputs = simulated;
+    for (int c = first; c < last; ++c) {
+      const ChannelCheck& ch = result.channels[c];
+      if (!ch.checked) continue;
+      // Scale factors are bounded to [0.5, 2]: beyond, a channel is broken rather than
+      // miscalibrated, and without the bound an uninformative channel drifts to infinity
+      // (true = (measured - bias) / scale then switches it off).
+      FreeParameter scale;
+      scale.name = ch.name + "_scale";
+      scale.lower = 0.5;
+      scale.upper = 2.0;
+      FreeParameter bias;
+      bias.name = ch.name + "_bias";
+      fit.free_parameters.push_back(scale);
+      fit.free_parameters.push_back(bias);
+      if (options.estimate_time_shifts) fit.delayed_inputs.push_back(ch.name);
+    }
+    // A rate with the opposite sign convention starts at scale -1 (the fit cannot cross 0).
+    const char* angles[] = {"roll", "pitch", "yaw"};
+    for (int c = first; c < std::min(last, 3); ++c) {
+      if (!result.channels[c].checked) continue;
+      const double correlation = DerivativeCorrelation(log, runs, *log.Find(angles[c]), *log.Find(rates[c]));
+      if (correlation >= -0.3) continue;
+      fit.initial_parameters[model->FindParameter(std::string(rates[c]) + "_scale")] = -1.0;
+      for (FreeParameter& p : fit.free_parameters) {
+        if (p.name == std::string(rates[c]) + "_scale") {
+          p.lower = -2.0;
+          p.upper = -0.5;
+        }
+      }
+    }
+    fit.initial_delay_s = 0.0;
+    fit.delay_lower_s = -options.max_time_shift_s;
+    fit.delay_upper_s = options.max_time_shift_s;
+    fit.segment_s = options.segment_s;
+    fit.runs = runs;
+    fit.threads = options.threads;
+    fit.derivatives = options.derivatives;
+    return IdentifyOutputError(*model, log, fit);
+  };
+  std::vector<std::string> angles_fitted = {"roll", "pitch"};
+  if (result.channels[2].checked) angles_fitted.push_back("yaw");
+  result.fit = fit_channels(0, 3, angles_fitted);
   bool any_accel = false;
   for (int c = 3; c < 6; ++c) any_accel = any_accel || result.channels[c].checked;
-  if (any_accel) {
-    for (const char* v : {"v_north", "v_east", "v_down"}) fit.simulated_states.push_back(v);
-  }
-  fit.outputs = fit.simulated_states;
-  for (ChannelCheck& ch : result.channels) {
-    if (!ch.checked) {
-      result.notes.push_back(ch.name + " not checked: " + ch.reason);
-      continue;
-    }
-    FreeParameter scale;
-    scale.name = ch.name + "_scale";
-    FreeParameter bias;
-    bias.name = ch.name + "_bias";
-    fit.free_parameters.push_back(scale);
-    fit.free_parameters.push_back(bias);
-    if (options.estimate_time_shifts) fit.delayed_inputs.push_back(ch.name);
-  }
-  // A rate with the opposite sign convention starts at scale -1 (the fit cannot cross 0).
-  const char* angles[] = {"roll", "pitch", "yaw"};
-  for (int c = 0; c < 3; ++c) {
-    if (!result.channels[c].checked) continue;
-    const double correlation = DerivativeCorrelation(log, runs, *log.Find(angles[c]), *log.Find(rates[c]));
-    if (correlation < -0.3) {
-      fit.initial_parameters[model->FindParameter(std::string(rates[c]) + "_scale")] = -1.0;
-    }
-  }
-  fit.initial_delay_s = 0.0;
-  fit.delay_lower_s = -options.max_time_shift_s;
-  fit.delay_upper_s = options.max_time_shift_s;
-  fit.segment_s = options.segment_s;
-  fit.runs = runs;
-  fit.threads = options.threads;
-  fit.derivatives = options.derivatives;
-  result.fit = IdentifyOutputError(*model, log, fit);
+  if (any_accel) result.velocity_fit = fit_channels(3, 6, {"v_north", "v_east", "v_down"});
 
-  for (const Estimate& e : result.fit.estimates) {
+  std::vector<Estimate> estimates = result.fit.estimates;
+  if (result.velocity_fit) {
+    estimates.insert(estimates.end(), result.velocity_fit->estimates.begin(), result.velocity_fit->estimates.end());
+  }
+  for (const Estimate& e : estimates) {
     for (ChannelCheck& ch : result.channels) {
       if (e.kind == "parameter" && e.name == ch.name + "_scale") {
         ch.scale = e.estimate;
@@ -149,11 +169,17 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
   std::vector<const ChannelCheck*> scaled_rates;
   for (const ChannelCheck& ch : result.channels) {
     if (!ch.checked) continue;
+    if (!std::isfinite(ch.scale_std)) {
+      result.warnings.push_back(ch.name + ": the log does not determine its scale factor (it ran to the bound " +
+                                Format(ch.scale) + "): too little signal on this channel to check it");
+      continue;
+    }
     if (ch.scale < 0.0) {
       result.consistent = false;
       result.warnings.push_back(ch.name + " has the opposite sign convention (scale " + Format(ch.scale) +
                                 "): fix `frame:` or `sign:` in the mapping");
-    } else if (significant(ch.scale - 1.0, ch.scale_std, options.scale_tolerance)) {
+    } else if (significant(ch.scale - 1.0, ch.scale_std,
+                           ch.unit == "rad/s" ? options.scale_tolerance : options.accel_scale_tolerance)) {
       result.consistent = false;
       result.warnings.push_back(ch.name + ": scale factor " + Format(ch.scale, 4) + " +- " + Format(ch.scale_std, 2) +
                                 " (ideal 1): the channel and its integral disagree by " +
@@ -197,7 +223,11 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
   }
   // A poor reconstruction is a finding only when its error is well above the signal's own
   // sample-to-sample noise (a small manoeuvre in noisy data has a low VAF and is fine).
-  for (const OutputFit& out : result.fit.outputs) {
+  std::vector<OutputFit> outputs = result.fit.outputs;
+  if (result.velocity_fit) {
+    outputs.insert(outputs.end(), result.velocity_fit->outputs.begin(), result.velocity_fit->outputs.end());
+  }
+  for (const OutputFit& out : outputs) {
     const std::vector<double>& y = *log.Find(out.name);
     double sum = 0.0;
     int count = 0;

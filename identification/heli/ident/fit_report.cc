@@ -149,12 +149,16 @@ Json CompatibilityJson(const CompatibilityResult& check, const PreparedLog& log)
   j["sample_interval_s"] = log.uniform.dt;
   j["consistent"] = check.consistent;
   j["channels"] = channels;
-  j["reconstruction"] = OutputsJson(check.fit.outputs);
+  std::vector<OutputFit> outputs = check.fit.outputs;
+  if (check.velocity_fit) outputs.insert(outputs.end(), check.velocity_fit->outputs.begin(), check.velocity_fit->outputs.end());
+  j["reconstruction"] = OutputsJson(outputs);
   j["segments"] = check.fit.segments.size();
-  j["uncertainty"] = UncertaintyJson(check.fit.uncertainty);
+  j["uncertainty"] = {{"attitude", UncertaintyJson(check.fit.uncertainty)},
+                      {"velocity", check.velocity_fit ? UncertaintyJson(check.velocity_fit->uncertainty) : Json(nullptr)}};
   j["warnings"] = check.warnings;
   std::vector<std::string> notes = check.notes;
   notes.insert(notes.end(), check.fit.warnings.begin(), check.fit.warnings.end());
+  if (check.velocity_fit) notes.insert(notes.end(), check.velocity_fit->warnings.begin(), check.velocity_fit->warnings.end());
   j["notes"] = notes;
   return j;
 }

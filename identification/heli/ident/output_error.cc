@@ -865,13 +865,14 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
       solver_options.linear_solver_type = ceres::DENSE_QR;
     }
   } else if (has_global) {
-    // Initial states and segment biases are eliminated first (Schur complement): no two
-    // of them share a residual block.
+    // The initial states are eliminated first (Schur complement): no two of them share a
+    // residual block.  A segment's input biases share its residuals, so they stay with
+    // the global unknowns in the reduced system.
     solver_options.linear_solver_type = ceres::DENSE_SCHUR;
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     for (Segment& s : data.segments) {
       ordering->AddElementToGroup(s.x0.data(), 0);
-      if (nb > 0) ordering->AddElementToGroup(s.bias.data(), 0);
+      if (nb > 0) ordering->AddElementToGroup(s.bias.data(), 1);
     }
     if (nt > 0) ordering->AddElementToGroup(data.theta.data(), 1);
     if (nd > 0) ordering->AddElementToGroup(data.delays.data(), 1);

@@ -230,6 +230,21 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
     correction_lags[o] = std::min(max_lag, std::max(5, 3 * crossing));
   }
 
+  // --- parameters at a bound: flag, then hold fixed for the covariance ----------------
+  std::vector<char> at_bound(n_reported, 0);
+  for (int i = 0; i < n_reported; ++i) {
+    const double tolerance = 1e-6 * std::max({std::abs(est[i].estimate), std::abs(est[i].initial), 1e-9});
+    if (est[i].estimate - est[i].lower <= tolerance || est[i].upper - est[i].estimate <= tolerance) {
+      at_bound[i] = 1;
+      est[i].at_bound = true;
+      result.warnings.push_back(
+          est[i].name + " ended at its " +
+          (est[i].estimate - est[i].lower <= tolerance ? "lower bound " + Format(est[i].lower, 6)
+                                                       : "upper bound " + Format(est[i].upper, 6)) +
+          " " + est[i].unit + ": the data pull it beyond; it is held fixed for the covariance and its "
+          "standard deviation is not reported");
+    }
+  }
   // --- information matrix, and the reduced one of the reported unknowns ---------------
   MatrixXd information = MatrixXd::Zero(columns.total, columns.total);
   for (int r = 0; r < n_rows; ++r) {
@@ -249,11 +264,23 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
   for (int i = 0; i < n_reported; ++i) {
     scale(i) = est[i].scale;
     const double h = reduced(i, i);
+    // Percentages of an estimate at zero say nothing (and overflow): not reported.
     est[i].insensitivity_percent =
-        h > 0.0 ? 100.0 / (std::sqrt(h) * std::max(std::abs(est[i].estimate), 1e-300)) : kNaN;
+        h > 0.0 && est[i].estimate != 0.0 ? 100.0 / (std::sqrt(h) * std::abs(est[i].estimate)) : kNaN;
   }
-  if (n_reported > 0) {
-    const MatrixXd scaled = scale.asDiagonal() * reduced * scale.asDiagonal();
+  // Identifiability of the reported unknowns that are free (not held at a bound).
+  std::vector<int> free_reported;
+  for (int i = 0; i < n_reported; ++i) {
+    if (!at_bound[i]) free_reported.push_back(i);
+  }
+  const int n_free = static_cast<int>(free_reported.size());
+  if (n_free > 0) {
+    MatrixXd scaled(n_free, n_free);
+    for (int i = 0; i < n_free; ++i) {
+      for (int j = 0; j < n_free; ++j) {
+        scaled(i, j) = scale(free_reported[i]) * reduced(free_reported[i], free_reported[j]) * scale(free_reported[j]);
+      }
+    }
     Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(scaled);
     const VectorXd& lambda = eigen.eigenvalues();
     for (int i = 0; i < lambda.size(); ++i) result.information_eigenvalues.push_back(lambda(i));
@@ -266,11 +293,13 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
       Combination combination;
       combination.relative_std = relative_std;
       std::vector<std::pair<double, int>> order;
-      for (int k = 0; k < n_reported; ++k) order.emplace_back(-std::abs(eigen.eigenvectors()(k, i)), k);
+      for (int k = 0; k < n_free; ++k) order.emplace_back(-std::abs(eigen.eigenvectors()(k, i)), k);
       std::sort(order.begin(), order.end());
       for (const auto& [magnitude, k] : order) {
         if (-magnitude < 0.1) break;
-        combination.components.emplace_back(est[k].name, eigen.eigenvectors()(k, i));
+        const Estimate& e = est[free_reported[k]];
+        combination.components.emplace_back(e.kind == "parameter" ? e.name : e.kind + ":" + e.name,
+                                            eigen.eigenvectors()(k, i));
       }
       std::string text;
       for (const auto& [name, coefficient] : combination.components) {
@@ -283,21 +312,6 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
     }
   }
 
-  // --- parameters at a bound: flag, then hold fixed for the covariance ----------------
-  std::vector<char> at_bound(n_reported, 0);
-  for (int i = 0; i < n_reported; ++i) {
-    const double tolerance = 1e-6 * std::max({std::abs(est[i].estimate), std::abs(est[i].initial), 1e-9});
-    if (est[i].estimate - est[i].lower <= tolerance || est[i].upper - est[i].estimate <= tolerance) {
-      at_bound[i] = 1;
-      est[i].at_bound = true;
-      result.warnings.push_back(
-          est[i].name + " ended at its " +
-          (est[i].estimate - est[i].lower <= tolerance ? "lower bound " + Format(est[i].lower, 6)
-                                                       : "upper bound " + Format(est[i].upper, 6)) +
-          " " + est[i].unit + ": the data pull it beyond; it is held fixed for the covariance and its "
-          "standard deviation is not reported");
-    }
-  }
   std::vector<const double*> covariance_blocks;
   std::vector<int> covariance_offset;
   for (size_t b = 0; b < columns.blocks.size(); ++b) {
@@ -323,9 +337,26 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
   result.method = covariance_options.algorithm_type == ceres::DENSE_SVD ? "dense_svd" : "sparse_qr";
   covariance_options.apply_loss_function = true;
   covariance_options.num_threads = 1;
+  // Ceres refuses (and logs) a rank-deficient information matrix unless asked for a
+  // pseudo-inverse; when the free columns are rank deficient by its own criterion, ask
+  // for the pseudo-inverse straight away.
+  std::vector<int> free_columns;
+  for (size_t b = 0; b < covariance_blocks.size(); ++b) {
+    for (int k = 0; k < problem.ParameterBlockSize(covariance_blocks[b]); ++k) {
+      const int c = covariance_offset[b] + k;
+      if (!(c < n_reported && at_bound[c])) free_columns.push_back(c);
+    }
+  }
+  MatrixXd free_information(free_columns.size(), free_columns.size());
+  for (size_t i = 0; i < free_columns.size(); ++i) {
+    for (size_t j = 0; j < free_columns.size(); ++j) free_information(i, j) = information(free_columns[i], free_columns[j]);
+  }
+  const VectorXd lambda = Eigen::SelfAdjointEigenSolver<MatrixXd>(free_information, Eigen::EigenvaluesOnly).eigenvalues();
+  const bool rank_deficient = lambda.size() > 0 && !(lambda(0) > covariance_options.min_reciprocal_condition_number *
+                                                                     lambda(lambda.size() - 1));
   bool computed = false;
   MatrixXd full = MatrixXd::Zero(columns.total, columns.total);
-  for (int attempt = 0; attempt < 2 && !computed; ++attempt) {
+  for (int attempt = rank_deficient ? 1 : 0; attempt < 2 && !computed; ++attempt) {
     if (attempt == 1) {
       if (covariance_options.algorithm_type != ceres::DENSE_SVD) break;
       covariance_options.null_space_rank = -1;  // pseudo-inverse: drop the null space
@@ -400,7 +431,7 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
     est[i].std_corrected = std::sqrt(std::max(corrected(i, i), 0.0));
     if (at_bound[i]) continue;
     est[i].std = result.corrected ? est[i].std_corrected : est[i].std_crb;
-    est[i].cr_percent = 100.0 * est[i].std / std::max(std::abs(est[i].estimate), 1e-300);
+    est[i].cr_percent = est[i].estimate != 0.0 ? 100.0 * est[i].std / std::abs(est[i].estimate) : kNaN;
   }
   for (int i = 0; i < n_reported; ++i) {
     for (int j = 0; j < n_reported; ++j) {
