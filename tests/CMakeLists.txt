@@ -25,9 +25,11 @@ add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_
 # never copied into it.
 foreach(test identification_log_test identification_models_test identification_sensitivity_test
              identification_recovery_test identification_delay_test identification_mettler_test
-             identification_trex550_test identification_compatibility_test)
+             identification_trex550_test identification_compatibility_test identification_cli_test)
   heli_add_test(${test} heli_identification)
   target_compile_definitions(${test} PRIVATE
     HELI_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     HELI_MAPPINGS_DIR="${PROJECT_SOURCE_DIR}/identification/mappings")
 endforeach()
+target_compile_definitions(identification_cli_test PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
+add_dependencies(identification_cli_test heli)

@@ -56,7 +56,7 @@ TEST(IdentificationCompatibilityTest, InjectedSensorErrorsAreRecovered) {
                      {"yaw_rate", {0.001, 0.004, 1.0, 0.0}},   {"roll", {0.0005, 0.0}},
                      {"pitch", {0.0005, 0.0}},                 {"yaw", {0.0005, 0.0}},
                      {"accel_x", {0.005, 0.3, 1.0, 0.0}},      {"accel_y", {0.005, 0.0}},
-                     {"accel_z", {0.005, 0.0, 0.93, 0.0}},     {"v_north", {0.02, 0.0}},
+                     {"accel_z", {0.005, 0.0, 0.85, 0.0}},     {"v_north", {0.02, 0.0}},
                      {"v_east", {0.02, 0.0}},                  {"v_down", {0.02, 0.0}}};
   const ident::CompatibilityResult r = Check("compat_errors.csv", options);
   struct Expected {
@@ -65,7 +65,7 @@ TEST(IdentificationCompatibilityTest, InjectedSensorErrorsAreRecovered) {
   };
   for (const Expected& x : {Expected{"roll_rate", 1.08, 0.02, 0.0}, Expected{"pitch_rate", 1.0, -0.01, 0.03},
                             Expected{"yaw_rate", 1.0, 0.004, 0.0}, Expected{"accel_x", 1.0, 0.3, 0.0},
-                            Expected{"accel_z", 0.93, 0.0, 0.0}}) {
+                            Expected{"accel_z", 0.85, 0.0, 0.0}}) {
     const ident::ChannelCheck& c = Channel(r, x.name);
     ASSERT_TRUE(c.checked) << x.name << ": " << c.reason;
     std::printf("  %-10s scale %.4f +- %.4f (%.3g)  bias %+.4f +- %.4f (%+.3g)  shift %+.1f +- %.1f ms (%+.0f)\n", x.name,

@@ -41,13 +41,32 @@ std::string NameList(int count, const Find& name_of) {
   return Join(names);
 }
 
+// Part of FitData::storage.  Every unknown lives in one buffer in a fixed order, so that
+// Ceres, which orders parameter blocks of an elimination group by address, sees them in
+// that order wherever malloc puts things: the results are the same bit for bit.
+class BlockView {
+ public:
+  void Bind(double* data, size_t size) {
+    data_ = data;
+    size_ = size;
+  }
+  double* data() const { return data_; }
+  size_t size() const { return size_; }
+  double& operator[](size_t i) const { return data_[i]; }
+
+ private:
+  double* data_ = nullptr;
+  size_t size_ = 0;
+};
+
 // One multiple-shooting segment and its cached simulation.
 struct Segment {
   int first = 0;        // first log sample
   int samples = 0;      // residual samples first .. first + samples - 1
   bool linked = false;  // continuity defect to the next segment (simulated one step more)
-  std::vector<double> x0;
-  std::vector<double> bias;
+  std::vector<double> x0_start, bias_start;  // start values, copied into the views below
+  BlockView x0;
+  BlockView bias;
   SegmentTrajectory trajectory;
   std::vector<double> prepared;  // the unknowns the trajectory was computed for
   bool prepared_valid = false;
@@ -65,7 +84,30 @@ struct FitData {
   std::vector<double> sigma;                          // per output
   std::vector<int> output_bias_index;                 // per output: entry of out_bias or -1
   std::vector<Segment> segments;
-  std::vector<double> theta, delays, out_bias;
+  std::vector<double> storage;                        // every unknown (see BlockView)
+  BlockView theta, delays, out_bias;
+
+  // Lays the unknowns out in `storage`: theta, delays, output biases, then per segment
+  // its initial state and input biases.
+  void Allocate(const std::vector<double>& theta_start, const std::vector<double>& delay_start,
+                size_t num_output_biases) {
+    size_t size = theta_start.size() + delay_start.size() + num_output_biases;
+    for (const Segment& s : segments) size += s.x0_start.size() + s.bias_start.size();
+    storage.assign(size, 0.0);
+    size_t at = 0;
+    auto bind = [&](BlockView* view, const std::vector<double>& start) {
+      view->Bind(storage.data() + at, start.size());
+      std::copy(start.begin(), start.end(), storage.begin() + at);
+      at += start.size();
+    };
+    bind(&theta, theta_start);
+    bind(&delays, delay_start);
+    bind(&out_bias, std::vector<double>(num_output_biases, 0.0));
+    for (Segment& s : segments) {
+      bind(&s.x0, s.x0_start);
+      bind(&s.bias, s.bias_start);
+    }
+  }
   std::vector<double> defect_scale;                   // per simulated state
   double continuity_weight = 0.0;
   DerivativeMethod method = DerivativeMethod::kAnalytic;
@@ -315,15 +357,16 @@ Dependence Probe(const IdentModel& model, const UniformLog& log, const std::vect
   }
   for (const int k : probes) {
     VectorXd x(n), u(m), f(n);
-    // Unlogged quantities at small, distinct, non-special values, so that a structural
-    // dependence does not vanish by accident (as d(T sin b)/dT does at b = 0).
+    // Logged values shifted by small, distinct amounts, so that a structural dependence
+    // does not vanish by accident (as d(T sin b)/dT does at b = 0, or d/dK_lat at a zero
+    // lateral stick: whether the log excites a parameter is checked separately).
     for (int i = 0; i < n; ++i) {
       const std::vector<double>* s = log.Find(model.state(i).name);
-      x(i) = s != nullptr ? (*s)[k] : 0.011 + 0.0013 * i;
+      x(i) = (s != nullptr ? (*s)[k] : 0.0) + 0.011 + 0.0013 * i;
     }
     for (int j = 0; j < m; ++j) {
       const std::vector<double>* s = log.Find(model.input(j).name);
-      u(j) = s != nullptr ? (*s)[k] : 0.021 + 0.0017 * j;
+      u(j) = (s != nullptr ? (*s)[k] : 0.0) + 0.021 + 0.0017 * j;
     }
     std::vector<double> exo(std::max(1, model.num_exogenous()));
     for (int e = 0; e < model.num_exogenous(); ++e) {
@@ -657,12 +700,12 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
   }
   const int n_out = static_cast<int>(data.outputs.size());
   data.output_bias_index.assign(n_out, -1);
+  int num_output_biases = 0;
   for (const std::string& name : options.output_biases) {
     const int i = FindStateOrThrow(name, "--output-bias: state");
     const auto it = std::find(output_states.begin(), output_states.end(), i);
     if (it == output_states.end()) throw InputError("--output-bias: '" + name + "' is not an output");
-    data.output_bias_index[it - output_states.begin()] = static_cast<int>(data.out_bias.size());
-    data.out_bias.push_back(0.0);
+    data.output_bias_index[it - output_states.begin()] = num_output_biases++;
   }
   std::vector<char> sigma_fixed(n_out, 0);
   data.sigma.assign(n_out, 0.0);
@@ -708,8 +751,8 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
   }
   int total_samples = 0;
   for (const Segment& s : data.segments) total_samples += s.samples;
-  const int unknowns = static_cast<int>(setup.free_parameters.size() + setup.delayed_inputs.size() +
-                                        data.out_bias.size()) +
+  const int unknowns = static_cast<int>(setup.free_parameters.size() + setup.delayed_inputs.size()) +
+                       num_output_biases +
                        static_cast<int>(data.segments.size()) * (ns + static_cast<int>(setup.bias_inputs.size()));
   if (total_samples * n_out < 3 * unknowns) {
     throw InputError(log.path + ": too short for the requested unknowns: " + std::to_string(total_samples * n_out) +
@@ -721,13 +764,15 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
   for (Segment& s : data.segments) {
     for (const int i : setup.simulated_states) {
       const std::vector<double>* values = log.Find(model.state(i).name);
-      s.x0.push_back(values != nullptr ? (*values)[s.first] : x0_guess[i]);
+      s.x0_start.push_back(values != nullptr ? (*values)[s.first] : x0_guess[i]);
     }
-    s.bias.assign(setup.bias_inputs.size(), 0.0);
+    s.bias_start.assign(setup.bias_inputs.size(), 0.0);
     result.segments.push_back({s.first, s.samples, log.time(s.first), log.time(s.first + s.samples - 1)});
   }
-  for (const int i : setup.free_parameters) data.theta.push_back(setup.parameters[i]);
-  data.delays.assign(setup.delayed_inputs.size(), options.initial_delay_s);
+  std::vector<double> theta_start;
+  for (const int i : setup.free_parameters) theta_start.push_back(setup.parameters[i]);
+  data.Allocate(theta_start, std::vector<double>(setup.delayed_inputs.size(), options.initial_delay_s),
+                num_output_biases);
   data.defect_scale.assign(ns, 1e-3);
   for (int o = 0; o < n_out; ++o) data.defect_scale[data.outputs[o]] = data.sigma[o];
 
