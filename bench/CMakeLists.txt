@@ -2,9 +2,11 @@
 # timed tests.  Run, for example:
 #   build/bin/heli_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 add_executable(heli_bench
+  identification_benchmark.cc
   model_jacobian_benchmark.cc)
 target_include_directories(heli_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(heli_bench PRIVATE heli_runtime benchmark::benchmark_main heli_warnings)
+target_link_libraries(heli_bench PRIVATE heli_runtime heli_identification benchmark::benchmark_main heli_warnings)
+target_compile_definitions(heli_bench PRIVATE HELI_MAPPINGS_DIR="${PROJECT_SOURCE_DIR}/identification/mappings")
 
 # The benchmarks run (briefly) in the test suite so that they keep working; their times
 # are not checked there.

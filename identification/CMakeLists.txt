@@ -18,6 +18,7 @@ add_library(heli_identification
   heli/ident/output_error.cc
   heli/ident/segment_simulator.cc
   heli/ident/signals.cc
+  heli/ident/text.cc
   heli/ident/uncertainty.cc
   heli/ident/uniform_log.cc
   heli/ident/units.cc)

@@ -18,14 +18,6 @@ namespace {
 
 constexpr double kDelay = 0.020;
 
-const ident::Estimate& Find(const ident::OutputErrorResult& fit, const std::string& name, const std::string& kind) {
-  for (const ident::Estimate& e : fit.estimates) {
-    if (e.name == name && e.kind == kind) return e;
-  }
-  ADD_FAILURE() << "no estimate " << kind << " " << name;
-  return fit.estimates.front();
-}
-
 class IdentificationDelayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -59,13 +51,13 @@ TEST_F(IdentificationDelayTest, ModelledDelayIsEstimatedAndTheParametersAreUnbia
   const ident::IdentifyReport report = Fit(true);
   const ParameterSet truth = LoadParameterSet(kDefaultParameterSet);
   for (const char* axis : {"delta_lat", "delta_lon"}) {
-    const ident::Estimate& d = Find(report.fit, axis, "delay");
+    const ident::Estimate& d = testing::FindEstimate(report.fit, axis, "delay");
     std::printf("  delay of %s: %.2f +- %.2f ms (truth 20 ms)\n", axis, 1000 * d.estimate, 1000 * d.std);
     EXPECT_LT(std::abs(d.estimate - kDelay), 3 * d.std) << axis;
     EXPECT_LT(d.std, 0.002) << axis;  // a 20 ms delay is resolved to better than 2 ms
   }
   for (const char* n : kNames) {
-    const ident::Estimate& e = Find(report.fit, n, "parameter");
+    const ident::Estimate& e = testing::FindEstimate(report.fit, n, "parameter");
     const double t = truth.values(FindParameter(n));
     std::printf("  modelled:   %-20s %.5g +- %.2g (%+.1f %%, %+.2f std)\n", n, e.estimate, e.std,
                 100 * (e.estimate - t) / t, (e.estimate - t) / e.std);
@@ -77,13 +69,13 @@ TEST_F(IdentificationDelayTest, UnmodelledDelayBiasesTheFlappingTimeConstant) {
   const ident::IdentifyReport report = Fit(false);
   const ParameterSet truth = LoadParameterSet(kDefaultParameterSet);
   for (const char* n : kNames) {
-    const ident::Estimate& e = Find(report.fit, n, "parameter");
+    const ident::Estimate& e = testing::FindEstimate(report.fit, n, "parameter");
     const double t = truth.values(FindParameter(n));
     std::printf("  unmodelled: %-20s %.5g +- %.2g (%+.1f %%, %+.2f std)\n", n, e.estimate, e.std,
                 100 * (e.estimate - t) / t, (e.estimate - t) / e.std);
   }
   // The delay is absorbed by a slower rotor: tau_m is biased far beyond its std, upwards.
-  const ident::Estimate& tau = Find(report.fit, "rotor_time_constant", "parameter");
+  const ident::Estimate& tau = testing::FindEstimate(report.fit, "rotor_time_constant", "parameter");
   const double t = truth.values(FindParameter("rotor_time_constant"));
   EXPECT_GT((tau.estimate - t) / tau.std, 5.0);
   EXPECT_GT((tau.estimate - t) / t, 0.15);

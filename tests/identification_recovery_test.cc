@@ -56,17 +56,9 @@ ident::OutputErrorOptions Options(const std::vector<std::string>& names, const s
   return options;
 }
 
-const ident::Estimate& Find(const ident::OutputErrorResult& fit, const std::string& name, const std::string& kind) {
-  for (const ident::Estimate& e : fit.estimates) {
-    if (e.name == name && e.kind == kind) return e;
-  }
-  ADD_FAILURE() << "no estimate " << kind << " " << name;
-  return fit.estimates.front();
-}
-
 void ExpectRecovered(const ident::OutputErrorResult& fit, const std::vector<std::string>& names) {
   for (const std::string& name : names) {
-    const ident::Estimate& e = Find(fit, name, "parameter");
+    const ident::Estimate& e = testing::FindEstimate(fit, name, "parameter");
     const double truth = TrueValue(name);
     ASSERT_TRUE(std::isfinite(e.std)) << name;
     std::printf("  %-24s %.6g +- %.3g (CR %.2f %%), truth %.6g, error %.2f std\n", name.c_str(), e.estimate, e.std,
@@ -86,8 +78,8 @@ TEST(IdentificationRecoveryTest, FlappingParametersWithNoiseAndGyroBias) {
   const ident::OutputErrorResult& fit = report.fit;
   ExpectRecovered(fit, names);
   // The gyro biases of the simulated sensors (TypicalSensors) are found as output biases.
-  EXPECT_NEAR(Find(fit, "roll_rate", "output_bias").estimate, 0.01, 3 * Find(fit, "roll_rate", "output_bias").std);
-  EXPECT_NEAR(Find(fit, "pitch_rate", "output_bias").estimate, -0.008, 3 * Find(fit, "pitch_rate", "output_bias").std);
+  EXPECT_NEAR(testing::FindEstimate(fit, "roll_rate", "output_bias").estimate, 0.01, 3 * testing::FindEstimate(fit, "roll_rate", "output_bias").std);
+  EXPECT_NEAR(testing::FindEstimate(fit, "pitch_rate", "output_bias").estimate, -0.008, 3 * testing::FindEstimate(fit, "pitch_rate", "output_bias").std);
   for (const ident::OutputFit& o : fit.outputs) {
     EXPECT_TRUE(o.whiteness.white) << o.name;
     EXPECT_NEAR(o.noise_std, 0.02, 0.002) << o.name;  // the R update finds the sensor noise
@@ -128,7 +120,7 @@ std::map<std::string, Spread> MonteCarlo(const std::vector<std::string>& names, 
                         Options(names, "rates_flapping", {"roll_rate", "pitch_rate"}));
     *coloured_runs += report.fit.uncertainty.corrected ? 1 : 0;
     for (const std::string& n : names) {
-      const ident::Estimate& e = Find(report.fit, n, "parameter");
+      const ident::Estimate& e = testing::FindEstimate(report.fit, n, "parameter");
       estimates[n].push_back(e.estimate);
       stds[n].push_back(e.std);
       crbs[n].push_back(e.std_crb);
@@ -194,18 +186,18 @@ TEST(IdentificationRecoveryTest, BoundsPriorsAndUnidentifiableCombinationsAreRep
   bounded.free_parameters[0].upper = 0.04;
   const ident::IdentifyReport at_bound = testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"),
                                                          "helicopter", {{"rotor_time_constant", 0.035}}, bounded);
-  const ident::Estimate& tau = Find(at_bound.fit, "rotor_time_constant", "parameter");
+  const ident::Estimate& tau = testing::FindEstimate(at_bound.fit, "rotor_time_constant", "parameter");
   EXPECT_TRUE(tau.at_bound);
   EXPECT_DOUBLE_EQ(tau.estimate, 0.04);
   EXPECT_TRUE(std::isnan(tau.std));
-  EXPECT_TRUE(std::isfinite(Find(at_bound.fit, "lat_linkage_gain", "parameter").std));
+  EXPECT_TRUE(std::isfinite(testing::FindEstimate(at_bound.fit, "lat_linkage_gain", "parameter").std));
 
   // A tight prior dominates a parameter the data barely see; a loose one does not matter.
   ident::OutputErrorOptions prior = Options({"hub_stiffness", "fin_area"}, "rates_flapping", {});
   prior.free_parameters[1].prior = ident::Prior{0.015, 0.001};
   const ident::IdentifyReport with_prior =
       testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", {}, prior);
-  const ident::Estimate& fin = Find(with_prior.fit, "fin_area", "parameter");
+  const ident::Estimate& fin = testing::FindEstimate(with_prior.fit, "fin_area", "parameter");
   EXPECT_NEAR(fin.estimate, 0.015, 0.002);  // the truth 0.012 is barely observable
   EXPECT_LT(fin.std, 0.001 * 1.01);
   EXPECT_GT(fin.std, 0.001 * 0.8);

@@ -131,19 +131,24 @@ TEST(IdentificationSensitivityTest, HelicopterRatesAndFlappingWithDelaysAndBiase
   CompareRoutes(&f);
 }
 
-TEST(IdentificationSensitivityTest, MettlerFullModelNeedsSeveralJetChunks) {
-  Fixture f;
-  f.model = ident::MakeIdentModel("mettler_r50");
-  const ident::ModelParameters p = ident::LoadIdentModelParameters(*f.model, "mettler_r50_hover");
+// A fixture on a 2.5 s simulated flight of the Mettler R-50 hover model.
+void MettlerFixture(const std::string& name, Fixture* f) {
+  f->model = ident::MakeIdentModel("mettler_r50");
+  const ident::ModelParameters p = ident::LoadIdentModelParameters(*f->model, "mettler_r50_hover");
   testing::SimulatedFlightOptions options;
   options.duration_s = 2.5;
-  const std::string path = testing::TempPath("sensitivity_mettler.csv");
+  const std::string path = testing::TempPath(name);
   testing::WriteSimulatedMettlerLog(path, p.values, options);
-  f.log = ident::Resample(ident::LoadFlightLog(path, ident::LoadLogMapping(testing::Mapping("mettler_r50_sim_log.yaml"))));
+  f->log = ident::Resample(ident::LoadFlightLog(path, ident::LoadLogMapping(testing::Mapping("mettler_r50_sim_log.yaml"))));
+  f->setup.parameters = p.values;
+}
+
+TEST(IdentificationSensitivityTest, MettlerFullModelNeedsSeveralJetChunks) {
+  Fixture f;
+  MettlerFixture("sensitivity_mettler.csv", &f);
   std::vector<std::string> all;
   for (int i = 0; i < f.model->num_states(); ++i) all.push_back(f.model->state(i).name);
   f.Route(all);
-  f.setup.parameters = p.values;
   for (const char* name : {"tau_f", "l_b", "m_a", "b_lat", "a_lon", "n_ped", "k_r", "tau_s"}) {
     f.setup.free_parameters.push_back(f.model->FindParameter(name));
     f.theta.push_back(f.setup.parameters[f.setup.free_parameters.back()]);
@@ -156,15 +161,8 @@ TEST(IdentificationSensitivityTest, MettlerFullModelNeedsSeveralJetChunks) {
 
 TEST(IdentificationSensitivityTest, DivergenceIsReportedNotReturned) {
   Fixture f;
-  f.model = ident::MakeIdentModel("mettler_r50");
-  const ident::ModelParameters p = ident::LoadIdentModelParameters(*f.model, "mettler_r50_hover");
-  testing::SimulatedFlightOptions options;
-  options.duration_s = 2.0;
-  const std::string path = testing::TempPath("sensitivity_diverge.csv");
-  testing::WriteSimulatedMettlerLog(path, p.values, options);
-  f.log = ident::Resample(ident::LoadFlightLog(path, ident::LoadLogMapping(testing::Mapping("mettler_r50_sim_log.yaml"))));
+  MettlerFixture("sensitivity_diverge.csv", &f);
   f.Route({"roll_rate", "flap_lat", "flybar_lat"});
-  f.setup.parameters = p.values;
   // A flapping time constant far below the RK4 stability limit of the 10 ms step.
   f.setup.parameters[f.model->FindParameter("tau_f")] = 1e-4;
   SegmentTrajectory out;

@@ -19,6 +19,8 @@ reads: f = R^T (v_dot - g e_z), i.e. about (0, 0, -g) when level and at rest.
 import sympy as sp
 
 from codegen.spec import Argument, FunctionSpec, ModelSpec, Output, Parameter, Variable
+# The same frames and Euler angles as the helicopter model, from the same code.
+from models.helicopter import euler_rate_matrix, rotation_body_to_ned
 
 SOURCE = 'derivation/models/kinematics.py'
 
@@ -73,29 +75,13 @@ def corrected(inputs, index):
     return (inputs[index] - P['%s_bias' % name]) / P['%s_scale' % name]
 
 
-def rotation_body_to_ned(phi, theta, psi):
-    """R(Theta) for Z-Y-X Euler angles (as in the helicopter model)."""
-    cph, sph = sp.cos(phi), sp.sin(phi)
-    cth, sth = sp.cos(theta), sp.sin(theta)
-    cps, sps = sp.cos(psi), sp.sin(psi)
-    return sp.Matrix([
-        [cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps],
-        [cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps],
-        [-sth, sph * cth, cph * cth],
-    ])
-
-
 def dynamics(state, inputs):
     """Euler-angle kinematics driven by the corrected rates; NED velocity driven by the
     corrected specific force rotated to NED plus gravity."""
     phi, theta, psi = state[0], state[1], state[2]
     rates = sp.Matrix([corrected(inputs, i) for i in range(3)])
     force = sp.Matrix([corrected(inputs, i) for i in range(3, 6)])
-    euler_rates = sp.Matrix([
-        [1, sp.sin(phi) * sp.tan(theta), sp.cos(phi) * sp.tan(theta)],
-        [0, sp.cos(phi), -sp.sin(phi)],
-        [0, sp.sin(phi) / sp.cos(theta), sp.cos(phi) / sp.cos(theta)],
-    ]) * rates
+    euler_rates = euler_rate_matrix(phi, theta) * rates
     velocity_dot = rotation_body_to_ned(phi, theta, psi) * force + sp.Matrix([0, 0, P['gravity']])
     return sp.Matrix([euler_rates, velocity_dot])
 

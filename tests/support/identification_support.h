@@ -71,6 +71,16 @@ inline ident::IdentifyReport FitLog(const std::string& log_path, const std::stri
   return ident::RunIdentification(request);
 }
 
+// The estimate called `name` of kind "parameter", "delay" or "output_bias".
+inline const ident::Estimate& FindEstimate(const ident::OutputErrorResult& fit, const std::string& name,
+                                           const std::string& kind) {
+  for (const ident::Estimate& e : fit.estimates) {
+    if (e.name == name && e.kind == kind) return e;
+  }
+  ADD_FAILURE() << "no estimate " << kind << " " << name;
+  return fit.estimates.front();
+}
+
 inline ident::FreeParameter Free(const std::string& name) {
   ident::FreeParameter p;
   p.name = name;

@@ -2,21 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "heli/errors.h"
 #include "heli/ident/ident_model.h"
+#include "heli/ident/text.h"
 
 namespace heli {
 namespace ident {
 namespace {
-
-std::string Format(double value, int precision = 3) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
 
 // Correlation of the numerical derivative of `angle` with `rate` over the runs: its sign
 // tells whether the rate channel follows the project's sign convention.
@@ -171,31 +164,31 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
     if (!ch.checked) continue;
     if (!std::isfinite(ch.scale_std)) {
       result.warnings.push_back(ch.name + ": the log does not determine its scale factor (it ran to the bound " +
-                                Format(ch.scale) + "): too little signal on this channel to check it");
+                                FormatNumber(ch.scale) + "): too little signal on this channel to check it");
       continue;
     }
     if (ch.scale < 0.0) {
       result.consistent = false;
-      result.warnings.push_back(ch.name + " has the opposite sign convention (scale " + Format(ch.scale) +
+      result.warnings.push_back(ch.name + " has the opposite sign convention (scale " + FormatNumber(ch.scale) +
                                 "): fix `frame:` or `sign:` in the mapping");
     } else if (significant(ch.scale - 1.0, ch.scale_std,
                            ch.unit == "rad/s" ? options.scale_tolerance : options.accel_scale_tolerance)) {
       result.consistent = false;
-      result.warnings.push_back(ch.name + ": scale factor " + Format(ch.scale, 4) + " +- " + Format(ch.scale_std, 2) +
+      result.warnings.push_back(ch.name + ": scale factor " + FormatNumber(ch.scale, 4) + " +- " + FormatNumber(ch.scale_std, 2) +
                                 " (ideal 1): the channel and its integral disagree by " +
-                                Format(100.0 * std::abs(ch.scale - 1.0), 3) + " %");
+                                FormatNumber(100.0 * std::abs(ch.scale - 1.0), 3) + " %");
       if (ch.unit == "rad/s") scaled_rates.push_back(&ch);
     }
     const double bias_limit = ch.unit == "rad/s" ? 0.5 * M_PI / 180.0 : 0.1;
     if (significant(ch.bias, ch.bias_std, bias_limit)) {
-      result.notes.push_back(ch.name + ": bias " + Format(ch.bias, 3) + " +- " + Format(ch.bias_std, 2) + " " +
+      result.notes.push_back(ch.name + ": bias " + FormatNumber(ch.bias, 3) + " +- " + FormatNumber(ch.bias_std, 2) + " " +
                              ch.unit + " (removed by a bias parameter or an output bias in identification)");
     }
     if (significant(ch.time_shift_s, ch.time_shift_s_std, log.dt)) {
       result.consistent = false;
       result.warnings.push_back(ch.name + (ch.time_shift_s > 0 ? " lags" : " leads") + " its integrated reference by " +
-                                Format(1000.0 * std::abs(ch.time_shift_s), 3) + " ms +- " +
-                                Format(1000.0 * ch.time_shift_s_std, 2) + " ms: time-align the channels (or model "
+                                FormatNumber(1000.0 * std::abs(ch.time_shift_s), 3) + " ms +- " +
+                                FormatNumber(1000.0 * ch.time_shift_s_std, 2) + " ms: time-align the channels (or model "
                                 "an input delay)");
     }
   }
@@ -213,11 +206,11 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
       double mean = 0.0;
       for (const ChannelCheck* c : scaled_rates) mean += c->scale / scaled_rates.size();
       result.warnings.push_back(
-          "every rate channel shows the same scale factor (" + Format(mean, 3) + "): that is the signature of a "
-          "wrong time base rather than of gyro errors: the attitude changes " + Format(mean, 3) +
+          "every rate channel shows the same scale factor (" + FormatNumber(mean, 3) + "): that is the signature of a "
+          "wrong time base rather than of gyro errors: the attitude changes " + FormatNumber(mean, 3) +
           " times slower per logged second than the rates say, as if the time stamps were stretched by " +
-          Format(mean, 3) + " (a log labelled " + Format(1.0 / log.dt, 4) + " Hz would have been sampled at about " +
-          Format(mean / log.dt, 4) + " Hz); correct the time stamps (mapping `time: {scale: " + Format(1.0 / mean, 4) +
+          FormatNumber(mean, 3) + " (a log labelled " + FormatNumber(1.0 / log.dt, 4) + " Hz would have been sampled at about " +
+          FormatNumber(mean / log.dt, 4) + " Hz); correct the time stamps (mapping `time: {scale: " + FormatNumber(1.0 / mean, 4) +
           "}`) before identification");
     }
   }
@@ -238,8 +231,8 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
     if (out.vaf_percent < options.vaf_limit_percent && out.rms > 3.0 * noise) {
       result.consistent = false;
       result.warnings.push_back(out.name + " is not reproduced by integrating the logged signals (variance "
-                                "accounted for " + Format(out.vaf_percent, 3) + " %, RMS " + Format(out.rms, 3) + " " +
-                                out.unit + ", " + Format(out.rms / std::max(noise, 1e-300), 3) +
+                                "accounted for " + FormatNumber(out.vaf_percent, 3) + " %, RMS " + FormatNumber(out.rms, 3) + " " +
+                                out.unit + ", " + FormatNumber(out.rms / std::max(noise, 1e-300), 3) +
                                 " times its sample-to-sample noise)");
     }
   }

@@ -14,6 +14,7 @@
 #include "heli/atomic_file.h"
 #include "heli/csv_table.h"
 #include "heli/errors.h"
+#include "heli/ident/text.h"
 
 #ifndef HELI_REPORT_SCRIPT
 #error "HELI_REPORT_SCRIPT must be defined by the build (identification/report/plot_fit.py)"
@@ -29,12 +30,9 @@ namespace {
 // JSON has no NaN: a quantity that could not be computed is null.
 Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
+// A table cell: "-" for a quantity that could not be computed.
 std::string Format(double value, int precision = 4) {
-  if (!std::isfinite(value)) return "-";
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
+  return std::isfinite(value) ? FormatNumber(value, precision) : "-";
 }
 
 Json EstimateJson(const Estimate& e) {

@@ -2,24 +2,17 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
 
 #include "heli/csv_table.h"
 #include "heli/errors.h"
 #include "heli/ident/mat_file.h"
 #include "heli/ident/signals.h"
 #include "heli/ident/units.h"
+#include "heli/ident/text.h"
 
 namespace heli {
 namespace ident {
 namespace {
-
-std::string Number(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
 
 bool EndsWith(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() &&
@@ -184,12 +177,12 @@ FlightLog LoadFlightLog(const std::string& log_path, const LogMapping& mapping) 
   }
   for (size_t i = 1; i < n; ++i) {
     if (log.time[i] == log.time[i - 1]) {
-      throw InputError(time.row_names[i] + ": time " + Number(log.time[i]) +
+      throw InputError(time.row_names[i] + ": time " + FormatNumber(log.time[i], 10) +
                        " s repeats the previous time stamp (duplicated sample); time must increase");
     }
     if (log.time[i] < log.time[i - 1]) {
-      throw InputError(time.row_names[i] + ": time " + Number(log.time[i]) + " s is before " +
-                       Number(log.time[i - 1]) + " s on the previous row (non-monotonic); time must "
+      throw InputError(time.row_names[i] + ": time " + FormatNumber(log.time[i], 10) + " s is before " +
+                       FormatNumber(log.time[i - 1], 10) + " s on the previous row (non-monotonic); time must "
                        "increase");
     }
   }

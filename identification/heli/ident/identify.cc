@@ -2,24 +2,13 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
 
 #include "heli/errors.h"
 #include "heli/parameter_set.h"
+#include "heli/ident/text.h"
 
 namespace heli {
 namespace ident {
-namespace {
-
-std::string Format(double value, int precision = 4) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
-
-}  // namespace
-
 TimeWindow ParseWindow(const std::string& text) {
   const size_t colon = text.find(':');
   TimeWindow w;
@@ -78,13 +67,13 @@ PreparedLog PrepareLog(const LogRequest& request) {
   out.runs = SelectRuns(out.uniform, request.windows);
   if (out.runs.empty()) {
     throw InputError(request.log_path + ": no valid samples in the selected time windows (the log spans " +
-                     Format(out.uniform.time(0)) + " to " + Format(out.uniform.time(out.uniform.size - 1)) + " s)");
+                     FormatNumber(out.uniform.time(0)) + " to " + FormatNumber(out.uniform.time(out.uniform.size - 1)) + " s)");
   }
   if (request.lowpass_hz > 0.0) {
     for (std::vector<double>& values : out.uniform.values) {
       ZeroPhaseLowPass(out.uniform.dt, request.lowpass_hz, &values, out.runs);
     }
-    out.notes.push_back("every signal low-pass filtered at " + Format(request.lowpass_hz) +
+    out.notes.push_back("every signal low-pass filtered at " + FormatNumber(request.lowpass_hz) +
                         " Hz (zero phase, forward and backward second-order Butterworth)");
   }
   return out;
@@ -101,7 +90,7 @@ IdentifyReport RunIdentification(const IdentifyRequest& request) {
     if (i < 0) throw InputError("--set: '" + name + "' is not a parameter of model " + request.model);
     CheckParameterRange(model->parameter(i), value, "--set", name);
     report.init.values[i] = value;
-    report.init.sources[i] = "start value set on the command line (--set " + name + "=" + Format(value, 10) + ")";
+    report.init.sources[i] = "start value set on the command line (--set " + name + "=" + FormatNumber(value, 10) + ")";
   }
   report.log = PrepareLog(request.log);
   report.notes = report.log.notes;

@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "heli/errors.h"
+#include "heli/ident/text.h"
 
 namespace heli {
 namespace ident {
@@ -55,12 +56,6 @@ void Convert(const void* data, size_t n, std::vector<double>* out) {
   for (size_t i = 0; i < n; ++i) (*out)[i] = static_cast<double>(values[i]);
 }
 
-std::string Join(const std::vector<std::string>& names) {
-  std::string list;
-  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
 std::vector<std::string> VariableNames(mat_t* mat) {
   std::vector<std::string> names;
   size_t n = 0;
@@ -85,7 +80,7 @@ MatMatrix ReadMatVariable(const std::string& path, const std::string& name) {
   VarHandle top_var(Mat_VarRead(mat.get(), top.c_str()));
   const std::string where = path + ": variable '" + name + "'";
   if (!top_var) {
-    throw InputError(where + " not found (the file holds: " + Join(VariableNames(mat.get())) + ")");
+    throw InputError(where + " not found (the file holds: " + JoinNames(VariableNames(mat.get())) + ")");
   }
   matvar_t* var = top_var.get();
   std::string rest = dot == std::string::npos ? "" : name.substr(dot + 1);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <sstream>
 #include <thread>
 
 #include <ceres/ceres.h>
@@ -13,6 +12,7 @@
 
 #include "heli/errors.h"
 #include "heli/ident/signals.h"
+#include "heli/ident/text.h"
 
 namespace heli {
 namespace ident {
@@ -21,24 +21,11 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-std::string Format(double value, int precision = 4) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string list;
-  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
 template <typename Find>
 std::string NameList(int count, const Find& name_of) {
   std::vector<std::string> names;
   for (int i = 0; i < count; ++i) names.push_back(name_of(i));
-  return Join(names);
+  return JoinNames(names);
 }
 
 // Part of FitData::storage.  Every unknown lives in one buffer in a fixed order, so that
@@ -191,141 +178,120 @@ class SimulationCallback : public ceres::EvaluationCallback {
   FitData* data_;
 };
 
-// Parameter blocks of a segment's cost functions, in this order (absent ones skipped):
-// theta, delays, x0, input biases, output biases.
-struct BlockLayout {
-  int theta = -1, delays = -1, x0 = -1, bias = -1, out_bias = -1, x0_next = -1;
-};
-
-class SampleCost : public ceres::CostFunction {
- public:
-  SampleCost(FitData* data, int segment, int sample) : data_(data), segment_(segment), sample_(sample) {
+// What the residual blocks of a segment share: their parameter blocks, in this order
+// (absent ones skipped): theta, delays, x0, input biases, then one block of their own
+// (output biases for samples, the next segment's x0 for a continuity defect); and the
+// segment's simulation, whose sensitivities give their Jacobians.
+class SegmentCost : public ceres::CostFunction {
+ protected:
+  SegmentCost(FitData* data, int segment, int num_residuals, int own_block_size)
+      : data_(data), segment_(segment) {
     const SimulationSetup& s = data->setup;
-    set_num_residuals(static_cast<int>(data->outputs.size()));
+    set_num_residuals(num_residuals);
     int index = 0;
     auto add = [&](int size, int* slot) {
       if (size == 0) return;
       mutable_parameter_block_sizes()->push_back(size);
       *slot = index++;
     };
-    add(static_cast<int>(s.free_parameters.size()), &layout_.theta);
-    add(static_cast<int>(s.delayed_inputs.size()), &layout_.delays);
-    add(static_cast<int>(s.simulated_states.size()), &layout_.x0);
-    add(static_cast<int>(s.bias_inputs.size()), &layout_.bias);
-    add(static_cast<int>(data->out_bias.size()), &layout_.out_bias);
+    add(static_cast<int>(s.free_parameters.size()), &theta_);
+    add(static_cast<int>(s.delayed_inputs.size()), &delays_);
+    add(static_cast<int>(s.simulated_states.size()), &x0_);
+    add(static_cast<int>(s.bias_inputs.size()), &bias_);
+    add(own_block_size, &own_);
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const SimulationSetup& s = data_->setup;
-    const Segment& segment = data_->segments[segment_];
+  // The segment's simulation at `parameters` (simulated now if the evaluation callback
+  // did not prepare this point); nullptr if it failed.
+  const SegmentTrajectory* Trajectory(double const* const* parameters, bool jacobians) const {
     auto block = [&](int slot) { return slot >= 0 ? parameters[slot] : nullptr; };
-    const SegmentUnknowns z = data_->Unknowns(block(layout_.theta), block(layout_.delays),
-                                              block(layout_.x0), block(layout_.bias));
-    const SegmentTrajectory& trajectory = data_->Ensure(segment_, z, jacobians != nullptr);
-    if (!trajectory.ok) return false;
-    const int ns = static_cast<int>(s.simulated_states.size());
-    const int k = segment.first + sample_;
-    for (size_t o = 0; o < data_->outputs.size(); ++o) {
-      const int i = data_->outputs[o];
-      const int b = data_->output_bias_index[o];
-      const double bias = b >= 0 ? parameters[layout_.out_bias][b] : 0.0;
-      residuals[o] = ((*data_->measured[o])[k] - trajectory.states(i, sample_) - bias) / data_->sigma[o];
-    }
-    if (jacobians == nullptr) return true;
-    const int row0 = sample_ * ns;
+    const SegmentTrajectory& t =
+        data_->Ensure(segment_, FitData::Unknowns(block(theta_), block(delays_), block(x0_), block(bias_)), jacobians);
+    return t.ok ? &t : nullptr;
+  }
+
+  // Jacobian row r of every shared block = factor(r) x the sensitivity row row_of(r).
+  template <typename RowOf, typename Factor>
+  void FillShared(const SegmentTrajectory& t, double** jacobians, const RowOf& row_of, const Factor& factor) const {
+    const SimulationSetup& s = data_->setup;
     auto fill = [&](int slot, int offset, int size) {
       if (slot < 0 || jacobians[slot] == nullptr) return;
-      for (size_t o = 0; o < data_->outputs.size(); ++o) {
-        const int row = row0 + data_->outputs[o];
-        for (int c = 0; c < size; ++c) {
-          jacobians[slot][o * size + c] = -trajectory.sensitivities(row, offset + c) / data_->sigma[o];
-        }
+      for (int r = 0; r < num_residuals(); ++r) {
+        for (int c = 0; c < size; ++c) jacobians[slot][r * size + c] = factor(r) * t.sensitivities(row_of(r), offset + c);
       }
     };
-    fill(layout_.theta, 0, static_cast<int>(s.free_parameters.size()));
-    fill(layout_.delays, s.delay_offset(), static_cast<int>(s.delayed_inputs.size()));
-    fill(layout_.x0, s.state_offset(), ns);
-    fill(layout_.bias, s.bias_offset(), static_cast<int>(s.bias_inputs.size()));
-    if (layout_.out_bias >= 0 && jacobians[layout_.out_bias] != nullptr) {
-      const int size = static_cast<int>(data_->out_bias.size());
-      double* j = jacobians[layout_.out_bias];
-      std::fill(j, j + data_->outputs.size() * size, 0.0);
-      for (size_t o = 0; o < data_->outputs.size(); ++o) {
+    fill(theta_, 0, static_cast<int>(s.free_parameters.size()));
+    fill(delays_, s.delay_offset(), static_cast<int>(s.delayed_inputs.size()));
+    fill(x0_, s.state_offset(), static_cast<int>(s.simulated_states.size()));
+    fill(bias_, s.bias_offset(), static_cast<int>(s.bias_inputs.size()));
+  }
+
+  FitData* data_;
+  int segment_;
+  int theta_ = -1, delays_ = -1, x0_ = -1, bias_ = -1, own_ = -1;
+};
+
+// Residuals (measured - simulated - output bias) / sigma of one sample, one per output.
+class SampleCost : public SegmentCost {
+ public:
+  SampleCost(FitData* data, int segment, int sample)
+      : SegmentCost(data, segment, static_cast<int>(data->outputs.size()), static_cast<int>(data->out_bias.size())),
+        sample_(sample) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const SegmentTrajectory* t = Trajectory(parameters, jacobians != nullptr);
+    if (t == nullptr) return false;
+    const int ns = static_cast<int>(data_->setup.simulated_states.size());
+    const int k = data_->segments[segment_].first + sample_;
+    const size_t n_out = data_->outputs.size();
+    for (size_t o = 0; o < n_out; ++o) {
+      const int b = data_->output_bias_index[o];
+      const double bias = b >= 0 ? parameters[own_][b] : 0.0;
+      residuals[o] = ((*data_->measured[o])[k] - t->states(data_->outputs[o], sample_) - bias) / data_->sigma[o];
+    }
+    if (jacobians == nullptr) return true;
+    FillShared(*t, jacobians, [&](int o) { return sample_ * ns + data_->outputs[o]; },
+               [&](int o) { return -1.0 / data_->sigma[o]; });
+    if (own_ >= 0 && jacobians[own_] != nullptr) {
+      const size_t size = data_->out_bias.size();
+      std::fill(jacobians[own_], jacobians[own_] + n_out * size, 0.0);
+      for (size_t o = 0; o < n_out; ++o) {
         const int b = data_->output_bias_index[o];
-        if (b >= 0) j[o * size + b] = -1.0 / data_->sigma[o];
+        if (b >= 0) jacobians[own_][o * size + b] = -1.0 / data_->sigma[o];
       }
     }
     return true;
   }
 
-  const BlockLayout& layout() const { return layout_; }
-
  private:
-  FitData* data_;
-  int segment_;
   int sample_;
-  BlockLayout layout_;
 };
 
 // Soft continuity w (x_end,j - x0,j+1) / scale between linked segments.
-class DefectCost : public ceres::CostFunction {
+class DefectCost : public SegmentCost {
  public:
-  DefectCost(FitData* data, int segment) : data_(data), segment_(segment) {
-    const SimulationSetup& s = data->setup;
-    set_num_residuals(static_cast<int>(s.simulated_states.size()));
-    int index = 0;
-    auto add = [&](int size, int* slot) {
-      if (size == 0) return;
-      mutable_parameter_block_sizes()->push_back(size);
-      *slot = index++;
-    };
-    add(static_cast<int>(s.free_parameters.size()), &layout_.theta);
-    add(static_cast<int>(s.delayed_inputs.size()), &layout_.delays);
-    add(static_cast<int>(s.simulated_states.size()), &layout_.x0);
-    add(static_cast<int>(s.bias_inputs.size()), &layout_.bias);
-    add(static_cast<int>(s.simulated_states.size()), &layout_.x0_next);
-  }
+  DefectCost(FitData* data, int segment)
+      : SegmentCost(data, segment, static_cast<int>(data->setup.simulated_states.size()),
+                    static_cast<int>(data->setup.simulated_states.size())) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const SimulationSetup& s = data_->setup;
-    const Segment& segment = data_->segments[segment_];
-    auto block = [&](int slot) { return slot >= 0 ? parameters[slot] : nullptr; };
-    const SegmentUnknowns z = data_->Unknowns(block(layout_.theta), block(layout_.delays),
-                                              block(layout_.x0), block(layout_.bias));
-    const SegmentTrajectory& trajectory = data_->Ensure(segment_, z, jacobians != nullptr);
-    if (!trajectory.ok) return false;
-    const int ns = static_cast<int>(s.simulated_states.size());
-    const int end = segment.steps();
+    const SegmentTrajectory* t = Trajectory(parameters, jacobians != nullptr);
+    if (t == nullptr) return false;
+    const int ns = num_residuals();
+    const int end = data_->segments[segment_].steps();
     const double w = data_->continuity_weight;
     for (int i = 0; i < ns; ++i) {
-      residuals[i] = w * (trajectory.states(i, end) - parameters[layout_.x0_next][i]) / data_->defect_scale[i];
+      residuals[i] = w * (t->states(i, end) - parameters[own_][i]) / data_->defect_scale[i];
     }
     if (jacobians == nullptr) return true;
-    auto fill = [&](int slot, int offset, int size) {
-      if (slot < 0 || jacobians[slot] == nullptr) return;
-      for (int i = 0; i < ns; ++i) {
-        for (int c = 0; c < size; ++c) {
-          jacobians[slot][i * size + c] =
-              w * trajectory.sensitivities(end * ns + i, offset + c) / data_->defect_scale[i];
-        }
-      }
-    };
-    fill(layout_.theta, 0, static_cast<int>(s.free_parameters.size()));
-    fill(layout_.delays, s.delay_offset(), static_cast<int>(s.delayed_inputs.size()));
-    fill(layout_.x0, s.state_offset(), ns);
-    fill(layout_.bias, s.bias_offset(), static_cast<int>(s.bias_inputs.size()));
-    if (jacobians[layout_.x0_next] != nullptr) {
-      double* j = jacobians[layout_.x0_next];
-      std::fill(j, j + ns * ns, 0.0);
-      for (int i = 0; i < ns; ++i) j[i * ns + i] = -w / data_->defect_scale[i];
+    FillShared(*t, jacobians, [&](int i) { return end * ns + i; },
+               [&](int i) { return w / data_->defect_scale[i]; });
+    if (jacobians[own_] != nullptr) {
+      std::fill(jacobians[own_], jacobians[own_] + ns * ns, 0.0);
+      for (int i = 0; i < ns; ++i) jacobians[own_][i * ns + i] = -w / data_->defect_scale[i];
     }
     return true;
   }
-
- private:
-  FitData* data_;
-  int segment_;
-  BlockLayout layout_;
 };
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(LossKind kind, double scale) {
@@ -378,7 +344,7 @@ Dependence Probe(const IdentModel& model, const UniformLog& log, const std::vect
     if (!model.Evaluate(x.data(), u.data(), parameters.data(), exo.data(), &warm, f.data(), a.data(),
                         b.data(), d.data())) {
       throw NumericalError(std::string("model ") + model.name() + " cannot be evaluated at t = " +
-                           Format(log.time(k)) + " s of the log with the initial parameters");
+                           FormatNumber(log.time(k)) + " s of the log with the initial parameters");
     }
     dep.a += a.cwiseAbs();
     dep.b += b.cwiseAbs();
@@ -394,7 +360,7 @@ std::vector<Segment> MakeSegments(const std::vector<std::pair<int, int>>& runs, 
   std::vector<Segment> segments;
   for (const auto& [first, count] : runs) {
     if (count < minimum) {
-      warnings->push_back("a run of " + std::to_string(count) + " samples at t = " + Format(first * dt) +
+      warnings->push_back("a run of " + std::to_string(count) + " samples at t = " + FormatNumber(first * dt) +
                           " s is shorter than " + std::to_string(minimum) + " samples and is not used");
       continue;
     }
@@ -523,10 +489,10 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     if (info.has_upper) hi = info.upper;
     if (fp.lower) lo = std::max(lo, *fp.lower);
     if (fp.upper) hi = std::min(hi, *fp.upper);
-    if (!(lo < hi)) throw InputError("bounds of " + fp.name + ": empty range [" + Format(lo) + ", " + Format(hi) + "]");
+    if (!(lo < hi)) throw InputError("bounds of " + fp.name + ": empty range [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
     if (initial < lo || initial > hi) {
-      throw InputError("initial value " + Format(initial) + " " + info.unit + " of " + fp.name +
-                       " is outside its bounds [" + Format(lo) + ", " + Format(hi) + "]");
+      throw InputError("initial value " + FormatNumber(initial) + " " + info.unit + " of " + fp.name +
+                       " is outside its bounds [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
     }
     if (fp.prior && !(fp.prior->std > 0.0)) throw InputError("prior of " + fp.name + ": std must be > 0");
     setup.free_parameters.push_back(l);
@@ -563,7 +529,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
       const int i = FindStateOrThrow(name, "--outputs: state");
       if (std::find(candidates.begin(), candidates.end(), i) == candidates.end()) {
         throw InputError("--outputs: '" + name + "' is not a simulated state (simulated: " +
-                         Join([&] { std::vector<std::string> v; for (int c : candidates) v.push_back(state_names(c)); return v; }()) + ")");
+                         JoinNames([&] { std::vector<std::string> v; for (int c : candidates) v.push_back(state_names(c)); return v; }()) + ")");
       }
       if (log.Find(name) == nullptr) throw InputError("--outputs: '" + name + "' is not in the log " + log.path);
       output_states.push_back(i);
@@ -600,7 +566,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     }
   }
   if (!pruned.empty()) {
-    result.notes.push_back("not simulated (they do not affect the outputs): " + Join(pruned));
+    result.notes.push_back("not simulated (they do not affect the outputs): " + JoinNames(pruned));
   }
   const int ns = static_cast<int>(setup.simulated_states.size());
   auto simulated_rows_depend_on = [&](const MatrixXd& matrix, int column) {
@@ -625,7 +591,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     } else if (std::isfinite(assumed[i])) {
       route.kind = SignalRoute::kConstant;
       route.constant = assumed[i];
-      result.constant_states.push_back(state_names(i) + " = " + Format(assumed[i]) + " " + model.state(i).unit + " (assumed)");
+      result.constant_states.push_back(state_names(i) + " = " + FormatNumber(assumed[i]) + " " + model.state(i).unit + " (assumed)");
     } else if (const SampledSignal* s = add_signal(state_names(i))) {
       route.kind = SignalRoute::kLogged;
       route.signal = s;
@@ -668,7 +634,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
   for (size_t l = 0; l < setup.free_parameters.size(); ++l) {
     if (!simulated_rows_depend_on(dep.d, setup.free_parameters[l])) {
       throw InputError("parameter '" + options.free_parameters[l].name + "' does not enter the dynamics of "
-                       "the simulated states (" + Join(result.simulated_states) + "): simulate the "
+                       "the simulated states (" + JoinNames(result.simulated_states) + "): simulate the "
                        "states it acts on (--simulate) or do not estimate it");
     }
   }
@@ -745,8 +711,8 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
   if (data.segments.empty()) {
     double selected = 0.0;
     for (const auto& r : runs) selected += r.second * log.dt;
-    throw InputError(log.path + ": the selected data (" + Format(selected) + " s) are too short: a segment "
-                     "needs at least " + std::to_string(minimum) + " samples (" + Format(minimum * log.dt) +
+    throw InputError(log.path + ": the selected data (" + FormatNumber(selected) + " s) are too short: a segment "
+                     "needs at least " + std::to_string(minimum) + " samples (" + FormatNumber(minimum * log.dt) +
                      " s) of valid data");
   }
   int total_samples = 0;
@@ -863,8 +829,8 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     const Segment& s = data.segments[j];
     if (!s.trajectory.ok) {
       throw NumericalError("the simulation fails at the initial parameters in segment " + std::to_string(j + 1) +
-                           " (t = " + Format(log.time(s.first)) + " to " +
-                           Format(log.time(s.first + s.samples - 1)) + " s): " + s.trajectory.failure +
+                           " (t = " + FormatNumber(log.time(s.first)) + " to " +
+                           FormatNumber(log.time(s.first + s.samples - 1)) + " s): " + s.trajectory.failure +
                            "; shorten --segment or check the --init values");
     }
   }
@@ -885,7 +851,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
       if (column_norm[c] > 0.0) continue;
       const std::string name = c < nt ? options.free_parameters[c].name : "the delay of " + input_names(setup.delayed_inputs[c - nt]);
       throw InputError(log.path + ": no excitation for " + name + ": the outputs (" +
-                       Join([&] { std::vector<std::string> v; for (int i : output_states) v.push_back(state_names(i)); return v; }()) +
+                       JoinNames([&] { std::vector<std::string> v; for (int i : output_states) v.push_back(state_names(i)); return v; }()) +
                        ") do not change with it over the selected data (is the input that drives it constant?); "
                        "excite that channel, select other data, or fix it");
     }

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
+#include "heli/ident/text.h"
 #include "heli/rk4.h"
 
 namespace heli {
@@ -17,11 +17,12 @@ using JetVector = Eigen::Matrix<Jet, Eigen::Dynamic, 1>;
 // A state that grows beyond this is treated as divergence of the simulation.
 constexpr double kDivergenceBound = 1e6;
 
-std::string Seconds(double t) {
-  std::ostringstream out;
-  out.precision(6);
-  out << t;
-  return out.str();
+// Why a segment could not be simulated: the model failed at `failed_at`, or the state
+// diverged before `t` (seconds into the segment).
+std::string FailureMessage(bool model_failed, double failed_at, double t) {
+  return model_failed ? "the model could not be evaluated at t = " + FormatNumber(failed_at, 6) +
+                            " s into the segment (for example no inflow solution)"
+                      : "the simulation diverged " + FormatNumber(t, 6) + " s into the segment";
 }
 
 bool Finite(const VectorXd& x) {
@@ -166,11 +167,7 @@ bool SimulateSegment(const SimulationSetup& setup, int first, int count, const S
         y = Rk4Step(derivative, k * setup.dt + sub * h, y, h);
       }
       if (model_failed || !Finite(y.head(ns))) {
-        out->failure = model_failed
-                           ? "the model could not be evaluated at t = " + Seconds(failed_at) +
-                                 " s into the segment (for example no inflow solution)"
-                           : "the simulation diverged " + Seconds((k + 1) * setup.dt) +
-                                 " s into the segment";
+        out->failure = FailureMessage(model_failed, failed_at, (k + 1) * setup.dt);
         return false;
       }
       store(k + 1);
@@ -244,11 +241,7 @@ bool SimulateSegment(const SimulationSetup& setup, int first, int count, const S
       bool finite = true;
       for (int i = 0; i < ns; ++i) finite = finite && std::isfinite(x(i).a) && std::abs(x(i).a) < kDivergenceBound;
       if (model_failed || !finite) {
-        out->failure = model_failed
-                           ? "the model could not be evaluated at t = " + Seconds(failed_at) +
-                                 " s into the segment (for example no inflow solution)"
-                           : "the simulation diverged " + Seconds((k + 1) * setup.dt) +
-                                 " s into the segment";
+        out->failure = FailureMessage(model_failed, failed_at, (k + 1) * setup.dt);
         return false;
       }
       store(k + 1);

@@ -1,9 +1,9 @@
 #include "heli/ident/uncertainty.h"
+#include "heli/ident/text.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <sstream>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -17,13 +17,6 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-std::string Format(double value, int precision = 3) {
-  std::ostringstream out;
-  out.precision(precision);
-  out << value;
-  return out.str();
-}
 
 // Regularised lower incomplete gamma P(a, x) by its series (x < a + 1).
 double GammaSeries(double a, double x) {
@@ -215,9 +208,9 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
     if (!test.white) {
       coloured = true;
       result.warnings.push_back(
-          "residuals of " + output_names[o] + " are coloured (Ljung-Box Q = " + Format(test.ljung_box_q) +
-          " over " + std::to_string(test.lags) + " lags, p = " + Format(test.p_value) +
-          ", lag-1 autocorrelation " + Format(test.lag1_autocorrelation, 2) +
+          "residuals of " + output_names[o] + " are coloured (Ljung-Box Q = " + FormatNumber(test.ljung_box_q) +
+          " over " + std::to_string(test.lags) + " lags, p = " + FormatNumber(test.p_value) +
+          ", lag-1 autocorrelation " + FormatNumber(test.lag1_autocorrelation, 2) +
           "): the white-noise Cramer-Rao bound is optimistic" +
           (options.correct_coloured ? "; standard deviations are corrected for the autocorrelation"
                                     : ""));
@@ -239,8 +232,8 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
       est[i].at_bound = true;
       result.warnings.push_back(
           est[i].name + " ended at its " +
-          (est[i].estimate - est[i].lower <= tolerance ? "lower bound " + Format(est[i].lower, 6)
-                                                       : "upper bound " + Format(est[i].upper, 6)) +
+          (est[i].estimate - est[i].lower <= tolerance ? "lower bound " + FormatNumber(est[i].lower, 6)
+                                                       : "upper bound " + FormatNumber(est[i].upper, 6)) +
           " " + est[i].unit + ": the data pull it beyond; it is held fixed for the covariance and its "
           "standard deviation is not reported");
     }
@@ -304,9 +297,9 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
       std::string text;
       for (const auto& [name, coefficient] : combination.components) {
         text += (text.empty() ? "" : " ") + std::string(coefficient < 0 ? "- " : (text.empty() ? "" : "+ ")) +
-                Format(std::abs(coefficient), 2) + " " + name;
+                FormatNumber(std::abs(coefficient), 2) + " " + name;
       }
-      result.warnings.push_back("unidentifiable combination (relative std " + Format(relative_std, 2) +
+      result.warnings.push_back("unidentifiable combination (relative std " + FormatNumber(relative_std, 2) +
                                 "): " + text + "; fix one of these, add a prior, or excite more");
       result.unidentifiable.push_back(combination);
     }
@@ -442,21 +435,21 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
   for (int i = 0; i < n_reported; ++i) {
     if (at_bound[i]) continue;
     if (est[i].kind == "parameter" && est[i].cr_percent > options.cr_percent_limit) {
-      result.warnings.push_back(est[i].name + ": Cramer-Rao bound " + Format(est[i].cr_percent) +
+      result.warnings.push_back(est[i].name + ": Cramer-Rao bound " + FormatNumber(est[i].cr_percent) +
                                 " % of the estimate (CIFER acceptance <= " +
-                                Format(options.cr_percent_limit) + " %): poorly identified");
+                                FormatNumber(options.cr_percent_limit) + " %): poorly identified");
     }
     if (est[i].kind == "parameter" && est[i].insensitivity_percent > options.insensitivity_percent_limit) {
-      result.warnings.push_back(est[i].name + ": insensitivity " + Format(est[i].insensitivity_percent) +
-                                " % (CIFER acceptance <= " + Format(options.insensitivity_percent_limit) +
+      result.warnings.push_back(est[i].name + ": insensitivity " + FormatNumber(est[i].insensitivity_percent) +
+                                " % (CIFER acceptance <= " + FormatNumber(options.insensitivity_percent_limit) +
                                 " %): the outputs hardly depend on it");
     }
     for (int j = i + 1; j < n_reported; ++j) {
       if (at_bound[j]) continue;
       if (std::abs(result.correlation(i, j)) > options.correlation_limit) {
-        result.warnings.push_back("correlation " + Format(result.correlation(i, j), 3) + " between " +
+        result.warnings.push_back("correlation " + FormatNumber(result.correlation(i, j), 3) + " between " +
                                   est[i].name + " and " + est[j].name + " (above " +
-                                  Format(options.correlation_limit) + ")");
+                                  FormatNumber(options.correlation_limit) + ")");
       }
     }
   }

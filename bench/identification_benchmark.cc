@@ -1,0 +1,91 @@
+// One full identification fit of the flapping parameters from a 60 s, 100 Hz simulated
+// log, with the two sensitivity routes side by side:
+//   analytic   variational equations with the generated Jacobians (total through the
+//              helicopter's implicit inflow by the implicit-function theorem);
+//   autodiff   ceres::Jet through RK4, the Newton iterations of the inflow and the model.
+// Same log, same start values, same solver settings, one simulation thread; each fit
+// converges to the same estimate (checked before timing).
+//
+//   build/bin/heli_bench --benchmark_filter=BM_IdentifyFlapping --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "heli/ident/identify.h"
+#include "heli/parameter_set.h"
+#include "support/simulated_flight.h"
+
+#ifndef HELI_MAPPINGS_DIR
+#error "HELI_MAPPINGS_DIR must be defined by the build"
+#endif
+
+namespace heli {
+namespace {
+
+struct FlappingCase {
+  FlappingCase() {
+    testing::SimulatedFlightOptions options;
+    options.duration_s = 60.0;
+    options.sensors = testing::TypicalSensors();
+    const std::string path = "/tmp/heli_bench_identify_flapping.csv";
+    testing::WriteSimulatedHelicopterLog(path, LoadParameterSet(kDefaultParameterSet).values, options);
+    ident::LogRequest request;
+    request.log_path = path;
+    request.mapping_path = std::string(HELI_MAPPINGS_DIR) + "/heli_sim_log_sensors.yaml";
+    log = ident::PrepareLog(request);
+    model = ident::MakeIdentModel("helicopter");
+    ParameterVector start = LoadParameterSet(kDefaultParameterSet).values;
+    for (const char* name : {"rotor_time_constant", "flybar_time_constant", "lat_linkage_gain", "lon_linkage_gain",
+                             "hiller_mixing_gain", "hub_stiffness"}) {
+      ident::FreeParameter p;
+      p.name = name;
+      options_.free_parameters.push_back(p);
+      start(FindParameter(name)) *= 1.2;
+    }
+    options_.initial_parameters.assign(start.data(), start.data() + kNumParameters);
+    options_.simulated_states = {"roll_rate", "pitch_rate", "flap_lon", "flap_lat", "flybar_lon", "flybar_lat"};
+    options_.output_biases = {"roll_rate", "pitch_rate"};
+    options_.runs = log.runs;
+  }
+
+  ident::OutputErrorResult Fit(ident::DerivativeMethod method) const {
+    ident::OutputErrorOptions options = options_;
+    options.derivatives = method;
+    return ident::IdentifyOutputError(*model, log.uniform, options);
+  }
+
+  ident::PreparedLog log;
+  std::unique_ptr<ident::IdentModel> model;
+  ident::OutputErrorOptions options_;
+};
+
+const FlappingCase& Case() {
+  static const FlappingCase c;
+  return c;
+}
+
+void BM_IdentifyFlapping(benchmark::State& state, ident::DerivativeMethod method) {
+  const FlappingCase& c = Case();
+  // Both routes must find the same estimate before their speed means anything.
+  static const double reference = c.Fit(ident::DerivativeMethod::kAnalytic).estimates.front().estimate;
+  int iterations = 0;
+  for (auto _ : state) {
+    const ident::OutputErrorResult fit = c.Fit(method);
+    iterations = fit.solver.iterations;
+    if (std::abs(fit.estimates.front().estimate - reference) > 1e-6 * std::abs(reference)) {
+      state.SkipWithError("the two sensitivity routes converged to different estimates");
+    }
+    benchmark::DoNotOptimize(fit);
+  }
+  state.counters["lm_iterations"] = iterations;
+  state.counters["samples"] = c.log.uniform.size;
+}
+
+BENCHMARK_CAPTURE(BM_IdentifyFlapping, analytic, ident::DerivativeMethod::kAnalytic)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_IdentifyFlapping, autodiff, ident::DerivativeMethod::kAutodiff)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace heli

@@ -1,0 +1,22 @@
+#include "heli/ident/text.h"
+
+#include <sstream>
+
+namespace heli {
+namespace ident {
+
+std::string FormatNumber(double value, int precision) {
+  std::ostringstream out;
+  out.precision(precision);
+  out << value;
+  return out.str();
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+}  // namespace ident
+}  // namespace heli
