@@ -223,5 +223,57 @@ TEST(IdentificationRecoveryTest, BoundsPriorsAndUnidentifiableCombinationsAreRep
   EXPECT_TRUE(warned);
 }
 
+// Glitches (a 0.5 rad/s spike on every 37th rate sample, 25 noise std) pull a least-squares
+// fit away from the truth; a Huber loss per sample does not let them.
+TEST(IdentificationRecoveryTest, RobustLossResistsGlitches) {
+  testing::SimulatedFlightOptions flight;
+  flight.duration_s = 16.0;
+  flight.seed = 4;
+  flight.sensors = testing::TypicalSensors();
+  for (auto& [name, error] : flight.sensors) {
+    if (name == "roll_rate" || name == "pitch_rate") {
+      error.outlier_every = 37;
+      error.outlier_size = 0.5;
+    }
+  }
+  const std::string log = testing::TempPath("recovery_glitches.csv");
+  testing::WriteSimulatedHelicopterLog(log, Truth().values, flight);
+  const std::vector<std::string> names = {"rotor_time_constant", "lat_linkage_gain", "lon_linkage_gain", "hub_stiffness"};
+  ident::OutputErrorOptions plain = Options(names, "rates_flapping", {"roll_rate", "pitch_rate"});
+  ident::OutputErrorOptions robust = plain;
+  robust.loss = ident::LossKind::kHuber;
+  robust.loss_scale = 2.0;
+  const auto a = testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), plain);
+  const auto b = testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), robust);
+  ExpectRecovered(b.fit, names);
+  // The robust noise level is the sensor noise; least squares sees the glitches as noise.
+  EXPECT_NEAR(b.fit.outputs[0].noise_std, 0.02, 0.003);
+  EXPECT_GT(a.fit.outputs[0].noise_std, 0.035);
+  for (const std::string& n : names) {
+    const ident::Estimate& ea = testing::FindEstimate(a.fit, n, "parameter");
+    const ident::Estimate& eb = testing::FindEstimate(b.fit, n, "parameter");
+    std::printf("  %-20s least squares %.5g +- %.2g, Huber %.5g +- %.2g, truth %.5g\n", n.c_str(), ea.estimate, ea.std,
+                eb.estimate, eb.std, TrueValue(n));
+    EXPECT_LT(eb.std, ea.std) << n;  // the glitches cost least squares its precision
+  }
+}
+
+// Multiple shooting with continuity defects between the segments (soft equality, sparse
+// solver): the same parameters come out.
+TEST(IdentificationRecoveryTest, ContinuityDefectsJoinSegments) {
+  const std::string log = SimulatedLog("recovery_continuity.csv", 6, 16.0);
+  const std::vector<std::string> names = {"rotor_time_constant", "lat_linkage_gain", "lon_linkage_gain", "hub_stiffness"};
+  ident::OutputErrorOptions options = Options(names, "rates_flapping", {"roll_rate", "pitch_rate"});
+  options.continuity_weight = 1.0;
+  const auto report =
+      testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), options);
+  const std::string& solver = report.fit.solver.linear_solver;
+  EXPECT_TRUE(solver == "SPARSE_NORMAL_CHOLESKY" || solver == "DENSE_QR") << solver;
+  // Each of the 7 links between the 8 segments adds one residual per simulated state.
+  const int samples = 1601, outputs = 2, states = 6;
+  EXPECT_EQ(report.fit.solver.num_residuals, samples * outputs + 7 * states);
+  ExpectRecovered(report.fit, names);
+}
+
 }  // namespace
 }  // namespace heli

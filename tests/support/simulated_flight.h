@@ -60,12 +60,15 @@ class SeededGaussian {
   double spare_ = 0.0;
 };
 
-// Measurement errors of one logged signal: measured = scale * true(t - lag) + bias + noise.
+// Measurement errors of one logged signal: measured = scale * true(t - lag) + bias + noise,
+// plus a spike of +-outlier_size on every outlier_every-th sample (glitches).
 struct SensorError {
   double noise_std = 0.0;
   double bias = 0.0;
   double scale = 1.0;
   double lag_s = 0.0;  // the logged signal lags the truth (a multiple of dt)
+  int outlier_every = 0;
+  double outlier_size = 0.0;
 };
 
 struct SimulatedFlightOptions {
@@ -164,6 +167,10 @@ class LogWriter {
       const double white = noise_.Next();
       state_[c] = options_.ar1 * state_[c] + std::sqrt(1.0 - options_.ar1 * options_.ar1) * white;
       row[c] = e->scale * history_[k][c] + e->bias + e->noise_std * state_[c];
+      const int sample = static_cast<int>(history_.size()) - 1;
+      if (e->outlier_every > 0 && sample % e->outlier_every == e->outlier_every / 2) {
+        row[c] += (sample / e->outlier_every) % 2 == 0 ? e->outlier_size : -e->outlier_size;
+      }
     }
     time_.push_back(t);
     rows_.push_back(row);
