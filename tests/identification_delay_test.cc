@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "heli/ident/identify.h"
@@ -26,7 +28,8 @@ class IdentificationDelayTest : public ::testing::Test {
     options.seed = 5;
     options.input_delay_s = kDelay;
     options.sensors = testing::TypicalSensors();
-    log_ = new std::string(testing::TempPath("delay.csv"));
+    // Outside a test: a name of this process (CTest runs each test in its own).
+    log_ = new std::string(testing::TempPath("delay_" + std::to_string(getpid()) + ".csv"));
     testing::WriteSimulatedHelicopterLog(*log_, LoadParameterSet(kDefaultParameterSet).values, options);
   }
   static void TearDownTestSuite() { delete log_; }

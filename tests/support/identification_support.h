@@ -23,7 +23,13 @@
 namespace heli {
 namespace testing {
 
-inline std::string TempPath(const std::string& name) { return ::testing::TempDir() + "heli_ident_" + name; }
+// A temporary file of the running test: CTest runs the tests of one binary in parallel
+// processes, so every test gets its own names.
+inline std::string TempPath(const std::string& name) {
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string owner = test != nullptr ? std::string(test->test_suite_name()) + "." + test->name() + "_" : "";
+  return ::testing::TempDir() + "heli_ident_" + owner + name;
+}
 
 inline std::string WriteText(const std::string& name, const std::string& text) {
   const std::string path = TempPath(name);
