@@ -232,5 +232,19 @@ TEST(IdentificationModelsTest, PartialsOfEveryModelAgreeWithAutodiffAndCentralDi
   }
 }
 
+TEST(IdentificationModelsTest, ParameterFilesSayWhichModelTheyAreFor) {
+  // Every shipped file of each model loads against that model's table ...
+  for (const std::string name : {"mettler_r50", "kinematics"}) {
+    const auto model = ident::MakeIdentModel(name);
+    EXPECT_EQ(ident::LoadIdentModelParameters(*model, model->default_parameter_set()).values.size(),
+              static_cast<size_t>(model->num_parameters()));
+  }
+  EXPECT_NO_THROW(LoadParameterSet("trex550_assumed"));
+  // ... and a file of another model is refused with a message that says so.
+  const std::string e = testing::ErrorOf([] { LoadParameterSet("mettler_r50_hover"); });
+  EXPECT_NE(e.find("model: this parameter file is for model 'mettler_r50', expected 'helicopter'"), std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace heli
