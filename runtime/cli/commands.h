@@ -14,6 +14,9 @@ void AddSimCommand(CLI::App& app);
 void AddTunePidCommand(CLI::App& app);
 void AddGustSweepCommand(CLI::App& app);
 void AddDerivativesCommand(CLI::App& app);
+// Identification (implemented in identification/cli/).
+void AddCheckLogCommand(CLI::App& app);
+void AddIdentifyCommand(CLI::App& app);
 
 }  // namespace cli
 }  // namespace heli

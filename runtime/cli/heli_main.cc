@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   heli::cli::AddTunePidCommand(app);
   heli::cli::AddGustSweepCommand(app);
   heli::cli::AddDerivativesCommand(app);
+  heli::cli::AddCheckLogCommand(app);
+  heli::cli::AddIdentifyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
