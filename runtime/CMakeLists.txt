@@ -12,6 +12,7 @@ add_library(heli_runtime
   heli/reference_trajectory.cc
   heli/scenario.cc
   heli/simulator.cc
+  heli/text.cc
   heli/wind_field.cc
   heli/csv_table.cc
   heli/linear_modes.cc

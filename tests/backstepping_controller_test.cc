@@ -14,30 +14,14 @@
 #include "heli/errors.h"
 #include "heli/scenario.h"
 #include "heli/trim.h"
+#include "support/memory_recorder.h"
 #include "support/source_paths.h"
 
 namespace heli {
 namespace {
 
+using testing::MemoryRecorder;
 using testing::SourcePath;
-
-class MemoryRecorder : public FlightRecorder {
- public:
-  explicit MemoryRecorder(const Controller& c) : columns(FlightLogColumns(c)) {}
-  void Record(const std::vector<double>& row) override { rows.push_back(row); }
-  std::vector<double> Column(const std::string& name) const {
-    for (size_t i = 0; i < columns.size(); ++i) {
-      if (columns[i].name != name) continue;
-      std::vector<double> values;
-      for (const auto& row : rows) values.push_back(row[i]);
-      return values;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return {};
-  }
-  std::vector<LogChannel> columns;
-  std::vector<std::vector<double>> rows;
-};
 
 SimulationResult Fly(const Scenario& s, const Controller& c, FlightRecorder* recorder = nullptr) {
   return Simulate(PlantModel(s.parameters.values), c, *s.reference, WindField(s.wind, s.simulation.control_period_s),

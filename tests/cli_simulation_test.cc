@@ -13,6 +13,7 @@
 #include "heli/pid_tuning.h"
 #include "heli/scenario.h"
 #include "support/source_paths.h"
+#include "support/test_files.h"
 
 #ifndef HELI_CLI_PATH
 #error "HELI_CLI_PATH must name the heli executable"
@@ -21,21 +22,14 @@
 namespace heli {
 namespace {
 
+using testing::RunHeli;
 using testing::SourcePath;
+using testing::TempPath;
 
-int RunHeli(const std::string& args) {
-  const std::string command = std::string(HELI_CLI_PATH) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
+nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(testing::ReadText(path)); }
 
 TEST(CliSimulationTest, SimWritesLogAndSummary) {
-  const std::string log = ::testing::TempDir() + "heli_cli_sim.csv", summary = ::testing::TempDir() + "heli_cli_sim.json";
+  const std::string log = TempPath("sim.csv"), summary = TempPath("sim.json");
   ASSERT_EQ(RunHeli("sim " + SourcePath("scenarios/simulation_1.yaml") + " --controller pid --log " + log +
                     " --summary " + summary + " --set duration_s=10"),
             0);
@@ -64,7 +58,7 @@ TEST(CliSimulationTest, SimWritesLogAndSummary) {
   EXPECT_EQ(j["metrics_window"]["end_s"], 10.0);
 
   // Deterministic: the same run writes the same log, byte for byte.
-  const std::string again = ::testing::TempDir() + "heli_cli_sim_again.csv";
+  const std::string again = TempPath("sim_again.csv");
   ASSERT_EQ(RunHeli("sim " + SourcePath("scenarios/simulation_1.yaml") + " --log " + again + " --set duration_s=10"), 0);
   std::ifstream a(log), b(again);
   std::stringstream sa, sb;
@@ -74,7 +68,7 @@ TEST(CliSimulationTest, SimWritesLogAndSummary) {
 }
 
 TEST(CliSimulationTest, DivergedRunStillWritesItsRecordAndExitsThree) {
-  const std::string summary = ::testing::TempDir() + "heli_cli_diverged.json";
+  const std::string summary = TempPath("diverged.json");
   std::remove(summary.c_str());
   // No heave loop and the collective far below trim: it falls out of the envelope.
   EXPECT_EQ(RunHeli("sim " + SourcePath("scenarios/hover.yaml") + " --summary " + summary +
@@ -89,7 +83,7 @@ TEST(CliSimulationTest, DivergedRunStillWritesItsRecordAndExitsThree) {
 }
 
 TEST(CliSimulationTest, GustSweepIsTheSameOnOneCoreAndOnTwo) {
-  const std::string one = ::testing::TempDir() + "heli_sweep_1.json", two = ::testing::TempDir() + "heli_sweep_2.json";
+  const std::string one = TempPath("sweep_1.json"), two = TempPath("sweep_2.json");
   const std::string common = "gust-sweep " + SourcePath("scenarios/simulation_2.yaml") +
                              " --controller pid --from 8 --to 12 --step 2 --set duration_s=40";
   ASSERT_EQ(RunHeli(common + " --jobs 1 --json " + one), 0);
@@ -123,7 +117,7 @@ TEST(CliSimulationTest, TuningLowersTheCost) {
   EXPECT_DOUBLE_EQ(r.tuned.collective_trim, start.collective_trim);  // not tuned
   EXPECT_DOUBLE_EQ(r.tuned.kp_x / start.kp_x, r.tuned.kp_y / start.kp_y);  // tied groups
   // The gains file round-trips through the loader.
-  const std::string path = ::testing::TempDir() + "heli_tuned_pid.yaml";
+  const std::string path = TempPath("tuned_pid.yaml");
   std::ofstream(path) << PidGainsYaml(r.tuned, {"test"});
   const Scenario reloaded = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"controller.gains.pid.file=" + path});
   EXPECT_EQ(static_cast<const PidController&>(*MakeScenarioController(reloaded, "pid")).gains().kd_yaw, r.tuned.kd_yaw);

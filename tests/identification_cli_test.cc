@@ -26,16 +26,8 @@ namespace {
 
 using testing::Mapping;
 using testing::ReadText;
+using testing::RunHeli;
 using testing::TempPath;
-
-int RunHeli(const std::string& args, std::string* err = nullptr, std::string* out = nullptr) {
-  const std::string err_path = TempPath("cli_stderr.txt"), out_path = TempPath("cli_stdout.txt");
-  const std::string command = std::string(HELI_CLI_PATH) + " " + args + " > " + out_path + " 2> " + err_path;
-  const int status = std::system(command.c_str());
-  if (err) *err = ReadText(err_path);
-  if (out) *out = ReadText(out_path);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 const std::string& SimLog() {
   static const std::string path = [] {

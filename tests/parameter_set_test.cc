@@ -11,6 +11,7 @@
 
 #include "heli/errors.h"
 #include "heli/parameter_set.h"
+#include "support/test_files.h"
 
 #ifndef HELI_CLI_PATH
 #error "HELI_CLI_PATH must name the heli executable"
@@ -19,22 +20,16 @@
 namespace heli {
 namespace {
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadText;
+using testing::RunHeli;
 
 // Writes the default set with `from` replaced by `to` and returns the file's path.
 std::string WriteVariant(const std::string& name, const std::string& from, const std::string& to) {
-  std::string text = ReadFile(ResolveParameterFile(kDefaultParameterSet));
+  std::string text = ReadText(ResolveParameterFile(kDefaultParameterSet));
   const size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not in the default set";
   if (at != std::string::npos) text.replace(at, from.size(), to);
-  const std::string path = ::testing::TempDir() + "heli_params_" + name + ".yaml";
-  std::ofstream(path) << text;
-  return path;
+  return testing::WriteText("params_" + name + ".yaml", text);
 }
 
 // Loads `path` and returns the InputError message (empty if none was thrown).
@@ -110,20 +105,10 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(ParameterSetTest, UnreadableAndMalformedFilesAreReported) {
   EXPECT_NE(LoadError("/nonexistent/params.yaml").find("/nonexistent/params.yaml: cannot open"),
             std::string::npos);
-  const std::string path = ::testing::TempDir() + "heli_params_malformed.yaml";
-  std::ofstream(path) << "name: x\nparameters: {mass: [1, 2\n";
+  const std::string path = testing::WriteText("params_malformed.yaml", "name: x\nparameters: {mass: [1, 2\n");
   const std::string message = LoadError(path);
   EXPECT_NE(message.find(path), std::string::npos) << message;
   EXPECT_NE(message.find("invalid YAML"), std::string::npos) << message;
-}
-
-// Runs `heli <args>` and returns its exit status; stderr goes to *err.
-int RunHeli(const std::string& args, std::string* err) {
-  const std::string err_path = ::testing::TempDir() + "heli_cli_stderr.txt";
-  const std::string command = std::string(HELI_CLI_PATH) + " " + args + " > /dev/null 2> " + err_path;
-  const int status = std::system(command.c_str());
-  *err = ReadFile(err_path);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 TEST(ParameterSetTest, HeliExitsNonZeroNamingFileAndKey) {

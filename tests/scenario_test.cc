@@ -12,6 +12,7 @@
 #include "heli/errors.h"
 #include "heli/scenario.h"
 #include "support/source_paths.h"
+#include "support/test_files.h"
 
 #ifndef HELI_CLI_PATH
 #error "HELI_CLI_PATH must name the heli executable"
@@ -20,16 +21,10 @@
 namespace heli {
 namespace {
 
+using testing::FileExists;
+using testing::ReadText;
+using testing::RunHeli;
 using testing::SourcePath;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool Exists(const std::string& path) { return std::ifstream(path).good(); }
 
 TEST(ScenarioTest, ShippedScenariosAreThePapersSimulations) {
   const Scenario s1 = LoadScenario(SourcePath("scenarios/simulation_1.yaml"));
@@ -71,16 +66,14 @@ TEST(ScenarioTest, OverridesReplaceAnyField) {
 
 // Writes the shipped simulation 1 with `from` replaced by `to`.
 std::string Variant(const std::string& name, const std::string& from, const std::string& to) {
-  std::string text = ReadFile(SourcePath("scenarios/simulation_1.yaml"));
+  std::string text = ReadText(SourcePath("scenarios/simulation_1.yaml"));
   const size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not found";
   if (at != std::string::npos) text.replace(at, from.size(), to);
   // Keep relative references (gains/) working from the temporary directory.
   const size_t gains = text.find("gains/pid.yaml");
   if (gains != std::string::npos) text.replace(gains, 14, SourcePath("scenarios/gains/pid.yaml"));
-  const std::string path = ::testing::TempDir() + "heli_scenario_" + name + ".yaml";
-  std::ofstream(path) << text;
-  return path;
+  return testing::WriteText("scenario_" + name + ".yaml", text);
 }
 
 std::string LoadError(const std::string& path, const std::vector<std::string>& overrides = {}) {
@@ -158,16 +151,8 @@ TEST(ScenarioTest, BadOverridesAreNamed) {
   }
 }
 
-int RunHeli(const std::string& args, std::string* err) {
-  const std::string err_path = ::testing::TempDir() + "heli_scenario_stderr.txt";
-  const std::string command = std::string(HELI_CLI_PATH) + " " + args + " > /dev/null 2> " + err_path;
-  const int status = std::system(command.c_str());
-  *err = ReadFile(err_path);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(ScenarioTest, HeliSimWritesNoOutputOnBadInput) {
-  const std::string log = ::testing::TempDir() + "heli_bad.csv", summary = ::testing::TempDir() + "heli_bad.json";
+  const std::string log = testing::TempPath("bad.csv"), summary = testing::TempPath("bad.json");
   const std::string outputs = " --log " + log + " --summary " + summary;
   const std::string bad = Variant("cli_bad", "duration_s: 50", "duration_s: -1");
   for (const std::string& args :
@@ -179,8 +164,8 @@ TEST(ScenarioTest, HeliSimWritesNoOutputOnBadInput) {
     std::string err;
     EXPECT_EQ(RunHeli(args, &err), 2) << args;
     EXPECT_FALSE(err.empty());
-    EXPECT_FALSE(Exists(log)) << args;
-    EXPECT_FALSE(Exists(summary)) << args;
+    EXPECT_FALSE(FileExists(log)) << args;
+    EXPECT_FALSE(FileExists(summary)) << args;
   }
 }
 

@@ -9,28 +9,14 @@
 #include "heli/pid_controller.h"
 #include "heli/scenario.h"
 #include "heli/simulator.h"
+#include "support/memory_recorder.h"
 #include "support/source_paths.h"
 
 namespace heli {
 namespace {
 
+using testing::MemoryRecorder;
 using testing::SourcePath;
-
-// Keeps every logged row.
-class MemoryRecorder : public FlightRecorder {
- public:
-  void Record(const std::vector<double>& row) override { rows.push_back(row); }
-  std::vector<std::vector<double>> rows;
-};
-
-int Column(const Controller& controller, const std::string& name) {
-  const std::vector<LogChannel> columns = FlightLogColumns(controller);
-  for (size_t i = 0; i < columns.size(); ++i) {
-    if (columns[i].name == name) return static_cast<int>(i);
-  }
-  ADD_FAILURE() << "no column " << name;
-  return 0;
-}
 
 SimulationResult RunScenario(const Scenario& s, const Controller& c, FlightRecorder* recorder = nullptr,
                      const SimulationOptions* options = nullptr) {
@@ -53,16 +39,16 @@ TEST(SimulatorTest, Rk4MatchesAMuchFinerIntegrationOfSimulationOne) {
   // per period (the default) and with 128: the difference is integration error only.
   const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"));
   const std::unique_ptr<Controller> pid = MakeScenarioController(s, "pid");
-  std::vector<MemoryRecorder> logs(4);
+  std::vector<MemoryRecorder> logs(4, MemoryRecorder(*pid));
   const int substeps[] = {1, 2, 4, 128};
   for (int i = 0; i < 4; ++i) {
     SimulationOptions options = s.simulation;
     options.plant_substeps = substeps[i];
     ASSERT_FALSE(RunScenario(s, *pid, &logs[i], &options).diverged);
   }
-  const int north = Column(*pid, "north");
+  const int north = logs[0].Index("north");
   const double position_error = MaxStateDifference(logs[1], logs[3], north, 3);
-  const double attitude_error = MaxStateDifference(logs[1], logs[3], Column(*pid, "roll"), 3);
+  const double attitude_error = MaxStateDifference(logs[1], logs[3], logs[0].Index("roll"), 3);
   // Stated bound: 1e-6 m and 1e-6 rad over the 50 s flight (measured 2.6e-9 m, 3.0e-9 rad).
   EXPECT_LT(position_error, 1e-6);
   EXPECT_LT(attitude_error, 1e-6);
@@ -77,15 +63,15 @@ TEST(SimulatorTest, Rk4MatchesAMuchFinerIntegrationOfSimulationOne) {
 TEST(SimulatorTest, AirdropChangesThePlantMassAtItsTime) {
   const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"));
   const std::unique_ptr<Controller> pid = MakeScenarioController(s, "pid");
-  MemoryRecorder log;
+  MemoryRecorder log(*pid);
   ASSERT_FALSE(RunScenario(s, *pid, &log).diverged);
-  const int mass = Column(*pid, "mass");
+  const int mass = log.Index("mass");
   ASSERT_EQ(log.rows.size(), 5001u);  // one row per control step, 0..50 s
   EXPECT_DOUBLE_EQ(log.rows[2499][mass], 7.495);
   EXPECT_DOUBLE_EQ(log.rows[2500][mass], 6.0);  // t = 25 s
   EXPECT_DOUBLE_EQ(log.rows[2500][0], 25.0);
   // Lighter helicopter, same collective: it climbs right after the drop.
-  const int down = Column(*pid, "down");
+  const int down = log.Index("down");
   EXPECT_LT(log.rows[2550][down], log.rows[2500][down]);
 }
 
@@ -112,13 +98,13 @@ TEST(SimulatorTest, InputsAreSaturatedHeldAndDelayed) {
   high << 2.0, -3.0, 0.5, 0.0;
   low << 0.1, 0.1, 0.41, 0.0;
   const ConstantController controller(high, 0.5, low);
-  MemoryRecorder log;
+  MemoryRecorder log(controller);
   SimulationOptions options = s.simulation;
   options.envelope.max_position_error_m = 1e6;
   options.input_delay_s = 0.03;
   RunScenario(s, controller, &log, &options);
-  const int lat = Column(controller, "delta_lat"), lat_cmd = Column(controller, "delta_lat_cmd");
-  const int lon = Column(controller, "delta_lon");
+  const int lat = log.Index("delta_lat"), lat_cmd = log.Index("delta_lat_cmd");
+  const int lon = log.Index("delta_lon");
   // Commanded 2 and -3 are applied as 1 and -1; the switch at 0.5 s acts 3 samples later.
   EXPECT_EQ(log.rows[10][lat_cmd], 2.0);
   EXPECT_EQ(log.rows[10][lat], 1.0);

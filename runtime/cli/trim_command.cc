@@ -13,6 +13,7 @@
 #include "heli/linear_modes.h"
 #include "heli/parameter_set.h"
 #include "heli/plant_model.h"
+#include "heli/text.h"
 #include "heli/trim.h"
 
 namespace heli {
@@ -27,12 +28,6 @@ struct TrimArgs {
   double yaw = 0.0;
   bool json = false;
 };
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
 
 // Damping is undefined for a mode at the origin (a pure integrator).
 bool HasFrequency(const LinearMode& m) { return m.natural_frequency_rad_s > 1e-9; }
@@ -119,7 +114,7 @@ void Run(const TrimArgs& args) {
         HasFrequency(m) ? std::to_string(m.damping_ratio).substr(0, 6) : std::string("-");
     std::printf("  %12.4f %12.4f %10.4f %8s  %s\n", m.eigenvalue.real(),
                 m.complex_pair ? m.eigenvalue.imag() : 0.0, m.natural_frequency_rad_s,
-                zeta.c_str(), Join(m.DominantStates()).c_str());
+                zeta.c_str(), JoinNames(m.DominantStates()).c_str());
   }
 }
 

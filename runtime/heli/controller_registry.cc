@@ -3,6 +3,7 @@
 #include "heli/backstepping_controller.h"
 #include "heli/errors.h"
 #include "heli/pid_controller.h"
+#include "heli/text.h"
 #include "heli/yaml_input.h"
 
 namespace heli {
@@ -110,12 +111,12 @@ const std::vector<ControllerEntry>& ControllerCatalog() {
 
 std::unique_ptr<Controller> MakeController(const std::string& name, const ControllerGains& gains,
                                            const ControllerContext& context) {
-  std::string known;
+  std::vector<std::string> known;
   for (const ControllerEntry& entry : ControllerCatalog()) {
     if (entry.name == name) return entry.make(gains, context);
-    known += (known.empty() ? "" : ", ") + entry.name;
+    known.push_back(entry.name);
   }
-  throw InputError("unknown controller '" + name + "' (known: " + known + ")");
+  throw InputError("unknown controller '" + name + "' (known: " + JoinNames(known) + ")");
 }
 
 }  // namespace heli

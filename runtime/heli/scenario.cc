@@ -5,6 +5,7 @@
 
 #include "heli/controller_registry.h"
 #include "heli/errors.h"
+#include "heli/text.h"
 #include "heli/trim.h"
 #include "heli/yaml_input.h"
 
@@ -49,12 +50,10 @@ class ScenarioReader {
                      const std::vector<std::string>& choices) const {
     const YAML::Node child = Child(node, key, name);
     const std::string value = ReadString(path_, child, Join(key, name));
-    std::string list;
     for (const auto& c : choices) {
       if (c == value) return value;
-      list += (list.empty() ? "" : ", ") + c;
     }
-    ThrowYamlError(path_, child, Join(key, name), "'" + value + "' is not one of: " + list);
+    ThrowYamlError(path_, child, Join(key, name), "'" + value + "' is not one of: " + JoinNames(choices));
   }
   const std::string& path() const { return path_; }
 

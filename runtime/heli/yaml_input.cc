@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "heli/errors.h"
+#include "heli/text.h"
 
 namespace heli {
 
@@ -51,10 +52,8 @@ void RequireMapWithKeys(const std::string& path, const YAML::Node& node,
     bool known = false;
     for (const auto& a : allowed) known = known || a == name;
     if (!known) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
       ThrowYamlError(path, item.first, key_path.empty() ? name : key_path + "." + name,
-                     "unknown key (expected one of: " + list + ")");
+                     "unknown key (expected one of: " + JoinNames(allowed) + ")");
     }
   }
 }

@@ -1,5 +1,5 @@
-// Helpers of the identification tests: temporary files, the message of an expected
-// error, paths of the shared real data and of the shipped log mappings, and a fit of a
+// Helpers of the identification tests (temporary files: support/test_files.h): the
+// message of an expected error, paths of the shared real data and of the shipped log mappings, and a fit of a
 // log file through the same pipeline as `heli identify`.
 #pragma once
 
@@ -12,6 +12,7 @@
 
 #include "heli/errors.h"
 #include "heli/ident/identify.h"
+#include "support/test_files.h"
 
 #ifndef HELI_SHARED_DATA_DIR
 #error "HELI_SHARED_DATA_DIR must be defined by the build (../shared/data of the project)"
@@ -22,29 +23,6 @@
 
 namespace heli {
 namespace testing {
-
-// A temporary file of the running test: CTest runs the tests of one binary in parallel
-// processes, so every test gets its own names.
-inline std::string TempPath(const std::string& name) {
-  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string owner = test != nullptr ? std::string(test->test_suite_name()) + "." + test->name() + "_" : "";
-  return ::testing::TempDir() + "heli_ident_" + owner + name;
-}
-
-inline std::string WriteText(const std::string& name, const std::string& text) {
-  const std::string path = TempPath(name);
-  std::ofstream(path) << text;
-  return path;
-}
-
-inline std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-inline bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
 
 inline std::string SharedData(const std::string& file) { return std::string(HELI_SHARED_DATA_DIR) + "/" + file; }
 inline std::string Mapping(const std::string& file) { return std::string(HELI_MAPPINGS_DIR) + "/" + file; }

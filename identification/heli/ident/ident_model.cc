@@ -5,10 +5,11 @@
 
 #include <Eigen/Core>
 
-#include "helicopter/model_info.h"
 #include "heli/errors.h"
 #include "heli/parameter_set.h"
 #include "heli/plant_model.h"
+#include "heli/text.h"
+#include "helicopter/model_info.h"
 #include "kinematics/dynamics.h"
 #include "kinematics/dynamics_jacobians.h"
 #include "kinematics/model_info.h"
@@ -220,9 +221,7 @@ std::unique_ptr<IdentModel> MakeIdentModel(const std::string& name) {
   if (name == plant::kModelName) return std::make_unique<HelicopterModel>();
   if (name == gen::mettler_r50::kModelName) return std::make_unique<PlainGeneratedModel<MettlerTraits>>();
   if (name == gen::kinematics::kModelName) return std::make_unique<PlainGeneratedModel<KinematicsTraits>>();
-  std::string known;
-  for (const std::string& n : IdentModelNames()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown model '" + name + "' (known models: " + known + ")");
+  throw InputError("unknown model '" + name + "' (known models: " + JoinNames(IdentModelNames()) + ")");
 }
 
 ModelParameters LoadIdentModelParameters(const IdentModel& model, const std::string& name_or_path) {

@@ -1,5 +1,7 @@
 #include "heli/ident/signals.h"
 
+#include "heli/text.h"
+
 namespace heli {
 namespace ident {
 
@@ -53,9 +55,9 @@ const SignalInfo* FindSignal(const std::string& name) {
 }
 
 std::string KnownSignalList() {
-  std::string list;
-  for (const SignalInfo& s : KnownSignals()) list += (list.empty() ? "" : ", ") + std::string(s.name);
-  return list;
+  std::vector<std::string> names;
+  for (const SignalInfo& s : KnownSignals()) names.push_back(s.name);
+  return JoinNames(names);
 }
 
 }  // namespace ident

@@ -12,11 +12,5 @@ std::string FormatNumber(double value, int precision) {
   return out.str();
 }
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string list;
-  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
 }  // namespace ident
 }  // namespace heli

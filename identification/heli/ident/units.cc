@@ -3,6 +3,8 @@
 #include <cmath>
 #include <vector>
 
+#include "heli/text.h"
+
 namespace heli {
 namespace ident {
 namespace {
@@ -48,9 +50,9 @@ bool LookupUnit(const std::string& unit, UnitConversion* conversion) {
 }
 
 std::string KnownUnitList() {
-  std::string list;
-  for (const UnitEntry& entry : Units()) list += (list.empty() ? "" : ", ") + std::string(entry.unit);
-  return list;
+  std::vector<std::string> units;
+  for (const UnitEntry& entry : Units()) units.push_back(entry.unit);
+  return JoinNames(units);
 }
 
 }  // namespace ident
