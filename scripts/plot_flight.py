@@ -90,8 +90,16 @@ def save(fig, path):
     plt.close(fig)
 
 
-def unwrap_heading(psi):
-    return np.unwrap(psi)
+def finish_stacked(fig, axes, ylabels, title, path):
+    """Labels, grid and legend of a column of time plots; saves the figure."""
+    for ax, label in zip(axes, ylabels):
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc='best', fontsize=8)
+    axes[-1].set_xlabel('time [s]')
+    fig.suptitle(title)
+    fig.tight_layout()
+    save(fig, path)
 
 
 def plot_tracking(logs, path, title):
@@ -110,14 +118,7 @@ def plot_tracking(logs, path, title):
         # Heading: the reference is unwrapped; show the vehicle's heading on the same branch.
         psi = log['ref_yaw'] + log['yaw_error']
         axes[3].plot(log['time'], psi, color=c, ls=s)
-    for ax, label in zip(axes, ['north x [m]', 'east y [m]', 'altitude -z [m]', 'heading psi [rad]']):
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc='best', fontsize=8)
-    axes[-1].set_xlabel('time [s]')
-    fig.suptitle(title)
-    fig.tight_layout()
-    save(fig, path)
+    finish_stacked(fig, axes, ['north x [m]', 'east y [m]', 'altitude -z [m]', 'heading psi [rad]'], title, path)
 
 
 def plot_series(logs, path, title, channels, ylabels, scale=None):
@@ -129,14 +130,7 @@ def plot_series(logs, path, title, channels, ylabels, scale=None):
             if log.has(channel):
                 values = log[channel] * (scale or 1.0)
                 ax.plot(log['time'], values, color=c, ls=s, label=log.label)
-    for ax, label in zip(axes, ylabels):
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc='best', fontsize=8)
-    axes[-1].set_xlabel('time [s]')
-    fig.suptitle(title)
-    fig.tight_layout()
-    save(fig, path)
+    finish_stacked(fig, axes, ylabels, title, path)
 
 
 def plot_path3d(logs, path, title):
