@@ -47,6 +47,7 @@ const std::string kFlapping =
     " --output-bias roll_rate,pitch_rate --set rotor_time_constant=0.06";
 
 TEST(IdentificationCliTest, CheckLogWritesPerChannelScaleBiasAndTimeShift) {
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.mat");
   const std::string json_path = TempPath("check.json");
   std::remove(json_path.c_str());
   std::string out;

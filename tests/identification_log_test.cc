@@ -96,6 +96,8 @@ TEST(IdentificationLogTest, EveryModelVariableIsAKnownSignalWithTheSameUnit) {
 }
 
 TEST(IdentificationLogTest, Trex550CsvAndMatLoadAlike) {
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.csv");
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.mat");
   const FlightLog csv = LoadFlightLog(testing::SharedData("trex550_hover.csv"),
                                       LoadLogMapping(testing::Mapping("trex550_hover_csv.yaml")));
   const FlightLog mat = LoadFlightLog(testing::SharedData("trex550_hover.mat"),
@@ -238,6 +240,8 @@ TEST(IdentificationLogTest, NonMonotonicDuplicatedAndTooShortTimeAreRejected) {
 }
 
 TEST(IdentificationLogTest, MatErrorsNameTheFileAndTheVariable) {
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.csv");
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.mat");
   const std::string trex = testing::SharedData("trex550_hover.mat");
   const std::string missing = WriteText("mat_missing.yaml",
                                         "name: m\ntime: {variable: t, unit: s}\nsignals:\n"

@@ -104,6 +104,7 @@ TEST(IdentificationModelsTest, MettlerHoverModelHasThePublishedEigenvalues) {
 }
 
 TEST(IdentificationModelsTest, SiParameterFileIsThePublishedFeetSetConverted) {
+  HELI_REQUIRE_SHARED_DATA("mettler_r50_hover_params.csv");
   const auto model = ident::MakeIdentModel("mettler_r50");
   const ident::ModelParameters p = ident::LoadIdentModelParameters(*model, "mettler_r50_hover");
   const auto published = PublishedFeetValues();
@@ -124,6 +125,7 @@ TEST(IdentificationModelsTest, SiParameterFileIsThePublishedFeetSetConverted) {
 }
 
 TEST(IdentificationModelsTest, FeetWithTheirOwnGravityGiveTheSameModesAndG98InFeetIsTheUnitsBug) {
+  HELI_REQUIRE_SHARED_DATA("mettler_r50_hover_params.csv");
   // Eigenvalues do not depend on the length unit as long as g is in the same unit: the
   // published feet values with g = 32.2 ft/s^2 give the published modes, and the original
   // code's g = 9.8 with feet-valued derivatives moves the unstable pair to +0.145 +- 0.043j.

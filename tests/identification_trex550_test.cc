@@ -28,6 +28,8 @@ ident::PreparedLog Trex(const std::string& form) {
 }
 
 TEST(IdentificationTrex550Test, CompatibilityCheckFindsTheRatesAndAttitudeInconsistent) {
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.csv");
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.mat");
   const ident::PreparedLog csv = Trex("csv"), mat = Trex("mat");
   const ident::CompatibilityResult a = ident::CheckCompatibility(csv.uniform, csv.runs);
   const ident::CompatibilityResult b = ident::CheckCompatibility(mat.uniform, mat.runs);
@@ -79,6 +81,8 @@ ident::IdentifyReport FitRatesAndFlapping(const std::string& form) {
 }
 
 TEST(IdentificationTrex550Test, RatesAndFlappingSubsystemIsFittedOnBothForms) {
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.csv");
+  HELI_REQUIRE_SHARED_DATA("trex550_hover.mat");
   const ident::IdentifyReport csv = FitRatesAndFlapping("csv");
   const ident::IdentifyReport mat = FitRatesAndFlapping("mat");
   ASSERT_TRUE(csv.check.has_value());

@@ -25,6 +25,15 @@ namespace heli {
 namespace testing {
 
 inline std::string SharedData(const std::string& file) { return std::string(HELI_SHARED_DATA_DIR) + "/" + file; }
+
+// A test of the real third-party data (read from ../shared/data beside the checkout,
+// never copied into it) is skipped, saying so, when that directory is not there.
+#define HELI_REQUIRE_SHARED_DATA(file)                                                        \
+  do {                                                                                        \
+    if (!::heli::testing::FileExists(::heli::testing::SharedData(file))) {                    \
+      GTEST_SKIP() << "shared data " << ::heli::testing::SharedData(file) << " is not present"; \
+    }                                                                                         \
+  } while (0)
 inline std::string Mapping(const std::string& file) { return std::string(HELI_MAPPINGS_DIR) + "/" + file; }
 
 // The message of the InputError (or NumericalError) that `f` throws; "" if none.
