@@ -281,7 +281,11 @@ InputVector BacksteppingController::Output(double, const StateVector& x, const I
 void BacksteppingController::InternalDerivative(double, const StateVector& x, const InternalVector& z,
                                                 const ReferenceSample& r, const InputVector& applied,
                                                 InternalVector* z_dot) const {
-  const Evaluation e = Evaluate(x, z, r);
+  InternalRates(Evaluate(x, z, r), z, applied, z_dot);
+}
+
+void BacksteppingController::InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
+                                           InternalVector* z_dot) const {
   z_dot->resize(num_internal_states());
   const int f = filter_offset();
   z_dot->head(f) = e.adaptation;
@@ -315,9 +319,13 @@ void BacksteppingController::InternalDerivative(double, const StateVector& x, co
 }
 
 BacksteppingController::DerivativeReport BacksteppingController::Derivatives(const ControllerSnapshot& s) const {
-  const Evaluation e = Evaluate(s.state, s.internal, s.reference);
+  return DerivativesFor(s, Evaluate(s.state, s.internal, s.reference));
+}
+
+BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(const ControllerSnapshot& s,
+                                                                                const Evaluation& e) const {
   InternalVector z_dot;
-  InternalDerivative(s.time_s, s.state, s.internal, s.reference, s.applied_input, &z_dot);
+  InternalRates(e, s.internal, s.applied_input, &z_dot);
   const int f = filter_offset();
   DerivativeReport d;
   d.value << e.alpha_v, e.alpha_r, e.alpha_psi;
@@ -407,7 +415,7 @@ std::vector<LogChannel> BacksteppingController::InternalChannels() const {
 
 void BacksteppingController::InternalValues(const ControllerSnapshot& s, double* values) const {
   const Evaluation e = Evaluate(s.state, s.internal, s.reference);
-  const DerivativeReport d = Derivatives(s);
+  const DerivativeReport d = DerivativesFor(s, e);
   int c = 0;
   values[c++] = e.thrust;
   values[c++] = e.thrust_demand;

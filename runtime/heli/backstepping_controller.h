@@ -115,6 +115,12 @@ class BacksteppingController : public Controller {
   DerivativeReport Derivatives(const ControllerSnapshot& snapshot) const;
 
  private:
+  // d/dt of the internal states from an evaluation of the laws at (x, z): the adaptive
+  // laws with projection and anti-windup, and the command filters.
+  void InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
+                     InternalVector* z_dot) const;
+  DerivativeReport DerivativesFor(const ControllerSnapshot& snapshot, const Evaluation& e) const;
+
   using Measured = Eigen::Matrix<double, bs::measured::kSize, 1>;
   using Reference = Eigen::Matrix<double, bs::reference::kSize, 1>;
   using Adaptive = Eigen::Matrix<double, bs::adaptive::kSize, 1>;
