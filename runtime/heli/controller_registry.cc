@@ -9,11 +9,6 @@
 namespace heli {
 namespace {
 
-std::string Directory(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
 std::unique_ptr<Controller> MakePid(const ControllerGains& g, const ControllerContext& context) {
   PidGains gains;
   for (const PidGainField& field : PidGainFields()) gains.*field.member = g.Number(field.key);
@@ -41,7 +36,7 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
     }
   }
   for (const std::string& file : files) {
-    const std::string path = file.empty() || file[0] == '/' ? file : Directory(scenario_path) + "/" + file;
+    const std::string path = ResolveRelativeTo(scenario_path, file);
     const YamlDocument doc = LoadYamlFile(path);
     if (!doc.root.IsMap()) ThrowYamlError(path, doc.root, "(top level)", "expected a map of gains");
     for (const auto& item : doc.root) {

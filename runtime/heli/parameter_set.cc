@@ -13,10 +13,12 @@ namespace heli {
 
 std::string BuiltinParameterDirectory() { return HELI_PARAMS_DIR; }
 
+bool IsParameterSetName(const std::string& name_or_path) {
+  return name_or_path.find('/') == std::string::npos && name_or_path.find(".yaml") == std::string::npos;
+}
+
 std::string ResolveParameterFile(const std::string& name_or_path) {
-  const bool is_name = name_or_path.find('/') == std::string::npos &&
-                       name_or_path.find(".yaml") == std::string::npos;
-  if (is_name) return BuiltinParameterDirectory() + "/" + name_or_path + ".yaml";
+  if (IsParameterSetName(name_or_path)) return BuiltinParameterDirectory() + "/" + name_or_path + ".yaml";
   return name_or_path;
 }
 

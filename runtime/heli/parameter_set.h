@@ -34,7 +34,10 @@ struct ParameterSet {
 // Directory of the parameter sets shipped with the project (params/).
 std::string BuiltinParameterDirectory();
 
-// A file path is returned as is; a bare name (no '/', no ".yaml") names a shipped set.
+// A bare name (no '/', no ".yaml") names a shipped set.
+bool IsParameterSetName(const std::string& name_or_path);
+
+// A file path is returned as is; a shipped set's name becomes its file.
 std::string ResolveParameterFile(const std::string& name_or_path);
 
 // Loads and validates a parameter file; throws InputError naming file, line and key.

@@ -12,11 +12,6 @@
 namespace heli {
 namespace {
 
-std::string Directory(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
 std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
 
 // Reading one scenario document; remembers the file for messages.
@@ -209,8 +204,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
 
   // Parameter set: a shipped set's name, or a file relative to the scenario.
   const std::string params = r.Text(root, "", "parameters");
-  const bool is_name = params.find('/') == std::string::npos && params.find(".yaml") == std::string::npos;
-  s.parameters = LoadParameterSet(is_name || params[0] == '/' ? params : Directory(path) + "/" + params);
+  s.parameters = LoadParameterSet(IsParameterSetName(params) ? params : ResolveRelativeTo(path, params));
 
   if (const YAML::Node n = root["simulation"]) {
     r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s"});

@@ -121,6 +121,12 @@ std::vector<double> ReadDoubleList(const std::string& path, const YAML::Node& no
   return values;
 }
 
+std::string ResolveRelativeTo(const std::string& file, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const size_t slash = file.find_last_of('/');
+  return (slash == std::string::npos ? std::string(".") : file.substr(0, slash)) + "/" + path;
+}
+
 std::string ReadString(const std::string& path, const YAML::Node& node,
                        const std::string& key_path) {
   if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a string");

@@ -55,6 +55,10 @@ bool ReadBool(const std::string& path, const YAML::Node& node, const std::string
 std::vector<double> ReadDoubleList(const std::string& path, const YAML::Node& node,
                                    const std::string& key_path, int size);
 
+// `path` as written in `file` (a scenario, a gains file): as is when absolute, else
+// relative to the directory of `file`.
+std::string ResolveRelativeTo(const std::string& file, const std::string& path);
+
 // A scalar string.
 std::string ReadString(const std::string& path, const YAML::Node& node,
                        const std::string& key_path);
