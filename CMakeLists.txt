@@ -1,9 +1,12 @@
 # Open toolchain for designing, checking and identifying nonlinear flight controllers of
-# small unmanned helicopters.  Layout: derivation/ (SymPy) -> generated/ (committed C++)
-# -> runtime/ (model, simulator, controllers, `heli` CLI) -> identification/ (Ceres);
-# tests/ (GoogleTest via CTest) and bench/ (Google Benchmark).
+# small unmanned helicopters.  Layers (docs/architecture.md):
+#   derivation/ (SymPy) -> generated/ (committed C++) -> runtime/ (model, simulator,
+#   controllers) -> identification/ (Ceres) -> apps/heli/ (the `heli` command line);
+#   tests/ (GoogleTest via CTest) and bench/ (Google Benchmark).
+# The repository's top directory is the one include root: every project header is
+# included by its path from there ("runtime/simulator.h", "generated/helicopter/dynamics.h").
 cmake_minimum_required(VERSION 3.20)
-project(heli VERSION 0.1.0 LANGUAGES CXX)
+project(heli VERSION 0.2.0 LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -13,33 +16,54 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
+
+option(HELI_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" ON)
+option(HELI_BUILD_BENCHMARKS "Build the Google Benchmark binary heli_bench" ON)
+option(HELI_WARNINGS_AS_ERRORS "Treat compiler warnings in the project's own code as errors" OFF)
 
 # The derivation must run with Debian's SymPy (python3-sympy 1.11.1): the python3 first
 # on PATH may be another interpreter with another SymPy, which prints other code.
 set(HELI_DERIVATION_PYTHON /usr/bin/python3 CACHE FILEPATH "Python that runs derivation/")
+# Python with matplotlib that draws figures (identification reports, flight plots).
+set(HELI_PLOT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib that draws figures")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 # Warnings for the project's own targets (dependencies come in as system headers).
-add_library(heli_warnings INTERFACE)
-target_compile_options(heli_warnings INTERFACE -Wall -Wextra)
+function(heli_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra $<$<BOOL:${HELI_WARNINGS_AS_ERRORS}>:-Werror>)
+endfunction()
 
 # The committed generated code: header-only, templated on Scalar.
 add_library(heli_generated INTERFACE)
-target_include_directories(heli_generated INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/generated)
+add_library(heli::generated ALIAS heli_generated)
+set_target_properties(heli_generated PROPERTIES EXPORT_NAME generated)
+target_include_directories(heli_generated INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/heli>)
 target_link_libraries(heli_generated INTERFACE Eigen3::Eigen)
 
-enable_testing()
+if(HELI_BUILD_TESTS)
+  enable_testing()
+endif()
 
 add_subdirectory(derivation)
 add_subdirectory(runtime)
 add_subdirectory(identification)
-add_subdirectory(tests)
-add_subdirectory(bench)
+add_subdirectory(apps/heli)
+if(HELI_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(HELI_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/HeliInstall.cmake)

@@ -14,9 +14,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "heli/ident/identify.h"
-#include "heli/parameter_set.h"
-#include "support/simulated_flight.h"
+#include "identification/identify.h"
+#include "runtime/parameter_set.h"
+#include "tests/support/simulated_flight.h"
 
 #ifndef HELI_MAPPINGS_DIR
 #error "HELI_MAPPINGS_DIR must be defined by the build"

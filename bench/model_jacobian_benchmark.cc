@@ -12,11 +12,11 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
-#include "helicopter/dynamics_jacobians_no_cse.h"
-#include "helicopter/inflow_residual_jacobians_no_cse.h"
-#include "heli/parameter_set.h"
-#include "heli/plant_model.h"
-#include "support/envelope_sampler.h"
+#include "generated/helicopter/dynamics_jacobians_no_cse.h"
+#include "generated/helicopter/inflow_residual_jacobians_no_cse.h"
+#include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "tests/support/envelope_sampler.h"
 
 namespace heli {
 namespace {

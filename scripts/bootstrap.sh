@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(
-  build-essential cmake git            # compiler and build
+  build-essential cmake ninja-build git   # compiler and build
   libeigen3-dev libceres-dev           # Eigen 3.4, Ceres 2.1
   libgtest-dev libgmock-dev            # GoogleTest
   libbenchmark-dev                     # Google Benchmark
@@ -27,5 +27,5 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)"

@@ -1,12 +1,13 @@
 # GoogleTest suites, run through CTest.  Each test holds the code against an independent
 # reference: automatic differentiation, central differences, the reference's sanity
 # figures, or known-bad input.
+find_package(GTest REQUIRED)
 include(GoogleTest)
 
 function(heli_add_test name)
   add_executable(${name} ${name}.cc)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE heli_runtime GTest::gtest_main nlohmann_json::nlohmann_json heli_warnings ${ARGN})
+  target_link_libraries(${name} PRIVATE heli_runtime Ceres::ceres GTest::gtest_main nlohmann_json::nlohmann_json ${ARGN})
+  heli_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
@@ -40,7 +41,7 @@ endforeach()
 add_test(NAME plot_flight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_flight_test.sh $<TARGET_FILE:heli>)
 set_tests_properties(plot_flight PROPERTIES TIMEOUT 300)
 
-# Identification (issue 5).  Real data are read from ../shared/data beside the project,
+# Identification.  Real data are read from ../shared/data beside the project,
 # never copied into it.
 foreach(test identification_log_test identification_models_test identification_sensitivity_test
              identification_recovery_test identification_delay_test identification_mettler_test
@@ -56,3 +57,12 @@ add_dependencies(identification_cli_test heli)
 add_test(NAME sim_log_identification
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_log_identification_test.sh $<TARGET_FILE:heli>)
 set_tests_properties(sim_log_identification PROPERTIES TIMEOUT 300)
+
+# The paper's scenarios with ideal sensors and actuators: logs pinned bit for bit.
+add_test(NAME paper_logs_pinned COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_logs_test.sh $<TARGET_FILE:heli>)
+set_tests_properties(paper_logs_pinned PROPERTIES TIMEOUT 300)
+
+# `cmake --install` gives a package that a project outside this repository can use.
+add_test(NAME downstream_project
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(downstream_project PROPERTIES LABELS install TIMEOUT 600)

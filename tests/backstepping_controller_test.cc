@@ -9,13 +9,13 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/backstepping_controller.h"
-#include "heli/derivative_study.h"
-#include "heli/errors.h"
-#include "heli/scenario.h"
-#include "heli/trim.h"
-#include "support/memory_recorder.h"
-#include "support/source_paths.h"
+#include "runtime/backstepping_controller.h"
+#include "runtime/derivative_study.h"
+#include "runtime/errors.h"
+#include "runtime/scenario.h"
+#include "runtime/trim.h"
+#include "tests/support/memory_recorder.h"
+#include "tests/support/source_paths.h"
 
 namespace heli {
 namespace {

@@ -9,13 +9,13 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "backstepping/design_model_derivatives.h"
-#include "backstepping/least_parameter_analytic_law.h"
-#include "backstepping/least_parameter_filter_law.h"
-#include "backstepping/virtual_control_jacobians.h"
-#include "heli/backstepping_controller.h"
-#include "heli/scenario.h"
-#include "support/source_paths.h"
+#include "generated/backstepping/design_model_derivatives.h"
+#include "generated/backstepping/least_parameter_analytic_law.h"
+#include "generated/backstepping/least_parameter_filter_law.h"
+#include "generated/backstepping/virtual_control_jacobians.h"
+#include "runtime/backstepping_controller.h"
+#include "runtime/scenario.h"
+#include "tests/support/source_paths.h"
 
 namespace heli {
 namespace {

@@ -9,11 +9,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "heli/csv_table.h"
-#include "heli/pid_tuning.h"
-#include "heli/scenario.h"
-#include "support/source_paths.h"
-#include "support/test_files.h"
+#include "runtime/csv_table.h"
+#include "runtime/pid_tuning.h"
+#include "runtime/scenario.h"
+#include "tests/support/source_paths.h"
+#include "tests/support/test_files.h"
 
 #ifndef HELI_CLI_PATH
 #error "HELI_CLI_PATH must name the heli executable"

@@ -10,16 +10,16 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
-#include "helicopter/dynamics.h"
-#include "helicopter/dynamics_jacobians.h"
-#include "helicopter/dynamics_jacobians_no_cse.h"
-#include "helicopter/inflow_residual.h"
-#include "helicopter/inflow_residual_jacobians.h"
-#include "helicopter/inflow_residual_jacobians_no_cse.h"
-#include "heli/parameter_set.h"
-#include "heli/plant_model.h"
-#include "support/envelope_sampler.h"
-#include "support/matrix_compare.h"
+#include "generated/helicopter/dynamics.h"
+#include "generated/helicopter/dynamics_jacobians.h"
+#include "generated/helicopter/dynamics_jacobians_no_cse.h"
+#include "generated/helicopter/inflow_residual.h"
+#include "generated/helicopter/inflow_residual_jacobians.h"
+#include "generated/helicopter/inflow_residual_jacobians_no_cse.h"
+#include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "tests/support/envelope_sampler.h"
+#include "tests/support/matrix_compare.h"
 
 namespace heli {
 namespace {

@@ -11,11 +11,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "heli/atomic_file.h"
-#include "heli/csv_table.h"
-#include "heli/parameter_set.h"
-#include "support/identification_support.h"
-#include "support/simulated_flight.h"
+#include "runtime/atomic_file.h"
+#include "runtime/csv_table.h"
+#include "runtime/parameter_set.h"
+#include "tests/support/identification_support.h"
+#include "tests/support/simulated_flight.h"
 
 #ifndef HELI_CLI_PATH
 #error "HELI_CLI_PATH must be defined by the build"

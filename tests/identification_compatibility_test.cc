@@ -9,11 +9,11 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/ident/compatibility_check.h"
-#include "heli/ident/identify.h"
-#include "heli/parameter_set.h"
-#include "support/identification_support.h"
-#include "support/simulated_flight.h"
+#include "identification/compatibility_check.h"
+#include "identification/identify.h"
+#include "runtime/parameter_set.h"
+#include "tests/support/identification_support.h"
+#include "tests/support/simulated_flight.h"
 
 namespace heli {
 namespace {

@@ -7,15 +7,15 @@
 
 #include <gtest/gtest.h>
 
-#include "helicopter/model_info.h"
-#include "heli/ident/flight_log.h"
-#include "heli/ident/ident_model.h"
-#include "heli/ident/log_mapping.h"
-#include "heli/ident/signals.h"
-#include "heli/ident/uniform_log.h"
-#include "heli/parameter_set.h"
-#include "support/identification_support.h"
-#include "support/simulated_flight.h"
+#include "generated/helicopter/model_info.h"
+#include "identification/flight_log_reader.h"
+#include "identification/ident_model.h"
+#include "identification/log_mapping.h"
+#include "identification/signals.h"
+#include "identification/uniform_log.h"
+#include "runtime/parameter_set.h"
+#include "tests/support/identification_support.h"
+#include "tests/support/simulated_flight.h"
 
 namespace heli {
 namespace {

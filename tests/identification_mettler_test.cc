@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/ident/identify.h"
-#include "support/identification_support.h"
-#include "support/simulated_flight.h"
+#include "identification/identify.h"
+#include "tests/support/identification_support.h"
+#include "tests/support/simulated_flight.h"
 
 namespace heli {
 namespace {

@@ -16,10 +16,10 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "heli/ident/ident_model.h"
-#include "heli/parameter_set.h"
-#include "support/envelope_sampler.h"
-#include "support/identification_support.h"
+#include "identification/ident_model.h"
+#include "runtime/parameter_set.h"
+#include "tests/support/envelope_sampler.h"
+#include "tests/support/identification_support.h"
 
 namespace heli {
 namespace {

@@ -9,14 +9,14 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/ident/flight_log.h"
-#include "heli/ident/ident_model.h"
-#include "heli/ident/log_mapping.h"
-#include "heli/ident/segment_simulator.h"
-#include "heli/ident/uniform_log.h"
-#include "heli/parameter_set.h"
-#include "support/identification_support.h"
-#include "support/simulated_flight.h"
+#include "identification/flight_log_reader.h"
+#include "identification/ident_model.h"
+#include "identification/log_mapping.h"
+#include "identification/segment_simulator.h"
+#include "identification/uniform_log.h"
+#include "runtime/parameter_set.h"
+#include "tests/support/identification_support.h"
+#include "tests/support/simulated_flight.h"
 
 namespace heli {
 namespace {

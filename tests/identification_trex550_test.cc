@@ -13,9 +13,9 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/ident/compatibility_check.h"
-#include "heli/ident/identify.h"
-#include "support/identification_support.h"
+#include "identification/compatibility_check.h"
+#include "identification/identify.h"
+#include "tests/support/identification_support.h"
 
 namespace heli {
 namespace {

@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "helicopter/rotor_outputs.h"
-#include "heli/parameter_set.h"
-#include "heli/plant_model.h"
-#include "support/envelope_sampler.h"
+#include "generated/helicopter/rotor_outputs.h"
+#include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "tests/support/envelope_sampler.h"
 
 namespace heli {
 namespace {

@@ -7,9 +7,9 @@
 #include <dirent.h>
 #include <gtest/gtest.h>
 
-#include "heli/atomic_file.h"
-#include "heli/csv_table.h"
-#include "heli/errors.h"
+#include "runtime/atomic_file.h"
+#include "runtime/csv_table.h"
+#include "runtime/errors.h"
 
 namespace heli {
 namespace {

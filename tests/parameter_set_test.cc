@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/errors.h"
-#include "heli/parameter_set.h"
-#include "support/test_files.h"
+#include "runtime/errors.h"
+#include "runtime/parameter_set.h"
+#include "tests/support/test_files.h"
 
 #ifndef HELI_CLI_PATH
 #error "HELI_CLI_PATH must name the heli executable"

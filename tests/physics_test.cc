@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/linear_modes.h"
-#include "heli/parameter_set.h"
-#include "heli/plant_model.h"
-#include "heli/trim.h"
+#include "runtime/linear_modes.h"
+#include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "runtime/trim.h"
 
 namespace heli {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/errors.h"
-#include "heli/reference_trajectory.h"
+#include "runtime/errors.h"
+#include "runtime/reference_trajectory.h"
 
 namespace heli {
 namespace {

@@ -5,7 +5,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
-#include "heli/rk4.h"
+#include "runtime/rk4.h"
 
 namespace heli {
 namespace {

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/errors.h"
-#include "heli/scenario.h"
-#include "support/source_paths.h"
-#include "support/test_files.h"
+#include "runtime/errors.h"
+#include "runtime/scenario.h"
+#include "tests/support/source_paths.h"
+#include "tests/support/test_files.h"
 
 #ifndef HELI_CLI_PATH
 #error "HELI_CLI_PATH must name the heli executable"

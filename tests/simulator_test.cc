@@ -6,11 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/pid_controller.h"
-#include "heli/scenario.h"
-#include "heli/simulator.h"
-#include "support/memory_recorder.h"
-#include "support/source_paths.h"
+#include "runtime/pid_controller.h"
+#include "runtime/scenario.h"
+#include "runtime/simulator.h"
+#include "tests/support/memory_recorder.h"
+#include "tests/support/source_paths.h"
 
 namespace heli {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/errors.h"
-#include "heli/wind_field.h"
+#include "runtime/errors.h"
+#include "runtime/wind_field.h"
 
 namespace heli {
 namespace {

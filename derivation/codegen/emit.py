@@ -275,7 +275,7 @@ def generate_model_info(model, function_entries):
     """Header with the model's variables, parameters, constants and function op counts."""
     out = [banner(model, 'Description of model "%s".' % model.name)]
     out.append('#pragma once\n')
-    out.append('#include "common/model_info_types.h"\n')
+    out.append('#include "generated/common/model_info_types.h"\n')
     out.append('namespace heli {\nnamespace gen {\nnamespace %s {\n' % model.name)
     out.append('inline constexpr const char* kModelName = %s;' % _cpp_string(model.name))
     out.append('inline constexpr const char* kModelDescription = %s;' % _cpp_string(model.description))

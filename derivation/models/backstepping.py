@@ -26,7 +26,7 @@ below, and the thrust is bounded below by a fraction of the estimated weight (sm
 maxima).  The mass estimate is kept above a minimum by projection in the runtime.
 
 The same laws are generated a second time with the network outputs as plain inputs, for
-the classical full-weight networks (runtime/heli/backstepping_controller.h), which take
+the classical full-weight networks (runtime/backstepping_controller.h), which take
 their virtual-control derivatives from the command filters.
 """
 

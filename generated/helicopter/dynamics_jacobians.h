@@ -19,7 +19,7 @@ namespace helicopter {
 /**
  * State derivative and its partial derivatives at fixed induced velocity v_im.
  * Total derivatives through the inflow follow from InflowResidualJacobians by the
- * implicit-function theorem (runtime/heli/plant_model.h).
+ * implicit-function theorem (runtime/plant_model.h).
  *
  * Arguments:
  *   x: (17x1) state

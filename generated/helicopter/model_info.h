@@ -8,7 +8,7 @@
 
 #pragma once
 
-#include "common/model_info_types.h"
+#include "generated/common/model_info_types.h"
 
 namespace heli {
 namespace gen {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <random>
 
-#include "heli/plant_types.h"
+#include "runtime/plant_types.h"
 
 namespace heli {
 namespace testing {

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/errors.h"
-#include "heli/ident/identify.h"
-#include "support/test_files.h"
+#include "runtime/errors.h"
+#include "identification/identify.h"
+#include "tests/support/test_files.h"
 
 #ifndef HELI_SHARED_DATA_DIR
 #error "HELI_SHARED_DATA_DIR must be defined by the build (../shared/data of the project)"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "heli/simulator.h"
+#include "runtime/simulator.h"
 
 namespace heli {
 namespace testing {

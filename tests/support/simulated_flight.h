@@ -23,15 +23,15 @@
 #include <Eigen/Geometry>
 #include <ceres/cubic_interpolation.h>
 
-#include "helicopter/model_info.h"
-#include "heli/atomic_file.h"
-#include "heli/csv_table.h"
-#include "heli/parameter_set.h"
-#include "heli/plant_model.h"
-#include "heli/rk4.h"
-#include "heli/trim.h"
-#include "mettler_r50/dynamics.h"
-#include "mettler_r50/model_info.h"
+#include "generated/helicopter/model_info.h"
+#include "runtime/atomic_file.h"
+#include "runtime/csv_table.h"
+#include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "runtime/rk4.h"
+#include "runtime/trim.h"
+#include "generated/mettler_r50/dynamics.h"
+#include "generated/mettler_r50/model_info.h"
 
 namespace heli {
 namespace testing {

@@ -1,0 +1,21 @@
+# The `heli` command line: one executable linking the libraries; the commands of each
+# library live in their own directory and register themselves (commands.h).
+add_executable(heli
+  main.cc
+  plots.cc
+  simulation/derivatives_command.cc
+  simulation/gust_sweep_command.cc
+  simulation/model_info_command.cc
+  simulation/register.cc
+  simulation/sim_command.cc
+  simulation/simulation_json.cc
+  simulation/trim_command.cc
+  simulation/tune_pid_command.cc
+  identification/check_log_command.cc
+  identification/cli_support.cc
+  identification/identify_command.cc
+  identification/register.cc)
+target_link_libraries(heli PRIVATE heli_runtime heli_identification CLI11::CLI11 nlohmann_json::nlohmann_json
+  Threads::Threads)
+heli_warnings(heli)
+target_compile_definitions(heli PRIVATE HELI_PLOT_PYTHON="${HELI_PLOT_PYTHON}")

@@ -1,0 +1,122 @@
+// heli check-log LOG --mapping MAP [--json FILE] [--report DIR] [...]: the
+// data-compatibility check of a flight log (identification/compatibility_check.h).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/heli/identification/cli_support.h"
+#include "apps/heli/commands.h"
+#include "apps/heli/plots.h"
+#include "runtime/atomic_file.h"
+#include "identification/compatibility_check.h"
+#include "identification/fit_report.h"
+#include "identification/identify.h"
+
+namespace heli {
+namespace cli {
+namespace {
+
+struct CheckLogArgs {
+  std::string log;
+  std::string mapping;
+  std::string json;
+  std::string report;
+  double sample_rate_hz = 0.0;
+  std::vector<std::string> windows;
+  double lowpass_hz = 0.0;
+  double segment_s = 10.0;
+  bool no_time_shift = false;
+  int threads = 1;
+};
+
+std::string PlusMinus(double value, double std, double factor, int precision) {
+  char buffer[96];
+  if (std::isfinite(std)) {
+    std::snprintf(buffer, sizeof(buffer), "%+.*f +- %.*f", precision, factor * value, precision, factor * std);
+  } else {
+    std::snprintf(buffer, sizeof(buffer), "%+.*f", precision, factor * value);
+  }
+  return buffer;
+}
+
+void Run(const CheckLogArgs& args) {
+  ident::LogRequest request;
+  request.log_path = args.log;
+  request.mapping_path = args.mapping;
+  request.sample_rate_hz = args.sample_rate_hz;
+  request.lowpass_hz = args.lowpass_hz;
+  for (const std::string& w : args.windows) request.windows.push_back(ident::ParseWindow(w));
+  const ident::PreparedLog log = ident::PrepareLog(request);
+  ident::CompatibilityOptions options;
+  options.segment_s = args.segment_s;
+  options.estimate_time_shifts = !args.no_time_shift;
+  options.threads = args.threads;
+  const ident::CompatibilityResult check = ident::CheckCompatibility(log.uniform, log.runs, options);
+
+  std::printf("Compatibility check of %s (mapping %s)\n", args.log.c_str(), args.mapping.c_str());
+  std::printf("%d samples at %.6g Hz, %d segments of %.3g s with free initial states\n\n", log.uniform.size,
+              1.0 / log.uniform.dt, static_cast<int>(check.fit.segments.size()), args.segment_s);
+  std::printf("%-11s %-22s %-28s %-22s\n", "channel", "scale", "bias", "time shift [ms]");
+  for (const ident::ChannelCheck& ch : check.channels) {
+    if (!ch.checked) {
+      std::printf("%-11s not checked: %s\n", ch.name.c_str(), ch.reason.c_str());
+      continue;
+    }
+    std::printf("%-11s %-22s %-28s %-22s\n", ch.name.c_str(), PlusMinus(ch.scale, ch.scale_std, 1.0, 4).c_str(),
+                (PlusMinus(ch.bias, ch.bias_std, 1.0, 5) + " " + ch.unit).c_str(),
+                PlusMinus(ch.time_shift_s, ch.time_shift_s_std, 1000.0, 1).c_str());
+  }
+  std::printf("\nreconstruction of the integrated outputs\n");
+  std::vector<ident::OutputFit> outputs = check.fit.outputs;
+  if (check.velocity_fit) outputs.insert(outputs.end(), check.velocity_fit->outputs.begin(), check.velocity_fit->outputs.end());
+  for (const ident::OutputFit& o : outputs) {
+    std::printf("  %-9s RMS %.4g %s, variance accounted for %.4g %%\n", o.name.c_str(), o.rms, o.unit.c_str(),
+                o.vaf_percent);
+  }
+  for (const std::string& n : log.notes) std::printf("note: %s\n", n.c_str());
+  for (const std::string& n : check.notes) std::printf("note: %s\n", n.c_str());
+  for (const std::string& w : check.fit.warnings) std::printf("note (attitude fit): %s\n", w.c_str());
+  if (check.velocity_fit) {
+    for (const std::string& w : check.velocity_fit->warnings) std::printf("note (velocity fit): %s\n", w.c_str());
+  }
+  for (const std::string& w : check.warnings) std::printf("WARNING: %s\n", w.c_str());
+  std::printf("\nresult: %s\n", check.consistent ? "consistent" : "INCONSISTENT (see warnings)");
+
+  const ident::Json json = ident::CompatibilityJson(check, log);
+  if (!args.json.empty()) WriteFileAtomically(args.json, json.dump(2) + "\n");
+  if (!args.report.empty()) {
+    ident::WriteReport(args.report, check.fit, json, "Compatibility check of " + args.log + ": attitude");
+    DrawFitPlots(args.report);
+    if (check.velocity_fit) {
+      ident::WriteReport(args.report + "/velocity", *check.velocity_fit, json,
+                         "Compatibility check of " + args.log + ": velocity");
+      DrawFitPlots(args.report + "/velocity");
+    }
+  }
+}
+
+}  // namespace
+
+void AddCheckLogCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "check-log", "Data-compatibility check of a flight log: scale, bias and time shift of the rate and "
+                   "acceleration channels against the logged attitude and velocity");
+  auto args = std::make_shared<CheckLogArgs>();
+  command->add_option("log", args->log, "flight log (.csv or .mat)")->required();
+  command->add_option("--mapping", args->mapping, "log mapping file (YAML; identification/mappings/)")->required();
+  command->add_option("--json", args->json, "write the result as JSON to this file");
+  command->add_option("--report", args->report, "write a report directory (CSV, summary, plots)");
+  command->add_option("--sample-rate", args->sample_rate_hz, "resampling rate [Hz] (default: from the log)");
+  command->add_option("--window", args->windows, "time window BEGIN:END [s] to use (repeatable)");
+  command->add_option("--lowpass", args->lowpass_hz, "zero-phase low-pass cutoff [Hz] for every signal");
+  command->add_option("--segment", args->segment_s, "segment length [s] (free initial attitude per segment)")
+      ->capture_default_str();
+  command->add_flag("--no-time-shift", args->no_time_shift, "do not estimate time shifts");
+  command->add_option("--threads", args->threads, "threads simulating segments")->capture_default_str();
+  command->callback([args] { Run(*args); });
+}
+
+}  // namespace cli
+}  // namespace heli

@@ -1,0 +1,85 @@
+#include "apps/heli/identification/cli_support.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "runtime/errors.h"
+
+namespace heli {
+namespace cli {
+namespace {
+
+bool ParseNumber(const std::string& text, double* value) {
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0' && std::isfinite(*value);
+}
+
+std::string Value(double v, int precision) {
+  if (!std::isfinite(v)) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.*g", precision, v);
+  return buffer;
+}
+
+}  // namespace
+
+std::vector<std::string> SplitList(const std::string& text, const std::string& option) {
+  std::vector<std::string> items;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) throw InputError(option + " " + text + ": empty item in the comma-separated list");
+    items.push_back(item);
+  }
+  if (!text.empty() && text.back() == ',') throw InputError(option + " " + text + ": trailing comma");
+  return items;
+}
+
+std::pair<std::string, double> ParseNamedValue(const std::string& text, const std::string& option) {
+  const size_t eq = text.find('=');
+  double value = 0.0;
+  if (eq == std::string::npos || eq == 0 || !ParseNumber(text.substr(eq + 1), &value)) {
+    throw InputError(option + " " + text + ": expected NAME=NUMBER");
+  }
+  return {text.substr(0, eq), value};
+}
+
+void ParseNamedPair(const std::string& text, const std::string& option, std::string* name, double* a, double* b) {
+  const size_t eq = text.find('=');
+  const size_t colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || eq == 0 || colon == std::string::npos ||
+      !ParseNumber(text.substr(eq + 1, colon - eq - 1), a) || !ParseNumber(text.substr(colon + 1), b)) {
+    throw InputError(option + " " + text + ": expected NAME=A:B with two numbers");
+  }
+  *name = text.substr(0, eq);
+}
+
+void PrintFit(const ident::OutputErrorResult& fit) {
+  std::printf("\n%-24s %14s %11s %8s %8s  %-6s %s\n", "unknown", "estimate", "std", "CR %", "I %", "bound", "unit");
+  for (const ident::Estimate& e : fit.estimates) {
+    const std::string name = e.kind == "parameter" ? e.name : e.kind + ":" + e.name;
+    std::printf("%-24s %14s %11s %8s %8s  %-6s %s\n", name.c_str(), Value(e.estimate, 7).c_str(),
+                Value(e.std, 3).c_str(), Value(e.cr_percent, 3).c_str(), Value(e.insensitivity_percent, 3).c_str(),
+                e.at_bound ? "AT" : "", e.unit.c_str());
+  }
+  std::printf("(std: %s)\n", !fit.uncertainty.available ? "not available"
+                             : fit.uncertainty.corrected ? "corrected for coloured residuals"
+                                                         : "Cramer-Rao bound, residuals white");
+  std::printf("\n%-18s %12s %9s %11s %6s %9s\n", "output", "RMS", "VAF %", "noise std", "white", "lag-1 r");
+  for (const ident::OutputFit& o : fit.outputs) {
+    std::printf("%-18s %12s %9s %11s %6s %9s  %s\n", o.name.c_str(), Value(o.rms, 4).c_str(),
+                Value(o.vaf_percent, 4).c_str(), Value(o.noise_std, 3).c_str(), o.whiteness.white ? "yes" : "no",
+                Value(o.whiteness.lag1_autocorrelation, 2).c_str(), o.unit.c_str());
+  }
+  std::printf("\n%d segments, %d fit(s), %d iterations, %s; cost %.6g -> %.6g (%d residuals)\n",
+              static_cast<int>(fit.segments.size()), fit.solver.fits, fit.solver.iterations,
+              fit.solver.termination.c_str(), fit.solver.initial_cost, fit.solver.final_cost, fit.solver.num_residuals);
+  for (const std::string& n : fit.notes) std::printf("note: %s\n", n.c_str());
+  for (const std::string& w : fit.warnings) std::printf("WARNING: %s\n", w.c_str());
+}
+
+}  // namespace cli
+}  // namespace heli

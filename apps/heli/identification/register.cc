@@ -1,0 +1,12 @@
+#include "apps/heli/commands.h"
+
+namespace heli {
+namespace cli {
+
+void AddIdentificationCommands(CLI::App& app) {
+  AddCheckLogCommand(app);
+  AddIdentifyCommand(app);
+}
+
+}  // namespace cli
+}  // namespace heli

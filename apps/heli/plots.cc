@@ -1,0 +1,44 @@
+#include "apps/heli/plots.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "runtime/data_directory.h"
+
+#ifndef HELI_PLOT_PYTHON
+#error "HELI_PLOT_PYTHON must be defined by the build (a Python with matplotlib)"
+#endif
+
+namespace heli {
+namespace cli {
+namespace {
+
+// Runs `python script argument` without a shell; returns its exit status (-1 if it could not run).
+int RunPython(const std::string& script, const std::string& argument) {
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    execl(HELI_PLOT_PYTHON, HELI_PLOT_PYTHON, script.c_str(), argument.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+void DrawFitPlots(const std::string& report_directory) {
+  const std::string script = DataPath("identification/report/plot_fit.py");
+  const int status = RunPython(script, report_directory);
+  if (status != 0) {
+    std::printf("WARNING: report: the plots were not drawn (%s %s exited with status %d; is python3-matplotlib "
+                "installed?); fit.csv, fit.json and summary.md are complete\n",
+                HELI_PLOT_PYTHON, script.c_str(), status);
+  }
+}
+
+}  // namespace cli
+}  // namespace heli

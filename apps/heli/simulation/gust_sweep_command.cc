@@ -1,0 +1,174 @@
+// heli gust-sweep SCENARIO.yaml --controller NAME --from A --to B --step S [--json FILE]
+//                 [--set KEY=VALUE ...] [--jobs N] [--max-position-error M] [--max-yaw-error R]
+// Runs a scenario with its gust (wind.gust) at each magnitude from A to B, on all cores,
+// and reports per magnitude the tracking errors and divergence, and the largest magnitude
+// up to which every run met the tracking criterion: no divergence, max position error <=
+// M and max yaw error <= R over the scenario's metrics window.
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/heli/commands.h"
+#include "apps/heli/simulation/simulation_json.h"
+#include "runtime/atomic_file.h"
+#include "runtime/errors.h"
+#include "runtime/flight_log_writer.h"
+#include "runtime/scenario.h"
+
+namespace heli {
+namespace cli {
+namespace {
+
+struct SweepArgs {
+  std::string scenario;
+  std::string controller;
+  double from = 0.0, to = 20.0, step = 1.0;
+  std::string json;
+  std::vector<std::string> overrides;
+  int jobs = 0;
+  double max_position_error_m = 3.0;
+  double max_yaw_error_rad = 0.35;
+};
+
+struct Run {
+  double magnitude = 0.0;
+  Scenario scenario;
+  SimulationResult result;
+  bool passed = false;
+};
+
+void RunSweep(const SweepArgs& args) {
+  if (!(args.step > 0.0) || !(args.to >= args.from) || !(args.from >= 0.0)) {
+    throw InputError("gust-sweep: need 0 <= --from <= --to and --step > 0");
+  }
+  // Validate everything, for every magnitude, before simulating anything.
+  const Scenario base = LoadScenario(args.scenario, args.overrides);
+  if (!base.wind.gust.enabled) {
+    throw InputError(args.scenario + ": wind.gust: missing; gust-sweep varies wind.gust.magnitude");
+  }
+  std::vector<Run> runs;
+  const int count = static_cast<int>(std::floor((args.to - args.from) / args.step + 1e-9)) + 1;
+  for (int i = 0; i < count; ++i) {
+    Run run;
+    run.magnitude = args.from + i * args.step;
+    std::vector<std::string> overrides = args.overrides;
+    overrides.push_back("wind.gust.magnitude=" + FormatDouble(run.magnitude));
+    run.scenario = LoadScenario(args.scenario, overrides);
+    runs.push_back(std::move(run));
+  }
+  const std::string controller_name = MakeScenarioController(base, args.controller)->name();
+
+  const int jobs = args.jobs > 0 ? args.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<int> next{0}, done{0};
+  std::mutex output;
+  std::vector<std::string> errors(runs.size());
+  auto worker = [&] {
+    for (int i = next++; i < static_cast<int>(runs.size()); i = next++) {
+      Run& run = runs[i];
+      try {
+        const std::unique_ptr<Controller> controller = MakeScenarioController(run.scenario, args.controller);
+        run.result = Simulate(PlantModel(run.scenario.parameters.values), *controller, *run.scenario.reference,
+                              WindField(run.scenario.wind, run.scenario.simulation.control_period_s),
+                              run.scenario.initial_state, run.scenario.simulation);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+        continue;
+      }
+      const TrackingMetrics& m = run.result.metrics;
+      run.passed = !run.result.diverged && m.max_position_error_m <= args.max_position_error_m &&
+                   m.max_yaw_error_rad <= args.max_yaw_error_rad;
+      const std::lock_guard<std::mutex> lock(output);
+      std::fprintf(stderr, "[%d/%zu] gust %5.2f m/s: %s  position max %.3f m, yaw max %.3f rad%s\n", ++done,
+                   runs.size(), run.magnitude, run.passed ? "meets   " : "fails   ", m.max_position_error_m,
+                   m.max_yaw_error_rad,
+                   run.result.diverged ? ("  DIVERGED at " + std::to_string(run.result.divergence_time_s) + " s").c_str()
+                                       : "");
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (!errors[i].empty()) throw NumericalError("gust " + FormatDouble(runs[i].magnitude) + " m/s: " + errors[i]);
+  }
+
+  // The largest magnitude up to which every run met the criterion.
+  double largest = std::nan("");
+  for (const Run& run : runs) {
+    if (!run.passed) break;
+    largest = run.magnitude;
+  }
+  using Json = nlohmann::ordered_json;
+  Json out;
+  out["scenario"] = base.name;
+  out["controller"] = controller_name;
+  out["derivatives"] = base.derivatives;
+  out["criterion"] = {{"description", "no divergence, max position error and max yaw error within limits over the "
+                                      "metrics window, for this and every smaller magnitude"},
+                      {"max_position_error_m", args.max_position_error_m},
+                      {"max_yaw_error_rad", args.max_yaw_error_rad},
+                      {"metrics_window", {{"start_s", base.simulation.metrics_start_s},
+                                          {"end_s", base.simulation.metrics_end_s}}}};
+  out["largest_magnitude_meeting_criterion_mps"] = std::isnan(largest) ? Json(nullptr) : Json(largest);
+  Json list = Json::array();
+  for (const Run& run : runs) {
+    Json item = SimulationSummaryJson(run.scenario, controller_name, run.result);
+    item["gust_magnitude_mps"] = run.magnitude;
+    item["meets_criterion"] = run.passed;
+    list.push_back(item);
+  }
+  out["runs"] = list;
+  if (!args.json.empty()) WriteFileAtomically(args.json, out.dump(2) + "\n");
+
+  std::printf("%s, %s, gust %s on %s axes:\n", base.name.c_str(), controller_name.c_str(),
+              base.wind.gust.shape == GustOptions::Shape::kStep ? "step" : "1-cos",
+              base.wind.gust.axes == GustOptions::Axes::kBody ? "body" : "NED");
+  std::printf("  %8s %9s %12s %12s %12s %14s\n", "gust m/s", "criterion", "pos rms m", "pos max m", "yaw max rad",
+              "diverged at s");
+  for (const Run& run : runs) {
+    const TrackingMetrics& m = run.result.metrics;
+    char diverged[32] = "-";
+    if (run.result.diverged) std::snprintf(diverged, sizeof(diverged), "%.2f", run.result.divergence_time_s);
+    std::printf("  %8.2f %9s %12.4f %12.4f %12.4f %14s\n", run.magnitude, run.passed ? "meets" : "fails",
+                m.rms_position_error_m, m.max_position_error_m, m.max_yaw_error_rad,
+                diverged);
+  }
+  if (std::isnan(largest)) {
+    std::printf("no magnitude met the criterion (max position error <= %g m, max yaw error <= %g rad)\n",
+                args.max_position_error_m, args.max_yaw_error_rad);
+  } else {
+    std::printf("meets the criterion (max position error <= %g m, max yaw error <= %g rad) up to %g m/s\n",
+                args.max_position_error_m, args.max_yaw_error_rad, largest);
+  }
+}
+
+}  // namespace
+
+void AddGustSweepCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("gust-sweep", "Run a scenario over gust magnitudes, on all cores");
+  auto args = std::make_shared<SweepArgs>();
+  command->add_option("scenario", args->scenario, "scenario file with a wind.gust section")->required();
+  command->add_option("--controller", args->controller, "controller (default: the scenario's)");
+  command->add_option("--from", args->from, "first gust magnitude [m/s]")->capture_default_str();
+  command->add_option("--to", args->to, "last gust magnitude [m/s]")->capture_default_str();
+  command->add_option("--step", args->step, "magnitude step [m/s]")->capture_default_str();
+  command->add_option("--json", args->json, "write every run's summary and the result (JSON)");
+  command->add_option("--set", args->overrides, "override a scenario field: KEY=VALUE, repeatable");
+  command->add_option("--jobs", args->jobs, "parallel runs (default: every core)");
+  command->add_option("--max-position-error", args->max_position_error_m, "criterion: max |P - P_ref| [m]")
+      ->capture_default_str();
+  command->add_option("--max-yaw-error", args->max_yaw_error_rad, "criterion: max |yaw error| [rad]")
+      ->capture_default_str();
+  command->callback([args] { RunSweep(*args); });
+}
+
+}  // namespace cli
+}  // namespace heli

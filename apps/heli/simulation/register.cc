@@ -1,0 +1,16 @@
+#include "apps/heli/commands.h"
+
+namespace heli {
+namespace cli {
+
+void AddSimulationCommands(CLI::App& app) {
+  AddModelInfoCommand(app);
+  AddTrimCommand(app);
+  AddSimCommand(app);
+  AddTunePidCommand(app);
+  AddGustSweepCommand(app);
+  AddDerivativesCommand(app);
+}
+
+}  // namespace cli
+}  // namespace heli

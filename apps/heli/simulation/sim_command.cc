@@ -1,0 +1,81 @@
+// heli sim SCENARIO.yaml [--controller NAME] [--log FILE.csv] [--summary FILE.json]
+//          [--set KEY=VALUE ...]
+// Runs one scenario; prints the tracking summary; writes the flight log and the JSON
+// summary atomically.  A diverged run still writes both, then exits with status 3.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/heli/commands.h"
+#include "apps/heli/simulation/simulation_json.h"
+#include "runtime/atomic_file.h"
+#include "runtime/errors.h"
+#include "runtime/flight_log_writer.h"
+#include "runtime/scenario.h"
+
+namespace heli {
+namespace cli {
+namespace {
+
+struct SimArgs {
+  std::string scenario;
+  std::string controller;
+  std::string log;
+  std::string summary;
+  std::vector<std::string> overrides;
+};
+
+void Run(const SimArgs& args) {
+  // Everything that can be wrong with the input is checked before any output is opened.
+  const Scenario scenario = LoadScenario(args.scenario, args.overrides);
+  const std::unique_ptr<Controller> controller = MakeScenarioController(scenario, args.controller);
+  std::unique_ptr<CsvFlightRecorder> recorder;
+  if (!args.log.empty()) {
+    recorder = std::make_unique<CsvFlightRecorder>(
+        args.log, FlightLogColumns(*controller),
+        std::vector<std::pair<std::string, std::string>>{{"scenario", scenario.name},
+                                                         {"scenario_file", scenario.path},
+                                                         {"controller", controller->name()},
+                                                         {"derivatives", scenario.derivatives},
+                                                         {"parameter_set", scenario.parameters.name},
+                                                         {"reference", scenario.reference->Describe()}});
+  }
+  const SimulationResult result = Simulate(PlantModel(scenario.parameters.values), *controller, *scenario.reference,
+                                           WindField(scenario.wind, scenario.simulation.control_period_s),
+                                           scenario.initial_state, scenario.simulation, recorder.get());
+  const auto summary = SimulationSummaryJson(scenario, controller->name(), result);
+  if (recorder) recorder->Commit();
+  if (!args.summary.empty()) WriteFileAtomically(args.summary, summary.dump(2) + "\n");
+
+  const TrackingMetrics& m = result.metrics;
+  std::printf("%s with %s: %.2f s simulated in %.3f s (%.0fx real time)\n", scenario.name.c_str(),
+              controller->name().c_str(), result.simulated_s, result.wall_time_s,
+              result.wall_time_s > 0 ? result.simulated_s / result.wall_time_s : 0.0);
+  std::printf("  window %.2f-%.2f s: position error rms %.4f m, max %.4f m; altitude rms %.4f m; "
+              "yaw rms %.4f rad, max %.4f rad; saturated %.1f %% of samples\n",
+              scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s, m.rms_position_error_m,
+              m.max_position_error_m, m.rms_altitude_error_m, m.rms_yaw_error_rad, m.max_yaw_error_rad,
+              100.0 * result.saturated_fraction);
+  if (result.diverged) {
+    throw NumericalError("simulation diverged at t = " + std::to_string(result.divergence_time_s) +
+                         " s: " + result.divergence_cause);
+  }
+}
+
+}  // namespace
+
+void AddSimCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("sim", "Run a scenario in closed loop; write a flight log and a summary");
+  auto args = std::make_shared<SimArgs>();
+  command->add_option("scenario", args->scenario, "scenario file (YAML, docs/scenarios.md)")->required();
+  command->add_option("--controller", args->controller, "controller to fly (default: the scenario's)");
+  command->add_option("--log", args->log, "write the flight log (CSV, one row per control step)");
+  command->add_option("--summary", args->summary, "write the summary (JSON)");
+  command->add_option("--set", args->overrides, "override a scenario field: KEY=VALUE (dotted key), repeatable");
+  command->callback([args] { Run(*args); });
+}
+
+}  // namespace cli
+}  // namespace heli

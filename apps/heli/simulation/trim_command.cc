@@ -1,0 +1,139 @@
+// heli trim [--params SET] [--velocity VN VE VD] [--yaw RAD] [--json]: trim in steady
+// straight flight (hover by default) and the modes of the plant linearised about it.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/heli/commands.h"
+#include "runtime/linear_modes.h"
+#include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "runtime/text.h"
+#include "runtime/trim.h"
+
+namespace heli {
+namespace cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct TrimArgs {
+  std::string params = kDefaultParameterSet;
+  std::vector<double> velocity{0.0, 0.0, 0.0};
+  double yaw = 0.0;
+  bool json = false;
+};
+
+// Damping is undefined for a mode at the origin (a pure integrator).
+bool HasFrequency(const LinearMode& m) { return m.natural_frequency_rad_s > 1e-9; }
+
+void Run(const TrimArgs& args) {
+  const ParameterSet set = LoadParameterSet(args.params);
+  const PlantModel model(set.values);
+  TrimCondition condition;
+  condition.velocity_ned_mps = Eigen::Vector3d(args.velocity[0], args.velocity[1], args.velocity[2]);
+  condition.yaw_rad = args.yaw;
+  const TrimResult trim = SolveTrim(model, condition);
+
+  StateMatrix A;
+  StateInputMatrix B;
+  StateVector f;
+  double inflow = trim.rotor.induced_velocity_mps;
+  model.Linearize(trim.state, trim.input, condition.wind_mps, &inflow, &f, &A, &B);
+  const std::vector<LinearMode> modes = ModalAnalysis(A);
+  const double heave_damping = A(plant::state::kVDown, plant::state::kVDown);
+
+  if (args.json) {
+    Json out;
+    out["parameter_set"] = {{"name", set.name}, {"path", set.path}};
+    out["condition"] = {{"velocity_ned_mps", args.velocity}, {"yaw_rad", args.yaw}};
+    out["converged"] = true;
+    out["iterations"] = trim.iterations;
+    out["residual"] = trim.residual;
+    out["inputs_within_limits"] = trim.inputs_within_limits;
+    Json inputs;
+    for (int i = 0; i < kNumInputs; ++i) inputs[plant::input::kInfo[i].name] = trim.input(i);
+    out["inputs"] = inputs;
+    Json state;
+    for (int i = 0; i < kNumStates; ++i) state[plant::state::kInfo[i].name] = trim.state(i);
+    out["state"] = state;
+    out["thrust_n"] = trim.rotor.thrust_n;
+    out["induced_velocity_mps"] = trim.rotor.induced_velocity_mps;
+    out["blade_velocity_mps"] = trim.rotor.blade_velocity_mps;
+    out["collective_pitch_rad"] =
+        set.values(plant::parameter::kCollectiveLinkageGain) * set.values(plant::parameter::kServoGain) *
+            trim.input(plant::input::kDeltaCol) +
+        set.values(plant::parameter::kCollectiveOffset);
+    out["heave_damping_per_s"] = heave_damping;
+    Json mode_list = Json::array();
+    for (const LinearMode& m : modes) {
+      mode_list.push_back({{"real_per_s", m.eigenvalue.real()},
+                           {"imag_rad_s", m.eigenvalue.imag()},
+                           {"complex_pair", m.complex_pair},
+                           {"natural_frequency_rad_s", m.natural_frequency_rad_s},
+                           {"damping_ratio", HasFrequency(m) ? Json(m.damping_ratio) : Json(nullptr)},
+                           {"dominant_states", m.DominantStates()}});
+    }
+    out["modes"] = mode_list;
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+
+  std::printf("Trim of parameter set %s (%s)\n", set.name.c_str(), set.path.c_str());
+  std::printf("Condition: velocity NED [%g, %g, %g] m/s, yaw %g rad; converged in %d Newton "
+              "iterations, max |x_dot| = %.2e\n",
+              args.velocity[0], args.velocity[1], args.velocity[2], args.yaw, trim.iterations,
+              trim.residual);
+  std::printf("\nInputs (normalised)%s\n", trim.inputs_within_limits ? "" : "  WARNING: outside [-1, 1]");
+  for (int i = 0; i < kNumInputs; ++i) {
+    std::printf("  %-10s %+.6f\n", plant::input::kInfo[i].name, trim.input(i));
+  }
+  std::printf("\nAttitude and rotor\n");
+  const int shown[] = {plant::state::kRoll,      plant::state::kPitch,     plant::state::kFlapLon,
+                       plant::state::kFlapLat,   plant::state::kFlybarLon, plant::state::kFlybarLat,
+                       plant::state::kYawGyroIntegral};
+  for (const int i : shown) {
+    std::printf("  %-18s %+.6e %s\n", plant::state::kInfo[i].name, trim.state(i),
+                plant::state::kInfo[i].unit);
+  }
+  std::printf("  %-18s %.4f N\n", "thrust", trim.rotor.thrust_n);
+  std::printf("  %-18s %.4f m/s\n", "induced velocity", trim.rotor.induced_velocity_mps);
+  std::printf("  %-18s %.4f m/s\n", "blade velocity w_b", trim.rotor.blade_velocity_mps);
+  std::printf("  %-18s %.4f 1/s\n", "heave damping Z_w", heave_damping);
+
+  std::printf("\nLinearised modes (eigenvalues of the total df/dx through the inflow)\n");
+  std::printf("  %12s %12s %10s %8s  %s\n", "real [1/s]", "imag [rad/s]", "wn [rad/s]", "zeta",
+              "states taking part");
+  for (const LinearMode& m : modes) {
+    const std::string zeta =
+        HasFrequency(m) ? std::to_string(m.damping_ratio).substr(0, 6) : std::string("-");
+    std::printf("  %12.4f %12.4f %10.4f %8s  %s\n", m.eigenvalue.real(),
+                m.complex_pair ? m.eigenvalue.imag() : 0.0, m.natural_frequency_rad_s,
+                zeta.c_str(), JoinNames(m.DominantStates()).c_str());
+  }
+}
+
+}  // namespace
+
+void AddTrimCommand(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "trim", "Trim in hover or steady straight flight, and the linearised modes about it");
+  auto args = std::make_shared<TrimArgs>();
+  command->add_option("--params", args->params,
+                      "parameter set: a YAML file, or the name of a set in params/")
+      ->capture_default_str();
+  command->add_option("--velocity", args->velocity, "velocity north, east, down [m/s]")
+      ->expected(3)
+      ->capture_default_str();
+  command->add_option("--yaw", args->yaw, "heading [rad]")->capture_default_str();
+  command->add_flag("--json", args->json, "print JSON instead of text");
+  command->callback([args] { Run(*args); });
+}
+
+}  // namespace cli
+}  // namespace heli

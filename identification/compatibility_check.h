@@ -1,0 +1,76 @@
+// Data-compatibility check of a flight log (flight-path reconstruction, Jategaonkar ch. 10):
+// are the logged attitude and velocity the integrals of the logged body rates and specific
+// forces?  The kinematics model (derivation/models/kinematics.py) is fitted by the same
+// output-error machinery as identification, with the rates and accelerations as inputs
+// (attitude from the rates first, then velocity from the accelerations rotated with the
+// logged attitude):
+// per channel a scale factor, a bias and a time shift are estimated with their standard
+// deviations, and a log whose channels disagree is flagged before any aerodynamic fit.
+//
+// Channels: roll_rate and pitch_rate when roll and pitch are logged; yaw_rate when yaw is
+// logged; accel_x/y/z when the NED velocity and yaw are logged.  Sensor model
+// measured = scale * true + bias, scale within [0.5, 2]; time_shift_s > 0 means the
+// channel's samples are late relative to the integrated reference (the consistent value at
+// t is the logged value at t + time_shift_s).
+//
+// Limitation: the rates and accelerations are inputs, taken as exact.  Noise on them at
+// low frequency integrates into the reconstruction as a random walk and biases the scale
+// factors upwards (errors in variables: about +7 % for white 0.02 rad/s gyro noise at
+// 100 Hz in a gentle hover, under 1 % for 0.003 rad/s).  Vibration far above the attitude
+// bandwidth integrates to almost nothing and does not matter.  For the same reason the
+// reported standard deviations cover the noise of the integrated outputs only: with
+// white input noise the scatter of the scale factors over seeds is about 2.5 times the
+// reported std (a Monte Carlo with 0.001 rad/s gyro noise gave 0.0033 against 0.0013).
+// A filter-error reconstruction (a Kalman filter with the input noise as process noise)
+// would remove both; it is not implemented.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "identification/output_error.h"
+#include "identification/uniform_log.h"
+
+namespace heli {
+namespace ident {
+
+struct CompatibilityOptions {
+  double segment_s = 10.0;            // segments with free initial attitude and velocity
+  bool estimate_time_shifts = true;
+  double max_time_shift_s = 0.2;
+  double scale_tolerance = 0.05;      // |scale - 1| of a rate beyond this (and 3 std) is a finding
+  // ... of an accelerometer: hover logs have small horizontal specific forces and an almost
+  // constant vertical one, so their scale factors are weakly determined.
+  double accel_scale_tolerance = 0.10;
+  double vaf_limit_percent = 95.0;    // a worse reconstruction, well above the noise, is a finding
+  int threads = 1;
+  DerivativeMethod derivatives = DerivativeMethod::kAnalytic;
+};
+
+struct ChannelCheck {
+  std::string name;
+  std::string unit;
+  bool checked = false;
+  std::string reason;  // why not, when not checked
+  double scale = 1.0, scale_std = kNaN;
+  double bias = 0.0, bias_std = kNaN;
+  double time_shift_s = 0.0, time_shift_s_std = kNaN;
+};
+
+struct CompatibilityResult {
+  std::vector<ChannelCheck> channels;  // roll_rate, pitch_rate, yaw_rate, accel_x, accel_y, accel_z
+  bool consistent = true;
+  std::vector<std::string> warnings;
+  std::vector<std::string> notes;
+  OutputErrorResult fit;                         // attitude from the rates
+  std::optional<OutputErrorResult> velocity_fit;  // velocity from the accelerations, when logged
+};
+
+// Throws InputError if the log has no attitude and rates to check.
+CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<std::pair<int, int>>& runs,
+                                       const CompatibilityOptions& options = {});
+
+}  // namespace ident
+}  // namespace heli

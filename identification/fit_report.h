@@ -1,0 +1,35 @@
+// What identification writes: FIT.json (docs/identification.md lists every key), the
+// check-log JSON, a parameter file in the format of params/, and the data of a report
+// directory: the measured and simulated outputs (fit.csv), fit.json and a summary
+// (Markdown).  The plots of a report are drawn from those files by
+// identification/report/plot_fit.py, which the command line runs (apps/heli/plots.h).
+// Every file is written through AtomicFileWriter: complete or absent.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "identification/compatibility_check.h"
+#include "identification/identify.h"
+
+namespace heli {
+namespace ident {
+
+using Json = nlohmann::ordered_json;
+
+Json CompatibilityJson(const CompatibilityResult& check, const PreparedLog& log);
+Json FitJson(const IdentifyReport& report);
+
+// A parameter file in the format of params/ (docs/parameter-files.md): every parameter of
+// the model, the identified ones with their estimate and a source that records the fit.
+std::string ParameterFileYaml(const IdentifyReport& report, const std::string& name);
+
+// Writes fit.csv, fit.json and summary.md into `directory` (created if needed); throws
+// InputError if the directory cannot be written.
+void WriteReport(const std::string& directory, const OutputErrorResult& fit, const Json& json,
+                 const std::string& title);
+
+}  // namespace ident
+}  // namespace heli

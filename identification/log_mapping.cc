@@ -1,0 +1,181 @@
+#include "identification/log_mapping.h"
+
+#include <cmath>
+
+#include "runtime/errors.h"
+#include "identification/signals.h"
+#include "identification/units.h"
+#include "runtime/yaml_input.h"
+
+namespace heli {
+namespace ident {
+namespace {
+
+SignalSource ReadSource(const std::string& path, const YAML::Node& node, const std::string& key,
+                        const std::string& signal) {
+  RequireMapWithKeys(path, node, key,
+                     {"column", "variable", "unit", "frame", "sign", "scale", "offset", "optional"});
+  SignalSource source;
+  source.signal = signal;
+  source.where = YamlLocation(path, node);
+  if (node["column"]) source.column = ReadString(path, node["column"], key + ".column");
+  if (node["variable"]) source.variable = ReadString(path, node["variable"], key + ".variable");
+  if (source.column.empty() && source.variable.empty()) {
+    ThrowYamlError(path, node, key, "needs `column` (CSV) or `variable` (MAT)");
+  }
+  if (node["unit"]) {
+    source.unit = ReadString(path, node["unit"], key + ".unit");
+    UnitConversion conversion;
+    if (!LookupUnit(source.unit, &conversion)) {
+      ThrowYamlError(path, node["unit"], key + ".unit",
+                     "unknown unit '" + source.unit + "' (known: " + KnownUnitList() + ")");
+    }
+  }
+  if (node["frame"]) source.frame = ReadString(path, node["frame"], key + ".frame");
+  if (node["sign"]) {
+    source.sign = ReadFiniteDouble(path, node["sign"], key + ".sign");
+    if (source.sign != 1.0 && source.sign != -1.0) {
+      ThrowYamlError(path, node["sign"], key + ".sign", "expected 1 or -1");
+    }
+  }
+  if (node["scale"]) {
+    source.scale = ReadFiniteDouble(path, node["scale"], key + ".scale");
+    if (source.scale == 0.0) ThrowYamlError(path, node["scale"], key + ".scale", "must not be 0");
+  }
+  if (node["offset"]) source.offset = ReadFiniteDouble(path, node["offset"], key + ".offset");
+  if (node["optional"]) {
+    const std::string text = ReadString(path, node["optional"], key + ".optional");
+    if (text != "true" && text != "false") {
+      ThrowYamlError(path, node["optional"], key + ".optional", "expected true or false");
+    }
+    source.optional = text == "true";
+  }
+  return source;
+}
+
+}  // namespace
+
+void FrameConversion(const std::string& signal, const std::string& frame, const std::string& where,
+                     double* sign, double* constant) {
+  *sign = 1.0;
+  *constant = 0.0;
+  const SignalInfo* info = FindSignal(signal);
+  const SignalAxis axis = info != nullptr ? info->axis : SignalAxis::kScalar;
+  const bool body = axis == SignalAxis::kBodyX || axis == SignalAxis::kBodyY ||
+                    axis == SignalAxis::kBodyZ;
+  const bool ned = axis == SignalAxis::kNorth || axis == SignalAxis::kEast ||
+                   axis == SignalAxis::kDown;
+  const bool euler = axis == SignalAxis::kRollAngle || axis == SignalAxis::kPitchAngle ||
+                     axis == SignalAxis::kYawAngle;
+  if (frame.empty()) return;
+  if (body && (frame == "frd" || frame == "flu")) {
+    // FLU: y left and z up, so the y and z components (and rates about them) flip.
+    if (frame == "flu" && axis != SignalAxis::kBodyX) *sign = -1.0;
+    return;
+  }
+  if (ned && (frame == "ned" || frame == "enu")) {
+    // ENU: the column holds the component along the same geographic axis; up = -down.
+    if (frame == "enu" && axis == SignalAxis::kDown) *sign = -1.0;
+    return;
+  }
+  if (euler && (frame == "frd_ned" || frame == "flu_enu")) {
+    // FLU body in ENU: roll is the same, pitch is positive nose down, and yaw is measured
+    // from east, counter-clockwise seen from above: psi_NED = pi/2 - psi_ENU.
+    if (frame == "flu_enu" && axis == SignalAxis::kPitchAngle) *sign = -1.0;
+    if (frame == "flu_enu" && axis == SignalAxis::kYawAngle) {
+      *sign = -1.0;
+      *constant = M_PI / 2.0;
+    }
+    return;
+  }
+  const char* expected = body    ? "frd or flu (body axes)"
+                         : ned   ? "ned or enu (earth axes)"
+                         : euler ? "frd_ned or flu_enu (Euler angles)"
+                                 : "no frame (this signal has no axis)";
+  throw InputError(where + ": signals." + signal + ".frame: '" + frame +
+                   "' does not apply to this signal; expected " + expected);
+}
+
+LogMapping LoadLogMapping(const std::string& path) {
+  const YamlDocument doc = LoadYamlFile(path);
+  RequireMapWithKeys(path, doc.root, "",
+                     {"name", "description", "format", "time", "sample_rate_hz", "signals", "ignore"});
+  LogMapping mapping;
+  mapping.path = path;
+  mapping.name = ReadString(path, RequireKey(path, doc.root, "", "name"), "name");
+  if (doc.root["description"]) {
+    mapping.description = ReadString(path, doc.root["description"], "description");
+  }
+  if (doc.root["format"]) {
+    const std::string format = ReadString(path, doc.root["format"], "format");
+    if (format == "csv") {
+      mapping.format = LogFormat::kCsv;
+    } else if (format == "mat") {
+      mapping.format = LogFormat::kMat;
+    } else {
+      ThrowYamlError(path, doc.root["format"], "format", "expected csv or mat, got '" + format + "'");
+    }
+  }
+  mapping.time = ReadSource(path, RequireKey(path, doc.root, "", "time"), "time", "time");
+  if (!mapping.time.frame.empty()) {
+    ThrowYamlError(path, doc.root["time"], "time.frame", "time has no frame");
+  }
+  if (!mapping.time.unit.empty()) {
+    UnitConversion conversion;
+    LookupUnit(mapping.time.unit, &conversion);
+    if (conversion.si_unit != "s") {
+      ThrowYamlError(path, doc.root["time"]["unit"], "time.unit",
+                     "'" + mapping.time.unit + "' is not a unit of time (s, ms, us)");
+    }
+  }
+  if (doc.root["sample_rate_hz"]) {
+    mapping.sample_rate_hz = ReadFiniteDouble(path, doc.root["sample_rate_hz"], "sample_rate_hz");
+    if (!(mapping.sample_rate_hz > 0.0)) {
+      ThrowYamlError(path, doc.root["sample_rate_hz"], "sample_rate_hz", "must be > 0");
+    }
+  }
+
+  const YAML::Node signals = RequireKey(path, doc.root, "", "signals");
+  if (!signals.IsMap() || signals.size() == 0) {
+    ThrowYamlError(path, signals, "signals", "expected a map of signal: {column: ..., unit: ...}");
+  }
+  for (const auto& item : signals) {
+    const std::string name = item.first.as<std::string>();
+    const std::string key = "signals." + name;
+    const SignalInfo* info = FindSignal(name);
+    if (info == nullptr) {
+      ThrowYamlError(path, item.first, key,
+                     "unknown signal (known signals: " + KnownSignalList() + ")");
+    }
+    for (const SignalSource& earlier : mapping.signals) {
+      if (earlier.signal == name) {
+        ThrowYamlError(path, item.first, key, "mapped twice (first at " + earlier.where + ")");
+      }
+    }
+    SignalSource source = ReadSource(path, item.second, key, name);
+    if (!source.unit.empty()) {
+      UnitConversion conversion;
+      LookupUnit(source.unit, &conversion);
+      if (conversion.si_unit != info->unit) {
+        ThrowYamlError(path, item.second["unit"], key + ".unit",
+                       "'" + source.unit + "' cannot be converted to " + info->unit + " (" +
+                           info->description + ")");
+      }
+    }
+    double sign = 1.0, constant = 0.0;
+    FrameConversion(name, source.frame, source.where, &sign, &constant);
+    mapping.signals.push_back(source);
+  }
+  if (doc.root["ignore"]) {
+    const YAML::Node ignore = doc.root["ignore"];
+    if (!ignore.IsSequence()) ThrowYamlError(path, ignore, "ignore", "expected a list of column names");
+    for (size_t i = 0; i < ignore.size(); ++i) {
+      mapping.ignored_columns.push_back(
+          ReadString(path, ignore[i], "ignore[" + std::to_string(i) + "]"));
+    }
+  }
+  return mapping;
+}
+
+}  // namespace ident
+}  // namespace heli

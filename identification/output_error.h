@@ -1,0 +1,141 @@
+// Output-error identification of model parameters from a flight log, in Ceres.
+//
+// The log is cut into short segments (multiple shooting): each segment is simulated from
+// its own free initial state (unmeasured states such as flapping angles included), so
+// that an unstable hover model never has to be integrated over a long record.  The
+// residuals are measured minus simulated outputs divided by the output's noise standard
+// deviation, one residual block per sample (so that a robust loss acts per sample); one
+// ceres::EvaluationCallback simulates every segment once per evaluation point, with the
+// sensitivities of the analytic or the automatic-differentiation route
+// (segment_simulator.h), and the residual blocks read from it.
+//
+// Unknowns: chosen model parameters (with the model's physical bounds, optional user
+// bounds and ceres::NormalPrior priors; the rest fixed at their --init values), per-axis
+// input delays, per-output measurement biases, and per segment the initial state and
+// optional input biases.  Optional continuity defects w (x_end,j - x0,j+1) join
+// consecutive segments.  The noise levels are estimated by refitting with the residual
+// RMS (the output-error R update).  Uncertainties: uncertainty.h.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "identification/ident_model.h"
+#include "identification/segment_simulator.h"
+#include "identification/uncertainty.h"
+#include "identification/uniform_log.h"
+
+namespace heli {
+namespace ident {
+
+enum class LossKind { kNone, kHuber, kCauchy, kSoftLOne };
+
+struct Prior {
+  double mean = 0.0;
+  double std = 0.0;
+};
+
+struct FreeParameter {
+  std::string name;
+  std::optional<double> lower, upper;  // within the model's physical range
+  std::optional<Prior> prior;
+};
+
+struct OutputErrorOptions {
+  std::vector<double> initial_parameters;      // every model parameter (the --init file)
+  std::vector<FreeParameter> free_parameters;  // estimated; all others stay fixed
+  std::vector<std::string> simulated_states;   // empty: every state (then pruned)
+  std::vector<std::string> outputs;            // empty: simulated states the log has
+  std::vector<std::pair<std::string, double>> assumed_states;  // held at a constant value
+  std::vector<std::string> delayed_inputs;     // inputs u(t - tau) with tau estimated
+  double initial_delay_s = 0.0;
+  double delay_lower_s = 0.0;
+  double delay_upper_s = 0.2;
+  std::vector<std::string> segment_bias_inputs;  // inputs with a free bias per segment
+  std::vector<std::string> output_biases;        // outputs with a free measurement bias
+  std::vector<std::pair<std::string, double>> initial_states;  // x0 guesses of unlogged states
+  double segment_s = 2.0;                      // multiple-shooting segment length
+  std::vector<std::pair<int, int>> runs;       // selected samples; empty: the whole log
+  int substeps = 1;                            // RK4 steps per sample interval
+  bool hold_inputs = false;                    // zero-order-hold inputs (no delays then)
+  LossKind loss = LossKind::kNone;
+  double loss_scale = 1.0;                     // in noise standard deviations
+  double continuity_weight = 0.0;              // 0: independent segments
+  DerivativeMethod derivatives = DerivativeMethod::kAnalytic;
+  std::vector<std::pair<std::string, double>> noise_std;  // fixed sigma per output
+  int noise_updates = 4;                       // refits with the residual RMS as sigma
+  int max_iterations = 100;
+  int threads = 1;                             // threads simulating segments
+  bool compute_uncertainty = true;
+  UncertaintyOptions uncertainty;
+};
+
+struct OutputFit {
+  std::string name;
+  std::string unit;
+  double noise_std = 0.0;     // the sigma the residuals were divided by
+  double rms = 0.0;           // RMS of measured - simulated [unit]
+  double vaf_percent = 0.0;   // variance accounted for, 100 (1 - var(e) / var(y))
+  int samples = 0;
+  WhitenessTest whiteness;
+};
+
+struct SegmentInfo {
+  int first = 0;     // first log sample
+  int samples = 0;
+  double begin_s = 0.0;
+  double end_s = 0.0;
+};
+
+// Measured and simulated outputs at every residual sample, for reports.
+struct FitTrace {
+  std::vector<double> time;
+  std::vector<int> segment;
+  std::vector<std::vector<double>> measured;   // [output][sample]
+  std::vector<std::vector<double>> simulated;  // [output][sample], with output biases
+};
+
+struct SolverReport {
+  int iterations = 0;
+  int fits = 0;               // solves, including the noise-level refits
+  std::string termination;    // CONVERGENCE, NO_CONVERGENCE, ...
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int num_residuals = 0;
+  int num_unknowns = 0;
+  std::string linear_solver;
+};
+
+struct OutputErrorResult {
+  std::string model;
+  std::vector<std::string> simulated_states;
+  std::vector<std::string> logged_states;     // measured states used as inputs
+  std::vector<std::string> constant_states;   // assumed, or not needed and not logged
+  std::vector<Estimate> estimates;            // parameters, then delays, then output biases
+  std::vector<double> parameters;             // every model parameter after the fit
+  UncertaintyResult uncertainty;
+  std::vector<OutputFit> outputs;
+  std::vector<SegmentInfo> segments;
+  FitTrace trace;
+  SolverReport solver;
+  std::vector<std::string> warnings;
+  std::vector<std::string> notes;
+};
+
+// Throws InputError for a problem that cannot be set up (unknown names, a state that is
+// needed but neither logged, simulated nor assumed, a log too short for the unknowns, a
+// parameter the outputs do not depend on) and NumericalError when the fit fails (the
+// simulation cannot be evaluated at the start point, Ceres reports failure).
+OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog& log,
+                                      const OutputErrorOptions& options);
+
+// Parses "none", "huber", "cauchy", "soft_l1" with an optional ":scale"; throws InputError.
+void ParseLoss(const std::string& text, LossKind* kind, double* scale);
+
+}  // namespace ident
+}  // namespace heli

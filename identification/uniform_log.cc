@@ -1,0 +1,152 @@
+#include "identification/uniform_log.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/errors.h"
+
+namespace heli {
+namespace ident {
+
+const std::vector<double>* UniformLog::Find(const std::string& name) const {
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return &values[i];
+  }
+  return nullptr;
+}
+
+std::vector<double>* UniformLog::Find(const std::string& name) {
+  return const_cast<std::vector<double>*>(static_cast<const UniformLog*>(this)->Find(name));
+}
+
+UniformLog Resample(const FlightLog& log, const ResampleOptions& options) {
+  const std::vector<double>& t = log.time;
+  std::vector<double> steps(t.size() - 1);
+  for (size_t i = 1; i < t.size(); ++i) steps[i - 1] = t[i] - t[i - 1];
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double median_step = steps[steps.size() / 2];
+
+  double rate = options.sample_rate_hz;
+  if (rate == 0.0) {
+    rate = 1.0 / median_step;
+    // Time stamps printed in decimal make 1/step a hair off a round rate (99.99999999998
+    // Hz); snap to it so that the grid falls on the logged stamps.
+    const double round_rate = std::round(rate * 1e6) / 1e6;
+    if (std::abs(round_rate - rate) <= 1e-9 * rate) rate = round_rate;
+  }
+  if (!(rate > 0.0) || !std::isfinite(rate)) {
+    throw InputError(log.path + ": resampling rate " + std::to_string(rate) + " Hz: must be > 0");
+  }
+  const double max_gap = options.max_gap_s > 0.0 ? options.max_gap_s : 5.0 * median_step;
+
+  UniformLog out;
+  out.path = log.path;
+  out.t0 = t.front();
+  out.dt = 1.0 / rate;
+  out.size = static_cast<int>(std::floor((t.back() - t.front()) / out.dt + 1e-9)) + 1;
+  out.valid.assign(out.size, 1);
+  // Interval of the original stamps that holds each grid time, and its weight.
+  std::vector<size_t> interval(out.size);
+  std::vector<double> weight(out.size);
+  size_t i = 0;
+  for (int k = 0; k < out.size; ++k) {
+    const double tk = out.time(k);
+    while (i + 2 < t.size() && t[i + 1] <= tk) ++i;
+    interval[k] = i;
+    const double span = t[i + 1] - t[i];
+    weight[k] = std::clamp((tk - t[i]) / span, 0.0, 1.0);
+    if (span > max_gap && weight[k] > 0.0 && weight[k] < 1.0) out.valid[k] = 0;
+  }
+  for (const LogSignal& signal : log.signals) {
+    std::vector<double> values(out.size);
+    for (int k = 0; k < out.size; ++k) {
+      const size_t j = interval[k];
+      const double w = weight[k];
+      values[k] = w == 0.0 ? signal.values[j] : (1.0 - w) * signal.values[j] + w * signal.values[j + 1];
+    }
+    out.names.push_back(signal.name);
+    out.values.push_back(std::move(values));
+  }
+  return out;
+}
+
+std::vector<std::pair<int, int>> SelectRuns(const UniformLog& log, const std::vector<TimeWindow>& windows) {
+  std::vector<char> selected(log.size, windows.empty() ? 1 : 0);
+  for (const TimeWindow& w : windows) {
+    for (int k = 0; k < log.size; ++k) {
+      const double tk = log.time(k);
+      if (tk >= w.begin_s - 1e-9 && tk <= w.end_s + 1e-9) selected[k] = 1;
+    }
+  }
+  std::vector<std::pair<int, int>> runs;
+  int k = 0;
+  while (k < log.size) {
+    if (!(selected[k] && log.valid[k])) {
+      ++k;
+      continue;
+    }
+    const int first = k;
+    while (k < log.size && selected[k] && log.valid[k]) ++k;
+    runs.emplace_back(first, k - first);
+  }
+  return runs;
+}
+
+void ZeroPhaseLowPass(double dt, double cutoff_hz, std::vector<double>* values,
+                      const std::vector<std::pair<int, int>>& runs) {
+  const double nyquist = 0.5 / dt;
+  if (!(cutoff_hz > 0.0 && cutoff_hz < nyquist)) {
+    throw InputError("low-pass cutoff " + std::to_string(cutoff_hz) + " Hz: must be between 0 and "
+                     "the Nyquist frequency " + std::to_string(nyquist) + " Hz");
+  }
+  // Bilinear transform with prewarping of the analogue Butterworth prototype.
+  const double k = std::tan(M_PI * cutoff_hz * dt);
+  const double norm = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
+  const double b0 = k * k * norm, b1 = 2.0 * b0, b2 = b0;
+  const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - std::sqrt(2.0) * k + k * k) * norm;
+  auto filter = [&](std::vector<double>* x) {
+    // Transposed direct form II, started in steady state at the first value.
+    const double x0 = x->front();
+    double z2 = (b2 - a2) * x0;
+    double z1 = (b1 - a1) * x0 + z2;
+    for (double& v : *x) {
+      const double in = v;
+      const double y = b0 * in + z1;
+      z1 = b1 * in - a1 * y + z2;
+      z2 = b2 * in - a2 * y;
+      v = y;
+    }
+  };
+  const int pad_wanted = static_cast<int>(std::ceil(3.0 / (cutoff_hz * dt)));
+  for (const auto& [first, count] : runs) {
+    if (count < 2) continue;
+    const int pad = std::min(count - 1, pad_wanted);
+    std::vector<double> x(count + 2 * pad);
+    const double* v = values->data() + first;
+    for (int i = 0; i < pad; ++i) x[i] = 2.0 * v[0] - v[pad - i];
+    for (int i = 0; i < count; ++i) x[pad + i] = v[i];
+    for (int i = 0; i < pad; ++i) x[pad + count + i] = 2.0 * v[count - 1] - v[count - 2 - i];
+    filter(&x);
+    std::reverse(x.begin(), x.end());
+    filter(&x);
+    std::reverse(x.begin(), x.end());
+    for (int i = 0; i < count; ++i) (*values)[first + i] = x[pad + i];
+  }
+}
+
+void RemoveRunMeans(const std::vector<std::string>& names, const std::vector<std::pair<int, int>>& runs,
+                    UniformLog* log) {
+  for (const std::string& name : names) {
+    std::vector<double>* values = log->Find(name);
+    if (values == nullptr) continue;
+    for (const auto& [first, count] : runs) {
+      double mean = 0.0;
+      for (int i = 0; i < count; ++i) mean += (*values)[first + i];
+      mean /= count;
+      for (int i = 0; i < count; ++i) (*values)[first + i] -= mean;
+    }
+  }
+}
+
+}  // namespace ident
+}  // namespace heli

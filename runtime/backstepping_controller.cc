@@ -1,0 +1,545 @@
+#include "runtime/backstepping_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include "generated/backstepping/design_model_derivatives.h"
+#include "generated/backstepping/given_networks_filter_law.h"
+#include "generated/backstepping/inputs_for_rate_derivatives.h"
+#include "generated/backstepping/least_parameter_analytic_law.h"
+#include "generated/backstepping/least_parameter_filter_law.h"
+#include "generated/backstepping/network_activations.h"
+#include "generated/backstepping/rate_derivatives_for_inputs.h"
+#include "generated/backstepping/virtual_control_jacobians.h"
+#include "generated/helicopter/model_info.h"
+#include "runtime/errors.h"
+#include "runtime/parameter_set.h"
+
+namespace heli {
+namespace {
+
+namespace st = plant::state;
+namespace kp = bs::parameter;
+
+constexpr int kNumAdaptive = bs::adaptive::kSize;  // m_hat, Gamma_hat_1..4, d_hat_z
+constexpr int kNumNodes[4] = {7, 7, 7, 5};
+constexpr int kNetworkOutputs[4] = {2, 2, 1, 1};
+// Full-weight layout: m_hat, d_hat_z, then W_1 (7x2), W_2 (7x2), W_3 (7x1), W_4 (5x1), row by row.
+constexpr int kFullHeaveBias = 1;
+constexpr int kWeightOffset[4] = {2, 16, 30, 37};
+constexpr int kNumFullAdaptive = 42;
+constexpr int kNumFilterStates = 10;  // three filters: alpha_V (2 x 2), alpha_R (2 x 2), alpha_psi (2)
+// A near-singular (I - G) of the analytic rate equation falls back to G = 0.
+constexpr double kMinRateSolveDeterminant = 1e-3;
+
+double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
+
+}  // namespace
+
+BacksteppingController::BacksteppingController(const BacksteppingSettings& settings) : settings_(settings) {
+  const ControllerParameterVector& k = settings_.parameters;
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw InputError("backstepping: " + what);
+  };
+  require(settings_.networks == NetworkKind::kLeastParameter || settings_.derivatives == DerivativeSource::kFilter,
+          "the full-weight networks take their derivatives from the command filters (controller.derivatives: filter)");
+  require(k(kp::kFlappingLonGain) != 0.0 && k(kp::kFlappingLatGain) != 0.0,
+          "the design model's flapping gains must not be zero (no cyclic authority)");
+  require(k(kp::kYawGyroProportional) * k(kp::kYawRateCommandGain) != 0.0,
+          "the design model's pedal authority N_1 K_r must not be zero");
+  require(k(kp::kHubHeight) >= 0.0 && k(kp::kHubStiffness) + k(kp::kHubHeight) > 0.0,
+          "the hub moment k_beta + T H_mr must stay positive (hub_height >= 0, and k_beta or H_mr > 0)");
+  require(settings_.min_mass_estimate_kg > 0.0 && settings_.initial_mass_estimate_kg >= settings_.min_mass_estimate_kg &&
+              settings_.max_mass_estimate_kg >= settings_.initial_mass_estimate_kg,
+          "need 0 < min_mass_estimate_kg <= initial_mass_estimate_kg <= max_mass_estimate_kg");
+  require((settings_.max_gamma_hat.array() > 0.0).all() &&
+              (settings_.initial_gamma_hat.array() >= 0.0).all() &&
+              (settings_.initial_gamma_hat.array() <= settings_.max_gamma_hat.array()).all(),
+          "need 0 <= initial_gamma_hat <= max_gamma_hat, max_gamma_hat > 0");
+  require(k(kp::kMinThrustDirectionCosine) < 1.0 && k(kp::kMinThrustFraction) < 1.0,
+          "min_thrust_direction_cosine and min_thrust_fraction must be below 1");
+  for (const CommandFilterOptions* f : {&settings_.filter_v, &settings_.filter_r, &settings_.filter_psi}) {
+    require(f->natural_frequency_rad_s > 0.0 && f->damping > 0.0 && f->magnitude_limit > 0.0 && f->rate_limit > 0.0,
+            "command filters need natural frequency, damping and limits > 0");
+  }
+  require(settings_.thrust_gain_k1 > 0.0 && settings_.rotor_speed * settings_.rotor_radius > 0.0 &&
+              settings_.collective_gain != 0.0,
+          "the design model needs a turning rotor and a collective linkage");
+}
+
+std::string BacksteppingController::name() const {
+  return settings_.networks == NetworkKind::kLeastParameter ? "backstepping" : "backstepping_full_weights";
+}
+
+int BacksteppingController::filter_offset() const {
+  return settings_.networks == NetworkKind::kLeastParameter ? kNumAdaptive : kNumFullAdaptive;
+}
+
+int BacksteppingController::num_internal_states() const { return filter_offset() + kNumFilterStates; }
+
+BacksteppingController::Measured BacksteppingController::MeasuredVector(const StateVector& x,
+                                                                        const ReferenceSample& r) {
+  Measured m;
+  for (int i = 0; i < 12; ++i) m(i) = x(st::kNorth + i);
+  m(bs::measured::kFlybarLon) = x(st::kFlybarLon);
+  m(bs::measured::kFlybarLat) = x(st::kFlybarLat);
+  m(bs::measured::kYawGyroIntegral) = x(st::kYawGyroIntegral);
+  m(bs::measured::kYawError) = WrapAngle(x(st::kYaw) - r.yaw);
+  return m;
+}
+
+BacksteppingController::Reference BacksteppingController::ReferenceVector(const ReferenceSample& r) {
+  Reference v;
+  v << r.position, r.velocity, r.acceleration, r.jerk, r.snap, r.yaw, r.yaw_rate, r.yaw_acceleration, r.yaw_jerk;
+  return v;
+}
+
+BacksteppingController::Adaptive BacksteppingController::AdaptiveVector(const InternalVector& z) const {
+  // The laws see the projected estimates: an integration step may overshoot a bound
+  // before the projection of the derivative acts.
+  Adaptive a = Adaptive::Zero();
+  a(bs::adaptive::kMassEstimate) =
+      std::clamp(z(0), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg);
+  if (settings_.networks == NetworkKind::kLeastParameter) {
+    for (int i = 0; i < 4; ++i) a(1 + i) = std::clamp(z(1 + i), 0.0, settings_.max_gamma_hat(i));
+    a(bs::adaptive::kHeaveBias) = z(bs::adaptive::kHeaveBias);
+  } else {
+    a(bs::adaptive::kHeaveBias) = z(kFullHeaveBias);
+  }
+  return a;
+}
+
+BacksteppingController::Filtered BacksteppingController::FilteredVector(const InternalVector& z) const {
+  const int f = filter_offset();
+  Filtered v;
+  v << z(f + 1), z(f + 3), z(f + 5), z(f + 7), z(f + 9);  // the q2 (derivative) states
+  return v;
+}
+
+InternalVector BacksteppingController::InitialInternalState(const StateVector& x0, const ReferenceSample& r0) const {
+  InternalVector z = InternalVector::Zero(num_internal_states());
+  z(0) = settings_.initial_mass_estimate_kg;
+  if (settings_.networks == NetworkKind::kLeastParameter) z.segment<4>(1) = settings_.initial_gamma_hat;
+  // Filters start at their commands with zero derivative (reference section 3).
+  const Evaluation e = Evaluate(x0, z, r0);
+  const int f = filter_offset();
+  z(f + 0) = e.alpha_v(0);
+  z(f + 2) = e.alpha_v(1);
+  z(f + 4) = e.alpha_r(0);
+  z(f + 6) = e.alpha_r(1);
+  z(f + 8) = e.alpha_psi;
+  return z;
+}
+
+BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateVector& x, const InternalVector& z,
+                                                                     const ReferenceSample& r) const {
+  const Measured m = MeasuredVector(x, r);
+  const Reference ref = ReferenceVector(r);
+  const Adaptive adapt = AdaptiveVector(z);
+  const Filtered filtered = FilteredVector(z);
+  const ControllerParameterVector& k = settings_.parameters;
+  Evaluation e;
+  Eigen::Vector3d rate_command;
+  if (settings_.networks == NetworkKind::kLeastParameter) {
+    Adaptive adaptation;
+    if (settings_.derivatives == DerivativeSource::kFilter) {
+      bs::LeastParameterFilterLaw<double>(m, ref, adapt, filtered, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
+                                          &e.alpha_r, &e.alpha_psi, &rate_command, &adaptation, &e.errors,
+                                          &e.network_norms);
+      e.omega_dot = rate_command;
+    } else {
+      Eigen::Vector3d offset, feedback;
+      Eigen::Matrix3d gain;
+      bs::LeastParameterAnalyticLaw<double>(m, ref, adapt, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
+                                            &e.alpha_v_dot, &e.alpha_r, &e.alpha_psi, &offset, &gain, &feedback,
+                                            &adaptation, &e.errors, &e.network_norms);
+      // omega_dot = alpha_dot + feedback with alpha_dot = a0 + G omega_dot.
+      const Eigen::Matrix3d system = Eigen::Matrix3d::Identity() - gain;
+      const Eigen::Vector3d rhs = offset + feedback;
+      e.rate_solve_determinant = system.determinant();
+      e.omega_dot = std::abs(e.rate_solve_determinant) > kMinRateSolveDeterminant
+                        ? Eigen::Vector3d(system.partialPivLu().solve(rhs))
+                        : rhs;
+      e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+      // Saturated channel: its rate derivatives are those its saturated inputs give; the
+      // other rows of (I - G) omega_dot = rhs are solved again with them.
+      const double limit = settings_.input_limit;
+      const bool cyclic = std::abs(e.lat_lon_ped(0)) > limit || std::abs(e.lat_lon_ped(1)) > limit;
+      const bool pedal = std::abs(e.lat_lon_ped(2)) > limit;
+      if (cyclic || pedal) {
+        const Eigen::Vector3d achievable =
+            bs::RateDerivativesForInputs<double>(m, e.thrust, e.lat_lon_ped.cwiseMax(-limit).cwiseMin(limit), k);
+        if (cyclic && !pedal) {
+          e.omega_dot.head<2>() = achievable.head<2>();
+          e.omega_dot(2) = (rhs(2) + gain(2, 0) * e.omega_dot(0) + gain(2, 1) * e.omega_dot(1)) / system(2, 2);
+        } else if (pedal && !cyclic) {
+          e.omega_dot(2) = achievable(2);
+          e.omega_dot.head<2>() =
+              system.topLeftCorner<2, 2>().partialPivLu().solve(rhs.head<2>() + gain.topRightCorner<2, 1>() * e.omega_dot(2));
+        } else {
+          e.omega_dot = achievable;
+        }
+        const Eigen::Vector3d resolved = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+        if (!cyclic) e.lat_lon_ped.head<2>() = resolved.head<2>();
+        if (!pedal) e.lat_lon_ped(2) = resolved(2);
+      }
+    }
+    e.adaptation = adaptation;
+    if (settings_.derivatives == DerivativeSource::kFilter) {
+      e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+    }
+  } else {
+    // Classical networks: outputs W_hat^T H, every weight adapted.
+    Eigen::Matrix<double, 7, 1> h1, h2, h3;
+    Eigen::Matrix<double, 5, 1> h4;
+    bs::NetworkActivations<double>(m, ref, k, &h1, &h2, &h3, &h4);
+    const double* h[4] = {h1.data(), h2.data(), h3.data(), h4.data()};
+    Eigen::Matrix<double, bs::network_output::kSize, 1> outputs = Eigen::Matrix<double, 6, 1>::Zero();
+    int column = 0;
+    for (int i = 0; i < 4; ++i) {
+      for (int o = 0; o < kNetworkOutputs[i]; ++o, ++column) {
+        for (int j = 0; j < kNumNodes[i]; ++j) {
+          outputs(column) += z(kWeightOffset[i] + j * kNetworkOutputs[i] + o) * h[i][j];
+        }
+      }
+    }
+    double mass_dot = 0.0, heave_bias_dot = 0.0;
+    bs::GivenNetworksFilterLaw<double>(m, ref, adapt, filtered, outputs, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
+                                       &e.alpha_r, &e.alpha_psi, &rate_command, &mass_dot, &heave_bias_dot, &e.errors);
+    e.omega_dot = rate_command;
+    e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+    e.network_norms << h1.squaredNorm(), h2.squaredNorm(), h3.squaredNorm(), h4.squaredNorm();
+    // W_dot = rate (H e^T - leakage W) with e_1 = V_e, e_2 = w_e, e_3 = delta_z, e_4 = r_e.
+    const double network_errors[4][2] = {{e.errors(2), e.errors(3)}, {e.errors(6), e.errors(7)}, {e.errors(9), 0.0},
+                                         {e.errors(10), 0.0}};
+    e.adaptation = InternalVector::Zero(kNumFullAdaptive);
+    e.adaptation(0) = mass_dot;
+    e.adaptation(kFullHeaveBias) = heave_bias_dot;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < kNumNodes[i]; ++j) {
+        for (int o = 0; o < kNetworkOutputs[i]; ++o) {
+          const int w = kWeightOffset[i] + j * kNetworkOutputs[i] + o;
+          e.adaptation(w) = settings_.weight_rate(i) * (h[i][j] * network_errors[i][o] - settings_.weight_leakage(i) * z(w));
+        }
+      }
+    }
+  }
+  // Projection: the adaptation stops at the bounds.
+  auto project = [](double value, double lower, double upper, double* rate) {
+    if ((value <= lower && *rate < 0.0) || (value >= upper && *rate > 0.0)) *rate = 0.0;
+  };
+  project(z(0), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg, &e.adaptation(0));
+  if (settings_.networks == NetworkKind::kLeastParameter) {
+    for (int i = 0; i < 4; ++i) project(z(1 + i), 0.0, settings_.max_gamma_hat(i), &e.adaptation(1 + i));
+  }
+  return e;
+}
+
+double BacksteppingController::CollectiveForThrust(double thrust, const Eigen::Vector3d& body_velocity) const {
+  // Momentum inflow at this thrust: 2 rho A v sqrt(u^2 + v^2 + (w - v)^2 + eps^2) = T, by Newton.
+  const double area = M_PI * settings_.rotor_radius * settings_.rotor_radius;
+  const double eps2 = gen::helicopter::kAirspeedSmoothing * gen::helicopter::kAirspeedSmoothing;
+  const double u = body_velocity(0), v = body_velocity(1), w = body_velocity(2);
+  const double c = 2.0 * settings_.air_density * area;
+  double vi = std::sqrt(std::abs(thrust) / c) * (thrust < 0.0 ? -1.0 : 1.0);
+  for (int it = 0; it < 30; ++it) {
+    const double s = std::sqrt(u * u + v * v + (w - vi) * (w - vi) + eps2);
+    const double residual = c * vi * s - thrust;
+    const double slope = c * (s - vi * (w - vi) / s);
+    if (!(slope > 0.0)) break;  // vortex-ring state: keep the last iterate
+    const double step = residual / slope;
+    vi -= step;
+    if (std::abs(step) < 1e-12) break;
+  }
+  // (8), (10), (11): T = k1 (w + (2/3) Omega R theta_col - v_i), theta_col = K_col K_a delta + theta_col0.
+  const double theta = (thrust / settings_.thrust_gain_k1 - w + vi) / (2.0 / 3.0 * settings_.rotor_speed * settings_.rotor_radius);
+  return (theta - settings_.collective_offset) / settings_.collective_gain;
+}
+
+InputVector BacksteppingController::Output(double, const StateVector& x, const InternalVector& z,
+                                           const ReferenceSample& r) const {
+  const Evaluation e = Evaluate(x, z, r);
+  const Eigen::Vector3d& lat_lon_ped = e.lat_lon_ped;
+  // Body velocity from the measured NED velocity (the wind is not known).
+  const double phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  const Eigen::Vector3d body_velocity = R.transpose() * x.segment<3>(st::kVNorth);
+  InputVector u;
+  // The collective follows the raw heave demand: the thrust floor guards only the
+  // divisions of the other laws (in an updraft the demand is below it, even negative).
+  u << lat_lon_ped(0), lat_lon_ped(1), CollectiveForThrust(e.thrust_demand, body_velocity), lat_lon_ped(2);
+  return u;
+}
+
+void BacksteppingController::InternalDerivative(double, const StateVector& x, const InternalVector& z,
+                                                const ReferenceSample& r, const InputVector& applied,
+                                                InternalVector* z_dot) const {
+  InternalRates(Evaluate(x, z, r), z, applied, z_dot);
+}
+
+void BacksteppingController::InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
+                                           InternalVector* z_dot) const {
+  z_dot->resize(num_internal_states());
+  const int f = filter_offset();
+  z_dot->head(f) = e.adaptation;
+  // Anti-windup: an adaptive state does not grow while the inputs it acts through are
+  // saturated (growth there only raises a gain that the actuators cannot follow).
+  namespace in = plant::input;
+  const double limit = settings_.input_limit * (1.0 - 1e-9);
+  const bool cyclic = std::abs(applied(in::kDeltaLat)) >= limit || std::abs(applied(in::kDeltaLon)) >= limit;
+  const bool collective = std::abs(applied(in::kDeltaCol)) >= limit;
+  const bool pedal = std::abs(applied(in::kDeltaPed)) >= limit;
+  const bool frozen[4] = {cyclic, cyclic, collective, pedal};
+  if (collective) {
+    (*z_dot)(0) = std::min((*z_dot)(0), 0.0);
+    (*z_dot)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias} : kFullHeaveBias) = 0.0;
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (!frozen[i]) continue;
+    if (settings_.networks == NetworkKind::kLeastParameter) {
+      (*z_dot)(1 + i) = std::min((*z_dot)(1 + i), 0.0);
+    } else {
+      z_dot->segment(kWeightOffset[i], kNumNodes[i] * kNetworkOutputs[i]).setZero();
+    }
+  }
+  const double inputs[5] = {e.alpha_v(0), e.alpha_v(1), e.alpha_r(0), e.alpha_r(1), e.alpha_psi};
+  const CommandFilterOptions* options[5] = {&settings_.filter_v, &settings_.filter_v, &settings_.filter_r,
+                                            &settings_.filter_r, &settings_.filter_psi};
+  for (int i = 0; i < 5; ++i) {
+    CommandFilterDerivative(*options[i], inputs[i], z(f + 2 * i), z(f + 2 * i + 1), &(*z_dot)(f + 2 * i),
+                            &(*z_dot)(f + 2 * i + 1));
+  }
+}
+
+BacksteppingController::DerivativeReport BacksteppingController::Derivatives(const ControllerSnapshot& s) const {
+  return DerivativesFor(s, Evaluate(s.state, s.internal, s.reference));
+}
+
+BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(const ControllerSnapshot& s,
+                                                                                const Evaluation& e) const {
+  InternalVector z_dot;
+  InternalRates(e, s.internal, s.applied_input, &z_dot);
+  const int f = filter_offset();
+  DerivativeReport d;
+  d.value << e.alpha_v, e.alpha_r, e.alpha_psi;
+  d.filter << FilteredVector(s.internal);
+  if (settings_.networks != NetworkKind::kLeastParameter) {
+    // The generated analytic derivatives and Jacobians are those of the least-parameter laws.
+    d.analytic.setConstant(Nan());
+    d.exact.setConstant(Nan());
+    return d;
+  }
+  const Measured m = MeasuredVector(s.state, s.reference);
+  const Reference ref = ReferenceVector(s.reference);
+  const Adaptive adapt = AdaptiveVector(s.internal);
+  const ControllerParameterVector& k = settings_.parameters;
+
+  // Analytic, along the design model, with the rate derivatives the control asks for.
+  Filtered filtered = FilteredVector(s.internal);
+  Eigen::Vector2d signal_dot(z_dot(f + 1), z_dot(f + 3));  // d/dt of the alpha_V_dot estimate alpha_R uses
+  Eigen::Vector2d alpha_v_dot, alpha_v_ddot, alpha_r_dot;
+  double alpha_psi_dot = 0.0;
+  bs::DesignModelDerivatives<double>(m, ref, adapt, filtered, Eigen::Vector2d::Zero(), e.omega_dot, k, &alpha_v_dot,
+                                     &alpha_v_ddot, nullptr, &alpha_psi_dot);
+  if (settings_.derivatives == DerivativeSource::kAnalytic) {
+    filtered.head<2>() = alpha_v_dot;  // alpha_R is built on the analytic alpha_V_dot
+    signal_dot = alpha_v_ddot;
+  }
+  bs::DesignModelDerivatives<double>(m, ref, adapt, filtered, signal_dot, e.omega_dot, k, nullptr, nullptr,
+                                     &alpha_r_dot, nullptr);
+  d.analytic << alpha_v_dot, alpha_r_dot, alpha_psi_dot;
+
+  // Exact: generated Jacobians times the true derivatives of their arguments.
+  constexpr int kArgs = bs::measured::kSize + bs::reference::kSize + bs::adaptive::kSize;
+  Eigen::Matrix<double, kArgs, 1> argument_rates;
+  const StateVector& xd = s.state_derivative;
+  Measured m_dot;
+  for (int i = 0; i < 12; ++i) m_dot(i) = xd(st::kNorth + i);
+  m_dot(bs::measured::kFlybarLon) = xd(st::kFlybarLon);
+  m_dot(bs::measured::kFlybarLat) = xd(st::kFlybarLat);
+  m_dot(bs::measured::kYawGyroIntegral) = xd(st::kYawGyroIntegral);
+  m_dot(bs::measured::kYawError) = xd(st::kYaw) - s.reference.yaw_rate;
+  const ReferenceSample& r = s.reference;
+  Reference ref_dot;
+  ref_dot << r.velocity, r.acceleration, r.jerk, r.snap, Eigen::Vector3d::Zero(), r.yaw_rate, r.yaw_acceleration,
+      r.yaw_jerk, 0.0;  // nothing depends on the snap or the heading jerk at this depth
+  argument_rates << m_dot, ref_dot, z_dot.head<kNumAdaptive>();
+  Eigen::Matrix<double, 2, kArgs> d_alpha_v, d_alpha_v_dot;
+  Eigen::Matrix<double, 2, kArgs + 2> d_alpha_r;
+  Eigen::Matrix<double, 1, kArgs> d_alpha_psi;
+  bs::VirtualControlJacobians<double>(m, ref, adapt, filtered, k, &d_alpha_v, &d_alpha_v_dot, &d_alpha_r, &d_alpha_psi);
+  const Eigen::Vector2d exact_signal_dot = settings_.derivatives == DerivativeSource::kAnalytic
+                                               ? Eigen::Vector2d(d_alpha_v_dot * argument_rates)
+                                               : Eigen::Vector2d(z_dot(f + 1), z_dot(f + 3));
+  d.exact << d_alpha_v * argument_rates,
+      d_alpha_r.leftCols<kArgs>() * argument_rates + d_alpha_r.rightCols<2>() * exact_signal_dot,
+      (d_alpha_psi * argument_rates)(0);
+  return d;
+}
+
+namespace {
+const char* const kVirtualControls[5] = {"alpha_v_north", "alpha_v_east", "alpha_r_p", "alpha_r_q", "alpha_psi"};
+const char* const kVirtualUnits[5] = {"1", "1", "rad/s", "rad/s", "rad/s"};
+const char* const kVirtualRateUnits[5] = {"1/s", "1/s", "rad/s^2", "rad/s^2", "rad/s^2"};
+const char* const kErrorUnits[11] = {"m", "m", "m/s", "m/s", "1", "1", "rad/s", "rad/s", "m", "m/s", "rad/s"};
+const char* const kErrorNames[11] = {"error_position_north", "error_position_east", "error_velocity_north",
+                                     "error_velocity_east", "error_thrust_direction_north",
+                                     "error_thrust_direction_east", "error_rate_p", "error_rate_q",
+                                     "error_altitude", "error_heave", "error_yaw_rate"};
+}  // namespace
+
+std::vector<LogChannel> BacksteppingController::InternalChannels() const {
+  std::vector<LogChannel> c = {{"thrust_command", "N"}, {"thrust_demand", "N"}, {"mass_estimate", "kg"},
+                               {"heave_bias", "N"}};
+  const bool least = settings_.networks == NetworkKind::kLeastParameter;
+  for (int i = 1; i <= 4; ++i) c.push_back({(least ? "gamma_hat_" : "weight_norm_") + std::to_string(i), "1"});
+  for (int i = 1; i <= 4; ++i) c.push_back({"network_activation_norm_" + std::to_string(i), "1"});
+  for (int i = 0; i < 11; ++i) c.push_back({kErrorNames[i], kErrorUnits[i]});
+  for (int i = 0; i < 5; ++i) {
+    const std::string v = kVirtualControls[i];
+    c.push_back({v, kVirtualUnits[i]});
+    c.push_back({v + "_dot_filter", kVirtualRateUnits[i]});
+    c.push_back({v + "_dot_analytic", kVirtualRateUnits[i]});
+    c.push_back({v + "_dot_exact", kVirtualRateUnits[i]});
+  }
+  c.push_back({"rate_solve_determinant", "1"});
+  return c;
+}
+
+void BacksteppingController::InternalValues(const ControllerSnapshot& s, double* values) const {
+  const Evaluation e = Evaluate(s.state, s.internal, s.reference);
+  const DerivativeReport d = DerivativesFor(s, e);
+  int c = 0;
+  values[c++] = e.thrust;
+  values[c++] = e.thrust_demand;
+  values[c++] = s.internal(0);
+  values[c++] = AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias);
+  for (int i = 0; i < 4; ++i) {
+    if (settings_.networks == NetworkKind::kLeastParameter) {
+      values[c++] = s.internal(1 + i);
+    } else {
+      double norm2 = 0.0;
+      for (int j = 0; j < kNumNodes[i] * kNetworkOutputs[i]; ++j) norm2 += std::pow(s.internal(kWeightOffset[i] + j), 2);
+      values[c++] = std::sqrt(norm2);
+    }
+  }
+  for (int i = 0; i < 4; ++i) values[c++] = e.network_norms(i);
+  for (int i = 0; i < 11; ++i) values[c++] = e.errors(i);
+  for (int i = 0; i < 5; ++i) {
+    values[c++] = d.value(i);
+    values[c++] = d.filter(i);
+    values[c++] = d.analytic(i);
+    values[c++] = d.exact(i);
+  }
+  values[c++] = e.rate_solve_determinant;
+}
+
+// --- factories --------------------------------------------------------------------------
+
+namespace {
+
+bool IsDesignModelParameter(int i) {
+  return i >= kp::kGravity;  // the design-model block closes the parameter list
+}
+
+BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerContext& context, NetworkKind networks) {
+  BacksteppingSettings s;
+  s.networks = networks;
+  s.derivatives = context.derivatives == "analytic" ? DerivativeSource::kAnalytic : DerivativeSource::kFilter;
+  ControllerParameterVector& k = s.parameters;
+  for (int i = 0; i < bs::parameter::kSize; ++i) {
+    const gen::ParameterInfo& info = bs::parameter::kInfo[i];
+    const std::string name = info.name;
+    if (IsDesignModelParameter(i) || name.find("_centre_") != std::string::npos) continue;
+    // The full-weight laws do not use the least-parameter constants; a gains file shared
+    // by both variants may still hold them.
+    const bool least_parameter_only =
+        name.rfind("epsilon_", 0) == 0 || name.rfind("zeta_", 0) == 0 || name.rfind("xi_", 0) == 0;
+    if (networks == NetworkKind::kFullWeights && least_parameter_only) {
+      k(i) = g.Number(name, 1.0);
+      continue;
+    }
+    k(i) = g.Number(name);
+    CheckParameterRange(info, k(i), g.Where(name), g.KeyPath(name));
+  }
+  int centre = kp::kRbf1Centre1;
+  for (int n = 1; n <= 4; ++n) {
+    for (const double c : g.Numbers("rbf_" + std::to_string(n) + "_centres", kNumNodes[n - 1])) k(centre++) = c;
+  }
+  // Design model: the nominal physics of the scenario's parameter set (never the true mass).
+  namespace pp = plant::parameter;
+  const ParameterVector& p = context.parameters;
+  const double bell = p(pp::kBellMixingGain);
+  k(kp::kGravity) = p(pp::kGravity);
+  k(kp::kInertiaXx) = p(pp::kInertiaXx);
+  k(kp::kInertiaYy) = p(pp::kInertiaYy);
+  k(kp::kInertiaZz) = p(pp::kInertiaZz);
+  k(kp::kHubStiffness) = p(pp::kHubStiffness);
+  k(kp::kHubHeight) = p(pp::kHubHeight);
+  k(kp::kFlappingTimeConstant) = p(pp::kRotorTimeConstant);
+  k(kp::kFlappingLonGain) = bell * p(pp::kLonLinkageGain) * p(pp::kServoGain);
+  k(kp::kFlappingLatGain) = bell * p(pp::kLatLinkageGain) * p(pp::kServoGain);
+  k(kp::kFlappingLonOffset) = bell * p(pp::kLonCyclicOffset);
+  k(kp::kFlappingLatOffset) = bell * p(pp::kLatCyclicOffset);
+  k(kp::kFlybarMixingGain) = p(pp::kHillerMixingGain);
+  k(kp::kYawDamping) = p(pp::kYawDamping);
+  k(kp::kYawGyroProportional) = p(pp::kYawGyroProportional);
+  k(kp::kYawGyroIntegralGain) = p(pp::kYawGyroIntegralGain);
+  k(kp::kYawRateCommandGain) = p(pp::kYawRateCommandGain);
+  s.air_density = p(pp::kAirDensity);
+  s.rotor_radius = p(pp::kRotorRadius);
+  s.rotor_speed = p(pp::kRotorSpeed);
+  s.thrust_gain_k1 = p(pp::kAirDensity) * p(pp::kRotorSpeed) * p(pp::kRotorRadius) * p(pp::kRotorRadius) *
+                     p(pp::kLiftCurveSlope) * p(pp::kBladeCount) * p(pp::kBladeChord) / 4.0;
+  s.collective_gain = p(pp::kCollectiveLinkageGain) * p(pp::kServoGain);
+  s.collective_offset = p(pp::kCollectiveOffset);
+
+  s.input_limit = context.input_limit;
+  s.initial_mass_estimate_kg = g.Number("initial_mass_estimate_kg");
+  s.min_mass_estimate_kg = g.Number("min_mass_estimate_kg");
+  s.max_mass_estimate_kg = g.Number("max_mass_estimate_kg");
+  auto filter = [&](const std::string& prefix, const char* magnitude_unit, const char* rate_unit) {
+    CommandFilterOptions o;
+    o.natural_frequency_rad_s = g.Number(prefix + "_natural_frequency_rad_s");
+    o.damping = g.Number(prefix + "_damping");
+    o.magnitude_limit = g.Number(prefix + "_magnitude_limit" + magnitude_unit);
+    o.rate_limit = g.Number(prefix + "_rate_limit" + rate_unit);
+    return o;
+  };
+  s.filter_v = filter("filter_v", "", "_per_s");
+  s.filter_r = filter("filter_r", "_rad_s", "_rad_s2");
+  s.filter_psi = filter("filter_psi", "_rad_s", "_rad_s2");
+  if (networks == NetworkKind::kLeastParameter) {
+    const std::vector<double> gamma = g.Numbers("initial_gamma_hat", 4), bound = g.Numbers("max_gamma_hat", 4);
+    s.initial_gamma_hat = Eigen::Vector4d(gamma[0], gamma[1], gamma[2], gamma[3]);
+    s.max_gamma_hat = Eigen::Vector4d(bound[0], bound[1], bound[2], bound[3]);
+  } else {
+    const std::vector<double> rate = g.Numbers("weight_rate", 4), leakage = g.Numbers("weight_leakage", 4);
+    s.weight_rate = Eigen::Vector4d(rate[0], rate[1], rate[2], rate[3]);
+    s.weight_leakage = Eigen::Vector4d(leakage[0], leakage[1], leakage[2], leakage[3]);
+    for (const char* unused : {"initial_gamma_hat", "max_gamma_hat"}) {  // shared file; unused here
+      if (g.Has(unused)) g.Numbers(unused, 4);
+    }
+  }
+  g.RejectUnused();
+  return s;
+}
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeBackstepping(const ControllerGains& gains, const ControllerContext& context) {
+  return std::make_unique<BacksteppingController>(LoadSettings(gains, context, NetworkKind::kLeastParameter));
+}
+
+std::unique_ptr<Controller> MakeBacksteppingFullWeights(const ControllerGains& gains, const ControllerContext& context) {
+  return std::make_unique<BacksteppingController>(LoadSettings(gains, context, NetworkKind::kFullWeights));
+}
+
+}  // namespace heli

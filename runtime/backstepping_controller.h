@@ -1,0 +1,143 @@
+// The adaptive backstepping controller of Zhou et al. 2017 (controller-reconstruction.md
+// sections 2-4), on the laws generated from derivation/models/backstepping.py.
+//
+// Per sample: heave law -> T_int (floored, for the other laws) and the raw heave demand ->
+// collective (inverting the design model's blade-element and momentum thrust); position, velocity, thrust-direction and body-rate steps ->
+// cyclic; heading -> pedal.  Internal states, integrated with the plant: the mass estimate
+// and the four network parameters (least-parameter networks) or every weight (full-weight
+// networks), and three second-order command filters on alpha_V, alpha_R, alpha_psi.
+//
+// Virtual-control derivatives come from `derivatives`:
+//   filter    the command filters' derivative estimates (the paper's choice);
+//   analytic  the generated chain-rule derivatives through the design model: alpha_V_dot
+//             directly, alpha_R_dot and alpha_psi_dot as a0 + G omega_dot with the 3x3
+//             system (I - G) omega_dot = a0 + feedback solved each sample.  When the
+//             cyclic or the pedal saturates, its rate derivatives are not achievable:
+//             they are replaced by those the saturated inputs give in the design model and
+//             the other rows are solved again, so that the derivatives (alpha_psi_dot
+//             holds -tan(phi) q_dot) follow what the helicopter can do.
+// The filters run in both modes, so the log always holds both estimates and the exact
+// derivative along the trajectory (generated Jacobians times the true state derivative).
+//
+// Guards (docs/backstepping.md): R33 and cos^2(theta) bounded below and the thrust bounded
+// below by a fraction of m_hat g, as smooth parts of the generated laws; the mass
+// estimate and the network parameters kept in known bounds by projection (the laws use
+// the bounded values, the adaptation stops at the bounds); a near-singular (I - G) falls back to
+// G = 0 for that evaluation (its determinant is logged).  Adaptation stops growing while
+// the inputs it acts through are saturated (anti-windup): cyclic for networks 1 and 2,
+// collective for network 3 and the mass estimate, pedal for network 4; and the mass
+// estimate and network 3 stop while the thrust is held at its floor.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "generated/backstepping/model_info.h"
+#include "runtime/command_filter.h"
+#include "runtime/controller.h"
+#include "runtime/controller_registry.h"
+
+namespace heli {
+
+namespace bs = gen::backstepping;
+using ControllerParameterVector = Eigen::Matrix<double, bs::parameter::kSize, 1>;
+
+enum class NetworkKind { kLeastParameter, kFullWeights };
+enum class DerivativeSource { kFilter, kAnalytic };
+
+struct BacksteppingSettings {
+  NetworkKind networks = NetworkKind::kLeastParameter;
+  DerivativeSource derivatives = DerivativeSource::kFilter;
+  ControllerParameterVector parameters = ControllerParameterVector::Zero();  // gains + design model
+  double initial_mass_estimate_kg = 0.5;
+  // Projection onto a known compact set: the laws use m_hat in [min, max] and each
+  // Gamma_hat_i in [0, max_gamma_hat_i], and the adaptation stops at the bounds.
+  double min_mass_estimate_kg = 0.2;
+  double max_mass_estimate_kg = 30.0;
+  Eigen::Vector4d initial_gamma_hat = Eigen::Vector4d::Zero();
+  Eigen::Vector4d max_gamma_hat = Eigen::Vector4d::Constant(1e6);
+  // Full-weight networks: W_dot = rate (H e^T - leakage W).
+  Eigen::Vector4d weight_rate = Eigen::Vector4d::Zero();
+  Eigen::Vector4d weight_leakage = Eigen::Vector4d::Zero();
+  CommandFilterOptions filter_v, filter_r, filter_psi;
+  // The simulator's input saturation: adaptation is frozen against saturated inputs.
+  double input_limit = 1.0;
+  // Plant quantities for the collective inversion (design model).
+  double air_density = 1.225, rotor_radius = 0.8, rotor_speed = 167.0, thrust_gain_k1 = 0.0;
+  double collective_gain = 0.2, collective_offset = 0.0;
+};
+
+class BacksteppingController : public Controller {
+ public:
+  // Throws InputError for settings that make a law singular (see the guards).
+  explicit BacksteppingController(const BacksteppingSettings& settings);
+
+  std::string name() const override;
+  int num_internal_states() const override;
+  InternalVector InitialInternalState(const StateVector& x0, const ReferenceSample& r0) const override;
+  InputVector Output(double t, const StateVector& x, const InternalVector& z,
+                     const ReferenceSample& reference) const override;
+  void InternalDerivative(double t, const StateVector& x, const InternalVector& z,
+                          const ReferenceSample& reference, const InputVector& applied,
+                          InternalVector* z_dot) const override;
+  std::vector<LogChannel> InternalChannels() const override;
+  void InternalValues(const ControllerSnapshot& snapshot, double* values) const override;
+
+  const BacksteppingSettings& settings() const { return settings_; }
+
+  // One evaluation of the laws (public for tests and the derivative report).
+  struct Evaluation {
+    double thrust = 0.0;         // T_int used by the laws (guarded)
+    double thrust_demand = 0.0;  // raw heave demand, for the collective
+    Eigen::Vector2d alpha_v = Eigen::Vector2d::Zero(), alpha_r = Eigen::Vector2d::Zero();
+    double alpha_psi = 0.0;
+    Eigen::Vector3d omega_dot = Eigen::Vector3d::Zero();  // rate derivatives the control produces
+    Eigen::Vector3d lat_lon_ped = Eigen::Vector3d::Zero();  // delta_lat, delta_lon, delta_ped (unsaturated)
+    Eigen::Matrix<double, 11, 1> errors = Eigen::Matrix<double, 11, 1>::Zero();
+    Eigen::Vector4d network_norms = Eigen::Vector4d::Zero();  // ||H_i||^2
+    InternalVector adaptation;                                // d/dt of the adaptive states
+    // Analytic source only.
+    Eigen::Vector2d alpha_v_dot = Eigen::Vector2d::Zero();
+    double rate_solve_determinant = 1.0;
+  };
+  Evaluation Evaluate(const StateVector& x, const InternalVector& z, const ReferenceSample& r) const;
+
+  // Collective that gives `thrust` in the design model at body velocity (u, v, w) [m/s].
+  double CollectiveForThrust(double thrust, const Eigen::Vector3d& body_velocity) const;
+
+  // Virtual controls, their derivatives from the filter, the analytic form and the exact
+  // derivative along the trajectory: [alpha_v_n, alpha_v_e, alpha_r_p, alpha_r_q, alpha_psi].
+  struct DerivativeReport {
+    Eigen::Matrix<double, 5, 1> value, filter, analytic, exact;
+  };
+  DerivativeReport Derivatives(const ControllerSnapshot& snapshot) const;
+
+ private:
+  // d/dt of the internal states from an evaluation of the laws at (x, z): the adaptive
+  // laws with projection and anti-windup, and the command filters.
+  void InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
+                     InternalVector* z_dot) const;
+  DerivativeReport DerivativesFor(const ControllerSnapshot& snapshot, const Evaluation& e) const;
+
+  using Measured = Eigen::Matrix<double, bs::measured::kSize, 1>;
+  using Reference = Eigen::Matrix<double, bs::reference::kSize, 1>;
+  using Adaptive = Eigen::Matrix<double, bs::adaptive::kSize, 1>;
+  using Filtered = Eigen::Matrix<double, bs::filtered::kSize, 1>;
+
+  static Measured MeasuredVector(const StateVector& x, const ReferenceSample& r);
+  static Reference ReferenceVector(const ReferenceSample& r);
+  Adaptive AdaptiveVector(const InternalVector& z) const;
+  Filtered FilteredVector(const InternalVector& z) const;
+  int filter_offset() const;
+
+  BacksteppingSettings settings_;
+};
+
+// Factories for the controller registry: "backstepping" (least-parameter networks) and
+// "backstepping_full_weights".
+std::unique_ptr<Controller> MakeBackstepping(const ControllerGains& gains, const ControllerContext& context);
+std::unique_ptr<Controller> MakeBacksteppingFullWeights(const ControllerGains& gains, const ControllerContext& context);
+
+}  // namespace heli

@@ -1,0 +1,81 @@
+// Controllers by name, and the gains they read from scenario files.
+//
+// A scenario's `controller.gains.<name>` entry is a map of gains, optionally with a
+// `file:` key naming a YAML gains file, or a list of them merged in order (relative to
+// the scenario), whose entries the inline ones override.  Controllers read their gains through ControllerGains, which
+// reports a missing, malformed or unknown gain with the file, line and key it came from.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "runtime/controller.h"
+#include "runtime/plant_types.h"
+
+namespace heli {
+
+// What every controller may know about the run it is built for.
+struct ControllerContext {
+  double control_period_s = 0.01;
+  double input_limit = 1.0;
+  // The scenario's parameter set: a controller's design model may use the nominal
+  // values it is allowed to know (never the time-varying true mass).
+  ParameterVector parameters = ParameterVector::Zero();
+  // Source of virtual-control time derivatives for backstepping: "filter" or "analytic".
+  std::string derivatives = "filter";
+};
+
+class ControllerGains {
+ public:
+  ControllerGains() = default;
+  // `node` may be null (no gains given), a map, or hold `file:`; `key_path` is where it
+  // sits in the scenario (e.g. "controller.gains.pid").
+  static ControllerGains Load(const std::string& scenario_path, const YAML::Node& node,
+                              const std::string& key_path);
+
+  bool Has(const std::string& key) const { return entries_.count(key) > 0; }
+  double Number(const std::string& key) const;                   // required
+  double Number(const std::string& key, double fallback) const;  // optional
+  std::vector<double> Numbers(const std::string& key, int size) const;  // a list of `size`
+  std::string Text(const std::string& key, const std::string& fallback) const;
+  // "file:line:column" and the key path of gain `key` (for range errors).
+  std::string Where(const std::string& key) const;
+  std::string KeyPath(const std::string& key) const;
+  // Throws for every gain the controller did not read (a misspelt gain is an error).
+  void RejectUnused() const;
+
+ private:
+  struct Entry {
+    std::string path;      // file it came from
+    std::string key_path;  // its key path there
+    YAML::Node node;
+  };
+  const Entry& Require(const std::string& key) const;
+  std::string where_;  // for "missing gain" messages
+  std::map<std::string, Entry> entries_;
+  mutable std::map<std::string, bool> used_;
+};
+
+using ControllerFactory =
+    std::function<std::unique_ptr<Controller>(const ControllerGains& gains, const ControllerContext& context)>;
+
+struct ControllerEntry {
+  std::string name;
+  std::string description;
+  ControllerFactory make;
+};
+
+// Every controller the toolchain ships.
+const std::vector<ControllerEntry>& ControllerCatalog();
+
+// Builds controller `name`; throws InputError for an unknown name (listing the known
+// ones) or bad gains.
+std::unique_ptr<Controller> MakeController(const std::string& name, const ControllerGains& gains,
+                                           const ControllerContext& context);
+
+}  // namespace heli

@@ -1,0 +1,55 @@
+// How good are the virtual-control derivatives?  Runs a scenario with the backstepping
+// controller and compares, for every virtual-control derivative (alpha_V north/east,
+// alpha_R p/q, alpha_psi), the command-filter estimate and the analytic (design-model)
+// derivative against the exact derivative along the simulated trajectory (generated
+// Jacobians times the true state derivative): RMS, max and relative error over the
+// scenario's metrics window.  Also over a sweep of command-filter natural frequencies,
+// and the closed-loop tracking with each derivative source.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "runtime/scenario.h"
+
+namespace heli {
+
+inline constexpr int kNumVirtualControlDerivatives = 5;
+extern const char* const kVirtualControlDerivativeNames[kNumVirtualControlDerivatives];
+
+struct DerivativeError {
+  double rms = 0.0;       // rms of (estimate - exact)
+  double max = 0.0;       // max |estimate - exact|
+  double relative = 0.0;  // rms error / rms exact
+};
+
+// One closed-loop run and the errors of both estimates in it.
+struct DerivativeRun {
+  std::string derivatives;          // "filter" or "analytic": the source the controller flew with
+  double filter_frequency_scale = 1.0;
+  SimulationResult result;
+  DerivativeError filter[kNumVirtualControlDerivatives];
+  DerivativeError analytic[kNumVirtualControlDerivatives];
+  // Time series (for plots): time and, per derivative, exact / filter / analytic.
+  std::vector<double> time;
+  std::vector<std::vector<double>> exact, filter_series, analytic_series;  // [derivative][sample]
+};
+
+struct DerivativeStudy {
+  DerivativeRun filter_run;    // flown with the filter source
+  DerivativeRun analytic_run;  // flown with the analytic source
+  std::vector<DerivativeRun> frequency_sweep;  // filter source, natural frequencies scaled
+};
+
+// Runs `scenario` with controller `controller` ("backstepping") for both sources and
+// for each filter natural-frequency scale factor.  `keep_series` keeps the time series
+// of the two main runs.  Throws InputError if the controller does not expose the
+// derivative channels.
+DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& controller,
+                                 const std::vector<double>& frequency_scales, bool keep_series = false);
+
+// One run with derivative source `derivatives` and the filters' natural frequencies scaled.
+DerivativeRun RunDerivativeCase(const Scenario& scenario, const std::string& controller,
+                                const std::string& derivatives, double frequency_scale, bool keep_series);
+
+}  // namespace heli

@@ -1,0 +1,39 @@
+#include "runtime/flight_log_writer.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "runtime/csv_table.h"
+
+namespace heli {
+
+std::string FormatDouble(double value) {
+  if (std::isnan(value)) return "nan";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+CsvFlightRecorder::CsvFlightRecorder(const std::string& path, const std::vector<LogChannel>& columns,
+                                     const std::vector<std::pair<std::string, std::string>>& metadata)
+    : writer_(path) {
+  std::ostream& out = writer_.stream();
+  out << "# heli flight log\n";
+  for (const auto& [key, value] : metadata) out << "# " << key << ": " << value << "\n";
+  for (size_t i = 0; i < columns.size(); ++i) {
+    out << (i ? "," : "") << CsvHeaderField(columns[i].name, columns[i].unit);
+  }
+  out << "\n";
+}
+
+void CsvFlightRecorder::Record(const std::vector<double>& row) {
+  line_.clear();
+  for (size_t i = 0; i < row.size(); ++i) {
+    if (i) line_ += ',';
+    line_ += FormatDouble(row[i]);
+  }
+  line_ += '\n';
+  writer_.stream() << line_;
+}
+
+}  // namespace heli

@@ -1,0 +1,330 @@
+#include "runtime/scenario.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "runtime/controller_registry.h"
+#include "runtime/errors.h"
+#include "runtime/text.h"
+#include "runtime/trim.h"
+#include "runtime/yaml_input.h"
+
+namespace heli {
+namespace {
+
+std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+
+// Reading one scenario document; remembers the file for messages.
+class ScenarioReader {
+ public:
+  explicit ScenarioReader(const std::string& path) : path_(path) {}
+
+  void Keys(const YAML::Node& node, const std::string& key, const std::vector<std::string>& allowed) const {
+    RequireMapWithKeys(path_, node, key, allowed);
+  }
+  YAML::Node Child(const YAML::Node& node, const std::string& key, const std::string& name) const {
+    return RequireKey(path_, node, key, name);
+  }
+  double Number(const YAML::Node& node, const std::string& key, const std::string& name, double min,
+                bool strict, double max = 1e300) const {
+    return ReadBoundedDouble(path_, Child(node, key, name), Join(key, name), min, strict, max);
+  }
+  double NumberOr(const YAML::Node& node, const std::string& key, const std::string& name, double fallback,
+                  double min, bool strict, double max = 1e300) const {
+    return node[name] ? Number(node, key, name, min, strict, max) : fallback;
+  }
+  Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& key, const std::string& name) const {
+    const std::vector<double> v = ReadDoubleList(path_, Child(node, key, name), Join(key, name), 3);
+    return {v[0], v[1], v[2]};
+  }
+  std::string Text(const YAML::Node& node, const std::string& key, const std::string& name) const {
+    return ReadString(path_, Child(node, key, name), Join(key, name));
+  }
+  // One of `choices`.
+  std::string Choice(const YAML::Node& node, const std::string& key, const std::string& name,
+                     const std::vector<std::string>& choices) const {
+    const YAML::Node child = Child(node, key, name);
+    const std::string value = ReadString(path_, child, Join(key, name));
+    for (const auto& c : choices) {
+      if (c == value) return value;
+    }
+    ThrowYamlError(path_, child, Join(key, name), "'" + value + "' is not one of: " + JoinNames(choices));
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Applies "a.b.c=value" to the document.
+void ApplyOverride(YAML::Node root, const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError("--set " + text + ": expected KEY=VALUE with a dotted key, e.g. wind.gust.magnitude=11");
+  }
+  const std::string key = text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set " + text + ": value is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream in(key);
+  for (std::string part; std::getline(in, part, '.');) {
+    if (part.empty()) throw InputError("--set " + text + ": empty component in key '" + key + "'");
+    parts.push_back(part);
+  }
+  YAML::Node node;
+  node.reset(root);
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (node.IsSequence()) {
+      char* end = nullptr;
+      const long index = std::strtol(parts[i].c_str(), &end, 10);
+      if (*end != '\0' || index < 0 || index >= static_cast<long>(node.size())) {
+        throw InputError("--set " + text + ": '" + parts[i] + "' is not an index of the list at '" +
+                         key.substr(0, key.find(parts[i])) + "'");
+      }
+      node.reset(node[index]);  // rebind; `node = ...` would assign through the alias
+      continue;
+    }
+    if (!node.IsMap() && !node.IsNull()) {
+      throw InputError("--set " + text + ": '" + parts[i] + "' is inside a value that is not a map");
+    }
+    if (!node[parts[i]].IsDefined() || node[parts[i]].IsNull()) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    node.reset(node[parts[i]]);  // rebind; `node = ...` would assign through the alias
+  }
+  if (node.IsSequence()) {
+    char* end = nullptr;
+    const long index = std::strtol(parts.back().c_str(), &end, 10);
+    if (*end != '\0' || index < 0 || index >= static_cast<long>(node.size())) {
+      throw InputError("--set " + text + ": '" + parts.back() + "' is not an index of the list");
+    }
+    node[index] = value;
+  } else {
+    node[parts.back()] = value;
+  }
+}
+
+std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r, const YAML::Node& node,
+                                                         std::string* type) {
+  const std::string key = "reference";
+  *type = r.Choice(node, key, "type", {"hover", "square", "spiral", "waypoints"});
+  if (*type == "hover") {
+    r.Keys(node, key, {"type", "position_m", "yaw_rad"});
+    return std::make_shared<HoverReference>(r.Vector3(node, key, "position_m"),
+                                            r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false));
+  }
+  auto profile = [&]() {
+    if (!node["leg_profile"]) return LegProfile::kMinimumJerk;
+    return r.Choice(node, key, "leg_profile", {"minimum_jerk", "minimum_snap"}) == "minimum_snap"
+               ? LegProfile::kMinimumSnap
+               : LegProfile::kMinimumJerk;
+  };
+  if (*type == "square") {
+    r.Keys(node, key, {"type", "side_m", "altitude_m", "start_s", "leg_duration_s", "heading_blend_s", "leg_profile"});
+    SquareReference::Options o;
+    o.profile = profile();
+    o.side_m = r.Number(node, key, "side_m", 0.0, true);
+    o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
+    o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
+    o.leg_duration_s = r.Number(node, key, "leg_duration_s", 0.0, true);
+    o.heading_blend_s = r.NumberOr(node, key, "heading_blend_s", o.heading_blend_s, 0.0, false,
+                                   0.999 * o.leg_duration_s);
+    return std::make_shared<SquareReference>(o);
+  }
+  if (*type == "spiral") {
+    r.Keys(node, key, {"type", "radius_m", "period_s", "start_altitude_m", "descent_rate_mps", "yaw_rad"});
+    SpiralReference::Options o;
+    o.radius_m = r.Number(node, key, "radius_m", 0.0, true);
+    o.period_s = r.Number(node, key, "period_s", 0.0, true);
+    o.start_altitude_m = r.Number(node, key, "start_altitude_m", -1e6, false);
+    o.descent_rate_mps = r.NumberOr(node, key, "descent_rate_mps", 0.0, -1e6, false);
+    o.yaw_rad = r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false);
+    return std::make_shared<SpiralReference>(o);
+  }
+  r.Keys(node, key, {"type", "points", "leg_profile"});
+  const YAML::Node points = r.Child(node, key, "points");
+  if (!points.IsSequence() || points.size() == 0) {
+    ThrowYamlError(r.path(), points, "reference.points", "expected a non-empty list of waypoints");
+  }
+  std::vector<WaypointReference::Waypoint> waypoints;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const std::string k = "reference.points[" + std::to_string(i) + "]";
+    r.Keys(points[i], k, {"time_s", "position_m", "yaw_rad"});
+    const double time = r.Number(points[i], k, "time_s", -1e300, false);
+    if (!waypoints.empty() && !(time > waypoints.back().time_s)) {
+      ThrowYamlError(r.path(), points[i]["time_s"], k + ".time_s", "must be later than the previous waypoint's");
+    }
+    waypoints.push_back({time, r.Vector3(points[i], k, "position_m"), r.NumberOr(points[i], k, "yaw_rad", 0.0, -1e6, false)});
+  }
+  return std::make_shared<WaypointReference>(waypoints, profile());
+}
+
+void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind) {
+  r.Keys(node, "wind", {"steady_ned_mps", "gust", "turbulence"});
+  if (node["steady_ned_mps"]) wind->steady_ned_mps = r.Vector3(node, "wind", "steady_ned_mps");
+  if (const YAML::Node g = node["gust"]) {
+    const std::string key = "wind.gust";
+    r.Keys(g, key, {"shape", "axes", "start_s", "magnitude", "direction", "duration_s"});
+    GustOptions& gust = wind->gust;
+    gust.enabled = true;
+    gust.shape = r.Choice(g, key, "shape", {"step", "one_minus_cosine"}) == "step" ? GustOptions::Shape::kStep
+                                                                                  : GustOptions::Shape::kOneMinusCosine;
+    gust.axes = r.Choice(g, key, "axes", {"body", "ned"}) == "body" ? GustOptions::Axes::kBody : GustOptions::Axes::kNed;
+    gust.start_s = r.Number(g, key, "start_s", 0.0, false);
+    gust.magnitude_mps = r.Number(g, key, "magnitude", 0.0, false);
+    if (g["direction"]) gust.direction = r.Vector3(g, key, "direction");
+    const bool cosine = gust.shape == GustOptions::Shape::kOneMinusCosine;
+    gust.duration_s = cosine ? r.Number(g, key, "duration_s", 0.0, true) : r.NumberOr(g, key, "duration_s", 0.0, 0.0, false);
+  }
+  if (const YAML::Node t = node["turbulence"]) {
+    const std::string key = "wind.turbulence";
+    r.Keys(t, key, {"seed", "intensity_mps", "scale_length_m", "airspeed_mps"});
+    TurbulenceOptions& turb = wind->turbulence;
+    turb.enabled = true;
+    turb.seed = static_cast<std::uint32_t>(ReadBoundedInt(r.path(), r.Child(t, key, "seed"), key + ".seed", 0, 2147483647));
+    turb.intensity_mps = r.Number(t, key, "intensity_mps", 0.0, false);
+    turb.scale_length_m = r.Number(t, key, "scale_length_m", 0.0, true);
+    turb.airspeed_mps = r.Number(t, key, "airspeed_mps", 0.0, true);
+  }
+}
+
+Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
+  const ScenarioReader r(path);
+  r.Keys(root, "", {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state",
+                    "reference", "events", "wind", "controller", "metrics"});
+  Scenario s;
+  s.path = path;
+  s.overrides = overrides;
+  s.name = r.Text(root, "", "name");
+  if (root["description"]) s.description = r.Text(root, "", "description");
+  SimulationOptions& sim = s.simulation;
+  sim.duration_s = r.Number(root, "", "duration_s", 0.0, true, 86400.0);
+
+  // Parameter set: a shipped set's name, or a file relative to the scenario.
+  const std::string params = r.Text(root, "", "parameters");
+  s.parameters = LoadParameterSet(IsParameterSetName(params) ? params : ResolveRelativeTo(path, params));
+
+  if (const YAML::Node n = root["simulation"]) {
+    r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s"});
+    sim.control_period_s = r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true, sim.duration_s);
+    if (n["plant_substeps"]) {
+      sim.plant_substeps = ReadBoundedInt(path, n["plant_substeps"], "simulation.plant_substeps", 1, 1000);
+    }
+    sim.input_limit = r.NumberOr(n, "simulation", "input_limit", sim.input_limit, 0.0, true, 1.0);
+    sim.input_delay_s = r.NumberOr(n, "simulation", "input_delay_s", 0.0, 0.0, false, 10.0);
+    const double periods = sim.input_delay_s / sim.control_period_s;
+    if (std::abs(periods - std::round(periods)) > 1e-9) {
+      ThrowYamlError(path, n["input_delay_s"], "simulation.input_delay_s",
+                     "must be a whole number of control periods");
+    }
+  }
+  if (const YAML::Node n = root["envelope"]) {
+    const std::string k = "envelope";
+    r.Keys(n, k, {"max_tilt_rad", "max_body_rate_rad_s", "max_speed_mps", "max_position_error_m", "max_flapping_rad"});
+    EnvelopeLimits& e = sim.envelope;
+    e.max_tilt_rad = r.NumberOr(n, k, "max_tilt_rad", e.max_tilt_rad, 0.0, true, 0.5 * M_PI);
+    e.max_body_rate_rad_s = r.NumberOr(n, k, "max_body_rate_rad_s", e.max_body_rate_rad_s, 0.0, true);
+    e.max_speed_mps = r.NumberOr(n, k, "max_speed_mps", e.max_speed_mps, 0.0, true);
+    e.max_position_error_m = r.NumberOr(n, k, "max_position_error_m", e.max_position_error_m, 0.0, true);
+    e.max_flapping_rad = r.NumberOr(n, k, "max_flapping_rad", e.max_flapping_rad, 0.0, true);
+  }
+
+  s.reference = LoadReference(r, r.Child(root, "", "reference"), &s.reference_type);
+
+  if (const YAML::Node events = root["events"]) {
+    if (!events.IsSequence()) ThrowYamlError(path, events, "events", "expected a list of events");
+    for (size_t i = 0; i < events.size(); ++i) {
+      const std::string k = "events[" + std::to_string(i) + "]";
+      r.Keys(events[i], k, {"type", "time_s", "mass_kg"});
+      r.Choice(events[i], k, "type", {"mass_change"});
+      sim.mass_changes.push_back({r.Number(events[i], k, "time_s", 0.0, false), r.Number(events[i], k, "mass_kg", 0.0, true)});
+    }
+  }
+
+  if (const YAML::Node n = root["wind"]) LoadWind(r, n, &s.wind);
+
+  const YAML::Node controller = r.Child(root, "", "controller");
+  r.Keys(controller, "controller", {"name", "derivatives", "gains"});
+  s.controller_name = r.Text(controller, "controller", "name");
+  if (controller["derivatives"]) s.derivatives = r.Choice(controller, "controller", "derivatives", {"filter", "analytic"});
+  if (controller["gains"]) {
+    s.controller_gains = controller["gains"];
+    std::vector<std::string> names;
+    for (const ControllerEntry& e : ControllerCatalog()) names.push_back(e.name);
+    r.Keys(s.controller_gains, "controller.gains", names);
+  }
+
+  sim.metrics_start_s = 0.0;
+  sim.metrics_end_s = sim.duration_s;
+  if (const YAML::Node n = root["metrics"]) {
+    r.Keys(n, "metrics", {"window_start_s", "window_end_s"});
+    sim.metrics_start_s = r.NumberOr(n, "metrics", "window_start_s", 0.0, 0.0, false);
+    // A window reaching past the end of the run is clipped to it (so that shortening a
+    // run with --set duration_s=... needs no second override).
+    sim.metrics_end_s = std::min(
+        sim.duration_s, r.NumberOr(n, "metrics", "window_end_s", sim.duration_s, sim.metrics_start_s, false));
+  }
+
+  // Initial state: trimmed on the reference's start and/or given state by state.
+  const YAML::Node initial = r.Child(root, "", "initial_state");
+  std::vector<std::string> keys = {"trim"};
+  for (const auto& v : plant::state::kInfo) keys.push_back(v.name);
+  r.Keys(initial, "initial_state", keys);
+  const ReferenceSample r0 = s.reference->Evaluate(0.0);
+  if (initial["trim"] && ReadBool(path, initial["trim"], "initial_state.trim")) {
+    TrimCondition condition;
+    condition.velocity_ned_mps = r0.velocity;
+    condition.yaw_rad = r0.yaw;
+    const TrimResult trim = SolveTrim(PlantModel(s.parameters.values), condition);
+    s.initial_state = trim.state;
+  }
+  s.initial_state.segment<3>(plant::state::kNorth) = r0.position;
+  for (int i = 0; i < kNumStates; ++i) {
+    const char* name = plant::state::kInfo[i].name;
+    if (initial[name]) s.initial_state(i) = ReadFiniteDouble(path, initial[name], std::string("initial_state.") + name);
+  }
+  return s;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YamlDocument doc = LoadYamlFile(path);
+  for (const std::string& o : overrides) ApplyOverride(doc.root, o);
+  try {
+    return LoadValidated(path, doc.root, overrides);
+  } catch (const InputError& e) {
+    // Name the override that caused it, if one did.
+    const std::string message = e.what();
+    // It did if the error is about the overridden key or something inside it, or about
+    // a key the override created on its way (an unknown section).
+    for (const std::string& o : overrides) {
+      const std::string key = o.substr(0, o.find('='));
+      bool caused = message.find(": " + key + ":") != std::string::npos ||
+                    message.find(": " + key + "[") != std::string::npos ||
+                    message.find(": " + key + ".") != std::string::npos;
+      for (size_t dot = key.find('.'); !caused && dot != std::string::npos; dot = key.find('.', dot + 1)) {
+        caused = message.find(": " + key.substr(0, dot) + ":") != std::string::npos;
+      }
+      if (caused) throw InputError("--set " + o + ": " + message);
+    }
+    throw;
+  }
+}
+
+std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name) {
+  const std::string chosen = name.empty() ? scenario.controller_name : name;
+  ControllerContext context;
+  context.control_period_s = scenario.simulation.control_period_s;
+  context.input_limit = scenario.simulation.input_limit;
+  context.parameters = scenario.parameters.values;
+  context.derivatives = scenario.derivatives;
+  const YAML::Node node = scenario.controller_gains.IsDefined() && !scenario.controller_gains.IsNull()
+                              ? scenario.controller_gains[chosen]
+                              : YAML::Node();
+  return MakeController(chosen, ControllerGains::Load(scenario.path, node, "controller.gains." + chosen), context);
+}
+
+}  // namespace heli

@@ -1,0 +1,88 @@
+// Closed-loop simulation: the generated plant integrated with fixed-step RK4, a
+// controller sampled every control period with zero-order hold on its (saturated)
+// inputs, its internal states integrated with the plant, wind, and plant-mass events
+// (the airdrop).  Divergence - a non-finite value, a failed inflow solve, or leaving the
+// stated envelope - is detected, reported with its time and cause, and ends the run.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "runtime/controller.h"
+#include "runtime/plant_model.h"
+#include "runtime/reference_trajectory.h"
+#include "runtime/wind_field.h"
+
+namespace heli {
+
+// Leaving any of these ends the run as diverged.
+struct EnvelopeLimits {
+  double max_tilt_rad = 1.2;            // |roll|, |pitch|
+  double max_body_rate_rad_s = 10.0;    // |p|, |q|, |r|
+  double max_speed_mps = 40.0;          // |v|
+  double max_position_error_m = 100.0;  // |P - P_ref|
+  double max_flapping_rad = 0.6;        // |a|, |b|, |c|, |d|
+};
+
+struct MassChange {
+  double time_s = 0.0;
+  double mass_kg = 0.0;
+};
+
+struct SimulationOptions {
+  double duration_s = 10.0;
+  double control_period_s = 0.01;  // the paper's 0.01 s
+  int plant_substeps = 2;          // RK4 steps per control period
+  double input_limit = 1.0;        // inputs saturated to [-limit, limit]
+  // Transport delay between the controller and the actuators, a whole number of control
+  // periods (0: the inputs act from the sample at which they are computed).
+  double input_delay_s = 0.0;
+  EnvelopeLimits envelope;
+  std::vector<MassChange> mass_changes;
+  // Tracking metrics are taken over samples with start <= t <= end.
+  double metrics_start_s = 0.0;
+  double metrics_end_s = std::numeric_limits<double>::infinity();
+};
+
+struct TrackingMetrics {
+  int samples = 0;
+  double rms_position_error_m = 0.0;
+  double max_position_error_m = 0.0;
+  double rms_altitude_error_m = 0.0;
+  double max_altitude_error_m = 0.0;
+  double rms_yaw_error_rad = 0.0;
+  double max_yaw_error_rad = 0.0;
+};
+
+struct SimulationResult {
+  bool diverged = false;
+  double divergence_time_s = std::numeric_limits<double>::quiet_NaN();
+  std::string divergence_cause;
+  double simulated_s = 0.0;
+  TrackingMetrics metrics;
+  double saturated_fraction = 0.0;  // fraction of samples with an input at its limit
+  StateVector final_state = StateVector::Zero();
+  InternalVector final_internal;
+  double wall_time_s = 0.0;
+};
+
+// Receives one row per control step; columns are those of FlightLogColumns().
+class FlightRecorder {
+ public:
+  virtual ~FlightRecorder() = default;
+  virtual void Record(const std::vector<double>& row) = 0;
+};
+
+// Log columns: time, state, reference, applied and commanded inputs, true mass, wind,
+// rotor thrust and inflow, tracking errors, then the controller's internals.
+std::vector<LogChannel> FlightLogColumns(const Controller& controller);
+
+// Runs one simulation.  `plant` and `wind` are taken by value: the run changes the
+// plant's mass and advances the turbulence.  Throws InputError on invalid options.
+SimulationResult Simulate(PlantModel plant, const Controller& controller,
+                          const ReferenceTrajectory& reference, WindField wind,
+                          const StateVector& initial_state, const SimulationOptions& options,
+                          FlightRecorder* recorder = nullptr);
+
+}  // namespace heli

@@ -1,0 +1,15 @@
+// Small text helpers for messages and reports.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace heli {
+
+// "a, b, c" (for "expected one of: ..." messages and lists in reports).
+std::string JoinNames(const std::vector<std::string>& names);
+
+// `value` with `precision` significant digits ("0.0463", "1.2e+03", "nan").
+std::string FormatNumber(double value, int precision = 4);
+
+}  // namespace heli

@@ -1,0 +1,136 @@
+#include "runtime/yaml_input.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "runtime/errors.h"
+#include "runtime/text.h"
+
+namespace heli {
+
+YamlDocument LoadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file for reading");
+  try {
+    return YamlDocument{path, YAML::Load(in)};
+  } catch (const YAML::Exception& e) {
+    std::ostringstream message;
+    message << path;
+    if (!e.mark.is_null()) message << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
+    message << ": invalid YAML: " << e.msg;
+    throw InputError(message.str());
+  }
+}
+
+std::string YamlLocation(const std::string& path, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return path;
+  return path + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::string& key,
+                    const std::string& message) {
+  throw InputError(YamlLocation(path, node) + ": " + key + ": " + message);
+}
+
+YAML::Node RequireKey(const std::string& path, const YAML::Node& node,
+                      const std::string& key_path, const std::string& name) {
+  const std::string key = key_path.empty() ? name : key_path + "." + name;
+  const YAML::Node child = node[name];
+  if (!child.IsDefined() || child.IsNull()) ThrowYamlError(path, node, key, "missing");
+  return child;
+}
+
+void RequireMapWithKeys(const std::string& path, const YAML::Node& node,
+                        const std::string& key_path, const std::vector<std::string>& allowed) {
+  const std::string key = key_path.empty() ? "(top level)" : key_path;
+  if (!node.IsMap()) ThrowYamlError(path, node, key, "expected a map of keys");
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    bool known = false;
+    for (const auto& a : allowed) known = known || a == name;
+    if (!known) {
+      ThrowYamlError(path, item.first, key_path.empty() ? name : key_path + "." + name,
+                     "unknown key (expected one of: " + JoinNames(allowed) + ")");
+    }
+  }
+}
+
+double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
+                        const std::string& key_path) {
+  if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a number");
+  const std::string text = node.Scalar();
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0') {
+    ThrowYamlError(path, node, key_path, "expected a number, got '" + text + "'");
+  }
+  if (!std::isfinite(value)) {
+    ThrowYamlError(path, node, key_path, "expected a finite number, got '" + text + "'");
+  }
+  return value;
+}
+
+double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                         double min, bool strict, double max) {
+  const double value = ReadFiniteDouble(path, node, key_path);
+  if (strict ? !(value > min) : !(value >= min)) {
+    std::ostringstream s;
+    s << "must be " << (strict ? "> " : ">= ") << min << ", got " << node.Scalar();
+    ThrowYamlError(path, node, key_path, s.str());
+  }
+  if (!(value <= max)) {
+    std::ostringstream s;
+    s << "must be <= " << max << ", got " << node.Scalar();
+    ThrowYamlError(path, node, key_path, s.str());
+  }
+  return value;
+}
+
+int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path, int min,
+                   int max) {
+  const double value = ReadFiniteDouble(path, node, key_path);
+  if (value != std::floor(value) || value < min || value > max) {
+    ThrowYamlError(path, node, key_path,
+                   "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                       node.Scalar());
+  }
+  return static_cast<int>(value);
+}
+
+bool ReadBool(const std::string& path, const YAML::Node& node, const std::string& key_path) {
+  if (node.IsScalar()) {
+    const std::string text = node.Scalar();
+    if (text == "true") return true;
+    if (text == "false") return false;
+  }
+  ThrowYamlError(path, node, key_path, "expected true or false");
+}
+
+std::vector<double> ReadDoubleList(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                                   int size) {
+  if (!node.IsSequence() || static_cast<int>(node.size()) != size) {
+    ThrowYamlError(path, node, key_path, "expected a list of " + std::to_string(size) + " numbers");
+  }
+  std::vector<double> values;
+  for (int i = 0; i < size; ++i) {
+    values.push_back(ReadFiniteDouble(path, node[i], key_path + "[" + std::to_string(i) + "]"));
+  }
+  return values;
+}
+
+std::string ResolveRelativeTo(const std::string& file, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const size_t slash = file.find_last_of('/');
+  return (slash == std::string::npos ? std::string(".") : file.substr(0, slash)) + "/" + path;
+}
+
+std::string ReadString(const std::string& path, const YAML::Node& node,
+                       const std::string& key_path) {
+  if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a string");
+  return node.Scalar();
+}
+
+}  // namespace heli
