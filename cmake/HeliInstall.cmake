@@ -15,9 +15,10 @@ install(TARGETS heli_generated heli_runtime heli_identification EXPORT heliTarge
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/heli)
 install(TARGETS heli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# yaml_input.h is the runtime's own YAML reading (yaml-cpp is a private dependency).
 foreach(layer runtime identification)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/heli/${layer}
-    FILES_MATCHING PATTERN "*.h" PATTERN "mappings" EXCLUDE PATTERN "report" EXCLUDE)
+    FILES_MATCHING PATTERN "*.h" PATTERN "yaml_input.h" EXCLUDE PATTERN "mappings" EXCLUDE PATTERN "report" EXCLUDE)
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/generated/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/heli/generated
   FILES_MATCHING PATTERN "*.h" PATTERN "manifest.json")

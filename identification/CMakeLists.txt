@@ -20,5 +20,5 @@ add_library(heli::identification ALIAS heli_identification)
 set_target_properties(heli_identification PROPERTIES EXPORT_NAME identification)
 target_link_libraries(heli_identification
   PUBLIC heli_runtime Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::MATIO Threads::Threads)
+  PRIVATE PkgConfig::MATIO Threads::Threads yaml-cpp)
 heli_warnings(heli_identification)

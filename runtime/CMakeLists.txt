@@ -5,6 +5,7 @@ add_library(heli_runtime
   atomic_file.cc
   backstepping_controller.cc
   controller_registry.cc
+  controller_types.cc
   csv_table.cc
   data_directory.cc
   derivative_study.cc
@@ -25,7 +26,8 @@ add_library(heli_runtime
 add_library(heli::runtime ALIAS heli_runtime)
 set_target_properties(heli_runtime PROPERTIES EXPORT_NAME runtime)
 target_link_libraries(heli_runtime
-  PUBLIC heli_generated Eigen3::Eigen yaml-cpp)
+  PUBLIC heli_generated Eigen3::Eigen
+  PRIVATE yaml-cpp)
 heli_warnings(heli_runtime)
 target_compile_definitions(heli_runtime PRIVATE
   HELI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"

@@ -452,7 +452,7 @@ bool IsDesignModelParameter(int i) {
 BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerContext& context, NetworkKind networks) {
   BacksteppingSettings s;
   s.networks = networks;
-  s.derivatives = context.derivatives == "analytic" ? DerivativeSource::kAnalytic : DerivativeSource::kFilter;
+  s.derivatives = context.derivatives;
   ControllerParameterVector& k = s.parameters;
   for (int i = 0; i < bs::parameter::kSize; ++i) {
     const gen::ParameterInfo& info = bs::parameter::kInfo[i];

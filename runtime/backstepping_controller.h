@@ -38,6 +38,7 @@
 #include "runtime/command_filter.h"
 #include "runtime/controller.h"
 #include "runtime/controller_registry.h"
+#include "runtime/controller_types.h"
 
 namespace heli {
 
@@ -45,7 +46,6 @@ namespace bs = gen::backstepping;
 using ControllerParameterVector = Eigen::Matrix<double, bs::parameter::kSize, 1>;
 
 enum class NetworkKind { kLeastParameter, kFullWeights };
-enum class DerivativeSource { kFilter, kAnalytic };
 
 struct BacksteppingSettings {
   NetworkKind networks = NetworkKind::kLeastParameter;

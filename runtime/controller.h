@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "runtime/log_row.h"
 #include "runtime/plant_types.h"
 #include "runtime/reference_trajectory.h"
 
@@ -22,12 +23,6 @@ namespace heli {
 // the simulation free of heap allocation).
 inline constexpr int kMaxControllerStates = 96;
 using InternalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxControllerStates, 1>;
-
-// A column a controller adds to the flight log.
-struct LogChannel {
-  std::string name;
-  std::string unit;
-};
 
 // What the controller sees when it reports its internals for the log.
 struct ControllerSnapshot {

@@ -7,6 +7,20 @@
 #include "runtime/yaml_input.h"
 
 namespace heli {
+
+struct ControllerGains::Entry {
+  std::string path;      // file it came from
+  std::string key_path;  // its key path there
+  YAML::Node node;
+};
+
+ControllerGains::ControllerGains() = default;
+ControllerGains::~ControllerGains() = default;
+ControllerGains::ControllerGains(const ControllerGains&) = default;
+ControllerGains& ControllerGains::operator=(const ControllerGains&) = default;
+
+bool ControllerGains::Has(const std::string& key) const { return entries_.count(key) > 0; }
+
 namespace {
 
 std::unique_ptr<Controller> MakePid(const ControllerGains& g, const ControllerContext& context) {
@@ -41,14 +55,14 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
     if (!doc.root.IsMap()) ThrowYamlError(path, doc.root, "(top level)", "expected a map of gains");
     for (const auto& item : doc.root) {
       const std::string key = item.first.as<std::string>();
-      gains.entries_[key] = Entry{path, key, item.second};
+      gains.entries_[key] = std::make_shared<const Entry>(Entry{path, key, item.second});
     }
     gains.where_ += " (and " + path + ")";
   }
   for (const auto& item : node) {
     const std::string key = item.first.as<std::string>();
     if (key == "file") continue;
-    gains.entries_[key] = Entry{scenario_path, key_path + "." + key, item.second};
+    gains.entries_[key] = std::make_shared<const Entry>(Entry{scenario_path, key_path + "." + key, item.second});
   }
   return gains;
 }
@@ -57,7 +71,7 @@ const ControllerGains::Entry& ControllerGains::Require(const std::string& key) c
   const auto it = entries_.find(key);
   if (it == entries_.end()) throw InputError(where_ + ": missing gain '" + key + "'");
   used_[key] = true;
-  return it->second;
+  return *it->second;
 }
 
 double ControllerGains::Number(const std::string& key) const {
@@ -89,7 +103,7 @@ std::string ControllerGains::KeyPath(const std::string& key) const { return Requ
 
 void ControllerGains::RejectUnused() const {
   for (const auto& [key, entry] : entries_) {
-    if (!used_.count(key)) ThrowYamlError(entry.path, entry.node, entry.key_path, "unknown gain for this controller");
+    if (!used_.count(key)) ThrowYamlError(entry->path, entry->node, entry->key_path, "unknown gain for this controller");
   }
 }
 
@@ -97,11 +111,18 @@ const std::vector<ControllerEntry>& ControllerCatalog() {
   static const std::vector<ControllerEntry> catalog = {
       {"pid", "four-loop PID baseline with attitude damping (controller-reconstruction.md 7)", MakePid},
       {"backstepping", "adaptive backstepping, least-parameter RBF networks, mass estimator (Zhou et al. 2017)",
-       MakeBackstepping},
+       MakeBackstepping, true},
       {"backstepping_full_weights", "the same with classical RBF networks adapting every weight",
-       MakeBacksteppingFullWeights},
+       MakeBacksteppingFullWeights, true},
   };
   return catalog;
+}
+
+bool UsesDerivativeSource(const std::string& name) {
+  for (const ControllerEntry& entry : ControllerCatalog()) {
+    if (entry.name == name) return entry.uses_derivative_source;
+  }
+  return false;
 }
 
 std::unique_ptr<Controller> MakeController(const std::string& name, const ControllerGains& gains,

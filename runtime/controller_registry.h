@@ -12,10 +12,13 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "runtime/controller.h"
+#include "runtime/controller_types.h"
 #include "runtime/plant_types.h"
+
+namespace YAML {
+class Node;  // yaml-cpp stays an implementation detail of the runtime library
+}  // namespace YAML
 
 namespace heli {
 
@@ -26,19 +29,22 @@ struct ControllerContext {
   // The scenario's parameter set: a controller's design model may use the nominal
   // values it is allowed to know (never the time-varying true mass).
   ParameterVector parameters = ParameterVector::Zero();
-  // Source of virtual-control time derivatives for backstepping: "filter" or "analytic".
-  std::string derivatives = "filter";
+  // Source of virtual-control time derivatives (controllers that declare they use one).
+  DerivativeSource derivatives = DerivativeSource::kFilter;
 };
 
 class ControllerGains {
  public:
-  ControllerGains() = default;
+  ControllerGains();
+  ~ControllerGains();
+  ControllerGains(const ControllerGains&);
+  ControllerGains& operator=(const ControllerGains&);
   // `node` may be null (no gains given), a map, or hold `file:`; `key_path` is where it
   // sits in the scenario (e.g. "controller.gains.pid").
   static ControllerGains Load(const std::string& scenario_path, const YAML::Node& node,
                               const std::string& key_path);
 
-  bool Has(const std::string& key) const { return entries_.count(key) > 0; }
+  bool Has(const std::string& key) const;
   double Number(const std::string& key) const;                   // required
   double Number(const std::string& key, double fallback) const;  // optional
   std::vector<double> Numbers(const std::string& key, int size) const;  // a list of `size`
@@ -50,14 +56,10 @@ class ControllerGains {
   void RejectUnused() const;
 
  private:
-  struct Entry {
-    std::string path;      // file it came from
-    std::string key_path;  // its key path there
-    YAML::Node node;
-  };
+  struct Entry;
   const Entry& Require(const std::string& key) const;
   std::string where_;  // for "missing gain" messages
-  std::map<std::string, Entry> entries_;
+  std::map<std::string, std::shared_ptr<const Entry>> entries_;
   mutable std::map<std::string, bool> used_;
 };
 
@@ -68,10 +70,14 @@ struct ControllerEntry {
   std::string name;
   std::string description;
   ControllerFactory make;
+  bool uses_derivative_source = false;  // reads ControllerContext::derivatives
 };
 
 // Every controller the toolchain ships.
 const std::vector<ControllerEntry>& ControllerCatalog();
+
+// True if the shipped controller `name` reads ControllerContext::derivatives.
+bool UsesDerivativeSource(const std::string& name);
 
 // Builds controller `name`; throws InputError for an unknown name (listing the known
 // ones) or bad gains.

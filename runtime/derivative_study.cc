@@ -84,7 +84,7 @@ class DerivativeRecorder : public FlightRecorder {
 }  // namespace
 
 DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& controller_name,
-                                const std::string& derivatives, double frequency_scale, bool keep_series) {
+                                DerivativeSource derivatives, double frequency_scale, bool keep_series) {
   Scenario scenario = base;
   scenario.derivatives = derivatives;
   const std::unique_ptr<Controller> made = MakeScenarioController(scenario, controller_name);
@@ -112,10 +112,10 @@ DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& control
 DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& controller,
                                  const std::vector<double>& frequency_scales, bool keep_series) {
   DerivativeStudy study;
-  study.filter_run = RunDerivativeCase(scenario, controller, "filter", 1.0, keep_series);
-  study.analytic_run = RunDerivativeCase(scenario, controller, "analytic", 1.0, keep_series);
+  study.filter_run = RunDerivativeCase(scenario, controller, DerivativeSource::kFilter, 1.0, keep_series);
+  study.analytic_run = RunDerivativeCase(scenario, controller, DerivativeSource::kAnalytic, 1.0, keep_series);
   for (const double scale : frequency_scales) {
-    study.frequency_sweep.push_back(RunDerivativeCase(scenario, controller, "filter", scale, false));
+    study.frequency_sweep.push_back(RunDerivativeCase(scenario, controller, DerivativeSource::kFilter, scale, false));
   }
   return study;
 }

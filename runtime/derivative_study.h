@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/controller_types.h"
 #include "runtime/scenario.h"
 
 namespace heli {
@@ -25,7 +26,7 @@ struct DerivativeError {
 
 // One closed-loop run and the errors of both estimates in it.
 struct DerivativeRun {
-  std::string derivatives;          // "filter" or "analytic": the source the controller flew with
+  DerivativeSource derivatives = DerivativeSource::kFilter;  // the source the controller flew with
   double filter_frequency_scale = 1.0;
   SimulationResult result;
   DerivativeError filter[kNumVirtualControlDerivatives];
@@ -50,6 +51,6 @@ DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& co
 
 // One run with derivative source `derivatives` and the filters' natural frequencies scaled.
 DerivativeRun RunDerivativeCase(const Scenario& scenario, const std::string& controller,
-                                const std::string& derivatives, double frequency_scale, bool keep_series);
+                                DerivativeSource derivatives, double frequency_scale, bool keep_series);
 
 }  // namespace heli

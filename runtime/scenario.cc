@@ -1,6 +1,8 @@
 #include "runtime/scenario.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 
 #include "runtime/controller_registry.h"
@@ -11,6 +13,12 @@
 
 namespace heli {
 namespace {
+
+constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+// Longest run a scenario may ask for: one day of flight [s].
+constexpr double kMaxDuration_s = 86400.0;
+// Turbulence seeds are 31-bit, so that every seed is also a valid YAML integer everywhere.
+constexpr int kMaxSeed = std::numeric_limits<std::int32_t>::max();
 
 std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
 
@@ -26,11 +34,11 @@ class ScenarioReader {
     return RequireKey(path_, node, key, name);
   }
   double Number(const YAML::Node& node, const std::string& key, const std::string& name, double min,
-                bool strict, double max = 1e300) const {
+                bool strict, double max = kUnbounded) const {
     return ReadBoundedDouble(path_, Child(node, key, name), Join(key, name), min, strict, max);
   }
   double NumberOr(const YAML::Node& node, const std::string& key, const std::string& name, double fallback,
-                  double min, bool strict, double max = 1e300) const {
+                  double min, bool strict, double max = kUnbounded) const {
     return node[name] ? Number(node, key, name, min, strict, max) : fallback;
   }
   Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& key, const std::string& name) const {
@@ -183,7 +191,7 @@ void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind
     r.Keys(t, key, {"seed", "intensity_mps", "scale_length_m", "airspeed_mps"});
     TurbulenceOptions& turb = wind->turbulence;
     turb.enabled = true;
-    turb.seed = static_cast<std::uint32_t>(ReadBoundedInt(r.path(), r.Child(t, key, "seed"), key + ".seed", 0, 2147483647));
+    turb.seed = static_cast<std::uint32_t>(ReadBoundedInt(r.path(), r.Child(t, key, "seed"), key + ".seed", 0, kMaxSeed));
     turb.intensity_mps = r.Number(t, key, "intensity_mps", 0.0, false);
     turb.scale_length_m = r.Number(t, key, "scale_length_m", 0.0, true);
     turb.airspeed_mps = r.Number(t, key, "airspeed_mps", 0.0, true);
@@ -200,7 +208,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   s.name = r.Text(root, "", "name");
   if (root["description"]) s.description = r.Text(root, "", "description");
   SimulationOptions& sim = s.simulation;
-  sim.duration_s = r.Number(root, "", "duration_s", 0.0, true, 86400.0);
+  sim.duration_s = r.Number(root, "", "duration_s", 0.0, true, kMaxDuration_s);
 
   // Parameter set: a shipped set's name, or a file relative to the scenario.
   const std::string params = r.Text(root, "", "parameters");
@@ -248,12 +256,17 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   const YAML::Node controller = r.Child(root, "", "controller");
   r.Keys(controller, "controller", {"name", "derivatives", "gains"});
   s.controller_name = r.Text(controller, "controller", "name");
-  if (controller["derivatives"]) s.derivatives = r.Choice(controller, "controller", "derivatives", {"filter", "analytic"});
-  if (controller["gains"]) {
-    s.controller_gains = controller["gains"];
+  if (controller["derivatives"]) {
+    StringToDerivativeSource(r.Choice(controller, "controller", "derivatives", DerivativeSourceNames()), &s.derivatives);
+  }
+  if (const YAML::Node gains = controller["gains"]) {
     std::vector<std::string> names;
     for (const ControllerEntry& e : ControllerCatalog()) names.push_back(e.name);
-    r.Keys(s.controller_gains, "controller.gains", names);
+    r.Keys(gains, "controller.gains", names);
+    for (const auto& item : gains) {
+      const std::string name = item.first.as<std::string>();
+      s.controller_gains[name] = ControllerGains::Load(path, item.second, "controller.gains." + name);
+    }
   }
 
   sim.metrics_start_s = 0.0;
@@ -290,27 +303,37 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
 
 }  // namespace
 
+namespace {
+
+// The override whose key the error is about: the overridden key itself, something inside
+// it ("wind.gust=..." for an error at wind.gust.magnitude), or a map the override created
+// on its way ("windd.gust.x=1" for an unknown key windd).  nullptr if none.
+const std::string* OverrideThatCaused(const InputError& e, const std::vector<std::string>& overrides) {
+  const std::string& error_key = e.key_path();
+  if (error_key.empty()) return nullptr;
+  auto inside = [](const std::string& key, const std::string& prefix) {
+    return key == prefix || (key.size() > prefix.size() && key.compare(0, prefix.size(), prefix) == 0 &&
+                             (key[prefix.size()] == '.' || key[prefix.size()] == '['));
+  };
+  for (const std::string& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (inside(error_key, key) || inside(key, error_key)) return &o;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   YamlDocument doc = LoadYamlFile(path);
   for (const std::string& o : overrides) ApplyOverride(doc.root, o);
   try {
     return LoadValidated(path, doc.root, overrides);
   } catch (const InputError& e) {
-    // Name the override that caused it, if one did.
-    const std::string message = e.what();
-    // It did if the error is about the overridden key or something inside it, or about
-    // a key the override created on its way (an unknown section).
-    for (const std::string& o : overrides) {
-      const std::string key = o.substr(0, o.find('='));
-      bool caused = message.find(": " + key + ":") != std::string::npos ||
-                    message.find(": " + key + "[") != std::string::npos ||
-                    message.find(": " + key + ".") != std::string::npos;
-      for (size_t dot = key.find('.'); !caused && dot != std::string::npos; dot = key.find('.', dot + 1)) {
-        caused = message.find(": " + key.substr(0, dot) + ":") != std::string::npos;
-      }
-      if (caused) throw InputError("--set " + o + ": " + message);
-    }
-    throw;
+    const std::string* cause = OverrideThatCaused(e, overrides);
+    if (cause == nullptr) throw;
+    // The node came from the command line, not from the file: no file position.
+    throw InputError("--set " + *cause, e.key_path(), e.detail());
   }
 }
 
@@ -321,10 +344,13 @@ std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, con
   context.input_limit = scenario.simulation.input_limit;
   context.parameters = scenario.parameters.values;
   context.derivatives = scenario.derivatives;
-  const YAML::Node node = scenario.controller_gains.IsDefined() && !scenario.controller_gains.IsNull()
-                              ? scenario.controller_gains[chosen]
-                              : YAML::Node();
-  return MakeController(chosen, ControllerGains::Load(scenario.path, node, "controller.gains." + chosen), context);
+  // A copy per controller built: the gains record which keys were read, and a scenario
+  // may build controllers from several threads.
+  const auto found = scenario.controller_gains.find(chosen);
+  const ControllerGains gains = found != scenario.controller_gains.end()
+                                    ? found->second
+                                    : ControllerGains::Load(scenario.path, YAML::Node(), "controller.gains." + chosen);
+  return MakeController(chosen, gains, context);
 }
 
 }  // namespace heli

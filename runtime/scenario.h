@@ -12,13 +12,14 @@
 // they are checked the same way; an error caused by one names it.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "runtime/controller.h"
+#include "runtime/controller_registry.h"
+#include "runtime/controller_types.h"
 #include "runtime/parameter_set.h"
 #include "runtime/reference_trajectory.h"
 #include "runtime/simulator.h"
@@ -38,8 +39,10 @@ struct Scenario {
   std::string reference_type;
   WindOptions wind;
   std::string controller_name;
-  std::string derivatives = "filter";  // controller.derivatives: filter | analytic
-  YAML::Node controller_gains;         // controller.gains (map of controller name -> gains)
+  DerivativeSource derivatives = DerivativeSource::kFilter;  // controller.derivatives
+  // controller.gains, by controller name, with their gains files read (their values are
+  // checked when the controller is built).
+  std::map<std::string, ControllerGains> controller_gains;
 };
 
 // Loads and validates a scenario; `overrides` are "KEY=VALUE" strings.

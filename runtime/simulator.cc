@@ -10,6 +10,8 @@
 namespace heli {
 namespace {
 
+namespace st = plant::state;
+
 using SimVector =
     Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kNumStates + kMaxControllerStates, 1>;
 
@@ -21,7 +23,6 @@ std::string Describe(const char* what, double value, const char* unit, double li
 
 // Empty if x is inside the envelope, otherwise why not.
 std::string EnvelopeViolation(const StateVector& x, const ReferenceSample& r, const EnvelopeLimits& e) {
-  namespace st = plant::state;
   if (!x.allFinite()) return "non-finite state";
   for (const int i : {st::kRoll, st::kPitch}) {
     if (std::abs(x(i)) > e.max_tilt_rad) return Describe(plant::state::kInfo[i].name, x(i), "rad", e.max_tilt_rad);
@@ -43,23 +44,305 @@ std::string EnvelopeViolation(const StateVector& x, const ReferenceSample& r, co
   return "";
 }
 
+// The tracking errors of one sample.
+struct TrackingErrors {
+  double position_m = 0.0;  // |P - P_ref|
+  double altitude_m = 0.0;  // down - down_ref
+  double yaw_rad = 0.0;     // wrap(psi - psi_ref)
+};
+
+TrackingErrors ErrorsAt(const StateVector& x, const ReferenceSample& r) {
+  return {(x.segment<3>(st::kNorth) - r.position).norm(), x(st::kDown) - r.position(2), WrapAngle(x(st::kYaw) - r.yaw)};
+}
+
+// What one log row shows of the plant and the loop at a sample.
+struct PlantSample {
+  double time_s = 0.0;
+  StateVector state = StateVector::Zero();
+  ReferenceSample reference;
+  InputVector applied = InputVector::Zero();
+  InputVector commanded = InputVector::Zero();
+  double mass_kg = 0.0;
+  WindVector wind = WindVector::Zero();
+  double thrust_n = 0.0;
+  double induced_velocity_mps = 0.0;
+  TrackingErrors errors;
+};
+
+// The simulator's own log columns (docs/log-format.md), names and values in one list.
+void AddPlantColumns(const PlantSample& s, LogRow* row) {
+  row->Add("time", "s", s.time_s);
+  for (int i = 0; i < kNumStates; ++i) row->Add(plant::state::kInfo[i].name, plant::state::kInfo[i].unit, s.state(i));
+  const char* const axes[3] = {"north", "east", "down"};
+  for (int i = 0; i < 3; ++i) row->Add(std::string("ref_") + axes[i], "m", s.reference.position(i));
+  for (int i = 0; i < 3; ++i) row->Add(std::string("ref_v_") + axes[i], "m/s", s.reference.velocity(i));
+  row->Add("ref_yaw", "rad", s.reference.yaw);
+  for (int i = 0; i < kNumInputs; ++i) row->Add(plant::input::kInfo[i].name, plant::input::kInfo[i].unit, s.applied(i));
+  for (int i = 0; i < kNumInputs; ++i) {
+    row->Add(std::string(plant::input::kInfo[i].name) + "_cmd", plant::input::kInfo[i].unit, s.commanded(i));
+  }
+  row->Add("mass", "kg", s.mass_kg);
+  for (int i = 0; i < kNumWind; ++i) row->Add(plant::wind::kInfo[i].name, plant::wind::kInfo[i].unit, s.wind(i));
+  row->Add("thrust", "N", s.thrust_n);
+  row->Add("induced_velocity", "m/s", s.induced_velocity_mps);
+  row->Add("position_error", "m", s.errors.position_m);
+  row->Add("altitude_error", "m", s.errors.altitude_m);
+  row->Add("yaw_error", "rad", s.errors.yaw_rad);
+}
+
+// Sums behind the metrics of a run.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(const SimulationOptions& options) : options_(options) {}
+
+  void AddSample(double t, const TrackingErrors& e, const InputVector& applied) {
+    ++samples_;
+    for (int i = 0; i < kNumInputs; ++i) {
+      if (std::abs(applied(i)) >= options_.input_limit) ++saturated_by_input_[i];
+    }
+    if ((applied.array().abs() >= options_.input_limit).any()) ++saturated_;
+    const bool in_window = t >= options_.metrics_start_s - kSampleTimeTolerance_s &&
+                           t <= options_.metrics_end_s + kSampleTimeTolerance_s;
+    if (in_window) {
+      TrackingMetrics& m = metrics_;
+      ++m.samples;
+      m.window_end_s = t;
+      sum_position_ += e.position_m * e.position_m;
+      sum_altitude_ += e.altitude_m * e.altitude_m;
+      sum_yaw_ += e.yaw_rad * e.yaw_rad;
+      m.max_position_error_m = std::max(m.max_position_error_m, e.position_m);
+      m.max_altitude_error_m = std::max(m.max_altitude_error_m, std::abs(e.altitude_m));
+      m.max_yaw_error_rad = std::max(m.max_yaw_error_rad, std::abs(e.yaw_rad));
+      if (have_previous_) {
+        for (int i = 0; i < kNumInputs; ++i) {
+          const double rate = (applied(i) - previous_applied_(i)) / options_.control_period_s;
+          sum_input_rate_[i] += rate * rate;
+        }
+        ++rate_samples_;
+      }
+    }
+    previous_applied_ = applied;
+    have_previous_ = true;
+  }
+
+  void Finish(SimulationResult* result) const {
+    TrackingMetrics m = metrics_;
+    if (m.samples > 0) {
+      m.rms_position_error_m = std::sqrt(sum_position_ / m.samples);
+      m.rms_altitude_error_m = std::sqrt(sum_altitude_ / m.samples);
+      m.rms_yaw_error_rad = std::sqrt(sum_yaw_ / m.samples);
+    }
+    for (int i = 0; i < kNumInputs; ++i) {
+      m.rms_input_rate_per_s[i] = rate_samples_ > 0 ? std::sqrt(sum_input_rate_[i] / rate_samples_) : 0.0;
+      result->saturated_fraction_by_input[i] = samples_ > 0 ? static_cast<double>(saturated_by_input_[i]) / samples_ : 0.0;
+    }
+    result->metrics = m;
+    result->saturated_fraction = samples_ > 0 ? static_cast<double>(saturated_) / samples_ : 0.0;
+  }
+
+ private:
+  const SimulationOptions& options_;
+  TrackingMetrics metrics_;
+  double sum_position_ = 0.0, sum_altitude_ = 0.0, sum_yaw_ = 0.0;
+  std::array<double, kNumInputs> sum_input_rate_{};
+  long samples_ = 0, saturated_ = 0, rate_samples_ = 0;
+  std::array<long, kNumInputs> saturated_by_input_{};
+  InputVector previous_applied_ = InputVector::Zero();
+  bool have_previous_ = false;
+};
+
+// One closed-loop run, stage by stage: events, controller sample, metrics and log,
+// integration over the control period, envelope check.
+class ClosedLoopRun {
+ public:
+  ClosedLoopRun(PlantModel plant, const Controller& controller, const ReferenceTrajectory& reference, WindField wind,
+                const SimulationOptions& options, FlightRecorder* recorder)
+      : plant_(std::move(plant)),
+        controller_(controller),
+        reference_(reference),
+        wind_(std::move(wind)),
+        options_(options),
+        recorder_(recorder),
+        nz_(controller.num_internal_states()),
+        metrics_(options),
+        mass_applied_(options.mass_changes.size(), false) {
+    ValidateOptions();
+    inflow_ = HoverInducedVelocity(plant_.parameters());
+  }
+
+  SimulationResult Run(const StateVector& initial_state) {
+    const double dt = options_.control_period_s;
+    const long steps = std::lround(options_.duration_s / dt);
+    y_.resize(kNumStates + nz_);
+    y_.head<kNumStates>() = initial_state;
+    if (nz_ > 0) y_.tail(nz_) = controller_.InitialInternalState(initial_state, reference_.Evaluate(0.0));
+    for (long k = 0; k <= steps; ++k) {
+      const double t = k * dt;
+      ApplyMassChanges(t);
+      wind_.Advance(t);
+      if (!SampleController(t)) break;
+      result_.simulated_s = t;
+      if (k == steps) break;
+      if (!Integrate(t, (k + 1) * dt)) break;  // (k + 1) dt: divergence times on the sample grid
+    }
+    metrics_.Finish(&result_);
+    result_.final_state = y_.head<kNumStates>();
+    result_.final_internal = y_.tail(nz_);
+    return result_;
+  }
+
+ private:
+  void ValidateOptions() const {
+    const SimulationOptions& o = options_;
+    if (!(o.control_period_s > 0.0) || o.plant_substeps < 1 || !(o.duration_s >= 0.0) || !(o.input_limit > 0.0)) {
+      throw InputError(
+          "simulation: need control_period_s > 0, plant_substeps >= 1, duration_s >= 0, input_limit > 0");
+    }
+    if (nz_ < 0 || nz_ > kMaxControllerStates) {
+      throw InputError("controller " + controller_.name() + ": " + std::to_string(nz_) +
+                       " internal states, at most " + std::to_string(kMaxControllerStates) + " supported");
+    }
+    const long delay_steps = std::lround(o.input_delay_s / o.control_period_s);
+    if (!(o.input_delay_s >= 0.0) ||
+        std::abs(delay_steps * o.control_period_s - o.input_delay_s) > kSampleTimeTolerance_s * o.control_period_s) {
+      throw InputError("simulation: input_delay_s must be a non-negative multiple of control_period_s");
+    }
+  }
+
+  void ApplyMassChanges(double t) {
+    for (size_t e = 0; e < options_.mass_changes.size(); ++e) {
+      if (!mass_applied_[e] && options_.mass_changes[e].time_s <= t + kSampleTimeTolerance_s) {
+        plant_.set_parameter(plant::parameter::kMass, options_.mass_changes[e].mass_kg);
+        mass_applied_[e] = true;
+      }
+    }
+  }
+
+  // The controller's sample at t: saturated command into the delay line, metrics, log.
+  // False if the run ends here (a non-finite controller output).
+  bool SampleController(double t) {
+    const StateVector x = y_.head<kNumStates>();
+    const InternalVector z = y_.tail(nz_);
+    const ReferenceSample r = reference_.Evaluate(t);
+    const InputVector command = controller_.Output(t, x, z, r);
+    if (!command.allFinite()) {
+      Diverge(t, "controller " + controller_.name() + " output is not finite");
+      return false;
+    }
+    held_ = Delay(command.cwiseMax(-options_.input_limit).cwiseMin(options_.input_limit));
+    const TrackingErrors errors = ErrorsAt(x, r);
+    metrics_.AddSample(t, errors, held_);
+    if (recorder_ != nullptr) Record(t, x, z, r, command, errors);
+    return true;
+  }
+
+  // The inputs that act now: the saturated command `periods` control periods ago.
+  InputVector Delay(const InputVector& saturated) {
+    const long delay_steps = std::lround(options_.input_delay_s / options_.control_period_s);
+    if (delay_steps == 0) return saturated;
+    if (pipeline_.empty()) pipeline_.assign(delay_steps, saturated);  // starts at the initial output
+    const InputVector acting = pipeline_.front();
+    pipeline_.erase(pipeline_.begin());
+    pipeline_.push_back(saturated);
+    return acting;
+  }
+
+  void Record(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& r,
+              const InputVector& command, const TrackingErrors& errors) {
+    PlantSample s;
+    s.time_s = t;
+    s.state = x;
+    s.reference = r;
+    s.applied = held_;
+    s.commanded = command;
+    s.mass_kg = plant_.parameters()(plant::parameter::kMass);
+    s.wind = wind_.At(t);
+    s.errors = errors;
+    ControllerSnapshot snapshot;
+    snapshot.time_s = t;
+    snapshot.state = x;
+    // On a copy of the warm start, so that logging does not change the run.
+    double inflow = inflow_;
+    try {
+      snapshot.state_derivative = plant_.Derivative(x, held_, s.wind, &inflow);
+    } catch (const NumericalError&) {
+      snapshot.state_derivative.setConstant(std::numeric_limits<double>::quiet_NaN());
+    }
+    snapshot.internal = z;
+    snapshot.reference = r;
+    snapshot.applied_input = held_;
+    s.thrust_n = plant_.Rotor(x, held_, s.wind, inflow).thrust_n;
+    s.induced_velocity_mps = inflow;
+
+    LogRow plant_columns = LogRow::Values(&row_);
+    AddPlantColumns(s, &plant_columns);
+    const size_t plant_values = row_.size();
+    if (num_internal_channels_ < 0) num_internal_channels_ = static_cast<int>(controller_.InternalChannels().size());
+    row_.resize(plant_values + num_internal_channels_);
+    if (num_internal_channels_ > 0) controller_.InternalValues(snapshot, &row_[plant_values]);
+    recorder_->Record(row_);
+  }
+
+  // Plant and controller states over [t, t + dt], inputs held.  False if the run diverged
+  // (reported at t_next, the next sample's time).
+  bool Integrate(double t, double t_next) {
+    const double h = options_.control_period_s / options_.plant_substeps;
+    auto derivative = [&](double time, const SimVector& state) {
+      SimVector dy(kNumStates + nz_);
+      const StateVector x = state.head<kNumStates>();
+      dy.head<kNumStates>() = plant_.Derivative(x, held_, wind_.At(time), &inflow_);
+      if (nz_ > 0) {
+        InternalVector z_dot(nz_);
+        controller_.InternalDerivative(time, x, InternalVector(state.tail(nz_)), reference_.Evaluate(time), held_,
+                                       &z_dot);
+        dy.tail(nz_) = z_dot;
+      }
+      return dy;
+    };
+    try {
+      for (int s = 0; s < options_.plant_substeps; ++s) y_ = Rk4Step(derivative, t + s * h, y_, h);
+    } catch (const NumericalError& e) {
+      Diverge(t_next, e.what());
+      return false;
+    }
+    const std::string violation = EnvelopeViolation(y_.head<kNumStates>(), reference_.Evaluate(t + options_.control_period_s), options_.envelope);
+    if (!violation.empty() || !y_.allFinite()) {
+      Diverge(t_next, violation.empty() ? "non-finite controller state" : violation);
+      return false;
+    }
+    return true;
+  }
+
+  void Diverge(double t, const std::string& cause) {
+    result_.diverged = true;
+    result_.divergence_time_s = t;
+    result_.divergence_cause = cause;
+  }
+
+  PlantModel plant_;
+  const Controller& controller_;
+  const ReferenceTrajectory& reference_;
+  WindField wind_;
+  const SimulationOptions& options_;
+  FlightRecorder* recorder_;
+  const int nz_;
+  MetricsAccumulator metrics_;
+  std::vector<bool> mass_applied_;
+  SimulationResult result_;
+  SimVector y_;
+  double inflow_ = 0.0;                  // warm start of the inflow solve
+  InputVector held_ = InputVector::Zero();  // inputs acting on the plant
+  std::vector<InputVector> pipeline_;    // commands in the delay line, oldest first
+  std::vector<double> row_;
+  int num_internal_channels_ = -1;
+};
+
 }  // namespace
 
 std::vector<LogChannel> FlightLogColumns(const Controller& controller) {
-  std::vector<LogChannel> columns = {{"time", "s"}};
-  for (const auto& v : plant::state::kInfo) columns.push_back({v.name, v.unit});
-  for (const char* name : {"ref_north", "ref_east", "ref_down"}) columns.push_back({name, "m"});
-  for (const char* name : {"ref_v_north", "ref_v_east", "ref_v_down"}) columns.push_back({name, "m/s"});
-  columns.push_back({"ref_yaw", "rad"});
-  for (const auto& v : plant::input::kInfo) columns.push_back({v.name, v.unit});
-  for (const auto& v : plant::input::kInfo) columns.push_back({std::string(v.name) + "_cmd", v.unit});
-  columns.push_back({"mass", "kg"});
-  for (const auto& v : plant::wind::kInfo) columns.push_back({v.name, v.unit});
-  columns.push_back({"thrust", "N"});
-  columns.push_back({"induced_velocity", "m/s"});
-  columns.push_back({"position_error", "m"});
-  columns.push_back({"altitude_error", "m"});
-  columns.push_back({"yaw_error", "rad"});
+  std::vector<LogChannel> columns;
+  LogRow row = LogRow::Naming(&columns);
+  AddPlantColumns(PlantSample{}, &row);
   for (const LogChannel& c : controller.InternalChannels()) columns.push_back(c);
   return columns;
 }
@@ -68,161 +351,8 @@ SimulationResult Simulate(PlantModel plant, const Controller& controller, const 
                           WindField wind, const StateVector& initial_state, const SimulationOptions& options,
                           FlightRecorder* recorder) {
   const auto started = std::chrono::steady_clock::now();
-  if (!(options.control_period_s > 0.0) || options.plant_substeps < 1 || !(options.duration_s >= 0.0) ||
-      !(options.input_limit > 0.0)) {
-    throw InputError("simulation: need control_period_s > 0, plant_substeps >= 1, duration_s >= 0, input_limit > 0");
-  }
-  const int nz = controller.num_internal_states();
-  if (nz < 0 || nz > kMaxControllerStates) {
-    throw InputError("controller " + controller.name() + ": " + std::to_string(nz) +
-                     " internal states, at most " + std::to_string(kMaxControllerStates) + " supported");
-  }
-  namespace st = plant::state;
-  const double dt = options.control_period_s;
-  const double h = dt / options.plant_substeps;
-  const long steps = std::lround(options.duration_s / dt);
-  const long delay_steps = std::lround(options.input_delay_s / dt);
-  if (!(options.input_delay_s >= 0.0) || std::abs(delay_steps * dt - options.input_delay_s) > 1e-9 * dt) {
-    throw InputError("simulation: input_delay_s must be a non-negative multiple of control_period_s");
-  }
-  // Commands waiting for the actuators (the oldest first); starts at the initial output.
-  std::vector<InputVector> pipeline;
-
-  SimVector y(kNumStates + nz);
-  y.head<kNumStates>() = initial_state;
-  if (nz > 0) y.tail(nz) = controller.InitialInternalState(initial_state, reference.Evaluate(0.0));
-  double inflow = HoverInducedVelocity(plant.parameters());
-  std::vector<bool> mass_applied(options.mass_changes.size(), false);
-
-  const std::vector<LogChannel> columns = recorder ? FlightLogColumns(controller) : std::vector<LogChannel>{};
-  std::vector<double> row(columns.size());
-  const int num_internal_channels = recorder ? static_cast<int>(controller.InternalChannels().size()) : 0;
-
-  SimulationResult result;
-  double sum_position = 0.0, sum_altitude = 0.0, sum_yaw = 0.0;
-  long saturated_samples = 0, samples = 0;
-  InputVector held = InputVector::Zero();
-
-  // Plant and controller derivative with the inputs held.
-  auto derivative = [&](double t, const SimVector& state) {
-    SimVector dy(kNumStates + nz);
-    const StateVector x = state.head<kNumStates>();
-    dy.head<kNumStates>() = plant.Derivative(x, held, wind.At(t), &inflow);
-    if (nz > 0) {
-      InternalVector z_dot(nz);
-      controller.InternalDerivative(t, x, InternalVector(state.tail(nz)), reference.Evaluate(t), held, &z_dot);
-      dy.tail(nz) = z_dot;
-    }
-    return dy;
-  };
-
-  for (long k = 0; k <= steps; ++k) {
-    const double t = k * dt;
-    for (size_t e = 0; e < options.mass_changes.size(); ++e) {
-      if (!mass_applied[e] && options.mass_changes[e].time_s <= t + 1e-9) {
-        plant.set_parameter(plant::parameter::kMass, options.mass_changes[e].mass_kg);
-        mass_applied[e] = true;
-      }
-    }
-    wind.Advance(t);
-    const StateVector x = y.head<kNumStates>();
-    const InternalVector z = y.tail(nz);
-    const ReferenceSample r = reference.Evaluate(t);
-    const InputVector command = controller.Output(t, x, z, r);
-    if (!command.allFinite()) {
-      result.diverged = true;
-      result.divergence_time_s = t;
-      result.divergence_cause = "controller " + controller.name() + " output is not finite";
-      break;
-    }
-    const InputVector saturated = command.cwiseMax(-options.input_limit).cwiseMin(options.input_limit);
-    if (delay_steps == 0) {
-      held = saturated;
-    } else {
-      if (pipeline.empty()) pipeline.assign(delay_steps, saturated);
-      held = pipeline.front();
-      pipeline.erase(pipeline.begin());
-      pipeline.push_back(saturated);
-    }
-    ++samples;
-    if ((held.array().abs() >= options.input_limit).any()) ++saturated_samples;
-
-    const double position_error = (x.segment<3>(st::kNorth) - r.position).norm();
-    const double altitude_error = x(st::kDown) - r.position(2);
-    const double yaw_error = WrapAngle(x(st::kYaw) - r.yaw);
-    if (t >= options.metrics_start_s - 1e-9 && t <= options.metrics_end_s + 1e-9) {
-      TrackingMetrics& m = result.metrics;
-      ++m.samples;
-      sum_position += position_error * position_error;
-      sum_altitude += altitude_error * altitude_error;
-      sum_yaw += yaw_error * yaw_error;
-      m.max_position_error_m = std::max(m.max_position_error_m, position_error);
-      m.max_altitude_error_m = std::max(m.max_altitude_error_m, std::abs(altitude_error));
-      m.max_yaw_error_rad = std::max(m.max_yaw_error_rad, std::abs(yaw_error));
-    }
-
-    if (recorder != nullptr) {
-      const WindVector w = wind.At(t);
-      ControllerSnapshot snapshot;
-      snapshot.time_s = t;
-      snapshot.state = x;
-      try {
-        snapshot.state_derivative = plant.Derivative(x, held, w, &inflow);
-      } catch (const NumericalError&) {
-        snapshot.state_derivative.setConstant(std::numeric_limits<double>::quiet_NaN());
-      }
-      snapshot.internal = z;
-      snapshot.reference = r;
-      snapshot.applied_input = held;
-      const RotorReport rotor = plant.Rotor(x, held, w, inflow);
-      size_t c = 0;
-      row[c++] = t;
-      for (int i = 0; i < kNumStates; ++i) row[c++] = x(i);
-      for (int i = 0; i < 3; ++i) row[c++] = r.position(i);
-      for (int i = 0; i < 3; ++i) row[c++] = r.velocity(i);
-      row[c++] = r.yaw;
-      for (int i = 0; i < kNumInputs; ++i) row[c++] = held(i);
-      for (int i = 0; i < kNumInputs; ++i) row[c++] = command(i);
-      row[c++] = plant.parameters()(plant::parameter::kMass);
-      for (int i = 0; i < kNumWind; ++i) row[c++] = w(i);
-      row[c++] = rotor.thrust_n;
-      row[c++] = inflow;
-      row[c++] = position_error;
-      row[c++] = altitude_error;
-      row[c++] = yaw_error;
-      if (num_internal_channels > 0) controller.InternalValues(snapshot, &row[c]);
-      recorder->Record(row);
-    }
-    result.simulated_s = t;
-    if (k == steps) break;
-
-    try {
-      for (int s = 0; s < options.plant_substeps; ++s) y = Rk4Step(derivative, t + s * h, y, h);
-    } catch (const NumericalError& e) {
-      result.diverged = true;
-      result.divergence_time_s = (k + 1) * dt;
-      result.divergence_cause = e.what();
-      break;
-    }
-    const std::string violation =
-        EnvelopeViolation(y.head<kNumStates>(), reference.Evaluate(t + dt), options.envelope);
-    if (!violation.empty() || !y.allFinite()) {
-      result.diverged = true;
-      result.divergence_time_s = (k + 1) * dt;
-      result.divergence_cause = violation.empty() ? "non-finite controller state" : violation;
-      break;
-    }
-  }
-
-  TrackingMetrics& m = result.metrics;
-  if (m.samples > 0) {
-    m.rms_position_error_m = std::sqrt(sum_position / m.samples);
-    m.rms_altitude_error_m = std::sqrt(sum_altitude / m.samples);
-    m.rms_yaw_error_rad = std::sqrt(sum_yaw / m.samples);
-  }
-  result.saturated_fraction = samples > 0 ? static_cast<double>(saturated_samples) / samples : 0.0;
-  result.final_state = y.head<kNumStates>();
-  result.final_internal = y.tail(nz);
+  ClosedLoopRun run(std::move(plant), controller, reference, std::move(wind), options, recorder);
+  SimulationResult result = run.Run(initial_state);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }

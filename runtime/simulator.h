@@ -3,8 +3,13 @@
 // inputs, its internal states integrated with the plant, wind, and plant-mass events
 // (the airdrop).  Divergence - a non-finite value, a failed inflow solve, or leaving the
 // stated envelope - is detected, reported with its time and cause, and ends the run.
+//
+// Recording a log does not change the run: what the log needs (the true state derivative,
+// the rotor) is evaluated on a copy of the inflow warm start, so a run with a log and one
+// without give the same results bit for bit.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -30,6 +35,10 @@ struct MassChange {
   double mass_kg = 0.0;
 };
 
+// Times are compared with this tolerance [s] where they come from sums of control periods
+// (an event at 25 s fires at the sample k dt = 25 s although k dt may be 25 - 1e-15).
+inline constexpr double kSampleTimeTolerance_s = 1e-9;
+
 struct SimulationOptions {
   double duration_s = 10.0;
   double control_period_s = 0.01;  // the paper's 0.01 s
@@ -45,14 +54,18 @@ struct SimulationOptions {
   double metrics_end_s = std::numeric_limits<double>::infinity();
 };
 
+// Over the control samples inside the metrics window (up to a divergence, if any).
 struct TrackingMetrics {
   int samples = 0;
+  double window_end_s = 0.0;  // time of the last sample in the window (earlier than asked if diverged)
   double rms_position_error_m = 0.0;
   double max_position_error_m = 0.0;
   double rms_altitude_error_m = 0.0;
   double max_altitude_error_m = 0.0;
   double rms_yaw_error_rad = 0.0;
   double max_yaw_error_rad = 0.0;
+  // RMS of (u_k - u_{k-1}) / dt of each applied input, in input order [1/s].
+  std::array<double, kNumInputs> rms_input_rate_per_s{};
 };
 
 struct SimulationResult {
@@ -61,7 +74,10 @@ struct SimulationResult {
   std::string divergence_cause;
   double simulated_s = 0.0;
   TrackingMetrics metrics;
-  double saturated_fraction = 0.0;  // fraction of samples with an input at its limit
+  // Over every control sample of the run: the fraction with any applied input at its limit,
+  // and the fraction with each input at its limit (input order).
+  double saturated_fraction = 0.0;
+  std::array<double, kNumInputs> saturated_fraction_by_input{};
   StateVector final_state = StateVector::Zero();
   InternalVector final_internal;
   double wall_time_s = 0.0;

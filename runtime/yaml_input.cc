@@ -32,7 +32,7 @@ std::string YamlLocation(const std::string& path, const YAML::Node& node) {
 
 void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::string& key,
                     const std::string& message) {
-  throw InputError(YamlLocation(path, node) + ": " + key + ": " + message);
+  throw InputError(YamlLocation(path, node), key, message);
 }
 
 YAML::Node RequireKey(const std::string& path, const YAML::Node& node,

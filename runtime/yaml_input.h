@@ -5,6 +5,7 @@
 //   params/foo.yaml:12:9: parameters.mass.value: expected a number, got 'heavy'
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,7 @@ YamlDocument LoadYamlFile(const std::string& path);
 // "path:line:column" of a node (just "path" when the node has no position).
 std::string YamlLocation(const std::string& path, const YAML::Node& node);
 
-// Throws InputError "path:line:col: key: message".
+// Throws InputError "path:line:col: key: message" (with the key path kept in the error).
 [[noreturn]] void ThrowYamlError(const std::string& path, const YAML::Node& node,
                                  const std::string& key, const std::string& message);
 
@@ -42,7 +43,7 @@ double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
 
 // A finite number >= min (> min when `strict`), and optionally <= max.
 double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path,
-                         double min, bool strict, double max = 1e300);
+                         double min, bool strict, double max = std::numeric_limits<double>::infinity());
 
 // An integer in [min, max].
 int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path,

@@ -56,7 +56,7 @@ TEST(ScenarioTest, OverridesReplaceAnyField) {
                                    "controller.gains.pid.kp_z_per_m=0.5", "reference.radius_m=7"});
   EXPECT_EQ(s.wind.gust.magnitude_mps, 11.0);
   EXPECT_TRUE(s.wind.gust.shape == GustOptions::Shape::kOneMinusCosine);
-  EXPECT_EQ(s.derivatives, "analytic");
+  EXPECT_EQ(s.derivatives, DerivativeSource::kAnalytic);
   EXPECT_NEAR(s.reference->Evaluate(0.0).velocity(0), 7.0 * 2 * M_PI / 10, 1e-12);
   const Scenario no_drop = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"events=[]"});
   EXPECT_TRUE(no_drop.simulation.mass_changes.empty());

@@ -34,6 +34,53 @@ double MaxStateDifference(const MemoryRecorder& a, const MemoryRecorder& b, int 
   return worst;
 }
 
+TEST(SimulatorTest, RecordingALogDoesNotChangeTheRun) {
+  // The log's extra evaluations (true state derivative, rotor) must not touch the state of
+  // the run (the inflow warm start): with and without a recorder, the same bits.
+  for (const char* name : {"pid", "backstepping"}) {
+    const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"duration_s=30"});
+    const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
+    MemoryRecorder log(*controller);
+    const SimulationResult with = RunScenario(s, *controller, &log);
+    const SimulationResult without = RunScenario(s, *controller);
+    EXPECT_EQ(with.final_state, without.final_state) << name;
+    EXPECT_EQ(with.metrics.rms_position_error_m, without.metrics.rms_position_error_m) << name;
+    EXPECT_EQ(with.metrics.rms_yaw_error_rad, without.metrics.rms_yaw_error_rad) << name;
+    EXPECT_EQ(log.rows.size(), static_cast<size_t>(with.metrics.samples + 500)) << name;  // window from 5 s
+  }
+}
+
+TEST(SimulatorTest, MetricsBySaturatedInputAndInputRate) {
+  // Saturation is counted per input over every sample; input rates are the RMS of the
+  // applied inputs' first differences over the metrics window, as recomputed from the log.
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_2.yaml"));
+  const std::unique_ptr<Controller> pid = MakeScenarioController(s, "pid");
+  MemoryRecorder log(*pid);
+  const SimulationResult r = RunScenario(s, *pid, &log);
+  ASSERT_FALSE(r.diverged);
+  const std::vector<double> t = log.Column("time");
+  double any = 0.0;
+  for (int i = 0; i < kNumInputs; ++i) {
+    const std::vector<double> u = log.Column(plant::input::kInfo[i].name);
+    double saturated = 0.0, sum = 0.0;
+    int count = 0;
+    for (size_t k = 0; k < u.size(); ++k) {
+      saturated += std::abs(u[k]) >= s.simulation.input_limit ? 1.0 : 0.0;
+      if (k > 0 && t[k] >= s.simulation.metrics_start_s - 1e-9) {
+        const double rate = (u[k] - u[k - 1]) / s.simulation.control_period_s;
+        sum += rate * rate;
+        ++count;
+      }
+    }
+    EXPECT_DOUBLE_EQ(r.saturated_fraction_by_input[i], saturated / u.size()) << i;
+    EXPECT_NEAR(r.metrics.rms_input_rate_per_s[i], std::sqrt(sum / count), 1e-12) << i;
+    any = std::max(any, r.saturated_fraction_by_input[i]);
+  }
+  // The gust saturates the lateral cyclic for a while: the summary must show it.
+  EXPECT_GT(r.saturated_fraction_by_input[plant::input::kDeltaLat], 0.005);
+  EXPECT_GE(r.saturated_fraction, any);
+}
+
 TEST(SimulatorTest, Rk4MatchesAMuchFinerIntegrationOfSimulationOne) {
   // Same control schedule (100 Hz, zero-order hold), plant integrated with 2 RK4 steps
   // per period (the default) and with 128: the difference is integration error only.

@@ -37,7 +37,7 @@ Json ErrorJson(const DerivativeError& e) { return {{"rms", e.rms}, {"max", e.max
 
 Json RunJson(const DerivativeRun& run) {
   Json j;
-  j["derivatives"] = run.derivatives;
+  j["derivatives"] = DerivativeSourceToString(run.derivatives);
   j["filter_frequency_scale"] = run.filter_frequency_scale;
   j["diverged"] = run.result.diverged;
   j["rms_position_error_m"] = run.result.metrics.rms_position_error_m;

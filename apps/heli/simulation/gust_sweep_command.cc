@@ -110,7 +110,7 @@ void RunSweep(const SweepArgs& args) {
   Json out;
   out["scenario"] = base.name;
   out["controller"] = controller_name;
-  out["derivatives"] = base.derivatives;
+  out["derivatives"] = DerivativeSourceToString(base.derivatives);
   out["criterion"] = {{"description", "no divergence, max position error and max yaw error within limits over the "
                                       "metrics window, for this and every smaller magnitude"},
                       {"max_position_error_m", args.max_position_error_m},

@@ -38,7 +38,7 @@ void Run(const SimArgs& args) {
         std::vector<std::pair<std::string, std::string>>{{"scenario", scenario.name},
                                                          {"scenario_file", scenario.path},
                                                          {"controller", controller->name()},
-                                                         {"derivatives", scenario.derivatives},
+                                                         {"derivatives", DerivativeSourceToString(scenario.derivatives)},
                                                          {"parameter_set", scenario.parameters.name},
                                                          {"reference", scenario.reference->Describe()}});
   }
@@ -49,15 +49,7 @@ void Run(const SimArgs& args) {
   if (recorder) recorder->Commit();
   if (!args.summary.empty()) WriteFileAtomically(args.summary, summary.dump(2) + "\n");
 
-  const TrackingMetrics& m = result.metrics;
-  std::printf("%s with %s: %.2f s simulated in %.3f s (%.0fx real time)\n", scenario.name.c_str(),
-              controller->name().c_str(), result.simulated_s, result.wall_time_s,
-              result.wall_time_s > 0 ? result.simulated_s / result.wall_time_s : 0.0);
-  std::printf("  window %.2f-%.2f s: position error rms %.4f m, max %.4f m; altitude rms %.4f m; "
-              "yaw rms %.4f rad, max %.4f rad; saturated %.1f %% of samples\n",
-              scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s, m.rms_position_error_m,
-              m.max_position_error_m, m.rms_altitude_error_m, m.rms_yaw_error_rad, m.max_yaw_error_rad,
-              100.0 * result.saturated_fraction);
+  PrintRunSummary(scenario, controller->name(), result);
   if (result.diverged) {
     throw NumericalError("simulation diverged at t = " + std::to_string(result.divergence_time_s) +
                          " s: " + result.divergence_cause);

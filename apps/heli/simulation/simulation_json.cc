@@ -1,7 +1,27 @@
 #include "apps/heli/simulation/simulation_json.h"
 
+#include <cstdio>
+
+#include "runtime/controller_registry.h"
+
 namespace heli {
 namespace cli {
+namespace {
+
+// The end of the window the metrics were taken over: the requested end, or the last
+// sample in the window when the run diverged earlier.
+double EvaluatedWindowEnd(const Scenario& scenario, const SimulationResult& result) {
+  return result.diverged ? result.metrics.window_end_s : scenario.simulation.metrics_end_s;
+}
+
+template <typename Array>
+nlohmann::ordered_json ByInput(const Array& values) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const double v : values) list.push_back(v);
+  return list;
+}
+
+}  // namespace
 
 nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std::string& controller,
                                              const SimulationResult& result) {
@@ -11,7 +31,7 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["scenario"] = scenario.name;
   out["scenario_file"] = scenario.path;
   out["controller"] = controller;
-  out["derivatives"] = scenario.derivatives;
+  out["derivatives"] = DerivativeSourceToString(scenario.derivatives);
   out["parameter_set"] = scenario.parameters.name;
   out["duration_s"] = scenario.simulation.duration_s;
   out["simulated_s"] = result.simulated_s;
@@ -20,10 +40,13 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["divergence_cause"] = result.divergence_cause;
   out["metrics_window"] = {
       {"start_s", scenario.simulation.metrics_start_s},
-      {"end_s", scenario.simulation.metrics_end_s},
+      {"end_s", EvaluatedWindowEnd(scenario, result)},
+      {"requested_end_s", scenario.simulation.metrics_end_s},
       {"description",
-       "errors over control samples with start_s <= t <= end_s (until divergence, if any): position "
-       "error |P - P_ref| (3-D), altitude error |down - down_ref|, yaw error |wrap(psi - psi_ref)|"}};
+       "errors over control samples with start_s <= t <= end_s (end_s is the divergence's last sample if "
+       "the run diverged): position error |P - P_ref| (3-D), altitude error |down - down_ref|, yaw error "
+       "|wrap(psi - psi_ref)|, input rates (u_k - u_{k-1})/dt of the applied inputs; saturation over every "
+       "sample of the run"}};
   out["samples"] = m.samples;
   out["rms_position_error_m"] = m.rms_position_error_m;
   out["max_position_error_m"] = m.max_position_error_m;
@@ -31,11 +54,44 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["max_altitude_error_m"] = m.max_altitude_error_m;
   out["rms_yaw_error_rad"] = m.rms_yaw_error_rad;
   out["max_yaw_error_rad"] = m.max_yaw_error_rad;
+  out["rms_input_rate_per_s"] = ByInput(m.rms_input_rate_per_s);
   out["saturated_fraction"] = result.saturated_fraction;
+  out["saturated_fraction_by_input"] = ByInput(result.saturated_fraction_by_input);
+  Json inputs = Json::array();
+  for (const auto& v : plant::input::kInfo) inputs.push_back(v.name);
+  out["inputs"] = inputs;
   out["wall_time_s"] = result.wall_time_s;
   out["real_time_factor"] = result.wall_time_s > 0.0 ? result.simulated_s / result.wall_time_s : 0.0;
   out["overrides"] = scenario.overrides;
   return out;
+}
+
+std::string RunLabel(const Scenario& scenario, const std::string& controller) {
+  std::string label = scenario.name + " with " + controller;
+  if (UsesDerivativeSource(controller)) {
+    label += std::string(" (") + DerivativeSourceToString(scenario.derivatives) + " derivatives)";
+  }
+  return label;
+}
+
+void PrintRunSummary(const Scenario& scenario, const std::string& controller, const SimulationResult& result) {
+  const TrackingMetrics& m = result.metrics;
+  std::printf("%s: %.2f s simulated in %.3f s (%.0fx real time)%s\n", RunLabel(scenario, controller).c_str(),
+              result.simulated_s, result.wall_time_s,
+              result.wall_time_s > 0 ? result.simulated_s / result.wall_time_s : 0.0,
+              result.diverged ? ", DIVERGED" : "");
+  std::printf("  window %.2f-%.2f s: position error rms %.4f m, max %.4f m; altitude rms %.4f m; "
+              "yaw rms %.4f rad, max %.4f rad; saturated %.1f %% of samples\n",
+              scenario.simulation.metrics_start_s, EvaluatedWindowEnd(scenario, result), m.rms_position_error_m,
+              m.max_position_error_m, m.rms_altitude_error_m, m.rms_yaw_error_rad, m.max_yaw_error_rad,
+              100.0 * result.saturated_fraction);
+  std::printf("  by input (");
+  for (int i = 0; i < kNumInputs; ++i) std::printf("%s%s", i ? ", " : "", plant::input::kInfo[i].name);
+  std::printf("): saturated");
+  for (int i = 0; i < kNumInputs; ++i) std::printf(" %.1f", 100.0 * result.saturated_fraction_by_input[i]);
+  std::printf(" %%; rms rate");
+  for (int i = 0; i < kNumInputs; ++i) std::printf(" %.3g", m.rms_input_rate_per_s[i]);
+  std::printf(" 1/s\n");
 }
 
 }  // namespace cli

@@ -1,5 +1,8 @@
-// The summary of one simulation as JSON, shared by `heli sim` and `heli gust-sweep`.
+// The summary of one simulation as JSON, shared by `heli sim` and `heli gust-sweep`, and
+// the one-line console summary of a run.
 #pragma once
+
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -9,12 +12,22 @@
 namespace heli {
 namespace cli {
 
-// Keys: scenario, controller, duration_s, diverged, divergence_time_s (null if not),
-// divergence_cause, metrics_window {start_s, end_s, description}, rms_position_error_m,
-// max_position_error_m, rms_altitude_error_m, max_altitude_error_m, rms_yaw_error_rad,
-// max_yaw_error_rad, saturated_fraction, wall_time_s, real_time_factor, overrides.
+// Keys (docs/cli.md lists them with units): scenario, scenario_file, controller,
+// derivatives, parameter_set, duration_s, simulated_s, diverged, divergence_time_s (null if
+// not), divergence_cause, metrics_window {start_s, end_s, requested_end_s, description},
+// samples, rms_position_error_m, max_position_error_m, rms_altitude_error_m,
+// max_altitude_error_m, rms_yaw_error_rad, max_yaw_error_rad, rms_input_rate_per_s (4, input
+// order), saturated_fraction, saturated_fraction_by_input (4, input order), inputs (the input
+// names, in that order), wall_time_s, real_time_factor, overrides.
 nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std::string& controller,
                                              const SimulationResult& result);
+
+// "simulation_1 with backstepping (analytic derivatives)".
+std::string RunLabel(const Scenario& scenario, const std::string& controller);
+
+// Prints the run's label, speed and metrics (the window as actually evaluated, which ends
+// at the divergence of a diverged run), saturation and input rates by input.
+void PrintRunSummary(const Scenario& scenario, const std::string& controller, const SimulationResult& result);
 
 }  // namespace cli
 }  // namespace heli

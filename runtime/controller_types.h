@@ -1,0 +1,22 @@
+// Enumerations of controller choices that cross a boundary (scenario files, the command
+// line, JSON), each with a pair of functions in the style of Ceres' types.h:
+// XToString gives the name used in files; StringToX parses it and returns false for an
+// unknown name (the caller reports it with the file, line and key and the list of names).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace heli {
+
+// Where the backstepping controller takes its virtual-control time derivatives from
+// (docs/backstepping.md): the command filters, or the generated chain-rule derivatives
+// along the paper's design model.
+enum class DerivativeSource { kFilter, kAnalytic };
+
+const char* DerivativeSourceToString(DerivativeSource source);
+bool StringToDerivativeSource(const std::string& name, DerivativeSource* source);
+// Every name StringToDerivativeSource accepts, in declaration order.
+std::vector<std::string> DerivativeSourceNames();
+
+}  // namespace heli
