@@ -475,7 +475,7 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
   }
   // Design model: the nominal physics of the scenario's parameter set (never the true mass).
   namespace pp = plant::parameter;
-  const ParameterVector& p = context.parameters;
+  const ParameterVector& p = context.design_parameters;
   const double bell = p(pp::kBellMixingGain);
   k(kp::kGravity) = p(pp::kGravity);
   k(kp::kInertiaXx) = p(pp::kInertiaXx);

@@ -26,9 +26,11 @@ namespace heli {
 struct ControllerContext {
   double control_period_s = 0.01;
   double input_limit = 1.0;
-  // The scenario's parameter set: a controller's design model may use the nominal
-  // values it is allowed to know (never the time-varying true mass).
-  ParameterVector parameters = ParameterVector::Zero();
+  // What the controller believes the helicopter is: the scenario's design parameter set
+  // (controller.design_parameters, scaled by controller.design_parameter_scale; by
+  // default the plant's set).  A controller's design model, trim and feedforward come
+  // from here, never from the plant (and never the time-varying true mass).
+  ParameterVector design_parameters = ParameterVector::Zero();
   // Source of virtual-control time derivatives (controllers that declare they use one).
   DerivativeSource derivatives = DerivativeSource::kFilter;
 };

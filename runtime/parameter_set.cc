@@ -40,7 +40,7 @@ void CheckParameterRange(const gen::ParameterInfo& info, double value, const std
     return;
   }
   problem << " (" << info.description << ")";
-  throw InputError(where + ": " + key + ": " + problem.str());
+  throw InputError(where, key, problem.str());
 }
 
 ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,

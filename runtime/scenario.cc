@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -198,6 +199,52 @@ void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind
   }
 }
 
+// The parameter set named at key `name`: a shipped set's name, or a file relative to the
+// scenario.  A set that does not exist is an error at this key.
+ParameterSet LoadScenarioParameterSet(const ScenarioReader& r, const YAML::Node& node, const std::string& key,
+                                      const std::string& name) {
+  const std::string set = r.Text(node, key, name);
+  const std::string file = ResolveParameterFile(IsParameterSetName(set) ? set : ResolveRelativeTo(r.path(), set));
+  if (!std::ifstream(file)) {
+    ThrowYamlError(r.path(), node[name], Join(key, name),
+                   "no parameter set '" + set + "' (" + file + " cannot be read; shipped sets are in " +
+                       BuiltinParameterDirectory() + ")");
+  }
+  return LoadParameterSet(file);
+}
+
+// controller.design_parameters (a set name or a file relative to the scenario; default:
+// the plant's set) and controller.design_parameter_scale (name: factor > 0; each scaled
+// value must stay inside the parameter's physical range).
+void LoadDesignParameters(const ScenarioReader& r, const YAML::Node& controller, Scenario* s) {
+  const std::string key = "controller";
+  if (controller["design_parameters"]) {
+    s->design_parameters = LoadScenarioParameterSet(r, controller, key, "design_parameters");
+  } else {
+    s->design_parameters = s->parameters;
+  }
+  const YAML::Node scale = controller["design_parameter_scale"];
+  if (!scale) return;
+  const std::string scale_key = key + ".design_parameter_scale";
+  if (!scale.IsMap()) ThrowYamlError(r.path(), scale, scale_key, "expected a map of parameter name: factor");
+  for (const auto& item : scale) {
+    const std::string name = item.first.as<std::string>();
+    const std::string item_key = scale_key + "." + name;
+    const int index = FindParameter(name);
+    if (index < 0) {
+      std::vector<std::string> names;
+      for (const auto& p : plant::parameter::kInfo) names.push_back(p.name);
+      ThrowYamlError(r.path(), item.first, item_key,
+                     "not a parameter of the helicopter model (parameters: " + JoinNames(names) + ")");
+    }
+    const double factor = ReadBoundedDouble(r.path(), item.second, item_key, 0.0, true);
+    double& value = s->design_parameters.values(index);
+    value *= factor;
+    CheckParameterRange(plant::parameter::kInfo[index], value, YamlLocation(r.path(), item.second), item_key);
+    s->design_parameter_scale.emplace_back(name, factor);
+  }
+}
+
 Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
   const ScenarioReader r(path);
   r.Keys(root, "", {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state",
@@ -210,9 +257,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   SimulationOptions& sim = s.simulation;
   sim.duration_s = r.Number(root, "", "duration_s", 0.0, true, kMaxDuration_s);
 
-  // Parameter set: a shipped set's name, or a file relative to the scenario.
-  const std::string params = r.Text(root, "", "parameters");
-  s.parameters = LoadParameterSet(IsParameterSetName(params) ? params : ResolveRelativeTo(path, params));
+  s.parameters = LoadScenarioParameterSet(r, root, "", "parameters");
 
   if (const YAML::Node n = root["simulation"]) {
     r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s"});
@@ -254,7 +299,8 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   if (const YAML::Node n = root["wind"]) LoadWind(r, n, &s.wind);
 
   const YAML::Node controller = r.Child(root, "", "controller");
-  r.Keys(controller, "controller", {"name", "derivatives", "gains"});
+  r.Keys(controller, "controller", {"name", "derivatives", "gains", "design_parameters", "design_parameter_scale"});
+  LoadDesignParameters(r, controller, &s);
   s.controller_name = r.Text(controller, "controller", "name");
   if (controller["derivatives"]) {
     StringToDerivativeSource(r.Choice(controller, "controller", "derivatives", DerivativeSourceNames()), &s.derivatives);
@@ -342,7 +388,7 @@ std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, con
   ControllerContext context;
   context.control_period_s = scenario.simulation.control_period_s;
   context.input_limit = scenario.simulation.input_limit;
-  context.parameters = scenario.parameters.values;
+  context.design_parameters = scenario.design_parameters.values;
   context.derivatives = scenario.derivatives;
   // A copy per controller built: the gains record which keys were read, and a scenario
   // may build controllers from several threads.

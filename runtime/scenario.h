@@ -32,7 +32,11 @@ struct Scenario {
   std::string name;
   std::string description;
   std::vector<std::string> overrides;  // as given, "KEY=VALUE"
-  ParameterSet parameters;
+  ParameterSet parameters;         // the plant: the truth, which only the simulator reads
+  // What the controllers believe (controller.design_parameters and
+  // controller.design_parameter_scale): values already scaled; `name` and `path` of the set.
+  ParameterSet design_parameters;
+  std::vector<std::pair<std::string, double>> design_parameter_scale;  // as given, in file order
   SimulationOptions simulation;
   StateVector initial_state = StateVector::Zero();
   std::shared_ptr<const ReferenceTrajectory> reference;

@@ -11,6 +11,7 @@
 
 #include "runtime/errors.h"
 #include "runtime/scenario.h"
+#include "runtime/simulator.h"
 #include "tests/support/source_paths.h"
 #include "tests/support/test_files.h"
 
@@ -71,8 +72,10 @@ std::string Variant(const std::string& name, const std::string& from, const std:
   EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not found";
   if (at != std::string::npos) text.replace(at, from.size(), to);
   // Keep relative references (gains/) working from the temporary directory.
-  const size_t gains = text.find("gains/pid.yaml");
-  if (gains != std::string::npos) text.replace(gains, 14, SourcePath("scenarios/gains/pid.yaml"));
+  const std::string relative = "gains/", absolute = SourcePath("scenarios/gains/");
+  for (size_t gains = text.find(relative); gains != std::string::npos; gains = text.find(relative, gains + absolute.size())) {
+    text.replace(gains, relative.size(), absolute);
+  }
   return testing::WriteText("scenario_" + name + ".yaml", text);
 }
 
@@ -124,8 +127,49 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_substeps", "plant_substeps: 2", "plant_substeps: 2.5", "simulation.plant_substeps",
                     "expected an integer"},
         BadScenario{"unknown_controller_gains", "    pid: {file:", "    pidd: {file:", "controller.gains.pidd",
-                    "unknown key"}),
+                    "unknown key"},
+        BadScenario{"unknown_design_parameter", "  derivatives: filter", "  derivatives: filter\n  design_parameter_scale: {inertia_x: 1.2}",
+                    "controller.design_parameter_scale.inertia_x", "not a parameter of the helicopter model"},
+        BadScenario{"negative_design_scale", "  derivatives: filter", "  derivatives: filter\n  design_parameter_scale: {inertia_xx: -1}",
+                    "controller.design_parameter_scale.inertia_xx", "must be > 0"},
+        BadScenario{"unknown_design_set", "  derivatives: filter", "  derivatives: filter\n  design_parameters: no_such_set",
+                    "controller.design_parameters", "no parameter set 'no_such_set'"},
+        BadScenario{"unknown_plant_set", "parameters: zhou2017_reconstructed", "parameters: zhou2017",
+                    "parameters", "no parameter set 'zhou2017'"}),
     [](const ::testing::TestParamInfo<BadScenario>& info) { return std::string(info.param.name); });
+
+TEST(ScenarioTest, DesignModelIsApartFromThePlant) {
+  // The plant stays the scenario's set; the controllers see the design set, scaled.
+  const std::string path = SourcePath("scenarios/simulation_1.yaml");
+  const Scenario nominal = LoadScenario(path);
+  EXPECT_EQ(nominal.design_parameters.values, nominal.parameters.values);
+  const Scenario wrong = LoadScenario(path, {"controller.design_parameter_scale={inertia_xx: 1.2, rotor_time_constant: 0.8}"});
+  EXPECT_EQ(wrong.parameters.values, nominal.parameters.values);
+  namespace pp = plant::parameter;
+  EXPECT_DOUBLE_EQ(wrong.design_parameters.values(pp::kInertiaXx), 1.2 * nominal.parameters.values(pp::kInertiaXx));
+  EXPECT_DOUBLE_EQ(wrong.design_parameters.values(pp::kRotorTimeConstant),
+                   0.8 * nominal.parameters.values(pp::kRotorTimeConstant));
+  for (int i = 0; i < kNumParameters; ++i) {
+    if (i == pp::kInertiaXx || i == pp::kRotorTimeConstant) continue;
+    EXPECT_EQ(wrong.design_parameters.values(i), nominal.parameters.values(i)) << i;
+  }
+  ASSERT_EQ(wrong.design_parameter_scale.size(), 2u);
+  EXPECT_EQ(wrong.design_parameter_scale[0].first, "inertia_xx");
+  // Another set as the design model; the initial trim is still the plant's.
+  const Scenario other = LoadScenario(path, {"controller.design_parameters=xcell60"});
+  EXPECT_EQ(other.design_parameters.name, "xcell60");
+  EXPECT_EQ(other.initial_state, nominal.initial_state);
+  // The controller's design model follows: a backstepping controller built on a heavier
+  // roll inertia flies differently from the nominal one.
+  const Scenario short_nominal = LoadScenario(path, {"duration_s=15"});
+  const Scenario short_wrong = LoadScenario(path, {"duration_s=15", "controller.design_parameter_scale.inertia_xx=1.5"});
+  auto fly = [](const Scenario& s) {
+    const std::unique_ptr<Controller> c = MakeScenarioController(s, "backstepping");
+    return Simulate(PlantModel(s.parameters.values), *c, *s.reference, WindField(s.wind, s.simulation.control_period_s),
+                    s.initial_state, s.simulation);
+  };
+  EXPECT_NE(fly(short_nominal).final_state, fly(short_wrong).final_state);
+}
 
 TEST(ScenarioTest, BadOverridesAreNamed) {
   const std::string s1 = SourcePath("scenarios/simulation_2.yaml");

@@ -40,6 +40,7 @@ void Run(const SimArgs& args) {
                                                          {"controller", controller->name()},
                                                          {"derivatives", DerivativeSourceToString(scenario.derivatives)},
                                                          {"parameter_set", scenario.parameters.name},
+                                                         {"design_parameter_set", scenario.design_parameters.name},
                                                          {"reference", scenario.reference->Describe()}});
   }
   const SimulationResult result = Simulate(PlantModel(scenario.parameters.values), *controller, *scenario.reference,

@@ -33,6 +33,10 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["controller"] = controller;
   out["derivatives"] = DerivativeSourceToString(scenario.derivatives);
   out["parameter_set"] = scenario.parameters.name;
+  out["design_parameter_set"] = scenario.design_parameters.name;
+  Json scale = Json::object();
+  for (const auto& [name, factor] : scenario.design_parameter_scale) scale[name] = factor;
+  out["design_parameter_scale"] = scale;
   out["duration_s"] = scenario.simulation.duration_s;
   out["simulated_s"] = result.simulated_s;
   out["diverged"] = result.diverged;

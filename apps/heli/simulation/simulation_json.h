@@ -13,7 +13,8 @@ namespace heli {
 namespace cli {
 
 // Keys (docs/cli.md lists them with units): scenario, scenario_file, controller,
-// derivatives, parameter_set, duration_s, simulated_s, diverged, divergence_time_s (null if
+// derivatives, parameter_set, design_parameter_set, design_parameter_scale {name: factor},
+// duration_s, simulated_s, diverged, divergence_time_s (null if
 // not), divergence_cause, metrics_window {start_s, end_s, requested_end_s, description},
 // samples, rms_position_error_m, max_position_error_m, rms_altitude_error_m,
 // max_altitude_error_m, rms_yaw_error_rad, max_yaw_error_rad, rms_input_rate_per_s (4, input
