@@ -1,5 +1,5 @@
 # The runtime library: parameter sets, inflow solve, total Jacobians, trim, modes,
-# references, wind, the closed-loop simulator, the PID and adaptive backstepping
+# references (analytic, waypoint splines, CSV samples), wind, the closed-loop simulator, the PID and adaptive backstepping
 # controllers, scenario files and flight logs.
 add_library(heli_runtime
   atomic_file.cc
@@ -10,12 +10,14 @@ add_library(heli_runtime
   derivative_study.cc
   flight_log_writer.cc
   linear_modes.cc
+  minimum_snap_spline.cc
   nelder_mead.cc
   parameter_set.cc
   pid_controller.cc
   pid_tuning.cc
   plant_model.cc
   reference_trajectory.cc
+  sampled_reference.cc
   scenario.cc
   simulator.cc
   text.cc

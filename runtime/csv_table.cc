@@ -72,6 +72,7 @@ CsvTable ReadCsvTable(const std::string& path, const CsvReadOptions& options) {
         table.columns.push_back(column);
       }
       have_header = true;
+      table.header_line = line_number;
       continue;
     }
     if (fields.size() != table.columns.size()) {

@@ -23,6 +23,7 @@ struct CsvColumn {
 struct CsvTable {
   std::string path;
   std::vector<CsvColumn> columns;
+  int header_line = 0;            // line in the file of the header, for messages
   std::vector<int> line_numbers;  // line in the file of each data row, for messages
 
   // Index of column `name`, or -1.

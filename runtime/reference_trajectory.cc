@@ -62,18 +62,36 @@ std::string HoverReference::Describe() const {
   return s.str();
 }
 
-WaypointReference::WaypointReference(std::vector<Waypoint> waypoints, LegProfile profile)
-    : waypoints_(std::move(waypoints)), profile_(profile) {
-  if (waypoints_.empty()) throw InputError("waypoint reference: needs at least one waypoint");
-  for (size_t i = 1; i < waypoints_.size(); ++i) {
-    if (!(waypoints_[i].time_s > waypoints_[i - 1].time_s)) {
+namespace {
+
+// Checks that there are waypoints at increasing times and unwraps their headings, each
+// turning the short way from the previous one.
+std::vector<WaypointReference::Waypoint> CheckedWaypoints(std::vector<WaypointReference::Waypoint> waypoints) {
+  if (waypoints.empty()) throw InputError("waypoint reference: needs at least one waypoint");
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    if (!(waypoints[i].time_s > waypoints[i - 1].time_s)) {
       throw InputError("waypoint reference: waypoint " + std::to_string(i) +
                        " time must be later than the previous waypoint's");
     }
-    // Unwrap: turn the short way from the previous heading.
-    waypoints_[i].yaw = waypoints_[i - 1].yaw + WrapAngle(waypoints_[i].yaw - waypoints_[i - 1].yaw);
+    waypoints[i].yaw = waypoints[i - 1].yaw + WrapAngle(waypoints[i].yaw - waypoints[i - 1].yaw);
   }
+  return waypoints;
 }
+
+MinimumSnapSpline WaypointSpline(const std::vector<WaypointReference::Waypoint>& waypoints) {
+  std::vector<double> times;
+  Eigen::MatrixXd values(waypoints.size(), 4);
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    times.push_back(waypoints[i].time_s);
+    values.row(i) << waypoints[i].position.transpose(), waypoints[i].yaw;
+  }
+  return MinimumSnapSpline(times, {values}, MinimumSnapSpline::Ends::kClamped);
+}
+
+}  // namespace
+
+WaypointReference::WaypointReference(std::vector<Waypoint> waypoints, LegProfile profile)
+    : waypoints_(CheckedWaypoints(std::move(waypoints))), profile_(profile) {}
 
 ReferenceSample WaypointReference::Evaluate(double t) const {
   ReferenceSample r;
@@ -110,7 +128,34 @@ ReferenceSample WaypointReference::Evaluate(double t) const {
 }
 
 std::string WaypointReference::Describe() const {
-  return std::to_string(waypoints_.size()) + " waypoints joined by minimum-jerk segments";
+  return std::to_string(waypoints_.size()) + " waypoints joined by " +
+         (profile_ == LegProfile::kMinimumSnap ? "minimum-snap" : "minimum-jerk") + " segments";
+}
+
+WaypointPathReference::WaypointPathReference(std::vector<WaypointReference::Waypoint> waypoints)
+    : waypoints_(CheckedWaypoints(std::move(waypoints))), path_(WaypointSpline(waypoints_)) {}
+
+ReferenceSample WaypointPathReference::Evaluate(double t) const {
+  ReferenceSample r;
+  double d[5];
+  for (int i = 0; i < 3; ++i) {
+    path_.Evaluate(t, i, d);
+    r.position(i) = d[0];
+    r.velocity(i) = d[1];
+    r.acceleration(i) = d[2];
+    r.jerk(i) = d[3];
+    r.snap(i) = d[4];
+  }
+  path_.Evaluate(t, 3, d);
+  r.yaw = d[0];
+  r.yaw_rate = d[1];
+  r.yaw_acceleration = d[2];
+  r.yaw_jerk = d[3];
+  return r;
+}
+
+std::string WaypointPathReference::Describe() const {
+  return std::to_string(waypoints_.size()) + " waypoints flown through by a minimum-snap spline";
 }
 
 namespace {
@@ -195,6 +240,106 @@ std::string SpiralReference::Describe() const {
   s << "descending spiral, radius " << options_.radius_m << " m, period " << options_.period_s
     << " s, from " << options_.start_altitude_m << " m descending at " << options_.descent_rate_mps
     << " m/s, yaw " << options_.yaw_rad << " rad";
+  return s.str();
+}
+
+FigureEightReference::FigureEightReference(const Options& options) : options_(options) {
+  if (!(options.length_m > 0.0) || !(options.width_m > 0.0) || !(options.period_s > 0.0) ||
+      !(options.ramp_s > 0.0) || !(options.start_s >= 0.0) || !std::isfinite(options.altitude_m) ||
+      !std::isfinite(options.axis_heading_rad)) {
+    throw InputError("figure-eight reference: need length_m > 0, width_m > 0, period_s > 0, ramp_s > 0, "
+                     "start_s >= 0 and a finite altitude and axis heading");
+  }
+}
+
+double FigureEightReference::PeriodForPeakSpeed(double length_m, double width_m, double peak_speed_mps) {
+  return 2.0 * M_PI * std::hypot(0.5 * length_m, width_m) / peak_speed_mps;
+}
+
+double FigureEightReference::peak_speed_mps() const {
+  return 2.0 * M_PI / options_.period_s * std::hypot(0.5 * options_.length_m, options_.width_m);
+}
+
+ReferenceSample FigureEightReference::Evaluate(double t) const {
+  const Options& o = options_;
+  const double omega = 2.0 * M_PI / o.period_s;
+  // Phase theta and its time derivatives th[1..4].
+  double th[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  const double ramp_end = o.start_s + o.ramp_s;
+  if (t >= ramp_end) {
+    // Integral of the ramp profile over [0, 1] is 1/2.
+    th[0] = omega * (0.5 * o.ramp_s + (t - ramp_end));
+    th[1] = omega;
+  } else if (t > o.start_s) {
+    const double tau = (t - o.start_s) / o.ramp_s;
+    double s[5];
+    MinimumSnap(tau, s);
+    const double t2 = tau * tau, t5 = t2 * t2 * tau;
+    // Integral of 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7.
+    const double integral = t5 * (7.0 - 14.0 * tau + 10.0 * t2 - 2.5 * t2 * tau);
+    th[0] = omega * o.ramp_s * integral;
+    th[1] = omega * s[0];
+    th[2] = omega * s[1] / o.ramp_s;
+    th[3] = omega * s[2] / (o.ramp_s * o.ramp_s);
+    th[4] = omega * s[3] / (o.ramp_s * o.ramp_s * o.ramp_s);
+  }
+  // Curve and its derivatives with respect to the phase, in figure axes.
+  const double a = 0.5 * o.length_m, b = o.width_m;
+  const double s1 = std::sin(th[0]), c1 = std::cos(th[0]);
+  const double s2 = std::sin(2.0 * th[0]), c2 = std::cos(2.0 * th[0]);
+  const double x[5] = {a * s1, a * c1, -a * s1, -a * c1, a * s1};
+  const double y[5] = {0.5 * b * s2, b * c2, -2.0 * b * s2, -4.0 * b * c2, 8.0 * b * s2};
+  // Time derivatives by Faa di Bruno's formula up to the fourth.
+  auto chain = [&](const double f[5], double out[5]) {
+    out[0] = f[0];
+    out[1] = f[1] * th[1];
+    out[2] = f[2] * th[1] * th[1] + f[1] * th[2];
+    out[3] = f[3] * th[1] * th[1] * th[1] + 3.0 * f[2] * th[1] * th[2] + f[1] * th[3];
+    out[4] = f[4] * th[1] * th[1] * th[1] * th[1] + 6.0 * f[3] * th[1] * th[1] * th[2] +
+             f[2] * (3.0 * th[2] * th[2] + 4.0 * th[1] * th[3]) + f[1] * th[4];
+  };
+  double xt[5], yt[5];
+  chain(x, xt);
+  chain(y, yt);
+  const double ca = std::cos(o.axis_heading_rad), sa = std::sin(o.axis_heading_rad);
+  Eigen::Vector3d* out[5];
+  ReferenceSample r;
+  out[0] = &r.position;
+  out[1] = &r.velocity;
+  out[2] = &r.acceleration;
+  out[3] = &r.jerk;
+  out[4] = &r.snap;
+  for (int k = 0; k < 5; ++k) *out[k] = {ca * xt[k] - sa * yt[k], sa * xt[k] + ca * yt[k], 0.0};
+  r.position(2) = -o.altitude_m;
+
+  // Heading along the tangent: psi(theta) = atan2(y', x'), unwrapped onto its continuous
+  // range [-pi - alpha, alpha] (the wrapped value never lies in (alpha, pi - alpha), so
+  // the cut at pi / 2 is never crossed).  Its phase derivatives from q = N / D,
+  // N = x' y'' - y' x'', D = x'^2 + y'^2 > 0.
+  double psi = std::atan2(y[1], x[1]);
+  if (psi > 0.5 * M_PI) psi -= 2.0 * M_PI;
+  const double n0 = x[1] * y[2] - y[1] * x[2];
+  const double n1 = x[1] * y[3] - y[1] * x[3];
+  const double n2 = x[2] * y[3] + x[1] * y[4] - y[2] * x[3] - y[1] * x[4];
+  const double d0 = x[1] * x[1] + y[1] * y[1];
+  const double d1 = 2.0 * (x[1] * x[2] + y[1] * y[2]);
+  const double d2 = 2.0 * (x[2] * x[2] + x[1] * x[3] + y[2] * y[2] + y[1] * y[3]);
+  const double q0 = n0 / d0;
+  const double q1 = (n1 - q0 * d1) / d0;
+  const double q2 = (n2 - 2.0 * q1 * d1 - q0 * d2) / d0;
+  r.yaw = o.axis_heading_rad + psi;
+  r.yaw_rate = q0 * th[1];
+  r.yaw_acceleration = q1 * th[1] * th[1] + q0 * th[2];
+  r.yaw_jerk = q2 * th[1] * th[1] * th[1] + 3.0 * q1 * th[1] * th[2] + q0 * th[3];
+  return r;
+}
+
+std::string FigureEightReference::Describe() const {
+  std::ostringstream s;
+  s << "figure-eight (lemniscate of Gerono) " << options_.length_m << " m x " << options_.width_m << " m at "
+    << options_.altitude_m << " m altitude, long axis " << options_.axis_heading_rad << " rad, period "
+    << options_.period_s << " s (peak speed " << peak_speed_mps() << " m/s), from hover at t = " << options_.start_s
+    << " s with a " << options_.ramp_s << " s ramp-in";
   return s.str();
 }
 

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "runtime/minimum_snap_spline.h"
+
 namespace heli {
 
 struct ReferenceSample {
@@ -81,6 +83,26 @@ class WaypointReference : public ReferenceTrajectory {
   LegProfile profile_;
 };
 
+// Waypoints flown through rather than stopped at: one minimum-snap spline
+// (runtime/minimum_snap_spline.h, clamped ends) through the positions and one through the
+// headings (unwrapped, each turning the short way from the previous), at the waypoints'
+// times.  At rest (velocity, acceleration and jerk zero) at the first and last waypoint
+// only, held before and after; derivatives up to the sixth are continuous at the interior
+// waypoints, up to the jerk at the first and last (the snap steps there, as on a
+// minimum-snap leg).
+class WaypointPathReference : public ReferenceTrajectory {
+ public:
+  // Throws InputError unless there is at least one waypoint and times increase.
+  explicit WaypointPathReference(std::vector<WaypointReference::Waypoint> waypoints);
+  ReferenceSample Evaluate(double t) const override;
+  std::string Describe() const override;
+  const std::vector<WaypointReference::Waypoint>& waypoints() const { return waypoints_; }
+
+ private:
+  std::vector<WaypointReference::Waypoint> waypoints_;  // headings unwrapped
+  MinimumSnapSpline path_;                              // north, east, down, yaw
+};
+
 // Simulation 1 of Zhou et al. (reference controller-reconstruction.md 5.2, eq. 84'):
 // hover, then four rest-to-rest legs (minimum jerk, or minimum snap) of a square at
 // constant altitude, stopping at each corner; the nose points along the leg (eq. 85':
@@ -119,6 +141,46 @@ class SpiralReference : public ReferenceTrajectory {
   explicit SpiralReference(const Options& options);
   ReferenceSample Evaluate(double t) const override;
   std::string Describe() const override;
+
+ private:
+  Options options_;
+};
+
+// A figure-eight at constant altitude: the lemniscate of Gerono, in axes along and across
+// the figure's long axis,
+//   x = a sin(theta),  y = (b / 2) sin(2 theta),   a = length / 2, b = width,
+// flown at a constant phase rate Omega = 2 pi / period after a ramp-in from hover at the
+// crossing point.  Gerono rather than Bernoulli: its coordinates are single harmonics of
+// the phase, so every derivative is closed-form and cheap, and its tangent never vanishes
+// (x' and y' are not both zero), so the heading along the path is defined everywhere,
+// also at rest.  The nose points along the path: yaw = atan2 of the horizontal velocity,
+// which is the tangent direction atan2(y', x') of the curve (independent of the speed, so
+// also defined while hovering before the ramp), unwrapped; over a lap it swings between
+// -pi - alpha and alpha, alpha = atan(b / a), with no net turn.  Peak speed, at the
+// crossing: Omega sqrt(a^2 + b^2).
+//
+// Ramp-in: the phase rate rises from 0 to Omega over `ramp_s` with the minimum-snap
+// profile (its first three derivatives vanish at both ends), so the phase has continuous
+// derivatives up to the fourth, and the position's up to the snap and the heading's up to
+// the jerk are continuous at the start and end of the ramp (chain rule, Faa di Bruno).
+class FigureEightReference : public ReferenceTrajectory {
+ public:
+  struct Options {
+    double length_m = 24.0;          // extent along the long axis (2 a)
+    double width_m = 12.0;           // extent across (b); length / 2 is Gerono's own shape
+    double altitude_m = 10.0;        // above the origin (NED down = -altitude)
+    double axis_heading_rad = 0.0;   // direction of the long axis, from north
+    double period_s = 30.0;          // one lap at full phase rate
+    double start_s = 5.0;            // hover at the crossing point before the ramp
+    double ramp_s = 10.0;            // ramp-in of the phase rate, > 0
+  };
+  explicit FigureEightReference(const Options& options);
+  ReferenceSample Evaluate(double t) const override;
+  std::string Describe() const override;
+
+  // The period at which the figure of `length_m` x `width_m` is flown at `peak_speed_mps`.
+  static double PeriodForPeakSpeed(double length_m, double width_m, double peak_speed_mps);
+  double peak_speed_mps() const;
 
  private:
   Options options_;

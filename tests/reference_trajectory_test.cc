@@ -114,6 +114,101 @@ TEST(ReferenceTrajectoryTest, WaypointsJoinedByMinimumJerkAndTurnTheShortWay) {
   EXPECT_THROW(WaypointReference({}), InputError);
 }
 
+// Every derivative level is continuous across t (a join or the ramp's ends).
+void ExpectContinuousAt(const ReferenceTrajectory& ref, double t, const char* what) {
+  const double e = 1e-9;
+  const ReferenceSample a = ref.Evaluate(t - e), b = ref.Evaluate(t + e);
+  EXPECT_LT((a.position - b.position).norm(), 1e-6) << what << " t " << t;
+  EXPECT_LT((a.velocity - b.velocity).norm(), 1e-6) << what << " t " << t;
+  EXPECT_LT((a.acceleration - b.acceleration).norm(), 1e-6) << what << " t " << t;
+  EXPECT_LT((a.jerk - b.jerk).norm(), 1e-6) << what << " t " << t;
+  EXPECT_LT((a.snap - b.snap).norm(), 1e-5) << what << " t " << t;
+  EXPECT_NEAR(a.yaw, b.yaw, 1e-6) << what << " t " << t;
+  EXPECT_NEAR(a.yaw_rate, b.yaw_rate, 1e-6) << what << " t " << t;
+  EXPECT_NEAR(a.yaw_acceleration, b.yaw_acceleration, 1e-6) << what << " t " << t;
+  EXPECT_NEAR(a.yaw_jerk, b.yaw_jerk, 1e-5) << what << " t " << t;
+}
+
+TEST(ReferenceTrajectoryTest, FigureEightDerivativesShapeAndHeading) {
+  FigureEightReference::Options o;
+  o.length_m = 24.0;
+  o.width_m = 12.0;
+  o.axis_heading_rad = 0.4;
+  o.period_s = FigureEightReference::PeriodForPeakSpeed(24.0, 12.0, 6.0);
+  o.start_s = 3.0;
+  o.ramp_s = 5.0;
+  const FigureEightReference eight(o);
+  EXPECT_NEAR(eight.peak_speed_mps(), 6.0, 1e-12);
+  ExpectDerivativesConsistent(eight, 0.0, 60.0, {});
+  // Smooth from hover: every level continuous at the start and the end of the ramp.
+  ExpectContinuousAt(eight, 3.0, "ramp start");
+  ExpectContinuousAt(eight, 8.0, "ramp end");
+  const ReferenceSample hover = eight.Evaluate(1.0);
+  EXPECT_TRUE(hover.position.isApprox(Eigen::Vector3d(0, 0, -10)));
+  EXPECT_EQ(hover.velocity.norm(), 0.0);
+  EXPECT_NEAR(hover.yaw, 0.4 + std::atan2(12.0, 12.0), 1e-12) << "facing along the path's start";
+  double max_speed = 0.0, max_altitude_error = 0.0, max_yaw_step = 0.0;
+  double previous_yaw = eight.Evaluate(8.0).yaw;
+  Eigen::Vector2d min = Eigen::Vector2d::Constant(1e9), max = -min;
+  for (double t = 8.0; t < 8.0 + 2 * o.period_s; t += 0.01) {
+    const ReferenceSample r = eight.Evaluate(t);
+    max_speed = std::max(max_speed, r.velocity.norm());
+    max_altitude_error = std::max(max_altitude_error, std::abs(r.position(2) + 10.0));
+    // Heading along the horizontal velocity, continuous (unwrapped), no net turn.
+    EXPECT_NEAR(WrapAngle(r.yaw - std::atan2(r.velocity(1), r.velocity(0))), 0.0, 1e-9) << "t " << t;
+    max_yaw_step = std::max(max_yaw_step, std::abs(r.yaw - previous_yaw));
+    previous_yaw = r.yaw;
+    // Shape in figure axes.
+    const Eigen::Vector2d axes(std::cos(0.4) * r.position(0) + std::sin(0.4) * r.position(1),
+                               -std::sin(0.4) * r.position(0) + std::cos(0.4) * r.position(1));
+    min = min.cwiseMin(axes);
+    max = max.cwiseMax(axes);
+  }
+  EXPECT_NEAR(max_speed, 6.0, 1e-3);
+  EXPECT_EQ(max_altitude_error, 0.0);
+  EXPECT_LT(max_yaw_step, 0.05);
+  EXPECT_NEAR(max(0) - min(0), 24.0, 1e-3);
+  EXPECT_NEAR(max(1) - min(1), 12.0, 1e-3);
+  // After whole laps the heading is back where it was.
+  EXPECT_NEAR(eight.Evaluate(20.0 + o.period_s).yaw, eight.Evaluate(20.0).yaw, 1e-9);
+  EXPECT_THROW(FigureEightReference(FigureEightReference::Options{24, 12, 10, 0, 30, 5, 0}), InputError);
+}
+
+TEST(ReferenceTrajectoryTest, WaypointPathPassesThroughWithContinuousVelocity) {
+  const std::vector<WaypointReference::Waypoint> points = {{2.0, {0, 0, -5}, 0.0},
+                                                           {6.0, {8, 2, -6}, M_PI - 0.1},
+                                                           {9.0, {8, 10, -6}, -M_PI + 0.1},
+                                                           {14.0, {0, 12, -5}, 1.0}};
+  const WaypointPathReference path(points);
+  ExpectDerivativesConsistent(path, 0.0, 16.0, {2.0, 14.0});
+  for (size_t i = 0; i < points.size(); ++i) {
+    const ReferenceSample r = path.Evaluate(points[i].time_s);
+    EXPECT_LT((r.position - points[i].position).norm(), 1e-12) << "waypoint " << i;
+    EXPECT_NEAR(WrapAngle(r.yaw - points[i].yaw), 0.0, 1e-12) << "waypoint " << i;
+    if (i > 0 && i + 1 < points.size()) {
+      ExpectContinuousAt(path, points[i].time_s, "interior waypoint");
+      EXPECT_GT(r.velocity.norm(), 0.5) << "flown through, not stopped at, waypoint " << i;
+    }
+  }
+  // At rest at the first and last waypoint, held outside: continuous up to the jerk
+  // there (the snap steps, as on a minimum-snap leg).
+  for (const double t : {2.0 + 1e-9, 14.0 - 1e-9}) {
+    const ReferenceSample r = path.Evaluate(t);
+    EXPECT_LT(r.velocity.norm(), 1e-7);
+    EXPECT_LT(r.acceleration.norm(), 1e-6);
+    EXPECT_LT(r.jerk.norm(), 1e-5);
+    EXPECT_LT(std::abs(r.yaw_rate), 1e-7);
+  }
+  EXPECT_TRUE(path.Evaluate(0.0).position.isApprox(points[0].position));
+  EXPECT_TRUE(path.Evaluate(20.0).position.isApprox(points[3].position));
+  // The heading turns the short way across +-pi, as the rest-to-rest waypoints do.
+  EXPECT_NEAR(path.Evaluate(9.0).yaw - path.Evaluate(6.0).yaw, 0.2, 1e-12);
+  // The rest-to-rest reference through the same points stops at each.
+  const WaypointReference stops(points);
+  EXPECT_LT(stops.Evaluate(6.0).velocity.norm(), 1e-12);
+  EXPECT_THROW(WaypointPathReference({{1.0, {0, 0, 0}, 0.0}, {1.0, {1, 0, 0}, 0.0}}), InputError);
+}
+
 TEST(ReferenceTrajectoryTest, WrapAngleIsInHalfOpenInterval) {
   EXPECT_DOUBLE_EQ(WrapAngle(M_PI), M_PI);
   EXPECT_DOUBLE_EQ(WrapAngle(-M_PI), M_PI);
