@@ -5,6 +5,7 @@
 
 #include "runtime/controller_registry.h"
 #include "runtime/errors.h"
+#include "runtime/sampled_reference.h"
 #include "runtime/text.h"
 #include "runtime/trim.h"
 #include "runtime/yaml_input.h"
@@ -109,7 +110,7 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
 std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r, const YAML::Node& node,
                                                          std::string* type) {
   const std::string key = "reference";
-  *type = r.Choice(node, key, "type", {"hover", "square", "spiral", "waypoints"});
+  *type = r.Choice(node, key, "type", {"hover", "square", "spiral", "waypoints", "figure_eight", "csv"});
   if (*type == "hover") {
     r.Keys(node, key, {"type", "position_m", "yaw_rad"});
     return std::make_shared<HoverReference>(r.Vector3(node, key, "position_m"),
@@ -143,7 +144,43 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     o.yaw_rad = r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false);
     return std::make_shared<SpiralReference>(o);
   }
-  r.Keys(node, key, {"type", "points", "leg_profile"});
+  if (*type == "figure_eight") {
+    r.Keys(node, key, {"type", "length_m", "width_m", "altitude_m", "axis_heading_rad", "peak_speed_mps", "period_s",
+                       "start_s", "ramp_s"});
+    FigureEightReference::Options o;
+    o.length_m = r.Number(node, key, "length_m", 0.0, true);
+    o.width_m = r.NumberOr(node, key, "width_m", 0.5 * o.length_m, 0.0, true);
+    o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
+    o.axis_heading_rad = r.NumberOr(node, key, "axis_heading_rad", 0.0, -1e6, false);
+    // The pace: the peak speed or the period of a lap, one of them.
+    if (node["peak_speed_mps"] && node["period_s"]) {
+      ThrowYamlError(r.path(), node["period_s"], "reference.period_s", "give peak_speed_mps or period_s, not both");
+    }
+    if (!node["peak_speed_mps"] && !node["period_s"]) {
+      ThrowYamlError(r.path(), node, "reference.peak_speed_mps", "missing (give peak_speed_mps or period_s)");
+    }
+    o.period_s = node["period_s"] ? r.Number(node, key, "period_s", 0.0, true)
+                                  : FigureEightReference::PeriodForPeakSpeed(
+                                        o.length_m, o.width_m, r.Number(node, key, "peak_speed_mps", 0.0, true));
+    o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
+    o.ramp_s = r.NumberOr(node, key, "ramp_s", o.period_s, 0.0, true);
+    return std::make_shared<FigureEightReference>(o);
+  }
+  if (*type == "csv") {
+    r.Keys(node, key, {"type", "file"});
+    const YAML::Node file = r.Child(node, key, "file");
+    try {
+      return LoadCsvReference(ResolveRelativeTo(r.path(), r.Text(node, key, "file")));
+    } catch (const InputError& e) {
+      ThrowYamlError(r.path(), file, "reference.file", e.what());
+    }
+  }
+  r.Keys(node, key, {"type", "points", "leg_profile", "through"});
+  const bool through = node["through"] && ReadBool(r.path(), node["through"], "reference.through");
+  if (through && node["leg_profile"]) {
+    ThrowYamlError(r.path(), node["leg_profile"], "reference.leg_profile",
+                   "applies to rest-to-rest legs; waypoints flown through (through: true) follow one minimum-snap path");
+  }
   const YAML::Node points = r.Child(node, key, "points");
   if (!points.IsSequence() || points.size() == 0) {
     ThrowYamlError(r.path(), points, "reference.points", "expected a non-empty list of waypoints");
@@ -158,6 +195,7 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     }
     waypoints.push_back({time, r.Vector3(points[i], k, "position_m"), r.NumberOr(points[i], k, "yaw_rad", 0.0, -1e6, false)});
   }
+  if (through) return std::make_shared<WaypointPathReference>(waypoints);
   return std::make_shared<WaypointReference>(waypoints, profile());
 }
 

@@ -3,7 +3,8 @@
 //   name, description, duration_s, parameters (a set name or file), simulation
 //   (control period, plant substeps, input limit), envelope (divergence limits),
 //   initial_state (trim on the reference and/or explicit states), reference (hover,
-//   square, spiral, waypoints), events (mass changes), wind (steady, gust, turbulence),
+//   square, spiral, waypoints stopped at or flown through, figure-eight, CSV samples),
+//   events (mass changes), wind (steady, gust, turbulence),
 //   controller (name, derivative source, gains per controller), metrics (window).
 //
 // Loading is strict: an unknown key, a wrong type, a missing field or an impossible

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/errors.h"
+#include "runtime/reference_trajectory.h"
 #include "runtime/scenario.h"
 #include "tests/support/source_paths.h"
 #include "tests/support/test_files.h"
@@ -49,6 +50,58 @@ TEST(ScenarioTest, ShippedScenariosAreThePapersSimulations) {
   EXPECT_NO_THROW(LoadScenario(SourcePath("scenarios/hover.yaml")));
 }
 
+std::string LoadError(const std::string& path, const std::vector<std::string>& overrides = {});
+
+double MaxSpeed(const ReferenceTrajectory& reference, double from, double to) {
+  double speed = 0.0;
+  for (double t = from; t < to; t += 0.001) speed = std::max(speed, reference.Evaluate(t).velocity.norm());
+  return speed;
+}
+
+TEST(ScenarioTest, ShippedFigureEights) {
+  for (const double speed : {3.0, 6.0}) {
+    const std::string name = speed == 3.0 ? "figure_eight_3mps" : "figure_eight_6mps";
+    const Scenario s = LoadScenario(SourcePath("scenarios/" + name + ".yaml"));
+    EXPECT_EQ(s.name, name);
+    EXPECT_EQ(s.reference_type, "figure_eight");
+    EXPECT_EQ(s.controller_name, "pid");
+    // Peak speed at the crossing, after the ramp-in (5 s hover, 10 s ramp).
+    EXPECT_NEAR(MaxSpeed(*s.reference, 15.0, 15.0 + FigureEightReference::PeriodForPeakSpeed(24, 12, speed)), speed, 1e-4);
+    EXPECT_EQ(s.simulation.metrics_start_s, 15.0);
+    // Started trimmed in hover at the crossing point, facing along the path.
+    EXPECT_TRUE(s.initial_state.segment<3>(plant::state::kNorth).isApprox(Eigen::Vector3d(0, 0, -10)));
+    EXPECT_NEAR(s.initial_state(plant::state::kYaw), 0.25 * M_PI, 1e-12);
+    EXPECT_NEAR(s.initial_state.segment<3>(plant::state::kVNorth).norm(), 0.0, 1e-12);
+  }
+  // Paced by the period instead; the width defaults to Gerono's own, half the length.
+  const Scenario by_period = LoadScenario(SourcePath("scenarios/figure_eight_3mps.yaml"),
+                                          {"reference={type: figure_eight, length_m: 24, altitude_m: 10, period_s: 20}"});
+  EXPECT_NEAR(MaxSpeed(*by_period.reference, 20.0, 40.0), 2 * M_PI * std::hypot(12, 12) / 20, 1e-4);
+}
+
+TEST(ScenarioTest, WaypointsFlownThroughAndCsvReferences) {
+  const std::string points =
+      "points: [{time_s: 0, position_m: [0, 0, -10]}, {time_s: 10, position_m: [10, 0, -10], yaw_rad: 1.0},"
+      " {time_s: 20, position_m: [10, 10, -10]}]";
+  const Scenario stops = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: waypoints, " + points + "}"});
+  EXPECT_LT(stops.reference->Evaluate(10.0).velocity.norm(), 1e-12);
+  const Scenario through = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
+                                        {"reference={type: waypoints, through: true, " + points + "}"});
+  EXPECT_GT(through.reference->Evaluate(10.0).velocity.norm(), 0.5);
+  EXPECT_TRUE(through.reference->Evaluate(10.0).position.isApprox(Eigen::Vector3d(10, 0, -10)));
+
+  const std::string csv = testing::WriteText("reference.csv",
+                                             "time[s],north[m],east[m],down[m],yaw[rad]\n0,0,0,-10,0\n5,2,0,-10,0\n"
+                                             "10,4,1,-10,0.5\n20,4,1,-10,0.5\n");
+  const Scenario sampled = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: csv, file: " + csv + "}"});
+  EXPECT_EQ(sampled.reference_type, "csv");
+  EXPECT_TRUE(sampled.reference->Evaluate(10.0).position.isApprox(Eigen::Vector3d(4, 1, -10)));
+  // A bad CSV file: the error names the scenario's key and the CSV file's line.
+  const std::string bad = testing::WriteText("bad_reference.csv", "time[s],north[m],east[m],down[m],yaw[rad]\n0,0,0,-10,0\n0,1,0,-10,0\n");
+  const std::string m = LoadError(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: csv, file: " + bad + "}"});
+  EXPECT_NE(m.find("reference.file: " + bad + ":3: time 0 s is not later"), std::string::npos) << m;
+}
+
 TEST(ScenarioTest, OverridesReplaceAnyField) {
   const Scenario s = LoadScenario(SourcePath("scenarios/simulation_2.yaml"),
                                   {"wind.gust.magnitude=11", "wind.gust.shape=one_minus_cosine",
@@ -76,7 +129,7 @@ std::string Variant(const std::string& name, const std::string& from, const std:
   return testing::WriteText("scenario_" + name + ".yaml", text);
 }
 
-std::string LoadError(const std::string& path, const std::vector<std::string>& overrides = {}) {
+std::string LoadError(const std::string& path, const std::vector<std::string>& overrides) {
   try {
     LoadScenario(path, overrides);
   } catch (const InputError& e) {
@@ -123,6 +176,24 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_choice", "type: square", "type: circle", "reference.type", "'circle' is not one of"},
         BadScenario{"bad_substeps", "plant_substeps: 2", "plant_substeps: 2.5", "simulation.plant_substeps",
                     "expected an integer"},
+        BadScenario{"figure_eight_pace_twice",
+                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+                    "type: figure_eight\n  length_m: 20\n  altitude_m: 10\n  peak_speed_mps: 3\n  period_s: 20",
+                    "reference.period_s", "give peak_speed_mps or period_s, not both"},
+        BadScenario{"figure_eight_no_pace",
+                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+                    "type: figure_eight\n  length_m: 20\n  altitude_m: 10", "reference.peak_speed_mps", "missing"},
+        BadScenario{"figure_eight_zero_ramp",
+                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+                    "type: figure_eight\n  length_m: 20\n  altitude_m: 10\n  period_s: 20\n  ramp_s: 0", "reference.ramp_s",
+                    "must be > 0"},
+        BadScenario{"through_with_leg_profile",
+                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+                    "type: waypoints\n  through: true\n  leg_profile: minimum_snap\n  points: [{time_s: 0, position_m: [0, 0, -10]}]",
+                    "reference.leg_profile", "applies to rest-to-rest legs"},
+        BadScenario{"csv_missing_file",
+                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+                    "type: csv\n  file: no_such_reference.csv", "reference.file", "cannot open file"},
         BadScenario{"unknown_controller_gains", "    pid: {file:", "    pidd: {file:", "controller.gains.pidd",
                     "unknown key"}),
     [](const ::testing::TestParamInfo<BadScenario>& info) { return std::string(info.param.name); });
