@@ -1,7 +1,8 @@
 # The runtime library: parameter sets, inflow solve, total Jacobians, trim, modes,
-# references (analytic, waypoint splines, CSV samples), wind, the closed-loop simulator, the PID and adaptive backstepping
+# references (analytic, waypoint splines, CSV samples), actuators, wind, the closed-loop simulator, the PID and adaptive backstepping
 # controllers, scenario files and flight logs.
 add_library(heli_runtime
+  actuators.cc
   atomic_file.cc
   backstepping_controller.cc
   controller_registry.cc
