@@ -45,6 +45,8 @@ struct Trace {
   std::vector<InputVector> applied;   // at the samples
   std::vector<InputVector> integral;  // of the applied inputs, at the samples
   int max_in_flight = 0;
+  int splits = 0;  // RK4 steps split at a switch
+  double max_position_state = -kInfinity;  // of the servos, at the samples
 };
 
 Trace RunSchedule(const ActuatorOptions& options, double limit, const std::function<InputVector(double)>& command,
@@ -71,6 +73,7 @@ Trace RunSchedule(const ActuatorOptions& options, double limit, const std::funct
     trace.time.push_back(t);
     trace.applied.push_back(servos.Output(y.head(ns), delay.Value(t)));
     trace.integral.push_back(y.tail<kNumInputs>());
+    for (int i = 0; i < ns; i += 2) trace.max_position_state = std::max(trace.max_position_state, y(i));
     if (k == steps) break;
     for (int s = 0; s < substeps; ++s) {
       double a = t + s * h;
@@ -81,6 +84,7 @@ Trace RunSchedule(const ActuatorOptions& options, double limit, const std::funct
         held = delay.Value(a);
         y = Rk4Step(derivative, a, y, end - a);
         if (end == b) break;
+        ++trace.splits;
         a = end;
       }
     }
@@ -153,6 +157,8 @@ TEST(ActuatorsTest, StopHoldsAndTheServoRestsAgainstIt) {
   }
   EXPECT_TRUE(reached);
   EXPECT_EQ(trace.applied.back()(0), limit);
+  // The position state itself stops at the stop, up to one step's over-travel (1.0015).
+  EXPECT_LT(trace.max_position_state, limit + 0.01);
   // Released, it leaves the stop and settles on the new command.
   const Trace back = RunSchedule(Servos(2 * M_PI * 8, zeta), limit, [](double t) { return Constant(t < 0.2 ? 1.0 : 0.5); },
                          0.01, 2, 1.0, Constant(-1.0));
@@ -183,7 +189,11 @@ TEST(ActuatorsTest, DelayIsExactAtAnyDelay) {
           << "delay " << delay << " t " << trace.time[i];
     }
     EXPECT_LE(trace.max_in_flight, static_cast<int>(delay / 0.01) + 3) << "bounded memory";
-    if (std::abs(delay / 0.005 - std::round(delay / 0.005)) > 1e-6) {
+    const bool on_grid = std::abs(delay / 0.005 - std::round(delay / 0.005)) < 1e-6;
+    // A delay of whole RK4 steps switches on step boundaries: no step is split, so the
+    // schedule is that of the undelayed simulator (and of a pipeline of whole periods).
+    EXPECT_EQ(trace.splits, on_grid ? 0 : 1) << "delay " << delay;
+    if (!on_grid) {
       // Rounding the switch to the RK4 step would be visibly wrong.
       const Trace rounded = RunSchedule(options, 1.0, [&](double t) { return Constant(t >= step_time - 1e-12 ? 1.0 : 0.0); },
                                 0.01, 2, duration, Constant(0.0), false);
