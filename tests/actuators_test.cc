@@ -54,11 +54,13 @@ Trace RunSchedule(const ActuatorOptions& options, double limit, const std::funct
   const ServoBank servos(options, limit);
   TransportDelay delay(options.delays_s());
   const int ns = servos.num_states();
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(ns + kNumInputs);
+  // A fixed-capacity vector, as the simulator's plant-and-controller state.
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 2 * kNumInputs + kNumInputs, 1>;
+  Vector y = Vector::Zero(ns + kNumInputs);
   y.head(ns) = servos.InitialState(initial);
   InputVector held;
-  auto derivative = [&](double, const Eigen::VectorXd& state) {
-    Eigen::VectorXd dy(ns + kNumInputs);
+  auto derivative = [&](double, const Vector& state) {
+    Vector dy(ns + kNumInputs);
     servos.Derivative(state.head(ns), held, dy.head(ns));
     dy.tail<kNumInputs>() = servos.Output(state.head(ns), held);
     return dy;
