@@ -27,9 +27,12 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <yaml-cpp/yaml.h>
 
 #include "runtime/plant_types.h"
+
+namespace YAML {
+class Node;  // yaml-cpp stays an implementation detail of the runtime library
+}  // namespace YAML
 
 namespace heli {
 

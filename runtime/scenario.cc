@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "runtime/actuators.h"
 #include "runtime/controller_registry.h"
 #include "runtime/errors.h"
 #include "runtime/sampled_reference.h"
@@ -19,6 +20,8 @@ namespace {
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 // Longest run a scenario may ask for: one day of flight [s].
 constexpr double kMaxDuration_s = 86400.0;
+// Longest transport delay a scenario may ask for [s].
+constexpr double kMaxDelay_s = 10.0;
 // Turbulence seeds are 31-bit, so that every seed is also a valid YAML integer everywhere.
 constexpr int kMaxSeed = std::numeric_limits<std::int32_t>::max();
 
@@ -286,7 +289,7 @@ void LoadDesignParameters(const ScenarioReader& r, const YAML::Node& controller,
 Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
   const ScenarioReader r(path);
   r.Keys(root, "", {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state",
-                    "reference", "events", "wind", "controller", "metrics"});
+                    "reference", "events", "wind", "controller", "metrics", "actuators"});
   Scenario s;
   s.path = path;
   s.overrides = overrides;
@@ -304,12 +307,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
       sim.plant_substeps = ReadBoundedInt(path, n["plant_substeps"], "simulation.plant_substeps", 1, 1000);
     }
     sim.input_limit = r.NumberOr(n, "simulation", "input_limit", sim.input_limit, 0.0, true, 1.0);
-    sim.input_delay_s = r.NumberOr(n, "simulation", "input_delay_s", 0.0, 0.0, false, 10.0);
-    const double periods = sim.input_delay_s / sim.control_period_s;
-    if (std::abs(periods - std::round(periods)) > 1e-9) {
-      ThrowYamlError(path, n["input_delay_s"], "simulation.input_delay_s",
-                     "must be a whole number of control periods");
-    }
+    sim.input_delay_s = r.NumberOr(n, "simulation", "input_delay_s", 0.0, 0.0, false, kMaxDelay_s);
   }
   if (const YAML::Node n = root["envelope"]) {
     const std::string k = "envelope";
@@ -335,6 +333,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   }
 
   if (const YAML::Node n = root["wind"]) LoadWind(r, n, &s.wind);
+  if (const YAML::Node n = root["actuators"]) sim.actuators = LoadActuatorOptions(path, n, "actuators");
 
   const YAML::Node controller = r.Child(root, "", "controller");
   r.Keys(controller, "controller", {"name", "derivatives", "gains", "design_parameters", "design_parameter_scale"});

@@ -12,8 +12,17 @@ namespace {
 
 namespace st = plant::state;
 
-using SimVector =
-    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kNumStates + kMaxControllerStates, 1>;
+// [plant state | servo states | controller internal states]
+using SimVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor,
+                                kNumStates + 2 * kNumInputs + kMaxControllerStates, 1>;
+
+// Classical RK4 is stable for h |lambda| up to about 2.8; the servos must stay well inside.
+constexpr double kMaxServoStepProduct = 2.0;
+
+// Per channel: the channel's own delay plus the simulation's common input delay.
+InputVector TotalDelays(const SimulationOptions& options) {
+  return options.actuators.delays_s() + InputVector::Constant(options.input_delay_s);
+}
 
 std::string Describe(const char* what, double value, const char* unit, double limit) {
   std::ostringstream s;
@@ -93,7 +102,7 @@ void AddPlantColumns(const PlantSample& s, LogRow* row) {
 // Sums behind the metrics of a run.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(const SimulationOptions& options) : options_(options) {}
+  explicit MetricsAccumulator(const SimulationOptions& options) : options_(options) {}
 
   void AddSample(double t, const TrackingErrors& e, const InputVector& applied) {
     ++samples_;
@@ -164,6 +173,10 @@ class ClosedLoopRun {
         options_(options),
         recorder_(recorder),
         nz_(controller.num_internal_states()),
+        servos_(options.actuators, options.input_limit),
+        ns_(servos_.num_states()),
+        ideal_actuators_(options.actuators.ideal() && options.input_delay_s == 0.0),
+        delay_(TotalDelays(options)),
         metrics_(options),
         mass_applied_(options.mass_changes.size(), false) {
     ValidateOptions();
@@ -173,8 +186,9 @@ class ClosedLoopRun {
   SimulationResult Run(const StateVector& initial_state) {
     const double dt = options_.control_period_s;
     const long steps = std::lround(options_.duration_s / dt);
-    y_.resize(kNumStates + nz_);
+    y_.resize(kNumStates + ns_ + nz_);
     y_.head<kNumStates>() = initial_state;
+    y_.segment(kNumStates, ns_).setZero();  // set at rest at the first command (first sample)
     if (nz_ > 0) y_.tail(nz_) = controller_.InitialInternalState(initial_state, reference_.Evaluate(0.0));
     for (long k = 0; k <= steps; ++k) {
       const double t = k * dt;
@@ -202,10 +216,15 @@ class ClosedLoopRun {
       throw InputError("controller " + controller_.name() + ": " + std::to_string(nz_) +
                        " internal states, at most " + std::to_string(kMaxControllerStates) + " supported");
     }
-    const long delay_steps = std::lround(o.input_delay_s / o.control_period_s);
-    if (!(o.input_delay_s >= 0.0) ||
-        std::abs(delay_steps * o.control_period_s - o.input_delay_s) > kSampleTimeTolerance_s * o.control_period_s) {
-      throw InputError("simulation: input_delay_s must be a non-negative multiple of control_period_s");
+    if (!(o.input_delay_s >= 0.0) || !std::isfinite(o.input_delay_s)) {
+      throw InputError("simulation: input_delay_s must be a finite number >= 0 s");
+    }
+    CheckActuatorOptions(o.actuators);
+    const double h = o.control_period_s / o.plant_substeps;
+    if (h * servos_.fastest_mode_per_s() > kMaxServoStepProduct) {
+      throw InputError("simulation: the fastest servo mode (" + std::to_string(servos_.fastest_mode_per_s()) +
+                       " 1/s) is too fast for RK4 steps of " + std::to_string(h) +
+                       " s; raise simulation.plant_substeps");
     }
   }
 
@@ -229,22 +248,19 @@ class ClosedLoopRun {
       Diverge(t, "controller " + controller_.name() + " output is not finite");
       return false;
     }
-    held_ = Delay(command.cwiseMax(-options_.input_limit).cwiseMin(options_.input_limit));
+    commanded_ = command.cwiseMax(-options_.input_limit).cwiseMin(options_.input_limit);
+    if (ideal_actuators_) {
+      held_ = commanded_;
+    } else {
+      delay_.Push(t, commanded_);
+      if (first_sample_ && ns_ > 0) y_.segment(kNumStates, ns_) = servos_.InitialState(commanded_).head(ns_);
+      held_ = servos_.Output(y_.segment(kNumStates, ns_), delay_.Value(t));
+    }
+    first_sample_ = false;
     const TrackingErrors errors = ErrorsAt(x, r);
-    metrics_.AddSample(t, errors, held_);
+    metrics_.AddSample(t, errors, commanded_);
     if (recorder_ != nullptr) Record(t, x, z, r, command, errors);
     return true;
-  }
-
-  // The inputs that act now: the saturated command `periods` control periods ago.
-  InputVector Delay(const InputVector& saturated) {
-    const long delay_steps = std::lround(options_.input_delay_s / options_.control_period_s);
-    if (delay_steps == 0) return saturated;
-    if (pipeline_.empty()) pipeline_.assign(delay_steps, saturated);  // starts at the initial output
-    const InputVector acting = pipeline_.front();
-    pipeline_.erase(pipeline_.begin());
-    pipeline_.push_back(saturated);
-    return acting;
   }
 
   void Record(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& r,
@@ -270,7 +286,7 @@ class ClosedLoopRun {
     }
     snapshot.internal = z;
     snapshot.reference = r;
-    snapshot.applied_input = held_;
+    snapshot.applied_input = commanded_;
     s.thrust_n = plant_.Rotor(x, held_, s.wind, inflow).thrust_n;
     s.induced_velocity_mps = inflow;
 
@@ -283,24 +299,49 @@ class ClosedLoopRun {
     recorder_->Record(row_);
   }
 
-  // Plant and controller states over [t, t + dt], inputs held.  False if the run diverged
-  // (reported at t_next, the next sample's time).
+  // Plant, servo and controller states over [t, t + dt], the commands held.  False if the
+  // run diverged (reported at t_next, the next sample's time).
   bool Integrate(double t, double t_next) {
     const double h = options_.control_period_s / options_.plant_substeps;
+    InputVector delayed = commanded_;  // the command at the servos (after the delay)
     auto derivative = [&](double time, const SimVector& state) {
-      SimVector dy(kNumStates + nz_);
+      SimVector dy(kNumStates + ns_ + nz_);
       const StateVector x = state.head<kNumStates>();
-      dy.head<kNumStates>() = plant_.Derivative(x, held_, wind_.At(time), &inflow_);
+      InputVector applied = held_;
+      if (!ideal_actuators_) {
+        applied = servos_.Output(state.segment(kNumStates, ns_), delayed);
+        if (ns_ > 0) servos_.Derivative(state.segment(kNumStates, ns_), delayed, dy.segment(kNumStates, ns_));
+      }
+      dy.head<kNumStates>() = plant_.Derivative(x, applied, wind_.At(time), &inflow_);
       if (nz_ > 0) {
         InternalVector z_dot(nz_);
-        controller_.InternalDerivative(time, x, InternalVector(state.tail(nz_)), reference_.Evaluate(time), held_,
-                                       &z_dot);
+        controller_.InternalDerivative(time, x, InternalVector(state.tail(nz_)), reference_.Evaluate(time),
+                                       commanded_, &z_dot);
         dy.tail(nz_) = z_dot;
       }
       return dy;
     };
     try {
-      for (int s = 0; s < options_.plant_substeps; ++s) y_ = Rk4Step(derivative, t + s * h, y_, h);
+      for (int s = 0; s < options_.plant_substeps; ++s) {
+        const double start = t + s * h;
+        if (ideal_actuators_) {
+          y_ = Rk4Step(derivative, start, y_, h);
+          continue;
+        }
+        // Split the step where a delayed command switches, so the delay is exact.
+        const double end = start + h;
+        double from = start;
+        while (true) {
+          delayed = delay_.Value(from);
+          const double change = delay_.NextChange(from);
+          if (change >= end - TransportDelay::kTimeTolerance_s) {
+            y_ = Rk4Step(derivative, from, y_, from == start ? h : end - from);
+            break;
+          }
+          y_ = Rk4Step(derivative, from, y_, change - from);
+          from = change;
+        }
+      }
     } catch (const NumericalError& e) {
       Diverge(t_next, e.what());
       return false;
@@ -326,13 +367,18 @@ class ClosedLoopRun {
   const SimulationOptions& options_;
   FlightRecorder* recorder_;
   const int nz_;
+  ServoBank servos_;
+  const int ns_;                         // servo states
+  const bool ideal_actuators_;           // no servo, no delay: the commands act directly
+  TransportDelay delay_;
   MetricsAccumulator metrics_;
   std::vector<bool> mass_applied_;
   SimulationResult result_;
   SimVector y_;
   double inflow_ = 0.0;                  // warm start of the inflow solve
-  InputVector held_ = InputVector::Zero();  // inputs acting on the plant
-  std::vector<InputVector> pipeline_;    // commands in the delay line, oldest first
+  bool first_sample_ = true;
+  InputVector commanded_ = InputVector::Zero();  // the controller's saturated command
+  InputVector held_ = InputVector::Zero();       // inputs acting on the plant at the sample
   std::vector<double> row_;
   int num_internal_channels_ = -1;
 };

@@ -4,6 +4,11 @@
 // (the airdrop).  Divergence - a non-finite value, a failed inflow solve, or leaving the
 // stated envelope - is detected, reported with its time and cause, and ends the run.
 //
+// Actuators (runtime/actuators.h): the saturated commands go through a transport delay and
+// the servos, whose states are integrated with the plant; with ideal actuators the
+// commands act directly.  The metrics count what the controller asks for (its saturated
+// commands); the log has both the applied inputs (servo outputs) and the commands.
+//
 // Recording a log does not change the run: what the log needs (the true state derivative,
 // the rotor) is evaluated on a copy of the inflow warm start, so a run with a log and one
 // without give the same results bit for bit.
@@ -14,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/actuators.h"
 #include "runtime/controller.h"
 #include "runtime/plant_model.h"
 #include "runtime/reference_trajectory.h"
@@ -44,9 +50,13 @@ struct SimulationOptions {
   double control_period_s = 0.01;  // the paper's 0.01 s
   int plant_substeps = 2;          // RK4 steps per control period
   double input_limit = 1.0;        // inputs saturated to [-limit, limit]
-  // Transport delay between the controller and the actuators, a whole number of control
-  // periods (0: the inputs act from the sample at which they are computed).
+  // Transport delay between the controller and the actuators [s], any value >= 0, added
+  // to each channel's own delay (0: the inputs act from the sample at which they are
+  // computed).  Exact: an RK4 step is split where a delayed command switches.
   double input_delay_s = 0.0;
+  // Servos, rate limits and per-channel delays between the controller and the plant
+  // (runtime/actuators.h); ideal by default.
+  ActuatorOptions actuators;
   EnvelopeLimits envelope;
   std::vector<MassChange> mass_changes;
   // Tracking metrics are taken over samples with start <= t <= end.

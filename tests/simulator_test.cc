@@ -1,6 +1,7 @@
 // The closed-loop simulator: integration accuracy against a much finer integration,
 // fourth-order convergence, zero-order hold and saturation, input delay, the airdrop
 // event, and divergence detection with time and cause.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -137,6 +138,54 @@ class ConstantController : public Controller {
   double switch_time_;
   InputVector after_;
 };
+
+TEST(SimulatorTest, SubPeriodDelaysAreExact) {
+  // A delay of 12.5 ms with 5 ms RK4 steps switches inside a step: the step is split
+  // there.  The same flight with 1.25 ms steps (the switch on a step boundary) agrees to
+  // integration accuracy; rounding the delay to the step (10 or 15 ms) would not.
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"duration_s=20"});
+  const std::unique_ptr<Controller> pid = MakeScenarioController(s, "pid");
+  auto final_position = [&](double delay, int substeps) {
+    SimulationOptions options = s.simulation;
+    options.input_delay_s = delay;
+    options.plant_substeps = substeps;
+    const SimulationResult r = RunScenario(s, *pid, nullptr, &options);
+    EXPECT_FALSE(r.diverged);
+    return Eigen::Vector3d(r.final_state.segment<3>(plant::state::kNorth));
+  };
+  const Eigen::Vector3d split = final_position(0.0125, 2), fine = final_position(0.0125, 8);
+  const double integration = (split - fine).norm();
+  const double rounded = std::min((split - final_position(0.010, 2)).norm(), (split - final_position(0.015, 2)).norm());
+  EXPECT_LT(integration, 1e-7);
+  EXPECT_GT(rounded, 100 * integration);
+  // A whole-period delay is the same through simulation.input_delay_s and the actuators.
+  SimulationOptions common = s.simulation, per_channel = s.simulation;
+  common.input_delay_s = 0.02;
+  for (auto& channel : per_channel.actuators.channels) channel.delay_s = 0.02;
+  EXPECT_EQ(RunScenario(s, *pid, nullptr, &common).final_state, RunScenario(s, *pid, nullptr, &per_channel).final_state);
+}
+
+TEST(SimulatorTest, ServosLagAndRateLimitTheAppliedInputs) {
+  // With the shipped digital servos the applied inputs (log columns delta_*) follow the
+  // saturated commands with a lag and never move faster than the rate limit.
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
+                                  {"duration_s=30", "actuators.preset=typical_digital_servo"});
+  const std::unique_ptr<Controller> pid = MakeScenarioController(s, "pid");
+  MemoryRecorder log(*pid);
+  ASSERT_FALSE(RunScenario(s, *pid, &log).diverged);
+  for (int i = 0; i < kNumInputs; ++i) {
+    const std::string name = plant::input::kInfo[i].name;
+    const std::vector<double> applied = log.Column(name), command = log.Column(name + "_cmd");
+    const double limit = s.simulation.actuators.channels[i].rate_limit_per_s;
+    double fastest = 0.0, largest_gap = 0.0;
+    for (size_t k = 1; k < applied.size(); ++k) {
+      fastest = std::max(fastest, std::abs(applied[k] - applied[k - 1]) / s.simulation.control_period_s);
+      largest_gap = std::max(largest_gap, std::abs(applied[k] - std::clamp(command[k], -1.0, 1.0)));
+    }
+    EXPECT_LE(fastest, limit * (1 + 1e-9)) << name;
+    EXPECT_GT(largest_gap, 0.0) << name;  // a servo, not a pass-through
+  }
+}
 
 TEST(SimulatorTest, InputsAreSaturatedHeldAndDelayed) {
   Scenario s = LoadScenario(SourcePath("scenarios/hover.yaml"));
