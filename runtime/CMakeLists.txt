@@ -19,6 +19,7 @@ add_library(heli_runtime
   pid_tuning.cc
   plant_model.cc
   reference_trajectory.cc
+  rotor_state_observer.cc
   sampled_reference.cc
   scenario.cc
   simulator.cc
