@@ -23,3 +23,7 @@ set_tests_properties(codegen_up_to_date codegen_deterministic PROPERTIES
 add_test(NAME codegen_printer
   COMMAND ${HELI_DERIVATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_printer.py)
 set_tests_properties(codegen_printer PROPERTIES LABELS codegen TIMEOUT 120)
+# Shared symbolic pieces (frames, Euler kinematics, guards) and the memoized SymPy walks.
+add_test(NAME codegen_symbolic
+  COMMAND ${HELI_DERIVATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_symbolic.py)
+set_tests_properties(codegen_symbolic PROPERTIES LABELS codegen TIMEOUT 120)

@@ -19,6 +19,11 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
+# SymPy's cache of constructed expressions (1000 entries by default) is far smaller than
+# the derivation's working set; unbounded, repeated constructions are found again.  It is
+# read when SymPy is first imported.
+os.environ.setdefault('SYMPY_CACHE_SIZE', 'None')
+
 import sympy  # noqa: E402
 
 REQUIRED_SYMPY = '1.11.1'  # Debian 12's python3-sympy; other versions print other code
@@ -34,7 +39,8 @@ def model_modules():
 
 def render_model(module):
     """Returns ({relative path: contents}, manifest entry) of one model."""
-    from codegen import emit
+    from codegen import emit, sympy_speedups
+    sympy_speedups.install()
     started = time.perf_counter()
     model = module.build()
     files, entries = {}, []

@@ -108,14 +108,27 @@ class ScalarCxxPrinter(C99CodePrinter):
     _print_Max = _refuse
     _print_Min = _refuse
     _print_Piecewise = _refuse
-    _print_Heaviside = _refuse
+    _print_Heaviside = _refuse  # every type in REFUSED
+
+
+REFUSED = (sp.Abs, sp.sign, sp.Max, sp.Min, sp.Piecewise, sp.Heaviside)
 
 
 def check_printable(expr):
-    """Raises ValueError if `expr` contains a construct the printer refuses."""
-    for node in sp.preorder_traversal(expr):
-        if isinstance(node, (sp.Abs, sp.sign, sp.Max, sp.Min, sp.Piecewise, sp.Heaviside)):
+    """Raises ValueError if `expr` contains a construct the printer refuses.
+
+    Walks each shared sub-expression once: derived expressions are DAGs whose unshared
+    trees are exponentially larger."""
+    seen = set()
+    pending = [expr]
+    while pending:
+        node = pending.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, REFUSED):
             raise ValueError('%s in expression is not smooth or not Jet-safe' % node.func)
+        pending.extend(node.args)
 
 
 def count_ops(expr):

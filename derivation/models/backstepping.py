@@ -33,6 +33,7 @@ their virtual-control derivatives from the command filters.
 import sympy as sp
 
 from codegen.spec import Argument, FunctionSpec, ModelSpec, Output, Parameter, Variable
+from models.common import NONNEG, POS, euler_rates, rotation_body_to_ned, smooth_max
 
 SOURCE = 'derivation/models/backstepping.py'
 
@@ -115,9 +116,6 @@ def _gain(name, unit, description, symbol, **bounds):
     return Parameter(name, unit, description, symbol, **bounds)
 
 
-POS = dict(lower=0.0, lower_strict=True)
-NONNEG = dict(lower=0.0)
-
 PARAMETERS = (
     [_gain('k_p_north', '1/s', 'position gain K_P, north', 'K_P', **POS),
      _gain('k_p_east', '1/s', 'position gain K_P, east', 'K_P', **POS),
@@ -182,18 +180,6 @@ w_dot = symbols_of(RATE_DERIVATIVES)
 k_ = symbols_of(PARAMETERS)
 K = {p.name: s for p, s in zip(PARAMETERS, k_)}
 S = {v.name: s for v, s in zip(MEASURED + REFERENCE + ADAPTIVE, m_ + r_ + z_)}
-
-
-def smooth_max(x, lower, smoothing):
-    """A differentiable max(x, lower): lower + ((x - lower) + sqrt((x - lower)^2 + s^2)) / 2."""
-    d = x - lower
-    return lower + (d + sp.sqrt(d**2 + smoothing**2)) / 2
-
-
-def rotation_body_to_ned(phi, theta, psi):
-    """The same R(Theta) as the plant (Z-Y-X Euler angles)."""
-    from models.helicopter import rotation_body_to_ned as plant_rotation
-    return plant_rotation(phi, theta, psi)
 
 
 def rbf(inputs, network):
@@ -325,10 +311,7 @@ def design_rates(networks, law, adaptation):
     R = law['R']
     phi, theta = S['roll'], S['pitch']
     p, q, r = S['roll_rate'], S['pitch_rate'], S['yaw_rate']
-    euler_rate = sp.Matrix([
-        p + sp.sin(phi) * sp.tan(theta) * q + sp.cos(phi) * sp.tan(theta) * r,
-        sp.cos(phi) * q - sp.sin(phi) * r,
-        (sp.sin(phi) * q + sp.cos(phi) * r) / sp.cos(theta)])
+    euler_rate = euler_rates(phi, theta, p, q, r)
     # Translational design model: m V_dot = m g e3 - T R e3 (D_F unknown).
     accel = sp.Matrix([0, 0, K['gravity']]) - law['thrust'] * sp.Matrix([R[0, 2], R[1, 2], R[2, 2]]) / S['mass_estimate']
     rates = {

@@ -20,6 +20,11 @@ are generated from them.
 import sympy as sp
 
 from codegen.spec import Argument, FunctionSpec, ModelSpec, Output, Parameter, Variable
+# Frames, Euler kinematics and bound presets shared by every model (re-exported: other
+# models import them from here too).
+from models.common import (NONNEG, POS, euler_rate_matrix, product_as_written,  # noqa: F401
+                           rotation_body_to_ned)
+from models.common import smooth_norm as _smooth_norm
 
 SOURCE = 'derivation/models/helicopter.py'
 
@@ -64,9 +69,6 @@ WIND = [
     Variable('wind_body_y', 'm/s', 'wind velocity along body y', 'v_w'),
     Variable('wind_body_z', 'm/s', 'wind velocity along body z', 'w_w'),
 ]
-
-POS = dict(lower=0.0, lower_strict=True)   # strictly positive
-NONNEG = dict(lower=0.0)                   # zero allowed
 
 PARAMETERS = [
     Parameter('mass', 'kg', 'total mass', 'm', **POS),
@@ -125,34 +127,13 @@ P = {p.name: s for p, s in zip(PARAMETERS, params)}
 
 
 def smooth_norm(*components):
-    """sqrt(sum of squares + smoothing^2): a magnitude that is differentiable at zero."""
-    return sp.sqrt(sum(c**2 for c in components) + AIRSPEED_SMOOTHING**2)
+    """An airspeed magnitude that is differentiable at zero (models.common.smooth_norm)."""
+    return _smooth_norm(components, AIRSPEED_SMOOTHING)
 
 
 # --------------------------------------------------------------------------------------
 # Model equations
 # --------------------------------------------------------------------------------------
-
-def rotation_body_to_ned(phi, theta, psi):
-    """(5) R(Theta) for Z-Y-X Euler angles; maps body-axis vectors to NED."""
-    cph, sph = sp.cos(phi), sp.sin(phi)
-    cth, sth = sp.cos(theta), sp.sin(theta)
-    cps, sps = sp.cos(psi), sp.sin(psi)
-    return sp.Matrix([
-        [cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps],
-        [cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps],
-        [-sth, sph * cth, cph * cth],
-    ])
-
-
-def euler_rate_matrix(phi, theta):
-    """(3) H(Theta): Euler-angle rates from body rates."""
-    return sp.Matrix([
-        [1, sp.sin(phi) * sp.tan(theta), sp.cos(phi) * sp.tan(theta)],
-        [0, sp.cos(phi), -sp.sin(phi)],
-        [0, sp.sin(phi) / sp.cos(theta), sp.cos(phi) / sp.cos(theta)],
-    ])
-
 
 def air_relative_velocity(state, wind_vector):
     """(7) Body-axis velocity relative to the air: R^T (v - V_w,NED) - V_w,body."""
@@ -161,20 +142,30 @@ def air_relative_velocity(state, wind_vector):
     return R.T * (v_ned - wind_vector[0:3, 0]) - wind_vector[3:6, 0]
 
 
+def collective_pitch(delta_col):
+    """(8) collective blade pitch theta_col [rad] (theta_col0: offset, default 0)."""
+    return P['collective_linkage_gain'] * P['servo_gain'] * delta_col + P['collective_offset']
+
+
+def thrust_gain():
+    """(11) k1 = rho Omega R^2 C_la b_m c_m / 4 [N*s/m] of the blade-element thrust
+    T = k1 (w_b - v_im), as a product in the written order (the runtime's collective
+    inversion uses it through the generated DesignModelFromPlant)."""
+    return product_as_written(P['air_density'], P['rotor_speed'], P['rotor_radius'], P['rotor_radius'],
+                              P['lift_curve_slope'], P['blade_count'], P['blade_chord'], sp.Rational(1, 4))
+
+
 def rotor_state(state, inputs, wind_vector):
     """Quantities of the main rotor shared by the inflow residual and the dynamics."""
     a, b = state[12], state[13]
     u_bar, v_bar, w_bar = air_relative_velocity(state, wind_vector)
-    # (8) collective blade pitch (theta_col0: offset, default 0)
-    theta_col = P['collective_linkage_gain'] * P['servo_gain'] * inputs[2] + P['collective_offset']
+    theta_col = collective_pitch(inputs[2])
     # (9) air velocity normal to the tip-path plane, positive down through the disk
     w_r = w_bar + a * u_bar - b * v_bar
     # (10) effective blade velocity (untwisted blades)
     w_b = w_r + sp.Rational(2, 3) * P['rotor_speed'] * P['rotor_radius'] * theta_col
     # (11) blade-element thrust, positive up
-    k1 = (P['air_density'] * P['rotor_speed'] * P['rotor_radius']**2 * P['lift_curve_slope']
-          * P['blade_count'] * P['blade_chord'] / 4)
-    thrust = k1 * (w_b - v_im)
+    thrust = thrust_gain() * (w_b - v_im)
     return dict(u_bar=u_bar, v_bar=v_bar, w_bar=w_bar, w_r=w_r, w_b=w_b, thrust=thrust)
 
 
@@ -197,9 +188,9 @@ def dynamics(state, inputs, wind_vector):
     """State derivative x_dot = f(x, u, p, wind, v_im), eqs. (1)-(31)."""
     phi, theta, psi = state[6], state[7], state[8]
     p_rate, q_rate, r_rate = state[9], state[10], state[11]
-    a, b, c, d = state[12], state[13], state[14], state[15]
+    a, b = state[12], state[13]
     yaw_int = state[16]
-    d_lat, d_lon, d_col, d_ped = inputs
+    d_ped = inputs[3]
     rho = P['air_density']
 
     rotor = rotor_state(state, inputs, wind_vector)
@@ -247,6 +238,22 @@ def dynamics(state, inputs, wind_vector):
     r_dot = (P['yaw_damping'] * r_rate + P['yaw_gyro_proportional'] * yaw_rate_error
              + P['yaw_gyro_integral_gain'] * yaw_int)
 
+    return sp.Matrix([
+        position_dot,
+        velocity_dot,
+        euler_dot,
+        sp.Matrix([p_dot, q_dot, r_dot]),
+        flapping_rates(state, inputs),
+        sp.Matrix([yaw_int_dot]),
+    ])
+
+
+def flapping_rates(state, inputs):
+    """(23)-(27) d/dt [a, b, c, d]: swash plate, Bell-Hiller mixing, main-rotor and
+    stabilizer-bar flapping."""
+    p_rate, q_rate = state[9], state[10]
+    a, b, c, d = state[12], state[13], state[14], state[15]
+    d_lat, d_lon = inputs[0], inputs[1]
     # (23) swash plate; (24) Bell-Hiller mixing; (25) flybar paddle cyclic
     A1 = P['lon_linkage_gain'] * P['servo_gain'] * d_lon + P['lon_cyclic_offset']
     B1 = P['lat_linkage_gain'] * P['servo_gain'] * d_lat + P['lat_cyclic_offset']
@@ -260,15 +267,7 @@ def dynamics(state, inputs, wind_vector):
     # (27) stabilizer-bar flapping
     c_dot = -q_rate - c / tau_s + A1_bar / tau_s
     d_dot = -p_rate - d / tau_s + B1_bar / tau_s
-
-    return sp.Matrix([
-        position_dot,
-        velocity_dot,
-        euler_dot,
-        sp.Matrix([p_dot, q_dot, r_dot]),
-        sp.Matrix([a_dot, b_dot, c_dot, d_dot]),
-        sp.Matrix([yaw_int_dot]),
-    ])
+    return sp.Matrix([a_dot, b_dot, c_dot, d_dot])
 
 
 def rotor_outputs(state, inputs, wind_vector):

@@ -19,8 +19,8 @@ reads: f = R^T (v_dot - g e_z), i.e. about (0, 0, -g) when level and at rest.
 import sympy as sp
 
 from codegen.spec import Argument, FunctionSpec, ModelSpec, Output, Parameter, Variable
-# The same frames and Euler angles as the helicopter model, from the same code.
-from models.helicopter import euler_rate_matrix, rotation_body_to_ned
+# The same frames and Euler angles as every model, from the same code.
+from models.common import NONNEGATIVE, euler_rate_matrix, rotation_body_to_ned
 
 SOURCE = 'derivation/models/kinematics.py'
 
@@ -56,7 +56,7 @@ for _channel in INPUTS:
     PARAMETERS.append(Parameter('%s_bias' % _channel.name, _channel.unit,
                                 'bias of %s (0 for an ideal sensor)' % _channel.name,
                                 'b_%s' % _channel.symbol))
-PARAMETERS.append(Parameter('gravity', 'm/s^2', 'gravitational acceleration', 'g', lower=0.0))
+PARAMETERS.append(Parameter('gravity', 'm/s^2', 'gravitational acceleration', 'g', **NONNEGATIVE))
 
 x = sp.Matrix([v.sym() for v in STATES])
 u = sp.Matrix([v.sym() for v in INPUTS])

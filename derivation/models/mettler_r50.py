@@ -35,6 +35,7 @@ spelled the same, so that one log mapping serves both models.
 import sympy as sp
 
 from codegen.spec import Argument, FunctionSpec, ModelSpec, Output, Parameter, Variable
+from models.common import NONNEGATIVE, POS
 
 SOURCE = 'derivation/models/mettler_r50.py'
 
@@ -65,8 +66,6 @@ INPUTS = [
     Variable('delta_col', '1', 'collective perturbation, normalised', 'delta_col'),
     Variable('delta_ped', '1', 'pedal perturbation, normalised', 'delta_ped'),
 ]
-
-POS = dict(lower=0.0, lower_strict=True)
 
 # Units say the power of length each value carries: m^1 values were multiplied by
 # 0.3048 from feet, 1/m values divided by it, the rest are unchanged.
@@ -111,7 +110,7 @@ PARAMETERS = [
     Parameter('n_col', 'rad/s^2', 'yaw acceleration per unit collective', 'Ncol'),
     Parameter('c_lon', 'rad', 'stabilizer-bar flapping per unit longitudinal cyclic', 'Clon'),
     Parameter('d_lat', 'rad', 'stabilizer-bar flapping per unit lateral cyclic', 'Dlat'),
-    Parameter('gravity', 'm/s^2', 'gravitational acceleration (32.2 ft/s^2 in the published set)', 'g', lower=0.0),
+    Parameter('gravity', 'm/s^2', 'gravitational acceleration (32.2 ft/s^2 in the published set)', 'g', **NONNEGATIVE),
 ]
 
 x = sp.Matrix([v.sym() for v in STATES])
