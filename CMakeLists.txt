@@ -42,14 +42,20 @@ function(heli_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra $<$<BOOL:${HELI_WARNINGS_AS_ERRORS}>:-Werror>)
 endfunction()
 
-# The committed generated code: header-only, templated on Scalar.
-add_library(heli_generated INTERFACE)
+# The committed generated code: headers templated on Scalar (any Scalar, ceres::Jet too),
+# and the double instantiation of every generated function, compiled once here: the
+# headers declare it `extern`, so that their users do not compile it again.
+# generated/sources.cmake (written by the generator) lists the translation units.
+include(generated/sources.cmake)
+list(TRANSFORM HELI_GENERATED_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/generated/)
+add_library(heli_generated STATIC ${HELI_GENERATED_SOURCES})
 add_library(heli::generated ALIAS heli_generated)
 set_target_properties(heli_generated PROPERTIES EXPORT_NAME generated)
-target_include_directories(heli_generated INTERFACE
+target_include_directories(heli_generated PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/heli>)
-target_link_libraries(heli_generated INTERFACE Eigen3::Eigen)
+target_link_libraries(heli_generated PUBLIC Eigen3::Eigen)
+heli_warnings(heli_generated)
 
 if(HELI_BUILD_TESTS)
   enable_testing()

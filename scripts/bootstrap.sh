@@ -13,6 +13,7 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev   # parameter files, CLI, JSON
   libmatio-dev                         # MATLAB .mat flight logs
   python3 python3-sympy                # derivation (SymPy 1.11.1, run as /usr/bin/python3)
+  python3-jinja2 clang-format          # code generation: templates, clang-format 14 layout
   python3-numpy python3-matplotlib     # plots
 )
 

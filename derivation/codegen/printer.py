@@ -1,8 +1,9 @@
 """C++ printer whose output instantiates with both `double` and `ceres::Jet`.
 
-SymPy's stock C/C++ printers emit `std::pow`, `std::fabs`, bare integer literals and
-`M_PI`; none of those compile for `ceres::Jet` (qualified calls bypass ADL, there is no
-`int * Jet`, no `fabs` for Jet in Ceres 2.1).  This printer:
+The second of three steps (plan, print, render).  SymPy's stock C/C++ printers emit
+`std::pow`, `std::fabs`, bare integer literals and `M_PI`; none of those compile for
+`ceres::Jet` (qualified calls bypass ADL, there is no `int * Jet`, no `fabs` for Jet in
+Ceres 2.1).  This printer:
 
   * prints every number as `Scalar(..)` (rationals as `Scalar(p)/Scalar(q)`),
   * prints math functions unqualified (the generated function body brings `std::sin`
@@ -12,7 +13,22 @@ SymPy's stock C/C++ printers emit `std::pow`, `std::fabs`, bare integer literals
   * refuses constructs that are not Jet-safe or not smooth (Abs, sign, Min/Max,
     Piecewise) so that a model change cannot silently produce code that breaks
     automatic differentiation.
+
+`statement()` prints one statement and hoists sub-expressions into temporaries that
+the renderer declares just before it:
+
+  * the base of an expanded power, so that `(a + b)^2` evaluates `a + b` once
+    (`_base0*_base0`, not `(a + b)*(a + b)`),
+  * with `part_limit`, a parenthesised sub-expression or function argument longer than
+    that many characters (statements without CSE run to 23 000 characters otherwise).
+
+A temporary holds exactly the text that stood in parentheses, so the operations and their
+order, and therefore every bit of the result, are the same (test_printer.py checks it).
 """
+
+import itertools
+from dataclasses import dataclass
+from typing import List, Tuple
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
@@ -21,16 +37,111 @@ from sympy.printing.precedence import precedence, PRECEDENCE
 # Integer powers up to this exponent are printed as repeated products.
 MAX_EXPANDED_POWER = 6
 
+# Functions printed as unqualified calls (the generated body has `using std::name;`).
+MATH_FUNCTIONS = ['atan2', 'cos', 'exp', 'log', 'pow', 'sin', 'sqrt', 'tan']
+
+
+@dataclass
+class Statement:
+    """A printed expression and the temporaries (name, expression) it uses, in order."""
+    prelude: List[Tuple[str, str]]
+    text: str
+
 
 class ScalarCxxPrinter(C99CodePrinter):
     """Prints SymPy expressions as C++ templated on `Scalar`."""
 
     _ns = ''  # unqualified calls: ADL picks std:: for double, ceres:: for Jet
 
-    def __init__(self, symbol_names=None):
-        super().__init__()
+    def __init__(self, symbol_names=None, part_limit=None, keep_product_order=False):
+        # keep_product_order: products print in the order of their arguments (an
+        # unevaluated product keeps the order it was written in) rather than sorted.
+        super().__init__({'order': 'none'} if keep_product_order else {})
         # Maps input symbols to C++ expressions such as `x(3)`.
         self._symbol_names = dict(symbol_names or {})
+        self._part_limit = part_limit
+        self._hoisted = None  # the current statement's temporaries (statement() only)
+        self._counter = itertools.count()
+        self._ordered_terms = {}
+        self._printed = ({}, {})  # text of sub-expressions that hoisted nothing, per mode
+
+    def statement(self, expr, hoist=True):
+        """Prints `expr`, hoisting as the module docstring says; returns a Statement.
+        Without `hoist`, the whole expression is printed inline (for tests)."""
+        if not hoist:
+            return Statement([], self.doprint(expr))
+        self._hoisted = []
+        try:
+            return Statement(self._hoisted, self.doprint(expr))
+        finally:
+            self._hoisted = None
+
+    def _print(self, expr, **kwargs):
+        # A sub-expression shared by many statements (no CSE) is printed once.  Text that
+        # hoisted a temporary is not reused: each use gets its own temporaries.
+        if kwargs or not isinstance(expr, sp.Basic):
+            return super()._print(expr, **kwargs)
+        printed = self._printed[self._hoisted is not None]
+        entry = printed.get(id(expr))
+        if entry is not None:
+            return entry[1]
+        hoisted = len(self._hoisted) if self._hoisted is not None else 0
+        text = super()._print(expr)
+        if self._hoisted is None or len(self._hoisted) == hoisted:
+            printed[id(expr)] = (expr, text)
+        return text
+
+    def _print_not_supported(self, expr):
+        raise ValueError('%s is not a function the C++ printer knows (derivation/codegen/printer.py)'
+                         % type(expr).__name__)
+
+    def _hoist(self, text, kind):
+        name = '_%s%d' % (kind, next(self._counter))
+        self._hoisted.append((name, text))
+        return name
+
+    def _as_ordered_terms(self, expr, order=None):
+        # Sorting the terms of a sum is the costly part of printing; a sum shared by many
+        # statements (no CSE) is sorted once.
+        key = (id(expr), order)
+        if key not in self._ordered_terms:
+            self._ordered_terms[key] = (expr, super()._as_ordered_terms(expr, order=order))
+        return self._ordered_terms[key][1]
+
+    def _print_Add(self, expr, order=None):
+        # StrPrinter._print_Add, except that a long sum is split: C++ adds left to right,
+        # so `t0 + t1 - t2 + t3` is `_part0 + t3` with `_part0 = t0 + t1 - t2`.
+        pieces = []
+        for term in self._as_ordered_terms(expr, order=order):
+            text = self._print(term)
+            sign = '+'
+            if text.startswith('-') and not term.is_Add:
+                sign, text = '-', text[1:]
+            if precedence(term) < precedence(expr) or term.is_Add:
+                text = '(%s)' % text
+            pieces.append((sign, text))
+        text = ('-' if pieces[0][0] == '-' else '') + pieces[0][1]
+        for sign, term in pieces[1:]:
+            if self._long(text + term):
+                text = self._hoist(text, 'part')
+            text += ' %s %s' % (sign, term)
+        return text
+
+    def _long(self, text):
+        return self._hoisted is not None and self._part_limit and len(text) > self._part_limit
+
+    def parenthesize(self, item, level, strict=False):
+        if precedence(item) < level or (not strict and precedence(item) <= level):
+            return self._group(self._print(item))
+        return self._print(item)
+
+    def _group(self, text):
+        """`(text)`, or the name of a temporary holding it if it is too long."""
+        return self._hoist(text, 'part') if self._long(text) else '(%s)' % text
+
+    def _argument(self, expr):
+        text = self._print(expr)
+        return self._hoist(text, 'part') if self._long(text) else text
 
     # Numbers ---------------------------------------------------------------
     def _print_Integer(self, expr):
@@ -62,40 +173,63 @@ class ScalarCxxPrinter(C99CodePrinter):
     def _print_Zero(self, expr):
         return 'Scalar(0)'
 
-    # Symbols -----------------------------------------------------------------
+    # Symbols and functions ---------------------------------------------------
     def _print_Symbol(self, expr):
         if expr in self._symbol_names:
             return self._symbol_names[expr]
         return super()._print_Symbol(expr)
 
+    def _print_math_call(self, expr):
+        if expr in self.math_macros or self.known_functions.get(type(expr).__name__) != expr.func.__name__:
+            return getattr(C99CodePrinter, '_print_%s' % type(expr).__name__)(self, expr)
+        return '%s(%s)' % (expr.func.__name__, ', '.join(self._argument(a) for a in expr.args))
+
+    _print_atan2 = _print_cos = _print_exp = _print_log = _print_math_call
+    _print_sin = _print_tan = _print_math_call
+
     # Powers ------------------------------------------------------------------
     def _print_Pow(self, expr):
         base, exponent = expr.base, expr.exp
-        base_str = self.parenthesize(base, PRECEDENCE['Mul'], strict=True)
         if exponent.is_Integer:
             n = int(exponent)
             if n == 0:
                 return 'Scalar(1)'
             magnitude = abs(n)
             if magnitude == 1:
-                product = base_str
+                product = self._power_base(base)
             elif magnitude <= MAX_EXPANDED_POWER:
                 # Parenthesised: SymPy prints a/b**2 as "a/" + print(b**2).
-                product = '(%s)' % '*'.join([base_str] * magnitude)
+                product = '(%s)' % '*'.join([self._repeated_base(base)] * magnitude)
             else:
-                product = 'pow(%s, Scalar(%d))' % (self._print(base), magnitude)
+                product = 'pow(%s, Scalar(%d))' % (self._argument(base), magnitude)
             if n > 0:
                 return product
             return 'Scalar(1)/%s' % (product if product.startswith('(') else '(%s)' % product)
         if exponent.is_Rational and exponent.q == 2:
-            root = 'sqrt(%s)' % self._print(base)
             magnitude = abs(exponent.p)
-            factors = [root] + [base_str] * (magnitude // 2)
-            product = factors[0] if len(factors) == 1 else '(%s)' % '*'.join(factors)
+            if magnitude == 1:
+                product = 'sqrt(%s)' % self._argument(base)
+            else:
+                repeated = self._repeated_base(base)
+                root = repeated if self._is_hoisted(repeated) else self._argument(base)
+                factors = ['sqrt(%s)' % root] + [repeated] * (magnitude // 2)
+                product = '(%s)' % '*'.join(factors)
             if exponent.p > 0:
                 return product
             return 'Scalar(1)/%s' % (product if product.startswith('(') else '(%s)' % product)
-        return 'pow(%s, %s)' % (self._print(base), self._print(exponent))
+        return 'pow(%s, %s)' % (self._argument(base), self._argument(exponent))
+
+    def _power_base(self, base):
+        return self.parenthesize(base, PRECEDENCE['Mul'], strict=True)
+
+    def _repeated_base(self, base):
+        """A base that appears more than once in the printed power: evaluated once."""
+        if self._hoisted is None or base.is_Symbol or base.is_Number:
+            return self._power_base(base)
+        return self._hoist(self._print(base), 'base')
+
+    def _is_hoisted(self, text):
+        return self._hoisted is not None and any(name == text for name, _ in self._hoisted)
 
     # Constructs that must not appear ----------------------------------------
     def _refuse(self, expr):
@@ -136,4 +270,5 @@ def count_ops(expr):
     return int(sp.count_ops(expr, visual=False))
 
 
-__all__ = ['ScalarCxxPrinter', 'check_printable', 'count_ops', 'precedence']
+__all__ = ['MATH_FUNCTIONS', 'ScalarCxxPrinter', 'Statement', 'check_printable', 'count_ops',
+           'precedence']

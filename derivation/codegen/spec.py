@@ -5,7 +5,7 @@ of vector components in the generated C++, and Python set order changes between 
 """
 
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import List, Optional, Sequence, Union
 
 import sympy as sp
 
@@ -50,11 +50,16 @@ class Argument:
 
 @dataclass
 class Output:
-    """An output of a generated function: a matrix expression (scalar if 1x1 and scalar)."""
+    """An output of a generated function: a matrix expression (scalar if 1x1 and scalar).
+
+    `components` names the rows (a Variable each: name, unit, description); the
+    generator writes an index enum and a name/unit table for them next to the function
+    (or, when the list is one of the model's vectors, an alias to that vector's)."""
     name: str
     expr: sp.Matrix
     description: str
     scalar: bool = False
+    components: List[Variable] = field(default_factory=list)
 
     @property
     def shape(self):
@@ -75,6 +80,18 @@ class FunctionSpec:
     outputs: List[Output]
     return_value: bool = False
     use_cse: bool = True
+    # Print products in the order of their factors instead of SymPy's sorted order, so
+    # that a product built unevaluated (models.common.product_as_written) rounds in C++
+    # as written.
+    keep_product_order: bool = False
+
+
+@dataclass(frozen=True)
+class IntegerConstant:
+    """An integer fact of a model (a size, a layout): `constexpr int` in model_info.h."""
+    name: str                            # snake_case; C++ k<CamelCase>
+    value: Union[int, Sequence[int]]     # a number, or a list for an array
+    description: str
 
 
 @dataclass
@@ -87,3 +104,4 @@ class ModelSpec:
     parameters: List[Parameter]
     functions: List[FunctionSpec]
     constants: List[tuple] = field(default_factory=list)  # (name, value, unit, description)
+    integer_constants: List[IntegerConstant] = field(default_factory=list)

@@ -32,7 +32,8 @@ their virtual-control derivatives from the command filters.
 
 import sympy as sp
 
-from codegen.spec import Argument, FunctionSpec, ModelSpec, Output, Parameter, Variable
+from codegen.spec import Argument, FunctionSpec, IntegerConstant, ModelSpec, Output, Parameter, Variable
+from models import helicopter
 from models.common import NONNEG, POS, euler_rates, rotation_body_to_ned, smooth_max
 
 SOURCE = 'derivation/models/backstepping.py'
@@ -110,6 +111,46 @@ RATE_DERIVATIVES = [Variable('p_dot', 'rad/s^2', 'roll acceleration', ''),
                     Variable('r_dot', 'rad/s^2', 'yaw acceleration', '')]
 
 NODES = (7, 7, 7, 5)  # RBF nodes of networks 1..4 (reference section 6)
+# Outputs of networks 1..4 (2, 2, 1, 1): the NETWORK_OUTPUTS of each.
+NETWORK_OUTPUT_COUNTS = tuple(sum(1 for v in NETWORK_OUTPUTS if v.name.startswith('network_%d' % i))
+                              for i in range(1, 5))
+# Internal states of the full-weight variant (runtime/backstepping_controller.cc): m_hat,
+# d_hat_z, then the weights W_1..W_4 (nodes x outputs each, node by node).
+FULL_WEIGHT_MASS_ESTIMATE, FULL_WEIGHT_HEAVE_BIAS = 0, 1
+FULL_WEIGHT_OFFSETS = tuple(2 + sum(NODES[j] * NETWORK_OUTPUT_COUNTS[j] for j in range(i)) for i in range(4))
+FULL_WEIGHT_SIZE = FULL_WEIGHT_OFFSETS[-1] + NODES[-1] * NETWORK_OUTPUT_COUNTS[-1]
+
+# Tracking errors, as the laws compute them and the flight log names them.
+ERRORS = [
+    Variable('error_position_north', 'm', 'position error P_e, north', 'P_e'),
+    Variable('error_position_east', 'm', 'position error P_e, east', 'P_e'),
+    Variable('error_velocity_north', 'm/s', 'velocity error V_e = V - alpha_P, north (network 1)', 'V_e'),
+    Variable('error_velocity_east', 'm/s', 'velocity error V_e, east (network 1)', 'V_e'),
+    Variable('error_thrust_direction_north', '1', 'thrust-direction error R_e = [R13, R23] - alpha_V, north', 'R_e'),
+    Variable('error_thrust_direction_east', '1', 'thrust-direction error R_e, east', 'R_e'),
+    Variable('error_rate_p', 'rad/s', 'body-rate error w_e = [p, q] - alpha_R, p (network 2)', 'w_e'),
+    Variable('error_rate_q', 'rad/s', 'body-rate error w_e, q (network 2)', 'w_e'),
+    Variable('error_altitude', 'm', 'altitude error z_e = z - z_r', 'z_e'),
+    Variable('error_heave', 'm/s', 'heave error delta_z = z_e_dot + k_z z_e (network 3)', 'delta_z'),
+    Variable('error_yaw_rate', 'rad/s', 'yaw-rate error r_e = r - alpha_psi (network 4)', 'r_e'),
+]
+ERROR_NAMES = [v.name for v in ERRORS]
+
+# The virtual controls and their time derivatives.
+VIRTUAL_CONTROLS = [
+    Variable('alpha_v_north', '1', 'alpha_V: desired R13 (thrust direction, north)', 'alpha_V'),
+    Variable('alpha_v_east', '1', 'alpha_V: desired R23 (thrust direction, east)', 'alpha_V'),
+    Variable('alpha_r_p', 'rad/s', 'alpha_R: desired roll rate p', 'alpha_R'),
+    Variable('alpha_r_q', 'rad/s', 'alpha_R: desired pitch rate q', 'alpha_R'),
+    Variable('alpha_psi', 'rad/s', 'alpha_psi: desired yaw rate r', 'alpha_psi'),
+]
+VIRTUAL_CONTROL_RATES = [Variable(v.name + '_dot', unit, 'd/dt of ' + v.name, v.symbol + '_dot')
+                         for v, unit in zip(VIRTUAL_CONTROLS, ['1/s', '1/s', 'rad/s^2', 'rad/s^2', 'rad/s^2'])]
+ADAPTATION_RATES = [Variable(v.name + '_dot', unit, 'd/dt of ' + v.name, v.symbol + '_dot')
+                    for v, unit in zip(ADAPTIVE, ['kg/s', '1/s', '1/s', '1/s', '1/s', 'N/s'])]
+NETWORK_NORMS = [Variable('network_%d_activation_norm2' % i, '1', '||H_%d||^2 of network %d' % (i, i), '')
+                 for i in range(1, 5)]
+CYCLIC_AND_PEDAL = [helicopter.INPUTS[i] for i in (0, 1, 3)]  # delta_lat, delta_lon, delta_ped
 
 
 def _gain(name, unit, description, symbol, **bounds):
@@ -217,8 +258,8 @@ class GivenNetworks:
     """Network outputs supplied by the caller (the full-weight variant)."""
 
     def term(self, i, error):
-        outputs = {1: sp.Matrix(n_[0:2]), 2: sp.Matrix(n_[2:4]), 3: n_[4], 4: n_[5]}
-        return outputs[i]
+        start, count = sum(NETWORK_OUTPUT_COUNTS[:i - 1]), NETWORK_OUTPUT_COUNTS[i - 1]
+        return sp.Matrix(n_[start:start + count]) if count > 1 else n_[start]
 
 
 def laws(networks, alpha_v_dot):
@@ -383,14 +424,75 @@ def inputs_for_rate_derivatives(thrust, rate_command):
     return sp.Matrix([sp.solve(sp.Eq(forward[i], rate_command[i]), unknowns[i])[0] for i in range(3)])
 
 
+# --------------------------------------------------------------------------------------
+# The design model from the plant model
+# --------------------------------------------------------------------------------------
+
+# The design model closes the parameter list: the nominal physics the controller may know.
+DESIGN_MODEL_OFFSET = [p.name for p in PARAMETERS].index('gravity')
+DESIGN_MODEL = PARAMETERS[DESIGN_MODEL_OFFSET:]
+
+COLLECTIVE_INVERSION = [
+    Variable('air_density', 'kg/m^3', 'air density', 'rho'),
+    Variable('rotor_radius', 'm', 'main-rotor radius', 'R'),
+    Variable('rotor_speed', 'rad/s', 'main-rotor speed', 'Omega'),
+    Variable('thrust_gain_k1', 'N*s/m', 'blade-element thrust T = k1 (w_b - v_im), k1 = rho Omega R^2 C_la b_m c_m / 4', 'k1'),
+    Variable('collective_gain', 'rad', 'blade pitch per unit collective, K_col K_a', 'K_col K_a'),
+    Variable('collective_offset', 'rad', 'blade pitch at zero collective', 'theta_col0'),
+]
+
+
+def _quasi_steady_flapping(rates, flap, rate, cyclic, flybar):
+    """Coefficients of a quasi-steady flapping angle, flap = -tau rate + gain cyclic +
+    offset + flybar_gain flybar, from the plant's flapping equation flap_dot = 0 (M7)."""
+    solved = sp.expand(sp.solve(rates, flap)[0])
+    terms = {'time_constant': -sp.diff(solved, rate), 'gain': sp.diff(solved, cyclic),
+             'offset': solved.subs({rate: 0, cyclic: 0, flybar: 0}), 'flybar': sp.diff(solved, flybar)}
+    rest = sp.expand(solved - (-terms['time_constant'] * rate + terms['gain'] * cyclic + terms['offset']
+                               + terms['flybar'] * flybar))
+    moving = set(helicopter.x) | set(helicopter.u)
+    if rest != 0 or any(t.free_symbols & moving for t in terms.values()):
+        raise ValueError('the plant\'s quasi-steady flapping %s no longer has the design model\'s form '
+                         '-tau q + A delta + a_0 + K_sb c (derivation/models/backstepping.py)' % solved)
+    return terms
+
+
+def design_model_from_plant():
+    """(design-model parameters, collective-inversion quantities) from the helicopter
+    parameters: each design-model parameter either has the plant parameter's name or is
+    derived from the plant's equations, so that a change of the plant model changes the
+    design model with it (or fails here, if the design model no longer fits)."""
+    H, x, u = helicopter.P, helicopter.x, helicopter.u
+    # Quasi-steady main-rotor flapping (M7): a_dot = b_dot = 0 without the flapping
+    # cross-couplings (the design model neglects them).
+    flapping = helicopter.flapping_rates(x, u).subs({H['flap_coupling_lon_lat']: 0, H['flap_coupling_lat_lon']: 0})
+    lon = _quasi_steady_flapping(flapping[0], x[12], x[10], u[1], x[14])
+    lat = _quasi_steady_flapping(flapping[1], x[13], x[9], u[0], x[15])
+    if lon['time_constant'] != lat['time_constant'] or lon['flybar'] != lat['flybar']:
+        raise ValueError('the design model has one flapping time constant and one Hiller gain')
+    derived = {
+        'flapping_time_constant': lon['time_constant'],
+        'flapping_lon_gain': lon['gain'], 'flapping_lat_gain': lat['gain'],
+        'flapping_lon_offset': lon['offset'], 'flapping_lat_offset': lat['offset'],
+        'flybar_mixing_gain': lon['flybar'],
+    }
+    design = sp.Matrix([derived[p.name] if p.name in derived else H[p.name] for p in DESIGN_MODEL])
+    # The design model's yaw channel is the plant's.
+    mapping = {K[p.name]: value for p, value in zip(DESIGN_MODEL, design)}
+    design_yaw = design_rate_derivatives(sp.Symbol('thrust_n', real=True), [u[0], u[1], u[3]])[2]
+    if sp.expand(design_yaw.xreplace(mapping) - helicopter.yaw_channel(x, u)[0]) != 0:
+        raise ValueError('the design model\'s yaw channel is no longer the plant\'s')
+    delta = sp.Symbol('delta', real=True)
+    collective = sp.Matrix([H['air_density'], H['rotor_radius'], H['rotor_speed'], helicopter.thrust_gain(),
+                            sp.diff(helicopter.collective_pitch(delta), delta), helicopter.collective_pitch(0)])
+    return design, collective
+
+
 def _errors(law):
     return sp.Matrix([law['P_e'][0], law['P_e'][1], law['V_e'][0], law['V_e'][1], law['R_e'][0], law['R_e'][1],
                       law['w_e'][0], law['w_e'][1], law['z_e'], law['delta_z'], law['r_e']])
 
 
-ERROR_NAMES = ['position_error_north', 'position_error_east', 'velocity_error_north', 'velocity_error_east',
-               'thrust_direction_error_north', 'thrust_direction_error_east', 'rate_error_p', 'rate_error_q',
-               'altitude_error', 'heave_error', 'yaw_rate_error']
 
 
 def _arguments(with_filtered=False, with_networks=False):
@@ -467,13 +569,15 @@ def build():
             _arguments(with_filtered=True),
             [Output('thrust', sp.Matrix([law['thrust']]), 'thrust T_int [N] (guarded)', scalar=True),
              Output('thrust_demand', sp.Matrix([law['thrust_demand']]), 'heave demand for the collective [N]', scalar=True),
-             Output('alpha_v', law['alpha_V'], 'alpha_V: desired [R13, R23]'),
-             Output('alpha_r', law['alpha_R'], 'alpha_R: desired [p, q] [rad/s]'),
+             Output('alpha_v', law['alpha_V'], 'alpha_V: desired [R13, R23]', components=VIRTUAL_CONTROLS[0:2]),
+             Output('alpha_r', law['alpha_R'], 'alpha_R: desired [p, q] [rad/s]', components=VIRTUAL_CONTROLS[2:4]),
              Output('alpha_psi', sp.Matrix([law['alpha_psi']]), 'alpha_psi: desired r [rad/s]', scalar=True),
-             Output('rate_command', rate_command_filter, 'body-rate derivatives to produce [rad/s^2]'),
-             Output('adaptation', adaptation_vector, 'd/dt [m_hat, Gamma_hat_1..4, d_hat_z]'),
-             Output('errors', _errors(law), 'tracking errors: ' + ', '.join(ERROR_NAMES)),
-             Output('network_norms', norms, '||H_i||^2 of the four networks')]),
+             Output('rate_command', rate_command_filter, 'body-rate derivatives to produce [rad/s^2]',
+                    components=RATE_DERIVATIVES),
+             Output('adaptation', adaptation_vector, 'd/dt [m_hat, Gamma_hat_1..4, d_hat_z]',
+                    components=ADAPTATION_RATES),
+             Output('errors', _errors(law), 'tracking errors', components=ERRORS),
+             Output('network_norms', norms, '||H_i||^2 of the four networks', components=NETWORK_NORMS)]),
         FunctionSpec(
             'LeastParameterAnalyticLaw',
             common_doc + 'As LeastParameterFilterLaw with the analytic virtual-control derivatives\n'
@@ -483,17 +587,21 @@ def build():
             [Output('thrust', sp.Matrix([law_analytic['thrust']]), 'thrust T_int [N] (guarded)', scalar=True),
              Output('thrust_demand', sp.Matrix([law_analytic['thrust_demand']]), 'heave demand for the collective [N]',
                     scalar=True),
-             Output('alpha_v', law_analytic['alpha_V'], 'alpha_V'),
-             Output('alpha_v_dot', alpha_v_dot, 'analytic d alpha_V / dt [1/s]'),
-             Output('alpha_r', law_analytic['alpha_R'], 'alpha_R (built on the analytic alpha_V_dot)'),
+             Output('alpha_v', law_analytic['alpha_V'], 'alpha_V', components=VIRTUAL_CONTROLS[0:2]),
+             Output('alpha_v_dot', alpha_v_dot, 'analytic d alpha_V / dt [1/s]', components=VIRTUAL_CONTROL_RATES[0:2]),
+             Output('alpha_r', law_analytic['alpha_R'], 'alpha_R (built on the analytic alpha_V_dot)',
+                    components=VIRTUAL_CONTROLS[2:4]),
              Output('alpha_psi', sp.Matrix([law_analytic['alpha_psi']]), 'alpha_psi', scalar=True),
-             Output('alpha_dot_offset', alpha_dot_offset, 'a0: [alpha_R_dot; alpha_psi_dot] at omega_dot = 0'),
+             Output('alpha_dot_offset', alpha_dot_offset, 'a0: [alpha_R_dot; alpha_psi_dot] at omega_dot = 0',
+                    components=VIRTUAL_CONTROL_RATES[2:5]),
              Output('rate_gain', rate_gain, 'G = d [alpha_R_dot; alpha_psi_dot] / d omega_dot'),
              Output('rate_feedback', law_analytic['rate_feedback'],
-                    'feedback: omega_dot = alpha_dot + feedback, so (I - G) omega_dot = a0 + feedback'),
-             Output('adaptation', adaptation_vector_analytic, 'd/dt [m_hat, Gamma_hat_1..4, d_hat_z]'),
-             Output('errors', _errors(law_analytic), 'tracking errors: ' + ', '.join(ERROR_NAMES)),
-             Output('network_norms', norms, '||H_i||^2 of the four networks')]),
+                    'feedback: omega_dot = alpha_dot + feedback, so (I - G) omega_dot = a0 + feedback',
+                    components=RATE_DERIVATIVES),
+             Output('adaptation', adaptation_vector_analytic, 'd/dt [m_hat, Gamma_hat_1..4, d_hat_z]',
+                    components=ADAPTATION_RATES),
+             Output('errors', _errors(law_analytic), 'tracking errors', components=ERRORS),
+             Output('network_norms', norms, '||H_i||^2 of the four networks', components=NETWORK_NORMS)]),
         FunctionSpec(
             'InputsForRateDerivatives',
             'Cyclic and pedal inputs that give the body-rate derivatives omega_dot in the design\n'
@@ -503,7 +611,7 @@ def build():
              Argument('omega_dot', w_dot, 'body-rate derivatives [rad/s^2]', component_names=[v.name for v in RATE_DERIVATIVES]),
              Argument('k', k_, 'controller parameters', component_names=[p.name for p in PARAMETERS])],
             [Output('inputs', inputs_for_rate_derivatives(sp.Symbol('thrust_n', real=True), w_dot),
-                    '[delta_lat, delta_lon, delta_ped]')],
+                    '[delta_lat, delta_lon, delta_ped]', components=CYCLIC_AND_PEDAL)],
             return_value=True),
     ]
 
@@ -517,9 +625,9 @@ def build():
             Argument('omega_dot', w_dot, 'body-rate derivatives [rad/s^2]',
                      component_names=[v.name for v in RATE_DERIVATIVES]),
             _arguments()[-1]],
-        [Output('alpha_v_dot', alpha_v_dot, 'd alpha_V / dt [1/s]'),
+        [Output('alpha_v_dot', alpha_v_dot, 'd alpha_V / dt [1/s]', components=VIRTUAL_CONTROL_RATES[0:2]),
          Output('alpha_v_ddot', alpha_v_ddot, 'd^2 alpha_V / dt^2 [1/s^2]'),
-         Output('alpha_r_dot', alpha_r_dot_given, 'd alpha_R / dt [rad/s^2]'),
+         Output('alpha_r_dot', alpha_r_dot_given, 'd alpha_R / dt [rad/s^2]', components=VIRTUAL_CONTROL_RATES[2:4]),
          Output('alpha_psi_dot', sp.Matrix([alpha_psi_dot]), 'd alpha_psi / dt [rad/s^2]', scalar=True)]))
 
     functions.append(FunctionSpec(
@@ -532,7 +640,7 @@ def build():
          Argument('k', k_, 'controller parameters', component_names=[p.name for p in PARAMETERS])],
         [Output('omega_dot', design_rate_derivatives(sp.Symbol('thrust_n', real=True),
                                                      [sp.Symbol('input_%d' % i, real=True) for i in range(3)]),
-                'body-rate derivatives [rad/s^2]')],
+                'body-rate derivatives [rad/s^2]', components=RATE_DERIVATIVES)],
         return_value=True))
 
     # Full-weight variant: network outputs as inputs, filter source.
@@ -546,14 +654,14 @@ def build():
         [Output('thrust', sp.Matrix([law_given['thrust']]), 'thrust T_int [N] (guarded)', scalar=True),
          Output('thrust_demand', sp.Matrix([law_given['thrust_demand']]), 'heave demand for the collective [N]',
                 scalar=True),
-         Output('alpha_v', law_given['alpha_V'], 'alpha_V'),
-         Output('alpha_r', law_given['alpha_R'], 'alpha_R'),
+         Output('alpha_v', law_given['alpha_V'], 'alpha_V', components=VIRTUAL_CONTROLS[0:2]),
+         Output('alpha_r', law_given['alpha_R'], 'alpha_R', components=VIRTUAL_CONTROLS[2:4]),
          Output('alpha_psi', sp.Matrix([law_given['alpha_psi']]), 'alpha_psi', scalar=True),
          Output('rate_command', sp.Matrix([f_[2], f_[3], f_[4]]) + law_given['rate_feedback'],
-                'body-rate derivatives to produce [rad/s^2]'),
+                'body-rate derivatives to produce [rad/s^2]', components=RATE_DERIVATIVES),
          Output('mass_estimate_dot', sp.Matrix([law_given['mass_estimate_dot']]), 'd m_hat / dt [kg/s]', scalar=True),
          Output('heave_bias_dot', sp.Matrix([law_given['heave_bias_dot']]), 'd d_hat_z / dt [N/s]', scalar=True),
-         Output('errors', _errors(law_given), 'tracking errors: ' + ', '.join(ERROR_NAMES))]))
+         Output('errors', _errors(law_given), 'tracking errors', components=ERRORS)]))
     activations = [rbf(zi, i + 1) for i, zi in enumerate(network_inputs())]
     functions.append(FunctionSpec(
         'NetworkActivations',
@@ -582,13 +690,47 @@ def build():
                 'd alpha_R / d [m, ref, adapt, alpha_V_dot used]'),
          Output('d_alpha_psi', sp.Matrix([law['alpha_psi']]).jacobian(arguments), 'd alpha_psi / d [m, ref, adapt]')]))
 
+    design, collective = design_model_from_plant()
+    functions.append(FunctionSpec(
+        'DesignModelFromPlant',
+        'The design model from the helicopter model (derivation/models/helicopter.py): the\n'
+        'closing block of the controller parameters (gravity ... yaw_rate_command_gain; the\n'
+        'quasi-steady flapping solved from the plant\'s flapping equations) and the plant\n'
+        'quantities of the collective inversion.  Printed without CSE and with products in\n'
+        'the order written, so that they round as the runtime\'s former hand-written mapping.',
+        [Argument('plant', list(helicopter.params), 'helicopter parameters',
+                  component_names=[p.name for p in helicopter.PARAMETERS])],
+        [Output('design_model', design, 'controller parameters design_model_offset ... (the design model)',
+                components=DESIGN_MODEL),
+         Output('collective', collective, 'plant quantities of the collective inversion',
+                components=COLLECTIVE_INVERSION)],
+        use_cse=False, keep_product_order=True))
+
     return ModelSpec(
         name='backstepping',
         source=SOURCE,
         description='Adaptive backstepping controller of Zhou et al. 2017 with least-parameter RBF networks.',
         vectors=[('measured', MEASURED), ('reference', REFERENCE), ('adaptive', ADAPTIVE),
-                 ('filtered', FILTERED), ('network_output', NETWORK_OUTPUTS), ('rate_derivative', RATE_DERIVATIVES)],
+                 ('filtered', FILTERED), ('network_output', NETWORK_OUTPUTS), ('rate_derivative', RATE_DERIVATIVES),
+                 ('error', ERRORS), ('virtual_control', VIRTUAL_CONTROLS),
+                 ('virtual_control_rate', VIRTUAL_CONTROL_RATES)],
         parameters=PARAMETERS,
         functions=functions,
         constants=GUARD_SMOOTHING,
+        integer_constants=[
+            IntegerConstant('num_networks', len(NODES), 'RBF networks (velocity, body rates, heave, yaw rate)'),
+            IntegerConstant('num_nodes', list(NODES), 'RBF nodes of networks 1..4 (reference section 6)'),
+            IntegerConstant('network_outputs', list(NETWORK_OUTPUT_COUNTS), 'outputs of networks 1..4'),
+            IntegerConstant('full_weight_mass_estimate', FULL_WEIGHT_MASS_ESTIMATE,
+                            'full-weight variant: internal state of m_hat'),
+            IntegerConstant('full_weight_heave_bias', FULL_WEIGHT_HEAVE_BIAS,
+                            'full-weight variant: internal state of d_hat_z'),
+            IntegerConstant('full_weight_offsets', list(FULL_WEIGHT_OFFSETS),
+                            'full-weight variant: first internal state of W_1..W_4 (nodes x outputs, node by node)'),
+            IntegerConstant('num_full_weight_states', FULL_WEIGHT_SIZE,
+                            'full-weight variant: adaptive internal states (m_hat, d_hat_z, every weight)'),
+            IntegerConstant('design_model_offset', DESIGN_MODEL_OFFSET,
+                            'first design-model parameter (the design model closes the parameter list)'),
+            IntegerConstant('num_design_model_parameters', len(DESIGN_MODEL), 'design-model parameters'),
+        ],
     )

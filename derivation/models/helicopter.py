@@ -189,8 +189,6 @@ def dynamics(state, inputs, wind_vector):
     phi, theta, psi = state[6], state[7], state[8]
     p_rate, q_rate, r_rate = state[9], state[10], state[11]
     a, b = state[12], state[13]
-    yaw_int = state[16]
-    d_ped = inputs[3]
     rho = P['air_density']
 
     rotor = rotor_state(state, inputs, wind_vector)
@@ -233,10 +231,7 @@ def dynamics(state, inputs, wind_vector):
     p_dot = ((P['inertia_yy'] - P['inertia_zz']) * q_rate * r_rate + L) / P['inertia_xx']
     q_dot = ((P['inertia_zz'] - P['inertia_xx']) * p_rate * r_rate + M) / P['inertia_yy']
     # (29)-(31) yaw row replaced by the identified yaw channel with the AVCS PI gyro
-    yaw_rate_error = P['yaw_rate_command_gain'] * d_ped - r_rate
-    yaw_int_dot = yaw_rate_error
-    r_dot = (P['yaw_damping'] * r_rate + P['yaw_gyro_proportional'] * yaw_rate_error
-             + P['yaw_gyro_integral_gain'] * yaw_int)
+    r_dot, yaw_int_dot = yaw_channel(state, inputs)
 
     return sp.Matrix([
         position_dot,
@@ -246,6 +241,15 @@ def dynamics(state, inputs, wind_vector):
         flapping_rates(state, inputs),
         sp.Matrix([yaw_int_dot]),
     ])
+
+
+def yaw_channel(state, inputs):
+    """(29)-(31) d/dt [r, delta_ped_int]: the identified yaw channel with the AVCS PI gyro."""
+    r_rate, yaw_int, d_ped = state[11], state[16], inputs[3]
+    yaw_rate_error = P['yaw_rate_command_gain'] * d_ped - r_rate
+    r_dot = (P['yaw_damping'] * r_rate + P['yaw_gyro_proportional'] * yaw_rate_error
+             + P['yaw_gyro_integral_gain'] * yaw_int)
+    return r_dot, yaw_rate_error
 
 
 def flapping_rates(state, inputs):
@@ -268,6 +272,13 @@ def flapping_rates(state, inputs):
     c_dot = -q_rate - c / tau_s + A1_bar / tau_s
     d_dot = -p_rate - d / tau_s + B1_bar / tau_s
     return sp.Matrix([a_dot, b_dot, c_dot, d_dot])
+
+
+ROTOR_OUTPUTS = [
+    Variable('thrust', 'N', 'main-rotor thrust T, positive up along the shaft', 'T'),
+    Variable('blade_velocity', 'm/s', 'effective blade velocity w_b, eq. (10)', 'w_b'),
+    Variable('normal_air_velocity', 'm/s', 'air velocity normal to the tip-path plane w_r, eq. (9)', 'w_r'),
+]
 
 
 def rotor_outputs(state, inputs, wind_vector):
@@ -338,7 +349,7 @@ def build():
             'Main-rotor thrust and blade velocities, for reporting.',
             _arguments(),
             [Output('rotor', rotor, 'thrust [N], effective blade velocity w_b [m/s], '
-                    'velocity normal to the tip-path plane w_r [m/s]')],
+                    'velocity normal to the tip-path plane w_r [m/s]', components=ROTOR_OUTPUTS)],
             return_value=True),
         # Benchmark reference only: the same Jacobians without common-subexpression
         # elimination, to show what CSE buys (bench/model_jacobian_benchmark.cc).

@@ -8,9 +8,10 @@
 
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "generated/common/model_info_types.h"
 
 namespace heli {
 namespace gen {
@@ -23,25 +24,36 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   ref: (19x1) reference and its derivatives
- *     [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north, ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down, ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk]
- *   adapt: (6x1) adaptive states
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] ref: (19x1) reference and its
+ * derivatives [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north,
+ * ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down,
+ * ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk] adapt: (6x1) adaptive states
  *     [mass_estimate, gamma_hat_1, gamma_hat_2, gamma_hat_3, gamma_hat_4, heave_bias]
  *   filtered: (5x1) command-filter derivative estimates
- *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p, alpha_r_dot_filtered_q, alpha_psi_dot_filtered]
- *   filtered_dot: (2x1) d/dt of filtered[0:2]
+ *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p,
+ * alpha_r_dot_filtered_q, alpha_psi_dot_filtered] filtered_dot: (2x1) d/dt of filtered[0:2]
  *   omega_dot: (3x1) body-rate derivatives [rad/s^2]
  *     [p_dot, q_dot, r_dot]
  *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Outputs (each is computed only when its pointer is non-null):
- *   alpha_v_dot: (2x1) d alpha_V / dt [1/s]
- *   alpha_v_ddot: (2x1) d^2 alpha_V / dt^2 [1/s^2]
+ *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi,
+ * k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2,
+ * zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1,
+ * rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7,
+ * rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6,
+ * rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5,
+ * rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4,
+ * rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine,
+ * min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height,
+ * flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset,
+ * flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional,
+ * yaw_gyro_integral_gain, yaw_rate_command_gain] Outputs (each is computed only when its pointer is
+ * non-null): alpha_v_dot: (2x1) d alpha_V / dt [1/s] alpha_v_ddot: (2x1) d^2 alpha_V / dt^2 [1/s^2]
  *   alpha_r_dot: (2x1) d alpha_R / dt [rad/s^2]
  *   alpha_psi_dot: scalar, d alpha_psi / dt [rad/s^2]
  *
- * Total ops after CSE: 4049 (alpha_v_dot 648, alpha_v_ddot 3508, alpha_r_dot 1003, alpha_psi_dot 101).
+ * Total ops after CSE: 4049 (alpha_v_dot 648, alpha_v_ddot 3508, alpha_r_dot 1003, alpha_psi_dot
+ * 101).
  */
 template <typename Scalar>
 void DesignModelDerivatives(const Eigen::Matrix<Scalar, 16, 1>& m,
@@ -56,7 +68,11 @@ void DesignModelDerivatives(const Eigen::Matrix<Scalar, 16, 1>& m,
                             Eigen::Matrix<Scalar, 2, 1>* const alpha_r_dot = nullptr,
                             Scalar* const alpha_psi_dot = nullptr) {
   // Total ops: 4049
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::exp;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
 
   const bool want_alpha_v_dot = alpha_v_dot != nullptr;
   const bool want_alpha_v_ddot = alpha_v_ddot != nullptr;
@@ -67,86 +83,127 @@ void DesignModelDerivatives(const Eigen::Matrix<Scalar, 16, 1>& m,
   const Scalar _tmp4 = sin(m(6));
   const Scalar _tmp8 = sin(m(7));
   const Scalar _tmp9 = cos(m(6));
-  const Scalar _tmp10 = _tmp8*_tmp9;
+  const Scalar _tmp10 = _tmp8 * _tmp9;
   const Scalar _tmp76 = cos(m(7));
-  const Scalar _tmp77 = _tmp76*_tmp9;
-  const Scalar _tmp78 = (Scalar(1)/Scalar(2))*_tmp77;
-  const Scalar _tmp79 = _tmp76*_tmp9 - k(57);
-  const Scalar _tmp80 = (_tmp79*_tmp79);
+  const Scalar _tmp77 = _tmp76 * _tmp9;
+  const Scalar _tmp78 = (Scalar(1) / Scalar(2)) * _tmp77;
+  const Scalar _tmp79 = _tmp76 * _tmp9 - k(57);
+  const Scalar _tmp80 = (_tmp79 * _tmp79);
   const Scalar _tmp81 = _tmp80 + Scalar(0.0001);
   const Scalar _tmp82 = sqrt(_tmp81);
-  const Scalar _tmp83 = _tmp78 + (Scalar(1)/Scalar(2))*_tmp82 + (Scalar(1)/Scalar(2))*k(57);
-  const Scalar _tmp84 = Scalar(1)/(_tmp83);
-  const Scalar _tmp155 = _tmp9*m(10);
-  const Scalar _tmp156 = _tmp4*m(11);
+  const Scalar _tmp83 = _tmp78 + (Scalar(1) / Scalar(2)) * _tmp82 + (Scalar(1) / Scalar(2)) * k(57);
+  const Scalar _tmp84 = Scalar(1) / (_tmp83);
+  const Scalar _tmp155 = _tmp9 * m(10);
+  const Scalar _tmp156 = _tmp4 * m(11);
   const Scalar _tmp157 = _tmp155 - _tmp156;
-  const Scalar _tmp158 = Scalar(1)/(_tmp83*_tmp83);
-  const Scalar _tmp159 = (Scalar(1)/Scalar(2))*_tmp10;
-  const Scalar _tmp160 = Scalar(1)/(_tmp82);
-  const Scalar _tmp161 = _tmp160*_tmp79;
-  const Scalar _tmp162 = _tmp159*_tmp161 + _tmp159;
-  const Scalar _tmp163 = _tmp158*_tmp162;
+  const Scalar _tmp158 = Scalar(1) / (_tmp83 * _tmp83);
+  const Scalar _tmp159 = (Scalar(1) / Scalar(2)) * _tmp10;
+  const Scalar _tmp160 = Scalar(1) / (_tmp82);
+  const Scalar _tmp161 = _tmp160 * _tmp79;
+  const Scalar _tmp162 = _tmp159 * _tmp161 + _tmp159;
+  const Scalar _tmp163 = _tmp158 * _tmp162;
   const Scalar _tmp169 = tan(m(7));
-  const Scalar _tmp170 = _tmp4*m(10);
-  const Scalar _tmp171 = _tmp9*m(11);
-  const Scalar _tmp172 = _tmp169*_tmp170 + _tmp169*_tmp171 + m(9);
-  const Scalar _tmp173 = _tmp4*_tmp76;
-  const Scalar _tmp174 = (Scalar(1)/Scalar(2))*_tmp173;
-  const Scalar _tmp175 = _tmp161*_tmp174 + _tmp174;
-  Scalar _tmp0{}, _tmp1{}, _tmp2{}, _tmp3{}, _tmp5{}, _tmp6{}, _tmp7{}, _tmp11{}, _tmp12{}, _tmp13{}, _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{}, _tmp19{}, _tmp20{}, _tmp21{}, _tmp22{}, _tmp23{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{}, _tmp29{}, _tmp30{}, _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{}, _tmp37{}, _tmp38{}, _tmp39{}, _tmp40{}, _tmp41{}, _tmp42{}, _tmp43{}, _tmp44{}, _tmp45{}, _tmp46{}, _tmp47{}, _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp54{}, _tmp55{}, _tmp56{}, _tmp57{}, _tmp58{}, _tmp59{}, _tmp60{}, _tmp61{}, _tmp62{}, _tmp63{}, _tmp64{}, _tmp65{}, _tmp66{}, _tmp67{}, _tmp68{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp74{}, _tmp75{}, _tmp85{}, _tmp86{}, _tmp87{}, _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{}, _tmp92{}, _tmp93{}, _tmp94{}, _tmp95{}, _tmp96{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{}, _tmp101{}, _tmp102{}, _tmp103{}, _tmp104{}, _tmp105{}, _tmp106{}, _tmp107{}, _tmp108{}, _tmp109{}, _tmp110{}, _tmp111{}, _tmp112{}, _tmp113{}, _tmp114{}, _tmp115{}, _tmp116{}, _tmp117{}, _tmp119{}, _tmp120{}, _tmp121{}, _tmp122{}, _tmp123{}, _tmp124{}, _tmp125{}, _tmp126{}, _tmp129{}, _tmp130{}, _tmp131{}, _tmp132{}, _tmp133{}, _tmp134{}, _tmp135{}, _tmp136{}, _tmp137{}, _tmp138{}, _tmp140{}, _tmp141{}, _tmp142{}, _tmp143{}, _tmp145{}, _tmp146{}, _tmp147{}, _tmp148{}, _tmp149{}, _tmp150{}, _tmp151{}, _tmp152{}, _tmp153{}, _tmp154{}, _tmp164{}, _tmp165{}, _tmp166{}, _tmp167{}, _tmp168{}, _tmp176{}, _tmp177{}, _tmp178{}, _tmp179{}, _tmp180{}, _tmp181{}, _tmp182{}, _tmp183{}, _tmp184{}, _tmp185{}, _tmp186{}, _tmp187{}, _tmp188{}, _tmp189{}, _tmp190{}, _tmp191{}, _tmp192{}, _tmp194{}, _tmp195{}, _tmp196{}, _tmp197{}, _tmp198{}, _tmp199{}, _tmp200{}, _tmp201{}, _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{}, _tmp206{}, _tmp207{}, _tmp208{}, _tmp209{}, _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{}, _tmp214{}, _tmp215{}, _tmp216{}, _tmp217{}, _tmp218{}, _tmp219{}, _tmp220{}, _tmp221{}, _tmp222{}, _tmp223{}, _tmp224{}, _tmp225{}, _tmp226{}, _tmp227{}, _tmp228{}, _tmp229{}, _tmp230{}, _tmp231{}, _tmp232{}, _tmp233{}, _tmp234{}, _tmp235{}, _tmp236{}, _tmp237{}, _tmp238{}, _tmp239{}, _tmp240{}, _tmp241{}, _tmp242{}, _tmp243{}, _tmp245{}, _tmp248{}, _tmp249{}, _tmp251{}, _tmp252{}, _tmp253{}, _tmp254{}, _tmp256{}, _tmp257{}, _tmp258{}, _tmp259{}, _tmp260{}, _tmp261{}, _tmp262{}, _tmp263{}, _tmp264{};
+  const Scalar _tmp170 = _tmp4 * m(10);
+  const Scalar _tmp171 = _tmp9 * m(11);
+  const Scalar _tmp172 = _tmp169 * _tmp170 + _tmp169 * _tmp171 + m(9);
+  const Scalar _tmp173 = _tmp4 * _tmp76;
+  const Scalar _tmp174 = (Scalar(1) / Scalar(2)) * _tmp173;
+  const Scalar _tmp175 = _tmp161 * _tmp174 + _tmp174;
+  Scalar _tmp0{}, _tmp1{}, _tmp2{}, _tmp3{}, _tmp5{}, _tmp6{}, _tmp7{}, _tmp11{}, _tmp12{},
+      _tmp13{}, _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{}, _tmp19{}, _tmp20{}, _tmp21{},
+      _tmp22{}, _tmp23{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{}, _tmp29{}, _tmp30{},
+      _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{}, _tmp37{}, _tmp38{}, _tmp39{},
+      _tmp40{}, _tmp41{}, _tmp42{}, _tmp43{}, _tmp44{}, _tmp45{}, _tmp46{}, _tmp47{}, _tmp48{},
+      _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp54{}, _tmp55{}, _tmp56{}, _tmp57{}, _tmp58{},
+      _tmp59{}, _tmp60{}, _tmp61{}, _tmp62{}, _tmp63{}, _tmp64{}, _tmp65{}, _tmp66{}, _tmp67{},
+      _tmp68{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp74{}, _tmp75{}, _tmp85{}, _tmp86{},
+      _tmp87{}, _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{}, _tmp92{}, _tmp93{}, _tmp94{}, _tmp95{},
+      _tmp96{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{}, _tmp101{}, _tmp102{}, _tmp103{}, _tmp104{},
+      _tmp105{}, _tmp106{}, _tmp107{}, _tmp108{}, _tmp109{}, _tmp110{}, _tmp111{}, _tmp112{},
+      _tmp113{}, _tmp114{}, _tmp115{}, _tmp116{}, _tmp117{}, _tmp119{}, _tmp120{}, _tmp121{},
+      _tmp122{}, _tmp123{}, _tmp124{}, _tmp125{}, _tmp126{}, _tmp129{}, _tmp130{}, _tmp131{},
+      _tmp132{}, _tmp133{}, _tmp134{}, _tmp135{}, _tmp136{}, _tmp137{}, _tmp138{}, _tmp140{},
+      _tmp141{}, _tmp142{}, _tmp143{}, _tmp145{}, _tmp146{}, _tmp147{}, _tmp148{}, _tmp149{},
+      _tmp150{}, _tmp151{}, _tmp152{}, _tmp153{}, _tmp154{}, _tmp164{}, _tmp165{}, _tmp166{},
+      _tmp167{}, _tmp168{}, _tmp176{}, _tmp177{}, _tmp178{}, _tmp179{}, _tmp180{}, _tmp181{},
+      _tmp182{}, _tmp183{}, _tmp184{}, _tmp185{}, _tmp186{}, _tmp187{}, _tmp188{}, _tmp189{},
+      _tmp190{}, _tmp191{}, _tmp192{}, _tmp194{}, _tmp195{}, _tmp196{}, _tmp197{}, _tmp198{},
+      _tmp199{}, _tmp200{}, _tmp201{}, _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{}, _tmp206{},
+      _tmp207{}, _tmp208{}, _tmp209{}, _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{}, _tmp214{},
+      _tmp215{}, _tmp216{}, _tmp217{}, _tmp218{}, _tmp219{}, _tmp220{}, _tmp221{}, _tmp222{},
+      _tmp223{}, _tmp224{}, _tmp225{}, _tmp226{}, _tmp227{}, _tmp228{}, _tmp229{}, _tmp230{},
+      _tmp231{}, _tmp232{}, _tmp233{}, _tmp234{}, _tmp235{}, _tmp236{}, _tmp237{}, _tmp238{},
+      _tmp239{}, _tmp240{}, _tmp241{}, _tmp242{}, _tmp243{}, _tmp245{}, _tmp248{}, _tmp249{},
+      _tmp251{}, _tmp252{}, _tmp253{}, _tmp254{}, _tmp256{}, _tmp257{}, _tmp258{}, _tmp259{},
+      _tmp260{}, _tmp261{}, _tmp262{}, _tmp263{}, _tmp264{};
   if (want_alpha_v_dot || want_alpha_v_ddot || want_alpha_r_dot) {
     _tmp0 = m(0) - ref(0);
-    _tmp1 = _tmp0*k(0);
+    _tmp1 = _tmp0 * k(0);
     _tmp2 = _tmp1 - ref(3) + m(3);
-    _tmp3 = Scalar(1)/(adapt(0));
+    _tmp3 = Scalar(1) / (adapt(0));
     _tmp5 = cos(m(8));
-    _tmp6 = _tmp4*_tmp5;
+    _tmp6 = _tmp4 * _tmp5;
     _tmp7 = sin(m(8));
-    _tmp11 = _tmp10*_tmp7;
+    _tmp11 = _tmp10 * _tmp7;
     _tmp12 = _tmp11 - _tmp6;
-    _tmp13 = _tmp12*_tmp3;
-    _tmp14 = Scalar(2)*k(27);
-    _tmp15 = Scalar(2)*m(4);
+    _tmp13 = _tmp12 * _tmp3;
+    _tmp14 = Scalar(2) * k(27);
+    _tmp15 = Scalar(2) * m(4);
     _tmp16 = -_tmp15;
     _tmp17 = _tmp14 + _tmp16;
     _tmp18 = -m(4);
     _tmp19 = -m(3);
-    _tmp20 = Scalar(1)/(k(53)*k(53));
-    _tmp21 = Scalar(2)*_tmp20;
-    _tmp22 = exp(_tmp21*(-((-_tmp18 - k(27))*(-_tmp18 - k(27))) - ((-_tmp19 - k(27))*(-_tmp19 - k(27)))));
-    _tmp23 = _tmp21*_tmp22;
-    _tmp24 = Scalar(2)*k(28);
+    _tmp20 = Scalar(1) / (k(53) * k(53));
+    _tmp21 = Scalar(2) * _tmp20;
+    const Scalar _base0 = -_tmp18 - k(27);
+    const Scalar _base1 = -_tmp19 - k(27);
+    _tmp22 = exp(_tmp21 * (-(_base0 * _base0) - (_base1 * _base1)));
+    _tmp23 = _tmp21 * _tmp22;
+    _tmp24 = Scalar(2) * k(28);
     _tmp25 = _tmp16 + _tmp24;
-    _tmp26 = exp(_tmp21*(-((-_tmp18 - k(28))*(-_tmp18 - k(28))) - ((-_tmp19 - k(28))*(-_tmp19 - k(28)))));
-    _tmp27 = _tmp21*_tmp26;
-    _tmp28 = Scalar(2)*k(29);
+    const Scalar _base2 = -_tmp18 - k(28);
+    const Scalar _base3 = -_tmp19 - k(28);
+    _tmp26 = exp(_tmp21 * (-(_base2 * _base2) - (_base3 * _base3)));
+    _tmp27 = _tmp21 * _tmp26;
+    _tmp28 = Scalar(2) * k(29);
     _tmp29 = _tmp16 + _tmp28;
-    _tmp30 = exp(_tmp21*(-((-_tmp18 - k(29))*(-_tmp18 - k(29))) - ((-_tmp19 - k(29))*(-_tmp19 - k(29)))));
-    _tmp31 = _tmp21*_tmp30;
-    _tmp32 = Scalar(2)*k(30);
+    const Scalar _base4 = -_tmp18 - k(29);
+    const Scalar _base5 = -_tmp19 - k(29);
+    _tmp30 = exp(_tmp21 * (-(_base4 * _base4) - (_base5 * _base5)));
+    _tmp31 = _tmp21 * _tmp30;
+    _tmp32 = Scalar(2) * k(30);
     _tmp33 = _tmp16 + _tmp32;
-    _tmp34 = exp(_tmp21*(-((-_tmp18 - k(30))*(-_tmp18 - k(30))) - ((-_tmp19 - k(30))*(-_tmp19 - k(30)))));
-    _tmp35 = _tmp21*_tmp34;
-    _tmp36 = Scalar(2)*k(31);
+    const Scalar _base6 = -_tmp18 - k(30);
+    const Scalar _base7 = -_tmp19 - k(30);
+    _tmp34 = exp(_tmp21 * (-(_base6 * _base6) - (_base7 * _base7)));
+    _tmp35 = _tmp21 * _tmp34;
+    _tmp36 = Scalar(2) * k(31);
     _tmp37 = _tmp16 + _tmp36;
-    _tmp38 = exp(_tmp21*(-((-_tmp18 - k(31))*(-_tmp18 - k(31))) - ((-_tmp19 - k(31))*(-_tmp19 - k(31)))));
-    _tmp39 = _tmp21*_tmp38;
-    _tmp40 = Scalar(2)*k(32);
+    const Scalar _base8 = -_tmp18 - k(31);
+    const Scalar _base9 = -_tmp19 - k(31);
+    _tmp38 = exp(_tmp21 * (-(_base8 * _base8) - (_base9 * _base9)));
+    _tmp39 = _tmp21 * _tmp38;
+    _tmp40 = Scalar(2) * k(32);
     _tmp41 = _tmp16 + _tmp40;
-    _tmp42 = exp(_tmp21*(-((-_tmp18 - k(32))*(-_tmp18 - k(32))) - ((-_tmp19 - k(32))*(-_tmp19 - k(32)))));
-    _tmp43 = _tmp21*_tmp42;
-    _tmp44 = Scalar(2)*k(33);
+    const Scalar _base10 = -_tmp18 - k(32);
+    const Scalar _base11 = -_tmp19 - k(32);
+    _tmp42 = exp(_tmp21 * (-(_base10 * _base10) - (_base11 * _base11)));
+    _tmp43 = _tmp21 * _tmp42;
+    _tmp44 = Scalar(2) * k(33);
     _tmp45 = _tmp16 + _tmp44;
-    _tmp46 = exp(_tmp21*(-((-_tmp18 - k(33))*(-_tmp18 - k(33))) - ((-_tmp19 - k(33))*(-_tmp19 - k(33)))));
-    _tmp47 = _tmp21*_tmp46;
-    _tmp48 = _tmp17*_tmp23 + _tmp25*_tmp27 + _tmp29*_tmp31 + _tmp33*_tmp35 + _tmp37*_tmp39 + _tmp41*_tmp43 + _tmp45*_tmp47;
-    _tmp49 = Scalar(1)/(k(12)*k(12));
-    _tmp50 = (Scalar(1)/Scalar(2))*_tmp49;
-    _tmp51 = _tmp48*_tmp50;
-    _tmp52 = _tmp51*adapt(1);
-    _tmp54 = _tmp4*_tmp7;
-    _tmp55 = _tmp10*_tmp5 + _tmp54;
-    _tmp56 = Scalar(2)*m(3);
+    const Scalar _base12 = -_tmp18 - k(33);
+    const Scalar _base13 = -_tmp19 - k(33);
+    _tmp46 = exp(_tmp21 * (-(_base12 * _base12) - (_base13 * _base13)));
+    _tmp47 = _tmp21 * _tmp46;
+    _tmp48 = _tmp17 * _tmp23 + _tmp25 * _tmp27 + _tmp29 * _tmp31 + _tmp33 * _tmp35 +
+        _tmp37 * _tmp39 + _tmp41 * _tmp43 + _tmp45 * _tmp47;
+    _tmp49 = Scalar(1) / (k(12) * k(12));
+    _tmp50 = (Scalar(1) / Scalar(2)) * _tmp49;
+    _tmp51 = _tmp48 * _tmp50;
+    _tmp52 = _tmp51 * adapt(1);
+    _tmp54 = _tmp4 * _tmp7;
+    _tmp55 = _tmp10 * _tmp5 + _tmp54;
+    _tmp56 = Scalar(2) * m(3);
     _tmp57 = -_tmp56;
     _tmp58 = _tmp14 + _tmp57;
     _tmp59 = _tmp24 + _tmp57;
@@ -155,741 +212,1332 @@ void DesignModelDerivatives(const Eigen::Matrix<Scalar, 16, 1>& m,
     _tmp62 = _tmp36 + _tmp57;
     _tmp63 = _tmp40 + _tmp57;
     _tmp64 = _tmp44 + _tmp57;
-    _tmp65 = _tmp23*_tmp58 + _tmp27*_tmp59 + _tmp31*_tmp60 + _tmp35*_tmp61 + _tmp39*_tmp62 + _tmp43*_tmp63 + _tmp47*_tmp64;
-    _tmp66 = _tmp50*_tmp65;
-    _tmp67 = _tmp2*_tmp66;
+    _tmp65 = _tmp23 * _tmp58 + _tmp27 * _tmp59 + _tmp31 * _tmp60 + _tmp35 * _tmp61 +
+        _tmp39 * _tmp62 + _tmp43 * _tmp63 + _tmp47 * _tmp64;
+    _tmp66 = _tmp50 * _tmp65;
+    _tmp67 = _tmp2 * _tmp66;
     _tmp68 = _tmp22 + _tmp26 + _tmp30 + _tmp34 + _tmp38 + _tmp42 + _tmp46;
-    _tmp69 = _tmp50*_tmp68;
-    _tmp70 = _tmp69*adapt(1);
-    _tmp71 = _tmp70 + k(0)*adapt(0) + k(2);
-    _tmp72 = _tmp67*adapt(1) + _tmp71;
-    _tmp74 = k(59)*k(58);
-    _tmp75 = _tmp74*adapt(0);
+    _tmp69 = _tmp50 * _tmp68;
+    _tmp70 = _tmp69 * adapt(1);
+    _tmp71 = _tmp70 + k(0) * adapt(0) + k(2);
+    _tmp72 = _tmp67 * adapt(1) + _tmp71;
+    _tmp74 = k(59) * k(58);
+    _tmp75 = _tmp74 * adapt(0);
     _tmp85 = -m(5);
     _tmp86 = _tmp85 + ref(5);
-    _tmp87 = Scalar(2)*k(8);
-    _tmp88 = (k(8)*k(8));
+    _tmp87 = Scalar(2) * k(8);
+    _tmp88 = (k(8) * k(8));
     _tmp89 = m(2) - ref(2);
-    _tmp90 = -_tmp86*_tmp87 + _tmp88*_tmp89 + k(59) - ref(8);
-    _tmp91 = _tmp89*k(8);
+    _tmp90 = -_tmp86 * _tmp87 + _tmp88 * _tmp89 + k(59) - ref(8);
+    _tmp91 = _tmp89 * k(8);
     _tmp92 = _tmp91 - ref(5) + m(5);
-    _tmp93 = Scalar(1)/(k(14)*k(14));
-    _tmp94 = _tmp93*adapt(3);
-    _tmp95 = Scalar(1)/(k(55)*k(55));
-    _tmp96 = Scalar(2)*_tmp95;
-    _tmp97 = exp(_tmp96*(-((-_tmp85 - k(41))*(-_tmp85 - k(41))) - ((-_tmp86 - k(41))*(-_tmp86 - k(41)))));
-    _tmp98 = exp(_tmp96*(-((-_tmp85 - k(42))*(-_tmp85 - k(42))) - ((-_tmp86 - k(42))*(-_tmp86 - k(42)))));
-    _tmp99 = exp(_tmp96*(-((-_tmp85 - k(43))*(-_tmp85 - k(43))) - ((-_tmp86 - k(43))*(-_tmp86 - k(43)))));
-    _tmp100 = exp(_tmp96*(-((-_tmp85 - k(44))*(-_tmp85 - k(44))) - ((-_tmp86 - k(44))*(-_tmp86 - k(44)))));
-    _tmp101 = exp(_tmp96*(-((-_tmp85 - k(45))*(-_tmp85 - k(45))) - ((-_tmp86 - k(45))*(-_tmp86 - k(45)))));
-    _tmp102 = exp(_tmp96*(-((-_tmp85 - k(46))*(-_tmp85 - k(46))) - ((-_tmp86 - k(46))*(-_tmp86 - k(46)))));
-    _tmp103 = exp(_tmp96*(-((-_tmp85 - k(47))*(-_tmp85 - k(47))) - ((-_tmp86 - k(47))*(-_tmp86 - k(47)))));
+    _tmp93 = Scalar(1) / (k(14) * k(14));
+    _tmp94 = _tmp93 * adapt(3);
+    _tmp95 = Scalar(1) / (k(55) * k(55));
+    _tmp96 = Scalar(2) * _tmp95;
+    const Scalar _base14 = -_tmp85 - k(41);
+    const Scalar _base15 = -_tmp86 - k(41);
+    _tmp97 = exp(_tmp96 * (-(_base14 * _base14) - (_base15 * _base15)));
+    const Scalar _base16 = -_tmp85 - k(42);
+    const Scalar _base17 = -_tmp86 - k(42);
+    _tmp98 = exp(_tmp96 * (-(_base16 * _base16) - (_base17 * _base17)));
+    const Scalar _base18 = -_tmp85 - k(43);
+    const Scalar _base19 = -_tmp86 - k(43);
+    _tmp99 = exp(_tmp96 * (-(_base18 * _base18) - (_base19 * _base19)));
+    const Scalar _base20 = -_tmp85 - k(44);
+    const Scalar _base21 = -_tmp86 - k(44);
+    _tmp100 = exp(_tmp96 * (-(_base20 * _base20) - (_base21 * _base21)));
+    const Scalar _base22 = -_tmp85 - k(45);
+    const Scalar _base23 = -_tmp86 - k(45);
+    _tmp101 = exp(_tmp96 * (-(_base22 * _base22) - (_base23 * _base23)));
+    const Scalar _base24 = -_tmp85 - k(46);
+    const Scalar _base25 = -_tmp86 - k(46);
+    _tmp102 = exp(_tmp96 * (-(_base24 * _base24) - (_base25 * _base25)));
+    const Scalar _base26 = -_tmp85 - k(47);
+    const Scalar _base27 = -_tmp86 - k(47);
+    _tmp103 = exp(_tmp96 * (-(_base26 * _base26) - (_base27 * _base27)));
     _tmp104 = _tmp100 + _tmp101 + _tmp102 + _tmp103 + _tmp97 + _tmp98 + _tmp99;
-    _tmp105 = (Scalar(1)/Scalar(2))*_tmp104;
-    _tmp106 = _tmp105*_tmp94;
-    _tmp107 = _tmp106*_tmp92 + _tmp89 + _tmp90*adapt(0) + adapt(5);
-    _tmp108 = _tmp107*_tmp84 - _tmp75;
-    _tmp109 = (_tmp108*_tmp108);
+    _tmp105 = (Scalar(1) / Scalar(2)) * _tmp104;
+    _tmp106 = _tmp105 * _tmp94;
+    _tmp107 = _tmp106 * _tmp92 + _tmp89 + _tmp90 * adapt(0) + adapt(5);
+    _tmp108 = _tmp107 * _tmp84 - _tmp75;
+    _tmp109 = (_tmp108 * _tmp108);
     _tmp110 = _tmp109 + Scalar(0.25);
     _tmp111 = sqrt(_tmp110);
-    _tmp112 = (Scalar(1)/Scalar(2))*_tmp107*_tmp84 + (Scalar(1)/Scalar(2))*_tmp111 + (Scalar(1)/Scalar(2))*_tmp75;
-    _tmp113 = Scalar(1)/(_tmp112);
-    _tmp114 = _tmp113*ref(9);
-    _tmp115 = _tmp70*k(0) + k(0)*k(2) + Scalar(1);
-    _tmp116 = _tmp113*_tmp115;
+    _tmp112 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp84 + (Scalar(1) / Scalar(2)) * _tmp111 +
+        (Scalar(1) / Scalar(2)) * _tmp75;
+    _tmp113 = Scalar(1) / (_tmp112);
+    _tmp114 = _tmp113 * ref(9);
+    _tmp115 = _tmp70 * k(0) + k(0) * k(2) + Scalar(1);
+    _tmp116 = _tmp113 * _tmp115;
     _tmp117 = -_tmp115;
     _tmp119 = -_tmp71;
     _tmp120 = m(1) - ref(1);
-    _tmp121 = _tmp120*k(1);
+    _tmp121 = _tmp120 * k(1);
     _tmp122 = _tmp121 - ref(4) + m(4);
-    _tmp123 = (_tmp122*_tmp122);
-    _tmp124 = (_tmp2*_tmp2);
+    _tmp123 = (_tmp122 * _tmp122);
+    _tmp124 = (_tmp2 * _tmp2);
     _tmp125 = _tmp123 + _tmp124;
-    _tmp126 = k(16)*((Scalar(1)/Scalar(2))*_tmp125*_tmp49*_tmp68 - adapt(1)*k(20));
-    _tmp129 = k(0)*(-_tmp19 - ref(3)) - ref(6);
+    _tmp126 = k(16) * ((Scalar(1) / Scalar(2)) * _tmp125 * _tmp49 * _tmp68 - adapt(1) * k(20));
+    _tmp129 = k(0) * (-_tmp19 - ref(3)) - ref(6);
     _tmp130 = -_tmp129;
-    _tmp131 = _tmp0 - _tmp130*adapt(0) + _tmp2*_tmp70 + _tmp2*k(2);
-    _tmp132 = Scalar(1)/(_tmp112*_tmp112);
-    _tmp133 = _tmp131*_tmp132;
-    _tmp134 = (Scalar(1)/Scalar(2))*_tmp84;
-    _tmp135 = _tmp134*adapt(0);
-    _tmp136 = Scalar(1)/(_tmp111);
-    _tmp137 = _tmp108*_tmp136;
-    _tmp138 = _tmp135*_tmp137 + _tmp135;
-    _tmp140 = _tmp134*_tmp137;
+    _tmp131 = _tmp0 - _tmp130 * adapt(0) + _tmp2 * _tmp70 + _tmp2 * k(2);
+    _tmp132 = Scalar(1) / (_tmp112 * _tmp112);
+    _tmp133 = _tmp131 * _tmp132;
+    _tmp134 = (Scalar(1) / Scalar(2)) * _tmp84;
+    _tmp135 = _tmp134 * adapt(0);
+    _tmp136 = Scalar(1) / (_tmp111);
+    _tmp137 = _tmp108 * _tmp136;
+    _tmp138 = _tmp135 * _tmp137 + _tmp135;
+    _tmp140 = _tmp134 * _tmp137;
     _tmp141 = _tmp134 + _tmp140;
     _tmp142 = -_tmp141;
-    _tmp143 = _tmp92*k(26);
-    _tmp145 = _tmp106*k(8) + _tmp88*adapt(0) + Scalar(1);
-    _tmp146 = _tmp134*_tmp145;
-    _tmp147 = _tmp137*_tmp146 + _tmp146;
+    _tmp143 = _tmp92 * k(26);
+    _tmp145 = _tmp106 * k(8) + _tmp88 * adapt(0) + Scalar(1);
+    _tmp146 = _tmp134 * _tmp145;
+    _tmp147 = _tmp137 * _tmp146 + _tmp146;
     _tmp148 = -_tmp147;
-    _tmp149 = _tmp133*_tmp148;
+    _tmp149 = _tmp133 * _tmp148;
     _tmp150 = -_tmp145;
-    _tmp151 = _tmp134*_tmp150;
-    _tmp152 = _tmp137*_tmp151 + _tmp151;
+    _tmp151 = _tmp134 * _tmp150;
+    _tmp152 = _tmp137 * _tmp151 + _tmp151;
     _tmp153 = -_tmp152;
-    _tmp154 = _tmp133*_tmp153;
-    _tmp164 = _tmp107*_tmp163;
-    _tmp165 = (Scalar(1)/Scalar(2))*_tmp164;
-    _tmp166 = _tmp137*_tmp165 + _tmp165;
+    _tmp154 = _tmp133 * _tmp153;
+    _tmp164 = _tmp107 * _tmp163;
+    _tmp165 = (Scalar(1) / Scalar(2)) * _tmp164;
+    _tmp166 = _tmp137 * _tmp165 + _tmp165;
     _tmp167 = -_tmp166;
-    _tmp168 = _tmp133*_tmp167;
-    _tmp176 = _tmp158*_tmp175;
-    _tmp177 = _tmp107*_tmp176;
-    _tmp178 = (Scalar(1)/Scalar(2))*_tmp177;
-    _tmp179 = _tmp137*_tmp178 + _tmp178;
+    _tmp168 = _tmp133 * _tmp167;
+    _tmp176 = _tmp158 * _tmp175;
+    _tmp177 = _tmp107 * _tmp176;
+    _tmp178 = (Scalar(1) / Scalar(2)) * _tmp177;
+    _tmp179 = _tmp137 * _tmp178 + _tmp178;
     _tmp180 = -_tmp179;
-    _tmp181 = _tmp133*_tmp180;
-    _tmp182 = _tmp104*_tmp93;
-    _tmp183 = (Scalar(1)/Scalar(4))*_tmp84;
-    _tmp184 = _tmp182*_tmp183;
-    _tmp185 = _tmp184*_tmp92;
-    _tmp186 = _tmp182*_tmp92;
-    _tmp187 = _tmp137*_tmp84;
-    _tmp188 = (Scalar(1)/Scalar(4))*_tmp187;
-    _tmp189 = _tmp185 + _tmp186*_tmp188;
+    _tmp181 = _tmp133 * _tmp180;
+    _tmp182 = _tmp104 * _tmp93;
+    _tmp183 = (Scalar(1) / Scalar(4)) * _tmp84;
+    _tmp184 = _tmp182 * _tmp183;
+    _tmp185 = _tmp184 * _tmp92;
+    _tmp186 = _tmp182 * _tmp92;
+    _tmp187 = _tmp137 * _tmp84;
+    _tmp188 = (Scalar(1) / Scalar(4)) * _tmp187;
+    _tmp189 = _tmp185 + _tmp186 * _tmp188;
     _tmp190 = -_tmp189;
-    _tmp191 = (_tmp92*_tmp92);
-    _tmp192 = k(18)*((Scalar(1)/Scalar(2))*_tmp104*_tmp191*_tmp93 - adapt(3)*k(22));
-    _tmp194 = -Scalar(2)*_tmp74 + Scalar(2)*_tmp84*_tmp90;
-    _tmp195 = (Scalar(1)/Scalar(4))*_tmp194;
-    _tmp196 = _tmp134*_tmp90 + _tmp137*_tmp195 + (Scalar(1)/Scalar(2))*_tmp74;
+    _tmp191 = (_tmp92 * _tmp92);
+    _tmp192 = k(18) * ((Scalar(1) / Scalar(2)) * _tmp104 * _tmp191 * _tmp93 - adapt(3) * k(22));
+    _tmp194 = -Scalar(2) * _tmp74 + Scalar(2) * _tmp84 * _tmp90;
+    _tmp195 = (Scalar(1) / Scalar(4)) * _tmp194;
+    _tmp196 = _tmp134 * _tmp90 + _tmp137 * _tmp195 + (Scalar(1) / Scalar(2)) * _tmp74;
     _tmp197 = -_tmp196;
-    _tmp198 = _tmp132*_tmp197;
-    _tmp199 = _tmp113*_tmp129 + _tmp131*_tmp198;
-    _tmp200 = k(1)*(-_tmp18 - ref(4)) - ref(7);
+    _tmp198 = _tmp132 * _tmp197;
+    _tmp199 = _tmp113 * _tmp129 + _tmp131 * _tmp198;
+    _tmp200 = k(1) * (-_tmp18 - ref(4)) - ref(7);
     _tmp201 = -_tmp200;
-    _tmp202 = -_tmp122*_tmp201 - _tmp130*_tmp2 + _tmp90*_tmp92 - adapt(0)*k(25);
-    _tmp203 = _tmp202*k(24);
-    _tmp204 = Scalar(2)*m(5);
-    _tmp205 = Scalar(2)*ref(5);
+    _tmp202 = -_tmp122 * _tmp201 - _tmp130 * _tmp2 + _tmp90 * _tmp92 - adapt(0) * k(25);
+    _tmp203 = _tmp202 * k(24);
+    _tmp204 = Scalar(2) * m(5);
+    _tmp205 = Scalar(2) * ref(5);
     _tmp206 = -_tmp204 + _tmp205;
-    _tmp207 = -_tmp206 - Scalar(2)*k(41);
-    _tmp208 = _tmp96*_tmp97;
-    _tmp209 = -_tmp206 - Scalar(2)*k(42);
-    _tmp210 = _tmp96*_tmp98;
-    _tmp211 = -_tmp206 - Scalar(2)*k(43);
-    _tmp212 = _tmp96*_tmp99;
-    _tmp213 = -_tmp206 - Scalar(2)*k(44);
-    _tmp214 = _tmp100*_tmp96;
-    _tmp215 = -_tmp206 - Scalar(2)*k(45);
-    _tmp216 = _tmp101*_tmp96;
-    _tmp217 = -_tmp206 - Scalar(2)*k(46);
-    _tmp218 = _tmp102*_tmp96;
-    _tmp219 = -_tmp206 - Scalar(2)*k(47);
-    _tmp220 = _tmp103*_tmp96;
-    _tmp221 = _tmp207*_tmp208 + _tmp209*_tmp210 + _tmp211*_tmp212 + _tmp213*_tmp214 + _tmp215*_tmp216 + _tmp217*_tmp218 + _tmp219*_tmp220;
-    _tmp222 = _tmp106 + _tmp87*adapt(0);
-    _tmp223 = (Scalar(1)/Scalar(2))*_tmp221*_tmp92*_tmp93*adapt(3) - _tmp222;
-    _tmp224 = _tmp134*_tmp223;
-    _tmp225 = _tmp137*_tmp224 + _tmp224;
+    _tmp207 = -_tmp206 - Scalar(2) * k(41);
+    _tmp208 = _tmp96 * _tmp97;
+    _tmp209 = -_tmp206 - Scalar(2) * k(42);
+    _tmp210 = _tmp96 * _tmp98;
+    _tmp211 = -_tmp206 - Scalar(2) * k(43);
+    _tmp212 = _tmp96 * _tmp99;
+    _tmp213 = -_tmp206 - Scalar(2) * k(44);
+    _tmp214 = _tmp100 * _tmp96;
+    _tmp215 = -_tmp206 - Scalar(2) * k(45);
+    _tmp216 = _tmp101 * _tmp96;
+    _tmp217 = -_tmp206 - Scalar(2) * k(46);
+    _tmp218 = _tmp102 * _tmp96;
+    _tmp219 = -_tmp206 - Scalar(2) * k(47);
+    _tmp220 = _tmp103 * _tmp96;
+    _tmp221 = _tmp207 * _tmp208 + _tmp209 * _tmp210 + _tmp211 * _tmp212 + _tmp213 * _tmp214 +
+        _tmp215 * _tmp216 + _tmp217 * _tmp218 + _tmp219 * _tmp220;
+    _tmp222 = _tmp106 + _tmp87 * adapt(0);
+    _tmp223 = (Scalar(1) / Scalar(2)) * _tmp221 * _tmp92 * _tmp93 * adapt(3) - _tmp222;
+    _tmp224 = _tmp134 * _tmp223;
+    _tmp225 = _tmp137 * _tmp224 + _tmp224;
     _tmp226 = -_tmp225;
-    _tmp227 = _tmp133*_tmp226;
-    _tmp228 = -_tmp112*_tmp3*_tmp77 + k(59);
-    _tmp229 = _tmp205 - Scalar(4)*m(5);
-    _tmp230 = _tmp229 + Scalar(4)*k(41);
-    _tmp231 = _tmp229 + Scalar(4)*k(42);
-    _tmp232 = _tmp229 + Scalar(4)*k(43);
-    _tmp233 = _tmp229 + Scalar(4)*k(44);
-    _tmp234 = _tmp229 + Scalar(4)*k(45);
-    _tmp235 = _tmp229 + Scalar(4)*k(46);
-    _tmp236 = _tmp229 + Scalar(4)*k(47);
-    _tmp237 = _tmp208*_tmp230 + _tmp210*_tmp231 + _tmp212*_tmp232 + _tmp214*_tmp233 + _tmp216*_tmp234 + _tmp218*_tmp235 + _tmp220*_tmp236;
-    _tmp238 = _tmp237*_tmp94;
-    _tmp239 = (Scalar(1)/Scalar(2))*_tmp238;
-    _tmp240 = _tmp222 + _tmp239*_tmp92;
-    _tmp241 = _tmp134*_tmp240;
-    _tmp242 = _tmp137*_tmp241 + _tmp241;
+    _tmp227 = _tmp133 * _tmp226;
+    _tmp228 = -_tmp112 * _tmp3 * _tmp77 + k(59);
+    _tmp229 = _tmp205 - Scalar(4) * m(5);
+    _tmp230 = _tmp229 + Scalar(4) * k(41);
+    _tmp231 = _tmp229 + Scalar(4) * k(42);
+    _tmp232 = _tmp229 + Scalar(4) * k(43);
+    _tmp233 = _tmp229 + Scalar(4) * k(44);
+    _tmp234 = _tmp229 + Scalar(4) * k(45);
+    _tmp235 = _tmp229 + Scalar(4) * k(46);
+    _tmp236 = _tmp229 + Scalar(4) * k(47);
+    _tmp237 = _tmp208 * _tmp230 + _tmp210 * _tmp231 + _tmp212 * _tmp232 + _tmp214 * _tmp233 +
+        _tmp216 * _tmp234 + _tmp218 * _tmp235 + _tmp220 * _tmp236;
+    _tmp238 = _tmp237 * _tmp94;
+    _tmp239 = (Scalar(1) / Scalar(2)) * _tmp238;
+    _tmp240 = _tmp222 + _tmp239 * _tmp92;
+    _tmp241 = _tmp134 * _tmp240;
+    _tmp242 = _tmp137 * _tmp241 + _tmp241;
     _tmp243 = -_tmp242;
-    _tmp245 = _tmp3*_tmp55;
-    _tmp248 = _tmp70 + k(1)*adapt(0) + k(3);
-    _tmp249 = _tmp122*_tmp52 + _tmp248;
-    _tmp251 = _tmp113*ref(10);
-    _tmp252 = _tmp70*k(1) + k(1)*k(3) + Scalar(1);
-    _tmp253 = _tmp113*_tmp252;
+    _tmp245 = _tmp3 * _tmp55;
+    _tmp248 = _tmp70 + k(1) * adapt(0) + k(3);
+    _tmp249 = _tmp122 * _tmp52 + _tmp248;
+    _tmp251 = _tmp113 * ref(10);
+    _tmp252 = _tmp70 * k(1) + k(1) * k(3) + Scalar(1);
+    _tmp253 = _tmp113 * _tmp252;
     _tmp254 = -_tmp252;
     _tmp256 = -_tmp248;
-    _tmp257 = _tmp120 + _tmp122*_tmp70 + _tmp122*k(3) - _tmp201*adapt(0);
-    _tmp258 = _tmp132*_tmp257;
-    _tmp259 = _tmp148*_tmp258;
-    _tmp260 = _tmp153*_tmp258;
-    _tmp261 = _tmp167*_tmp258;
-    _tmp262 = _tmp180*_tmp258;
-    _tmp263 = _tmp113*_tmp200 + _tmp198*_tmp257;
-    _tmp264 = _tmp226*_tmp258;
+    _tmp257 = _tmp120 + _tmp122 * _tmp70 + _tmp122 * k(3) - _tmp201 * adapt(0);
+    _tmp258 = _tmp132 * _tmp257;
+    _tmp259 = _tmp148 * _tmp258;
+    _tmp260 = _tmp153 * _tmp258;
+    _tmp261 = _tmp167 * _tmp258;
+    _tmp262 = _tmp180 * _tmp258;
+    _tmp263 = _tmp113 * _tmp200 + _tmp198 * _tmp257;
+    _tmp264 = _tmp226 * _tmp258;
   }
   Scalar _tmp268{}, _tmp269{};
   if (want_alpha_v_ddot || want_alpha_r_dot || want_alpha_psi_dot) {
-    _tmp268 = Scalar(1)/(_tmp76);
+    _tmp268 = Scalar(1) / (_tmp76);
     _tmp269 = _tmp170 + _tmp171;
   }
-  Scalar _tmp53{}, _tmp73{}, _tmp118{}, _tmp127{}, _tmp128{}, _tmp139{}, _tmp144{}, _tmp193{}, _tmp244{}, _tmp246{}, _tmp247{}, _tmp250{}, _tmp255{};
+  Scalar _tmp53{}, _tmp73{}, _tmp118{}, _tmp127{}, _tmp128{}, _tmp139{}, _tmp144{}, _tmp193{},
+      _tmp244{}, _tmp246{}, _tmp247{}, _tmp250{}, _tmp255{};
   if (want_alpha_v_dot || want_alpha_v_ddot) {
-    _tmp53 = _tmp13*_tmp52;
-    _tmp73 = _tmp3*_tmp72;
-    _tmp118 = _tmp113*_tmp117;
-    _tmp127 = _tmp113*_tmp69;
-    _tmp128 = _tmp126*_tmp127;
-    _tmp139 = _tmp138*ref(11);
-    _tmp144 = _tmp142*_tmp143;
-    _tmp193 = _tmp190*_tmp192;
-    _tmp244 = _tmp228*_tmp243;
-    _tmp246 = _tmp66*adapt(1);
-    _tmp247 = _tmp245*_tmp246;
-    _tmp250 = _tmp249*_tmp3;
-    _tmp255 = _tmp113*_tmp254;
+    _tmp53 = _tmp13 * _tmp52;
+    _tmp73 = _tmp3 * _tmp72;
+    _tmp118 = _tmp113 * _tmp117;
+    _tmp127 = _tmp113 * _tmp69;
+    _tmp128 = _tmp126 * _tmp127;
+    _tmp139 = _tmp138 * ref(11);
+    _tmp144 = _tmp142 * _tmp143;
+    _tmp193 = _tmp190 * _tmp192;
+    _tmp244 = _tmp228 * _tmp243;
+    _tmp246 = _tmp66 * adapt(1);
+    _tmp247 = _tmp245 * _tmp246;
+    _tmp250 = _tmp249 * _tmp3;
+    _tmp255 = _tmp113 * _tmp254;
   }
-  Scalar _tmp267{}, _tmp270{}, _tmp340{}, _tmp341{}, _tmp342{}, _tmp347{}, _tmp398{}, _tmp413{}, _tmp428{}, _tmp541{}, _tmp574{}, _tmp576{}, _tmp577{}, _tmp674{};
+  Scalar _tmp267{}, _tmp270{}, _tmp340{}, _tmp341{}, _tmp342{}, _tmp347{}, _tmp398{}, _tmp413{},
+      _tmp428{}, _tmp541{}, _tmp574{}, _tmp576{}, _tmp577{}, _tmp674{};
   if (want_alpha_v_ddot || want_alpha_r_dot) {
     _tmp267 = -_tmp12;
-    _tmp270 = _tmp268*_tmp269;
-    _tmp340 = _tmp112*_tmp13;
-    _tmp341 = _tmp49*adapt(1);
-    _tmp342 = _tmp341*_tmp65;
-    _tmp347 = _tmp112*_tmp245;
-    _tmp398 = _tmp133*_tmp243;
-    _tmp413 = _tmp84*adapt(0);
+    _tmp270 = _tmp268 * _tmp269;
+    _tmp340 = _tmp112 * _tmp13;
+    _tmp341 = _tmp49 * adapt(1);
+    _tmp342 = _tmp341 * _tmp65;
+    _tmp347 = _tmp112 * _tmp245;
+    _tmp398 = _tmp133 * _tmp243;
+    _tmp413 = _tmp84 * adapt(0);
     _tmp428 = -_tmp138;
-    _tmp541 = _tmp341*_tmp48;
-    _tmp574 = _tmp5*_tmp9 + _tmp54*_tmp8;
-    _tmp576 = _tmp6*_tmp8 - _tmp7*_tmp9;
+    _tmp541 = _tmp341 * _tmp48;
+    _tmp574 = _tmp5 * _tmp9 + _tmp54 * _tmp8;
+    _tmp576 = _tmp6 * _tmp8 - _tmp7 * _tmp9;
     _tmp577 = -_tmp576;
-    _tmp674 = _tmp243*_tmp258;
+    _tmp674 = _tmp243 * _tmp258;
   }
   Scalar _tmp550{}, _tmp551{};
   if (want_alpha_v_ddot || want_alpha_psi_dot) {
-    _tmp550 = (_tmp8*_tmp8);
-    _tmp551 = (Scalar(1)/Scalar(2))*_tmp550;
+    _tmp550 = (_tmp8 * _tmp8);
+    _tmp551 = (Scalar(1) / Scalar(2)) * _tmp550;
   }
-  Scalar _tmp265{}, _tmp266{}, _tmp271{}, _tmp272{}, _tmp273{}, _tmp274{}, _tmp275{}, _tmp276{}, _tmp277{}, _tmp278{}, _tmp279{}, _tmp280{}, _tmp281{}, _tmp282{}, _tmp283{}, _tmp284{}, _tmp285{}, _tmp286{}, _tmp287{}, _tmp288{}, _tmp289{}, _tmp290{}, _tmp291{}, _tmp292{}, _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{}, _tmp297{}, _tmp298{}, _tmp299{}, _tmp300{}, _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{}, _tmp305{}, _tmp306{}, _tmp307{}, _tmp308{}, _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{}, _tmp313{}, _tmp314{}, _tmp315{}, _tmp316{}, _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{}, _tmp321{}, _tmp322{}, _tmp323{}, _tmp324{}, _tmp325{}, _tmp326{}, _tmp327{}, _tmp328{}, _tmp329{}, _tmp330{}, _tmp331{}, _tmp332{}, _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{}, _tmp337{}, _tmp338{}, _tmp339{}, _tmp343{}, _tmp344{}, _tmp345{}, _tmp346{}, _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{}, _tmp353{}, _tmp354{}, _tmp355{}, _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{}, _tmp361{}, _tmp362{}, _tmp363{}, _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{}, _tmp369{}, _tmp370{}, _tmp371{}, _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{}, _tmp377{}, _tmp378{}, _tmp379{}, _tmp380{}, _tmp381{}, _tmp382{}, _tmp383{}, _tmp384{}, _tmp385{}, _tmp386{}, _tmp387{}, _tmp388{}, _tmp389{}, _tmp390{}, _tmp391{}, _tmp392{}, _tmp393{}, _tmp394{}, _tmp395{}, _tmp396{}, _tmp397{}, _tmp399{}, _tmp400{}, _tmp401{}, _tmp402{}, _tmp403{}, _tmp404{}, _tmp405{}, _tmp406{}, _tmp407{}, _tmp408{}, _tmp409{}, _tmp410{}, _tmp411{}, _tmp412{}, _tmp414{}, _tmp415{}, _tmp416{}, _tmp417{}, _tmp418{}, _tmp419{}, _tmp420{}, _tmp421{}, _tmp422{}, _tmp423{}, _tmp424{}, _tmp425{}, _tmp426{}, _tmp427{}, _tmp429{}, _tmp430{}, _tmp431{}, _tmp432{}, _tmp433{}, _tmp434{}, _tmp435{}, _tmp436{}, _tmp437{}, _tmp438{}, _tmp439{}, _tmp440{}, _tmp441{}, _tmp442{}, _tmp443{}, _tmp444{}, _tmp445{}, _tmp446{}, _tmp447{}, _tmp448{}, _tmp449{}, _tmp450{}, _tmp451{}, _tmp452{}, _tmp453{}, _tmp454{}, _tmp455{}, _tmp456{}, _tmp457{}, _tmp458{}, _tmp459{}, _tmp460{}, _tmp461{}, _tmp462{}, _tmp463{}, _tmp464{}, _tmp465{}, _tmp466{}, _tmp467{}, _tmp468{}, _tmp469{}, _tmp470{}, _tmp471{}, _tmp472{}, _tmp473{}, _tmp474{}, _tmp475{}, _tmp476{}, _tmp477{}, _tmp478{}, _tmp479{}, _tmp480{}, _tmp481{}, _tmp482{}, _tmp483{}, _tmp484{}, _tmp485{}, _tmp486{}, _tmp487{}, _tmp488{}, _tmp489{}, _tmp490{}, _tmp491{}, _tmp492{}, _tmp493{}, _tmp494{}, _tmp495{}, _tmp496{}, _tmp497{}, _tmp498{}, _tmp499{}, _tmp500{}, _tmp501{}, _tmp502{}, _tmp503{}, _tmp504{}, _tmp505{}, _tmp506{}, _tmp507{}, _tmp508{}, _tmp509{}, _tmp510{}, _tmp511{}, _tmp512{}, _tmp513{}, _tmp514{}, _tmp515{}, _tmp516{}, _tmp517{}, _tmp518{}, _tmp519{}, _tmp520{}, _tmp521{}, _tmp522{}, _tmp523{}, _tmp524{}, _tmp525{}, _tmp526{}, _tmp527{}, _tmp528{}, _tmp529{}, _tmp530{}, _tmp531{}, _tmp532{}, _tmp533{}, _tmp534{}, _tmp535{}, _tmp536{}, _tmp537{}, _tmp538{}, _tmp539{}, _tmp540{}, _tmp542{}, _tmp543{}, _tmp544{}, _tmp545{}, _tmp546{}, _tmp547{}, _tmp548{}, _tmp549{}, _tmp552{}, _tmp553{}, _tmp554{}, _tmp555{}, _tmp556{}, _tmp557{}, _tmp558{}, _tmp559{}, _tmp560{}, _tmp561{}, _tmp562{}, _tmp563{}, _tmp564{}, _tmp565{}, _tmp566{}, _tmp567{}, _tmp568{}, _tmp569{}, _tmp570{}, _tmp571{}, _tmp572{}, _tmp573{}, _tmp575{}, _tmp578{}, _tmp579{}, _tmp580{}, _tmp581{}, _tmp582{}, _tmp583{}, _tmp584{}, _tmp585{}, _tmp586{}, _tmp587{}, _tmp588{}, _tmp589{}, _tmp590{}, _tmp591{}, _tmp592{}, _tmp593{}, _tmp594{}, _tmp595{}, _tmp596{}, _tmp597{}, _tmp598{}, _tmp599{}, _tmp600{}, _tmp601{}, _tmp602{}, _tmp603{}, _tmp604{}, _tmp605{}, _tmp606{}, _tmp607{}, _tmp608{}, _tmp609{}, _tmp610{}, _tmp611{}, _tmp612{}, _tmp613{}, _tmp614{}, _tmp615{}, _tmp616{}, _tmp617{}, _tmp618{}, _tmp619{}, _tmp620{}, _tmp621{}, _tmp622{}, _tmp623{}, _tmp624{}, _tmp625{}, _tmp626{}, _tmp627{}, _tmp628{}, _tmp629{}, _tmp630{}, _tmp631{}, _tmp632{}, _tmp633{}, _tmp634{}, _tmp635{}, _tmp636{}, _tmp637{}, _tmp638{}, _tmp639{}, _tmp640{}, _tmp641{}, _tmp642{}, _tmp643{}, _tmp644{}, _tmp645{}, _tmp646{}, _tmp647{}, _tmp648{}, _tmp649{}, _tmp650{}, _tmp651{}, _tmp652{}, _tmp653{}, _tmp654{}, _tmp655{}, _tmp656{}, _tmp657{}, _tmp658{}, _tmp659{}, _tmp660{}, _tmp661{}, _tmp662{}, _tmp663{}, _tmp664{}, _tmp665{}, _tmp666{}, _tmp667{}, _tmp668{}, _tmp669{}, _tmp670{}, _tmp671{}, _tmp672{}, _tmp673{}, _tmp675{}, _tmp676{}, _tmp677{}, _tmp678{}, _tmp679{}, _tmp680{}, _tmp681{}, _tmp682{}, _tmp683{}, _tmp684{}, _tmp685{}, _tmp686{}, _tmp687{}, _tmp688{}, _tmp689{}, _tmp690{}, _tmp691{}, _tmp692{}, _tmp693{}, _tmp694{}, _tmp695{}, _tmp696{}, _tmp697{}, _tmp698{}, _tmp699{}, _tmp700{}, _tmp701{};
+  Scalar _tmp265{}, _tmp266{}, _tmp271{}, _tmp272{}, _tmp273{}, _tmp274{}, _tmp275{}, _tmp276{},
+      _tmp277{}, _tmp278{}, _tmp279{}, _tmp280{}, _tmp281{}, _tmp282{}, _tmp283{}, _tmp284{},
+      _tmp285{}, _tmp286{}, _tmp287{}, _tmp288{}, _tmp289{}, _tmp290{}, _tmp291{}, _tmp292{},
+      _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{}, _tmp297{}, _tmp298{}, _tmp299{}, _tmp300{},
+      _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{}, _tmp305{}, _tmp306{}, _tmp307{}, _tmp308{},
+      _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{}, _tmp313{}, _tmp314{}, _tmp315{}, _tmp316{},
+      _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{}, _tmp321{}, _tmp322{}, _tmp323{}, _tmp324{},
+      _tmp325{}, _tmp326{}, _tmp327{}, _tmp328{}, _tmp329{}, _tmp330{}, _tmp331{}, _tmp332{},
+      _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{}, _tmp337{}, _tmp338{}, _tmp339{}, _tmp343{},
+      _tmp344{}, _tmp345{}, _tmp346{}, _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{},
+      _tmp353{}, _tmp354{}, _tmp355{}, _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{},
+      _tmp361{}, _tmp362{}, _tmp363{}, _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{},
+      _tmp369{}, _tmp370{}, _tmp371{}, _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{},
+      _tmp377{}, _tmp378{}, _tmp379{}, _tmp380{}, _tmp381{}, _tmp382{}, _tmp383{}, _tmp384{},
+      _tmp385{}, _tmp386{}, _tmp387{}, _tmp388{}, _tmp389{}, _tmp390{}, _tmp391{}, _tmp392{},
+      _tmp393{}, _tmp394{}, _tmp395{}, _tmp396{}, _tmp397{}, _tmp399{}, _tmp400{}, _tmp401{},
+      _tmp402{}, _tmp403{}, _tmp404{}, _tmp405{}, _tmp406{}, _tmp407{}, _tmp408{}, _tmp409{},
+      _tmp410{}, _tmp411{}, _tmp412{}, _tmp414{}, _tmp415{}, _tmp416{}, _tmp417{}, _tmp418{},
+      _tmp419{}, _tmp420{}, _tmp421{}, _tmp422{}, _tmp423{}, _tmp424{}, _tmp425{}, _tmp426{},
+      _tmp427{}, _tmp429{}, _tmp430{}, _tmp431{}, _tmp432{}, _tmp433{}, _tmp434{}, _tmp435{},
+      _tmp436{}, _tmp437{}, _tmp438{}, _tmp439{}, _tmp440{}, _tmp441{}, _tmp442{}, _tmp443{},
+      _tmp444{}, _tmp445{}, _tmp446{}, _tmp447{}, _tmp448{}, _tmp449{}, _tmp450{}, _tmp451{},
+      _tmp452{}, _tmp453{}, _tmp454{}, _tmp455{}, _tmp456{}, _tmp457{}, _tmp458{}, _tmp459{},
+      _tmp460{}, _tmp461{}, _tmp462{}, _tmp463{}, _tmp464{}, _tmp465{}, _tmp466{}, _tmp467{},
+      _tmp468{}, _tmp469{}, _tmp470{}, _tmp471{}, _tmp472{}, _tmp473{}, _tmp474{}, _tmp475{},
+      _tmp476{}, _tmp477{}, _tmp478{}, _tmp479{}, _tmp480{}, _tmp481{}, _tmp482{}, _tmp483{},
+      _tmp484{}, _tmp485{}, _tmp486{}, _tmp487{}, _tmp488{}, _tmp489{}, _tmp490{}, _tmp491{},
+      _tmp492{}, _tmp493{}, _tmp494{}, _tmp495{}, _tmp496{}, _tmp497{}, _tmp498{}, _tmp499{},
+      _tmp500{}, _tmp501{}, _tmp502{}, _tmp503{}, _tmp504{}, _tmp505{}, _tmp506{}, _tmp507{},
+      _tmp508{}, _tmp509{}, _tmp510{}, _tmp511{}, _tmp512{}, _tmp513{}, _tmp514{}, _tmp515{},
+      _tmp516{}, _tmp517{}, _tmp518{}, _tmp519{}, _tmp520{}, _tmp521{}, _tmp522{}, _tmp523{},
+      _tmp524{}, _tmp525{}, _tmp526{}, _tmp527{}, _tmp528{}, _tmp529{}, _tmp530{}, _tmp531{},
+      _tmp532{}, _tmp533{}, _tmp534{}, _tmp535{}, _tmp536{}, _tmp537{}, _tmp538{}, _tmp539{},
+      _tmp540{}, _tmp542{}, _tmp543{}, _tmp544{}, _tmp545{}, _tmp546{}, _tmp547{}, _tmp548{},
+      _tmp549{}, _tmp552{}, _tmp553{}, _tmp554{}, _tmp555{}, _tmp556{}, _tmp557{}, _tmp558{},
+      _tmp559{}, _tmp560{}, _tmp561{}, _tmp562{}, _tmp563{}, _tmp564{}, _tmp565{}, _tmp566{},
+      _tmp567{}, _tmp568{}, _tmp569{}, _tmp570{}, _tmp571{}, _tmp572{}, _tmp573{}, _tmp575{},
+      _tmp578{}, _tmp579{}, _tmp580{}, _tmp581{}, _tmp582{}, _tmp583{}, _tmp584{}, _tmp585{},
+      _tmp586{}, _tmp587{}, _tmp588{}, _tmp589{}, _tmp590{}, _tmp591{}, _tmp592{}, _tmp593{},
+      _tmp594{}, _tmp595{}, _tmp596{}, _tmp597{}, _tmp598{}, _tmp599{}, _tmp600{}, _tmp601{},
+      _tmp602{}, _tmp603{}, _tmp604{}, _tmp605{}, _tmp606{}, _tmp607{}, _tmp608{}, _tmp609{},
+      _tmp610{}, _tmp611{}, _tmp612{}, _tmp613{}, _tmp614{}, _tmp615{}, _tmp616{}, _tmp617{},
+      _tmp618{}, _tmp619{}, _tmp620{}, _tmp621{}, _tmp622{}, _tmp623{}, _tmp624{}, _tmp625{},
+      _tmp626{}, _tmp627{}, _tmp628{}, _tmp629{}, _tmp630{}, _tmp631{}, _tmp632{}, _tmp633{},
+      _tmp634{}, _tmp635{}, _tmp636{}, _tmp637{}, _tmp638{}, _tmp639{}, _tmp640{}, _tmp641{},
+      _tmp642{}, _tmp643{}, _tmp644{}, _tmp645{}, _tmp646{}, _tmp647{}, _tmp648{}, _tmp649{},
+      _tmp650{}, _tmp651{}, _tmp652{}, _tmp653{}, _tmp654{}, _tmp655{}, _tmp656{}, _tmp657{},
+      _tmp658{}, _tmp659{}, _tmp660{}, _tmp661{}, _tmp662{}, _tmp663{}, _tmp664{}, _tmp665{},
+      _tmp666{}, _tmp667{}, _tmp668{}, _tmp669{}, _tmp670{}, _tmp671{}, _tmp672{}, _tmp673{},
+      _tmp675{}, _tmp676{}, _tmp677{}, _tmp678{}, _tmp679{}, _tmp680{}, _tmp681{}, _tmp682{},
+      _tmp683{}, _tmp684{}, _tmp685{}, _tmp686{}, _tmp687{}, _tmp688{}, _tmp689{}, _tmp690{},
+      _tmp691{}, _tmp692{}, _tmp693{}, _tmp694{}, _tmp695{}, _tmp696{}, _tmp697{}, _tmp698{},
+      _tmp699{}, _tmp700{}, _tmp701{};
   if (want_alpha_v_ddot) {
-    _tmp265 = _tmp113*adapt(0);
-    _tmp266 = _tmp2*_tmp52;
-    _tmp271 = _tmp138*ref(14);
+    _tmp265 = _tmp113 * adapt(0);
+    _tmp266 = _tmp2 * _tmp52;
+    _tmp271 = _tmp138 * ref(14);
     _tmp272 = -_tmp122;
-    _tmp273 = _tmp199*k(24);
-    _tmp274 = _tmp122*k(1);
-    _tmp275 = _tmp2*k(16);
-    _tmp276 = (_tmp68*_tmp68)/(k(12)*k(12)*k(12)*k(12));
-    _tmp277 = _tmp113*_tmp276;
-    _tmp278 = _tmp201*k(1);
-    _tmp279 = _tmp273*_tmp278 - Scalar(1)/Scalar(2)*_tmp274*_tmp275*_tmp277;
-    _tmp280 = Scalar(2)*_tmp121 + _tmp15 - Scalar(2)*ref(4);
+    _tmp273 = _tmp199 * k(24);
+    _tmp274 = _tmp122 * k(1);
+    _tmp275 = _tmp2 * k(16);
+    _tmp276 = (_tmp68 * _tmp68) / (k(12) * k(12) * k(12) * k(12));
+    _tmp277 = _tmp113 * _tmp276;
+    _tmp278 = _tmp201 * k(1);
+    _tmp279 = _tmp273 * _tmp278 - Scalar(1) / Scalar(2) * _tmp274 * _tmp275 * _tmp277;
+    _tmp280 = Scalar(2) * _tmp121 + _tmp15 - Scalar(2) * ref(4);
     _tmp281 = -_tmp280;
-    _tmp282 = (Scalar(1)/Scalar(4))*_tmp277;
-    _tmp283 = _tmp275*_tmp282;
+    _tmp282 = (Scalar(1) / Scalar(4)) * _tmp277;
+    _tmp283 = _tmp275 * _tmp282;
     _tmp284 = _tmp200 + _tmp274;
     _tmp285 = -_tmp284;
     _tmp286 = -_tmp2;
-    _tmp287 = _tmp198*adapt(0);
-    _tmp288 = _tmp132*_tmp226;
-    _tmp289 = _tmp288*ref(8);
-    _tmp290 = _tmp132*adapt(0);
-    _tmp291 = _tmp153*ref(5);
-    _tmp292 = _tmp148*m(5);
-    _tmp293 = _tmp157*_tmp167;
-    _tmp294 = _tmp172*_tmp180;
-    _tmp295 = _tmp139*_tmp290 + _tmp144*_tmp290 + _tmp193*_tmp290 - _tmp202*k(24)*(-_tmp113 - _tmp287) + _tmp244*_tmp290 + _tmp289*adapt(0) + _tmp290*_tmp291 + _tmp290*_tmp292 + _tmp290*_tmp293 + _tmp290*_tmp294;
-    _tmp296 = _tmp2*_tmp51;
-    _tmp297 = _tmp113*k(0);
-    _tmp298 = _tmp297*_tmp69;
-    _tmp299 = _tmp127*_tmp275;
-    _tmp300 = _tmp2*_tmp69;
-    _tmp301 = _tmp132*_tmp300;
-    _tmp302 = _tmp132*_tmp142;
-    _tmp303 = _tmp143*_tmp302;
-    _tmp304 = _tmp198*_tmp203;
-    _tmp305 = _tmp132*_tmp190;
-    _tmp306 = _tmp192*_tmp305;
-    _tmp307 = _tmp245*k(0);
-    _tmp308 = _tmp246*_tmp307;
-    _tmp309 = _tmp53*k(0);
-    _tmp310 = (Scalar(1)/Scalar(2))*k(16);
-    _tmp311 = _tmp276*_tmp310;
-    _tmp312 = _tmp124*_tmp297*_tmp311;
-    _tmp313 = _tmp126*_tmp298;
-    _tmp314 = _tmp115*_tmp132;
-    _tmp315 = _tmp130*k(0);
-    _tmp316 = _tmp273*_tmp315;
-    _tmp317 = _tmp117*_tmp132;
-    _tmp318 = _tmp2*k(0);
+    _tmp287 = _tmp198 * adapt(0);
+    _tmp288 = _tmp132 * _tmp226;
+    _tmp289 = _tmp288 * ref(8);
+    _tmp290 = _tmp132 * adapt(0);
+    _tmp291 = _tmp153 * ref(5);
+    _tmp292 = _tmp148 * m(5);
+    _tmp293 = _tmp157 * _tmp167;
+    _tmp294 = _tmp172 * _tmp180;
+    _tmp295 = _tmp139 * _tmp290 + _tmp144 * _tmp290 + _tmp193 * _tmp290 -
+        _tmp202 * k(24) * (-_tmp113 - _tmp287) + _tmp244 * _tmp290 + _tmp289 * adapt(0) +
+        _tmp290 * _tmp291 + _tmp290 * _tmp292 + _tmp290 * _tmp293 + _tmp290 * _tmp294;
+    _tmp296 = _tmp2 * _tmp51;
+    _tmp297 = _tmp113 * k(0);
+    _tmp298 = _tmp297 * _tmp69;
+    _tmp299 = _tmp127 * _tmp275;
+    _tmp300 = _tmp2 * _tmp69;
+    _tmp301 = _tmp132 * _tmp300;
+    _tmp302 = _tmp132 * _tmp142;
+    _tmp303 = _tmp143 * _tmp302;
+    _tmp304 = _tmp198 * _tmp203;
+    _tmp305 = _tmp132 * _tmp190;
+    _tmp306 = _tmp192 * _tmp305;
+    _tmp307 = _tmp245 * k(0);
+    _tmp308 = _tmp246 * _tmp307;
+    _tmp309 = _tmp53 * k(0);
+    _tmp310 = (Scalar(1) / Scalar(2)) * k(16);
+    _tmp311 = _tmp276 * _tmp310;
+    _tmp312 = _tmp124 * _tmp297 * _tmp311;
+    _tmp313 = _tmp126 * _tmp298;
+    _tmp314 = _tmp115 * _tmp132;
+    _tmp315 = _tmp130 * k(0);
+    _tmp316 = _tmp273 * _tmp315;
+    _tmp317 = _tmp117 * _tmp132;
+    _tmp318 = _tmp2 * k(0);
     _tmp319 = _tmp129 + _tmp318;
     _tmp320 = -_tmp319;
-    _tmp321 = _tmp119*_tmp288;
-    _tmp322 = _tmp119*_tmp132;
-    _tmp323 = Scalar(2)*_tmp1 + _tmp56 - Scalar(2)*ref(3);
+    _tmp321 = _tmp119 * _tmp288;
+    _tmp322 = _tmp119 * _tmp132;
+    _tmp323 = Scalar(2) * _tmp1 + _tmp56 - Scalar(2) * ref(3);
     _tmp324 = -_tmp323;
     _tmp325 = -_tmp128 + _tmp247 + _tmp53;
-    _tmp326 = Scalar(1)/(k(53)*k(53)*k(53)*k(53));
-    _tmp327 = Scalar(4)*_tmp20;
-    _tmp328 = _tmp22*_tmp327 + _tmp26*_tmp327 + _tmp30*_tmp327 + _tmp327*_tmp34 + _tmp327*_tmp38 + _tmp327*_tmp42 + _tmp327*_tmp46;
-    _tmp329 = Scalar(4)*(_tmp17*_tmp17)*_tmp22*_tmp326 + Scalar(4)*(_tmp25*_tmp25)*_tmp26*_tmp326 + Scalar(4)*(_tmp29*_tmp29)*_tmp30*_tmp326 + Scalar(4)*_tmp326*(_tmp33*_tmp33)*_tmp34 + Scalar(4)*_tmp326*(_tmp37*_tmp37)*_tmp38 + Scalar(4)*_tmp326*(_tmp41*_tmp41)*_tmp42 + Scalar(4)*_tmp326*(_tmp45*_tmp45)*_tmp46 - _tmp328;
-    _tmp330 = _tmp50*adapt(1);
-    _tmp331 = _tmp2*_tmp330;
-    _tmp332 = Scalar(4)*_tmp326;
-    _tmp333 = _tmp17*_tmp22*_tmp332*_tmp58 + _tmp25*_tmp26*_tmp332*_tmp59 + _tmp29*_tmp30*_tmp332*_tmp60 + _tmp33*_tmp332*_tmp34*_tmp61 + _tmp332*_tmp37*_tmp38*_tmp62 + _tmp332*_tmp41*_tmp42*_tmp63 + _tmp332*_tmp45*_tmp46*_tmp64;
-    _tmp334 = _tmp331*_tmp333;
-    _tmp335 = _tmp113*ref(6);
-    _tmp336 = _tmp297*_tmp52;
-    _tmp337 = _tmp113*_tmp126;
-    _tmp338 = _tmp125*_tmp51 + _tmp280*_tmp69;
-    _tmp339 = _tmp132*_tmp266;
-    _tmp343 = Scalar(4)*_tmp22*_tmp326*(_tmp58*_tmp58) + Scalar(4)*_tmp26*_tmp326*(_tmp59*_tmp59) + Scalar(4)*_tmp30*_tmp326*(_tmp60*_tmp60) + Scalar(4)*_tmp326*_tmp34*(_tmp61*_tmp61) + Scalar(4)*_tmp326*_tmp38*(_tmp62*_tmp62) + Scalar(4)*_tmp326*_tmp42*(_tmp63*_tmp63) + Scalar(4)*_tmp326*_tmp46*(_tmp64*_tmp64) - _tmp328;
-    _tmp344 = _tmp246*_tmp297;
-    _tmp345 = _tmp125*_tmp66 + _tmp323*_tmp69;
-    _tmp346 = _tmp132*_tmp72;
-    _tmp348 = adapt(0)*ref(9);
-    _tmp349 = _tmp115*m(3);
-    _tmp350 = _tmp117*ref(3);
-    _tmp351 = _tmp322*ref(6);
-    _tmp352 = _tmp126*_tmp300;
-    _tmp353 = (Scalar(1)/Scalar(2))*_tmp158;
-    _tmp354 = Scalar(1)/(sqrt(_tmp110)*_tmp110);
-    _tmp355 = _tmp109*_tmp354;
-    _tmp356 = _tmp353*_tmp355;
-    _tmp357 = _tmp356*adapt(0);
-    _tmp358 = (Scalar(1)/Scalar(2))*_tmp136*_tmp158*adapt(0) - _tmp357;
-    _tmp359 = _tmp133*ref(11);
-    _tmp360 = _tmp136*_tmp353;
+    _tmp326 = Scalar(1) / (k(53) * k(53) * k(53) * k(53));
+    _tmp327 = Scalar(4) * _tmp20;
+    _tmp328 = _tmp22 * _tmp327 + _tmp26 * _tmp327 + _tmp30 * _tmp327 + _tmp327 * _tmp34 +
+        _tmp327 * _tmp38 + _tmp327 * _tmp42 + _tmp327 * _tmp46;
+    const Scalar _part28 = Scalar(4) * (_tmp17 * _tmp17) * _tmp22 * _tmp326 +
+        Scalar(4) * (_tmp25 * _tmp25) * _tmp26 * _tmp326 +
+        Scalar(4) * (_tmp29 * _tmp29) * _tmp30 * _tmp326 +
+        Scalar(4) * _tmp326 * (_tmp33 * _tmp33) * _tmp34;
+    _tmp329 = _part28 + Scalar(4) * _tmp326 * (_tmp37 * _tmp37) * _tmp38 +
+        Scalar(4) * _tmp326 * (_tmp41 * _tmp41) * _tmp42 +
+        Scalar(4) * _tmp326 * (_tmp45 * _tmp45) * _tmp46 - _tmp328;
+    _tmp330 = _tmp50 * adapt(1);
+    _tmp331 = _tmp2 * _tmp330;
+    _tmp332 = Scalar(4) * _tmp326;
+    const Scalar _part29 = _tmp17 * _tmp22 * _tmp332 * _tmp58 + _tmp25 * _tmp26 * _tmp332 * _tmp59 +
+        _tmp29 * _tmp30 * _tmp332 * _tmp60 + _tmp33 * _tmp332 * _tmp34 * _tmp61 +
+        _tmp332 * _tmp37 * _tmp38 * _tmp62 + _tmp332 * _tmp41 * _tmp42 * _tmp63;
+    _tmp333 = _part29 + _tmp332 * _tmp45 * _tmp46 * _tmp64;
+    _tmp334 = _tmp331 * _tmp333;
+    _tmp335 = _tmp113 * ref(6);
+    _tmp336 = _tmp297 * _tmp52;
+    _tmp337 = _tmp113 * _tmp126;
+    _tmp338 = _tmp125 * _tmp51 + _tmp280 * _tmp69;
+    _tmp339 = _tmp132 * _tmp266;
+    const Scalar _part30 = Scalar(4) * _tmp22 * _tmp326 * (_tmp58 * _tmp58) +
+        Scalar(4) * _tmp26 * _tmp326 * (_tmp59 * _tmp59) +
+        Scalar(4) * _tmp30 * _tmp326 * (_tmp60 * _tmp60) +
+        Scalar(4) * _tmp326 * _tmp34 * (_tmp61 * _tmp61);
+    _tmp343 = _part30 + Scalar(4) * _tmp326 * _tmp38 * (_tmp62 * _tmp62) +
+        Scalar(4) * _tmp326 * _tmp42 * (_tmp63 * _tmp63) +
+        Scalar(4) * _tmp326 * _tmp46 * (_tmp64 * _tmp64) - _tmp328;
+    _tmp344 = _tmp246 * _tmp297;
+    _tmp345 = _tmp125 * _tmp66 + _tmp323 * _tmp69;
+    _tmp346 = _tmp132 * _tmp72;
+    _tmp348 = adapt(0) * ref(9);
+    _tmp349 = _tmp115 * m(3);
+    _tmp350 = _tmp117 * ref(3);
+    _tmp351 = _tmp322 * ref(6);
+    _tmp352 = _tmp126 * _tmp300;
+    _tmp353 = (Scalar(1) / Scalar(2)) * _tmp158;
+    _tmp354 = Scalar(1) / (sqrt(_tmp110) * _tmp110);
+    _tmp355 = _tmp109 * _tmp354;
+    _tmp356 = _tmp353 * _tmp355;
+    _tmp357 = _tmp356 * adapt(0);
+    _tmp358 = (Scalar(1) / Scalar(2)) * _tmp136 * _tmp158 * adapt(0) - _tmp357;
+    _tmp359 = _tmp133 * ref(11);
+    _tmp360 = _tmp136 * _tmp353;
     _tmp361 = _tmp356 - _tmp360;
-    _tmp362 = _tmp133*_tmp143;
+    _tmp362 = _tmp133 * _tmp143;
     _tmp363 = -_tmp187 - _tmp84;
-    _tmp364 = Scalar(1)/(_tmp112*_tmp112*_tmp112);
-    _tmp365 = _tmp131*_tmp364;
-    _tmp366 = _tmp363*_tmp365;
-    _tmp367 = _tmp145*_tmp360;
-    _tmp368 = _tmp145*_tmp356 - _tmp367;
-    _tmp369 = _tmp133*m(5);
-    _tmp370 = _tmp150*_tmp360;
-    _tmp371 = _tmp150*_tmp356;
+    _tmp364 = Scalar(1) / (_tmp112 * _tmp112 * _tmp112);
+    _tmp365 = _tmp131 * _tmp364;
+    _tmp366 = _tmp363 * _tmp365;
+    _tmp367 = _tmp145 * _tmp360;
+    _tmp368 = _tmp145 * _tmp356 - _tmp367;
+    _tmp369 = _tmp133 * m(5);
+    _tmp370 = _tmp150 * _tmp360;
+    _tmp371 = _tmp150 * _tmp356;
     _tmp372 = -_tmp370 + _tmp371;
-    _tmp373 = _tmp133*ref(5);
-    _tmp374 = (Scalar(1)/Scalar(4))*_tmp186;
-    _tmp375 = _tmp136*_tmp158;
-    _tmp376 = _tmp374*_tmp375;
-    _tmp377 = _tmp158*_tmp355*_tmp374;
+    _tmp373 = _tmp133 * ref(5);
+    _tmp374 = (Scalar(1) / Scalar(4)) * _tmp186;
+    _tmp375 = _tmp136 * _tmp158;
+    _tmp376 = _tmp374 * _tmp375;
+    _tmp377 = _tmp158 * _tmp355 * _tmp374;
     _tmp378 = -_tmp376 + _tmp377;
-    _tmp379 = _tmp133*_tmp192;
-    _tmp380 = _tmp223*_tmp360;
-    _tmp381 = _tmp223*_tmp356;
+    _tmp379 = _tmp133 * _tmp192;
+    _tmp380 = _tmp223 * _tmp360;
+    _tmp381 = _tmp223 * _tmp356;
     _tmp382 = -_tmp380 + _tmp381;
-    _tmp383 = _tmp133*ref(8);
-    _tmp384 = (Scalar(1)/Scalar(2))*_tmp163;
-    _tmp385 = (Scalar(1)/Scalar(2))*_tmp136;
-    _tmp386 = Scalar(1)/(_tmp83*_tmp83*_tmp83);
-    _tmp387 = _tmp107*_tmp386;
-    _tmp388 = _tmp385*_tmp387;
-    _tmp389 = _tmp162*_tmp388;
-    _tmp390 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp162*_tmp354*_tmp386 - _tmp137*_tmp384 - _tmp384 - _tmp389;
-    _tmp391 = _tmp133*_tmp157;
-    _tmp392 = (Scalar(1)/Scalar(2))*_tmp176;
-    _tmp393 = _tmp175*_tmp388;
-    _tmp394 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp175*_tmp354*_tmp386 - _tmp137*_tmp392 - _tmp392 - _tmp393;
-    _tmp395 = _tmp133*_tmp172;
-    _tmp396 = _tmp226*ref(8);
-    _tmp397 = _tmp3*_tmp77;
-    _tmp399 = _tmp397*_tmp398;
-    _tmp400 = _tmp240*_tmp356 - _tmp240*_tmp360;
-    _tmp401 = _tmp133*_tmp228;
-    _tmp402 = _tmp129*_tmp132;
-    _tmp403 = _tmp142*_tmp402;
-    _tmp404 = _tmp136*_tmp195;
-    _tmp405 = _tmp195*_tmp355;
-    _tmp406 = _tmp405*_tmp84;
-    _tmp407 = -_tmp404*_tmp84 + _tmp406;
-    _tmp408 = _tmp197*_tmp364;
-    _tmp409 = _tmp131*_tmp408;
-    _tmp410 = _tmp132*_tmp138;
-    _tmp411 = (adapt(0)*adapt(0));
-    _tmp412 = _tmp356*_tmp411 - _tmp360*_tmp411;
-    _tmp414 = _tmp137*_tmp413 + _tmp413;
-    _tmp415 = _tmp365*_tmp414;
+    _tmp383 = _tmp133 * ref(8);
+    _tmp384 = (Scalar(1) / Scalar(2)) * _tmp163;
+    _tmp385 = (Scalar(1) / Scalar(2)) * _tmp136;
+    _tmp386 = Scalar(1) / (_tmp83 * _tmp83 * _tmp83);
+    _tmp387 = _tmp107 * _tmp386;
+    _tmp388 = _tmp385 * _tmp387;
+    _tmp389 = _tmp162 * _tmp388;
+    _tmp390 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp162 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp384 - _tmp384 - _tmp389;
+    _tmp391 = _tmp133 * _tmp157;
+    _tmp392 = (Scalar(1) / Scalar(2)) * _tmp176;
+    _tmp393 = _tmp175 * _tmp388;
+    _tmp394 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp175 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp392 - _tmp392 - _tmp393;
+    _tmp395 = _tmp133 * _tmp172;
+    _tmp396 = _tmp226 * ref(8);
+    _tmp397 = _tmp3 * _tmp77;
+    _tmp399 = _tmp397 * _tmp398;
+    _tmp400 = _tmp240 * _tmp356 - _tmp240 * _tmp360;
+    _tmp401 = _tmp133 * _tmp228;
+    _tmp402 = _tmp129 * _tmp132;
+    _tmp403 = _tmp142 * _tmp402;
+    _tmp404 = _tmp136 * _tmp195;
+    _tmp405 = _tmp195 * _tmp355;
+    _tmp406 = _tmp405 * _tmp84;
+    _tmp407 = -_tmp404 * _tmp84 + _tmp406;
+    _tmp408 = _tmp197 * _tmp364;
+    _tmp409 = _tmp131 * _tmp408;
+    _tmp410 = _tmp132 * _tmp138;
+    _tmp411 = (adapt(0) * adapt(0));
+    _tmp412 = _tmp356 * _tmp411 - _tmp360 * _tmp411;
+    _tmp414 = _tmp137 * _tmp413 + _tmp413;
+    _tmp415 = _tmp365 * _tmp414;
     _tmp416 = -_tmp92;
-    _tmp417 = (Scalar(1)/Scalar(2))*_tmp136*_tmp145*_tmp158*adapt(0) - _tmp145*_tmp357;
-    _tmp418 = (Scalar(1)/Scalar(2))*_tmp136*_tmp150*_tmp158*adapt(0) - _tmp150*_tmp357;
-    _tmp419 = (Scalar(1)/Scalar(4))*_tmp104*_tmp136*_tmp158*_tmp92*_tmp93*adapt(0) - _tmp377*adapt(0);
-    _tmp420 = (Scalar(1)/Scalar(2))*_tmp136*_tmp158*_tmp223*adapt(0) - _tmp381*adapt(0);
-    _tmp421 = _tmp384*adapt(0);
-    _tmp422 = (Scalar(1)/Scalar(2))*_tmp162;
-    _tmp423 = _tmp355*_tmp387;
-    _tmp424 = _tmp137*_tmp421 + _tmp389*adapt(0) + _tmp421 - _tmp422*_tmp423*adapt(0);
-    _tmp425 = _tmp392*adapt(0);
-    _tmp426 = (Scalar(1)/Scalar(2))*_tmp175;
-    _tmp427 = _tmp137*_tmp425 + _tmp393*adapt(0) - _tmp423*_tmp426*adapt(0) + _tmp425;
-    _tmp429 = (Scalar(1)/Scalar(2))*_tmp136*_tmp158*_tmp240*adapt(0) - _tmp240*_tmp357;
-    _tmp430 = _tmp138*_tmp402;
-    _tmp431 = _tmp141 - _tmp405*_tmp413;
-    _tmp432 = _tmp404*_tmp413 + _tmp431;
-    _tmp433 = _tmp190*k(18);
-    _tmp434 = _tmp133*_tmp433;
-    _tmp435 = (_tmp104*_tmp104)*_tmp191/(k(14)*k(14)*k(14)*k(14));
-    _tmp436 = (Scalar(1)/Scalar(8))*_tmp355;
-    _tmp437 = _tmp158*_tmp435*_tmp436 - Scalar(1)/Scalar(8)*_tmp375*_tmp435;
-    _tmp438 = -_tmp134*_tmp186 - _tmp140*_tmp186;
-    _tmp439 = _tmp365*_tmp438;
-    _tmp440 = _tmp84*k(8);
-    _tmp441 = (Scalar(1)/Scalar(4))*_tmp440;
-    _tmp442 = _tmp137*_tmp440;
-    _tmp443 = (Scalar(1)/Scalar(4))*_tmp442;
-    _tmp444 = _tmp182*_tmp441 + _tmp182*_tmp443;
-    _tmp445 = (Scalar(1)/Scalar(4))*_tmp104*_tmp109*_tmp145*_tmp158*_tmp354*_tmp92*_tmp93 - _tmp145*_tmp376 - _tmp444;
-    _tmp446 = -_tmp150*_tmp376 + _tmp150*_tmp377 + _tmp444;
-    _tmp447 = _tmp163*_tmp374;
-    _tmp448 = _tmp136*_tmp387;
-    _tmp449 = (Scalar(1)/Scalar(4))*_tmp104*_tmp107*_tmp109*_tmp162*_tmp354*_tmp386*_tmp92*_tmp93 - _tmp137*_tmp447 - _tmp162*_tmp374*_tmp448 - _tmp447;
-    _tmp450 = _tmp176*_tmp374;
-    _tmp451 = (Scalar(1)/Scalar(4))*_tmp104*_tmp107*_tmp109*_tmp175*_tmp354*_tmp386*_tmp92*_tmp93 - _tmp137*_tmp450 - _tmp175*_tmp374*_tmp448 - _tmp450;
-    _tmp452 = _tmp105*_tmp93;
-    _tmp453 = (Scalar(1)/Scalar(2))*_tmp93;
-    _tmp454 = _tmp453*_tmp92;
-    _tmp455 = _tmp134*(_tmp221*_tmp454 - _tmp452);
-    _tmp456 = _tmp223*_tmp376;
-    _tmp457 = (Scalar(1)/Scalar(4))*_tmp104*_tmp109*_tmp158*_tmp223*_tmp354*_tmp92*_tmp93 - _tmp137*_tmp455 - _tmp455 - _tmp456;
-    _tmp458 = _tmp134*(_tmp237*_tmp454 + _tmp452);
-    _tmp459 = -Scalar(1)/Scalar(4)*_tmp104*_tmp109*_tmp158*_tmp240*_tmp354*_tmp92*_tmp93 + _tmp240*_tmp376;
-    _tmp460 = -_tmp137*_tmp458 - _tmp458 - _tmp459;
-    _tmp461 = _tmp190*_tmp402;
-    _tmp462 = _tmp186*_tmp194*_tmp84;
-    _tmp463 = _tmp436*_tmp462;
-    _tmp464 = -Scalar(1)/Scalar(8)*_tmp136*_tmp462 + _tmp463;
-    _tmp465 = _tmp142*k(26);
-    _tmp466 = _tmp133*_tmp465;
-    _tmp467 = _tmp466*k(8);
-    _tmp468 = _tmp132*_tmp148;
-    _tmp469 = _tmp186*k(8);
-    _tmp470 = _tmp434*_tmp469;
-    _tmp471 = _tmp88*_tmp92 + _tmp90*k(8);
-    _tmp472 = (_tmp145*_tmp145);
-    _tmp473 = _tmp356*_tmp472 - _tmp360*_tmp472;
-    _tmp474 = _tmp145*_tmp84;
-    _tmp475 = -_tmp137*_tmp474 - _tmp474;
-    _tmp476 = _tmp365*_tmp475;
-    _tmp477 = -_tmp145*_tmp370 + _tmp145*_tmp371;
-    _tmp478 = _tmp145*_tmp384;
-    _tmp479 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp145*_tmp162*_tmp354*_tmp386 - _tmp137*_tmp478 - _tmp145*_tmp389 - _tmp478;
-    _tmp480 = _tmp145*_tmp392;
-    _tmp481 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp145*_tmp175*_tmp354*_tmp386 - _tmp137*_tmp480 - _tmp145*_tmp393 - _tmp480;
-    _tmp482 = _tmp221*_tmp94;
-    _tmp483 = _tmp441*_tmp482 + _tmp443*_tmp482;
-    _tmp484 = (Scalar(1)/Scalar(2))*_tmp109*_tmp145*_tmp158*_tmp223*_tmp354 - _tmp145*_tmp380 - _tmp483;
-    _tmp485 = _tmp238*_tmp441 + _tmp238*_tmp443;
-    _tmp486 = (Scalar(1)/Scalar(2))*_tmp109*_tmp145*_tmp158*_tmp240*_tmp354 - _tmp240*_tmp367 - _tmp485;
-    _tmp487 = _tmp148*_tmp402;
-    _tmp488 = _tmp134*_tmp88;
-    _tmp489 = _tmp137*_tmp488 + _tmp488;
-    _tmp490 = -Scalar(1)/Scalar(4)*_tmp109*_tmp145*_tmp194*_tmp354*_tmp84 + _tmp489;
-    _tmp491 = -_tmp404*_tmp474 - _tmp490;
-    _tmp492 = _tmp132*_tmp153;
+    _tmp417 = (Scalar(1) / Scalar(2)) * _tmp136 * _tmp145 * _tmp158 * adapt(0) - _tmp145 * _tmp357;
+    _tmp418 = (Scalar(1) / Scalar(2)) * _tmp136 * _tmp150 * _tmp158 * adapt(0) - _tmp150 * _tmp357;
+    _tmp419 = (Scalar(1) / Scalar(4)) * _tmp104 * _tmp136 * _tmp158 * _tmp92 * _tmp93 * adapt(0) -
+        _tmp377 * adapt(0);
+    _tmp420 = (Scalar(1) / Scalar(2)) * _tmp136 * _tmp158 * _tmp223 * adapt(0) - _tmp381 * adapt(0);
+    _tmp421 = _tmp384 * adapt(0);
+    _tmp422 = (Scalar(1) / Scalar(2)) * _tmp162;
+    _tmp423 = _tmp355 * _tmp387;
+    _tmp424 = _tmp137 * _tmp421 + _tmp389 * adapt(0) + _tmp421 - _tmp422 * _tmp423 * adapt(0);
+    _tmp425 = _tmp392 * adapt(0);
+    _tmp426 = (Scalar(1) / Scalar(2)) * _tmp175;
+    _tmp427 = _tmp137 * _tmp425 + _tmp393 * adapt(0) - _tmp423 * _tmp426 * adapt(0) + _tmp425;
+    _tmp429 = (Scalar(1) / Scalar(2)) * _tmp136 * _tmp158 * _tmp240 * adapt(0) - _tmp240 * _tmp357;
+    _tmp430 = _tmp138 * _tmp402;
+    _tmp431 = _tmp141 - _tmp405 * _tmp413;
+    _tmp432 = _tmp404 * _tmp413 + _tmp431;
+    _tmp433 = _tmp190 * k(18);
+    _tmp434 = _tmp133 * _tmp433;
+    _tmp435 = (_tmp104 * _tmp104) * _tmp191 / (k(14) * k(14) * k(14) * k(14));
+    _tmp436 = (Scalar(1) / Scalar(8)) * _tmp355;
+    _tmp437 = _tmp158 * _tmp435 * _tmp436 - Scalar(1) / Scalar(8) * _tmp375 * _tmp435;
+    _tmp438 = -_tmp134 * _tmp186 - _tmp140 * _tmp186;
+    _tmp439 = _tmp365 * _tmp438;
+    _tmp440 = _tmp84 * k(8);
+    _tmp441 = (Scalar(1) / Scalar(4)) * _tmp440;
+    _tmp442 = _tmp137 * _tmp440;
+    _tmp443 = (Scalar(1) / Scalar(4)) * _tmp442;
+    _tmp444 = _tmp182 * _tmp441 + _tmp182 * _tmp443;
+    _tmp445 = (Scalar(1) / Scalar(4)) * _tmp104 * _tmp109 * _tmp145 * _tmp158 * _tmp354 * _tmp92 *
+            _tmp93 -
+        _tmp145 * _tmp376 - _tmp444;
+    _tmp446 = -_tmp150 * _tmp376 + _tmp150 * _tmp377 + _tmp444;
+    _tmp447 = _tmp163 * _tmp374;
+    _tmp448 = _tmp136 * _tmp387;
+    _tmp449 = (Scalar(1) / Scalar(4)) * _tmp104 * _tmp107 * _tmp109 * _tmp162 * _tmp354 * _tmp386 *
+            _tmp92 * _tmp93 -
+        _tmp137 * _tmp447 - _tmp162 * _tmp374 * _tmp448 - _tmp447;
+    _tmp450 = _tmp176 * _tmp374;
+    _tmp451 = (Scalar(1) / Scalar(4)) * _tmp104 * _tmp107 * _tmp109 * _tmp175 * _tmp354 * _tmp386 *
+            _tmp92 * _tmp93 -
+        _tmp137 * _tmp450 - _tmp175 * _tmp374 * _tmp448 - _tmp450;
+    _tmp452 = _tmp105 * _tmp93;
+    _tmp453 = (Scalar(1) / Scalar(2)) * _tmp93;
+    _tmp454 = _tmp453 * _tmp92;
+    _tmp455 = _tmp134 * (_tmp221 * _tmp454 - _tmp452);
+    _tmp456 = _tmp223 * _tmp376;
+    _tmp457 = (Scalar(1) / Scalar(4)) * _tmp104 * _tmp109 * _tmp158 * _tmp223 * _tmp354 * _tmp92 *
+            _tmp93 -
+        _tmp137 * _tmp455 - _tmp455 - _tmp456;
+    _tmp458 = _tmp134 * (_tmp237 * _tmp454 + _tmp452);
+    _tmp459 =
+        -Scalar(1) / Scalar(4) * _tmp104 * _tmp109 * _tmp158 * _tmp240 * _tmp354 * _tmp92 * _tmp93 +
+        _tmp240 * _tmp376;
+    _tmp460 = -_tmp137 * _tmp458 - _tmp458 - _tmp459;
+    _tmp461 = _tmp190 * _tmp402;
+    _tmp462 = _tmp186 * _tmp194 * _tmp84;
+    _tmp463 = _tmp436 * _tmp462;
+    _tmp464 = -Scalar(1) / Scalar(8) * _tmp136 * _tmp462 + _tmp463;
+    _tmp465 = _tmp142 * k(26);
+    _tmp466 = _tmp133 * _tmp465;
+    _tmp467 = _tmp466 * k(8);
+    _tmp468 = _tmp132 * _tmp148;
+    _tmp469 = _tmp186 * k(8);
+    _tmp470 = _tmp434 * _tmp469;
+    _tmp471 = _tmp88 * _tmp92 + _tmp90 * k(8);
+    _tmp472 = (_tmp145 * _tmp145);
+    _tmp473 = _tmp356 * _tmp472 - _tmp360 * _tmp472;
+    _tmp474 = _tmp145 * _tmp84;
+    _tmp475 = -_tmp137 * _tmp474 - _tmp474;
+    _tmp476 = _tmp365 * _tmp475;
+    _tmp477 = -_tmp145 * _tmp370 + _tmp145 * _tmp371;
+    _tmp478 = _tmp145 * _tmp384;
+    _tmp479 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp145 * _tmp162 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp478 - _tmp145 * _tmp389 - _tmp478;
+    _tmp480 = _tmp145 * _tmp392;
+    _tmp481 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp145 * _tmp175 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp480 - _tmp145 * _tmp393 - _tmp480;
+    _tmp482 = _tmp221 * _tmp94;
+    _tmp483 = _tmp441 * _tmp482 + _tmp443 * _tmp482;
+    _tmp484 = (Scalar(1) / Scalar(2)) * _tmp109 * _tmp145 * _tmp158 * _tmp223 * _tmp354 -
+        _tmp145 * _tmp380 - _tmp483;
+    _tmp485 = _tmp238 * _tmp441 + _tmp238 * _tmp443;
+    _tmp486 = (Scalar(1) / Scalar(2)) * _tmp109 * _tmp145 * _tmp158 * _tmp240 * _tmp354 -
+        _tmp240 * _tmp367 - _tmp485;
+    _tmp487 = _tmp148 * _tmp402;
+    _tmp488 = _tmp134 * _tmp88;
+    _tmp489 = _tmp137 * _tmp488 + _tmp488;
+    _tmp490 = -Scalar(1) / Scalar(4) * _tmp109 * _tmp145 * _tmp194 * _tmp354 * _tmp84 + _tmp489;
+    _tmp491 = -_tmp404 * _tmp474 - _tmp490;
+    _tmp492 = _tmp132 * _tmp153;
     _tmp493 = -_tmp471;
-    _tmp494 = (_tmp150*_tmp150);
-    _tmp495 = _tmp356*_tmp494 - _tmp360*_tmp494;
-    _tmp496 = _tmp150*_tmp84;
-    _tmp497 = -_tmp137*_tmp496 - _tmp496;
-    _tmp498 = _tmp365*_tmp497;
-    _tmp499 = _tmp150*_tmp384;
-    _tmp500 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp150*_tmp162*_tmp354*_tmp386 - _tmp137*_tmp499 - _tmp150*_tmp389 - _tmp499;
-    _tmp501 = _tmp150*_tmp392;
-    _tmp502 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp150*_tmp175*_tmp354*_tmp386 - _tmp137*_tmp501 - _tmp150*_tmp393 - _tmp501;
-    _tmp503 = -_tmp150*_tmp380 + _tmp150*_tmp381 + _tmp483;
-    _tmp504 = -_tmp240*_tmp370 + _tmp240*_tmp371 + _tmp485;
-    _tmp505 = _tmp153*_tmp402;
-    _tmp506 = _tmp405*_tmp496 + _tmp489;
-    _tmp507 = -_tmp404*_tmp496 + _tmp506;
-    _tmp508 = Scalar(1)/(_tmp411);
-    _tmp509 = _tmp12*_tmp508;
-    _tmp510 = _tmp508*_tmp55;
-    _tmp511 = _tmp167*_tmp402;
-    _tmp512 = _tmp180*_tmp402;
-    _tmp513 = _tmp84*_tmp90;
+    _tmp494 = (_tmp150 * _tmp150);
+    _tmp495 = _tmp356 * _tmp494 - _tmp360 * _tmp494;
+    _tmp496 = _tmp150 * _tmp84;
+    _tmp497 = -_tmp137 * _tmp496 - _tmp496;
+    _tmp498 = _tmp365 * _tmp497;
+    _tmp499 = _tmp150 * _tmp384;
+    _tmp500 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp150 * _tmp162 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp499 - _tmp150 * _tmp389 - _tmp499;
+    _tmp501 = _tmp150 * _tmp392;
+    _tmp502 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp150 * _tmp175 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp501 - _tmp150 * _tmp393 - _tmp501;
+    _tmp503 = -_tmp150 * _tmp380 + _tmp150 * _tmp381 + _tmp483;
+    _tmp504 = -_tmp240 * _tmp370 + _tmp240 * _tmp371 + _tmp485;
+    _tmp505 = _tmp153 * _tmp402;
+    _tmp506 = _tmp405 * _tmp496 + _tmp489;
+    _tmp507 = -_tmp404 * _tmp496 + _tmp506;
+    _tmp508 = Scalar(1) / (_tmp411);
+    _tmp509 = _tmp12 * _tmp508;
+    _tmp510 = _tmp508 * _tmp55;
+    _tmp511 = _tmp167 * _tmp402;
+    _tmp512 = _tmp180 * _tmp402;
+    _tmp513 = _tmp84 * _tmp90;
     _tmp514 = _tmp513 - _tmp74;
-    _tmp515 = _tmp136*_tmp514;
-    _tmp516 = -_tmp134*_tmp515 + _tmp406;
-    _tmp517 = (Scalar(1)/Scalar(2))*_tmp137;
-    _tmp518 = -_tmp194*_tmp517 - _tmp513 - _tmp74;
-    _tmp519 = _tmp365*_tmp518;
-    _tmp520 = _tmp226*_tmp402;
-    _tmp521 = _tmp135*_tmp515 + _tmp431;
-    _tmp522 = -_tmp185*_tmp515 + _tmp463;
-    _tmp523 = _tmp243*_tmp402;
-    _tmp524 = -_tmp146*_tmp515 - _tmp490;
-    _tmp525 = -_tmp151*_tmp515 + _tmp506;
-    _tmp526 = _tmp384*_tmp90;
-    _tmp527 = -Scalar(1)/Scalar(4)*_tmp107*_tmp109*_tmp158*_tmp162*_tmp194*_tmp354 + _tmp137*_tmp526 + _tmp526;
-    _tmp528 = -_tmp165*_tmp515 - _tmp527;
-    _tmp529 = _tmp392*_tmp90;
-    _tmp530 = -Scalar(1)/Scalar(4)*_tmp107*_tmp109*_tmp158*_tmp175*_tmp194*_tmp354 + _tmp137*_tmp529 + _tmp529;
-    _tmp531 = -_tmp178*_tmp515 - _tmp530;
-    _tmp532 = _tmp223*_tmp84;
+    _tmp515 = _tmp136 * _tmp514;
+    _tmp516 = -_tmp134 * _tmp515 + _tmp406;
+    _tmp517 = (Scalar(1) / Scalar(2)) * _tmp137;
+    _tmp518 = -_tmp194 * _tmp517 - _tmp513 - _tmp74;
+    _tmp519 = _tmp365 * _tmp518;
+    _tmp520 = _tmp226 * _tmp402;
+    _tmp521 = _tmp135 * _tmp515 + _tmp431;
+    _tmp522 = -_tmp185 * _tmp515 + _tmp463;
+    _tmp523 = _tmp243 * _tmp402;
+    _tmp524 = -_tmp146 * _tmp515 - _tmp490;
+    _tmp525 = -_tmp151 * _tmp515 + _tmp506;
+    _tmp526 = _tmp384 * _tmp90;
+    _tmp527 = -Scalar(1) / Scalar(4) * _tmp107 * _tmp109 * _tmp158 * _tmp162 * _tmp194 * _tmp354 +
+        _tmp137 * _tmp526 + _tmp526;
+    _tmp528 = -_tmp165 * _tmp515 - _tmp527;
+    _tmp529 = _tmp392 * _tmp90;
+    _tmp530 = -Scalar(1) / Scalar(4) * _tmp107 * _tmp109 * _tmp158 * _tmp175 * _tmp194 * _tmp354 +
+        _tmp137 * _tmp529 + _tmp529;
+    _tmp531 = -_tmp178 * _tmp515 - _tmp530;
+    _tmp532 = _tmp223 * _tmp84;
     _tmp533 = _tmp440 + _tmp442;
-    _tmp534 = _tmp405*_tmp532 + _tmp533;
-    _tmp535 = -_tmp224*_tmp515 + _tmp534;
-    _tmp536 = _tmp112*_tmp508*_tmp76*_tmp9 - _tmp196*_tmp397;
-    _tmp537 = -Scalar(1)/Scalar(4)*_tmp109*_tmp194*_tmp240*_tmp354*_tmp84 + _tmp533;
-    _tmp538 = -_tmp241*_tmp515 - _tmp537;
-    _tmp539 = Scalar(2)*_tmp198;
-    _tmp540 = (_tmp194*_tmp194)*_tmp436 - _tmp404*_tmp514;
-    _tmp542 = _tmp3*_tmp78;
-    _tmp543 = _tmp132*_tmp167;
-    _tmp544 = (_tmp169*_tmp169) + Scalar(1);
-    _tmp545 = _tmp170*_tmp544 + _tmp171*_tmp544;
-    _tmp546 = -_tmp137*_tmp164 - _tmp164;
-    _tmp547 = _tmp365*_tmp546;
-    _tmp548 = _tmp112*_tmp3*_tmp8*_tmp9 - _tmp166*_tmp397;
-    _tmp549 = _tmp387*(_tmp10*_tmp161 + _tmp10);
-    _tmp552 = _tmp551*(_tmp9*_tmp9);
-    _tmp553 = Scalar(1)/(sqrt(_tmp81)*_tmp81);
-    _tmp554 = _tmp553*_tmp80;
-    _tmp555 = _tmp161*_tmp78 + _tmp78;
-    _tmp556 = _tmp107*_tmp353;
-    _tmp557 = _tmp556*(-_tmp160*_tmp552 + _tmp552*_tmp554 + _tmp555);
-    _tmp558 = (_tmp162*_tmp162);
-    _tmp559 = Scalar(1)/(_tmp83*_tmp83*_tmp83*_tmp83);
-    _tmp560 = (_tmp107*_tmp107);
-    _tmp561 = _tmp385*_tmp559*_tmp560;
-    _tmp562 = _tmp517*_tmp549;
-    _tmp563 = (Scalar(1)/Scalar(2))*_tmp109*_tmp354*_tmp558*_tmp559*_tmp560 - _tmp137*_tmp557 - _tmp162*_tmp562 - _tmp422*_tmp549 - _tmp557 - _tmp558*_tmp561;
-    _tmp564 = _tmp4*_tmp8;
-    _tmp565 = (Scalar(1)/Scalar(2))*_tmp564;
-    _tmp566 = _tmp556*(-_tmp160*_tmp564*_tmp78 - _tmp161*_tmp565 + (Scalar(1)/Scalar(2))*_tmp4*_tmp553*_tmp76*_tmp8*_tmp80*_tmp9 - _tmp565);
-    _tmp567 = -Scalar(1)/Scalar(2)*_tmp109*_tmp162*_tmp175*_tmp354*_tmp559*_tmp560 + _tmp137*_tmp566 + _tmp162*_tmp175*_tmp561 + _tmp566;
-    _tmp568 = -_tmp175*_tmp562 - _tmp426*_tmp549 - _tmp567;
-    _tmp569 = _tmp223*_tmp384;
-    _tmp570 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp162*_tmp223*_tmp354*_tmp386 - _tmp137*_tmp569 - _tmp223*_tmp389 - _tmp569;
-    _tmp571 = _tmp240*_tmp384;
-    _tmp572 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp162*_tmp240*_tmp354*_tmp386 - _tmp137*_tmp571 - _tmp240*_tmp389 - _tmp571;
-    _tmp573 = -_tmp164*_tmp404 - _tmp527;
+    _tmp534 = _tmp405 * _tmp532 + _tmp533;
+    _tmp535 = -_tmp224 * _tmp515 + _tmp534;
+    _tmp536 = _tmp112 * _tmp508 * _tmp76 * _tmp9 - _tmp196 * _tmp397;
+    _tmp537 = -Scalar(1) / Scalar(4) * _tmp109 * _tmp194 * _tmp240 * _tmp354 * _tmp84 + _tmp533;
+    _tmp538 = -_tmp241 * _tmp515 - _tmp537;
+    _tmp539 = Scalar(2) * _tmp198;
+    _tmp540 = (_tmp194 * _tmp194) * _tmp436 - _tmp404 * _tmp514;
+    _tmp542 = _tmp3 * _tmp78;
+    _tmp543 = _tmp132 * _tmp167;
+    _tmp544 = (_tmp169 * _tmp169) + Scalar(1);
+    _tmp545 = _tmp170 * _tmp544 + _tmp171 * _tmp544;
+    _tmp546 = -_tmp137 * _tmp164 - _tmp164;
+    _tmp547 = _tmp365 * _tmp546;
+    _tmp548 = _tmp112 * _tmp3 * _tmp8 * _tmp9 - _tmp166 * _tmp397;
+    _tmp549 = _tmp387 * (_tmp10 * _tmp161 + _tmp10);
+    _tmp552 = _tmp551 * (_tmp9 * _tmp9);
+    _tmp553 = Scalar(1) / (sqrt(_tmp81) * _tmp81);
+    _tmp554 = _tmp553 * _tmp80;
+    _tmp555 = _tmp161 * _tmp78 + _tmp78;
+    _tmp556 = _tmp107 * _tmp353;
+    _tmp557 = _tmp556 * (-_tmp160 * _tmp552 + _tmp552 * _tmp554 + _tmp555);
+    _tmp558 = (_tmp162 * _tmp162);
+    _tmp559 = Scalar(1) / (_tmp83 * _tmp83 * _tmp83 * _tmp83);
+    _tmp560 = (_tmp107 * _tmp107);
+    _tmp561 = _tmp385 * _tmp559 * _tmp560;
+    _tmp562 = _tmp517 * _tmp549;
+    _tmp563 = (Scalar(1) / Scalar(2)) * _tmp109 * _tmp354 * _tmp558 * _tmp559 * _tmp560 -
+        _tmp137 * _tmp557 - _tmp162 * _tmp562 - _tmp422 * _tmp549 - _tmp557 - _tmp558 * _tmp561;
+    _tmp564 = _tmp4 * _tmp8;
+    _tmp565 = (Scalar(1) / Scalar(2)) * _tmp564;
+    _tmp566 = _tmp556 *
+        (-_tmp160 * _tmp564 * _tmp78 - _tmp161 * _tmp565 +
+         (Scalar(1) / Scalar(2)) * _tmp4 * _tmp553 * _tmp76 * _tmp8 * _tmp80 * _tmp9 - _tmp565);
+    _tmp567 = -Scalar(1) / Scalar(2) * _tmp109 * _tmp162 * _tmp175 * _tmp354 * _tmp559 * _tmp560 +
+        _tmp137 * _tmp566 + _tmp162 * _tmp175 * _tmp561 + _tmp566;
+    _tmp568 = -_tmp175 * _tmp562 - _tmp426 * _tmp549 - _tmp567;
+    _tmp569 = _tmp223 * _tmp384;
+    _tmp570 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp162 * _tmp223 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp569 - _tmp223 * _tmp389 - _tmp569;
+    _tmp571 = _tmp240 * _tmp384;
+    _tmp572 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp162 * _tmp240 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp571 - _tmp240 * _tmp389 - _tmp571;
+    _tmp573 = -_tmp164 * _tmp404 - _tmp527;
     _tmp575 = -_tmp574;
-    _tmp578 = _tmp132*_tmp180;
+    _tmp578 = _tmp132 * _tmp180;
     _tmp579 = -_tmp269;
-    _tmp580 = _tmp155*_tmp169 - _tmp156*_tmp169;
-    _tmp581 = -_tmp137*_tmp177 - _tmp177;
-    _tmp582 = _tmp365*_tmp581;
-    _tmp583 = _tmp112*_tmp3*_tmp4*_tmp76 - _tmp179*_tmp397;
-    _tmp584 = _tmp387*(_tmp161*_tmp173 + _tmp173);
-    _tmp585 = (Scalar(1)/Scalar(2))*(_tmp4*_tmp4)*(_tmp76*_tmp76);
-    _tmp586 = _tmp556*(-_tmp160*_tmp585 + _tmp554*_tmp585 + _tmp555);
-    _tmp587 = (_tmp175*_tmp175);
-    _tmp588 = _tmp517*_tmp584;
-    _tmp589 = (Scalar(1)/Scalar(2))*_tmp109*_tmp354*_tmp559*_tmp560*_tmp587 - _tmp137*_tmp586 - _tmp175*_tmp588 - _tmp426*_tmp584 - _tmp561*_tmp587 - _tmp586;
-    _tmp590 = -_tmp162*_tmp588 - _tmp422*_tmp584 - _tmp567;
-    _tmp591 = _tmp223*_tmp392;
-    _tmp592 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp175*_tmp223*_tmp354*_tmp386 - _tmp137*_tmp591 - _tmp223*_tmp393 - _tmp591;
-    _tmp593 = _tmp240*_tmp392;
-    _tmp594 = (Scalar(1)/Scalar(2))*_tmp107*_tmp109*_tmp175*_tmp240*_tmp354*_tmp386 - _tmp137*_tmp593 - _tmp240*_tmp393 - _tmp593;
-    _tmp595 = -_tmp177*_tmp404 - _tmp530;
-    _tmp596 = _tmp87*_tmp92 + _tmp90;
+    _tmp580 = _tmp155 * _tmp169 - _tmp156 * _tmp169;
+    _tmp581 = -_tmp137 * _tmp177 - _tmp177;
+    _tmp582 = _tmp365 * _tmp581;
+    _tmp583 = _tmp112 * _tmp3 * _tmp4 * _tmp76 - _tmp179 * _tmp397;
+    _tmp584 = _tmp387 * (_tmp161 * _tmp173 + _tmp173);
+    _tmp585 = (Scalar(1) / Scalar(2)) * (_tmp4 * _tmp4) * (_tmp76 * _tmp76);
+    _tmp586 = _tmp556 * (-_tmp160 * _tmp585 + _tmp554 * _tmp585 + _tmp555);
+    _tmp587 = (_tmp175 * _tmp175);
+    _tmp588 = _tmp517 * _tmp584;
+    _tmp589 = (Scalar(1) / Scalar(2)) * _tmp109 * _tmp354 * _tmp559 * _tmp560 * _tmp587 -
+        _tmp137 * _tmp586 - _tmp175 * _tmp588 - _tmp426 * _tmp584 - _tmp561 * _tmp587 - _tmp586;
+    _tmp590 = -_tmp162 * _tmp588 - _tmp422 * _tmp584 - _tmp567;
+    _tmp591 = _tmp223 * _tmp392;
+    _tmp592 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp175 * _tmp223 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp591 - _tmp223 * _tmp393 - _tmp591;
+    _tmp593 = _tmp240 * _tmp392;
+    _tmp594 = (Scalar(1) / Scalar(2)) * _tmp107 * _tmp109 * _tmp175 * _tmp240 * _tmp354 * _tmp386 -
+        _tmp137 * _tmp593 - _tmp240 * _tmp393 - _tmp593;
+    _tmp595 = -_tmp177 * _tmp404 - _tmp530;
+    _tmp596 = _tmp87 * _tmp92 + _tmp90;
     _tmp597 = -_tmp596;
-    _tmp598 = _tmp204 - _tmp205 + Scalar(2)*_tmp91;
-    _tmp599 = _tmp191*_tmp453;
-    _tmp600 = _tmp221*_tmp599 - _tmp452*_tmp598;
-    _tmp601 = -_tmp137*_tmp532 - _tmp532;
-    _tmp602 = _tmp365*_tmp601;
-    _tmp603 = (_tmp223*_tmp223);
-    _tmp604 = Scalar(1)/(k(55)*k(55)*k(55)*k(55));
-    _tmp605 = Scalar(4)*_tmp95;
-    _tmp606 = _tmp100*_tmp605 + _tmp101*_tmp605 + _tmp102*_tmp605 + _tmp103*_tmp605 + _tmp605*_tmp97 + _tmp605*_tmp98 + _tmp605*_tmp99;
-    _tmp607 = (Scalar(1)/Scalar(2))*_tmp92*_tmp94;
-    _tmp608 = _tmp134*(-_tmp482 + _tmp607*(Scalar(4)*_tmp100*(_tmp213*_tmp213)*_tmp604 + Scalar(4)*_tmp101*(_tmp215*_tmp215)*_tmp604 + Scalar(4)*_tmp102*(_tmp217*_tmp217)*_tmp604 + Scalar(4)*_tmp103*(_tmp219*_tmp219)*_tmp604 + Scalar(4)*(_tmp207*_tmp207)*_tmp604*_tmp97 + Scalar(4)*(_tmp209*_tmp209)*_tmp604*_tmp98 + Scalar(4)*(_tmp211*_tmp211)*_tmp604*_tmp99 - _tmp606));
-    _tmp609 = (Scalar(1)/Scalar(2))*_tmp109*_tmp158*_tmp354*_tmp603 - _tmp137*_tmp608 - _tmp360*_tmp603 - _tmp608;
-    _tmp610 = _tmp92*_tmp93;
-    _tmp611 = _tmp183*_tmp610;
-    _tmp612 = _tmp188*_tmp610;
-    _tmp613 = _tmp182*_tmp188 + _tmp184;
-    _tmp614 = -_tmp221*_tmp611 - _tmp221*_tmp612 + _tmp223*_tmp377 - _tmp456 + _tmp613;
-    _tmp615 = Scalar(4)*_tmp604;
-    _tmp616 = _tmp134*(-_tmp239 + (Scalar(1)/Scalar(2))*_tmp482 + _tmp607*(_tmp100*_tmp213*_tmp233*_tmp615 + _tmp101*_tmp215*_tmp234*_tmp615 + _tmp102*_tmp217*_tmp235*_tmp615 + _tmp103*_tmp219*_tmp236*_tmp615 + _tmp207*_tmp230*_tmp615*_tmp97 + _tmp209*_tmp231*_tmp615*_tmp98 + _tmp211*_tmp232*_tmp615*_tmp99 + _tmp606));
-    _tmp617 = (Scalar(1)/Scalar(2))*_tmp109*_tmp158*_tmp223*_tmp240*_tmp354 - _tmp137*_tmp616 - _tmp240*_tmp380 - _tmp616;
-    _tmp618 = -_tmp404*_tmp532 + _tmp534;
-    _tmp619 = _tmp132*_tmp243;
-    _tmp620 = _tmp237*_tmp599 + _tmp452*_tmp598;
-    _tmp621 = _tmp240*_tmp84;
-    _tmp622 = -_tmp137*_tmp621 - _tmp621;
-    _tmp623 = _tmp365*_tmp622;
-    _tmp624 = -_tmp237*_tmp611 - _tmp237*_tmp612 - _tmp459 - _tmp613;
-    _tmp625 = (_tmp240*_tmp240);
-    _tmp626 = Scalar(8)*_tmp95;
-    _tmp627 = _tmp134*(_tmp238 + _tmp607*(Scalar(4)*_tmp100*(_tmp233*_tmp233)*_tmp604 - _tmp100*_tmp626 + Scalar(4)*_tmp101*(_tmp234*_tmp234)*_tmp604 - _tmp101*_tmp626 + Scalar(4)*_tmp102*(_tmp235*_tmp235)*_tmp604 - _tmp102*_tmp626 + Scalar(4)*_tmp103*(_tmp236*_tmp236)*_tmp604 - _tmp103*_tmp626 + Scalar(4)*(_tmp230*_tmp230)*_tmp604*_tmp97 + Scalar(4)*(_tmp231*_tmp231)*_tmp604*_tmp98 + Scalar(4)*(_tmp232*_tmp232)*_tmp604*_tmp99 - _tmp626*_tmp97 - _tmp626*_tmp98 - _tmp626*_tmp99));
-    _tmp628 = (Scalar(1)/Scalar(2))*_tmp109*_tmp158*_tmp354*_tmp625 - _tmp137*_tmp627 - _tmp360*_tmp625 - _tmp627;
-    _tmp629 = -_tmp404*_tmp621 - _tmp537;
-    _tmp630 = _tmp122*_tmp246;
-    _tmp631 = _tmp3*_tmp630;
-    _tmp632 = _tmp263*k(24);
-    _tmp633 = -_tmp122*_tmp277*_tmp310*_tmp318 + _tmp315*_tmp632;
-    _tmp634 = _tmp122*k(16);
-    _tmp635 = _tmp282*_tmp634;
-    _tmp636 = _tmp122*_tmp66;
-    _tmp637 = _tmp122*_tmp51;
-    _tmp638 = _tmp113*k(1);
-    _tmp639 = _tmp638*_tmp69;
-    _tmp640 = _tmp127*_tmp634;
-    _tmp641 = _tmp122*_tmp69;
-    _tmp642 = _tmp132*_tmp641;
-    _tmp643 = _tmp247*k(1);
-    _tmp644 = _tmp13*k(1);
-    _tmp645 = _tmp52*_tmp644;
-    _tmp646 = _tmp123*_tmp311*_tmp638;
-    _tmp647 = _tmp126*_tmp639;
-    _tmp648 = _tmp132*_tmp252;
-    _tmp649 = _tmp278*_tmp632;
-    _tmp650 = _tmp132*_tmp254;
-    _tmp651 = _tmp132*_tmp256;
-    _tmp652 = _tmp122*_tmp330;
-    _tmp653 = _tmp333*_tmp652;
-    _tmp654 = _tmp113*ref(7);
-    _tmp655 = _tmp246*_tmp638;
-    _tmp656 = _tmp132*_tmp630;
-    _tmp657 = _tmp52*_tmp638;
-    _tmp658 = _tmp132*_tmp249;
-    _tmp659 = _tmp290*ref(10);
-    _tmp660 = _tmp252*m(4);
-    _tmp661 = _tmp254*ref(4);
-    _tmp662 = _tmp256*ref(7);
-    _tmp663 = _tmp126*_tmp641;
-    _tmp664 = _tmp258*ref(11);
-    _tmp665 = _tmp143*_tmp258;
-    _tmp666 = _tmp257*_tmp364;
-    _tmp667 = _tmp363*_tmp666;
-    _tmp668 = _tmp258*m(5);
-    _tmp669 = _tmp258*ref(5);
-    _tmp670 = _tmp192*_tmp258;
-    _tmp671 = _tmp258*ref(8);
-    _tmp672 = _tmp157*_tmp258;
-    _tmp673 = _tmp172*_tmp258;
-    _tmp675 = _tmp397*_tmp674;
-    _tmp676 = _tmp228*_tmp258;
-    _tmp677 = _tmp132*_tmp200;
-    _tmp678 = _tmp142*_tmp677;
-    _tmp679 = _tmp257*_tmp408;
-    _tmp680 = adapt(0)*ref(10);
-    _tmp681 = _tmp414*_tmp666;
-    _tmp682 = _tmp138*_tmp677;
-    _tmp683 = _tmp258*_tmp433;
-    _tmp684 = _tmp438*_tmp666;
-    _tmp685 = _tmp190*_tmp677;
-    _tmp686 = _tmp258*_tmp465;
-    _tmp687 = _tmp686*k(8);
-    _tmp688 = _tmp469*_tmp683;
-    _tmp689 = _tmp475*_tmp666;
-    _tmp690 = _tmp148*_tmp677;
-    _tmp691 = _tmp497*_tmp666;
-    _tmp692 = _tmp153*_tmp677;
-    _tmp693 = _tmp167*_tmp677;
-    _tmp694 = _tmp180*_tmp677;
-    _tmp695 = _tmp518*_tmp666;
-    _tmp696 = _tmp226*_tmp677;
-    _tmp697 = _tmp243*_tmp677;
-    _tmp698 = _tmp546*_tmp666;
-    _tmp699 = _tmp581*_tmp666;
-    _tmp700 = _tmp601*_tmp666;
-    _tmp701 = _tmp622*_tmp666;
+    _tmp598 = _tmp204 - _tmp205 + Scalar(2) * _tmp91;
+    _tmp599 = _tmp191 * _tmp453;
+    _tmp600 = _tmp221 * _tmp599 - _tmp452 * _tmp598;
+    _tmp601 = -_tmp137 * _tmp532 - _tmp532;
+    _tmp602 = _tmp365 * _tmp601;
+    _tmp603 = (_tmp223 * _tmp223);
+    _tmp604 = Scalar(1) / (k(55) * k(55) * k(55) * k(55));
+    _tmp605 = Scalar(4) * _tmp95;
+    _tmp606 = _tmp100 * _tmp605 + _tmp101 * _tmp605 + _tmp102 * _tmp605 + _tmp103 * _tmp605 +
+        _tmp605 * _tmp97 + _tmp605 * _tmp98 + _tmp605 * _tmp99;
+    _tmp607 = (Scalar(1) / Scalar(2)) * _tmp92 * _tmp94;
+    const Scalar _part31 = Scalar(4) * _tmp100 * (_tmp213 * _tmp213) * _tmp604 +
+        Scalar(4) * _tmp101 * (_tmp215 * _tmp215) * _tmp604 +
+        Scalar(4) * _tmp102 * (_tmp217 * _tmp217) * _tmp604 +
+        Scalar(4) * _tmp103 * (_tmp219 * _tmp219) * _tmp604;
+    _tmp608 = _tmp134 *
+        (-_tmp482 +
+         _tmp607 *
+             (_part31 + Scalar(4) * (_tmp207 * _tmp207) * _tmp604 * _tmp97 +
+              Scalar(4) * (_tmp209 * _tmp209) * _tmp604 * _tmp98 +
+              Scalar(4) * (_tmp211 * _tmp211) * _tmp604 * _tmp99 - _tmp606));
+    _tmp609 = (Scalar(1) / Scalar(2)) * _tmp109 * _tmp158 * _tmp354 * _tmp603 - _tmp137 * _tmp608 -
+        _tmp360 * _tmp603 - _tmp608;
+    _tmp610 = _tmp92 * _tmp93;
+    _tmp611 = _tmp183 * _tmp610;
+    _tmp612 = _tmp188 * _tmp610;
+    _tmp613 = _tmp182 * _tmp188 + _tmp184;
+    _tmp614 = -_tmp221 * _tmp611 - _tmp221 * _tmp612 + _tmp223 * _tmp377 - _tmp456 + _tmp613;
+    _tmp615 = Scalar(4) * _tmp604;
+    const Scalar _part32 = _tmp100 * _tmp213 * _tmp233 * _tmp615 +
+        _tmp101 * _tmp215 * _tmp234 * _tmp615 + _tmp102 * _tmp217 * _tmp235 * _tmp615 +
+        _tmp103 * _tmp219 * _tmp236 * _tmp615 + _tmp207 * _tmp230 * _tmp615 * _tmp97 +
+        _tmp209 * _tmp231 * _tmp615 * _tmp98;
+    _tmp616 = _tmp134 *
+        (-_tmp239 + (Scalar(1) / Scalar(2)) * _tmp482 +
+         _tmp607 * (_part32 + _tmp211 * _tmp232 * _tmp615 * _tmp99 + _tmp606));
+    _tmp617 = (Scalar(1) / Scalar(2)) * _tmp109 * _tmp158 * _tmp223 * _tmp240 * _tmp354 -
+        _tmp137 * _tmp616 - _tmp240 * _tmp380 - _tmp616;
+    _tmp618 = -_tmp404 * _tmp532 + _tmp534;
+    _tmp619 = _tmp132 * _tmp243;
+    _tmp620 = _tmp237 * _tmp599 + _tmp452 * _tmp598;
+    _tmp621 = _tmp240 * _tmp84;
+    _tmp622 = -_tmp137 * _tmp621 - _tmp621;
+    _tmp623 = _tmp365 * _tmp622;
+    _tmp624 = -_tmp237 * _tmp611 - _tmp237 * _tmp612 - _tmp459 - _tmp613;
+    _tmp625 = (_tmp240 * _tmp240);
+    _tmp626 = Scalar(8) * _tmp95;
+    const Scalar _part33 = Scalar(4) * _tmp100 * (_tmp233 * _tmp233) * _tmp604 - _tmp100 * _tmp626 +
+        Scalar(4) * _tmp101 * (_tmp234 * _tmp234) * _tmp604 - _tmp101 * _tmp626 +
+        Scalar(4) * _tmp102 * (_tmp235 * _tmp235) * _tmp604 - _tmp102 * _tmp626;
+    const Scalar _part34 = _part33 + Scalar(4) * _tmp103 * (_tmp236 * _tmp236) * _tmp604 -
+        _tmp103 * _tmp626 + Scalar(4) * (_tmp230 * _tmp230) * _tmp604 * _tmp97 +
+        Scalar(4) * (_tmp231 * _tmp231) * _tmp604 * _tmp98;
+    _tmp627 = _tmp134 *
+        (_tmp238 +
+         _tmp607 *
+             (_part34 + Scalar(4) * (_tmp232 * _tmp232) * _tmp604 * _tmp99 - _tmp626 * _tmp97 -
+              _tmp626 * _tmp98 - _tmp626 * _tmp99));
+    _tmp628 = (Scalar(1) / Scalar(2)) * _tmp109 * _tmp158 * _tmp354 * _tmp625 - _tmp137 * _tmp627 -
+        _tmp360 * _tmp625 - _tmp627;
+    _tmp629 = -_tmp404 * _tmp621 - _tmp537;
+    _tmp630 = _tmp122 * _tmp246;
+    _tmp631 = _tmp3 * _tmp630;
+    _tmp632 = _tmp263 * k(24);
+    _tmp633 = -_tmp122 * _tmp277 * _tmp310 * _tmp318 + _tmp315 * _tmp632;
+    _tmp634 = _tmp122 * k(16);
+    _tmp635 = _tmp282 * _tmp634;
+    _tmp636 = _tmp122 * _tmp66;
+    _tmp637 = _tmp122 * _tmp51;
+    _tmp638 = _tmp113 * k(1);
+    _tmp639 = _tmp638 * _tmp69;
+    _tmp640 = _tmp127 * _tmp634;
+    _tmp641 = _tmp122 * _tmp69;
+    _tmp642 = _tmp132 * _tmp641;
+    _tmp643 = _tmp247 * k(1);
+    _tmp644 = _tmp13 * k(1);
+    _tmp645 = _tmp52 * _tmp644;
+    _tmp646 = _tmp123 * _tmp311 * _tmp638;
+    _tmp647 = _tmp126 * _tmp639;
+    _tmp648 = _tmp132 * _tmp252;
+    _tmp649 = _tmp278 * _tmp632;
+    _tmp650 = _tmp132 * _tmp254;
+    _tmp651 = _tmp132 * _tmp256;
+    _tmp652 = _tmp122 * _tmp330;
+    _tmp653 = _tmp333 * _tmp652;
+    _tmp654 = _tmp113 * ref(7);
+    _tmp655 = _tmp246 * _tmp638;
+    _tmp656 = _tmp132 * _tmp630;
+    _tmp657 = _tmp52 * _tmp638;
+    _tmp658 = _tmp132 * _tmp249;
+    _tmp659 = _tmp290 * ref(10);
+    _tmp660 = _tmp252 * m(4);
+    _tmp661 = _tmp254 * ref(4);
+    _tmp662 = _tmp256 * ref(7);
+    _tmp663 = _tmp126 * _tmp641;
+    _tmp664 = _tmp258 * ref(11);
+    _tmp665 = _tmp143 * _tmp258;
+    _tmp666 = _tmp257 * _tmp364;
+    _tmp667 = _tmp363 * _tmp666;
+    _tmp668 = _tmp258 * m(5);
+    _tmp669 = _tmp258 * ref(5);
+    _tmp670 = _tmp192 * _tmp258;
+    _tmp671 = _tmp258 * ref(8);
+    _tmp672 = _tmp157 * _tmp258;
+    _tmp673 = _tmp172 * _tmp258;
+    _tmp675 = _tmp397 * _tmp674;
+    _tmp676 = _tmp228 * _tmp258;
+    _tmp677 = _tmp132 * _tmp200;
+    _tmp678 = _tmp142 * _tmp677;
+    _tmp679 = _tmp257 * _tmp408;
+    _tmp680 = adapt(0) * ref(10);
+    _tmp681 = _tmp414 * _tmp666;
+    _tmp682 = _tmp138 * _tmp677;
+    _tmp683 = _tmp258 * _tmp433;
+    _tmp684 = _tmp438 * _tmp666;
+    _tmp685 = _tmp190 * _tmp677;
+    _tmp686 = _tmp258 * _tmp465;
+    _tmp687 = _tmp686 * k(8);
+    _tmp688 = _tmp469 * _tmp683;
+    _tmp689 = _tmp475 * _tmp666;
+    _tmp690 = _tmp148 * _tmp677;
+    _tmp691 = _tmp497 * _tmp666;
+    _tmp692 = _tmp153 * _tmp677;
+    _tmp693 = _tmp167 * _tmp677;
+    _tmp694 = _tmp180 * _tmp677;
+    _tmp695 = _tmp518 * _tmp666;
+    _tmp696 = _tmp226 * _tmp677;
+    _tmp697 = _tmp243 * _tmp677;
+    _tmp698 = _tmp546 * _tmp666;
+    _tmp699 = _tmp581 * _tmp666;
+    _tmp700 = _tmp601 * _tmp666;
+    _tmp701 = _tmp622 * _tmp666;
   }
-  Scalar _tmp702{}, _tmp703{}, _tmp704{}, _tmp705{}, _tmp706{}, _tmp707{}, _tmp708{}, _tmp709{}, _tmp710{}, _tmp711{}, _tmp712{}, _tmp713{}, _tmp714{}, _tmp715{}, _tmp716{}, _tmp717{}, _tmp718{}, _tmp719{}, _tmp720{}, _tmp721{}, _tmp722{}, _tmp723{}, _tmp724{}, _tmp725{}, _tmp726{}, _tmp727{}, _tmp728{}, _tmp729{}, _tmp730{}, _tmp731{}, _tmp732{}, _tmp733{}, _tmp734{}, _tmp735{}, _tmp736{}, _tmp737{}, _tmp738{}, _tmp739{}, _tmp740{}, _tmp741{}, _tmp742{}, _tmp743{}, _tmp744{}, _tmp745{}, _tmp746{}, _tmp747{}, _tmp748{}, _tmp749{}, _tmp750{}, _tmp751{}, _tmp752{}, _tmp753{}, _tmp754{}, _tmp755{}, _tmp756{}, _tmp757{}, _tmp758{}, _tmp759{}, _tmp760{}, _tmp761{}, _tmp762{}, _tmp763{}, _tmp764{}, _tmp765{}, _tmp766{}, _tmp767{}, _tmp768{}, _tmp769{}, _tmp770{};
+  Scalar _tmp702{}, _tmp703{}, _tmp704{}, _tmp705{}, _tmp706{}, _tmp707{}, _tmp708{}, _tmp709{},
+      _tmp710{}, _tmp711{}, _tmp712{}, _tmp713{}, _tmp714{}, _tmp715{}, _tmp716{}, _tmp717{},
+      _tmp718{}, _tmp719{}, _tmp720{}, _tmp721{}, _tmp722{}, _tmp723{}, _tmp724{}, _tmp725{},
+      _tmp726{}, _tmp727{}, _tmp728{}, _tmp729{}, _tmp730{}, _tmp731{}, _tmp732{}, _tmp733{},
+      _tmp734{}, _tmp735{}, _tmp736{}, _tmp737{}, _tmp738{}, _tmp739{}, _tmp740{}, _tmp741{},
+      _tmp742{}, _tmp743{}, _tmp744{}, _tmp745{}, _tmp746{}, _tmp747{}, _tmp748{}, _tmp749{},
+      _tmp750{}, _tmp751{}, _tmp752{}, _tmp753{}, _tmp754{}, _tmp755{}, _tmp756{}, _tmp757{},
+      _tmp758{}, _tmp759{}, _tmp760{}, _tmp761{}, _tmp762{}, _tmp763{}, _tmp764{}, _tmp765{},
+      _tmp766{}, _tmp767{}, _tmp768{}, _tmp769{}, _tmp770{};
   if (want_alpha_r_dot) {
-    _tmp702 = _tmp76*_tmp84;
-    _tmp703 = _tmp7*_tmp702;
-    _tmp704 = _tmp5*_tmp702;
-    _tmp705 = _tmp5*_tmp76;
-    _tmp706 = _tmp251*_tmp413*k(5);
-    _tmp707 = _tmp7*_tmp76;
-    _tmp708 = _tmp114*_tmp413*k(4);
-    _tmp709 = _tmp112*k(11);
-    _tmp710 = _tmp709*k(0);
-    _tmp711 = m(3)*(_tmp116*k(4) + _tmp710);
-    _tmp712 = _tmp709*k(1);
-    _tmp713 = m(4)*(_tmp253*k(5) + _tmp712);
-    _tmp714 = ref(6)*(_tmp113*_tmp119*k(4) - _tmp709);
-    _tmp715 = ref(3)*(_tmp113*_tmp117*k(4) - _tmp710);
-    _tmp716 = ref(7)*(_tmp113*_tmp256*k(5) - _tmp709);
-    _tmp717 = ref(4)*(_tmp113*_tmp254*k(5) - _tmp712);
-    _tmp718 = _tmp134*_tmp49*_tmp68;
-    _tmp719 = _tmp113*k(5);
-    _tmp720 = _tmp122*_tmp719;
-    _tmp721 = _tmp705*_tmp720;
-    _tmp722 = _tmp55*k(5);
-    _tmp723 = _tmp267*k(4);
-    _tmp724 = _tmp2*_tmp709 + filtered(0) - k(4)*(-_tmp113*_tmp131 + _tmp55);
-    _tmp725 = _tmp724*_tmp84;
-    _tmp726 = _tmp122*_tmp709 + filtered(1) - k(5)*(_tmp11 - _tmp113*_tmp257 - _tmp6);
-    _tmp727 = _tmp726*_tmp84;
-    _tmp728 = _tmp134*_tmp342;
-    _tmp729 = _tmp113*k(4);
-    _tmp730 = _tmp709 + _tmp72*_tmp729;
-    _tmp731 = _tmp249*_tmp719 + _tmp709;
-    _tmp732 = _tmp428*k(11);
-    _tmp733 = _tmp258*k(5);
-    _tmp734 = _tmp122*_tmp732 + _tmp138*_tmp733;
-    _tmp735 = _tmp133*k(4);
-    _tmp736 = _tmp138*_tmp735 + _tmp2*_tmp732;
-    _tmp737 = _tmp141*k(11);
-    _tmp738 = _tmp122*_tmp737 + _tmp142*_tmp733;
-    _tmp739 = _tmp142*_tmp735 + _tmp2*_tmp737;
-    _tmp740 = _tmp196*k(11);
-    _tmp741 = _tmp122*_tmp740 + _tmp263*k(5);
-    _tmp742 = _tmp199*k(4) + _tmp2*_tmp740;
-    _tmp743 = _tmp147*k(11);
-    _tmp744 = _tmp122*_tmp743 + _tmp259*k(5);
-    _tmp745 = _tmp149*k(4) + _tmp2*_tmp743;
-    _tmp746 = _tmp152*k(11);
-    _tmp747 = _tmp122*_tmp746 + _tmp260*k(5);
-    _tmp748 = _tmp154*k(4) + _tmp2*_tmp746;
-    _tmp749 = _tmp189*k(11);
-    _tmp750 = _tmp122*_tmp749 + _tmp190*_tmp733;
-    _tmp751 = _tmp190*_tmp735 + _tmp2*_tmp749;
-    _tmp752 = _tmp225*k(11);
-    _tmp753 = _tmp122*_tmp752 + _tmp264*k(5);
-    _tmp754 = _tmp2*_tmp752 + _tmp227*k(4);
-    _tmp755 = _tmp242*k(11);
-    _tmp756 = _tmp122*_tmp755 + _tmp674*k(5);
-    _tmp757 = _tmp2*_tmp755 + _tmp398*k(4);
-    _tmp758 = _tmp705*_tmp726;
-    _tmp759 = _tmp179*k(11);
-    _tmp760 = _tmp122*_tmp759 - k(5)*(-_tmp262 - _tmp574);
-    _tmp761 = _tmp2*_tmp759 - k(4)*(-_tmp181 - _tmp576);
-    _tmp762 = _tmp166*k(11);
-    _tmp763 = _tmp122*_tmp762 - k(5)*(-_tmp261 + _tmp7*_tmp76*_tmp9);
-    _tmp764 = _tmp2*_tmp762 - k(4)*(-_tmp168 + _tmp5*_tmp76*_tmp9);
-    _tmp765 = _tmp574*_tmp84;
-    _tmp766 = _tmp577*_tmp84;
-    _tmp767 = _tmp2*_tmp729;
-    _tmp768 = _tmp577*_tmp720;
-    _tmp769 = _tmp574*_tmp724;
-    _tmp770 = _tmp577*_tmp726;
+    _tmp702 = _tmp76 * _tmp84;
+    _tmp703 = _tmp7 * _tmp702;
+    _tmp704 = _tmp5 * _tmp702;
+    _tmp705 = _tmp5 * _tmp76;
+    _tmp706 = _tmp251 * _tmp413 * k(5);
+    _tmp707 = _tmp7 * _tmp76;
+    _tmp708 = _tmp114 * _tmp413 * k(4);
+    _tmp709 = _tmp112 * k(11);
+    _tmp710 = _tmp709 * k(0);
+    _tmp711 = m(3) * (_tmp116 * k(4) + _tmp710);
+    _tmp712 = _tmp709 * k(1);
+    _tmp713 = m(4) * (_tmp253 * k(5) + _tmp712);
+    _tmp714 = ref(6) * (_tmp113 * _tmp119 * k(4) - _tmp709);
+    _tmp715 = ref(3) * (_tmp113 * _tmp117 * k(4) - _tmp710);
+    _tmp716 = ref(7) * (_tmp113 * _tmp256 * k(5) - _tmp709);
+    _tmp717 = ref(4) * (_tmp113 * _tmp254 * k(5) - _tmp712);
+    _tmp718 = _tmp134 * _tmp49 * _tmp68;
+    _tmp719 = _tmp113 * k(5);
+    _tmp720 = _tmp122 * _tmp719;
+    _tmp721 = _tmp705 * _tmp720;
+    _tmp722 = _tmp55 * k(5);
+    _tmp723 = _tmp267 * k(4);
+    _tmp724 = _tmp2 * _tmp709 + filtered(0) - k(4) * (-_tmp113 * _tmp131 + _tmp55);
+    _tmp725 = _tmp724 * _tmp84;
+    _tmp726 = _tmp122 * _tmp709 + filtered(1) - k(5) * (_tmp11 - _tmp113 * _tmp257 - _tmp6);
+    _tmp727 = _tmp726 * _tmp84;
+    _tmp728 = _tmp134 * _tmp342;
+    _tmp729 = _tmp113 * k(4);
+    _tmp730 = _tmp709 + _tmp72 * _tmp729;
+    _tmp731 = _tmp249 * _tmp719 + _tmp709;
+    _tmp732 = _tmp428 * k(11);
+    _tmp733 = _tmp258 * k(5);
+    _tmp734 = _tmp122 * _tmp732 + _tmp138 * _tmp733;
+    _tmp735 = _tmp133 * k(4);
+    _tmp736 = _tmp138 * _tmp735 + _tmp2 * _tmp732;
+    _tmp737 = _tmp141 * k(11);
+    _tmp738 = _tmp122 * _tmp737 + _tmp142 * _tmp733;
+    _tmp739 = _tmp142 * _tmp735 + _tmp2 * _tmp737;
+    _tmp740 = _tmp196 * k(11);
+    _tmp741 = _tmp122 * _tmp740 + _tmp263 * k(5);
+    _tmp742 = _tmp199 * k(4) + _tmp2 * _tmp740;
+    _tmp743 = _tmp147 * k(11);
+    _tmp744 = _tmp122 * _tmp743 + _tmp259 * k(5);
+    _tmp745 = _tmp149 * k(4) + _tmp2 * _tmp743;
+    _tmp746 = _tmp152 * k(11);
+    _tmp747 = _tmp122 * _tmp746 + _tmp260 * k(5);
+    _tmp748 = _tmp154 * k(4) + _tmp2 * _tmp746;
+    _tmp749 = _tmp189 * k(11);
+    _tmp750 = _tmp122 * _tmp749 + _tmp190 * _tmp733;
+    _tmp751 = _tmp190 * _tmp735 + _tmp2 * _tmp749;
+    _tmp752 = _tmp225 * k(11);
+    _tmp753 = _tmp122 * _tmp752 + _tmp264 * k(5);
+    _tmp754 = _tmp2 * _tmp752 + _tmp227 * k(4);
+    _tmp755 = _tmp242 * k(11);
+    _tmp756 = _tmp122 * _tmp755 + _tmp674 * k(5);
+    _tmp757 = _tmp2 * _tmp755 + _tmp398 * k(4);
+    _tmp758 = _tmp705 * _tmp726;
+    _tmp759 = _tmp179 * k(11);
+    _tmp760 = _tmp122 * _tmp759 - k(5) * (-_tmp262 - _tmp574);
+    _tmp761 = _tmp2 * _tmp759 - k(4) * (-_tmp181 - _tmp576);
+    _tmp762 = _tmp166 * k(11);
+    _tmp763 = _tmp122 * _tmp762 - k(5) * (-_tmp261 + _tmp7 * _tmp76 * _tmp9);
+    _tmp764 = _tmp2 * _tmp762 - k(4) * (-_tmp168 + _tmp5 * _tmp76 * _tmp9);
+    _tmp765 = _tmp574 * _tmp84;
+    _tmp766 = _tmp577 * _tmp84;
+    _tmp767 = _tmp2 * _tmp729;
+    _tmp768 = _tmp577 * _tmp720;
+    _tmp769 = _tmp574 * _tmp724;
+    _tmp770 = _tmp577 * _tmp726;
   }
-  Scalar _tmp771{}, _tmp772{}, _tmp773{}, _tmp774{}, _tmp775{}, _tmp776{}, _tmp777{}, _tmp778{}, _tmp779{}, _tmp780{};
+  Scalar _tmp771{}, _tmp772{}, _tmp773{}, _tmp774{}, _tmp775{}, _tmp776{}, _tmp777{}, _tmp778{},
+      _tmp779{}, _tmp780{};
   if (want_alpha_psi_dot) {
-    _tmp771 = (k(57)*k(57));
+    _tmp771 = (k(57) * k(57));
     _tmp772 = -_tmp550 - _tmp771 + Scalar(1);
-    _tmp773 = sqrt((_tmp772*_tmp772) + Scalar(0.0001));
-    _tmp774 = -_tmp551 + (Scalar(1)/Scalar(2))*_tmp771 + (Scalar(1)/Scalar(2))*_tmp773 + Scalar(1)/Scalar(2);
-    _tmp775 = _tmp774*_tmp84;
-    _tmp776 = Scalar(1)/(_tmp774);
-    _tmp777 = _tmp173*m(10);
-    _tmp778 = -_tmp776*_tmp777 - k(9)*m(15) + ref(16);
-    _tmp779 = _tmp76*_tmp8;
-    _tmp780 = _tmp772*_tmp779/_tmp773 + _tmp779;
+    _tmp773 = sqrt((_tmp772 * _tmp772) + Scalar(0.0001));
+    _tmp774 = -_tmp551 + (Scalar(1) / Scalar(2)) * _tmp771 + (Scalar(1) / Scalar(2)) * _tmp773 +
+        Scalar(1) / Scalar(2);
+    _tmp775 = _tmp774 * _tmp84;
+    _tmp776 = Scalar(1) / (_tmp774);
+    _tmp777 = _tmp173 * m(10);
+    _tmp778 = -_tmp776 * _tmp777 - k(9) * m(15) + ref(16);
+    _tmp779 = _tmp76 * _tmp8;
+    _tmp780 = _tmp772 * _tmp779 / _tmp773 + _tmp779;
   }
 
   // Output terms (4)
   if (want_alpha_v_dot) {
     Eigen::Matrix<Scalar, 2, 1>& _alpha_v_dot = *alpha_v_dot;
-    _alpha_v_dot(0) = _tmp113*_tmp119*ref(6) - _tmp114*adapt(0) + _tmp116*m(3) + _tmp118*ref(3) + _tmp128*_tmp2 + _tmp133*_tmp139 + _tmp133*_tmp144 + _tmp133*_tmp193 + _tmp133*_tmp244 + _tmp149*m(5) + _tmp154*ref(5) + _tmp157*_tmp168 + _tmp172*_tmp181 + _tmp199*_tmp203 - _tmp2*_tmp53 + _tmp227*ref(8) - _tmp55*_tmp73;
-    _alpha_v_dot(1) = _tmp113*_tmp256*ref(7) - _tmp12*_tmp250 + _tmp122*_tmp128 - _tmp122*_tmp247 + _tmp139*_tmp258 + _tmp144*_tmp258 + _tmp157*_tmp261 + _tmp172*_tmp262 + _tmp193*_tmp258 + _tmp203*_tmp263 + _tmp244*_tmp258 - _tmp251*adapt(0) + _tmp253*m(4) + _tmp255*ref(4) + _tmp259*m(5) + _tmp260*ref(5) + _tmp264*ref(8);
+    const Scalar _part35 = _tmp113 * _tmp119 * ref(6) - _tmp114 * adapt(0) + _tmp116 * m(3) +
+        _tmp118 * ref(3) + _tmp128 * _tmp2 + _tmp133 * _tmp139 + _tmp133 * _tmp144 +
+        _tmp133 * _tmp193 + _tmp133 * _tmp244 + _tmp149 * m(5) + _tmp154 * ref(5);
+    _alpha_v_dot(0) = _part35 + _tmp157 * _tmp168 + _tmp172 * _tmp181 + _tmp199 * _tmp203 -
+        _tmp2 * _tmp53 + _tmp227 * ref(8) - _tmp55 * _tmp73;
+    const Scalar _part36 = _tmp113 * _tmp256 * ref(7) - _tmp12 * _tmp250 + _tmp122 * _tmp128 -
+        _tmp122 * _tmp247 + _tmp139 * _tmp258 + _tmp144 * _tmp258 + _tmp157 * _tmp261 +
+        _tmp172 * _tmp262 + _tmp193 * _tmp258 + _tmp203 * _tmp263 + _tmp244 * _tmp258;
+    _alpha_v_dot(1) = _part36 - _tmp251 * adapt(0) + _tmp253 * m(4) + _tmp255 * ref(4) +
+        _tmp259 * m(5) + _tmp260 * ref(5) + _tmp264 * ref(8);
   }
   if (want_alpha_v_ddot) {
     Eigen::Matrix<Scalar, 2, 1>& _alpha_v_ddot = *alpha_v_ddot;
-    _alpha_v_ddot(0) = _tmp126*(-_tmp127*ref(6) - _tmp13*_tmp296 + _tmp139*_tmp301 + _tmp244*_tmp301 - _tmp245*(_tmp67 + _tmp69) + _tmp289*_tmp300 + _tmp291*_tmp301 + _tmp292*_tmp301 + _tmp293*_tmp301 + _tmp294*_tmp301 - _tmp298*ref(3) + _tmp298*m(3) - _tmp299*k(20) + _tmp300*_tmp303 + _tmp300*_tmp304 + _tmp300*_tmp306) + _tmp133*_tmp271 + _tmp143*(_tmp139*_tmp366 - _tmp141*_tmp399 + _tmp142*_tmp351 + _tmp144*_tmp366 + _tmp193*_tmp366 + _tmp203*(_tmp133*_tmp407 + _tmp363*_tmp409 + _tmp403) + _tmp244*_tmp366 + _tmp291*_tmp366 + _tmp292*_tmp366 + _tmp293*_tmp366 + _tmp294*_tmp366 - _tmp302*_tmp348 + _tmp302*_tmp349 + _tmp302*_tmp350 + _tmp302*_tmp352 + _tmp358*_tmp359 + _tmp361*_tmp362 + _tmp366*_tmp396 + _tmp368*_tmp369 + _tmp372*_tmp373 + _tmp378*_tmp379 + _tmp382*_tmp383 + _tmp390*_tmp391 + _tmp394*_tmp395 + _tmp400*_tmp401) + _tmp157*(_tmp139*_tmp547 + _tmp144*_tmp547 + _tmp167*_tmp351 + _tmp181*_tmp545 + _tmp193*_tmp547 - _tmp2*_tmp541*_tmp542*_tmp7 + _tmp203*(_tmp133*_tmp573 + _tmp409*_tmp546 + _tmp511) + _tmp244*_tmp547 + _tmp291*_tmp547 + _tmp292*_tmp547 + _tmp293*_tmp547 + _tmp294*_tmp547 - _tmp348*_tmp543 + _tmp349*_tmp543 + _tmp350*_tmp543 + _tmp352*_tmp543 + _tmp359*_tmp424 + _tmp362*_tmp390 + _tmp369*_tmp479 + _tmp373*_tmp500 + _tmp379*_tmp449 + _tmp383*_tmp570 + _tmp391*_tmp563 + _tmp395*_tmp568 + _tmp396*_tmp547 + _tmp398*_tmp548 + _tmp401*_tmp572 - _tmp5*_tmp73*_tmp77) + _tmp172*(_tmp139*_tmp582 + _tmp144*_tmp582 + _tmp168*_tmp579 + _tmp180*_tmp351 + _tmp181*_tmp580 + _tmp193*_tmp582 + _tmp203*(_tmp133*_tmp595 + _tmp409*_tmp581 + _tmp512) + _tmp244*_tmp582 - _tmp266*_tmp3*_tmp575 + _tmp291*_tmp582 + _tmp292*_tmp582 + _tmp293*_tmp582 + _tmp294*_tmp582 - _tmp348*_tmp578 + _tmp349*_tmp578 + _tmp350*_tmp578 + _tmp352*_tmp578 + _tmp359*_tmp427 + _tmp362*_tmp394 + _tmp369*_tmp481 + _tmp373*_tmp502 + _tmp379*_tmp451 + _tmp383*_tmp592 + _tmp391*_tmp590 + _tmp395*_tmp589 + _tmp396*_tmp582 + _tmp398*_tmp583 + _tmp401*_tmp594 - _tmp577*_tmp73) + _tmp181*omega_dot(0) + _tmp192*(_tmp139*_tmp439 + _tmp144*_tmp439 - _tmp189*_tmp399 + _tmp190*_tmp351 + _tmp193*_tmp439 + _tmp203*(_tmp133*_tmp464 + _tmp409*_tmp438 + _tmp461) + _tmp244*_tmp439 + _tmp291*_tmp439 + _tmp292*_tmp439 + _tmp293*_tmp439 + _tmp294*_tmp439 - _tmp305*_tmp348 + _tmp305*_tmp349 + _tmp305*_tmp350 + _tmp305*_tmp352 + _tmp359*_tmp419 + _tmp362*_tmp378 + _tmp369*_tmp445 + _tmp373*_tmp446 + _tmp379*_tmp437 + _tmp383*_tmp457 + _tmp391*_tmp449 + _tmp395*_tmp451 + _tmp396*_tmp439 + _tmp401*_tmp460 - _tmp434*k(22)) + _tmp203*(-_tmp114 + _tmp119*_tmp198*ref(6) + _tmp139*_tmp519 + _tmp143*_tmp403 + _tmp144*_tmp519 + _tmp157*_tmp511 + _tmp172*_tmp512 + _tmp192*_tmp461 + _tmp193*_tmp519 + _tmp198*_tmp349 + _tmp198*_tmp350 + _tmp198*_tmp352 + _tmp203*(_tmp129*_tmp539 + _tmp133*_tmp540 + _tmp409*_tmp518) + _tmp228*_tmp523 + _tmp244*_tmp519 + _tmp266*_tmp509 - _tmp273*k(25) - _tmp287*ref(9) + _tmp291*_tmp519 + _tmp292*_tmp519 + _tmp293*_tmp519 + _tmp294*_tmp519 - _tmp297*ref(6) - _tmp307 + _tmp359*_tmp521 + _tmp362*_tmp516 + _tmp369*_tmp524 + _tmp373*_tmp525 + _tmp379*_tmp522 + _tmp383*_tmp535 + _tmp391*_tmp528 + _tmp395*_tmp531 + _tmp396*_tmp519 + _tmp398*_tmp536 + _tmp401*_tmp538 + _tmp430*ref(11) + _tmp487*m(5) + _tmp505*ref(5) + _tmp510*_tmp72 + _tmp520*ref(8)) + _tmp228*(_tmp139*_tmp623 + _tmp144*_tmp623 + _tmp149 + _tmp193*_tmp623 + _tmp203*(_tmp133*_tmp629 + _tmp409*_tmp622 + _tmp523) - _tmp242*_tmp399 + _tmp243*_tmp351 + _tmp244*_tmp623 + _tmp273*_tmp596 + _tmp291*_tmp623 + _tmp292*_tmp623 + _tmp293*_tmp623 + _tmp294*_tmp623 - _tmp348*_tmp619 + _tmp349*_tmp619 + _tmp350*_tmp619 + _tmp352*_tmp619 + _tmp359*_tmp429 + _tmp362*_tmp400 + _tmp369*_tmp486 + _tmp373*_tmp504 + _tmp379*_tmp624 + _tmp383*_tmp617 + _tmp391*_tmp572 + _tmp395*_tmp594 + _tmp396*_tmp623 + _tmp401*_tmp628 + _tmp434*_tmp620 + _tmp466) - _tmp265*ref(12) + _tmp270*(-_tmp245*_tmp266 - _tmp267*_tmp73) + _tmp272*_tmp273*ref(10) + _tmp279*ref(4) - _tmp279*m(4) - _tmp340*(-_tmp13*_tmp329*_tmp331 + _tmp139*_tmp339 + _tmp244*_tmp339 - _tmp245*(_tmp334 + _tmp52) + _tmp266*_tmp289 + _tmp266*_tmp303 + _tmp266*_tmp304 + _tmp266*_tmp306 + _tmp273*_tmp284 + _tmp291*_tmp339 + _tmp292*_tmp339 + _tmp293*_tmp339 + _tmp294*_tmp339 + _tmp296*_tmp337 + _tmp299*_tmp338 - _tmp335*_tmp52 - _tmp336*ref(3) + _tmp336*m(3)) - _tmp347*(_tmp116 + _tmp128 - _tmp13*_tmp334 + _tmp139*_tmp346 + _tmp203*(_tmp198*_tmp72 + _tmp297) + _tmp244*_tmp346 - _tmp245*(_tmp331*_tmp343 + _tmp342) - _tmp246*_tmp335 + _tmp273*_tmp319 + _tmp289*_tmp72 + _tmp291*_tmp346 + _tmp292*_tmp346 + _tmp293*_tmp346 + _tmp294*_tmp346 + _tmp299*_tmp345 + _tmp303*_tmp72 + _tmp306*_tmp72 + _tmp337*_tmp67 - _tmp344*ref(3) + _tmp344*m(3) - _tmp53) + omega_dot(1)*(_tmp168*_tmp9 + _tmp169*_tmp181*_tmp4) + omega_dot(2)*(_tmp131*_tmp132*_tmp169*_tmp180*_tmp9 - _tmp168*_tmp4) + ref(8)*(_tmp139*_tmp602 + _tmp144*_tmp602 + _tmp154 + _tmp193*_tmp602 + _tmp203*(_tmp133*_tmp618 + _tmp409*_tmp601 + _tmp520) - _tmp225*_tmp399 + _tmp244*_tmp602 + _tmp273*_tmp597 - _tmp288*_tmp348 + _tmp288*_tmp349 + _tmp288*_tmp350 + _tmp288*_tmp352 + _tmp291*_tmp602 + _tmp292*_tmp602 + _tmp293*_tmp602 + _tmp294*_tmp602 + _tmp321*ref(6) + _tmp359*_tmp420 + _tmp362*_tmp382 + _tmp369*_tmp484 + _tmp373*_tmp503 + _tmp379*_tmp614 + _tmp383*_tmp609 + _tmp391*_tmp570 + _tmp395*_tmp592 + _tmp396*_tmp602 + _tmp401*_tmp617 + _tmp434*_tmp600 - _tmp466) + ref(7)*(_tmp273*_tmp285 + _tmp281*_tmp283) + ref(6)*(_tmp118 + _tmp139*_tmp322 + _tmp144*_tmp322 + _tmp193*_tmp322 + _tmp203*(_tmp119*_tmp132*_tmp197 - _tmp297) + _tmp244*_tmp322 + _tmp273*_tmp320 + _tmp283*_tmp324 + _tmp291*_tmp322 + _tmp292*_tmp322 + _tmp293*_tmp322 + _tmp294*_tmp322 + _tmp321*ref(8) + _tmp325) + ref(11)*(_tmp138*_tmp351 + _tmp139*_tmp415 + _tmp144*_tmp415 + _tmp193*_tmp415 + _tmp203*(_tmp133*_tmp432 + _tmp409*_tmp414 + _tmp430) + _tmp227 + _tmp244*_tmp415 + _tmp273*_tmp416 + _tmp291*_tmp415 + _tmp292*_tmp415 + _tmp293*_tmp415 + _tmp294*_tmp415 - _tmp348*_tmp410 + _tmp349*_tmp410 + _tmp350*_tmp410 + _tmp352*_tmp410 + _tmp358*_tmp362 + _tmp359*_tmp412 + _tmp369*_tmp417 + _tmp373*_tmp418 + _tmp379*_tmp419 + _tmp383*_tmp420 + _tmp391*_tmp424 + _tmp395*_tmp427 + _tmp396*_tmp415 - _tmp399*_tmp428 + _tmp401*_tmp429) + ref(9)*(_tmp113*_tmp119 + _tmp199*_tmp286*k(24) - _tmp295) + ref(5)*(_tmp139*_tmp498 + _tmp144*_tmp498 - _tmp152*_tmp399 + _tmp153*_tmp351 + _tmp193*_tmp498 + _tmp203*(_tmp133*_tmp507 + _tmp409*_tmp497 + _tmp505) + _tmp244*_tmp498 + _tmp273*_tmp493 + _tmp291*_tmp498 + _tmp292*_tmp498 + _tmp293*_tmp498 + _tmp294*_tmp498 - _tmp348*_tmp492 + _tmp349*_tmp492 + _tmp350*_tmp492 + _tmp352*_tmp492 + _tmp359*_tmp418 + _tmp362*_tmp372 + _tmp369*_tmp477 + _tmp373*_tmp495 + _tmp379*_tmp446 + _tmp383*_tmp503 + _tmp391*_tmp500 + _tmp395*_tmp502 + _tmp396*_tmp498 + _tmp401*_tmp504 - _tmp467 - _tmp470) + ref(3)*(_tmp117*_tmp289 + _tmp117*_tmp304 + _tmp139*_tmp317 + _tmp144*_tmp317 + _tmp193*_tmp317 + _tmp244*_tmp317 + _tmp291*_tmp317 + _tmp292*_tmp317 + _tmp293*_tmp317 + _tmp294*_tmp317 + _tmp308 + _tmp309 - _tmp312 - _tmp313 + _tmp316) + m(5)*(_tmp139*_tmp476 + _tmp144*_tmp476 - _tmp147*_tmp399 + _tmp148*_tmp351 + _tmp193*_tmp476 + _tmp203*(_tmp133*_tmp491 + _tmp409*_tmp475 + _tmp487) + _tmp244*_tmp476 + _tmp273*_tmp471 + _tmp291*_tmp476 + _tmp292*_tmp476 + _tmp293*_tmp476 + _tmp294*_tmp476 - _tmp348*_tmp468 + _tmp349*_tmp468 + _tmp350*_tmp468 + _tmp352*_tmp468 + _tmp359*_tmp417 + _tmp362*_tmp368 + _tmp369*_tmp473 + _tmp373*_tmp477 + _tmp379*_tmp445 + _tmp383*_tmp484 + _tmp391*_tmp479 + _tmp395*_tmp481 + _tmp396*_tmp476 + _tmp401*_tmp486 + _tmp467 + _tmp470) + m(3)*(_tmp115*_tmp289 + _tmp115*_tmp304 + _tmp139*_tmp314 + _tmp144*_tmp314 + _tmp193*_tmp314 + _tmp244*_tmp314 + _tmp291*_tmp314 + _tmp292*_tmp314 + _tmp293*_tmp314 + _tmp294*_tmp314 - _tmp308 - _tmp309 + _tmp312 + _tmp313 - _tmp316);
-    _alpha_v_ddot(1) = _tmp126*(-_tmp127*ref(7) - _tmp13*(_tmp637 + _tmp69) + _tmp139*_tmp642 + _tmp244*_tmp642 - _tmp245*_tmp636 + _tmp289*_tmp641 + _tmp291*_tmp642 + _tmp292*_tmp642 + _tmp293*_tmp642 + _tmp294*_tmp642 + _tmp303*_tmp641 + _tmp304*_tmp641 + _tmp306*_tmp641 - _tmp639*ref(4) + _tmp639*m(4) - _tmp640*k(20)) + _tmp143*(_tmp139*_tmp667 - _tmp141*_tmp675 - _tmp142*_tmp659 + _tmp144*_tmp667 + _tmp193*_tmp667 + _tmp203*(_tmp258*_tmp407 + _tmp363*_tmp679 + _tmp678) + _tmp244*_tmp667 + _tmp291*_tmp667 + _tmp292*_tmp667 + _tmp293*_tmp667 + _tmp294*_tmp667 + _tmp302*_tmp660 + _tmp302*_tmp661 + _tmp302*_tmp662 + _tmp302*_tmp663 + _tmp358*_tmp664 + _tmp361*_tmp665 + _tmp368*_tmp668 + _tmp372*_tmp669 + _tmp378*_tmp670 + _tmp382*_tmp671 + _tmp390*_tmp672 + _tmp394*_tmp673 + _tmp396*_tmp667 + _tmp400*_tmp676) + _tmp157*(-_tmp122*_tmp342*_tmp5*_tmp542 + _tmp139*_tmp698 + _tmp144*_tmp698 - _tmp167*_tmp659 + _tmp193*_tmp698 + _tmp203*(_tmp258*_tmp573 + _tmp546*_tmp679 + _tmp693) + _tmp244*_tmp698 - _tmp250*_tmp7*_tmp77 + _tmp262*_tmp545 + _tmp291*_tmp698 + _tmp292*_tmp698 + _tmp293*_tmp698 + _tmp294*_tmp698 + _tmp390*_tmp665 + _tmp396*_tmp698 + _tmp424*_tmp664 + _tmp449*_tmp670 + _tmp479*_tmp668 + _tmp500*_tmp669 + _tmp543*_tmp660 + _tmp543*_tmp661 + _tmp543*_tmp662 + _tmp543*_tmp663 + _tmp548*_tmp674 + _tmp563*_tmp672 + _tmp568*_tmp673 + _tmp570*_tmp671 + _tmp572*_tmp676) + _tmp172*(_tmp139*_tmp699 + _tmp144*_tmp699 - _tmp180*_tmp659 + _tmp193*_tmp699 + _tmp203*(_tmp258*_tmp595 + _tmp581*_tmp679 + _tmp694) + _tmp244*_tmp699 - _tmp250*_tmp575 + _tmp261*_tmp579 + _tmp262*_tmp580 + _tmp291*_tmp699 + _tmp292*_tmp699 + _tmp293*_tmp699 + _tmp294*_tmp699 + _tmp394*_tmp665 + _tmp396*_tmp699 + _tmp427*_tmp664 + _tmp451*_tmp670 + _tmp481*_tmp668 + _tmp502*_tmp669 - _tmp577*_tmp631 + _tmp578*_tmp660 + _tmp578*_tmp661 + _tmp578*_tmp662 + _tmp578*_tmp663 + _tmp583*_tmp674 + _tmp589*_tmp673 + _tmp590*_tmp672 + _tmp592*_tmp671 + _tmp594*_tmp676) + _tmp192*(_tmp139*_tmp684 + _tmp144*_tmp684 - _tmp189*_tmp675 - _tmp190*_tmp659 + _tmp193*_tmp684 + _tmp203*(_tmp258*_tmp464 + _tmp438*_tmp679 + _tmp685) + _tmp244*_tmp684 + _tmp291*_tmp684 + _tmp292*_tmp684 + _tmp293*_tmp684 + _tmp294*_tmp684 + _tmp305*_tmp660 + _tmp305*_tmp661 + _tmp305*_tmp662 + _tmp305*_tmp663 + _tmp378*_tmp665 + _tmp396*_tmp684 + _tmp419*_tmp664 + _tmp437*_tmp670 + _tmp445*_tmp668 + _tmp446*_tmp669 + _tmp449*_tmp672 + _tmp451*_tmp673 + _tmp457*_tmp671 + _tmp460*_tmp676 - _tmp683*k(22)) + _tmp203*(_tmp139*_tmp695 + _tmp143*_tmp678 + _tmp144*_tmp695 + _tmp157*_tmp693 + _tmp172*_tmp694 + _tmp192*_tmp685 + _tmp193*_tmp695 + _tmp198*_tmp256*ref(7) + _tmp198*_tmp660 + _tmp198*_tmp661 + _tmp198*_tmp663 + _tmp203*(_tmp200*_tmp539 + _tmp258*_tmp540 + _tmp518*_tmp679) + _tmp228*_tmp697 + _tmp244*_tmp695 + _tmp249*_tmp509 - _tmp251 - _tmp287*ref(10) + _tmp291*_tmp695 + _tmp292*_tmp695 + _tmp293*_tmp695 + _tmp294*_tmp695 + _tmp396*_tmp695 + _tmp510*_tmp630 + _tmp516*_tmp665 + _tmp521*_tmp664 + _tmp522*_tmp670 + _tmp524*_tmp668 + _tmp525*_tmp669 + _tmp528*_tmp672 + _tmp531*_tmp673 + _tmp535*_tmp671 + _tmp536*_tmp674 + _tmp538*_tmp676 - _tmp632*k(25) - _tmp638*ref(7) - _tmp644 + _tmp682*ref(11) + _tmp690*m(5) + _tmp692*ref(5) + _tmp696*ref(8)) + _tmp228*(_tmp139*_tmp701 + _tmp144*_tmp701 + _tmp193*_tmp701 + _tmp203*(_tmp258*_tmp629 + _tmp622*_tmp679 + _tmp697) - _tmp242*_tmp675 - _tmp243*_tmp659 + _tmp244*_tmp701 + _tmp259 + _tmp291*_tmp701 + _tmp292*_tmp701 + _tmp293*_tmp701 + _tmp294*_tmp701 + _tmp396*_tmp701 + _tmp400*_tmp665 + _tmp429*_tmp664 + _tmp486*_tmp668 + _tmp504*_tmp669 + _tmp572*_tmp672 + _tmp594*_tmp673 + _tmp596*_tmp632 + _tmp617*_tmp671 + _tmp619*_tmp660 + _tmp619*_tmp661 + _tmp619*_tmp662 + _tmp619*_tmp663 + _tmp620*_tmp683 + _tmp624*_tmp670 + _tmp628*_tmp676 + _tmp686) + _tmp258*_tmp271 + _tmp262*omega_dot(0) - _tmp265*ref(13) + _tmp270*(-_tmp250*_tmp55 - _tmp267*_tmp631) + _tmp286*_tmp632*ref(9) - _tmp340*(_tmp128 - _tmp13*(_tmp329*_tmp652 + _tmp541) + _tmp139*_tmp658 + _tmp203*(_tmp198*_tmp249 + _tmp638) + _tmp244*_tmp658 - _tmp245*_tmp653 - _tmp247 + _tmp249*_tmp289 + _tmp249*_tmp303 + _tmp249*_tmp306 + _tmp253 + _tmp284*_tmp632 + _tmp291*_tmp658 + _tmp292*_tmp658 + _tmp293*_tmp658 + _tmp294*_tmp658 + _tmp337*_tmp637 + _tmp338*_tmp640 - _tmp52*_tmp654 - _tmp657*ref(4) + _tmp657*m(4)) - _tmp347*(-_tmp13*(_tmp246 + _tmp653) + _tmp139*_tmp656 + _tmp244*_tmp656 - _tmp245*_tmp343*_tmp652 - _tmp246*_tmp654 + _tmp289*_tmp630 + _tmp291*_tmp656 + _tmp292*_tmp656 + _tmp293*_tmp656 + _tmp294*_tmp656 + _tmp303*_tmp630 + _tmp304*_tmp630 + _tmp306*_tmp630 + _tmp319*_tmp632 + _tmp337*_tmp636 + _tmp345*_tmp640 - _tmp655*ref(4) + _tmp655*m(4)) + _tmp633*ref(3) - _tmp633*m(3) + omega_dot(1)*(_tmp169*_tmp262*_tmp4 + _tmp261*_tmp9) + omega_dot(2)*(_tmp132*_tmp169*_tmp180*_tmp257*_tmp9 - _tmp261*_tmp4) + ref(8)*(_tmp139*_tmp700 + _tmp144*_tmp700 + _tmp193*_tmp700 + _tmp203*(_tmp258*_tmp618 + _tmp601*_tmp679 + _tmp696) - _tmp225*_tmp675 + _tmp244*_tmp700 + _tmp260 + _tmp288*_tmp660 + _tmp288*_tmp661 + _tmp288*_tmp662 + _tmp288*_tmp663 - _tmp288*_tmp680 + _tmp291*_tmp700 + _tmp292*_tmp700 + _tmp293*_tmp700 + _tmp294*_tmp700 + _tmp382*_tmp665 + _tmp396*_tmp700 + _tmp420*_tmp664 + _tmp484*_tmp668 + _tmp503*_tmp669 + _tmp570*_tmp672 + _tmp592*_tmp673 + _tmp597*_tmp632 + _tmp600*_tmp683 + _tmp609*_tmp671 + _tmp614*_tmp670 + _tmp617*_tmp676 - _tmp686) + ref(7)*(_tmp139*_tmp651 + _tmp203*(_tmp132*_tmp197*_tmp256 - _tmp638) + _tmp244*_tmp651 + _tmp255 + _tmp256*_tmp289 + _tmp256*_tmp303 + _tmp256*_tmp306 + _tmp281*_tmp635 + _tmp285*_tmp632 + _tmp291*_tmp651 + _tmp292*_tmp651 + _tmp293*_tmp651 + _tmp294*_tmp651 + _tmp325) + ref(6)*(_tmp320*_tmp632 + _tmp324*_tmp635) + ref(11)*(_tmp139*_tmp681 + _tmp144*_tmp681 + _tmp193*_tmp681 + _tmp203*(_tmp258*_tmp432 + _tmp414*_tmp679 + _tmp682) + _tmp244*_tmp681 + _tmp264 + _tmp291*_tmp681 + _tmp292*_tmp681 + _tmp293*_tmp681 + _tmp294*_tmp681 + _tmp358*_tmp665 + _tmp396*_tmp681 + _tmp410*_tmp660 + _tmp410*_tmp661 + _tmp410*_tmp662 + _tmp410*_tmp663 - _tmp410*_tmp680 + _tmp412*_tmp664 + _tmp416*_tmp632 + _tmp417*_tmp668 + _tmp418*_tmp669 + _tmp419*_tmp670 + _tmp420*_tmp671 + _tmp424*_tmp672 + _tmp427*_tmp673 - _tmp428*_tmp675 + _tmp429*_tmp676) + ref(10)*(_tmp113*_tmp256 + _tmp263*_tmp272*k(24) - _tmp295) + ref(5)*(_tmp139*_tmp691 + _tmp144*_tmp691 - _tmp152*_tmp675 - _tmp153*_tmp659 + _tmp193*_tmp691 + _tmp203*(_tmp258*_tmp507 + _tmp497*_tmp679 + _tmp692) + _tmp244*_tmp691 + _tmp291*_tmp691 + _tmp292*_tmp691 + _tmp293*_tmp691 + _tmp294*_tmp691 + _tmp372*_tmp665 + _tmp396*_tmp691 + _tmp418*_tmp664 + _tmp446*_tmp670 + _tmp477*_tmp668 + _tmp492*_tmp660 + _tmp492*_tmp661 + _tmp492*_tmp662 + _tmp492*_tmp663 + _tmp493*_tmp632 + _tmp495*_tmp669 + _tmp500*_tmp672 + _tmp502*_tmp673 + _tmp503*_tmp671 + _tmp504*_tmp676 - _tmp687 - _tmp688) + ref(4)*(_tmp139*_tmp650 + _tmp244*_tmp650 + _tmp254*_tmp289 + _tmp254*_tmp303 + _tmp254*_tmp304 + _tmp254*_tmp306 + _tmp291*_tmp650 + _tmp292*_tmp650 + _tmp293*_tmp650 + _tmp294*_tmp650 + _tmp643 + _tmp645 - _tmp646 - _tmp647 + _tmp649) + m(5)*(_tmp139*_tmp689 + _tmp144*_tmp689 - _tmp147*_tmp675 - _tmp148*_tmp659 + _tmp193*_tmp689 + _tmp203*(_tmp258*_tmp491 + _tmp475*_tmp679 + _tmp690) + _tmp244*_tmp689 + _tmp291*_tmp689 + _tmp292*_tmp689 + _tmp293*_tmp689 + _tmp294*_tmp689 + _tmp368*_tmp665 + _tmp396*_tmp689 + _tmp417*_tmp664 + _tmp445*_tmp670 + _tmp468*_tmp660 + _tmp468*_tmp661 + _tmp468*_tmp662 + _tmp468*_tmp663 + _tmp471*_tmp632 + _tmp473*_tmp668 + _tmp477*_tmp669 + _tmp479*_tmp672 + _tmp481*_tmp673 + _tmp484*_tmp671 + _tmp486*_tmp676 + _tmp687 + _tmp688) + m(4)*(_tmp139*_tmp648 + _tmp244*_tmp648 + _tmp252*_tmp289 + _tmp252*_tmp303 + _tmp252*_tmp304 + _tmp252*_tmp306 + _tmp291*_tmp648 + _tmp292*_tmp648 + _tmp293*_tmp648 + _tmp294*_tmp648 - _tmp643 - _tmp645 + _tmp646 + _tmp647 - _tmp649);
+    const Scalar _part37 = -_tmp127 * ref(6) - _tmp13 * _tmp296 + _tmp139 * _tmp301 +
+        _tmp244 * _tmp301 - _tmp245 * (_tmp67 + _tmp69) + _tmp289 * _tmp300 + _tmp291 * _tmp301 +
+        _tmp292 * _tmp301 + _tmp293 * _tmp301 + _tmp294 * _tmp301 - _tmp298 * ref(3);
+    const Scalar _part38 = _tmp139 * _tmp366 - _tmp141 * _tmp399 + _tmp142 * _tmp351 +
+        _tmp144 * _tmp366 + _tmp193 * _tmp366 +
+        _tmp203 * (_tmp133 * _tmp407 + _tmp363 * _tmp409 + _tmp403) + _tmp244 * _tmp366 +
+        _tmp291 * _tmp366 + _tmp292 * _tmp366;
+    const Scalar _part39 = _part38 + _tmp293 * _tmp366 + _tmp294 * _tmp366 - _tmp302 * _tmp348 +
+        _tmp302 * _tmp349 + _tmp302 * _tmp350 + _tmp302 * _tmp352 + _tmp358 * _tmp359 +
+        _tmp361 * _tmp362 + _tmp366 * _tmp396 + _tmp368 * _tmp369;
+    const Scalar _part40 = _tmp139 * _tmp547 + _tmp144 * _tmp547 + _tmp167 * _tmp351 +
+        _tmp181 * _tmp545 + _tmp193 * _tmp547 - _tmp2 * _tmp541 * _tmp542 * _tmp7 +
+        _tmp203 * (_tmp133 * _tmp573 + _tmp409 * _tmp546 + _tmp511) + _tmp244 * _tmp547;
+    const Scalar _part41 = _part40 + _tmp291 * _tmp547 + _tmp292 * _tmp547 + _tmp293 * _tmp547 +
+        _tmp294 * _tmp547 - _tmp348 * _tmp543 + _tmp349 * _tmp543 + _tmp350 * _tmp543 +
+        _tmp352 * _tmp543 + _tmp359 * _tmp424 + _tmp362 * _tmp390;
+    const Scalar _part42 = _tmp139 * _tmp582 + _tmp144 * _tmp582 + _tmp168 * _tmp579 +
+        _tmp180 * _tmp351 + _tmp181 * _tmp580 + _tmp193 * _tmp582 +
+        _tmp203 * (_tmp133 * _tmp595 + _tmp409 * _tmp581 + _tmp512) + _tmp244 * _tmp582 -
+        _tmp266 * _tmp3 * _tmp575;
+    const Scalar _part43 = _part42 + _tmp291 * _tmp582 + _tmp292 * _tmp582 + _tmp293 * _tmp582 +
+        _tmp294 * _tmp582 - _tmp348 * _tmp578 + _tmp349 * _tmp578 + _tmp350 * _tmp578 +
+        _tmp352 * _tmp578 + _tmp359 * _tmp427 + _tmp362 * _tmp394;
+    const Scalar _part44 = _tmp139 * _tmp439 + _tmp144 * _tmp439 - _tmp189 * _tmp399 +
+        _tmp190 * _tmp351 + _tmp193 * _tmp439 +
+        _tmp203 * (_tmp133 * _tmp464 + _tmp409 * _tmp438 + _tmp461) + _tmp244 * _tmp439 +
+        _tmp291 * _tmp439 + _tmp292 * _tmp439;
+    const Scalar _part45 = _part44 + _tmp293 * _tmp439 + _tmp294 * _tmp439 - _tmp305 * _tmp348 +
+        _tmp305 * _tmp349 + _tmp305 * _tmp350 + _tmp305 * _tmp352 + _tmp359 * _tmp419 +
+        _tmp362 * _tmp378 + _tmp369 * _tmp445 + _tmp373 * _tmp446;
+    const Scalar _part46 = -_tmp114 + _tmp119 * _tmp198 * ref(6) + _tmp139 * _tmp519 +
+        _tmp143 * _tmp403 + _tmp144 * _tmp519 + _tmp157 * _tmp511 + _tmp172 * _tmp512 +
+        _tmp192 * _tmp461 + _tmp193 * _tmp519 + _tmp198 * _tmp349 + _tmp198 * _tmp350;
+    const Scalar _part47 = _part46 + _tmp198 * _tmp352 +
+        _tmp203 * (_tmp129 * _tmp539 + _tmp133 * _tmp540 + _tmp409 * _tmp518) + _tmp228 * _tmp523 +
+        _tmp244 * _tmp519 + _tmp266 * _tmp509 - _tmp273 * k(25) - _tmp287 * ref(9) +
+        _tmp291 * _tmp519;
+    const Scalar _part48 = _part47 + _tmp292 * _tmp519 + _tmp293 * _tmp519 + _tmp294 * _tmp519 -
+        _tmp297 * ref(6) - _tmp307 + _tmp359 * _tmp521 + _tmp362 * _tmp516 + _tmp369 * _tmp524 +
+        _tmp373 * _tmp525 + _tmp379 * _tmp522 + _tmp383 * _tmp535;
+    const Scalar _part49 = _tmp139 * _tmp623 + _tmp144 * _tmp623 + _tmp149 + _tmp193 * _tmp623 +
+        _tmp203 * (_tmp133 * _tmp629 + _tmp409 * _tmp622 + _tmp523) - _tmp242 * _tmp399 +
+        _tmp243 * _tmp351 + _tmp244 * _tmp623 + _tmp273 * _tmp596;
+    const Scalar _part50 = _part49 + _tmp291 * _tmp623 + _tmp292 * _tmp623 + _tmp293 * _tmp623 +
+        _tmp294 * _tmp623 - _tmp348 * _tmp619 + _tmp349 * _tmp619 + _tmp350 * _tmp619 +
+        _tmp352 * _tmp619 + _tmp359 * _tmp429 + _tmp362 * _tmp400;
+    const Scalar _part51 = -_tmp13 * _tmp329 * _tmp331 + _tmp139 * _tmp339 + _tmp244 * _tmp339 -
+        _tmp245 * (_tmp334 + _tmp52) + _tmp266 * _tmp289 + _tmp266 * _tmp303 + _tmp266 * _tmp304 +
+        _tmp266 * _tmp306 + _tmp273 * _tmp284 + _tmp291 * _tmp339;
+    const Scalar _part52 = _tmp116 + _tmp128 - _tmp13 * _tmp334 + _tmp139 * _tmp346 +
+        _tmp203 * (_tmp198 * _tmp72 + _tmp297) + _tmp244 * _tmp346 -
+        _tmp245 * (_tmp331 * _tmp343 + _tmp342) - _tmp246 * _tmp335 + _tmp273 * _tmp319 +
+        _tmp289 * _tmp72;
+    const Scalar _part53 = _tmp139 * _tmp602 + _tmp144 * _tmp602 + _tmp154 + _tmp193 * _tmp602 +
+        _tmp203 * (_tmp133 * _tmp618 + _tmp409 * _tmp601 + _tmp520) - _tmp225 * _tmp399 +
+        _tmp244 * _tmp602 + _tmp273 * _tmp597 - _tmp288 * _tmp348;
+    const Scalar _part54 = _part53 + _tmp288 * _tmp349 + _tmp288 * _tmp350 + _tmp288 * _tmp352 +
+        _tmp291 * _tmp602 + _tmp292 * _tmp602 + _tmp293 * _tmp602 + _tmp294 * _tmp602 +
+        _tmp321 * ref(6) + _tmp359 * _tmp420 + _tmp362 * _tmp382;
+    const Scalar _part55 = _tmp118 + _tmp139 * _tmp322 + _tmp144 * _tmp322 + _tmp193 * _tmp322 +
+        _tmp203 * (_tmp119 * _tmp132 * _tmp197 - _tmp297) + _tmp244 * _tmp322 + _tmp273 * _tmp320 +
+        _tmp283 * _tmp324 + _tmp291 * _tmp322 + _tmp292 * _tmp322;
+    const Scalar _part56 = _tmp138 * _tmp351 + _tmp139 * _tmp415 + _tmp144 * _tmp415 +
+        _tmp193 * _tmp415 + _tmp203 * (_tmp133 * _tmp432 + _tmp409 * _tmp414 + _tmp430) + _tmp227 +
+        _tmp244 * _tmp415 + _tmp273 * _tmp416 + _tmp291 * _tmp415;
+    const Scalar _part57 = _part56 + _tmp292 * _tmp415 + _tmp293 * _tmp415 + _tmp294 * _tmp415 -
+        _tmp348 * _tmp410 + _tmp349 * _tmp410 + _tmp350 * _tmp410 + _tmp352 * _tmp410 +
+        _tmp358 * _tmp362 + _tmp359 * _tmp412 + _tmp369 * _tmp417;
+    const Scalar _part58 = _tmp139 * _tmp498 + _tmp144 * _tmp498 - _tmp152 * _tmp399 +
+        _tmp153 * _tmp351 + _tmp193 * _tmp498 +
+        _tmp203 * (_tmp133 * _tmp507 + _tmp409 * _tmp497 + _tmp505) + _tmp244 * _tmp498 +
+        _tmp273 * _tmp493 + _tmp291 * _tmp498;
+    const Scalar _part59 = _part58 + _tmp292 * _tmp498 + _tmp293 * _tmp498 + _tmp294 * _tmp498 -
+        _tmp348 * _tmp492 + _tmp349 * _tmp492 + _tmp350 * _tmp492 + _tmp352 * _tmp492 +
+        _tmp359 * _tmp418 + _tmp362 * _tmp372 + _tmp369 * _tmp477;
+    const Scalar _part60 = _tmp117 * _tmp289 + _tmp117 * _tmp304 + _tmp139 * _tmp317 +
+        _tmp144 * _tmp317 + _tmp193 * _tmp317 + _tmp244 * _tmp317 + _tmp291 * _tmp317 +
+        _tmp292 * _tmp317 + _tmp293 * _tmp317 + _tmp294 * _tmp317 + _tmp308 + _tmp309;
+    const Scalar _part61 = _tmp139 * _tmp476 + _tmp144 * _tmp476 - _tmp147 * _tmp399 +
+        _tmp148 * _tmp351 + _tmp193 * _tmp476 +
+        _tmp203 * (_tmp133 * _tmp491 + _tmp409 * _tmp475 + _tmp487) + _tmp244 * _tmp476 +
+        _tmp273 * _tmp471 + _tmp291 * _tmp476;
+    const Scalar _part62 = _part61 + _tmp292 * _tmp476 + _tmp293 * _tmp476 + _tmp294 * _tmp476 -
+        _tmp348 * _tmp468 + _tmp349 * _tmp468 + _tmp350 * _tmp468 + _tmp352 * _tmp468 +
+        _tmp359 * _tmp417 + _tmp362 * _tmp368 + _tmp369 * _tmp473;
+    const Scalar _part63 = _tmp115 * _tmp289 + _tmp115 * _tmp304 + _tmp139 * _tmp314 +
+        _tmp144 * _tmp314 + _tmp193 * _tmp314 + _tmp244 * _tmp314 + _tmp291 * _tmp314 +
+        _tmp292 * _tmp314 + _tmp293 * _tmp314 + _tmp294 * _tmp314 - _tmp308 - _tmp309;
+    const Scalar _part64 = _tmp126 *
+            (_part37 + _tmp298 * m(3) - _tmp299 * k(20) + _tmp300 * _tmp303 + _tmp300 * _tmp304 +
+             _tmp300 * _tmp306) +
+        _tmp133 * _tmp271;
+    const Scalar _part65 = _part64 +
+        _tmp143 *
+            (_part39 + _tmp372 * _tmp373 + _tmp378 * _tmp379 + _tmp382 * _tmp383 +
+             _tmp390 * _tmp391 + _tmp394 * _tmp395 + _tmp400 * _tmp401);
+    const Scalar _part66 = _part65 +
+        _tmp157 *
+            (_part41 + _tmp369 * _tmp479 + _tmp373 * _tmp500 + _tmp379 * _tmp449 +
+             _tmp383 * _tmp570 + _tmp391 * _tmp563 + _tmp395 * _tmp568 + _tmp396 * _tmp547 +
+             _tmp398 * _tmp548 + _tmp401 * _tmp572 - _tmp5 * _tmp73 * _tmp77);
+    const Scalar _part67 = _part66 +
+        _tmp172 *
+            (_part43 + _tmp369 * _tmp481 + _tmp373 * _tmp502 + _tmp379 * _tmp451 +
+             _tmp383 * _tmp592 + _tmp391 * _tmp590 + _tmp395 * _tmp589 + _tmp396 * _tmp582 +
+             _tmp398 * _tmp583 + _tmp401 * _tmp594 - _tmp577 * _tmp73);
+    const Scalar _part68 = _part67 + _tmp181 * omega_dot(0) +
+        _tmp192 *
+            (_part45 + _tmp379 * _tmp437 + _tmp383 * _tmp457 + _tmp391 * _tmp449 +
+             _tmp395 * _tmp451 + _tmp396 * _tmp439 + _tmp401 * _tmp460 - _tmp434 * k(22));
+    const Scalar _part69 = _part68 +
+        _tmp203 *
+            (_part48 + _tmp391 * _tmp528 + _tmp395 * _tmp531 + _tmp396 * _tmp519 +
+             _tmp398 * _tmp536 + _tmp401 * _tmp538 + _tmp430 * ref(11) + _tmp487 * m(5) +
+             _tmp505 * ref(5) + _tmp510 * _tmp72 + _tmp520 * ref(8));
+    const Scalar _part70 = _part69 +
+        _tmp228 *
+            (_part50 + _tmp369 * _tmp486 + _tmp373 * _tmp504 + _tmp379 * _tmp624 +
+             _tmp383 * _tmp617 + _tmp391 * _tmp572 + _tmp395 * _tmp594 + _tmp396 * _tmp623 +
+             _tmp401 * _tmp628 + _tmp434 * _tmp620 + _tmp466);
+    const Scalar _part71 = _part70 - _tmp265 * ref(12) +
+        _tmp270 * (-_tmp245 * _tmp266 - _tmp267 * _tmp73) + _tmp272 * _tmp273 * ref(10) +
+        _tmp279 * ref(4) - _tmp279 * m(4);
+    const Scalar _part72 = _part71 -
+        _tmp340 *
+            (_part51 + _tmp292 * _tmp339 + _tmp293 * _tmp339 + _tmp294 * _tmp339 +
+             _tmp296 * _tmp337 + _tmp299 * _tmp338 - _tmp335 * _tmp52 - _tmp336 * ref(3) +
+             _tmp336 * m(3));
+    const Scalar _part73 = _part72 -
+        _tmp347 *
+            (_part52 + _tmp291 * _tmp346 + _tmp292 * _tmp346 + _tmp293 * _tmp346 +
+             _tmp294 * _tmp346 + _tmp299 * _tmp345 + _tmp303 * _tmp72 + _tmp306 * _tmp72 +
+             _tmp337 * _tmp67 - _tmp344 * ref(3) + _tmp344 * m(3) - _tmp53);
+    const Scalar _part74 = _part73 + omega_dot(1) * (_tmp168 * _tmp9 + _tmp169 * _tmp181 * _tmp4) +
+        omega_dot(2) * (_tmp131 * _tmp132 * _tmp169 * _tmp180 * _tmp9 - _tmp168 * _tmp4);
+    const Scalar _part75 = _part74 +
+        ref(8) *
+            (_part54 + _tmp369 * _tmp484 + _tmp373 * _tmp503 + _tmp379 * _tmp614 +
+             _tmp383 * _tmp609 + _tmp391 * _tmp570 + _tmp395 * _tmp592 + _tmp396 * _tmp602 +
+             _tmp401 * _tmp617 + _tmp434 * _tmp600 - _tmp466);
+    const Scalar _part76 = _part75 + ref(7) * (_tmp273 * _tmp285 + _tmp281 * _tmp283) +
+        ref(6) * (_part55 + _tmp293 * _tmp322 + _tmp294 * _tmp322 + _tmp321 * ref(8) + _tmp325);
+    const Scalar _part77 = _part76 +
+        ref(11) *
+            (_part57 + _tmp373 * _tmp418 + _tmp379 * _tmp419 + _tmp383 * _tmp420 +
+             _tmp391 * _tmp424 + _tmp395 * _tmp427 + _tmp396 * _tmp415 - _tmp399 * _tmp428 +
+             _tmp401 * _tmp429);
+    const Scalar _part78 =
+        _part77 + ref(9) * (_tmp113 * _tmp119 + _tmp199 * _tmp286 * k(24) - _tmp295);
+    const Scalar _part79 = _part78 +
+        ref(5) *
+            (_part59 + _tmp373 * _tmp495 + _tmp379 * _tmp446 + _tmp383 * _tmp503 +
+             _tmp391 * _tmp500 + _tmp395 * _tmp502 + _tmp396 * _tmp498 + _tmp401 * _tmp504 -
+             _tmp467 - _tmp470);
+    const Scalar _part80 = _part79 + ref(3) * (_part60 - _tmp312 - _tmp313 + _tmp316);
+    const Scalar _part81 = _part80 +
+        m(5) *
+            (_part62 + _tmp373 * _tmp477 + _tmp379 * _tmp445 + _tmp383 * _tmp484 +
+             _tmp391 * _tmp479 + _tmp395 * _tmp481 + _tmp396 * _tmp476 + _tmp401 * _tmp486 +
+             _tmp467 + _tmp470);
+    _alpha_v_ddot(0) = _part81 + m(3) * (_part63 + _tmp312 + _tmp313 - _tmp316);
+    const Scalar _part82 = -_tmp127 * ref(7) - _tmp13 * (_tmp637 + _tmp69) + _tmp139 * _tmp642 +
+        _tmp244 * _tmp642 - _tmp245 * _tmp636 + _tmp289 * _tmp641 + _tmp291 * _tmp642 +
+        _tmp292 * _tmp642 + _tmp293 * _tmp642 + _tmp294 * _tmp642;
+    const Scalar _part83 = _tmp139 * _tmp667 - _tmp141 * _tmp675 - _tmp142 * _tmp659 +
+        _tmp144 * _tmp667 + _tmp193 * _tmp667 +
+        _tmp203 * (_tmp258 * _tmp407 + _tmp363 * _tmp679 + _tmp678) + _tmp244 * _tmp667 +
+        _tmp291 * _tmp667 + _tmp292 * _tmp667;
+    const Scalar _part84 = _part83 + _tmp293 * _tmp667 + _tmp294 * _tmp667 + _tmp302 * _tmp660 +
+        _tmp302 * _tmp661 + _tmp302 * _tmp662 + _tmp302 * _tmp663 + _tmp358 * _tmp664 +
+        _tmp361 * _tmp665 + _tmp368 * _tmp668 + _tmp372 * _tmp669;
+    const Scalar _part85 = -_tmp122 * _tmp342 * _tmp5 * _tmp542 + _tmp139 * _tmp698 +
+        _tmp144 * _tmp698 - _tmp167 * _tmp659 + _tmp193 * _tmp698 +
+        _tmp203 * (_tmp258 * _tmp573 + _tmp546 * _tmp679 + _tmp693) + _tmp244 * _tmp698 -
+        _tmp250 * _tmp7 * _tmp77;
+    const Scalar _part86 = _part85 + _tmp262 * _tmp545 + _tmp291 * _tmp698 + _tmp292 * _tmp698 +
+        _tmp293 * _tmp698 + _tmp294 * _tmp698 + _tmp390 * _tmp665 + _tmp396 * _tmp698 +
+        _tmp424 * _tmp664 + _tmp449 * _tmp670 + _tmp479 * _tmp668;
+    const Scalar _part87 = _tmp139 * _tmp699 + _tmp144 * _tmp699 - _tmp180 * _tmp659 +
+        _tmp193 * _tmp699 + _tmp203 * (_tmp258 * _tmp595 + _tmp581 * _tmp679 + _tmp694) +
+        _tmp244 * _tmp699 - _tmp250 * _tmp575 + _tmp261 * _tmp579 + _tmp262 * _tmp580;
+    const Scalar _part88 = _part87 + _tmp291 * _tmp699 + _tmp292 * _tmp699 + _tmp293 * _tmp699 +
+        _tmp294 * _tmp699 + _tmp394 * _tmp665 + _tmp396 * _tmp699 + _tmp427 * _tmp664 +
+        _tmp451 * _tmp670 + _tmp481 * _tmp668 + _tmp502 * _tmp669;
+    const Scalar _part89 = _tmp139 * _tmp684 + _tmp144 * _tmp684 - _tmp189 * _tmp675 -
+        _tmp190 * _tmp659 + _tmp193 * _tmp684 +
+        _tmp203 * (_tmp258 * _tmp464 + _tmp438 * _tmp679 + _tmp685) + _tmp244 * _tmp684 +
+        _tmp291 * _tmp684 + _tmp292 * _tmp684;
+    const Scalar _part90 = _part89 + _tmp293 * _tmp684 + _tmp294 * _tmp684 + _tmp305 * _tmp660 +
+        _tmp305 * _tmp661 + _tmp305 * _tmp662 + _tmp305 * _tmp663 + _tmp378 * _tmp665 +
+        _tmp396 * _tmp684 + _tmp419 * _tmp664 + _tmp437 * _tmp670;
+    const Scalar _part91 = _tmp139 * _tmp695 + _tmp143 * _tmp678 + _tmp144 * _tmp695 +
+        _tmp157 * _tmp693 + _tmp172 * _tmp694 + _tmp192 * _tmp685 + _tmp193 * _tmp695 +
+        _tmp198 * _tmp256 * ref(7) + _tmp198 * _tmp660 + _tmp198 * _tmp661 + _tmp198 * _tmp663;
+    const Scalar _part92 = _part91 +
+        _tmp203 * (_tmp200 * _tmp539 + _tmp258 * _tmp540 + _tmp518 * _tmp679) + _tmp228 * _tmp697 +
+        _tmp244 * _tmp695 + _tmp249 * _tmp509 - _tmp251 - _tmp287 * ref(10) + _tmp291 * _tmp695 +
+        _tmp292 * _tmp695;
+    const Scalar _part93 = _part92 + _tmp293 * _tmp695 + _tmp294 * _tmp695 + _tmp396 * _tmp695 +
+        _tmp510 * _tmp630 + _tmp516 * _tmp665 + _tmp521 * _tmp664 + _tmp522 * _tmp670 +
+        _tmp524 * _tmp668 + _tmp525 * _tmp669 + _tmp528 * _tmp672;
+    const Scalar _part94 = _tmp139 * _tmp701 + _tmp144 * _tmp701 + _tmp193 * _tmp701 +
+        _tmp203 * (_tmp258 * _tmp629 + _tmp622 * _tmp679 + _tmp697) - _tmp242 * _tmp675 -
+        _tmp243 * _tmp659 + _tmp244 * _tmp701 + _tmp259 + _tmp291 * _tmp701;
+    const Scalar _part95 = _part94 + _tmp292 * _tmp701 + _tmp293 * _tmp701 + _tmp294 * _tmp701 +
+        _tmp396 * _tmp701 + _tmp400 * _tmp665 + _tmp429 * _tmp664 + _tmp486 * _tmp668 +
+        _tmp504 * _tmp669 + _tmp572 * _tmp672 + _tmp594 * _tmp673;
+    const Scalar _part96 = _tmp128 - _tmp13 * (_tmp329 * _tmp652 + _tmp541) + _tmp139 * _tmp658 +
+        _tmp203 * (_tmp198 * _tmp249 + _tmp638) + _tmp244 * _tmp658 - _tmp245 * _tmp653 - _tmp247 +
+        _tmp249 * _tmp289 + _tmp249 * _tmp303 + _tmp249 * _tmp306;
+    const Scalar _part97 = -_tmp13 * (_tmp246 + _tmp653) + _tmp139 * _tmp656 + _tmp244 * _tmp656 -
+        _tmp245 * _tmp343 * _tmp652 - _tmp246 * _tmp654 + _tmp289 * _tmp630 + _tmp291 * _tmp656 +
+        _tmp292 * _tmp656 + _tmp293 * _tmp656 + _tmp294 * _tmp656;
+    const Scalar _part98 = _tmp139 * _tmp700 + _tmp144 * _tmp700 + _tmp193 * _tmp700 +
+        _tmp203 * (_tmp258 * _tmp618 + _tmp601 * _tmp679 + _tmp696) - _tmp225 * _tmp675 +
+        _tmp244 * _tmp700 + _tmp260 + _tmp288 * _tmp660 + _tmp288 * _tmp661;
+    const Scalar _part99 = _part98 + _tmp288 * _tmp662 + _tmp288 * _tmp663 - _tmp288 * _tmp680 +
+        _tmp291 * _tmp700 + _tmp292 * _tmp700 + _tmp293 * _tmp700 + _tmp294 * _tmp700 +
+        _tmp382 * _tmp665 + _tmp396 * _tmp700 + _tmp420 * _tmp664;
+    const Scalar _part100 = _tmp139 * _tmp651 + _tmp203 * (_tmp132 * _tmp197 * _tmp256 - _tmp638) +
+        _tmp244 * _tmp651 + _tmp255 + _tmp256 * _tmp289 + _tmp256 * _tmp303 + _tmp256 * _tmp306 +
+        _tmp281 * _tmp635 + _tmp285 * _tmp632 + _tmp291 * _tmp651;
+    const Scalar _part101 = _tmp139 * _tmp681 + _tmp144 * _tmp681 + _tmp193 * _tmp681 +
+        _tmp203 * (_tmp258 * _tmp432 + _tmp414 * _tmp679 + _tmp682) + _tmp244 * _tmp681 + _tmp264 +
+        _tmp291 * _tmp681 + _tmp292 * _tmp681 + _tmp293 * _tmp681;
+    const Scalar _part102 = _part101 + _tmp294 * _tmp681 + _tmp358 * _tmp665 + _tmp396 * _tmp681 +
+        _tmp410 * _tmp660 + _tmp410 * _tmp661 + _tmp410 * _tmp662 + _tmp410 * _tmp663 -
+        _tmp410 * _tmp680 + _tmp412 * _tmp664 + _tmp416 * _tmp632;
+    const Scalar _part103 = _tmp139 * _tmp691 + _tmp144 * _tmp691 - _tmp152 * _tmp675 -
+        _tmp153 * _tmp659 + _tmp193 * _tmp691 +
+        _tmp203 * (_tmp258 * _tmp507 + _tmp497 * _tmp679 + _tmp692) + _tmp244 * _tmp691 +
+        _tmp291 * _tmp691 + _tmp292 * _tmp691;
+    const Scalar _part104 = _part103 + _tmp293 * _tmp691 + _tmp294 * _tmp691 + _tmp372 * _tmp665 +
+        _tmp396 * _tmp691 + _tmp418 * _tmp664 + _tmp446 * _tmp670 + _tmp477 * _tmp668 +
+        _tmp492 * _tmp660 + _tmp492 * _tmp661 + _tmp492 * _tmp662;
+    const Scalar _part105 = _tmp139 * _tmp650 + _tmp244 * _tmp650 + _tmp254 * _tmp289 +
+        _tmp254 * _tmp303 + _tmp254 * _tmp304 + _tmp254 * _tmp306 + _tmp291 * _tmp650 +
+        _tmp292 * _tmp650 + _tmp293 * _tmp650 + _tmp294 * _tmp650 + _tmp643 + _tmp645;
+    const Scalar _part106 = _tmp139 * _tmp689 + _tmp144 * _tmp689 - _tmp147 * _tmp675 -
+        _tmp148 * _tmp659 + _tmp193 * _tmp689 +
+        _tmp203 * (_tmp258 * _tmp491 + _tmp475 * _tmp679 + _tmp690) + _tmp244 * _tmp689 +
+        _tmp291 * _tmp689 + _tmp292 * _tmp689;
+    const Scalar _part107 = _part106 + _tmp293 * _tmp689 + _tmp294 * _tmp689 + _tmp368 * _tmp665 +
+        _tmp396 * _tmp689 + _tmp417 * _tmp664 + _tmp445 * _tmp670 + _tmp468 * _tmp660 +
+        _tmp468 * _tmp661 + _tmp468 * _tmp662 + _tmp468 * _tmp663;
+    const Scalar _part108 = _tmp139 * _tmp648 + _tmp244 * _tmp648 + _tmp252 * _tmp289 +
+        _tmp252 * _tmp303 + _tmp252 * _tmp304 + _tmp252 * _tmp306 + _tmp291 * _tmp648 +
+        _tmp292 * _tmp648 + _tmp293 * _tmp648 + _tmp294 * _tmp648 - _tmp643 - _tmp645;
+    const Scalar _part109 = _tmp126 *
+        (_part82 + _tmp303 * _tmp641 + _tmp304 * _tmp641 + _tmp306 * _tmp641 - _tmp639 * ref(4) +
+         _tmp639 * m(4) - _tmp640 * k(20));
+    const Scalar _part110 = _part109 +
+        _tmp143 *
+            (_part84 + _tmp378 * _tmp670 + _tmp382 * _tmp671 + _tmp390 * _tmp672 +
+             _tmp394 * _tmp673 + _tmp396 * _tmp667 + _tmp400 * _tmp676);
+    const Scalar _part111 = _part110 +
+        _tmp157 *
+            (_part86 + _tmp500 * _tmp669 + _tmp543 * _tmp660 + _tmp543 * _tmp661 +
+             _tmp543 * _tmp662 + _tmp543 * _tmp663 + _tmp548 * _tmp674 + _tmp563 * _tmp672 +
+             _tmp568 * _tmp673 + _tmp570 * _tmp671 + _tmp572 * _tmp676);
+    const Scalar _part112 = _part111 +
+        _tmp172 *
+            (_part88 - _tmp577 * _tmp631 + _tmp578 * _tmp660 + _tmp578 * _tmp661 +
+             _tmp578 * _tmp662 + _tmp578 * _tmp663 + _tmp583 * _tmp674 + _tmp589 * _tmp673 +
+             _tmp590 * _tmp672 + _tmp592 * _tmp671 + _tmp594 * _tmp676);
+    const Scalar _part113 = _part112 +
+        _tmp192 *
+            (_part90 + _tmp445 * _tmp668 + _tmp446 * _tmp669 + _tmp449 * _tmp672 +
+             _tmp451 * _tmp673 + _tmp457 * _tmp671 + _tmp460 * _tmp676 - _tmp683 * k(22));
+    const Scalar _part114 = _part113 +
+        _tmp203 *
+            (_part93 + _tmp531 * _tmp673 + _tmp535 * _tmp671 + _tmp536 * _tmp674 +
+             _tmp538 * _tmp676 - _tmp632 * k(25) - _tmp638 * ref(7) - _tmp644 + _tmp682 * ref(11) +
+             _tmp690 * m(5) + _tmp692 * ref(5) + _tmp696 * ref(8));
+    const Scalar _part115 = _part114 +
+        _tmp228 *
+            (_part95 + _tmp596 * _tmp632 + _tmp617 * _tmp671 + _tmp619 * _tmp660 +
+             _tmp619 * _tmp661 + _tmp619 * _tmp662 + _tmp619 * _tmp663 + _tmp620 * _tmp683 +
+             _tmp624 * _tmp670 + _tmp628 * _tmp676 + _tmp686);
+    const Scalar _part116 = _part115 + _tmp258 * _tmp271 + _tmp262 * omega_dot(0) -
+        _tmp265 * ref(13) + _tmp270 * (-_tmp250 * _tmp55 - _tmp267 * _tmp631) +
+        _tmp286 * _tmp632 * ref(9);
+    const Scalar _part117 = _part116 -
+        _tmp340 *
+            (_part96 + _tmp253 + _tmp284 * _tmp632 + _tmp291 * _tmp658 + _tmp292 * _tmp658 +
+             _tmp293 * _tmp658 + _tmp294 * _tmp658 + _tmp337 * _tmp637 + _tmp338 * _tmp640 -
+             _tmp52 * _tmp654 - _tmp657 * ref(4) + _tmp657 * m(4));
+    const Scalar _part118 = _part117 -
+        _tmp347 *
+            (_part97 + _tmp303 * _tmp630 + _tmp304 * _tmp630 + _tmp306 * _tmp630 +
+             _tmp319 * _tmp632 + _tmp337 * _tmp636 + _tmp345 * _tmp640 - _tmp655 * ref(4) +
+             _tmp655 * m(4)) +
+        _tmp633 * ref(3) - _tmp633 * m(3);
+    const Scalar _part119 = _part118 +
+        omega_dot(1) * (_tmp169 * _tmp262 * _tmp4 + _tmp261 * _tmp9) +
+        omega_dot(2) * (_tmp132 * _tmp169 * _tmp180 * _tmp257 * _tmp9 - _tmp261 * _tmp4);
+    const Scalar _part120 = _part119 +
+        ref(8) *
+            (_part99 + _tmp484 * _tmp668 + _tmp503 * _tmp669 + _tmp570 * _tmp672 +
+             _tmp592 * _tmp673 + _tmp597 * _tmp632 + _tmp600 * _tmp683 + _tmp609 * _tmp671 +
+             _tmp614 * _tmp670 + _tmp617 * _tmp676 - _tmp686);
+    const Scalar _part121 = _part120 +
+        ref(7) * (_part100 + _tmp292 * _tmp651 + _tmp293 * _tmp651 + _tmp294 * _tmp651 + _tmp325) +
+        ref(6) * (_tmp320 * _tmp632 + _tmp324 * _tmp635);
+    const Scalar _part122 = _part121 +
+        ref(11) *
+            (_part102 + _tmp417 * _tmp668 + _tmp418 * _tmp669 + _tmp419 * _tmp670 +
+             _tmp420 * _tmp671 + _tmp424 * _tmp672 + _tmp427 * _tmp673 - _tmp428 * _tmp675 +
+             _tmp429 * _tmp676);
+    const Scalar _part123 =
+        _part122 + ref(10) * (_tmp113 * _tmp256 + _tmp263 * _tmp272 * k(24) - _tmp295);
+    const Scalar _part124 = _part123 +
+        ref(5) *
+            (_part104 + _tmp492 * _tmp663 + _tmp493 * _tmp632 + _tmp495 * _tmp669 +
+             _tmp500 * _tmp672 + _tmp502 * _tmp673 + _tmp503 * _tmp671 + _tmp504 * _tmp676 -
+             _tmp687 - _tmp688);
+    const Scalar _part125 = _part124 + ref(4) * (_part105 - _tmp646 - _tmp647 + _tmp649);
+    const Scalar _part126 = _part125 +
+        m(5) *
+            (_part107 + _tmp471 * _tmp632 + _tmp473 * _tmp668 + _tmp477 * _tmp669 +
+             _tmp479 * _tmp672 + _tmp481 * _tmp673 + _tmp484 * _tmp671 + _tmp486 * _tmp676 +
+             _tmp687 + _tmp688);
+    _alpha_v_ddot(1) = _part126 + m(4) * (_part108 + _tmp646 + _tmp647 - _tmp649);
   }
   if (want_alpha_r_dot) {
     Eigen::Matrix<Scalar, 2, 1>& _alpha_r_dot = *alpha_r_dot;
-    _alpha_r_dot(0) = _tmp126*((Scalar(1)/Scalar(2))*_tmp113*_tmp2*_tmp49*_tmp68*_tmp7*_tmp76*_tmp84*k(4) - _tmp718*_tmp721) + _tmp143*(_tmp7*_tmp739*_tmp76*_tmp84 - _tmp704*_tmp738) + _tmp157*(_tmp158*_tmp162*_tmp7*_tmp724*_tmp76 - _tmp163*_tmp758 + _tmp5*_tmp726*_tmp8*_tmp84 - _tmp7*_tmp725*_tmp8 + _tmp7*_tmp76*_tmp764*_tmp84 - _tmp704*_tmp763) + _tmp172*(_tmp158*_tmp175*_tmp7*_tmp724*_tmp76 - _tmp176*_tmp758 + _tmp7*_tmp76*_tmp761*_tmp84 - _tmp704*_tmp760) + _tmp192*(_tmp7*_tmp751*_tmp76*_tmp84 - _tmp704*_tmp750) + _tmp203*(_tmp7*_tmp742*_tmp76*_tmp84 - _tmp704*_tmp741) + _tmp228*(_tmp7*_tmp757*_tmp76*_tmp84 - _tmp704*_tmp756) + _tmp270*(-_tmp703*_tmp723 + _tmp704*_tmp722 + _tmp705*_tmp725 + _tmp707*_tmp727) - _tmp340*((Scalar(1)/Scalar(2))*_tmp113*_tmp2*_tmp48*_tmp49*_tmp7*_tmp76*_tmp84*adapt(1)*k(4) - _tmp704*_tmp731) - _tmp347*(_tmp703*_tmp730 - _tmp721*_tmp728) + _tmp703*_tmp711 + _tmp703*_tmp714 + _tmp703*_tmp715 + _tmp703*filtered_dot(0) - _tmp704*_tmp713 - _tmp704*_tmp716 - _tmp704*_tmp717 - _tmp704*filtered_dot(1) + _tmp705*_tmp706 - _tmp707*_tmp708 + ref(8)*(_tmp7*_tmp754*_tmp76*_tmp84 - _tmp704*_tmp753) + ref(11)*(_tmp7*_tmp736*_tmp76*_tmp84 - _tmp704*_tmp734) + ref(5)*(_tmp7*_tmp748*_tmp76*_tmp84 - _tmp704*_tmp747) + m(5)*(_tmp7*_tmp745*_tmp76*_tmp84 - _tmp704*_tmp744);
-    _alpha_r_dot(1) = _tmp126*(_tmp574*_tmp718*_tmp767 + _tmp718*_tmp768) + _tmp143*(_tmp738*_tmp766 + _tmp739*_tmp765) + _tmp157*(_tmp163*_tmp769 + _tmp163*_tmp770 + _tmp54*_tmp725*_tmp76 - _tmp6*_tmp727*_tmp76 + _tmp763*_tmp766 + _tmp764*_tmp765) + _tmp172*(_tmp12*_tmp725 + _tmp176*_tmp769 + _tmp176*_tmp770 - _tmp55*_tmp727 + _tmp760*_tmp766 + _tmp761*_tmp765) + _tmp192*(_tmp750*_tmp766 + _tmp751*_tmp765) + _tmp203*(_tmp741*_tmp766 + _tmp742*_tmp765) + _tmp228*(_tmp756*_tmp766 + _tmp757*_tmp765) + _tmp270*(_tmp574*_tmp726*_tmp84 + _tmp576*_tmp724*_tmp84 - _tmp722*_tmp766 - _tmp723*_tmp765) - _tmp340*(_tmp134*_tmp541*_tmp574*_tmp767 + _tmp731*_tmp766) - _tmp347*(_tmp728*_tmp768 + _tmp730*_tmp765) - _tmp574*_tmp708 - _tmp577*_tmp706 + _tmp711*_tmp765 + _tmp713*_tmp766 + _tmp714*_tmp765 + _tmp715*_tmp765 + _tmp716*_tmp766 + _tmp717*_tmp766 + _tmp765*filtered_dot(0) + _tmp766*filtered_dot(1) + ref(8)*(_tmp753*_tmp766 + _tmp754*_tmp765) + ref(11)*(_tmp734*_tmp766 + _tmp736*_tmp765) + ref(5)*(_tmp747*_tmp766 + _tmp748*_tmp765) + m(5)*(_tmp744*_tmp766 + _tmp745*_tmp765);
+    const Scalar _part127 = _tmp126 *
+            ((Scalar(1) / Scalar(2)) * _tmp113 * _tmp2 * _tmp49 * _tmp68 * _tmp7 * _tmp76 * _tmp84 *
+                 k(4) -
+             _tmp718 * _tmp721) +
+        _tmp143 * (_tmp7 * _tmp739 * _tmp76 * _tmp84 - _tmp704 * _tmp738);
+    const Scalar _part128 = _part127 +
+        _tmp157 *
+            (_tmp158 * _tmp162 * _tmp7 * _tmp724 * _tmp76 - _tmp163 * _tmp758 +
+             _tmp5 * _tmp726 * _tmp8 * _tmp84 - _tmp7 * _tmp725 * _tmp8 +
+             _tmp7 * _tmp76 * _tmp764 * _tmp84 - _tmp704 * _tmp763);
+    const Scalar _part129 = _part128 +
+        _tmp172 *
+            (_tmp158 * _tmp175 * _tmp7 * _tmp724 * _tmp76 - _tmp176 * _tmp758 +
+             _tmp7 * _tmp76 * _tmp761 * _tmp84 - _tmp704 * _tmp760) +
+        _tmp192 * (_tmp7 * _tmp751 * _tmp76 * _tmp84 - _tmp704 * _tmp750);
+    const Scalar _part130 = _part129 +
+        _tmp203 * (_tmp7 * _tmp742 * _tmp76 * _tmp84 - _tmp704 * _tmp741) +
+        _tmp228 * (_tmp7 * _tmp757 * _tmp76 * _tmp84 - _tmp704 * _tmp756);
+    const Scalar _part131 = _part130 +
+        _tmp270 * (-_tmp703 * _tmp723 + _tmp704 * _tmp722 + _tmp705 * _tmp725 + _tmp707 * _tmp727);
+    const Scalar _part132 = _part131 -
+        _tmp340 *
+            ((Scalar(1) / Scalar(2)) * _tmp113 * _tmp2 * _tmp48 * _tmp49 * _tmp7 * _tmp76 * _tmp84 *
+                 adapt(1) * k(4) -
+             _tmp704 * _tmp731) -
+        _tmp347 * (_tmp703 * _tmp730 - _tmp721 * _tmp728) + _tmp703 * _tmp711;
+    const Scalar _part133 = _part132 + _tmp703 * _tmp714 + _tmp703 * _tmp715 +
+        _tmp703 * filtered_dot(0) - _tmp704 * _tmp713 - _tmp704 * _tmp716 - _tmp704 * _tmp717 -
+        _tmp704 * filtered_dot(1) + _tmp705 * _tmp706 - _tmp707 * _tmp708;
+    const Scalar _part134 = _part133 +
+        ref(8) * (_tmp7 * _tmp754 * _tmp76 * _tmp84 - _tmp704 * _tmp753) +
+        ref(11) * (_tmp7 * _tmp736 * _tmp76 * _tmp84 - _tmp704 * _tmp734) +
+        ref(5) * (_tmp7 * _tmp748 * _tmp76 * _tmp84 - _tmp704 * _tmp747);
+    _alpha_r_dot(0) = _part134 + m(5) * (_tmp7 * _tmp745 * _tmp76 * _tmp84 - _tmp704 * _tmp744);
+    const Scalar _part135 = _tmp126 * (_tmp574 * _tmp718 * _tmp767 + _tmp718 * _tmp768) +
+        _tmp143 * (_tmp738 * _tmp766 + _tmp739 * _tmp765);
+    const Scalar _part136 = _part135 +
+        _tmp157 *
+            (_tmp163 * _tmp769 + _tmp163 * _tmp770 + _tmp54 * _tmp725 * _tmp76 -
+             _tmp6 * _tmp727 * _tmp76 + _tmp763 * _tmp766 + _tmp764 * _tmp765);
+    const Scalar _part137 = _part136 +
+        _tmp172 *
+            (_tmp12 * _tmp725 + _tmp176 * _tmp769 + _tmp176 * _tmp770 - _tmp55 * _tmp727 +
+             _tmp760 * _tmp766 + _tmp761 * _tmp765) +
+        _tmp192 * (_tmp750 * _tmp766 + _tmp751 * _tmp765);
+    const Scalar _part138 = _part137 + _tmp203 * (_tmp741 * _tmp766 + _tmp742 * _tmp765) +
+        _tmp228 * (_tmp756 * _tmp766 + _tmp757 * _tmp765) +
+        _tmp270 *
+            (_tmp574 * _tmp726 * _tmp84 + _tmp576 * _tmp724 * _tmp84 - _tmp722 * _tmp766 -
+             _tmp723 * _tmp765);
+    const Scalar _part139 = _part138 -
+        _tmp340 * (_tmp134 * _tmp541 * _tmp574 * _tmp767 + _tmp731 * _tmp766) -
+        _tmp347 * (_tmp728 * _tmp768 + _tmp730 * _tmp765) - _tmp574 * _tmp708 - _tmp577 * _tmp706 +
+        _tmp711 * _tmp765 + _tmp713 * _tmp766;
+    const Scalar _part140 = _part139 + _tmp714 * _tmp765 + _tmp715 * _tmp765 + _tmp716 * _tmp766 +
+        _tmp717 * _tmp766 + _tmp765 * filtered_dot(0) + _tmp766 * filtered_dot(1) +
+        ref(8) * (_tmp753 * _tmp766 + _tmp754 * _tmp765);
+    _alpha_r_dot(1) = _part140 + ref(11) * (_tmp734 * _tmp766 + _tmp736 * _tmp765) +
+        ref(5) * (_tmp747 * _tmp766 + _tmp748 * _tmp765) +
+        m(5) * (_tmp744 * _tmp766 + _tmp745 * _tmp765);
   }
   if (want_alpha_psi_dot) {
-    *alpha_psi_dot = _tmp157*(_tmp163*_tmp774*_tmp778 + _tmp775*(_tmp4*_tmp776*_tmp8*m(10) - _tmp777*_tmp780/(_tmp774*_tmp774)) - _tmp778*_tmp780*_tmp84) + _tmp172*(_tmp158*_tmp175*_tmp774*_tmp778 - _tmp77*_tmp84*m(10)) - _tmp173*_tmp84*omega_dot(1) - _tmp775*k(9)*(_tmp268*_tmp269 - ref(16)) + _tmp775*ref(17);
+    const Scalar _part141 = _tmp157 *
+            (_tmp163 * _tmp774 * _tmp778 +
+             _tmp775 * (_tmp4 * _tmp776 * _tmp8 * m(10) - _tmp777 * _tmp780 / (_tmp774 * _tmp774)) -
+             _tmp778 * _tmp780 * _tmp84) +
+        _tmp172 * (_tmp158 * _tmp175 * _tmp774 * _tmp778 - _tmp77 * _tmp84 * m(10));
+    *alpha_psi_dot = _part141 - _tmp173 * _tmp84 * omega_dot(1) -
+        _tmp775 * k(9) * (_tmp268 * _tmp269 - ref(16)) + _tmp775 * ref(17);
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/design_model_derivatives.cc.
+extern template void DesignModelDerivatives<double>(const Eigen::Matrix<double, 16, 1>& m,
+                                                    const Eigen::Matrix<double, 19, 1>& ref,
+                                                    const Eigen::Matrix<double, 6, 1>& adapt,
+                                                    const Eigen::Matrix<double, 5, 1>& filtered,
+                                                    const Eigen::Matrix<double, 2, 1>& filtered_dot,
+                                                    const Eigen::Matrix<double, 3, 1>& omega_dot,
+                                                    const Eigen::Matrix<double, 75, 1>& k,
+                                                    Eigen::Matrix<double, 2, 1>* const alpha_v_dot,
+                                                    Eigen::Matrix<double, 2, 1>* const alpha_v_ddot,
+                                                    Eigen::Matrix<double, 2, 1>* const alpha_r_dot,
+                                                    double* const alpha_psi_dot);
+
+// Components of the outputs.
+namespace design_model_derivatives {
+namespace alpha_v_dot {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaVNorthDot = 0,
+  kAlphaVEastDot = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_v_north_dot", "1/s", "d/dt of alpha_v_north", "alpha_V_dot"},
+    {"alpha_v_east_dot", "1/s", "d/dt of alpha_v_east", "alpha_V_dot"},
+};
+}  // namespace alpha_v_dot
+namespace alpha_r_dot {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaRPDot = 0,
+  kAlphaRQDot = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_r_p_dot", "rad/s^2", "d/dt of alpha_r_p", "alpha_R_dot"},
+    {"alpha_r_q_dot", "rad/s^2", "d/dt of alpha_r_q", "alpha_R_dot"},
+};
+}  // namespace alpha_r_dot
+}  // namespace design_model_derivatives
 
 }  // namespace backstepping
 }  // namespace gen

@@ -8,9 +8,10 @@
 
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "generated/backstepping/model_info.h"
 
 namespace heli {
 namespace gen {
@@ -22,29 +23,38 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   ref: (19x1) reference and its derivatives
- *     [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north, ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down, ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk]
- *   adapt: (6x1) adaptive states
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] ref: (19x1) reference and its
+ * derivatives [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north,
+ * ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down,
+ * ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk] adapt: (6x1) adaptive states
  *     [mass_estimate, gamma_hat_1, gamma_hat_2, gamma_hat_3, gamma_hat_4, heave_bias]
  *   filtered: (5x1) command-filter derivative estimates
- *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p, alpha_r_dot_filtered_q, alpha_psi_dot_filtered]
- *   networks: (6x1) network outputs W_hat^T H of the full-weight variant
- *     [network_1_north, network_1_east, network_2_p, network_2_q, network_3, network_4]
- *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Outputs (each is computed only when its pointer is non-null):
- *   thrust: scalar, thrust T_int [N] (guarded)
- *   thrust_demand: scalar, heave demand for the collective [N]
- *   alpha_v: (2x1) alpha_V
- *   alpha_r: (2x1) alpha_R
+ *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p,
+ * alpha_r_dot_filtered_q, alpha_psi_dot_filtered] networks: (6x1) network outputs W_hat^T H of the
+ * full-weight variant [network_1_north, network_1_east, network_2_p, network_2_q, network_3,
+ * network_4] k: (75x1) controller parameters [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north,
+ * k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2,
+ * epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain,
+ * mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4,
+ * rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3,
+ * rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2,
+ * rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1,
+ * rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width,
+ * rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx,
+ * inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain,
+ * flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping,
+ * yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain] Outputs (each is computed
+ * only when its pointer is non-null): thrust: scalar, thrust T_int [N] (guarded) thrust_demand:
+ * scalar, heave demand for the collective [N] alpha_v: (2x1) alpha_V alpha_r: (2x1) alpha_R
  *   alpha_psi: scalar, alpha_psi
  *   rate_command: (3x1) body-rate derivatives to produce [rad/s^2]
  *   mass_estimate_dot: scalar, d m_hat / dt [kg/s]
  *   heave_bias_dot: scalar, d d_hat_z / dt [N/s]
- *   errors: (11x1) tracking errors: position_error_north, position_error_east, velocity_error_north, velocity_error_east, thrust_direction_error_north, thrust_direction_error_east, rate_error_p, rate_error_q, altitude_error, heave_error, yaw_rate_error
+ *   errors: (11x1) tracking errors
  *
- * Total ops after CSE: 170 (thrust 42, thrust_demand 29, alpha_v 69, alpha_r 108, alpha_psi 41, rate_command 157, mass_estimate_dot 34, heave_bias_dot 5, errors 137).
+ * Total ops after CSE: 170 (thrust 42, thrust_demand 29, alpha_v 69, alpha_r 108, alpha_psi 41,
+ * rate_command 157, mass_estimate_dot 34, heave_bias_dot 5, errors 137).
  */
 template <typename Scalar>
 void GivenNetworksFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
@@ -63,7 +73,9 @@ void GivenNetworksFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
                             Scalar* const heave_bias_dot = nullptr,
                             Eigen::Matrix<Scalar, 11, 1>* const errors = nullptr) {
   // Total ops: 170
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
 
   const bool want_thrust = thrust != nullptr;
   const bool want_thrust_demand = thrust_demand != nullptr;
@@ -77,80 +89,91 @@ void GivenNetworksFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
 
   // Intermediate terms (47)
   Scalar _tmp5{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command || want_mass_estimate_dot || want_heave_bias_dot || want_errors) {
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command ||
+      want_mass_estimate_dot || want_heave_bias_dot || want_errors) {
     _tmp5 = m(2) - ref(2);
   }
   Scalar _tmp1{}, _tmp2{}, _tmp3{}, _tmp4{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_alpha_psi || want_rate_command || want_errors) {
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_alpha_psi ||
+      want_rate_command || want_errors) {
     _tmp1 = cos(m(7));
     _tmp2 = cos(m(6));
-    _tmp3 = (Scalar(1)/Scalar(2))*_tmp1*_tmp2 + (Scalar(1)/Scalar(2))*k(57) + (Scalar(1)/Scalar(2))*sqrt(((_tmp1*_tmp2 - k(57))*(_tmp1*_tmp2 - k(57))) + Scalar(0.0001));
-    _tmp4 = Scalar(1)/(_tmp3);
+    const Scalar _base0 = _tmp1 * _tmp2 - k(57);
+    _tmp3 = (Scalar(1) / Scalar(2)) * _tmp1 * _tmp2 + (Scalar(1) / Scalar(2)) * k(57) +
+        (Scalar(1) / Scalar(2)) * sqrt((_base0 * _base0) + Scalar(0.0001));
+    _tmp4 = Scalar(1) / (_tmp3);
   }
   Scalar _tmp6{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command || want_mass_estimate_dot || want_errors) {
-    _tmp6 = _tmp5*(k(8)*k(8)) + k(59) + Scalar(2)*k(8)*(-ref(5) + m(5)) - ref(8);
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command ||
+      want_mass_estimate_dot || want_errors) {
+    _tmp6 = _tmp5 * (k(8) * k(8)) + k(59) + Scalar(2) * k(8) * (-ref(5) + m(5)) - ref(8);
   }
   Scalar _tmp7{}, _tmp8{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command || want_errors) {
-    _tmp7 = _tmp5 + _tmp6*adapt(0) + adapt(5) + networks(4);
-    _tmp8 = _tmp4*_tmp7;
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command ||
+      want_errors) {
+    _tmp7 = _tmp5 + _tmp6 * adapt(0) + adapt(5) + networks(4);
+    _tmp8 = _tmp4 * _tmp7;
   }
   Scalar _tmp0{}, _tmp9{};
   if (want_thrust || want_alpha_v || want_alpha_r || want_rate_command || want_errors) {
-    _tmp0 = k(59)*adapt(0)*k(58);
-    _tmp9 = (Scalar(1)/Scalar(2))*_tmp0 + (Scalar(1)/Scalar(2))*_tmp8 + (Scalar(1)/Scalar(2))*sqrt(((-_tmp0 + _tmp4*_tmp7)*(-_tmp0 + _tmp4*_tmp7)) + Scalar(0.25));
+    _tmp0 = k(59) * adapt(0) * k(58);
+    const Scalar _base1 = -_tmp0 + _tmp4 * _tmp7;
+    _tmp9 = (Scalar(1) / Scalar(2)) * _tmp0 + (Scalar(1) / Scalar(2)) * _tmp8 +
+        (Scalar(1) / Scalar(2)) * sqrt((_base1 * _base1) + Scalar(0.25));
   }
   Scalar _tmp10{}, _tmp11{}, _tmp12{}, _tmp15{}, _tmp16{}, _tmp17{};
   if (want_alpha_v || want_alpha_r || want_rate_command || want_mass_estimate_dot || want_errors) {
     _tmp10 = m(0) - ref(0);
-    _tmp11 = _tmp10*k(0) - ref(3) + m(3);
-    _tmp12 = -k(0)*(-ref(3) + m(3)) + ref(6);
+    _tmp11 = _tmp10 * k(0) - ref(3) + m(3);
+    _tmp12 = -k(0) * (-ref(3) + m(3)) + ref(6);
     _tmp15 = m(1) - ref(1);
-    _tmp16 = _tmp15*k(1) - ref(4) + m(4);
-    _tmp17 = -k(1)*(-ref(4) + m(4)) + ref(7);
+    _tmp16 = _tmp15 * k(1) - ref(4) + m(4);
+    _tmp17 = -k(1) * (-ref(4) + m(4)) + ref(7);
   }
   Scalar _tmp13{}, _tmp14{}, _tmp18{};
   if (want_alpha_v || want_alpha_r || want_rate_command || want_errors) {
-    _tmp13 = Scalar(1)/(_tmp9);
-    _tmp14 = _tmp13*(_tmp10 + _tmp11*k(2) - _tmp12*adapt(0) + networks(0));
-    _tmp18 = _tmp13*(_tmp15 + _tmp16*k(3) - _tmp17*adapt(0) + networks(1));
+    _tmp13 = Scalar(1) / (_tmp9);
+    _tmp14 = _tmp13 * (_tmp10 + _tmp11 * k(2) - _tmp12 * adapt(0) + networks(0));
+    _tmp18 = _tmp13 * (_tmp15 + _tmp16 * k(3) - _tmp17 * adapt(0) + networks(1));
   }
   Scalar _tmp20{}, _tmp23{};
   if (want_alpha_r || want_alpha_psi || want_rate_command || want_errors) {
     _tmp20 = sin(m(6));
     _tmp23 = sin(m(7));
   }
-  Scalar _tmp19{}, _tmp21{}, _tmp22{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{}, _tmp29{}, _tmp30{}, _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{};
+  Scalar _tmp19{}, _tmp21{}, _tmp22{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{}, _tmp29{},
+      _tmp30{}, _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{};
   if (want_alpha_r || want_rate_command || want_errors) {
-    _tmp19 = _tmp9*k(11);
+    _tmp19 = _tmp9 * k(11);
     _tmp21 = cos(m(8));
-    _tmp22 = _tmp20*_tmp21;
+    _tmp22 = _tmp20 * _tmp21;
     _tmp24 = sin(m(8));
-    _tmp25 = -_tmp18 + _tmp2*_tmp23*_tmp24 - _tmp22;
-    _tmp26 = _tmp4*(_tmp16*_tmp19 - _tmp25*k(5) + filtered(1));
-    _tmp27 = _tmp1*_tmp21;
-    _tmp28 = _tmp20*_tmp24;
-    _tmp29 = _tmp2*_tmp21;
-    _tmp30 = -_tmp14 + _tmp23*_tmp29 + _tmp28;
-    _tmp31 = _tmp4*(_tmp11*_tmp19 - _tmp30*k(4) + filtered(0));
-    _tmp32 = _tmp1*_tmp24;
-    _tmp33 = _tmp26*_tmp27 - _tmp31*_tmp32;
-    _tmp34 = _tmp23*_tmp28 + _tmp29;
-    _tmp35 = _tmp2*_tmp24 - _tmp22*_tmp23;
-    _tmp36 = _tmp26*_tmp35 + _tmp31*_tmp34;
+    _tmp25 = -_tmp18 + _tmp2 * _tmp23 * _tmp24 - _tmp22;
+    _tmp26 = _tmp4 * (_tmp16 * _tmp19 - _tmp25 * k(5) + filtered(1));
+    _tmp27 = _tmp1 * _tmp21;
+    _tmp28 = _tmp20 * _tmp24;
+    _tmp29 = _tmp2 * _tmp21;
+    _tmp30 = -_tmp14 + _tmp23 * _tmp29 + _tmp28;
+    _tmp31 = _tmp4 * (_tmp11 * _tmp19 - _tmp30 * k(4) + filtered(0));
+    _tmp32 = _tmp1 * _tmp24;
+    _tmp33 = _tmp26 * _tmp27 - _tmp31 * _tmp32;
+    _tmp34 = _tmp23 * _tmp28 + _tmp29;
+    _tmp35 = _tmp2 * _tmp24 - _tmp22 * _tmp23;
+    _tmp36 = _tmp26 * _tmp35 + _tmp31 * _tmp34;
   }
   Scalar _tmp37{}, _tmp38{}, _tmp39{}, _tmp40{}, _tmp41{};
   if (want_alpha_psi || want_rate_command || want_errors) {
-    _tmp37 = (k(57)*k(57));
-    _tmp38 = (_tmp23*_tmp23);
-    _tmp39 = (Scalar(1)/Scalar(2))*_tmp37 - Scalar(1)/Scalar(2)*_tmp38 + (Scalar(1)/Scalar(2))*sqrt(((-_tmp37 - _tmp38 + Scalar(1))*(-_tmp37 - _tmp38 + Scalar(1))) + Scalar(0.0001)) + Scalar(1)/Scalar(2);
-    _tmp40 = Scalar(1)/(_tmp39);
-    _tmp41 = _tmp39*_tmp4*(-_tmp1*_tmp20*_tmp40*m(10) - k(9)*m(15) + ref(16));
+    _tmp37 = (k(57) * k(57));
+    _tmp38 = (_tmp23 * _tmp23);
+    const Scalar _base2 = -_tmp37 - _tmp38 + Scalar(1);
+    _tmp39 = (Scalar(1) / Scalar(2)) * _tmp37 - Scalar(1) / Scalar(2) * _tmp38 +
+        (Scalar(1) / Scalar(2)) * sqrt((_base2 * _base2) + Scalar(0.0001)) + Scalar(1) / Scalar(2);
+    _tmp40 = Scalar(1) / (_tmp39);
+    _tmp41 = _tmp39 * _tmp4 * (-_tmp1 * _tmp20 * _tmp40 * m(10) - k(9) * m(15) + ref(16));
   }
   Scalar _tmp46{};
   if (want_mass_estimate_dot || want_heave_bias_dot || want_errors) {
-    _tmp46 = _tmp5*k(8) - ref(5) + m(5);
+    _tmp46 = _tmp5 * k(8) - ref(5) + m(5);
   }
   Scalar _tmp43{}, _tmp44{}, _tmp45{};
   if (want_rate_command || want_errors) {
@@ -160,7 +183,7 @@ void GivenNetworksFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
   Scalar _tmp42{};
   if (want_rate_command) {
-    _tmp42 = Scalar(1)/(k(11));
+    _tmp42 = Scalar(1) / (k(11));
   }
 
   // Output terms (9)
@@ -185,15 +208,18 @@ void GivenNetworksFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
   if (want_rate_command) {
     Eigen::Matrix<Scalar, 3, 1>& _rate_command = *rate_command;
-    _rate_command(0) = -_tmp42*(-_tmp25*_tmp34 + _tmp30*_tmp35) - _tmp43*k(6) + filtered(2) - networks(2);
-    _rate_command(1) = -_tmp42*(_tmp25*_tmp32 + _tmp27*_tmp30) - _tmp44*k(7) + filtered(3) - networks(3);
-    _rate_command(2) = -_tmp3*_tmp40*m(15) - _tmp45*k(10) + filtered(4) - networks(5);
+    _rate_command(0) =
+        -_tmp42 * (-_tmp25 * _tmp34 + _tmp30 * _tmp35) - _tmp43 * k(6) + filtered(2) - networks(2);
+    _rate_command(1) =
+        -_tmp42 * (_tmp25 * _tmp32 + _tmp27 * _tmp30) - _tmp44 * k(7) + filtered(3) - networks(3);
+    _rate_command(2) = -_tmp3 * _tmp40 * m(15) - _tmp45 * k(10) + filtered(4) - networks(5);
   }
   if (want_mass_estimate_dot) {
-    *mass_estimate_dot = k(24)*(-_tmp11*_tmp12 - _tmp16*_tmp17 + _tmp46*_tmp6 - adapt(0)*k(25));
+    *mass_estimate_dot =
+        k(24) * (-_tmp11 * _tmp12 - _tmp16 * _tmp17 + _tmp46 * _tmp6 - adapt(0) * k(25));
   }
   if (want_heave_bias_dot) {
-    *heave_bias_dot = _tmp46*k(26);
+    *heave_bias_dot = _tmp46 * k(26);
   }
   if (want_errors) {
     Eigen::Matrix<Scalar, 11, 1>& _errors = *errors;
@@ -210,6 +236,51 @@ void GivenNetworksFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
     _errors(10) = _tmp45;
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/given_networks_filter_law.cc.
+extern template void GivenNetworksFilterLaw<double>(const Eigen::Matrix<double, 16, 1>& m,
+                                                    const Eigen::Matrix<double, 19, 1>& ref,
+                                                    const Eigen::Matrix<double, 6, 1>& adapt,
+                                                    const Eigen::Matrix<double, 5, 1>& filtered,
+                                                    const Eigen::Matrix<double, 6, 1>& networks,
+                                                    const Eigen::Matrix<double, 75, 1>& k,
+                                                    double* const thrust,
+                                                    double* const thrust_demand,
+                                                    Eigen::Matrix<double, 2, 1>* const alpha_v,
+                                                    Eigen::Matrix<double, 2, 1>* const alpha_r,
+                                                    double* const alpha_psi,
+                                                    Eigen::Matrix<double, 3, 1>* const rate_command,
+                                                    double* const mass_estimate_dot,
+                                                    double* const heave_bias_dot,
+                                                    Eigen::Matrix<double, 11, 1>* const errors);
+
+// Components of the outputs.
+namespace given_networks_filter_law {
+namespace rate_command = ::heli::gen::backstepping::rate_derivative;
+namespace errors = ::heli::gen::backstepping::error;
+namespace alpha_v {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaVNorth = 0,
+  kAlphaVEast = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_v_north", "1", "alpha_V: desired R13 (thrust direction, north)", "alpha_V"},
+    {"alpha_v_east", "1", "alpha_V: desired R23 (thrust direction, east)", "alpha_V"},
+};
+}  // namespace alpha_v
+namespace alpha_r {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaRP = 0,
+  kAlphaRQ = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_r_p", "rad/s", "alpha_R: desired roll rate p", "alpha_R"},
+    {"alpha_r_q", "rad/s", "alpha_R: desired pitch rate q", "alpha_R"},
+};
+}  // namespace alpha_r
+}  // namespace given_networks_filter_law
 
 }  // namespace backstepping
 }  // namespace gen

@@ -8,9 +8,10 @@
 
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "generated/common/model_info_types.h"
 
 namespace heli {
 namespace gen {
@@ -22,14 +23,24 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   thrust: scalar, thrust T_int [N]
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] thrust: scalar, thrust T_int [N]
  *   omega_dot: (3x1) body-rate derivatives [rad/s^2]
  *     [p_dot, q_dot, r_dot]
  *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Returns:
- *   inputs: (3x1) [delta_lat, delta_lon, delta_ped]
+ *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi,
+ * k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2,
+ * zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1,
+ * rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7,
+ * rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6,
+ * rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5,
+ * rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4,
+ * rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine,
+ * min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height,
+ * flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset,
+ * flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional,
+ * yaw_gyro_integral_gain, yaw_rate_command_gain] Returns: inputs: (3x1) [delta_lat, delta_lon,
+ * delta_ped]
  *
  * Total ops after CSE: 61 (inputs 61).
  */
@@ -39,21 +50,54 @@ Eigen::Matrix<Scalar, 3, 1> InputsForRateDerivatives(const Eigen::Matrix<Scalar,
                                                      const Eigen::Matrix<Scalar, 3, 1>& omega_dot,
                                                      const Eigen::Matrix<Scalar, 75, 1>& k) {
   // Total ops: 61
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
 
   // Intermediate terms (4)
-  const Scalar _tmp0 = k(64)*thrust;
-  const Scalar _tmp1 = Scalar(1)/(_tmp0 + k(63));
-  const Scalar _tmp2 = k(70)*k(63);
-  const Scalar _tmp3 = _tmp0*k(70);
+  const Scalar _tmp0 = k(64) * thrust;
+  const Scalar _tmp1 = Scalar(1) / (_tmp0 + k(63));
+  const Scalar _tmp2 = k(70) * k(63);
+  const Scalar _tmp3 = _tmp0 * k(70);
 
   // Output terms (1)
   Eigen::Matrix<Scalar, 3, 1> _inputs;
-  _inputs(0) = _tmp1*(-_tmp0*k(69) - _tmp2*m(13) - _tmp3*m(13) - k(69)*k(63) + k(65)*k(64)*m(9)*thrust + k(65)*k(63)*m(9) + k(60)*omega_dot(0) - k(61)*m(10)*m(11) + k(62)*m(10)*m(11))/k(67);
-  _inputs(1) = _tmp1*(-_tmp0*k(68) - _tmp2*m(12) - _tmp3*m(12) - k(68)*k(63) + k(65)*k(64)*m(10)*thrust + k(65)*k(63)*m(10) + k(60)*m(9)*m(11) + k(61)*omega_dot(1) - k(62)*m(9)*m(11))/k(66);
-  _inputs(2) = (omega_dot(2) - k(71)*m(11) - m(14)*k(73) + k(72)*m(11))/(k(72)*k(74));
+  _inputs(0) = _tmp1 *
+      (-_tmp0 * k(69) - _tmp2 * m(13) - _tmp3 * m(13) - k(69) * k(63) +
+       k(65) * k(64) * m(9) * thrust + k(65) * k(63) * m(9) + k(60) * omega_dot(0) -
+       k(61) * m(10) * m(11) + k(62) * m(10) * m(11)) /
+      k(67);
+  _inputs(1) = _tmp1 *
+      (-_tmp0 * k(68) - _tmp2 * m(12) - _tmp3 * m(12) - k(68) * k(63) +
+       k(65) * k(64) * m(10) * thrust + k(65) * k(63) * m(10) + k(60) * m(9) * m(11) +
+       k(61) * omega_dot(1) - k(62) * m(9) * m(11)) /
+      k(66);
+  _inputs(2) = (omega_dot(2) - k(71) * m(11) - m(14) * k(73) + k(72) * m(11)) / (k(72) * k(74));
   return _inputs;
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/inputs_for_rate_derivatives.cc.
+extern template Eigen::Matrix<double, 3, 1> InputsForRateDerivatives<double>(
+    const Eigen::Matrix<double, 16, 1>& m,
+    const double& thrust,
+    const Eigen::Matrix<double, 3, 1>& omega_dot,
+    const Eigen::Matrix<double, 75, 1>& k);
+
+// Components of the outputs.
+namespace inputs_for_rate_derivatives {
+namespace inputs {
+inline constexpr int kSize = 3;
+enum Index : int {
+  kDeltaLat = 0,
+  kDeltaLon = 1,
+  kDeltaPed = 2,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"delta_lat", "1", "lateral cyclic, normalised to [-1, 1], positive rolls right", "delta_lat"},
+    {"delta_lon", "1", "longitudinal cyclic, normalised to [-1, 1], positive pitches up",
+     "delta_lon"},
+    {"delta_ped", "1", "pedal: yaw-rate command into the AVCS gyro, normalised to [-1, 1]",
+     "delta_ped"},
+};
+}  // namespace inputs
+}  // namespace inputs_for_rate_derivatives
 
 }  // namespace backstepping
 }  // namespace gen

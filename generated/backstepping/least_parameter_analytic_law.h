@@ -8,9 +8,10 @@
 
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "generated/backstepping/model_info.h"
 
 namespace heli {
 namespace gen {
@@ -24,28 +25,36 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   ref: (19x1) reference and its derivatives
- *     [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north, ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down, ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk]
- *   adapt: (6x1) adaptive states
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] ref: (19x1) reference and its
+ * derivatives [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north,
+ * ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down,
+ * ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk] adapt: (6x1) adaptive states
  *     [mass_estimate, gamma_hat_1, gamma_hat_2, gamma_hat_3, gamma_hat_4, heave_bias]
  *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Outputs (each is computed only when its pointer is non-null):
- *   thrust: scalar, thrust T_int [N] (guarded)
- *   thrust_demand: scalar, heave demand for the collective [N]
- *   alpha_v: (2x1) alpha_V
- *   alpha_v_dot: (2x1) analytic d alpha_V / dt [1/s]
- *   alpha_r: (2x1) alpha_R (built on the analytic alpha_V_dot)
- *   alpha_psi: scalar, alpha_psi
- *   alpha_dot_offset: (3x1) a0: [alpha_R_dot; alpha_psi_dot] at omega_dot = 0
- *   rate_gain: (3x3) G = d [alpha_R_dot; alpha_psi_dot] / d omega_dot
- *   rate_feedback: (3x1) feedback: omega_dot = alpha_dot + feedback, so (I - G) omega_dot = a0 + feedback
- *   adaptation: (6x1) d/dt [m_hat, Gamma_hat_1..4, d_hat_z]
- *   errors: (11x1) tracking errors: position_error_north, position_error_east, velocity_error_north, velocity_error_east, thrust_direction_error_north, thrust_direction_error_east, rate_error_p, rate_error_q, altitude_error, heave_error, yaw_rate_error
- *   network_norms: (4x1) ||H_i||^2 of the four networks
+ *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi,
+ * k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2,
+ * zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1,
+ * rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7,
+ * rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6,
+ * rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5,
+ * rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4,
+ * rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine,
+ * min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height,
+ * flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset,
+ * flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional,
+ * yaw_gyro_integral_gain, yaw_rate_command_gain] Outputs (each is computed only when its pointer is
+ * non-null): thrust: scalar, thrust T_int [N] (guarded) thrust_demand: scalar, heave demand for the
+ * collective [N] alpha_v: (2x1) alpha_V alpha_v_dot: (2x1) analytic d alpha_V / dt [1/s] alpha_r:
+ * (2x1) alpha_R (built on the analytic alpha_V_dot) alpha_psi: scalar, alpha_psi alpha_dot_offset:
+ * (3x1) a0: [alpha_R_dot; alpha_psi_dot] at omega_dot = 0 rate_gain: (3x3) G = d [alpha_R_dot;
+ * alpha_psi_dot] / d omega_dot rate_feedback: (3x1) feedback: omega_dot = alpha_dot + feedback, so
+ * (I - G) omega_dot = a0 + feedback adaptation: (6x1) d/dt [m_hat, Gamma_hat_1..4, d_hat_z] errors:
+ * (11x1) tracking errors network_norms: (4x1) ||H_i||^2 of the four networks
  *
- * Total ops after CSE: 4235 (thrust 131, thrust_demand 118, alpha_v 250, alpha_v_dot 652, alpha_r 685, alpha_psi 41, alpha_dot_offset 4016, rate_gain 346, rate_feedback 856, adaptation 839, errors 710, network_norms 271).
+ * Total ops after CSE: 4235 (thrust 131, thrust_demand 118, alpha_v 250, alpha_v_dot 652, alpha_r
+ * 685, alpha_psi 41, alpha_dot_offset 4016, rate_gain 346, rate_feedback 856, adaptation 839,
+ * errors 710, network_norms 271).
  */
 template <typename Scalar>
 void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
@@ -65,7 +74,11 @@ void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
                                Eigen::Matrix<Scalar, 11, 1>* const errors = nullptr,
                                Eigen::Matrix<Scalar, 4, 1>* const network_norms = nullptr) {
   // Total ops: 4235
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::exp;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
 
   const bool want_thrust = thrust != nullptr;
   const bool want_thrust_demand = thrust_demand != nullptr;
@@ -82,182 +95,255 @@ void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
 
   // Intermediate terms (812)
   Scalar _tmp2{}, _tmp3{}, _tmp4{}, _tmp5{}, _tmp6{}, _tmp7{}, _tmp8{}, _tmp9{}, _tmp10{}, _tmp11{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_psi || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_v_dot || want_alpha_r ||
+      want_alpha_psi || want_alpha_dot_offset || want_rate_gain || want_rate_feedback ||
+      want_adaptation || want_errors) {
     _tmp2 = cos(m(7));
     _tmp3 = cos(m(6));
-    _tmp4 = _tmp2*_tmp3;
-    _tmp5 = (Scalar(1)/Scalar(2))*_tmp4;
-    _tmp6 = _tmp2*_tmp3 - k(57);
-    _tmp7 = (_tmp6*_tmp6);
+    _tmp4 = _tmp2 * _tmp3;
+    _tmp5 = (Scalar(1) / Scalar(2)) * _tmp4;
+    _tmp6 = _tmp2 * _tmp3 - k(57);
+    _tmp7 = (_tmp6 * _tmp6);
     _tmp8 = _tmp7 + Scalar(0.0001);
     _tmp9 = sqrt(_tmp8);
-    _tmp10 = _tmp5 + (Scalar(1)/Scalar(2))*_tmp9 + (Scalar(1)/Scalar(2))*k(57);
-    _tmp11 = Scalar(1)/(_tmp10);
+    _tmp10 = _tmp5 + (Scalar(1) / Scalar(2)) * _tmp9 + (Scalar(1) / Scalar(2)) * k(57);
+    _tmp11 = Scalar(1) / (_tmp10);
   }
-  Scalar _tmp12{}, _tmp13{}, _tmp22{}, _tmp23{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{}, _tmp29{}, _tmp30{}, _tmp31{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors || want_network_norms) {
+  Scalar _tmp12{}, _tmp13{}, _tmp22{}, _tmp23{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{},
+      _tmp29{}, _tmp30{}, _tmp31{};
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_v_dot || want_alpha_r ||
+      want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation ||
+      want_errors || want_network_norms) {
     _tmp12 = -m(5);
     _tmp13 = _tmp12 + ref(5);
-    _tmp22 = Scalar(1)/(k(55)*k(55));
-    _tmp23 = Scalar(2)*_tmp22;
-    _tmp24 = exp(_tmp23*(-((-_tmp12 - k(41))*(-_tmp12 - k(41))) - ((-_tmp13 - k(41))*(-_tmp13 - k(41)))));
-    _tmp25 = exp(_tmp23*(-((-_tmp12 - k(42))*(-_tmp12 - k(42))) - ((-_tmp13 - k(42))*(-_tmp13 - k(42)))));
-    _tmp26 = exp(_tmp23*(-((-_tmp12 - k(43))*(-_tmp12 - k(43))) - ((-_tmp13 - k(43))*(-_tmp13 - k(43)))));
-    _tmp27 = exp(_tmp23*(-((-_tmp12 - k(44))*(-_tmp12 - k(44))) - ((-_tmp13 - k(44))*(-_tmp13 - k(44)))));
-    _tmp28 = exp(_tmp23*(-((-_tmp12 - k(45))*(-_tmp12 - k(45))) - ((-_tmp13 - k(45))*(-_tmp13 - k(45)))));
-    _tmp29 = exp(_tmp23*(-((-_tmp12 - k(46))*(-_tmp12 - k(46))) - ((-_tmp13 - k(46))*(-_tmp13 - k(46)))));
-    _tmp30 = exp(_tmp23*(-((-_tmp12 - k(47))*(-_tmp12 - k(47))) - ((-_tmp13 - k(47))*(-_tmp13 - k(47)))));
+    _tmp22 = Scalar(1) / (k(55) * k(55));
+    _tmp23 = Scalar(2) * _tmp22;
+    const Scalar _base0 = -_tmp12 - k(41);
+    const Scalar _base1 = -_tmp13 - k(41);
+    _tmp24 = exp(_tmp23 * (-(_base0 * _base0) - (_base1 * _base1)));
+    const Scalar _base2 = -_tmp12 - k(42);
+    const Scalar _base3 = -_tmp13 - k(42);
+    _tmp25 = exp(_tmp23 * (-(_base2 * _base2) - (_base3 * _base3)));
+    const Scalar _base4 = -_tmp12 - k(43);
+    const Scalar _base5 = -_tmp13 - k(43);
+    _tmp26 = exp(_tmp23 * (-(_base4 * _base4) - (_base5 * _base5)));
+    const Scalar _base6 = -_tmp12 - k(44);
+    const Scalar _base7 = -_tmp13 - k(44);
+    _tmp27 = exp(_tmp23 * (-(_base6 * _base6) - (_base7 * _base7)));
+    const Scalar _base8 = -_tmp12 - k(45);
+    const Scalar _base9 = -_tmp13 - k(45);
+    _tmp28 = exp(_tmp23 * (-(_base8 * _base8) - (_base9 * _base9)));
+    const Scalar _base10 = -_tmp12 - k(46);
+    const Scalar _base11 = -_tmp13 - k(46);
+    _tmp29 = exp(_tmp23 * (-(_base10 * _base10) - (_base11 * _base11)));
+    const Scalar _base12 = -_tmp12 - k(47);
+    const Scalar _base13 = -_tmp13 - k(47);
+    _tmp30 = exp(_tmp23 * (-(_base12 * _base12) - (_base13 * _base13)));
     _tmp31 = _tmp24 + _tmp25 + _tmp26 + _tmp27 + _tmp28 + _tmp29 + _tmp30;
   }
-  Scalar _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{}, _tmp19{}, _tmp20{}, _tmp21{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp14 = Scalar(2)*k(8);
-    _tmp15 = (k(8)*k(8));
+  Scalar _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{}, _tmp19{}, _tmp20{}, _tmp21{}, _tmp32{},
+      _tmp33{}, _tmp34{}, _tmp35{};
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_v_dot || want_alpha_r ||
+      want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation ||
+      want_errors) {
+    _tmp14 = Scalar(2) * k(8);
+    _tmp15 = (k(8) * k(8));
     _tmp16 = m(2) - ref(2);
-    _tmp17 = -_tmp13*_tmp14 + _tmp15*_tmp16 + k(59) - ref(8);
-    _tmp18 = _tmp16*k(8);
+    _tmp17 = -_tmp13 * _tmp14 + _tmp15 * _tmp16 + k(59) - ref(8);
+    _tmp18 = _tmp16 * k(8);
     _tmp19 = _tmp18 - ref(5) + m(5);
-    _tmp20 = Scalar(1)/(k(14)*k(14));
-    _tmp21 = _tmp20*adapt(3);
-    _tmp32 = (Scalar(1)/Scalar(2))*_tmp31;
-    _tmp33 = _tmp21*_tmp32;
-    _tmp34 = _tmp16 + _tmp17*adapt(0) + _tmp19*_tmp33 + adapt(5);
-    _tmp35 = _tmp11*_tmp34;
+    _tmp20 = Scalar(1) / (k(14) * k(14));
+    _tmp21 = _tmp20 * adapt(3);
+    _tmp32 = (Scalar(1) / Scalar(2)) * _tmp31;
+    _tmp33 = _tmp21 * _tmp32;
+    _tmp34 = _tmp16 + _tmp17 * adapt(0) + _tmp19 * _tmp33 + adapt(5);
+    _tmp35 = _tmp11 * _tmp34;
   }
   Scalar _tmp0{}, _tmp1{}, _tmp36{}, _tmp37{}, _tmp38{}, _tmp39{}, _tmp40{};
-  if (want_thrust || want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp0 = k(59)*k(58);
-    _tmp1 = _tmp0*adapt(0);
-    _tmp36 = -_tmp1 + _tmp11*_tmp34;
-    _tmp37 = (_tmp36*_tmp36);
+  if (want_thrust || want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset ||
+      want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
+    _tmp0 = k(59) * k(58);
+    _tmp1 = _tmp0 * adapt(0);
+    _tmp36 = -_tmp1 + _tmp11 * _tmp34;
+    _tmp37 = (_tmp36 * _tmp36);
     _tmp38 = _tmp37 + Scalar(0.25);
     _tmp39 = sqrt(_tmp38);
-    _tmp40 = (Scalar(1)/Scalar(2))*_tmp1 + (Scalar(1)/Scalar(2))*_tmp35 + (Scalar(1)/Scalar(2))*_tmp39;
+    _tmp40 = (Scalar(1) / Scalar(2)) * _tmp1 + (Scalar(1) / Scalar(2)) * _tmp35 +
+        (Scalar(1) / Scalar(2)) * _tmp39;
   }
-  Scalar _tmp44{}, _tmp47{}, _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp53{}, _tmp54{}, _tmp55{}, _tmp56{}, _tmp57{};
-  if (want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors || want_network_norms) {
+  Scalar _tmp44{}, _tmp47{}, _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp53{}, _tmp54{},
+      _tmp55{}, _tmp56{}, _tmp57{};
+  if (want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain ||
+      want_rate_feedback || want_adaptation || want_errors || want_network_norms) {
     _tmp44 = -m(3);
     _tmp47 = -m(4);
-    _tmp48 = Scalar(1)/(k(53)*k(53));
-    _tmp49 = Scalar(2)*_tmp48;
-    _tmp50 = exp(_tmp49*(-((-_tmp44 - k(27))*(-_tmp44 - k(27))) - ((-_tmp47 - k(27))*(-_tmp47 - k(27)))));
-    _tmp51 = exp(_tmp49*(-((-_tmp44 - k(28))*(-_tmp44 - k(28))) - ((-_tmp47 - k(28))*(-_tmp47 - k(28)))));
-    _tmp52 = exp(_tmp49*(-((-_tmp44 - k(29))*(-_tmp44 - k(29))) - ((-_tmp47 - k(29))*(-_tmp47 - k(29)))));
-    _tmp53 = exp(_tmp49*(-((-_tmp44 - k(30))*(-_tmp44 - k(30))) - ((-_tmp47 - k(30))*(-_tmp47 - k(30)))));
-    _tmp54 = exp(_tmp49*(-((-_tmp44 - k(31))*(-_tmp44 - k(31))) - ((-_tmp47 - k(31))*(-_tmp47 - k(31)))));
-    _tmp55 = exp(_tmp49*(-((-_tmp44 - k(32))*(-_tmp44 - k(32))) - ((-_tmp47 - k(32))*(-_tmp47 - k(32)))));
-    _tmp56 = exp(_tmp49*(-((-_tmp44 - k(33))*(-_tmp44 - k(33))) - ((-_tmp47 - k(33))*(-_tmp47 - k(33)))));
+    _tmp48 = Scalar(1) / (k(53) * k(53));
+    _tmp49 = Scalar(2) * _tmp48;
+    const Scalar _base14 = -_tmp44 - k(27);
+    const Scalar _base15 = -_tmp47 - k(27);
+    _tmp50 = exp(_tmp49 * (-(_base14 * _base14) - (_base15 * _base15)));
+    const Scalar _base16 = -_tmp44 - k(28);
+    const Scalar _base17 = -_tmp47 - k(28);
+    _tmp51 = exp(_tmp49 * (-(_base16 * _base16) - (_base17 * _base17)));
+    const Scalar _base18 = -_tmp44 - k(29);
+    const Scalar _base19 = -_tmp47 - k(29);
+    _tmp52 = exp(_tmp49 * (-(_base18 * _base18) - (_base19 * _base19)));
+    const Scalar _base20 = -_tmp44 - k(30);
+    const Scalar _base21 = -_tmp47 - k(30);
+    _tmp53 = exp(_tmp49 * (-(_base20 * _base20) - (_base21 * _base21)));
+    const Scalar _base22 = -_tmp44 - k(31);
+    const Scalar _base23 = -_tmp47 - k(31);
+    _tmp54 = exp(_tmp49 * (-(_base22 * _base22) - (_base23 * _base23)));
+    const Scalar _base24 = -_tmp44 - k(32);
+    const Scalar _base25 = -_tmp47 - k(32);
+    _tmp55 = exp(_tmp49 * (-(_base24 * _base24) - (_base25 * _base25)));
+    const Scalar _base26 = -_tmp44 - k(33);
+    const Scalar _base27 = -_tmp47 - k(33);
+    _tmp56 = exp(_tmp49 * (-(_base26 * _base26) - (_base27 * _base27)));
     _tmp57 = _tmp50 + _tmp51 + _tmp52 + _tmp53 + _tmp54 + _tmp55 + _tmp56;
   }
-  Scalar _tmp41{}, _tmp42{}, _tmp43{}, _tmp45{}, _tmp46{}, _tmp58{}, _tmp59{}, _tmp60{}, _tmp61{}, _tmp62{}, _tmp65{}, _tmp66{}, _tmp67{}, _tmp68{}, _tmp69{}, _tmp70{};
-  if (want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
+  Scalar _tmp41{}, _tmp42{}, _tmp43{}, _tmp45{}, _tmp46{}, _tmp58{}, _tmp59{}, _tmp60{}, _tmp61{},
+      _tmp62{}, _tmp65{}, _tmp66{}, _tmp67{}, _tmp68{}, _tmp69{}, _tmp70{};
+  if (want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain ||
+      want_rate_feedback || want_adaptation || want_errors) {
     _tmp41 = m(0) - ref(0);
-    _tmp42 = _tmp41*k(0);
+    _tmp42 = _tmp41 * k(0);
     _tmp43 = _tmp42 - ref(3) + m(3);
-    _tmp45 = k(0)*(-_tmp44 - ref(3)) - ref(6);
+    _tmp45 = k(0) * (-_tmp44 - ref(3)) - ref(6);
     _tmp46 = -_tmp45;
-    _tmp58 = Scalar(1)/(k(12)*k(12));
-    _tmp59 = (Scalar(1)/Scalar(2))*_tmp58;
-    _tmp60 = _tmp57*_tmp59;
-    _tmp61 = _tmp60*adapt(1);
-    _tmp62 = _tmp41 + _tmp43*_tmp61 + _tmp43*k(2) - _tmp46*adapt(0);
+    _tmp58 = Scalar(1) / (k(12) * k(12));
+    _tmp59 = (Scalar(1) / Scalar(2)) * _tmp58;
+    _tmp60 = _tmp57 * _tmp59;
+    _tmp61 = _tmp60 * adapt(1);
+    _tmp62 = _tmp41 + _tmp43 * _tmp61 + _tmp43 * k(2) - _tmp46 * adapt(0);
     _tmp65 = m(1) - ref(1);
-    _tmp66 = _tmp65*k(1);
+    _tmp66 = _tmp65 * k(1);
     _tmp67 = _tmp66 - ref(4) + m(4);
-    _tmp68 = k(1)*(-_tmp47 - ref(4)) - ref(7);
+    _tmp68 = k(1) * (-_tmp47 - ref(4)) - ref(7);
     _tmp69 = -_tmp68;
-    _tmp70 = _tmp61*_tmp67 + _tmp65 + _tmp67*k(3) - _tmp69*adapt(0);
+    _tmp70 = _tmp61 * _tmp67 + _tmp65 + _tmp67 * k(3) - _tmp69 * adapt(0);
   }
   Scalar _tmp73{}, _tmp76{};
-  if (want_alpha_v_dot || want_alpha_r || want_alpha_psi || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
+  if (want_alpha_v_dot || want_alpha_r || want_alpha_psi || want_alpha_dot_offset ||
+      want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
     _tmp73 = sin(m(6));
     _tmp76 = sin(m(7));
   }
   Scalar _tmp63{};
-  if (want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp63 = Scalar(1)/(_tmp40);
+  if (want_alpha_v || want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset ||
+      want_rate_feedback || want_adaptation || want_errors) {
+    _tmp63 = Scalar(1) / (_tmp40);
   }
   Scalar _tmp178{};
-  if (want_alpha_v_dot || want_alpha_r || want_alpha_psi || want_alpha_dot_offset || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp178 = _tmp73*m(10);
+  if (want_alpha_v_dot || want_alpha_r || want_alpha_psi || want_alpha_dot_offset ||
+      want_rate_feedback || want_adaptation || want_errors) {
+    _tmp178 = _tmp73 * m(10);
   }
-  Scalar _tmp74{}, _tmp75{}, _tmp77{}, _tmp108{}, _tmp109{}, _tmp138{}, _tmp142{}, _tmp143{}, _tmp164{}, _tmp165{}, _tmp166{}, _tmp167{}, _tmp168{}, _tmp169{}, _tmp170{}, _tmp171{}, _tmp172{}, _tmp173{}, _tmp174{}, _tmp175{}, _tmp176{}, _tmp177{}, _tmp181{}, _tmp182{}, _tmp183{}, _tmp184{}, _tmp185{}, _tmp186{}, _tmp187{}, _tmp188{}, _tmp189{}, _tmp190{}, _tmp268{}, _tmp269{};
-  if (want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
+  Scalar _tmp74{}, _tmp75{}, _tmp77{}, _tmp108{}, _tmp109{}, _tmp138{}, _tmp142{}, _tmp143{},
+      _tmp164{}, _tmp165{}, _tmp166{}, _tmp167{}, _tmp168{}, _tmp169{}, _tmp170{}, _tmp171{},
+      _tmp172{}, _tmp173{}, _tmp174{}, _tmp175{}, _tmp176{}, _tmp177{}, _tmp181{}, _tmp182{},
+      _tmp183{}, _tmp184{}, _tmp185{}, _tmp186{}, _tmp187{}, _tmp188{}, _tmp189{}, _tmp190{},
+      _tmp268{}, _tmp269{};
+  if (want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_gain ||
+      want_rate_feedback || want_adaptation || want_errors) {
     _tmp74 = cos(m(8));
-    _tmp75 = _tmp73*_tmp74;
+    _tmp75 = _tmp73 * _tmp74;
     _tmp77 = sin(m(8));
-    _tmp108 = _tmp73*_tmp77;
-    _tmp109 = _tmp3*_tmp74;
-    _tmp138 = Scalar(1)/(_tmp40*_tmp40);
-    _tmp142 = Scalar(1)/(_tmp39);
-    _tmp143 = _tmp142*_tmp36;
-    _tmp164 = Scalar(1)/(_tmp10*_tmp10);
-    _tmp165 = _tmp3*_tmp76;
-    _tmp166 = (Scalar(1)/Scalar(2))*_tmp165;
-    _tmp167 = Scalar(1)/(_tmp9);
-    _tmp168 = _tmp167*_tmp6;
-    _tmp169 = _tmp166*_tmp168 + _tmp166;
-    _tmp170 = _tmp164*_tmp169;
-    _tmp171 = _tmp170*_tmp34;
-    _tmp172 = (Scalar(1)/Scalar(2))*_tmp171;
-    _tmp173 = _tmp143*_tmp172 + _tmp172;
+    _tmp108 = _tmp73 * _tmp77;
+    _tmp109 = _tmp3 * _tmp74;
+    _tmp138 = Scalar(1) / (_tmp40 * _tmp40);
+    _tmp142 = Scalar(1) / (_tmp39);
+    _tmp143 = _tmp142 * _tmp36;
+    _tmp164 = Scalar(1) / (_tmp10 * _tmp10);
+    _tmp165 = _tmp3 * _tmp76;
+    _tmp166 = (Scalar(1) / Scalar(2)) * _tmp165;
+    _tmp167 = Scalar(1) / (_tmp9);
+    _tmp168 = _tmp167 * _tmp6;
+    _tmp169 = _tmp166 * _tmp168 + _tmp166;
+    _tmp170 = _tmp164 * _tmp169;
+    _tmp171 = _tmp170 * _tmp34;
+    _tmp172 = (Scalar(1) / Scalar(2)) * _tmp171;
+    _tmp173 = _tmp143 * _tmp172 + _tmp172;
     _tmp174 = -_tmp173;
-    _tmp175 = _tmp138*_tmp174;
-    _tmp176 = _tmp175*_tmp62;
+    _tmp175 = _tmp138 * _tmp174;
+    _tmp176 = _tmp175 * _tmp62;
     _tmp177 = tan(m(7));
-    _tmp181 = _tmp2*_tmp73;
-    _tmp182 = (Scalar(1)/Scalar(2))*_tmp181;
-    _tmp183 = _tmp168*_tmp182 + _tmp182;
-    _tmp184 = _tmp164*_tmp183;
-    _tmp185 = _tmp184*_tmp34;
-    _tmp186 = (Scalar(1)/Scalar(2))*_tmp185;
-    _tmp187 = _tmp143*_tmp186 + _tmp186;
+    _tmp181 = _tmp2 * _tmp73;
+    _tmp182 = (Scalar(1) / Scalar(2)) * _tmp181;
+    _tmp183 = _tmp168 * _tmp182 + _tmp182;
+    _tmp184 = _tmp164 * _tmp183;
+    _tmp185 = _tmp184 * _tmp34;
+    _tmp186 = (Scalar(1) / Scalar(2)) * _tmp185;
+    _tmp187 = _tmp143 * _tmp186 + _tmp186;
     _tmp188 = -_tmp187;
-    _tmp189 = _tmp138*_tmp188;
-    _tmp190 = _tmp189*_tmp62;
-    _tmp268 = _tmp175*_tmp70;
-    _tmp269 = _tmp189*_tmp70;
+    _tmp189 = _tmp138 * _tmp188;
+    _tmp190 = _tmp189 * _tmp62;
+    _tmp268 = _tmp175 * _tmp70;
+    _tmp269 = _tmp189 * _tmp70;
   }
   Scalar _tmp64{}, _tmp71{};
-  if (want_alpha_v || want_alpha_r || want_alpha_dot_offset || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp64 = _tmp62*_tmp63;
-    _tmp71 = _tmp63*_tmp70;
+  if (want_alpha_v || want_alpha_r || want_alpha_dot_offset || want_rate_feedback ||
+      want_adaptation || want_errors) {
+    _tmp64 = _tmp62 * _tmp63;
+    _tmp71 = _tmp63 * _tmp70;
   }
-  Scalar _tmp72{}, _tmp78{}, _tmp79{}, _tmp80{}, _tmp81{}, _tmp82{}, _tmp83{}, _tmp84{}, _tmp85{}, _tmp86{}, _tmp87{}, _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{}, _tmp92{}, _tmp93{}, _tmp94{}, _tmp95{}, _tmp96{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{}, _tmp101{}, _tmp102{}, _tmp103{}, _tmp104{}, _tmp105{}, _tmp106{}, _tmp107{}, _tmp110{}, _tmp111{}, _tmp112{}, _tmp113{}, _tmp114{}, _tmp115{}, _tmp116{}, _tmp117{}, _tmp118{}, _tmp119{}, _tmp120{}, _tmp121{}, _tmp122{}, _tmp123{}, _tmp124{}, _tmp125{}, _tmp126{}, _tmp127{}, _tmp128{}, _tmp129{}, _tmp130{}, _tmp131{}, _tmp132{}, _tmp133{}, _tmp134{}, _tmp135{}, _tmp136{}, _tmp137{}, _tmp139{}, _tmp140{}, _tmp141{}, _tmp144{}, _tmp145{}, _tmp146{}, _tmp147{}, _tmp148{}, _tmp149{}, _tmp150{}, _tmp151{}, _tmp152{}, _tmp153{}, _tmp154{}, _tmp155{}, _tmp156{}, _tmp157{}, _tmp158{}, _tmp159{}, _tmp160{}, _tmp161{}, _tmp162{}, _tmp163{}, _tmp179{}, _tmp180{}, _tmp191{}, _tmp192{}, _tmp193{}, _tmp194{}, _tmp195{}, _tmp196{}, _tmp197{}, _tmp198{}, _tmp199{}, _tmp200{}, _tmp201{}, _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{}, _tmp206{}, _tmp207{}, _tmp208{}, _tmp209{}, _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{}, _tmp214{}, _tmp215{}, _tmp216{}, _tmp217{}, _tmp218{}, _tmp219{}, _tmp220{}, _tmp221{}, _tmp222{}, _tmp223{}, _tmp224{}, _tmp225{}, _tmp226{}, _tmp227{}, _tmp228{}, _tmp229{}, _tmp230{}, _tmp231{}, _tmp232{}, _tmp233{}, _tmp234{}, _tmp235{}, _tmp236{}, _tmp237{}, _tmp238{}, _tmp239{}, _tmp240{}, _tmp241{}, _tmp242{}, _tmp243{}, _tmp244{}, _tmp245{}, _tmp246{}, _tmp247{}, _tmp248{}, _tmp249{}, _tmp250{}, _tmp251{}, _tmp252{}, _tmp253{}, _tmp254{}, _tmp255{}, _tmp256{}, _tmp257{}, _tmp258{}, _tmp259{}, _tmp260{}, _tmp261{}, _tmp262{}, _tmp263{}, _tmp264{}, _tmp265{}, _tmp266{}, _tmp267{}, _tmp270{}, _tmp271{}, _tmp272{};
-  if (want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp72 = Scalar(1)/(adapt(0));
-    _tmp78 = _tmp3*_tmp76*_tmp77;
+  Scalar _tmp72{}, _tmp78{}, _tmp79{}, _tmp80{}, _tmp81{}, _tmp82{}, _tmp83{}, _tmp84{}, _tmp85{},
+      _tmp86{}, _tmp87{}, _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{}, _tmp92{}, _tmp93{}, _tmp94{},
+      _tmp95{}, _tmp96{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{}, _tmp101{}, _tmp102{}, _tmp103{},
+      _tmp104{}, _tmp105{}, _tmp106{}, _tmp107{}, _tmp110{}, _tmp111{}, _tmp112{}, _tmp113{},
+      _tmp114{}, _tmp115{}, _tmp116{}, _tmp117{}, _tmp118{}, _tmp119{}, _tmp120{}, _tmp121{},
+      _tmp122{}, _tmp123{}, _tmp124{}, _tmp125{}, _tmp126{}, _tmp127{}, _tmp128{}, _tmp129{},
+      _tmp130{}, _tmp131{}, _tmp132{}, _tmp133{}, _tmp134{}, _tmp135{}, _tmp136{}, _tmp137{},
+      _tmp139{}, _tmp140{}, _tmp141{}, _tmp144{}, _tmp145{}, _tmp146{}, _tmp147{}, _tmp148{},
+      _tmp149{}, _tmp150{}, _tmp151{}, _tmp152{}, _tmp153{}, _tmp154{}, _tmp155{}, _tmp156{},
+      _tmp157{}, _tmp158{}, _tmp159{}, _tmp160{}, _tmp161{}, _tmp162{}, _tmp163{}, _tmp179{},
+      _tmp180{}, _tmp191{}, _tmp192{}, _tmp193{}, _tmp194{}, _tmp195{}, _tmp196{}, _tmp197{},
+      _tmp198{}, _tmp199{}, _tmp200{}, _tmp201{}, _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{},
+      _tmp206{}, _tmp207{}, _tmp208{}, _tmp209{}, _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{},
+      _tmp214{}, _tmp215{}, _tmp216{}, _tmp217{}, _tmp218{}, _tmp219{}, _tmp220{}, _tmp221{},
+      _tmp222{}, _tmp223{}, _tmp224{}, _tmp225{}, _tmp226{}, _tmp227{}, _tmp228{}, _tmp229{},
+      _tmp230{}, _tmp231{}, _tmp232{}, _tmp233{}, _tmp234{}, _tmp235{}, _tmp236{}, _tmp237{},
+      _tmp238{}, _tmp239{}, _tmp240{}, _tmp241{}, _tmp242{}, _tmp243{}, _tmp244{}, _tmp245{},
+      _tmp246{}, _tmp247{}, _tmp248{}, _tmp249{}, _tmp250{}, _tmp251{}, _tmp252{}, _tmp253{},
+      _tmp254{}, _tmp255{}, _tmp256{}, _tmp257{}, _tmp258{}, _tmp259{}, _tmp260{}, _tmp261{},
+      _tmp262{}, _tmp263{}, _tmp264{}, _tmp265{}, _tmp266{}, _tmp267{}, _tmp270{}, _tmp271{},
+      _tmp272{};
+  if (want_alpha_v_dot || want_alpha_r || want_alpha_dot_offset || want_rate_feedback ||
+      want_adaptation || want_errors) {
+    _tmp72 = Scalar(1) / (adapt(0));
+    _tmp78 = _tmp3 * _tmp76 * _tmp77;
     _tmp79 = -_tmp75 + _tmp78;
-    _tmp80 = _tmp72*_tmp79;
-    _tmp81 = Scalar(2)*k(27);
-    _tmp82 = Scalar(2)*m(4);
+    _tmp80 = _tmp72 * _tmp79;
+    _tmp81 = Scalar(2) * k(27);
+    _tmp82 = Scalar(2) * m(4);
     _tmp83 = -_tmp82;
     _tmp84 = _tmp81 + _tmp83;
-    _tmp85 = _tmp49*_tmp50;
-    _tmp86 = Scalar(2)*k(28);
+    _tmp85 = _tmp49 * _tmp50;
+    _tmp86 = Scalar(2) * k(28);
     _tmp87 = _tmp83 + _tmp86;
-    _tmp88 = _tmp49*_tmp51;
-    _tmp89 = Scalar(2)*k(29);
+    _tmp88 = _tmp49 * _tmp51;
+    _tmp89 = Scalar(2) * k(29);
     _tmp90 = _tmp83 + _tmp89;
-    _tmp91 = _tmp49*_tmp52;
-    _tmp92 = Scalar(2)*k(30);
+    _tmp91 = _tmp49 * _tmp52;
+    _tmp92 = Scalar(2) * k(30);
     _tmp93 = _tmp83 + _tmp92;
-    _tmp94 = _tmp49*_tmp53;
-    _tmp95 = Scalar(2)*k(31);
+    _tmp94 = _tmp49 * _tmp53;
+    _tmp95 = Scalar(2) * k(31);
     _tmp96 = _tmp83 + _tmp95;
-    _tmp97 = _tmp49*_tmp54;
-    _tmp98 = Scalar(2)*k(32);
+    _tmp97 = _tmp49 * _tmp54;
+    _tmp98 = Scalar(2) * k(32);
     _tmp99 = _tmp83 + _tmp98;
-    _tmp100 = _tmp49*_tmp55;
-    _tmp101 = Scalar(2)*k(33);
+    _tmp100 = _tmp49 * _tmp55;
+    _tmp101 = Scalar(2) * k(33);
     _tmp102 = _tmp101 + _tmp83;
-    _tmp103 = _tmp49*_tmp56;
-    _tmp104 = _tmp100*_tmp99 + _tmp102*_tmp103 + _tmp84*_tmp85 + _tmp87*_tmp88 + _tmp90*_tmp91 + _tmp93*_tmp94 + _tmp96*_tmp97;
-    _tmp105 = _tmp104*_tmp59;
-    _tmp106 = _tmp105*adapt(1);
-    _tmp107 = _tmp106*_tmp80;
-    _tmp110 = _tmp108 + _tmp109*_tmp76;
-    _tmp111 = Scalar(2)*m(3);
+    _tmp103 = _tmp49 * _tmp56;
+    _tmp104 = _tmp100 * _tmp99 + _tmp102 * _tmp103 + _tmp84 * _tmp85 + _tmp87 * _tmp88 +
+        _tmp90 * _tmp91 + _tmp93 * _tmp94 + _tmp96 * _tmp97;
+    _tmp105 = _tmp104 * _tmp59;
+    _tmp106 = _tmp105 * adapt(1);
+    _tmp107 = _tmp106 * _tmp80;
+    _tmp110 = _tmp108 + _tmp109 * _tmp76;
+    _tmp111 = Scalar(2) * m(3);
     _tmp112 = -_tmp111;
     _tmp113 = _tmp112 + _tmp81;
     _tmp114 = _tmp112 + _tmp86;
@@ -266,170 +352,186 @@ void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
     _tmp117 = _tmp112 + _tmp95;
     _tmp118 = _tmp112 + _tmp98;
     _tmp119 = _tmp101 + _tmp112;
-    _tmp120 = _tmp100*_tmp118 + _tmp103*_tmp119 + _tmp113*_tmp85 + _tmp114*_tmp88 + _tmp115*_tmp91 + _tmp116*_tmp94 + _tmp117*_tmp97;
-    _tmp121 = _tmp120*_tmp59;
-    _tmp122 = _tmp121*_tmp43;
-    _tmp123 = _tmp61 + k(0)*adapt(0) + k(2);
-    _tmp124 = _tmp122*adapt(1) + _tmp123;
-    _tmp125 = _tmp124*_tmp72;
-    _tmp126 = _tmp63*ref(9);
-    _tmp127 = _tmp61*k(0) + k(0)*k(2) + Scalar(1);
-    _tmp128 = _tmp127*_tmp63;
+    _tmp120 = _tmp100 * _tmp118 + _tmp103 * _tmp119 + _tmp113 * _tmp85 + _tmp114 * _tmp88 +
+        _tmp115 * _tmp91 + _tmp116 * _tmp94 + _tmp117 * _tmp97;
+    _tmp121 = _tmp120 * _tmp59;
+    _tmp122 = _tmp121 * _tmp43;
+    _tmp123 = _tmp61 + k(0) * adapt(0) + k(2);
+    _tmp124 = _tmp122 * adapt(1) + _tmp123;
+    _tmp125 = _tmp124 * _tmp72;
+    _tmp126 = _tmp63 * ref(9);
+    _tmp127 = _tmp61 * k(0) + k(0) * k(2) + Scalar(1);
+    _tmp128 = _tmp127 * _tmp63;
     _tmp129 = -_tmp127;
-    _tmp130 = _tmp129*_tmp63;
+    _tmp130 = _tmp129 * _tmp63;
     _tmp131 = -_tmp123;
-    _tmp132 = (_tmp67*_tmp67);
-    _tmp133 = (_tmp43*_tmp43);
+    _tmp132 = (_tmp67 * _tmp67);
+    _tmp133 = (_tmp43 * _tmp43);
     _tmp134 = _tmp132 + _tmp133;
-    _tmp135 = k(16)*((Scalar(1)/Scalar(2))*_tmp134*_tmp57*_tmp58 - adapt(1)*k(20));
-    _tmp136 = _tmp60*_tmp63;
-    _tmp137 = _tmp135*_tmp136;
-    _tmp139 = _tmp138*_tmp62;
-    _tmp140 = (Scalar(1)/Scalar(2))*_tmp11;
-    _tmp141 = _tmp140*adapt(0);
-    _tmp144 = _tmp141*_tmp143 + _tmp141;
-    _tmp145 = _tmp144*ref(11);
-    _tmp146 = _tmp140*_tmp143;
+    _tmp135 = k(16) * ((Scalar(1) / Scalar(2)) * _tmp134 * _tmp57 * _tmp58 - adapt(1) * k(20));
+    _tmp136 = _tmp60 * _tmp63;
+    _tmp137 = _tmp135 * _tmp136;
+    _tmp139 = _tmp138 * _tmp62;
+    _tmp140 = (Scalar(1) / Scalar(2)) * _tmp11;
+    _tmp141 = _tmp140 * adapt(0);
+    _tmp144 = _tmp141 * _tmp143 + _tmp141;
+    _tmp145 = _tmp144 * ref(11);
+    _tmp146 = _tmp140 * _tmp143;
     _tmp147 = _tmp140 + _tmp146;
     _tmp148 = -_tmp147;
-    _tmp149 = _tmp19*k(26);
-    _tmp150 = _tmp148*_tmp149;
-    _tmp151 = _tmp15*adapt(0) + _tmp33*k(8) + Scalar(1);
-    _tmp152 = _tmp140*_tmp151;
-    _tmp153 = _tmp143*_tmp152 + _tmp152;
+    _tmp149 = _tmp19 * k(26);
+    _tmp150 = _tmp148 * _tmp149;
+    _tmp151 = _tmp15 * adapt(0) + _tmp33 * k(8) + Scalar(1);
+    _tmp152 = _tmp140 * _tmp151;
+    _tmp153 = _tmp143 * _tmp152 + _tmp152;
     _tmp154 = -_tmp153;
-    _tmp155 = _tmp139*_tmp154;
+    _tmp155 = _tmp139 * _tmp154;
     _tmp156 = -_tmp151;
-    _tmp157 = _tmp140*_tmp156;
-    _tmp158 = _tmp143*_tmp157 + _tmp157;
+    _tmp157 = _tmp140 * _tmp156;
+    _tmp158 = _tmp143 * _tmp157 + _tmp157;
     _tmp159 = -_tmp158;
-    _tmp160 = _tmp139*_tmp159;
-    _tmp161 = _tmp3*m(10);
-    _tmp162 = _tmp73*m(11);
+    _tmp160 = _tmp139 * _tmp159;
+    _tmp161 = _tmp3 * m(10);
+    _tmp162 = _tmp73 * m(11);
     _tmp163 = _tmp161 - _tmp162;
-    _tmp179 = _tmp3*m(11);
-    _tmp180 = _tmp177*_tmp178 + _tmp177*_tmp179 + m(9);
-    _tmp191 = _tmp20*_tmp31;
-    _tmp192 = (Scalar(1)/Scalar(4))*_tmp11;
-    _tmp193 = _tmp191*_tmp192;
-    _tmp194 = _tmp19*_tmp193;
-    _tmp195 = _tmp19*_tmp191;
-    _tmp196 = _tmp11*_tmp143;
-    _tmp197 = (Scalar(1)/Scalar(4))*_tmp196;
-    _tmp198 = _tmp194 + _tmp195*_tmp197;
+    _tmp179 = _tmp3 * m(11);
+    _tmp180 = _tmp177 * _tmp178 + _tmp177 * _tmp179 + m(9);
+    _tmp191 = _tmp20 * _tmp31;
+    _tmp192 = (Scalar(1) / Scalar(4)) * _tmp11;
+    _tmp193 = _tmp191 * _tmp192;
+    _tmp194 = _tmp19 * _tmp193;
+    _tmp195 = _tmp19 * _tmp191;
+    _tmp196 = _tmp11 * _tmp143;
+    _tmp197 = (Scalar(1) / Scalar(4)) * _tmp196;
+    _tmp198 = _tmp194 + _tmp195 * _tmp197;
     _tmp199 = -_tmp198;
-    _tmp200 = (_tmp19*_tmp19);
-    _tmp201 = k(18)*((Scalar(1)/Scalar(2))*_tmp20*_tmp200*_tmp31 - adapt(3)*k(22));
-    _tmp202 = _tmp199*_tmp201;
-    _tmp203 = -Scalar(2)*_tmp0 + Scalar(2)*_tmp11*_tmp17;
-    _tmp204 = (Scalar(1)/Scalar(4))*_tmp203;
-    _tmp205 = (Scalar(1)/Scalar(2))*_tmp0 + _tmp140*_tmp17 + _tmp143*_tmp204;
+    _tmp200 = (_tmp19 * _tmp19);
+    _tmp201 = k(18) * ((Scalar(1) / Scalar(2)) * _tmp20 * _tmp200 * _tmp31 - adapt(3) * k(22));
+    _tmp202 = _tmp199 * _tmp201;
+    _tmp203 = -Scalar(2) * _tmp0 + Scalar(2) * _tmp11 * _tmp17;
+    _tmp204 = (Scalar(1) / Scalar(4)) * _tmp203;
+    _tmp205 = (Scalar(1) / Scalar(2)) * _tmp0 + _tmp140 * _tmp17 + _tmp143 * _tmp204;
     _tmp206 = -_tmp205;
-    _tmp207 = _tmp138*_tmp206;
-    _tmp208 = _tmp207*_tmp62 + _tmp45*_tmp63;
-    _tmp209 = _tmp17*_tmp19 - _tmp43*_tmp46 - _tmp67*_tmp69 - adapt(0)*k(25);
-    _tmp210 = _tmp209*k(24);
-    _tmp211 = Scalar(2)*m(5);
-    _tmp212 = Scalar(2)*ref(5);
+    _tmp207 = _tmp138 * _tmp206;
+    _tmp208 = _tmp207 * _tmp62 + _tmp45 * _tmp63;
+    _tmp209 = _tmp17 * _tmp19 - _tmp43 * _tmp46 - _tmp67 * _tmp69 - adapt(0) * k(25);
+    _tmp210 = _tmp209 * k(24);
+    _tmp211 = Scalar(2) * m(5);
+    _tmp212 = Scalar(2) * ref(5);
     _tmp213 = -_tmp211 + _tmp212;
-    _tmp214 = -_tmp213 - Scalar(2)*k(41);
-    _tmp215 = _tmp23*_tmp24;
-    _tmp216 = -_tmp213 - Scalar(2)*k(42);
-    _tmp217 = _tmp23*_tmp25;
-    _tmp218 = -_tmp213 - Scalar(2)*k(43);
-    _tmp219 = _tmp23*_tmp26;
-    _tmp220 = -_tmp213 - Scalar(2)*k(44);
-    _tmp221 = _tmp23*_tmp27;
-    _tmp222 = -_tmp213 - Scalar(2)*k(45);
-    _tmp223 = _tmp23*_tmp28;
-    _tmp224 = -_tmp213 - Scalar(2)*k(46);
-    _tmp225 = _tmp23*_tmp29;
-    _tmp226 = -_tmp213 - Scalar(2)*k(47);
-    _tmp227 = _tmp23*_tmp30;
-    _tmp228 = _tmp214*_tmp215 + _tmp216*_tmp217 + _tmp218*_tmp219 + _tmp220*_tmp221 + _tmp222*_tmp223 + _tmp224*_tmp225 + _tmp226*_tmp227;
-    _tmp229 = _tmp14*adapt(0) + _tmp33;
-    _tmp230 = (Scalar(1)/Scalar(2))*_tmp19*_tmp20*_tmp228*adapt(3) - _tmp229;
-    _tmp231 = _tmp140*_tmp230;
-    _tmp232 = _tmp143*_tmp231 + _tmp231;
+    _tmp214 = -_tmp213 - Scalar(2) * k(41);
+    _tmp215 = _tmp23 * _tmp24;
+    _tmp216 = -_tmp213 - Scalar(2) * k(42);
+    _tmp217 = _tmp23 * _tmp25;
+    _tmp218 = -_tmp213 - Scalar(2) * k(43);
+    _tmp219 = _tmp23 * _tmp26;
+    _tmp220 = -_tmp213 - Scalar(2) * k(44);
+    _tmp221 = _tmp23 * _tmp27;
+    _tmp222 = -_tmp213 - Scalar(2) * k(45);
+    _tmp223 = _tmp23 * _tmp28;
+    _tmp224 = -_tmp213 - Scalar(2) * k(46);
+    _tmp225 = _tmp23 * _tmp29;
+    _tmp226 = -_tmp213 - Scalar(2) * k(47);
+    _tmp227 = _tmp23 * _tmp30;
+    _tmp228 = _tmp214 * _tmp215 + _tmp216 * _tmp217 + _tmp218 * _tmp219 + _tmp220 * _tmp221 +
+        _tmp222 * _tmp223 + _tmp224 * _tmp225 + _tmp226 * _tmp227;
+    _tmp229 = _tmp14 * adapt(0) + _tmp33;
+    _tmp230 = (Scalar(1) / Scalar(2)) * _tmp19 * _tmp20 * _tmp228 * adapt(3) - _tmp229;
+    _tmp231 = _tmp140 * _tmp230;
+    _tmp232 = _tmp143 * _tmp231 + _tmp231;
     _tmp233 = -_tmp232;
-    _tmp234 = _tmp139*_tmp233;
-    _tmp235 = -_tmp4*_tmp40*_tmp72 + k(59);
-    _tmp236 = _tmp212 - Scalar(4)*m(5);
-    _tmp237 = _tmp236 + Scalar(4)*k(41);
-    _tmp238 = _tmp236 + Scalar(4)*k(42);
-    _tmp239 = _tmp236 + Scalar(4)*k(43);
-    _tmp240 = _tmp236 + Scalar(4)*k(44);
-    _tmp241 = _tmp236 + Scalar(4)*k(45);
-    _tmp242 = _tmp236 + Scalar(4)*k(46);
-    _tmp243 = _tmp236 + Scalar(4)*k(47);
-    _tmp244 = _tmp215*_tmp237 + _tmp217*_tmp238 + _tmp219*_tmp239 + _tmp221*_tmp240 + _tmp223*_tmp241 + _tmp225*_tmp242 + _tmp227*_tmp243;
-    _tmp245 = _tmp21*_tmp244;
-    _tmp246 = (Scalar(1)/Scalar(2))*_tmp245;
-    _tmp247 = _tmp19*_tmp246 + _tmp229;
-    _tmp248 = _tmp140*_tmp247;
-    _tmp249 = _tmp143*_tmp248 + _tmp248;
+    _tmp234 = _tmp139 * _tmp233;
+    _tmp235 = -_tmp4 * _tmp40 * _tmp72 + k(59);
+    _tmp236 = _tmp212 - Scalar(4) * m(5);
+    _tmp237 = _tmp236 + Scalar(4) * k(41);
+    _tmp238 = _tmp236 + Scalar(4) * k(42);
+    _tmp239 = _tmp236 + Scalar(4) * k(43);
+    _tmp240 = _tmp236 + Scalar(4) * k(44);
+    _tmp241 = _tmp236 + Scalar(4) * k(45);
+    _tmp242 = _tmp236 + Scalar(4) * k(46);
+    _tmp243 = _tmp236 + Scalar(4) * k(47);
+    _tmp244 = _tmp215 * _tmp237 + _tmp217 * _tmp238 + _tmp219 * _tmp239 + _tmp221 * _tmp240 +
+        _tmp223 * _tmp241 + _tmp225 * _tmp242 + _tmp227 * _tmp243;
+    _tmp245 = _tmp21 * _tmp244;
+    _tmp246 = (Scalar(1) / Scalar(2)) * _tmp245;
+    _tmp247 = _tmp19 * _tmp246 + _tmp229;
+    _tmp248 = _tmp140 * _tmp247;
+    _tmp249 = _tmp143 * _tmp248 + _tmp248;
     _tmp250 = -_tmp249;
-    _tmp251 = _tmp235*_tmp250;
-    _tmp252 = -_tmp107*_tmp43 - _tmp110*_tmp125 - _tmp126*adapt(0) + _tmp128*m(3) + _tmp130*ref(3) + _tmp131*_tmp63*ref(6) + _tmp137*_tmp43 + _tmp139*_tmp145 + _tmp139*_tmp150 + _tmp139*_tmp202 + _tmp139*_tmp251 + _tmp155*m(5) + _tmp160*ref(5) + _tmp163*_tmp176 + _tmp180*_tmp190 + _tmp208*_tmp210 + _tmp234*ref(8);
-    _tmp253 = _tmp110*_tmp72;
-    _tmp254 = _tmp121*adapt(1);
-    _tmp255 = _tmp253*_tmp254;
-    _tmp256 = _tmp61 + k(1)*adapt(0) + k(3);
-    _tmp257 = _tmp106*_tmp67 + _tmp256;
-    _tmp258 = _tmp257*_tmp72;
-    _tmp259 = _tmp63*ref(10);
-    _tmp260 = _tmp61*k(1) + k(1)*k(3) + Scalar(1);
-    _tmp261 = _tmp260*_tmp63;
+    _tmp251 = _tmp235 * _tmp250;
+    const Scalar _part28 = -_tmp107 * _tmp43 - _tmp110 * _tmp125 - _tmp126 * adapt(0) +
+        _tmp128 * m(3) + _tmp130 * ref(3) + _tmp131 * _tmp63 * ref(6) + _tmp137 * _tmp43 +
+        _tmp139 * _tmp145 + _tmp139 * _tmp150 + _tmp139 * _tmp202 + _tmp139 * _tmp251;
+    _tmp252 = _part28 + _tmp155 * m(5) + _tmp160 * ref(5) + _tmp163 * _tmp176 + _tmp180 * _tmp190 +
+        _tmp208 * _tmp210 + _tmp234 * ref(8);
+    _tmp253 = _tmp110 * _tmp72;
+    _tmp254 = _tmp121 * adapt(1);
+    _tmp255 = _tmp253 * _tmp254;
+    _tmp256 = _tmp61 + k(1) * adapt(0) + k(3);
+    _tmp257 = _tmp106 * _tmp67 + _tmp256;
+    _tmp258 = _tmp257 * _tmp72;
+    _tmp259 = _tmp63 * ref(10);
+    _tmp260 = _tmp61 * k(1) + k(1) * k(3) + Scalar(1);
+    _tmp261 = _tmp260 * _tmp63;
     _tmp262 = -_tmp260;
-    _tmp263 = _tmp262*_tmp63;
+    _tmp263 = _tmp262 * _tmp63;
     _tmp264 = -_tmp256;
-    _tmp265 = _tmp138*_tmp70;
-    _tmp266 = _tmp154*_tmp265;
-    _tmp267 = _tmp159*_tmp265;
-    _tmp270 = _tmp207*_tmp70 + _tmp63*_tmp68;
-    _tmp271 = _tmp233*_tmp265;
-    _tmp272 = _tmp137*_tmp67 + _tmp145*_tmp265 + _tmp150*_tmp265 + _tmp163*_tmp268 + _tmp180*_tmp269 + _tmp202*_tmp265 + _tmp210*_tmp270 + _tmp251*_tmp265 - _tmp255*_tmp67 - _tmp258*_tmp79 - _tmp259*adapt(0) + _tmp261*m(4) + _tmp263*ref(4) + _tmp264*_tmp63*ref(7) + _tmp266*m(5) + _tmp267*ref(5) + _tmp271*ref(8);
+    _tmp265 = _tmp138 * _tmp70;
+    _tmp266 = _tmp154 * _tmp265;
+    _tmp267 = _tmp159 * _tmp265;
+    _tmp270 = _tmp207 * _tmp70 + _tmp63 * _tmp68;
+    _tmp271 = _tmp233 * _tmp265;
+    const Scalar _part29 = _tmp137 * _tmp67 + _tmp145 * _tmp265 + _tmp150 * _tmp265 +
+        _tmp163 * _tmp268 + _tmp180 * _tmp269 + _tmp202 * _tmp265 + _tmp210 * _tmp270 +
+        _tmp251 * _tmp265 - _tmp255 * _tmp67 - _tmp258 * _tmp79 - _tmp259 * adapt(0);
+    _tmp272 = _part29 + _tmp261 * m(4) + _tmp263 * ref(4) + _tmp264 * _tmp63 * ref(7) +
+        _tmp266 * m(5) + _tmp267 * ref(5) + _tmp271 * ref(8);
   }
   Scalar _tmp277{}, _tmp283{}, _tmp284{}, _tmp285{}, _tmp286{}, _tmp287{};
-  if (want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp277 = _tmp2*_tmp74;
-    _tmp283 = _tmp108*_tmp76 + _tmp109;
-    _tmp284 = _tmp11*_tmp283;
-    _tmp285 = -_tmp3*_tmp77 + _tmp75*_tmp76;
+  if (want_alpha_r || want_alpha_dot_offset || want_rate_gain || want_rate_feedback ||
+      want_adaptation || want_errors) {
+    _tmp277 = _tmp2 * _tmp74;
+    _tmp283 = _tmp108 * _tmp76 + _tmp109;
+    _tmp284 = _tmp11 * _tmp283;
+    _tmp285 = -_tmp3 * _tmp77 + _tmp75 * _tmp76;
     _tmp286 = -_tmp285;
-    _tmp287 = _tmp11*_tmp286;
+    _tmp287 = _tmp11 * _tmp286;
   }
   Scalar _tmp273{}, _tmp274{}, _tmp275{}, _tmp276{}, _tmp278{}, _tmp279{}, _tmp280{}, _tmp281{};
-  if (want_alpha_r || want_alpha_dot_offset || want_rate_feedback || want_adaptation || want_errors) {
+  if (want_alpha_r || want_alpha_dot_offset || want_rate_feedback || want_adaptation ||
+      want_errors) {
     _tmp273 = -_tmp71 - _tmp75 + _tmp78;
-    _tmp274 = _tmp40*k(11);
-    _tmp275 = _tmp272 - _tmp273*k(5) + _tmp274*_tmp67;
-    _tmp276 = _tmp11*_tmp275;
+    _tmp274 = _tmp40 * k(11);
+    _tmp275 = _tmp272 - _tmp273 * k(5) + _tmp274 * _tmp67;
+    _tmp276 = _tmp11 * _tmp275;
     _tmp278 = _tmp110 - _tmp64;
-    _tmp279 = _tmp252 + _tmp274*_tmp43 - _tmp278*k(4);
-    _tmp280 = _tmp11*_tmp279;
-    _tmp281 = _tmp2*_tmp77;
+    _tmp279 = _tmp252 + _tmp274 * _tmp43 - _tmp278 * k(4);
+    _tmp280 = _tmp11 * _tmp279;
+    _tmp281 = _tmp2 * _tmp77;
   }
-  Scalar _tmp289{}, _tmp290{}, _tmp291{}, _tmp292{}, _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{}, _tmp297{};
-  if (want_alpha_psi || want_alpha_dot_offset || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp289 = (k(57)*k(57));
-    _tmp290 = (_tmp76*_tmp76);
-    _tmp291 = (Scalar(1)/Scalar(2))*_tmp290;
+  Scalar _tmp289{}, _tmp290{}, _tmp291{}, _tmp292{}, _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{},
+      _tmp297{};
+  if (want_alpha_psi || want_alpha_dot_offset || want_rate_feedback || want_adaptation ||
+      want_errors) {
+    _tmp289 = (k(57) * k(57));
+    _tmp290 = (_tmp76 * _tmp76);
+    _tmp291 = (Scalar(1) / Scalar(2)) * _tmp290;
     _tmp292 = -_tmp289 - _tmp290 + Scalar(1);
-    _tmp293 = sqrt((_tmp292*_tmp292) + Scalar(0.0001));
-    _tmp294 = (Scalar(1)/Scalar(2))*_tmp289 - _tmp291 + (Scalar(1)/Scalar(2))*_tmp293 + Scalar(1)/Scalar(2);
-    _tmp295 = Scalar(1)/(_tmp294);
-    _tmp296 = -_tmp178*_tmp2*_tmp295 - k(9)*m(15) + ref(16);
-    _tmp297 = _tmp11*_tmp296;
+    _tmp293 = sqrt((_tmp292 * _tmp292) + Scalar(0.0001));
+    _tmp294 = (Scalar(1) / Scalar(2)) * _tmp289 - _tmp291 + (Scalar(1) / Scalar(2)) * _tmp293 +
+        Scalar(1) / Scalar(2);
+    _tmp295 = Scalar(1) / (_tmp294);
+    _tmp296 = -_tmp178 * _tmp2 * _tmp295 - k(9) * m(15) + ref(16);
+    _tmp297 = _tmp11 * _tmp296;
   }
   Scalar _tmp282{}, _tmp288{};
   if (want_alpha_r || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp282 = _tmp276*_tmp277 - _tmp280*_tmp281;
-    _tmp288 = _tmp275*_tmp287 + _tmp279*_tmp284;
+    _tmp282 = _tmp276 * _tmp277 - _tmp280 * _tmp281;
+    _tmp288 = _tmp275 * _tmp287 + _tmp279 * _tmp284;
   }
   Scalar _tmp298{};
   if (want_alpha_psi || want_rate_feedback || want_adaptation || want_errors) {
-    _tmp298 = _tmp294*_tmp297;
+    _tmp298 = _tmp294 * _tmp297;
   }
   Scalar _tmp800{}, _tmp806{}, _tmp807{};
   if (want_rate_feedback || want_adaptation || want_errors) {
@@ -440,15 +542,42 @@ void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   Scalar _tmp802{}, _tmp803{}, _tmp804{}, _tmp809{}, _tmp810{}, _tmp811{};
   if (want_rate_feedback || want_adaptation || want_network_norms) {
     _tmp802 = -m(9);
-    _tmp803 = Scalar(2)/(k(54)*k(54));
-    _tmp804 = exp(_tmp803*(-((-_tmp802 - k(34))*(-_tmp802 - k(34))) - ((m(10) - k(34))*(m(10) - k(34))))) + exp(_tmp803*(-((-_tmp802 - k(35))*(-_tmp802 - k(35))) - ((m(10) - k(35))*(m(10) - k(35))))) + exp(_tmp803*(-((-_tmp802 - k(36))*(-_tmp802 - k(36))) - ((m(10) - k(36))*(m(10) - k(36))))) + exp(_tmp803*(-((-_tmp802 - k(37))*(-_tmp802 - k(37))) - ((m(10) - k(37))*(m(10) - k(37))))) + exp(_tmp803*(-((-_tmp802 - k(38))*(-_tmp802 - k(38))) - ((m(10) - k(38))*(m(10) - k(38))))) + exp(_tmp803*(-((-_tmp802 - k(39))*(-_tmp802 - k(39))) - ((m(10) - k(39))*(m(10) - k(39))))) + exp(_tmp803*(-((-_tmp802 - k(40))*(-_tmp802 - k(40))) - ((m(10) - k(40))*(m(10) - k(40)))));
+    _tmp803 = Scalar(2) / (k(54) * k(54));
+    const Scalar _base30 = -_tmp802 - k(34);
+    const Scalar _base31 = m(10) - k(34);
+    const Scalar _base32 = -_tmp802 - k(35);
+    const Scalar _base33 = m(10) - k(35);
+    const Scalar _base34 = -_tmp802 - k(36);
+    const Scalar _base35 = m(10) - k(36);
+    const Scalar _base36 = -_tmp802 - k(37);
+    const Scalar _base37 = m(10) - k(37);
+    const Scalar _base38 = -_tmp802 - k(38);
+    const Scalar _base39 = m(10) - k(38);
+    const Scalar _base40 = -_tmp802 - k(39);
+    const Scalar _base41 = m(10) - k(39);
+    const Scalar _base42 = -_tmp802 - k(40);
+    const Scalar _base43 = m(10) - k(40);
+    const Scalar _part44 = exp(_tmp803 * (-(_base30 * _base30) - (_base31 * _base31))) +
+        exp(_tmp803 * (-(_base32 * _base32) - (_base33 * _base33))) +
+        exp(_tmp803 * (-(_base34 * _base34) - (_base35 * _base35)));
+    const Scalar _part45 = _part44 + exp(_tmp803 * (-(_base36 * _base36) - (_base37 * _base37))) +
+        exp(_tmp803 * (-(_base38 * _base38) - (_base39 * _base39))) +
+        exp(_tmp803 * (-(_base40 * _base40) - (_base41 * _base41)));
+    _tmp804 = _part45 + exp(_tmp803 * (-(_base42 * _base42) - (_base43 * _base43)));
     _tmp809 = -m(11);
-    _tmp810 = Scalar(2)/(k(56)*k(56));
-    _tmp811 = exp(-_tmp810*((-_tmp809 - k(52))*(-_tmp809 - k(52)))) + exp(-_tmp810*((-_tmp809 - k(51))*(-_tmp809 - k(51)))) + exp(-_tmp810*((-_tmp809 - k(50))*(-_tmp809 - k(50)))) + exp(-_tmp810*((-_tmp809 - k(49))*(-_tmp809 - k(49)))) + exp(-_tmp810*((-_tmp809 - k(48))*(-_tmp809 - k(48))));
+    _tmp810 = Scalar(2) / (k(56) * k(56));
+    const Scalar _base46 = -_tmp809 - k(52);
+    const Scalar _base47 = -_tmp809 - k(51);
+    const Scalar _base48 = -_tmp809 - k(50);
+    const Scalar _base49 = -_tmp809 - k(49);
+    const Scalar _base50 = -_tmp809 - k(48);
+    _tmp811 = exp(-_tmp810 * (_base46 * _base46)) + exp(-_tmp810 * (_base47 * _base47)) +
+        exp(-_tmp810 * (_base48 * _base48)) + exp(-_tmp810 * (_base49 * _base49)) +
+        exp(-_tmp810 * (_base50 * _base50));
   }
   Scalar _tmp305{};
   if (want_alpha_dot_offset || want_rate_gain) {
-    _tmp305 = _tmp11*_tmp277;
+    _tmp305 = _tmp11 * _tmp277;
   }
   Scalar _tmp661{};
   if (want_alpha_dot_offset || want_rate_feedback) {
@@ -456,517 +585,972 @@ void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
   Scalar _tmp801{}, _tmp808{};
   if (want_rate_feedback || want_adaptation) {
-    _tmp801 = Scalar(1)/(k(13)*k(13));
-    _tmp808 = Scalar(1)/(k(15)*k(15));
+    _tmp801 = Scalar(1) / (k(13) * k(13));
+    _tmp808 = Scalar(1) / (k(15) * k(15));
   }
-  Scalar _tmp299{}, _tmp300{}, _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{}, _tmp306{}, _tmp307{}, _tmp308{}, _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{}, _tmp313{}, _tmp314{}, _tmp315{}, _tmp316{}, _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{}, _tmp321{}, _tmp322{}, _tmp323{}, _tmp324{}, _tmp325{}, _tmp326{}, _tmp327{}, _tmp328{}, _tmp329{}, _tmp330{}, _tmp331{}, _tmp332{}, _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{}, _tmp337{}, _tmp338{}, _tmp339{}, _tmp340{}, _tmp341{}, _tmp342{}, _tmp343{}, _tmp344{}, _tmp345{}, _tmp346{}, _tmp347{}, _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{}, _tmp353{}, _tmp354{}, _tmp355{}, _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{}, _tmp361{}, _tmp362{}, _tmp363{}, _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{}, _tmp369{}, _tmp370{}, _tmp371{}, _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{}, _tmp377{}, _tmp378{}, _tmp379{}, _tmp380{}, _tmp381{}, _tmp382{}, _tmp383{}, _tmp384{}, _tmp385{}, _tmp386{}, _tmp387{}, _tmp388{}, _tmp389{}, _tmp390{}, _tmp391{}, _tmp392{}, _tmp393{}, _tmp394{}, _tmp395{}, _tmp396{}, _tmp397{}, _tmp398{}, _tmp399{}, _tmp400{}, _tmp401{}, _tmp402{}, _tmp403{}, _tmp404{}, _tmp405{}, _tmp406{}, _tmp407{}, _tmp408{}, _tmp409{}, _tmp410{}, _tmp411{}, _tmp412{}, _tmp413{}, _tmp414{}, _tmp415{}, _tmp416{}, _tmp417{}, _tmp418{}, _tmp419{}, _tmp420{}, _tmp421{}, _tmp422{}, _tmp423{}, _tmp424{}, _tmp425{}, _tmp426{}, _tmp427{}, _tmp428{}, _tmp429{}, _tmp430{}, _tmp431{}, _tmp432{}, _tmp433{}, _tmp434{}, _tmp435{}, _tmp436{}, _tmp437{}, _tmp438{}, _tmp439{}, _tmp440{}, _tmp441{}, _tmp442{}, _tmp443{}, _tmp444{}, _tmp445{}, _tmp446{}, _tmp447{}, _tmp448{}, _tmp449{}, _tmp450{}, _tmp451{}, _tmp452{}, _tmp453{}, _tmp454{}, _tmp455{}, _tmp456{}, _tmp457{}, _tmp458{}, _tmp459{}, _tmp460{}, _tmp461{}, _tmp462{}, _tmp463{}, _tmp464{}, _tmp465{}, _tmp466{}, _tmp467{}, _tmp468{}, _tmp469{}, _tmp470{}, _tmp471{}, _tmp472{}, _tmp473{}, _tmp474{}, _tmp475{}, _tmp476{}, _tmp477{}, _tmp478{}, _tmp479{}, _tmp480{}, _tmp481{}, _tmp482{}, _tmp483{}, _tmp484{}, _tmp485{}, _tmp486{}, _tmp487{}, _tmp488{}, _tmp489{}, _tmp490{}, _tmp491{}, _tmp492{}, _tmp493{}, _tmp494{}, _tmp495{}, _tmp496{}, _tmp497{}, _tmp498{}, _tmp499{}, _tmp500{}, _tmp501{}, _tmp502{}, _tmp503{}, _tmp504{}, _tmp505{}, _tmp506{}, _tmp507{}, _tmp508{}, _tmp509{}, _tmp510{}, _tmp511{}, _tmp512{}, _tmp513{}, _tmp514{}, _tmp515{}, _tmp516{}, _tmp517{}, _tmp518{}, _tmp519{}, _tmp520{}, _tmp521{}, _tmp522{}, _tmp523{}, _tmp524{}, _tmp525{}, _tmp526{}, _tmp527{}, _tmp528{}, _tmp529{}, _tmp530{}, _tmp531{}, _tmp532{}, _tmp533{}, _tmp534{}, _tmp535{}, _tmp536{}, _tmp537{}, _tmp538{}, _tmp539{}, _tmp540{}, _tmp541{}, _tmp542{}, _tmp543{}, _tmp544{}, _tmp545{}, _tmp546{}, _tmp547{}, _tmp548{}, _tmp549{}, _tmp550{}, _tmp551{}, _tmp552{}, _tmp553{}, _tmp554{}, _tmp555{}, _tmp556{}, _tmp557{}, _tmp558{}, _tmp559{}, _tmp560{}, _tmp561{}, _tmp562{}, _tmp563{}, _tmp564{}, _tmp565{}, _tmp566{}, _tmp567{}, _tmp568{}, _tmp569{}, _tmp570{}, _tmp571{}, _tmp572{}, _tmp573{}, _tmp574{}, _tmp575{}, _tmp576{}, _tmp577{}, _tmp578{}, _tmp579{}, _tmp580{}, _tmp581{}, _tmp582{}, _tmp583{}, _tmp584{}, _tmp585{}, _tmp586{}, _tmp587{}, _tmp588{}, _tmp589{}, _tmp590{}, _tmp591{}, _tmp592{}, _tmp593{}, _tmp594{}, _tmp595{}, _tmp596{}, _tmp597{}, _tmp598{}, _tmp599{}, _tmp600{}, _tmp601{}, _tmp602{}, _tmp603{}, _tmp604{}, _tmp605{}, _tmp606{}, _tmp607{}, _tmp608{}, _tmp609{}, _tmp610{}, _tmp611{}, _tmp612{}, _tmp613{}, _tmp614{}, _tmp615{}, _tmp616{}, _tmp617{}, _tmp618{}, _tmp619{}, _tmp620{}, _tmp621{}, _tmp622{}, _tmp623{}, _tmp624{}, _tmp625{}, _tmp626{}, _tmp627{}, _tmp628{}, _tmp629{}, _tmp630{}, _tmp631{}, _tmp632{}, _tmp633{}, _tmp634{}, _tmp635{}, _tmp636{}, _tmp637{}, _tmp638{}, _tmp639{}, _tmp640{}, _tmp641{}, _tmp642{}, _tmp643{}, _tmp644{}, _tmp645{}, _tmp646{}, _tmp647{}, _tmp648{}, _tmp649{}, _tmp650{}, _tmp651{}, _tmp652{}, _tmp653{}, _tmp654{}, _tmp655{}, _tmp656{}, _tmp657{}, _tmp658{}, _tmp659{}, _tmp660{}, _tmp662{}, _tmp663{}, _tmp664{}, _tmp665{}, _tmp666{}, _tmp667{}, _tmp668{}, _tmp669{}, _tmp670{}, _tmp671{}, _tmp672{}, _tmp673{}, _tmp674{}, _tmp675{}, _tmp676{}, _tmp677{}, _tmp678{}, _tmp679{}, _tmp680{}, _tmp681{}, _tmp682{}, _tmp683{}, _tmp684{}, _tmp685{}, _tmp686{}, _tmp687{}, _tmp688{}, _tmp689{}, _tmp690{}, _tmp691{}, _tmp692{}, _tmp693{}, _tmp694{}, _tmp695{}, _tmp696{}, _tmp697{}, _tmp698{}, _tmp699{}, _tmp700{}, _tmp701{}, _tmp702{}, _tmp703{}, _tmp704{}, _tmp705{}, _tmp706{}, _tmp707{}, _tmp708{}, _tmp709{}, _tmp710{}, _tmp711{}, _tmp712{}, _tmp713{}, _tmp714{}, _tmp715{}, _tmp716{}, _tmp717{}, _tmp718{}, _tmp719{}, _tmp720{}, _tmp721{}, _tmp722{}, _tmp723{}, _tmp724{}, _tmp725{}, _tmp726{}, _tmp727{}, _tmp728{}, _tmp729{}, _tmp730{}, _tmp731{}, _tmp732{}, _tmp733{}, _tmp734{}, _tmp735{}, _tmp736{}, _tmp737{}, _tmp738{}, _tmp739{}, _tmp740{}, _tmp741{}, _tmp742{}, _tmp743{}, _tmp744{}, _tmp745{}, _tmp746{}, _tmp747{}, _tmp748{}, _tmp749{}, _tmp750{}, _tmp751{}, _tmp752{}, _tmp753{}, _tmp754{}, _tmp755{}, _tmp756{}, _tmp757{}, _tmp758{}, _tmp759{}, _tmp760{}, _tmp761{}, _tmp762{}, _tmp763{}, _tmp764{}, _tmp765{}, _tmp766{}, _tmp767{}, _tmp768{}, _tmp769{}, _tmp770{}, _tmp771{}, _tmp772{}, _tmp773{}, _tmp774{}, _tmp775{}, _tmp776{}, _tmp777{}, _tmp778{}, _tmp779{}, _tmp780{}, _tmp781{}, _tmp782{}, _tmp783{}, _tmp784{}, _tmp785{}, _tmp786{}, _tmp787{}, _tmp788{}, _tmp789{}, _tmp790{}, _tmp791{}, _tmp792{}, _tmp793{};
+  Scalar _tmp299{}, _tmp300{}, _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{}, _tmp306{}, _tmp307{},
+      _tmp308{}, _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{}, _tmp313{}, _tmp314{}, _tmp315{},
+      _tmp316{}, _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{}, _tmp321{}, _tmp322{}, _tmp323{},
+      _tmp324{}, _tmp325{}, _tmp326{}, _tmp327{}, _tmp328{}, _tmp329{}, _tmp330{}, _tmp331{},
+      _tmp332{}, _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{}, _tmp337{}, _tmp338{}, _tmp339{},
+      _tmp340{}, _tmp341{}, _tmp342{}, _tmp343{}, _tmp344{}, _tmp345{}, _tmp346{}, _tmp347{},
+      _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{}, _tmp353{}, _tmp354{}, _tmp355{},
+      _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{}, _tmp361{}, _tmp362{}, _tmp363{},
+      _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{}, _tmp369{}, _tmp370{}, _tmp371{},
+      _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{}, _tmp377{}, _tmp378{}, _tmp379{},
+      _tmp380{}, _tmp381{}, _tmp382{}, _tmp383{}, _tmp384{}, _tmp385{}, _tmp386{}, _tmp387{},
+      _tmp388{}, _tmp389{}, _tmp390{}, _tmp391{}, _tmp392{}, _tmp393{}, _tmp394{}, _tmp395{},
+      _tmp396{}, _tmp397{}, _tmp398{}, _tmp399{}, _tmp400{}, _tmp401{}, _tmp402{}, _tmp403{},
+      _tmp404{}, _tmp405{}, _tmp406{}, _tmp407{}, _tmp408{}, _tmp409{}, _tmp410{}, _tmp411{},
+      _tmp412{}, _tmp413{}, _tmp414{}, _tmp415{}, _tmp416{}, _tmp417{}, _tmp418{}, _tmp419{},
+      _tmp420{}, _tmp421{}, _tmp422{}, _tmp423{}, _tmp424{}, _tmp425{}, _tmp426{}, _tmp427{},
+      _tmp428{}, _tmp429{}, _tmp430{}, _tmp431{}, _tmp432{}, _tmp433{}, _tmp434{}, _tmp435{},
+      _tmp436{}, _tmp437{}, _tmp438{}, _tmp439{}, _tmp440{}, _tmp441{}, _tmp442{}, _tmp443{},
+      _tmp444{}, _tmp445{}, _tmp446{}, _tmp447{}, _tmp448{}, _tmp449{}, _tmp450{}, _tmp451{},
+      _tmp452{}, _tmp453{}, _tmp454{}, _tmp455{}, _tmp456{}, _tmp457{}, _tmp458{}, _tmp459{},
+      _tmp460{}, _tmp461{}, _tmp462{}, _tmp463{}, _tmp464{}, _tmp465{}, _tmp466{}, _tmp467{},
+      _tmp468{}, _tmp469{}, _tmp470{}, _tmp471{}, _tmp472{}, _tmp473{}, _tmp474{}, _tmp475{},
+      _tmp476{}, _tmp477{}, _tmp478{}, _tmp479{}, _tmp480{}, _tmp481{}, _tmp482{}, _tmp483{},
+      _tmp484{}, _tmp485{}, _tmp486{}, _tmp487{}, _tmp488{}, _tmp489{}, _tmp490{}, _tmp491{},
+      _tmp492{}, _tmp493{}, _tmp494{}, _tmp495{}, _tmp496{}, _tmp497{}, _tmp498{}, _tmp499{},
+      _tmp500{}, _tmp501{}, _tmp502{}, _tmp503{}, _tmp504{}, _tmp505{}, _tmp506{}, _tmp507{},
+      _tmp508{}, _tmp509{}, _tmp510{}, _tmp511{}, _tmp512{}, _tmp513{}, _tmp514{}, _tmp515{},
+      _tmp516{}, _tmp517{}, _tmp518{}, _tmp519{}, _tmp520{}, _tmp521{}, _tmp522{}, _tmp523{},
+      _tmp524{}, _tmp525{}, _tmp526{}, _tmp527{}, _tmp528{}, _tmp529{}, _tmp530{}, _tmp531{},
+      _tmp532{}, _tmp533{}, _tmp534{}, _tmp535{}, _tmp536{}, _tmp537{}, _tmp538{}, _tmp539{},
+      _tmp540{}, _tmp541{}, _tmp542{}, _tmp543{}, _tmp544{}, _tmp545{}, _tmp546{}, _tmp547{},
+      _tmp548{}, _tmp549{}, _tmp550{}, _tmp551{}, _tmp552{}, _tmp553{}, _tmp554{}, _tmp555{},
+      _tmp556{}, _tmp557{}, _tmp558{}, _tmp559{}, _tmp560{}, _tmp561{}, _tmp562{}, _tmp563{},
+      _tmp564{}, _tmp565{}, _tmp566{}, _tmp567{}, _tmp568{}, _tmp569{}, _tmp570{}, _tmp571{},
+      _tmp572{}, _tmp573{}, _tmp574{}, _tmp575{}, _tmp576{}, _tmp577{}, _tmp578{}, _tmp579{},
+      _tmp580{}, _tmp581{}, _tmp582{}, _tmp583{}, _tmp584{}, _tmp585{}, _tmp586{}, _tmp587{},
+      _tmp588{}, _tmp589{}, _tmp590{}, _tmp591{}, _tmp592{}, _tmp593{}, _tmp594{}, _tmp595{},
+      _tmp596{}, _tmp597{}, _tmp598{}, _tmp599{}, _tmp600{}, _tmp601{}, _tmp602{}, _tmp603{},
+      _tmp604{}, _tmp605{}, _tmp606{}, _tmp607{}, _tmp608{}, _tmp609{}, _tmp610{}, _tmp611{},
+      _tmp612{}, _tmp613{}, _tmp614{}, _tmp615{}, _tmp616{}, _tmp617{}, _tmp618{}, _tmp619{},
+      _tmp620{}, _tmp621{}, _tmp622{}, _tmp623{}, _tmp624{}, _tmp625{}, _tmp626{}, _tmp627{},
+      _tmp628{}, _tmp629{}, _tmp630{}, _tmp631{}, _tmp632{}, _tmp633{}, _tmp634{}, _tmp635{},
+      _tmp636{}, _tmp637{}, _tmp638{}, _tmp639{}, _tmp640{}, _tmp641{}, _tmp642{}, _tmp643{},
+      _tmp644{}, _tmp645{}, _tmp646{}, _tmp647{}, _tmp648{}, _tmp649{}, _tmp650{}, _tmp651{},
+      _tmp652{}, _tmp653{}, _tmp654{}, _tmp655{}, _tmp656{}, _tmp657{}, _tmp658{}, _tmp659{},
+      _tmp660{}, _tmp662{}, _tmp663{}, _tmp664{}, _tmp665{}, _tmp666{}, _tmp667{}, _tmp668{},
+      _tmp669{}, _tmp670{}, _tmp671{}, _tmp672{}, _tmp673{}, _tmp674{}, _tmp675{}, _tmp676{},
+      _tmp677{}, _tmp678{}, _tmp679{}, _tmp680{}, _tmp681{}, _tmp682{}, _tmp683{}, _tmp684{},
+      _tmp685{}, _tmp686{}, _tmp687{}, _tmp688{}, _tmp689{}, _tmp690{}, _tmp691{}, _tmp692{},
+      _tmp693{}, _tmp694{}, _tmp695{}, _tmp696{}, _tmp697{}, _tmp698{}, _tmp699{}, _tmp700{},
+      _tmp701{}, _tmp702{}, _tmp703{}, _tmp704{}, _tmp705{}, _tmp706{}, _tmp707{}, _tmp708{},
+      _tmp709{}, _tmp710{}, _tmp711{}, _tmp712{}, _tmp713{}, _tmp714{}, _tmp715{}, _tmp716{},
+      _tmp717{}, _tmp718{}, _tmp719{}, _tmp720{}, _tmp721{}, _tmp722{}, _tmp723{}, _tmp724{},
+      _tmp725{}, _tmp726{}, _tmp727{}, _tmp728{}, _tmp729{}, _tmp730{}, _tmp731{}, _tmp732{},
+      _tmp733{}, _tmp734{}, _tmp735{}, _tmp736{}, _tmp737{}, _tmp738{}, _tmp739{}, _tmp740{},
+      _tmp741{}, _tmp742{}, _tmp743{}, _tmp744{}, _tmp745{}, _tmp746{}, _tmp747{}, _tmp748{},
+      _tmp749{}, _tmp750{}, _tmp751{}, _tmp752{}, _tmp753{}, _tmp754{}, _tmp755{}, _tmp756{},
+      _tmp757{}, _tmp758{}, _tmp759{}, _tmp760{}, _tmp761{}, _tmp762{}, _tmp763{}, _tmp764{},
+      _tmp765{}, _tmp766{}, _tmp767{}, _tmp768{}, _tmp769{}, _tmp770{}, _tmp771{}, _tmp772{},
+      _tmp773{}, _tmp774{}, _tmp775{}, _tmp776{}, _tmp777{}, _tmp778{}, _tmp779{}, _tmp780{},
+      _tmp781{}, _tmp782{}, _tmp783{}, _tmp784{}, _tmp785{}, _tmp786{}, _tmp787{}, _tmp788{},
+      _tmp789{}, _tmp790{}, _tmp791{}, _tmp792{}, _tmp793{};
   if (want_alpha_dot_offset) {
-    _tmp299 = _tmp11*adapt(0);
-    _tmp300 = _tmp259*_tmp299*k(5);
-    _tmp301 = _tmp126*_tmp299*k(4);
-    _tmp302 = _tmp11*_tmp281;
-    _tmp303 = _tmp274*k(0);
-    _tmp304 = m(3)*(_tmp128*k(4) + _tmp303);
-    _tmp306 = _tmp274*k(1);
-    _tmp307 = m(4)*(_tmp261*k(5) + _tmp306);
-    _tmp308 = ref(6)*(_tmp131*_tmp63*k(4) - _tmp274);
-    _tmp309 = ref(3)*(_tmp129*_tmp63*k(4) - _tmp303);
-    _tmp310 = ref(7)*(_tmp264*_tmp63*k(5) - _tmp274);
-    _tmp311 = ref(4)*(_tmp262*_tmp63*k(5) - _tmp306);
-    _tmp312 = _tmp140*_tmp57*_tmp58;
-    _tmp313 = _tmp63*k(5);
-    _tmp314 = _tmp313*_tmp67;
-    _tmp315 = _tmp277*_tmp314;
-    _tmp316 = _tmp58*adapt(1);
-    _tmp317 = _tmp120*_tmp316;
-    _tmp318 = _tmp140*_tmp317;
-    _tmp319 = _tmp63*k(4);
-    _tmp320 = _tmp124*_tmp319 + _tmp274;
-    _tmp321 = _tmp253*_tmp40;
-    _tmp322 = _tmp257*_tmp313 + _tmp274;
-    _tmp323 = _tmp40*_tmp80;
+    _tmp299 = _tmp11 * adapt(0);
+    _tmp300 = _tmp259 * _tmp299 * k(5);
+    _tmp301 = _tmp126 * _tmp299 * k(4);
+    _tmp302 = _tmp11 * _tmp281;
+    _tmp303 = _tmp274 * k(0);
+    _tmp304 = m(3) * (_tmp128 * k(4) + _tmp303);
+    _tmp306 = _tmp274 * k(1);
+    _tmp307 = m(4) * (_tmp261 * k(5) + _tmp306);
+    _tmp308 = ref(6) * (_tmp131 * _tmp63 * k(4) - _tmp274);
+    _tmp309 = ref(3) * (_tmp129 * _tmp63 * k(4) - _tmp303);
+    _tmp310 = ref(7) * (_tmp264 * _tmp63 * k(5) - _tmp274);
+    _tmp311 = ref(4) * (_tmp262 * _tmp63 * k(5) - _tmp306);
+    _tmp312 = _tmp140 * _tmp57 * _tmp58;
+    _tmp313 = _tmp63 * k(5);
+    _tmp314 = _tmp313 * _tmp67;
+    _tmp315 = _tmp277 * _tmp314;
+    _tmp316 = _tmp58 * adapt(1);
+    _tmp317 = _tmp120 * _tmp316;
+    _tmp318 = _tmp140 * _tmp317;
+    _tmp319 = _tmp63 * k(4);
+    _tmp320 = _tmp124 * _tmp319 + _tmp274;
+    _tmp321 = _tmp253 * _tmp40;
+    _tmp322 = _tmp257 * _tmp313 + _tmp274;
+    _tmp323 = _tmp40 * _tmp80;
     _tmp324 = -_tmp144;
-    _tmp325 = _tmp324*k(11);
-    _tmp326 = _tmp265*k(5);
-    _tmp327 = _tmp144*_tmp326 + _tmp325*_tmp67;
-    _tmp328 = _tmp139*k(4);
-    _tmp329 = _tmp144*_tmp328 + _tmp325*_tmp43;
-    _tmp330 = _tmp147*k(11);
-    _tmp331 = _tmp148*_tmp326 + _tmp330*_tmp67;
-    _tmp332 = _tmp148*_tmp328 + _tmp330*_tmp43;
-    _tmp333 = _tmp205*k(11);
-    _tmp334 = _tmp270*k(5) + _tmp333*_tmp67;
-    _tmp335 = _tmp208*k(4) + _tmp333*_tmp43;
-    _tmp336 = _tmp153*k(11);
-    _tmp337 = _tmp266*k(5) + _tmp336*_tmp67;
-    _tmp338 = _tmp155*k(4) + _tmp336*_tmp43;
-    _tmp339 = _tmp158*k(11);
-    _tmp340 = _tmp267*k(5) + _tmp339*_tmp67;
-    _tmp341 = _tmp160*k(4) + _tmp339*_tmp43;
-    _tmp342 = _tmp198*k(11);
-    _tmp343 = _tmp199*_tmp326 + _tmp342*_tmp67;
-    _tmp344 = _tmp199*_tmp328 + _tmp342*_tmp43;
-    _tmp345 = _tmp232*k(11);
-    _tmp346 = _tmp271*k(5) + _tmp345*_tmp67;
-    _tmp347 = _tmp234*k(4) + _tmp345*_tmp43;
-    _tmp348 = _tmp249*k(11);
-    _tmp349 = _tmp250*_tmp326 + _tmp348*_tmp67;
-    _tmp350 = _tmp250*_tmp328 + _tmp348*_tmp43;
-    _tmp351 = _tmp110*k(5);
+    _tmp325 = _tmp324 * k(11);
+    _tmp326 = _tmp265 * k(5);
+    _tmp327 = _tmp144 * _tmp326 + _tmp325 * _tmp67;
+    _tmp328 = _tmp139 * k(4);
+    _tmp329 = _tmp144 * _tmp328 + _tmp325 * _tmp43;
+    _tmp330 = _tmp147 * k(11);
+    _tmp331 = _tmp148 * _tmp326 + _tmp330 * _tmp67;
+    _tmp332 = _tmp148 * _tmp328 + _tmp330 * _tmp43;
+    _tmp333 = _tmp205 * k(11);
+    _tmp334 = _tmp270 * k(5) + _tmp333 * _tmp67;
+    _tmp335 = _tmp208 * k(4) + _tmp333 * _tmp43;
+    _tmp336 = _tmp153 * k(11);
+    _tmp337 = _tmp266 * k(5) + _tmp336 * _tmp67;
+    _tmp338 = _tmp155 * k(4) + _tmp336 * _tmp43;
+    _tmp339 = _tmp158 * k(11);
+    _tmp340 = _tmp267 * k(5) + _tmp339 * _tmp67;
+    _tmp341 = _tmp160 * k(4) + _tmp339 * _tmp43;
+    _tmp342 = _tmp198 * k(11);
+    _tmp343 = _tmp199 * _tmp326 + _tmp342 * _tmp67;
+    _tmp344 = _tmp199 * _tmp328 + _tmp342 * _tmp43;
+    _tmp345 = _tmp232 * k(11);
+    _tmp346 = _tmp271 * k(5) + _tmp345 * _tmp67;
+    _tmp347 = _tmp234 * k(4) + _tmp345 * _tmp43;
+    _tmp348 = _tmp249 * k(11);
+    _tmp349 = _tmp250 * _tmp326 + _tmp348 * _tmp67;
+    _tmp350 = _tmp250 * _tmp328 + _tmp348 * _tmp43;
+    _tmp351 = _tmp110 * k(5);
     _tmp352 = -_tmp79;
-    _tmp353 = _tmp352*k(4);
-    _tmp354 = Scalar(1)/(_tmp2);
+    _tmp353 = _tmp352 * k(4);
+    _tmp354 = Scalar(1) / (_tmp2);
     _tmp355 = _tmp178 + _tmp179;
-    _tmp356 = _tmp354*_tmp355;
-    _tmp357 = _tmp187*k(11);
-    _tmp358 = _tmp357*_tmp67 - k(5)*(-_tmp269 - _tmp283);
-    _tmp359 = _tmp357*_tmp43 - k(4)*(-_tmp190 - _tmp285);
-    _tmp360 = _tmp275*_tmp277;
-    _tmp361 = _tmp173*k(11);
-    _tmp362 = _tmp361*_tmp67 - k(5)*(_tmp2*_tmp3*_tmp77 - _tmp268);
-    _tmp363 = _tmp361*_tmp43 - k(4)*(-_tmp176 + _tmp2*_tmp3*_tmp74);
-    _tmp364 = _tmp63*adapt(0);
-    _tmp365 = _tmp106*_tmp43;
-    _tmp366 = _tmp144*ref(14);
+    _tmp356 = _tmp354 * _tmp355;
+    _tmp357 = _tmp187 * k(11);
+    _tmp358 = _tmp357 * _tmp67 - k(5) * (-_tmp269 - _tmp283);
+    _tmp359 = _tmp357 * _tmp43 - k(4) * (-_tmp190 - _tmp285);
+    _tmp360 = _tmp275 * _tmp277;
+    _tmp361 = _tmp173 * k(11);
+    _tmp362 = _tmp361 * _tmp67 - k(5) * (_tmp2 * _tmp3 * _tmp77 - _tmp268);
+    _tmp363 = _tmp361 * _tmp43 - k(4) * (-_tmp176 + _tmp2 * _tmp3 * _tmp74);
+    _tmp364 = _tmp63 * adapt(0);
+    _tmp365 = _tmp106 * _tmp43;
+    _tmp366 = _tmp144 * ref(14);
     _tmp367 = -_tmp67;
-    _tmp368 = _tmp208*k(24);
-    _tmp369 = _tmp67*k(1);
-    _tmp370 = _tmp43*k(16);
-    _tmp371 = (_tmp57*_tmp57)/(k(12)*k(12)*k(12)*k(12));
-    _tmp372 = _tmp371*_tmp63;
-    _tmp373 = _tmp69*k(1);
-    _tmp374 = _tmp368*_tmp373 - Scalar(1)/Scalar(2)*_tmp369*_tmp370*_tmp372;
-    _tmp375 = Scalar(2)*_tmp66 + _tmp82 - Scalar(2)*ref(4);
+    _tmp368 = _tmp208 * k(24);
+    _tmp369 = _tmp67 * k(1);
+    _tmp370 = _tmp43 * k(16);
+    _tmp371 = (_tmp57 * _tmp57) / (k(12) * k(12) * k(12) * k(12));
+    _tmp372 = _tmp371 * _tmp63;
+    _tmp373 = _tmp69 * k(1);
+    _tmp374 = _tmp368 * _tmp373 - Scalar(1) / Scalar(2) * _tmp369 * _tmp370 * _tmp372;
+    _tmp375 = Scalar(2) * _tmp66 + _tmp82 - Scalar(2) * ref(4);
     _tmp376 = -_tmp375;
-    _tmp377 = (Scalar(1)/Scalar(4))*_tmp372;
-    _tmp378 = _tmp370*_tmp377;
+    _tmp377 = (Scalar(1) / Scalar(4)) * _tmp372;
+    _tmp378 = _tmp370 * _tmp377;
     _tmp379 = _tmp369 + _tmp68;
     _tmp380 = -_tmp379;
     _tmp381 = -_tmp43;
-    _tmp382 = _tmp207*adapt(0);
-    _tmp383 = _tmp138*_tmp233;
-    _tmp384 = _tmp383*ref(8);
-    _tmp385 = _tmp138*adapt(0);
-    _tmp386 = _tmp159*ref(5);
-    _tmp387 = _tmp154*m(5);
-    _tmp388 = _tmp163*_tmp175;
-    _tmp389 = _tmp180*_tmp189;
-    _tmp390 = _tmp145*_tmp385 + _tmp150*_tmp385 + _tmp202*_tmp385 - _tmp209*k(24)*(-_tmp382 - _tmp63) + _tmp251*_tmp385 + _tmp384*adapt(0) + _tmp385*_tmp386 + _tmp385*_tmp387 + _tmp388*adapt(0) + _tmp389*adapt(0);
-    _tmp391 = _tmp105*_tmp43;
-    _tmp392 = _tmp63*k(0);
-    _tmp393 = _tmp392*_tmp60;
-    _tmp394 = _tmp136*_tmp370;
-    _tmp395 = _tmp43*_tmp60;
-    _tmp396 = _tmp138*_tmp395;
-    _tmp397 = _tmp138*_tmp148;
-    _tmp398 = _tmp149*_tmp397;
-    _tmp399 = _tmp207*_tmp210;
-    _tmp400 = _tmp138*_tmp199;
-    _tmp401 = _tmp201*_tmp400;
-    _tmp402 = _tmp253*k(0);
-    _tmp403 = _tmp254*_tmp402;
-    _tmp404 = _tmp107*k(0);
-    _tmp405 = (Scalar(1)/Scalar(2))*k(16);
-    _tmp406 = _tmp371*_tmp405;
-    _tmp407 = _tmp133*_tmp392*_tmp406;
-    _tmp408 = _tmp135*_tmp393;
-    _tmp409 = _tmp127*_tmp138;
-    _tmp410 = _tmp46*k(0);
-    _tmp411 = _tmp368*_tmp410;
-    _tmp412 = _tmp129*_tmp138;
-    _tmp413 = _tmp43*k(0);
+    _tmp382 = _tmp207 * adapt(0);
+    _tmp383 = _tmp138 * _tmp233;
+    _tmp384 = _tmp383 * ref(8);
+    _tmp385 = _tmp138 * adapt(0);
+    _tmp386 = _tmp159 * ref(5);
+    _tmp387 = _tmp154 * m(5);
+    _tmp388 = _tmp163 * _tmp175;
+    _tmp389 = _tmp180 * _tmp189;
+    _tmp390 = _tmp145 * _tmp385 + _tmp150 * _tmp385 + _tmp202 * _tmp385 -
+        _tmp209 * k(24) * (-_tmp382 - _tmp63) + _tmp251 * _tmp385 + _tmp384 * adapt(0) +
+        _tmp385 * _tmp386 + _tmp385 * _tmp387 + _tmp388 * adapt(0) + _tmp389 * adapt(0);
+    _tmp391 = _tmp105 * _tmp43;
+    _tmp392 = _tmp63 * k(0);
+    _tmp393 = _tmp392 * _tmp60;
+    _tmp394 = _tmp136 * _tmp370;
+    _tmp395 = _tmp43 * _tmp60;
+    _tmp396 = _tmp138 * _tmp395;
+    _tmp397 = _tmp138 * _tmp148;
+    _tmp398 = _tmp149 * _tmp397;
+    _tmp399 = _tmp207 * _tmp210;
+    _tmp400 = _tmp138 * _tmp199;
+    _tmp401 = _tmp201 * _tmp400;
+    _tmp402 = _tmp253 * k(0);
+    _tmp403 = _tmp254 * _tmp402;
+    _tmp404 = _tmp107 * k(0);
+    _tmp405 = (Scalar(1) / Scalar(2)) * k(16);
+    _tmp406 = _tmp371 * _tmp405;
+    _tmp407 = _tmp133 * _tmp392 * _tmp406;
+    _tmp408 = _tmp135 * _tmp393;
+    _tmp409 = _tmp127 * _tmp138;
+    _tmp410 = _tmp46 * k(0);
+    _tmp411 = _tmp368 * _tmp410;
+    _tmp412 = _tmp129 * _tmp138;
+    _tmp413 = _tmp43 * k(0);
     _tmp414 = _tmp413 + _tmp45;
     _tmp415 = -_tmp414;
-    _tmp416 = _tmp131*_tmp138;
-    _tmp417 = _tmp111 + Scalar(2)*_tmp42 - Scalar(2)*ref(3);
+    _tmp416 = _tmp131 * _tmp138;
+    _tmp417 = _tmp111 + Scalar(2) * _tmp42 - Scalar(2) * ref(3);
     _tmp418 = -_tmp417;
     _tmp419 = _tmp107 - _tmp137 + _tmp255;
-    _tmp420 = Scalar(1)/(k(53)*k(53)*k(53)*k(53));
-    _tmp421 = Scalar(4)*_tmp48;
-    _tmp422 = _tmp421*_tmp50 + _tmp421*_tmp51 + _tmp421*_tmp52 + _tmp421*_tmp53 + _tmp421*_tmp54 + _tmp421*_tmp55 + _tmp421*_tmp56;
-    _tmp423 = Scalar(4)*(_tmp102*_tmp102)*_tmp420*_tmp56 + Scalar(4)*_tmp420*_tmp50*(_tmp84*_tmp84) + Scalar(4)*_tmp420*_tmp51*(_tmp87*_tmp87) + Scalar(4)*_tmp420*_tmp52*(_tmp90*_tmp90) + Scalar(4)*_tmp420*_tmp53*(_tmp93*_tmp93) + Scalar(4)*_tmp420*_tmp54*(_tmp96*_tmp96) + Scalar(4)*_tmp420*_tmp55*(_tmp99*_tmp99) - _tmp422;
-    _tmp424 = _tmp59*adapt(1);
-    _tmp425 = _tmp424*_tmp43;
-    _tmp426 = Scalar(4)*_tmp420;
-    _tmp427 = _tmp102*_tmp119*_tmp426*_tmp56 + _tmp113*_tmp426*_tmp50*_tmp84 + _tmp114*_tmp426*_tmp51*_tmp87 + _tmp115*_tmp426*_tmp52*_tmp90 + _tmp116*_tmp426*_tmp53*_tmp93 + _tmp117*_tmp426*_tmp54*_tmp96 + _tmp118*_tmp426*_tmp55*_tmp99;
-    _tmp428 = _tmp425*_tmp427;
-    _tmp429 = _tmp63*ref(6);
-    _tmp430 = _tmp106*_tmp392;
-    _tmp431 = _tmp135*_tmp63;
-    _tmp432 = _tmp105*_tmp134 + _tmp375*_tmp60;
-    _tmp433 = _tmp138*_tmp365;
-    _tmp434 = Scalar(4)*(_tmp113*_tmp113)*_tmp420*_tmp50 + Scalar(4)*(_tmp114*_tmp114)*_tmp420*_tmp51 + Scalar(4)*(_tmp115*_tmp115)*_tmp420*_tmp52 + Scalar(4)*(_tmp116*_tmp116)*_tmp420*_tmp53 + Scalar(4)*(_tmp117*_tmp117)*_tmp420*_tmp54 + Scalar(4)*(_tmp118*_tmp118)*_tmp420*_tmp55 + Scalar(4)*(_tmp119*_tmp119)*_tmp420*_tmp56 - _tmp422;
-    _tmp435 = _tmp254*_tmp392;
-    _tmp436 = _tmp121*_tmp134 + _tmp417*_tmp60;
-    _tmp437 = _tmp124*_tmp138;
-    _tmp438 = adapt(0)*ref(9);
-    _tmp439 = _tmp127*m(3);
-    _tmp440 = _tmp129*ref(3);
-    _tmp441 = _tmp131*ref(6);
-    _tmp442 = _tmp135*_tmp395;
-    _tmp443 = (Scalar(1)/Scalar(2))*_tmp164;
-    _tmp444 = Scalar(1)/(sqrt(_tmp38)*_tmp38);
-    _tmp445 = _tmp37*_tmp444;
-    _tmp446 = _tmp443*_tmp445;
-    _tmp447 = _tmp446*adapt(0);
-    _tmp448 = (Scalar(1)/Scalar(2))*_tmp142*_tmp164*adapt(0) - _tmp447;
-    _tmp449 = _tmp139*ref(11);
-    _tmp450 = _tmp142*_tmp443;
+    _tmp420 = Scalar(1) / (k(53) * k(53) * k(53) * k(53));
+    _tmp421 = Scalar(4) * _tmp48;
+    _tmp422 = _tmp421 * _tmp50 + _tmp421 * _tmp51 + _tmp421 * _tmp52 + _tmp421 * _tmp53 +
+        _tmp421 * _tmp54 + _tmp421 * _tmp55 + _tmp421 * _tmp56;
+    const Scalar _part51 = Scalar(4) * (_tmp102 * _tmp102) * _tmp420 * _tmp56 +
+        Scalar(4) * _tmp420 * _tmp50 * (_tmp84 * _tmp84) +
+        Scalar(4) * _tmp420 * _tmp51 * (_tmp87 * _tmp87) +
+        Scalar(4) * _tmp420 * _tmp52 * (_tmp90 * _tmp90);
+    _tmp423 = _part51 + Scalar(4) * _tmp420 * _tmp53 * (_tmp93 * _tmp93) +
+        Scalar(4) * _tmp420 * _tmp54 * (_tmp96 * _tmp96) +
+        Scalar(4) * _tmp420 * _tmp55 * (_tmp99 * _tmp99) - _tmp422;
+    _tmp424 = _tmp59 * adapt(1);
+    _tmp425 = _tmp424 * _tmp43;
+    _tmp426 = Scalar(4) * _tmp420;
+    const Scalar _part52 = _tmp102 * _tmp119 * _tmp426 * _tmp56 +
+        _tmp113 * _tmp426 * _tmp50 * _tmp84 + _tmp114 * _tmp426 * _tmp51 * _tmp87 +
+        _tmp115 * _tmp426 * _tmp52 * _tmp90 + _tmp116 * _tmp426 * _tmp53 * _tmp93 +
+        _tmp117 * _tmp426 * _tmp54 * _tmp96;
+    _tmp427 = _part52 + _tmp118 * _tmp426 * _tmp55 * _tmp99;
+    _tmp428 = _tmp425 * _tmp427;
+    _tmp429 = _tmp63 * ref(6);
+    _tmp430 = _tmp106 * _tmp392;
+    _tmp431 = _tmp135 * _tmp63;
+    _tmp432 = _tmp105 * _tmp134 + _tmp375 * _tmp60;
+    _tmp433 = _tmp138 * _tmp365;
+    const Scalar _part53 = Scalar(4) * (_tmp113 * _tmp113) * _tmp420 * _tmp50 +
+        Scalar(4) * (_tmp114 * _tmp114) * _tmp420 * _tmp51 +
+        Scalar(4) * (_tmp115 * _tmp115) * _tmp420 * _tmp52 +
+        Scalar(4) * (_tmp116 * _tmp116) * _tmp420 * _tmp53;
+    _tmp434 = _part53 + Scalar(4) * (_tmp117 * _tmp117) * _tmp420 * _tmp54 +
+        Scalar(4) * (_tmp118 * _tmp118) * _tmp420 * _tmp55 +
+        Scalar(4) * (_tmp119 * _tmp119) * _tmp420 * _tmp56 - _tmp422;
+    _tmp435 = _tmp254 * _tmp392;
+    _tmp436 = _tmp121 * _tmp134 + _tmp417 * _tmp60;
+    _tmp437 = _tmp124 * _tmp138;
+    _tmp438 = adapt(0) * ref(9);
+    _tmp439 = _tmp127 * m(3);
+    _tmp440 = _tmp129 * ref(3);
+    _tmp441 = _tmp131 * ref(6);
+    _tmp442 = _tmp135 * _tmp395;
+    _tmp443 = (Scalar(1) / Scalar(2)) * _tmp164;
+    _tmp444 = Scalar(1) / (sqrt(_tmp38) * _tmp38);
+    _tmp445 = _tmp37 * _tmp444;
+    _tmp446 = _tmp443 * _tmp445;
+    _tmp447 = _tmp446 * adapt(0);
+    _tmp448 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp164 * adapt(0) - _tmp447;
+    _tmp449 = _tmp139 * ref(11);
+    _tmp450 = _tmp142 * _tmp443;
     _tmp451 = _tmp446 - _tmp450;
-    _tmp452 = _tmp139*_tmp149;
+    _tmp452 = _tmp139 * _tmp149;
     _tmp453 = -_tmp11 - _tmp196;
-    _tmp454 = Scalar(1)/(_tmp40*_tmp40*_tmp40);
-    _tmp455 = _tmp454*_tmp62;
-    _tmp456 = _tmp453*_tmp455;
-    _tmp457 = _tmp151*_tmp450;
-    _tmp458 = _tmp151*_tmp446 - _tmp457;
-    _tmp459 = _tmp139*m(5);
-    _tmp460 = _tmp156*_tmp450;
-    _tmp461 = _tmp156*_tmp446;
+    _tmp454 = Scalar(1) / (_tmp40 * _tmp40 * _tmp40);
+    _tmp455 = _tmp454 * _tmp62;
+    _tmp456 = _tmp453 * _tmp455;
+    _tmp457 = _tmp151 * _tmp450;
+    _tmp458 = _tmp151 * _tmp446 - _tmp457;
+    _tmp459 = _tmp139 * m(5);
+    _tmp460 = _tmp156 * _tmp450;
+    _tmp461 = _tmp156 * _tmp446;
     _tmp462 = -_tmp460 + _tmp461;
-    _tmp463 = _tmp139*ref(5);
-    _tmp464 = (Scalar(1)/Scalar(4))*_tmp195;
-    _tmp465 = _tmp142*_tmp164;
-    _tmp466 = _tmp464*_tmp465;
-    _tmp467 = _tmp164*_tmp445*_tmp464;
+    _tmp463 = _tmp139 * ref(5);
+    _tmp464 = (Scalar(1) / Scalar(4)) * _tmp195;
+    _tmp465 = _tmp142 * _tmp164;
+    _tmp466 = _tmp464 * _tmp465;
+    _tmp467 = _tmp164 * _tmp445 * _tmp464;
     _tmp468 = -_tmp466 + _tmp467;
-    _tmp469 = _tmp139*_tmp201;
-    _tmp470 = _tmp163*_tmp174;
-    _tmp471 = _tmp180*_tmp188;
-    _tmp472 = _tmp230*_tmp450;
-    _tmp473 = _tmp230*_tmp446;
+    _tmp469 = _tmp139 * _tmp201;
+    _tmp470 = _tmp163 * _tmp174;
+    _tmp471 = _tmp180 * _tmp188;
+    _tmp472 = _tmp230 * _tmp450;
+    _tmp473 = _tmp230 * _tmp446;
     _tmp474 = -_tmp472 + _tmp473;
-    _tmp475 = _tmp139*ref(8);
-    _tmp476 = (Scalar(1)/Scalar(2))*_tmp170;
-    _tmp477 = (Scalar(1)/Scalar(2))*_tmp142;
-    _tmp478 = Scalar(1)/(_tmp10*_tmp10*_tmp10);
-    _tmp479 = _tmp34*_tmp478;
-    _tmp480 = _tmp477*_tmp479;
-    _tmp481 = _tmp169*_tmp480;
-    _tmp482 = -_tmp143*_tmp476 + (Scalar(1)/Scalar(2))*_tmp169*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp476 - _tmp481;
-    _tmp483 = _tmp139*_tmp163;
-    _tmp484 = (Scalar(1)/Scalar(2))*_tmp184;
-    _tmp485 = _tmp183*_tmp480;
-    _tmp486 = -_tmp143*_tmp484 + (Scalar(1)/Scalar(2))*_tmp183*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp484 - _tmp485;
-    _tmp487 = _tmp139*_tmp180;
-    _tmp488 = _tmp233*ref(8);
-    _tmp489 = _tmp4*_tmp72;
-    _tmp490 = _tmp139*_tmp250;
-    _tmp491 = _tmp489*_tmp490;
-    _tmp492 = _tmp247*_tmp446 - _tmp247*_tmp450;
-    _tmp493 = _tmp139*_tmp235;
-    _tmp494 = _tmp138*_tmp45;
-    _tmp495 = _tmp148*_tmp494;
-    _tmp496 = _tmp142*_tmp204;
-    _tmp497 = _tmp204*_tmp445;
-    _tmp498 = _tmp11*_tmp497;
-    _tmp499 = -_tmp11*_tmp496 + _tmp498;
-    _tmp500 = _tmp206*_tmp454;
-    _tmp501 = _tmp500*_tmp62;
-    _tmp502 = _tmp138*_tmp144;
-    _tmp503 = (adapt(0)*adapt(0));
-    _tmp504 = _tmp446*_tmp503 - _tmp450*_tmp503;
-    _tmp505 = _tmp143*_tmp299 + _tmp299;
-    _tmp506 = _tmp455*_tmp505;
+    _tmp475 = _tmp139 * ref(8);
+    _tmp476 = (Scalar(1) / Scalar(2)) * _tmp170;
+    _tmp477 = (Scalar(1) / Scalar(2)) * _tmp142;
+    _tmp478 = Scalar(1) / (_tmp10 * _tmp10 * _tmp10);
+    _tmp479 = _tmp34 * _tmp478;
+    _tmp480 = _tmp477 * _tmp479;
+    _tmp481 = _tmp169 * _tmp480;
+    _tmp482 = -_tmp143 * _tmp476 +
+        (Scalar(1) / Scalar(2)) * _tmp169 * _tmp34 * _tmp37 * _tmp444 * _tmp478 - _tmp476 - _tmp481;
+    _tmp483 = _tmp139 * _tmp163;
+    _tmp484 = (Scalar(1) / Scalar(2)) * _tmp184;
+    _tmp485 = _tmp183 * _tmp480;
+    _tmp486 = -_tmp143 * _tmp484 +
+        (Scalar(1) / Scalar(2)) * _tmp183 * _tmp34 * _tmp37 * _tmp444 * _tmp478 - _tmp484 - _tmp485;
+    _tmp487 = _tmp139 * _tmp180;
+    _tmp488 = _tmp233 * ref(8);
+    _tmp489 = _tmp4 * _tmp72;
+    _tmp490 = _tmp139 * _tmp250;
+    _tmp491 = _tmp489 * _tmp490;
+    _tmp492 = _tmp247 * _tmp446 - _tmp247 * _tmp450;
+    _tmp493 = _tmp139 * _tmp235;
+    _tmp494 = _tmp138 * _tmp45;
+    _tmp495 = _tmp148 * _tmp494;
+    _tmp496 = _tmp142 * _tmp204;
+    _tmp497 = _tmp204 * _tmp445;
+    _tmp498 = _tmp11 * _tmp497;
+    _tmp499 = -_tmp11 * _tmp496 + _tmp498;
+    _tmp500 = _tmp206 * _tmp454;
+    _tmp501 = _tmp500 * _tmp62;
+    _tmp502 = _tmp138 * _tmp144;
+    _tmp503 = (adapt(0) * adapt(0));
+    _tmp504 = _tmp446 * _tmp503 - _tmp450 * _tmp503;
+    _tmp505 = _tmp143 * _tmp299 + _tmp299;
+    _tmp506 = _tmp455 * _tmp505;
     _tmp507 = -_tmp19;
-    _tmp508 = (Scalar(1)/Scalar(2))*_tmp142*_tmp151*_tmp164*adapt(0) - _tmp151*_tmp447;
-    _tmp509 = (Scalar(1)/Scalar(2))*_tmp142*_tmp156*_tmp164*adapt(0) - _tmp156*_tmp447;
-    _tmp510 = (Scalar(1)/Scalar(4))*_tmp142*_tmp164*_tmp19*_tmp20*_tmp31*adapt(0) - _tmp467*adapt(0);
-    _tmp511 = (Scalar(1)/Scalar(2))*_tmp142*_tmp164*_tmp230*adapt(0) - _tmp473*adapt(0);
-    _tmp512 = _tmp476*adapt(0);
-    _tmp513 = (Scalar(1)/Scalar(2))*_tmp169;
-    _tmp514 = _tmp445*_tmp479;
-    _tmp515 = _tmp143*_tmp512 + _tmp481*adapt(0) + _tmp512 - _tmp513*_tmp514*adapt(0);
-    _tmp516 = _tmp484*adapt(0);
-    _tmp517 = (Scalar(1)/Scalar(2))*_tmp183;
-    _tmp518 = _tmp143*_tmp516 + _tmp485*adapt(0) - _tmp514*_tmp517*adapt(0) + _tmp516;
-    _tmp519 = (Scalar(1)/Scalar(2))*_tmp142*_tmp164*_tmp247*adapt(0) - _tmp247*_tmp447;
-    _tmp520 = _tmp144*_tmp494;
-    _tmp521 = _tmp147 - _tmp299*_tmp497;
-    _tmp522 = _tmp299*_tmp496 + _tmp521;
-    _tmp523 = _tmp199*k(18);
-    _tmp524 = _tmp139*_tmp523;
-    _tmp525 = _tmp200*(_tmp31*_tmp31)/(k(14)*k(14)*k(14)*k(14));
-    _tmp526 = (Scalar(1)/Scalar(8))*_tmp445;
-    _tmp527 = _tmp164*_tmp525*_tmp526 - Scalar(1)/Scalar(8)*_tmp465*_tmp525;
-    _tmp528 = -_tmp140*_tmp195 - _tmp146*_tmp195;
-    _tmp529 = _tmp455*_tmp528;
-    _tmp530 = _tmp11*k(8);
-    _tmp531 = (Scalar(1)/Scalar(4))*_tmp530;
-    _tmp532 = _tmp143*_tmp530;
-    _tmp533 = (Scalar(1)/Scalar(4))*_tmp532;
-    _tmp534 = _tmp191*_tmp531 + _tmp191*_tmp533;
-    _tmp535 = (Scalar(1)/Scalar(4))*_tmp151*_tmp164*_tmp19*_tmp20*_tmp31*_tmp37*_tmp444 - _tmp151*_tmp466 - _tmp534;
-    _tmp536 = -_tmp156*_tmp466 + _tmp156*_tmp467 + _tmp534;
-    _tmp537 = _tmp170*_tmp464;
-    _tmp538 = _tmp142*_tmp479;
-    _tmp539 = -_tmp143*_tmp537 + (Scalar(1)/Scalar(4))*_tmp169*_tmp19*_tmp20*_tmp31*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp169*_tmp464*_tmp538 - _tmp537;
-    _tmp540 = _tmp184*_tmp464;
-    _tmp541 = -_tmp143*_tmp540 + (Scalar(1)/Scalar(4))*_tmp183*_tmp19*_tmp20*_tmp31*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp183*_tmp464*_tmp538 - _tmp540;
-    _tmp542 = _tmp20*_tmp32;
-    _tmp543 = (Scalar(1)/Scalar(2))*_tmp20;
-    _tmp544 = _tmp19*_tmp543;
-    _tmp545 = _tmp140*(_tmp228*_tmp544 - _tmp542);
-    _tmp546 = _tmp230*_tmp466;
-    _tmp547 = -_tmp143*_tmp545 + (Scalar(1)/Scalar(4))*_tmp164*_tmp19*_tmp20*_tmp230*_tmp31*_tmp37*_tmp444 - _tmp545 - _tmp546;
-    _tmp548 = _tmp140*(_tmp244*_tmp544 + _tmp542);
-    _tmp549 = -Scalar(1)/Scalar(4)*_tmp164*_tmp19*_tmp20*_tmp247*_tmp31*_tmp37*_tmp444 + _tmp247*_tmp466;
-    _tmp550 = -_tmp143*_tmp548 - _tmp548 - _tmp549;
-    _tmp551 = _tmp199*_tmp494;
-    _tmp552 = _tmp11*_tmp195*_tmp203;
-    _tmp553 = _tmp526*_tmp552;
-    _tmp554 = -Scalar(1)/Scalar(8)*_tmp142*_tmp552 + _tmp553;
-    _tmp555 = _tmp148*k(26);
-    _tmp556 = _tmp139*_tmp555;
-    _tmp557 = _tmp556*k(8);
-    _tmp558 = _tmp138*_tmp154;
-    _tmp559 = _tmp195*k(8);
-    _tmp560 = _tmp524*_tmp559;
-    _tmp561 = _tmp15*_tmp19 + _tmp17*k(8);
-    _tmp562 = (_tmp151*_tmp151);
-    _tmp563 = _tmp446*_tmp562 - _tmp450*_tmp562;
-    _tmp564 = _tmp11*_tmp151;
-    _tmp565 = -_tmp143*_tmp564 - _tmp564;
-    _tmp566 = _tmp455*_tmp565;
-    _tmp567 = -_tmp151*_tmp460 + _tmp151*_tmp461;
-    _tmp568 = _tmp151*_tmp476;
-    _tmp569 = -_tmp143*_tmp568 + (Scalar(1)/Scalar(2))*_tmp151*_tmp169*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp151*_tmp481 - _tmp568;
-    _tmp570 = _tmp151*_tmp484;
-    _tmp571 = -_tmp143*_tmp570 + (Scalar(1)/Scalar(2))*_tmp151*_tmp183*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp151*_tmp485 - _tmp570;
-    _tmp572 = _tmp21*_tmp228;
-    _tmp573 = _tmp531*_tmp572 + _tmp533*_tmp572;
-    _tmp574 = (Scalar(1)/Scalar(2))*_tmp151*_tmp164*_tmp230*_tmp37*_tmp444 - _tmp151*_tmp472 - _tmp573;
-    _tmp575 = _tmp245*_tmp531 + _tmp245*_tmp533;
-    _tmp576 = (Scalar(1)/Scalar(2))*_tmp151*_tmp164*_tmp247*_tmp37*_tmp444 - _tmp247*_tmp457 - _tmp575;
-    _tmp577 = _tmp154*_tmp494;
-    _tmp578 = _tmp140*_tmp15;
-    _tmp579 = _tmp143*_tmp578 + _tmp578;
-    _tmp580 = -Scalar(1)/Scalar(4)*_tmp11*_tmp151*_tmp203*_tmp37*_tmp444 + _tmp579;
-    _tmp581 = -_tmp496*_tmp564 - _tmp580;
-    _tmp582 = _tmp138*_tmp159;
+    _tmp508 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp151 * _tmp164 * adapt(0) - _tmp151 * _tmp447;
+    _tmp509 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp156 * _tmp164 * adapt(0) - _tmp156 * _tmp447;
+    _tmp510 = (Scalar(1) / Scalar(4)) * _tmp142 * _tmp164 * _tmp19 * _tmp20 * _tmp31 * adapt(0) -
+        _tmp467 * adapt(0);
+    _tmp511 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp164 * _tmp230 * adapt(0) - _tmp473 * adapt(0);
+    _tmp512 = _tmp476 * adapt(0);
+    _tmp513 = (Scalar(1) / Scalar(2)) * _tmp169;
+    _tmp514 = _tmp445 * _tmp479;
+    _tmp515 = _tmp143 * _tmp512 + _tmp481 * adapt(0) + _tmp512 - _tmp513 * _tmp514 * adapt(0);
+    _tmp516 = _tmp484 * adapt(0);
+    _tmp517 = (Scalar(1) / Scalar(2)) * _tmp183;
+    _tmp518 = _tmp143 * _tmp516 + _tmp485 * adapt(0) - _tmp514 * _tmp517 * adapt(0) + _tmp516;
+    _tmp519 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp164 * _tmp247 * adapt(0) - _tmp247 * _tmp447;
+    _tmp520 = _tmp144 * _tmp494;
+    _tmp521 = _tmp147 - _tmp299 * _tmp497;
+    _tmp522 = _tmp299 * _tmp496 + _tmp521;
+    _tmp523 = _tmp199 * k(18);
+    _tmp524 = _tmp139 * _tmp523;
+    _tmp525 = _tmp200 * (_tmp31 * _tmp31) / (k(14) * k(14) * k(14) * k(14));
+    _tmp526 = (Scalar(1) / Scalar(8)) * _tmp445;
+    _tmp527 = _tmp164 * _tmp525 * _tmp526 - Scalar(1) / Scalar(8) * _tmp465 * _tmp525;
+    _tmp528 = -_tmp140 * _tmp195 - _tmp146 * _tmp195;
+    _tmp529 = _tmp455 * _tmp528;
+    _tmp530 = _tmp11 * k(8);
+    _tmp531 = (Scalar(1) / Scalar(4)) * _tmp530;
+    _tmp532 = _tmp143 * _tmp530;
+    _tmp533 = (Scalar(1) / Scalar(4)) * _tmp532;
+    _tmp534 = _tmp191 * _tmp531 + _tmp191 * _tmp533;
+    _tmp535 =
+        (Scalar(1) / Scalar(4)) * _tmp151 * _tmp164 * _tmp19 * _tmp20 * _tmp31 * _tmp37 * _tmp444 -
+        _tmp151 * _tmp466 - _tmp534;
+    _tmp536 = -_tmp156 * _tmp466 + _tmp156 * _tmp467 + _tmp534;
+    _tmp537 = _tmp170 * _tmp464;
+    _tmp538 = _tmp142 * _tmp479;
+    _tmp539 = -_tmp143 * _tmp537 +
+        (Scalar(1) / Scalar(4)) * _tmp169 * _tmp19 * _tmp20 * _tmp31 * _tmp34 * _tmp37 * _tmp444 *
+            _tmp478 -
+        _tmp169 * _tmp464 * _tmp538 - _tmp537;
+    _tmp540 = _tmp184 * _tmp464;
+    _tmp541 = -_tmp143 * _tmp540 +
+        (Scalar(1) / Scalar(4)) * _tmp183 * _tmp19 * _tmp20 * _tmp31 * _tmp34 * _tmp37 * _tmp444 *
+            _tmp478 -
+        _tmp183 * _tmp464 * _tmp538 - _tmp540;
+    _tmp542 = _tmp20 * _tmp32;
+    _tmp543 = (Scalar(1) / Scalar(2)) * _tmp20;
+    _tmp544 = _tmp19 * _tmp543;
+    _tmp545 = _tmp140 * (_tmp228 * _tmp544 - _tmp542);
+    _tmp546 = _tmp230 * _tmp466;
+    _tmp547 = -_tmp143 * _tmp545 +
+        (Scalar(1) / Scalar(4)) * _tmp164 * _tmp19 * _tmp20 * _tmp230 * _tmp31 * _tmp37 * _tmp444 -
+        _tmp545 - _tmp546;
+    _tmp548 = _tmp140 * (_tmp244 * _tmp544 + _tmp542);
+    _tmp549 =
+        -Scalar(1) / Scalar(4) * _tmp164 * _tmp19 * _tmp20 * _tmp247 * _tmp31 * _tmp37 * _tmp444 +
+        _tmp247 * _tmp466;
+    _tmp550 = -_tmp143 * _tmp548 - _tmp548 - _tmp549;
+    _tmp551 = _tmp199 * _tmp494;
+    _tmp552 = _tmp11 * _tmp195 * _tmp203;
+    _tmp553 = _tmp526 * _tmp552;
+    _tmp554 = -Scalar(1) / Scalar(8) * _tmp142 * _tmp552 + _tmp553;
+    _tmp555 = _tmp148 * k(26);
+    _tmp556 = _tmp139 * _tmp555;
+    _tmp557 = _tmp556 * k(8);
+    _tmp558 = _tmp138 * _tmp154;
+    _tmp559 = _tmp195 * k(8);
+    _tmp560 = _tmp524 * _tmp559;
+    _tmp561 = _tmp15 * _tmp19 + _tmp17 * k(8);
+    _tmp562 = (_tmp151 * _tmp151);
+    _tmp563 = _tmp446 * _tmp562 - _tmp450 * _tmp562;
+    _tmp564 = _tmp11 * _tmp151;
+    _tmp565 = -_tmp143 * _tmp564 - _tmp564;
+    _tmp566 = _tmp455 * _tmp565;
+    _tmp567 = -_tmp151 * _tmp460 + _tmp151 * _tmp461;
+    _tmp568 = _tmp151 * _tmp476;
+    _tmp569 = -_tmp143 * _tmp568 +
+        (Scalar(1) / Scalar(2)) * _tmp151 * _tmp169 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp151 * _tmp481 - _tmp568;
+    _tmp570 = _tmp151 * _tmp484;
+    _tmp571 = -_tmp143 * _tmp570 +
+        (Scalar(1) / Scalar(2)) * _tmp151 * _tmp183 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp151 * _tmp485 - _tmp570;
+    _tmp572 = _tmp21 * _tmp228;
+    _tmp573 = _tmp531 * _tmp572 + _tmp533 * _tmp572;
+    _tmp574 = (Scalar(1) / Scalar(2)) * _tmp151 * _tmp164 * _tmp230 * _tmp37 * _tmp444 -
+        _tmp151 * _tmp472 - _tmp573;
+    _tmp575 = _tmp245 * _tmp531 + _tmp245 * _tmp533;
+    _tmp576 = (Scalar(1) / Scalar(2)) * _tmp151 * _tmp164 * _tmp247 * _tmp37 * _tmp444 -
+        _tmp247 * _tmp457 - _tmp575;
+    _tmp577 = _tmp154 * _tmp494;
+    _tmp578 = _tmp140 * _tmp15;
+    _tmp579 = _tmp143 * _tmp578 + _tmp578;
+    _tmp580 = -Scalar(1) / Scalar(4) * _tmp11 * _tmp151 * _tmp203 * _tmp37 * _tmp444 + _tmp579;
+    _tmp581 = -_tmp496 * _tmp564 - _tmp580;
+    _tmp582 = _tmp138 * _tmp159;
     _tmp583 = -_tmp561;
-    _tmp584 = (_tmp156*_tmp156);
-    _tmp585 = _tmp446*_tmp584 - _tmp450*_tmp584;
-    _tmp586 = _tmp11*_tmp156;
-    _tmp587 = -_tmp143*_tmp586 - _tmp586;
-    _tmp588 = _tmp455*_tmp587;
-    _tmp589 = _tmp156*_tmp476;
-    _tmp590 = -_tmp143*_tmp589 + (Scalar(1)/Scalar(2))*_tmp156*_tmp169*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp156*_tmp481 - _tmp589;
-    _tmp591 = _tmp156*_tmp484;
-    _tmp592 = -_tmp143*_tmp591 + (Scalar(1)/Scalar(2))*_tmp156*_tmp183*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp156*_tmp485 - _tmp591;
-    _tmp593 = -_tmp156*_tmp472 + _tmp156*_tmp473 + _tmp573;
-    _tmp594 = -_tmp247*_tmp460 + _tmp247*_tmp461 + _tmp575;
-    _tmp595 = _tmp159*_tmp494;
-    _tmp596 = _tmp497*_tmp586 + _tmp579;
-    _tmp597 = -_tmp496*_tmp586 + _tmp596;
-    _tmp598 = Scalar(1)/(_tmp503);
-    _tmp599 = _tmp598*_tmp79;
-    _tmp600 = _tmp110*_tmp598;
-    _tmp601 = _tmp175*_tmp45;
-    _tmp602 = _tmp189*_tmp45;
-    _tmp603 = _tmp11*_tmp17;
+    _tmp584 = (_tmp156 * _tmp156);
+    _tmp585 = _tmp446 * _tmp584 - _tmp450 * _tmp584;
+    _tmp586 = _tmp11 * _tmp156;
+    _tmp587 = -_tmp143 * _tmp586 - _tmp586;
+    _tmp588 = _tmp455 * _tmp587;
+    _tmp589 = _tmp156 * _tmp476;
+    _tmp590 = -_tmp143 * _tmp589 +
+        (Scalar(1) / Scalar(2)) * _tmp156 * _tmp169 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp156 * _tmp481 - _tmp589;
+    _tmp591 = _tmp156 * _tmp484;
+    _tmp592 = -_tmp143 * _tmp591 +
+        (Scalar(1) / Scalar(2)) * _tmp156 * _tmp183 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp156 * _tmp485 - _tmp591;
+    _tmp593 = -_tmp156 * _tmp472 + _tmp156 * _tmp473 + _tmp573;
+    _tmp594 = -_tmp247 * _tmp460 + _tmp247 * _tmp461 + _tmp575;
+    _tmp595 = _tmp159 * _tmp494;
+    _tmp596 = _tmp497 * _tmp586 + _tmp579;
+    _tmp597 = -_tmp496 * _tmp586 + _tmp596;
+    _tmp598 = Scalar(1) / (_tmp503);
+    _tmp599 = _tmp598 * _tmp79;
+    _tmp600 = _tmp110 * _tmp598;
+    _tmp601 = _tmp175 * _tmp45;
+    _tmp602 = _tmp189 * _tmp45;
+    _tmp603 = _tmp11 * _tmp17;
     _tmp604 = -_tmp0 + _tmp603;
-    _tmp605 = _tmp142*_tmp604;
-    _tmp606 = -_tmp140*_tmp605 + _tmp498;
-    _tmp607 = (Scalar(1)/Scalar(2))*_tmp143;
-    _tmp608 = -_tmp0 - _tmp203*_tmp607 - _tmp603;
-    _tmp609 = _tmp455*_tmp608;
-    _tmp610 = _tmp233*_tmp494;
-    _tmp611 = _tmp141*_tmp605 + _tmp521;
-    _tmp612 = -_tmp194*_tmp605 + _tmp553;
-    _tmp613 = _tmp250*_tmp494;
-    _tmp614 = -_tmp152*_tmp605 - _tmp580;
-    _tmp615 = -_tmp157*_tmp605 + _tmp596;
-    _tmp616 = _tmp17*_tmp476;
-    _tmp617 = _tmp143*_tmp616 - Scalar(1)/Scalar(4)*_tmp164*_tmp169*_tmp203*_tmp34*_tmp37*_tmp444 + _tmp616;
-    _tmp618 = -_tmp172*_tmp605 - _tmp617;
-    _tmp619 = _tmp17*_tmp484;
-    _tmp620 = _tmp143*_tmp619 - Scalar(1)/Scalar(4)*_tmp164*_tmp183*_tmp203*_tmp34*_tmp37*_tmp444 + _tmp619;
-    _tmp621 = -_tmp186*_tmp605 - _tmp620;
-    _tmp622 = _tmp11*_tmp230;
+    _tmp605 = _tmp142 * _tmp604;
+    _tmp606 = -_tmp140 * _tmp605 + _tmp498;
+    _tmp607 = (Scalar(1) / Scalar(2)) * _tmp143;
+    _tmp608 = -_tmp0 - _tmp203 * _tmp607 - _tmp603;
+    _tmp609 = _tmp455 * _tmp608;
+    _tmp610 = _tmp233 * _tmp494;
+    _tmp611 = _tmp141 * _tmp605 + _tmp521;
+    _tmp612 = -_tmp194 * _tmp605 + _tmp553;
+    _tmp613 = _tmp250 * _tmp494;
+    _tmp614 = -_tmp152 * _tmp605 - _tmp580;
+    _tmp615 = -_tmp157 * _tmp605 + _tmp596;
+    _tmp616 = _tmp17 * _tmp476;
+    _tmp617 = _tmp143 * _tmp616 -
+        Scalar(1) / Scalar(4) * _tmp164 * _tmp169 * _tmp203 * _tmp34 * _tmp37 * _tmp444 + _tmp616;
+    _tmp618 = -_tmp172 * _tmp605 - _tmp617;
+    _tmp619 = _tmp17 * _tmp484;
+    _tmp620 = _tmp143 * _tmp619 -
+        Scalar(1) / Scalar(4) * _tmp164 * _tmp183 * _tmp203 * _tmp34 * _tmp37 * _tmp444 + _tmp619;
+    _tmp621 = -_tmp186 * _tmp605 - _tmp620;
+    _tmp622 = _tmp11 * _tmp230;
     _tmp623 = _tmp530 + _tmp532;
-    _tmp624 = _tmp497*_tmp622 + _tmp623;
-    _tmp625 = -_tmp231*_tmp605 + _tmp624;
-    _tmp626 = _tmp2*_tmp3*_tmp40*_tmp598 - _tmp205*_tmp489;
-    _tmp627 = -Scalar(1)/Scalar(4)*_tmp11*_tmp203*_tmp247*_tmp37*_tmp444 + _tmp623;
-    _tmp628 = -_tmp248*_tmp605 - _tmp627;
-    _tmp629 = Scalar(2)*_tmp207;
-    _tmp630 = (_tmp203*_tmp203)*_tmp526 - _tmp496*_tmp604;
-    _tmp631 = _tmp104*_tmp316;
-    _tmp632 = _tmp5*_tmp72;
-    _tmp633 = (_tmp177*_tmp177) + Scalar(1);
-    _tmp634 = _tmp178*_tmp633 + _tmp179*_tmp633;
-    _tmp635 = -_tmp143*_tmp171 - _tmp171;
-    _tmp636 = _tmp455*_tmp635;
-    _tmp637 = -_tmp173*_tmp489 + _tmp3*_tmp40*_tmp72*_tmp76;
-    _tmp638 = _tmp479*(_tmp165*_tmp168 + _tmp165);
-    _tmp639 = _tmp291*(_tmp3*_tmp3);
-    _tmp640 = Scalar(1)/(sqrt(_tmp8)*_tmp8);
-    _tmp641 = _tmp640*_tmp7;
-    _tmp642 = _tmp168*_tmp5 + _tmp5;
-    _tmp643 = _tmp34*_tmp443;
-    _tmp644 = _tmp643*(-_tmp167*_tmp639 + _tmp639*_tmp641 + _tmp642);
-    _tmp645 = (_tmp169*_tmp169);
-    _tmp646 = Scalar(1)/(_tmp10*_tmp10*_tmp10*_tmp10);
-    _tmp647 = (_tmp34*_tmp34);
-    _tmp648 = _tmp477*_tmp646*_tmp647;
-    _tmp649 = _tmp607*_tmp638;
-    _tmp650 = -_tmp143*_tmp644 - _tmp169*_tmp649 + (Scalar(1)/Scalar(2))*_tmp37*_tmp444*_tmp645*_tmp646*_tmp647 - _tmp513*_tmp638 - _tmp644 - _tmp645*_tmp648;
-    _tmp651 = _tmp73*_tmp76;
-    _tmp652 = (Scalar(1)/Scalar(2))*_tmp651;
-    _tmp653 = _tmp643*(-_tmp167*_tmp5*_tmp651 - _tmp168*_tmp652 + (Scalar(1)/Scalar(2))*_tmp2*_tmp3*_tmp640*_tmp7*_tmp73*_tmp76 - _tmp652);
-    _tmp654 = _tmp143*_tmp653 - Scalar(1)/Scalar(2)*_tmp169*_tmp183*_tmp37*_tmp444*_tmp646*_tmp647 + _tmp169*_tmp183*_tmp648 + _tmp653;
-    _tmp655 = -_tmp183*_tmp649 - _tmp517*_tmp638 - _tmp654;
-    _tmp656 = _tmp230*_tmp476;
-    _tmp657 = -_tmp143*_tmp656 + (Scalar(1)/Scalar(2))*_tmp169*_tmp230*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp230*_tmp481 - _tmp656;
-    _tmp658 = _tmp247*_tmp476;
-    _tmp659 = -_tmp143*_tmp658 + (Scalar(1)/Scalar(2))*_tmp169*_tmp247*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp247*_tmp481 - _tmp658;
-    _tmp660 = -_tmp171*_tmp496 - _tmp617;
+    _tmp624 = _tmp497 * _tmp622 + _tmp623;
+    _tmp625 = -_tmp231 * _tmp605 + _tmp624;
+    _tmp626 = _tmp2 * _tmp3 * _tmp40 * _tmp598 - _tmp205 * _tmp489;
+    _tmp627 = -Scalar(1) / Scalar(4) * _tmp11 * _tmp203 * _tmp247 * _tmp37 * _tmp444 + _tmp623;
+    _tmp628 = -_tmp248 * _tmp605 - _tmp627;
+    _tmp629 = Scalar(2) * _tmp207;
+    _tmp630 = (_tmp203 * _tmp203) * _tmp526 - _tmp496 * _tmp604;
+    _tmp631 = _tmp104 * _tmp316;
+    _tmp632 = _tmp5 * _tmp72;
+    _tmp633 = (_tmp177 * _tmp177) + Scalar(1);
+    _tmp634 = _tmp178 * _tmp633 + _tmp179 * _tmp633;
+    _tmp635 = -_tmp143 * _tmp171 - _tmp171;
+    _tmp636 = _tmp455 * _tmp635;
+    _tmp637 = -_tmp173 * _tmp489 + _tmp3 * _tmp40 * _tmp72 * _tmp76;
+    _tmp638 = _tmp479 * (_tmp165 * _tmp168 + _tmp165);
+    _tmp639 = _tmp291 * (_tmp3 * _tmp3);
+    _tmp640 = Scalar(1) / (sqrt(_tmp8) * _tmp8);
+    _tmp641 = _tmp640 * _tmp7;
+    _tmp642 = _tmp168 * _tmp5 + _tmp5;
+    _tmp643 = _tmp34 * _tmp443;
+    _tmp644 = _tmp643 * (-_tmp167 * _tmp639 + _tmp639 * _tmp641 + _tmp642);
+    _tmp645 = (_tmp169 * _tmp169);
+    _tmp646 = Scalar(1) / (_tmp10 * _tmp10 * _tmp10 * _tmp10);
+    _tmp647 = (_tmp34 * _tmp34);
+    _tmp648 = _tmp477 * _tmp646 * _tmp647;
+    _tmp649 = _tmp607 * _tmp638;
+    _tmp650 = -_tmp143 * _tmp644 - _tmp169 * _tmp649 +
+        (Scalar(1) / Scalar(2)) * _tmp37 * _tmp444 * _tmp645 * _tmp646 * _tmp647 -
+        _tmp513 * _tmp638 - _tmp644 - _tmp645 * _tmp648;
+    _tmp651 = _tmp73 * _tmp76;
+    _tmp652 = (Scalar(1) / Scalar(2)) * _tmp651;
+    _tmp653 = _tmp643 *
+        (-_tmp167 * _tmp5 * _tmp651 - _tmp168 * _tmp652 +
+         (Scalar(1) / Scalar(2)) * _tmp2 * _tmp3 * _tmp640 * _tmp7 * _tmp73 * _tmp76 - _tmp652);
+    _tmp654 = _tmp143 * _tmp653 -
+        Scalar(1) / Scalar(2) * _tmp169 * _tmp183 * _tmp37 * _tmp444 * _tmp646 * _tmp647 +
+        _tmp169 * _tmp183 * _tmp648 + _tmp653;
+    _tmp655 = -_tmp183 * _tmp649 - _tmp517 * _tmp638 - _tmp654;
+    _tmp656 = _tmp230 * _tmp476;
+    _tmp657 = -_tmp143 * _tmp656 +
+        (Scalar(1) / Scalar(2)) * _tmp169 * _tmp230 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp230 * _tmp481 - _tmp656;
+    _tmp658 = _tmp247 * _tmp476;
+    _tmp659 = -_tmp143 * _tmp658 +
+        (Scalar(1) / Scalar(2)) * _tmp169 * _tmp247 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp247 * _tmp481 - _tmp658;
+    _tmp660 = -_tmp171 * _tmp496 - _tmp617;
     _tmp662 = -_tmp355;
-    _tmp663 = _tmp161*_tmp177 - _tmp162*_tmp177;
-    _tmp664 = -_tmp143*_tmp185 - _tmp185;
-    _tmp665 = _tmp455*_tmp664;
-    _tmp666 = -_tmp187*_tmp489 + _tmp2*_tmp40*_tmp72*_tmp73;
-    _tmp667 = _tmp479*(_tmp168*_tmp181 + _tmp181);
-    _tmp668 = (Scalar(1)/Scalar(2))*(_tmp2*_tmp2)*(_tmp73*_tmp73);
-    _tmp669 = _tmp643*(-_tmp167*_tmp668 + _tmp641*_tmp668 + _tmp642);
-    _tmp670 = (_tmp183*_tmp183);
-    _tmp671 = _tmp607*_tmp667;
-    _tmp672 = -_tmp143*_tmp669 - _tmp183*_tmp671 + (Scalar(1)/Scalar(2))*_tmp37*_tmp444*_tmp646*_tmp647*_tmp670 - _tmp517*_tmp667 - _tmp648*_tmp670 - _tmp669;
-    _tmp673 = -_tmp169*_tmp671 - _tmp513*_tmp667 - _tmp654;
-    _tmp674 = _tmp230*_tmp484;
-    _tmp675 = -_tmp143*_tmp674 + (Scalar(1)/Scalar(2))*_tmp183*_tmp230*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp230*_tmp485 - _tmp674;
-    _tmp676 = _tmp247*_tmp484;
-    _tmp677 = -_tmp143*_tmp676 + (Scalar(1)/Scalar(2))*_tmp183*_tmp247*_tmp34*_tmp37*_tmp444*_tmp478 - _tmp247*_tmp485 - _tmp676;
-    _tmp678 = -_tmp185*_tmp496 - _tmp620;
-    _tmp679 = _tmp14*_tmp19 + _tmp17;
+    _tmp663 = _tmp161 * _tmp177 - _tmp162 * _tmp177;
+    _tmp664 = -_tmp143 * _tmp185 - _tmp185;
+    _tmp665 = _tmp455 * _tmp664;
+    _tmp666 = -_tmp187 * _tmp489 + _tmp2 * _tmp40 * _tmp72 * _tmp73;
+    _tmp667 = _tmp479 * (_tmp168 * _tmp181 + _tmp181);
+    _tmp668 = (Scalar(1) / Scalar(2)) * (_tmp2 * _tmp2) * (_tmp73 * _tmp73);
+    _tmp669 = _tmp643 * (-_tmp167 * _tmp668 + _tmp641 * _tmp668 + _tmp642);
+    _tmp670 = (_tmp183 * _tmp183);
+    _tmp671 = _tmp607 * _tmp667;
+    _tmp672 = -_tmp143 * _tmp669 - _tmp183 * _tmp671 +
+        (Scalar(1) / Scalar(2)) * _tmp37 * _tmp444 * _tmp646 * _tmp647 * _tmp670 -
+        _tmp517 * _tmp667 - _tmp648 * _tmp670 - _tmp669;
+    _tmp673 = -_tmp169 * _tmp671 - _tmp513 * _tmp667 - _tmp654;
+    _tmp674 = _tmp230 * _tmp484;
+    _tmp675 = -_tmp143 * _tmp674 +
+        (Scalar(1) / Scalar(2)) * _tmp183 * _tmp230 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp230 * _tmp485 - _tmp674;
+    _tmp676 = _tmp247 * _tmp484;
+    _tmp677 = -_tmp143 * _tmp676 +
+        (Scalar(1) / Scalar(2)) * _tmp183 * _tmp247 * _tmp34 * _tmp37 * _tmp444 * _tmp478 -
+        _tmp247 * _tmp485 - _tmp676;
+    _tmp678 = -_tmp185 * _tmp496 - _tmp620;
+    _tmp679 = _tmp14 * _tmp19 + _tmp17;
     _tmp680 = -_tmp679;
-    _tmp681 = Scalar(2)*_tmp18 + _tmp211 - _tmp212;
-    _tmp682 = _tmp200*_tmp543;
-    _tmp683 = _tmp228*_tmp682 - _tmp542*_tmp681;
-    _tmp684 = -_tmp143*_tmp622 - _tmp622;
-    _tmp685 = _tmp455*_tmp684;
-    _tmp686 = (_tmp230*_tmp230);
-    _tmp687 = Scalar(1)/(k(55)*k(55)*k(55)*k(55));
-    _tmp688 = Scalar(4)*_tmp22;
-    _tmp689 = _tmp24*_tmp688 + _tmp25*_tmp688 + _tmp26*_tmp688 + _tmp27*_tmp688 + _tmp28*_tmp688 + _tmp29*_tmp688 + _tmp30*_tmp688;
-    _tmp690 = (Scalar(1)/Scalar(2))*_tmp19*_tmp21;
-    _tmp691 = _tmp140*(-_tmp572 + _tmp690*(Scalar(4)*(_tmp214*_tmp214)*_tmp24*_tmp687 + Scalar(4)*(_tmp216*_tmp216)*_tmp25*_tmp687 + Scalar(4)*(_tmp218*_tmp218)*_tmp26*_tmp687 + Scalar(4)*(_tmp220*_tmp220)*_tmp27*_tmp687 + Scalar(4)*(_tmp222*_tmp222)*_tmp28*_tmp687 + Scalar(4)*(_tmp224*_tmp224)*_tmp29*_tmp687 + Scalar(4)*(_tmp226*_tmp226)*_tmp30*_tmp687 - _tmp689));
-    _tmp692 = -_tmp143*_tmp691 + (Scalar(1)/Scalar(2))*_tmp164*_tmp37*_tmp444*_tmp686 - _tmp450*_tmp686 - _tmp691;
-    _tmp693 = _tmp19*_tmp20;
-    _tmp694 = _tmp192*_tmp693;
-    _tmp695 = _tmp197*_tmp693;
-    _tmp696 = _tmp191*_tmp197 + _tmp193;
-    _tmp697 = -_tmp228*_tmp694 - _tmp228*_tmp695 + _tmp230*_tmp467 - _tmp546 + _tmp696;
-    _tmp698 = Scalar(4)*_tmp687;
-    _tmp699 = _tmp140*(-_tmp246 + (Scalar(1)/Scalar(2))*_tmp572 + _tmp690*(_tmp214*_tmp237*_tmp24*_tmp698 + _tmp216*_tmp238*_tmp25*_tmp698 + _tmp218*_tmp239*_tmp26*_tmp698 + _tmp220*_tmp240*_tmp27*_tmp698 + _tmp222*_tmp241*_tmp28*_tmp698 + _tmp224*_tmp242*_tmp29*_tmp698 + _tmp226*_tmp243*_tmp30*_tmp698 + _tmp689));
-    _tmp700 = -_tmp143*_tmp699 + (Scalar(1)/Scalar(2))*_tmp164*_tmp230*_tmp247*_tmp37*_tmp444 - _tmp247*_tmp472 - _tmp699;
-    _tmp701 = -_tmp496*_tmp622 + _tmp624;
-    _tmp702 = _tmp138*_tmp250;
-    _tmp703 = _tmp244*_tmp682 + _tmp542*_tmp681;
-    _tmp704 = _tmp11*_tmp247;
-    _tmp705 = -_tmp143*_tmp704 - _tmp704;
-    _tmp706 = _tmp455*_tmp705;
-    _tmp707 = -_tmp244*_tmp694 - _tmp244*_tmp695 - _tmp549 - _tmp696;
-    _tmp708 = (_tmp247*_tmp247);
-    _tmp709 = Scalar(8)*_tmp22;
-    _tmp710 = _tmp140*(_tmp245 + _tmp690*(Scalar(4)*(_tmp237*_tmp237)*_tmp24*_tmp687 + Scalar(4)*(_tmp238*_tmp238)*_tmp25*_tmp687 + Scalar(4)*(_tmp239*_tmp239)*_tmp26*_tmp687 - _tmp24*_tmp709 + Scalar(4)*(_tmp240*_tmp240)*_tmp27*_tmp687 + Scalar(4)*(_tmp241*_tmp241)*_tmp28*_tmp687 + Scalar(4)*(_tmp242*_tmp242)*_tmp29*_tmp687 + Scalar(4)*(_tmp243*_tmp243)*_tmp30*_tmp687 - _tmp25*_tmp709 - _tmp26*_tmp709 - _tmp27*_tmp709 - _tmp28*_tmp709 - _tmp29*_tmp709 - _tmp30*_tmp709));
-    _tmp711 = -_tmp143*_tmp710 + (Scalar(1)/Scalar(2))*_tmp164*_tmp37*_tmp444*_tmp708 - _tmp450*_tmp708 - _tmp710;
-    _tmp712 = -_tmp496*_tmp704 - _tmp627;
-    _tmp713 = _tmp135*(-_tmp136*ref(6) + _tmp145*_tmp396 + _tmp251*_tmp396 - _tmp253*(_tmp122 + _tmp60) + _tmp384*_tmp395 + _tmp386*_tmp396 + _tmp387*_tmp396 + _tmp388*_tmp395 + _tmp389*_tmp395 - _tmp391*_tmp80 - _tmp393*ref(3) + _tmp393*m(3) - _tmp394*k(20) + _tmp395*_tmp398 + _tmp395*_tmp399 + _tmp395*_tmp401) + _tmp139*_tmp366 + _tmp149*(_tmp145*_tmp456 - _tmp147*_tmp491 + _tmp150*_tmp456 + _tmp202*_tmp456 + _tmp210*(_tmp139*_tmp499 + _tmp453*_tmp501 + _tmp495) + _tmp251*_tmp456 + _tmp386*_tmp456 + _tmp387*_tmp456 - _tmp397*_tmp438 + _tmp397*_tmp439 + _tmp397*_tmp440 + _tmp397*_tmp441 + _tmp397*_tmp442 + _tmp448*_tmp449 + _tmp451*_tmp452 + _tmp456*_tmp470 + _tmp456*_tmp471 + _tmp456*_tmp488 + _tmp458*_tmp459 + _tmp462*_tmp463 + _tmp468*_tmp469 + _tmp474*_tmp475 + _tmp482*_tmp483 + _tmp486*_tmp487 + _tmp492*_tmp493) + _tmp163*(-_tmp125*_tmp4*_tmp74 + _tmp145*_tmp636 + _tmp150*_tmp636 - _tmp175*_tmp438 + _tmp175*_tmp439 + _tmp175*_tmp440 + _tmp175*_tmp441 + _tmp175*_tmp442 + _tmp190*_tmp634 + _tmp202*_tmp636 + _tmp210*(_tmp139*_tmp660 + _tmp501*_tmp635 + _tmp601) + _tmp251*_tmp636 + _tmp386*_tmp636 + _tmp387*_tmp636 - _tmp43*_tmp631*_tmp632*_tmp77 + _tmp449*_tmp515 + _tmp452*_tmp482 + _tmp459*_tmp569 + _tmp463*_tmp590 + _tmp469*_tmp539 + _tmp470*_tmp636 + _tmp471*_tmp636 + _tmp475*_tmp657 + _tmp483*_tmp650 + _tmp487*_tmp655 + _tmp488*_tmp636 + _tmp490*_tmp637 + _tmp493*_tmp659) + _tmp180*(-_tmp125*_tmp286 + _tmp145*_tmp665 + _tmp150*_tmp665 + _tmp176*_tmp662 - _tmp189*_tmp438 + _tmp189*_tmp439 + _tmp189*_tmp440 + _tmp189*_tmp441 + _tmp189*_tmp442 + _tmp190*_tmp663 + _tmp202*_tmp665 + _tmp210*(_tmp139*_tmp678 + _tmp501*_tmp664 + _tmp602) + _tmp251*_tmp665 - _tmp365*_tmp661*_tmp72 + _tmp386*_tmp665 + _tmp387*_tmp665 + _tmp449*_tmp518 + _tmp452*_tmp486 + _tmp459*_tmp571 + _tmp463*_tmp592 + _tmp469*_tmp541 + _tmp470*_tmp665 + _tmp471*_tmp665 + _tmp475*_tmp675 + _tmp483*_tmp673 + _tmp487*_tmp672 + _tmp488*_tmp665 + _tmp490*_tmp666 + _tmp493*_tmp677) + _tmp201*(_tmp145*_tmp529 + _tmp150*_tmp529 - _tmp198*_tmp491 + _tmp202*_tmp529 + _tmp210*(_tmp139*_tmp554 + _tmp501*_tmp528 + _tmp551) + _tmp251*_tmp529 + _tmp386*_tmp529 + _tmp387*_tmp529 - _tmp400*_tmp438 + _tmp400*_tmp439 + _tmp400*_tmp440 + _tmp400*_tmp441 + _tmp400*_tmp442 + _tmp449*_tmp510 + _tmp452*_tmp468 + _tmp459*_tmp535 + _tmp463*_tmp536 + _tmp469*_tmp527 + _tmp470*_tmp529 + _tmp471*_tmp529 + _tmp475*_tmp547 + _tmp483*_tmp539 + _tmp487*_tmp541 + _tmp488*_tmp529 + _tmp493*_tmp550 - _tmp524*k(22)) + _tmp210*(_tmp124*_tmp600 - _tmp126 + _tmp131*_tmp207*ref(6) + _tmp145*_tmp609 + _tmp149*_tmp495 + _tmp150*_tmp609 + _tmp163*_tmp601 + _tmp180*_tmp602 + _tmp201*_tmp551 + _tmp202*_tmp609 + _tmp207*_tmp439 + _tmp207*_tmp440 + _tmp207*_tmp442 + _tmp210*(_tmp139*_tmp630 + _tmp45*_tmp629 + _tmp501*_tmp608) + _tmp235*_tmp613 + _tmp251*_tmp609 + _tmp365*_tmp599 - _tmp368*k(25) - _tmp382*ref(9) + _tmp386*_tmp609 + _tmp387*_tmp609 - _tmp392*ref(6) - _tmp402 + _tmp449*_tmp611 + _tmp452*_tmp606 + _tmp459*_tmp614 + _tmp463*_tmp615 + _tmp469*_tmp612 + _tmp470*_tmp609 + _tmp471*_tmp609 + _tmp475*_tmp625 + _tmp483*_tmp618 + _tmp487*_tmp621 + _tmp488*_tmp609 + _tmp490*_tmp626 + _tmp493*_tmp628 + _tmp520*ref(11) + _tmp577*m(5) + _tmp595*ref(5) + _tmp610*ref(8)) + _tmp235*(_tmp145*_tmp706 + _tmp150*_tmp706 + _tmp155 + _tmp202*_tmp706 + _tmp210*(_tmp139*_tmp712 + _tmp501*_tmp705 + _tmp613) - _tmp249*_tmp491 + _tmp251*_tmp706 + _tmp368*_tmp679 + _tmp386*_tmp706 + _tmp387*_tmp706 - _tmp438*_tmp702 + _tmp439*_tmp702 + _tmp440*_tmp702 + _tmp441*_tmp702 + _tmp442*_tmp702 + _tmp449*_tmp519 + _tmp452*_tmp492 + _tmp459*_tmp576 + _tmp463*_tmp594 + _tmp469*_tmp707 + _tmp470*_tmp706 + _tmp471*_tmp706 + _tmp475*_tmp700 + _tmp483*_tmp659 + _tmp487*_tmp677 + _tmp488*_tmp706 + _tmp493*_tmp711 + _tmp524*_tmp703 + _tmp556) - _tmp321*(-_tmp107 + _tmp122*_tmp431 + _tmp124*_tmp384 + _tmp124*_tmp388 + _tmp124*_tmp389 + _tmp124*_tmp398 + _tmp124*_tmp401 + _tmp128 + _tmp137 + _tmp145*_tmp437 + _tmp210*(_tmp124*_tmp207 + _tmp392) + _tmp251*_tmp437 - _tmp253*(_tmp317 + _tmp425*_tmp434) - _tmp254*_tmp429 + _tmp368*_tmp414 + _tmp386*_tmp437 + _tmp387*_tmp437 + _tmp394*_tmp436 - _tmp428*_tmp80 - _tmp435*ref(3) + _tmp435*m(3)) - _tmp323*(-_tmp106*_tmp429 + _tmp145*_tmp433 + _tmp251*_tmp433 - _tmp253*(_tmp106 + _tmp428) + _tmp365*_tmp384 + _tmp365*_tmp388 + _tmp365*_tmp389 + _tmp365*_tmp398 + _tmp365*_tmp399 + _tmp365*_tmp401 + _tmp368*_tmp379 + _tmp386*_tmp433 + _tmp387*_tmp433 + _tmp391*_tmp431 + _tmp394*_tmp432 - _tmp423*_tmp425*_tmp80 - _tmp430*ref(3) + _tmp430*m(3)) + _tmp356*(-_tmp125*_tmp352 - _tmp253*_tmp365) - _tmp364*ref(12) + _tmp367*_tmp368*ref(10) + _tmp374*ref(4) - _tmp374*m(4) + ref(8)*(_tmp145*_tmp685 + _tmp150*_tmp685 + _tmp160 + _tmp202*_tmp685 + _tmp210*(_tmp139*_tmp701 + _tmp501*_tmp684 + _tmp610) - _tmp232*_tmp491 + _tmp251*_tmp685 + _tmp368*_tmp680 - _tmp383*_tmp438 + _tmp383*_tmp439 + _tmp383*_tmp440 + _tmp383*_tmp441 + _tmp383*_tmp442 + _tmp386*_tmp685 + _tmp387*_tmp685 + _tmp449*_tmp511 + _tmp452*_tmp474 + _tmp459*_tmp574 + _tmp463*_tmp593 + _tmp469*_tmp697 + _tmp470*_tmp685 + _tmp471*_tmp685 + _tmp475*_tmp692 + _tmp483*_tmp657 + _tmp487*_tmp675 + _tmp488*_tmp685 + _tmp493*_tmp700 + _tmp524*_tmp683 - _tmp556) + ref(7)*(_tmp368*_tmp380 + _tmp376*_tmp378) + ref(6)*(_tmp130 + _tmp131*_tmp384 + _tmp131*_tmp388 + _tmp131*_tmp389 + _tmp145*_tmp416 + _tmp150*_tmp416 + _tmp202*_tmp416 + _tmp210*(_tmp131*_tmp138*_tmp206 - _tmp392) + _tmp251*_tmp416 + _tmp368*_tmp415 + _tmp378*_tmp418 + _tmp386*_tmp416 + _tmp387*_tmp416 + _tmp419) + ref(11)*(_tmp145*_tmp506 + _tmp150*_tmp506 + _tmp202*_tmp506 + _tmp210*(_tmp139*_tmp522 + _tmp501*_tmp505 + _tmp520) + _tmp234 + _tmp251*_tmp506 - _tmp324*_tmp491 + _tmp368*_tmp507 + _tmp386*_tmp506 + _tmp387*_tmp506 - _tmp438*_tmp502 + _tmp439*_tmp502 + _tmp440*_tmp502 + _tmp441*_tmp502 + _tmp442*_tmp502 + _tmp448*_tmp452 + _tmp449*_tmp504 + _tmp459*_tmp508 + _tmp463*_tmp509 + _tmp469*_tmp510 + _tmp470*_tmp506 + _tmp471*_tmp506 + _tmp475*_tmp511 + _tmp483*_tmp515 + _tmp487*_tmp518 + _tmp488*_tmp506 + _tmp493*_tmp519) + ref(9)*(_tmp131*_tmp63 + _tmp208*_tmp381*k(24) - _tmp390) + ref(5)*(_tmp145*_tmp588 + _tmp150*_tmp588 - _tmp158*_tmp491 + _tmp202*_tmp588 + _tmp210*(_tmp139*_tmp597 + _tmp501*_tmp587 + _tmp595) + _tmp251*_tmp588 + _tmp368*_tmp583 + _tmp386*_tmp588 + _tmp387*_tmp588 - _tmp438*_tmp582 + _tmp439*_tmp582 + _tmp440*_tmp582 + _tmp441*_tmp582 + _tmp442*_tmp582 + _tmp449*_tmp509 + _tmp452*_tmp462 + _tmp459*_tmp567 + _tmp463*_tmp585 + _tmp469*_tmp536 + _tmp470*_tmp588 + _tmp471*_tmp588 + _tmp475*_tmp593 + _tmp483*_tmp590 + _tmp487*_tmp592 + _tmp488*_tmp588 + _tmp493*_tmp594 - _tmp557 - _tmp560) + ref(3)*(_tmp129*_tmp384 + _tmp129*_tmp388 + _tmp129*_tmp389 + _tmp129*_tmp399 + _tmp145*_tmp412 + _tmp150*_tmp412 + _tmp202*_tmp412 + _tmp251*_tmp412 + _tmp386*_tmp412 + _tmp387*_tmp412 + _tmp403 + _tmp404 - _tmp407 - _tmp408 + _tmp411) + m(5)*(_tmp145*_tmp566 + _tmp150*_tmp566 - _tmp153*_tmp491 + _tmp202*_tmp566 + _tmp210*(_tmp139*_tmp581 + _tmp501*_tmp565 + _tmp577) + _tmp251*_tmp566 + _tmp368*_tmp561 + _tmp386*_tmp566 + _tmp387*_tmp566 - _tmp438*_tmp558 + _tmp439*_tmp558 + _tmp440*_tmp558 + _tmp441*_tmp558 + _tmp442*_tmp558 + _tmp449*_tmp508 + _tmp452*_tmp458 + _tmp459*_tmp563 + _tmp463*_tmp567 + _tmp469*_tmp535 + _tmp470*_tmp566 + _tmp471*_tmp566 + _tmp475*_tmp574 + _tmp483*_tmp569 + _tmp487*_tmp571 + _tmp488*_tmp566 + _tmp493*_tmp576 + _tmp557 + _tmp560) + m(3)*(_tmp127*_tmp384 + _tmp127*_tmp388 + _tmp127*_tmp389 + _tmp127*_tmp399 + _tmp145*_tmp409 + _tmp150*_tmp409 + _tmp202*_tmp409 + _tmp251*_tmp409 + _tmp386*_tmp409 + _tmp387*_tmp409 - _tmp403 - _tmp404 + _tmp407 + _tmp408 - _tmp411);
-    _tmp714 = _tmp254*_tmp67;
-    _tmp715 = _tmp714*_tmp72;
-    _tmp716 = _tmp270*k(24);
-    _tmp717 = -_tmp372*_tmp405*_tmp413*_tmp67 + _tmp410*_tmp716;
-    _tmp718 = _tmp67*k(16);
-    _tmp719 = _tmp377*_tmp718;
-    _tmp720 = _tmp121*_tmp67;
-    _tmp721 = _tmp105*_tmp67;
-    _tmp722 = _tmp63*k(1);
-    _tmp723 = _tmp60*_tmp722;
-    _tmp724 = _tmp136*_tmp718;
-    _tmp725 = _tmp60*_tmp67;
-    _tmp726 = _tmp138*_tmp725;
-    _tmp727 = _tmp255*k(1);
-    _tmp728 = _tmp80*k(1);
-    _tmp729 = _tmp106*_tmp728;
-    _tmp730 = _tmp132*_tmp406*_tmp722;
-    _tmp731 = _tmp135*_tmp723;
-    _tmp732 = _tmp138*_tmp260;
-    _tmp733 = _tmp373*_tmp716;
-    _tmp734 = _tmp138*_tmp262;
-    _tmp735 = _tmp138*_tmp264;
-    _tmp736 = _tmp424*_tmp67;
-    _tmp737 = _tmp427*_tmp736;
-    _tmp738 = _tmp63*ref(7);
-    _tmp739 = _tmp254*_tmp722;
-    _tmp740 = _tmp138*_tmp714;
-    _tmp741 = _tmp106*_tmp722;
-    _tmp742 = _tmp138*_tmp257;
-    _tmp743 = _tmp385*ref(10);
-    _tmp744 = _tmp260*m(4);
-    _tmp745 = _tmp262*ref(4);
-    _tmp746 = _tmp264*ref(7);
-    _tmp747 = _tmp135*_tmp725;
-    _tmp748 = _tmp265*ref(11);
-    _tmp749 = _tmp149*_tmp265;
-    _tmp750 = _tmp454*_tmp70;
-    _tmp751 = _tmp453*_tmp750;
-    _tmp752 = _tmp265*m(5);
-    _tmp753 = _tmp265*ref(5);
-    _tmp754 = _tmp201*_tmp265;
-    _tmp755 = _tmp265*ref(8);
-    _tmp756 = _tmp163*_tmp265;
-    _tmp757 = _tmp180*_tmp265;
-    _tmp758 = _tmp250*_tmp265;
-    _tmp759 = _tmp489*_tmp758;
-    _tmp760 = _tmp235*_tmp265;
-    _tmp761 = _tmp138*_tmp68;
-    _tmp762 = _tmp148*_tmp761;
-    _tmp763 = _tmp500*_tmp70;
-    _tmp764 = adapt(0)*ref(10);
-    _tmp765 = _tmp505*_tmp750;
-    _tmp766 = _tmp144*_tmp761;
-    _tmp767 = _tmp265*_tmp523;
-    _tmp768 = _tmp528*_tmp750;
-    _tmp769 = _tmp199*_tmp761;
-    _tmp770 = _tmp265*_tmp555;
-    _tmp771 = _tmp770*k(8);
-    _tmp772 = _tmp559*_tmp767;
-    _tmp773 = _tmp565*_tmp750;
-    _tmp774 = _tmp154*_tmp761;
-    _tmp775 = _tmp587*_tmp750;
-    _tmp776 = _tmp159*_tmp761;
-    _tmp777 = _tmp175*_tmp68;
-    _tmp778 = _tmp189*_tmp68;
-    _tmp779 = _tmp608*_tmp750;
-    _tmp780 = _tmp233*_tmp761;
-    _tmp781 = _tmp250*_tmp761;
-    _tmp782 = _tmp635*_tmp750;
-    _tmp783 = _tmp664*_tmp750;
-    _tmp784 = _tmp684*_tmp750;
-    _tmp785 = _tmp705*_tmp750;
-    _tmp786 = _tmp135*(-_tmp136*ref(7) + _tmp145*_tmp726 + _tmp251*_tmp726 - _tmp253*_tmp720 + _tmp384*_tmp725 + _tmp386*_tmp726 + _tmp387*_tmp726 + _tmp388*_tmp725 + _tmp389*_tmp725 + _tmp398*_tmp725 + _tmp399*_tmp725 + _tmp401*_tmp725 - _tmp723*ref(4) + _tmp723*m(4) - _tmp724*k(20) - _tmp80*(_tmp60 + _tmp721)) + _tmp149*(_tmp145*_tmp751 - _tmp147*_tmp759 - _tmp148*_tmp743 + _tmp150*_tmp751 + _tmp202*_tmp751 + _tmp210*(_tmp265*_tmp499 + _tmp453*_tmp763 + _tmp762) + _tmp251*_tmp751 + _tmp386*_tmp751 + _tmp387*_tmp751 + _tmp397*_tmp744 + _tmp397*_tmp745 + _tmp397*_tmp746 + _tmp397*_tmp747 + _tmp448*_tmp748 + _tmp451*_tmp749 + _tmp458*_tmp752 + _tmp462*_tmp753 + _tmp468*_tmp754 + _tmp470*_tmp751 + _tmp471*_tmp751 + _tmp474*_tmp755 + _tmp482*_tmp756 + _tmp486*_tmp757 + _tmp488*_tmp751 + _tmp492*_tmp760) + _tmp163*(_tmp145*_tmp782 + _tmp150*_tmp782 + _tmp175*_tmp744 + _tmp175*_tmp745 + _tmp175*_tmp746 + _tmp175*_tmp747 - _tmp175*_tmp764 + _tmp202*_tmp782 + _tmp210*(_tmp265*_tmp660 + _tmp635*_tmp763 + _tmp777) + _tmp251*_tmp782 - _tmp258*_tmp4*_tmp77 + _tmp269*_tmp634 - _tmp317*_tmp632*_tmp67*_tmp74 + _tmp386*_tmp782 + _tmp387*_tmp782 + _tmp470*_tmp782 + _tmp471*_tmp782 + _tmp482*_tmp749 + _tmp488*_tmp782 + _tmp515*_tmp748 + _tmp539*_tmp754 + _tmp569*_tmp752 + _tmp590*_tmp753 + _tmp637*_tmp758 + _tmp650*_tmp756 + _tmp655*_tmp757 + _tmp657*_tmp755 + _tmp659*_tmp760) + _tmp180*(_tmp145*_tmp783 + _tmp150*_tmp783 + _tmp189*_tmp744 + _tmp189*_tmp745 + _tmp189*_tmp746 + _tmp189*_tmp747 - _tmp189*_tmp764 + _tmp202*_tmp783 + _tmp210*(_tmp265*_tmp678 + _tmp664*_tmp763 + _tmp778) + _tmp251*_tmp783 - _tmp258*_tmp661 + _tmp268*_tmp662 + _tmp269*_tmp663 - _tmp286*_tmp715 + _tmp386*_tmp783 + _tmp387*_tmp783 + _tmp470*_tmp783 + _tmp471*_tmp783 + _tmp486*_tmp749 + _tmp488*_tmp783 + _tmp518*_tmp748 + _tmp541*_tmp754 + _tmp571*_tmp752 + _tmp592*_tmp753 + _tmp666*_tmp758 + _tmp672*_tmp757 + _tmp673*_tmp756 + _tmp675*_tmp755 + _tmp677*_tmp760) + _tmp201*(_tmp145*_tmp768 + _tmp150*_tmp768 - _tmp198*_tmp759 - _tmp199*_tmp743 + _tmp202*_tmp768 + _tmp210*(_tmp265*_tmp554 + _tmp528*_tmp763 + _tmp769) + _tmp251*_tmp768 + _tmp386*_tmp768 + _tmp387*_tmp768 + _tmp400*_tmp744 + _tmp400*_tmp745 + _tmp400*_tmp746 + _tmp400*_tmp747 + _tmp468*_tmp749 + _tmp470*_tmp768 + _tmp471*_tmp768 + _tmp488*_tmp768 + _tmp510*_tmp748 + _tmp527*_tmp754 + _tmp535*_tmp752 + _tmp536*_tmp753 + _tmp539*_tmp756 + _tmp541*_tmp757 + _tmp547*_tmp755 + _tmp550*_tmp760 - _tmp767*k(22)) + _tmp210*(_tmp145*_tmp779 + _tmp149*_tmp762 + _tmp150*_tmp779 + _tmp163*_tmp777 + _tmp180*_tmp778 + _tmp201*_tmp769 + _tmp202*_tmp779 + _tmp207*_tmp264*ref(7) + _tmp207*_tmp744 + _tmp207*_tmp745 + _tmp207*_tmp747 + _tmp210*(_tmp265*_tmp630 + _tmp608*_tmp763 + _tmp629*_tmp68) + _tmp235*_tmp781 + _tmp251*_tmp779 + _tmp257*_tmp599 - _tmp259 - _tmp382*ref(10) + _tmp386*_tmp779 + _tmp387*_tmp779 + _tmp470*_tmp779 + _tmp471*_tmp779 + _tmp488*_tmp779 + _tmp600*_tmp714 + _tmp606*_tmp749 + _tmp611*_tmp748 + _tmp612*_tmp754 + _tmp614*_tmp752 + _tmp615*_tmp753 + _tmp618*_tmp756 + _tmp621*_tmp757 + _tmp625*_tmp755 + _tmp626*_tmp758 + _tmp628*_tmp760 - _tmp716*k(25) - _tmp722*ref(7) - _tmp728 + _tmp766*ref(11) + _tmp774*m(5) + _tmp776*ref(5) + _tmp780*ref(8)) + _tmp235*(_tmp145*_tmp785 + _tmp150*_tmp785 + _tmp202*_tmp785 + _tmp210*(_tmp265*_tmp712 + _tmp705*_tmp763 + _tmp781) - _tmp249*_tmp759 - _tmp250*_tmp743 + _tmp251*_tmp785 + _tmp266 + _tmp386*_tmp785 + _tmp387*_tmp785 + _tmp470*_tmp785 + _tmp471*_tmp785 + _tmp488*_tmp785 + _tmp492*_tmp749 + _tmp519*_tmp748 + _tmp576*_tmp752 + _tmp594*_tmp753 + _tmp659*_tmp756 + _tmp677*_tmp757 + _tmp679*_tmp716 + _tmp700*_tmp755 + _tmp702*_tmp744 + _tmp702*_tmp745 + _tmp702*_tmp746 + _tmp702*_tmp747 + _tmp703*_tmp767 + _tmp707*_tmp754 + _tmp711*_tmp760 + _tmp770) + _tmp265*_tmp366 - _tmp321*(_tmp145*_tmp740 + _tmp251*_tmp740 - _tmp253*_tmp434*_tmp736 - _tmp254*_tmp738 + _tmp384*_tmp714 + _tmp386*_tmp740 + _tmp387*_tmp740 + _tmp388*_tmp714 + _tmp389*_tmp714 + _tmp398*_tmp714 + _tmp399*_tmp714 + _tmp401*_tmp714 + _tmp414*_tmp716 + _tmp431*_tmp720 + _tmp436*_tmp724 - _tmp739*ref(4) + _tmp739*m(4) - _tmp80*(_tmp254 + _tmp737)) - _tmp323*(-_tmp106*_tmp738 + _tmp137 + _tmp145*_tmp742 + _tmp210*(_tmp207*_tmp257 + _tmp722) + _tmp251*_tmp742 - _tmp253*_tmp737 - _tmp255 + _tmp257*_tmp384 + _tmp257*_tmp388 + _tmp257*_tmp389 + _tmp257*_tmp398 + _tmp257*_tmp401 + _tmp261 + _tmp379*_tmp716 + _tmp386*_tmp742 + _tmp387*_tmp742 + _tmp431*_tmp721 + _tmp432*_tmp724 - _tmp741*ref(4) + _tmp741*m(4) - _tmp80*(_tmp423*_tmp736 + _tmp631)) + _tmp356*(-_tmp110*_tmp258 - _tmp352*_tmp715) - _tmp364*ref(13) + _tmp381*_tmp716*ref(9) + _tmp717*ref(3) - _tmp717*m(3) + ref(8)*(_tmp145*_tmp784 + _tmp150*_tmp784 + _tmp202*_tmp784 + _tmp210*(_tmp265*_tmp701 + _tmp684*_tmp763 + _tmp780) - _tmp232*_tmp759 + _tmp251*_tmp784 + _tmp267 + _tmp383*_tmp744 + _tmp383*_tmp745 + _tmp383*_tmp746 + _tmp383*_tmp747 - _tmp383*_tmp764 + _tmp386*_tmp784 + _tmp387*_tmp784 + _tmp470*_tmp784 + _tmp471*_tmp784 + _tmp474*_tmp749 + _tmp488*_tmp784 + _tmp511*_tmp748 + _tmp574*_tmp752 + _tmp593*_tmp753 + _tmp657*_tmp756 + _tmp675*_tmp757 + _tmp680*_tmp716 + _tmp683*_tmp767 + _tmp692*_tmp755 + _tmp697*_tmp754 + _tmp700*_tmp760 - _tmp770) + ref(7)*(_tmp145*_tmp735 + _tmp210*(_tmp138*_tmp206*_tmp264 - _tmp722) + _tmp251*_tmp735 + _tmp263 + _tmp264*_tmp384 + _tmp264*_tmp388 + _tmp264*_tmp389 + _tmp264*_tmp398 + _tmp264*_tmp401 + _tmp376*_tmp719 + _tmp380*_tmp716 + _tmp386*_tmp735 + _tmp387*_tmp735 + _tmp419) + ref(6)*(_tmp415*_tmp716 + _tmp418*_tmp719) + ref(11)*(_tmp145*_tmp765 + _tmp150*_tmp765 + _tmp202*_tmp765 + _tmp210*(_tmp265*_tmp522 + _tmp505*_tmp763 + _tmp766) + _tmp251*_tmp765 + _tmp271 - _tmp324*_tmp759 + _tmp386*_tmp765 + _tmp387*_tmp765 + _tmp448*_tmp749 + _tmp470*_tmp765 + _tmp471*_tmp765 + _tmp488*_tmp765 + _tmp502*_tmp744 + _tmp502*_tmp745 + _tmp502*_tmp746 + _tmp502*_tmp747 - _tmp502*_tmp764 + _tmp504*_tmp748 + _tmp507*_tmp716 + _tmp508*_tmp752 + _tmp509*_tmp753 + _tmp510*_tmp754 + _tmp511*_tmp755 + _tmp515*_tmp756 + _tmp518*_tmp757 + _tmp519*_tmp760) + ref(10)*(_tmp264*_tmp63 + _tmp270*_tmp367*k(24) - _tmp390) + ref(5)*(_tmp145*_tmp775 + _tmp150*_tmp775 - _tmp158*_tmp759 - _tmp159*_tmp743 + _tmp202*_tmp775 + _tmp210*(_tmp265*_tmp597 + _tmp587*_tmp763 + _tmp776) + _tmp251*_tmp775 + _tmp386*_tmp775 + _tmp387*_tmp775 + _tmp462*_tmp749 + _tmp470*_tmp775 + _tmp471*_tmp775 + _tmp488*_tmp775 + _tmp509*_tmp748 + _tmp536*_tmp754 + _tmp567*_tmp752 + _tmp582*_tmp744 + _tmp582*_tmp745 + _tmp582*_tmp746 + _tmp582*_tmp747 + _tmp583*_tmp716 + _tmp585*_tmp753 + _tmp590*_tmp756 + _tmp592*_tmp757 + _tmp593*_tmp755 + _tmp594*_tmp760 - _tmp771 - _tmp772) + ref(4)*(_tmp145*_tmp734 + _tmp251*_tmp734 + _tmp262*_tmp384 + _tmp262*_tmp388 + _tmp262*_tmp389 + _tmp262*_tmp398 + _tmp262*_tmp399 + _tmp262*_tmp401 + _tmp386*_tmp734 + _tmp387*_tmp734 + _tmp727 + _tmp729 - _tmp730 - _tmp731 + _tmp733) + m(5)*(_tmp145*_tmp773 + _tmp150*_tmp773 - _tmp153*_tmp759 - _tmp154*_tmp743 + _tmp202*_tmp773 + _tmp210*(_tmp265*_tmp581 + _tmp565*_tmp763 + _tmp774) + _tmp251*_tmp773 + _tmp386*_tmp773 + _tmp387*_tmp773 + _tmp458*_tmp749 + _tmp470*_tmp773 + _tmp471*_tmp773 + _tmp488*_tmp773 + _tmp508*_tmp748 + _tmp535*_tmp754 + _tmp558*_tmp744 + _tmp558*_tmp745 + _tmp558*_tmp746 + _tmp558*_tmp747 + _tmp561*_tmp716 + _tmp563*_tmp752 + _tmp567*_tmp753 + _tmp569*_tmp756 + _tmp571*_tmp757 + _tmp574*_tmp755 + _tmp576*_tmp760 + _tmp771 + _tmp772) + m(4)*(_tmp145*_tmp732 + _tmp251*_tmp732 + _tmp260*_tmp384 + _tmp260*_tmp388 + _tmp260*_tmp389 + _tmp260*_tmp398 + _tmp260*_tmp399 + _tmp260*_tmp401 + _tmp386*_tmp732 + _tmp387*_tmp732 - _tmp727 - _tmp729 + _tmp730 + _tmp731 - _tmp733);
-    _tmp787 = _tmp319*_tmp43;
-    _tmp788 = _tmp286*_tmp314;
-    _tmp789 = _tmp279*_tmp283;
-    _tmp790 = _tmp275*_tmp286;
-    _tmp791 = _tmp11*_tmp294;
-    _tmp792 = _tmp2*_tmp76;
-    _tmp793 = _tmp292*_tmp792/_tmp293 + _tmp792;
+    _tmp681 = Scalar(2) * _tmp18 + _tmp211 - _tmp212;
+    _tmp682 = _tmp200 * _tmp543;
+    _tmp683 = _tmp228 * _tmp682 - _tmp542 * _tmp681;
+    _tmp684 = -_tmp143 * _tmp622 - _tmp622;
+    _tmp685 = _tmp455 * _tmp684;
+    _tmp686 = (_tmp230 * _tmp230);
+    _tmp687 = Scalar(1) / (k(55) * k(55) * k(55) * k(55));
+    _tmp688 = Scalar(4) * _tmp22;
+    _tmp689 = _tmp24 * _tmp688 + _tmp25 * _tmp688 + _tmp26 * _tmp688 + _tmp27 * _tmp688 +
+        _tmp28 * _tmp688 + _tmp29 * _tmp688 + _tmp30 * _tmp688;
+    _tmp690 = (Scalar(1) / Scalar(2)) * _tmp19 * _tmp21;
+    const Scalar _part54 = Scalar(4) * (_tmp214 * _tmp214) * _tmp24 * _tmp687 +
+        Scalar(4) * (_tmp216 * _tmp216) * _tmp25 * _tmp687 +
+        Scalar(4) * (_tmp218 * _tmp218) * _tmp26 * _tmp687 +
+        Scalar(4) * (_tmp220 * _tmp220) * _tmp27 * _tmp687;
+    _tmp691 = _tmp140 *
+        (-_tmp572 +
+         _tmp690 *
+             (_part54 + Scalar(4) * (_tmp222 * _tmp222) * _tmp28 * _tmp687 +
+              Scalar(4) * (_tmp224 * _tmp224) * _tmp29 * _tmp687 +
+              Scalar(4) * (_tmp226 * _tmp226) * _tmp30 * _tmp687 - _tmp689));
+    _tmp692 = -_tmp143 * _tmp691 + (Scalar(1) / Scalar(2)) * _tmp164 * _tmp37 * _tmp444 * _tmp686 -
+        _tmp450 * _tmp686 - _tmp691;
+    _tmp693 = _tmp19 * _tmp20;
+    _tmp694 = _tmp192 * _tmp693;
+    _tmp695 = _tmp197 * _tmp693;
+    _tmp696 = _tmp191 * _tmp197 + _tmp193;
+    _tmp697 = -_tmp228 * _tmp694 - _tmp228 * _tmp695 + _tmp230 * _tmp467 - _tmp546 + _tmp696;
+    _tmp698 = Scalar(4) * _tmp687;
+    const Scalar _part55 = _tmp214 * _tmp237 * _tmp24 * _tmp698 +
+        _tmp216 * _tmp238 * _tmp25 * _tmp698 + _tmp218 * _tmp239 * _tmp26 * _tmp698 +
+        _tmp220 * _tmp240 * _tmp27 * _tmp698 + _tmp222 * _tmp241 * _tmp28 * _tmp698 +
+        _tmp224 * _tmp242 * _tmp29 * _tmp698;
+    _tmp699 = _tmp140 *
+        (-_tmp246 + (Scalar(1) / Scalar(2)) * _tmp572 +
+         _tmp690 * (_part55 + _tmp226 * _tmp243 * _tmp30 * _tmp698 + _tmp689));
+    _tmp700 = -_tmp143 * _tmp699 +
+        (Scalar(1) / Scalar(2)) * _tmp164 * _tmp230 * _tmp247 * _tmp37 * _tmp444 -
+        _tmp247 * _tmp472 - _tmp699;
+    _tmp701 = -_tmp496 * _tmp622 + _tmp624;
+    _tmp702 = _tmp138 * _tmp250;
+    _tmp703 = _tmp244 * _tmp682 + _tmp542 * _tmp681;
+    _tmp704 = _tmp11 * _tmp247;
+    _tmp705 = -_tmp143 * _tmp704 - _tmp704;
+    _tmp706 = _tmp455 * _tmp705;
+    _tmp707 = -_tmp244 * _tmp694 - _tmp244 * _tmp695 - _tmp549 - _tmp696;
+    _tmp708 = (_tmp247 * _tmp247);
+    _tmp709 = Scalar(8) * _tmp22;
+    const Scalar _part56 = Scalar(4) * (_tmp237 * _tmp237) * _tmp24 * _tmp687 +
+        Scalar(4) * (_tmp238 * _tmp238) * _tmp25 * _tmp687 +
+        Scalar(4) * (_tmp239 * _tmp239) * _tmp26 * _tmp687 - _tmp24 * _tmp709 +
+        Scalar(4) * (_tmp240 * _tmp240) * _tmp27 * _tmp687;
+    const Scalar _part57 = _part56 + Scalar(4) * (_tmp241 * _tmp241) * _tmp28 * _tmp687 +
+        Scalar(4) * (_tmp242 * _tmp242) * _tmp29 * _tmp687 +
+        Scalar(4) * (_tmp243 * _tmp243) * _tmp30 * _tmp687 - _tmp25 * _tmp709 - _tmp26 * _tmp709 -
+        _tmp27 * _tmp709;
+    _tmp710 = _tmp140 *
+        (_tmp245 + _tmp690 * (_part57 - _tmp28 * _tmp709 - _tmp29 * _tmp709 - _tmp30 * _tmp709));
+    _tmp711 = -_tmp143 * _tmp710 + (Scalar(1) / Scalar(2)) * _tmp164 * _tmp37 * _tmp444 * _tmp708 -
+        _tmp450 * _tmp708 - _tmp710;
+    _tmp712 = -_tmp496 * _tmp704 - _tmp627;
+    const Scalar _part58 = -_tmp136 * ref(6) + _tmp145 * _tmp396 + _tmp251 * _tmp396 -
+        _tmp253 * (_tmp122 + _tmp60) + _tmp384 * _tmp395 + _tmp386 * _tmp396 + _tmp387 * _tmp396 +
+        _tmp388 * _tmp395 + _tmp389 * _tmp395 - _tmp391 * _tmp80;
+    const Scalar _part59 = _tmp145 * _tmp456 - _tmp147 * _tmp491 + _tmp150 * _tmp456 +
+        _tmp202 * _tmp456 + _tmp210 * (_tmp139 * _tmp499 + _tmp453 * _tmp501 + _tmp495) +
+        _tmp251 * _tmp456 + _tmp386 * _tmp456 + _tmp387 * _tmp456 - _tmp397 * _tmp438;
+    const Scalar _part60 = _part59 + _tmp397 * _tmp439 + _tmp397 * _tmp440 + _tmp397 * _tmp441 +
+        _tmp397 * _tmp442 + _tmp448 * _tmp449 + _tmp451 * _tmp452 + _tmp456 * _tmp470 +
+        _tmp456 * _tmp471 + _tmp456 * _tmp488 + _tmp458 * _tmp459;
+    const Scalar _part61 = -_tmp125 * _tmp4 * _tmp74 + _tmp145 * _tmp636 + _tmp150 * _tmp636 -
+        _tmp175 * _tmp438 + _tmp175 * _tmp439 + _tmp175 * _tmp440 + _tmp175 * _tmp441 +
+        _tmp175 * _tmp442 + _tmp190 * _tmp634 + _tmp202 * _tmp636;
+    const Scalar _part62 = _part61 + _tmp210 * (_tmp139 * _tmp660 + _tmp501 * _tmp635 + _tmp601) +
+        _tmp251 * _tmp636 + _tmp386 * _tmp636 + _tmp387 * _tmp636 -
+        _tmp43 * _tmp631 * _tmp632 * _tmp77 + _tmp449 * _tmp515 + _tmp452 * _tmp482 +
+        _tmp459 * _tmp569;
+    const Scalar _part63 = -_tmp125 * _tmp286 + _tmp145 * _tmp665 + _tmp150 * _tmp665 +
+        _tmp176 * _tmp662 - _tmp189 * _tmp438 + _tmp189 * _tmp439 + _tmp189 * _tmp440 +
+        _tmp189 * _tmp441 + _tmp189 * _tmp442 + _tmp190 * _tmp663 + _tmp202 * _tmp665;
+    const Scalar _part64 = _part63 + _tmp210 * (_tmp139 * _tmp678 + _tmp501 * _tmp664 + _tmp602) +
+        _tmp251 * _tmp665 - _tmp365 * _tmp661 * _tmp72 + _tmp386 * _tmp665 + _tmp387 * _tmp665 +
+        _tmp449 * _tmp518 + _tmp452 * _tmp486 + _tmp459 * _tmp571;
+    const Scalar _part65 = _tmp145 * _tmp529 + _tmp150 * _tmp529 - _tmp198 * _tmp491 +
+        _tmp202 * _tmp529 + _tmp210 * (_tmp139 * _tmp554 + _tmp501 * _tmp528 + _tmp551) +
+        _tmp251 * _tmp529 + _tmp386 * _tmp529 + _tmp387 * _tmp529 - _tmp400 * _tmp438;
+    const Scalar _part66 = _part65 + _tmp400 * _tmp439 + _tmp400 * _tmp440 + _tmp400 * _tmp441 +
+        _tmp400 * _tmp442 + _tmp449 * _tmp510 + _tmp452 * _tmp468 + _tmp459 * _tmp535 +
+        _tmp463 * _tmp536 + _tmp469 * _tmp527 + _tmp470 * _tmp529;
+    const Scalar _part67 = _tmp124 * _tmp600 - _tmp126 + _tmp131 * _tmp207 * ref(6) +
+        _tmp145 * _tmp609 + _tmp149 * _tmp495 + _tmp150 * _tmp609 + _tmp163 * _tmp601 +
+        _tmp180 * _tmp602 + _tmp201 * _tmp551 + _tmp202 * _tmp609 + _tmp207 * _tmp439;
+    const Scalar _part68 = _part67 + _tmp207 * _tmp440 + _tmp207 * _tmp442 +
+        _tmp210 * (_tmp139 * _tmp630 + _tmp45 * _tmp629 + _tmp501 * _tmp608) + _tmp235 * _tmp613 +
+        _tmp251 * _tmp609 + _tmp365 * _tmp599 - _tmp368 * k(25) - _tmp382 * ref(9);
+    const Scalar _part69 = _part68 + _tmp386 * _tmp609 + _tmp387 * _tmp609 - _tmp392 * ref(6) -
+        _tmp402 + _tmp449 * _tmp611 + _tmp452 * _tmp606 + _tmp459 * _tmp614 + _tmp463 * _tmp615 +
+        _tmp469 * _tmp612 + _tmp470 * _tmp609 + _tmp471 * _tmp609;
+    const Scalar _part70 = _tmp145 * _tmp706 + _tmp150 * _tmp706 + _tmp155 + _tmp202 * _tmp706 +
+        _tmp210 * (_tmp139 * _tmp712 + _tmp501 * _tmp705 + _tmp613) - _tmp249 * _tmp491 +
+        _tmp251 * _tmp706 + _tmp368 * _tmp679 + _tmp386 * _tmp706;
+    const Scalar _part71 = _part70 + _tmp387 * _tmp706 - _tmp438 * _tmp702 + _tmp439 * _tmp702 +
+        _tmp440 * _tmp702 + _tmp441 * _tmp702 + _tmp442 * _tmp702 + _tmp449 * _tmp519 +
+        _tmp452 * _tmp492 + _tmp459 * _tmp576 + _tmp463 * _tmp594;
+    const Scalar _part72 = -_tmp107 + _tmp122 * _tmp431 + _tmp124 * _tmp384 + _tmp124 * _tmp388 +
+        _tmp124 * _tmp389 + _tmp124 * _tmp398 + _tmp124 * _tmp401 + _tmp128 + _tmp137 +
+        _tmp145 * _tmp437 + _tmp210 * (_tmp124 * _tmp207 + _tmp392);
+    const Scalar _part73 = _part72 + _tmp251 * _tmp437 - _tmp253 * (_tmp317 + _tmp425 * _tmp434) -
+        _tmp254 * _tmp429 + _tmp368 * _tmp414 + _tmp386 * _tmp437 + _tmp387 * _tmp437 +
+        _tmp394 * _tmp436 - _tmp428 * _tmp80 - _tmp435 * ref(3) + _tmp435 * m(3);
+    const Scalar _part74 = -_tmp106 * _tmp429 + _tmp145 * _tmp433 + _tmp251 * _tmp433 -
+        _tmp253 * (_tmp106 + _tmp428) + _tmp365 * _tmp384 + _tmp365 * _tmp388 + _tmp365 * _tmp389 +
+        _tmp365 * _tmp398 + _tmp365 * _tmp399 + _tmp365 * _tmp401;
+    const Scalar _part75 = _tmp145 * _tmp685 + _tmp150 * _tmp685 + _tmp160 + _tmp202 * _tmp685 +
+        _tmp210 * (_tmp139 * _tmp701 + _tmp501 * _tmp684 + _tmp610) - _tmp232 * _tmp491 +
+        _tmp251 * _tmp685 + _tmp368 * _tmp680 - _tmp383 * _tmp438;
+    const Scalar _part76 = _part75 + _tmp383 * _tmp439 + _tmp383 * _tmp440 + _tmp383 * _tmp441 +
+        _tmp383 * _tmp442 + _tmp386 * _tmp685 + _tmp387 * _tmp685 + _tmp449 * _tmp511 +
+        _tmp452 * _tmp474 + _tmp459 * _tmp574 + _tmp463 * _tmp593;
+    const Scalar _part77 = _tmp130 + _tmp131 * _tmp384 + _tmp131 * _tmp388 + _tmp131 * _tmp389 +
+        _tmp145 * _tmp416 + _tmp150 * _tmp416 + _tmp202 * _tmp416 +
+        _tmp210 * (_tmp131 * _tmp138 * _tmp206 - _tmp392) + _tmp251 * _tmp416 + _tmp368 * _tmp415;
+    const Scalar _part78 = _tmp145 * _tmp506 + _tmp150 * _tmp506 + _tmp202 * _tmp506 +
+        _tmp210 * (_tmp139 * _tmp522 + _tmp501 * _tmp505 + _tmp520) + _tmp234 + _tmp251 * _tmp506 -
+        _tmp324 * _tmp491 + _tmp368 * _tmp507 + _tmp386 * _tmp506;
+    const Scalar _part79 = _part78 + _tmp387 * _tmp506 - _tmp438 * _tmp502 + _tmp439 * _tmp502 +
+        _tmp440 * _tmp502 + _tmp441 * _tmp502 + _tmp442 * _tmp502 + _tmp448 * _tmp452 +
+        _tmp449 * _tmp504 + _tmp459 * _tmp508 + _tmp463 * _tmp509;
+    const Scalar _part80 = _tmp145 * _tmp588 + _tmp150 * _tmp588 - _tmp158 * _tmp491 +
+        _tmp202 * _tmp588 + _tmp210 * (_tmp139 * _tmp597 + _tmp501 * _tmp587 + _tmp595) +
+        _tmp251 * _tmp588 + _tmp368 * _tmp583 + _tmp386 * _tmp588 + _tmp387 * _tmp588;
+    const Scalar _part81 = _part80 - _tmp438 * _tmp582 + _tmp439 * _tmp582 + _tmp440 * _tmp582 +
+        _tmp441 * _tmp582 + _tmp442 * _tmp582 + _tmp449 * _tmp509 + _tmp452 * _tmp462 +
+        _tmp459 * _tmp567 + _tmp463 * _tmp585 + _tmp469 * _tmp536;
+    const Scalar _part82 = _tmp129 * _tmp384 + _tmp129 * _tmp388 + _tmp129 * _tmp389 +
+        _tmp129 * _tmp399 + _tmp145 * _tmp412 + _tmp150 * _tmp412 + _tmp202 * _tmp412 +
+        _tmp251 * _tmp412 + _tmp386 * _tmp412 + _tmp387 * _tmp412 + _tmp403 + _tmp404;
+    const Scalar _part83 = _tmp145 * _tmp566 + _tmp150 * _tmp566 - _tmp153 * _tmp491 +
+        _tmp202 * _tmp566 + _tmp210 * (_tmp139 * _tmp581 + _tmp501 * _tmp565 + _tmp577) +
+        _tmp251 * _tmp566 + _tmp368 * _tmp561 + _tmp386 * _tmp566 + _tmp387 * _tmp566;
+    const Scalar _part84 = _part83 - _tmp438 * _tmp558 + _tmp439 * _tmp558 + _tmp440 * _tmp558 +
+        _tmp441 * _tmp558 + _tmp442 * _tmp558 + _tmp449 * _tmp508 + _tmp452 * _tmp458 +
+        _tmp459 * _tmp563 + _tmp463 * _tmp567 + _tmp469 * _tmp535;
+    const Scalar _part85 = _tmp127 * _tmp384 + _tmp127 * _tmp388 + _tmp127 * _tmp389 +
+        _tmp127 * _tmp399 + _tmp145 * _tmp409 + _tmp150 * _tmp409 + _tmp202 * _tmp409 +
+        _tmp251 * _tmp409 + _tmp386 * _tmp409 + _tmp387 * _tmp409 - _tmp403 - _tmp404;
+    const Scalar _part86 = _tmp135 *
+            (_part58 - _tmp393 * ref(3) + _tmp393 * m(3) - _tmp394 * k(20) + _tmp395 * _tmp398 +
+             _tmp395 * _tmp399 + _tmp395 * _tmp401) +
+        _tmp139 * _tmp366;
+    const Scalar _part87 = _part86 +
+        _tmp149 *
+            (_part60 + _tmp462 * _tmp463 + _tmp468 * _tmp469 + _tmp474 * _tmp475 +
+             _tmp482 * _tmp483 + _tmp486 * _tmp487 + _tmp492 * _tmp493);
+    const Scalar _part88 = _part87 +
+        _tmp163 *
+            (_part62 + _tmp463 * _tmp590 + _tmp469 * _tmp539 + _tmp470 * _tmp636 +
+             _tmp471 * _tmp636 + _tmp475 * _tmp657 + _tmp483 * _tmp650 + _tmp487 * _tmp655 +
+             _tmp488 * _tmp636 + _tmp490 * _tmp637 + _tmp493 * _tmp659);
+    const Scalar _part89 = _part88 +
+        _tmp180 *
+            (_part64 + _tmp463 * _tmp592 + _tmp469 * _tmp541 + _tmp470 * _tmp665 +
+             _tmp471 * _tmp665 + _tmp475 * _tmp675 + _tmp483 * _tmp673 + _tmp487 * _tmp672 +
+             _tmp488 * _tmp665 + _tmp490 * _tmp666 + _tmp493 * _tmp677);
+    const Scalar _part90 = _part89 +
+        _tmp201 *
+            (_part66 + _tmp471 * _tmp529 + _tmp475 * _tmp547 + _tmp483 * _tmp539 +
+             _tmp487 * _tmp541 + _tmp488 * _tmp529 + _tmp493 * _tmp550 - _tmp524 * k(22));
+    const Scalar _part91 = _part90 +
+        _tmp210 *
+            (_part69 + _tmp475 * _tmp625 + _tmp483 * _tmp618 + _tmp487 * _tmp621 +
+             _tmp488 * _tmp609 + _tmp490 * _tmp626 + _tmp493 * _tmp628 + _tmp520 * ref(11) +
+             _tmp577 * m(5) + _tmp595 * ref(5) + _tmp610 * ref(8));
+    const Scalar _part92 = _part91 +
+        _tmp235 *
+            (_part71 + _tmp469 * _tmp707 + _tmp470 * _tmp706 + _tmp471 * _tmp706 +
+             _tmp475 * _tmp700 + _tmp483 * _tmp659 + _tmp487 * _tmp677 + _tmp488 * _tmp706 +
+             _tmp493 * _tmp711 + _tmp524 * _tmp703 + _tmp556);
+    const Scalar _part93 = _part92 - _tmp321 * _part73 -
+        _tmp323 *
+            (_part74 + _tmp368 * _tmp379 + _tmp386 * _tmp433 + _tmp387 * _tmp433 +
+             _tmp391 * _tmp431 + _tmp394 * _tmp432 - _tmp423 * _tmp425 * _tmp80 - _tmp430 * ref(3) +
+             _tmp430 * m(3));
+    const Scalar _part94 = _part93 + _tmp356 * (-_tmp125 * _tmp352 - _tmp253 * _tmp365) -
+        _tmp364 * ref(12) + _tmp367 * _tmp368 * ref(10) + _tmp374 * ref(4) - _tmp374 * m(4);
+    const Scalar _part95 = _part94 +
+        ref(8) *
+            (_part76 + _tmp469 * _tmp697 + _tmp470 * _tmp685 + _tmp471 * _tmp685 +
+             _tmp475 * _tmp692 + _tmp483 * _tmp657 + _tmp487 * _tmp675 + _tmp488 * _tmp685 +
+             _tmp493 * _tmp700 + _tmp524 * _tmp683 - _tmp556);
+    const Scalar _part96 = _part95 + ref(7) * (_tmp368 * _tmp380 + _tmp376 * _tmp378) +
+        ref(6) * (_part77 + _tmp378 * _tmp418 + _tmp386 * _tmp416 + _tmp387 * _tmp416 + _tmp419);
+    const Scalar _part97 = _part96 +
+        ref(11) *
+            (_part79 + _tmp469 * _tmp510 + _tmp470 * _tmp506 + _tmp471 * _tmp506 +
+             _tmp475 * _tmp511 + _tmp483 * _tmp515 + _tmp487 * _tmp518 + _tmp488 * _tmp506 +
+             _tmp493 * _tmp519);
+    const Scalar _part98 =
+        _part97 + ref(9) * (_tmp131 * _tmp63 + _tmp208 * _tmp381 * k(24) - _tmp390);
+    const Scalar _part99 = _part98 +
+        ref(5) *
+            (_part81 + _tmp470 * _tmp588 + _tmp471 * _tmp588 + _tmp475 * _tmp593 +
+             _tmp483 * _tmp590 + _tmp487 * _tmp592 + _tmp488 * _tmp588 + _tmp493 * _tmp594 -
+             _tmp557 - _tmp560);
+    const Scalar _part100 = _part99 + ref(3) * (_part82 - _tmp407 - _tmp408 + _tmp411);
+    const Scalar _part101 = _part100 +
+        m(5) *
+            (_part84 + _tmp470 * _tmp566 + _tmp471 * _tmp566 + _tmp475 * _tmp574 +
+             _tmp483 * _tmp569 + _tmp487 * _tmp571 + _tmp488 * _tmp566 + _tmp493 * _tmp576 +
+             _tmp557 + _tmp560);
+    _tmp713 = _part101 + m(3) * (_part85 + _tmp407 + _tmp408 - _tmp411);
+    _tmp714 = _tmp254 * _tmp67;
+    _tmp715 = _tmp714 * _tmp72;
+    _tmp716 = _tmp270 * k(24);
+    _tmp717 = -_tmp372 * _tmp405 * _tmp413 * _tmp67 + _tmp410 * _tmp716;
+    _tmp718 = _tmp67 * k(16);
+    _tmp719 = _tmp377 * _tmp718;
+    _tmp720 = _tmp121 * _tmp67;
+    _tmp721 = _tmp105 * _tmp67;
+    _tmp722 = _tmp63 * k(1);
+    _tmp723 = _tmp60 * _tmp722;
+    _tmp724 = _tmp136 * _tmp718;
+    _tmp725 = _tmp60 * _tmp67;
+    _tmp726 = _tmp138 * _tmp725;
+    _tmp727 = _tmp255 * k(1);
+    _tmp728 = _tmp80 * k(1);
+    _tmp729 = _tmp106 * _tmp728;
+    _tmp730 = _tmp132 * _tmp406 * _tmp722;
+    _tmp731 = _tmp135 * _tmp723;
+    _tmp732 = _tmp138 * _tmp260;
+    _tmp733 = _tmp373 * _tmp716;
+    _tmp734 = _tmp138 * _tmp262;
+    _tmp735 = _tmp138 * _tmp264;
+    _tmp736 = _tmp424 * _tmp67;
+    _tmp737 = _tmp427 * _tmp736;
+    _tmp738 = _tmp63 * ref(7);
+    _tmp739 = _tmp254 * _tmp722;
+    _tmp740 = _tmp138 * _tmp714;
+    _tmp741 = _tmp106 * _tmp722;
+    _tmp742 = _tmp138 * _tmp257;
+    _tmp743 = _tmp385 * ref(10);
+    _tmp744 = _tmp260 * m(4);
+    _tmp745 = _tmp262 * ref(4);
+    _tmp746 = _tmp264 * ref(7);
+    _tmp747 = _tmp135 * _tmp725;
+    _tmp748 = _tmp265 * ref(11);
+    _tmp749 = _tmp149 * _tmp265;
+    _tmp750 = _tmp454 * _tmp70;
+    _tmp751 = _tmp453 * _tmp750;
+    _tmp752 = _tmp265 * m(5);
+    _tmp753 = _tmp265 * ref(5);
+    _tmp754 = _tmp201 * _tmp265;
+    _tmp755 = _tmp265 * ref(8);
+    _tmp756 = _tmp163 * _tmp265;
+    _tmp757 = _tmp180 * _tmp265;
+    _tmp758 = _tmp250 * _tmp265;
+    _tmp759 = _tmp489 * _tmp758;
+    _tmp760 = _tmp235 * _tmp265;
+    _tmp761 = _tmp138 * _tmp68;
+    _tmp762 = _tmp148 * _tmp761;
+    _tmp763 = _tmp500 * _tmp70;
+    _tmp764 = adapt(0) * ref(10);
+    _tmp765 = _tmp505 * _tmp750;
+    _tmp766 = _tmp144 * _tmp761;
+    _tmp767 = _tmp265 * _tmp523;
+    _tmp768 = _tmp528 * _tmp750;
+    _tmp769 = _tmp199 * _tmp761;
+    _tmp770 = _tmp265 * _tmp555;
+    _tmp771 = _tmp770 * k(8);
+    _tmp772 = _tmp559 * _tmp767;
+    _tmp773 = _tmp565 * _tmp750;
+    _tmp774 = _tmp154 * _tmp761;
+    _tmp775 = _tmp587 * _tmp750;
+    _tmp776 = _tmp159 * _tmp761;
+    _tmp777 = _tmp175 * _tmp68;
+    _tmp778 = _tmp189 * _tmp68;
+    _tmp779 = _tmp608 * _tmp750;
+    _tmp780 = _tmp233 * _tmp761;
+    _tmp781 = _tmp250 * _tmp761;
+    _tmp782 = _tmp635 * _tmp750;
+    _tmp783 = _tmp664 * _tmp750;
+    _tmp784 = _tmp684 * _tmp750;
+    _tmp785 = _tmp705 * _tmp750;
+    const Scalar _part102 = -_tmp136 * ref(7) + _tmp145 * _tmp726 + _tmp251 * _tmp726 -
+        _tmp253 * _tmp720 + _tmp384 * _tmp725 + _tmp386 * _tmp726 + _tmp387 * _tmp726 +
+        _tmp388 * _tmp725 + _tmp389 * _tmp725 + _tmp398 * _tmp725 + _tmp399 * _tmp725;
+    const Scalar _part103 = _tmp145 * _tmp751 - _tmp147 * _tmp759 - _tmp148 * _tmp743 +
+        _tmp150 * _tmp751 + _tmp202 * _tmp751 +
+        _tmp210 * (_tmp265 * _tmp499 + _tmp453 * _tmp763 + _tmp762) + _tmp251 * _tmp751 +
+        _tmp386 * _tmp751 + _tmp387 * _tmp751;
+    const Scalar _part104 = _part103 + _tmp397 * _tmp744 + _tmp397 * _tmp745 + _tmp397 * _tmp746 +
+        _tmp397 * _tmp747 + _tmp448 * _tmp748 + _tmp451 * _tmp749 + _tmp458 * _tmp752 +
+        _tmp462 * _tmp753 + _tmp468 * _tmp754 + _tmp470 * _tmp751;
+    const Scalar _part105 = _tmp145 * _tmp782 + _tmp150 * _tmp782 + _tmp175 * _tmp744 +
+        _tmp175 * _tmp745 + _tmp175 * _tmp746 + _tmp175 * _tmp747 - _tmp175 * _tmp764 +
+        _tmp202 * _tmp782 + _tmp210 * (_tmp265 * _tmp660 + _tmp635 * _tmp763 + _tmp777);
+    const Scalar _part106 = _part105 + _tmp251 * _tmp782 - _tmp258 * _tmp4 * _tmp77 +
+        _tmp269 * _tmp634 - _tmp317 * _tmp632 * _tmp67 * _tmp74 + _tmp386 * _tmp782 +
+        _tmp387 * _tmp782 + _tmp470 * _tmp782 + _tmp471 * _tmp782 + _tmp482 * _tmp749;
+    const Scalar _part107 = _tmp145 * _tmp783 + _tmp150 * _tmp783 + _tmp189 * _tmp744 +
+        _tmp189 * _tmp745 + _tmp189 * _tmp746 + _tmp189 * _tmp747 - _tmp189 * _tmp764 +
+        _tmp202 * _tmp783 + _tmp210 * (_tmp265 * _tmp678 + _tmp664 * _tmp763 + _tmp778);
+    const Scalar _part108 = _part107 + _tmp251 * _tmp783 - _tmp258 * _tmp661 + _tmp268 * _tmp662 +
+        _tmp269 * _tmp663 - _tmp286 * _tmp715 + _tmp386 * _tmp783 + _tmp387 * _tmp783 +
+        _tmp470 * _tmp783 + _tmp471 * _tmp783 + _tmp486 * _tmp749;
+    const Scalar _part109 = _tmp145 * _tmp768 + _tmp150 * _tmp768 - _tmp198 * _tmp759 -
+        _tmp199 * _tmp743 + _tmp202 * _tmp768 +
+        _tmp210 * (_tmp265 * _tmp554 + _tmp528 * _tmp763 + _tmp769) + _tmp251 * _tmp768 +
+        _tmp386 * _tmp768 + _tmp387 * _tmp768;
+    const Scalar _part110 = _part109 + _tmp400 * _tmp744 + _tmp400 * _tmp745 + _tmp400 * _tmp746 +
+        _tmp400 * _tmp747 + _tmp468 * _tmp749 + _tmp470 * _tmp768 + _tmp471 * _tmp768 +
+        _tmp488 * _tmp768 + _tmp510 * _tmp748 + _tmp527 * _tmp754;
+    const Scalar _part111 = _tmp145 * _tmp779 + _tmp149 * _tmp762 + _tmp150 * _tmp779 +
+        _tmp163 * _tmp777 + _tmp180 * _tmp778 + _tmp201 * _tmp769 + _tmp202 * _tmp779 +
+        _tmp207 * _tmp264 * ref(7) + _tmp207 * _tmp744 + _tmp207 * _tmp745 + _tmp207 * _tmp747;
+    const Scalar _part112 = _part111 +
+        _tmp210 * (_tmp265 * _tmp630 + _tmp608 * _tmp763 + _tmp629 * _tmp68) + _tmp235 * _tmp781 +
+        _tmp251 * _tmp779 + _tmp257 * _tmp599 - _tmp259 - _tmp382 * ref(10) + _tmp386 * _tmp779 +
+        _tmp387 * _tmp779;
+    const Scalar _part113 = _part112 + _tmp470 * _tmp779 + _tmp471 * _tmp779 + _tmp488 * _tmp779 +
+        _tmp600 * _tmp714 + _tmp606 * _tmp749 + _tmp611 * _tmp748 + _tmp612 * _tmp754 +
+        _tmp614 * _tmp752 + _tmp615 * _tmp753 + _tmp618 * _tmp756;
+    const Scalar _part114 = _tmp145 * _tmp785 + _tmp150 * _tmp785 + _tmp202 * _tmp785 +
+        _tmp210 * (_tmp265 * _tmp712 + _tmp705 * _tmp763 + _tmp781) - _tmp249 * _tmp759 -
+        _tmp250 * _tmp743 + _tmp251 * _tmp785 + _tmp266 + _tmp386 * _tmp785;
+    const Scalar _part115 = _part114 + _tmp387 * _tmp785 + _tmp470 * _tmp785 + _tmp471 * _tmp785 +
+        _tmp488 * _tmp785 + _tmp492 * _tmp749 + _tmp519 * _tmp748 + _tmp576 * _tmp752 +
+        _tmp594 * _tmp753 + _tmp659 * _tmp756 + _tmp677 * _tmp757;
+    const Scalar _part116 = _tmp145 * _tmp740 + _tmp251 * _tmp740 - _tmp253 * _tmp434 * _tmp736 -
+        _tmp254 * _tmp738 + _tmp384 * _tmp714 + _tmp386 * _tmp740 + _tmp387 * _tmp740 +
+        _tmp388 * _tmp714 + _tmp389 * _tmp714 + _tmp398 * _tmp714 + _tmp399 * _tmp714;
+    const Scalar _part117 = -_tmp106 * _tmp738 + _tmp137 + _tmp145 * _tmp742 +
+        _tmp210 * (_tmp207 * _tmp257 + _tmp722) + _tmp251 * _tmp742 - _tmp253 * _tmp737 - _tmp255 +
+        _tmp257 * _tmp384 + _tmp257 * _tmp388 + _tmp257 * _tmp389 + _tmp257 * _tmp398;
+    const Scalar _part118 = _tmp145 * _tmp784 + _tmp150 * _tmp784 + _tmp202 * _tmp784 +
+        _tmp210 * (_tmp265 * _tmp701 + _tmp684 * _tmp763 + _tmp780) - _tmp232 * _tmp759 +
+        _tmp251 * _tmp784 + _tmp267 + _tmp383 * _tmp744 + _tmp383 * _tmp745;
+    const Scalar _part119 = _part118 + _tmp383 * _tmp746 + _tmp383 * _tmp747 - _tmp383 * _tmp764 +
+        _tmp386 * _tmp784 + _tmp387 * _tmp784 + _tmp470 * _tmp784 + _tmp471 * _tmp784 +
+        _tmp474 * _tmp749 + _tmp488 * _tmp784 + _tmp511 * _tmp748;
+    const Scalar _part120 = _tmp145 * _tmp735 + _tmp210 * (_tmp138 * _tmp206 * _tmp264 - _tmp722) +
+        _tmp251 * _tmp735 + _tmp263 + _tmp264 * _tmp384 + _tmp264 * _tmp388 + _tmp264 * _tmp389 +
+        _tmp264 * _tmp398 + _tmp264 * _tmp401 + _tmp376 * _tmp719;
+    const Scalar _part121 = _tmp145 * _tmp765 + _tmp150 * _tmp765 + _tmp202 * _tmp765 +
+        _tmp210 * (_tmp265 * _tmp522 + _tmp505 * _tmp763 + _tmp766) + _tmp251 * _tmp765 + _tmp271 -
+        _tmp324 * _tmp759 + _tmp386 * _tmp765 + _tmp387 * _tmp765;
+    const Scalar _part122 = _part121 + _tmp448 * _tmp749 + _tmp470 * _tmp765 + _tmp471 * _tmp765 +
+        _tmp488 * _tmp765 + _tmp502 * _tmp744 + _tmp502 * _tmp745 + _tmp502 * _tmp746 +
+        _tmp502 * _tmp747 - _tmp502 * _tmp764 + _tmp504 * _tmp748;
+    const Scalar _part123 = _tmp145 * _tmp775 + _tmp150 * _tmp775 - _tmp158 * _tmp759 -
+        _tmp159 * _tmp743 + _tmp202 * _tmp775 +
+        _tmp210 * (_tmp265 * _tmp597 + _tmp587 * _tmp763 + _tmp776) + _tmp251 * _tmp775 +
+        _tmp386 * _tmp775 + _tmp387 * _tmp775;
+    const Scalar _part124 = _part123 + _tmp462 * _tmp749 + _tmp470 * _tmp775 + _tmp471 * _tmp775 +
+        _tmp488 * _tmp775 + _tmp509 * _tmp748 + _tmp536 * _tmp754 + _tmp567 * _tmp752 +
+        _tmp582 * _tmp744 + _tmp582 * _tmp745 + _tmp582 * _tmp746;
+    const Scalar _part125 = _tmp145 * _tmp734 + _tmp251 * _tmp734 + _tmp262 * _tmp384 +
+        _tmp262 * _tmp388 + _tmp262 * _tmp389 + _tmp262 * _tmp398 + _tmp262 * _tmp399 +
+        _tmp262 * _tmp401 + _tmp386 * _tmp734 + _tmp387 * _tmp734 + _tmp727 + _tmp729;
+    const Scalar _part126 = _tmp145 * _tmp773 + _tmp150 * _tmp773 - _tmp153 * _tmp759 -
+        _tmp154 * _tmp743 + _tmp202 * _tmp773 +
+        _tmp210 * (_tmp265 * _tmp581 + _tmp565 * _tmp763 + _tmp774) + _tmp251 * _tmp773 +
+        _tmp386 * _tmp773 + _tmp387 * _tmp773;
+    const Scalar _part127 = _part126 + _tmp458 * _tmp749 + _tmp470 * _tmp773 + _tmp471 * _tmp773 +
+        _tmp488 * _tmp773 + _tmp508 * _tmp748 + _tmp535 * _tmp754 + _tmp558 * _tmp744 +
+        _tmp558 * _tmp745 + _tmp558 * _tmp746 + _tmp558 * _tmp747;
+    const Scalar _part128 = _tmp145 * _tmp732 + _tmp251 * _tmp732 + _tmp260 * _tmp384 +
+        _tmp260 * _tmp388 + _tmp260 * _tmp389 + _tmp260 * _tmp398 + _tmp260 * _tmp399 +
+        _tmp260 * _tmp401 + _tmp386 * _tmp732 + _tmp387 * _tmp732 - _tmp727 - _tmp729;
+    const Scalar _part129 = _tmp135 *
+        (_part102 + _tmp401 * _tmp725 - _tmp723 * ref(4) + _tmp723 * m(4) - _tmp724 * k(20) -
+         _tmp80 * (_tmp60 + _tmp721));
+    const Scalar _part130 = _part129 +
+        _tmp149 *
+            (_part104 + _tmp471 * _tmp751 + _tmp474 * _tmp755 + _tmp482 * _tmp756 +
+             _tmp486 * _tmp757 + _tmp488 * _tmp751 + _tmp492 * _tmp760);
+    const Scalar _part131 = _part130 +
+        _tmp163 *
+            (_part106 + _tmp488 * _tmp782 + _tmp515 * _tmp748 + _tmp539 * _tmp754 +
+             _tmp569 * _tmp752 + _tmp590 * _tmp753 + _tmp637 * _tmp758 + _tmp650 * _tmp756 +
+             _tmp655 * _tmp757 + _tmp657 * _tmp755 + _tmp659 * _tmp760);
+    const Scalar _part132 = _part131 +
+        _tmp180 *
+            (_part108 + _tmp488 * _tmp783 + _tmp518 * _tmp748 + _tmp541 * _tmp754 +
+             _tmp571 * _tmp752 + _tmp592 * _tmp753 + _tmp666 * _tmp758 + _tmp672 * _tmp757 +
+             _tmp673 * _tmp756 + _tmp675 * _tmp755 + _tmp677 * _tmp760);
+    const Scalar _part133 = _part132 +
+        _tmp201 *
+            (_part110 + _tmp535 * _tmp752 + _tmp536 * _tmp753 + _tmp539 * _tmp756 +
+             _tmp541 * _tmp757 + _tmp547 * _tmp755 + _tmp550 * _tmp760 - _tmp767 * k(22));
+    const Scalar _part134 = _part133 +
+        _tmp210 *
+            (_part113 + _tmp621 * _tmp757 + _tmp625 * _tmp755 + _tmp626 * _tmp758 +
+             _tmp628 * _tmp760 - _tmp716 * k(25) - _tmp722 * ref(7) - _tmp728 + _tmp766 * ref(11) +
+             _tmp774 * m(5) + _tmp776 * ref(5) + _tmp780 * ref(8));
+    const Scalar _part135 = _part134 +
+        _tmp235 *
+            (_part115 + _tmp679 * _tmp716 + _tmp700 * _tmp755 + _tmp702 * _tmp744 +
+             _tmp702 * _tmp745 + _tmp702 * _tmp746 + _tmp702 * _tmp747 + _tmp703 * _tmp767 +
+             _tmp707 * _tmp754 + _tmp711 * _tmp760 + _tmp770);
+    const Scalar _part136 = _part135 + _tmp265 * _tmp366 -
+        _tmp321 *
+            (_part116 + _tmp401 * _tmp714 + _tmp414 * _tmp716 + _tmp431 * _tmp720 +
+             _tmp436 * _tmp724 - _tmp739 * ref(4) + _tmp739 * m(4) - _tmp80 * (_tmp254 + _tmp737));
+    const Scalar _part137 = _part136 -
+        _tmp323 *
+            (_part117 + _tmp257 * _tmp401 + _tmp261 + _tmp379 * _tmp716 + _tmp386 * _tmp742 +
+             _tmp387 * _tmp742 + _tmp431 * _tmp721 + _tmp432 * _tmp724 - _tmp741 * ref(4) +
+             _tmp741 * m(4) - _tmp80 * (_tmp423 * _tmp736 + _tmp631));
+    const Scalar _part138 = _part137 + _tmp356 * (-_tmp110 * _tmp258 - _tmp352 * _tmp715) -
+        _tmp364 * ref(13) + _tmp381 * _tmp716 * ref(9) + _tmp717 * ref(3) - _tmp717 * m(3);
+    const Scalar _part139 = _part138 +
+        ref(8) *
+            (_part119 + _tmp574 * _tmp752 + _tmp593 * _tmp753 + _tmp657 * _tmp756 +
+             _tmp675 * _tmp757 + _tmp680 * _tmp716 + _tmp683 * _tmp767 + _tmp692 * _tmp755 +
+             _tmp697 * _tmp754 + _tmp700 * _tmp760 - _tmp770);
+    const Scalar _part140 = _part139 +
+        ref(7) * (_part120 + _tmp380 * _tmp716 + _tmp386 * _tmp735 + _tmp387 * _tmp735 + _tmp419) +
+        ref(6) * (_tmp415 * _tmp716 + _tmp418 * _tmp719);
+    const Scalar _part141 = _part140 +
+        ref(11) *
+            (_part122 + _tmp507 * _tmp716 + _tmp508 * _tmp752 + _tmp509 * _tmp753 +
+             _tmp510 * _tmp754 + _tmp511 * _tmp755 + _tmp515 * _tmp756 + _tmp518 * _tmp757 +
+             _tmp519 * _tmp760);
+    const Scalar _part142 =
+        _part141 + ref(10) * (_tmp264 * _tmp63 + _tmp270 * _tmp367 * k(24) - _tmp390);
+    const Scalar _part143 = _part142 +
+        ref(5) *
+            (_part124 + _tmp582 * _tmp747 + _tmp583 * _tmp716 + _tmp585 * _tmp753 +
+             _tmp590 * _tmp756 + _tmp592 * _tmp757 + _tmp593 * _tmp755 + _tmp594 * _tmp760 -
+             _tmp771 - _tmp772);
+    const Scalar _part144 = _part143 + ref(4) * (_part125 - _tmp730 - _tmp731 + _tmp733);
+    const Scalar _part145 = _part144 +
+        m(5) *
+            (_part127 + _tmp561 * _tmp716 + _tmp563 * _tmp752 + _tmp567 * _tmp753 +
+             _tmp569 * _tmp756 + _tmp571 * _tmp757 + _tmp574 * _tmp755 + _tmp576 * _tmp760 +
+             _tmp771 + _tmp772);
+    _tmp786 = _part145 + m(4) * (_part128 + _tmp730 + _tmp731 - _tmp733);
+    _tmp787 = _tmp319 * _tmp43;
+    _tmp788 = _tmp286 * _tmp314;
+    _tmp789 = _tmp279 * _tmp283;
+    _tmp790 = _tmp275 * _tmp286;
+    _tmp791 = _tmp11 * _tmp294;
+    _tmp792 = _tmp2 * _tmp76;
+    _tmp793 = _tmp292 * _tmp792 / _tmp293 + _tmp792;
   }
   Scalar _tmp794{}, _tmp795{}, _tmp796{}, _tmp797{}, _tmp798{};
   if (want_rate_gain) {
-    _tmp794 = _tmp177*_tmp73;
-    _tmp795 = _tmp268*_tmp3 + _tmp269*_tmp794;
-    _tmp796 = _tmp176*_tmp3 + _tmp190*_tmp794;
-    _tmp797 = _tmp138*_tmp177*_tmp188*_tmp3*_tmp70 - _tmp268*_tmp73;
-    _tmp798 = _tmp138*_tmp177*_tmp188*_tmp3*_tmp62 - _tmp176*_tmp73;
+    _tmp794 = _tmp177 * _tmp73;
+    _tmp795 = _tmp268 * _tmp3 + _tmp269 * _tmp794;
+    _tmp796 = _tmp176 * _tmp3 + _tmp190 * _tmp794;
+    _tmp797 = _tmp138 * _tmp177 * _tmp188 * _tmp3 * _tmp70 - _tmp268 * _tmp73;
+    _tmp798 = _tmp138 * _tmp177 * _tmp188 * _tmp3 * _tmp62 - _tmp176 * _tmp73;
   }
   Scalar _tmp799{}, _tmp805{};
   if (want_rate_feedback) {
-    _tmp799 = Scalar(1)/(k(11));
-    _tmp805 = (Scalar(1)/Scalar(2))*_tmp801*_tmp804*adapt(2);
+    _tmp799 = Scalar(1) / (k(11));
+    _tmp805 = (Scalar(1) / Scalar(2)) * _tmp801 * _tmp804 * adapt(2);
   }
 
   // Output terms (12)
@@ -996,34 +1580,104 @@ void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
   if (want_alpha_dot_offset) {
     Eigen::Matrix<Scalar, 3, 1>& _alpha_dot_offset = *alpha_dot_offset;
-    _alpha_dot_offset(0) = _tmp135*((Scalar(1)/Scalar(2))*_tmp11*_tmp2*_tmp43*_tmp57*_tmp58*_tmp63*_tmp77*k(4) - _tmp312*_tmp315) + _tmp149*(_tmp11*_tmp2*_tmp332*_tmp77 - _tmp305*_tmp331) + _tmp163*(_tmp11*_tmp2*_tmp363*_tmp77 + _tmp11*_tmp275*_tmp74*_tmp76 + _tmp164*_tmp169*_tmp2*_tmp279*_tmp77 - _tmp170*_tmp360 - _tmp280*_tmp76*_tmp77 - _tmp305*_tmp362) + _tmp180*(_tmp11*_tmp2*_tmp359*_tmp77 + _tmp164*_tmp183*_tmp2*_tmp279*_tmp77 - _tmp184*_tmp360 - _tmp305*_tmp358) + _tmp201*(_tmp11*_tmp2*_tmp344*_tmp77 - _tmp305*_tmp343) + _tmp210*(_tmp11*_tmp2*_tmp335*_tmp77 - _tmp305*_tmp334) + _tmp235*(_tmp11*_tmp2*_tmp350*_tmp77 - _tmp305*_tmp349) + _tmp277*_tmp300 - _tmp281*_tmp301 + _tmp302*_tmp304 + _tmp302*_tmp308 + _tmp302*_tmp309 + _tmp302*_tmp713 - _tmp305*_tmp307 - _tmp305*_tmp310 - _tmp305*_tmp311 - _tmp305*_tmp786 - _tmp321*(_tmp302*_tmp320 - _tmp315*_tmp318) - _tmp323*((Scalar(1)/Scalar(2))*_tmp104*_tmp11*_tmp2*_tmp43*_tmp58*_tmp63*_tmp77*adapt(1)*k(4) - _tmp305*_tmp322) + _tmp356*(_tmp276*_tmp281 + _tmp277*_tmp280 - _tmp302*_tmp353 + _tmp305*_tmp351) + ref(8)*(_tmp11*_tmp2*_tmp347*_tmp77 - _tmp305*_tmp346) + ref(11)*(_tmp11*_tmp2*_tmp329*_tmp77 - _tmp305*_tmp327) + ref(5)*(_tmp11*_tmp2*_tmp341*_tmp77 - _tmp305*_tmp340) + m(5)*(_tmp11*_tmp2*_tmp338*_tmp77 - _tmp305*_tmp337);
-    _alpha_dot_offset(1) = _tmp135*(_tmp283*_tmp312*_tmp787 + _tmp312*_tmp788) + _tmp149*(_tmp284*_tmp332 + _tmp287*_tmp331) + _tmp163*(_tmp108*_tmp2*_tmp280 + _tmp170*_tmp789 + _tmp170*_tmp790 - _tmp2*_tmp276*_tmp75 + _tmp284*_tmp363 + _tmp287*_tmp362) + _tmp180*(-_tmp110*_tmp276 + _tmp184*_tmp789 + _tmp184*_tmp790 + _tmp280*_tmp79 + _tmp284*_tmp359 + _tmp287*_tmp358) + _tmp201*(_tmp284*_tmp344 + _tmp287*_tmp343) + _tmp210*(_tmp284*_tmp335 + _tmp287*_tmp334) + _tmp235*(_tmp284*_tmp350 + _tmp287*_tmp349) - _tmp283*_tmp301 + _tmp284*_tmp304 + _tmp284*_tmp308 + _tmp284*_tmp309 + _tmp284*_tmp713 - _tmp286*_tmp300 + _tmp287*_tmp307 + _tmp287*_tmp310 + _tmp287*_tmp311 + _tmp287*_tmp786 - _tmp321*(_tmp284*_tmp320 + _tmp318*_tmp788) - _tmp323*(_tmp140*_tmp283*_tmp631*_tmp787 + _tmp287*_tmp322) + _tmp356*(_tmp11*_tmp275*_tmp283 + _tmp11*_tmp279*_tmp285 - _tmp284*_tmp353 - _tmp287*_tmp351) + ref(8)*(_tmp284*_tmp347 + _tmp287*_tmp346) + ref(11)*(_tmp284*_tmp329 + _tmp287*_tmp327) + ref(5)*(_tmp284*_tmp341 + _tmp287*_tmp340) + m(5)*(_tmp284*_tmp338 + _tmp287*_tmp337);
-    _alpha_dot_offset(2) = _tmp163*(_tmp170*_tmp294*_tmp296 - _tmp297*_tmp793 + _tmp791*(-_tmp178*_tmp2*_tmp793/(_tmp294*_tmp294) + _tmp295*_tmp73*_tmp76*m(10))) + _tmp180*(-_tmp11*_tmp4*m(10) + _tmp164*_tmp183*_tmp294*_tmp296) - _tmp791*k(9)*(_tmp354*_tmp355 - ref(16)) + _tmp791*ref(17);
+    const Scalar _part146 = _tmp135 *
+            ((Scalar(1) / Scalar(2)) * _tmp11 * _tmp2 * _tmp43 * _tmp57 * _tmp58 * _tmp63 * _tmp77 *
+                 k(4) -
+             _tmp312 * _tmp315) +
+        _tmp149 * (_tmp11 * _tmp2 * _tmp332 * _tmp77 - _tmp305 * _tmp331);
+    const Scalar _part147 = _part146 +
+        _tmp163 *
+            (_tmp11 * _tmp2 * _tmp363 * _tmp77 + _tmp11 * _tmp275 * _tmp74 * _tmp76 +
+             _tmp164 * _tmp169 * _tmp2 * _tmp279 * _tmp77 - _tmp170 * _tmp360 -
+             _tmp280 * _tmp76 * _tmp77 - _tmp305 * _tmp362);
+    const Scalar _part148 = _part147 +
+        _tmp180 *
+            (_tmp11 * _tmp2 * _tmp359 * _tmp77 + _tmp164 * _tmp183 * _tmp2 * _tmp279 * _tmp77 -
+             _tmp184 * _tmp360 - _tmp305 * _tmp358) +
+        _tmp201 * (_tmp11 * _tmp2 * _tmp344 * _tmp77 - _tmp305 * _tmp343);
+    const Scalar _part149 = _part148 +
+        _tmp210 * (_tmp11 * _tmp2 * _tmp335 * _tmp77 - _tmp305 * _tmp334) +
+        _tmp235 * (_tmp11 * _tmp2 * _tmp350 * _tmp77 - _tmp305 * _tmp349) + _tmp277 * _tmp300 -
+        _tmp281 * _tmp301 + _tmp302 * _tmp304 + _tmp302 * _tmp308;
+    const Scalar _part150 = _part149 + _tmp302 * _tmp309 + _tmp302 * _tmp713 - _tmp305 * _tmp307 -
+        _tmp305 * _tmp310 - _tmp305 * _tmp311 - _tmp305 * _tmp786 -
+        _tmp321 * (_tmp302 * _tmp320 - _tmp315 * _tmp318);
+    const Scalar _part151 = _part150 -
+        _tmp323 *
+            ((Scalar(1) / Scalar(2)) * _tmp104 * _tmp11 * _tmp2 * _tmp43 * _tmp58 * _tmp63 *
+                 _tmp77 * adapt(1) * k(4) -
+             _tmp305 * _tmp322);
+    const Scalar _part152 = _part151 +
+        _tmp356 * (_tmp276 * _tmp281 + _tmp277 * _tmp280 - _tmp302 * _tmp353 + _tmp305 * _tmp351) +
+        ref(8) * (_tmp11 * _tmp2 * _tmp347 * _tmp77 - _tmp305 * _tmp346);
+    _alpha_dot_offset(0) = _part152 +
+        ref(11) * (_tmp11 * _tmp2 * _tmp329 * _tmp77 - _tmp305 * _tmp327) +
+        ref(5) * (_tmp11 * _tmp2 * _tmp341 * _tmp77 - _tmp305 * _tmp340) +
+        m(5) * (_tmp11 * _tmp2 * _tmp338 * _tmp77 - _tmp305 * _tmp337);
+    const Scalar _part153 = _tmp135 * (_tmp283 * _tmp312 * _tmp787 + _tmp312 * _tmp788) +
+        _tmp149 * (_tmp284 * _tmp332 + _tmp287 * _tmp331);
+    const Scalar _part154 = _part153 +
+        _tmp163 *
+            (_tmp108 * _tmp2 * _tmp280 + _tmp170 * _tmp789 + _tmp170 * _tmp790 -
+             _tmp2 * _tmp276 * _tmp75 + _tmp284 * _tmp363 + _tmp287 * _tmp362);
+    const Scalar _part155 = _part154 +
+        _tmp180 *
+            (-_tmp110 * _tmp276 + _tmp184 * _tmp789 + _tmp184 * _tmp790 + _tmp280 * _tmp79 +
+             _tmp284 * _tmp359 + _tmp287 * _tmp358) +
+        _tmp201 * (_tmp284 * _tmp344 + _tmp287 * _tmp343);
+    const Scalar _part156 = _part155 + _tmp210 * (_tmp284 * _tmp335 + _tmp287 * _tmp334) +
+        _tmp235 * (_tmp284 * _tmp350 + _tmp287 * _tmp349) - _tmp283 * _tmp301 + _tmp284 * _tmp304 +
+        _tmp284 * _tmp308 + _tmp284 * _tmp309 + _tmp284 * _tmp713;
+    const Scalar _part157 = _part156 - _tmp286 * _tmp300 + _tmp287 * _tmp307 + _tmp287 * _tmp310 +
+        _tmp287 * _tmp311 + _tmp287 * _tmp786 - _tmp321 * (_tmp284 * _tmp320 + _tmp318 * _tmp788);
+    const Scalar _part158 = _part157 -
+        _tmp323 * (_tmp140 * _tmp283 * _tmp631 * _tmp787 + _tmp287 * _tmp322) +
+        _tmp356 *
+            (_tmp11 * _tmp275 * _tmp283 + _tmp11 * _tmp279 * _tmp285 - _tmp284 * _tmp353 -
+             _tmp287 * _tmp351);
+    _alpha_dot_offset(1) = _part158 + ref(8) * (_tmp284 * _tmp347 + _tmp287 * _tmp346) +
+        ref(11) * (_tmp284 * _tmp329 + _tmp287 * _tmp327) +
+        ref(5) * (_tmp284 * _tmp341 + _tmp287 * _tmp340) +
+        m(5) * (_tmp284 * _tmp338 + _tmp287 * _tmp337);
+    const Scalar _part159 = _tmp163 *
+            (_tmp170 * _tmp294 * _tmp296 - _tmp297 * _tmp793 +
+             _tmp791 *
+                 (-_tmp178 * _tmp2 * _tmp793 / (_tmp294 * _tmp294) +
+                  _tmp295 * _tmp73 * _tmp76 * m(10))) +
+        _tmp180 * (-_tmp11 * _tmp4 * m(10) + _tmp164 * _tmp183 * _tmp294 * _tmp296);
+    _alpha_dot_offset(2) =
+        _part159 - _tmp791 * k(9) * (_tmp354 * _tmp355 - ref(16)) + _tmp791 * ref(17);
   }
   if (want_rate_gain) {
     Eigen::Matrix<Scalar, 3, 3>& _rate_gain = *rate_gain;
     _rate_gain.setZero();
-    _rate_gain(0, 0) = _tmp11*_tmp138*_tmp188*_tmp2*_tmp62*_tmp77 - _tmp269*_tmp305;
-    _rate_gain(0, 1) = _tmp11*_tmp2*_tmp77*_tmp796 - _tmp305*_tmp795;
-    _rate_gain(0, 2) = _tmp11*_tmp2*_tmp77*_tmp798 - _tmp305*_tmp797;
-    _rate_gain(1, 0) = _tmp190*_tmp284 + _tmp269*_tmp287;
-    _rate_gain(1, 1) = _tmp284*_tmp796 + _tmp287*_tmp795;
-    _rate_gain(1, 2) = _tmp284*_tmp798 + _tmp287*_tmp797;
-    _rate_gain(2, 1) = -_tmp11*_tmp181;
+    _rate_gain(0, 0) = _tmp11 * _tmp138 * _tmp188 * _tmp2 * _tmp62 * _tmp77 - _tmp269 * _tmp305;
+    _rate_gain(0, 1) = _tmp11 * _tmp2 * _tmp77 * _tmp796 - _tmp305 * _tmp795;
+    _rate_gain(0, 2) = _tmp11 * _tmp2 * _tmp77 * _tmp798 - _tmp305 * _tmp797;
+    _rate_gain(1, 0) = _tmp190 * _tmp284 + _tmp269 * _tmp287;
+    _rate_gain(1, 1) = _tmp284 * _tmp796 + _tmp287 * _tmp795;
+    _rate_gain(1, 2) = _tmp284 * _tmp798 + _tmp287 * _tmp797;
+    _rate_gain(2, 1) = -_tmp11 * _tmp181;
   }
   if (want_rate_feedback) {
     Eigen::Matrix<Scalar, 3, 1>& _rate_feedback = *rate_feedback;
-    _rate_feedback(0) = -_tmp799*(_tmp273*_tmp661 + _tmp278*_tmp286) - _tmp800*_tmp805 - _tmp800*k(6);
-    _rate_feedback(1) = -_tmp799*(_tmp273*_tmp281 + _tmp277*_tmp278) - _tmp805*_tmp806 - _tmp806*k(7);
-    _rate_feedback(2) = -_tmp10*_tmp295*m(15) - Scalar(1)/Scalar(2)*_tmp807*_tmp808*_tmp811*adapt(4) - _tmp807*k(10);
+    _rate_feedback(0) =
+        -_tmp799 * (_tmp273 * _tmp661 + _tmp278 * _tmp286) - _tmp800 * _tmp805 - _tmp800 * k(6);
+    _rate_feedback(1) =
+        -_tmp799 * (_tmp273 * _tmp281 + _tmp277 * _tmp278) - _tmp805 * _tmp806 - _tmp806 * k(7);
+    _rate_feedback(2) = -_tmp10 * _tmp295 * m(15) -
+        Scalar(1) / Scalar(2) * _tmp807 * _tmp808 * _tmp811 * adapt(4) - _tmp807 * k(10);
   }
   if (want_adaptation) {
     Eigen::Matrix<Scalar, 6, 1>& _adaptation = *adaptation;
     _adaptation(0) = _tmp210;
     _adaptation(1) = _tmp135;
-    _adaptation(2) = k(17)*((Scalar(1)/Scalar(2))*_tmp801*_tmp804*((_tmp800*_tmp800) + (_tmp806*_tmp806)) - adapt(2)*k(21));
+    _adaptation(2) = k(17) *
+        ((Scalar(1) / Scalar(2)) * _tmp801 * _tmp804 * ((_tmp800 * _tmp800) + (_tmp806 * _tmp806)) -
+         adapt(2) * k(21));
     _adaptation(3) = _tmp201;
-    _adaptation(4) = k(19)*((Scalar(1)/Scalar(2))*(_tmp807*_tmp807)*_tmp808*_tmp811 - adapt(4)*k(23));
+    _adaptation(4) = k(19) *
+        ((Scalar(1) / Scalar(2)) * (_tmp807 * _tmp807) * _tmp808 * _tmp811 - adapt(4) * k(23));
     _adaptation(5) = _tmp149;
   }
   if (want_errors) {
@@ -1048,6 +1702,111 @@ void LeastParameterAnalyticLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
     _network_norms(3) = _tmp811;
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/least_parameter_analytic_law.cc.
+extern template void LeastParameterAnalyticLaw<double>(
+    const Eigen::Matrix<double, 16, 1>& m,
+    const Eigen::Matrix<double, 19, 1>& ref,
+    const Eigen::Matrix<double, 6, 1>& adapt,
+    const Eigen::Matrix<double, 75, 1>& k,
+    double* const thrust,
+    double* const thrust_demand,
+    Eigen::Matrix<double, 2, 1>* const alpha_v,
+    Eigen::Matrix<double, 2, 1>* const alpha_v_dot,
+    Eigen::Matrix<double, 2, 1>* const alpha_r,
+    double* const alpha_psi,
+    Eigen::Matrix<double, 3, 1>* const alpha_dot_offset,
+    Eigen::Matrix<double, 3, 3>* const rate_gain,
+    Eigen::Matrix<double, 3, 1>* const rate_feedback,
+    Eigen::Matrix<double, 6, 1>* const adaptation,
+    Eigen::Matrix<double, 11, 1>* const errors,
+    Eigen::Matrix<double, 4, 1>* const network_norms);
+
+// Components of the outputs.
+namespace least_parameter_analytic_law {
+namespace rate_feedback = ::heli::gen::backstepping::rate_derivative;
+namespace errors = ::heli::gen::backstepping::error;
+namespace alpha_v {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaVNorth = 0,
+  kAlphaVEast = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_v_north", "1", "alpha_V: desired R13 (thrust direction, north)", "alpha_V"},
+    {"alpha_v_east", "1", "alpha_V: desired R23 (thrust direction, east)", "alpha_V"},
+};
+}  // namespace alpha_v
+namespace alpha_v_dot {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaVNorthDot = 0,
+  kAlphaVEastDot = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_v_north_dot", "1/s", "d/dt of alpha_v_north", "alpha_V_dot"},
+    {"alpha_v_east_dot", "1/s", "d/dt of alpha_v_east", "alpha_V_dot"},
+};
+}  // namespace alpha_v_dot
+namespace alpha_r {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaRP = 0,
+  kAlphaRQ = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_r_p", "rad/s", "alpha_R: desired roll rate p", "alpha_R"},
+    {"alpha_r_q", "rad/s", "alpha_R: desired pitch rate q", "alpha_R"},
+};
+}  // namespace alpha_r
+namespace alpha_dot_offset {
+inline constexpr int kSize = 3;
+enum Index : int {
+  kAlphaRPDot = 0,
+  kAlphaRQDot = 1,
+  kAlphaPsiDot = 2,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_r_p_dot", "rad/s^2", "d/dt of alpha_r_p", "alpha_R_dot"},
+    {"alpha_r_q_dot", "rad/s^2", "d/dt of alpha_r_q", "alpha_R_dot"},
+    {"alpha_psi_dot", "rad/s^2", "d/dt of alpha_psi", "alpha_psi_dot"},
+};
+}  // namespace alpha_dot_offset
+namespace adaptation {
+inline constexpr int kSize = 6;
+enum Index : int {
+  kMassEstimateDot = 0,
+  kGammaHat1Dot = 1,
+  kGammaHat2Dot = 2,
+  kGammaHat3Dot = 3,
+  kGammaHat4Dot = 4,
+  kHeaveBiasDot = 5,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"mass_estimate_dot", "kg/s", "d/dt of mass_estimate", "m_hat_dot"},
+    {"gamma_hat_1_dot", "1/s", "d/dt of gamma_hat_1", "Gamma_hat_1_dot"},
+    {"gamma_hat_2_dot", "1/s", "d/dt of gamma_hat_2", "Gamma_hat_2_dot"},
+    {"gamma_hat_3_dot", "1/s", "d/dt of gamma_hat_3", "Gamma_hat_3_dot"},
+    {"gamma_hat_4_dot", "1/s", "d/dt of gamma_hat_4", "Gamma_hat_4_dot"},
+    {"heave_bias_dot", "N/s", "d/dt of heave_bias", "d_hat_z_dot"},
+};
+}  // namespace adaptation
+namespace network_norms {
+inline constexpr int kSize = 4;
+enum Index : int {
+  kNetwork1ActivationNorm2 = 0,
+  kNetwork2ActivationNorm2 = 1,
+  kNetwork3ActivationNorm2 = 2,
+  kNetwork4ActivationNorm2 = 3,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"network_1_activation_norm2", "1", "||H_1||^2 of network 1", ""},
+    {"network_2_activation_norm2", "1", "||H_2||^2 of network 2", ""},
+    {"network_3_activation_norm2", "1", "||H_3||^2 of network 3", ""},
+    {"network_4_activation_norm2", "1", "||H_4||^2 of network 4", ""},
+};
+}  // namespace network_norms
+}  // namespace least_parameter_analytic_law
 
 }  // namespace backstepping
 }  // namespace gen

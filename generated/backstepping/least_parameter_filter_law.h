@@ -8,9 +8,10 @@
 
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "generated/backstepping/model_info.h"
 
 namespace heli {
 namespace gen {
@@ -23,27 +24,35 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   ref: (19x1) reference and its derivatives
- *     [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north, ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down, ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk]
- *   adapt: (6x1) adaptive states
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] ref: (19x1) reference and its
+ * derivatives [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north,
+ * ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down,
+ * ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk] adapt: (6x1) adaptive states
  *     [mass_estimate, gamma_hat_1, gamma_hat_2, gamma_hat_3, gamma_hat_4, heave_bias]
  *   filtered: (5x1) command-filter derivative estimates
- *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p, alpha_r_dot_filtered_q, alpha_psi_dot_filtered]
- *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Outputs (each is computed only when its pointer is non-null):
- *   thrust: scalar, thrust T_int [N] (guarded)
- *   thrust_demand: scalar, heave demand for the collective [N]
- *   alpha_v: (2x1) alpha_V: desired [R13, R23]
- *   alpha_r: (2x1) alpha_R: desired [p, q] [rad/s]
- *   alpha_psi: scalar, alpha_psi: desired r [rad/s]
- *   rate_command: (3x1) body-rate derivatives to produce [rad/s^2]
- *   adaptation: (6x1) d/dt [m_hat, Gamma_hat_1..4, d_hat_z]
- *   errors: (11x1) tracking errors: position_error_north, position_error_east, velocity_error_north, velocity_error_east, thrust_direction_error_north, thrust_direction_error_east, rate_error_p, rate_error_q, altitude_error, heave_error, yaw_rate_error
- *   network_norms: (4x1) ||H_i||^2 of the four networks
+ *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p,
+ * alpha_r_dot_filtered_q, alpha_psi_dot_filtered] k: (75x1) controller parameters [k_p_north,
+ * k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate,
+ * cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4,
+ * xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2,
+ * rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1,
+ * rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7,
+ * rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6,
+ * rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5,
+ * rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine,
+ * min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height,
+ * flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset,
+ * flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional,
+ * yaw_gyro_integral_gain, yaw_rate_command_gain] Outputs (each is computed only when its pointer is
+ * non-null): thrust: scalar, thrust T_int [N] (guarded) thrust_demand: scalar, heave demand for the
+ * collective [N] alpha_v: (2x1) alpha_V: desired [R13, R23] alpha_r: (2x1) alpha_R: desired [p, q]
+ * [rad/s] alpha_psi: scalar, alpha_psi: desired r [rad/s] rate_command: (3x1) body-rate derivatives
+ * to produce [rad/s^2] adaptation: (6x1) d/dt [m_hat, Gamma_hat_1..4, d_hat_z] errors: (11x1)
+ * tracking errors network_norms: (4x1) ||H_i||^2 of the four networks
  *
- * Total ops after CSE: 498 (thrust 130, thrust_demand 117, alpha_v 246, alpha_r 285, alpha_psi 41, rate_command 456, adaptation 465, errors 311, network_norms 269).
+ * Total ops after CSE: 498 (thrust 130, thrust_demand 117, alpha_v 246, alpha_r 285, alpha_psi 41,
+ * rate_command 456, adaptation 465, errors 311, network_norms 269).
  */
 template <typename Scalar>
 void LeastParameterFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
@@ -61,7 +70,10 @@ void LeastParameterFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
                              Eigen::Matrix<Scalar, 11, 1>* const errors = nullptr,
                              Eigen::Matrix<Scalar, 4, 1>* const network_norms = nullptr) {
   // Total ops: 498
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::exp;
+  using std::sin;
+  using std::sqrt;
 
   const bool want_thrust = thrust != nullptr;
   const bool want_thrust_demand = thrust_demand != nullptr;
@@ -75,85 +87,140 @@ void LeastParameterFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
 
   // Intermediate terms (67)
   Scalar _tmp1{}, _tmp2{}, _tmp3{}, _tmp4{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_alpha_psi || want_rate_command || want_adaptation || want_errors) {
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_alpha_psi ||
+      want_rate_command || want_adaptation || want_errors) {
     _tmp1 = cos(m(7));
     _tmp2 = cos(m(6));
-    _tmp3 = (Scalar(1)/Scalar(2))*_tmp1*_tmp2 + (Scalar(1)/Scalar(2))*k(57) + (Scalar(1)/Scalar(2))*sqrt(((_tmp1*_tmp2 - k(57))*(_tmp1*_tmp2 - k(57))) + Scalar(0.0001));
-    _tmp4 = Scalar(1)/(_tmp3);
+    const Scalar _base0 = _tmp1 * _tmp2 - k(57);
+    _tmp3 = (Scalar(1) / Scalar(2)) * _tmp1 * _tmp2 + (Scalar(1) / Scalar(2)) * k(57) +
+        (Scalar(1) / Scalar(2)) * sqrt((_base0 * _base0) + Scalar(0.0001));
+    _tmp4 = Scalar(1) / (_tmp3);
   }
   Scalar _tmp5{}, _tmp6{}, _tmp11{}, _tmp12{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command || want_adaptation || want_errors || want_network_norms) {
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command ||
+      want_adaptation || want_errors || want_network_norms) {
     _tmp5 = -m(5);
     _tmp6 = _tmp5 + ref(5);
-    _tmp11 = Scalar(2)/(k(55)*k(55));
-    _tmp12 = exp(_tmp11*(-((-_tmp5 - k(41))*(-_tmp5 - k(41))) - ((-_tmp6 - k(41))*(-_tmp6 - k(41))))) + exp(_tmp11*(-((-_tmp5 - k(42))*(-_tmp5 - k(42))) - ((-_tmp6 - k(42))*(-_tmp6 - k(42))))) + exp(_tmp11*(-((-_tmp5 - k(43))*(-_tmp5 - k(43))) - ((-_tmp6 - k(43))*(-_tmp6 - k(43))))) + exp(_tmp11*(-((-_tmp5 - k(44))*(-_tmp5 - k(44))) - ((-_tmp6 - k(44))*(-_tmp6 - k(44))))) + exp(_tmp11*(-((-_tmp5 - k(45))*(-_tmp5 - k(45))) - ((-_tmp6 - k(45))*(-_tmp6 - k(45))))) + exp(_tmp11*(-((-_tmp5 - k(46))*(-_tmp5 - k(46))) - ((-_tmp6 - k(46))*(-_tmp6 - k(46))))) + exp(_tmp11*(-((-_tmp5 - k(47))*(-_tmp5 - k(47))) - ((-_tmp6 - k(47))*(-_tmp6 - k(47)))));
+    _tmp11 = Scalar(2) / (k(55) * k(55));
+    const Scalar _base1 = -_tmp5 - k(41);
+    const Scalar _base2 = -_tmp6 - k(41);
+    const Scalar _base3 = -_tmp5 - k(42);
+    const Scalar _base4 = -_tmp6 - k(42);
+    const Scalar _base5 = -_tmp5 - k(43);
+    const Scalar _base6 = -_tmp6 - k(43);
+    const Scalar _base7 = -_tmp5 - k(44);
+    const Scalar _base8 = -_tmp6 - k(44);
+    const Scalar _base9 = -_tmp5 - k(45);
+    const Scalar _base10 = -_tmp6 - k(45);
+    const Scalar _base11 = -_tmp5 - k(46);
+    const Scalar _base12 = -_tmp6 - k(46);
+    const Scalar _base13 = -_tmp5 - k(47);
+    const Scalar _base14 = -_tmp6 - k(47);
+    const Scalar _part15 = exp(_tmp11 * (-(_base1 * _base1) - (_base2 * _base2))) +
+        exp(_tmp11 * (-(_base3 * _base3) - (_base4 * _base4))) +
+        exp(_tmp11 * (-(_base5 * _base5) - (_base6 * _base6))) +
+        exp(_tmp11 * (-(_base7 * _base7) - (_base8 * _base8)));
+    _tmp12 = _part15 + exp(_tmp11 * (-(_base9 * _base9) - (_base10 * _base10))) +
+        exp(_tmp11 * (-(_base11 * _base11) - (_base12 * _base12))) +
+        exp(_tmp11 * (-(_base13 * _base13) - (_base14 * _base14)));
   }
   Scalar _tmp7{}, _tmp8{}, _tmp9{}, _tmp10{}, _tmp13{}, _tmp14{};
-  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command || want_adaptation || want_errors) {
+  if (want_thrust || want_thrust_demand || want_alpha_v || want_alpha_r || want_rate_command ||
+      want_adaptation || want_errors) {
     _tmp7 = m(2) - ref(2);
-    _tmp8 = -Scalar(2)*_tmp6*k(8) + _tmp7*(k(8)*k(8)) + k(59) - ref(8);
-    _tmp9 = _tmp7*k(8) - ref(5) + m(5);
-    _tmp10 = Scalar(1)/(k(14)*k(14));
-    _tmp13 = (Scalar(1)/Scalar(2))*_tmp10*_tmp12*_tmp9*adapt(3) + _tmp7 + _tmp8*adapt(0) + adapt(5);
-    _tmp14 = _tmp13*_tmp4;
+    _tmp8 = -Scalar(2) * _tmp6 * k(8) + _tmp7 * (k(8) * k(8)) + k(59) - ref(8);
+    _tmp9 = _tmp7 * k(8) - ref(5) + m(5);
+    _tmp10 = Scalar(1) / (k(14) * k(14));
+    _tmp13 = (Scalar(1) / Scalar(2)) * _tmp10 * _tmp12 * _tmp9 * adapt(3) + _tmp7 +
+        _tmp8 * adapt(0) + adapt(5);
+    _tmp14 = _tmp13 * _tmp4;
   }
   Scalar _tmp0{}, _tmp15{};
-  if (want_thrust || want_alpha_v || want_alpha_r || want_rate_command || want_adaptation || want_errors) {
-    _tmp0 = k(59)*adapt(0)*k(58);
-    _tmp15 = (Scalar(1)/Scalar(2))*_tmp0 + (Scalar(1)/Scalar(2))*_tmp14 + (Scalar(1)/Scalar(2))*sqrt(((-_tmp0 + _tmp13*_tmp4)*(-_tmp0 + _tmp13*_tmp4)) + Scalar(0.25));
+  if (want_thrust || want_alpha_v || want_alpha_r || want_rate_command || want_adaptation ||
+      want_errors) {
+    _tmp0 = k(59) * adapt(0) * k(58);
+    const Scalar _base16 = -_tmp0 + _tmp13 * _tmp4;
+    _tmp15 = (Scalar(1) / Scalar(2)) * _tmp0 + (Scalar(1) / Scalar(2)) * _tmp14 +
+        (Scalar(1) / Scalar(2)) * sqrt((_base16 * _base16) + Scalar(0.25));
   }
   Scalar _tmp18{}, _tmp21{}, _tmp22{}, _tmp23{};
-  if (want_alpha_v || want_alpha_r || want_rate_command || want_adaptation || want_errors || want_network_norms) {
+  if (want_alpha_v || want_alpha_r || want_rate_command || want_adaptation || want_errors ||
+      want_network_norms) {
     _tmp18 = -m(3);
     _tmp21 = -m(4);
-    _tmp22 = Scalar(2)/(k(53)*k(53));
-    _tmp23 = exp(_tmp22*(-((-_tmp18 - k(27))*(-_tmp18 - k(27))) - ((-_tmp21 - k(27))*(-_tmp21 - k(27))))) + exp(_tmp22*(-((-_tmp18 - k(28))*(-_tmp18 - k(28))) - ((-_tmp21 - k(28))*(-_tmp21 - k(28))))) + exp(_tmp22*(-((-_tmp18 - k(29))*(-_tmp18 - k(29))) - ((-_tmp21 - k(29))*(-_tmp21 - k(29))))) + exp(_tmp22*(-((-_tmp18 - k(30))*(-_tmp18 - k(30))) - ((-_tmp21 - k(30))*(-_tmp21 - k(30))))) + exp(_tmp22*(-((-_tmp18 - k(31))*(-_tmp18 - k(31))) - ((-_tmp21 - k(31))*(-_tmp21 - k(31))))) + exp(_tmp22*(-((-_tmp18 - k(32))*(-_tmp18 - k(32))) - ((-_tmp21 - k(32))*(-_tmp21 - k(32))))) + exp(_tmp22*(-((-_tmp18 - k(33))*(-_tmp18 - k(33))) - ((-_tmp21 - k(33))*(-_tmp21 - k(33)))));
+    _tmp22 = Scalar(2) / (k(53) * k(53));
+    const Scalar _base17 = -_tmp18 - k(27);
+    const Scalar _base18 = -_tmp21 - k(27);
+    const Scalar _base19 = -_tmp18 - k(28);
+    const Scalar _base20 = -_tmp21 - k(28);
+    const Scalar _base21 = -_tmp18 - k(29);
+    const Scalar _base22 = -_tmp21 - k(29);
+    const Scalar _base23 = -_tmp18 - k(30);
+    const Scalar _base24 = -_tmp21 - k(30);
+    const Scalar _base25 = -_tmp18 - k(31);
+    const Scalar _base26 = -_tmp21 - k(31);
+    const Scalar _base27 = -_tmp18 - k(32);
+    const Scalar _base28 = -_tmp21 - k(32);
+    const Scalar _base29 = -_tmp18 - k(33);
+    const Scalar _base30 = -_tmp21 - k(33);
+    const Scalar _part31 = exp(_tmp22 * (-(_base17 * _base17) - (_base18 * _base18))) +
+        exp(_tmp22 * (-(_base19 * _base19) - (_base20 * _base20))) +
+        exp(_tmp22 * (-(_base21 * _base21) - (_base22 * _base22)));
+    const Scalar _part32 = _part31 + exp(_tmp22 * (-(_base23 * _base23) - (_base24 * _base24))) +
+        exp(_tmp22 * (-(_base25 * _base25) - (_base26 * _base26))) +
+        exp(_tmp22 * (-(_base27 * _base27) - (_base28 * _base28)));
+    _tmp23 = _part32 + exp(_tmp22 * (-(_base29 * _base29) - (_base30 * _base30)));
   }
-  Scalar _tmp16{}, _tmp17{}, _tmp19{}, _tmp20{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{}, _tmp29{}, _tmp30{};
+  Scalar _tmp16{}, _tmp17{}, _tmp19{}, _tmp20{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{},
+      _tmp29{}, _tmp30{};
   if (want_alpha_v || want_alpha_r || want_rate_command || want_adaptation || want_errors) {
     _tmp16 = m(0) - ref(0);
-    _tmp17 = _tmp16*k(0) - ref(3) + m(3);
-    _tmp19 = -k(0)*(-_tmp18 - ref(3)) + ref(6);
-    _tmp20 = Scalar(1)/(k(12)*k(12));
-    _tmp24 = (Scalar(1)/Scalar(2))*_tmp20*_tmp23*adapt(1);
-    _tmp25 = Scalar(1)/(_tmp15);
-    _tmp26 = _tmp25*(_tmp16 + _tmp17*_tmp24 + _tmp17*k(2) - _tmp19*adapt(0));
+    _tmp17 = _tmp16 * k(0) - ref(3) + m(3);
+    _tmp19 = -k(0) * (-_tmp18 - ref(3)) + ref(6);
+    _tmp20 = Scalar(1) / (k(12) * k(12));
+    _tmp24 = (Scalar(1) / Scalar(2)) * _tmp20 * _tmp23 * adapt(1);
+    _tmp25 = Scalar(1) / (_tmp15);
+    _tmp26 = _tmp25 * (_tmp16 + _tmp17 * _tmp24 + _tmp17 * k(2) - _tmp19 * adapt(0));
     _tmp27 = m(1) - ref(1);
-    _tmp28 = _tmp27*k(1) - ref(4) + m(4);
-    _tmp29 = -k(1)*(-_tmp21 - ref(4)) + ref(7);
-    _tmp30 = _tmp25*(_tmp24*_tmp28 + _tmp27 + _tmp28*k(3) - _tmp29*adapt(0));
+    _tmp28 = _tmp27 * k(1) - ref(4) + m(4);
+    _tmp29 = -k(1) * (-_tmp21 - ref(4)) + ref(7);
+    _tmp30 = _tmp25 * (_tmp24 * _tmp28 + _tmp27 + _tmp28 * k(3) - _tmp29 * adapt(0));
   }
   Scalar _tmp32{}, _tmp35{};
   if (want_alpha_r || want_alpha_psi || want_rate_command || want_adaptation || want_errors) {
     _tmp32 = sin(m(6));
     _tmp35 = sin(m(7));
   }
-  Scalar _tmp31{}, _tmp33{}, _tmp34{}, _tmp36{}, _tmp37{}, _tmp38{}, _tmp39{}, _tmp40{}, _tmp41{}, _tmp42{}, _tmp43{}, _tmp44{}, _tmp45{}, _tmp46{}, _tmp47{}, _tmp48{};
+  Scalar _tmp31{}, _tmp33{}, _tmp34{}, _tmp36{}, _tmp37{}, _tmp38{}, _tmp39{}, _tmp40{}, _tmp41{},
+      _tmp42{}, _tmp43{}, _tmp44{}, _tmp45{}, _tmp46{}, _tmp47{}, _tmp48{};
   if (want_alpha_r || want_rate_command || want_adaptation || want_errors) {
-    _tmp31 = _tmp15*k(11);
+    _tmp31 = _tmp15 * k(11);
     _tmp33 = cos(m(8));
-    _tmp34 = _tmp32*_tmp33;
+    _tmp34 = _tmp32 * _tmp33;
     _tmp36 = sin(m(8));
-    _tmp37 = _tmp2*_tmp35*_tmp36 - _tmp30 - _tmp34;
-    _tmp38 = _tmp4*(_tmp28*_tmp31 - _tmp37*k(5) + filtered(1));
-    _tmp39 = _tmp1*_tmp33;
-    _tmp40 = _tmp32*_tmp36;
-    _tmp41 = _tmp2*_tmp33;
-    _tmp42 = -_tmp26 + _tmp35*_tmp41 + _tmp40;
-    _tmp43 = _tmp4*(_tmp17*_tmp31 - _tmp42*k(4) + filtered(0));
-    _tmp44 = _tmp1*_tmp36;
-    _tmp45 = _tmp38*_tmp39 - _tmp43*_tmp44;
-    _tmp46 = _tmp35*_tmp40 + _tmp41;
-    _tmp47 = _tmp2*_tmp36 - _tmp34*_tmp35;
-    _tmp48 = _tmp38*_tmp47 + _tmp43*_tmp46;
+    _tmp37 = _tmp2 * _tmp35 * _tmp36 - _tmp30 - _tmp34;
+    _tmp38 = _tmp4 * (_tmp28 * _tmp31 - _tmp37 * k(5) + filtered(1));
+    _tmp39 = _tmp1 * _tmp33;
+    _tmp40 = _tmp32 * _tmp36;
+    _tmp41 = _tmp2 * _tmp33;
+    _tmp42 = -_tmp26 + _tmp35 * _tmp41 + _tmp40;
+    _tmp43 = _tmp4 * (_tmp17 * _tmp31 - _tmp42 * k(4) + filtered(0));
+    _tmp44 = _tmp1 * _tmp36;
+    _tmp45 = _tmp38 * _tmp39 - _tmp43 * _tmp44;
+    _tmp46 = _tmp35 * _tmp40 + _tmp41;
+    _tmp47 = _tmp2 * _tmp36 - _tmp34 * _tmp35;
+    _tmp48 = _tmp38 * _tmp47 + _tmp43 * _tmp46;
   }
   Scalar _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp53{};
   if (want_alpha_psi || want_rate_command || want_adaptation || want_errors) {
-    _tmp49 = (k(57)*k(57));
-    _tmp50 = (_tmp35*_tmp35);
-    _tmp51 = (Scalar(1)/Scalar(2))*_tmp49 - Scalar(1)/Scalar(2)*_tmp50 + (Scalar(1)/Scalar(2))*sqrt(((-_tmp49 - _tmp50 + Scalar(1))*(-_tmp49 - _tmp50 + Scalar(1))) + Scalar(0.0001)) + Scalar(1)/Scalar(2);
-    _tmp52 = Scalar(1)/(_tmp51);
-    _tmp53 = _tmp4*_tmp51*(-_tmp1*_tmp32*_tmp52*m(10) - k(9)*m(15) + ref(16));
+    _tmp49 = (k(57) * k(57));
+    _tmp50 = (_tmp35 * _tmp35);
+    const Scalar _base33 = -_tmp49 - _tmp50 + Scalar(1);
+    _tmp51 = (Scalar(1) / Scalar(2)) * _tmp49 - Scalar(1) / Scalar(2) * _tmp50 +
+        (Scalar(1) / Scalar(2)) * sqrt((_base33 * _base33) + Scalar(0.0001)) +
+        Scalar(1) / Scalar(2);
+    _tmp52 = Scalar(1) / (_tmp51);
+    _tmp53 = _tmp4 * _tmp51 * (-_tmp1 * _tmp32 * _tmp52 * m(10) - k(9) * m(15) + ref(16));
   }
   Scalar _tmp55{}, _tmp61{}, _tmp62{};
   if (want_rate_command || want_adaptation || want_errors) {
@@ -164,21 +231,48 @@ void LeastParameterFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   Scalar _tmp57{}, _tmp58{}, _tmp59{}, _tmp64{}, _tmp65{}, _tmp66{};
   if (want_rate_command || want_adaptation || want_network_norms) {
     _tmp57 = -m(9);
-    _tmp58 = Scalar(2)/(k(54)*k(54));
-    _tmp59 = exp(_tmp58*(-((-_tmp57 - k(34))*(-_tmp57 - k(34))) - ((m(10) - k(34))*(m(10) - k(34))))) + exp(_tmp58*(-((-_tmp57 - k(35))*(-_tmp57 - k(35))) - ((m(10) - k(35))*(m(10) - k(35))))) + exp(_tmp58*(-((-_tmp57 - k(36))*(-_tmp57 - k(36))) - ((m(10) - k(36))*(m(10) - k(36))))) + exp(_tmp58*(-((-_tmp57 - k(37))*(-_tmp57 - k(37))) - ((m(10) - k(37))*(m(10) - k(37))))) + exp(_tmp58*(-((-_tmp57 - k(38))*(-_tmp57 - k(38))) - ((m(10) - k(38))*(m(10) - k(38))))) + exp(_tmp58*(-((-_tmp57 - k(39))*(-_tmp57 - k(39))) - ((m(10) - k(39))*(m(10) - k(39))))) + exp(_tmp58*(-((-_tmp57 - k(40))*(-_tmp57 - k(40))) - ((m(10) - k(40))*(m(10) - k(40)))));
+    _tmp58 = Scalar(2) / (k(54) * k(54));
+    const Scalar _base34 = -_tmp57 - k(34);
+    const Scalar _base35 = m(10) - k(34);
+    const Scalar _base36 = -_tmp57 - k(35);
+    const Scalar _base37 = m(10) - k(35);
+    const Scalar _base38 = -_tmp57 - k(36);
+    const Scalar _base39 = m(10) - k(36);
+    const Scalar _base40 = -_tmp57 - k(37);
+    const Scalar _base41 = m(10) - k(37);
+    const Scalar _base42 = -_tmp57 - k(38);
+    const Scalar _base43 = m(10) - k(38);
+    const Scalar _base44 = -_tmp57 - k(39);
+    const Scalar _base45 = m(10) - k(39);
+    const Scalar _base46 = -_tmp57 - k(40);
+    const Scalar _base47 = m(10) - k(40);
+    const Scalar _part48 = exp(_tmp58 * (-(_base34 * _base34) - (_base35 * _base35))) +
+        exp(_tmp58 * (-(_base36 * _base36) - (_base37 * _base37))) +
+        exp(_tmp58 * (-(_base38 * _base38) - (_base39 * _base39)));
+    const Scalar _part49 = _part48 + exp(_tmp58 * (-(_base40 * _base40) - (_base41 * _base41))) +
+        exp(_tmp58 * (-(_base42 * _base42) - (_base43 * _base43))) +
+        exp(_tmp58 * (-(_base44 * _base44) - (_base45 * _base45)));
+    _tmp59 = _part49 + exp(_tmp58 * (-(_base46 * _base46) - (_base47 * _base47)));
     _tmp64 = -m(11);
-    _tmp65 = Scalar(2)/(k(56)*k(56));
-    _tmp66 = exp(-_tmp65*((-_tmp64 - k(52))*(-_tmp64 - k(52)))) + exp(-_tmp65*((-_tmp64 - k(51))*(-_tmp64 - k(51)))) + exp(-_tmp65*((-_tmp64 - k(50))*(-_tmp64 - k(50)))) + exp(-_tmp65*((-_tmp64 - k(49))*(-_tmp64 - k(49)))) + exp(-_tmp65*((-_tmp64 - k(48))*(-_tmp64 - k(48))));
+    _tmp65 = Scalar(2) / (k(56) * k(56));
+    const Scalar _base50 = -_tmp64 - k(52);
+    const Scalar _base51 = -_tmp64 - k(51);
+    const Scalar _base52 = -_tmp64 - k(50);
+    const Scalar _base53 = -_tmp64 - k(49);
+    const Scalar _base54 = -_tmp64 - k(48);
+    _tmp66 = exp(-_tmp65 * (_base50 * _base50)) + exp(-_tmp65 * (_base51 * _base51)) +
+        exp(-_tmp65 * (_base52 * _base52)) + exp(-_tmp65 * (_base53 * _base53)) +
+        exp(-_tmp65 * (_base54 * _base54));
   }
   Scalar _tmp56{}, _tmp63{};
   if (want_rate_command || want_adaptation) {
-    _tmp56 = Scalar(1)/(k(13)*k(13));
-    _tmp63 = Scalar(1)/(k(15)*k(15));
+    _tmp56 = Scalar(1) / (k(13) * k(13));
+    _tmp63 = Scalar(1) / (k(15) * k(15));
   }
   Scalar _tmp54{}, _tmp60{};
   if (want_rate_command) {
-    _tmp54 = Scalar(1)/(k(11));
-    _tmp60 = (Scalar(1)/Scalar(2))*_tmp56*_tmp59*adapt(2);
+    _tmp54 = Scalar(1) / (k(11));
+    _tmp60 = (Scalar(1) / Scalar(2)) * _tmp56 * _tmp59 * adapt(2);
   }
 
   // Output terms (9)
@@ -203,18 +297,28 @@ void LeastParameterFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
   if (want_rate_command) {
     Eigen::Matrix<Scalar, 3, 1>& _rate_command = *rate_command;
-    _rate_command(0) = -_tmp54*(-_tmp37*_tmp46 + _tmp42*_tmp47) - _tmp55*_tmp60 - _tmp55*k(6) + filtered(2);
-    _rate_command(1) = -_tmp54*(_tmp37*_tmp44 + _tmp39*_tmp42) - _tmp60*_tmp61 - _tmp61*k(7) + filtered(3);
-    _rate_command(2) = -_tmp3*_tmp52*m(15) - Scalar(1)/Scalar(2)*_tmp62*_tmp63*_tmp66*adapt(4) - _tmp62*k(10) + filtered(4);
+    _rate_command(0) = -_tmp54 * (-_tmp37 * _tmp46 + _tmp42 * _tmp47) - _tmp55 * _tmp60 -
+        _tmp55 * k(6) + filtered(2);
+    _rate_command(1) = -_tmp54 * (_tmp37 * _tmp44 + _tmp39 * _tmp42) - _tmp60 * _tmp61 -
+        _tmp61 * k(7) + filtered(3);
+    _rate_command(2) = -_tmp3 * _tmp52 * m(15) -
+        Scalar(1) / Scalar(2) * _tmp62 * _tmp63 * _tmp66 * adapt(4) - _tmp62 * k(10) + filtered(4);
   }
   if (want_adaptation) {
     Eigen::Matrix<Scalar, 6, 1>& _adaptation = *adaptation;
-    _adaptation(0) = k(24)*(-_tmp17*_tmp19 - _tmp28*_tmp29 + _tmp8*_tmp9 - adapt(0)*k(25));
-    _adaptation(1) = k(16)*((Scalar(1)/Scalar(2))*_tmp20*_tmp23*((_tmp17*_tmp17) + (_tmp28*_tmp28)) - adapt(1)*k(20));
-    _adaptation(2) = k(17)*((Scalar(1)/Scalar(2))*_tmp56*_tmp59*((_tmp55*_tmp55) + (_tmp61*_tmp61)) - adapt(2)*k(21));
-    _adaptation(3) = k(18)*((Scalar(1)/Scalar(2))*_tmp10*_tmp12*(_tmp9*_tmp9) - adapt(3)*k(22));
-    _adaptation(4) = k(19)*((Scalar(1)/Scalar(2))*(_tmp62*_tmp62)*_tmp63*_tmp66 - adapt(4)*k(23));
-    _adaptation(5) = _tmp9*k(26);
+    _adaptation(0) =
+        k(24) * (-_tmp17 * _tmp19 - _tmp28 * _tmp29 + _tmp8 * _tmp9 - adapt(0) * k(25));
+    _adaptation(1) = k(16) *
+        ((Scalar(1) / Scalar(2)) * _tmp20 * _tmp23 * ((_tmp17 * _tmp17) + (_tmp28 * _tmp28)) -
+         adapt(1) * k(20));
+    _adaptation(2) = k(17) *
+        ((Scalar(1) / Scalar(2)) * _tmp56 * _tmp59 * ((_tmp55 * _tmp55) + (_tmp61 * _tmp61)) -
+         adapt(2) * k(21));
+    _adaptation(3) =
+        k(18) * ((Scalar(1) / Scalar(2)) * _tmp10 * _tmp12 * (_tmp9 * _tmp9) - adapt(3) * k(22));
+    _adaptation(4) =
+        k(19) * ((Scalar(1) / Scalar(2)) * (_tmp62 * _tmp62) * _tmp63 * _tmp66 - adapt(4) * k(23));
+    _adaptation(5) = _tmp9 * k(26);
   }
   if (want_errors) {
     Eigen::Matrix<Scalar, 11, 1>& _errors = *errors;
@@ -238,6 +342,85 @@ void LeastParameterFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
     _network_norms(3) = _tmp66;
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/least_parameter_filter_law.cc.
+extern template void LeastParameterFilterLaw<double>(
+    const Eigen::Matrix<double, 16, 1>& m,
+    const Eigen::Matrix<double, 19, 1>& ref,
+    const Eigen::Matrix<double, 6, 1>& adapt,
+    const Eigen::Matrix<double, 5, 1>& filtered,
+    const Eigen::Matrix<double, 75, 1>& k,
+    double* const thrust,
+    double* const thrust_demand,
+    Eigen::Matrix<double, 2, 1>* const alpha_v,
+    Eigen::Matrix<double, 2, 1>* const alpha_r,
+    double* const alpha_psi,
+    Eigen::Matrix<double, 3, 1>* const rate_command,
+    Eigen::Matrix<double, 6, 1>* const adaptation,
+    Eigen::Matrix<double, 11, 1>* const errors,
+    Eigen::Matrix<double, 4, 1>* const network_norms);
+
+// Components of the outputs.
+namespace least_parameter_filter_law {
+namespace rate_command = ::heli::gen::backstepping::rate_derivative;
+namespace errors = ::heli::gen::backstepping::error;
+namespace alpha_v {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaVNorth = 0,
+  kAlphaVEast = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_v_north", "1", "alpha_V: desired R13 (thrust direction, north)", "alpha_V"},
+    {"alpha_v_east", "1", "alpha_V: desired R23 (thrust direction, east)", "alpha_V"},
+};
+}  // namespace alpha_v
+namespace alpha_r {
+inline constexpr int kSize = 2;
+enum Index : int {
+  kAlphaRP = 0,
+  kAlphaRQ = 1,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_r_p", "rad/s", "alpha_R: desired roll rate p", "alpha_R"},
+    {"alpha_r_q", "rad/s", "alpha_R: desired pitch rate q", "alpha_R"},
+};
+}  // namespace alpha_r
+namespace adaptation {
+inline constexpr int kSize = 6;
+enum Index : int {
+  kMassEstimateDot = 0,
+  kGammaHat1Dot = 1,
+  kGammaHat2Dot = 2,
+  kGammaHat3Dot = 3,
+  kGammaHat4Dot = 4,
+  kHeaveBiasDot = 5,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"mass_estimate_dot", "kg/s", "d/dt of mass_estimate", "m_hat_dot"},
+    {"gamma_hat_1_dot", "1/s", "d/dt of gamma_hat_1", "Gamma_hat_1_dot"},
+    {"gamma_hat_2_dot", "1/s", "d/dt of gamma_hat_2", "Gamma_hat_2_dot"},
+    {"gamma_hat_3_dot", "1/s", "d/dt of gamma_hat_3", "Gamma_hat_3_dot"},
+    {"gamma_hat_4_dot", "1/s", "d/dt of gamma_hat_4", "Gamma_hat_4_dot"},
+    {"heave_bias_dot", "N/s", "d/dt of heave_bias", "d_hat_z_dot"},
+};
+}  // namespace adaptation
+namespace network_norms {
+inline constexpr int kSize = 4;
+enum Index : int {
+  kNetwork1ActivationNorm2 = 0,
+  kNetwork2ActivationNorm2 = 1,
+  kNetwork3ActivationNorm2 = 2,
+  kNetwork4ActivationNorm2 = 3,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"network_1_activation_norm2", "1", "||H_1||^2 of network 1", ""},
+    {"network_2_activation_norm2", "1", "||H_2||^2 of network 2", ""},
+    {"network_3_activation_norm2", "1", "||H_3||^2 of network 3", ""},
+    {"network_4_activation_norm2", "1", "||H_4||^2 of network 4", ""},
+};
+}  // namespace network_norms
+}  // namespace least_parameter_filter_law
 
 }  // namespace backstepping
 }  // namespace gen

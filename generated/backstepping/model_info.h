@@ -15,7 +15,8 @@ namespace gen {
 namespace backstepping {
 
 inline constexpr const char* kModelName = "backstepping";
-inline constexpr const char* kModelDescription = "Adaptive backstepping controller of Zhou et al. 2017 with least-parameter RBF networks.";
+inline constexpr const char* kModelDescription =
+    "Adaptive backstepping controller of Zhou et al. 2017 with least-parameter RBF networks.";
 inline constexpr const char* kModelSource = "derivation/models/backstepping.py";
 
 namespace measured {
@@ -176,6 +177,73 @@ inline constexpr VariableInfo kInfo[kSize] = {
 };
 }  // namespace rate_derivative
 
+namespace error {
+inline constexpr int kSize = 11;
+enum Index : int {
+  kErrorPositionNorth = 0,
+  kErrorPositionEast = 1,
+  kErrorVelocityNorth = 2,
+  kErrorVelocityEast = 3,
+  kErrorThrustDirectionNorth = 4,
+  kErrorThrustDirectionEast = 5,
+  kErrorRateP = 6,
+  kErrorRateQ = 7,
+  kErrorAltitude = 8,
+  kErrorHeave = 9,
+  kErrorYawRate = 10,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"error_position_north", "m", "position error P_e, north", "P_e"},
+    {"error_position_east", "m", "position error P_e, east", "P_e"},
+    {"error_velocity_north", "m/s", "velocity error V_e = V - alpha_P, north (network 1)", "V_e"},
+    {"error_velocity_east", "m/s", "velocity error V_e, east (network 1)", "V_e"},
+    {"error_thrust_direction_north", "1",
+     "thrust-direction error R_e = [R13, R23] - alpha_V, north", "R_e"},
+    {"error_thrust_direction_east", "1", "thrust-direction error R_e, east", "R_e"},
+    {"error_rate_p", "rad/s", "body-rate error w_e = [p, q] - alpha_R, p (network 2)", "w_e"},
+    {"error_rate_q", "rad/s", "body-rate error w_e, q (network 2)", "w_e"},
+    {"error_altitude", "m", "altitude error z_e = z - z_r", "z_e"},
+    {"error_heave", "m/s", "heave error delta_z = z_e_dot + k_z z_e (network 3)", "delta_z"},
+    {"error_yaw_rate", "rad/s", "yaw-rate error r_e = r - alpha_psi (network 4)", "r_e"},
+};
+}  // namespace error
+
+namespace virtual_control {
+inline constexpr int kSize = 5;
+enum Index : int {
+  kAlphaVNorth = 0,
+  kAlphaVEast = 1,
+  kAlphaRP = 2,
+  kAlphaRQ = 3,
+  kAlphaPsi = 4,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_v_north", "1", "alpha_V: desired R13 (thrust direction, north)", "alpha_V"},
+    {"alpha_v_east", "1", "alpha_V: desired R23 (thrust direction, east)", "alpha_V"},
+    {"alpha_r_p", "rad/s", "alpha_R: desired roll rate p", "alpha_R"},
+    {"alpha_r_q", "rad/s", "alpha_R: desired pitch rate q", "alpha_R"},
+    {"alpha_psi", "rad/s", "alpha_psi: desired yaw rate r", "alpha_psi"},
+};
+}  // namespace virtual_control
+
+namespace virtual_control_rate {
+inline constexpr int kSize = 5;
+enum Index : int {
+  kAlphaVNorthDot = 0,
+  kAlphaVEastDot = 1,
+  kAlphaRPDot = 2,
+  kAlphaRQDot = 3,
+  kAlphaPsiDot = 4,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"alpha_v_north_dot", "1/s", "d/dt of alpha_v_north", "alpha_V_dot"},
+    {"alpha_v_east_dot", "1/s", "d/dt of alpha_v_east", "alpha_V_dot"},
+    {"alpha_r_p_dot", "rad/s^2", "d/dt of alpha_r_p", "alpha_R_dot"},
+    {"alpha_r_q_dot", "rad/s^2", "d/dt of alpha_r_q", "alpha_R_dot"},
+    {"alpha_psi_dot", "rad/s^2", "d/dt of alpha_psi", "alpha_psi_dot"},
+};
+}  // namespace virtual_control_rate
+
 namespace parameter {
 inline constexpr int kSize = 75;
 enum Index : int {
@@ -268,66 +336,111 @@ inline constexpr ParameterInfo kInfo[kSize] = {
     {"k_z", "1/s", "heave gain k_z (double pole at -k_z)", "k_z", true, 0.0, true, false, 0.0},
     {"k_psi", "1/s", "heading gain k_psi", "k_psi", true, 0.0, true, false, 0.0},
     {"k_yaw_rate", "1/s", "yaw-rate gain k_r", "k_r", true, 0.0, true, false, 0.0},
-    {"cross_term_weight", "1", "weight k_c of the T_int V_e cross term (reference 4.7); 1 = full", "k_c", true, 0.0, true, false, 0.0},
-    {"epsilon_1", "unit of e_1", "network 1 robustness constant epsilon_1", "epsilon_1", true, 0.0, true, false, 0.0},
-    {"epsilon_2", "unit of e_2", "network 2 robustness constant epsilon_2", "epsilon_2", true, 0.0, true, false, 0.0},
-    {"epsilon_3", "unit of e_3", "network 3 robustness constant epsilon_3", "epsilon_3", true, 0.0, true, false, 0.0},
-    {"epsilon_4", "unit of e_4", "network 4 robustness constant epsilon_4", "epsilon_4", true, 0.0, true, false, 0.0},
+    {"cross_term_weight", "1", "weight k_c of the T_int V_e cross term (reference 4.7); 1 = full",
+     "k_c", true, 0.0, true, false, 0.0},
+    {"epsilon_1", "unit of e_1", "network 1 robustness constant epsilon_1", "epsilon_1", true, 0.0,
+     true, false, 0.0},
+    {"epsilon_2", "unit of e_2", "network 2 robustness constant epsilon_2", "epsilon_2", true, 0.0,
+     true, false, 0.0},
+    {"epsilon_3", "unit of e_3", "network 3 robustness constant epsilon_3", "epsilon_3", true, 0.0,
+     true, false, 0.0},
+    {"epsilon_4", "unit of e_4", "network 4 robustness constant epsilon_4", "epsilon_4", true, 0.0,
+     true, false, 0.0},
     {"zeta_1", "1/s", "network 1 adaptation gain zeta_1", "zeta_1", true, 0.0, false, false, 0.0},
     {"zeta_2", "1/s", "network 2 adaptation gain zeta_2", "zeta_2", true, 0.0, false, false, 0.0},
     {"zeta_3", "1/s", "network 3 adaptation gain zeta_3", "zeta_3", true, 0.0, false, false, 0.0},
     {"zeta_4", "1/s", "network 4 adaptation gain zeta_4", "zeta_4", true, 0.0, false, false, 0.0},
-    {"xi_1", "1", "network 1 leakage xi_1 (sigma modification)", "xi_1", true, 0.0, false, false, 0.0},
-    {"xi_2", "1", "network 2 leakage xi_2 (sigma modification)", "xi_2", true, 0.0, false, false, 0.0},
-    {"xi_3", "1", "network 3 leakage xi_3 (sigma modification)", "xi_3", true, 0.0, false, false, 0.0},
-    {"xi_4", "1", "network 4 leakage xi_4 (sigma modification)", "xi_4", true, 0.0, false, false, 0.0},
+    {"xi_1", "1", "network 1 leakage xi_1 (sigma modification)", "xi_1", true, 0.0, false, false,
+     0.0},
+    {"xi_2", "1", "network 2 leakage xi_2 (sigma modification)", "xi_2", true, 0.0, false, false,
+     0.0},
+    {"xi_3", "1", "network 3 leakage xi_3 (sigma modification)", "xi_3", true, 0.0, false, false,
+     0.0},
+    {"xi_4", "1", "network 4 leakage xi_4 (sigma modification)", "xi_4", true, 0.0, false, false,
+     0.0},
     {"mass_gain", "kg^2/(N*m)", "mass-estimator gain gamma", "gamma", true, 0.0, false, false, 0.0},
     {"mass_leakage", "1", "mass-estimator leakage eta", "eta", true, 0.0, false, false, 0.0},
-    {"heave_bias_gain", "N/m", "heave-disturbance estimator gain (0 = the paper)", "gamma_d", true, 0.0, false, false, 0.0},
-    {"rbf_1_centre_1", "m/s", "network 1 RBF centre 1 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_1_centre_2", "m/s", "network 1 RBF centre 2 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_1_centre_3", "m/s", "network 1 RBF centre 3 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_1_centre_4", "m/s", "network 1 RBF centre 4 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_1_centre_5", "m/s", "network 1 RBF centre 5 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_1_centre_6", "m/s", "network 1 RBF centre 6 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_1_centre_7", "m/s", "network 1 RBF centre 7 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_2_centre_1", "rad/s", "network 2 RBF centre 1 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_2_centre_2", "rad/s", "network 2 RBF centre 2 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_2_centre_3", "rad/s", "network 2 RBF centre 3 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_2_centre_4", "rad/s", "network 2 RBF centre 4 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_2_centre_5", "rad/s", "network 2 RBF centre 5 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_2_centre_6", "rad/s", "network 2 RBF centre 6 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_2_centre_7", "rad/s", "network 2 RBF centre 7 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_3_centre_1", "m/s", "network 3 RBF centre 1 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_3_centre_2", "m/s", "network 3 RBF centre 2 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_3_centre_3", "m/s", "network 3 RBF centre 3 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_3_centre_4", "m/s", "network 3 RBF centre 4 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_3_centre_5", "m/s", "network 3 RBF centre 5 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_3_centre_6", "m/s", "network 3 RBF centre 6 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_3_centre_7", "m/s", "network 3 RBF centre 7 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_4_centre_1", "rad/s", "network 4 RBF centre 1 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_4_centre_2", "rad/s", "network 4 RBF centre 2 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_4_centre_3", "rad/s", "network 4 RBF centre 3 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_4_centre_4", "rad/s", "network 4 RBF centre 4 (on every input axis)", "c", false, 0.0, false, false, 0.0},
-    {"rbf_4_centre_5", "rad/s", "network 4 RBF centre 5 (on every input axis)", "c", false, 0.0, false, false, 0.0},
+    {"heave_bias_gain", "N/m", "heave-disturbance estimator gain (0 = the paper)", "gamma_d", true,
+     0.0, false, false, 0.0},
+    {"rbf_1_centre_1", "m/s", "network 1 RBF centre 1 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_1_centre_2", "m/s", "network 1 RBF centre 2 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_1_centre_3", "m/s", "network 1 RBF centre 3 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_1_centre_4", "m/s", "network 1 RBF centre 4 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_1_centre_5", "m/s", "network 1 RBF centre 5 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_1_centre_6", "m/s", "network 1 RBF centre 6 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_1_centre_7", "m/s", "network 1 RBF centre 7 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_2_centre_1", "rad/s", "network 2 RBF centre 1 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_2_centre_2", "rad/s", "network 2 RBF centre 2 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_2_centre_3", "rad/s", "network 2 RBF centre 3 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_2_centre_4", "rad/s", "network 2 RBF centre 4 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_2_centre_5", "rad/s", "network 2 RBF centre 5 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_2_centre_6", "rad/s", "network 2 RBF centre 6 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_2_centre_7", "rad/s", "network 2 RBF centre 7 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_3_centre_1", "m/s", "network 3 RBF centre 1 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_3_centre_2", "m/s", "network 3 RBF centre 2 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_3_centre_3", "m/s", "network 3 RBF centre 3 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_3_centre_4", "m/s", "network 3 RBF centre 4 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_3_centre_5", "m/s", "network 3 RBF centre 5 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_3_centre_6", "m/s", "network 3 RBF centre 6 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_3_centre_7", "m/s", "network 3 RBF centre 7 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_4_centre_1", "rad/s", "network 4 RBF centre 1 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_4_centre_2", "rad/s", "network 4 RBF centre 2 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_4_centre_3", "rad/s", "network 4 RBF centre 3 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_4_centre_4", "rad/s", "network 4 RBF centre 4 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
+    {"rbf_4_centre_5", "rad/s", "network 4 RBF centre 5 (on every input axis)", "c", false, 0.0,
+     false, false, 0.0},
     {"rbf_1_width", "m/s", "network 1 RBF width b", "b", true, 0.0, true, false, 0.0},
     {"rbf_2_width", "rad/s", "network 2 RBF width b", "b", true, 0.0, true, false, 0.0},
     {"rbf_3_width", "m/s", "network 3 RBF width b", "b", true, 0.0, true, false, 0.0},
     {"rbf_4_width", "rad/s", "network 4 RBF width b", "b", true, 0.0, true, false, 0.0},
-    {"min_thrust_direction_cosine", "1", "guard: lower bound of R33 = cos(roll) cos(pitch)", "R33_min", true, 0.0, true, false, 0.0},
-    {"min_thrust_fraction", "1", "guard: lower bound of T_int as a fraction of m_hat g", "T_min", true, 0.0, true, false, 0.0},
+    {"min_thrust_direction_cosine", "1", "guard: lower bound of R33 = cos(roll) cos(pitch)",
+     "R33_min", true, 0.0, true, false, 0.0},
+    {"min_thrust_fraction", "1", "guard: lower bound of T_int as a fraction of m_hat g", "T_min",
+     true, 0.0, true, false, 0.0},
     {"gravity", "m/s^2", "gravitational acceleration", "g", true, 0.0, false, false, 0.0},
     {"inertia_xx", "kg*m^2", "roll inertia", "I_x", true, 0.0, true, false, 0.0},
     {"inertia_yy", "kg*m^2", "pitch inertia", "I_y", true, 0.0, true, false, 0.0},
     {"inertia_zz", "kg*m^2", "yaw inertia", "I_z", true, 0.0, true, false, 0.0},
-    {"hub_stiffness", "N*m/rad", "hub spring constant k_beta", "k_beta", true, 0.0, false, false, 0.0},
+    {"hub_stiffness", "N*m/rad", "hub spring constant k_beta", "k_beta", true, 0.0, false, false,
+     0.0},
     {"hub_height", "m", "hub height above the CG H_mr", "H_mr", false, 0.0, false, false, 0.0},
-    {"flapping_time_constant", "s", "main-rotor flapping time constant tau_m (quasi-steady model)", "tau_f", true, 0.0, false, false, 0.0},
-    {"flapping_lon_gain", "rad", "quasi-steady flapping per delta_lon: K_bel K_lon K_a", "A_lon", false, 0.0, false, false, 0.0},
-    {"flapping_lat_gain", "rad", "quasi-steady flapping per delta_lat: K_bel K_lat K_a", "B_lat", false, 0.0, false, false, 0.0},
-    {"flapping_lon_offset", "rad", "quasi-steady flapping at zero input: K_bel theta_lon0", "a_0", false, 0.0, false, false, 0.0},
-    {"flapping_lat_offset", "rad", "quasi-steady flapping at zero input: K_bel theta_lat0", "b_0", false, 0.0, false, false, 0.0},
-    {"flybar_mixing_gain", "1", "Hiller gain K_sb: stabilizer-bar flapping to main-blade cyclic", "K_sb", false, 0.0, false, false, 0.0},
+    {"flapping_time_constant", "s", "main-rotor flapping time constant tau_m (quasi-steady model)",
+     "tau_f", true, 0.0, false, false, 0.0},
+    {"flapping_lon_gain", "rad", "quasi-steady flapping per delta_lon: K_bel K_lon K_a", "A_lon",
+     false, 0.0, false, false, 0.0},
+    {"flapping_lat_gain", "rad", "quasi-steady flapping per delta_lat: K_bel K_lat K_a", "B_lat",
+     false, 0.0, false, false, 0.0},
+    {"flapping_lon_offset", "rad", "quasi-steady flapping at zero input: K_bel theta_lon0", "a_0",
+     false, 0.0, false, false, 0.0},
+    {"flapping_lat_offset", "rad", "quasi-steady flapping at zero input: K_bel theta_lat0", "b_0",
+     false, 0.0, false, false, 0.0},
+    {"flybar_mixing_gain", "1", "Hiller gain K_sb: stabilizer-bar flapping to main-blade cyclic",
+     "K_sb", false, 0.0, false, false, 0.0},
     {"yaw_damping", "1/s", "N_r", "N_r", false, 0.0, false, false, 0.0},
     {"yaw_gyro_proportional", "1/s", "N_1", "N_1", false, 0.0, false, false, 0.0},
     {"yaw_gyro_integral_gain", "1/s^2", "N_2", "N_2", false, 0.0, false, false, 0.0},
@@ -341,6 +454,26 @@ inline constexpr double kCosineSmoothing = 0.01;
 // smoothing of the thrust lower bound [N]
 inline constexpr double kThrustSmoothing = 0.5;
 
+// Sizes and layouts fixed in the derivation.
+// RBF networks (velocity, body rates, heave, yaw rate)
+inline constexpr int kNumNetworks = 4;
+// RBF nodes of networks 1..4 (reference section 6)
+inline constexpr int kNumNodes[4] = {7, 7, 7, 5};
+// outputs of networks 1..4
+inline constexpr int kNetworkOutputs[4] = {2, 2, 1, 1};
+// full-weight variant: internal state of m_hat
+inline constexpr int kFullWeightMassEstimate = 0;
+// full-weight variant: internal state of d_hat_z
+inline constexpr int kFullWeightHeaveBias = 1;
+// full-weight variant: first internal state of W_1..W_4 (nodes x outputs, node by node)
+inline constexpr int kFullWeightOffsets[4] = {2, 16, 30, 37};
+// full-weight variant: adaptive internal states (m_hat, d_hat_z, every weight)
+inline constexpr int kNumFullWeightStates = 42;
+// first design-model parameter (the design model closes the parameter list)
+inline constexpr int kDesignModelOffset = 59;
+// design-model parameters
+inline constexpr int kNumDesignModelParameters = 16;
+
 // Generated functions and their operation counts after CSE.
 inline constexpr FunctionInfo kFunctions[] = {
     {"LeastParameterFilterLaw", "backstepping/least_parameter_filter_law.h", 498, 67, true},
@@ -351,6 +484,7 @@ inline constexpr FunctionInfo kFunctions[] = {
     {"GivenNetworksFilterLaw", "backstepping/given_networks_filter_law.h", 170, 47, true},
     {"NetworkActivations", "backstepping/network_activations.h", 239, 16, true},
     {"VirtualControlJacobians", "backstepping/virtual_control_jacobians.h", 3811, 780, true},
+    {"DesignModelFromPlant", "backstepping/design_model_from_plant.h", 14, 0, false},
 };
 
 }  // namespace backstepping

@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -22,16 +21,25 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   ref: (19x1) reference and its derivatives
- *     [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north, ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down, ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk]
- *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Outputs (each is computed only when its pointer is non-null):
- *   h1: (7x1) H_1(v_north, v_east)
- *   h2: (7x1) H_2(p, q)
- *   h3: (7x1) H_3(v_down, v_down - ref_v_down)
- *   h4: (5x1) H_4(r)
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] ref: (19x1) reference and its
+ * derivatives [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north,
+ * ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down,
+ * ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk] k: (75x1) controller parameters
+ *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi,
+ * k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2,
+ * zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1,
+ * rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7,
+ * rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6,
+ * rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5,
+ * rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4,
+ * rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine,
+ * min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height,
+ * flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset,
+ * flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional,
+ * yaw_gyro_integral_gain, yaw_rate_command_gain] Outputs (each is computed only when its pointer is
+ * non-null): h1: (7x1) H_1(v_north, v_east) h2: (7x1) H_2(p, q) h3: (7x1) H_3(v_down, v_down -
+ * ref_v_down) h4: (5x1) H_4(r)
  *
  * Total ops after CSE: 239 (h1 74, h2 66, h3 66, h4 33).
  */
@@ -44,7 +52,7 @@ void NetworkActivations(const Eigen::Matrix<Scalar, 16, 1>& m,
                         Eigen::Matrix<Scalar, 7, 1>* const h3 = nullptr,
                         Eigen::Matrix<Scalar, 5, 1>* const h4 = nullptr) {
   // Total ops: 239
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::exp;
 
   const bool want_h1 = h1 != nullptr;
   const bool want_h2 = h2 != nullptr;
@@ -54,18 +62,18 @@ void NetworkActivations(const Eigen::Matrix<Scalar, 16, 1>& m,
   // Intermediate terms (16)
   Scalar _tmp0{}, _tmp1{}, _tmp2{};
   if (want_h1) {
-    _tmp0 = Scalar(1)/(k(53)*k(53));
+    _tmp0 = Scalar(1) / (k(53) * k(53));
     _tmp1 = -m(4);
     _tmp2 = -m(3);
   }
   Scalar _tmp3{}, _tmp4{};
   if (want_h2) {
-    _tmp3 = Scalar(1)/(k(54)*k(54));
+    _tmp3 = Scalar(1) / (k(54) * k(54));
     _tmp4 = -m(9);
   }
   Scalar _tmp5{}, _tmp6{}, _tmp7{}, _tmp8{}, _tmp9{}, _tmp10{}, _tmp11{}, _tmp12{}, _tmp13{};
   if (want_h3) {
-    _tmp5 = Scalar(1)/(k(55)*k(55));
+    _tmp5 = Scalar(1) / (k(55) * k(55));
     _tmp6 = -m(5);
     _tmp7 = _tmp6 + k(41);
     _tmp8 = _tmp6 + k(42);
@@ -77,50 +85,99 @@ void NetworkActivations(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
   Scalar _tmp14{}, _tmp15{};
   if (want_h4) {
-    _tmp14 = Scalar(1)/(k(56)*k(56));
+    _tmp14 = Scalar(1) / (k(56) * k(56));
     _tmp15 = -m(11);
   }
 
   // Output terms (4)
   if (want_h1) {
     Eigen::Matrix<Scalar, 7, 1>& _h1 = *h1;
-    _h1(0) = exp(_tmp0*(-((-_tmp1 - k(27))*(-_tmp1 - k(27))) - ((-_tmp2 - k(27))*(-_tmp2 - k(27)))));
-    _h1(1) = exp(_tmp0*(-((-_tmp1 - k(28))*(-_tmp1 - k(28))) - ((-_tmp2 - k(28))*(-_tmp2 - k(28)))));
-    _h1(2) = exp(_tmp0*(-((-_tmp1 - k(29))*(-_tmp1 - k(29))) - ((-_tmp2 - k(29))*(-_tmp2 - k(29)))));
-    _h1(3) = exp(_tmp0*(-((-_tmp1 - k(30))*(-_tmp1 - k(30))) - ((-_tmp2 - k(30))*(-_tmp2 - k(30)))));
-    _h1(4) = exp(_tmp0*(-((-_tmp1 - k(31))*(-_tmp1 - k(31))) - ((-_tmp2 - k(31))*(-_tmp2 - k(31)))));
-    _h1(5) = exp(_tmp0*(-((-_tmp1 - k(32))*(-_tmp1 - k(32))) - ((-_tmp2 - k(32))*(-_tmp2 - k(32)))));
-    _h1(6) = exp(_tmp0*(-((-_tmp1 - k(33))*(-_tmp1 - k(33))) - ((-_tmp2 - k(33))*(-_tmp2 - k(33)))));
+    const Scalar _base0 = -_tmp1 - k(27);
+    const Scalar _base1 = -_tmp2 - k(27);
+    _h1(0) = exp(_tmp0 * (-(_base0 * _base0) - (_base1 * _base1)));
+    const Scalar _base2 = -_tmp1 - k(28);
+    const Scalar _base3 = -_tmp2 - k(28);
+    _h1(1) = exp(_tmp0 * (-(_base2 * _base2) - (_base3 * _base3)));
+    const Scalar _base4 = -_tmp1 - k(29);
+    const Scalar _base5 = -_tmp2 - k(29);
+    _h1(2) = exp(_tmp0 * (-(_base4 * _base4) - (_base5 * _base5)));
+    const Scalar _base6 = -_tmp1 - k(30);
+    const Scalar _base7 = -_tmp2 - k(30);
+    _h1(3) = exp(_tmp0 * (-(_base6 * _base6) - (_base7 * _base7)));
+    const Scalar _base8 = -_tmp1 - k(31);
+    const Scalar _base9 = -_tmp2 - k(31);
+    _h1(4) = exp(_tmp0 * (-(_base8 * _base8) - (_base9 * _base9)));
+    const Scalar _base10 = -_tmp1 - k(32);
+    const Scalar _base11 = -_tmp2 - k(32);
+    _h1(5) = exp(_tmp0 * (-(_base10 * _base10) - (_base11 * _base11)));
+    const Scalar _base12 = -_tmp1 - k(33);
+    const Scalar _base13 = -_tmp2 - k(33);
+    _h1(6) = exp(_tmp0 * (-(_base12 * _base12) - (_base13 * _base13)));
   }
   if (want_h2) {
     Eigen::Matrix<Scalar, 7, 1>& _h2 = *h2;
-    _h2(0) = exp(_tmp3*(-((-_tmp4 - k(34))*(-_tmp4 - k(34))) - ((m(10) - k(34))*(m(10) - k(34)))));
-    _h2(1) = exp(_tmp3*(-((-_tmp4 - k(35))*(-_tmp4 - k(35))) - ((m(10) - k(35))*(m(10) - k(35)))));
-    _h2(2) = exp(_tmp3*(-((-_tmp4 - k(36))*(-_tmp4 - k(36))) - ((m(10) - k(36))*(m(10) - k(36)))));
-    _h2(3) = exp(_tmp3*(-((-_tmp4 - k(37))*(-_tmp4 - k(37))) - ((m(10) - k(37))*(m(10) - k(37)))));
-    _h2(4) = exp(_tmp3*(-((-_tmp4 - k(38))*(-_tmp4 - k(38))) - ((m(10) - k(38))*(m(10) - k(38)))));
-    _h2(5) = exp(_tmp3*(-((-_tmp4 - k(39))*(-_tmp4 - k(39))) - ((m(10) - k(39))*(m(10) - k(39)))));
-    _h2(6) = exp(_tmp3*(-((-_tmp4 - k(40))*(-_tmp4 - k(40))) - ((m(10) - k(40))*(m(10) - k(40)))));
+    const Scalar _base14 = -_tmp4 - k(34);
+    const Scalar _base15 = m(10) - k(34);
+    _h2(0) = exp(_tmp3 * (-(_base14 * _base14) - (_base15 * _base15)));
+    const Scalar _base16 = -_tmp4 - k(35);
+    const Scalar _base17 = m(10) - k(35);
+    _h2(1) = exp(_tmp3 * (-(_base16 * _base16) - (_base17 * _base17)));
+    const Scalar _base18 = -_tmp4 - k(36);
+    const Scalar _base19 = m(10) - k(36);
+    _h2(2) = exp(_tmp3 * (-(_base18 * _base18) - (_base19 * _base19)));
+    const Scalar _base20 = -_tmp4 - k(37);
+    const Scalar _base21 = m(10) - k(37);
+    _h2(3) = exp(_tmp3 * (-(_base20 * _base20) - (_base21 * _base21)));
+    const Scalar _base22 = -_tmp4 - k(38);
+    const Scalar _base23 = m(10) - k(38);
+    _h2(4) = exp(_tmp3 * (-(_base22 * _base22) - (_base23 * _base23)));
+    const Scalar _base24 = -_tmp4 - k(39);
+    const Scalar _base25 = m(10) - k(39);
+    _h2(5) = exp(_tmp3 * (-(_base24 * _base24) - (_base25 * _base25)));
+    const Scalar _base26 = -_tmp4 - k(40);
+    const Scalar _base27 = m(10) - k(40);
+    _h2(6) = exp(_tmp3 * (-(_base26 * _base26) - (_base27 * _base27)));
   }
   if (want_h3) {
     Eigen::Matrix<Scalar, 7, 1>& _h3 = *h3;
-    _h3(0) = exp(_tmp5*(-(_tmp7*_tmp7) - ((-_tmp7 - ref(5))*(-_tmp7 - ref(5)))));
-    _h3(1) = exp(_tmp5*(-(_tmp8*_tmp8) - ((-_tmp8 - ref(5))*(-_tmp8 - ref(5)))));
-    _h3(2) = exp(_tmp5*(-(_tmp9*_tmp9) - ((-_tmp9 - ref(5))*(-_tmp9 - ref(5)))));
-    _h3(3) = exp(_tmp5*(-(_tmp10*_tmp10) - ((-_tmp10 - ref(5))*(-_tmp10 - ref(5)))));
-    _h3(4) = exp(_tmp5*(-(_tmp11*_tmp11) - ((-_tmp11 - ref(5))*(-_tmp11 - ref(5)))));
-    _h3(5) = exp(_tmp5*(-(_tmp12*_tmp12) - ((-_tmp12 - ref(5))*(-_tmp12 - ref(5)))));
-    _h3(6) = exp(_tmp5*(-(_tmp13*_tmp13) - ((-_tmp13 - ref(5))*(-_tmp13 - ref(5)))));
+    const Scalar _base28 = -_tmp7 - ref(5);
+    _h3(0) = exp(_tmp5 * (-(_tmp7 * _tmp7) - (_base28 * _base28)));
+    const Scalar _base29 = -_tmp8 - ref(5);
+    _h3(1) = exp(_tmp5 * (-(_tmp8 * _tmp8) - (_base29 * _base29)));
+    const Scalar _base30 = -_tmp9 - ref(5);
+    _h3(2) = exp(_tmp5 * (-(_tmp9 * _tmp9) - (_base30 * _base30)));
+    const Scalar _base31 = -_tmp10 - ref(5);
+    _h3(3) = exp(_tmp5 * (-(_tmp10 * _tmp10) - (_base31 * _base31)));
+    const Scalar _base32 = -_tmp11 - ref(5);
+    _h3(4) = exp(_tmp5 * (-(_tmp11 * _tmp11) - (_base32 * _base32)));
+    const Scalar _base33 = -_tmp12 - ref(5);
+    _h3(5) = exp(_tmp5 * (-(_tmp12 * _tmp12) - (_base33 * _base33)));
+    const Scalar _base34 = -_tmp13 - ref(5);
+    _h3(6) = exp(_tmp5 * (-(_tmp13 * _tmp13) - (_base34 * _base34)));
   }
   if (want_h4) {
     Eigen::Matrix<Scalar, 5, 1>& _h4 = *h4;
-    _h4(0) = exp(-_tmp14*((-_tmp15 - k(48))*(-_tmp15 - k(48))));
-    _h4(1) = exp(-_tmp14*((-_tmp15 - k(49))*(-_tmp15 - k(49))));
-    _h4(2) = exp(-_tmp14*((-_tmp15 - k(50))*(-_tmp15 - k(50))));
-    _h4(3) = exp(-_tmp14*((-_tmp15 - k(51))*(-_tmp15 - k(51))));
-    _h4(4) = exp(-_tmp14*((-_tmp15 - k(52))*(-_tmp15 - k(52))));
+    const Scalar _base35 = -_tmp15 - k(48);
+    _h4(0) = exp(-_tmp14 * (_base35 * _base35));
+    const Scalar _base36 = -_tmp15 - k(49);
+    _h4(1) = exp(-_tmp14 * (_base36 * _base36));
+    const Scalar _base37 = -_tmp15 - k(50);
+    _h4(2) = exp(-_tmp14 * (_base37 * _base37));
+    const Scalar _base38 = -_tmp15 - k(51);
+    _h4(3) = exp(-_tmp14 * (_base38 * _base38));
+    const Scalar _base39 = -_tmp15 - k(52);
+    _h4(4) = exp(-_tmp14 * (_base39 * _base39));
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/network_activations.cc.
+extern template void NetworkActivations<double>(const Eigen::Matrix<double, 16, 1>& m,
+                                                const Eigen::Matrix<double, 19, 1>& ref,
+                                                const Eigen::Matrix<double, 75, 1>& k,
+                                                Eigen::Matrix<double, 7, 1>* const h1,
+                                                Eigen::Matrix<double, 7, 1>* const h2,
+                                                Eigen::Matrix<double, 7, 1>* const h3,
+                                                Eigen::Matrix<double, 5, 1>* const h4);
 
 }  // namespace backstepping
 }  // namespace gen

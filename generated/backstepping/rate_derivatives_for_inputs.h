@@ -8,9 +8,10 @@
 
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "generated/backstepping/model_info.h"
 
 namespace heli {
 namespace gen {
@@ -22,13 +23,23 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   thrust: scalar, thrust T_int [N]
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] thrust: scalar, thrust T_int [N]
  *   inputs: (3x1) [delta_lat, delta_lon, delta_ped]
  *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Returns:
- *   omega_dot: (3x1) body-rate derivatives [rad/s^2]
+ *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi,
+ * k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2,
+ * zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1,
+ * rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7,
+ * rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6,
+ * rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5,
+ * rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4,
+ * rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine,
+ * min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height,
+ * flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset,
+ * flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional,
+ * yaw_gyro_integral_gain, yaw_rate_command_gain] Returns: omega_dot: (3x1) body-rate derivatives
+ * [rad/s^2]
  *
  * Total ops after CSE: 35 (omega_dot 35).
  */
@@ -38,19 +49,34 @@ Eigen::Matrix<Scalar, 3, 1> RateDerivativesForInputs(const Eigen::Matrix<Scalar,
                                                      const Eigen::Matrix<Scalar, 3, 1>& inputs,
                                                      const Eigen::Matrix<Scalar, 75, 1>& k) {
   // Total ops: 35
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
 
   // Intermediate terms (2)
   const Scalar _tmp0 = -k(62);
-  const Scalar _tmp1 = k(64)*thrust + k(63);
+  const Scalar _tmp1 = k(64) * thrust + k(63);
 
   // Output terms (1)
   Eigen::Matrix<Scalar, 3, 1> _omega_dot;
-  _omega_dot(0) = (_tmp1*(k(67)*inputs(0) + k(69) - k(65)*m(9) + m(13)*k(70)) + m(10)*m(11)*(_tmp0 + k(61)))/k(60);
-  _omega_dot(1) = (_tmp1*(k(66)*inputs(1) + k(68) - k(65)*m(10) + m(12)*k(70)) + m(9)*m(11)*(-_tmp0 - k(60)))/k(61);
-  _omega_dot(2) = inputs(2)*k(72)*k(74) + m(14)*k(73) + m(11)*(k(71) - k(72));
+  _omega_dot(0) = (_tmp1 * (k(67) * inputs(0) + k(69) - k(65) * m(9) + m(13) * k(70)) +
+                   m(10) * m(11) * (_tmp0 + k(61))) /
+      k(60);
+  _omega_dot(1) = (_tmp1 * (k(66) * inputs(1) + k(68) - k(65) * m(10) + m(12) * k(70)) +
+                   m(9) * m(11) * (-_tmp0 - k(60))) /
+      k(61);
+  _omega_dot(2) = inputs(2) * k(72) * k(74) + m(14) * k(73) + m(11) * (k(71) - k(72));
   return _omega_dot;
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/rate_derivatives_for_inputs.cc.
+extern template Eigen::Matrix<double, 3, 1> RateDerivativesForInputs<double>(
+    const Eigen::Matrix<double, 16, 1>& m,
+    const double& thrust,
+    const Eigen::Matrix<double, 3, 1>& inputs,
+    const Eigen::Matrix<double, 75, 1>& k);
+
+// Components of the outputs.
+namespace rate_derivatives_for_inputs {
+namespace omega_dot = ::heli::gen::backstepping::rate_derivative;
+}  // namespace rate_derivatives_for_inputs
 
 }  // namespace backstepping
 }  // namespace gen

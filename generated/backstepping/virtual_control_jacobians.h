@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -23,20 +22,30 @@ namespace backstepping {
  *
  * Arguments:
  *   m: (16x1) measured state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error]
- *   ref: (19x1) reference and its derivatives
- *     [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north, ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down, ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk]
- *   adapt: (6x1) adaptive states
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flybar_lon, flybar_lat, yaw_gyro_integral, yaw_error] ref: (19x1) reference and its
+ * derivatives [ref_north, ref_east, ref_down, ref_v_north, ref_v_east, ref_v_down, ref_a_north,
+ * ref_a_east, ref_a_down, ref_j_north, ref_j_east, ref_j_down, ref_s_north, ref_s_east, ref_s_down,
+ * ref_yaw, ref_yaw_rate, ref_yaw_acceleration, ref_yaw_jerk] adapt: (6x1) adaptive states
  *     [mass_estimate, gamma_hat_1, gamma_hat_2, gamma_hat_3, gamma_hat_4, heave_bias]
  *   filtered: (5x1) command-filter derivative estimates
- *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p, alpha_r_dot_filtered_q, alpha_psi_dot_filtered]
- *   k: (75x1) controller parameters
- *     [k_p_north, k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate, cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4, xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2, rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1, rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7, rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6, rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5, rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine, min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height, flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset, flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- * Outputs (each is computed only when its pointer is non-null):
- *   d_alpha_v: (2x41) d alpha_V / d [m, ref, adapt]
- *   d_alpha_v_dot: (2x41) d (analytic alpha_V_dot) / d [m, ref, adapt]
- *   d_alpha_r: (2x43) d alpha_R / d [m, ref, adapt, alpha_V_dot used]
- *   d_alpha_psi: (1x41) d alpha_psi / d [m, ref, adapt]
+ *     [alpha_v_dot_filtered_north, alpha_v_dot_filtered_east, alpha_r_dot_filtered_p,
+ * alpha_r_dot_filtered_q, alpha_psi_dot_filtered] k: (75x1) controller parameters [k_p_north,
+ * k_p_east, k_v_north, k_v_east, k_r_north, k_r_east, k_w_p, k_w_q, k_z, k_psi, k_yaw_rate,
+ * cross_term_weight, epsilon_1, epsilon_2, epsilon_3, epsilon_4, zeta_1, zeta_2, zeta_3, zeta_4,
+ * xi_1, xi_2, xi_3, xi_4, mass_gain, mass_leakage, heave_bias_gain, rbf_1_centre_1, rbf_1_centre_2,
+ * rbf_1_centre_3, rbf_1_centre_4, rbf_1_centre_5, rbf_1_centre_6, rbf_1_centre_7, rbf_2_centre_1,
+ * rbf_2_centre_2, rbf_2_centre_3, rbf_2_centre_4, rbf_2_centre_5, rbf_2_centre_6, rbf_2_centre_7,
+ * rbf_3_centre_1, rbf_3_centre_2, rbf_3_centre_3, rbf_3_centre_4, rbf_3_centre_5, rbf_3_centre_6,
+ * rbf_3_centre_7, rbf_4_centre_1, rbf_4_centre_2, rbf_4_centre_3, rbf_4_centre_4, rbf_4_centre_5,
+ * rbf_1_width, rbf_2_width, rbf_3_width, rbf_4_width, min_thrust_direction_cosine,
+ * min_thrust_fraction, gravity, inertia_xx, inertia_yy, inertia_zz, hub_stiffness, hub_height,
+ * flapping_time_constant, flapping_lon_gain, flapping_lat_gain, flapping_lon_offset,
+ * flapping_lat_offset, flybar_mixing_gain, yaw_damping, yaw_gyro_proportional,
+ * yaw_gyro_integral_gain, yaw_rate_command_gain] Outputs (each is computed only when its pointer is
+ * non-null): d_alpha_v: (2x41) d alpha_V / d [m, ref, adapt] d_alpha_v_dot: (2x41) d (analytic
+ * alpha_V_dot) / d [m, ref, adapt] d_alpha_r: (2x43) d alpha_R / d [m, ref, adapt, alpha_V_dot
+ * used] d_alpha_psi: (1x41) d alpha_psi / d [m, ref, adapt]
  *
  * Total ops after CSE: 3811 (d_alpha_v 538, d_alpha_v_dot 3422, d_alpha_r 881, d_alpha_psi 80).
  */
@@ -51,7 +60,11 @@ void VirtualControlJacobians(const Eigen::Matrix<Scalar, 16, 1>& m,
                              Eigen::Matrix<Scalar, 2, 43>* const d_alpha_r = nullptr,
                              Eigen::Matrix<Scalar, 1, 41>* const d_alpha_psi = nullptr) {
   // Total ops: 3811
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::exp;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
 
   const bool want_d_alpha_v = d_alpha_v != nullptr;
   const bool want_d_alpha_v_dot = d_alpha_v_dot != nullptr;
@@ -61,122 +74,176 @@ void VirtualControlJacobians(const Eigen::Matrix<Scalar, 16, 1>& m,
   // Intermediate terms (780)
   const Scalar _tmp19 = cos(m(7));
   const Scalar _tmp20 = cos(m(6));
-  const Scalar _tmp21 = _tmp19*_tmp20;
-  const Scalar _tmp22 = (Scalar(1)/Scalar(2))*_tmp21;
-  const Scalar _tmp23 = _tmp19*_tmp20 - k(57);
-  const Scalar _tmp24 = (_tmp23*_tmp23);
+  const Scalar _tmp21 = _tmp19 * _tmp20;
+  const Scalar _tmp22 = (Scalar(1) / Scalar(2)) * _tmp21;
+  const Scalar _tmp23 = _tmp19 * _tmp20 - k(57);
+  const Scalar _tmp24 = (_tmp23 * _tmp23);
   const Scalar _tmp25 = _tmp24 + Scalar(0.0001);
   const Scalar _tmp26 = sqrt(_tmp25);
-  const Scalar _tmp27 = _tmp22 + (Scalar(1)/Scalar(2))*_tmp26 + (Scalar(1)/Scalar(2))*k(57);
-  const Scalar _tmp28 = Scalar(1)/(_tmp27);
-  const Scalar _tmp142 = Scalar(1)/(_tmp27*_tmp27);
+  const Scalar _tmp27 = _tmp22 + (Scalar(1) / Scalar(2)) * _tmp26 + (Scalar(1) / Scalar(2)) * k(57);
+  const Scalar _tmp28 = Scalar(1) / (_tmp27);
+  const Scalar _tmp142 = Scalar(1) / (_tmp27 * _tmp27);
   const Scalar _tmp143 = sin(m(6));
-  const Scalar _tmp144 = _tmp143*_tmp19;
-  const Scalar _tmp145 = (Scalar(1)/Scalar(2))*_tmp144;
-  const Scalar _tmp146 = Scalar(1)/(_tmp26);
-  const Scalar _tmp147 = _tmp146*_tmp23;
-  const Scalar _tmp148 = _tmp145*_tmp147 + _tmp145;
+  const Scalar _tmp144 = _tmp143 * _tmp19;
+  const Scalar _tmp145 = (Scalar(1) / Scalar(2)) * _tmp144;
+  const Scalar _tmp146 = Scalar(1) / (_tmp26);
+  const Scalar _tmp147 = _tmp146 * _tmp23;
+  const Scalar _tmp148 = _tmp145 * _tmp147 + _tmp145;
   const Scalar _tmp155 = sin(m(7));
-  const Scalar _tmp156 = _tmp155*_tmp20;
-  const Scalar _tmp157 = (Scalar(1)/Scalar(2))*_tmp156;
-  const Scalar _tmp158 = _tmp147*_tmp157 + _tmp157;
-  const Scalar _tmp159 = _tmp142*_tmp158;
-  Scalar _tmp0{}, _tmp1{}, _tmp2{}, _tmp3{}, _tmp4{}, _tmp5{}, _tmp6{}, _tmp7{}, _tmp8{}, _tmp9{}, _tmp10{}, _tmp11{}, _tmp12{}, _tmp13{}, _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{}, _tmp29{}, _tmp30{}, _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{}, _tmp37{}, _tmp38{}, _tmp39{}, _tmp40{}, _tmp41{}, _tmp42{}, _tmp43{}, _tmp44{}, _tmp45{}, _tmp46{}, _tmp47{}, _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp53{}, _tmp54{}, _tmp55{}, _tmp56{}, _tmp57{}, _tmp58{}, _tmp59{}, _tmp60{}, _tmp61{}, _tmp62{}, _tmp63{}, _tmp64{}, _tmp65{}, _tmp66{}, _tmp67{}, _tmp68{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp73{}, _tmp74{}, _tmp75{}, _tmp76{}, _tmp77{}, _tmp78{}, _tmp79{}, _tmp80{}, _tmp81{}, _tmp82{}, _tmp83{}, _tmp84{}, _tmp85{}, _tmp86{}, _tmp87{}, _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{}, _tmp92{}, _tmp93{}, _tmp94{}, _tmp95{}, _tmp96{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{}, _tmp101{}, _tmp102{}, _tmp104{}, _tmp105{}, _tmp106{}, _tmp107{}, _tmp108{}, _tmp109{}, _tmp110{}, _tmp111{}, _tmp112{}, _tmp113{}, _tmp114{}, _tmp115{}, _tmp117{}, _tmp118{}, _tmp119{}, _tmp120{}, _tmp121{}, _tmp122{}, _tmp123{}, _tmp124{}, _tmp125{}, _tmp126{}, _tmp127{}, _tmp128{}, _tmp129{}, _tmp130{}, _tmp131{}, _tmp132{}, _tmp133{}, _tmp134{}, _tmp135{}, _tmp136{}, _tmp137{}, _tmp138{}, _tmp139{}, _tmp140{}, _tmp141{}, _tmp149{}, _tmp150{}, _tmp151{}, _tmp152{}, _tmp153{}, _tmp154{}, _tmp160{}, _tmp161{}, _tmp162{}, _tmp163{}, _tmp164{}, _tmp165{}, _tmp167{}, _tmp168{}, _tmp169{}, _tmp170{}, _tmp171{}, _tmp172{}, _tmp173{}, _tmp174{}, _tmp175{}, _tmp176{}, _tmp177{}, _tmp178{}, _tmp179{}, _tmp180{}, _tmp181{}, _tmp182{}, _tmp183{}, _tmp184{}, _tmp185{}, _tmp186{}, _tmp187{}, _tmp188{}, _tmp190{}, _tmp191{}, _tmp192{}, _tmp193{}, _tmp194{}, _tmp195{}, _tmp196{}, _tmp197{}, _tmp201{}, _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{}, _tmp206{}, _tmp207{}, _tmp208{}, _tmp209{}, _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{}, _tmp214{}, _tmp215{}, _tmp216{}, _tmp217{}, _tmp218{}, _tmp219{}, _tmp220{}, _tmp221{}, _tmp222{}, _tmp223{}, _tmp225{}, _tmp226{}, _tmp228{}, _tmp229{}, _tmp230{}, _tmp231{}, _tmp233{}, _tmp234{}, _tmp235{}, _tmp236{}, _tmp237{}, _tmp239{}, _tmp240{};
+  const Scalar _tmp156 = _tmp155 * _tmp20;
+  const Scalar _tmp157 = (Scalar(1) / Scalar(2)) * _tmp156;
+  const Scalar _tmp158 = _tmp147 * _tmp157 + _tmp157;
+  const Scalar _tmp159 = _tmp142 * _tmp158;
+  Scalar _tmp0{}, _tmp1{}, _tmp2{}, _tmp3{}, _tmp4{}, _tmp5{}, _tmp6{}, _tmp7{}, _tmp8{}, _tmp9{},
+      _tmp10{}, _tmp11{}, _tmp12{}, _tmp13{}, _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{},
+      _tmp29{}, _tmp30{}, _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{}, _tmp37{},
+      _tmp38{}, _tmp39{}, _tmp40{}, _tmp41{}, _tmp42{}, _tmp43{}, _tmp44{}, _tmp45{}, _tmp46{},
+      _tmp47{}, _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp53{}, _tmp54{}, _tmp55{},
+      _tmp56{}, _tmp57{}, _tmp58{}, _tmp59{}, _tmp60{}, _tmp61{}, _tmp62{}, _tmp63{}, _tmp64{},
+      _tmp65{}, _tmp66{}, _tmp67{}, _tmp68{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp73{},
+      _tmp74{}, _tmp75{}, _tmp76{}, _tmp77{}, _tmp78{}, _tmp79{}, _tmp80{}, _tmp81{}, _tmp82{},
+      _tmp83{}, _tmp84{}, _tmp85{}, _tmp86{}, _tmp87{}, _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{},
+      _tmp92{}, _tmp93{}, _tmp94{}, _tmp95{}, _tmp96{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{},
+      _tmp101{}, _tmp102{}, _tmp104{}, _tmp105{}, _tmp106{}, _tmp107{}, _tmp108{}, _tmp109{},
+      _tmp110{}, _tmp111{}, _tmp112{}, _tmp113{}, _tmp114{}, _tmp115{}, _tmp117{}, _tmp118{},
+      _tmp119{}, _tmp120{}, _tmp121{}, _tmp122{}, _tmp123{}, _tmp124{}, _tmp125{}, _tmp126{},
+      _tmp127{}, _tmp128{}, _tmp129{}, _tmp130{}, _tmp131{}, _tmp132{}, _tmp133{}, _tmp134{},
+      _tmp135{}, _tmp136{}, _tmp137{}, _tmp138{}, _tmp139{}, _tmp140{}, _tmp141{}, _tmp149{},
+      _tmp150{}, _tmp151{}, _tmp152{}, _tmp153{}, _tmp154{}, _tmp160{}, _tmp161{}, _tmp162{},
+      _tmp163{}, _tmp164{}, _tmp165{}, _tmp167{}, _tmp168{}, _tmp169{}, _tmp170{}, _tmp171{},
+      _tmp172{}, _tmp173{}, _tmp174{}, _tmp175{}, _tmp176{}, _tmp177{}, _tmp178{}, _tmp179{},
+      _tmp180{}, _tmp181{}, _tmp182{}, _tmp183{}, _tmp184{}, _tmp185{}, _tmp186{}, _tmp187{},
+      _tmp188{}, _tmp190{}, _tmp191{}, _tmp192{}, _tmp193{}, _tmp194{}, _tmp195{}, _tmp196{},
+      _tmp197{}, _tmp201{}, _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{}, _tmp206{}, _tmp207{},
+      _tmp208{}, _tmp209{}, _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{}, _tmp214{}, _tmp215{},
+      _tmp216{}, _tmp217{}, _tmp218{}, _tmp219{}, _tmp220{}, _tmp221{}, _tmp222{}, _tmp223{},
+      _tmp225{}, _tmp226{}, _tmp228{}, _tmp229{}, _tmp230{}, _tmp231{}, _tmp233{}, _tmp234{},
+      _tmp235{}, _tmp236{}, _tmp237{}, _tmp239{}, _tmp240{};
   if (want_d_alpha_v || want_d_alpha_v_dot || want_d_alpha_r) {
-    _tmp0 = Scalar(1)/(k(12)*k(12));
-    _tmp1 = _tmp0*adapt(1);
+    _tmp0 = Scalar(1) / (k(12) * k(12));
+    _tmp1 = _tmp0 * adapt(1);
     _tmp2 = -m(4);
     _tmp3 = -m(3);
-    _tmp4 = Scalar(1)/(k(53)*k(53));
-    _tmp5 = Scalar(2)*_tmp4;
-    _tmp6 = exp(_tmp5*(-((-_tmp2 - k(27))*(-_tmp2 - k(27))) - ((-_tmp3 - k(27))*(-_tmp3 - k(27)))));
-    _tmp7 = exp(_tmp5*(-((-_tmp2 - k(28))*(-_tmp2 - k(28))) - ((-_tmp3 - k(28))*(-_tmp3 - k(28)))));
-    _tmp8 = exp(_tmp5*(-((-_tmp2 - k(29))*(-_tmp2 - k(29))) - ((-_tmp3 - k(29))*(-_tmp3 - k(29)))));
-    _tmp9 = exp(_tmp5*(-((-_tmp2 - k(30))*(-_tmp2 - k(30))) - ((-_tmp3 - k(30))*(-_tmp3 - k(30)))));
-    _tmp10 = exp(_tmp5*(-((-_tmp2 - k(31))*(-_tmp2 - k(31))) - ((-_tmp3 - k(31))*(-_tmp3 - k(31)))));
-    _tmp11 = exp(_tmp5*(-((-_tmp2 - k(32))*(-_tmp2 - k(32))) - ((-_tmp3 - k(32))*(-_tmp3 - k(32)))));
-    _tmp12 = exp(_tmp5*(-((-_tmp2 - k(33))*(-_tmp2 - k(33))) - ((-_tmp3 - k(33))*(-_tmp3 - k(33)))));
+    _tmp4 = Scalar(1) / (k(53) * k(53));
+    _tmp5 = Scalar(2) * _tmp4;
+    const Scalar _base0 = -_tmp2 - k(27);
+    const Scalar _base1 = -_tmp3 - k(27);
+    _tmp6 = exp(_tmp5 * (-(_base0 * _base0) - (_base1 * _base1)));
+    const Scalar _base2 = -_tmp2 - k(28);
+    const Scalar _base3 = -_tmp3 - k(28);
+    _tmp7 = exp(_tmp5 * (-(_base2 * _base2) - (_base3 * _base3)));
+    const Scalar _base4 = -_tmp2 - k(29);
+    const Scalar _base5 = -_tmp3 - k(29);
+    _tmp8 = exp(_tmp5 * (-(_base4 * _base4) - (_base5 * _base5)));
+    const Scalar _base6 = -_tmp2 - k(30);
+    const Scalar _base7 = -_tmp3 - k(30);
+    _tmp9 = exp(_tmp5 * (-(_base6 * _base6) - (_base7 * _base7)));
+    const Scalar _base8 = -_tmp2 - k(31);
+    const Scalar _base9 = -_tmp3 - k(31);
+    _tmp10 = exp(_tmp5 * (-(_base8 * _base8) - (_base9 * _base9)));
+    const Scalar _base10 = -_tmp2 - k(32);
+    const Scalar _base11 = -_tmp3 - k(32);
+    _tmp11 = exp(_tmp5 * (-(_base10 * _base10) - (_base11 * _base11)));
+    const Scalar _base12 = -_tmp2 - k(33);
+    const Scalar _base13 = -_tmp3 - k(33);
+    _tmp12 = exp(_tmp5 * (-(_base12 * _base12) - (_base13 * _base13)));
     _tmp13 = _tmp10 + _tmp11 + _tmp12 + _tmp6 + _tmp7 + _tmp8 + _tmp9;
-    _tmp14 = (Scalar(1)/Scalar(2))*_tmp13;
-    _tmp15 = _tmp1*_tmp14;
-    _tmp16 = _tmp15*k(0) + k(0)*k(2) + Scalar(1);
-    _tmp17 = k(59)*k(58);
-    _tmp18 = _tmp17*adapt(0);
+    _tmp14 = (Scalar(1) / Scalar(2)) * _tmp13;
+    _tmp15 = _tmp1 * _tmp14;
+    _tmp16 = _tmp15 * k(0) + k(0) * k(2) + Scalar(1);
+    _tmp17 = k(59) * k(58);
+    _tmp18 = _tmp17 * adapt(0);
     _tmp29 = -m(5);
     _tmp30 = _tmp29 + ref(5);
-    _tmp31 = Scalar(2)*k(8);
-    _tmp32 = (k(8)*k(8));
+    _tmp31 = Scalar(2) * k(8);
+    _tmp32 = (k(8) * k(8));
     _tmp33 = m(2) - ref(2);
-    _tmp34 = -_tmp30*_tmp31 + _tmp32*_tmp33 + k(59) - ref(8);
-    _tmp35 = _tmp33*k(8);
+    _tmp34 = -_tmp30 * _tmp31 + _tmp32 * _tmp33 + k(59) - ref(8);
+    _tmp35 = _tmp33 * k(8);
     _tmp36 = _tmp35 - ref(5) + m(5);
-    _tmp37 = Scalar(1)/(k(14)*k(14));
-    _tmp38 = _tmp37*adapt(3);
-    _tmp39 = Scalar(1)/(k(55)*k(55));
-    _tmp40 = Scalar(2)*_tmp39;
-    _tmp41 = exp(_tmp40*(-((-_tmp29 - k(41))*(-_tmp29 - k(41))) - ((-_tmp30 - k(41))*(-_tmp30 - k(41)))));
-    _tmp42 = exp(_tmp40*(-((-_tmp29 - k(42))*(-_tmp29 - k(42))) - ((-_tmp30 - k(42))*(-_tmp30 - k(42)))));
-    _tmp43 = exp(_tmp40*(-((-_tmp29 - k(43))*(-_tmp29 - k(43))) - ((-_tmp30 - k(43))*(-_tmp30 - k(43)))));
-    _tmp44 = exp(_tmp40*(-((-_tmp29 - k(44))*(-_tmp29 - k(44))) - ((-_tmp30 - k(44))*(-_tmp30 - k(44)))));
-    _tmp45 = exp(_tmp40*(-((-_tmp29 - k(45))*(-_tmp29 - k(45))) - ((-_tmp30 - k(45))*(-_tmp30 - k(45)))));
-    _tmp46 = exp(_tmp40*(-((-_tmp29 - k(46))*(-_tmp29 - k(46))) - ((-_tmp30 - k(46))*(-_tmp30 - k(46)))));
-    _tmp47 = exp(_tmp40*(-((-_tmp29 - k(47))*(-_tmp29 - k(47))) - ((-_tmp30 - k(47))*(-_tmp30 - k(47)))));
+    _tmp37 = Scalar(1) / (k(14) * k(14));
+    _tmp38 = _tmp37 * adapt(3);
+    _tmp39 = Scalar(1) / (k(55) * k(55));
+    _tmp40 = Scalar(2) * _tmp39;
+    const Scalar _base14 = -_tmp29 - k(41);
+    const Scalar _base15 = -_tmp30 - k(41);
+    _tmp41 = exp(_tmp40 * (-(_base14 * _base14) - (_base15 * _base15)));
+    const Scalar _base16 = -_tmp29 - k(42);
+    const Scalar _base17 = -_tmp30 - k(42);
+    _tmp42 = exp(_tmp40 * (-(_base16 * _base16) - (_base17 * _base17)));
+    const Scalar _base18 = -_tmp29 - k(43);
+    const Scalar _base19 = -_tmp30 - k(43);
+    _tmp43 = exp(_tmp40 * (-(_base18 * _base18) - (_base19 * _base19)));
+    const Scalar _base20 = -_tmp29 - k(44);
+    const Scalar _base21 = -_tmp30 - k(44);
+    _tmp44 = exp(_tmp40 * (-(_base20 * _base20) - (_base21 * _base21)));
+    const Scalar _base22 = -_tmp29 - k(45);
+    const Scalar _base23 = -_tmp30 - k(45);
+    _tmp45 = exp(_tmp40 * (-(_base22 * _base22) - (_base23 * _base23)));
+    const Scalar _base24 = -_tmp29 - k(46);
+    const Scalar _base25 = -_tmp30 - k(46);
+    _tmp46 = exp(_tmp40 * (-(_base24 * _base24) - (_base25 * _base25)));
+    const Scalar _base26 = -_tmp29 - k(47);
+    const Scalar _base27 = -_tmp30 - k(47);
+    _tmp47 = exp(_tmp40 * (-(_base26 * _base26) - (_base27 * _base27)));
     _tmp48 = _tmp41 + _tmp42 + _tmp43 + _tmp44 + _tmp45 + _tmp46 + _tmp47;
-    _tmp49 = (Scalar(1)/Scalar(2))*_tmp48;
-    _tmp50 = _tmp38*_tmp49;
-    _tmp51 = _tmp33 + _tmp34*adapt(0) + _tmp36*_tmp50 + adapt(5);
-    _tmp52 = -_tmp18 + _tmp28*_tmp51;
-    _tmp53 = (_tmp52*_tmp52);
+    _tmp49 = (Scalar(1) / Scalar(2)) * _tmp48;
+    _tmp50 = _tmp38 * _tmp49;
+    _tmp51 = _tmp33 + _tmp34 * adapt(0) + _tmp36 * _tmp50 + adapt(5);
+    _tmp52 = -_tmp18 + _tmp28 * _tmp51;
+    _tmp53 = (_tmp52 * _tmp52);
     _tmp54 = _tmp53 + Scalar(0.25);
     _tmp55 = sqrt(_tmp54);
-    _tmp56 = (Scalar(1)/Scalar(2))*_tmp18 + (Scalar(1)/Scalar(2))*_tmp28*_tmp51 + (Scalar(1)/Scalar(2))*_tmp55;
-    _tmp57 = Scalar(1)/(_tmp56);
-    _tmp58 = _tmp16*_tmp57;
-    _tmp59 = _tmp32*adapt(0) + _tmp50*k(8) + Scalar(1);
-    _tmp60 = (Scalar(1)/Scalar(2))*_tmp28;
-    _tmp61 = _tmp59*_tmp60;
-    _tmp62 = Scalar(1)/(_tmp55);
-    _tmp63 = _tmp52*_tmp62;
-    _tmp64 = _tmp61*_tmp63 + _tmp61;
+    _tmp56 = (Scalar(1) / Scalar(2)) * _tmp18 + (Scalar(1) / Scalar(2)) * _tmp28 * _tmp51 +
+        (Scalar(1) / Scalar(2)) * _tmp55;
+    _tmp57 = Scalar(1) / (_tmp56);
+    _tmp58 = _tmp16 * _tmp57;
+    _tmp59 = _tmp32 * adapt(0) + _tmp50 * k(8) + Scalar(1);
+    _tmp60 = (Scalar(1) / Scalar(2)) * _tmp28;
+    _tmp61 = _tmp59 * _tmp60;
+    _tmp62 = Scalar(1) / (_tmp55);
+    _tmp63 = _tmp52 * _tmp62;
+    _tmp64 = _tmp61 * _tmp63 + _tmp61;
     _tmp65 = -_tmp64;
     _tmp66 = m(0) - ref(0);
-    _tmp67 = _tmp66*k(0);
+    _tmp67 = _tmp66 * k(0);
     _tmp68 = _tmp67 - ref(3) + m(3);
-    _tmp69 = k(0)*(-_tmp3 - ref(3)) - ref(6);
+    _tmp69 = k(0) * (-_tmp3 - ref(3)) - ref(6);
     _tmp70 = -_tmp69;
-    _tmp71 = _tmp15*_tmp68 + _tmp66 + _tmp68*k(2) - _tmp70*adapt(0);
-    _tmp72 = Scalar(1)/(_tmp56*_tmp56);
-    _tmp73 = _tmp71*_tmp72;
-    _tmp74 = _tmp65*_tmp73;
-    _tmp75 = Scalar(2)*k(27);
-    _tmp76 = Scalar(2)*m(3);
+    _tmp71 = _tmp15 * _tmp68 + _tmp66 + _tmp68 * k(2) - _tmp70 * adapt(0);
+    _tmp72 = Scalar(1) / (_tmp56 * _tmp56);
+    _tmp73 = _tmp71 * _tmp72;
+    _tmp74 = _tmp65 * _tmp73;
+    _tmp75 = Scalar(2) * k(27);
+    _tmp76 = Scalar(2) * m(3);
     _tmp77 = -_tmp76;
     _tmp78 = _tmp75 + _tmp77;
-    _tmp79 = _tmp5*_tmp6;
-    _tmp80 = Scalar(2)*k(28);
+    _tmp79 = _tmp5 * _tmp6;
+    _tmp80 = Scalar(2) * k(28);
     _tmp81 = _tmp77 + _tmp80;
-    _tmp82 = _tmp5*_tmp7;
-    _tmp83 = Scalar(2)*k(29);
+    _tmp82 = _tmp5 * _tmp7;
+    _tmp83 = Scalar(2) * k(29);
     _tmp84 = _tmp77 + _tmp83;
-    _tmp85 = _tmp5*_tmp8;
-    _tmp86 = Scalar(2)*k(30);
+    _tmp85 = _tmp5 * _tmp8;
+    _tmp86 = Scalar(2) * k(30);
     _tmp87 = _tmp77 + _tmp86;
-    _tmp88 = _tmp5*_tmp9;
-    _tmp89 = Scalar(2)*k(31);
+    _tmp88 = _tmp5 * _tmp9;
+    _tmp89 = Scalar(2) * k(31);
     _tmp90 = _tmp77 + _tmp89;
-    _tmp91 = _tmp10*_tmp5;
-    _tmp92 = Scalar(2)*k(32);
+    _tmp91 = _tmp10 * _tmp5;
+    _tmp92 = Scalar(2) * k(32);
     _tmp93 = _tmp77 + _tmp92;
-    _tmp94 = _tmp11*_tmp5;
-    _tmp95 = Scalar(2)*k(33);
+    _tmp94 = _tmp11 * _tmp5;
+    _tmp95 = Scalar(2) * k(33);
     _tmp96 = _tmp77 + _tmp95;
-    _tmp97 = _tmp12*_tmp5;
-    _tmp98 = _tmp78*_tmp79 + _tmp81*_tmp82 + _tmp84*_tmp85 + _tmp87*_tmp88 + _tmp90*_tmp91 + _tmp93*_tmp94 + _tmp96*_tmp97;
-    _tmp99 = _tmp1*_tmp98;
-    _tmp100 = (Scalar(1)/Scalar(2))*_tmp99;
-    _tmp101 = _tmp15 + k(0)*adapt(0) + k(2);
-    _tmp102 = _tmp100*_tmp68 + _tmp101;
-    _tmp104 = Scalar(2)*m(4);
+    _tmp97 = _tmp12 * _tmp5;
+    _tmp98 = _tmp78 * _tmp79 + _tmp81 * _tmp82 + _tmp84 * _tmp85 + _tmp87 * _tmp88 +
+        _tmp90 * _tmp91 + _tmp93 * _tmp94 + _tmp96 * _tmp97;
+    _tmp99 = _tmp1 * _tmp98;
+    _tmp100 = (Scalar(1) / Scalar(2)) * _tmp99;
+    _tmp101 = _tmp15 + k(0) * adapt(0) + k(2);
+    _tmp102 = _tmp100 * _tmp68 + _tmp101;
+    _tmp104 = Scalar(2) * m(4);
     _tmp105 = -_tmp104;
     _tmp106 = _tmp105 + _tmp75;
     _tmp107 = _tmp105 + _tmp80;
@@ -185,683 +252,838 @@ void VirtualControlJacobians(const Eigen::Matrix<Scalar, 16, 1>& m,
     _tmp110 = _tmp105 + _tmp89;
     _tmp111 = _tmp105 + _tmp92;
     _tmp112 = _tmp105 + _tmp95;
-    _tmp113 = _tmp106*_tmp79 + _tmp107*_tmp82 + _tmp108*_tmp85 + _tmp109*_tmp88 + _tmp110*_tmp91 + _tmp111*_tmp94 + _tmp112*_tmp97;
-    _tmp114 = _tmp1*_tmp113;
-    _tmp115 = (Scalar(1)/Scalar(2))*_tmp114;
-    _tmp117 = Scalar(2)*ref(5);
-    _tmp118 = _tmp117 - Scalar(4)*m(5);
-    _tmp119 = _tmp118 + Scalar(4)*k(41);
-    _tmp120 = _tmp40*_tmp41;
-    _tmp121 = _tmp118 + Scalar(4)*k(42);
-    _tmp122 = _tmp40*_tmp42;
-    _tmp123 = _tmp118 + Scalar(4)*k(43);
-    _tmp124 = _tmp40*_tmp43;
-    _tmp125 = _tmp118 + Scalar(4)*k(44);
-    _tmp126 = _tmp40*_tmp44;
-    _tmp127 = _tmp118 + Scalar(4)*k(45);
-    _tmp128 = _tmp40*_tmp45;
-    _tmp129 = _tmp118 + Scalar(4)*k(46);
-    _tmp130 = _tmp40*_tmp46;
-    _tmp131 = _tmp118 + Scalar(4)*k(47);
-    _tmp132 = _tmp40*_tmp47;
-    _tmp133 = _tmp119*_tmp120 + _tmp121*_tmp122 + _tmp123*_tmp124 + _tmp125*_tmp126 + _tmp127*_tmp128 + _tmp129*_tmp130 + _tmp131*_tmp132;
-    _tmp134 = _tmp133*_tmp38;
-    _tmp135 = (Scalar(1)/Scalar(2))*_tmp134;
-    _tmp136 = _tmp31*adapt(0) + _tmp50;
-    _tmp137 = _tmp135*_tmp36 + _tmp136;
-    _tmp138 = _tmp137*_tmp60;
-    _tmp139 = _tmp138*_tmp63 + _tmp138;
+    _tmp113 = _tmp106 * _tmp79 + _tmp107 * _tmp82 + _tmp108 * _tmp85 + _tmp109 * _tmp88 +
+        _tmp110 * _tmp91 + _tmp111 * _tmp94 + _tmp112 * _tmp97;
+    _tmp114 = _tmp1 * _tmp113;
+    _tmp115 = (Scalar(1) / Scalar(2)) * _tmp114;
+    _tmp117 = Scalar(2) * ref(5);
+    _tmp118 = _tmp117 - Scalar(4) * m(5);
+    _tmp119 = _tmp118 + Scalar(4) * k(41);
+    _tmp120 = _tmp40 * _tmp41;
+    _tmp121 = _tmp118 + Scalar(4) * k(42);
+    _tmp122 = _tmp40 * _tmp42;
+    _tmp123 = _tmp118 + Scalar(4) * k(43);
+    _tmp124 = _tmp40 * _tmp43;
+    _tmp125 = _tmp118 + Scalar(4) * k(44);
+    _tmp126 = _tmp40 * _tmp44;
+    _tmp127 = _tmp118 + Scalar(4) * k(45);
+    _tmp128 = _tmp40 * _tmp45;
+    _tmp129 = _tmp118 + Scalar(4) * k(46);
+    _tmp130 = _tmp40 * _tmp46;
+    _tmp131 = _tmp118 + Scalar(4) * k(47);
+    _tmp132 = _tmp40 * _tmp47;
+    _tmp133 = _tmp119 * _tmp120 + _tmp121 * _tmp122 + _tmp123 * _tmp124 + _tmp125 * _tmp126 +
+        _tmp127 * _tmp128 + _tmp129 * _tmp130 + _tmp131 * _tmp132;
+    _tmp134 = _tmp133 * _tmp38;
+    _tmp135 = (Scalar(1) / Scalar(2)) * _tmp134;
+    _tmp136 = _tmp31 * adapt(0) + _tmp50;
+    _tmp137 = _tmp135 * _tmp36 + _tmp136;
+    _tmp138 = _tmp137 * _tmp60;
+    _tmp139 = _tmp138 * _tmp63 + _tmp138;
     _tmp140 = -_tmp139;
-    _tmp141 = _tmp140*_tmp73;
-    _tmp149 = _tmp142*_tmp148;
-    _tmp150 = _tmp149*_tmp51;
-    _tmp151 = (Scalar(1)/Scalar(2))*_tmp150;
-    _tmp152 = _tmp151*_tmp63 + _tmp151;
+    _tmp141 = _tmp140 * _tmp73;
+    _tmp149 = _tmp142 * _tmp148;
+    _tmp150 = _tmp149 * _tmp51;
+    _tmp151 = (Scalar(1) / Scalar(2)) * _tmp150;
+    _tmp152 = _tmp151 * _tmp63 + _tmp151;
     _tmp153 = -_tmp152;
-    _tmp154 = _tmp153*_tmp73;
-    _tmp160 = _tmp159*_tmp51;
-    _tmp161 = (Scalar(1)/Scalar(2))*_tmp160;
-    _tmp162 = _tmp161*_tmp63 + _tmp161;
+    _tmp154 = _tmp153 * _tmp73;
+    _tmp160 = _tmp159 * _tmp51;
+    _tmp161 = (Scalar(1) / Scalar(2)) * _tmp160;
+    _tmp162 = _tmp161 * _tmp63 + _tmp161;
     _tmp163 = -_tmp162;
-    _tmp164 = _tmp163*_tmp73;
+    _tmp164 = _tmp163 * _tmp73;
     _tmp165 = -_tmp16;
     _tmp167 = -_tmp59;
-    _tmp168 = _tmp167*_tmp60;
-    _tmp169 = _tmp168*_tmp63 + _tmp168;
+    _tmp168 = _tmp167 * _tmp60;
+    _tmp169 = _tmp168 * _tmp63 + _tmp168;
     _tmp170 = -_tmp169;
-    _tmp171 = _tmp170*_tmp73;
+    _tmp171 = _tmp170 * _tmp73;
     _tmp172 = -_tmp101;
-    _tmp173 = Scalar(2)*m(5);
+    _tmp173 = Scalar(2) * m(5);
     _tmp174 = _tmp117 - _tmp173;
-    _tmp175 = -_tmp174 - Scalar(2)*k(41);
-    _tmp176 = -_tmp174 - Scalar(2)*k(42);
-    _tmp177 = -_tmp174 - Scalar(2)*k(43);
-    _tmp178 = -_tmp174 - Scalar(2)*k(44);
-    _tmp179 = -_tmp174 - Scalar(2)*k(45);
-    _tmp180 = -_tmp174 - Scalar(2)*k(46);
-    _tmp181 = -_tmp174 - Scalar(2)*k(47);
-    _tmp182 = _tmp120*_tmp175 + _tmp122*_tmp176 + _tmp124*_tmp177 + _tmp126*_tmp178 + _tmp128*_tmp179 + _tmp130*_tmp180 + _tmp132*_tmp181;
-    _tmp183 = -_tmp136 + (Scalar(1)/Scalar(2))*_tmp182*_tmp36*_tmp37*adapt(3);
-    _tmp184 = _tmp183*_tmp60;
-    _tmp185 = _tmp184*_tmp63 + _tmp184;
+    _tmp175 = -_tmp174 - Scalar(2) * k(41);
+    _tmp176 = -_tmp174 - Scalar(2) * k(42);
+    _tmp177 = -_tmp174 - Scalar(2) * k(43);
+    _tmp178 = -_tmp174 - Scalar(2) * k(44);
+    _tmp179 = -_tmp174 - Scalar(2) * k(45);
+    _tmp180 = -_tmp174 - Scalar(2) * k(46);
+    _tmp181 = -_tmp174 - Scalar(2) * k(47);
+    _tmp182 = _tmp120 * _tmp175 + _tmp122 * _tmp176 + _tmp124 * _tmp177 + _tmp126 * _tmp178 +
+        _tmp128 * _tmp179 + _tmp130 * _tmp180 + _tmp132 * _tmp181;
+    _tmp183 = -_tmp136 + (Scalar(1) / Scalar(2)) * _tmp182 * _tmp36 * _tmp37 * adapt(3);
+    _tmp184 = _tmp183 * _tmp60;
+    _tmp185 = _tmp184 * _tmp63 + _tmp184;
     _tmp186 = -_tmp185;
-    _tmp187 = _tmp186*_tmp73;
-    _tmp188 = _tmp57*adapt(0);
-    _tmp190 = _tmp60*adapt(0);
-    _tmp191 = _tmp190*_tmp63 + _tmp190;
-    _tmp192 = _tmp191*_tmp73;
-    _tmp193 = -Scalar(2)*_tmp17 + Scalar(2)*_tmp28*_tmp34;
-    _tmp194 = (Scalar(1)/Scalar(4))*_tmp193;
-    _tmp195 = (Scalar(1)/Scalar(2))*_tmp17 + _tmp194*_tmp63 + _tmp34*_tmp60;
+    _tmp187 = _tmp186 * _tmp73;
+    _tmp188 = _tmp57 * adapt(0);
+    _tmp190 = _tmp60 * adapt(0);
+    _tmp191 = _tmp190 * _tmp63 + _tmp190;
+    _tmp192 = _tmp191 * _tmp73;
+    _tmp193 = -Scalar(2) * _tmp17 + Scalar(2) * _tmp28 * _tmp34;
+    _tmp194 = (Scalar(1) / Scalar(4)) * _tmp193;
+    _tmp195 = (Scalar(1) / Scalar(2)) * _tmp17 + _tmp194 * _tmp63 + _tmp34 * _tmp60;
     _tmp196 = -_tmp195;
-    _tmp197 = _tmp196*_tmp73 + _tmp57*_tmp69;
-    _tmp201 = _tmp37*_tmp48;
-    _tmp202 = (Scalar(1)/Scalar(4))*_tmp201;
-    _tmp203 = _tmp202*_tmp28;
-    _tmp204 = _tmp203*_tmp36;
-    _tmp205 = _tmp28*_tmp63;
-    _tmp206 = _tmp202*_tmp205;
-    _tmp207 = _tmp204 + _tmp206*_tmp36;
+    _tmp197 = _tmp196 * _tmp73 + _tmp57 * _tmp69;
+    _tmp201 = _tmp37 * _tmp48;
+    _tmp202 = (Scalar(1) / Scalar(4)) * _tmp201;
+    _tmp203 = _tmp202 * _tmp28;
+    _tmp204 = _tmp203 * _tmp36;
+    _tmp205 = _tmp28 * _tmp63;
+    _tmp206 = _tmp202 * _tmp205;
+    _tmp207 = _tmp204 + _tmp206 * _tmp36;
     _tmp208 = -_tmp207;
-    _tmp209 = _tmp208*_tmp73;
-    _tmp210 = _tmp60*_tmp63;
+    _tmp209 = _tmp208 * _tmp73;
+    _tmp210 = _tmp60 * _tmp63;
     _tmp211 = _tmp210 + _tmp60;
     _tmp212 = -_tmp211;
-    _tmp213 = _tmp212*_tmp73;
-    _tmp214 = _tmp15*k(1) + k(1)*k(3) + Scalar(1);
-    _tmp215 = _tmp214*_tmp57;
+    _tmp213 = _tmp212 * _tmp73;
+    _tmp214 = _tmp15 * k(1) + k(1) * k(3) + Scalar(1);
+    _tmp215 = _tmp214 * _tmp57;
     _tmp216 = m(1) - ref(1);
-    _tmp217 = _tmp216*k(1);
+    _tmp217 = _tmp216 * k(1);
     _tmp218 = _tmp217 - ref(4) + m(4);
-    _tmp219 = k(1)*(-_tmp2 - ref(4)) - ref(7);
+    _tmp219 = k(1) * (-_tmp2 - ref(4)) - ref(7);
     _tmp220 = -_tmp219;
-    _tmp221 = _tmp15*_tmp218 + _tmp216 + _tmp218*k(3) - _tmp220*adapt(0);
-    _tmp222 = _tmp221*_tmp72;
-    _tmp223 = _tmp222*_tmp65;
-    _tmp225 = _tmp15 + k(1)*adapt(0) + k(3);
-    _tmp226 = _tmp115*_tmp218 + _tmp225;
-    _tmp228 = _tmp140*_tmp222;
-    _tmp229 = _tmp153*_tmp222;
-    _tmp230 = _tmp163*_tmp222;
+    _tmp221 = _tmp15 * _tmp218 + _tmp216 + _tmp218 * k(3) - _tmp220 * adapt(0);
+    _tmp222 = _tmp221 * _tmp72;
+    _tmp223 = _tmp222 * _tmp65;
+    _tmp225 = _tmp15 + k(1) * adapt(0) + k(3);
+    _tmp226 = _tmp115 * _tmp218 + _tmp225;
+    _tmp228 = _tmp140 * _tmp222;
+    _tmp229 = _tmp153 * _tmp222;
+    _tmp230 = _tmp163 * _tmp222;
     _tmp231 = -_tmp214;
-    _tmp233 = _tmp170*_tmp222;
+    _tmp233 = _tmp170 * _tmp222;
     _tmp234 = -_tmp225;
-    _tmp235 = _tmp186*_tmp222;
-    _tmp236 = _tmp191*_tmp222;
-    _tmp237 = _tmp196*_tmp222 + _tmp219*_tmp57;
-    _tmp239 = _tmp208*_tmp222;
-    _tmp240 = _tmp212*_tmp222;
+    _tmp235 = _tmp186 * _tmp222;
+    _tmp236 = _tmp191 * _tmp222;
+    _tmp237 = _tmp196 * _tmp222 + _tmp219 * _tmp57;
+    _tmp239 = _tmp208 * _tmp222;
+    _tmp240 = _tmp212 * _tmp222;
   }
-  Scalar _tmp116{}, _tmp166{}, _tmp189{}, _tmp198{}, _tmp199{}, _tmp200{}, _tmp224{}, _tmp232{}, _tmp238{};
+  Scalar _tmp116{}, _tmp166{}, _tmp189{}, _tmp198{}, _tmp199{}, _tmp200{}, _tmp224{}, _tmp232{},
+      _tmp238{};
   if (want_d_alpha_v || want_d_alpha_v_dot) {
-    _tmp116 = _tmp115*_tmp57;
-    _tmp166 = _tmp165*_tmp57;
+    _tmp116 = _tmp115 * _tmp57;
+    _tmp166 = _tmp165 * _tmp57;
     _tmp189 = -_tmp188;
-    _tmp198 = _tmp0*_tmp14;
-    _tmp199 = _tmp198*_tmp57;
-    _tmp200 = _tmp199*_tmp68;
-    _tmp224 = _tmp100*_tmp57;
-    _tmp232 = _tmp231*_tmp57;
-    _tmp238 = _tmp199*_tmp218;
+    _tmp198 = _tmp0 * _tmp14;
+    _tmp199 = _tmp198 * _tmp57;
+    _tmp200 = _tmp199 * _tmp68;
+    _tmp224 = _tmp100 * _tmp57;
+    _tmp232 = _tmp231 * _tmp57;
+    _tmp238 = _tmp199 * _tmp218;
   }
   Scalar _tmp103{}, _tmp227{};
   if (want_d_alpha_v || want_d_alpha_r) {
-    _tmp103 = _tmp102*_tmp57;
-    _tmp227 = _tmp226*_tmp57;
+    _tmp103 = _tmp102 * _tmp57;
+    _tmp227 = _tmp226 * _tmp57;
   }
-  Scalar _tmp242{}, _tmp243{}, _tmp244{}, _tmp245{}, _tmp246{}, _tmp250{}, _tmp251{}, _tmp252{}, _tmp455{}, _tmp457{}, _tmp458{}, _tmp531{}, _tmp554{}, _tmp592{}, _tmp689{}, _tmp695{};
+  Scalar _tmp242{}, _tmp243{}, _tmp244{}, _tmp245{}, _tmp246{}, _tmp250{}, _tmp251{}, _tmp252{},
+      _tmp455{}, _tmp457{}, _tmp458{}, _tmp531{}, _tmp554{}, _tmp592{}, _tmp689{}, _tmp695{};
   if (want_d_alpha_v_dot || want_d_alpha_r) {
     _tmp242 = sin(m(8));
-    _tmp243 = _tmp143*_tmp242;
+    _tmp243 = _tmp143 * _tmp242;
     _tmp244 = cos(m(8));
-    _tmp245 = _tmp20*_tmp244;
-    _tmp246 = _tmp155*_tmp245 + _tmp243;
-    _tmp250 = _tmp143*_tmp244;
-    _tmp251 = _tmp155*_tmp20*_tmp242;
+    _tmp245 = _tmp20 * _tmp244;
+    _tmp246 = _tmp155 * _tmp245 + _tmp243;
+    _tmp250 = _tmp143 * _tmp244;
+    _tmp251 = _tmp155 * _tmp20 * _tmp242;
     _tmp252 = -_tmp250 + _tmp251;
-    _tmp455 = _tmp155*_tmp243 + _tmp245;
-    _tmp457 = _tmp155*_tmp250 - _tmp20*_tmp242;
+    _tmp455 = _tmp155 * _tmp243 + _tmp245;
+    _tmp457 = _tmp155 * _tmp250 - _tmp20 * _tmp242;
     _tmp458 = -_tmp457;
     _tmp531 = -_tmp252;
-    _tmp554 = _tmp57*_tmp68;
+    _tmp554 = _tmp57 * _tmp68;
     _tmp592 = -_tmp191;
-    _tmp689 = _tmp244*_tmp99;
-    _tmp695 = _tmp218*_tmp57;
+    _tmp689 = _tmp244 * _tmp99;
+    _tmp695 = _tmp218 * _tmp57;
   }
   Scalar _tmp518{}, _tmp519{};
   if (want_d_alpha_v_dot || want_d_alpha_psi) {
-    _tmp518 = (_tmp155*_tmp155);
-    _tmp519 = (Scalar(1)/Scalar(2))*_tmp518;
+    _tmp518 = (_tmp155 * _tmp155);
+    _tmp519 = (Scalar(1) / Scalar(2)) * _tmp518;
   }
-  Scalar _tmp241{}, _tmp247{}, _tmp248{}, _tmp249{}, _tmp253{}, _tmp254{}, _tmp255{}, _tmp256{}, _tmp257{}, _tmp258{}, _tmp259{}, _tmp260{}, _tmp261{}, _tmp262{}, _tmp263{}, _tmp264{}, _tmp265{}, _tmp266{}, _tmp267{}, _tmp268{}, _tmp269{}, _tmp270{}, _tmp271{}, _tmp272{}, _tmp273{}, _tmp274{}, _tmp275{}, _tmp276{}, _tmp277{}, _tmp278{}, _tmp279{}, _tmp280{}, _tmp281{}, _tmp282{}, _tmp283{}, _tmp284{}, _tmp285{}, _tmp286{}, _tmp287{}, _tmp288{}, _tmp289{}, _tmp290{}, _tmp291{}, _tmp292{}, _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{}, _tmp297{}, _tmp298{}, _tmp299{}, _tmp300{}, _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{}, _tmp305{}, _tmp306{}, _tmp307{}, _tmp308{}, _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{}, _tmp313{}, _tmp314{}, _tmp315{}, _tmp316{}, _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{}, _tmp321{}, _tmp322{}, _tmp323{}, _tmp324{}, _tmp325{}, _tmp326{}, _tmp327{}, _tmp328{}, _tmp329{}, _tmp330{}, _tmp331{}, _tmp332{}, _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{}, _tmp337{}, _tmp338{}, _tmp339{}, _tmp340{}, _tmp341{}, _tmp342{}, _tmp343{}, _tmp344{}, _tmp345{}, _tmp346{}, _tmp347{}, _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{}, _tmp353{}, _tmp354{}, _tmp355{}, _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{}, _tmp361{}, _tmp362{}, _tmp363{}, _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{}, _tmp369{}, _tmp370{}, _tmp371{}, _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{}, _tmp377{}, _tmp378{}, _tmp379{}, _tmp380{}, _tmp381{}, _tmp382{}, _tmp383{}, _tmp384{}, _tmp385{}, _tmp386{}, _tmp387{}, _tmp388{}, _tmp389{}, _tmp390{}, _tmp391{}, _tmp392{}, _tmp393{}, _tmp394{}, _tmp395{}, _tmp396{}, _tmp397{}, _tmp398{}, _tmp399{}, _tmp400{}, _tmp401{}, _tmp402{}, _tmp403{}, _tmp404{}, _tmp405{}, _tmp406{}, _tmp407{}, _tmp408{}, _tmp409{}, _tmp410{}, _tmp411{}, _tmp412{}, _tmp413{}, _tmp414{}, _tmp415{}, _tmp416{}, _tmp417{}, _tmp418{}, _tmp419{}, _tmp420{}, _tmp421{}, _tmp422{}, _tmp423{}, _tmp424{}, _tmp425{}, _tmp426{}, _tmp427{}, _tmp428{}, _tmp429{}, _tmp430{}, _tmp431{}, _tmp432{}, _tmp433{}, _tmp434{}, _tmp435{}, _tmp436{}, _tmp437{}, _tmp438{}, _tmp439{}, _tmp440{}, _tmp441{}, _tmp442{}, _tmp443{}, _tmp444{}, _tmp445{}, _tmp446{}, _tmp447{}, _tmp448{}, _tmp449{}, _tmp450{}, _tmp451{}, _tmp452{}, _tmp453{}, _tmp454{}, _tmp456{}, _tmp459{}, _tmp460{}, _tmp461{}, _tmp462{}, _tmp463{}, _tmp464{}, _tmp465{}, _tmp466{}, _tmp467{}, _tmp468{}, _tmp469{}, _tmp470{}, _tmp471{}, _tmp472{}, _tmp473{}, _tmp474{}, _tmp475{}, _tmp476{}, _tmp477{}, _tmp478{}, _tmp479{}, _tmp480{}, _tmp481{}, _tmp482{}, _tmp483{}, _tmp484{}, _tmp485{}, _tmp486{}, _tmp487{}, _tmp488{}, _tmp489{}, _tmp490{}, _tmp491{}, _tmp492{}, _tmp493{}, _tmp494{}, _tmp495{}, _tmp496{}, _tmp497{}, _tmp498{}, _tmp499{}, _tmp500{}, _tmp501{}, _tmp502{}, _tmp503{}, _tmp504{}, _tmp505{}, _tmp506{}, _tmp507{}, _tmp508{}, _tmp509{}, _tmp510{}, _tmp511{}, _tmp512{}, _tmp513{}, _tmp514{}, _tmp515{}, _tmp516{}, _tmp517{}, _tmp520{}, _tmp521{}, _tmp522{}, _tmp523{}, _tmp524{}, _tmp525{}, _tmp526{}, _tmp527{}, _tmp528{}, _tmp529{}, _tmp530{}, _tmp532{}, _tmp533{}, _tmp534{}, _tmp535{}, _tmp536{}, _tmp537{}, _tmp538{}, _tmp539{}, _tmp540{}, _tmp541{}, _tmp542{}, _tmp543{}, _tmp544{}, _tmp545{}, _tmp546{}, _tmp547{}, _tmp548{}, _tmp549{}, _tmp550{}, _tmp551{}, _tmp552{}, _tmp553{}, _tmp555{}, _tmp556{}, _tmp557{}, _tmp558{}, _tmp559{}, _tmp560{}, _tmp561{}, _tmp562{}, _tmp563{}, _tmp564{}, _tmp565{}, _tmp566{}, _tmp567{}, _tmp568{}, _tmp569{}, _tmp570{}, _tmp571{}, _tmp572{}, _tmp573{}, _tmp574{}, _tmp575{}, _tmp576{}, _tmp577{}, _tmp578{}, _tmp579{}, _tmp580{}, _tmp581{}, _tmp582{}, _tmp583{}, _tmp584{}, _tmp585{}, _tmp586{}, _tmp587{}, _tmp588{}, _tmp589{}, _tmp590{}, _tmp591{}, _tmp593{}, _tmp594{}, _tmp595{}, _tmp596{}, _tmp597{}, _tmp598{}, _tmp599{}, _tmp600{}, _tmp601{}, _tmp602{}, _tmp603{}, _tmp604{}, _tmp605{}, _tmp606{}, _tmp607{}, _tmp608{}, _tmp609{}, _tmp610{}, _tmp611{}, _tmp612{}, _tmp613{}, _tmp614{}, _tmp615{}, _tmp616{}, _tmp617{}, _tmp618{}, _tmp619{}, _tmp620{}, _tmp621{}, _tmp622{}, _tmp623{}, _tmp624{}, _tmp625{}, _tmp626{}, _tmp627{}, _tmp628{}, _tmp629{}, _tmp630{}, _tmp631{}, _tmp632{}, _tmp633{}, _tmp634{}, _tmp635{}, _tmp636{}, _tmp637{}, _tmp638{}, _tmp639{}, _tmp640{}, _tmp641{}, _tmp642{}, _tmp643{}, _tmp644{}, _tmp645{}, _tmp646{}, _tmp647{}, _tmp648{}, _tmp649{}, _tmp650{}, _tmp651{}, _tmp652{}, _tmp653{}, _tmp654{}, _tmp655{}, _tmp656{}, _tmp657{}, _tmp658{}, _tmp659{}, _tmp660{}, _tmp661{}, _tmp662{}, _tmp663{}, _tmp664{}, _tmp665{}, _tmp666{}, _tmp667{}, _tmp668{}, _tmp669{}, _tmp670{}, _tmp671{}, _tmp672{}, _tmp673{}, _tmp674{}, _tmp675{}, _tmp676{}, _tmp677{}, _tmp678{}, _tmp679{}, _tmp680{}, _tmp681{}, _tmp682{}, _tmp683{}, _tmp684{}, _tmp685{}, _tmp686{}, _tmp687{}, _tmp688{}, _tmp690{}, _tmp691{}, _tmp692{}, _tmp693{}, _tmp694{}, _tmp696{}, _tmp697{}, _tmp698{}, _tmp699{}, _tmp700{}, _tmp701{}, _tmp702{}, _tmp703{}, _tmp704{}, _tmp705{}, _tmp706{}, _tmp707{}, _tmp708{};
+  Scalar _tmp241{}, _tmp247{}, _tmp248{}, _tmp249{}, _tmp253{}, _tmp254{}, _tmp255{}, _tmp256{},
+      _tmp257{}, _tmp258{}, _tmp259{}, _tmp260{}, _tmp261{}, _tmp262{}, _tmp263{}, _tmp264{},
+      _tmp265{}, _tmp266{}, _tmp267{}, _tmp268{}, _tmp269{}, _tmp270{}, _tmp271{}, _tmp272{},
+      _tmp273{}, _tmp274{}, _tmp275{}, _tmp276{}, _tmp277{}, _tmp278{}, _tmp279{}, _tmp280{},
+      _tmp281{}, _tmp282{}, _tmp283{}, _tmp284{}, _tmp285{}, _tmp286{}, _tmp287{}, _tmp288{},
+      _tmp289{}, _tmp290{}, _tmp291{}, _tmp292{}, _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{},
+      _tmp297{}, _tmp298{}, _tmp299{}, _tmp300{}, _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{},
+      _tmp305{}, _tmp306{}, _tmp307{}, _tmp308{}, _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{},
+      _tmp313{}, _tmp314{}, _tmp315{}, _tmp316{}, _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{},
+      _tmp321{}, _tmp322{}, _tmp323{}, _tmp324{}, _tmp325{}, _tmp326{}, _tmp327{}, _tmp328{},
+      _tmp329{}, _tmp330{}, _tmp331{}, _tmp332{}, _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{},
+      _tmp337{}, _tmp338{}, _tmp339{}, _tmp340{}, _tmp341{}, _tmp342{}, _tmp343{}, _tmp344{},
+      _tmp345{}, _tmp346{}, _tmp347{}, _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{},
+      _tmp353{}, _tmp354{}, _tmp355{}, _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{},
+      _tmp361{}, _tmp362{}, _tmp363{}, _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{},
+      _tmp369{}, _tmp370{}, _tmp371{}, _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{},
+      _tmp377{}, _tmp378{}, _tmp379{}, _tmp380{}, _tmp381{}, _tmp382{}, _tmp383{}, _tmp384{},
+      _tmp385{}, _tmp386{}, _tmp387{}, _tmp388{}, _tmp389{}, _tmp390{}, _tmp391{}, _tmp392{},
+      _tmp393{}, _tmp394{}, _tmp395{}, _tmp396{}, _tmp397{}, _tmp398{}, _tmp399{}, _tmp400{},
+      _tmp401{}, _tmp402{}, _tmp403{}, _tmp404{}, _tmp405{}, _tmp406{}, _tmp407{}, _tmp408{},
+      _tmp409{}, _tmp410{}, _tmp411{}, _tmp412{}, _tmp413{}, _tmp414{}, _tmp415{}, _tmp416{},
+      _tmp417{}, _tmp418{}, _tmp419{}, _tmp420{}, _tmp421{}, _tmp422{}, _tmp423{}, _tmp424{},
+      _tmp425{}, _tmp426{}, _tmp427{}, _tmp428{}, _tmp429{}, _tmp430{}, _tmp431{}, _tmp432{},
+      _tmp433{}, _tmp434{}, _tmp435{}, _tmp436{}, _tmp437{}, _tmp438{}, _tmp439{}, _tmp440{},
+      _tmp441{}, _tmp442{}, _tmp443{}, _tmp444{}, _tmp445{}, _tmp446{}, _tmp447{}, _tmp448{},
+      _tmp449{}, _tmp450{}, _tmp451{}, _tmp452{}, _tmp453{}, _tmp454{}, _tmp456{}, _tmp459{},
+      _tmp460{}, _tmp461{}, _tmp462{}, _tmp463{}, _tmp464{}, _tmp465{}, _tmp466{}, _tmp467{},
+      _tmp468{}, _tmp469{}, _tmp470{}, _tmp471{}, _tmp472{}, _tmp473{}, _tmp474{}, _tmp475{},
+      _tmp476{}, _tmp477{}, _tmp478{}, _tmp479{}, _tmp480{}, _tmp481{}, _tmp482{}, _tmp483{},
+      _tmp484{}, _tmp485{}, _tmp486{}, _tmp487{}, _tmp488{}, _tmp489{}, _tmp490{}, _tmp491{},
+      _tmp492{}, _tmp493{}, _tmp494{}, _tmp495{}, _tmp496{}, _tmp497{}, _tmp498{}, _tmp499{},
+      _tmp500{}, _tmp501{}, _tmp502{}, _tmp503{}, _tmp504{}, _tmp505{}, _tmp506{}, _tmp507{},
+      _tmp508{}, _tmp509{}, _tmp510{}, _tmp511{}, _tmp512{}, _tmp513{}, _tmp514{}, _tmp515{},
+      _tmp516{}, _tmp517{}, _tmp520{}, _tmp521{}, _tmp522{}, _tmp523{}, _tmp524{}, _tmp525{},
+      _tmp526{}, _tmp527{}, _tmp528{}, _tmp529{}, _tmp530{}, _tmp532{}, _tmp533{}, _tmp534{},
+      _tmp535{}, _tmp536{}, _tmp537{}, _tmp538{}, _tmp539{}, _tmp540{}, _tmp541{}, _tmp542{},
+      _tmp543{}, _tmp544{}, _tmp545{}, _tmp546{}, _tmp547{}, _tmp548{}, _tmp549{}, _tmp550{},
+      _tmp551{}, _tmp552{}, _tmp553{}, _tmp555{}, _tmp556{}, _tmp557{}, _tmp558{}, _tmp559{},
+      _tmp560{}, _tmp561{}, _tmp562{}, _tmp563{}, _tmp564{}, _tmp565{}, _tmp566{}, _tmp567{},
+      _tmp568{}, _tmp569{}, _tmp570{}, _tmp571{}, _tmp572{}, _tmp573{}, _tmp574{}, _tmp575{},
+      _tmp576{}, _tmp577{}, _tmp578{}, _tmp579{}, _tmp580{}, _tmp581{}, _tmp582{}, _tmp583{},
+      _tmp584{}, _tmp585{}, _tmp586{}, _tmp587{}, _tmp588{}, _tmp589{}, _tmp590{}, _tmp591{},
+      _tmp593{}, _tmp594{}, _tmp595{}, _tmp596{}, _tmp597{}, _tmp598{}, _tmp599{}, _tmp600{},
+      _tmp601{}, _tmp602{}, _tmp603{}, _tmp604{}, _tmp605{}, _tmp606{}, _tmp607{}, _tmp608{},
+      _tmp609{}, _tmp610{}, _tmp611{}, _tmp612{}, _tmp613{}, _tmp614{}, _tmp615{}, _tmp616{},
+      _tmp617{}, _tmp618{}, _tmp619{}, _tmp620{}, _tmp621{}, _tmp622{}, _tmp623{}, _tmp624{},
+      _tmp625{}, _tmp626{}, _tmp627{}, _tmp628{}, _tmp629{}, _tmp630{}, _tmp631{}, _tmp632{},
+      _tmp633{}, _tmp634{}, _tmp635{}, _tmp636{}, _tmp637{}, _tmp638{}, _tmp639{}, _tmp640{},
+      _tmp641{}, _tmp642{}, _tmp643{}, _tmp644{}, _tmp645{}, _tmp646{}, _tmp647{}, _tmp648{},
+      _tmp649{}, _tmp650{}, _tmp651{}, _tmp652{}, _tmp653{}, _tmp654{}, _tmp655{}, _tmp656{},
+      _tmp657{}, _tmp658{}, _tmp659{}, _tmp660{}, _tmp661{}, _tmp662{}, _tmp663{}, _tmp664{},
+      _tmp665{}, _tmp666{}, _tmp667{}, _tmp668{}, _tmp669{}, _tmp670{}, _tmp671{}, _tmp672{},
+      _tmp673{}, _tmp674{}, _tmp675{}, _tmp676{}, _tmp677{}, _tmp678{}, _tmp679{}, _tmp680{},
+      _tmp681{}, _tmp682{}, _tmp683{}, _tmp684{}, _tmp685{}, _tmp686{}, _tmp687{}, _tmp688{},
+      _tmp690{}, _tmp691{}, _tmp692{}, _tmp693{}, _tmp694{}, _tmp696{}, _tmp697{}, _tmp698{},
+      _tmp699{}, _tmp700{}, _tmp701{}, _tmp702{}, _tmp703{}, _tmp704{}, _tmp705{}, _tmp706{},
+      _tmp707{}, _tmp708{};
   if (want_d_alpha_v_dot) {
-    _tmp241 = Scalar(1)/(adapt(0));
-    _tmp247 = _tmp241*_tmp246;
-    _tmp248 = _tmp247*k(0);
-    _tmp249 = _tmp100*_tmp248;
-    _tmp253 = _tmp241*_tmp252;
-    _tmp254 = _tmp115*_tmp253;
-    _tmp255 = _tmp254*k(0);
-    _tmp256 = (_tmp68*_tmp68);
-    _tmp257 = _tmp57*k(0);
-    _tmp258 = Scalar(1)/(k(12)*k(12)*k(12)*k(12));
-    _tmp259 = (_tmp13*_tmp13);
-    _tmp260 = _tmp258*_tmp259*k(16);
-    _tmp261 = (Scalar(1)/Scalar(2))*_tmp260;
-    _tmp262 = _tmp256*_tmp257*_tmp261;
-    _tmp263 = (_tmp218*_tmp218);
+    _tmp241 = Scalar(1) / (adapt(0));
+    _tmp247 = _tmp241 * _tmp246;
+    _tmp248 = _tmp247 * k(0);
+    _tmp249 = _tmp100 * _tmp248;
+    _tmp253 = _tmp241 * _tmp252;
+    _tmp254 = _tmp115 * _tmp253;
+    _tmp255 = _tmp254 * k(0);
+    _tmp256 = (_tmp68 * _tmp68);
+    _tmp257 = _tmp57 * k(0);
+    _tmp258 = Scalar(1) / (k(12) * k(12) * k(12) * k(12));
+    _tmp259 = (_tmp13 * _tmp13);
+    _tmp260 = _tmp258 * _tmp259 * k(16);
+    _tmp261 = (Scalar(1) / Scalar(2)) * _tmp260;
+    _tmp262 = _tmp256 * _tmp257 * _tmp261;
+    _tmp263 = (_tmp218 * _tmp218);
     _tmp264 = _tmp256 + _tmp263;
-    _tmp265 = k(16)*((Scalar(1)/Scalar(2))*_tmp0*_tmp13*_tmp264 - adapt(1)*k(20));
-    _tmp266 = _tmp198*_tmp257;
-    _tmp267 = _tmp265*_tmp266;
-    _tmp268 = _tmp16*_tmp72;
-    _tmp269 = _tmp191*ref(11);
-    _tmp270 = _tmp36*k(26);
-    _tmp271 = _tmp212*_tmp270;
-    _tmp272 = -_tmp218*_tmp220 + _tmp34*_tmp36 - _tmp68*_tmp70 - adapt(0)*k(25);
-    _tmp273 = _tmp272*k(24);
-    _tmp274 = _tmp196*_tmp72;
-    _tmp275 = _tmp16*_tmp274;
-    _tmp276 = _tmp268*_tmp65;
-    _tmp277 = _tmp170*ref(5);
-    _tmp278 = _tmp20*m(10);
-    _tmp279 = _tmp143*m(11);
+    _tmp265 = k(16) * ((Scalar(1) / Scalar(2)) * _tmp0 * _tmp13 * _tmp264 - adapt(1) * k(20));
+    _tmp266 = _tmp198 * _tmp257;
+    _tmp267 = _tmp265 * _tmp266;
+    _tmp268 = _tmp16 * _tmp72;
+    _tmp269 = _tmp191 * ref(11);
+    _tmp270 = _tmp36 * k(26);
+    _tmp271 = _tmp212 * _tmp270;
+    _tmp272 = -_tmp218 * _tmp220 + _tmp34 * _tmp36 - _tmp68 * _tmp70 - adapt(0) * k(25);
+    _tmp273 = _tmp272 * k(24);
+    _tmp274 = _tmp196 * _tmp72;
+    _tmp275 = _tmp16 * _tmp274;
+    _tmp276 = _tmp268 * _tmp65;
+    _tmp277 = _tmp170 * ref(5);
+    _tmp278 = _tmp20 * m(10);
+    _tmp279 = _tmp143 * m(11);
     _tmp280 = _tmp278 - _tmp279;
-    _tmp281 = _tmp163*_tmp280;
+    _tmp281 = _tmp163 * _tmp280;
     _tmp282 = tan(m(7));
-    _tmp283 = _tmp143*m(10);
-    _tmp284 = _tmp20*m(11);
-    _tmp285 = _tmp282*_tmp283 + _tmp282*_tmp284 + m(9);
-    _tmp286 = _tmp153*_tmp285;
-    _tmp287 = (_tmp36*_tmp36);
-    _tmp288 = k(18)*((Scalar(1)/Scalar(2))*_tmp287*_tmp37*_tmp48 - adapt(3)*k(22));
-    _tmp289 = _tmp208*_tmp288;
-    _tmp290 = _tmp197*k(24);
-    _tmp291 = _tmp70*k(0);
-    _tmp292 = _tmp290*_tmp291;
-    _tmp293 = _tmp186*ref(8);
-    _tmp294 = -_tmp21*_tmp241*_tmp56 + k(59);
-    _tmp295 = _tmp140*_tmp294;
-    _tmp296 = _tmp220*k(1);
-    _tmp297 = -Scalar(1)/Scalar(2)*_tmp218*_tmp258*_tmp259*_tmp57*_tmp68*k(1)*k(16) + _tmp290*_tmp296;
-    _tmp298 = _tmp213*k(26);
-    _tmp299 = _tmp298*k(8);
-    _tmp300 = _tmp65*_tmp72;
-    _tmp301 = adapt(0)*ref(9);
-    _tmp302 = _tmp165*ref(3);
-    _tmp303 = _tmp172*ref(6);
-    _tmp304 = _tmp198*_tmp68;
-    _tmp305 = _tmp265*_tmp304;
-    _tmp306 = _tmp209*k(18);
-    _tmp307 = _tmp201*_tmp36;
-    _tmp308 = _tmp307*k(8);
-    _tmp309 = _tmp306*_tmp308;
-    _tmp310 = _tmp32*_tmp36 + _tmp34*k(8);
-    _tmp311 = (Scalar(1)/Scalar(2))*_tmp142;
-    _tmp312 = Scalar(1)/(sqrt(_tmp54)*_tmp54);
-    _tmp313 = _tmp312*_tmp53;
-    _tmp314 = _tmp311*_tmp313;
-    _tmp315 = _tmp314*_tmp59;
-    _tmp316 = (Scalar(1)/Scalar(2))*_tmp142*_tmp59*_tmp62*adapt(0) - _tmp315*adapt(0);
-    _tmp317 = _tmp73*ref(11);
-    _tmp318 = (_tmp59*_tmp59);
-    _tmp319 = _tmp311*_tmp62;
-    _tmp320 = _tmp314*_tmp318 - _tmp318*_tmp319;
-    _tmp321 = _tmp73*m(5);
-    _tmp322 = _tmp319*_tmp59;
+    _tmp283 = _tmp143 * m(10);
+    _tmp284 = _tmp20 * m(11);
+    _tmp285 = _tmp282 * _tmp283 + _tmp282 * _tmp284 + m(9);
+    _tmp286 = _tmp153 * _tmp285;
+    _tmp287 = (_tmp36 * _tmp36);
+    _tmp288 = k(18) * ((Scalar(1) / Scalar(2)) * _tmp287 * _tmp37 * _tmp48 - adapt(3) * k(22));
+    _tmp289 = _tmp208 * _tmp288;
+    _tmp290 = _tmp197 * k(24);
+    _tmp291 = _tmp70 * k(0);
+    _tmp292 = _tmp290 * _tmp291;
+    _tmp293 = _tmp186 * ref(8);
+    _tmp294 = -_tmp21 * _tmp241 * _tmp56 + k(59);
+    _tmp295 = _tmp140 * _tmp294;
+    _tmp296 = _tmp220 * k(1);
+    _tmp297 =
+        -Scalar(1) / Scalar(2) * _tmp218 * _tmp258 * _tmp259 * _tmp57 * _tmp68 * k(1) * k(16) +
+        _tmp290 * _tmp296;
+    _tmp298 = _tmp213 * k(26);
+    _tmp299 = _tmp298 * k(8);
+    _tmp300 = _tmp65 * _tmp72;
+    _tmp301 = adapt(0) * ref(9);
+    _tmp302 = _tmp165 * ref(3);
+    _tmp303 = _tmp172 * ref(6);
+    _tmp304 = _tmp198 * _tmp68;
+    _tmp305 = _tmp265 * _tmp304;
+    _tmp306 = _tmp209 * k(18);
+    _tmp307 = _tmp201 * _tmp36;
+    _tmp308 = _tmp307 * k(8);
+    _tmp309 = _tmp306 * _tmp308;
+    _tmp310 = _tmp32 * _tmp36 + _tmp34 * k(8);
+    _tmp311 = (Scalar(1) / Scalar(2)) * _tmp142;
+    _tmp312 = Scalar(1) / (sqrt(_tmp54) * _tmp54);
+    _tmp313 = _tmp312 * _tmp53;
+    _tmp314 = _tmp311 * _tmp313;
+    _tmp315 = _tmp314 * _tmp59;
+    _tmp316 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp59 * _tmp62 * adapt(0) - _tmp315 * adapt(0);
+    _tmp317 = _tmp73 * ref(11);
+    _tmp318 = (_tmp59 * _tmp59);
+    _tmp319 = _tmp311 * _tmp62;
+    _tmp320 = _tmp314 * _tmp318 - _tmp318 * _tmp319;
+    _tmp321 = _tmp73 * m(5);
+    _tmp322 = _tmp319 * _tmp59;
     _tmp323 = _tmp315 - _tmp322;
-    _tmp324 = _tmp270*_tmp73;
-    _tmp325 = _tmp28*_tmp59;
-    _tmp326 = -_tmp325*_tmp63 - _tmp325;
-    _tmp327 = Scalar(1)/(_tmp56*_tmp56*_tmp56);
-    _tmp328 = _tmp327*_tmp71;
-    _tmp329 = _tmp326*_tmp328;
-    _tmp330 = _tmp167*_tmp315 - _tmp167*_tmp322;
-    _tmp331 = _tmp73*ref(5);
-    _tmp332 = _tmp65*m(5);
-    _tmp333 = _tmp21*_tmp241;
-    _tmp334 = _tmp141*_tmp333;
-    _tmp335 = _tmp202*_tmp36;
-    _tmp336 = _tmp142*_tmp62;
-    _tmp337 = _tmp335*_tmp336;
-    _tmp338 = _tmp28*k(8);
-    _tmp339 = _tmp338*_tmp63;
-    _tmp340 = _tmp202*_tmp338 + _tmp202*_tmp339;
-    _tmp341 = (Scalar(1)/Scalar(4))*_tmp142*_tmp312*_tmp36*_tmp37*_tmp48*_tmp53*_tmp59 - _tmp337*_tmp59 - _tmp340;
-    _tmp342 = _tmp288*_tmp73;
-    _tmp343 = (Scalar(1)/Scalar(2))*_tmp159;
-    _tmp344 = _tmp343*_tmp59;
-    _tmp345 = Scalar(1)/(_tmp27*_tmp27*_tmp27);
-    _tmp346 = _tmp345*_tmp51;
-    _tmp347 = (Scalar(1)/Scalar(2))*_tmp158;
-    _tmp348 = _tmp347*_tmp62;
-    _tmp349 = _tmp346*_tmp348;
-    _tmp350 = (Scalar(1)/Scalar(2))*_tmp158*_tmp312*_tmp345*_tmp51*_tmp53*_tmp59 - _tmp344*_tmp63 - _tmp344 - _tmp349*_tmp59;
-    _tmp351 = _tmp280*_tmp73;
-    _tmp352 = (Scalar(1)/Scalar(2))*_tmp149;
-    _tmp353 = _tmp352*_tmp59;
-    _tmp354 = (Scalar(1)/Scalar(2))*_tmp62;
-    _tmp355 = _tmp148*_tmp346;
-    _tmp356 = _tmp354*_tmp355;
-    _tmp357 = (Scalar(1)/Scalar(2))*_tmp148*_tmp312*_tmp345*_tmp51*_tmp53*_tmp59 - _tmp353*_tmp63 - _tmp353 - _tmp356*_tmp59;
-    _tmp358 = _tmp285*_tmp73;
-    _tmp359 = _tmp182*_tmp38;
-    _tmp360 = (Scalar(1)/Scalar(4))*_tmp338;
-    _tmp361 = (Scalar(1)/Scalar(4))*_tmp339;
-    _tmp362 = _tmp359*_tmp360 + _tmp359*_tmp361;
-    _tmp363 = (Scalar(1)/Scalar(2))*_tmp142*_tmp183*_tmp312*_tmp53*_tmp59 - _tmp183*_tmp322 - _tmp362;
-    _tmp364 = _tmp73*ref(8);
-    _tmp365 = _tmp134*_tmp360 + _tmp134*_tmp361;
-    _tmp366 = (Scalar(1)/Scalar(2))*_tmp137*_tmp142*_tmp312*_tmp53*_tmp59 - _tmp137*_tmp322 - _tmp365;
-    _tmp367 = _tmp294*_tmp73;
-    _tmp368 = _tmp69*_tmp72;
-    _tmp369 = _tmp368*_tmp65;
-    _tmp370 = _tmp196*_tmp327;
-    _tmp371 = _tmp370*_tmp71;
-    _tmp372 = _tmp194*_tmp62;
-    _tmp373 = _tmp32*_tmp60;
-    _tmp374 = _tmp373*_tmp63 + _tmp373;
-    _tmp375 = -Scalar(1)/Scalar(4)*_tmp193*_tmp28*_tmp312*_tmp53*_tmp59 + _tmp374;
-    _tmp376 = -_tmp325*_tmp372 - _tmp375;
-    _tmp377 = Scalar(1)/(k(53)*k(53)*k(53)*k(53));
-    _tmp378 = Scalar(4)*_tmp377;
-    _tmp379 = _tmp10*_tmp110*_tmp378*_tmp90 + _tmp106*_tmp378*_tmp6*_tmp78 + _tmp107*_tmp378*_tmp7*_tmp81 + _tmp108*_tmp378*_tmp8*_tmp84 + _tmp109*_tmp378*_tmp87*_tmp9 + _tmp11*_tmp111*_tmp378*_tmp93 + _tmp112*_tmp12*_tmp378*_tmp96;
-    _tmp380 = (Scalar(1)/Scalar(2))*_tmp1;
-    _tmp381 = _tmp380*_tmp68;
-    _tmp382 = _tmp379*_tmp381;
-    _tmp383 = Scalar(4)*_tmp4;
-    _tmp384 = _tmp10*_tmp383 + _tmp11*_tmp383 + _tmp12*_tmp383 + _tmp383*_tmp6 + _tmp383*_tmp7 + _tmp383*_tmp8 + _tmp383*_tmp9;
-    _tmp385 = Scalar(4)*_tmp10*_tmp377*(_tmp90*_tmp90) + Scalar(4)*_tmp11*_tmp377*(_tmp93*_tmp93) + Scalar(4)*_tmp12*_tmp377*(_tmp96*_tmp96) + Scalar(4)*_tmp377*_tmp6*(_tmp78*_tmp78) + Scalar(4)*_tmp377*_tmp7*(_tmp81*_tmp81) + Scalar(4)*_tmp377*_tmp8*(_tmp84*_tmp84) + Scalar(4)*_tmp377*(_tmp87*_tmp87)*_tmp9 - _tmp384;
-    _tmp386 = _tmp100*_tmp257;
-    _tmp387 = _tmp199*_tmp265;
-    _tmp388 = (Scalar(1)/Scalar(2))*_tmp0;
-    _tmp389 = _tmp388*_tmp68;
-    _tmp390 = _tmp389*_tmp98;
-    _tmp391 = _tmp265*_tmp57;
-    _tmp392 = Scalar(2)*_tmp67 + _tmp76 - Scalar(2)*ref(3);
-    _tmp393 = _tmp264*_tmp388;
-    _tmp394 = _tmp198*_tmp392 + _tmp393*_tmp98;
-    _tmp395 = _tmp200*k(16);
-    _tmp396 = _tmp102*_tmp72;
-    _tmp397 = _tmp300*m(5);
-    _tmp398 = _tmp68*k(0) + _tmp69;
-    _tmp399 = Scalar(4)*_tmp10*(_tmp110*_tmp110)*_tmp377 + Scalar(4)*(_tmp106*_tmp106)*_tmp377*_tmp6 + Scalar(4)*(_tmp107*_tmp107)*_tmp377*_tmp7 + Scalar(4)*(_tmp108*_tmp108)*_tmp377*_tmp8 + Scalar(4)*(_tmp109*_tmp109)*_tmp377*_tmp9 + Scalar(4)*_tmp11*(_tmp111*_tmp111)*_tmp377 + Scalar(4)*(_tmp112*_tmp112)*_tmp12*_tmp377 - _tmp384;
-    _tmp400 = _tmp115*_tmp257;
-    _tmp401 = _tmp113*_tmp389;
-    _tmp402 = _tmp104 + Scalar(2)*_tmp217 - Scalar(2)*ref(4);
-    _tmp403 = _tmp113*_tmp393 + _tmp198*_tmp402;
-    _tmp404 = _tmp115*_tmp68;
-    _tmp405 = _tmp404*_tmp72;
-    _tmp406 = _tmp212*_tmp72;
-    _tmp407 = _tmp270*_tmp406;
-    _tmp408 = _tmp273*_tmp274;
-    _tmp409 = _tmp218*k(1) + _tmp219;
-    _tmp410 = _tmp208*_tmp72;
-    _tmp411 = _tmp288*_tmp410;
-    _tmp412 = _tmp293*_tmp72;
-    _tmp413 = _tmp31*_tmp36 + _tmp34;
-    _tmp414 = _tmp140*_tmp72;
-    _tmp415 = -_tmp117 + _tmp173 + Scalar(2)*_tmp35;
-    _tmp416 = _tmp37*_tmp49;
-    _tmp417 = (Scalar(1)/Scalar(2))*_tmp37;
-    _tmp418 = _tmp287*_tmp417;
-    _tmp419 = _tmp133*_tmp418 + _tmp415*_tmp416;
-    _tmp420 = _tmp268*m(3);
-    _tmp421 = _tmp137*_tmp314;
-    _tmp422 = (Scalar(1)/Scalar(2))*_tmp137*_tmp142*_tmp62*adapt(0) - _tmp421*adapt(0);
-    _tmp423 = _tmp137*_tmp319;
+    _tmp324 = _tmp270 * _tmp73;
+    _tmp325 = _tmp28 * _tmp59;
+    _tmp326 = -_tmp325 * _tmp63 - _tmp325;
+    _tmp327 = Scalar(1) / (_tmp56 * _tmp56 * _tmp56);
+    _tmp328 = _tmp327 * _tmp71;
+    _tmp329 = _tmp326 * _tmp328;
+    _tmp330 = _tmp167 * _tmp315 - _tmp167 * _tmp322;
+    _tmp331 = _tmp73 * ref(5);
+    _tmp332 = _tmp65 * m(5);
+    _tmp333 = _tmp21 * _tmp241;
+    _tmp334 = _tmp141 * _tmp333;
+    _tmp335 = _tmp202 * _tmp36;
+    _tmp336 = _tmp142 * _tmp62;
+    _tmp337 = _tmp335 * _tmp336;
+    _tmp338 = _tmp28 * k(8);
+    _tmp339 = _tmp338 * _tmp63;
+    _tmp340 = _tmp202 * _tmp338 + _tmp202 * _tmp339;
+    _tmp341 =
+        (Scalar(1) / Scalar(4)) * _tmp142 * _tmp312 * _tmp36 * _tmp37 * _tmp48 * _tmp53 * _tmp59 -
+        _tmp337 * _tmp59 - _tmp340;
+    _tmp342 = _tmp288 * _tmp73;
+    _tmp343 = (Scalar(1) / Scalar(2)) * _tmp159;
+    _tmp344 = _tmp343 * _tmp59;
+    _tmp345 = Scalar(1) / (_tmp27 * _tmp27 * _tmp27);
+    _tmp346 = _tmp345 * _tmp51;
+    _tmp347 = (Scalar(1) / Scalar(2)) * _tmp158;
+    _tmp348 = _tmp347 * _tmp62;
+    _tmp349 = _tmp346 * _tmp348;
+    _tmp350 = (Scalar(1) / Scalar(2)) * _tmp158 * _tmp312 * _tmp345 * _tmp51 * _tmp53 * _tmp59 -
+        _tmp344 * _tmp63 - _tmp344 - _tmp349 * _tmp59;
+    _tmp351 = _tmp280 * _tmp73;
+    _tmp352 = (Scalar(1) / Scalar(2)) * _tmp149;
+    _tmp353 = _tmp352 * _tmp59;
+    _tmp354 = (Scalar(1) / Scalar(2)) * _tmp62;
+    _tmp355 = _tmp148 * _tmp346;
+    _tmp356 = _tmp354 * _tmp355;
+    _tmp357 = (Scalar(1) / Scalar(2)) * _tmp148 * _tmp312 * _tmp345 * _tmp51 * _tmp53 * _tmp59 -
+        _tmp353 * _tmp63 - _tmp353 - _tmp356 * _tmp59;
+    _tmp358 = _tmp285 * _tmp73;
+    _tmp359 = _tmp182 * _tmp38;
+    _tmp360 = (Scalar(1) / Scalar(4)) * _tmp338;
+    _tmp361 = (Scalar(1) / Scalar(4)) * _tmp339;
+    _tmp362 = _tmp359 * _tmp360 + _tmp359 * _tmp361;
+    _tmp363 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp183 * _tmp312 * _tmp53 * _tmp59 -
+        _tmp183 * _tmp322 - _tmp362;
+    _tmp364 = _tmp73 * ref(8);
+    _tmp365 = _tmp134 * _tmp360 + _tmp134 * _tmp361;
+    _tmp366 = (Scalar(1) / Scalar(2)) * _tmp137 * _tmp142 * _tmp312 * _tmp53 * _tmp59 -
+        _tmp137 * _tmp322 - _tmp365;
+    _tmp367 = _tmp294 * _tmp73;
+    _tmp368 = _tmp69 * _tmp72;
+    _tmp369 = _tmp368 * _tmp65;
+    _tmp370 = _tmp196 * _tmp327;
+    _tmp371 = _tmp370 * _tmp71;
+    _tmp372 = _tmp194 * _tmp62;
+    _tmp373 = _tmp32 * _tmp60;
+    _tmp374 = _tmp373 * _tmp63 + _tmp373;
+    _tmp375 = -Scalar(1) / Scalar(4) * _tmp193 * _tmp28 * _tmp312 * _tmp53 * _tmp59 + _tmp374;
+    _tmp376 = -_tmp325 * _tmp372 - _tmp375;
+    _tmp377 = Scalar(1) / (k(53) * k(53) * k(53) * k(53));
+    _tmp378 = Scalar(4) * _tmp377;
+    const Scalar _part28 = _tmp10 * _tmp110 * _tmp378 * _tmp90 +
+        _tmp106 * _tmp378 * _tmp6 * _tmp78 + _tmp107 * _tmp378 * _tmp7 * _tmp81 +
+        _tmp108 * _tmp378 * _tmp8 * _tmp84 + _tmp109 * _tmp378 * _tmp87 * _tmp9 +
+        _tmp11 * _tmp111 * _tmp378 * _tmp93;
+    _tmp379 = _part28 + _tmp112 * _tmp12 * _tmp378 * _tmp96;
+    _tmp380 = (Scalar(1) / Scalar(2)) * _tmp1;
+    _tmp381 = _tmp380 * _tmp68;
+    _tmp382 = _tmp379 * _tmp381;
+    _tmp383 = Scalar(4) * _tmp4;
+    _tmp384 = _tmp10 * _tmp383 + _tmp11 * _tmp383 + _tmp12 * _tmp383 + _tmp383 * _tmp6 +
+        _tmp383 * _tmp7 + _tmp383 * _tmp8 + _tmp383 * _tmp9;
+    const Scalar _part29 = Scalar(4) * _tmp10 * _tmp377 * (_tmp90 * _tmp90) +
+        Scalar(4) * _tmp11 * _tmp377 * (_tmp93 * _tmp93) +
+        Scalar(4) * _tmp12 * _tmp377 * (_tmp96 * _tmp96) +
+        Scalar(4) * _tmp377 * _tmp6 * (_tmp78 * _tmp78);
+    _tmp385 = _part29 + Scalar(4) * _tmp377 * _tmp7 * (_tmp81 * _tmp81) +
+        Scalar(4) * _tmp377 * _tmp8 * (_tmp84 * _tmp84) +
+        Scalar(4) * _tmp377 * (_tmp87 * _tmp87) * _tmp9 - _tmp384;
+    _tmp386 = _tmp100 * _tmp257;
+    _tmp387 = _tmp199 * _tmp265;
+    _tmp388 = (Scalar(1) / Scalar(2)) * _tmp0;
+    _tmp389 = _tmp388 * _tmp68;
+    _tmp390 = _tmp389 * _tmp98;
+    _tmp391 = _tmp265 * _tmp57;
+    _tmp392 = Scalar(2) * _tmp67 + _tmp76 - Scalar(2) * ref(3);
+    _tmp393 = _tmp264 * _tmp388;
+    _tmp394 = _tmp198 * _tmp392 + _tmp393 * _tmp98;
+    _tmp395 = _tmp200 * k(16);
+    _tmp396 = _tmp102 * _tmp72;
+    _tmp397 = _tmp300 * m(5);
+    _tmp398 = _tmp68 * k(0) + _tmp69;
+    const Scalar _part30 = Scalar(4) * _tmp10 * (_tmp110 * _tmp110) * _tmp377 +
+        Scalar(4) * (_tmp106 * _tmp106) * _tmp377 * _tmp6 +
+        Scalar(4) * (_tmp107 * _tmp107) * _tmp377 * _tmp7 +
+        Scalar(4) * (_tmp108 * _tmp108) * _tmp377 * _tmp8;
+    _tmp399 = _part30 + Scalar(4) * (_tmp109 * _tmp109) * _tmp377 * _tmp9 +
+        Scalar(4) * _tmp11 * (_tmp111 * _tmp111) * _tmp377 +
+        Scalar(4) * (_tmp112 * _tmp112) * _tmp12 * _tmp377 - _tmp384;
+    _tmp400 = _tmp115 * _tmp257;
+    _tmp401 = _tmp113 * _tmp389;
+    _tmp402 = _tmp104 + Scalar(2) * _tmp217 - Scalar(2) * ref(4);
+    _tmp403 = _tmp113 * _tmp393 + _tmp198 * _tmp402;
+    _tmp404 = _tmp115 * _tmp68;
+    _tmp405 = _tmp404 * _tmp72;
+    _tmp406 = _tmp212 * _tmp72;
+    _tmp407 = _tmp270 * _tmp406;
+    _tmp408 = _tmp273 * _tmp274;
+    _tmp409 = _tmp218 * k(1) + _tmp219;
+    _tmp410 = _tmp208 * _tmp72;
+    _tmp411 = _tmp288 * _tmp410;
+    _tmp412 = _tmp293 * _tmp72;
+    _tmp413 = _tmp31 * _tmp36 + _tmp34;
+    _tmp414 = _tmp140 * _tmp72;
+    _tmp415 = -_tmp117 + _tmp173 + Scalar(2) * _tmp35;
+    _tmp416 = _tmp37 * _tmp49;
+    _tmp417 = (Scalar(1) / Scalar(2)) * _tmp37;
+    _tmp418 = _tmp287 * _tmp417;
+    _tmp419 = _tmp133 * _tmp418 + _tmp415 * _tmp416;
+    _tmp420 = _tmp268 * m(3);
+    _tmp421 = _tmp137 * _tmp314;
+    _tmp422 = (Scalar(1) / Scalar(2)) * _tmp137 * _tmp142 * _tmp62 * adapt(0) - _tmp421 * adapt(0);
+    _tmp423 = _tmp137 * _tmp319;
     _tmp424 = _tmp421 - _tmp423;
-    _tmp425 = _tmp137*_tmp28;
-    _tmp426 = -_tmp425*_tmp63 - _tmp425;
-    _tmp427 = _tmp328*_tmp426;
-    _tmp428 = _tmp167*_tmp421 - _tmp167*_tmp423 + _tmp365;
-    _tmp429 = _tmp137*_tmp343;
-    _tmp430 = (Scalar(1)/Scalar(2))*_tmp137*_tmp158*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp137*_tmp349 - _tmp429*_tmp63 - _tmp429;
-    _tmp431 = _tmp137*_tmp352;
-    _tmp432 = (Scalar(1)/Scalar(2))*_tmp137*_tmp148*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp137*_tmp356 - _tmp431*_tmp63 - _tmp431;
-    _tmp433 = _tmp28*_tmp36;
-    _tmp434 = (Scalar(1)/Scalar(4))*_tmp37;
-    _tmp435 = _tmp433*_tmp434;
-    _tmp436 = _tmp205*_tmp36*_tmp434;
-    _tmp437 = -Scalar(1)/Scalar(4)*_tmp137*_tmp142*_tmp312*_tmp36*_tmp37*_tmp48*_tmp53 + _tmp137*_tmp337;
+    _tmp425 = _tmp137 * _tmp28;
+    _tmp426 = -_tmp425 * _tmp63 - _tmp425;
+    _tmp427 = _tmp328 * _tmp426;
+    _tmp428 = _tmp167 * _tmp421 - _tmp167 * _tmp423 + _tmp365;
+    _tmp429 = _tmp137 * _tmp343;
+    _tmp430 = (Scalar(1) / Scalar(2)) * _tmp137 * _tmp158 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp137 * _tmp349 - _tmp429 * _tmp63 - _tmp429;
+    _tmp431 = _tmp137 * _tmp352;
+    _tmp432 = (Scalar(1) / Scalar(2)) * _tmp137 * _tmp148 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp137 * _tmp356 - _tmp431 * _tmp63 - _tmp431;
+    _tmp433 = _tmp28 * _tmp36;
+    _tmp434 = (Scalar(1) / Scalar(4)) * _tmp37;
+    _tmp435 = _tmp433 * _tmp434;
+    _tmp436 = _tmp205 * _tmp36 * _tmp434;
+    _tmp437 =
+        -Scalar(1) / Scalar(4) * _tmp137 * _tmp142 * _tmp312 * _tmp36 * _tmp37 * _tmp48 * _tmp53 +
+        _tmp137 * _tmp337;
     _tmp438 = _tmp203 + _tmp206;
-    _tmp439 = -_tmp133*_tmp435 - _tmp133*_tmp436 - _tmp437 - _tmp438;
-    _tmp440 = (_tmp137*_tmp137);
-    _tmp441 = Scalar(8)*_tmp39;
-    _tmp442 = Scalar(1)/(k(55)*k(55)*k(55)*k(55));
-    _tmp443 = (Scalar(1)/Scalar(2))*_tmp36*_tmp38;
-    _tmp444 = _tmp60*(_tmp134 + _tmp443*(Scalar(4)*(_tmp119*_tmp119)*_tmp41*_tmp442 + Scalar(4)*(_tmp121*_tmp121)*_tmp42*_tmp442 + Scalar(4)*(_tmp123*_tmp123)*_tmp43*_tmp442 + Scalar(4)*(_tmp125*_tmp125)*_tmp44*_tmp442 + Scalar(4)*(_tmp127*_tmp127)*_tmp442*_tmp45 + Scalar(4)*(_tmp129*_tmp129)*_tmp442*_tmp46 + Scalar(4)*(_tmp131*_tmp131)*_tmp442*_tmp47 - _tmp41*_tmp441 - _tmp42*_tmp441 - _tmp43*_tmp441 - _tmp44*_tmp441 - _tmp441*_tmp45 - _tmp441*_tmp46 - _tmp441*_tmp47));
-    _tmp445 = (Scalar(1)/Scalar(2))*_tmp142*_tmp312*_tmp440*_tmp53 - _tmp319*_tmp440 - _tmp444*_tmp63 - _tmp444;
-    _tmp446 = Scalar(4)*_tmp442;
-    _tmp447 = Scalar(4)*_tmp39;
-    _tmp448 = _tmp41*_tmp447 + _tmp42*_tmp447 + _tmp43*_tmp447 + _tmp44*_tmp447 + _tmp447*_tmp45 + _tmp447*_tmp46 + _tmp447*_tmp47;
-    _tmp449 = _tmp60*(-_tmp135 + (Scalar(1)/Scalar(2))*_tmp359 + _tmp443*(_tmp119*_tmp175*_tmp41*_tmp446 + _tmp121*_tmp176*_tmp42*_tmp446 + _tmp123*_tmp177*_tmp43*_tmp446 + _tmp125*_tmp178*_tmp44*_tmp446 + _tmp127*_tmp179*_tmp446*_tmp45 + _tmp129*_tmp180*_tmp446*_tmp46 + _tmp131*_tmp181*_tmp446*_tmp47 + _tmp448));
-    _tmp450 = (Scalar(1)/Scalar(2))*_tmp137*_tmp142*_tmp183*_tmp312*_tmp53 - _tmp183*_tmp423 - _tmp449*_tmp63 - _tmp449;
-    _tmp451 = _tmp140*_tmp368;
+    _tmp439 = -_tmp133 * _tmp435 - _tmp133 * _tmp436 - _tmp437 - _tmp438;
+    _tmp440 = (_tmp137 * _tmp137);
+    _tmp441 = Scalar(8) * _tmp39;
+    _tmp442 = Scalar(1) / (k(55) * k(55) * k(55) * k(55));
+    _tmp443 = (Scalar(1) / Scalar(2)) * _tmp36 * _tmp38;
+    const Scalar _part31 = Scalar(4) * (_tmp119 * _tmp119) * _tmp41 * _tmp442 +
+        Scalar(4) * (_tmp121 * _tmp121) * _tmp42 * _tmp442 +
+        Scalar(4) * (_tmp123 * _tmp123) * _tmp43 * _tmp442 +
+        Scalar(4) * (_tmp125 * _tmp125) * _tmp44 * _tmp442;
+    const Scalar _part32 = _part31 + Scalar(4) * (_tmp127 * _tmp127) * _tmp442 * _tmp45 +
+        Scalar(4) * (_tmp129 * _tmp129) * _tmp442 * _tmp46 +
+        Scalar(4) * (_tmp131 * _tmp131) * _tmp442 * _tmp47 - _tmp41 * _tmp441 - _tmp42 * _tmp441 -
+        _tmp43 * _tmp441;
+    _tmp444 = _tmp60 *
+        (_tmp134 +
+         _tmp443 *
+             (_part32 - _tmp44 * _tmp441 - _tmp441 * _tmp45 - _tmp441 * _tmp46 - _tmp441 * _tmp47));
+    _tmp445 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp312 * _tmp440 * _tmp53 - _tmp319 * _tmp440 -
+        _tmp444 * _tmp63 - _tmp444;
+    _tmp446 = Scalar(4) * _tmp442;
+    _tmp447 = Scalar(4) * _tmp39;
+    _tmp448 = _tmp41 * _tmp447 + _tmp42 * _tmp447 + _tmp43 * _tmp447 + _tmp44 * _tmp447 +
+        _tmp447 * _tmp45 + _tmp447 * _tmp46 + _tmp447 * _tmp47;
+    const Scalar _part33 = _tmp119 * _tmp175 * _tmp41 * _tmp446 +
+        _tmp121 * _tmp176 * _tmp42 * _tmp446 + _tmp123 * _tmp177 * _tmp43 * _tmp446 +
+        _tmp125 * _tmp178 * _tmp44 * _tmp446 + _tmp127 * _tmp179 * _tmp446 * _tmp45 +
+        _tmp129 * _tmp180 * _tmp446 * _tmp46;
+    _tmp449 = _tmp60 *
+        (-_tmp135 + (Scalar(1) / Scalar(2)) * _tmp359 +
+         _tmp443 * (_part33 + _tmp131 * _tmp181 * _tmp446 * _tmp47 + _tmp448));
+    _tmp450 = (Scalar(1) / Scalar(2)) * _tmp137 * _tmp142 * _tmp183 * _tmp312 * _tmp53 -
+        _tmp183 * _tmp423 - _tmp449 * _tmp63 - _tmp449;
+    _tmp451 = _tmp140 * _tmp368;
     _tmp452 = _tmp338 + _tmp339;
-    _tmp453 = -Scalar(1)/Scalar(4)*_tmp137*_tmp193*_tmp28*_tmp312*_tmp53 + _tmp452;
-    _tmp454 = -_tmp372*_tmp425 - _tmp453;
+    _tmp453 = -Scalar(1) / Scalar(4) * _tmp137 * _tmp193 * _tmp28 * _tmp312 * _tmp53 + _tmp452;
+    _tmp454 = -_tmp372 * _tmp425 - _tmp453;
     _tmp456 = -_tmp455;
-    _tmp459 = _tmp102*_tmp241;
-    _tmp460 = _tmp153*_tmp72;
+    _tmp459 = _tmp102 * _tmp241;
+    _tmp460 = _tmp153 * _tmp72;
     _tmp461 = -_tmp283 - _tmp284;
-    _tmp462 = _tmp278*_tmp282 - _tmp279*_tmp282;
-    _tmp463 = -_tmp150*_tmp63 - _tmp150;
-    _tmp464 = _tmp328*_tmp463;
-    _tmp465 = _tmp352*adapt(0);
-    _tmp466 = (Scalar(1)/Scalar(2))*_tmp148;
-    _tmp467 = _tmp313*_tmp346;
-    _tmp468 = _tmp356*adapt(0) + _tmp465*_tmp63 + _tmp465 - _tmp466*_tmp467*adapt(0);
-    _tmp469 = (Scalar(1)/Scalar(2))*_tmp148*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp352*_tmp63 - _tmp352 - _tmp356;
-    _tmp470 = _tmp167*_tmp352;
-    _tmp471 = (Scalar(1)/Scalar(2))*_tmp148*_tmp167*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp167*_tmp356 - _tmp470*_tmp63 - _tmp470;
-    _tmp472 = _tmp149*_tmp335;
-    _tmp473 = _tmp335*_tmp62;
-    _tmp474 = (Scalar(1)/Scalar(4))*_tmp148*_tmp312*_tmp345*_tmp36*_tmp37*_tmp48*_tmp51*_tmp53 - _tmp355*_tmp473 - _tmp472*_tmp63 - _tmp472;
-    _tmp475 = _tmp143*_tmp19*_tmp241*_tmp56 - _tmp152*_tmp333;
-    _tmp476 = _tmp346*(_tmp144*_tmp147 + _tmp144);
-    _tmp477 = (Scalar(1)/Scalar(2))*(_tmp143*_tmp143)*(_tmp19*_tmp19);
-    _tmp478 = Scalar(1)/(sqrt(_tmp25)*_tmp25);
-    _tmp479 = _tmp24*_tmp478;
-    _tmp480 = _tmp147*_tmp22 + _tmp22;
-    _tmp481 = _tmp311*_tmp51;
-    _tmp482 = _tmp481*(-_tmp146*_tmp477 + _tmp477*_tmp479 + _tmp480);
-    _tmp483 = (_tmp148*_tmp148);
-    _tmp484 = Scalar(1)/(_tmp27*_tmp27*_tmp27*_tmp27);
-    _tmp485 = (_tmp51*_tmp51);
-    _tmp486 = _tmp484*_tmp485;
-    _tmp487 = _tmp354*_tmp486;
-    _tmp488 = (Scalar(1)/Scalar(2))*_tmp63;
-    _tmp489 = _tmp476*_tmp488;
-    _tmp490 = -_tmp148*_tmp489 + (Scalar(1)/Scalar(2))*_tmp312*_tmp483*_tmp484*_tmp485*_tmp53 - _tmp466*_tmp476 - _tmp482*_tmp63 - _tmp482 - _tmp483*_tmp487;
-    _tmp491 = _tmp143*_tmp155;
-    _tmp492 = (Scalar(1)/Scalar(2))*_tmp491;
-    _tmp493 = _tmp481*((Scalar(1)/Scalar(2))*_tmp143*_tmp155*_tmp19*_tmp20*_tmp24*_tmp478 - _tmp146*_tmp22*_tmp491 - _tmp147*_tmp492 - _tmp492);
-    _tmp494 = -Scalar(1)/Scalar(2)*_tmp148*_tmp158*_tmp312*_tmp484*_tmp485*_tmp53 + _tmp148*_tmp348*_tmp486 + _tmp493*_tmp63 + _tmp493;
-    _tmp495 = -_tmp158*_tmp489 - _tmp347*_tmp476 - _tmp494;
-    _tmp496 = _tmp183*_tmp352;
-    _tmp497 = (Scalar(1)/Scalar(2))*_tmp148*_tmp183*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp183*_tmp356 - _tmp496*_tmp63 - _tmp496;
-    _tmp498 = _tmp153*_tmp368;
-    _tmp499 = _tmp34*_tmp352;
-    _tmp500 = -Scalar(1)/Scalar(4)*_tmp142*_tmp148*_tmp193*_tmp312*_tmp51*_tmp53 + _tmp499*_tmp63 + _tmp499;
-    _tmp501 = -_tmp150*_tmp372 - _tmp500;
-    _tmp502 = _tmp22*_tmp241;
-    _tmp503 = _tmp163*_tmp72;
-    _tmp504 = (_tmp282*_tmp282) + Scalar(1);
-    _tmp505 = _tmp283*_tmp504 + _tmp284*_tmp504;
-    _tmp506 = -_tmp160*_tmp63 - _tmp160;
-    _tmp507 = _tmp328*_tmp506;
-    _tmp508 = _tmp343*adapt(0);
-    _tmp509 = -_tmp347*_tmp467*adapt(0) + _tmp349*adapt(0) + _tmp508*_tmp63 + _tmp508;
-    _tmp510 = (Scalar(1)/Scalar(2))*_tmp158*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp343*_tmp63 - _tmp343 - _tmp349;
-    _tmp511 = _tmp167*_tmp343;
-    _tmp512 = (Scalar(1)/Scalar(2))*_tmp158*_tmp167*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp167*_tmp349 - _tmp511*_tmp63 - _tmp511;
-    _tmp513 = _tmp159*_tmp335;
-    _tmp514 = (Scalar(1)/Scalar(4))*_tmp158*_tmp312*_tmp345*_tmp36*_tmp37*_tmp48*_tmp51*_tmp53 - _tmp158*_tmp346*_tmp473 - _tmp513*_tmp63 - _tmp513;
-    _tmp515 = _tmp155*_tmp20*_tmp241*_tmp56 - _tmp162*_tmp333;
-    _tmp516 = _tmp147*_tmp156 + _tmp156;
-    _tmp517 = _tmp346*_tmp516;
-    _tmp520 = (_tmp20*_tmp20)*_tmp519;
-    _tmp521 = _tmp481*(-_tmp146*_tmp520 + _tmp479*_tmp520 + _tmp480);
-    _tmp522 = (_tmp158*_tmp158);
-    _tmp523 = -_tmp158*_tmp488*_tmp517 + (Scalar(1)/Scalar(2))*_tmp312*_tmp484*_tmp485*_tmp522*_tmp53 - _tmp347*_tmp517 - _tmp487*_tmp522 - _tmp521*_tmp63 - _tmp521;
-    _tmp524 = -_tmp355*_tmp488*_tmp516 - _tmp466*_tmp517 - _tmp494;
-    _tmp525 = _tmp183*_tmp343;
-    _tmp526 = (Scalar(1)/Scalar(2))*_tmp158*_tmp183*_tmp312*_tmp345*_tmp51*_tmp53 - _tmp183*_tmp349 - _tmp525*_tmp63 - _tmp525;
-    _tmp527 = _tmp163*_tmp368;
-    _tmp528 = _tmp34*_tmp343;
-    _tmp529 = -Scalar(1)/Scalar(4)*_tmp142*_tmp158*_tmp193*_tmp312*_tmp51*_tmp53 + _tmp528*_tmp63 + _tmp528;
-    _tmp530 = -_tmp160*_tmp372 - _tmp529;
-    _tmp532 = _tmp165*_tmp72;
-    _tmp533 = _tmp170*_tmp72;
+    _tmp462 = _tmp278 * _tmp282 - _tmp279 * _tmp282;
+    _tmp463 = -_tmp150 * _tmp63 - _tmp150;
+    _tmp464 = _tmp328 * _tmp463;
+    _tmp465 = _tmp352 * adapt(0);
+    _tmp466 = (Scalar(1) / Scalar(2)) * _tmp148;
+    _tmp467 = _tmp313 * _tmp346;
+    _tmp468 = _tmp356 * adapt(0) + _tmp465 * _tmp63 + _tmp465 - _tmp466 * _tmp467 * adapt(0);
+    _tmp469 = (Scalar(1) / Scalar(2)) * _tmp148 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp352 * _tmp63 - _tmp352 - _tmp356;
+    _tmp470 = _tmp167 * _tmp352;
+    _tmp471 = (Scalar(1) / Scalar(2)) * _tmp148 * _tmp167 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp167 * _tmp356 - _tmp470 * _tmp63 - _tmp470;
+    _tmp472 = _tmp149 * _tmp335;
+    _tmp473 = _tmp335 * _tmp62;
+    _tmp474 = (Scalar(1) / Scalar(4)) * _tmp148 * _tmp312 * _tmp345 * _tmp36 * _tmp37 * _tmp48 *
+            _tmp51 * _tmp53 -
+        _tmp355 * _tmp473 - _tmp472 * _tmp63 - _tmp472;
+    _tmp475 = _tmp143 * _tmp19 * _tmp241 * _tmp56 - _tmp152 * _tmp333;
+    _tmp476 = _tmp346 * (_tmp144 * _tmp147 + _tmp144);
+    _tmp477 = (Scalar(1) / Scalar(2)) * (_tmp143 * _tmp143) * (_tmp19 * _tmp19);
+    _tmp478 = Scalar(1) / (sqrt(_tmp25) * _tmp25);
+    _tmp479 = _tmp24 * _tmp478;
+    _tmp480 = _tmp147 * _tmp22 + _tmp22;
+    _tmp481 = _tmp311 * _tmp51;
+    _tmp482 = _tmp481 * (-_tmp146 * _tmp477 + _tmp477 * _tmp479 + _tmp480);
+    _tmp483 = (_tmp148 * _tmp148);
+    _tmp484 = Scalar(1) / (_tmp27 * _tmp27 * _tmp27 * _tmp27);
+    _tmp485 = (_tmp51 * _tmp51);
+    _tmp486 = _tmp484 * _tmp485;
+    _tmp487 = _tmp354 * _tmp486;
+    _tmp488 = (Scalar(1) / Scalar(2)) * _tmp63;
+    _tmp489 = _tmp476 * _tmp488;
+    _tmp490 = -_tmp148 * _tmp489 +
+        (Scalar(1) / Scalar(2)) * _tmp312 * _tmp483 * _tmp484 * _tmp485 * _tmp53 -
+        _tmp466 * _tmp476 - _tmp482 * _tmp63 - _tmp482 - _tmp483 * _tmp487;
+    _tmp491 = _tmp143 * _tmp155;
+    _tmp492 = (Scalar(1) / Scalar(2)) * _tmp491;
+    _tmp493 = _tmp481 *
+        ((Scalar(1) / Scalar(2)) * _tmp143 * _tmp155 * _tmp19 * _tmp20 * _tmp24 * _tmp478 -
+         _tmp146 * _tmp22 * _tmp491 - _tmp147 * _tmp492 - _tmp492);
+    _tmp494 = -Scalar(1) / Scalar(2) * _tmp148 * _tmp158 * _tmp312 * _tmp484 * _tmp485 * _tmp53 +
+        _tmp148 * _tmp348 * _tmp486 + _tmp493 * _tmp63 + _tmp493;
+    _tmp495 = -_tmp158 * _tmp489 - _tmp347 * _tmp476 - _tmp494;
+    _tmp496 = _tmp183 * _tmp352;
+    _tmp497 = (Scalar(1) / Scalar(2)) * _tmp148 * _tmp183 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp183 * _tmp356 - _tmp496 * _tmp63 - _tmp496;
+    _tmp498 = _tmp153 * _tmp368;
+    _tmp499 = _tmp34 * _tmp352;
+    _tmp500 = -Scalar(1) / Scalar(4) * _tmp142 * _tmp148 * _tmp193 * _tmp312 * _tmp51 * _tmp53 +
+        _tmp499 * _tmp63 + _tmp499;
+    _tmp501 = -_tmp150 * _tmp372 - _tmp500;
+    _tmp502 = _tmp22 * _tmp241;
+    _tmp503 = _tmp163 * _tmp72;
+    _tmp504 = (_tmp282 * _tmp282) + Scalar(1);
+    _tmp505 = _tmp283 * _tmp504 + _tmp284 * _tmp504;
+    _tmp506 = -_tmp160 * _tmp63 - _tmp160;
+    _tmp507 = _tmp328 * _tmp506;
+    _tmp508 = _tmp343 * adapt(0);
+    _tmp509 = -_tmp347 * _tmp467 * adapt(0) + _tmp349 * adapt(0) + _tmp508 * _tmp63 + _tmp508;
+    _tmp510 = (Scalar(1) / Scalar(2)) * _tmp158 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp343 * _tmp63 - _tmp343 - _tmp349;
+    _tmp511 = _tmp167 * _tmp343;
+    _tmp512 = (Scalar(1) / Scalar(2)) * _tmp158 * _tmp167 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp167 * _tmp349 - _tmp511 * _tmp63 - _tmp511;
+    _tmp513 = _tmp159 * _tmp335;
+    _tmp514 = (Scalar(1) / Scalar(4)) * _tmp158 * _tmp312 * _tmp345 * _tmp36 * _tmp37 * _tmp48 *
+            _tmp51 * _tmp53 -
+        _tmp158 * _tmp346 * _tmp473 - _tmp513 * _tmp63 - _tmp513;
+    _tmp515 = _tmp155 * _tmp20 * _tmp241 * _tmp56 - _tmp162 * _tmp333;
+    _tmp516 = _tmp147 * _tmp156 + _tmp156;
+    _tmp517 = _tmp346 * _tmp516;
+    _tmp520 = (_tmp20 * _tmp20) * _tmp519;
+    _tmp521 = _tmp481 * (-_tmp146 * _tmp520 + _tmp479 * _tmp520 + _tmp480);
+    _tmp522 = (_tmp158 * _tmp158);
+    _tmp523 = -_tmp158 * _tmp488 * _tmp517 +
+        (Scalar(1) / Scalar(2)) * _tmp312 * _tmp484 * _tmp485 * _tmp522 * _tmp53 -
+        _tmp347 * _tmp517 - _tmp487 * _tmp522 - _tmp521 * _tmp63 - _tmp521;
+    _tmp524 = -_tmp355 * _tmp488 * _tmp516 - _tmp466 * _tmp517 - _tmp494;
+    _tmp525 = _tmp183 * _tmp343;
+    _tmp526 = (Scalar(1) / Scalar(2)) * _tmp158 * _tmp183 * _tmp312 * _tmp345 * _tmp51 * _tmp53 -
+        _tmp183 * _tmp349 - _tmp525 * _tmp63 - _tmp525;
+    _tmp527 = _tmp163 * _tmp368;
+    _tmp528 = _tmp34 * _tmp343;
+    _tmp529 = -Scalar(1) / Scalar(4) * _tmp142 * _tmp158 * _tmp193 * _tmp312 * _tmp51 * _tmp53 +
+        _tmp528 * _tmp63 + _tmp528;
+    _tmp530 = -_tmp160 * _tmp372 - _tmp529;
+    _tmp532 = _tmp165 * _tmp72;
+    _tmp533 = _tmp170 * _tmp72;
     _tmp534 = -_tmp310;
-    _tmp535 = _tmp167*_tmp314;
-    _tmp536 = (Scalar(1)/Scalar(2))*_tmp142*_tmp167*_tmp62*adapt(0) - _tmp535*adapt(0);
-    _tmp537 = (_tmp167*_tmp167);
-    _tmp538 = _tmp314*_tmp537 - _tmp319*_tmp537;
-    _tmp539 = _tmp167*_tmp319;
+    _tmp535 = _tmp167 * _tmp314;
+    _tmp536 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp167 * _tmp62 * adapt(0) - _tmp535 * adapt(0);
+    _tmp537 = (_tmp167 * _tmp167);
+    _tmp538 = _tmp314 * _tmp537 - _tmp319 * _tmp537;
+    _tmp539 = _tmp167 * _tmp319;
     _tmp540 = _tmp535 - _tmp539;
-    _tmp541 = _tmp167*_tmp28;
-    _tmp542 = -_tmp541*_tmp63 - _tmp541;
-    _tmp543 = _tmp328*_tmp542;
-    _tmp544 = _tmp142*_tmp313*_tmp335;
-    _tmp545 = -_tmp167*_tmp337 + _tmp167*_tmp544 + _tmp340;
-    _tmp546 = _tmp183*_tmp535 - _tmp183*_tmp539 + _tmp362;
-    _tmp547 = _tmp170*_tmp368;
-    _tmp548 = _tmp194*_tmp313;
-    _tmp549 = _tmp374 + _tmp541*_tmp548;
-    _tmp550 = -_tmp372*_tmp541 + _tmp549;
+    _tmp541 = _tmp167 * _tmp28;
+    _tmp542 = -_tmp541 * _tmp63 - _tmp541;
+    _tmp543 = _tmp328 * _tmp542;
+    _tmp544 = _tmp142 * _tmp313 * _tmp335;
+    _tmp545 = -_tmp167 * _tmp337 + _tmp167 * _tmp544 + _tmp340;
+    _tmp546 = _tmp183 * _tmp535 - _tmp183 * _tmp539 + _tmp362;
+    _tmp547 = _tmp170 * _tmp368;
+    _tmp548 = _tmp194 * _tmp313;
+    _tmp549 = _tmp374 + _tmp541 * _tmp548;
+    _tmp550 = -_tmp372 * _tmp541 + _tmp549;
     _tmp551 = -_tmp398;
-    _tmp552 = _tmp172*_tmp72;
+    _tmp552 = _tmp172 * _tmp72;
     _tmp553 = -_tmp392;
-    _tmp555 = (Scalar(1)/Scalar(4))*_tmp260;
-    _tmp556 = _tmp554*_tmp555;
-    _tmp557 = _tmp100*_tmp247;
+    _tmp555 = (Scalar(1) / Scalar(4)) * _tmp260;
+    _tmp556 = _tmp554 * _tmp555;
+    _tmp557 = _tmp100 * _tmp247;
     _tmp558 = _tmp254 - _tmp387 + _tmp557;
     _tmp559 = -_tmp402;
     _tmp560 = -_tmp409;
     _tmp561 = -_tmp413;
-    _tmp562 = _tmp186*_tmp72;
-    _tmp563 = _tmp182*_tmp418 - _tmp415*_tmp416;
-    _tmp564 = _tmp183*_tmp314;
-    _tmp565 = (Scalar(1)/Scalar(2))*_tmp142*_tmp183*_tmp62*adapt(0) - _tmp564*adapt(0);
-    _tmp566 = -_tmp183*_tmp319 + _tmp564;
-    _tmp567 = _tmp183*_tmp28;
-    _tmp568 = -_tmp567*_tmp63 - _tmp567;
-    _tmp569 = _tmp328*_tmp568;
-    _tmp570 = (_tmp183*_tmp183);
-    _tmp571 = _tmp60*(-_tmp359 + _tmp443*(Scalar(4)*(_tmp175*_tmp175)*_tmp41*_tmp442 + Scalar(4)*(_tmp176*_tmp176)*_tmp42*_tmp442 + Scalar(4)*(_tmp177*_tmp177)*_tmp43*_tmp442 + Scalar(4)*(_tmp178*_tmp178)*_tmp44*_tmp442 + Scalar(4)*(_tmp179*_tmp179)*_tmp442*_tmp45 + Scalar(4)*(_tmp180*_tmp180)*_tmp442*_tmp46 + Scalar(4)*(_tmp181*_tmp181)*_tmp442*_tmp47 - _tmp448));
-    _tmp572 = (Scalar(1)/Scalar(2))*_tmp142*_tmp312*_tmp53*_tmp570 - _tmp319*_tmp570 - _tmp571*_tmp63 - _tmp571;
-    _tmp573 = _tmp183*_tmp337;
-    _tmp574 = -_tmp182*_tmp435 - _tmp182*_tmp436 + _tmp183*_tmp544 + _tmp438 - _tmp573;
-    _tmp575 = _tmp186*_tmp368;
-    _tmp576 = _tmp452 + _tmp548*_tmp567;
-    _tmp577 = -_tmp372*_tmp567 + _tmp576;
+    _tmp562 = _tmp186 * _tmp72;
+    _tmp563 = _tmp182 * _tmp418 - _tmp415 * _tmp416;
+    _tmp564 = _tmp183 * _tmp314;
+    _tmp565 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp183 * _tmp62 * adapt(0) - _tmp564 * adapt(0);
+    _tmp566 = -_tmp183 * _tmp319 + _tmp564;
+    _tmp567 = _tmp183 * _tmp28;
+    _tmp568 = -_tmp567 * _tmp63 - _tmp567;
+    _tmp569 = _tmp328 * _tmp568;
+    _tmp570 = (_tmp183 * _tmp183);
+    const Scalar _part34 = Scalar(4) * (_tmp175 * _tmp175) * _tmp41 * _tmp442 +
+        Scalar(4) * (_tmp176 * _tmp176) * _tmp42 * _tmp442 +
+        Scalar(4) * (_tmp177 * _tmp177) * _tmp43 * _tmp442 +
+        Scalar(4) * (_tmp178 * _tmp178) * _tmp44 * _tmp442;
+    _tmp571 = _tmp60 *
+        (-_tmp359 +
+         _tmp443 *
+             (_part34 + Scalar(4) * (_tmp179 * _tmp179) * _tmp442 * _tmp45 +
+              Scalar(4) * (_tmp180 * _tmp180) * _tmp442 * _tmp46 +
+              Scalar(4) * (_tmp181 * _tmp181) * _tmp442 * _tmp47 - _tmp448));
+    _tmp572 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp312 * _tmp53 * _tmp570 - _tmp319 * _tmp570 -
+        _tmp571 * _tmp63 - _tmp571;
+    _tmp573 = _tmp183 * _tmp337;
+    _tmp574 = -_tmp182 * _tmp435 - _tmp182 * _tmp436 + _tmp183 * _tmp544 + _tmp438 - _tmp573;
+    _tmp575 = _tmp186 * _tmp368;
+    _tmp576 = _tmp452 + _tmp548 * _tmp567;
+    _tmp577 = -_tmp372 * _tmp567 + _tmp576;
     _tmp578 = -_tmp68;
-    _tmp579 = _tmp274*adapt(0);
-    _tmp580 = _tmp72*adapt(0);
-    _tmp581 = _tmp269*_tmp580 + _tmp271*_tmp580 - _tmp272*k(24)*(-_tmp57 - _tmp579) + _tmp277*_tmp580 + _tmp281*_tmp580 + _tmp286*_tmp580 + _tmp289*_tmp580 + _tmp293*_tmp580 + _tmp295*_tmp580 + _tmp397*adapt(0);
+    _tmp579 = _tmp274 * adapt(0);
+    _tmp580 = _tmp72 * adapt(0);
+    _tmp581 = _tmp269 * _tmp580 + _tmp271 * _tmp580 - _tmp272 * k(24) * (-_tmp57 - _tmp579) +
+        _tmp277 * _tmp580 + _tmp281 * _tmp580 + _tmp286 * _tmp580 + _tmp289 * _tmp580 +
+        _tmp293 * _tmp580 + _tmp295 * _tmp580 + _tmp397 * adapt(0);
     _tmp582 = -_tmp218;
-    _tmp583 = _tmp191*_tmp72;
-    _tmp584 = (adapt(0)*adapt(0));
-    _tmp585 = _tmp314*_tmp584 - _tmp319*_tmp584;
-    _tmp586 = (Scalar(1)/Scalar(2))*_tmp142*_tmp62*adapt(0) - _tmp314*adapt(0);
-    _tmp587 = _tmp28*adapt(0);
-    _tmp588 = _tmp587*_tmp63 + _tmp587;
-    _tmp589 = _tmp328*_tmp588;
+    _tmp583 = _tmp191 * _tmp72;
+    _tmp584 = (adapt(0) * adapt(0));
+    _tmp585 = _tmp314 * _tmp584 - _tmp319 * _tmp584;
+    _tmp586 = (Scalar(1) / Scalar(2)) * _tmp142 * _tmp62 * adapt(0) - _tmp314 * adapt(0);
+    _tmp587 = _tmp28 * adapt(0);
+    _tmp588 = _tmp587 * _tmp63 + _tmp587;
+    _tmp589 = _tmp328 * _tmp588;
     _tmp590 = -_tmp36;
-    _tmp591 = (Scalar(1)/Scalar(4))*_tmp142*_tmp36*_tmp37*_tmp48*_tmp62*adapt(0) - _tmp544*adapt(0);
-    _tmp593 = _tmp191*_tmp368;
-    _tmp594 = _tmp211 - _tmp548*_tmp587;
-    _tmp595 = _tmp372*_tmp587 + _tmp594;
-    _tmp596 = Scalar(1)/(_tmp584);
-    _tmp597 = _tmp252*_tmp596;
-    _tmp598 = _tmp246*_tmp596;
-    _tmp599 = _tmp212*_tmp368;
-    _tmp600 = _tmp28*_tmp34;
-    _tmp601 = _tmp62*(-_tmp17 + _tmp600);
-    _tmp602 = _tmp28*_tmp548;
-    _tmp603 = -_tmp60*_tmp601 + _tmp602;
-    _tmp604 = _tmp208*_tmp368;
-    _tmp605 = -_tmp17 - _tmp193*_tmp488 - _tmp600;
-    _tmp606 = _tmp328*_tmp605;
-    _tmp607 = _tmp190*_tmp601 + _tmp594;
-    _tmp608 = (Scalar(1)/Scalar(8))*_tmp313;
-    _tmp609 = _tmp193*_tmp201*_tmp433;
-    _tmp610 = _tmp608*_tmp609;
-    _tmp611 = -_tmp204*_tmp601 + _tmp610;
-    _tmp612 = -_tmp375 - _tmp601*_tmp61;
-    _tmp613 = -_tmp168*_tmp601 + _tmp549;
-    _tmp614 = -_tmp161*_tmp601 - _tmp529;
-    _tmp615 = -_tmp151*_tmp601 - _tmp500;
-    _tmp616 = -_tmp184*_tmp601 + _tmp576;
-    _tmp617 = _tmp19*_tmp20*_tmp56*_tmp596 - _tmp195*_tmp333;
-    _tmp618 = -_tmp138*_tmp601 - _tmp453;
-    _tmp619 = (_tmp193*_tmp193)*_tmp608 - _tmp194*_tmp601;
-    _tmp620 = _tmp304*_tmp72;
+    _tmp591 = (Scalar(1) / Scalar(4)) * _tmp142 * _tmp36 * _tmp37 * _tmp48 * _tmp62 * adapt(0) -
+        _tmp544 * adapt(0);
+    _tmp593 = _tmp191 * _tmp368;
+    _tmp594 = _tmp211 - _tmp548 * _tmp587;
+    _tmp595 = _tmp372 * _tmp587 + _tmp594;
+    _tmp596 = Scalar(1) / (_tmp584);
+    _tmp597 = _tmp252 * _tmp596;
+    _tmp598 = _tmp246 * _tmp596;
+    _tmp599 = _tmp212 * _tmp368;
+    _tmp600 = _tmp28 * _tmp34;
+    _tmp601 = _tmp62 * (-_tmp17 + _tmp600);
+    _tmp602 = _tmp28 * _tmp548;
+    _tmp603 = -_tmp60 * _tmp601 + _tmp602;
+    _tmp604 = _tmp208 * _tmp368;
+    _tmp605 = -_tmp17 - _tmp193 * _tmp488 - _tmp600;
+    _tmp606 = _tmp328 * _tmp605;
+    _tmp607 = _tmp190 * _tmp601 + _tmp594;
+    _tmp608 = (Scalar(1) / Scalar(8)) * _tmp313;
+    _tmp609 = _tmp193 * _tmp201 * _tmp433;
+    _tmp610 = _tmp608 * _tmp609;
+    _tmp611 = -_tmp204 * _tmp601 + _tmp610;
+    _tmp612 = -_tmp375 - _tmp601 * _tmp61;
+    _tmp613 = -_tmp168 * _tmp601 + _tmp549;
+    _tmp614 = -_tmp161 * _tmp601 - _tmp529;
+    _tmp615 = -_tmp151 * _tmp601 - _tmp500;
+    _tmp616 = -_tmp184 * _tmp601 + _tmp576;
+    _tmp617 = _tmp19 * _tmp20 * _tmp56 * _tmp596 - _tmp195 * _tmp333;
+    _tmp618 = -_tmp138 * _tmp601 - _tmp453;
+    _tmp619 = (_tmp193 * _tmp193) * _tmp608 - _tmp194 * _tmp601;
+    _tmp620 = _tmp304 * _tmp72;
     _tmp621 = -_tmp337 + _tmp544;
-    _tmp622 = _tmp287*(_tmp48*_tmp48)/(k(14)*k(14)*k(14)*k(14));
-    _tmp623 = _tmp142*_tmp608*_tmp622 - Scalar(1)/Scalar(8)*_tmp336*_tmp622;
-    _tmp624 = -_tmp210*_tmp307 - _tmp307*_tmp60;
-    _tmp625 = _tmp328*_tmp624;
-    _tmp626 = _tmp36*_tmp417;
-    _tmp627 = _tmp60*(_tmp182*_tmp626 - _tmp416);
-    _tmp628 = (Scalar(1)/Scalar(4))*_tmp142*_tmp183*_tmp312*_tmp36*_tmp37*_tmp48*_tmp53 - _tmp573 - _tmp627*_tmp63 - _tmp627;
-    _tmp629 = _tmp60*(_tmp133*_tmp626 + _tmp416);
-    _tmp630 = -_tmp437 - _tmp629*_tmp63 - _tmp629;
-    _tmp631 = -Scalar(1)/Scalar(8)*_tmp609*_tmp62 + _tmp610;
+    _tmp622 = _tmp287 * (_tmp48 * _tmp48) / (k(14) * k(14) * k(14) * k(14));
+    _tmp623 = _tmp142 * _tmp608 * _tmp622 - Scalar(1) / Scalar(8) * _tmp336 * _tmp622;
+    _tmp624 = -_tmp210 * _tmp307 - _tmp307 * _tmp60;
+    _tmp625 = _tmp328 * _tmp624;
+    _tmp626 = _tmp36 * _tmp417;
+    _tmp627 = _tmp60 * (_tmp182 * _tmp626 - _tmp416);
+    _tmp628 =
+        (Scalar(1) / Scalar(4)) * _tmp142 * _tmp183 * _tmp312 * _tmp36 * _tmp37 * _tmp48 * _tmp53 -
+        _tmp573 - _tmp627 * _tmp63 - _tmp627;
+    _tmp629 = _tmp60 * (_tmp133 * _tmp626 + _tmp416);
+    _tmp630 = -_tmp437 - _tmp629 * _tmp63 - _tmp629;
+    _tmp631 = -Scalar(1) / Scalar(8) * _tmp609 * _tmp62 + _tmp610;
     _tmp632 = _tmp314 - _tmp319;
     _tmp633 = -_tmp205 - _tmp28;
-    _tmp634 = _tmp328*_tmp633;
-    _tmp635 = -_tmp28*_tmp372 + _tmp602;
-    _tmp636 = _tmp237*k(24);
-    _tmp637 = -Scalar(1)/Scalar(2)*_tmp218*_tmp258*_tmp259*_tmp57*_tmp68*k(0)*k(16) + _tmp291*_tmp636;
-    _tmp638 = _tmp557*k(1);
-    _tmp639 = _tmp253*k(1);
-    _tmp640 = _tmp115*_tmp639;
-    _tmp641 = _tmp57*k(1);
-    _tmp642 = _tmp261*_tmp263*_tmp641;
-    _tmp643 = _tmp198*_tmp641;
-    _tmp644 = _tmp265*_tmp643;
-    _tmp645 = _tmp214*_tmp72;
-    _tmp646 = _tmp296*_tmp636;
-    _tmp647 = _tmp240*k(26);
-    _tmp648 = _tmp647*k(8);
-    _tmp649 = adapt(0)*ref(10);
-    _tmp650 = _tmp214*m(4);
-    _tmp651 = _tmp231*ref(4);
-    _tmp652 = _tmp234*ref(7);
-    _tmp653 = _tmp198*_tmp218;
-    _tmp654 = _tmp265*_tmp653;
-    _tmp655 = _tmp239*k(18);
-    _tmp656 = _tmp308*_tmp655;
-    _tmp657 = _tmp222*ref(11);
-    _tmp658 = _tmp222*m(5);
-    _tmp659 = _tmp222*_tmp270;
-    _tmp660 = _tmp221*_tmp327;
-    _tmp661 = _tmp326*_tmp660;
-    _tmp662 = _tmp222*ref(5);
-    _tmp663 = _tmp228*_tmp333;
-    _tmp664 = _tmp222*_tmp288;
-    _tmp665 = _tmp222*_tmp280;
-    _tmp666 = _tmp222*_tmp285;
-    _tmp667 = _tmp222*ref(8);
-    _tmp668 = _tmp222*_tmp294;
-    _tmp669 = _tmp219*_tmp72;
-    _tmp670 = _tmp65*_tmp669;
-    _tmp671 = _tmp221*_tmp370;
-    _tmp672 = _tmp218*_tmp380;
-    _tmp673 = _tmp379*_tmp672;
-    _tmp674 = _tmp100*_tmp641;
-    _tmp675 = _tmp218*_tmp388;
-    _tmp676 = _tmp675*_tmp98;
-    _tmp677 = _tmp238*k(16);
-    _tmp678 = _tmp100*_tmp218;
-    _tmp679 = _tmp678*_tmp72;
-    _tmp680 = _tmp115*_tmp641;
-    _tmp681 = _tmp113*_tmp675;
-    _tmp682 = _tmp226*_tmp72;
-    _tmp683 = _tmp426*_tmp660;
-    _tmp684 = _tmp140*_tmp669;
-    _tmp685 = _tmp241*_tmp678;
-    _tmp686 = _tmp226*_tmp241;
-    _tmp687 = _tmp463*_tmp660;
-    _tmp688 = _tmp153*_tmp669;
-    _tmp690 = _tmp506*_tmp660;
-    _tmp691 = _tmp163*_tmp669;
-    _tmp692 = _tmp231*_tmp72;
-    _tmp693 = _tmp542*_tmp660;
-    _tmp694 = _tmp170*_tmp669;
-    _tmp696 = _tmp555*_tmp695;
-    _tmp697 = _tmp234*_tmp72;
-    _tmp698 = _tmp568*_tmp660;
-    _tmp699 = _tmp186*_tmp669;
-    _tmp700 = _tmp580*ref(10);
-    _tmp701 = _tmp588*_tmp660;
-    _tmp702 = _tmp191*_tmp669;
-    _tmp703 = _tmp212*_tmp669;
-    _tmp704 = _tmp208*_tmp669;
-    _tmp705 = _tmp605*_tmp660;
-    _tmp706 = _tmp653*_tmp72;
-    _tmp707 = _tmp624*_tmp660;
-    _tmp708 = _tmp633*_tmp660;
+    _tmp634 = _tmp328 * _tmp633;
+    _tmp635 = -_tmp28 * _tmp372 + _tmp602;
+    _tmp636 = _tmp237 * k(24);
+    _tmp637 =
+        -Scalar(1) / Scalar(2) * _tmp218 * _tmp258 * _tmp259 * _tmp57 * _tmp68 * k(0) * k(16) +
+        _tmp291 * _tmp636;
+    _tmp638 = _tmp557 * k(1);
+    _tmp639 = _tmp253 * k(1);
+    _tmp640 = _tmp115 * _tmp639;
+    _tmp641 = _tmp57 * k(1);
+    _tmp642 = _tmp261 * _tmp263 * _tmp641;
+    _tmp643 = _tmp198 * _tmp641;
+    _tmp644 = _tmp265 * _tmp643;
+    _tmp645 = _tmp214 * _tmp72;
+    _tmp646 = _tmp296 * _tmp636;
+    _tmp647 = _tmp240 * k(26);
+    _tmp648 = _tmp647 * k(8);
+    _tmp649 = adapt(0) * ref(10);
+    _tmp650 = _tmp214 * m(4);
+    _tmp651 = _tmp231 * ref(4);
+    _tmp652 = _tmp234 * ref(7);
+    _tmp653 = _tmp198 * _tmp218;
+    _tmp654 = _tmp265 * _tmp653;
+    _tmp655 = _tmp239 * k(18);
+    _tmp656 = _tmp308 * _tmp655;
+    _tmp657 = _tmp222 * ref(11);
+    _tmp658 = _tmp222 * m(5);
+    _tmp659 = _tmp222 * _tmp270;
+    _tmp660 = _tmp221 * _tmp327;
+    _tmp661 = _tmp326 * _tmp660;
+    _tmp662 = _tmp222 * ref(5);
+    _tmp663 = _tmp228 * _tmp333;
+    _tmp664 = _tmp222 * _tmp288;
+    _tmp665 = _tmp222 * _tmp280;
+    _tmp666 = _tmp222 * _tmp285;
+    _tmp667 = _tmp222 * ref(8);
+    _tmp668 = _tmp222 * _tmp294;
+    _tmp669 = _tmp219 * _tmp72;
+    _tmp670 = _tmp65 * _tmp669;
+    _tmp671 = _tmp221 * _tmp370;
+    _tmp672 = _tmp218 * _tmp380;
+    _tmp673 = _tmp379 * _tmp672;
+    _tmp674 = _tmp100 * _tmp641;
+    _tmp675 = _tmp218 * _tmp388;
+    _tmp676 = _tmp675 * _tmp98;
+    _tmp677 = _tmp238 * k(16);
+    _tmp678 = _tmp100 * _tmp218;
+    _tmp679 = _tmp678 * _tmp72;
+    _tmp680 = _tmp115 * _tmp641;
+    _tmp681 = _tmp113 * _tmp675;
+    _tmp682 = _tmp226 * _tmp72;
+    _tmp683 = _tmp426 * _tmp660;
+    _tmp684 = _tmp140 * _tmp669;
+    _tmp685 = _tmp241 * _tmp678;
+    _tmp686 = _tmp226 * _tmp241;
+    _tmp687 = _tmp463 * _tmp660;
+    _tmp688 = _tmp153 * _tmp669;
+    _tmp690 = _tmp506 * _tmp660;
+    _tmp691 = _tmp163 * _tmp669;
+    _tmp692 = _tmp231 * _tmp72;
+    _tmp693 = _tmp542 * _tmp660;
+    _tmp694 = _tmp170 * _tmp669;
+    _tmp696 = _tmp555 * _tmp695;
+    _tmp697 = _tmp234 * _tmp72;
+    _tmp698 = _tmp568 * _tmp660;
+    _tmp699 = _tmp186 * _tmp669;
+    _tmp700 = _tmp580 * ref(10);
+    _tmp701 = _tmp588 * _tmp660;
+    _tmp702 = _tmp191 * _tmp669;
+    _tmp703 = _tmp212 * _tmp669;
+    _tmp704 = _tmp208 * _tmp669;
+    _tmp705 = _tmp605 * _tmp660;
+    _tmp706 = _tmp653 * _tmp72;
+    _tmp707 = _tmp624 * _tmp660;
+    _tmp708 = _tmp633 * _tmp660;
   }
-  Scalar _tmp709{}, _tmp710{}, _tmp711{}, _tmp712{}, _tmp713{}, _tmp714{}, _tmp715{}, _tmp716{}, _tmp717{}, _tmp718{}, _tmp719{}, _tmp720{}, _tmp721{}, _tmp722{}, _tmp723{}, _tmp724{}, _tmp725{}, _tmp726{}, _tmp727{}, _tmp728{}, _tmp729{}, _tmp730{}, _tmp731{}, _tmp732{}, _tmp733{}, _tmp734{}, _tmp735{}, _tmp736{}, _tmp737{}, _tmp738{}, _tmp739{}, _tmp740{}, _tmp741{}, _tmp742{}, _tmp743{}, _tmp744{}, _tmp745{}, _tmp746{}, _tmp747{}, _tmp748{}, _tmp749{}, _tmp750{}, _tmp751{}, _tmp752{}, _tmp753{}, _tmp754{}, _tmp755{}, _tmp756{}, _tmp757{}, _tmp758{}, _tmp759{}, _tmp760{}, _tmp761{}, _tmp762{}, _tmp763{}, _tmp764{}, _tmp765{}, _tmp766{}, _tmp767{}, _tmp768{}, _tmp769{};
+  Scalar _tmp709{}, _tmp710{}, _tmp711{}, _tmp712{}, _tmp713{}, _tmp714{}, _tmp715{}, _tmp716{},
+      _tmp717{}, _tmp718{}, _tmp719{}, _tmp720{}, _tmp721{}, _tmp722{}, _tmp723{}, _tmp724{},
+      _tmp725{}, _tmp726{}, _tmp727{}, _tmp728{}, _tmp729{}, _tmp730{}, _tmp731{}, _tmp732{},
+      _tmp733{}, _tmp734{}, _tmp735{}, _tmp736{}, _tmp737{}, _tmp738{}, _tmp739{}, _tmp740{},
+      _tmp741{}, _tmp742{}, _tmp743{}, _tmp744{}, _tmp745{}, _tmp746{}, _tmp747{}, _tmp748{},
+      _tmp749{}, _tmp750{}, _tmp751{}, _tmp752{}, _tmp753{}, _tmp754{}, _tmp755{}, _tmp756{},
+      _tmp757{}, _tmp758{}, _tmp759{}, _tmp760{}, _tmp761{}, _tmp762{}, _tmp763{}, _tmp764{},
+      _tmp765{}, _tmp766{}, _tmp767{}, _tmp768{}, _tmp769{};
   if (want_d_alpha_r) {
-    _tmp709 = _tmp56*k(11);
-    _tmp710 = _tmp709*k(0);
-    _tmp711 = _tmp58*k(4) + _tmp710;
-    _tmp712 = _tmp19*_tmp28;
-    _tmp713 = _tmp242*_tmp712;
-    _tmp714 = _tmp709*k(1);
-    _tmp715 = _tmp215*k(5) + _tmp714;
-    _tmp716 = _tmp244*_tmp712;
-    _tmp717 = _tmp64*k(11);
-    _tmp718 = _tmp218*_tmp717 + _tmp223*k(5);
-    _tmp719 = _tmp68*_tmp717 + _tmp74*k(4);
-    _tmp720 = _tmp695*k(5);
-    _tmp721 = _tmp19*_tmp720;
-    _tmp722 = _tmp103*k(4) + _tmp709;
-    _tmp723 = _tmp227*k(5) + _tmp709;
-    _tmp724 = _tmp139*k(11);
-    _tmp725 = _tmp218*_tmp724 + _tmp228*k(5);
-    _tmp726 = _tmp141*k(4) + _tmp68*_tmp724;
-    _tmp727 = _tmp218*_tmp709 + filtered(1) - k(5)*(-_tmp221*_tmp57 - _tmp250 + _tmp251);
-    _tmp728 = _tmp244*_tmp727;
-    _tmp729 = _tmp68*_tmp709 + filtered(0) - k(4)*(_tmp246 - _tmp57*_tmp71);
-    _tmp730 = _tmp152*k(11);
-    _tmp731 = _tmp218*_tmp730 - k(5)*(-_tmp229 - _tmp455);
-    _tmp732 = _tmp68*_tmp730 - k(4)*(-_tmp154 - _tmp457);
-    _tmp733 = _tmp28*_tmp729;
-    _tmp734 = _tmp162*k(11);
-    _tmp735 = _tmp218*_tmp734 - k(5)*(_tmp19*_tmp20*_tmp242 - _tmp230);
-    _tmp736 = _tmp68*_tmp734 - k(4)*(-_tmp164 + _tmp19*_tmp20*_tmp244);
-    _tmp737 = _tmp246*k(5);
-    _tmp738 = _tmp531*k(4);
-    _tmp739 = _tmp165*_tmp57*k(4) - _tmp710;
-    _tmp740 = _tmp231*_tmp57*k(5) - _tmp714;
-    _tmp741 = _tmp169*k(11);
-    _tmp742 = _tmp218*_tmp741 + _tmp233*k(5);
-    _tmp743 = _tmp171*k(4) + _tmp68*_tmp741;
-    _tmp744 = _tmp172*_tmp57*k(4) - _tmp709;
-    _tmp745 = _tmp234*_tmp57*k(5) - _tmp709;
-    _tmp746 = _tmp185*k(11);
-    _tmp747 = _tmp218*_tmp746 + _tmp235*k(5);
-    _tmp748 = _tmp187*k(4) + _tmp68*_tmp746;
-    _tmp749 = _tmp188*k(4);
-    _tmp750 = _tmp188*k(5);
-    _tmp751 = _tmp592*k(11);
-    _tmp752 = _tmp218*_tmp751 + _tmp236*k(5);
-    _tmp753 = _tmp192*k(4) + _tmp68*_tmp751;
-    _tmp754 = _tmp195*k(11);
-    _tmp755 = _tmp218*_tmp754 + _tmp237*k(5);
-    _tmp756 = _tmp197*k(4) + _tmp68*_tmp754;
-    _tmp757 = _tmp0*_tmp13*_tmp60;
-    _tmp758 = _tmp207*k(11);
-    _tmp759 = _tmp218*_tmp758 + _tmp239*k(5);
-    _tmp760 = _tmp209*k(4) + _tmp68*_tmp758;
-    _tmp761 = _tmp211*k(11);
-    _tmp762 = _tmp218*_tmp761 + _tmp240*k(5);
-    _tmp763 = _tmp213*k(4) + _tmp68*_tmp761;
-    _tmp764 = _tmp28*_tmp455;
-    _tmp765 = _tmp28*_tmp458;
-    _tmp766 = _tmp458*_tmp720;
-    _tmp767 = _tmp554*k(4);
-    _tmp768 = _tmp455*_tmp729;
-    _tmp769 = _tmp458*_tmp727;
+    _tmp709 = _tmp56 * k(11);
+    _tmp710 = _tmp709 * k(0);
+    _tmp711 = _tmp58 * k(4) + _tmp710;
+    _tmp712 = _tmp19 * _tmp28;
+    _tmp713 = _tmp242 * _tmp712;
+    _tmp714 = _tmp709 * k(1);
+    _tmp715 = _tmp215 * k(5) + _tmp714;
+    _tmp716 = _tmp244 * _tmp712;
+    _tmp717 = _tmp64 * k(11);
+    _tmp718 = _tmp218 * _tmp717 + _tmp223 * k(5);
+    _tmp719 = _tmp68 * _tmp717 + _tmp74 * k(4);
+    _tmp720 = _tmp695 * k(5);
+    _tmp721 = _tmp19 * _tmp720;
+    _tmp722 = _tmp103 * k(4) + _tmp709;
+    _tmp723 = _tmp227 * k(5) + _tmp709;
+    _tmp724 = _tmp139 * k(11);
+    _tmp725 = _tmp218 * _tmp724 + _tmp228 * k(5);
+    _tmp726 = _tmp141 * k(4) + _tmp68 * _tmp724;
+    _tmp727 = _tmp218 * _tmp709 + filtered(1) - k(5) * (-_tmp221 * _tmp57 - _tmp250 + _tmp251);
+    _tmp728 = _tmp244 * _tmp727;
+    _tmp729 = _tmp68 * _tmp709 + filtered(0) - k(4) * (_tmp246 - _tmp57 * _tmp71);
+    _tmp730 = _tmp152 * k(11);
+    _tmp731 = _tmp218 * _tmp730 - k(5) * (-_tmp229 - _tmp455);
+    _tmp732 = _tmp68 * _tmp730 - k(4) * (-_tmp154 - _tmp457);
+    _tmp733 = _tmp28 * _tmp729;
+    _tmp734 = _tmp162 * k(11);
+    _tmp735 = _tmp218 * _tmp734 - k(5) * (_tmp19 * _tmp20 * _tmp242 - _tmp230);
+    _tmp736 = _tmp68 * _tmp734 - k(4) * (-_tmp164 + _tmp19 * _tmp20 * _tmp244);
+    _tmp737 = _tmp246 * k(5);
+    _tmp738 = _tmp531 * k(4);
+    _tmp739 = _tmp165 * _tmp57 * k(4) - _tmp710;
+    _tmp740 = _tmp231 * _tmp57 * k(5) - _tmp714;
+    _tmp741 = _tmp169 * k(11);
+    _tmp742 = _tmp218 * _tmp741 + _tmp233 * k(5);
+    _tmp743 = _tmp171 * k(4) + _tmp68 * _tmp741;
+    _tmp744 = _tmp172 * _tmp57 * k(4) - _tmp709;
+    _tmp745 = _tmp234 * _tmp57 * k(5) - _tmp709;
+    _tmp746 = _tmp185 * k(11);
+    _tmp747 = _tmp218 * _tmp746 + _tmp235 * k(5);
+    _tmp748 = _tmp187 * k(4) + _tmp68 * _tmp746;
+    _tmp749 = _tmp188 * k(4);
+    _tmp750 = _tmp188 * k(5);
+    _tmp751 = _tmp592 * k(11);
+    _tmp752 = _tmp218 * _tmp751 + _tmp236 * k(5);
+    _tmp753 = _tmp192 * k(4) + _tmp68 * _tmp751;
+    _tmp754 = _tmp195 * k(11);
+    _tmp755 = _tmp218 * _tmp754 + _tmp237 * k(5);
+    _tmp756 = _tmp197 * k(4) + _tmp68 * _tmp754;
+    _tmp757 = _tmp0 * _tmp13 * _tmp60;
+    _tmp758 = _tmp207 * k(11);
+    _tmp759 = _tmp218 * _tmp758 + _tmp239 * k(5);
+    _tmp760 = _tmp209 * k(4) + _tmp68 * _tmp758;
+    _tmp761 = _tmp211 * k(11);
+    _tmp762 = _tmp218 * _tmp761 + _tmp240 * k(5);
+    _tmp763 = _tmp213 * k(4) + _tmp68 * _tmp761;
+    _tmp764 = _tmp28 * _tmp455;
+    _tmp765 = _tmp28 * _tmp458;
+    _tmp766 = _tmp458 * _tmp720;
+    _tmp767 = _tmp554 * k(4);
+    _tmp768 = _tmp455 * _tmp729;
+    _tmp769 = _tmp458 * _tmp727;
   }
-  Scalar _tmp770{}, _tmp771{}, _tmp772{}, _tmp773{}, _tmp774{}, _tmp775{}, _tmp776{}, _tmp777{}, _tmp778{}, _tmp779{};
+  Scalar _tmp770{}, _tmp771{}, _tmp772{}, _tmp773{}, _tmp774{}, _tmp775{}, _tmp776{}, _tmp777{},
+      _tmp778{}, _tmp779{};
   if (want_d_alpha_psi) {
-    _tmp770 = (k(57)*k(57));
+    _tmp770 = (k(57) * k(57));
     _tmp771 = -_tmp518 - _tmp770 + Scalar(1);
-    _tmp772 = sqrt((_tmp771*_tmp771) + Scalar(0.0001));
-    _tmp773 = -_tmp519 + (Scalar(1)/Scalar(2))*_tmp770 + (Scalar(1)/Scalar(2))*_tmp772 + Scalar(1)/Scalar(2);
-    _tmp774 = Scalar(1)/(_tmp773);
-    _tmp775 = _tmp144*m(10);
-    _tmp776 = -_tmp774*_tmp775 - k(9)*m(15) + ref(16);
-    _tmp777 = _tmp155*_tmp19;
-    _tmp778 = _tmp771*_tmp777/_tmp772 + _tmp777;
-    _tmp779 = _tmp28*_tmp773;
+    _tmp772 = sqrt((_tmp771 * _tmp771) + Scalar(0.0001));
+    _tmp773 = -_tmp519 + (Scalar(1) / Scalar(2)) * _tmp770 + (Scalar(1) / Scalar(2)) * _tmp772 +
+        Scalar(1) / Scalar(2);
+    _tmp774 = Scalar(1) / (_tmp773);
+    _tmp775 = _tmp144 * m(10);
+    _tmp776 = -_tmp774 * _tmp775 - k(9) * m(15) + ref(16);
+    _tmp777 = _tmp155 * _tmp19;
+    _tmp778 = _tmp771 * _tmp777 / _tmp772 + _tmp777;
+    _tmp779 = _tmp28 * _tmp773;
   }
 
   // Output terms (4)
@@ -871,13 +1093,13 @@ void VirtualControlJacobians(const Eigen::Matrix<Scalar, 16, 1>& m,
     _d_alpha_v(0, 0) = _tmp58;
     _d_alpha_v(0, 2) = _tmp74;
     _d_alpha_v(0, 3) = _tmp103;
-    _d_alpha_v(0, 4) = _tmp116*_tmp68;
+    _d_alpha_v(0, 4) = _tmp116 * _tmp68;
     _d_alpha_v(0, 5) = _tmp141;
     _d_alpha_v(0, 6) = _tmp154;
     _d_alpha_v(0, 7) = _tmp164;
     _d_alpha_v(0, 16) = _tmp166;
     _d_alpha_v(0, 18) = _tmp171;
-    _d_alpha_v(0, 19) = _tmp172*_tmp57;
+    _d_alpha_v(0, 19) = _tmp172 * _tmp57;
     _d_alpha_v(0, 21) = _tmp187;
     _d_alpha_v(0, 22) = _tmp189;
     _d_alpha_v(0, 24) = _tmp192;
@@ -887,14 +1109,14 @@ void VirtualControlJacobians(const Eigen::Matrix<Scalar, 16, 1>& m,
     _d_alpha_v(0, 40) = _tmp213;
     _d_alpha_v(1, 1) = _tmp215;
     _d_alpha_v(1, 2) = _tmp223;
-    _d_alpha_v(1, 3) = _tmp218*_tmp224;
+    _d_alpha_v(1, 3) = _tmp218 * _tmp224;
     _d_alpha_v(1, 4) = _tmp227;
     _d_alpha_v(1, 5) = _tmp228;
     _d_alpha_v(1, 6) = _tmp229;
     _d_alpha_v(1, 7) = _tmp230;
     _d_alpha_v(1, 17) = _tmp232;
     _d_alpha_v(1, 18) = _tmp233;
-    _d_alpha_v(1, 20) = _tmp234*_tmp57;
+    _d_alpha_v(1, 20) = _tmp234 * _tmp57;
     _d_alpha_v(1, 21) = _tmp235;
     _d_alpha_v(1, 23) = _tmp189;
     _d_alpha_v(1, 24) = _tmp236;
@@ -906,123 +1128,363 @@ void VirtualControlJacobians(const Eigen::Matrix<Scalar, 16, 1>& m,
   if (want_d_alpha_v_dot) {
     Eigen::Matrix<Scalar, 2, 41>& _d_alpha_v_dot = *d_alpha_v_dot;
     _d_alpha_v_dot.setZero();
-    _d_alpha_v_dot(0, 0) = -_tmp249 - _tmp255 + _tmp262 + _tmp267 + _tmp268*_tmp269 + _tmp268*_tmp271 + _tmp268*_tmp277 + _tmp268*_tmp281 + _tmp268*_tmp286 + _tmp268*_tmp289 + _tmp268*_tmp293 + _tmp268*_tmp295 + _tmp273*_tmp275 + _tmp276*m(5) - _tmp292;
+    const Scalar _part35 = -_tmp249 - _tmp255 + _tmp262 + _tmp267 + _tmp268 * _tmp269 +
+        _tmp268 * _tmp271 + _tmp268 * _tmp277 + _tmp268 * _tmp281 + _tmp268 * _tmp286 +
+        _tmp268 * _tmp289 + _tmp268 * _tmp293 + _tmp268 * _tmp295 + _tmp273 * _tmp275;
+    _d_alpha_v_dot(0, 0) = _part35 + _tmp276 * m(5) - _tmp292;
     _d_alpha_v_dot(0, 1) = -_tmp297;
-    _d_alpha_v_dot(0, 2) = _tmp269*_tmp329 + _tmp271*_tmp329 + _tmp273*(_tmp326*_tmp371 + _tmp369 + _tmp376*_tmp73) + _tmp276*m(3) + _tmp277*_tmp329 + _tmp281*_tmp329 + _tmp286*_tmp329 + _tmp289*_tmp329 + _tmp290*_tmp310 + _tmp293*_tmp329 + _tmp295*_tmp329 + _tmp299 - _tmp300*_tmp301 + _tmp300*_tmp302 + _tmp300*_tmp303 + _tmp300*_tmp305 + _tmp309 + _tmp316*_tmp317 + _tmp320*_tmp321 + _tmp323*_tmp324 + _tmp329*_tmp332 + _tmp330*_tmp331 - _tmp334*_tmp64 + _tmp341*_tmp342 + _tmp350*_tmp351 + _tmp357*_tmp358 + _tmp363*_tmp364 + _tmp366*_tmp367;
-    _d_alpha_v_dot(0, 3) = _tmp102*_tmp397 - _tmp224*ref(6) - _tmp247*(_tmp381*_tmp385 + _tmp99) - _tmp253*_tmp382 - _tmp254 + _tmp269*_tmp396 + _tmp271*_tmp396 + _tmp273*(_tmp102*_tmp274 + _tmp257) + _tmp277*_tmp396 + _tmp281*_tmp396 + _tmp286*_tmp396 + _tmp289*_tmp396 + _tmp290*_tmp398 + _tmp293*_tmp396 + _tmp295*_tmp396 - _tmp386*ref(3) + _tmp386*m(3) + _tmp387 + _tmp390*_tmp391 + _tmp394*_tmp395 + _tmp58;
-    _d_alpha_v_dot(0, 4) = -_tmp116*ref(6) - _tmp247*(_tmp115 + _tmp382) - _tmp253*_tmp381*_tmp399 + _tmp269*_tmp405 + _tmp277*_tmp405 + _tmp281*_tmp405 + _tmp286*_tmp405 + _tmp290*_tmp409 + _tmp295*_tmp405 + _tmp391*_tmp401 + _tmp395*_tmp403 + _tmp397*_tmp404 - _tmp400*ref(3) + _tmp400*m(3) + _tmp404*_tmp407 + _tmp404*_tmp408 + _tmp404*_tmp411 + _tmp404*_tmp412;
-    _d_alpha_v_dot(0, 5) = -_tmp139*_tmp334 + _tmp140*_tmp420 + _tmp269*_tmp427 + _tmp271*_tmp427 + _tmp273*(_tmp371*_tmp426 + _tmp451 + _tmp454*_tmp73) + _tmp277*_tmp427 + _tmp281*_tmp427 + _tmp286*_tmp427 + _tmp289*_tmp427 + _tmp290*_tmp413 + _tmp293*_tmp427 + _tmp295*_tmp427 + _tmp298 - _tmp301*_tmp414 + _tmp302*_tmp414 + _tmp303*_tmp414 + _tmp305*_tmp414 + _tmp306*_tmp419 + _tmp317*_tmp422 + _tmp321*_tmp366 + _tmp324*_tmp424 + _tmp331*_tmp428 + _tmp332*_tmp427 + _tmp342*_tmp439 + _tmp351*_tmp430 + _tmp358*_tmp432 + _tmp364*_tmp450 + _tmp367*_tmp445 + _tmp74;
-    _d_alpha_v_dot(0, 6) = _tmp141*_tmp475 + _tmp153*_tmp420 + _tmp154*_tmp462 + _tmp164*_tmp461 - _tmp241*_tmp404*_tmp456 + _tmp269*_tmp464 + _tmp271*_tmp464 + _tmp273*(_tmp371*_tmp463 + _tmp498 + _tmp501*_tmp73) + _tmp277*_tmp464 + _tmp281*_tmp464 + _tmp286*_tmp464 + _tmp289*_tmp464 + _tmp293*_tmp464 + _tmp295*_tmp464 - _tmp301*_tmp460 + _tmp302*_tmp460 + _tmp303*_tmp460 + _tmp305*_tmp460 + _tmp317*_tmp468 + _tmp321*_tmp357 + _tmp324*_tmp469 + _tmp331*_tmp471 + _tmp332*_tmp464 + _tmp342*_tmp474 + _tmp351*_tmp495 + _tmp358*_tmp490 + _tmp364*_tmp497 + _tmp367*_tmp432 - _tmp458*_tmp459;
-    _d_alpha_v_dot(0, 7) = -_tmp114*_tmp242*_tmp502*_tmp68 + _tmp141*_tmp515 + _tmp154*_tmp505 + _tmp163*_tmp420 - _tmp21*_tmp244*_tmp459 + _tmp269*_tmp507 + _tmp271*_tmp507 + _tmp273*(_tmp371*_tmp506 + _tmp527 + _tmp530*_tmp73) + _tmp277*_tmp507 + _tmp281*_tmp507 + _tmp286*_tmp507 + _tmp289*_tmp507 + _tmp293*_tmp507 + _tmp295*_tmp507 - _tmp301*_tmp503 + _tmp302*_tmp503 + _tmp303*_tmp503 + _tmp305*_tmp503 + _tmp317*_tmp509 + _tmp321*_tmp350 + _tmp324*_tmp510 + _tmp331*_tmp512 + _tmp332*_tmp507 + _tmp342*_tmp514 + _tmp351*_tmp523 + _tmp358*_tmp524 + _tmp364*_tmp526 + _tmp367*_tmp430;
-    _d_alpha_v_dot(0, 8) = -_tmp247*_tmp404 - _tmp459*_tmp531;
+    const Scalar _part36 = _tmp269 * _tmp329 + _tmp271 * _tmp329 +
+        _tmp273 * (_tmp326 * _tmp371 + _tmp369 + _tmp376 * _tmp73) + _tmp276 * m(3) +
+        _tmp277 * _tmp329 + _tmp281 * _tmp329 + _tmp286 * _tmp329 + _tmp289 * _tmp329 +
+        _tmp290 * _tmp310;
+    const Scalar _part37 = _part36 + _tmp293 * _tmp329 + _tmp295 * _tmp329 + _tmp299 -
+        _tmp300 * _tmp301 + _tmp300 * _tmp302 + _tmp300 * _tmp303 + _tmp300 * _tmp305 + _tmp309 +
+        _tmp316 * _tmp317 + _tmp320 * _tmp321 + _tmp323 * _tmp324;
+    _d_alpha_v_dot(0, 2) = _part37 + _tmp329 * _tmp332 + _tmp330 * _tmp331 - _tmp334 * _tmp64 +
+        _tmp341 * _tmp342 + _tmp350 * _tmp351 + _tmp357 * _tmp358 + _tmp363 * _tmp364 +
+        _tmp366 * _tmp367;
+    const Scalar _part38 = _tmp102 * _tmp397 - _tmp224 * ref(6) -
+        _tmp247 * (_tmp381 * _tmp385 + _tmp99) - _tmp253 * _tmp382 - _tmp254 + _tmp269 * _tmp396 +
+        _tmp271 * _tmp396 + _tmp273 * (_tmp102 * _tmp274 + _tmp257) + _tmp277 * _tmp396;
+    _d_alpha_v_dot(0, 3) = _part38 + _tmp281 * _tmp396 + _tmp286 * _tmp396 + _tmp289 * _tmp396 +
+        _tmp290 * _tmp398 + _tmp293 * _tmp396 + _tmp295 * _tmp396 - _tmp386 * ref(3) +
+        _tmp386 * m(3) + _tmp387 + _tmp390 * _tmp391 + _tmp394 * _tmp395 + _tmp58;
+    const Scalar _part39 = -_tmp116 * ref(6) - _tmp247 * (_tmp115 + _tmp382) -
+        _tmp253 * _tmp381 * _tmp399 + _tmp269 * _tmp405 + _tmp277 * _tmp405 + _tmp281 * _tmp405 +
+        _tmp286 * _tmp405 + _tmp290 * _tmp409 + _tmp295 * _tmp405 + _tmp391 * _tmp401;
+    _d_alpha_v_dot(0, 4) = _part39 + _tmp395 * _tmp403 + _tmp397 * _tmp404 - _tmp400 * ref(3) +
+        _tmp400 * m(3) + _tmp404 * _tmp407 + _tmp404 * _tmp408 + _tmp404 * _tmp411 +
+        _tmp404 * _tmp412;
+    const Scalar _part40 = -_tmp139 * _tmp334 + _tmp140 * _tmp420 + _tmp269 * _tmp427 +
+        _tmp271 * _tmp427 + _tmp273 * (_tmp371 * _tmp426 + _tmp451 + _tmp454 * _tmp73) +
+        _tmp277 * _tmp427 + _tmp281 * _tmp427 + _tmp286 * _tmp427 + _tmp289 * _tmp427;
+    const Scalar _part41 = _part40 + _tmp290 * _tmp413 + _tmp293 * _tmp427 + _tmp295 * _tmp427 +
+        _tmp298 - _tmp301 * _tmp414 + _tmp302 * _tmp414 + _tmp303 * _tmp414 + _tmp305 * _tmp414 +
+        _tmp306 * _tmp419 + _tmp317 * _tmp422 + _tmp321 * _tmp366;
+    _d_alpha_v_dot(0, 5) = _part41 + _tmp324 * _tmp424 + _tmp331 * _tmp428 + _tmp332 * _tmp427 +
+        _tmp342 * _tmp439 + _tmp351 * _tmp430 + _tmp358 * _tmp432 + _tmp364 * _tmp450 +
+        _tmp367 * _tmp445 + _tmp74;
+    const Scalar _part42 = _tmp141 * _tmp475 + _tmp153 * _tmp420 + _tmp154 * _tmp462 +
+        _tmp164 * _tmp461 - _tmp241 * _tmp404 * _tmp456 + _tmp269 * _tmp464 + _tmp271 * _tmp464 +
+        _tmp273 * (_tmp371 * _tmp463 + _tmp498 + _tmp501 * _tmp73);
+    const Scalar _part43 = _part42 + _tmp277 * _tmp464 + _tmp281 * _tmp464 + _tmp286 * _tmp464 +
+        _tmp289 * _tmp464 + _tmp293 * _tmp464 + _tmp295 * _tmp464 - _tmp301 * _tmp460 +
+        _tmp302 * _tmp460 + _tmp303 * _tmp460 + _tmp305 * _tmp460;
+    const Scalar _part44 = _part43 + _tmp317 * _tmp468 + _tmp321 * _tmp357 + _tmp324 * _tmp469 +
+        _tmp331 * _tmp471 + _tmp332 * _tmp464 + _tmp342 * _tmp474 + _tmp351 * _tmp495 +
+        _tmp358 * _tmp490 + _tmp364 * _tmp497 + _tmp367 * _tmp432;
+    _d_alpha_v_dot(0, 6) = _part44 - _tmp458 * _tmp459;
+    const Scalar _part45 = -_tmp114 * _tmp242 * _tmp502 * _tmp68 + _tmp141 * _tmp515 +
+        _tmp154 * _tmp505 + _tmp163 * _tmp420 - _tmp21 * _tmp244 * _tmp459 + _tmp269 * _tmp507 +
+        _tmp271 * _tmp507 + _tmp273 * (_tmp371 * _tmp506 + _tmp527 + _tmp530 * _tmp73);
+    const Scalar _part46 = _part45 + _tmp277 * _tmp507 + _tmp281 * _tmp507 + _tmp286 * _tmp507 +
+        _tmp289 * _tmp507 + _tmp293 * _tmp507 + _tmp295 * _tmp507 - _tmp301 * _tmp503 +
+        _tmp302 * _tmp503 + _tmp303 * _tmp503 + _tmp305 * _tmp503;
+    _d_alpha_v_dot(0, 7) = _part46 + _tmp317 * _tmp509 + _tmp321 * _tmp350 + _tmp324 * _tmp510 +
+        _tmp331 * _tmp512 + _tmp332 * _tmp507 + _tmp342 * _tmp514 + _tmp351 * _tmp523 +
+        _tmp358 * _tmp524 + _tmp364 * _tmp526 + _tmp367 * _tmp430;
+    _d_alpha_v_dot(0, 8) = -_tmp247 * _tmp404 - _tmp459 * _tmp531;
     _d_alpha_v_dot(0, 9) = _tmp154;
-    _d_alpha_v_dot(0, 10) = _tmp143*_tmp154*_tmp282 + _tmp164*_tmp20;
-    _d_alpha_v_dot(0, 11) = -_tmp143*_tmp164 + _tmp153*_tmp20*_tmp282*_tmp71*_tmp72;
-    _d_alpha_v_dot(0, 16) = _tmp165*_tmp397 + _tmp165*_tmp408 + _tmp249 + _tmp255 - _tmp262 - _tmp267 + _tmp269*_tmp532 + _tmp271*_tmp532 + _tmp277*_tmp532 + _tmp281*_tmp532 + _tmp286*_tmp532 + _tmp289*_tmp532 + _tmp292 + _tmp293*_tmp532 + _tmp295*_tmp532;
+    _d_alpha_v_dot(0, 10) = _tmp143 * _tmp154 * _tmp282 + _tmp164 * _tmp20;
+    _d_alpha_v_dot(0, 11) = -_tmp143 * _tmp164 + _tmp153 * _tmp20 * _tmp282 * _tmp71 * _tmp72;
+    const Scalar _part47 = _tmp165 * _tmp397 + _tmp165 * _tmp408 + _tmp249 + _tmp255 - _tmp262 -
+        _tmp267 + _tmp269 * _tmp532 + _tmp271 * _tmp532 + _tmp277 * _tmp532 + _tmp281 * _tmp532 +
+        _tmp286 * _tmp532 + _tmp289 * _tmp532 + _tmp292;
+    _d_alpha_v_dot(0, 16) = _part47 + _tmp293 * _tmp532 + _tmp295 * _tmp532;
     _d_alpha_v_dot(0, 17) = _tmp297;
-    _d_alpha_v_dot(0, 18) = -_tmp169*_tmp334 + _tmp170*_tmp420 + _tmp269*_tmp543 + _tmp271*_tmp543 + _tmp273*(_tmp371*_tmp542 + _tmp547 + _tmp550*_tmp73) + _tmp277*_tmp543 + _tmp281*_tmp543 + _tmp286*_tmp543 + _tmp289*_tmp543 + _tmp290*_tmp534 + _tmp293*_tmp543 + _tmp295*_tmp543 - _tmp299 - _tmp301*_tmp533 + _tmp302*_tmp533 + _tmp303*_tmp533 + _tmp305*_tmp533 - _tmp309 + _tmp317*_tmp536 + _tmp321*_tmp330 + _tmp324*_tmp540 + _tmp331*_tmp538 + _tmp332*_tmp543 + _tmp342*_tmp545 + _tmp351*_tmp512 + _tmp358*_tmp471 + _tmp364*_tmp546 + _tmp367*_tmp428;
-    _d_alpha_v_dot(0, 19) = _tmp166 + _tmp172*_tmp397 + _tmp269*_tmp552 + _tmp271*_tmp552 + _tmp273*(_tmp172*_tmp196*_tmp72 - _tmp257) + _tmp277*_tmp552 + _tmp281*_tmp552 + _tmp286*_tmp552 + _tmp289*_tmp552 + _tmp290*_tmp551 + _tmp293*_tmp552 + _tmp295*_tmp552 + _tmp553*_tmp556 + _tmp558;
-    _d_alpha_v_dot(0, 20) = _tmp290*_tmp560 + _tmp556*_tmp559;
-    _d_alpha_v_dot(0, 21) = _tmp171 - _tmp185*_tmp334 + _tmp186*_tmp420 + _tmp269*_tmp569 + _tmp271*_tmp569 + _tmp273*(_tmp371*_tmp568 + _tmp575 + _tmp577*_tmp73) + _tmp277*_tmp569 + _tmp281*_tmp569 + _tmp286*_tmp569 + _tmp289*_tmp569 + _tmp290*_tmp561 + _tmp293*_tmp569 + _tmp295*_tmp569 - _tmp298 - _tmp301*_tmp562 + _tmp302*_tmp562 + _tmp303*_tmp562 + _tmp305*_tmp562 + _tmp306*_tmp563 + _tmp317*_tmp565 + _tmp321*_tmp363 + _tmp324*_tmp566 + _tmp331*_tmp546 + _tmp332*_tmp569 + _tmp342*_tmp574 + _tmp351*_tmp526 + _tmp358*_tmp497 + _tmp364*_tmp572 + _tmp367*_tmp450;
-    _d_alpha_v_dot(0, 22) = _tmp172*_tmp57 + _tmp197*_tmp578*k(24) - _tmp581;
-    _d_alpha_v_dot(0, 23) = _tmp290*_tmp582;
-    _d_alpha_v_dot(0, 24) = _tmp187 + _tmp191*_tmp420 + _tmp269*_tmp589 + _tmp271*_tmp589 + _tmp273*(_tmp371*_tmp588 + _tmp593 + _tmp595*_tmp73) + _tmp277*_tmp589 + _tmp281*_tmp589 + _tmp286*_tmp589 + _tmp289*_tmp589 + _tmp290*_tmp590 + _tmp293*_tmp589 + _tmp295*_tmp589 - _tmp301*_tmp583 + _tmp302*_tmp583 + _tmp303*_tmp583 + _tmp305*_tmp583 + _tmp316*_tmp321 + _tmp317*_tmp585 + _tmp324*_tmp586 + _tmp331*_tmp536 + _tmp332*_tmp589 - _tmp334*_tmp592 + _tmp342*_tmp591 + _tmp351*_tmp509 + _tmp358*_tmp468 + _tmp364*_tmp565 + _tmp367*_tmp422;
+    const Scalar _part48 = -_tmp169 * _tmp334 + _tmp170 * _tmp420 + _tmp269 * _tmp543 +
+        _tmp271 * _tmp543 + _tmp273 * (_tmp371 * _tmp542 + _tmp547 + _tmp550 * _tmp73) +
+        _tmp277 * _tmp543 + _tmp281 * _tmp543 + _tmp286 * _tmp543 + _tmp289 * _tmp543;
+    const Scalar _part49 = _part48 + _tmp290 * _tmp534 + _tmp293 * _tmp543 + _tmp295 * _tmp543 -
+        _tmp299 - _tmp301 * _tmp533 + _tmp302 * _tmp533 + _tmp303 * _tmp533 + _tmp305 * _tmp533 -
+        _tmp309 + _tmp317 * _tmp536 + _tmp321 * _tmp330;
+    _d_alpha_v_dot(0, 18) = _part49 + _tmp324 * _tmp540 + _tmp331 * _tmp538 + _tmp332 * _tmp543 +
+        _tmp342 * _tmp545 + _tmp351 * _tmp512 + _tmp358 * _tmp471 + _tmp364 * _tmp546 +
+        _tmp367 * _tmp428;
+    const Scalar _part50 = _tmp166 + _tmp172 * _tmp397 + _tmp269 * _tmp552 + _tmp271 * _tmp552 +
+        _tmp273 * (_tmp172 * _tmp196 * _tmp72 - _tmp257) + _tmp277 * _tmp552 + _tmp281 * _tmp552 +
+        _tmp286 * _tmp552 + _tmp289 * _tmp552 + _tmp290 * _tmp551;
+    _d_alpha_v_dot(0, 19) =
+        _part50 + _tmp293 * _tmp552 + _tmp295 * _tmp552 + _tmp553 * _tmp556 + _tmp558;
+    _d_alpha_v_dot(0, 20) = _tmp290 * _tmp560 + _tmp556 * _tmp559;
+    const Scalar _part51 = _tmp171 - _tmp185 * _tmp334 + _tmp186 * _tmp420 + _tmp269 * _tmp569 +
+        _tmp271 * _tmp569 + _tmp273 * (_tmp371 * _tmp568 + _tmp575 + _tmp577 * _tmp73) +
+        _tmp277 * _tmp569 + _tmp281 * _tmp569 + _tmp286 * _tmp569;
+    const Scalar _part52 = _part51 + _tmp289 * _tmp569 + _tmp290 * _tmp561 + _tmp293 * _tmp569 +
+        _tmp295 * _tmp569 - _tmp298 - _tmp301 * _tmp562 + _tmp302 * _tmp562 + _tmp303 * _tmp562 +
+        _tmp305 * _tmp562 + _tmp306 * _tmp563 + _tmp317 * _tmp565;
+    _d_alpha_v_dot(0, 21) = _part52 + _tmp321 * _tmp363 + _tmp324 * _tmp566 + _tmp331 * _tmp546 +
+        _tmp332 * _tmp569 + _tmp342 * _tmp574 + _tmp351 * _tmp526 + _tmp358 * _tmp497 +
+        _tmp364 * _tmp572 + _tmp367 * _tmp450;
+    _d_alpha_v_dot(0, 22) = _tmp172 * _tmp57 + _tmp197 * _tmp578 * k(24) - _tmp581;
+    _d_alpha_v_dot(0, 23) = _tmp290 * _tmp582;
+    const Scalar _part53 = _tmp187 + _tmp191 * _tmp420 + _tmp269 * _tmp589 + _tmp271 * _tmp589 +
+        _tmp273 * (_tmp371 * _tmp588 + _tmp593 + _tmp595 * _tmp73) + _tmp277 * _tmp589 +
+        _tmp281 * _tmp589 + _tmp286 * _tmp589 + _tmp289 * _tmp589;
+    const Scalar _part54 = _part53 + _tmp290 * _tmp590 + _tmp293 * _tmp589 + _tmp295 * _tmp589 -
+        _tmp301 * _tmp583 + _tmp302 * _tmp583 + _tmp303 * _tmp583 + _tmp305 * _tmp583 +
+        _tmp316 * _tmp321 + _tmp317 * _tmp585 + _tmp324 * _tmp586;
+    _d_alpha_v_dot(0, 24) = _part54 + _tmp331 * _tmp536 + _tmp332 * _tmp589 - _tmp334 * _tmp592 +
+        _tmp342 * _tmp591 + _tmp351 * _tmp509 + _tmp358 * _tmp468 + _tmp364 * _tmp565 +
+        _tmp367 * _tmp422;
     _d_alpha_v_dot(0, 25) = _tmp189;
     _d_alpha_v_dot(0, 27) = _tmp192;
-    _d_alpha_v_dot(0, 35) = _tmp102*_tmp598 + _tmp141*_tmp617 + _tmp172*_tmp274*ref(6) - _tmp248 - _tmp257*ref(6) + _tmp269*_tmp606 + _tmp270*_tmp599 + _tmp271*_tmp606 + _tmp273*(Scalar(2)*_tmp196*_tmp368 + _tmp371*_tmp605 + _tmp619*_tmp73) + _tmp274*_tmp302 + _tmp274*_tmp305 + _tmp275*m(3) + _tmp277*_tmp606 + _tmp280*_tmp527 + _tmp281*_tmp606 + _tmp285*_tmp498 + _tmp286*_tmp606 + _tmp288*_tmp604 + _tmp289*_tmp606 - _tmp290*k(25) + _tmp293*_tmp606 + _tmp294*_tmp451 + _tmp295*_tmp606 + _tmp317*_tmp607 + _tmp321*_tmp612 + _tmp324*_tmp603 + _tmp331*_tmp613 + _tmp332*_tmp606 + _tmp342*_tmp611 + _tmp351*_tmp614 + _tmp358*_tmp615 + _tmp364*_tmp616 + _tmp367*_tmp618 + _tmp369*m(5) + _tmp404*_tmp597 + _tmp547*ref(5) - _tmp57*ref(9) + _tmp575*ref(8) - _tmp579*ref(9) + _tmp593*ref(11);
-    _d_alpha_v_dot(0, 36) = -_tmp199*ref(6) - _tmp247*(_tmp198 + _tmp390) - _tmp253*_tmp401 - _tmp266*ref(3) + _tmp266*m(3) + _tmp269*_tmp620 + _tmp277*_tmp620 + _tmp281*_tmp620 + _tmp286*_tmp620 + _tmp295*_tmp620 + _tmp304*_tmp397 + _tmp304*_tmp407 + _tmp304*_tmp408 + _tmp304*_tmp411 + _tmp304*_tmp412 - _tmp395*k(20);
-    _d_alpha_v_dot(0, 38) = -_tmp207*_tmp334 + _tmp208*_tmp420 + _tmp269*_tmp625 + _tmp271*_tmp625 + _tmp273*(_tmp371*_tmp624 + _tmp604 + _tmp631*_tmp73) + _tmp277*_tmp625 + _tmp281*_tmp625 + _tmp286*_tmp625 + _tmp289*_tmp625 + _tmp293*_tmp625 + _tmp295*_tmp625 - _tmp301*_tmp410 + _tmp302*_tmp410 + _tmp303*_tmp410 + _tmp305*_tmp410 - _tmp306*k(22) + _tmp317*_tmp591 + _tmp321*_tmp341 + _tmp324*_tmp621 + _tmp331*_tmp545 + _tmp332*_tmp625 + _tmp342*_tmp623 + _tmp351*_tmp514 + _tmp358*_tmp474 + _tmp364*_tmp628 + _tmp367*_tmp630;
-    _d_alpha_v_dot(0, 40) = -_tmp211*_tmp334 + _tmp212*_tmp420 + _tmp269*_tmp634 + _tmp271*_tmp634 + _tmp273*(_tmp371*_tmp633 + _tmp599 + _tmp635*_tmp73) + _tmp277*_tmp634 + _tmp281*_tmp634 + _tmp286*_tmp634 + _tmp289*_tmp634 + _tmp293*_tmp634 + _tmp295*_tmp634 - _tmp301*_tmp406 + _tmp302*_tmp406 + _tmp303*_tmp406 + _tmp305*_tmp406 + _tmp317*_tmp586 + _tmp321*_tmp323 + _tmp324*_tmp632 + _tmp331*_tmp540 + _tmp332*_tmp634 + _tmp342*_tmp621 + _tmp351*_tmp510 + _tmp358*_tmp469 + _tmp364*_tmp566 + _tmp367*_tmp424;
+    const Scalar _part55 = _tmp102 * _tmp598 + _tmp141 * _tmp617 + _tmp172 * _tmp274 * ref(6) -
+        _tmp248 - _tmp257 * ref(6) + _tmp269 * _tmp606 + _tmp270 * _tmp599 + _tmp271 * _tmp606;
+    const Scalar _part56 = _part55 +
+        _tmp273 * (Scalar(2) * _tmp196 * _tmp368 + _tmp371 * _tmp605 + _tmp619 * _tmp73) +
+        _tmp274 * _tmp302 + _tmp274 * _tmp305 + _tmp275 * m(3) + _tmp277 * _tmp606 +
+        _tmp280 * _tmp527 + _tmp281 * _tmp606 + _tmp285 * _tmp498;
+    const Scalar _part57 = _part56 + _tmp286 * _tmp606 + _tmp288 * _tmp604 + _tmp289 * _tmp606 -
+        _tmp290 * k(25) + _tmp293 * _tmp606 + _tmp294 * _tmp451 + _tmp295 * _tmp606 +
+        _tmp317 * _tmp607 + _tmp321 * _tmp612 + _tmp324 * _tmp603 + _tmp331 * _tmp613;
+    const Scalar _part58 = _part57 + _tmp332 * _tmp606 + _tmp342 * _tmp611 + _tmp351 * _tmp614 +
+        _tmp358 * _tmp615 + _tmp364 * _tmp616 + _tmp367 * _tmp618 + _tmp369 * m(5) +
+        _tmp404 * _tmp597 + _tmp547 * ref(5) - _tmp57 * ref(9) + _tmp575 * ref(8);
+    _d_alpha_v_dot(0, 35) = _part58 - _tmp579 * ref(9) + _tmp593 * ref(11);
+    const Scalar _part59 = -_tmp199 * ref(6) - _tmp247 * (_tmp198 + _tmp390) - _tmp253 * _tmp401 -
+        _tmp266 * ref(3) + _tmp266 * m(3) + _tmp269 * _tmp620 + _tmp277 * _tmp620 +
+        _tmp281 * _tmp620 + _tmp286 * _tmp620 + _tmp295 * _tmp620 + _tmp304 * _tmp397;
+    _d_alpha_v_dot(0, 36) = _part59 + _tmp304 * _tmp407 + _tmp304 * _tmp408 + _tmp304 * _tmp411 +
+        _tmp304 * _tmp412 - _tmp395 * k(20);
+    const Scalar _part60 = -_tmp207 * _tmp334 + _tmp208 * _tmp420 + _tmp269 * _tmp625 +
+        _tmp271 * _tmp625 + _tmp273 * (_tmp371 * _tmp624 + _tmp604 + _tmp631 * _tmp73) +
+        _tmp277 * _tmp625 + _tmp281 * _tmp625 + _tmp286 * _tmp625 + _tmp289 * _tmp625;
+    const Scalar _part61 = _part60 + _tmp293 * _tmp625 + _tmp295 * _tmp625 - _tmp301 * _tmp410 +
+        _tmp302 * _tmp410 + _tmp303 * _tmp410 + _tmp305 * _tmp410 - _tmp306 * k(22) +
+        _tmp317 * _tmp591 + _tmp321 * _tmp341 + _tmp324 * _tmp621 + _tmp331 * _tmp545;
+    _d_alpha_v_dot(0, 38) = _part61 + _tmp332 * _tmp625 + _tmp342 * _tmp623 + _tmp351 * _tmp514 +
+        _tmp358 * _tmp474 + _tmp364 * _tmp628 + _tmp367 * _tmp630;
+    const Scalar _part62 = -_tmp211 * _tmp334 + _tmp212 * _tmp420 + _tmp269 * _tmp634 +
+        _tmp271 * _tmp634 + _tmp273 * (_tmp371 * _tmp633 + _tmp599 + _tmp635 * _tmp73) +
+        _tmp277 * _tmp634 + _tmp281 * _tmp634 + _tmp286 * _tmp634 + _tmp289 * _tmp634;
+    const Scalar _part63 = _part62 + _tmp293 * _tmp634 + _tmp295 * _tmp634 - _tmp301 * _tmp406 +
+        _tmp302 * _tmp406 + _tmp303 * _tmp406 + _tmp305 * _tmp406 + _tmp317 * _tmp586 +
+        _tmp321 * _tmp323 + _tmp324 * _tmp632 + _tmp331 * _tmp540;
+    _d_alpha_v_dot(0, 40) = _part63 + _tmp332 * _tmp634 + _tmp342 * _tmp621 + _tmp351 * _tmp510 +
+        _tmp358 * _tmp469 + _tmp364 * _tmp566 + _tmp367 * _tmp424;
     _d_alpha_v_dot(1, 0) = -_tmp637;
-    _d_alpha_v_dot(1, 1) = _tmp214*_tmp397 + _tmp214*_tmp407 + _tmp214*_tmp408 + _tmp214*_tmp411 + _tmp269*_tmp645 + _tmp277*_tmp645 + _tmp281*_tmp645 + _tmp286*_tmp645 + _tmp293*_tmp645 + _tmp295*_tmp645 - _tmp638 - _tmp640 + _tmp642 + _tmp644 - _tmp646;
-    _d_alpha_v_dot(1, 2) = _tmp269*_tmp661 + _tmp271*_tmp661 + _tmp273*(_tmp222*_tmp376 + _tmp326*_tmp671 + _tmp670) + _tmp277*_tmp661 + _tmp281*_tmp661 + _tmp286*_tmp661 + _tmp289*_tmp661 + _tmp293*_tmp661 + _tmp295*_tmp661 - _tmp300*_tmp649 + _tmp300*_tmp650 + _tmp300*_tmp651 + _tmp300*_tmp652 + _tmp300*_tmp654 + _tmp310*_tmp636 + _tmp316*_tmp657 + _tmp320*_tmp658 + _tmp323*_tmp659 + _tmp330*_tmp662 + _tmp332*_tmp661 + _tmp341*_tmp664 + _tmp350*_tmp665 + _tmp357*_tmp666 + _tmp363*_tmp667 + _tmp366*_tmp668 - _tmp64*_tmp663 + _tmp648 + _tmp656;
-    _d_alpha_v_dot(1, 3) = -_tmp224*ref(7) - _tmp247*_tmp385*_tmp672 - _tmp253*(_tmp100 + _tmp673) + _tmp269*_tmp679 + _tmp277*_tmp679 + _tmp281*_tmp679 + _tmp286*_tmp679 + _tmp295*_tmp679 + _tmp391*_tmp676 + _tmp394*_tmp677 + _tmp397*_tmp678 + _tmp398*_tmp636 + _tmp407*_tmp678 + _tmp408*_tmp678 + _tmp411*_tmp678 + _tmp412*_tmp678 - _tmp674*ref(4) + _tmp674*m(4);
-    _d_alpha_v_dot(1, 4) = -_tmp116*ref(7) + _tmp215 + _tmp226*_tmp397 + _tmp226*_tmp407 + _tmp226*_tmp411 - _tmp247*_tmp673 - _tmp253*(_tmp114 + _tmp399*_tmp672) + _tmp269*_tmp682 + _tmp273*(_tmp226*_tmp274 + _tmp641) + _tmp277*_tmp682 + _tmp281*_tmp682 + _tmp286*_tmp682 + _tmp293*_tmp682 + _tmp295*_tmp682 + _tmp387 + _tmp391*_tmp681 + _tmp403*_tmp677 + _tmp409*_tmp636 - _tmp557 - _tmp680*ref(4) + _tmp680*m(4);
-    _d_alpha_v_dot(1, 5) = -_tmp139*_tmp663 + _tmp223 + _tmp269*_tmp683 + _tmp271*_tmp683 + _tmp273*(_tmp222*_tmp454 + _tmp426*_tmp671 + _tmp684) + _tmp277*_tmp683 + _tmp281*_tmp683 + _tmp286*_tmp683 + _tmp289*_tmp683 + _tmp293*_tmp683 + _tmp295*_tmp683 + _tmp332*_tmp683 + _tmp366*_tmp658 + _tmp413*_tmp636 - _tmp414*_tmp649 + _tmp414*_tmp650 + _tmp414*_tmp651 + _tmp414*_tmp652 + _tmp414*_tmp654 + _tmp419*_tmp655 + _tmp422*_tmp657 + _tmp424*_tmp659 + _tmp428*_tmp662 + _tmp430*_tmp665 + _tmp432*_tmp666 + _tmp439*_tmp664 + _tmp445*_tmp668 + _tmp450*_tmp667 + _tmp647;
-    _d_alpha_v_dot(1, 6) = _tmp228*_tmp475 + _tmp229*_tmp462 + _tmp230*_tmp461 + _tmp269*_tmp687 + _tmp271*_tmp687 + _tmp273*(_tmp222*_tmp501 + _tmp463*_tmp671 + _tmp688) + _tmp277*_tmp687 + _tmp281*_tmp687 + _tmp286*_tmp687 + _tmp289*_tmp687 + _tmp293*_tmp687 + _tmp295*_tmp687 + _tmp332*_tmp687 + _tmp357*_tmp658 + _tmp432*_tmp668 - _tmp456*_tmp686 - _tmp458*_tmp685 - _tmp460*_tmp649 + _tmp460*_tmp650 + _tmp460*_tmp651 + _tmp460*_tmp652 + _tmp460*_tmp654 + _tmp468*_tmp657 + _tmp469*_tmp659 + _tmp471*_tmp662 + _tmp474*_tmp664 + _tmp490*_tmp666 + _tmp495*_tmp665 + _tmp497*_tmp667;
-    _d_alpha_v_dot(1, 7) = -_tmp21*_tmp242*_tmp686 - _tmp218*_tmp502*_tmp689 + _tmp228*_tmp515 + _tmp229*_tmp505 + _tmp269*_tmp690 + _tmp271*_tmp690 + _tmp273*(_tmp222*_tmp530 + _tmp506*_tmp671 + _tmp691) + _tmp277*_tmp690 + _tmp281*_tmp690 + _tmp286*_tmp690 + _tmp289*_tmp690 + _tmp293*_tmp690 + _tmp295*_tmp690 + _tmp332*_tmp690 + _tmp350*_tmp658 + _tmp430*_tmp668 - _tmp503*_tmp649 + _tmp503*_tmp650 + _tmp503*_tmp651 + _tmp503*_tmp652 + _tmp503*_tmp654 + _tmp509*_tmp657 + _tmp510*_tmp659 + _tmp512*_tmp662 + _tmp514*_tmp664 + _tmp523*_tmp665 + _tmp524*_tmp666 + _tmp526*_tmp667;
-    _d_alpha_v_dot(1, 8) = -_tmp226*_tmp247 - _tmp531*_tmp685;
+    const Scalar _part64 = _tmp214 * _tmp397 + _tmp214 * _tmp407 + _tmp214 * _tmp408 +
+        _tmp214 * _tmp411 + _tmp269 * _tmp645 + _tmp277 * _tmp645 + _tmp281 * _tmp645 +
+        _tmp286 * _tmp645 + _tmp293 * _tmp645 + _tmp295 * _tmp645 - _tmp638 - _tmp640;
+    _d_alpha_v_dot(1, 1) = _part64 + _tmp642 + _tmp644 - _tmp646;
+    const Scalar _part65 = _tmp269 * _tmp661 + _tmp271 * _tmp661 +
+        _tmp273 * (_tmp222 * _tmp376 + _tmp326 * _tmp671 + _tmp670) + _tmp277 * _tmp661 +
+        _tmp281 * _tmp661 + _tmp286 * _tmp661 + _tmp289 * _tmp661 + _tmp293 * _tmp661 +
+        _tmp295 * _tmp661;
+    const Scalar _part66 = _part65 - _tmp300 * _tmp649 + _tmp300 * _tmp650 + _tmp300 * _tmp651 +
+        _tmp300 * _tmp652 + _tmp300 * _tmp654 + _tmp310 * _tmp636 + _tmp316 * _tmp657 +
+        _tmp320 * _tmp658 + _tmp323 * _tmp659 + _tmp330 * _tmp662;
+    _d_alpha_v_dot(1, 2) = _part66 + _tmp332 * _tmp661 + _tmp341 * _tmp664 + _tmp350 * _tmp665 +
+        _tmp357 * _tmp666 + _tmp363 * _tmp667 + _tmp366 * _tmp668 - _tmp64 * _tmp663 + _tmp648 +
+        _tmp656;
+    const Scalar _part67 = -_tmp224 * ref(7) - _tmp247 * _tmp385 * _tmp672 -
+        _tmp253 * (_tmp100 + _tmp673) + _tmp269 * _tmp679 + _tmp277 * _tmp679 + _tmp281 * _tmp679 +
+        _tmp286 * _tmp679 + _tmp295 * _tmp679 + _tmp391 * _tmp676 + _tmp394 * _tmp677;
+    _d_alpha_v_dot(1, 3) = _part67 + _tmp397 * _tmp678 + _tmp398 * _tmp636 + _tmp407 * _tmp678 +
+        _tmp408 * _tmp678 + _tmp411 * _tmp678 + _tmp412 * _tmp678 - _tmp674 * ref(4) +
+        _tmp674 * m(4);
+    const Scalar _part68 = -_tmp116 * ref(7) + _tmp215 + _tmp226 * _tmp397 + _tmp226 * _tmp407 +
+        _tmp226 * _tmp411 - _tmp247 * _tmp673 - _tmp253 * (_tmp114 + _tmp399 * _tmp672) +
+        _tmp269 * _tmp682 + _tmp273 * (_tmp226 * _tmp274 + _tmp641);
+    _d_alpha_v_dot(1, 4) = _part68 + _tmp277 * _tmp682 + _tmp281 * _tmp682 + _tmp286 * _tmp682 +
+        _tmp293 * _tmp682 + _tmp295 * _tmp682 + _tmp387 + _tmp391 * _tmp681 + _tmp403 * _tmp677 +
+        _tmp409 * _tmp636 - _tmp557 - _tmp680 * ref(4) + _tmp680 * m(4);
+    const Scalar _part69 = -_tmp139 * _tmp663 + _tmp223 + _tmp269 * _tmp683 + _tmp271 * _tmp683 +
+        _tmp273 * (_tmp222 * _tmp454 + _tmp426 * _tmp671 + _tmp684) + _tmp277 * _tmp683 +
+        _tmp281 * _tmp683 + _tmp286 * _tmp683 + _tmp289 * _tmp683;
+    const Scalar _part70 = _part69 + _tmp293 * _tmp683 + _tmp295 * _tmp683 + _tmp332 * _tmp683 +
+        _tmp366 * _tmp658 + _tmp413 * _tmp636 - _tmp414 * _tmp649 + _tmp414 * _tmp650 +
+        _tmp414 * _tmp651 + _tmp414 * _tmp652 + _tmp414 * _tmp654;
+    _d_alpha_v_dot(1, 5) = _part70 + _tmp419 * _tmp655 + _tmp422 * _tmp657 + _tmp424 * _tmp659 +
+        _tmp428 * _tmp662 + _tmp430 * _tmp665 + _tmp432 * _tmp666 + _tmp439 * _tmp664 +
+        _tmp445 * _tmp668 + _tmp450 * _tmp667 + _tmp647;
+    const Scalar _part71 = _tmp228 * _tmp475 + _tmp229 * _tmp462 + _tmp230 * _tmp461 +
+        _tmp269 * _tmp687 + _tmp271 * _tmp687 +
+        _tmp273 * (_tmp222 * _tmp501 + _tmp463 * _tmp671 + _tmp688) + _tmp277 * _tmp687 +
+        _tmp281 * _tmp687 + _tmp286 * _tmp687;
+    const Scalar _part72 = _part71 + _tmp289 * _tmp687 + _tmp293 * _tmp687 + _tmp295 * _tmp687 +
+        _tmp332 * _tmp687 + _tmp357 * _tmp658 + _tmp432 * _tmp668 - _tmp456 * _tmp686 -
+        _tmp458 * _tmp685 - _tmp460 * _tmp649 + _tmp460 * _tmp650;
+    _d_alpha_v_dot(1, 6) = _part72 + _tmp460 * _tmp651 + _tmp460 * _tmp652 + _tmp460 * _tmp654 +
+        _tmp468 * _tmp657 + _tmp469 * _tmp659 + _tmp471 * _tmp662 + _tmp474 * _tmp664 +
+        _tmp490 * _tmp666 + _tmp495 * _tmp665 + _tmp497 * _tmp667;
+    const Scalar _part73 = -_tmp21 * _tmp242 * _tmp686 - _tmp218 * _tmp502 * _tmp689 +
+        _tmp228 * _tmp515 + _tmp229 * _tmp505 + _tmp269 * _tmp690 + _tmp271 * _tmp690 +
+        _tmp273 * (_tmp222 * _tmp530 + _tmp506 * _tmp671 + _tmp691) + _tmp277 * _tmp690;
+    const Scalar _part74 = _part73 + _tmp281 * _tmp690 + _tmp286 * _tmp690 + _tmp289 * _tmp690 +
+        _tmp293 * _tmp690 + _tmp295 * _tmp690 + _tmp332 * _tmp690 + _tmp350 * _tmp658 +
+        _tmp430 * _tmp668 - _tmp503 * _tmp649 + _tmp503 * _tmp650;
+    _d_alpha_v_dot(1, 7) = _part74 + _tmp503 * _tmp651 + _tmp503 * _tmp652 + _tmp503 * _tmp654 +
+        _tmp509 * _tmp657 + _tmp510 * _tmp659 + _tmp512 * _tmp662 + _tmp514 * _tmp664 +
+        _tmp523 * _tmp665 + _tmp524 * _tmp666 + _tmp526 * _tmp667;
+    _d_alpha_v_dot(1, 8) = -_tmp226 * _tmp247 - _tmp531 * _tmp685;
     _d_alpha_v_dot(1, 9) = _tmp229;
-    _d_alpha_v_dot(1, 10) = _tmp143*_tmp229*_tmp282 + _tmp20*_tmp230;
-    _d_alpha_v_dot(1, 11) = -_tmp143*_tmp230 + _tmp153*_tmp20*_tmp221*_tmp282*_tmp72;
+    _d_alpha_v_dot(1, 10) = _tmp143 * _tmp229 * _tmp282 + _tmp20 * _tmp230;
+    _d_alpha_v_dot(1, 11) = -_tmp143 * _tmp230 + _tmp153 * _tmp20 * _tmp221 * _tmp282 * _tmp72;
     _d_alpha_v_dot(1, 16) = _tmp637;
-    _d_alpha_v_dot(1, 17) = _tmp231*_tmp397 + _tmp231*_tmp407 + _tmp231*_tmp408 + _tmp231*_tmp411 + _tmp269*_tmp692 + _tmp277*_tmp692 + _tmp281*_tmp692 + _tmp286*_tmp692 + _tmp293*_tmp692 + _tmp295*_tmp692 + _tmp638 + _tmp640 - _tmp642 - _tmp644 + _tmp646;
-    _d_alpha_v_dot(1, 18) = -_tmp169*_tmp663 + _tmp269*_tmp693 + _tmp271*_tmp693 + _tmp273*(_tmp222*_tmp550 + _tmp542*_tmp671 + _tmp694) + _tmp277*_tmp693 + _tmp281*_tmp693 + _tmp286*_tmp693 + _tmp289*_tmp693 + _tmp293*_tmp693 + _tmp295*_tmp693 + _tmp330*_tmp658 + _tmp332*_tmp693 + _tmp428*_tmp668 + _tmp471*_tmp666 + _tmp512*_tmp665 - _tmp533*_tmp649 + _tmp533*_tmp650 + _tmp533*_tmp651 + _tmp533*_tmp652 + _tmp533*_tmp654 + _tmp534*_tmp636 + _tmp536*_tmp657 + _tmp538*_tmp662 + _tmp540*_tmp659 + _tmp545*_tmp664 + _tmp546*_tmp667 - _tmp648 - _tmp656;
-    _d_alpha_v_dot(1, 19) = _tmp551*_tmp636 + _tmp553*_tmp696;
-    _d_alpha_v_dot(1, 20) = _tmp232 + _tmp234*_tmp397 + _tmp234*_tmp407 + _tmp234*_tmp411 + _tmp269*_tmp697 + _tmp273*(_tmp196*_tmp234*_tmp72 - _tmp641) + _tmp277*_tmp697 + _tmp281*_tmp697 + _tmp286*_tmp697 + _tmp293*_tmp697 + _tmp295*_tmp697 + _tmp558 + _tmp559*_tmp696 + _tmp560*_tmp636;
-    _d_alpha_v_dot(1, 21) = -_tmp185*_tmp663 + _tmp233 + _tmp269*_tmp698 + _tmp271*_tmp698 + _tmp273*(_tmp222*_tmp577 + _tmp568*_tmp671 + _tmp699) + _tmp277*_tmp698 + _tmp281*_tmp698 + _tmp286*_tmp698 + _tmp289*_tmp698 + _tmp293*_tmp698 + _tmp295*_tmp698 + _tmp332*_tmp698 + _tmp363*_tmp658 + _tmp450*_tmp668 + _tmp497*_tmp666 + _tmp526*_tmp665 + _tmp546*_tmp662 + _tmp561*_tmp636 - _tmp562*_tmp649 + _tmp562*_tmp650 + _tmp562*_tmp651 + _tmp562*_tmp652 + _tmp562*_tmp654 + _tmp563*_tmp655 + _tmp565*_tmp657 + _tmp566*_tmp659 + _tmp572*_tmp667 + _tmp574*_tmp664 - _tmp647;
-    _d_alpha_v_dot(1, 22) = _tmp578*_tmp636;
-    _d_alpha_v_dot(1, 23) = _tmp234*_tmp57 + _tmp237*_tmp582*k(24) - _tmp581;
-    _d_alpha_v_dot(1, 24) = -_tmp191*_tmp700 + _tmp235 + _tmp269*_tmp701 + _tmp271*_tmp701 + _tmp273*(_tmp222*_tmp595 + _tmp588*_tmp671 + _tmp702) + _tmp277*_tmp701 + _tmp281*_tmp701 + _tmp286*_tmp701 + _tmp289*_tmp701 + _tmp293*_tmp701 + _tmp295*_tmp701 + _tmp316*_tmp658 + _tmp332*_tmp701 + _tmp422*_tmp668 + _tmp468*_tmp666 + _tmp509*_tmp665 + _tmp536*_tmp662 + _tmp565*_tmp667 + _tmp583*_tmp650 + _tmp583*_tmp651 + _tmp583*_tmp652 + _tmp583*_tmp654 + _tmp585*_tmp657 + _tmp586*_tmp659 + _tmp590*_tmp636 + _tmp591*_tmp664 - _tmp592*_tmp663;
+    const Scalar _part75 = _tmp231 * _tmp397 + _tmp231 * _tmp407 + _tmp231 * _tmp408 +
+        _tmp231 * _tmp411 + _tmp269 * _tmp692 + _tmp277 * _tmp692 + _tmp281 * _tmp692 +
+        _tmp286 * _tmp692 + _tmp293 * _tmp692 + _tmp295 * _tmp692 + _tmp638 + _tmp640;
+    _d_alpha_v_dot(1, 17) = _part75 - _tmp642 - _tmp644 + _tmp646;
+    const Scalar _part76 = -_tmp169 * _tmp663 + _tmp269 * _tmp693 + _tmp271 * _tmp693 +
+        _tmp273 * (_tmp222 * _tmp550 + _tmp542 * _tmp671 + _tmp694) + _tmp277 * _tmp693 +
+        _tmp281 * _tmp693 + _tmp286 * _tmp693 + _tmp289 * _tmp693 + _tmp293 * _tmp693;
+    const Scalar _part77 = _part76 + _tmp295 * _tmp693 + _tmp330 * _tmp658 + _tmp332 * _tmp693 +
+        _tmp428 * _tmp668 + _tmp471 * _tmp666 + _tmp512 * _tmp665 - _tmp533 * _tmp649 +
+        _tmp533 * _tmp650 + _tmp533 * _tmp651 + _tmp533 * _tmp652;
+    _d_alpha_v_dot(1, 18) = _part77 + _tmp533 * _tmp654 + _tmp534 * _tmp636 + _tmp536 * _tmp657 +
+        _tmp538 * _tmp662 + _tmp540 * _tmp659 + _tmp545 * _tmp664 + _tmp546 * _tmp667 - _tmp648 -
+        _tmp656;
+    _d_alpha_v_dot(1, 19) = _tmp551 * _tmp636 + _tmp553 * _tmp696;
+    const Scalar _part78 = _tmp232 + _tmp234 * _tmp397 + _tmp234 * _tmp407 + _tmp234 * _tmp411 +
+        _tmp269 * _tmp697 + _tmp273 * (_tmp196 * _tmp234 * _tmp72 - _tmp641) + _tmp277 * _tmp697 +
+        _tmp281 * _tmp697 + _tmp286 * _tmp697 + _tmp293 * _tmp697;
+    _d_alpha_v_dot(1, 20) =
+        _part78 + _tmp295 * _tmp697 + _tmp558 + _tmp559 * _tmp696 + _tmp560 * _tmp636;
+    const Scalar _part79 = -_tmp185 * _tmp663 + _tmp233 + _tmp269 * _tmp698 + _tmp271 * _tmp698 +
+        _tmp273 * (_tmp222 * _tmp577 + _tmp568 * _tmp671 + _tmp699) + _tmp277 * _tmp698 +
+        _tmp281 * _tmp698 + _tmp286 * _tmp698 + _tmp289 * _tmp698;
+    const Scalar _part80 = _part79 + _tmp293 * _tmp698 + _tmp295 * _tmp698 + _tmp332 * _tmp698 +
+        _tmp363 * _tmp658 + _tmp450 * _tmp668 + _tmp497 * _tmp666 + _tmp526 * _tmp665 +
+        _tmp546 * _tmp662 + _tmp561 * _tmp636 - _tmp562 * _tmp649;
+    _d_alpha_v_dot(1, 21) = _part80 + _tmp562 * _tmp650 + _tmp562 * _tmp651 + _tmp562 * _tmp652 +
+        _tmp562 * _tmp654 + _tmp563 * _tmp655 + _tmp565 * _tmp657 + _tmp566 * _tmp659 +
+        _tmp572 * _tmp667 + _tmp574 * _tmp664 - _tmp647;
+    _d_alpha_v_dot(1, 22) = _tmp578 * _tmp636;
+    _d_alpha_v_dot(1, 23) = _tmp234 * _tmp57 + _tmp237 * _tmp582 * k(24) - _tmp581;
+    const Scalar _part81 = -_tmp191 * _tmp700 + _tmp235 + _tmp269 * _tmp701 + _tmp271 * _tmp701 +
+        _tmp273 * (_tmp222 * _tmp595 + _tmp588 * _tmp671 + _tmp702) + _tmp277 * _tmp701 +
+        _tmp281 * _tmp701 + _tmp286 * _tmp701 + _tmp289 * _tmp701;
+    const Scalar _part82 = _part81 + _tmp293 * _tmp701 + _tmp295 * _tmp701 + _tmp316 * _tmp658 +
+        _tmp332 * _tmp701 + _tmp422 * _tmp668 + _tmp468 * _tmp666 + _tmp509 * _tmp665 +
+        _tmp536 * _tmp662 + _tmp565 * _tmp667 + _tmp583 * _tmp650;
+    _d_alpha_v_dot(1, 24) = _part82 + _tmp583 * _tmp651 + _tmp583 * _tmp652 + _tmp583 * _tmp654 +
+        _tmp585 * _tmp657 + _tmp586 * _tmp659 + _tmp590 * _tmp636 + _tmp591 * _tmp664 -
+        _tmp592 * _tmp663;
     _d_alpha_v_dot(1, 26) = _tmp189;
     _d_alpha_v_dot(1, 27) = _tmp236;
-    _d_alpha_v_dot(1, 35) = _tmp226*_tmp597 + _tmp228*_tmp617 + _tmp234*_tmp274*ref(7) + _tmp269*_tmp705 + _tmp270*_tmp703 + _tmp271*_tmp705 + _tmp273*(Scalar(2)*_tmp219*_tmp274 + _tmp222*_tmp619 + _tmp605*_tmp671) + _tmp274*_tmp650 + _tmp274*_tmp651 + _tmp274*_tmp654 + _tmp277*_tmp705 + _tmp280*_tmp691 + _tmp281*_tmp705 + _tmp285*_tmp688 + _tmp286*_tmp705 + _tmp288*_tmp704 + _tmp289*_tmp705 + _tmp293*_tmp705 + _tmp294*_tmp684 + _tmp295*_tmp705 + _tmp332*_tmp705 - _tmp57*ref(10) - _tmp579*ref(10) + _tmp598*_tmp678 + _tmp603*_tmp659 + _tmp607*_tmp657 + _tmp611*_tmp664 + _tmp612*_tmp658 + _tmp613*_tmp662 + _tmp614*_tmp665 + _tmp615*_tmp666 + _tmp616*_tmp667 + _tmp618*_tmp668 - _tmp636*k(25) - _tmp639 - _tmp641*ref(7) + _tmp670*m(5) + _tmp694*ref(5) + _tmp699*ref(8) + _tmp702*ref(11);
-    _d_alpha_v_dot(1, 36) = -_tmp199*ref(7) - _tmp247*_tmp676 - _tmp253*(_tmp198 + _tmp681) + _tmp269*_tmp706 + _tmp277*_tmp706 + _tmp281*_tmp706 + _tmp286*_tmp706 + _tmp295*_tmp706 + _tmp397*_tmp653 + _tmp407*_tmp653 + _tmp408*_tmp653 + _tmp411*_tmp653 + _tmp412*_tmp653 - _tmp643*ref(4) + _tmp643*m(4) - _tmp677*k(20);
-    _d_alpha_v_dot(1, 38) = -_tmp207*_tmp663 - _tmp208*_tmp700 + _tmp269*_tmp707 + _tmp271*_tmp707 + _tmp273*(_tmp222*_tmp631 + _tmp624*_tmp671 + _tmp704) + _tmp277*_tmp707 + _tmp281*_tmp707 + _tmp286*_tmp707 + _tmp289*_tmp707 + _tmp293*_tmp707 + _tmp295*_tmp707 + _tmp332*_tmp707 + _tmp341*_tmp658 + _tmp410*_tmp650 + _tmp410*_tmp651 + _tmp410*_tmp652 + _tmp410*_tmp654 + _tmp474*_tmp666 + _tmp514*_tmp665 + _tmp545*_tmp662 + _tmp591*_tmp657 + _tmp621*_tmp659 + _tmp623*_tmp664 + _tmp628*_tmp667 + _tmp630*_tmp668 - _tmp655*k(22);
-    _d_alpha_v_dot(1, 40) = -_tmp211*_tmp663 - _tmp212*_tmp700 + _tmp269*_tmp708 + _tmp271*_tmp708 + _tmp273*(_tmp222*_tmp635 + _tmp633*_tmp671 + _tmp703) + _tmp277*_tmp708 + _tmp281*_tmp708 + _tmp286*_tmp708 + _tmp289*_tmp708 + _tmp293*_tmp708 + _tmp295*_tmp708 + _tmp323*_tmp658 + _tmp332*_tmp708 + _tmp406*_tmp650 + _tmp406*_tmp651 + _tmp406*_tmp652 + _tmp406*_tmp654 + _tmp424*_tmp668 + _tmp469*_tmp666 + _tmp510*_tmp665 + _tmp540*_tmp662 + _tmp566*_tmp667 + _tmp586*_tmp657 + _tmp621*_tmp664 + _tmp632*_tmp659;
+    const Scalar _part83 = _tmp226 * _tmp597 + _tmp228 * _tmp617 + _tmp234 * _tmp274 * ref(7) +
+        _tmp269 * _tmp705 + _tmp270 * _tmp703 + _tmp271 * _tmp705 +
+        _tmp273 * (Scalar(2) * _tmp219 * _tmp274 + _tmp222 * _tmp619 + _tmp605 * _tmp671);
+    const Scalar _part84 = _part83 + _tmp274 * _tmp650 + _tmp274 * _tmp651 + _tmp274 * _tmp654 +
+        _tmp277 * _tmp705 + _tmp280 * _tmp691 + _tmp281 * _tmp705 + _tmp285 * _tmp688 +
+        _tmp286 * _tmp705 + _tmp288 * _tmp704 + _tmp289 * _tmp705;
+    const Scalar _part85 = _part84 + _tmp293 * _tmp705 + _tmp294 * _tmp684 + _tmp295 * _tmp705 +
+        _tmp332 * _tmp705 - _tmp57 * ref(10) - _tmp579 * ref(10) + _tmp598 * _tmp678 +
+        _tmp603 * _tmp659 + _tmp607 * _tmp657 + _tmp611 * _tmp664;
+    const Scalar _part86 = _part85 + _tmp612 * _tmp658 + _tmp613 * _tmp662 + _tmp614 * _tmp665 +
+        _tmp615 * _tmp666 + _tmp616 * _tmp667 + _tmp618 * _tmp668 - _tmp636 * k(25) - _tmp639 -
+        _tmp641 * ref(7) + _tmp670 * m(5) + _tmp694 * ref(5);
+    _d_alpha_v_dot(1, 35) = _part86 + _tmp699 * ref(8) + _tmp702 * ref(11);
+    const Scalar _part87 = -_tmp199 * ref(7) - _tmp247 * _tmp676 - _tmp253 * (_tmp198 + _tmp681) +
+        _tmp269 * _tmp706 + _tmp277 * _tmp706 + _tmp281 * _tmp706 + _tmp286 * _tmp706 +
+        _tmp295 * _tmp706 + _tmp397 * _tmp653 + _tmp407 * _tmp653;
+    _d_alpha_v_dot(1, 36) = _part87 + _tmp408 * _tmp653 + _tmp411 * _tmp653 + _tmp412 * _tmp653 -
+        _tmp643 * ref(4) + _tmp643 * m(4) - _tmp677 * k(20);
+    const Scalar _part88 = -_tmp207 * _tmp663 - _tmp208 * _tmp700 + _tmp269 * _tmp707 +
+        _tmp271 * _tmp707 + _tmp273 * (_tmp222 * _tmp631 + _tmp624 * _tmp671 + _tmp704) +
+        _tmp277 * _tmp707 + _tmp281 * _tmp707 + _tmp286 * _tmp707 + _tmp289 * _tmp707;
+    const Scalar _part89 = _part88 + _tmp293 * _tmp707 + _tmp295 * _tmp707 + _tmp332 * _tmp707 +
+        _tmp341 * _tmp658 + _tmp410 * _tmp650 + _tmp410 * _tmp651 + _tmp410 * _tmp652 +
+        _tmp410 * _tmp654 + _tmp474 * _tmp666 + _tmp514 * _tmp665;
+    _d_alpha_v_dot(1, 38) = _part89 + _tmp545 * _tmp662 + _tmp591 * _tmp657 + _tmp621 * _tmp659 +
+        _tmp623 * _tmp664 + _tmp628 * _tmp667 + _tmp630 * _tmp668 - _tmp655 * k(22);
+    const Scalar _part90 = -_tmp211 * _tmp663 - _tmp212 * _tmp700 + _tmp269 * _tmp708 +
+        _tmp271 * _tmp708 + _tmp273 * (_tmp222 * _tmp635 + _tmp633 * _tmp671 + _tmp703) +
+        _tmp277 * _tmp708 + _tmp281 * _tmp708 + _tmp286 * _tmp708 + _tmp289 * _tmp708;
+    const Scalar _part91 = _part90 + _tmp293 * _tmp708 + _tmp295 * _tmp708 + _tmp323 * _tmp658 +
+        _tmp332 * _tmp708 + _tmp406 * _tmp650 + _tmp406 * _tmp651 + _tmp406 * _tmp652 +
+        _tmp406 * _tmp654 + _tmp424 * _tmp668 + _tmp469 * _tmp666;
+    _d_alpha_v_dot(1, 40) = _part91 + _tmp510 * _tmp665 + _tmp540 * _tmp662 + _tmp566 * _tmp667 +
+        _tmp586 * _tmp657 + _tmp621 * _tmp664 + _tmp632 * _tmp659;
   }
   if (want_d_alpha_r) {
     Eigen::Matrix<Scalar, 2, 43>& _d_alpha_r = *d_alpha_r;
     _d_alpha_r.setZero();
-    _d_alpha_r(0, 0) = _tmp711*_tmp713;
-    _d_alpha_r(0, 1) = -_tmp715*_tmp716;
-    _d_alpha_r(0, 2) = _tmp19*_tmp242*_tmp28*_tmp719 - _tmp716*_tmp718;
-    _d_alpha_r(0, 3) = -_tmp60*_tmp689*_tmp721 + _tmp713*_tmp722;
-    _d_alpha_r(0, 4) = (Scalar(1)/Scalar(2))*_tmp0*_tmp113*_tmp19*_tmp242*_tmp28*_tmp57*_tmp68*adapt(1)*k(4) - _tmp716*_tmp723;
-    _d_alpha_r(0, 5) = _tmp19*_tmp242*_tmp28*_tmp726 - _tmp716*_tmp725;
-    _d_alpha_r(0, 6) = _tmp142*_tmp148*_tmp19*_tmp242*_tmp729 - _tmp149*_tmp19*_tmp728 + _tmp19*_tmp242*_tmp28*_tmp732 - _tmp716*_tmp731;
-    _d_alpha_r(0, 7) = _tmp142*_tmp158*_tmp19*_tmp242*_tmp729 - _tmp155*_tmp242*_tmp733 + _tmp155*_tmp244*_tmp28*_tmp727 - _tmp159*_tmp19*_tmp728 + _tmp19*_tmp242*_tmp28*_tmp736 - _tmp716*_tmp735;
-    _d_alpha_r(0, 8) = _tmp713*_tmp727 - _tmp713*_tmp738 + _tmp716*_tmp729 + _tmp716*_tmp737;
-    _d_alpha_r(0, 16) = _tmp713*_tmp739;
-    _d_alpha_r(0, 17) = -_tmp716*_tmp740;
-    _d_alpha_r(0, 18) = _tmp19*_tmp242*_tmp28*_tmp743 - _tmp716*_tmp742;
-    _d_alpha_r(0, 19) = _tmp713*_tmp744;
-    _d_alpha_r(0, 20) = -_tmp716*_tmp745;
-    _d_alpha_r(0, 21) = _tmp19*_tmp242*_tmp28*_tmp748 - _tmp716*_tmp747;
-    _d_alpha_r(0, 22) = -_tmp713*_tmp749;
-    _d_alpha_r(0, 23) = _tmp716*_tmp750;
-    _d_alpha_r(0, 24) = _tmp19*_tmp242*_tmp28*_tmp753 - _tmp716*_tmp752;
-    _d_alpha_r(0, 35) = _tmp19*_tmp242*_tmp28*_tmp756 - _tmp716*_tmp755;
-    _d_alpha_r(0, 36) = (Scalar(1)/Scalar(2))*_tmp0*_tmp13*_tmp19*_tmp242*_tmp28*_tmp57*_tmp68*k(4) - _tmp244*_tmp721*_tmp757;
-    _d_alpha_r(0, 38) = _tmp19*_tmp242*_tmp28*_tmp760 - _tmp716*_tmp759;
-    _d_alpha_r(0, 40) = _tmp19*_tmp242*_tmp28*_tmp763 - _tmp716*_tmp762;
+    _d_alpha_r(0, 0) = _tmp711 * _tmp713;
+    _d_alpha_r(0, 1) = -_tmp715 * _tmp716;
+    _d_alpha_r(0, 2) = _tmp19 * _tmp242 * _tmp28 * _tmp719 - _tmp716 * _tmp718;
+    _d_alpha_r(0, 3) = -_tmp60 * _tmp689 * _tmp721 + _tmp713 * _tmp722;
+    _d_alpha_r(0, 4) = (Scalar(1) / Scalar(2)) * _tmp0 * _tmp113 * _tmp19 * _tmp242 * _tmp28 *
+            _tmp57 * _tmp68 * adapt(1) * k(4) -
+        _tmp716 * _tmp723;
+    _d_alpha_r(0, 5) = _tmp19 * _tmp242 * _tmp28 * _tmp726 - _tmp716 * _tmp725;
+    _d_alpha_r(0, 6) = _tmp142 * _tmp148 * _tmp19 * _tmp242 * _tmp729 - _tmp149 * _tmp19 * _tmp728 +
+        _tmp19 * _tmp242 * _tmp28 * _tmp732 - _tmp716 * _tmp731;
+    _d_alpha_r(0, 7) = _tmp142 * _tmp158 * _tmp19 * _tmp242 * _tmp729 -
+        _tmp155 * _tmp242 * _tmp733 + _tmp155 * _tmp244 * _tmp28 * _tmp727 -
+        _tmp159 * _tmp19 * _tmp728 + _tmp19 * _tmp242 * _tmp28 * _tmp736 - _tmp716 * _tmp735;
+    _d_alpha_r(0, 8) =
+        _tmp713 * _tmp727 - _tmp713 * _tmp738 + _tmp716 * _tmp729 + _tmp716 * _tmp737;
+    _d_alpha_r(0, 16) = _tmp713 * _tmp739;
+    _d_alpha_r(0, 17) = -_tmp716 * _tmp740;
+    _d_alpha_r(0, 18) = _tmp19 * _tmp242 * _tmp28 * _tmp743 - _tmp716 * _tmp742;
+    _d_alpha_r(0, 19) = _tmp713 * _tmp744;
+    _d_alpha_r(0, 20) = -_tmp716 * _tmp745;
+    _d_alpha_r(0, 21) = _tmp19 * _tmp242 * _tmp28 * _tmp748 - _tmp716 * _tmp747;
+    _d_alpha_r(0, 22) = -_tmp713 * _tmp749;
+    _d_alpha_r(0, 23) = _tmp716 * _tmp750;
+    _d_alpha_r(0, 24) = _tmp19 * _tmp242 * _tmp28 * _tmp753 - _tmp716 * _tmp752;
+    _d_alpha_r(0, 35) = _tmp19 * _tmp242 * _tmp28 * _tmp756 - _tmp716 * _tmp755;
+    _d_alpha_r(0, 36) = (Scalar(1) / Scalar(2)) * _tmp0 * _tmp13 * _tmp19 * _tmp242 * _tmp28 *
+            _tmp57 * _tmp68 * k(4) -
+        _tmp244 * _tmp721 * _tmp757;
+    _d_alpha_r(0, 38) = _tmp19 * _tmp242 * _tmp28 * _tmp760 - _tmp716 * _tmp759;
+    _d_alpha_r(0, 40) = _tmp19 * _tmp242 * _tmp28 * _tmp763 - _tmp716 * _tmp762;
     _d_alpha_r(0, 41) = _tmp713;
     _d_alpha_r(0, 42) = -_tmp716;
-    _d_alpha_r(1, 0) = _tmp711*_tmp764;
-    _d_alpha_r(1, 1) = _tmp715*_tmp765;
-    _d_alpha_r(1, 2) = _tmp718*_tmp765 + _tmp719*_tmp764;
-    _d_alpha_r(1, 3) = _tmp60*_tmp766*_tmp99 + _tmp722*_tmp764;
-    _d_alpha_r(1, 4) = _tmp114*_tmp455*_tmp60*_tmp767 + _tmp723*_tmp765;
-    _d_alpha_r(1, 5) = _tmp725*_tmp765 + _tmp726*_tmp764;
-    _d_alpha_r(1, 6) = _tmp149*_tmp768 + _tmp149*_tmp769 - _tmp246*_tmp28*_tmp727 + _tmp252*_tmp733 + _tmp731*_tmp765 + _tmp732*_tmp764;
-    _d_alpha_r(1, 7) = _tmp159*_tmp768 + _tmp159*_tmp769 + _tmp243*_tmp712*_tmp729 - _tmp250*_tmp712*_tmp727 + _tmp735*_tmp765 + _tmp736*_tmp764;
-    _d_alpha_r(1, 8) = _tmp28*_tmp455*_tmp727 + _tmp28*_tmp457*_tmp729 - _tmp737*_tmp765 - _tmp738*_tmp764;
-    _d_alpha_r(1, 16) = _tmp739*_tmp764;
-    _d_alpha_r(1, 17) = _tmp740*_tmp765;
-    _d_alpha_r(1, 18) = _tmp742*_tmp765 + _tmp743*_tmp764;
-    _d_alpha_r(1, 19) = _tmp744*_tmp764;
-    _d_alpha_r(1, 20) = _tmp745*_tmp765;
-    _d_alpha_r(1, 21) = _tmp747*_tmp765 + _tmp748*_tmp764;
-    _d_alpha_r(1, 22) = -_tmp749*_tmp764;
-    _d_alpha_r(1, 23) = -_tmp750*_tmp765;
-    _d_alpha_r(1, 24) = _tmp752*_tmp765 + _tmp753*_tmp764;
-    _d_alpha_r(1, 35) = _tmp755*_tmp765 + _tmp756*_tmp764;
-    _d_alpha_r(1, 36) = _tmp455*_tmp757*_tmp767 + _tmp757*_tmp766;
-    _d_alpha_r(1, 38) = _tmp759*_tmp765 + _tmp760*_tmp764;
-    _d_alpha_r(1, 40) = _tmp762*_tmp765 + _tmp763*_tmp764;
+    _d_alpha_r(1, 0) = _tmp711 * _tmp764;
+    _d_alpha_r(1, 1) = _tmp715 * _tmp765;
+    _d_alpha_r(1, 2) = _tmp718 * _tmp765 + _tmp719 * _tmp764;
+    _d_alpha_r(1, 3) = _tmp60 * _tmp766 * _tmp99 + _tmp722 * _tmp764;
+    _d_alpha_r(1, 4) = _tmp114 * _tmp455 * _tmp60 * _tmp767 + _tmp723 * _tmp765;
+    _d_alpha_r(1, 5) = _tmp725 * _tmp765 + _tmp726 * _tmp764;
+    _d_alpha_r(1, 6) = _tmp149 * _tmp768 + _tmp149 * _tmp769 - _tmp246 * _tmp28 * _tmp727 +
+        _tmp252 * _tmp733 + _tmp731 * _tmp765 + _tmp732 * _tmp764;
+    _d_alpha_r(1, 7) = _tmp159 * _tmp768 + _tmp159 * _tmp769 + _tmp243 * _tmp712 * _tmp729 -
+        _tmp250 * _tmp712 * _tmp727 + _tmp735 * _tmp765 + _tmp736 * _tmp764;
+    _d_alpha_r(1, 8) = _tmp28 * _tmp455 * _tmp727 + _tmp28 * _tmp457 * _tmp729 - _tmp737 * _tmp765 -
+        _tmp738 * _tmp764;
+    _d_alpha_r(1, 16) = _tmp739 * _tmp764;
+    _d_alpha_r(1, 17) = _tmp740 * _tmp765;
+    _d_alpha_r(1, 18) = _tmp742 * _tmp765 + _tmp743 * _tmp764;
+    _d_alpha_r(1, 19) = _tmp744 * _tmp764;
+    _d_alpha_r(1, 20) = _tmp745 * _tmp765;
+    _d_alpha_r(1, 21) = _tmp747 * _tmp765 + _tmp748 * _tmp764;
+    _d_alpha_r(1, 22) = -_tmp749 * _tmp764;
+    _d_alpha_r(1, 23) = -_tmp750 * _tmp765;
+    _d_alpha_r(1, 24) = _tmp752 * _tmp765 + _tmp753 * _tmp764;
+    _d_alpha_r(1, 35) = _tmp755 * _tmp765 + _tmp756 * _tmp764;
+    _d_alpha_r(1, 36) = _tmp455 * _tmp757 * _tmp767 + _tmp757 * _tmp766;
+    _d_alpha_r(1, 38) = _tmp759 * _tmp765 + _tmp760 * _tmp764;
+    _d_alpha_r(1, 40) = _tmp762 * _tmp765 + _tmp763 * _tmp764;
     _d_alpha_r(1, 41) = _tmp764;
     _d_alpha_r(1, 42) = _tmp765;
   }
   if (want_d_alpha_psi) {
     Eigen::Matrix<Scalar, 1, 41>& _d_alpha_psi = *d_alpha_psi;
     _d_alpha_psi.setZero();
-    _d_alpha_psi(0, 6) = _tmp142*_tmp148*_tmp773*_tmp776 - _tmp21*_tmp28*m(10);
-    _d_alpha_psi(0, 7) = _tmp159*_tmp773*_tmp776 - _tmp28*_tmp776*_tmp778 + _tmp779*(_tmp143*_tmp155*_tmp774*m(10) - _tmp775*_tmp778/(_tmp773*_tmp773));
-    _d_alpha_psi(0, 10) = -_tmp144*_tmp28;
-    _d_alpha_psi(0, 15) = -_tmp779*k(9);
+    _d_alpha_psi(0, 6) = _tmp142 * _tmp148 * _tmp773 * _tmp776 - _tmp21 * _tmp28 * m(10);
+    _d_alpha_psi(0, 7) = _tmp159 * _tmp773 * _tmp776 - _tmp28 * _tmp776 * _tmp778 +
+        _tmp779 * (_tmp143 * _tmp155 * _tmp774 * m(10) - _tmp775 * _tmp778 / (_tmp773 * _tmp773));
+    _d_alpha_psi(0, 10) = -_tmp144 * _tmp28;
+    _d_alpha_psi(0, 15) = -_tmp779 * k(9);
     _d_alpha_psi(0, 32) = _tmp779;
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in backstepping/virtual_control_jacobians.cc.
+extern template void VirtualControlJacobians<double>(
+    const Eigen::Matrix<double, 16, 1>& m,
+    const Eigen::Matrix<double, 19, 1>& ref,
+    const Eigen::Matrix<double, 6, 1>& adapt,
+    const Eigen::Matrix<double, 5, 1>& filtered,
+    const Eigen::Matrix<double, 75, 1>& k,
+    Eigen::Matrix<double, 2, 41>* const d_alpha_v,
+    Eigen::Matrix<double, 2, 41>* const d_alpha_v_dot,
+    Eigen::Matrix<double, 2, 43>* const d_alpha_r,
+    Eigen::Matrix<double, 1, 41>* const d_alpha_psi);
 
 }  // namespace backstepping
 }  // namespace gen

@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -22,16 +21,20 @@ namespace helicopter {
  *
  * Arguments:
  *   x: (17x1) state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
- *   u: (4x1) input
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral] u: (4x1) input
  *     [delta_lat, delta_lon, delta_col, delta_ped]
  *   p: (38x1) parameters
- *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed, blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain, lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset, bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant, flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x, fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height, tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- *   wind: (6x1) wind velocity [m/s], NED then body axes
- *     [wind_north, wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z]
- *   v_im: scalar, main-rotor induced velocity [m/s], positive down
- * Returns:
- *   f: (17x1) state derivative, SI units per state per second
+ *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed,
+ * blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain,
+ * lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset,
+ * bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant,
+ * flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x,
+ * fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height,
+ * tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain,
+ * yaw_rate_command_gain] wind: (6x1) wind velocity [m/s], NED then body axes [wind_north,
+ * wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z] v_im: scalar, main-rotor induced
+ * velocity [m/s], positive down Returns: f: (17x1) state derivative, SI units per state per second
  *
  * Total ops after CSE: 222 (f 222).
  */
@@ -42,12 +45,15 @@ Eigen::Matrix<Scalar, 17, 1> Dynamics(const Eigen::Matrix<Scalar, 17, 1>& x,
                                       const Eigen::Matrix<Scalar, 6, 1>& wind,
                                       const Scalar& v_im) {
   // Total ops: 222
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
 
   // Intermediate terms (47)
-  const Scalar _tmp0 = Scalar(1)/(p(0));
+  const Scalar _tmp0 = Scalar(1) / (p(0));
   const Scalar _tmp1 = sin(x(12));
-  const Scalar _tmp2 = (p(6)*p(6));
+  const Scalar _tmp2 = (p(6) * p(6));
   const Scalar _tmp3 = sin(x(7));
   const Scalar _tmp4 = x(5) - wind(2);
   const Scalar _tmp5 = sin(x(8));
@@ -55,65 +61,80 @@ Eigen::Matrix<Scalar, 17, 1> Dynamics(const Eigen::Matrix<Scalar, 17, 1>& x,
   const Scalar _tmp7 = x(4) - wind(1);
   const Scalar _tmp8 = cos(x(8));
   const Scalar _tmp9 = x(3) - wind(0);
-  const Scalar _tmp10 = -_tmp3*_tmp4 + _tmp5*_tmp6*_tmp7 + _tmp6*_tmp8*_tmp9 - wind(3);
+  const Scalar _tmp10 = -_tmp3 * _tmp4 + _tmp5 * _tmp6 * _tmp7 + _tmp6 * _tmp8 * _tmp9 - wind(3);
   const Scalar _tmp11 = sin(x(6));
-  const Scalar _tmp12 = _tmp4*_tmp6;
+  const Scalar _tmp12 = _tmp4 * _tmp6;
   const Scalar _tmp13 = cos(x(6));
-  const Scalar _tmp14 = _tmp13*_tmp8;
-  const Scalar _tmp15 = _tmp11*_tmp5;
-  const Scalar _tmp16 = _tmp14 + _tmp15*_tmp3;
-  const Scalar _tmp17 = _tmp13*_tmp5;
-  const Scalar _tmp18 = _tmp11*_tmp8;
-  const Scalar _tmp19 = -_tmp17 + _tmp18*_tmp3;
-  const Scalar _tmp20 = _tmp11*_tmp12 + _tmp16*_tmp7 + _tmp19*_tmp9 - wind(4);
-  const Scalar _tmp21 = _tmp17*_tmp3 - _tmp18;
-  const Scalar _tmp22 = _tmp14*_tmp3 + _tmp15;
-  const Scalar _tmp23 = _tmp12*_tmp13 + _tmp21*_tmp7 + _tmp22*_tmp9 - wind(5);
+  const Scalar _tmp14 = _tmp13 * _tmp8;
+  const Scalar _tmp15 = _tmp11 * _tmp5;
+  const Scalar _tmp16 = _tmp14 + _tmp15 * _tmp3;
+  const Scalar _tmp17 = _tmp13 * _tmp5;
+  const Scalar _tmp18 = _tmp11 * _tmp8;
+  const Scalar _tmp19 = -_tmp17 + _tmp18 * _tmp3;
+  const Scalar _tmp20 = _tmp11 * _tmp12 + _tmp16 * _tmp7 + _tmp19 * _tmp9 - wind(4);
+  const Scalar _tmp21 = _tmp17 * _tmp3 - _tmp18;
+  const Scalar _tmp22 = _tmp14 * _tmp3 + _tmp15;
+  const Scalar _tmp23 = _tmp12 * _tmp13 + _tmp21 * _tmp7 + _tmp22 * _tmp9 - wind(5);
   const Scalar _tmp24 = _tmp23 - v_im;
-  const Scalar _tmp25 = _tmp10*x(12) - _tmp20*x(13) + _tmp24 + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15));
-  const Scalar _tmp26 = (Scalar(1)/Scalar(4))*_tmp2*_tmp25*p(5)*p(9)*p(8)*p(10)*p(7);
-  const Scalar _tmp27 = (_tmp10*_tmp10) + Scalar(1e-06);
-  const Scalar _tmp28 = (Scalar(1)/Scalar(2))*p(5);
-  const Scalar _tmp29 = _tmp28*sqrt((_tmp20*_tmp20) + (_tmp24*_tmp24) + _tmp27);
-  const Scalar _tmp30 = -_tmp1*_tmp26 - _tmp10*_tmp29*p(26);
-  const Scalar _tmp31 = -_tmp24*_tmp29*p(28) - _tmp26*cos(x(13))*cos(x(12));
+  const Scalar _tmp25 = _tmp10 * x(12) - _tmp20 * x(13) + _tmp24 +
+      (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15));
+  const Scalar _tmp26 =
+      (Scalar(1) / Scalar(4)) * _tmp2 * _tmp25 * p(5) * p(9) * p(8) * p(10) * p(7);
+  const Scalar _tmp27 = (_tmp10 * _tmp10) + Scalar(1e-06);
+  const Scalar _tmp28 = (Scalar(1) / Scalar(2)) * p(5);
+  const Scalar _tmp29 = _tmp28 * sqrt((_tmp20 * _tmp20) + (_tmp24 * _tmp24) + _tmp27);
+  const Scalar _tmp30 = -_tmp1 * _tmp26 - _tmp10 * _tmp29 * p(26);
+  const Scalar _tmp31 = -_tmp24 * _tmp29 * p(28) - _tmp26 * cos(x(13)) * cos(x(12));
   const Scalar _tmp32 = sin(x(13));
-  const Scalar _tmp33 = _tmp11*_tmp4*_tmp6 + _tmp16*_tmp7 + _tmp19*_tmp9 - p(31)*x(11) - p(33) - wind(4);
-  const Scalar _tmp34 = _tmp28*_tmp33*p(29)*(p(30)*sqrt(_tmp27 + ((_tmp23 + p(31)*x(10))*(_tmp23 + p(31)*x(10)))) + sqrt((_tmp33*_tmp33) + Scalar(1e-06)));
-  const Scalar _tmp35 = (Scalar(1)/Scalar(4))*_tmp2*_tmp25*_tmp32*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp20*_tmp29*p(27) - _tmp34;
+  const Scalar _tmp33 =
+      _tmp11 * _tmp4 * _tmp6 + _tmp16 * _tmp7 + _tmp19 * _tmp9 - p(31) * x(11) - p(33) - wind(4);
+  const Scalar _base0 = _tmp23 + p(31) * x(10);
+  const Scalar _tmp34 = _tmp28 * _tmp33 * p(29) *
+      (p(30) * sqrt(_tmp27 + (_base0 * _base0)) + sqrt((_tmp33 * _tmp33) + Scalar(1e-06)));
+  const Scalar _tmp35 =
+      (Scalar(1) / Scalar(4)) * _tmp2 * _tmp25 * _tmp32 * p(5) * p(9) * p(8) * p(10) * p(7) -
+      _tmp20 * _tmp29 * p(27) - _tmp34;
   const Scalar _tmp36 = tan(x(7));
-  const Scalar _tmp37 = _tmp11*x(10);
-  const Scalar _tmp38 = _tmp13*x(11);
-  const Scalar _tmp39 = Scalar(1)/(_tmp6);
+  const Scalar _tmp37 = _tmp11 * x(10);
+  const Scalar _tmp38 = _tmp13 * x(11);
+  const Scalar _tmp39 = Scalar(1) / (_tmp6);
   const Scalar _tmp40 = -p(3);
-  const Scalar _tmp41 = _tmp26*p(25) + p(24);
-  const Scalar _tmp42 = u(3)*p(37) - x(11);
-  const Scalar _tmp43 = Scalar(1)/(p(20));
-  const Scalar _tmp44 = u(1)*p(13)*p(11) + p(16);
-  const Scalar _tmp45 = u(0)*p(14)*p(11) + p(17);
-  const Scalar _tmp46 = Scalar(1)/(p(21));
+  const Scalar _tmp41 = _tmp26 * p(25) + p(24);
+  const Scalar _tmp42 = u(3) * p(37) - x(11);
+  const Scalar _tmp43 = Scalar(1) / (p(20));
+  const Scalar _tmp44 = u(1) * p(13) * p(11) + p(16);
+  const Scalar _tmp45 = u(0) * p(14) * p(11) + p(17);
+  const Scalar _tmp46 = Scalar(1) / (p(21));
 
   // Output terms (1)
   Eigen::Matrix<Scalar, 17, 1> _f;
   _f(0) = x(3);
   _f(1) = x(4);
   _f(2) = x(5);
-  _f(3) = _tmp0*(_tmp19*_tmp35 + _tmp22*_tmp31 + _tmp30*_tmp6*_tmp8);
-  _f(4) = _tmp0*(_tmp16*_tmp35 + _tmp21*_tmp31 + _tmp30*_tmp5*_tmp6);
-  _f(5) = _tmp0*(_tmp11*_tmp35*_tmp6 + _tmp13*_tmp31*_tmp6 - _tmp3*_tmp30) + p(4);
-  _f(6) = _tmp36*_tmp37 + _tmp36*_tmp38 + x(9);
-  _f(7) = -_tmp11*x(11) + _tmp13*x(10);
-  _f(8) = _tmp37*_tmp39 + _tmp38*_tmp39;
-  _f(9) = (_tmp32*_tmp41 - _tmp34*p(32) + x(10)*x(11)*(_tmp40 + p(2)))/p(1);
-  _f(10) = (_tmp1*_tmp41 + x(9)*x(11)*(-_tmp40 - p(1)))/p(2);
-  _f(11) = _tmp42*p(35) + p(34)*x(11) + x(16)*p(36);
-  _f(12) = -_tmp43*x(12) + _tmp43*(_tmp44*p(18) + x(14)*p(19)) + p(22)*x(13) - x(10);
-  _f(13) = -_tmp43*x(13) + _tmp43*(_tmp45*p(18) + x(15)*p(19)) + p(23)*x(12) - x(9);
-  _f(14) = _tmp44*_tmp46 - _tmp46*x(14) - x(10);
-  _f(15) = _tmp45*_tmp46 - _tmp46*x(15) - x(9);
+  _f(3) = _tmp0 * (_tmp19 * _tmp35 + _tmp22 * _tmp31 + _tmp30 * _tmp6 * _tmp8);
+  _f(4) = _tmp0 * (_tmp16 * _tmp35 + _tmp21 * _tmp31 + _tmp30 * _tmp5 * _tmp6);
+  _f(5) = _tmp0 * (_tmp11 * _tmp35 * _tmp6 + _tmp13 * _tmp31 * _tmp6 - _tmp3 * _tmp30) + p(4);
+  _f(6) = _tmp36 * _tmp37 + _tmp36 * _tmp38 + x(9);
+  _f(7) = -_tmp11 * x(11) + _tmp13 * x(10);
+  _f(8) = _tmp37 * _tmp39 + _tmp38 * _tmp39;
+  _f(9) = (_tmp32 * _tmp41 - _tmp34 * p(32) + x(10) * x(11) * (_tmp40 + p(2))) / p(1);
+  _f(10) = (_tmp1 * _tmp41 + x(9) * x(11) * (-_tmp40 - p(1))) / p(2);
+  _f(11) = _tmp42 * p(35) + p(34) * x(11) + x(16) * p(36);
+  _f(12) = -_tmp43 * x(12) + _tmp43 * (_tmp44 * p(18) + x(14) * p(19)) + p(22) * x(13) - x(10);
+  _f(13) = -_tmp43 * x(13) + _tmp43 * (_tmp45 * p(18) + x(15) * p(19)) + p(23) * x(12) - x(9);
+  _f(14) = _tmp44 * _tmp46 - _tmp46 * x(14) - x(10);
+  _f(15) = _tmp45 * _tmp46 - _tmp46 * x(15) - x(9);
   _f(16) = _tmp42;
   return _f;
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in helicopter/dynamics.cc.
+extern template Eigen::Matrix<double, 17, 1> Dynamics<double>(
+    const Eigen::Matrix<double, 17, 1>& x,
+    const Eigen::Matrix<double, 4, 1>& u,
+    const Eigen::Matrix<double, 38, 1>& p,
+    const Eigen::Matrix<double, 6, 1>& wind,
+    const double& v_im);
 
 }  // namespace helicopter
 }  // namespace gen

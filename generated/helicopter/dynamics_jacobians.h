@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -23,21 +22,23 @@ namespace helicopter {
  *
  * Arguments:
  *   x: (17x1) state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
- *   u: (4x1) input
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral] u: (4x1) input
  *     [delta_lat, delta_lon, delta_col, delta_ped]
  *   p: (38x1) parameters
- *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed, blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain, lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset, bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant, flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x, fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height, tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- *   wind: (6x1) wind velocity [m/s], NED then body axes
- *     [wind_north, wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z]
- *   v_im: scalar, main-rotor induced velocity [m/s], positive down
- * Outputs (each is computed only when its pointer is non-null):
- *   f: (17x1) state derivative
- *   df_dx: (17x17) partial of f w.r.t. the state
- *   df_du: (17x4) partial of f w.r.t. the input
- *   df_dp: (17x38) partial of f w.r.t. the parameters
- *   df_dwind: (17x6) partial of f w.r.t. the wind
- *   df_dv_im: (17x1) partial of f w.r.t. v_im
+ *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed,
+ * blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain,
+ * lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset,
+ * bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant,
+ * flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x,
+ * fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height,
+ * tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain,
+ * yaw_rate_command_gain] wind: (6x1) wind velocity [m/s], NED then body axes [wind_north,
+ * wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z] v_im: scalar, main-rotor induced
+ * velocity [m/s], positive down Outputs (each is computed only when its pointer is non-null): f:
+ * (17x1) state derivative df_dx: (17x17) partial of f w.r.t. the state df_du: (17x4) partial of f
+ * w.r.t. the input df_dp: (17x38) partial of f w.r.t. the parameters df_dwind: (17x6) partial of f
+ * w.r.t. the wind df_dv_im: (17x1) partial of f w.r.t. v_im
  *
  * Total ops after CSE: 1825 (f 232, df_dx 916, df_du 107, df_dp 690, df_dwind 477, df_dv_im 120).
  */
@@ -54,7 +55,10 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
                        Eigen::Matrix<Scalar, 17, 6>* const df_dwind = nullptr,
                        Eigen::Matrix<Scalar, 17, 1>* const df_dv_im = nullptr) {
   // Total ops: 1825
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
 
   const bool want_f = f != nullptr;
   const bool want_df_dx = df_dx != nullptr;
@@ -64,7 +68,7 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
   const bool want_df_dv_im = df_dv_im != nullptr;
 
   // Intermediate terms (392)
-  const Scalar _tmp0 = Scalar(1)/(p(0));
+  const Scalar _tmp0 = Scalar(1) / (p(0));
   const Scalar _tmp1 = cos(x(8));
   const Scalar _tmp2 = cos(x(7));
   const Scalar _tmp6 = sin(x(12));
@@ -72,450 +76,506 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
   const Scalar _tmp10 = sin(x(8));
   const Scalar _tmp15 = sin(x(6));
   const Scalar _tmp18 = cos(x(6));
-  const Scalar _tmp19 = _tmp1*_tmp18;
-  const Scalar _tmp20 = _tmp10*_tmp15;
-  const Scalar _tmp21 = _tmp20*_tmp7;
+  const Scalar _tmp19 = _tmp1 * _tmp18;
+  const Scalar _tmp20 = _tmp10 * _tmp15;
+  const Scalar _tmp21 = _tmp20 * _tmp7;
   const Scalar _tmp22 = _tmp19 + _tmp21;
-  const Scalar _tmp24 = _tmp10*_tmp18;
-  const Scalar _tmp25 = _tmp1*_tmp15;
-  const Scalar _tmp26 = _tmp25*_tmp7;
+  const Scalar _tmp24 = _tmp10 * _tmp18;
+  const Scalar _tmp25 = _tmp1 * _tmp15;
+  const Scalar _tmp26 = _tmp25 * _tmp7;
   const Scalar _tmp27 = -_tmp24 + _tmp26;
-  const Scalar _tmp33 = _tmp18*_tmp2;
-  const Scalar _tmp35 = _tmp19*_tmp7;
+  const Scalar _tmp33 = _tmp18 * _tmp2;
+  const Scalar _tmp35 = _tmp19 * _tmp7;
   const Scalar _tmp36 = _tmp20 + _tmp35;
-  const Scalar _tmp38 = _tmp24*_tmp7;
+  const Scalar _tmp38 = _tmp24 * _tmp7;
   const Scalar _tmp39 = -_tmp25 + _tmp38;
-  const Scalar _tmp45 = p(9)*p(8)*p(10);
+  const Scalar _tmp45 = p(9) * p(8) * p(10);
   const Scalar _tmp56 = cos(x(13));
   const Scalar _tmp57 = cos(x(12));
   const Scalar _tmp65 = sin(x(13));
-  const Scalar _tmp86 = _tmp15*_tmp2;
-  const Scalar _tmp96 = Scalar(1)/(p(1));
-  const Scalar _tmp102 = Scalar(1)/(p(2));
-  Scalar _tmp3{}, _tmp4{}, _tmp5{}, _tmp8{}, _tmp9{}, _tmp11{}, _tmp12{}, _tmp13{}, _tmp14{}, _tmp16{}, _tmp17{}, _tmp23{}, _tmp28{}, _tmp29{}, _tmp34{}, _tmp37{}, _tmp40{}, _tmp41{}, _tmp42{}, _tmp43{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp58{}, _tmp61{}, _tmp62{}, _tmp66{};
+  const Scalar _tmp86 = _tmp15 * _tmp2;
+  const Scalar _tmp96 = Scalar(1) / (p(1));
+  const Scalar _tmp102 = Scalar(1) / (p(2));
+  Scalar _tmp3{}, _tmp4{}, _tmp5{}, _tmp8{}, _tmp9{}, _tmp11{}, _tmp12{}, _tmp13{}, _tmp14{},
+      _tmp16{}, _tmp17{}, _tmp23{}, _tmp28{}, _tmp29{}, _tmp34{}, _tmp37{}, _tmp40{}, _tmp41{},
+      _tmp42{}, _tmp43{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp58{}, _tmp61{}, _tmp62{}, _tmp66{};
   if (want_f || want_df_dx || want_df_dp || want_df_dwind || want_df_dv_im) {
-    _tmp3 = (p(6)*p(6));
-    _tmp4 = (Scalar(1)/Scalar(4))*_tmp3;
-    _tmp5 = _tmp4*p(7);
+    _tmp3 = (p(6) * p(6));
+    _tmp4 = (Scalar(1) / Scalar(4)) * _tmp3;
+    _tmp5 = _tmp4 * p(7);
     _tmp8 = x(5) - wind(2);
-    _tmp9 = _tmp7*_tmp8;
+    _tmp9 = _tmp7 * _tmp8;
     _tmp11 = x(4) - wind(1);
     _tmp12 = x(3) - wind(0);
-    _tmp13 = -_tmp1*_tmp12*_tmp2 - _tmp10*_tmp11*_tmp2 + _tmp9 + wind(3);
+    _tmp13 = -_tmp1 * _tmp12 * _tmp2 - _tmp10 * _tmp11 * _tmp2 + _tmp9 + wind(3);
     _tmp14 = -_tmp13;
-    _tmp16 = _tmp2*_tmp8;
-    _tmp17 = _tmp15*_tmp16;
-    _tmp23 = _tmp11*_tmp22;
-    _tmp28 = _tmp12*_tmp27;
+    _tmp16 = _tmp2 * _tmp8;
+    _tmp17 = _tmp15 * _tmp16;
+    _tmp23 = _tmp11 * _tmp22;
+    _tmp28 = _tmp12 * _tmp27;
     _tmp29 = _tmp17 + _tmp23 + _tmp28 - wind(4);
-    _tmp34 = _tmp33*_tmp8;
-    _tmp37 = _tmp12*_tmp36;
-    _tmp40 = _tmp11*_tmp39;
+    _tmp34 = _tmp33 * _tmp8;
+    _tmp37 = _tmp12 * _tmp36;
+    _tmp40 = _tmp11 * _tmp39;
     _tmp41 = _tmp34 + _tmp37 + _tmp40;
     _tmp42 = _tmp41 - wind(5);
     _tmp43 = _tmp42 - v_im;
-    _tmp49 = (Scalar(1)/Scalar(2))*_tmp14;
-    _tmp50 = (_tmp14*_tmp14) + Scalar(1e-06);
-    _tmp51 = sqrt((_tmp29*_tmp29) + (_tmp43*_tmp43) + _tmp50);
-    _tmp58 = _tmp5*p(5);
-    _tmp61 = (Scalar(1)/Scalar(2))*_tmp43;
-    _tmp62 = _tmp51*p(28);
-    _tmp66 = (Scalar(1)/Scalar(2))*_tmp29;
+    _tmp49 = (Scalar(1) / Scalar(2)) * _tmp14;
+    _tmp50 = (_tmp14 * _tmp14) + Scalar(1e-06);
+    _tmp51 = sqrt((_tmp29 * _tmp29) + (_tmp43 * _tmp43) + _tmp50);
+    _tmp58 = _tmp5 * p(5);
+    _tmp61 = (Scalar(1) / Scalar(2)) * _tmp43;
+    _tmp62 = _tmp51 * p(28);
+    _tmp66 = (Scalar(1) / Scalar(2)) * _tmp29;
   }
   Scalar _tmp115{}, _tmp133{}, _tmp150{}, _tmp264{}, _tmp265{};
   if (want_df_dx || want_df_du || want_df_dp || want_df_dwind || want_df_dv_im) {
-    _tmp115 = _tmp1*_tmp2;
-    _tmp133 = _tmp56*_tmp57;
-    _tmp150 = _tmp10*_tmp2;
-    _tmp264 = _tmp102*_tmp6;
-    _tmp265 = _tmp264*p(25);
+    _tmp115 = _tmp1 * _tmp2;
+    _tmp133 = _tmp56 * _tmp57;
+    _tmp150 = _tmp10 * _tmp2;
+    _tmp264 = _tmp102 * _tmp6;
+    _tmp265 = _tmp264 * p(25);
   }
   Scalar _tmp30{}, _tmp107{}, _tmp114{};
   if (want_f || want_df_dx || want_df_du || want_df_dp) {
-    _tmp30 = p(12)*p(11);
-    _tmp107 = Scalar(1)/(p(20));
-    _tmp114 = Scalar(1)/(p(21));
+    _tmp30 = p(12) * p(11);
+    _tmp107 = Scalar(1) / (p(20));
+    _tmp114 = Scalar(1) / (p(21));
   }
-  Scalar _tmp52{}, _tmp67{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp73{}, _tmp74{}, _tmp75{}, _tmp76{}, _tmp77{}, _tmp78{};
+  Scalar _tmp52{}, _tmp67{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp73{}, _tmp74{}, _tmp75{},
+      _tmp76{}, _tmp77{}, _tmp78{};
   if (want_f || want_df_dx || want_df_dp || want_df_dwind) {
-    _tmp52 = _tmp51*p(26);
-    _tmp67 = _tmp51*p(27);
+    _tmp52 = _tmp51 * p(26);
+    _tmp67 = _tmp51 * p(27);
     _tmp69 = -_tmp17;
-    _tmp70 = -_tmp23 - _tmp28 + _tmp69 + p(31)*x(11) + p(33) + wind(4);
+    _tmp70 = -_tmp23 - _tmp28 + _tmp69 + p(31) * x(11) + p(33) + wind(4);
     _tmp71 = -_tmp70;
-    _tmp72 = (_tmp71*_tmp71);
+    _tmp72 = (_tmp71 * _tmp71);
     _tmp73 = sqrt(_tmp72 + Scalar(1e-06));
-    _tmp74 = _tmp42 + p(31)*x(10);
-    _tmp75 = sqrt(_tmp50 + (_tmp74*_tmp74));
-    _tmp76 = _tmp73 + _tmp75*p(30);
-    _tmp77 = (Scalar(1)/Scalar(2))*p(29);
-    _tmp78 = _tmp76*_tmp77;
+    _tmp74 = _tmp42 + p(31) * x(10);
+    _tmp75 = sqrt(_tmp50 + (_tmp74 * _tmp74));
+    _tmp76 = _tmp73 + _tmp75 * p(30);
+    _tmp77 = (Scalar(1) / Scalar(2)) * p(29);
+    _tmp78 = _tmp76 * _tmp77;
   }
   Scalar _tmp261{}, _tmp262{};
   if (want_df_dx || want_df_du || want_df_dp || want_df_dv_im) {
-    _tmp261 = _tmp65*_tmp96;
-    _tmp262 = _tmp261*p(25);
+    _tmp261 = _tmp65 * _tmp96;
+    _tmp262 = _tmp261 * p(25);
   }
   Scalar _tmp120{};
   if (want_df_dx || want_df_dp || want_df_dwind || want_df_dv_im) {
-    _tmp120 = (Scalar(1)/Scalar(2))*p(5);
+    _tmp120 = (Scalar(1) / Scalar(2)) * p(5);
   }
-  Scalar _tmp31{}, _tmp32{}, _tmp44{}, _tmp46{}, _tmp47{}, _tmp48{}, _tmp53{}, _tmp54{}, _tmp55{}, _tmp59{}, _tmp60{}, _tmp63{}, _tmp64{}, _tmp68{}, _tmp79{}, _tmp80{}, _tmp81{}, _tmp82{}, _tmp83{}, _tmp85{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{}, _tmp103{}, _tmp104{};
+  Scalar _tmp31{}, _tmp32{}, _tmp44{}, _tmp46{}, _tmp47{}, _tmp48{}, _tmp53{}, _tmp54{}, _tmp55{},
+      _tmp59{}, _tmp60{}, _tmp63{}, _tmp64{}, _tmp68{}, _tmp79{}, _tmp80{}, _tmp81{}, _tmp82{},
+      _tmp83{}, _tmp85{}, _tmp97{}, _tmp98{}, _tmp99{}, _tmp100{}, _tmp103{}, _tmp104{};
   if (want_f || want_df_dx || want_df_dp) {
-    _tmp31 = _tmp30*u(2) + p(15);
-    _tmp32 = p(6)*p(7);
-    _tmp44 = _tmp14*x(12) - _tmp29*x(13) + (Scalar(2)/Scalar(3))*_tmp31*_tmp32 + _tmp43;
-    _tmp46 = _tmp44*_tmp45;
-    _tmp47 = _tmp46*_tmp6;
-    _tmp48 = _tmp47*_tmp5;
-    _tmp53 = _tmp49*_tmp52;
-    _tmp54 = -_tmp48*p(5) - _tmp53*p(5);
-    _tmp55 = _tmp2*_tmp54;
-    _tmp59 = _tmp46*_tmp58;
-    _tmp60 = _tmp57*_tmp59;
-    _tmp63 = _tmp61*_tmp62;
-    _tmp64 = -_tmp56*_tmp60 - _tmp63*p(5);
-    _tmp68 = _tmp66*_tmp67;
-    _tmp79 = _tmp71*_tmp78;
-    _tmp80 = _tmp79*p(5);
-    _tmp81 = (Scalar(1)/Scalar(4))*_tmp3*_tmp44*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp68*p(5) - _tmp80;
-    _tmp82 = _tmp1*_tmp55 + _tmp27*_tmp81 + _tmp36*_tmp64;
-    _tmp83 = _tmp10*_tmp55;
-    _tmp85 = _tmp54*_tmp7;
+    _tmp31 = _tmp30 * u(2) + p(15);
+    _tmp32 = p(6) * p(7);
+    _tmp44 = _tmp14 * x(12) - _tmp29 * x(13) + (Scalar(2) / Scalar(3)) * _tmp31 * _tmp32 + _tmp43;
+    _tmp46 = _tmp44 * _tmp45;
+    _tmp47 = _tmp46 * _tmp6;
+    _tmp48 = _tmp47 * _tmp5;
+    _tmp53 = _tmp49 * _tmp52;
+    _tmp54 = -_tmp48 * p(5) - _tmp53 * p(5);
+    _tmp55 = _tmp2 * _tmp54;
+    _tmp59 = _tmp46 * _tmp58;
+    _tmp60 = _tmp57 * _tmp59;
+    _tmp63 = _tmp61 * _tmp62;
+    _tmp64 = -_tmp56 * _tmp60 - _tmp63 * p(5);
+    _tmp68 = _tmp66 * _tmp67;
+    _tmp79 = _tmp71 * _tmp78;
+    _tmp80 = _tmp79 * p(5);
+    _tmp81 = (Scalar(1) / Scalar(4)) * _tmp3 * _tmp44 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp68 * p(5) - _tmp80;
+    _tmp82 = _tmp1 * _tmp55 + _tmp27 * _tmp81 + _tmp36 * _tmp64;
+    _tmp83 = _tmp10 * _tmp55;
+    _tmp85 = _tmp54 * _tmp7;
     _tmp97 = -p(3);
     _tmp98 = _tmp97 + p(2);
-    _tmp99 = _tmp46*p(25);
-    _tmp100 = _tmp58*_tmp99 + p(24);
+    _tmp99 = _tmp46 * p(25);
+    _tmp100 = _tmp58 * _tmp99 + p(24);
     _tmp103 = -_tmp97 - p(1);
-    _tmp104 = _tmp103*x(11);
+    _tmp104 = _tmp103 * x(11);
   }
   Scalar _tmp108{}, _tmp111{};
   if (want_f || want_df_du || want_df_dp) {
-    _tmp108 = p(13)*p(11);
-    _tmp111 = p(14)*p(11);
+    _tmp108 = p(13) * p(11);
+    _tmp111 = p(14) * p(11);
   }
-  Scalar _tmp123{}, _tmp139{}, _tmp142{}, _tmp143{}, _tmp144{}, _tmp145{}, _tmp146{}, _tmp147{}, _tmp154{}, _tmp169{}, _tmp170{}, _tmp239{}, _tmp259{};
+  Scalar _tmp123{}, _tmp139{}, _tmp142{}, _tmp143{}, _tmp144{}, _tmp145{}, _tmp146{}, _tmp147{},
+      _tmp154{}, _tmp169{}, _tmp170{}, _tmp239{}, _tmp259{};
   if (want_df_dx || want_df_dp || want_df_dwind) {
-    _tmp123 = _tmp115*_tmp14;
-    _tmp139 = _tmp78*p(5);
-    _tmp142 = Scalar(1)/(_tmp73);
-    _tmp143 = _tmp142*_tmp71;
-    _tmp144 = (Scalar(1)/Scalar(2))*_tmp143;
-    _tmp145 = p(30)/_tmp75;
-    _tmp146 = _tmp77*p(5);
-    _tmp147 = _tmp146*_tmp71;
-    _tmp154 = _tmp14*_tmp150;
-    _tmp169 = _tmp14*_tmp7;
-    _tmp170 = _tmp33*_tmp43;
-    _tmp239 = p(5)*p(29);
-    _tmp259 = _tmp139*p(32);
+    _tmp123 = _tmp115 * _tmp14;
+    _tmp139 = _tmp78 * p(5);
+    _tmp142 = Scalar(1) / (_tmp73);
+    _tmp143 = _tmp142 * _tmp71;
+    _tmp144 = (Scalar(1) / Scalar(2)) * _tmp143;
+    _tmp145 = p(30) / _tmp75;
+    _tmp146 = _tmp77 * p(5);
+    _tmp147 = _tmp146 * _tmp71;
+    _tmp154 = _tmp14 * _tmp150;
+    _tmp169 = _tmp14 * _tmp7;
+    _tmp170 = _tmp33 * _tmp43;
+    _tmp239 = p(5) * p(29);
+    _tmp259 = _tmp139 * p(32);
   }
-  Scalar _tmp118{}, _tmp119{}, _tmp129{}, _tmp131{}, _tmp134{}, _tmp135{}, _tmp136{}, _tmp141{}, _tmp244{}, _tmp266{};
+  Scalar _tmp118{}, _tmp119{}, _tmp129{}, _tmp131{}, _tmp134{}, _tmp135{}, _tmp136{}, _tmp141{},
+      _tmp244{}, _tmp266{};
   if (want_df_dx || want_df_dwind || want_df_dv_im) {
-    _tmp118 = _tmp45*_tmp58;
-    _tmp119 = _tmp118*_tmp6;
-    _tmp129 = p(5)/_tmp51;
-    _tmp131 = _tmp49*p(26);
-    _tmp134 = _tmp118*_tmp133;
-    _tmp135 = _tmp120*_tmp62;
-    _tmp136 = _tmp61*p(28);
-    _tmp141 = _tmp66*p(27);
-    _tmp244 = _tmp118*_tmp65;
-    _tmp266 = _tmp118*_tmp265;
+    _tmp118 = _tmp45 * _tmp58;
+    _tmp119 = _tmp118 * _tmp6;
+    _tmp129 = p(5) / _tmp51;
+    _tmp131 = _tmp49 * p(26);
+    _tmp134 = _tmp118 * _tmp133;
+    _tmp135 = _tmp120 * _tmp62;
+    _tmp136 = _tmp61 * p(28);
+    _tmp141 = _tmp66 * p(27);
+    _tmp244 = _tmp118 * _tmp65;
+    _tmp266 = _tmp118 * _tmp265;
   }
   Scalar _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{}, _tmp92{}, _tmp93{}, _tmp94{}, _tmp95{};
   if (want_f || want_df_dx) {
     _tmp88 = tan(x(7));
-    _tmp89 = _tmp15*_tmp88;
-    _tmp90 = _tmp18*_tmp88;
-    _tmp91 = _tmp18*x(10);
-    _tmp92 = _tmp15*x(11);
-    _tmp93 = Scalar(1)/(_tmp2);
-    _tmp94 = _tmp15*x(10);
-    _tmp95 = _tmp18*x(11);
+    _tmp89 = _tmp15 * _tmp88;
+    _tmp90 = _tmp18 * _tmp88;
+    _tmp91 = _tmp18 * x(10);
+    _tmp92 = _tmp15 * x(11);
+    _tmp93 = Scalar(1) / (_tmp2);
+    _tmp94 = _tmp15 * x(10);
+    _tmp95 = _tmp18 * x(11);
   }
-  Scalar _tmp84{}, _tmp87{}, _tmp101{}, _tmp105{}, _tmp106{}, _tmp109{}, _tmp110{}, _tmp112{}, _tmp113{};
+  Scalar _tmp84{}, _tmp87{}, _tmp101{}, _tmp105{}, _tmp106{}, _tmp109{}, _tmp110{}, _tmp112{},
+      _tmp113{};
   if (want_f || want_df_dp) {
-    _tmp84 = _tmp22*_tmp81 + _tmp39*_tmp64 + _tmp83;
-    _tmp87 = _tmp33*_tmp64 + _tmp81*_tmp86 - _tmp85;
-    _tmp101 = _tmp100*_tmp65 - _tmp80*p(32) + _tmp98*x(10)*x(11);
-    _tmp105 = _tmp100*_tmp6 + _tmp104*x(9);
-    _tmp106 = u(3)*p(37) - x(11);
-    _tmp109 = _tmp108*u(1) + p(16);
-    _tmp110 = _tmp109*p(18) + x(14)*p(19);
-    _tmp112 = _tmp111*u(0) + p(17);
-    _tmp113 = _tmp112*p(18) + x(15)*p(19);
+    _tmp84 = _tmp22 * _tmp81 + _tmp39 * _tmp64 + _tmp83;
+    _tmp87 = _tmp33 * _tmp64 + _tmp81 * _tmp86 - _tmp85;
+    _tmp101 = _tmp100 * _tmp65 - _tmp80 * p(32) + _tmp98 * x(10) * x(11);
+    _tmp105 = _tmp100 * _tmp6 + _tmp104 * x(9);
+    _tmp106 = u(3) * p(37) - x(11);
+    _tmp109 = _tmp108 * u(1) + p(16);
+    _tmp110 = _tmp109 * p(18) + x(14) * p(19);
+    _tmp112 = _tmp111 * u(0) + p(17);
+    _tmp113 = _tmp112 * p(18) + x(15) * p(19);
   }
   Scalar _tmp237{}, _tmp238{}, _tmp254{}, _tmp256{}, _tmp267{};
   if (want_df_dx || want_df_dp) {
-    _tmp237 = _tmp0*_tmp27;
-    _tmp238 = _tmp237*_tmp71;
-    _tmp254 = _tmp0*_tmp22;
-    _tmp256 = _tmp0*_tmp86;
-    _tmp267 = _tmp102*x(9);
+    _tmp237 = _tmp0 * _tmp27;
+    _tmp238 = _tmp237 * _tmp71;
+    _tmp254 = _tmp0 * _tmp22;
+    _tmp256 = _tmp0 * _tmp86;
+    _tmp267 = _tmp102 * x(9);
   }
-  Scalar _tmp116{}, _tmp121{}, _tmp122{}, _tmp124{}, _tmp125{}, _tmp126{}, _tmp127{}, _tmp138{}, _tmp151{}, _tmp153{}, _tmp155{}, _tmp156{}, _tmp157{}, _tmp158{}, _tmp166{}, _tmp168{}, _tmp171{}, _tmp174{}, _tmp176{}, _tmp177{}, _tmp179{}, _tmp181{}, _tmp182{}, _tmp192{}, _tmp217{}, _tmp249{}, _tmp260{};
+  Scalar _tmp116{}, _tmp121{}, _tmp122{}, _tmp124{}, _tmp125{}, _tmp126{}, _tmp127{}, _tmp138{},
+      _tmp151{}, _tmp153{}, _tmp155{}, _tmp156{}, _tmp157{}, _tmp158{}, _tmp166{}, _tmp168{},
+      _tmp171{}, _tmp174{}, _tmp176{}, _tmp177{}, _tmp179{}, _tmp181{}, _tmp182{}, _tmp192{},
+      _tmp217{}, _tmp249{}, _tmp260{};
   if (want_df_dx || want_df_dwind) {
-    _tmp116 = _tmp115*x(12) + _tmp36;
-    _tmp121 = _tmp120*_tmp52;
-    _tmp122 = _tmp115*_tmp121;
-    _tmp124 = Scalar(2)*_tmp24;
-    _tmp125 = -_tmp124 + Scalar(2)*_tmp26;
-    _tmp126 = Scalar(2)*_tmp20;
-    _tmp127 = _tmp126 + Scalar(2)*_tmp35;
-    _tmp138 = _tmp120*_tmp67;
-    _tmp151 = _tmp150*x(12);
-    _tmp153 = _tmp121*_tmp150;
-    _tmp155 = Scalar(2)*_tmp19;
-    _tmp156 = _tmp155 + Scalar(2)*_tmp21;
-    _tmp157 = Scalar(2)*_tmp25;
-    _tmp158 = -_tmp157 + Scalar(2)*_tmp38;
-    _tmp166 = -_tmp18*_tmp2 + _tmp7*x(12) + _tmp86*x(13);
-    _tmp168 = _tmp121*_tmp7;
-    _tmp171 = -_tmp169 + _tmp170 + _tmp29*_tmp86;
-    _tmp174 = _tmp135*_tmp33;
-    _tmp176 = _tmp143*_tmp86;
-    _tmp177 = _tmp169 - _tmp18*_tmp2*_tmp74;
-    _tmp179 = _tmp138*_tmp86 + _tmp139*_tmp86;
+    _tmp116 = _tmp115 * x(12) + _tmp36;
+    _tmp121 = _tmp120 * _tmp52;
+    _tmp122 = _tmp115 * _tmp121;
+    _tmp124 = Scalar(2) * _tmp24;
+    _tmp125 = -_tmp124 + Scalar(2) * _tmp26;
+    _tmp126 = Scalar(2) * _tmp20;
+    _tmp127 = _tmp126 + Scalar(2) * _tmp35;
+    _tmp138 = _tmp120 * _tmp67;
+    _tmp151 = _tmp150 * x(12);
+    _tmp153 = _tmp121 * _tmp150;
+    _tmp155 = Scalar(2) * _tmp19;
+    _tmp156 = _tmp155 + Scalar(2) * _tmp21;
+    _tmp157 = Scalar(2) * _tmp25;
+    _tmp158 = -_tmp157 + Scalar(2) * _tmp38;
+    _tmp166 = -_tmp18 * _tmp2 + _tmp7 * x(12) + _tmp86 * x(13);
+    _tmp168 = _tmp121 * _tmp7;
+    _tmp171 = -_tmp169 + _tmp170 + _tmp29 * _tmp86;
+    _tmp174 = _tmp135 * _tmp33;
+    _tmp176 = _tmp143 * _tmp86;
+    _tmp177 = _tmp169 - _tmp18 * _tmp2 * _tmp74;
+    _tmp179 = _tmp138 * _tmp86 + _tmp139 * _tmp86;
     _tmp181 = -_tmp27;
     _tmp182 = -_tmp22;
-    _tmp192 = (Scalar(1)/Scalar(2))*_tmp74;
+    _tmp192 = (Scalar(1) / Scalar(2)) * _tmp74;
     _tmp217 = -_tmp39;
     _tmp249 = -_tmp29;
-    _tmp260 = _tmp259*_tmp86;
+    _tmp260 = _tmp259 * _tmp86;
   }
   Scalar _tmp263{};
   if (want_df_dx || want_df_dv_im) {
-    _tmp263 = _tmp118*_tmp262;
+    _tmp263 = _tmp118 * _tmp262;
   }
-  Scalar _tmp271{}, _tmp272{}, _tmp273{}, _tmp274{}, _tmp275{}, _tmp276{}, _tmp277{}, _tmp278{}, _tmp279{}, _tmp280{}, _tmp281{}, _tmp282{}, _tmp283{}, _tmp284{}, _tmp285{}, _tmp286{}, _tmp287{}, _tmp288{}, _tmp289{}, _tmp290{};
+  Scalar _tmp271{}, _tmp272{}, _tmp273{}, _tmp274{}, _tmp275{}, _tmp276{}, _tmp277{}, _tmp278{},
+      _tmp279{}, _tmp280{}, _tmp281{}, _tmp282{}, _tmp283{}, _tmp284{}, _tmp285{}, _tmp286{},
+      _tmp287{}, _tmp288{}, _tmp289{}, _tmp290{};
   if (want_df_du || want_df_dp) {
-    _tmp271 = (p(7)*p(7));
-    _tmp272 = (p(6)*p(6)*p(6));
-    _tmp273 = (Scalar(1)/Scalar(6))*_tmp271*_tmp272*_tmp45*p(5);
-    _tmp274 = _tmp115*_tmp6;
-    _tmp275 = _tmp273*_tmp274;
-    _tmp276 = _tmp133*_tmp36;
-    _tmp277 = _tmp273*_tmp276;
-    _tmp278 = _tmp150*_tmp6;
-    _tmp279 = _tmp273*_tmp278;
-    _tmp280 = _tmp133*_tmp39;
-    _tmp281 = _tmp273*_tmp280;
-    _tmp282 = _tmp6*_tmp7;
-    _tmp283 = _tmp273*_tmp282;
-    _tmp284 = _tmp65*_tmp86;
-    _tmp285 = _tmp273*_tmp284;
-    _tmp286 = _tmp133*_tmp33;
-    _tmp287 = _tmp273*_tmp286;
-    _tmp288 = _tmp262*_tmp273;
-    _tmp289 = _tmp265*_tmp273;
-    _tmp290 = _tmp107*p(18);
+    _tmp271 = (p(7) * p(7));
+    _tmp272 = (p(6) * p(6) * p(6));
+    _tmp273 = (Scalar(1) / Scalar(6)) * _tmp271 * _tmp272 * _tmp45 * p(5);
+    _tmp274 = _tmp115 * _tmp6;
+    _tmp275 = _tmp273 * _tmp274;
+    _tmp276 = _tmp133 * _tmp36;
+    _tmp277 = _tmp273 * _tmp276;
+    _tmp278 = _tmp150 * _tmp6;
+    _tmp279 = _tmp273 * _tmp278;
+    _tmp280 = _tmp133 * _tmp39;
+    _tmp281 = _tmp273 * _tmp280;
+    _tmp282 = _tmp6 * _tmp7;
+    _tmp283 = _tmp273 * _tmp282;
+    _tmp284 = _tmp65 * _tmp86;
+    _tmp285 = _tmp273 * _tmp284;
+    _tmp286 = _tmp133 * _tmp33;
+    _tmp287 = _tmp273 * _tmp286;
+    _tmp288 = _tmp262 * _tmp273;
+    _tmp289 = _tmp265 * _tmp273;
+    _tmp290 = _tmp107 * p(18);
   }
   Scalar _tmp327{}, _tmp328{}, _tmp337{};
   if (want_df_dp || want_df_dwind) {
-    _tmp327 = _tmp144*_tmp239*_tmp70;
+    _tmp327 = _tmp144 * _tmp239 * _tmp70;
     _tmp328 = _tmp139 - _tmp327;
-    _tmp337 = _tmp259 - _tmp327*p(32);
+    _tmp337 = _tmp259 - _tmp327 * p(32);
   }
   Scalar _tmp382{}, _tmp383{}, _tmp385{}, _tmp386{}, _tmp387{}, _tmp388{}, _tmp389{}, _tmp390{};
   if (want_df_dwind || want_df_dv_im) {
-    _tmp382 = -_tmp129*_tmp43;
-    _tmp383 = _tmp141*_tmp382 + _tmp244;
-    _tmp385 = _tmp134 + _tmp135 - _tmp136*_tmp382;
-    _tmp386 = _tmp119 - _tmp131*_tmp382;
-    _tmp387 = _tmp115*_tmp386 + _tmp36*_tmp385;
-    _tmp388 = _tmp150*_tmp386 + _tmp385*_tmp39;
-    _tmp389 = _tmp33*_tmp385 - _tmp386*_tmp7;
+    _tmp382 = -_tmp129 * _tmp43;
+    _tmp383 = _tmp141 * _tmp382 + _tmp244;
+    _tmp385 = _tmp134 + _tmp135 - _tmp136 * _tmp382;
+    _tmp386 = _tmp119 - _tmp131 * _tmp382;
+    _tmp387 = _tmp115 * _tmp386 + _tmp36 * _tmp385;
+    _tmp388 = _tmp150 * _tmp386 + _tmp385 * _tmp39;
+    _tmp389 = _tmp33 * _tmp385 - _tmp386 * _tmp7;
     _tmp390 = -_tmp266;
   }
-  Scalar _tmp117{}, _tmp128{}, _tmp130{}, _tmp132{}, _tmp137{}, _tmp140{}, _tmp148{}, _tmp149{}, _tmp152{}, _tmp159{}, _tmp160{}, _tmp161{}, _tmp162{}, _tmp163{}, _tmp164{}, _tmp165{}, _tmp167{}, _tmp172{}, _tmp173{}, _tmp175{}, _tmp178{}, _tmp180{}, _tmp183{}, _tmp184{}, _tmp185{}, _tmp186{}, _tmp187{}, _tmp188{}, _tmp189{}, _tmp190{}, _tmp191{}, _tmp193{}, _tmp194{}, _tmp195{}, _tmp196{}, _tmp197{}, _tmp198{}, _tmp199{}, _tmp200{}, _tmp201{}, _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{}, _tmp206{}, _tmp207{}, _tmp208{}, _tmp209{}, _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{}, _tmp214{}, _tmp215{}, _tmp216{}, _tmp218{}, _tmp219{}, _tmp220{}, _tmp221{}, _tmp222{}, _tmp223{}, _tmp224{}, _tmp225{}, _tmp226{}, _tmp227{}, _tmp228{}, _tmp229{}, _tmp230{}, _tmp231{}, _tmp232{}, _tmp233{}, _tmp234{}, _tmp235{}, _tmp236{}, _tmp240{}, _tmp241{}, _tmp242{}, _tmp243{}, _tmp245{}, _tmp246{}, _tmp247{}, _tmp248{}, _tmp250{}, _tmp251{}, _tmp252{}, _tmp253{}, _tmp255{}, _tmp257{}, _tmp258{}, _tmp268{}, _tmp269{}, _tmp270{};
+  Scalar _tmp117{}, _tmp128{}, _tmp130{}, _tmp132{}, _tmp137{}, _tmp140{}, _tmp148{}, _tmp149{},
+      _tmp152{}, _tmp159{}, _tmp160{}, _tmp161{}, _tmp162{}, _tmp163{}, _tmp164{}, _tmp165{},
+      _tmp167{}, _tmp172{}, _tmp173{}, _tmp175{}, _tmp178{}, _tmp180{}, _tmp183{}, _tmp184{},
+      _tmp185{}, _tmp186{}, _tmp187{}, _tmp188{}, _tmp189{}, _tmp190{}, _tmp191{}, _tmp193{},
+      _tmp194{}, _tmp195{}, _tmp196{}, _tmp197{}, _tmp198{}, _tmp199{}, _tmp200{}, _tmp201{},
+      _tmp202{}, _tmp203{}, _tmp204{}, _tmp205{}, _tmp206{}, _tmp207{}, _tmp208{}, _tmp209{},
+      _tmp210{}, _tmp211{}, _tmp212{}, _tmp213{}, _tmp214{}, _tmp215{}, _tmp216{}, _tmp218{},
+      _tmp219{}, _tmp220{}, _tmp221{}, _tmp222{}, _tmp223{}, _tmp224{}, _tmp225{}, _tmp226{},
+      _tmp227{}, _tmp228{}, _tmp229{}, _tmp230{}, _tmp231{}, _tmp232{}, _tmp233{}, _tmp234{},
+      _tmp235{}, _tmp236{}, _tmp240{}, _tmp241{}, _tmp242{}, _tmp243{}, _tmp245{}, _tmp246{},
+      _tmp247{}, _tmp248{}, _tmp250{}, _tmp251{}, _tmp252{}, _tmp253{}, _tmp255{}, _tmp257{},
+      _tmp258{}, _tmp268{}, _tmp269{}, _tmp270{};
   if (want_df_dx) {
-    _tmp117 = _tmp116 - _tmp27*x(13);
-    _tmp128 = (Scalar(1)/Scalar(2))*_tmp127;
-    _tmp130 = _tmp129*(_tmp123 + _tmp125*_tmp66 + _tmp128*_tmp43);
-    _tmp132 = -_tmp117*_tmp119 - _tmp122 - _tmp130*_tmp131;
-    _tmp137 = -_tmp117*_tmp134 - _tmp130*_tmp136 - _tmp135*_tmp36;
-    _tmp140 = _tmp139*_tmp27;
-    _tmp148 = _tmp147*(_tmp125*_tmp144 + _tmp145*(_tmp123 + _tmp128*_tmp74));
-    _tmp149 = (Scalar(1)/Scalar(4))*_tmp117*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp130*_tmp141 - _tmp138*_tmp27 - _tmp140 - _tmp148;
-    _tmp152 = _tmp151 - _tmp22*x(13) - _tmp25 + _tmp38;
-    _tmp159 = (Scalar(1)/Scalar(2))*_tmp158;
-    _tmp160 = _tmp129*(_tmp154 + _tmp156*_tmp66 + _tmp159*_tmp43);
-    _tmp161 = -_tmp119*_tmp152 - _tmp131*_tmp160 - _tmp153;
-    _tmp162 = -_tmp134*_tmp152 - _tmp135*_tmp39 - _tmp136*_tmp160;
-    _tmp163 = _tmp139*_tmp22;
-    _tmp164 = _tmp147*(_tmp144*_tmp156 + _tmp145*(_tmp154 + _tmp159*_tmp74));
-    _tmp165 = -_tmp138*_tmp22 - _tmp141*_tmp160 + (Scalar(1)/Scalar(4))*_tmp152*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp163 - _tmp164;
+    _tmp117 = _tmp116 - _tmp27 * x(13);
+    _tmp128 = (Scalar(1) / Scalar(2)) * _tmp127;
+    _tmp130 = _tmp129 * (_tmp123 + _tmp125 * _tmp66 + _tmp128 * _tmp43);
+    _tmp132 = -_tmp117 * _tmp119 - _tmp122 - _tmp130 * _tmp131;
+    _tmp137 = -_tmp117 * _tmp134 - _tmp130 * _tmp136 - _tmp135 * _tmp36;
+    _tmp140 = _tmp139 * _tmp27;
+    _tmp148 = _tmp147 * (_tmp125 * _tmp144 + _tmp145 * (_tmp123 + _tmp128 * _tmp74));
+    _tmp149 =
+        (Scalar(1) / Scalar(4)) * _tmp117 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp130 * _tmp141 - _tmp138 * _tmp27 - _tmp140 - _tmp148;
+    _tmp152 = _tmp151 - _tmp22 * x(13) - _tmp25 + _tmp38;
+    _tmp159 = (Scalar(1) / Scalar(2)) * _tmp158;
+    _tmp160 = _tmp129 * (_tmp154 + _tmp156 * _tmp66 + _tmp159 * _tmp43);
+    _tmp161 = -_tmp119 * _tmp152 - _tmp131 * _tmp160 - _tmp153;
+    _tmp162 = -_tmp134 * _tmp152 - _tmp135 * _tmp39 - _tmp136 * _tmp160;
+    _tmp163 = _tmp139 * _tmp22;
+    _tmp164 = _tmp147 * (_tmp144 * _tmp156 + _tmp145 * (_tmp154 + _tmp159 * _tmp74));
+    _tmp165 = -_tmp138 * _tmp22 - _tmp141 * _tmp160 +
+        (Scalar(1) / Scalar(4)) * _tmp152 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp163 - _tmp164;
     _tmp167 = -_tmp166;
-    _tmp172 = _tmp129*_tmp171;
-    _tmp173 = -_tmp119*_tmp167 - _tmp131*_tmp172 + _tmp168;
-    _tmp175 = -_tmp134*_tmp167 - _tmp136*_tmp172 - _tmp174;
-    _tmp178 = _tmp147*(-_tmp145*_tmp177 + _tmp176);
-    _tmp180 = -_tmp141*_tmp172 + (Scalar(1)/Scalar(4))*_tmp167*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp178 - _tmp179;
-    _tmp183 = _tmp11*_tmp182 + _tmp12*_tmp181 - _tmp17 - _tmp41*x(13);
-    _tmp184 = Scalar(2)*_tmp34 + Scalar(2)*_tmp37 + Scalar(2)*_tmp40;
-    _tmp185 = _tmp12*_tmp181;
-    _tmp186 = _tmp11*_tmp182;
-    _tmp187 = -Scalar(2)*_tmp17 + Scalar(2)*_tmp185 + Scalar(2)*_tmp186;
-    _tmp188 = _tmp129*(_tmp184*_tmp66 + _tmp187*_tmp61);
-    _tmp189 = -_tmp119*_tmp183 - _tmp131*_tmp188;
-    _tmp190 = -_tmp134*_tmp183 - _tmp135*(_tmp185 + _tmp186 + _tmp69) - _tmp136*_tmp188;
-    _tmp191 = _tmp139*_tmp41;
-    _tmp193 = _tmp145*_tmp192;
-    _tmp194 = _tmp147*(_tmp144*_tmp184 + _tmp187*_tmp193);
-    _tmp195 = -_tmp138*_tmp41 - _tmp141*_tmp188 + (Scalar(1)/Scalar(4))*_tmp183*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp191 - _tmp194;
-    _tmp196 = _tmp2*_tmp64;
-    _tmp197 = _tmp2*_tmp81;
-    _tmp198 = _tmp10*_tmp11*_tmp7;
-    _tmp199 = _tmp1*_tmp12*_tmp7;
+    _tmp172 = _tmp129 * _tmp171;
+    _tmp173 = -_tmp119 * _tmp167 - _tmp131 * _tmp172 + _tmp168;
+    _tmp175 = -_tmp134 * _tmp167 - _tmp136 * _tmp172 - _tmp174;
+    _tmp178 = _tmp147 * (-_tmp145 * _tmp177 + _tmp176);
+    _tmp180 = -_tmp141 * _tmp172 +
+        (Scalar(1) / Scalar(4)) * _tmp167 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp178 - _tmp179;
+    _tmp183 = _tmp11 * _tmp182 + _tmp12 * _tmp181 - _tmp17 - _tmp41 * x(13);
+    _tmp184 = Scalar(2) * _tmp34 + Scalar(2) * _tmp37 + Scalar(2) * _tmp40;
+    _tmp185 = _tmp12 * _tmp181;
+    _tmp186 = _tmp11 * _tmp182;
+    _tmp187 = -Scalar(2) * _tmp17 + Scalar(2) * _tmp185 + Scalar(2) * _tmp186;
+    _tmp188 = _tmp129 * (_tmp184 * _tmp66 + _tmp187 * _tmp61);
+    _tmp189 = -_tmp119 * _tmp183 - _tmp131 * _tmp188;
+    _tmp190 = -_tmp134 * _tmp183 - _tmp135 * (_tmp185 + _tmp186 + _tmp69) - _tmp136 * _tmp188;
+    _tmp191 = _tmp139 * _tmp41;
+    _tmp193 = _tmp145 * _tmp192;
+    _tmp194 = _tmp147 * (_tmp144 * _tmp184 + _tmp187 * _tmp193);
+    _tmp195 = -_tmp138 * _tmp41 - _tmp141 * _tmp188 +
+        (Scalar(1) / Scalar(4)) * _tmp183 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp191 - _tmp194;
+    _tmp196 = _tmp2 * _tmp64;
+    _tmp197 = _tmp2 * _tmp81;
+    _tmp198 = _tmp10 * _tmp11 * _tmp7;
+    _tmp199 = _tmp1 * _tmp12 * _tmp7;
     _tmp200 = -_tmp16 - _tmp198 - _tmp199;
-    _tmp201 = _tmp15*_tmp9;
-    _tmp202 = _tmp11*_tmp2;
-    _tmp203 = _tmp12*_tmp2;
-    _tmp204 = _tmp20*_tmp202 - _tmp201 + _tmp203*_tmp25;
-    _tmp205 = _tmp18*_tmp9;
-    _tmp206 = _tmp19*_tmp203 + _tmp202*_tmp24 - _tmp205;
-    _tmp207 = _tmp200*x(12) - _tmp204*x(13) + _tmp206;
-    _tmp208 = _tmp49*(-Scalar(2)*_tmp16 - Scalar(2)*_tmp198 - Scalar(2)*_tmp199);
-    _tmp209 = _tmp126*_tmp202 + _tmp157*_tmp203 - Scalar(2)*_tmp201;
-    _tmp210 = _tmp124*_tmp202 + _tmp155*_tmp203 - Scalar(2)*_tmp205;
-    _tmp211 = _tmp129*(_tmp208 + _tmp209*_tmp66 + _tmp210*_tmp61);
-    _tmp212 = -_tmp119*_tmp207 - _tmp121*_tmp200 - _tmp131*_tmp211;
-    _tmp213 = -_tmp134*_tmp207 - _tmp135*_tmp206 - _tmp136*_tmp211;
-    _tmp214 = _tmp139*_tmp204;
-    _tmp215 = _tmp147*(_tmp144*_tmp209 + _tmp145*(_tmp192*_tmp210 + _tmp208));
-    _tmp216 = -_tmp138*_tmp204 - _tmp141*_tmp211 + (Scalar(1)/Scalar(4))*_tmp207*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp214 - _tmp215;
-    _tmp218 = _tmp11*_tmp115;
-    _tmp219 = _tmp12*_tmp150;
+    _tmp201 = _tmp15 * _tmp9;
+    _tmp202 = _tmp11 * _tmp2;
+    _tmp203 = _tmp12 * _tmp2;
+    _tmp204 = _tmp20 * _tmp202 - _tmp201 + _tmp203 * _tmp25;
+    _tmp205 = _tmp18 * _tmp9;
+    _tmp206 = _tmp19 * _tmp203 + _tmp202 * _tmp24 - _tmp205;
+    _tmp207 = _tmp200 * x(12) - _tmp204 * x(13) + _tmp206;
+    _tmp208 = _tmp49 * (-Scalar(2) * _tmp16 - Scalar(2) * _tmp198 - Scalar(2) * _tmp199);
+    _tmp209 = _tmp126 * _tmp202 + _tmp157 * _tmp203 - Scalar(2) * _tmp201;
+    _tmp210 = _tmp124 * _tmp202 + _tmp155 * _tmp203 - Scalar(2) * _tmp205;
+    _tmp211 = _tmp129 * (_tmp208 + _tmp209 * _tmp66 + _tmp210 * _tmp61);
+    _tmp212 = -_tmp119 * _tmp207 - _tmp121 * _tmp200 - _tmp131 * _tmp211;
+    _tmp213 = -_tmp134 * _tmp207 - _tmp135 * _tmp206 - _tmp136 * _tmp211;
+    _tmp214 = _tmp139 * _tmp204;
+    _tmp215 = _tmp147 * (_tmp144 * _tmp209 + _tmp145 * (_tmp192 * _tmp210 + _tmp208));
+    _tmp216 = -_tmp138 * _tmp204 - _tmp141 * _tmp211 +
+        (Scalar(1) / Scalar(4)) * _tmp207 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp214 - _tmp215;
+    _tmp218 = _tmp11 * _tmp115;
+    _tmp219 = _tmp12 * _tmp150;
     _tmp220 = _tmp218 - _tmp219;
-    _tmp221 = _tmp11*_tmp27;
-    _tmp222 = _tmp12*_tmp182;
+    _tmp221 = _tmp11 * _tmp27;
+    _tmp222 = _tmp12 * _tmp182;
     _tmp223 = _tmp221 + _tmp222;
-    _tmp224 = _tmp11*_tmp36;
-    _tmp225 = _tmp12*_tmp217;
+    _tmp224 = _tmp11 * _tmp36;
+    _tmp225 = _tmp12 * _tmp217;
     _tmp226 = _tmp224 + _tmp225;
-    _tmp227 = _tmp220*x(12) - _tmp223*x(13) + _tmp226;
-    _tmp228 = _tmp49*(Scalar(2)*_tmp218 - Scalar(2)*_tmp219);
-    _tmp229 = Scalar(2)*_tmp221 + Scalar(2)*_tmp222;
-    _tmp230 = Scalar(2)*_tmp224 + Scalar(2)*_tmp225;
-    _tmp231 = _tmp129*(_tmp228 + _tmp229*_tmp66 + _tmp230*_tmp61);
-    _tmp232 = -_tmp119*_tmp227 - _tmp121*_tmp220 - _tmp131*_tmp231;
-    _tmp233 = -_tmp134*_tmp227 - _tmp135*_tmp226 - _tmp136*_tmp231;
-    _tmp234 = _tmp139*_tmp223;
-    _tmp235 = _tmp147*(_tmp144*_tmp229 + _tmp145*(_tmp192*_tmp230 + _tmp228));
-    _tmp236 = -_tmp138*_tmp223 - _tmp141*_tmp231 + (Scalar(1)/Scalar(4))*_tmp227*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp234 - _tmp235;
-    _tmp240 = _tmp193*_tmp239*p(31);
-    _tmp241 = _tmp142*_tmp146*_tmp72*p(31);
-    _tmp242 = _tmp139*p(31);
-    _tmp243 = _tmp0*(_tmp241 + _tmp242);
-    _tmp245 = _tmp14*_tmp244;
-    _tmp246 = _tmp119*_tmp14;
+    _tmp227 = _tmp220 * x(12) - _tmp223 * x(13) + _tmp226;
+    _tmp228 = _tmp49 * (Scalar(2) * _tmp218 - Scalar(2) * _tmp219);
+    _tmp229 = Scalar(2) * _tmp221 + Scalar(2) * _tmp222;
+    _tmp230 = Scalar(2) * _tmp224 + Scalar(2) * _tmp225;
+    _tmp231 = _tmp129 * (_tmp228 + _tmp229 * _tmp66 + _tmp230 * _tmp61);
+    _tmp232 = -_tmp119 * _tmp227 - _tmp121 * _tmp220 - _tmp131 * _tmp231;
+    _tmp233 = -_tmp134 * _tmp227 - _tmp135 * _tmp226 - _tmp136 * _tmp231;
+    _tmp234 = _tmp139 * _tmp223;
+    _tmp235 = _tmp147 * (_tmp144 * _tmp229 + _tmp145 * (_tmp192 * _tmp230 + _tmp228));
+    _tmp236 = -_tmp138 * _tmp223 - _tmp141 * _tmp231 +
+        (Scalar(1) / Scalar(4)) * _tmp227 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp234 - _tmp235;
+    _tmp240 = _tmp193 * _tmp239 * p(31);
+    _tmp241 = _tmp142 * _tmp146 * _tmp72 * p(31);
+    _tmp242 = _tmp139 * p(31);
+    _tmp243 = _tmp0 * (_tmp241 + _tmp242);
+    _tmp245 = _tmp14 * _tmp244;
+    _tmp246 = _tmp119 * _tmp14;
     _tmp247 = -_tmp246 - _tmp60;
-    _tmp248 = -_tmp134*_tmp14 + (Scalar(1)/Scalar(4))*_tmp3*_tmp44*_tmp56*_tmp6*p(5)*p(9)*p(8)*p(10)*p(7);
-    _tmp250 = _tmp119*_tmp249;
-    _tmp251 = _tmp244*_tmp249;
-    _tmp252 = _tmp251 + _tmp56*_tmp59;
-    _tmp253 = -_tmp134*_tmp249 + (Scalar(1)/Scalar(4))*_tmp3*_tmp44*_tmp57*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7);
-    _tmp255 = _tmp240*_tmp71;
-    _tmp257 = (_tmp88*_tmp88) + Scalar(1);
-    _tmp258 = _tmp7/(_tmp2*_tmp2);
+    _tmp248 = -_tmp134 * _tmp14 +
+        (Scalar(1) / Scalar(4)) * _tmp3 * _tmp44 * _tmp56 * _tmp6 * p(5) * p(9) * p(8) * p(10) *
+            p(7);
+    _tmp250 = _tmp119 * _tmp249;
+    _tmp251 = _tmp244 * _tmp249;
+    _tmp252 = _tmp251 + _tmp56 * _tmp59;
+    _tmp253 = -_tmp134 * _tmp249 +
+        (Scalar(1) / Scalar(4)) * _tmp3 * _tmp44 * _tmp57 * _tmp65 * p(5) * p(9) * p(8) * p(10) *
+            p(7);
+    _tmp255 = _tmp240 * _tmp71;
+    _tmp257 = (_tmp88 * _tmp88) + Scalar(1);
+    _tmp258 = _tmp7 / (_tmp2 * _tmp2);
     _tmp268 = -_tmp107;
-    _tmp269 = _tmp107*p(19);
+    _tmp269 = _tmp107 * p(19);
     _tmp270 = -_tmp114;
   }
-  Scalar _tmp291{}, _tmp292{}, _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{}, _tmp297{}, _tmp298{}, _tmp299{}, _tmp300{}, _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{}, _tmp305{}, _tmp306{}, _tmp307{}, _tmp308{}, _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{}, _tmp313{}, _tmp314{}, _tmp315{}, _tmp316{}, _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{}, _tmp321{}, _tmp322{}, _tmp323{}, _tmp324{}, _tmp325{}, _tmp326{}, _tmp329{}, _tmp330{}, _tmp331{}, _tmp332{}, _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{}, _tmp338{}, _tmp339{}, _tmp340{}, _tmp341{}, _tmp342{}, _tmp343{}, _tmp344{};
+  Scalar _tmp291{}, _tmp292{}, _tmp293{}, _tmp294{}, _tmp295{}, _tmp296{}, _tmp297{}, _tmp298{},
+      _tmp299{}, _tmp300{}, _tmp301{}, _tmp302{}, _tmp303{}, _tmp304{}, _tmp305{}, _tmp306{},
+      _tmp307{}, _tmp308{}, _tmp309{}, _tmp310{}, _tmp311{}, _tmp312{}, _tmp313{}, _tmp314{},
+      _tmp315{}, _tmp316{}, _tmp317{}, _tmp318{}, _tmp319{}, _tmp320{}, _tmp321{}, _tmp322{},
+      _tmp323{}, _tmp324{}, _tmp325{}, _tmp326{}, _tmp329{}, _tmp330{}, _tmp331{}, _tmp332{},
+      _tmp333{}, _tmp334{}, _tmp335{}, _tmp336{}, _tmp338{}, _tmp339{}, _tmp340{}, _tmp341{},
+      _tmp342{}, _tmp343{}, _tmp344{};
   if (want_df_dp) {
-    _tmp291 = Scalar(1)/(p(0)*p(0));
+    _tmp291 = Scalar(1) / (p(0) * p(0));
     _tmp292 = -_tmp48 - _tmp53;
-    _tmp293 = _tmp133*_tmp46;
-    _tmp294 = -_tmp293*_tmp5 - _tmp63;
-    _tmp295 = (Scalar(1)/Scalar(4))*_tmp3*_tmp44*_tmp65*p(9)*p(8)*p(10)*p(7) - _tmp68 - _tmp79;
-    _tmp296 = _tmp271*_tmp3;
-    _tmp297 = (Scalar(1)/Scalar(6))*_tmp31*_tmp45*p(5);
-    _tmp298 = _tmp297*_tmp6;
-    _tmp299 = _tmp120*_tmp32;
-    _tmp300 = -_tmp296*_tmp298 - _tmp299*_tmp47;
-    _tmp301 = _tmp297*_tmp65;
-    _tmp302 = _tmp46*_tmp65;
-    _tmp303 = _tmp296*_tmp301 + _tmp299*_tmp302;
-    _tmp304 = _tmp133*_tmp297;
-    _tmp305 = -_tmp293*_tmp299 - _tmp296*_tmp304;
-    _tmp306 = _tmp272*p(7);
-    _tmp307 = _tmp4*p(5);
-    _tmp308 = -_tmp298*_tmp306 - _tmp307*_tmp47;
-    _tmp309 = _tmp301*_tmp306 + _tmp302*_tmp307;
-    _tmp310 = -_tmp293*_tmp307 - _tmp304*_tmp306;
-    _tmp311 = _tmp44*_tmp58*p(10);
-    _tmp312 = _tmp311*p(9);
-    _tmp313 = _tmp311*p(8);
-    _tmp314 = _tmp44*_tmp58*p(9);
-    _tmp315 = _tmp314*p(8);
-    _tmp316 = p(12)*u(2);
-    _tmp317 = u(2)*p(11);
-    _tmp318 = _tmp0*_tmp120*_tmp51;
-    _tmp319 = _tmp51*p(5);
-    _tmp320 = _tmp319*_tmp66;
-    _tmp321 = _tmp0*_tmp319*_tmp61;
-    _tmp322 = _tmp120*_tmp76;
-    _tmp323 = _tmp147*_tmp75;
-    _tmp324 = _tmp139*x(11);
-    _tmp325 = _tmp147*(-_tmp143*x(11) + _tmp145*_tmp74*x(10));
+    _tmp293 = _tmp133 * _tmp46;
+    _tmp294 = -_tmp293 * _tmp5 - _tmp63;
+    _tmp295 = (Scalar(1) / Scalar(4)) * _tmp3 * _tmp44 * _tmp65 * p(9) * p(8) * p(10) * p(7) -
+        _tmp68 - _tmp79;
+    _tmp296 = _tmp271 * _tmp3;
+    _tmp297 = (Scalar(1) / Scalar(6)) * _tmp31 * _tmp45 * p(5);
+    _tmp298 = _tmp297 * _tmp6;
+    _tmp299 = _tmp120 * _tmp32;
+    _tmp300 = -_tmp296 * _tmp298 - _tmp299 * _tmp47;
+    _tmp301 = _tmp297 * _tmp65;
+    _tmp302 = _tmp46 * _tmp65;
+    _tmp303 = _tmp296 * _tmp301 + _tmp299 * _tmp302;
+    _tmp304 = _tmp133 * _tmp297;
+    _tmp305 = -_tmp293 * _tmp299 - _tmp296 * _tmp304;
+    _tmp306 = _tmp272 * p(7);
+    _tmp307 = _tmp4 * p(5);
+    _tmp308 = -_tmp298 * _tmp306 - _tmp307 * _tmp47;
+    _tmp309 = _tmp301 * _tmp306 + _tmp302 * _tmp307;
+    _tmp310 = -_tmp293 * _tmp307 - _tmp304 * _tmp306;
+    _tmp311 = _tmp44 * _tmp58 * p(10);
+    _tmp312 = _tmp311 * p(9);
+    _tmp313 = _tmp311 * p(8);
+    _tmp314 = _tmp44 * _tmp58 * p(9);
+    _tmp315 = _tmp314 * p(8);
+    _tmp316 = p(12) * u(2);
+    _tmp317 = u(2) * p(11);
+    _tmp318 = _tmp0 * _tmp120 * _tmp51;
+    _tmp319 = _tmp51 * p(5);
+    _tmp320 = _tmp319 * _tmp66;
+    _tmp321 = _tmp0 * _tmp319 * _tmp61;
+    _tmp322 = _tmp120 * _tmp76;
+    _tmp323 = _tmp147 * _tmp75;
+    _tmp324 = _tmp139 * x(11);
+    _tmp325 = _tmp147 * (-_tmp143 * x(11) + _tmp145 * _tmp74 * x(10));
     _tmp326 = _tmp324 - _tmp325;
-    _tmp329 = _tmp322*_tmp71;
-    _tmp330 = _tmp282*p(8);
-    _tmp331 = _tmp283*u(2);
-    _tmp332 = _tmp96*x(10)*x(11);
-    _tmp333 = _tmp297*p(25);
-    _tmp334 = _tmp296*_tmp333 + _tmp299*_tmp99;
-    _tmp335 = _tmp306*_tmp333 + _tmp307*_tmp99;
-    _tmp336 = _tmp96*p(32);
-    _tmp338 = _tmp267*x(11);
-    _tmp339 = _tmp290*u(1);
-    _tmp340 = Scalar(1)/(p(20)*p(20));
-    _tmp341 = _tmp290*u(0);
-    _tmp342 = _tmp114*u(1);
-    _tmp343 = Scalar(1)/(p(21)*p(21));
-    _tmp344 = _tmp114*u(0);
+    _tmp329 = _tmp322 * _tmp71;
+    _tmp330 = _tmp282 * p(8);
+    _tmp331 = _tmp283 * u(2);
+    _tmp332 = _tmp96 * x(10) * x(11);
+    _tmp333 = _tmp297 * p(25);
+    _tmp334 = _tmp296 * _tmp333 + _tmp299 * _tmp99;
+    _tmp335 = _tmp306 * _tmp333 + _tmp307 * _tmp99;
+    _tmp336 = _tmp96 * p(32);
+    _tmp338 = _tmp267 * x(11);
+    _tmp339 = _tmp290 * u(1);
+    _tmp340 = Scalar(1) / (p(20) * p(20));
+    _tmp341 = _tmp290 * u(0);
+    _tmp342 = _tmp114 * u(1);
+    _tmp343 = Scalar(1) / (p(21) * p(21));
+    _tmp344 = _tmp114 * u(0);
   }
-  Scalar _tmp345{}, _tmp346{}, _tmp347{}, _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{}, _tmp353{}, _tmp354{}, _tmp355{}, _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{}, _tmp361{}, _tmp362{}, _tmp363{}, _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{}, _tmp369{}, _tmp370{}, _tmp371{}, _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{}, _tmp377{}, _tmp378{}, _tmp379{}, _tmp380{}, _tmp381{}, _tmp384{};
+  Scalar _tmp345{}, _tmp346{}, _tmp347{}, _tmp348{}, _tmp349{}, _tmp350{}, _tmp351{}, _tmp352{},
+      _tmp353{}, _tmp354{}, _tmp355{}, _tmp356{}, _tmp357{}, _tmp358{}, _tmp359{}, _tmp360{},
+      _tmp361{}, _tmp362{}, _tmp363{}, _tmp364{}, _tmp365{}, _tmp366{}, _tmp367{}, _tmp368{},
+      _tmp369{}, _tmp370{}, _tmp371{}, _tmp372{}, _tmp373{}, _tmp374{}, _tmp375{}, _tmp376{},
+      _tmp377{}, _tmp378{}, _tmp379{}, _tmp380{}, _tmp381{}, _tmp384{};
   if (want_df_dwind) {
-    _tmp345 = -_tmp116 - _tmp181*x(13);
+    _tmp345 = -_tmp116 - _tmp181 * x(13);
     _tmp346 = -_tmp123;
     _tmp347 = -_tmp125;
     _tmp348 = -_tmp127;
-    _tmp349 = _tmp129*(_tmp346 + _tmp347*_tmp66 + _tmp348*_tmp61);
-    _tmp350 = -_tmp119*_tmp345 + _tmp122 - _tmp131*_tmp349;
-    _tmp351 = -_tmp134*_tmp345 + _tmp135*_tmp36 - _tmp136*_tmp349;
-    _tmp352 = _tmp147*(_tmp144*_tmp347 + _tmp145*(_tmp192*_tmp348 + _tmp346));
-    _tmp353 = -_tmp138*_tmp181 - _tmp139*_tmp181 - _tmp141*_tmp349 + (Scalar(1)/Scalar(4))*_tmp3*_tmp345*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp352;
-    _tmp354 = -_tmp151 - _tmp182*x(13) - _tmp39;
+    _tmp349 = _tmp129 * (_tmp346 + _tmp347 * _tmp66 + _tmp348 * _tmp61);
+    _tmp350 = -_tmp119 * _tmp345 + _tmp122 - _tmp131 * _tmp349;
+    _tmp351 = -_tmp134 * _tmp345 + _tmp135 * _tmp36 - _tmp136 * _tmp349;
+    _tmp352 = _tmp147 * (_tmp144 * _tmp347 + _tmp145 * (_tmp192 * _tmp348 + _tmp346));
+    _tmp353 = -_tmp138 * _tmp181 - _tmp139 * _tmp181 - _tmp141 * _tmp349 +
+        (Scalar(1) / Scalar(4)) * _tmp3 * _tmp345 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp352;
+    _tmp354 = -_tmp151 - _tmp182 * x(13) - _tmp39;
     _tmp355 = -_tmp154;
     _tmp356 = -_tmp156;
     _tmp357 = -_tmp158;
-    _tmp358 = _tmp129*(_tmp355 + _tmp356*_tmp66 + _tmp357*_tmp61);
-    _tmp359 = -_tmp119*_tmp354 - _tmp131*_tmp358 + _tmp153;
-    _tmp360 = -_tmp134*_tmp354 - _tmp135*_tmp217 - _tmp136*_tmp358;
-    _tmp361 = _tmp147*(_tmp144*_tmp356 + _tmp145*(_tmp192*_tmp357 + _tmp355));
-    _tmp362 = -_tmp138*_tmp182 - _tmp139*_tmp182 - _tmp141*_tmp358 + (Scalar(1)/Scalar(4))*_tmp3*_tmp354*_tmp65*p(5)*p(9)*p(8)*p(10)*p(7) - _tmp361;
-    _tmp363 = -_tmp129*_tmp171;
-    _tmp364 = -_tmp119*_tmp166 - _tmp131*_tmp363 - _tmp168;
-    _tmp365 = -_tmp134*_tmp166 - _tmp136*_tmp363 + _tmp174;
-    _tmp366 = _tmp147*(_tmp145*_tmp177 - _tmp176);
-    _tmp367 = _tmp166*_tmp244;
-    _tmp368 = -_tmp141*_tmp363 + _tmp179 - _tmp366 + _tmp367;
-    _tmp369 = _tmp129*_tmp13;
-    _tmp370 = _tmp134*x(12) - _tmp136*_tmp369;
-    _tmp371 = _tmp119*x(12) + _tmp121 - _tmp131*_tmp369;
-    _tmp372 = _tmp244*x(12);
-    _tmp373 = _tmp145*_tmp147;
-    _tmp374 = _tmp13*_tmp373;
-    _tmp375 = -_tmp141*_tmp369 - _tmp372 - _tmp374;
-    _tmp376 = _tmp129*_tmp249;
-    _tmp377 = -_tmp119*x(13) - _tmp131*_tmp376;
-    _tmp378 = -_tmp134*x(13) - _tmp136*_tmp376;
-    _tmp379 = _tmp244*x(13);
-    _tmp380 = _tmp138 - _tmp141*_tmp376 + _tmp328 + _tmp379;
-    _tmp381 = -_tmp373*_tmp74;
+    _tmp358 = _tmp129 * (_tmp355 + _tmp356 * _tmp66 + _tmp357 * _tmp61);
+    _tmp359 = -_tmp119 * _tmp354 - _tmp131 * _tmp358 + _tmp153;
+    _tmp360 = -_tmp134 * _tmp354 - _tmp135 * _tmp217 - _tmp136 * _tmp358;
+    _tmp361 = _tmp147 * (_tmp144 * _tmp356 + _tmp145 * (_tmp192 * _tmp357 + _tmp355));
+    _tmp362 = -_tmp138 * _tmp182 - _tmp139 * _tmp182 - _tmp141 * _tmp358 +
+        (Scalar(1) / Scalar(4)) * _tmp3 * _tmp354 * _tmp65 * p(5) * p(9) * p(8) * p(10) * p(7) -
+        _tmp361;
+    _tmp363 = -_tmp129 * _tmp171;
+    _tmp364 = -_tmp119 * _tmp166 - _tmp131 * _tmp363 - _tmp168;
+    _tmp365 = -_tmp134 * _tmp166 - _tmp136 * _tmp363 + _tmp174;
+    _tmp366 = _tmp147 * (_tmp145 * _tmp177 - _tmp176);
+    _tmp367 = _tmp166 * _tmp244;
+    _tmp368 = -_tmp141 * _tmp363 + _tmp179 - _tmp366 + _tmp367;
+    _tmp369 = _tmp129 * _tmp13;
+    _tmp370 = _tmp134 * x(12) - _tmp136 * _tmp369;
+    _tmp371 = _tmp119 * x(12) + _tmp121 - _tmp131 * _tmp369;
+    _tmp372 = _tmp244 * x(12);
+    _tmp373 = _tmp145 * _tmp147;
+    _tmp374 = _tmp13 * _tmp373;
+    _tmp375 = -_tmp141 * _tmp369 - _tmp372 - _tmp374;
+    _tmp376 = _tmp129 * _tmp249;
+    _tmp377 = -_tmp119 * x(13) - _tmp131 * _tmp376;
+    _tmp378 = -_tmp134 * x(13) - _tmp136 * _tmp376;
+    _tmp379 = _tmp244 * x(13);
+    _tmp380 = _tmp138 - _tmp141 * _tmp376 + _tmp328 + _tmp379;
+    _tmp381 = -_tmp373 * _tmp74;
     _tmp384 = -_tmp381 - _tmp383;
   }
   Scalar _tmp391{};
@@ -529,19 +589,19 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
     _f(0) = x(3);
     _f(1) = x(4);
     _f(2) = x(5);
-    _f(3) = _tmp0*_tmp82;
-    _f(4) = _tmp0*_tmp84;
-    _f(5) = _tmp0*_tmp87 + p(4);
-    _f(6) = _tmp89*x(10) + _tmp90*x(11) + x(9);
+    _f(3) = _tmp0 * _tmp82;
+    _f(4) = _tmp0 * _tmp84;
+    _f(5) = _tmp0 * _tmp87 + p(4);
+    _f(6) = _tmp89 * x(10) + _tmp90 * x(11) + x(9);
     _f(7) = _tmp91 - _tmp92;
-    _f(8) = _tmp93*_tmp94 + _tmp93*_tmp95;
-    _f(9) = _tmp101*_tmp96;
-    _f(10) = _tmp102*_tmp105;
-    _f(11) = _tmp106*p(35) + p(34)*x(11) + x(16)*p(36);
-    _f(12) = _tmp107*_tmp110 - _tmp107*x(12) + p(22)*x(13) - x(10);
-    _f(13) = _tmp107*_tmp113 - _tmp107*x(13) + p(23)*x(12) - x(9);
-    _f(14) = _tmp109*_tmp114 - _tmp114*x(14) - x(10);
-    _f(15) = _tmp112*_tmp114 - _tmp114*x(15) - x(9);
+    _f(8) = _tmp93 * _tmp94 + _tmp93 * _tmp95;
+    _f(9) = _tmp101 * _tmp96;
+    _f(10) = _tmp102 * _tmp105;
+    _f(11) = _tmp106 * p(35) + p(34) * x(11) + x(16) * p(36);
+    _f(12) = _tmp107 * _tmp110 - _tmp107 * x(12) + p(22) * x(13) - x(10);
+    _f(13) = _tmp107 * _tmp113 - _tmp107 * x(13) + p(23) * x(12) - x(9);
+    _f(14) = _tmp109 * _tmp114 - _tmp114 * x(14) - x(10);
+    _f(15) = _tmp112 * _tmp114 - _tmp114 * x(15) - x(9);
     _f(16) = _tmp106;
   }
   if (want_df_dx) {
@@ -550,68 +610,100 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
     _df_dx(0, 3) = Scalar(1);
     _df_dx(1, 4) = Scalar(1);
     _df_dx(2, 5) = Scalar(1);
-    _df_dx(3, 3) = _tmp0*(_tmp115*_tmp132 + _tmp137*_tmp36 + _tmp149*_tmp27);
-    _df_dx(3, 4) = _tmp0*(_tmp115*_tmp161 + _tmp162*_tmp36 + _tmp165*_tmp27);
-    _df_dx(3, 5) = _tmp0*(_tmp115*_tmp173 + _tmp175*_tmp36 + _tmp180*_tmp27);
-    _df_dx(3, 6) = _tmp0*(_tmp115*_tmp189 + _tmp181*_tmp64 + _tmp190*_tmp36 + _tmp195*_tmp27 + _tmp36*_tmp81);
-    _df_dx(3, 7) = _tmp0*(-_tmp1*_tmp85 + _tmp115*_tmp212 + _tmp19*_tmp196 + _tmp197*_tmp25 + _tmp213*_tmp36 + _tmp216*_tmp27);
-    _df_dx(3, 8) = _tmp0*(_tmp115*_tmp232 + _tmp182*_tmp81 + _tmp217*_tmp64 + _tmp233*_tmp36 + _tmp236*_tmp27 - _tmp83);
-    _df_dx(3, 10) = -_tmp238*_tmp240;
-    _df_dx(3, 11) = _tmp243*_tmp27;
-    _df_dx(3, 12) = _tmp0*(_tmp115*_tmp247 + _tmp245*_tmp27 + _tmp248*_tmp36);
-    _df_dx(3, 13) = _tmp0*(-_tmp115*_tmp250 + _tmp252*_tmp27 + _tmp253*_tmp36);
-    _df_dx(4, 3) = _tmp0*(_tmp132*_tmp150 + _tmp137*_tmp39 + _tmp149*_tmp22);
-    _df_dx(4, 4) = _tmp0*(_tmp150*_tmp161 + _tmp162*_tmp39 + _tmp165*_tmp22);
-    _df_dx(4, 5) = _tmp0*(_tmp150*_tmp173 + _tmp175*_tmp39 + _tmp180*_tmp22);
-    _df_dx(4, 6) = _tmp0*(_tmp150*_tmp189 + _tmp182*_tmp64 + _tmp190*_tmp39 + _tmp195*_tmp22 + _tmp39*_tmp81);
-    _df_dx(4, 7) = _tmp0*(-_tmp10*_tmp85 + _tmp150*_tmp212 + _tmp196*_tmp24 + _tmp197*_tmp20 + _tmp213*_tmp39 + _tmp216*_tmp22);
-    _df_dx(4, 8) = _tmp0*(_tmp150*_tmp232 + _tmp22*_tmp236 + _tmp233*_tmp39 + _tmp82);
-    _df_dx(4, 10) = -_tmp254*_tmp255;
-    _df_dx(4, 11) = _tmp22*_tmp243;
-    _df_dx(4, 12) = _tmp0*(_tmp150*_tmp247 + _tmp22*_tmp245 + _tmp248*_tmp39);
-    _df_dx(4, 13) = _tmp0*(-_tmp150*_tmp250 + _tmp22*_tmp252 + _tmp253*_tmp39);
-    _df_dx(5, 3) = _tmp0*(-_tmp132*_tmp7 + _tmp137*_tmp33 + _tmp149*_tmp86);
-    _df_dx(5, 4) = _tmp0*(-_tmp161*_tmp7 + _tmp162*_tmp33 + _tmp165*_tmp86);
-    _df_dx(5, 5) = _tmp0*(-_tmp173*_tmp7 + _tmp175*_tmp33 + _tmp180*_tmp86);
-    _df_dx(5, 6) = _tmp0*(-_tmp189*_tmp7 + _tmp190*_tmp33 + _tmp195*_tmp86 + _tmp33*_tmp81 - _tmp64*_tmp86);
-    _df_dx(5, 7) = _tmp0*(_tmp15*_tmp2*_tmp216 - _tmp15*_tmp7*_tmp81 + _tmp18*_tmp2*_tmp213 - _tmp18*_tmp64*_tmp7 - _tmp212*_tmp7 - _tmp55);
-    _df_dx(5, 8) = _tmp0*(-_tmp232*_tmp7 + _tmp233*_tmp33 + _tmp236*_tmp86);
-    _df_dx(5, 10) = -_tmp255*_tmp256;
-    _df_dx(5, 11) = _tmp243*_tmp86;
-    _df_dx(5, 12) = _tmp0*(_tmp245*_tmp86 - _tmp247*_tmp7 + _tmp248*_tmp33);
-    _df_dx(5, 13) = _tmp0*(_tmp250*_tmp7 + _tmp252*_tmp86 + _tmp253*_tmp33);
-    _df_dx(6, 6) = _tmp88*_tmp91 - _tmp88*_tmp92;
-    _df_dx(6, 7) = _tmp257*_tmp94 + _tmp257*_tmp95;
+    _df_dx(3, 3) = _tmp0 * (_tmp115 * _tmp132 + _tmp137 * _tmp36 + _tmp149 * _tmp27);
+    _df_dx(3, 4) = _tmp0 * (_tmp115 * _tmp161 + _tmp162 * _tmp36 + _tmp165 * _tmp27);
+    _df_dx(3, 5) = _tmp0 * (_tmp115 * _tmp173 + _tmp175 * _tmp36 + _tmp180 * _tmp27);
+    _df_dx(3, 6) = _tmp0 *
+        (_tmp115 * _tmp189 + _tmp181 * _tmp64 + _tmp190 * _tmp36 + _tmp195 * _tmp27 +
+         _tmp36 * _tmp81);
+    _df_dx(3, 7) = _tmp0 *
+        (-_tmp1 * _tmp85 + _tmp115 * _tmp212 + _tmp19 * _tmp196 + _tmp197 * _tmp25 +
+         _tmp213 * _tmp36 + _tmp216 * _tmp27);
+    _df_dx(3, 8) = _tmp0 *
+        (_tmp115 * _tmp232 + _tmp182 * _tmp81 + _tmp217 * _tmp64 + _tmp233 * _tmp36 +
+         _tmp236 * _tmp27 - _tmp83);
+    _df_dx(3, 10) = -_tmp238 * _tmp240;
+    _df_dx(3, 11) = _tmp243 * _tmp27;
+    _df_dx(3, 12) = _tmp0 * (_tmp115 * _tmp247 + _tmp245 * _tmp27 + _tmp248 * _tmp36);
+    _df_dx(3, 13) = _tmp0 * (-_tmp115 * _tmp250 + _tmp252 * _tmp27 + _tmp253 * _tmp36);
+    _df_dx(4, 3) = _tmp0 * (_tmp132 * _tmp150 + _tmp137 * _tmp39 + _tmp149 * _tmp22);
+    _df_dx(4, 4) = _tmp0 * (_tmp150 * _tmp161 + _tmp162 * _tmp39 + _tmp165 * _tmp22);
+    _df_dx(4, 5) = _tmp0 * (_tmp150 * _tmp173 + _tmp175 * _tmp39 + _tmp180 * _tmp22);
+    _df_dx(4, 6) = _tmp0 *
+        (_tmp150 * _tmp189 + _tmp182 * _tmp64 + _tmp190 * _tmp39 + _tmp195 * _tmp22 +
+         _tmp39 * _tmp81);
+    _df_dx(4, 7) = _tmp0 *
+        (-_tmp10 * _tmp85 + _tmp150 * _tmp212 + _tmp196 * _tmp24 + _tmp197 * _tmp20 +
+         _tmp213 * _tmp39 + _tmp216 * _tmp22);
+    _df_dx(4, 8) = _tmp0 * (_tmp150 * _tmp232 + _tmp22 * _tmp236 + _tmp233 * _tmp39 + _tmp82);
+    _df_dx(4, 10) = -_tmp254 * _tmp255;
+    _df_dx(4, 11) = _tmp22 * _tmp243;
+    _df_dx(4, 12) = _tmp0 * (_tmp150 * _tmp247 + _tmp22 * _tmp245 + _tmp248 * _tmp39);
+    _df_dx(4, 13) = _tmp0 * (-_tmp150 * _tmp250 + _tmp22 * _tmp252 + _tmp253 * _tmp39);
+    _df_dx(5, 3) = _tmp0 * (-_tmp132 * _tmp7 + _tmp137 * _tmp33 + _tmp149 * _tmp86);
+    _df_dx(5, 4) = _tmp0 * (-_tmp161 * _tmp7 + _tmp162 * _tmp33 + _tmp165 * _tmp86);
+    _df_dx(5, 5) = _tmp0 * (-_tmp173 * _tmp7 + _tmp175 * _tmp33 + _tmp180 * _tmp86);
+    _df_dx(5, 6) = _tmp0 *
+        (-_tmp189 * _tmp7 + _tmp190 * _tmp33 + _tmp195 * _tmp86 + _tmp33 * _tmp81 -
+         _tmp64 * _tmp86);
+    _df_dx(5, 7) = _tmp0 *
+        (_tmp15 * _tmp2 * _tmp216 - _tmp15 * _tmp7 * _tmp81 + _tmp18 * _tmp2 * _tmp213 -
+         _tmp18 * _tmp64 * _tmp7 - _tmp212 * _tmp7 - _tmp55);
+    _df_dx(5, 8) = _tmp0 * (-_tmp232 * _tmp7 + _tmp233 * _tmp33 + _tmp236 * _tmp86);
+    _df_dx(5, 10) = -_tmp255 * _tmp256;
+    _df_dx(5, 11) = _tmp243 * _tmp86;
+    _df_dx(5, 12) = _tmp0 * (_tmp245 * _tmp86 - _tmp247 * _tmp7 + _tmp248 * _tmp33);
+    _df_dx(5, 13) = _tmp0 * (_tmp250 * _tmp7 + _tmp252 * _tmp86 + _tmp253 * _tmp33);
+    _df_dx(6, 6) = _tmp88 * _tmp91 - _tmp88 * _tmp92;
+    _df_dx(6, 7) = _tmp257 * _tmp94 + _tmp257 * _tmp95;
     _df_dx(6, 9) = Scalar(1);
     _df_dx(6, 10) = _tmp89;
     _df_dx(6, 11) = _tmp90;
     _df_dx(7, 6) = -_tmp94 - _tmp95;
     _df_dx(7, 10) = _tmp18;
     _df_dx(7, 11) = -_tmp15;
-    _df_dx(8, 6) = _tmp91*_tmp93 - _tmp92*_tmp93;
-    _df_dx(8, 7) = _tmp258*_tmp94 + _tmp258*_tmp95;
-    _df_dx(8, 10) = _tmp15*_tmp93;
-    _df_dx(8, 11) = _tmp18*_tmp93;
-    _df_dx(9, 3) = _tmp96*((Scalar(1)/Scalar(4))*_tmp117*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp140*p(32) - _tmp148*p(32));
-    _df_dx(9, 4) = _tmp96*((Scalar(1)/Scalar(4))*_tmp152*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp163*p(32) - _tmp164*p(32));
-    _df_dx(9, 5) = _tmp96*((Scalar(1)/Scalar(4))*_tmp167*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp178*p(32) - _tmp260);
-    _df_dx(9, 6) = _tmp96*((Scalar(1)/Scalar(4))*_tmp183*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp191*p(32) - _tmp194*p(32));
-    _df_dx(9, 7) = _tmp96*((Scalar(1)/Scalar(4))*_tmp207*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp214*p(32) - _tmp215*p(32));
-    _df_dx(9, 8) = _tmp96*((Scalar(1)/Scalar(4))*_tmp227*_tmp3*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp234*p(32) - _tmp235*p(32));
-    _df_dx(9, 10) = _tmp96*(-_tmp255*p(32) + _tmp98*x(11));
-    _df_dx(9, 11) = _tmp96*(_tmp241*p(32) + _tmp242*p(32) + _tmp98*x(10));
-    _df_dx(9, 12) = _tmp14*_tmp263;
-    _df_dx(9, 13) = _tmp96*(_tmp100*_tmp56 + _tmp251*p(25));
-    _df_dx(10, 3) = _tmp117*_tmp266;
-    _df_dx(10, 4) = _tmp152*_tmp266;
-    _df_dx(10, 5) = _tmp167*_tmp266;
-    _df_dx(10, 6) = _tmp183*_tmp266;
-    _df_dx(10, 7) = _tmp207*_tmp266;
-    _df_dx(10, 8) = _tmp227*_tmp266;
-    _df_dx(10, 9) = _tmp102*_tmp104;
-    _df_dx(10, 11) = _tmp103*_tmp267;
-    _df_dx(10, 12) = _tmp102*(_tmp100*_tmp57 + _tmp246*p(25));
-    _df_dx(10, 13) = _tmp249*_tmp266;
+    _df_dx(8, 6) = _tmp91 * _tmp93 - _tmp92 * _tmp93;
+    _df_dx(8, 7) = _tmp258 * _tmp94 + _tmp258 * _tmp95;
+    _df_dx(8, 10) = _tmp15 * _tmp93;
+    _df_dx(8, 11) = _tmp18 * _tmp93;
+    _df_dx(9, 3) = _tmp96 *
+        ((Scalar(1) / Scalar(4)) * _tmp117 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp140 * p(32) - _tmp148 * p(32));
+    _df_dx(9, 4) = _tmp96 *
+        ((Scalar(1) / Scalar(4)) * _tmp152 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp163 * p(32) - _tmp164 * p(32));
+    _df_dx(9, 5) = _tmp96 *
+        ((Scalar(1) / Scalar(4)) * _tmp167 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp178 * p(32) - _tmp260);
+    _df_dx(9, 6) = _tmp96 *
+        ((Scalar(1) / Scalar(4)) * _tmp183 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp191 * p(32) - _tmp194 * p(32));
+    _df_dx(9, 7) = _tmp96 *
+        ((Scalar(1) / Scalar(4)) * _tmp207 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp214 * p(32) - _tmp215 * p(32));
+    _df_dx(9, 8) = _tmp96 *
+        ((Scalar(1) / Scalar(4)) * _tmp227 * _tmp3 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp234 * p(32) - _tmp235 * p(32));
+    _df_dx(9, 10) = _tmp96 * (-_tmp255 * p(32) + _tmp98 * x(11));
+    _df_dx(9, 11) = _tmp96 * (_tmp241 * p(32) + _tmp242 * p(32) + _tmp98 * x(10));
+    _df_dx(9, 12) = _tmp14 * _tmp263;
+    _df_dx(9, 13) = _tmp96 * (_tmp100 * _tmp56 + _tmp251 * p(25));
+    _df_dx(10, 3) = _tmp117 * _tmp266;
+    _df_dx(10, 4) = _tmp152 * _tmp266;
+    _df_dx(10, 5) = _tmp167 * _tmp266;
+    _df_dx(10, 6) = _tmp183 * _tmp266;
+    _df_dx(10, 7) = _tmp207 * _tmp266;
+    _df_dx(10, 8) = _tmp227 * _tmp266;
+    _df_dx(10, 9) = _tmp102 * _tmp104;
+    _df_dx(10, 11) = _tmp103 * _tmp267;
+    _df_dx(10, 12) = _tmp102 * (_tmp100 * _tmp57 + _tmp246 * p(25));
+    _df_dx(10, 13) = _tmp249 * _tmp266;
     _df_dx(11, 11) = p(34) - p(35);
     _df_dx(11, 16) = p(36);
     _df_dx(12, 10) = Scalar(-1);
@@ -631,178 +723,235 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
   if (want_df_du) {
     Eigen::Matrix<Scalar, 17, 4>& _df_du = *df_du;
     _df_du.setZero();
-    _df_du(3, 2) = _tmp0*((Scalar(1)/Scalar(6))*_tmp27*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*p(12)*p(10)*p(11) - _tmp275*_tmp30 - _tmp277*_tmp30);
-    _df_du(4, 2) = _tmp0*((Scalar(1)/Scalar(6))*_tmp22*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*p(12)*p(10)*p(11) - _tmp279*_tmp30 - _tmp281*_tmp30);
-    _df_du(5, 2) = _tmp0*(_tmp283*_tmp30 + _tmp285*_tmp30 - _tmp287*_tmp30);
-    _df_du(9, 2) = _tmp288*_tmp30;
-    _df_du(10, 2) = _tmp289*_tmp30;
-    _df_du(11, 3) = p(35)*p(37);
-    _df_du(12, 1) = _tmp108*_tmp290;
-    _df_du(13, 0) = _tmp111*_tmp290;
-    _df_du(14, 1) = _tmp108*_tmp114;
-    _df_du(15, 0) = _tmp111*_tmp114;
+    _df_du(3, 2) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp27 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) *
+             p(12) * p(10) * p(11) -
+         _tmp275 * _tmp30 - _tmp277 * _tmp30);
+    _df_du(4, 2) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp22 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) *
+             p(12) * p(10) * p(11) -
+         _tmp279 * _tmp30 - _tmp281 * _tmp30);
+    _df_du(5, 2) = _tmp0 * (_tmp283 * _tmp30 + _tmp285 * _tmp30 - _tmp287 * _tmp30);
+    _df_du(9, 2) = _tmp288 * _tmp30;
+    _df_du(10, 2) = _tmp289 * _tmp30;
+    _df_du(11, 3) = p(35) * p(37);
+    _df_du(12, 1) = _tmp108 * _tmp290;
+    _df_du(13, 0) = _tmp111 * _tmp290;
+    _df_du(14, 1) = _tmp108 * _tmp114;
+    _df_du(15, 0) = _tmp111 * _tmp114;
     _df_du(16, 3) = p(37);
   }
   if (want_df_dp) {
     Eigen::Matrix<Scalar, 17, 38>& _df_dp = *df_dp;
     _df_dp.setZero();
-    _df_dp(3, 0) = -_tmp291*_tmp82;
-    _df_dp(3, 5) = _tmp0*(_tmp115*_tmp292 + _tmp27*_tmp295 + _tmp294*_tmp36);
-    _df_dp(3, 6) = _tmp0*(_tmp115*_tmp300 + _tmp27*_tmp303 + _tmp305*_tmp36);
-    _df_dp(3, 7) = _tmp0*(_tmp115*_tmp308 + _tmp27*_tmp309 + _tmp310*_tmp36);
-    _df_dp(3, 8) = _tmp0*((Scalar(1)/Scalar(4))*_tmp27*_tmp3*_tmp44*_tmp65*p(5)*p(9)*p(10)*p(7) - _tmp274*_tmp312 - _tmp276*_tmp312);
-    _df_dp(3, 9) = _tmp0*((Scalar(1)/Scalar(4))*_tmp27*_tmp3*_tmp44*_tmp65*p(5)*p(8)*p(10)*p(7) - _tmp274*_tmp313 - _tmp276*_tmp313);
-    _df_dp(3, 10) = _tmp0*((Scalar(1)/Scalar(4))*_tmp27*_tmp3*_tmp44*_tmp65*p(5)*p(9)*p(8)*p(7) - _tmp274*_tmp315 - _tmp276*_tmp315);
-    _df_dp(3, 11) = _tmp0*((Scalar(1)/Scalar(6))*_tmp27*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*p(12)*u(2)*p(10) - _tmp275*_tmp316 - _tmp277*_tmp316);
-    _df_dp(3, 12) = _tmp0*((Scalar(1)/Scalar(6))*_tmp27*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*u(2)*p(10)*p(11) - _tmp275*_tmp317 - _tmp277*_tmp317);
-    _df_dp(3, 15) = _tmp0*((Scalar(1)/Scalar(6))*_tmp27*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*p(10) - _tmp275 - _tmp277);
-    _df_dp(3, 26) = -_tmp123*_tmp318;
-    _df_dp(3, 27) = -_tmp237*_tmp320;
-    _df_dp(3, 28) = -_tmp321*_tmp36;
-    _df_dp(3, 29) = -_tmp238*_tmp322;
-    _df_dp(3, 30) = -_tmp237*_tmp323;
-    _df_dp(3, 31) = _tmp237*_tmp326;
-    _df_dp(3, 33) = _tmp237*_tmp328;
-    _df_dp(4, 0) = -_tmp291*_tmp84;
-    _df_dp(4, 5) = _tmp0*(_tmp150*_tmp292 + _tmp22*_tmp295 + _tmp294*_tmp39);
-    _df_dp(4, 6) = _tmp0*(_tmp150*_tmp300 + _tmp22*_tmp303 + _tmp305*_tmp39);
-    _df_dp(4, 7) = _tmp0*(_tmp150*_tmp308 + _tmp22*_tmp309 + _tmp310*_tmp39);
-    _df_dp(4, 8) = _tmp0*((Scalar(1)/Scalar(4))*_tmp22*_tmp3*_tmp44*_tmp65*p(5)*p(9)*p(10)*p(7) - _tmp278*_tmp312 - _tmp280*_tmp312);
-    _df_dp(4, 9) = _tmp0*((Scalar(1)/Scalar(4))*_tmp22*_tmp3*_tmp44*_tmp65*p(5)*p(8)*p(10)*p(7) - _tmp278*_tmp313 - _tmp280*_tmp313);
-    _df_dp(4, 10) = _tmp0*((Scalar(1)/Scalar(4))*_tmp22*_tmp3*_tmp44*_tmp65*p(5)*p(9)*p(8)*p(7) - _tmp278*_tmp315 - _tmp280*_tmp315);
-    _df_dp(4, 11) = _tmp0*((Scalar(1)/Scalar(6))*_tmp22*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*p(12)*u(2)*p(10) - _tmp279*_tmp316 - _tmp281*_tmp316);
-    _df_dp(4, 12) = _tmp0*((Scalar(1)/Scalar(6))*_tmp22*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*u(2)*p(10)*p(11) - _tmp279*_tmp317 - _tmp281*_tmp317);
-    _df_dp(4, 15) = _tmp0*((Scalar(1)/Scalar(6))*_tmp22*_tmp271*_tmp272*_tmp65*p(5)*p(9)*p(8)*p(10) - _tmp279 - _tmp281);
-    _df_dp(4, 26) = -_tmp154*_tmp318;
-    _df_dp(4, 27) = -_tmp254*_tmp320;
-    _df_dp(4, 28) = -_tmp321*_tmp39;
-    _df_dp(4, 29) = -_tmp254*_tmp329;
-    _df_dp(4, 30) = -_tmp254*_tmp323;
-    _df_dp(4, 31) = _tmp254*_tmp326;
-    _df_dp(4, 33) = _tmp254*_tmp328;
-    _df_dp(5, 0) = -_tmp291*_tmp87;
+    _df_dp(3, 0) = -_tmp291 * _tmp82;
+    _df_dp(3, 5) = _tmp0 * (_tmp115 * _tmp292 + _tmp27 * _tmp295 + _tmp294 * _tmp36);
+    _df_dp(3, 6) = _tmp0 * (_tmp115 * _tmp300 + _tmp27 * _tmp303 + _tmp305 * _tmp36);
+    _df_dp(3, 7) = _tmp0 * (_tmp115 * _tmp308 + _tmp27 * _tmp309 + _tmp310 * _tmp36);
+    _df_dp(3, 8) = _tmp0 *
+        ((Scalar(1) / Scalar(4)) * _tmp27 * _tmp3 * _tmp44 * _tmp65 * p(5) * p(9) * p(10) * p(7) -
+         _tmp274 * _tmp312 - _tmp276 * _tmp312);
+    _df_dp(3, 9) = _tmp0 *
+        ((Scalar(1) / Scalar(4)) * _tmp27 * _tmp3 * _tmp44 * _tmp65 * p(5) * p(8) * p(10) * p(7) -
+         _tmp274 * _tmp313 - _tmp276 * _tmp313);
+    _df_dp(3, 10) = _tmp0 *
+        ((Scalar(1) / Scalar(4)) * _tmp27 * _tmp3 * _tmp44 * _tmp65 * p(5) * p(9) * p(8) * p(7) -
+         _tmp274 * _tmp315 - _tmp276 * _tmp315);
+    _df_dp(3, 11) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp27 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) *
+             p(12) * u(2) * p(10) -
+         _tmp275 * _tmp316 - _tmp277 * _tmp316);
+    _df_dp(3, 12) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp27 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) * u(2) *
+             p(10) * p(11) -
+         _tmp275 * _tmp317 - _tmp277 * _tmp317);
+    _df_dp(3, 15) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp27 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) *
+             p(10) -
+         _tmp275 - _tmp277);
+    _df_dp(3, 26) = -_tmp123 * _tmp318;
+    _df_dp(3, 27) = -_tmp237 * _tmp320;
+    _df_dp(3, 28) = -_tmp321 * _tmp36;
+    _df_dp(3, 29) = -_tmp238 * _tmp322;
+    _df_dp(3, 30) = -_tmp237 * _tmp323;
+    _df_dp(3, 31) = _tmp237 * _tmp326;
+    _df_dp(3, 33) = _tmp237 * _tmp328;
+    _df_dp(4, 0) = -_tmp291 * _tmp84;
+    _df_dp(4, 5) = _tmp0 * (_tmp150 * _tmp292 + _tmp22 * _tmp295 + _tmp294 * _tmp39);
+    _df_dp(4, 6) = _tmp0 * (_tmp150 * _tmp300 + _tmp22 * _tmp303 + _tmp305 * _tmp39);
+    _df_dp(4, 7) = _tmp0 * (_tmp150 * _tmp308 + _tmp22 * _tmp309 + _tmp310 * _tmp39);
+    _df_dp(4, 8) = _tmp0 *
+        ((Scalar(1) / Scalar(4)) * _tmp22 * _tmp3 * _tmp44 * _tmp65 * p(5) * p(9) * p(10) * p(7) -
+         _tmp278 * _tmp312 - _tmp280 * _tmp312);
+    _df_dp(4, 9) = _tmp0 *
+        ((Scalar(1) / Scalar(4)) * _tmp22 * _tmp3 * _tmp44 * _tmp65 * p(5) * p(8) * p(10) * p(7) -
+         _tmp278 * _tmp313 - _tmp280 * _tmp313);
+    _df_dp(4, 10) = _tmp0 *
+        ((Scalar(1) / Scalar(4)) * _tmp22 * _tmp3 * _tmp44 * _tmp65 * p(5) * p(9) * p(8) * p(7) -
+         _tmp278 * _tmp315 - _tmp280 * _tmp315);
+    _df_dp(4, 11) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp22 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) *
+             p(12) * u(2) * p(10) -
+         _tmp279 * _tmp316 - _tmp281 * _tmp316);
+    _df_dp(4, 12) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp22 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) * u(2) *
+             p(10) * p(11) -
+         _tmp279 * _tmp317 - _tmp281 * _tmp317);
+    _df_dp(4, 15) = _tmp0 *
+        ((Scalar(1) / Scalar(6)) * _tmp22 * _tmp271 * _tmp272 * _tmp65 * p(5) * p(9) * p(8) *
+             p(10) -
+         _tmp279 - _tmp281);
+    _df_dp(4, 26) = -_tmp154 * _tmp318;
+    _df_dp(4, 27) = -_tmp254 * _tmp320;
+    _df_dp(4, 28) = -_tmp321 * _tmp39;
+    _df_dp(4, 29) = -_tmp254 * _tmp329;
+    _df_dp(4, 30) = -_tmp254 * _tmp323;
+    _df_dp(4, 31) = _tmp254 * _tmp326;
+    _df_dp(4, 33) = _tmp254 * _tmp328;
+    _df_dp(5, 0) = -_tmp291 * _tmp87;
     _df_dp(5, 4) = Scalar(1);
-    _df_dp(5, 5) = _tmp0*(-_tmp292*_tmp7 + _tmp294*_tmp33 + _tmp295*_tmp86);
-    _df_dp(5, 6) = _tmp0*(-_tmp300*_tmp7 + _tmp303*_tmp86 + _tmp305*_tmp33);
-    _df_dp(5, 7) = _tmp0*(-_tmp308*_tmp7 + _tmp309*_tmp86 + _tmp310*_tmp33);
-    _df_dp(5, 8) = _tmp0*(_tmp282*_tmp312 + _tmp284*_tmp312 - _tmp286*_tmp312);
-    _df_dp(5, 9) = _tmp0*(_tmp284*_tmp313 - _tmp286*_tmp313 + _tmp311*_tmp330);
-    _df_dp(5, 10) = _tmp0*(_tmp284*_tmp315 - _tmp286*_tmp315 + _tmp314*_tmp330);
-    _df_dp(5, 11) = _tmp0*(_tmp285*_tmp316 - _tmp287*_tmp316 + _tmp331*p(12));
-    _df_dp(5, 12) = _tmp0*(_tmp285*_tmp317 - _tmp287*_tmp317 + _tmp331*p(11));
-    _df_dp(5, 15) = _tmp0*(_tmp283 + _tmp285 - _tmp287);
-    _df_dp(5, 26) = _tmp169*_tmp318;
-    _df_dp(5, 27) = -_tmp256*_tmp320;
-    _df_dp(5, 28) = -_tmp170*_tmp318;
-    _df_dp(5, 29) = -_tmp256*_tmp329;
-    _df_dp(5, 30) = -_tmp256*_tmp323;
-    _df_dp(5, 31) = _tmp256*_tmp326;
-    _df_dp(5, 33) = _tmp256*_tmp328;
-    _df_dp(9, 1) = -_tmp101/(p(1)*p(1));
+    _df_dp(5, 5) = _tmp0 * (-_tmp292 * _tmp7 + _tmp294 * _tmp33 + _tmp295 * _tmp86);
+    _df_dp(5, 6) = _tmp0 * (-_tmp300 * _tmp7 + _tmp303 * _tmp86 + _tmp305 * _tmp33);
+    _df_dp(5, 7) = _tmp0 * (-_tmp308 * _tmp7 + _tmp309 * _tmp86 + _tmp310 * _tmp33);
+    _df_dp(5, 8) = _tmp0 * (_tmp282 * _tmp312 + _tmp284 * _tmp312 - _tmp286 * _tmp312);
+    _df_dp(5, 9) = _tmp0 * (_tmp284 * _tmp313 - _tmp286 * _tmp313 + _tmp311 * _tmp330);
+    _df_dp(5, 10) = _tmp0 * (_tmp284 * _tmp315 - _tmp286 * _tmp315 + _tmp314 * _tmp330);
+    _df_dp(5, 11) = _tmp0 * (_tmp285 * _tmp316 - _tmp287 * _tmp316 + _tmp331 * p(12));
+    _df_dp(5, 12) = _tmp0 * (_tmp285 * _tmp317 - _tmp287 * _tmp317 + _tmp331 * p(11));
+    _df_dp(5, 15) = _tmp0 * (_tmp283 + _tmp285 - _tmp287);
+    _df_dp(5, 26) = _tmp169 * _tmp318;
+    _df_dp(5, 27) = -_tmp256 * _tmp320;
+    _df_dp(5, 28) = -_tmp170 * _tmp318;
+    _df_dp(5, 29) = -_tmp256 * _tmp329;
+    _df_dp(5, 30) = -_tmp256 * _tmp323;
+    _df_dp(5, 31) = _tmp256 * _tmp326;
+    _df_dp(5, 33) = _tmp256 * _tmp328;
+    _df_dp(9, 1) = -_tmp101 / (p(1) * p(1));
     _df_dp(9, 2) = _tmp332;
     _df_dp(9, 3) = -_tmp332;
-    _df_dp(9, 5) = _tmp96*(_tmp302*_tmp5*p(25) - _tmp79*p(32));
-    _df_dp(9, 6) = _tmp261*_tmp334;
-    _df_dp(9, 7) = _tmp261*_tmp335;
-    _df_dp(9, 8) = _tmp262*_tmp312;
-    _df_dp(9, 9) = _tmp262*_tmp313;
-    _df_dp(9, 10) = _tmp262*_tmp315;
-    _df_dp(9, 11) = _tmp288*_tmp316;
-    _df_dp(9, 12) = _tmp288*_tmp317;
+    _df_dp(9, 5) = _tmp96 * (_tmp302 * _tmp5 * p(25) - _tmp79 * p(32));
+    _df_dp(9, 6) = _tmp261 * _tmp334;
+    _df_dp(9, 7) = _tmp261 * _tmp335;
+    _df_dp(9, 8) = _tmp262 * _tmp312;
+    _df_dp(9, 9) = _tmp262 * _tmp313;
+    _df_dp(9, 10) = _tmp262 * _tmp315;
+    _df_dp(9, 11) = _tmp288 * _tmp316;
+    _df_dp(9, 12) = _tmp288 * _tmp317;
     _df_dp(9, 15) = _tmp288;
     _df_dp(9, 24) = _tmp261;
-    _df_dp(9, 25) = _tmp261*_tmp59;
-    _df_dp(9, 29) = -_tmp329*_tmp336;
-    _df_dp(9, 30) = -_tmp323*_tmp336;
-    _df_dp(9, 31) = _tmp96*(_tmp324*p(32) - _tmp325*p(32));
-    _df_dp(9, 32) = -_tmp80*_tmp96;
-    _df_dp(9, 33) = _tmp337*_tmp96;
+    _df_dp(9, 25) = _tmp261 * _tmp59;
+    _df_dp(9, 29) = -_tmp329 * _tmp336;
+    _df_dp(9, 30) = -_tmp323 * _tmp336;
+    _df_dp(9, 31) = _tmp96 * (_tmp324 * p(32) - _tmp325 * p(32));
+    _df_dp(9, 32) = -_tmp80 * _tmp96;
+    _df_dp(9, 33) = _tmp337 * _tmp96;
     _df_dp(10, 1) = -_tmp338;
-    _df_dp(10, 2) = -_tmp105/(p(2)*p(2));
+    _df_dp(10, 2) = -_tmp105 / (p(2) * p(2));
     _df_dp(10, 3) = _tmp338;
-    _df_dp(10, 5) = _tmp264*_tmp5*_tmp99;
-    _df_dp(10, 6) = _tmp264*_tmp334;
-    _df_dp(10, 7) = _tmp264*_tmp335;
-    _df_dp(10, 8) = _tmp265*_tmp312;
-    _df_dp(10, 9) = _tmp265*_tmp313;
-    _df_dp(10, 10) = _tmp265*_tmp315;
-    _df_dp(10, 11) = _tmp289*_tmp316;
-    _df_dp(10, 12) = _tmp289*_tmp317;
+    _df_dp(10, 5) = _tmp264 * _tmp5 * _tmp99;
+    _df_dp(10, 6) = _tmp264 * _tmp334;
+    _df_dp(10, 7) = _tmp264 * _tmp335;
+    _df_dp(10, 8) = _tmp265 * _tmp312;
+    _df_dp(10, 9) = _tmp265 * _tmp313;
+    _df_dp(10, 10) = _tmp265 * _tmp315;
+    _df_dp(10, 11) = _tmp289 * _tmp316;
+    _df_dp(10, 12) = _tmp289 * _tmp317;
     _df_dp(10, 15) = _tmp289;
     _df_dp(10, 24) = _tmp264;
-    _df_dp(10, 25) = _tmp264*_tmp59;
+    _df_dp(10, 25) = _tmp264 * _tmp59;
     _df_dp(11, 34) = x(11);
     _df_dp(11, 35) = _tmp106;
     _df_dp(11, 36) = x(16);
-    _df_dp(11, 37) = u(3)*p(35);
-    _df_dp(12, 11) = _tmp339*p(13);
-    _df_dp(12, 13) = _tmp339*p(11);
+    _df_dp(11, 37) = u(3) * p(35);
+    _df_dp(12, 11) = _tmp339 * p(13);
+    _df_dp(12, 13) = _tmp339 * p(11);
     _df_dp(12, 16) = _tmp290;
-    _df_dp(12, 18) = _tmp107*_tmp109;
-    _df_dp(12, 19) = _tmp107*x(14);
-    _df_dp(12, 20) = -_tmp110*_tmp340 + _tmp340*x(12);
+    _df_dp(12, 18) = _tmp107 * _tmp109;
+    _df_dp(12, 19) = _tmp107 * x(14);
+    _df_dp(12, 20) = -_tmp110 * _tmp340 + _tmp340 * x(12);
     _df_dp(12, 22) = x(13);
-    _df_dp(13, 11) = _tmp341*p(14);
-    _df_dp(13, 14) = _tmp341*p(11);
+    _df_dp(13, 11) = _tmp341 * p(14);
+    _df_dp(13, 14) = _tmp341 * p(11);
     _df_dp(13, 17) = _tmp290;
-    _df_dp(13, 18) = _tmp107*_tmp112;
-    _df_dp(13, 19) = _tmp107*x(15);
-    _df_dp(13, 20) = -_tmp113*_tmp340 + _tmp340*x(13);
+    _df_dp(13, 18) = _tmp107 * _tmp112;
+    _df_dp(13, 19) = _tmp107 * x(15);
+    _df_dp(13, 20) = -_tmp113 * _tmp340 + _tmp340 * x(13);
     _df_dp(13, 23) = x(12);
-    _df_dp(14, 11) = _tmp342*p(13);
-    _df_dp(14, 13) = _tmp342*p(11);
+    _df_dp(14, 11) = _tmp342 * p(13);
+    _df_dp(14, 13) = _tmp342 * p(11);
     _df_dp(14, 16) = _tmp114;
-    _df_dp(14, 21) = -_tmp109*_tmp343 + _tmp343*x(14);
-    _df_dp(15, 11) = _tmp344*p(14);
-    _df_dp(15, 14) = _tmp344*p(11);
+    _df_dp(14, 21) = -_tmp109 * _tmp343 + _tmp343 * x(14);
+    _df_dp(15, 11) = _tmp344 * p(14);
+    _df_dp(15, 14) = _tmp344 * p(11);
     _df_dp(15, 17) = _tmp114;
-    _df_dp(15, 21) = -_tmp112*_tmp343 + _tmp343*x(15);
+    _df_dp(15, 21) = -_tmp112 * _tmp343 + _tmp343 * x(15);
     _df_dp(16, 37) = u(3);
   }
   if (want_df_dwind) {
     Eigen::Matrix<Scalar, 17, 6>& _df_dwind = *df_dwind;
     _df_dwind.setZero();
-    _df_dwind(3, 0) = _tmp0*(_tmp115*_tmp350 + _tmp27*_tmp353 + _tmp351*_tmp36);
-    _df_dwind(3, 1) = _tmp0*(_tmp115*_tmp359 + _tmp27*_tmp362 + _tmp36*_tmp360);
-    _df_dwind(3, 2) = _tmp0*(_tmp115*_tmp364 + _tmp27*_tmp368 + _tmp36*_tmp365);
-    _df_dwind(3, 3) = _tmp0*(_tmp115*_tmp371 + _tmp27*_tmp375 + _tmp36*_tmp370);
-    _df_dwind(3, 4) = _tmp0*(_tmp115*_tmp377 + _tmp27*_tmp380 + _tmp36*_tmp378);
-    _df_dwind(3, 5) = _tmp0*(_tmp27*_tmp384 + _tmp387);
-    _df_dwind(4, 0) = _tmp0*(_tmp150*_tmp350 + _tmp22*_tmp353 + _tmp351*_tmp39);
-    _df_dwind(4, 1) = _tmp0*(_tmp150*_tmp359 + _tmp22*_tmp362 + _tmp360*_tmp39);
-    _df_dwind(4, 2) = _tmp0*(_tmp150*_tmp364 + _tmp22*_tmp368 + _tmp365*_tmp39);
-    _df_dwind(4, 3) = _tmp0*(_tmp150*_tmp371 + _tmp22*_tmp375 + _tmp370*_tmp39);
-    _df_dwind(4, 4) = _tmp0*(_tmp150*_tmp377 + _tmp22*_tmp380 + _tmp378*_tmp39);
-    _df_dwind(4, 5) = _tmp0*(_tmp22*_tmp384 + _tmp388);
-    _df_dwind(5, 0) = _tmp0*(_tmp33*_tmp351 - _tmp350*_tmp7 + _tmp353*_tmp86);
-    _df_dwind(5, 1) = _tmp0*(_tmp33*_tmp360 - _tmp359*_tmp7 + _tmp362*_tmp86);
-    _df_dwind(5, 2) = _tmp0*(_tmp33*_tmp365 - _tmp364*_tmp7 + _tmp368*_tmp86);
-    _df_dwind(5, 3) = _tmp0*(_tmp33*_tmp370 - _tmp371*_tmp7 + _tmp375*_tmp86);
-    _df_dwind(5, 4) = _tmp0*(_tmp33*_tmp378 - _tmp377*_tmp7 + _tmp380*_tmp86);
-    _df_dwind(5, 5) = _tmp0*(_tmp384*_tmp86 + _tmp389);
-    _df_dwind(9, 0) = _tmp96*(-_tmp181*_tmp259 + (Scalar(1)/Scalar(4))*_tmp3*_tmp345*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp352*p(32));
-    _df_dwind(9, 1) = _tmp96*(-_tmp182*_tmp259 + (Scalar(1)/Scalar(4))*_tmp3*_tmp354*_tmp65*p(5)*p(9)*p(8)*p(25)*p(10)*p(7) - _tmp361*p(32));
-    _df_dwind(9, 2) = _tmp96*(_tmp260 - _tmp366*p(32) + _tmp367*p(25));
-    _df_dwind(9, 3) = _tmp96*(-_tmp372*p(25) - _tmp374*p(32));
-    _df_dwind(9, 4) = _tmp96*(_tmp337 + _tmp379*p(25));
-    _df_dwind(9, 5) = _tmp96*(-_tmp244*p(25) - _tmp381*p(32));
-    _df_dwind(10, 0) = _tmp266*_tmp345;
-    _df_dwind(10, 1) = _tmp266*_tmp354;
-    _df_dwind(10, 2) = _tmp166*_tmp266;
-    _df_dwind(10, 3) = -_tmp266*x(12);
-    _df_dwind(10, 4) = _tmp266*x(13);
+    _df_dwind(3, 0) = _tmp0 * (_tmp115 * _tmp350 + _tmp27 * _tmp353 + _tmp351 * _tmp36);
+    _df_dwind(3, 1) = _tmp0 * (_tmp115 * _tmp359 + _tmp27 * _tmp362 + _tmp36 * _tmp360);
+    _df_dwind(3, 2) = _tmp0 * (_tmp115 * _tmp364 + _tmp27 * _tmp368 + _tmp36 * _tmp365);
+    _df_dwind(3, 3) = _tmp0 * (_tmp115 * _tmp371 + _tmp27 * _tmp375 + _tmp36 * _tmp370);
+    _df_dwind(3, 4) = _tmp0 * (_tmp115 * _tmp377 + _tmp27 * _tmp380 + _tmp36 * _tmp378);
+    _df_dwind(3, 5) = _tmp0 * (_tmp27 * _tmp384 + _tmp387);
+    _df_dwind(4, 0) = _tmp0 * (_tmp150 * _tmp350 + _tmp22 * _tmp353 + _tmp351 * _tmp39);
+    _df_dwind(4, 1) = _tmp0 * (_tmp150 * _tmp359 + _tmp22 * _tmp362 + _tmp360 * _tmp39);
+    _df_dwind(4, 2) = _tmp0 * (_tmp150 * _tmp364 + _tmp22 * _tmp368 + _tmp365 * _tmp39);
+    _df_dwind(4, 3) = _tmp0 * (_tmp150 * _tmp371 + _tmp22 * _tmp375 + _tmp370 * _tmp39);
+    _df_dwind(4, 4) = _tmp0 * (_tmp150 * _tmp377 + _tmp22 * _tmp380 + _tmp378 * _tmp39);
+    _df_dwind(4, 5) = _tmp0 * (_tmp22 * _tmp384 + _tmp388);
+    _df_dwind(5, 0) = _tmp0 * (_tmp33 * _tmp351 - _tmp350 * _tmp7 + _tmp353 * _tmp86);
+    _df_dwind(5, 1) = _tmp0 * (_tmp33 * _tmp360 - _tmp359 * _tmp7 + _tmp362 * _tmp86);
+    _df_dwind(5, 2) = _tmp0 * (_tmp33 * _tmp365 - _tmp364 * _tmp7 + _tmp368 * _tmp86);
+    _df_dwind(5, 3) = _tmp0 * (_tmp33 * _tmp370 - _tmp371 * _tmp7 + _tmp375 * _tmp86);
+    _df_dwind(5, 4) = _tmp0 * (_tmp33 * _tmp378 - _tmp377 * _tmp7 + _tmp380 * _tmp86);
+    _df_dwind(5, 5) = _tmp0 * (_tmp384 * _tmp86 + _tmp389);
+    _df_dwind(9, 0) = _tmp96 *
+        (-_tmp181 * _tmp259 +
+         (Scalar(1) / Scalar(4)) * _tmp3 * _tmp345 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp352 * p(32));
+    _df_dwind(9, 1) = _tmp96 *
+        (-_tmp182 * _tmp259 +
+         (Scalar(1) / Scalar(4)) * _tmp3 * _tmp354 * _tmp65 * p(5) * p(9) * p(8) * p(25) * p(10) *
+             p(7) -
+         _tmp361 * p(32));
+    _df_dwind(9, 2) = _tmp96 * (_tmp260 - _tmp366 * p(32) + _tmp367 * p(25));
+    _df_dwind(9, 3) = _tmp96 * (-_tmp372 * p(25) - _tmp374 * p(32));
+    _df_dwind(9, 4) = _tmp96 * (_tmp337 + _tmp379 * p(25));
+    _df_dwind(9, 5) = _tmp96 * (-_tmp244 * p(25) - _tmp381 * p(32));
+    _df_dwind(10, 0) = _tmp266 * _tmp345;
+    _df_dwind(10, 1) = _tmp266 * _tmp354;
+    _df_dwind(10, 2) = _tmp166 * _tmp266;
+    _df_dwind(10, 3) = -_tmp266 * x(12);
+    _df_dwind(10, 4) = _tmp266 * x(13);
     _df_dwind(10, 5) = _tmp390;
   }
   if (want_df_dv_im) {
     Eigen::Matrix<Scalar, 17, 1>& _df_dv_im = *df_dv_im;
     _df_dv_im.setZero();
-    _df_dv_im(3) = _tmp0*(_tmp27*_tmp391 + _tmp387);
-    _df_dv_im(4) = _tmp0*(_tmp22*_tmp391 + _tmp388);
-    _df_dv_im(5) = _tmp0*(_tmp389 + _tmp391*_tmp86);
+    _df_dv_im(3) = _tmp0 * (_tmp27 * _tmp391 + _tmp387);
+    _df_dv_im(4) = _tmp0 * (_tmp22 * _tmp391 + _tmp388);
+    _df_dv_im(5) = _tmp0 * (_tmp389 + _tmp391 * _tmp86);
     _df_dv_im(9) = -_tmp263;
     _df_dv_im(10) = _tmp390;
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in helicopter/dynamics_jacobians.cc.
+extern template void DynamicsJacobians<double>(const Eigen::Matrix<double, 17, 1>& x,
+                                               const Eigen::Matrix<double, 4, 1>& u,
+                                               const Eigen::Matrix<double, 38, 1>& p,
+                                               const Eigen::Matrix<double, 6, 1>& wind,
+                                               const double& v_im,
+                                               Eigen::Matrix<double, 17, 1>* const f,
+                                               Eigen::Matrix<double, 17, 17>* const df_dx,
+                                               Eigen::Matrix<double, 17, 4>* const df_du,
+                                               Eigen::Matrix<double, 17, 38>* const df_dp,
+                                               Eigen::Matrix<double, 17, 6>* const df_dwind,
+                                               Eigen::Matrix<double, 17, 1>* const df_dv_im);
 
 }  // namespace helicopter
 }  // namespace gen

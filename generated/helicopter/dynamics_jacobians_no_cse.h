@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -22,21 +21,24 @@ namespace helicopter {
  *
  * Arguments:
  *   x: (17x1) state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
- *   u: (4x1) input
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral] u: (4x1) input
  *     [delta_lat, delta_lon, delta_col, delta_ped]
  *   p: (38x1) parameters
- *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed, blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain, lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset, bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant, flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x, fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height, tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- *   wind: (6x1) wind velocity [m/s], NED then body axes
- *     [wind_north, wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z]
- *   v_im: scalar, main-rotor induced velocity [m/s], positive down
- * Outputs (each is computed only when its pointer is non-null):
- *   f: (17x1) state derivative
- *   df_dx: (17x17) partial of f w.r.t. the state
- *   df_du: (17x4) partial of f w.r.t. the input
- *   df_dv_im: (17x1) partial of f w.r.t. v_im
+ *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed,
+ * blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain,
+ * lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset,
+ * bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant,
+ * flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x,
+ * fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height,
+ * tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain,
+ * yaw_rate_command_gain] wind: (6x1) wind velocity [m/s], NED then body axes [wind_north,
+ * wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z] v_im: scalar, main-rotor induced
+ * velocity [m/s], positive down Outputs (each is computed only when its pointer is non-null): f:
+ * (17x1) state derivative df_dx: (17x17) partial of f w.r.t. the state df_du: (17x4) partial of f
+ * w.r.t. the input df_dv_im: (17x1) partial of f w.r.t. v_im
  *
- * Total ops after no CSE (benchmark reference only): 45286 (f 2820, df_dx 40469, df_du 220, df_dv_im 1777).
+ * Total ops without CSE: 45286 (f 2820, df_dx 40469, df_du 220, df_dv_im 1777).
  */
 template <typename Scalar>
 void DynamicsJacobiansNoCse(const Eigen::Matrix<Scalar, 17, 1>& x,
@@ -49,7 +51,10 @@ void DynamicsJacobiansNoCse(const Eigen::Matrix<Scalar, 17, 1>& x,
                             Eigen::Matrix<Scalar, 17, 4>* const df_du = nullptr,
                             Eigen::Matrix<Scalar, 17, 1>* const df_dv_im = nullptr) {
   // Total ops: 45286
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
 
   const bool want_f = f != nullptr;
   const bool want_df_dx = df_dx != nullptr;
@@ -64,20 +69,391 @@ void DynamicsJacobiansNoCse(const Eigen::Matrix<Scalar, 17, 1>& x,
     _f(0) = x(3);
     _f(1) = x(4);
     _f(2) = x(5);
-    _f(3) = ((sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(8)))/p(0);
-    _f(4) = ((sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(8))*cos(x(7)))/p(0);
-    _f(5) = p(4) + (-(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*cos(x(7))*cos(x(6)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)))/p(0);
-    _f(6) = x(10)*sin(x(6))*tan(x(7)) + x(9) + x(11)*cos(x(6))*tan(x(7));
-    _f(7) = x(10)*cos(x(6)) - x(11)*sin(x(6));
-    _f(8) = x(10)*sin(x(6))/cos(x(7)) + x(11)*cos(x(6))/cos(x(7));
-    _f(9) = (-Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(10)*x(11)*(p(2) - p(3)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + p(24))*sin(x(13)))/p(1);
-    _f(10) = (x(9)*x(11)*(-p(1) + p(3)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + p(24))*sin(x(12)))/p(2);
-    _f(11) = p(34)*x(11) + x(16)*p(36) + p(35)*(u(3)*p(37) - x(11));
-    _f(12) = p(22)*x(13) - x(12)/p(20) - x(10) + (p(18)*(u(1)*p(13)*p(11) + p(16)) + x(14)*p(19))/p(20);
-    _f(13) = p(23)*x(12) - x(13)/p(20) - x(9) + (p(18)*(u(0)*p(14)*p(11) + p(17)) + x(15)*p(19))/p(20);
-    _f(14) = -x(14)/p(21) - x(10) + (u(1)*p(13)*p(11) + p(16))/p(21);
-    _f(15) = -x(15)/p(21) - x(9) + (u(0)*p(14)*p(11) + p(17))/p(21);
-    _f(16) = u(3)*p(37) - x(11);
+    const Scalar _part0 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1 = _part0 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part2 = _part1 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base3 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part4 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base5 =
+        _part4 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part6 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base7 =
+        _part6 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part8 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base9 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base10 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base11 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part12 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part2 * sin(x(13));
+    const Scalar _part13 = _part12 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base3 * _base3) + (_base5 * _base5) + Scalar(1e-06)) +
+             sqrt((_base7 * _base7) + Scalar(1e-06))) *
+            (_part8 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part14 = _part13 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base9 * _base9) + (_base10 * _base10) + (_base11 * _base11) + Scalar(1e-06));
+    const Scalar _part15 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part16 = _part15 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part17 = _part16 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base18 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base19 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base20 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part21 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part17 * cos(x(13)) * cos(x(12));
+    const Scalar _part22 = _part21 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base18 * _base18) + (_base19 * _base19) + (_base20 * _base20) + Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part23 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part24 = _part23 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part25 = _part24 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base26 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base27 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base28 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part29 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part25 * sin(x(12));
+    const Scalar _part30 = _part29 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base26 * _base26) + (_base27 * _base27) + (_base28 * _base28) + Scalar(1e-06));
+    _f(3) = ((sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part14 +
+             (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part22 +
+             _part30 * cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _part31 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part32 = _part31 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part33 = _part32 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base34 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part35 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base36 =
+        _part35 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part37 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base38 =
+        _part37 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part39 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base40 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base41 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base42 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part43 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part33 * sin(x(13));
+    const Scalar _part44 = _part43 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base34 * _base34) + (_base36 * _base36) + Scalar(1e-06)) +
+             sqrt((_base38 * _base38) + Scalar(1e-06))) *
+            (_part39 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part45 = _part44 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base40 * _base40) + (_base41 * _base41) + (_base42 * _base42) + Scalar(1e-06));
+    const Scalar _part46 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part47 = _part46 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part48 = _part47 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base49 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base50 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base51 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part52 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part48 * cos(x(13)) * cos(x(12));
+    const Scalar _part53 = _part52 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base49 * _base49) + (_base50 * _base50) + (_base51 * _base51) + Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part54 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part55 = _part54 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part56 = _part55 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base57 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base58 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base59 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part60 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part56 * sin(x(12));
+    const Scalar _part61 = _part60 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base57 * _base57) + (_base58 * _base58) + (_base59 * _base59) + Scalar(1e-06));
+    _f(4) = ((sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * _part45 +
+             (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part53 +
+             _part61 * sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _part62 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part63 = _part62 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part64 = _part63 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base65 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base66 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base67 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part68 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part64 * sin(x(12));
+    const Scalar _part69 = _part68 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base65 * _base65) + (_base66 * _base66) + (_base67 * _base67) + Scalar(1e-06));
+    const Scalar _part70 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part71 = _part70 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part72 = _part71 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base73 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base74 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base75 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part76 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part72 * cos(x(13)) * cos(x(12));
+    const Scalar _part77 = _part76 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base73 * _base73) + (_base74 * _base74) + (_base75 * _base75) + Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part78 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part79 = _part78 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part80 = _part79 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base81 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part82 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base83 =
+        _part82 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part84 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base85 =
+        _part84 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part86 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base87 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base88 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base89 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part90 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part80 * sin(x(13));
+    const Scalar _part91 = _part90 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base81 * _base81) + (_base83 * _base83) + Scalar(1e-06)) +
+             sqrt((_base85 * _base85) + Scalar(1e-06))) *
+            (_part86 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part92 = _part91 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base87 * _base87) + (_base88 * _base88) + (_base89 * _base89) + Scalar(1e-06));
+    _f(5) = p(4) +
+        (-_part69 * sin(x(7)) + _part77 * cos(x(7)) * cos(x(6)) + _part92 * sin(x(6)) * cos(x(7))) /
+            p(0);
+    _f(6) = x(10) * sin(x(6)) * tan(x(7)) + x(9) + x(11) * cos(x(6)) * tan(x(7));
+    _f(7) = x(10) * cos(x(6)) - x(11) * sin(x(6));
+    _f(8) = x(10) * sin(x(6)) / cos(x(7)) + x(11) * cos(x(6)) / cos(x(7));
+    const Scalar _base93 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part94 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base95 =
+        _part94 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part96 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base97 =
+        _part96 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part98 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part99 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part100 = _part99 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part101 = _part100 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part102 = -Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+        (p(30) * sqrt((_base93 * _base93) + (_base95 * _base95) + Scalar(1e-06)) +
+         sqrt((_base97 * _base97) + Scalar(1e-06))) *
+        (_part98 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    _f(9) = (_part102 + x(10) * x(11) * (p(2) - p(3)) +
+             ((Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) * p(7) *
+                  _part101 +
+              p(24)) *
+                 sin(x(13))) /
+        p(1);
+    const Scalar _part103 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part104 = _part103 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part105 = _part104 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    _f(10) = (x(9) * x(11) * (-p(1) + p(3)) +
+              ((Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) * p(7) *
+                   _part105 +
+               p(24)) *
+                  sin(x(12))) /
+        p(2);
+    _f(11) = p(34) * x(11) + x(16) * p(36) + p(35) * (u(3) * p(37) - x(11));
+    _f(12) = p(22) * x(13) - x(12) / p(20) - x(10) +
+        (p(18) * (u(1) * p(13) * p(11) + p(16)) + x(14) * p(19)) / p(20);
+    _f(13) = p(23) * x(12) - x(13) / p(20) - x(9) +
+        (p(18) * (u(0) * p(14) * p(11) + p(17)) + x(15) * p(19)) / p(20);
+    _f(14) = -x(14) / p(21) - x(10) + (u(1) * p(13) * p(11) + p(16)) / p(21);
+    _f(15) = -x(15) / p(21) - x(9) + (u(0) * p(14) * p(11) + p(17)) / p(21);
+    _f(16) = u(3) * p(37) - x(11);
   }
   if (want_df_dx) {
     Eigen::Matrix<Scalar, 17, 17>& _df_dx = *df_dx;
@@ -85,109 +461,6200 @@ void DynamicsJacobiansNoCse(const Eigen::Matrix<Scalar, 17, 1>& x,
     _df_dx(0, 3) = Scalar(1);
     _df_dx(1, 4) = Scalar(1);
     _df_dx(2, 5) = Scalar(1);
-    _df_dx(3, 3) = ((sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dx(3, 4) = ((sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(8))*cos(x(7)))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dx(3, 5) = ((sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(6))*cos(x(7))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*cos(x(7))*cos(x(6))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(7)))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dx(3, 6) = ((-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + (sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*((Scalar(1)/Scalar(2))*p(30)*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dx(3, 7) = ((sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) - (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7))*cos(x(8)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*cos(x(7))*cos(x(6))*cos(x(8)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(8)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dx(3, 8) = ((-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) - (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(8))*cos(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dx(3, 10) = -Scalar(1)/Scalar(2)*p(5)*p(29)*p(31)*p(30)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/(p(0)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)));
-    _df_dx(3, 11) = (sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06))) + (Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))/p(0);
-    _df_dx(3, 12) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(13)) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12))*cos(x(13))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(12)))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dx(3, 13) = (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(12))*cos(x(7))*cos(x(8)) + (sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(13)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13))*cos(x(12))))/p(0);
-    _df_dx(4, 3) = ((sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dx(4, 4) = ((sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(8))*cos(x(7)))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dx(4, 5) = ((sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(6))*cos(x(7))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*cos(x(7))*cos(x(6))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(7)))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dx(4, 6) = ((-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + (sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*((Scalar(1)/Scalar(2))*p(30)*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dx(4, 7) = ((sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) - (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7))*sin(x(8)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*sin(x(8))*cos(x(7))*cos(x(6)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(8))*cos(x(7)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dx(4, 8) = ((sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(8)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dx(4, 10) = -Scalar(1)/Scalar(2)*p(5)*p(29)*p(31)*p(30)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/(p(0)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)));
-    _df_dx(4, 11) = (sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06))) + (Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))/p(0);
-    _df_dx(4, 12) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(13)) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12))*cos(x(13))) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(12)))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dx(4, 13) = (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(12))*sin(x(8))*cos(x(7)) + (sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(13)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13))*cos(x(12))))/p(0);
-    _df_dx(5, 3) = (-(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(6)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)))/p(0);
-    _df_dx(5, 4) = (-(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(8))*cos(x(7)))*sin(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(6)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)))/p(0);
-    _df_dx(5, 5) = (-(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*p(5)*p(26)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(7)))*sin(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*cos(x(7))*cos(x(6)))*cos(x(7))*cos(x(6)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)) + (-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*sin(x(6))*cos(x(7)))*sin(x(6))*cos(x(7)))/p(0);
-    _df_dx(5, 6) = (-(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7)) - (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*sin(x(6))*cos(x(7)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(6)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(6)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*((Scalar(1)/Scalar(2))*p(30)*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)))/p(0);
-    _df_dx(5, 7) = (-(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7)) - (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*sin(x(7))*cos(x(6)) - (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7)) - ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7))*sin(x(6)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-(x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(6)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)))/p(0);
-    _df_dx(5, 8) = (-(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7)))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(26)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(6)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - Scalar(1)/Scalar(2)*p(5)*p(27)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(27)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)))/p(0);
-    _df_dx(5, 10) = -Scalar(1)/Scalar(2)*p(5)*p(29)*p(31)*p(30)*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7))/(p(0)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)));
-    _df_dx(5, 11) = ((Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06))) + (Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7))/p(0);
-    _df_dx(5, 12) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(13))*sin(x(6))*cos(x(7)) - (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(12)) - Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(12)))*sin(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(12))*cos(x(13)))*cos(x(7))*cos(x(6)))/p(0);
-    _df_dx(5, 13) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(12))*sin(x(7)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(13)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(13)))*sin(x(6))*cos(x(7)) + (-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*sin(x(13))*cos(x(12)))*cos(x(7))*cos(x(6)))/p(0);
-    _df_dx(6, 6) = x(10)*cos(x(6))*tan(x(7)) - x(11)*sin(x(6))*tan(x(7));
-    _df_dx(6, 7) = x(10)*((tan(x(7))*tan(x(7))) + Scalar(1))*sin(x(6)) + x(11)*((tan(x(7))*tan(x(7))) + Scalar(1))*cos(x(6));
+    const Scalar _base106 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part107 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base108 =
+        _part107 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part109 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base110 =
+        _part109 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part111 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part112 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+        (_part111 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base113 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part114 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base115 =
+        _part114 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part116 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part117 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base118 =
+        _part117 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part119 = p(30) *
+        (_part112 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             cos(x(7)) * cos(x(8))) /
+        sqrt((_base113 * _base113) + (_base115 * _base115) + Scalar(1e-06));
+    const Scalar _part120 = _part119 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+            (_part116 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base118 * _base118) + Scalar(1e-06));
+    const Scalar _part121 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base122 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base123 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base124 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part125 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part126 = _part125 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base127 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base128 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base129 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part130 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(13));
+    const Scalar _part131 = _part130 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base106 * _base106) + (_base108 * _base108) + Scalar(1e-06)) +
+             sqrt((_base110 * _base110) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part132 = _part131 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part120 *
+            (_part121 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part133 = _part132 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+            sqrt((_base122 * _base122) + (_base123 * _base123) + (_base124 * _base124) +
+                 Scalar(1e-06));
+    const Scalar _part134 = _part133 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (_part126 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base127 * _base127) + (_base128 * _base128) + (_base129 * _base129) +
+                 Scalar(1e-06));
+    const Scalar _base135 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base136 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base137 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part138 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part139 = _part138 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base140 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base141 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base142 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part143 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part144 = _part143 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) *
+            sqrt((_base135 * _base135) + (_base136 * _base136) + (_base137 * _base137) +
+                 Scalar(1e-06));
+    const Scalar _part145 = _part144 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (_part139 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base140 * _base140) + (_base141 * _base141) + (_base142 * _base142) +
+                 Scalar(1e-06));
+    const Scalar _part146 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part147 = _part146 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base148 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base149 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base150 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base151 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base152 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base153 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part154 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(12));
+    const Scalar _part155 = _part154 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (_part147 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base148 * _base148) + (_base149 * _base149) + (_base150 * _base150) +
+                 Scalar(1e-06));
+    const Scalar _part156 = (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part134 +
+        (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part145;
+    _df_dx(3, 3) = (_part156 +
+                    (_part155 -
+                     Scalar(1) / Scalar(2) * p(5) * p(26) *
+                         sqrt((_base151 * _base151) + (_base152 * _base152) +
+                              (_base153 * _base153) + Scalar(1e-06)) *
+                         cos(x(7)) * cos(x(8))) *
+                        cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _base157 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part158 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base159 =
+        _part158 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part160 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base161 =
+        _part160 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part162 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part163 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+        (_part162 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base164 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part165 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base166 =
+        _part165 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part167 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part168 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base169 =
+        _part168 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part170 = p(30) *
+        (_part163 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             sin(x(8)) * cos(x(7))) /
+        sqrt((_base164 * _base164) + (_base166 * _base166) + Scalar(1e-06));
+    const Scalar _part171 = _part170 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+            (_part167 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base169 * _base169) + Scalar(1e-06));
+    const Scalar _part172 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base173 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base174 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base175 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part176 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part177 = _part176 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base178 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base179 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base180 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part181 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part182 = _part181 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base157 * _base157) + (_base159 * _base159) + Scalar(1e-06)) +
+             sqrt((_base161 * _base161) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part183 = _part182 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part171 *
+            (_part172 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part184 = _part183 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+            sqrt((_base173 * _base173) + (_base174 * _base174) + (_base175 * _base175) +
+                 Scalar(1e-06));
+    const Scalar _part185 = _part184 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (_part177 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base178 * _base178) + (_base179 * _base179) + (_base180 * _base180) +
+                 Scalar(1e-06));
+    const Scalar _base186 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base187 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base188 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part189 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part190 = _part189 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base191 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base192 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base193 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part194 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part195 = _part194 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) *
+            sqrt((_base186 * _base186) + (_base187 * _base187) + (_base188 * _base188) +
+                 Scalar(1e-06));
+    const Scalar _part196 = _part195 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (_part190 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base191 * _base191) + (_base192 * _base192) + (_base193 * _base193) +
+                 Scalar(1e-06));
+    const Scalar _part197 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part198 = _part197 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base199 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base200 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base201 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base202 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base203 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base204 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part205 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part206 = _part205 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (_part198 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base199 * _base199) + (_base200 * _base200) + (_base201 * _base201) +
+                 Scalar(1e-06));
+    const Scalar _part207 = (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part185 +
+        (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part196;
+    _df_dx(3, 4) = (_part207 +
+                    (_part206 -
+                     Scalar(1) / Scalar(2) * p(5) * p(26) *
+                         sqrt((_base202 * _base202) + (_base203 * _base203) +
+                              (_base204 * _base204) + Scalar(1e-06)) *
+                         sin(x(8)) * cos(x(7))) *
+                        cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _base208 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part209 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base210 =
+        _part209 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part211 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base212 =
+        _part211 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part213 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part214 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _base215 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part216 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base217 =
+        _part216 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part218 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part219 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base220 =
+        _part219 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part221 = p(30) *
+        (_part214 +
+         (_part213 +
+          (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             cos(x(7)) * cos(x(6))) /
+        sqrt((_base215 * _base215) + (_base217 * _base217) + Scalar(1e-06));
+    const Scalar _part222 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part223 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part224 = _part223 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part225 = _part224 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base226 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base227 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base228 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base229 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base230 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base231 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part232 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        sin(x(13));
+    const Scalar _part233 = _part232 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base208 * _base208) + (_base210 * _base210) + Scalar(1e-06)) +
+             sqrt((_base212 * _base212) + Scalar(1e-06))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part234 = _part233 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (_part221 +
+             (_part218 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+                 sin(x(6)) * cos(x(7)) / sqrt((_base220 * _base220) + Scalar(1e-06))) *
+            (_part222 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part235 = _part234 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part225 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base226 * _base226) + (_base227 * _base227) + (_base228 * _base228) +
+                 Scalar(1e-06));
+    const Scalar _part236 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part237 = _part236 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part238 = _part237 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base239 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base240 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base241 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base242 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base243 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base244 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part245 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part246 = _part245 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part238 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base239 * _base239) + (_base240 * _base240) + (_base241 * _base241) +
+                 Scalar(1e-06));
+    const Scalar _part247 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part248 = _part247 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part249 = _part248 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base250 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base251 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base252 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base253 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base254 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base255 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part256 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        sin(x(12));
+    const Scalar _part257 = _part256 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part249 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base250 * _base250) + (_base251 * _base251) + (_base252 * _base252) +
+                 Scalar(1e-06));
+    const Scalar _part258 = (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+        (_part235 -
+         Scalar(1) / Scalar(2) * p(5) * p(27) *
+             sqrt((_base229 * _base229) + (_base230 * _base230) + (_base231 * _base231) +
+                  Scalar(1e-06)) *
+             sin(x(6)) * cos(x(7)));
+    const Scalar _part259 = _part258 +
+        (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) *
+            (_part246 -
+             Scalar(1) / Scalar(2) * p(5) * p(28) *
+                 sqrt((_base242 * _base242) + (_base243 * _base243) + (_base244 * _base244) +
+                      Scalar(1e-06)) *
+                 cos(x(7)) * cos(x(6)));
+    _df_dx(3, 5) = (_part259 +
+                    (_part257 +
+                     (Scalar(1) / Scalar(2)) * p(5) * p(26) *
+                         sqrt((_base253 * _base253) + (_base254 * _base254) +
+                              (_base255 * _base255) + Scalar(1e-06)) *
+                         sin(x(7))) *
+                        cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _part260 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part261 = _part260 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part262 = _part261 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base263 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base264 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base265 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part266 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part262 * cos(x(13)) * cos(x(12));
+    const Scalar _part267 = _part266 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base263 * _base263) + (_base264 * _base264) + (_base265 * _base265) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part268 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base269 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part270 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base271 =
+        _part270 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part272 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base273 =
+        _part272 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part274 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part275 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base276 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part277 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base278 =
+        _part277 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part279 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part280 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part281 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base282 =
+        _part281 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part283 = (Scalar(1) / Scalar(2)) * p(30) *
+        (_part274 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (_part275 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+        sqrt((_base276 * _base276) + (_base278 * _base278) + Scalar(1e-06));
+    const Scalar _part284 = _part283 +
+        (Scalar(1) / Scalar(2)) *
+            (_part279 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (_part280 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base282 * _base282) + Scalar(1e-06));
+    const Scalar _part285 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part286 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part287 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part288 = (Scalar(1) / Scalar(2)) *
+        (_part286 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part289 = _part288 +
+        (Scalar(1) / Scalar(2)) *
+            (_part287 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base290 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base291 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base292 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base293 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base294 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base295 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part296 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part268 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    const Scalar _part297 = _part296 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base269 * _base269) + (_base271 * _base271) + Scalar(1e-06)) +
+             sqrt((_base273 * _base273) + Scalar(1e-06))) *
+            ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part298 = _part297 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part284 *
+            (_part285 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part299 = _part298 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part289 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base290 * _base290) + (_base291 * _base291) + (_base292 * _base292) +
+                 Scalar(1e-06));
+    const Scalar _part300 = _part299 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            sqrt((_base293 * _base293) + (_base294 * _base294) + (_base295 * _base295) +
+                 Scalar(1e-06));
+    const Scalar _part301 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part302 = _part301 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part303 = _part302 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base304 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part305 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base306 =
+        _part305 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part307 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base308 =
+        _part307 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part309 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base310 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base311 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base312 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part313 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part303 * sin(x(13));
+    const Scalar _part314 = _part313 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base304 * _base304) + (_base306 * _base306) + Scalar(1e-06)) +
+             sqrt((_base308 * _base308) + Scalar(1e-06))) *
+            (_part309 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part315 = _part314 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base310 * _base310) + (_base311 * _base311) + (_base312 * _base312) +
+                 Scalar(1e-06));
+    const Scalar _part316 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part317 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part318 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part319 = (Scalar(1) / Scalar(2)) *
+        (_part317 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part320 = _part319 +
+        (Scalar(1) / Scalar(2)) *
+            (_part318 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base321 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base322 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base323 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base324 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base325 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base326 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part327 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part316 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part328 = _part327 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part320 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base321 * _base321) + (_base322 * _base322) + (_base323 * _base323) +
+                 Scalar(1e-06));
+    const Scalar _part329 = _part328 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-(x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+            sqrt((_base324 * _base324) + (_base325 * _base325) + (_base326 * _base326) +
+                 Scalar(1e-06));
+    const Scalar _part330 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part331 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part332 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part333 = (Scalar(1) / Scalar(2)) *
+        (_part331 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part334 = _part333 +
+        (Scalar(1) / Scalar(2)) *
+            (_part332 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base335 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base336 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base337 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part338 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part330 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(12));
+    const Scalar _part339 = _part338 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part334 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base335 * _base335) + (_base336 * _base336) + (_base337 * _base337) +
+                 Scalar(1e-06));
+    const Scalar _part340 =
+        (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6))) * _part267 +
+        (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part300 +
+        (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part315;
+    _df_dx(3, 6) =
+        (_part340 + (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part329 +
+         _part339 * cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _part341 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part342 = _part341 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _base343 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part344 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base345 =
+        _part344 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part346 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base347 =
+        _part346 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part348 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part349 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part350 = _part349 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (_part348 +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base351 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part352 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base353 =
+        _part352 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part354 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part355 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base356 =
+        _part355 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part357 =
+        p(30) * _part350 / sqrt((_base351 * _base351) + (_base353 * _base353) + Scalar(1e-06));
+    const Scalar _part358 = _part357 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (_part354 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base356 * _base356) + Scalar(1e-06));
+    const Scalar _part359 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part360 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part361 = _part360 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part362 = _part361 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base363 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base364 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base365 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base366 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base367 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base368 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part369 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part342 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part370 = _part369 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base343 * _base343) + (_base345 * _base345) + Scalar(1e-06)) +
+             sqrt((_base347 * _base347) + Scalar(1e-06))) *
+            (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part371 = _part370 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part358 *
+            (_part359 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part372 = _part371 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part362 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base363 * _base363) + (_base364 * _base364) + (_base365 * _base365) +
+                 Scalar(1e-06));
+    const Scalar _part373 = _part372 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base366 * _base366) + (_base367 * _base367) + (_base368 * _base368) +
+                 Scalar(1e-06));
+    const Scalar _part374 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part375 = _part374 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _part376 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part377 = _part376 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part378 = _part377 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base379 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base380 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base381 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base382 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base383 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base384 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part385 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part375 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part386 = _part385 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part378 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base379 * _base379) + (_base380 * _base380) + (_base381 * _base381) +
+                 Scalar(1e-06));
+    const Scalar _part387 = _part386 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-(x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            sqrt((_base382 * _base382) + (_base383 * _base383) + (_base384 * _base384) +
+                 Scalar(1e-06));
+    const Scalar _part388 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part389 = _part388 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part390 = _part389 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base391 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base392 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base393 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part394 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part390 * sin(x(12));
+    const Scalar _part395 = _part394 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base391 * _base391) + (_base392 * _base392) + (_base393 * _base393) +
+                 Scalar(1e-06));
+    const Scalar _part396 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part397 = _part396 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part398 = _part397 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base399 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base400 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base401 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part402 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part398 * cos(x(13)) * cos(x(12));
+    const Scalar _part403 = _part402 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base399 * _base399) + (_base400 * _base400) + (_base401 * _base401) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part404 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part405 = _part404 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _base406 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base407 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base408 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part409 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part410 = _part409 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part411 = _part410 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base412 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base413 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base414 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part415 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part405 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part416 = _part415 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+            sqrt((_base406 * _base406) + (_base407 * _base407) + (_base408 * _base408) +
+                 Scalar(1e-06));
+    const Scalar _part417 = _part416 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part411 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base412 * _base412) + (_base413 * _base413) + (_base414 * _base414) +
+                 Scalar(1e-06));
+    const Scalar _part418 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part419 = _part418 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part420 = _part419 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base421 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part422 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base423 =
+        _part422 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part424 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base425 =
+        _part424 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part426 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base427 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base428 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base429 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part430 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part420 * sin(x(13));
+    const Scalar _part431 = _part430 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base421 * _base421) + (_base423 * _base423) + Scalar(1e-06)) +
+             sqrt((_base425 * _base425) + Scalar(1e-06))) *
+            (_part426 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part432 = _part431 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base427 * _base427) + (_base428 * _base428) + (_base429 * _base429) +
+                 Scalar(1e-06));
+    const Scalar _part433 = (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part373 +
+        (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part387 -
+        _part395 * sin(x(7)) * cos(x(8)) + _part403 * cos(x(7)) * cos(x(6)) * cos(x(8));
+    _df_dx(3, 7) = (_part433 + _part417 * cos(x(7)) * cos(x(8)) +
+                    _part432 * sin(x(6)) * cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _part434 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part435 = _part434 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part436 = _part435 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base437 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part438 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base439 =
+        _part438 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part440 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base441 =
+        _part440 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part442 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base443 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base444 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base445 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part446 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part436 * sin(x(13));
+    const Scalar _part447 = _part446 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base437 * _base437) + (_base439 * _base439) + Scalar(1e-06)) +
+             sqrt((_base441 * _base441) + Scalar(1e-06))) *
+            (_part442 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part448 = _part447 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base443 * _base443) + (_base444 * _base444) + (_base445 * _base445) +
+                 Scalar(1e-06));
+    const Scalar _part449 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part450 = _part449 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base451 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part452 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base453 =
+        _part452 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part454 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base455 =
+        _part454 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part456 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part457 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        (_part456 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part458 = _part457 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base459 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part460 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base461 =
+        _part460 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part462 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part463 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base464 =
+        _part463 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part465 =
+        p(30) * _part458 / sqrt((_base459 * _base459) + (_base461 * _base461) + Scalar(1e-06));
+    const Scalar _part466 = _part465 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+            (_part462 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base464 * _base464) + Scalar(1e-06));
+    const Scalar _part467 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base468 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base469 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base470 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part471 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part472 = _part471 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part473 = _part472 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base474 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base475 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base476 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part477 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part450 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(13));
+    const Scalar _part478 = _part477 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base451 * _base451) + (_base453 * _base453) + Scalar(1e-06)) +
+             sqrt((_base455 * _base455) + Scalar(1e-06))) *
+            ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part479 = _part478 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part466 *
+            (_part467 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part480 = _part479 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+            sqrt((_base468 * _base468) + (_base469 * _base469) + (_base470 * _base470) +
+                 Scalar(1e-06));
+    const Scalar _part481 = _part480 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part473 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base474 * _base474) + (_base475 * _base475) + (_base476 * _base476) +
+                 Scalar(1e-06));
+    const Scalar _part482 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part483 = _part482 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part484 = _part483 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base485 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base486 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base487 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part488 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part484 * cos(x(13)) * cos(x(12));
+    const Scalar _part489 = _part488 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base485 * _base485) + (_base486 * _base486) + (_base487 * _base487) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part490 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part491 = _part490 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base492 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base493 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base494 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part495 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part496 = _part495 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part497 = _part496 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base498 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base499 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base500 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part501 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part491 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part502 = _part501 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            ((x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            sqrt((_base492 * _base492) + (_base493 * _base493) + (_base494 * _base494) +
+                 Scalar(1e-06));
+    const Scalar _part503 = _part502 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part497 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base498 * _base498) + (_base499 * _base499) + (_base500 * _base500) +
+                 Scalar(1e-06));
+    const Scalar _part504 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part505 = _part504 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part506 = _part505 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base507 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base508 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base509 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part510 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part506 * sin(x(12));
+    const Scalar _part511 = _part510 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base507 * _base507) + (_base508 * _base508) + (_base509 * _base509) +
+                 Scalar(1e-06));
+    const Scalar _part512 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part513 = _part512 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base514 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base515 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base516 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part517 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part518 = _part517 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part519 = _part518 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base520 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base521 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base522 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part523 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part513 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(12));
+    const Scalar _part524 = _part523 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            sqrt((_base514 * _base514) + (_base515 * _base515) + (_base516 * _base516) +
+                 Scalar(1e-06));
+    const Scalar _part525 = _part524 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part519 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base520 * _base520) + (_base521 * _base521) + (_base522 * _base522) +
+                 Scalar(1e-06));
+    const Scalar _part526 =
+        (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) * _part448 +
+        (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part481 +
+        (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8))) * _part489;
+    _df_dx(3, 8) =
+        (_part526 + (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part503 -
+         _part511 * sin(x(8)) * cos(x(7)) + _part525 * cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _part527 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part528 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base529 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part530 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base531 =
+        _part530 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    _df_dx(3, 10) = -Scalar(1) / Scalar(2) * p(5) * p(29) * p(31) * p(30) *
+        (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+        (_part527 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        (_part528 +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+        (p(0) * sqrt((_base529 * _base529) + (_base531 * _base531) + Scalar(1e-06)));
+    const Scalar _base532 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part533 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base534 =
+        _part533 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part535 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base536 =
+        _part535 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part537 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base538 =
+        _part537 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part539 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base540 =
+        _part539 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part541 = (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) *
+        (p(30) * sqrt((_base532 * _base532) + (_base534 * _base534) + Scalar(1e-06)) +
+         sqrt((_base536 * _base536) + Scalar(1e-06)));
+    _df_dx(3, 11) = (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+        (_part541 +
+         (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) * (_base538 * _base538) /
+             sqrt((_base540 * _base540) + Scalar(1e-06))) /
+        p(0);
+    const Scalar _part542 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part543 = _part542 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part544 = _part543 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part545 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part546 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part547 = _part546 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part548 = _part547 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part549 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part550 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part551 = _part550 +
+        (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) *
+            (_part545 +
+             (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+                 _part544 * sin(x(12)) * cos(x(13)));
+    _df_dx(3, 12) = (_part551 +
+                     (_part549 -
+                      Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+                          _part548 * cos(x(12))) *
+                         cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _part552 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part553 = _part552 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part554 = _part553 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part555 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    const Scalar _part556 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part557 = _part556 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part558 = _part557 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part559 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part560 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(12)) * cos(x(7)) * cos(x(8));
+    const Scalar _part561 = _part560 +
+        (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+            (_part555 +
+             (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+                 _part554 * cos(x(13)));
+    _df_dx(3, 13) = (_part561 +
+                     (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) *
+                         (_part559 +
+                          (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+                              p(7) * _part558 * sin(x(13)) * cos(x(12)))) /
+        p(0);
+    const Scalar _base562 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part563 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base564 =
+        _part563 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part565 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base566 =
+        _part565 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part567 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part568 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+        (_part567 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base569 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part570 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base571 =
+        _part570 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part572 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part573 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base574 =
+        _part573 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part575 = p(30) *
+        (_part568 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             cos(x(7)) * cos(x(8))) /
+        sqrt((_base569 * _base569) + (_base571 * _base571) + Scalar(1e-06));
+    const Scalar _part576 = _part575 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+            (_part572 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base574 * _base574) + Scalar(1e-06));
+    const Scalar _part577 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base578 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base579 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base580 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part581 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part582 = _part581 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base583 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base584 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base585 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part586 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(13));
+    const Scalar _part587 = _part586 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base562 * _base562) + (_base564 * _base564) + Scalar(1e-06)) +
+             sqrt((_base566 * _base566) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part588 = _part587 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part576 *
+            (_part577 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part589 = _part588 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+            sqrt((_base578 * _base578) + (_base579 * _base579) + (_base580 * _base580) +
+                 Scalar(1e-06));
+    const Scalar _part590 = _part589 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (_part582 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base583 * _base583) + (_base584 * _base584) + (_base585 * _base585) +
+                 Scalar(1e-06));
+    const Scalar _base591 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base592 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base593 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part594 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part595 = _part594 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base596 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base597 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base598 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part599 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part600 = _part599 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) *
+            sqrt((_base591 * _base591) + (_base592 * _base592) + (_base593 * _base593) +
+                 Scalar(1e-06));
+    const Scalar _part601 = _part600 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (_part595 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base596 * _base596) + (_base597 * _base597) + (_base598 * _base598) +
+                 Scalar(1e-06));
+    const Scalar _part602 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part603 = _part602 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base604 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base605 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base606 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base607 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base608 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base609 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part610 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(12));
+    const Scalar _part611 = _part610 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (_part603 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base604 * _base604) + (_base605 * _base605) + (_base606 * _base606) +
+                 Scalar(1e-06));
+    const Scalar _part612 = (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * _part590 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part601;
+    _df_dx(4, 3) = (_part612 +
+                    (_part611 -
+                     Scalar(1) / Scalar(2) * p(5) * p(26) *
+                         sqrt((_base607 * _base607) + (_base608 * _base608) +
+                              (_base609 * _base609) + Scalar(1e-06)) *
+                         cos(x(7)) * cos(x(8))) *
+                        sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _base613 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part614 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base615 =
+        _part614 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part616 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base617 =
+        _part616 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part618 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part619 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+        (_part618 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base620 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part621 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base622 =
+        _part621 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part623 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part624 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base625 =
+        _part624 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part626 = p(30) *
+        (_part619 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             sin(x(8)) * cos(x(7))) /
+        sqrt((_base620 * _base620) + (_base622 * _base622) + Scalar(1e-06));
+    const Scalar _part627 = _part626 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+            (_part623 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base625 * _base625) + Scalar(1e-06));
+    const Scalar _part628 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base629 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base630 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base631 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part632 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part633 = _part632 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base634 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base635 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base636 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part637 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part638 = _part637 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base613 * _base613) + (_base615 * _base615) + Scalar(1e-06)) +
+             sqrt((_base617 * _base617) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part639 = _part638 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part627 *
+            (_part628 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part640 = _part639 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+            sqrt((_base629 * _base629) + (_base630 * _base630) + (_base631 * _base631) +
+                 Scalar(1e-06));
+    const Scalar _part641 = _part640 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (_part633 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base634 * _base634) + (_base635 * _base635) + (_base636 * _base636) +
+                 Scalar(1e-06));
+    const Scalar _base642 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base643 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base644 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part645 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part646 = _part645 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base647 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base648 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base649 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part650 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part651 = _part650 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) *
+            sqrt((_base642 * _base642) + (_base643 * _base643) + (_base644 * _base644) +
+                 Scalar(1e-06));
+    const Scalar _part652 = _part651 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (_part646 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base647 * _base647) + (_base648 * _base648) + (_base649 * _base649) +
+                 Scalar(1e-06));
+    const Scalar _part653 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part654 = _part653 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base655 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base656 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base657 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base658 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base659 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base660 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part661 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part662 = _part661 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (_part654 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base655 * _base655) + (_base656 * _base656) + (_base657 * _base657) +
+                 Scalar(1e-06));
+    const Scalar _part663 = (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * _part641 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part652;
+    _df_dx(4, 4) = (_part663 +
+                    (_part662 -
+                     Scalar(1) / Scalar(2) * p(5) * p(26) *
+                         sqrt((_base658 * _base658) + (_base659 * _base659) +
+                              (_base660 * _base660) + Scalar(1e-06)) *
+                         sin(x(8)) * cos(x(7))) *
+                        sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _base664 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part665 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base666 =
+        _part665 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part667 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base668 =
+        _part667 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part669 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part670 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _base671 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part672 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base673 =
+        _part672 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part674 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part675 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base676 =
+        _part675 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part677 = p(30) *
+        (_part670 +
+         (_part669 +
+          (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             cos(x(7)) * cos(x(6))) /
+        sqrt((_base671 * _base671) + (_base673 * _base673) + Scalar(1e-06));
+    const Scalar _part678 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part679 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part680 = _part679 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part681 = _part680 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base682 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base683 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base684 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base685 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base686 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base687 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part688 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        sin(x(13));
+    const Scalar _part689 = _part688 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base664 * _base664) + (_base666 * _base666) + Scalar(1e-06)) +
+             sqrt((_base668 * _base668) + Scalar(1e-06))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part690 = _part689 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (_part677 +
+             (_part674 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+                 sin(x(6)) * cos(x(7)) / sqrt((_base676 * _base676) + Scalar(1e-06))) *
+            (_part678 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part691 = _part690 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part681 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base682 * _base682) + (_base683 * _base683) + (_base684 * _base684) +
+                 Scalar(1e-06));
+    const Scalar _part692 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part693 = _part692 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part694 = _part693 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base695 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base696 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base697 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base698 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base699 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base700 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part701 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part702 = _part701 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part694 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base695 * _base695) + (_base696 * _base696) + (_base697 * _base697) +
+                 Scalar(1e-06));
+    const Scalar _part703 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part704 = _part703 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part705 = _part704 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base706 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base707 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base708 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base709 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base710 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base711 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part712 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        sin(x(12));
+    const Scalar _part713 = _part712 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part705 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base706 * _base706) + (_base707 * _base707) + (_base708 * _base708) +
+                 Scalar(1e-06));
+    const Scalar _part714 = (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+        (_part691 -
+         Scalar(1) / Scalar(2) * p(5) * p(27) *
+             sqrt((_base685 * _base685) + (_base686 * _base686) + (_base687 * _base687) +
+                  Scalar(1e-06)) *
+             sin(x(6)) * cos(x(7)));
+    const Scalar _part715 = _part714 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) *
+            (_part702 -
+             Scalar(1) / Scalar(2) * p(5) * p(28) *
+                 sqrt((_base698 * _base698) + (_base699 * _base699) + (_base700 * _base700) +
+                      Scalar(1e-06)) *
+                 cos(x(7)) * cos(x(6)));
+    _df_dx(4, 5) = (_part715 +
+                    (_part713 +
+                     (Scalar(1) / Scalar(2)) * p(5) * p(26) *
+                         sqrt((_base709 * _base709) + (_base710 * _base710) +
+                              (_base711 * _base711) + Scalar(1e-06)) *
+                         sin(x(7))) *
+                        sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _part716 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part717 = _part716 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part718 = _part717 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base719 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base720 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base721 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part722 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part718 * cos(x(13)) * cos(x(12));
+    const Scalar _part723 = _part722 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base719 * _base719) + (_base720 * _base720) + (_base721 * _base721) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part724 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base725 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part726 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base727 =
+        _part726 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part728 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base729 =
+        _part728 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part730 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part731 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base732 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part733 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base734 =
+        _part733 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part735 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part736 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part737 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base738 =
+        _part737 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part739 = (Scalar(1) / Scalar(2)) * p(30) *
+        (_part730 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (_part731 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+        sqrt((_base732 * _base732) + (_base734 * _base734) + Scalar(1e-06));
+    const Scalar _part740 = _part739 +
+        (Scalar(1) / Scalar(2)) *
+            (_part735 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (_part736 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base738 * _base738) + Scalar(1e-06));
+    const Scalar _part741 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part742 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part743 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part744 = (Scalar(1) / Scalar(2)) *
+        (_part742 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part745 = _part744 +
+        (Scalar(1) / Scalar(2)) *
+            (_part743 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base746 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base747 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base748 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base749 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base750 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base751 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part752 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part724 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    const Scalar _part753 = _part752 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base725 * _base725) + (_base727 * _base727) + Scalar(1e-06)) +
+             sqrt((_base729 * _base729) + Scalar(1e-06))) *
+            ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part754 = _part753 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part740 *
+            (_part741 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part755 = _part754 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part745 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base746 * _base746) + (_base747 * _base747) + (_base748 * _base748) +
+                 Scalar(1e-06));
+    const Scalar _part756 = _part755 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            sqrt((_base749 * _base749) + (_base750 * _base750) + (_base751 * _base751) +
+                 Scalar(1e-06));
+    const Scalar _part757 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part758 = _part757 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part759 = _part758 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base760 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part761 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base762 =
+        _part761 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part763 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base764 =
+        _part763 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part765 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base766 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base767 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base768 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part769 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part759 * sin(x(13));
+    const Scalar _part770 = _part769 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base760 * _base760) + (_base762 * _base762) + Scalar(1e-06)) +
+             sqrt((_base764 * _base764) + Scalar(1e-06))) *
+            (_part765 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part771 = _part770 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base766 * _base766) + (_base767 * _base767) + (_base768 * _base768) +
+                 Scalar(1e-06));
+    const Scalar _part772 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part773 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part774 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part775 = (Scalar(1) / Scalar(2)) *
+        (_part773 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part776 = _part775 +
+        (Scalar(1) / Scalar(2)) *
+            (_part774 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base777 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base778 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base779 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base780 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base781 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base782 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part783 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part772 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part784 = _part783 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part776 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base777 * _base777) + (_base778 * _base778) + (_base779 * _base779) +
+                 Scalar(1e-06));
+    const Scalar _part785 = _part784 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-(x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+            sqrt((_base780 * _base780) + (_base781 * _base781) + (_base782 * _base782) +
+                 Scalar(1e-06));
+    const Scalar _part786 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part787 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part788 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part789 = (Scalar(1) / Scalar(2)) *
+        (_part787 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part790 = _part789 +
+        (Scalar(1) / Scalar(2)) *
+            (_part788 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base791 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base792 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base793 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part794 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part786 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(12));
+    const Scalar _part795 = _part794 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part790 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base791 * _base791) + (_base792 * _base792) + (_base793 * _base793) +
+                 Scalar(1e-06));
+    const Scalar _part796 =
+        (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) * _part723 +
+        (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * _part756 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part771;
+    _df_dx(4, 6) =
+        (_part796 + (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part785 +
+         _part795 * sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _part797 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part798 = _part797 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _base799 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part800 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base801 =
+        _part800 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part802 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base803 =
+        _part802 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part804 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part805 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part806 = _part805 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (_part804 +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base807 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part808 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base809 =
+        _part808 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part810 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part811 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base812 =
+        _part811 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part813 =
+        p(30) * _part806 / sqrt((_base807 * _base807) + (_base809 * _base809) + Scalar(1e-06));
+    const Scalar _part814 = _part813 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (_part810 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base812 * _base812) + Scalar(1e-06));
+    const Scalar _part815 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part816 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part817 = _part816 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part818 = _part817 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base819 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base820 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base821 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base822 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base823 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base824 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part825 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part798 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part826 = _part825 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base799 * _base799) + (_base801 * _base801) + Scalar(1e-06)) +
+             sqrt((_base803 * _base803) + Scalar(1e-06))) *
+            (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part827 = _part826 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part814 *
+            (_part815 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part828 = _part827 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part818 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base819 * _base819) + (_base820 * _base820) + (_base821 * _base821) +
+                 Scalar(1e-06));
+    const Scalar _part829 = _part828 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base822 * _base822) + (_base823 * _base823) + (_base824 * _base824) +
+                 Scalar(1e-06));
+    const Scalar _part830 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part831 = _part830 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _part832 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part833 = _part832 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part834 = _part833 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base835 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base836 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base837 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base838 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base839 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base840 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part841 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part831 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part842 = _part841 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part834 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base835 * _base835) + (_base836 * _base836) + (_base837 * _base837) +
+                 Scalar(1e-06));
+    const Scalar _part843 = _part842 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-(x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            sqrt((_base838 * _base838) + (_base839 * _base839) + (_base840 * _base840) +
+                 Scalar(1e-06));
+    const Scalar _part844 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part845 = _part844 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part846 = _part845 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base847 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base848 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base849 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part850 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part846 * sin(x(12));
+    const Scalar _part851 = _part850 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base847 * _base847) + (_base848 * _base848) + (_base849 * _base849) +
+                 Scalar(1e-06));
+    const Scalar _part852 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part853 = _part852 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part854 = _part853 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base855 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base856 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base857 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part858 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part854 * cos(x(13)) * cos(x(12));
+    const Scalar _part859 = _part858 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base855 * _base855) + (_base856 * _base856) + (_base857 * _base857) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part860 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part861 = _part860 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _base862 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base863 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base864 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part865 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part866 = _part865 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part867 = _part866 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base868 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base869 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base870 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part871 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part861 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part872 = _part871 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+            sqrt((_base862 * _base862) + (_base863 * _base863) + (_base864 * _base864) +
+                 Scalar(1e-06));
+    const Scalar _part873 = _part872 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part867 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base868 * _base868) + (_base869 * _base869) + (_base870 * _base870) +
+                 Scalar(1e-06));
+    const Scalar _part874 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part875 = _part874 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part876 = _part875 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base877 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part878 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base879 =
+        _part878 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part880 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base881 =
+        _part880 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part882 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base883 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base884 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base885 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part886 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part876 * sin(x(13));
+    const Scalar _part887 = _part886 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base877 * _base877) + (_base879 * _base879) + Scalar(1e-06)) +
+             sqrt((_base881 * _base881) + Scalar(1e-06))) *
+            (_part882 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part888 = _part887 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base883 * _base883) + (_base884 * _base884) + (_base885 * _base885) +
+                 Scalar(1e-06));
+    const Scalar _part889 = (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * _part829 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part843 -
+        _part851 * sin(x(7)) * sin(x(8)) + _part859 * sin(x(8)) * cos(x(7)) * cos(x(6));
+    _df_dx(4, 7) = (_part889 + _part873 * sin(x(8)) * cos(x(7)) +
+                    _part888 * sin(x(6)) * sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _part890 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part891 = _part890 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base892 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part893 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base894 =
+        _part893 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part895 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base896 =
+        _part895 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part897 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part898 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        (_part897 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part899 = _part898 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base900 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part901 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base902 =
+        _part901 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part903 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part904 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base905 =
+        _part904 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part906 =
+        p(30) * _part899 / sqrt((_base900 * _base900) + (_base902 * _base902) + Scalar(1e-06));
+    const Scalar _part907 = _part906 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+            (_part903 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base905 * _base905) + Scalar(1e-06));
+    const Scalar _part908 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base909 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base910 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base911 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part912 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part913 = _part912 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part914 = _part913 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base915 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base916 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base917 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part918 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part891 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(13));
+    const Scalar _part919 = _part918 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base892 * _base892) + (_base894 * _base894) + Scalar(1e-06)) +
+             sqrt((_base896 * _base896) + Scalar(1e-06))) *
+            ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part920 = _part919 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part907 *
+            (_part908 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part921 = _part920 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+            sqrt((_base909 * _base909) + (_base910 * _base910) + (_base911 * _base911) +
+                 Scalar(1e-06));
+    const Scalar _part922 = _part921 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part914 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base915 * _base915) + (_base916 * _base916) + (_base917 * _base917) +
+                 Scalar(1e-06));
+    const Scalar _part923 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part924 = _part923 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part925 = _part924 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base926 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part927 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base928 =
+        _part927 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part929 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base930 =
+        _part929 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part931 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base932 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base933 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base934 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part935 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part925 * sin(x(13));
+    const Scalar _part936 = _part935 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base926 * _base926) + (_base928 * _base928) + Scalar(1e-06)) +
+             sqrt((_base930 * _base930) + Scalar(1e-06))) *
+            (_part931 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part937 = _part936 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base932 * _base932) + (_base933 * _base933) + (_base934 * _base934) +
+                 Scalar(1e-06));
+    const Scalar _part938 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part939 = _part938 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base940 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base941 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base942 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part943 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part944 = _part943 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part945 = _part944 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base946 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base947 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base948 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part949 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part939 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part950 = _part949 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            ((x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            sqrt((_base940 * _base940) + (_base941 * _base941) + (_base942 * _base942) +
+                 Scalar(1e-06));
+    const Scalar _part951 = _part950 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part945 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base946 * _base946) + (_base947 * _base947) + (_base948 * _base948) +
+                 Scalar(1e-06));
+    const Scalar _part952 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part953 = _part952 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part954 = _part953 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base955 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base956 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base957 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part958 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part954 * cos(x(13)) * cos(x(12));
+    const Scalar _part959 = _part958 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base955 * _base955) + (_base956 * _base956) + (_base957 * _base957) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part960 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part961 = _part960 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part962 = _part961 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base963 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base964 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base965 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part966 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * _part962 * sin(x(12));
+    const Scalar _part967 = _part966 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base963 * _base963) + (_base964 * _base964) + (_base965 * _base965) +
+                 Scalar(1e-06));
+    const Scalar _part968 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part969 = _part968 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base970 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base971 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base972 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part973 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part974 = _part973 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part975 = _part974 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base976 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base977 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base978 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part979 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part969 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(12));
+    const Scalar _part980 = _part979 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            sqrt((_base970 * _base970) + (_base971 * _base971) + (_base972 * _base972) +
+                 Scalar(1e-06));
+    const Scalar _part981 = _part980 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part975 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base976 * _base976) + (_base977 * _base977) + (_base978 * _base978) +
+                 Scalar(1e-06));
+    const Scalar _part982 = (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * _part922 +
+        (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part937 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part951;
+    _df_dx(4, 8) =
+        (_part982 + (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part959 +
+         _part967 * cos(x(7)) * cos(x(8)) + _part981 * sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _part983 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part984 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base985 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part986 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base987 =
+        _part986 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    _df_dx(4, 10) = -Scalar(1) / Scalar(2) * p(5) * p(29) * p(31) * p(30) *
+        (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+        (_part983 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        (_part984 +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+        (p(0) * sqrt((_base985 * _base985) + (_base987 * _base987) + Scalar(1e-06)));
+    const Scalar _base988 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part989 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base990 =
+        _part989 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part991 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base992 =
+        _part991 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part993 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base994 =
+        _part993 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part995 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base996 =
+        _part995 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part997 = (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) *
+        (p(30) * sqrt((_base988 * _base988) + (_base990 * _base990) + Scalar(1e-06)) +
+         sqrt((_base992 * _base992) + Scalar(1e-06)));
+    _df_dx(4, 11) = (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+        (_part997 +
+         (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) * (_base994 * _base994) /
+             sqrt((_base996 * _base996) + Scalar(1e-06))) /
+        p(0);
+    const Scalar _part998 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part999 = _part998 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1000 = _part999 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1001 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1002 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1003 = _part1002 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1004 = _part1003 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1005 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part1006 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part1007 = _part1006 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) *
+            (_part1001 +
+             (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+                 _part1000 * sin(x(12)) * cos(x(13)));
+    _df_dx(4, 12) =
+        (_part1007 +
+         (_part1005 -
+          Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+              (_part1004 +
+               (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+              cos(x(12))) *
+             sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _part1008 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1009 = _part1008 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1010 = _part1009 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1011 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    const Scalar _part1012 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1013 = _part1012 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1014 = _part1013 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1015 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1016 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(12)) * sin(x(8)) * cos(x(7));
+    const Scalar _part1017 = _part1016 +
+        (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+            (_part1011 +
+             (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+                 (_part1010 +
+                  (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+                 cos(x(13)));
+    const Scalar _part1018 = _part1017 +
+        (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) *
+            (_part1015 +
+             (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+                 (_part1014 +
+                  (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+                 sin(x(13)) * cos(x(12)));
+    _df_dx(4, 13) = _part1018 / p(0);
+    const Scalar _part1019 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1020 = _part1019 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1021 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1022 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1023 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1024 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1025 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1026 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1027 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(12));
+    const Scalar _part1028 = _part1027 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (_part1020 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base1021 * _base1021) + (_base1022 * _base1022) + (_base1023 * _base1023) +
+                 Scalar(1e-06));
+    const Scalar _base1029 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1030 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1031 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1032 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1033 = _part1032 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1034 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1035 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1036 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1037 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1038 = _part1037 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) *
+            sqrt((_base1029 * _base1029) + (_base1030 * _base1030) + (_base1031 * _base1031) +
+                 Scalar(1e-06));
+    const Scalar _part1039 = _part1038 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (_part1033 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1034 * _base1034) + (_base1035 * _base1035) + (_base1036 * _base1036) +
+                 Scalar(1e-06));
+    const Scalar _base1040 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1041 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1042 =
+        _part1041 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1043 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1044 =
+        _part1043 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1045 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1046 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+        (_part1045 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1047 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1048 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1049 =
+        _part1048 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1050 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1051 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1052 =
+        _part1051 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1053 = p(30) *
+        (_part1046 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             cos(x(7)) * cos(x(8))) /
+        sqrt((_base1047 * _base1047) + (_base1049 * _base1049) + Scalar(1e-06));
+    const Scalar _part1054 = _part1053 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+            (_part1050 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1052 * _base1052) + Scalar(1e-06));
+    const Scalar _part1055 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1056 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1057 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1058 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1059 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1060 = _part1059 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1061 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1062 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1063 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1064 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(13));
+    const Scalar _part1065 = _part1064 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1040 * _base1040) + (_base1042 * _base1042) + Scalar(1e-06)) +
+             sqrt((_base1044 * _base1044) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1066 = _part1065 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part1054 *
+            (_part1055 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1067 = _part1066 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) *
+            sqrt((_base1056 * _base1056) + (_base1057 * _base1057) + (_base1058 * _base1058) +
+                 Scalar(1e-06));
+    const Scalar _part1068 = _part1067 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (_part1060 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1061 * _base1061) + (_base1062 * _base1062) + (_base1063 * _base1063) +
+                 Scalar(1e-06));
+    const Scalar _part1069 = -(_part1028 -
+                               Scalar(1) / Scalar(2) * p(5) * p(26) *
+                                   sqrt((_base1024 * _base1024) + (_base1025 * _base1025) +
+                                        (_base1026 * _base1026) + Scalar(1e-06)) *
+                                   cos(x(7)) * cos(x(8))) *
+            sin(x(7)) +
+        _part1039 * cos(x(7)) * cos(x(6));
+    _df_dx(5, 3) = (_part1069 + _part1068 * sin(x(6)) * cos(x(7))) / p(0);
+    const Scalar _part1070 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1071 = _part1070 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1072 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1073 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1074 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1075 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1076 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1077 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1078 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part1079 = _part1078 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (_part1071 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base1072 * _base1072) + (_base1073 * _base1073) + (_base1074 * _base1074) +
+                 Scalar(1e-06));
+    const Scalar _base1080 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1081 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1082 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1083 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1084 = _part1083 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1085 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1086 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1087 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1088 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1089 = _part1088 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) *
+            sqrt((_base1080 * _base1080) + (_base1081 * _base1081) + (_base1082 * _base1082) +
+                 Scalar(1e-06));
+    const Scalar _part1090 = _part1089 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (_part1084 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1085 * _base1085) + (_base1086 * _base1086) + (_base1087 * _base1087) +
+                 Scalar(1e-06));
+    const Scalar _base1091 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1092 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1093 =
+        _part1092 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1094 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1095 =
+        _part1094 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1096 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1097 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+        (_part1096 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1098 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1099 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1100 =
+        _part1099 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1101 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1102 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1103 =
+        _part1102 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1104 = p(30) *
+        (_part1097 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             sin(x(8)) * cos(x(7))) /
+        sqrt((_base1098 * _base1098) + (_base1100 * _base1100) + Scalar(1e-06));
+    const Scalar _part1105 = _part1104 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+            (_part1101 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1103 * _base1103) + Scalar(1e-06));
+    const Scalar _part1106 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1107 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1108 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1109 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1110 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1111 = _part1110 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1112 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1113 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1114 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1115 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part1116 = _part1115 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1091 * _base1091) + (_base1093 * _base1093) + Scalar(1e-06)) +
+             sqrt((_base1095 * _base1095) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1117 = _part1116 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part1105 *
+            (_part1106 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1118 = _part1117 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) *
+            sqrt((_base1107 * _base1107) + (_base1108 * _base1108) + (_base1109 * _base1109) +
+                 Scalar(1e-06));
+    const Scalar _part1119 = _part1118 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (_part1111 +
+             (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+              (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+                 sin(x(8)) * cos(x(7))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1112 * _base1112) + (_base1113 * _base1113) + (_base1114 * _base1114) +
+                 Scalar(1e-06));
+    const Scalar _part1120 = -(_part1079 -
+                               Scalar(1) / Scalar(2) * p(5) * p(26) *
+                                   sqrt((_base1075 * _base1075) + (_base1076 * _base1076) +
+                                        (_base1077 * _base1077) + Scalar(1e-06)) *
+                                   sin(x(8)) * cos(x(7))) *
+            sin(x(7)) +
+        _part1090 * cos(x(7)) * cos(x(6));
+    _df_dx(5, 4) = (_part1120 + _part1119 * sin(x(6)) * cos(x(7))) / p(0);
+    const Scalar _part1121 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part1122 = _part1121 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part1123 = _part1122 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base1124 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1125 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1126 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1127 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1128 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1129 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1130 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        sin(x(12));
+    const Scalar _part1131 = _part1130 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part1123 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base1124 * _base1124) + (_base1125 * _base1125) + (_base1126 * _base1126) +
+                 Scalar(1e-06));
+    const Scalar _part1132 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part1133 = _part1132 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part1134 = _part1133 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base1135 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1136 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1137 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1138 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1139 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1140 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1141 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1142 = _part1141 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part1134 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1135 * _base1135) + (_base1136 * _base1136) + (_base1137 * _base1137) +
+                 Scalar(1e-06));
+    const Scalar _base1143 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1144 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1145 =
+        _part1144 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1146 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1147 =
+        _part1146 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1148 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1149 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _base1150 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1151 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1152 =
+        _part1151 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1153 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1154 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1155 =
+        _part1154 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1156 = p(30) *
+        (_part1149 +
+         (_part1148 +
+          (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             cos(x(7)) * cos(x(6))) /
+        sqrt((_base1150 * _base1150) + (_base1152 * _base1152) + Scalar(1e-06));
+    const Scalar _part1157 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1158 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _part1159 = _part1158 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part1160 = _part1159 +
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            cos(x(7)) * cos(x(6));
+    const Scalar _base1161 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1162 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1163 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1164 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1165 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1166 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1167 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        sin(x(13));
+    const Scalar _part1168 = _part1167 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1143 * _base1143) + (_base1145 * _base1145) + Scalar(1e-06)) +
+             sqrt((_base1147 * _base1147) + Scalar(1e-06))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part1169 = _part1168 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (_part1156 +
+             (_part1153 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+                 sin(x(6)) * cos(x(7)) / sqrt((_base1155 * _base1155) + Scalar(1e-06))) *
+            (_part1157 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1170 = _part1169 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part1160 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1161 * _base1161) + (_base1162 * _base1162) + (_base1163 * _base1163) +
+                 Scalar(1e-06));
+    const Scalar _part1171 = -(_part1131 +
+                               (Scalar(1) / Scalar(2)) * p(5) * p(26) *
+                                   sqrt((_base1127 * _base1127) + (_base1128 * _base1128) +
+                                        (_base1129 * _base1129) + Scalar(1e-06)) *
+                                   sin(x(7))) *
+        sin(x(7));
+    const Scalar _part1172 = _part1171 +
+        (_part1142 -
+         Scalar(1) / Scalar(2) * p(5) * p(28) *
+             sqrt((_base1138 * _base1138) + (_base1139 * _base1139) + (_base1140 * _base1140) +
+                  Scalar(1e-06)) *
+             cos(x(7)) * cos(x(6))) *
+            cos(x(7)) * cos(x(6));
+    _df_dx(5, 5) = (_part1172 +
+                    (_part1170 -
+                     Scalar(1) / Scalar(2) * p(5) * p(27) *
+                         sqrt((_base1164 * _base1164) + (_base1165 * _base1165) +
+                              (_base1166 * _base1166) + Scalar(1e-06)) *
+                         sin(x(6)) * cos(x(7))) *
+                        sin(x(6)) * cos(x(7))) /
+        p(0);
+    const Scalar _part1173 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1174 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part1175 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1176 = (Scalar(1) / Scalar(2)) *
+        (_part1174 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1177 = _part1176 +
+        (Scalar(1) / Scalar(2)) *
+            (_part1175 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base1178 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1179 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1180 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1181 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1173 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(12));
+    const Scalar _part1182 = _part1181 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part1177 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base1178 * _base1178) + (_base1179 * _base1179) + (_base1180 * _base1180) +
+                 Scalar(1e-06));
+    const Scalar _part1183 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1184 = _part1183 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1185 = _part1184 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1186 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1187 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1188 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1189 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1185 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1190 = _part1189 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base1186 * _base1186) + (_base1187 * _base1187) + (_base1188 * _base1188) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1191 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1192 = _part1191 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1193 = _part1192 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1194 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1195 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1196 =
+        _part1195 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1197 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1198 =
+        _part1197 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1199 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1200 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1201 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1202 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1203 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1193 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        sin(x(13));
+    const Scalar _part1204 = _part1203 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1194 * _base1194) + (_base1196 * _base1196) + Scalar(1e-06)) +
+             sqrt((_base1198 * _base1198) + Scalar(1e-06))) *
+            (_part1199 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1205 = _part1204 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base1200 * _base1200) + (_base1201 * _base1201) + (_base1202 * _base1202) +
+                 Scalar(1e-06));
+    const Scalar _part1206 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1207 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part1208 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1209 = (Scalar(1) / Scalar(2)) *
+        (_part1207 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1210 = _part1209 +
+        (Scalar(1) / Scalar(2)) *
+            (_part1208 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base1211 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1212 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1213 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1214 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1215 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1216 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1217 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1206 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1218 = _part1217 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part1210 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1211 * _base1211) + (_base1212 * _base1212) + (_base1213 * _base1213) +
+                 Scalar(1e-06));
+    const Scalar _part1219 = _part1218 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-(x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+            sqrt((_base1214 * _base1214) + (_base1215 * _base1215) + (_base1216 * _base1216) +
+                 Scalar(1e-06));
+    const Scalar _part1220 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1221 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1222 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1223 =
+        _part1222 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1224 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1225 =
+        _part1224 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1226 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part1227 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1228 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1229 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1230 =
+        _part1229 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1231 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1232 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1233 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1234 =
+        _part1233 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1235 = (Scalar(1) / Scalar(2)) * p(30) *
+        (_part1226 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (_part1227 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+        sqrt((_base1228 * _base1228) + (_base1230 * _base1230) + Scalar(1e-06));
+    const Scalar _part1236 = _part1235 +
+        (Scalar(1) / Scalar(2)) *
+            (_part1231 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (_part1232 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1234 * _base1234) + Scalar(1e-06));
+    const Scalar _part1237 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1238 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part1239 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1240 = (Scalar(1) / Scalar(2)) *
+        (_part1238 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1241 = _part1240 +
+        (Scalar(1) / Scalar(2)) *
+            (_part1239 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _base1242 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1243 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1244 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1245 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1246 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1247 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1248 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1220 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    const Scalar _part1249 = _part1248 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1221 * _base1221) + (_base1223 * _base1223) + Scalar(1e-06)) +
+             sqrt((_base1225 * _base1225) + Scalar(1e-06))) *
+            ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1250 = _part1249 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part1236 *
+            (_part1237 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1251 = _part1250 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part1241 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1242 * _base1242) + (_base1243 * _base1243) + (_base1244 * _base1244) +
+                 Scalar(1e-06));
+    const Scalar _part1252 = _part1251 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            sqrt((_base1245 * _base1245) + (_base1246 * _base1246) + (_base1247 * _base1247) +
+                 Scalar(1e-06));
+    _df_dx(5, 6) = (-_part1182 * sin(x(7)) - _part1190 * sin(x(6)) * cos(x(7)) +
+                    _part1205 * cos(x(7)) * cos(x(6)) + _part1219 * cos(x(7)) * cos(x(6)) +
+                    _part1252 * sin(x(6)) * cos(x(7))) /
+        p(0);
+    const Scalar _part1253 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1254 = _part1253 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1255 = _part1254 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1256 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1257 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1258 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1259 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1255 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        sin(x(12));
+    const Scalar _part1260 = _part1259 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base1256 * _base1256) + (_base1257 * _base1257) + (_base1258 * _base1258) +
+                 Scalar(1e-06));
+    const Scalar _part1261 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1262 = _part1261 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1263 = _part1262 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1264 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1265 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1266 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1267 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1263 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1268 = _part1267 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            sqrt((_base1264 * _base1264) + (_base1265 * _base1265) + (_base1266 * _base1266) +
+                 Scalar(1e-06)) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1269 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1270 = _part1269 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _base1271 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1272 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1273 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1274 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1275 = _part1274 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1276 = _part1275 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1277 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1278 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1279 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1280 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1270 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part1281 = _part1280 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+            sqrt((_base1271 * _base1271) + (_base1272 * _base1272) + (_base1273 * _base1273) +
+                 Scalar(1e-06));
+    const Scalar _part1282 = _part1281 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part1276 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base1277 * _base1277) + (_base1278 * _base1278) + (_base1279 * _base1279) +
+                 Scalar(1e-06));
+    const Scalar _part1283 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1284 = _part1283 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1285 = _part1284 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1286 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1287 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1288 =
+        _part1287 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1289 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1290 =
+        _part1289 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1291 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1292 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1293 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1294 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1295 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1285 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        sin(x(13));
+    const Scalar _part1296 = _part1295 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1286 * _base1286) + (_base1288 * _base1288) + Scalar(1e-06)) +
+             sqrt((_base1290 * _base1290) + Scalar(1e-06))) *
+            (_part1291 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1297 = _part1296 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sqrt((_base1292 * _base1292) + (_base1293 * _base1293) + (_base1294 * _base1294) +
+                 Scalar(1e-06));
+    const Scalar _part1298 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1299 = _part1298 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _part1300 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1301 = _part1300 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1302 = _part1301 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1303 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1304 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1305 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1306 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1307 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1308 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1309 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1299 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1310 = _part1309 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part1302 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1303 * _base1303) + (_base1304 * _base1304) + (_base1305 * _base1305) +
+                 Scalar(1e-06));
+    const Scalar _part1311 = _part1310 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-(x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            sqrt((_base1306 * _base1306) + (_base1307 * _base1307) + (_base1308 * _base1308) +
+                 Scalar(1e-06));
+    const Scalar _part1312 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1313 = _part1312 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _base1314 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1315 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1316 =
+        _part1315 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1317 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1318 =
+        _part1317 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1319 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1320 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1321 = _part1320 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (_part1319 +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1322 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1323 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1324 =
+        _part1323 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1325 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1326 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1327 =
+        _part1326 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1328 =
+        p(30) * _part1321 / sqrt((_base1322 * _base1322) + (_base1324 * _base1324) + Scalar(1e-06));
+    const Scalar _part1329 = _part1328 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (_part1325 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1327 * _base1327) + Scalar(1e-06));
+    const Scalar _part1330 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1331 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1332 = _part1331 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1333 = _part1332 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1334 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1335 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1336 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1337 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1338 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1339 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1340 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1313 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part1341 = _part1340 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1314 * _base1314) + (_base1316 * _base1316) + Scalar(1e-06)) +
+             sqrt((_base1318 * _base1318) + Scalar(1e-06))) *
+            (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1342 = _part1341 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part1329 *
+            (_part1330 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1343 = _part1342 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part1333 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1334 * _base1334) + (_base1335 * _base1335) + (_base1336 * _base1336) +
+                 Scalar(1e-06));
+    const Scalar _part1344 = _part1343 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            sqrt((_base1337 * _base1337) + (_base1338 * _base1338) + (_base1339 * _base1339) +
+                 Scalar(1e-06));
+    _df_dx(5, 7) = (-_part1260 * cos(x(7)) - _part1268 * sin(x(7)) * cos(x(6)) -
+                    _part1282 * sin(x(7)) - _part1297 * sin(x(7)) * sin(x(6)) +
+                    _part1311 * cos(x(7)) * cos(x(6)) + _part1344 * sin(x(6)) * cos(x(7))) /
+        p(0);
+    const Scalar _part1345 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part1346 = _part1345 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1347 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1348 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1349 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1350 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1351 = _part1350 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1352 = _part1351 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base1353 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1354 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1355 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1356 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1346 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(12));
+    const Scalar _part1357 = _part1356 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            sqrt((_base1347 * _base1347) + (_base1348 * _base1348) + (_base1349 * _base1349) +
+                 Scalar(1e-06));
+    const Scalar _part1358 = _part1357 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) * _part1352 *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) /
+            sqrt((_base1353 * _base1353) + (_base1354 * _base1354) + (_base1355 * _base1355) +
+                 Scalar(1e-06));
+    const Scalar _part1359 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part1360 = _part1359 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1361 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1362 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1363 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1364 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1365 = _part1364 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1366 = _part1365 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base1367 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1368 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1369 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1370 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1360 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1371 = _part1370 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            ((x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            sqrt((_base1361 * _base1361) + (_base1362 * _base1362) + (_base1363 * _base1363) +
+                 Scalar(1e-06));
+    const Scalar _part1372 = _part1371 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) * _part1366 *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1367 * _base1367) + (_base1368 * _base1368) + (_base1369 * _base1369) +
+                 Scalar(1e-06));
+    const Scalar _part1373 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part1374 = _part1373 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1375 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1376 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1377 =
+        _part1376 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1378 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1379 =
+        _part1378 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1380 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1381 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        (_part1380 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1382 = _part1381 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base1383 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1384 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1385 =
+        _part1384 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1386 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1387 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1388 =
+        _part1387 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1389 =
+        p(30) * _part1382 / sqrt((_base1383 * _base1383) + (_base1385 * _base1385) + Scalar(1e-06));
+    const Scalar _part1390 = _part1389 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+            (_part1386 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1388 * _base1388) + Scalar(1e-06));
+    const Scalar _part1391 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1392 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1393 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1394 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1395 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1396 = _part1395 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1397 = _part1396 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base1398 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1399 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1400 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1401 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1374 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(13));
+    const Scalar _part1402 = _part1401 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) *
+            (p(30) * sqrt((_base1375 * _base1375) + (_base1377 * _base1377) + Scalar(1e-06)) +
+             sqrt((_base1379 * _base1379) + Scalar(1e-06))) *
+            ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part1403 = _part1402 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * _part1390 *
+            (_part1391 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1404 = _part1403 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+            sqrt((_base1392 * _base1392) + (_base1393 * _base1393) + (_base1394 * _base1394) +
+                 Scalar(1e-06));
+    const Scalar _part1405 = _part1404 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) * _part1397 *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1398 * _base1398) + (_base1399 * _base1399) + (_base1400 * _base1400) +
+                 Scalar(1e-06));
+    _df_dx(5, 8) = (-_part1358 * sin(x(7)) + _part1372 * cos(x(7)) * cos(x(6)) +
+                    _part1405 * sin(x(6)) * cos(x(7))) /
+        p(0);
+    const Scalar _part1406 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1407 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1408 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1409 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1410 =
+        _part1409 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    _df_dx(5, 10) = -Scalar(1) / Scalar(2) * p(5) * p(29) * p(31) * p(30) *
+        (_part1406 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        (_part1407 +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(6)) * cos(x(7)) /
+        (p(0) * sqrt((_base1408 * _base1408) + (_base1410 * _base1410) + Scalar(1e-06)));
+    const Scalar _base1411 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1412 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1413 =
+        _part1412 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1414 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1415 =
+        _part1414 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1416 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1417 =
+        _part1416 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1418 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1419 =
+        _part1418 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1420 = (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) *
+        (p(30) * sqrt((_base1411 * _base1411) + (_base1413 * _base1413) + Scalar(1e-06)) +
+         sqrt((_base1415 * _base1415) + Scalar(1e-06)));
+    _df_dx(5, 11) = (_part1420 +
+                     (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) * (_base1417 * _base1417) /
+                         sqrt((_base1419 * _base1419) + Scalar(1e-06))) *
+        sin(x(6)) * cos(x(7)) / p(0);
+    const Scalar _part1421 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1422 = _part1421 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1423 = _part1422 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1424 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(12));
+    const Scalar _part1425 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1426 = _part1425 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1427 = _part1426 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1428 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1429 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(13)) * sin(x(6)) * cos(x(7));
+    const Scalar _part1430 = _part1429 -
+        (_part1424 -
+         Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+             (_part1423 +
+              (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             cos(x(12))) *
+            sin(x(7));
+    const Scalar _part1431 = _part1430 +
+        (_part1428 +
+         (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+             (_part1427 +
+              (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             sin(x(12)) * cos(x(13))) *
+            cos(x(7)) * cos(x(6));
+    _df_dx(5, 12) = _part1431 / p(0);
+    const Scalar _part1432 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1433 = _part1432 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1434 = _part1433 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1435 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    const Scalar _part1436 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1437 = _part1436 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1438 = _part1437 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1439 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        cos(x(13)) * cos(x(12));
+    const Scalar _part1440 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(12)) * sin(x(7));
+    const Scalar _part1441 = _part1440 +
+        (_part1435 +
+         (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+             (_part1434 +
+              (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             cos(x(13))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part1442 = _part1441 +
+        (_part1439 +
+         (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) *
+             (_part1438 +
+              (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             sin(x(13)) * cos(x(12))) *
+            cos(x(7)) * cos(x(6));
+    _df_dx(5, 13) = _part1442 / p(0);
+    _df_dx(6, 6) = x(10) * cos(x(6)) * tan(x(7)) - x(11) * sin(x(6)) * tan(x(7));
+    const Scalar _base1443 = tan(x(7));
+    const Scalar _base1444 = tan(x(7));
+    _df_dx(6, 7) = x(10) * ((_base1443 * _base1443) + Scalar(1)) * sin(x(6)) +
+        x(11) * ((_base1444 * _base1444) + Scalar(1)) * cos(x(6));
     _df_dx(6, 9) = Scalar(1);
-    _df_dx(6, 10) = sin(x(6))*tan(x(7));
-    _df_dx(6, 11) = cos(x(6))*tan(x(7));
-    _df_dx(7, 6) = -x(10)*sin(x(6)) - x(11)*cos(x(6));
+    _df_dx(6, 10) = sin(x(6)) * tan(x(7));
+    _df_dx(6, 11) = cos(x(6)) * tan(x(7));
+    _df_dx(7, 6) = -x(10) * sin(x(6)) - x(11) * cos(x(6));
     _df_dx(7, 10) = cos(x(6));
     _df_dx(7, 11) = -sin(x(6));
-    _df_dx(8, 6) = x(10)*cos(x(6))/cos(x(7)) - x(11)*sin(x(6))/cos(x(7));
-    _df_dx(8, 7) = x(10)*sin(x(7))*sin(x(6))/(cos(x(7))*cos(x(7))) + x(11)*sin(x(7))*cos(x(6))/(cos(x(7))*cos(x(7)));
-    _df_dx(8, 10) = sin(x(6))/cos(x(7));
-    _df_dx(8, 11) = cos(x(6))/cos(x(7));
-    _df_dx(9, 3) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/p(1);
-    _df_dx(9, 4) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/p(1);
-    _df_dx(9, 5) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*(-(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*cos(x(7))*cos(x(6)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/p(1);
-    _df_dx(9, 6) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*((Scalar(1)/Scalar(2))*p(30)*(-Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/p(1);
-    _df_dx(9, 7) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/p(1);
-    _df_dx(9, 8) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) - Scalar(1)/Scalar(2)*p(5)*p(29)*p(32)*(p(30)*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/p(1);
-    _df_dx(9, 10) = (-Scalar(1)/Scalar(2)*p(5)*p(29)*p(31)*p(32)*p(30)*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + x(11)*(p(2) - p(3)))/p(1);
-    _df_dx(9, 11) = ((Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*p(32)*(p(30)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(p(31)*x(10) - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06))) + (Scalar(1)/Scalar(2))*p(5)*p(29)*p(31)*p(32)*((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))))/sqrt(((-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-p(31)*x(11) - p(33) - wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + Scalar(1e-06)) + x(10)*(p(2) - p(3)))/p(1);
-    _df_dx(9, 12) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(13))/p(1);
-    _df_dx(9, 13) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(13)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + p(24))*cos(x(13)))/p(1);
-    _df_dx(10, 3) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*sin(x(12))/p(2);
-    _df_dx(10, 4) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*sin(x(12))/p(2);
-    _df_dx(10, 5) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6)))*sin(x(12))/p(2);
-    _df_dx(10, 6) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*sin(x(12))/p(2);
-    _df_dx(10, 7) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*sin(x(12))/p(2);
-    _df_dx(10, 8) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*sin(x(12))/p(2);
-    _df_dx(10, 9) = x(11)*(-p(1) + p(3))/p(2);
-    _df_dx(10, 11) = x(9)*(-p(1) + p(3))/p(2);
-    _df_dx(10, 12) = ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(12)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) + p(24))*cos(x(12)))/p(2);
-    _df_dx(10, 13) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(12))/p(2);
+    _df_dx(8, 6) = x(10) * cos(x(6)) / cos(x(7)) - x(11) * sin(x(6)) / cos(x(7));
+    const Scalar _base1445 = cos(x(7));
+    const Scalar _base1446 = cos(x(7));
+    _df_dx(8, 7) = x(10) * sin(x(7)) * sin(x(6)) / (_base1445 * _base1445) +
+        x(11) * sin(x(7)) * cos(x(6)) / (_base1446 * _base1446);
+    _df_dx(8, 10) = sin(x(6)) / cos(x(7));
+    _df_dx(8, 11) = cos(x(6)) / cos(x(7));
+    const Scalar _base1447 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1448 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1449 =
+        _part1448 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1450 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1451 =
+        _part1450 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1452 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1453 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+        (_part1452 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1454 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1455 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1456 =
+        _part1455 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1457 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1458 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1459 =
+        _part1458 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1460 = p(30) *
+        (_part1453 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             cos(x(7)) * cos(x(8))) /
+        sqrt((_base1454 * _base1454) + (_base1456 * _base1456) + Scalar(1e-06));
+    const Scalar _part1461 = _part1460 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+            (_part1457 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1459 * _base1459) + Scalar(1e-06));
+    const Scalar _part1462 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1463 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(13));
+    const Scalar _part1464 = _part1463 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+            (p(30) * sqrt((_base1447 * _base1447) + (_base1449 * _base1449) + Scalar(1e-06)) +
+             sqrt((_base1451 * _base1451) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    _df_dx(9, 3) =
+        (_part1464 -
+         Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) * _part1461 *
+             (_part1462 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))))) /
+        p(1);
+    const Scalar _base1465 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1466 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1467 =
+        _part1466 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1468 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1469 =
+        _part1468 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1470 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1471 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+        (_part1470 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1472 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1473 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1474 =
+        _part1473 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1475 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1476 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1477 =
+        _part1476 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1478 = p(30) *
+        (_part1471 +
+         (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+             sin(x(8)) * cos(x(7))) /
+        sqrt((_base1472 * _base1472) + (_base1474 * _base1474) + Scalar(1e-06));
+    const Scalar _part1479 = _part1478 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+            (_part1475 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1477 * _base1477) + Scalar(1e-06));
+    const Scalar _part1480 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1481 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part1482 = _part1481 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+            (p(30) * sqrt((_base1465 * _base1465) + (_base1467 * _base1467) + Scalar(1e-06)) +
+             sqrt((_base1469 * _base1469) + Scalar(1e-06))) *
+            (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    _df_dx(9, 4) =
+        (_part1482 -
+         Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) * _part1479 *
+             (_part1480 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))))) /
+        p(1);
+    const Scalar _base1483 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1484 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1485 =
+        _part1484 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1486 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1487 =
+        _part1486 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1488 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1489 =
+        -(-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+          (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(7));
+    const Scalar _base1490 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1491 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1492 =
+        _part1491 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1493 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1494 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1495 =
+        _part1494 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1496 = p(30) *
+        (_part1489 +
+         (_part1488 +
+          (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+             cos(x(7)) * cos(x(6))) /
+        sqrt((_base1490 * _base1490) + (_base1492 * _base1492) + Scalar(1e-06));
+    const Scalar _part1497 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1498 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) * sin(x(13));
+    const Scalar _part1499 = _part1498 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+            (p(30) * sqrt((_base1483 * _base1483) + (_base1485 * _base1485) + Scalar(1e-06)) +
+             sqrt((_base1487 * _base1487) + Scalar(1e-06))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _part1500 = _part1499 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+            (_part1496 +
+             (_part1493 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+                 sin(x(6)) * cos(x(7)) / sqrt((_base1495 * _base1495) + Scalar(1e-06))) *
+            (_part1497 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    _df_dx(9, 5) = _part1500 / p(1);
+    const Scalar _part1501 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1502 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1503 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1504 =
+        _part1503 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1505 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1506 =
+        _part1505 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1507 = -Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part1508 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1509 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1510 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1511 =
+        _part1510 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1512 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1513 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1514 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1515 =
+        _part1514 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1516 = (Scalar(1) / Scalar(2)) * p(30) *
+        (_part1507 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        (_part1508 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+        sqrt((_base1509 * _base1509) + (_base1511 * _base1511) + Scalar(1e-06));
+    const Scalar _part1517 = _part1516 +
+        (Scalar(1) / Scalar(2)) *
+            (_part1512 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (_part1513 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1515 * _base1515) + Scalar(1e-06));
+    const Scalar _part1518 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1519 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (_part1501 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    const Scalar _part1520 = _part1519 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+            (p(30) * sqrt((_base1502 * _base1502) + (_base1504 * _base1504) + Scalar(1e-06)) +
+             sqrt((_base1506 * _base1506) + Scalar(1e-06))) *
+            ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    _df_dx(9, 6) =
+        (_part1520 -
+         Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) * _part1517 *
+             (_part1518 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))))) /
+        p(1);
+    const Scalar _part1521 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1522 = _part1521 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _base1523 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1524 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1525 =
+        _part1524 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1526 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1527 =
+        _part1526 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1528 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1529 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1530 = _part1529 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (_part1528 +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base1531 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1532 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1533 =
+        _part1532 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1534 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1535 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1536 =
+        _part1535 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1537 =
+        p(30) * _part1530 / sqrt((_base1531 * _base1531) + (_base1533 * _base1533) + Scalar(1e-06));
+    const Scalar _part1538 = _part1537 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (_part1534 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1536 * _base1536) + Scalar(1e-06));
+    const Scalar _part1539 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1540 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (_part1522 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(13));
+    const Scalar _part1541 = _part1540 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+            (p(30) * sqrt((_base1523 * _base1523) + (_base1525 * _base1525) + Scalar(1e-06)) +
+             sqrt((_base1527 * _base1527) + Scalar(1e-06))) *
+            (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    _df_dx(9, 7) =
+        (_part1541 -
+         Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) * _part1538 *
+             (_part1539 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))))) /
+        p(1);
+    const Scalar _part1542 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part1543 = _part1542 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1544 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1545 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1546 =
+        _part1545 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1547 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1548 =
+        _part1547 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1549 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1550 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        (_part1549 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part1551 = _part1550 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _base1552 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1553 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1554 =
+        _part1553 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1555 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1556 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1557 =
+        _part1556 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1558 =
+        p(30) * _part1551 / sqrt((_base1552 * _base1552) + (_base1554 * _base1554) + Scalar(1e-06));
+    const Scalar _part1559 = _part1558 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) *
+                 (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+            (_part1555 +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+            sqrt((_base1557 * _base1557) + Scalar(1e-06));
+    const Scalar _part1560 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part1561 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (_part1543 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(13));
+    const Scalar _part1562 = _part1561 -
+        Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) *
+            (p(30) * sqrt((_base1544 * _base1544) + (_base1546 * _base1546) + Scalar(1e-06)) +
+             sqrt((_base1548 * _base1548) + Scalar(1e-06))) *
+            ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    _df_dx(9, 8) =
+        (_part1562 -
+         Scalar(1) / Scalar(2) * p(5) * p(29) * p(32) * _part1559 *
+             (_part1560 +
+              (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))))) /
+        p(1);
+    const Scalar _part1563 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1564 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1565 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1566 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1567 =
+        _part1566 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1568 = -Scalar(1) / Scalar(2) * p(5) * p(29) * p(31) * p(32) * p(30) *
+        (_part1563 +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        (_part1564 +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) /
+        sqrt((_base1565 * _base1565) + (_base1567 * _base1567) + Scalar(1e-06));
+    _df_dx(9, 10) = (_part1568 + x(11) * (p(2) - p(3))) / p(1);
+    const Scalar _base1569 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _part1570 = p(31) * x(10) - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _base1571 =
+        _part1570 + (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1572 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1573 =
+        _part1572 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1574 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1575 =
+        _part1574 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1576 = -p(31) * x(11) - p(33) - wind(4) +
+        (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _base1577 =
+        _part1576 + (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part1578 = (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) * p(32) *
+        (p(30) * sqrt((_base1569 * _base1569) + (_base1571 * _base1571) + Scalar(1e-06)) +
+         sqrt((_base1573 * _base1573) + Scalar(1e-06)));
+    _df_dx(9, 11) = (_part1578 +
+                     (Scalar(1) / Scalar(2)) * p(5) * p(29) * p(31) * p(32) *
+                         (_base1575 * _base1575) / sqrt((_base1577 * _base1577) + Scalar(1e-06)) +
+                     x(10) * (p(2) - p(3))) /
+        p(1);
+    _df_dx(9, 12) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(13)) / p(1);
+    const Scalar _part1579 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1580 = _part1579 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1581 = _part1580 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1582 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(13));
+    _df_dx(9, 13) =
+        (_part1582 +
+         ((Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) * p(7) *
+              (_part1581 +
+               (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) +
+          p(24)) *
+             cos(x(13))) /
+        p(1);
+    _df_dx(10, 3) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) +
+         sin(x(6)) * sin(x(8))) *
+        sin(x(12)) / p(2);
+    _df_dx(10, 4) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) -
+         sin(x(6)) * cos(x(8))) *
+        sin(x(12)) / p(2);
+    _df_dx(10, 5) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6))) *
+        sin(x(12)) / p(2);
+    const Scalar _part1583 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    _df_dx(10, 6) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1583 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+        sin(x(12)) / p(2);
+    const Scalar _part1584 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part1585 = _part1584 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    _df_dx(10, 7) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1585 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+        sin(x(12)) / p(2);
+    const Scalar _part1586 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part1587 = _part1586 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    _df_dx(10, 8) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part1587 +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+        sin(x(12)) / p(2);
+    _df_dx(10, 9) = x(11) * (-p(1) + p(3)) / p(2);
+    _df_dx(10, 11) = x(9) * (-p(1) + p(3)) / p(2);
+    const Scalar _part1588 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1589 = _part1588 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)) - v_im;
+    const Scalar _part1590 = _part1589 - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part1591 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) *
+        (p(6) * p(6)) * p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+        sin(x(12));
+    _df_dx(10, 12) =
+        (_part1591 +
+         ((Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) * p(7) *
+              (_part1590 +
+               (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) +
+          p(24)) *
+             cos(x(12))) /
+        p(2);
+    _df_dx(10, 13) = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+        sin(x(12)) / p(2);
     _df_dx(11, 11) = p(34) - p(35);
     _df_dx(11, 16) = p(36);
     _df_dx(12, 10) = Scalar(-1);
-    _df_dx(12, 12) = -Scalar(1)/p(20);
+    _df_dx(12, 12) = -Scalar(1) / p(20);
     _df_dx(12, 13) = p(22);
-    _df_dx(12, 14) = p(19)/p(20);
+    _df_dx(12, 14) = p(19) / p(20);
     _df_dx(13, 9) = Scalar(-1);
     _df_dx(13, 12) = p(23);
-    _df_dx(13, 13) = -Scalar(1)/p(20);
-    _df_dx(13, 15) = p(19)/p(20);
+    _df_dx(13, 13) = -Scalar(1) / p(20);
+    _df_dx(13, 15) = p(19) / p(20);
     _df_dx(14, 10) = Scalar(-1);
-    _df_dx(14, 14) = -Scalar(1)/p(21);
+    _df_dx(14, 14) = -Scalar(1) / p(21);
     _df_dx(15, 9) = Scalar(-1);
-    _df_dx(15, 15) = -Scalar(1)/p(21);
+    _df_dx(15, 15) = -Scalar(1) / p(21);
     _df_dx(16, 11) = Scalar(-1);
   }
   if (want_df_du) {
     Eigen::Matrix<Scalar, 17, 4>& _df_du = *df_du;
     _df_du.setZero();
-    _df_du(3, 2) = ((Scalar(1)/Scalar(6))*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*sin(x(13)) - Scalar(1)/Scalar(6)*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(6)*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*sin(x(12))*cos(x(7))*cos(x(8)))/p(0);
-    _df_du(4, 2) = ((Scalar(1)/Scalar(6))*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*sin(x(13)) - Scalar(1)/Scalar(6)*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*cos(x(13))*cos(x(12)) - Scalar(1)/Scalar(6)*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*sin(x(12))*sin(x(8))*cos(x(7)))/p(0);
-    _df_du(5, 2) = ((Scalar(1)/Scalar(6))*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*sin(x(13))*sin(x(6))*cos(x(7)) + (Scalar(1)/Scalar(6))*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*sin(x(12))*sin(x(7)) - Scalar(1)/Scalar(6)*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*cos(x(13))*cos(x(12))*cos(x(7))*cos(x(6)))/p(0);
-    _df_du(9, 2) = (Scalar(1)/Scalar(6))*p(5)*p(9)*p(8)*p(12)*p(25)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*sin(x(13))/p(1);
-    _df_du(10, 2) = (Scalar(1)/Scalar(6))*p(5)*p(9)*p(8)*p(12)*p(25)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11)*sin(x(12))/p(2);
-    _df_du(11, 3) = p(35)*p(37);
-    _df_du(12, 1) = p(18)*p(13)*p(11)/p(20);
-    _df_du(13, 0) = p(18)*p(14)*p(11)/p(20);
-    _df_du(14, 1) = p(13)*p(11)/p(21);
-    _df_du(15, 0) = p(14)*p(11)/p(21);
+    const Scalar _part1592 = (Scalar(1) / Scalar(6)) * p(5) * p(9) * p(8) * p(12) * p(10) *
+        (p(6) * p(6) * p(6)) * (p(7) * p(7)) * p(11) *
+        (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * sin(x(13));
+    const Scalar _part1593 = _part1592 -
+        Scalar(1) / Scalar(6) * p(5) * p(9) * p(8) * p(12) * p(10) * (p(6) * p(6) * p(6)) *
+            (p(7) * p(7)) * p(11) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) *
+            cos(x(13)) * cos(x(12));
+    _df_du(3, 2) =
+        (_part1593 -
+         Scalar(1) / Scalar(6) * p(5) * p(9) * p(8) * p(12) * p(10) * (p(6) * p(6) * p(6)) *
+             (p(7) * p(7)) * p(11) * sin(x(12)) * cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _part1594 = (Scalar(1) / Scalar(6)) * p(5) * p(9) * p(8) * p(12) * p(10) *
+        (p(6) * p(6) * p(6)) * (p(7) * p(7)) * p(11) *
+        (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * sin(x(13));
+    const Scalar _part1595 = _part1594 -
+        Scalar(1) / Scalar(6) * p(5) * p(9) * p(8) * p(12) * p(10) * (p(6) * p(6) * p(6)) *
+            (p(7) * p(7)) * p(11) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) *
+            cos(x(13)) * cos(x(12));
+    _df_du(4, 2) =
+        (_part1595 -
+         Scalar(1) / Scalar(6) * p(5) * p(9) * p(8) * p(12) * p(10) * (p(6) * p(6) * p(6)) *
+             (p(7) * p(7)) * p(11) * sin(x(12)) * sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _part1596 = (Scalar(1) / Scalar(6)) * p(5) * p(9) * p(8) * p(12) * p(10) *
+        (p(6) * p(6) * p(6)) * (p(7) * p(7)) * p(11) * sin(x(13)) * sin(x(6)) * cos(x(7));
+    const Scalar _part1597 = _part1596 +
+        (Scalar(1) / Scalar(6)) * p(5) * p(9) * p(8) * p(12) * p(10) * (p(6) * p(6) * p(6)) *
+            (p(7) * p(7)) * p(11) * sin(x(12)) * sin(x(7));
+    _df_du(5, 2) =
+        (_part1597 -
+         Scalar(1) / Scalar(6) * p(5) * p(9) * p(8) * p(12) * p(10) * (p(6) * p(6) * p(6)) *
+             (p(7) * p(7)) * p(11) * cos(x(13)) * cos(x(12)) * cos(x(7)) * cos(x(6))) /
+        p(0);
+    _df_du(9, 2) = (Scalar(1) / Scalar(6)) * p(5) * p(9) * p(8) * p(12) * p(25) * p(10) *
+        (p(6) * p(6) * p(6)) * (p(7) * p(7)) * p(11) * sin(x(13)) / p(1);
+    _df_du(10, 2) = (Scalar(1) / Scalar(6)) * p(5) * p(9) * p(8) * p(12) * p(25) * p(10) *
+        (p(6) * p(6) * p(6)) * (p(7) * p(7)) * p(11) * sin(x(12)) / p(2);
+    _df_du(11, 3) = p(35) * p(37);
+    _df_du(12, 1) = p(18) * p(13) * p(11) / p(20);
+    _df_du(13, 0) = p(18) * p(14) * p(11) / p(20);
+    _df_du(14, 1) = p(13) * p(11) / p(21);
+    _df_du(15, 0) = p(14) * p(11) / p(21);
     _df_du(16, 3) = p(37);
   }
   if (want_df_dv_im) {
     Eigen::Matrix<Scalar, 17, 1>& _df_dv_im = *df_dv_im;
     _df_dv_im.setZero();
-    _df_dv_im(3) = ((sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(2))*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(8)))/p(0);
-    _df_dv_im(4) = ((sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8)))*(-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + (sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8)))*((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(2))*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06))) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(8))*cos(x(7)))/p(0);
-    _df_dv_im(5) = ((-Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*sin(x(13)) - Scalar(1)/Scalar(2)*p(5)*p(27)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(6))*cos(x(7)) - ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*sin(x(12)) - Scalar(1)/Scalar(2)*p(5)*p(26)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*sin(x(7)) + ((Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*cos(x(13))*cos(x(12)) + (Scalar(1)/Scalar(2))*p(5)*p(28)*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) - Scalar(1)/Scalar(2)*p(5)*p(28)*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)))*cos(x(7))*cos(x(6)))/p(0);
-    _df_dv_im(9) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*sin(x(13))/p(1);
-    _df_dv_im(10) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(25)*p(10)*(p(6)*p(6))*p(7)*sin(x(12))/p(2);
+    const Scalar _base1598 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1599 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1600 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1601 =
+        -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) * sin(x(13));
+    const Scalar _part1602 = _part1601 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1598 * _base1598) + (_base1599 * _base1599) + (_base1600 * _base1600) +
+                 Scalar(1e-06));
+    const Scalar _base1603 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1604 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1605 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1606 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1607 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1608 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1609 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * cos(x(13)) * cos(x(12));
+    const Scalar _part1610 = _part1609 +
+        (Scalar(1) / Scalar(2)) * p(5) * p(28) *
+            sqrt((_base1603 * _base1603) + (_base1604 * _base1604) + (_base1605 * _base1605) +
+                 Scalar(1e-06));
+    const Scalar _part1611 = _part1610 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1606 * _base1606) + (_base1607 * _base1607) + (_base1608 * _base1608) +
+                 Scalar(1e-06));
+    const Scalar _base1612 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1613 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1614 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1615 =
+        (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) * sin(x(12));
+    const Scalar _part1616 = _part1615 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1612 * _base1612) + (_base1613 * _base1613) + (_base1614 * _base1614) +
+                 Scalar(1e-06));
+    _df_dv_im(3) = ((sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) * _part1602 +
+                    (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))) * _part1611 +
+                    _part1616 * cos(x(7)) * cos(x(8))) /
+        p(0);
+    const Scalar _base1617 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1618 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1619 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1620 =
+        -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) * sin(x(13));
+    const Scalar _part1621 = _part1620 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1617 * _base1617) + (_base1618 * _base1618) + (_base1619 * _base1619) +
+                 Scalar(1e-06));
+    const Scalar _base1622 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1623 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1624 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1625 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1626 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1627 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1628 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * cos(x(13)) * cos(x(12));
+    const Scalar _part1629 = _part1628 +
+        (Scalar(1) / Scalar(2)) * p(5) * p(28) *
+            sqrt((_base1622 * _base1622) + (_base1623 * _base1623) + (_base1624 * _base1624) +
+                 Scalar(1e-06));
+    const Scalar _part1630 = _part1629 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1625 * _base1625) + (_base1626 * _base1626) + (_base1627 * _base1627) +
+                 Scalar(1e-06));
+    const Scalar _base1631 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1632 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1633 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1634 =
+        (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) * sin(x(12));
+    const Scalar _part1635 = _part1634 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1631 * _base1631) + (_base1632 * _base1632) + (_base1633 * _base1633) +
+                 Scalar(1e-06));
+    _df_dv_im(4) = ((sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) * _part1621 +
+                    (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) * _part1630 +
+                    _part1635 * sin(x(8)) * cos(x(7))) /
+        p(0);
+    const Scalar _base1636 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1637 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1638 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1639 =
+        -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) * sin(x(13));
+    const Scalar _part1640 = _part1639 -
+        Scalar(1) / Scalar(2) * p(5) * p(27) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1636 * _base1636) + (_base1637 * _base1637) + (_base1638 * _base1638) +
+                 Scalar(1e-06));
+    const Scalar _base1641 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1642 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1643 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1644 =
+        (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) * sin(x(12));
+    const Scalar _part1645 = _part1644 -
+        Scalar(1) / Scalar(2) * p(5) * p(26) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1641 * _base1641) + (_base1642 * _base1642) + (_base1643 * _base1643) +
+                 Scalar(1e-06));
+    const Scalar _base1646 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1647 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1648 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base1649 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base1650 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _base1651 = -v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part1652 = (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * cos(x(13)) * cos(x(12));
+    const Scalar _part1653 = _part1652 +
+        (Scalar(1) / Scalar(2)) * p(5) * p(28) *
+            sqrt((_base1646 * _base1646) + (_base1647 * _base1647) + (_base1648 * _base1648) +
+                 Scalar(1e-06));
+    const Scalar _part1654 = _part1653 -
+        Scalar(1) / Scalar(2) * p(5) * p(28) *
+            (-v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+            (v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base1649 * _base1649) + (_base1650 * _base1650) + (_base1651 * _base1651) +
+                 Scalar(1e-06));
+    _df_dv_im(5) = (_part1640 * sin(x(6)) * cos(x(7)) - _part1645 * sin(x(7)) +
+                    _part1654 * cos(x(7)) * cos(x(6))) /
+        p(0);
+    _df_dv_im(9) = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) * sin(x(13)) / p(1);
+    _df_dv_im(10) = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(25) * p(10) * (p(6) * p(6)) *
+        p(7) * sin(x(12)) / p(2);
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in helicopter/dynamics_jacobians_no_cse.cc.
+extern template void DynamicsJacobiansNoCse<double>(const Eigen::Matrix<double, 17, 1>& x,
+                                                    const Eigen::Matrix<double, 4, 1>& u,
+                                                    const Eigen::Matrix<double, 38, 1>& p,
+                                                    const Eigen::Matrix<double, 6, 1>& wind,
+                                                    const double& v_im,
+                                                    Eigen::Matrix<double, 17, 1>* const f,
+                                                    Eigen::Matrix<double, 17, 17>* const df_dx,
+                                                    Eigen::Matrix<double, 17, 4>* const df_du,
+                                                    Eigen::Matrix<double, 17, 1>* const df_dv_im);
 
 }  // namespace helicopter
 }  // namespace gen

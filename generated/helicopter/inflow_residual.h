@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -22,17 +21,21 @@ namespace helicopter {
  *
  * Arguments:
  *   x: (17x1) state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
- *   u: (4x1) input
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral] u: (4x1) input
  *     [delta_lat, delta_lon, delta_col, delta_ped]
  *   p: (38x1) parameters
- *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed, blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain, lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset, bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant, flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x, fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height, tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- *   wind: (6x1) wind velocity [m/s], NED then body axes
- *     [wind_north, wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z]
- *   v_im: scalar, main-rotor induced velocity [m/s], positive down
- * Outputs (each is computed only when its pointer is non-null):
- *   g: scalar, inflow residual [N]
- *   dg_dv_im: scalar, derivative of g w.r.t. v_im [N*s/m]
+ *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed,
+ * blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain,
+ * lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset,
+ * bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant,
+ * flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x,
+ * fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height,
+ * tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain,
+ * yaw_rate_command_gain] wind: (6x1) wind velocity [m/s], NED then body axes [wind_north,
+ * wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z] v_im: scalar, main-rotor induced
+ * velocity [m/s], positive down Outputs (each is computed only when its pointer is non-null): g:
+ * scalar, inflow residual [N] dg_dv_im: scalar, derivative of g w.r.t. v_im [N*s/m]
  *
  * Total ops after CSE: 85 (g 77, dg_dv_im 70).
  */
@@ -45,7 +48,9 @@ void InflowResidual(const Eigen::Matrix<Scalar, 17, 1>& x,
                     Scalar* const g = nullptr,
                     Scalar* const dg_dv_im = nullptr) {
   // Total ops: 85
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
 
   const bool want_g = g != nullptr;
   const bool want_dg_dv_im = dg_dv_im != nullptr;
@@ -54,37 +59,50 @@ void InflowResidual(const Eigen::Matrix<Scalar, 17, 1>& x,
   const Scalar _tmp0 = cos(x(6));
   const Scalar _tmp1 = x(5) - wind(2);
   const Scalar _tmp2 = cos(x(7));
-  const Scalar _tmp3 = _tmp1*_tmp2;
+  const Scalar _tmp3 = _tmp1 * _tmp2;
   const Scalar _tmp4 = x(3) - wind(0);
   const Scalar _tmp5 = sin(x(6));
   const Scalar _tmp6 = sin(x(8));
-  const Scalar _tmp7 = _tmp5*_tmp6;
+  const Scalar _tmp7 = _tmp5 * _tmp6;
   const Scalar _tmp8 = sin(x(7));
   const Scalar _tmp9 = cos(x(8));
-  const Scalar _tmp10 = _tmp0*_tmp9;
+  const Scalar _tmp10 = _tmp0 * _tmp9;
   const Scalar _tmp11 = x(4) - wind(1);
-  const Scalar _tmp12 = _tmp5*_tmp9;
-  const Scalar _tmp13 = _tmp0*_tmp6;
-  const Scalar _tmp14 = -_tmp1*_tmp8 + _tmp11*_tmp2*_tmp6 + _tmp2*_tmp4*_tmp9 - wind(3);
-  const Scalar _tmp15 = _tmp11*(_tmp10 + _tmp7*_tmp8) + _tmp3*_tmp5 + _tmp4*(_tmp12*_tmp8 - _tmp13) - wind(4);
-  const Scalar _tmp16 = _tmp0*_tmp3 + _tmp11*(-_tmp12 + _tmp13*_tmp8) + _tmp14*x(12) - _tmp15*x(13) + _tmp4*(_tmp10*_tmp8 + _tmp7) - v_im - wind(5);
-  const Scalar _tmp17 = (p(6)*p(6));
-  const Scalar _tmp18 = _tmp17*p(5);
-  const Scalar _tmp19 = (Scalar(1)/Scalar(4))*_tmp18*p(9)*p(8)*p(10)*p(7);
-  const Scalar _tmp20 = sqrt((_tmp14*_tmp14) + (_tmp15*_tmp15) + (_tmp16*_tmp16) + Scalar(1e-06));
+  const Scalar _tmp12 = _tmp5 * _tmp9;
+  const Scalar _tmp13 = _tmp0 * _tmp6;
+  const Scalar _tmp14 = -_tmp1 * _tmp8 + _tmp11 * _tmp2 * _tmp6 + _tmp2 * _tmp4 * _tmp9 - wind(3);
+  const Scalar _tmp15 = _tmp11 * (_tmp10 + _tmp7 * _tmp8) + _tmp3 * _tmp5 +
+      _tmp4 * (_tmp12 * _tmp8 - _tmp13) - wind(4);
+  const Scalar _tmp16 = _tmp0 * _tmp3 + _tmp11 * (-_tmp12 + _tmp13 * _tmp8) + _tmp14 * x(12) -
+      _tmp15 * x(13) + _tmp4 * (_tmp10 * _tmp8 + _tmp7) - v_im - wind(5);
+  const Scalar _tmp17 = (p(6) * p(6));
+  const Scalar _tmp18 = _tmp17 * p(5);
+  const Scalar _tmp19 = (Scalar(1) / Scalar(4)) * _tmp18 * p(9) * p(8) * p(10) * p(7);
+  const Scalar _tmp20 =
+      sqrt((_tmp14 * _tmp14) + (_tmp15 * _tmp15) + (_tmp16 * _tmp16) + Scalar(1e-06));
   Scalar _tmp21{};
   if (want_dg_dv_im) {
-    _tmp21 = Scalar(2)*Scalar(3.141592653589793)*_tmp18;
+    _tmp21 = Scalar(2) * Scalar(3.141592653589793) * _tmp18;
   }
 
   // Output terms (2)
   if (want_g) {
-    *g = Scalar(2)*Scalar(3.141592653589793)*_tmp17*_tmp20*p(5)*v_im - _tmp19*(_tmp16 + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15)));
+    *g = Scalar(2) * Scalar(3.141592653589793) * _tmp17 * _tmp20 * p(5) * v_im -
+        _tmp19 * (_tmp16 + (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15)));
   }
   if (want_dg_dv_im) {
-    *dg_dv_im = -_tmp16*_tmp21*v_im/_tmp20 + _tmp19 + _tmp20*_tmp21;
+    *dg_dv_im = -_tmp16 * _tmp21 * v_im / _tmp20 + _tmp19 + _tmp20 * _tmp21;
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in helicopter/inflow_residual.cc.
+extern template void InflowResidual<double>(const Eigen::Matrix<double, 17, 1>& x,
+                                            const Eigen::Matrix<double, 4, 1>& u,
+                                            const Eigen::Matrix<double, 38, 1>& p,
+                                            const Eigen::Matrix<double, 6, 1>& wind,
+                                            const double& v_im,
+                                            double* const g,
+                                            double* const dg_dv_im);
 
 }  // namespace helicopter
 }  // namespace gen

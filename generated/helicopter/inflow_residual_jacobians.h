@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -22,15 +21,20 @@ namespace helicopter {
  *
  * Arguments:
  *   x: (17x1) state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
- *   u: (4x1) input
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral] u: (4x1) input
  *     [delta_lat, delta_lon, delta_col, delta_ped]
  *   p: (38x1) parameters
- *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed, blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain, lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset, bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant, flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x, fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height, tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- *   wind: (6x1) wind velocity [m/s], NED then body axes
- *     [wind_north, wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z]
- *   v_im: scalar, main-rotor induced velocity [m/s], positive down
- * Outputs (each is computed only when its pointer is non-null):
+ *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed,
+ * blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain,
+ * lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset,
+ * bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant,
+ * flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x,
+ * fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height,
+ * tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain,
+ * yaw_rate_command_gain] wind: (6x1) wind velocity [m/s], NED then body axes [wind_north,
+ * wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z] v_im: scalar, main-rotor induced
+ * velocity [m/s], positive down Outputs (each is computed only when its pointer is non-null):
  *   dg_dv_im: scalar, partial of g w.r.t. v_im
  *   dg_dx: (1x17) partial of g w.r.t. the state
  *   dg_du: (1x4) partial of g w.r.t. the input
@@ -51,7 +55,9 @@ void InflowResidualJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
                              Eigen::Matrix<Scalar, 1, 38>* const dg_dp = nullptr,
                              Eigen::Matrix<Scalar, 1, 6>* const dg_dwind = nullptr) {
   // Total ops: 445
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
 
   const bool want_dg_dv_im = dg_dv_im != nullptr;
   const bool want_dg_dx = dg_dx != nullptr;
@@ -60,181 +66,242 @@ void InflowResidualJacobians(const Eigen::Matrix<Scalar, 17, 1>& x,
   const bool want_dg_dwind = dg_dwind != nullptr;
 
   // Intermediate terms (106)
-  const Scalar _tmp40 = p(9)*p(8)*p(10);
-  Scalar _tmp0{}, _tmp1{}, _tmp2{}, _tmp3{}, _tmp4{}, _tmp5{}, _tmp6{}, _tmp7{}, _tmp8{}, _tmp9{}, _tmp10{}, _tmp11{}, _tmp12{}, _tmp13{}, _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{}, _tmp19{}, _tmp20{}, _tmp21{}, _tmp22{}, _tmp23{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{}, _tmp28{}, _tmp29{}, _tmp30{}, _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{}, _tmp37{}, _tmp38{}, _tmp39{}, _tmp41{}, _tmp42{};
+  const Scalar _tmp40 = p(9) * p(8) * p(10);
+  Scalar _tmp0{}, _tmp1{}, _tmp2{}, _tmp3{}, _tmp4{}, _tmp5{}, _tmp6{}, _tmp7{}, _tmp8{}, _tmp9{},
+      _tmp10{}, _tmp11{}, _tmp12{}, _tmp13{}, _tmp14{}, _tmp15{}, _tmp16{}, _tmp17{}, _tmp18{},
+      _tmp19{}, _tmp20{}, _tmp21{}, _tmp22{}, _tmp23{}, _tmp24{}, _tmp25{}, _tmp26{}, _tmp27{},
+      _tmp28{}, _tmp29{}, _tmp30{}, _tmp31{}, _tmp32{}, _tmp33{}, _tmp34{}, _tmp35{}, _tmp36{},
+      _tmp37{}, _tmp38{}, _tmp39{}, _tmp41{}, _tmp42{};
   if (want_dg_dv_im || want_dg_dx || want_dg_dp || want_dg_dwind) {
-    _tmp0 = (p(6)*p(6));
-    _tmp1 = _tmp0*p(5);
+    _tmp0 = (p(6) * p(6));
+    _tmp1 = _tmp0 * p(5);
     _tmp2 = sin(x(7));
     _tmp3 = x(5) - wind(2);
-    _tmp4 = _tmp2*_tmp3;
+    _tmp4 = _tmp2 * _tmp3;
     _tmp5 = x(4) - wind(1);
     _tmp6 = sin(x(8));
     _tmp7 = cos(x(7));
-    _tmp8 = _tmp6*_tmp7;
-    _tmp9 = _tmp5*_tmp8;
+    _tmp8 = _tmp6 * _tmp7;
+    _tmp9 = _tmp5 * _tmp8;
     _tmp10 = x(3) - wind(0);
     _tmp11 = cos(x(8));
-    _tmp12 = _tmp11*_tmp7;
-    _tmp13 = _tmp10*_tmp12;
+    _tmp12 = _tmp11 * _tmp7;
+    _tmp13 = _tmp10 * _tmp12;
     _tmp14 = _tmp13 - _tmp4 + _tmp9 - wind(3);
     _tmp15 = sin(x(6));
-    _tmp16 = _tmp3*_tmp7;
-    _tmp17 = _tmp15*_tmp16;
+    _tmp16 = _tmp3 * _tmp7;
+    _tmp17 = _tmp15 * _tmp16;
     _tmp18 = cos(x(6));
-    _tmp19 = _tmp11*_tmp18;
-    _tmp20 = _tmp15*_tmp6;
-    _tmp21 = _tmp2*_tmp20;
+    _tmp19 = _tmp11 * _tmp18;
+    _tmp20 = _tmp15 * _tmp6;
+    _tmp21 = _tmp2 * _tmp20;
     _tmp22 = _tmp19 + _tmp21;
-    _tmp23 = _tmp22*_tmp5;
-    _tmp24 = _tmp18*_tmp6;
-    _tmp25 = _tmp11*_tmp15;
-    _tmp26 = _tmp2*_tmp25;
+    _tmp23 = _tmp22 * _tmp5;
+    _tmp24 = _tmp18 * _tmp6;
+    _tmp25 = _tmp11 * _tmp15;
+    _tmp26 = _tmp2 * _tmp25;
     _tmp27 = -_tmp24 + _tmp26;
-    _tmp28 = _tmp10*_tmp27;
+    _tmp28 = _tmp10 * _tmp27;
     _tmp29 = _tmp17 + _tmp23 + _tmp28 - wind(4);
-    _tmp30 = _tmp18*_tmp3*_tmp7;
-    _tmp31 = _tmp19*_tmp2;
+    _tmp30 = _tmp18 * _tmp3 * _tmp7;
+    _tmp31 = _tmp19 * _tmp2;
     _tmp32 = _tmp20 + _tmp31;
-    _tmp33 = _tmp10*_tmp32;
-    _tmp34 = _tmp2*_tmp24;
+    _tmp33 = _tmp10 * _tmp32;
+    _tmp34 = _tmp2 * _tmp24;
     _tmp35 = -_tmp25 + _tmp34;
-    _tmp36 = _tmp35*_tmp5;
+    _tmp36 = _tmp35 * _tmp5;
     _tmp37 = _tmp30 + _tmp33 + _tmp36;
-    _tmp38 = _tmp14*x(12) - _tmp29*x(13) + _tmp37 - v_im - wind(5);
-    _tmp39 = sqrt((_tmp14*_tmp14) + (_tmp29*_tmp29) + (_tmp38*_tmp38) + Scalar(1e-06));
-    _tmp41 = _tmp1*_tmp40;
-    _tmp42 = (Scalar(1)/Scalar(4))*p(7);
+    _tmp38 = _tmp14 * x(12) - _tmp29 * x(13) + _tmp37 - v_im - wind(5);
+    _tmp39 = sqrt((_tmp14 * _tmp14) + (_tmp29 * _tmp29) + (_tmp38 * _tmp38) + Scalar(1e-06));
+    _tmp41 = _tmp1 * _tmp40;
+    _tmp42 = (Scalar(1) / Scalar(4)) * p(7);
   }
   Scalar _tmp43{}, _tmp44{};
   if (want_dg_dv_im || want_dg_dx || want_dg_dwind) {
-    _tmp43 = _tmp41*_tmp42;
-    _tmp44 = Scalar(1)/(_tmp39);
+    _tmp43 = _tmp41 * _tmp42;
+    _tmp44 = Scalar(1) / (_tmp39);
   }
   Scalar _tmp45{}, _tmp46{};
   if (want_dg_dv_im || want_dg_dwind) {
-    _tmp45 = Scalar(2)*Scalar(3.141592653589793)*_tmp1*_tmp44*v_im;
-    _tmp46 = -_tmp38*_tmp45 + _tmp43;
+    _tmp45 = Scalar(2) * Scalar(3.141592653589793) * _tmp1 * _tmp44 * v_im;
+    _tmp46 = -_tmp38 * _tmp45 + _tmp43;
   }
-  Scalar _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp53{}, _tmp54{}, _tmp55{}, _tmp56{}, _tmp57{}, _tmp59{}, _tmp60{}, _tmp61{}, _tmp62{}, _tmp63{}, _tmp64{}, _tmp65{}, _tmp66{}, _tmp67{}, _tmp68{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp73{};
+  Scalar _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{}, _tmp53{}, _tmp54{}, _tmp55{}, _tmp56{},
+      _tmp57{}, _tmp59{}, _tmp60{}, _tmp61{}, _tmp62{}, _tmp63{}, _tmp64{}, _tmp65{}, _tmp66{},
+      _tmp67{}, _tmp68{}, _tmp69{}, _tmp70{}, _tmp71{}, _tmp72{}, _tmp73{};
   if (want_dg_dx || want_dg_dwind) {
-    _tmp48 = _tmp12*x(12);
+    _tmp48 = _tmp12 * x(12);
     _tmp49 = _tmp32 + _tmp48;
-    _tmp50 = _tmp12*_tmp14;
-    _tmp51 = Scalar(2)*_tmp24;
-    _tmp52 = Scalar(2)*_tmp26 - _tmp51;
-    _tmp53 = (Scalar(1)/Scalar(2))*_tmp29;
-    _tmp54 = Scalar(2)*_tmp20;
-    _tmp55 = Scalar(2)*_tmp31 + Scalar(2)*_tmp48 + _tmp54;
-    _tmp56 = (Scalar(1)/Scalar(2))*_tmp38;
-    _tmp57 = _tmp8*x(12);
-    _tmp59 = _tmp14*_tmp8;
-    _tmp60 = Scalar(2)*_tmp19;
-    _tmp61 = Scalar(2)*_tmp21 + _tmp60;
-    _tmp62 = Scalar(2)*_tmp25;
-    _tmp63 = Scalar(2)*_tmp57;
-    _tmp64 = Scalar(2)*_tmp34;
-    _tmp65 = _tmp2*x(12);
-    _tmp66 = _tmp15*_tmp7;
-    _tmp67 = _tmp66*x(13);
-    _tmp68 = -_tmp18*_tmp7 + _tmp65 + _tmp67;
-    _tmp69 = _tmp14*_tmp2;
-    _tmp70 = _tmp29*_tmp66;
-    _tmp71 = -Scalar(2)*_tmp18*_tmp7 + Scalar(2)*_tmp65 + Scalar(2)*_tmp67;
+    _tmp50 = _tmp12 * _tmp14;
+    _tmp51 = Scalar(2) * _tmp24;
+    _tmp52 = Scalar(2) * _tmp26 - _tmp51;
+    _tmp53 = (Scalar(1) / Scalar(2)) * _tmp29;
+    _tmp54 = Scalar(2) * _tmp20;
+    _tmp55 = Scalar(2) * _tmp31 + Scalar(2) * _tmp48 + _tmp54;
+    _tmp56 = (Scalar(1) / Scalar(2)) * _tmp38;
+    _tmp57 = _tmp8 * x(12);
+    _tmp59 = _tmp14 * _tmp8;
+    _tmp60 = Scalar(2) * _tmp19;
+    _tmp61 = Scalar(2) * _tmp21 + _tmp60;
+    _tmp62 = Scalar(2) * _tmp25;
+    _tmp63 = Scalar(2) * _tmp57;
+    _tmp64 = Scalar(2) * _tmp34;
+    _tmp65 = _tmp2 * x(12);
+    _tmp66 = _tmp15 * _tmp7;
+    _tmp67 = _tmp66 * x(13);
+    _tmp68 = -_tmp18 * _tmp7 + _tmp65 + _tmp67;
+    _tmp69 = _tmp14 * _tmp2;
+    _tmp70 = _tmp29 * _tmp66;
+    _tmp71 = -Scalar(2) * _tmp18 * _tmp7 + Scalar(2) * _tmp65 + Scalar(2) * _tmp67;
     _tmp72 = -_tmp27;
     _tmp73 = -_tmp22;
   }
   Scalar _tmp93{}, _tmp94{}, _tmp95{}, _tmp96{}, _tmp97{};
   if (want_dg_du || want_dg_dp) {
-    _tmp93 = p(12)*p(11);
-    _tmp94 = (Scalar(1)/Scalar(6))*(p(7)*p(7));
-    _tmp95 = _tmp40*p(5);
-    _tmp96 = _tmp95*(p(6)*p(6)*p(6));
-    _tmp97 = _tmp94*_tmp96;
+    _tmp93 = p(12) * p(11);
+    _tmp94 = (Scalar(1) / Scalar(6)) * (p(7) * p(7));
+    _tmp95 = _tmp40 * p(5);
+    _tmp96 = _tmp95 * (p(6) * p(6) * p(6));
+    _tmp97 = _tmp94 * _tmp96;
   }
-  Scalar _tmp47{}, _tmp58{}, _tmp74{}, _tmp75{}, _tmp76{}, _tmp77{}, _tmp78{}, _tmp79{}, _tmp80{}, _tmp81{}, _tmp82{}, _tmp83{}, _tmp84{}, _tmp85{}, _tmp86{}, _tmp87{}, _tmp88{}, _tmp89{}, _tmp90{}, _tmp91{}, _tmp92{};
+  Scalar _tmp47{}, _tmp58{}, _tmp74{}, _tmp75{}, _tmp76{}, _tmp77{}, _tmp78{}, _tmp79{}, _tmp80{},
+      _tmp81{}, _tmp82{}, _tmp83{}, _tmp84{}, _tmp85{}, _tmp86{}, _tmp87{}, _tmp88{}, _tmp89{},
+      _tmp90{}, _tmp91{}, _tmp92{};
   if (want_dg_dx) {
-    _tmp47 = _tmp27*x(13);
-    _tmp58 = _tmp22*x(13);
-    _tmp74 = _tmp37*x(13);
-    _tmp75 = Scalar(2)*_tmp17;
-    _tmp76 = _tmp18*_tmp4;
-    _tmp77 = _tmp5*_tmp7;
-    _tmp78 = _tmp10*_tmp7;
-    _tmp79 = _tmp2*_tmp5*_tmp6;
-    _tmp80 = _tmp10*_tmp11*_tmp2;
-    _tmp81 = x(12)*(-_tmp16 - _tmp79 - _tmp80);
-    _tmp82 = _tmp15*_tmp4;
-    _tmp83 = x(13)*(_tmp20*_tmp77 + _tmp25*_tmp78 - _tmp82);
-    _tmp84 = (Scalar(1)/Scalar(2))*_tmp14;
-    _tmp85 = _tmp32*_tmp5;
-    _tmp86 = -_tmp10*_tmp35;
-    _tmp87 = _tmp12*_tmp5;
-    _tmp88 = _tmp10*_tmp8;
-    _tmp89 = x(12)*(_tmp87 - _tmp88);
-    _tmp90 = _tmp27*_tmp5;
-    _tmp91 = _tmp10*_tmp73;
-    _tmp92 = x(13)*(_tmp90 + _tmp91);
+    _tmp47 = _tmp27 * x(13);
+    _tmp58 = _tmp22 * x(13);
+    _tmp74 = _tmp37 * x(13);
+    _tmp75 = Scalar(2) * _tmp17;
+    _tmp76 = _tmp18 * _tmp4;
+    _tmp77 = _tmp5 * _tmp7;
+    _tmp78 = _tmp10 * _tmp7;
+    _tmp79 = _tmp2 * _tmp5 * _tmp6;
+    _tmp80 = _tmp10 * _tmp11 * _tmp2;
+    _tmp81 = x(12) * (-_tmp16 - _tmp79 - _tmp80);
+    _tmp82 = _tmp15 * _tmp4;
+    _tmp83 = x(13) * (_tmp20 * _tmp77 + _tmp25 * _tmp78 - _tmp82);
+    _tmp84 = (Scalar(1) / Scalar(2)) * _tmp14;
+    _tmp85 = _tmp32 * _tmp5;
+    _tmp86 = -_tmp10 * _tmp35;
+    _tmp87 = _tmp12 * _tmp5;
+    _tmp88 = _tmp10 * _tmp8;
+    _tmp89 = x(12) * (_tmp87 - _tmp88);
+    _tmp90 = _tmp27 * _tmp5;
+    _tmp91 = _tmp10 * _tmp73;
+    _tmp92 = x(13) * (_tmp90 + _tmp91);
   }
   Scalar _tmp98{}, _tmp99{}, _tmp100{}, _tmp101{}, _tmp102{}, _tmp103{};
   if (want_dg_dp) {
-    _tmp98 = _tmp93*u(2) + p(15);
-    _tmp99 = p(6)*p(7);
-    _tmp100 = _tmp38 + (Scalar(2)/Scalar(3))*_tmp98*_tmp99;
-    _tmp101 = _tmp100*_tmp42;
-    _tmp102 = _tmp1*_tmp101*p(10);
-    _tmp103 = _tmp97*u(2);
+    _tmp98 = _tmp93 * u(2) + p(15);
+    _tmp99 = p(6) * p(7);
+    _tmp100 = _tmp38 + (Scalar(2) / Scalar(3)) * _tmp98 * _tmp99;
+    _tmp101 = _tmp100 * _tmp42;
+    _tmp102 = _tmp1 * _tmp101 * p(10);
+    _tmp103 = _tmp97 * u(2);
   }
   Scalar _tmp104{}, _tmp105{};
   if (want_dg_dwind) {
-    _tmp104 = _tmp72*x(13);
-    _tmp105 = _tmp73*x(13);
+    _tmp104 = _tmp72 * x(13);
+    _tmp105 = _tmp73 * x(13);
   }
 
   // Output terms (5)
   if (want_dg_dv_im) {
-    *dg_dv_im = Scalar(2)*Scalar(3.141592653589793)*_tmp1*_tmp39 + _tmp46;
+    *dg_dv_im = Scalar(2) * Scalar(3.141592653589793) * _tmp1 * _tmp39 + _tmp46;
   }
   if (want_dg_dx) {
     Eigen::Matrix<Scalar, 1, 17>& _dg_dx = *dg_dx;
     _dg_dx.setZero();
-    _dg_dx(0, 3) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(_tmp50 + _tmp52*_tmp53 + _tmp56*(-Scalar(2)*_tmp47 + _tmp55)) - _tmp43*(-_tmp47 + _tmp49);
-    _dg_dx(0, 4) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(_tmp53*_tmp61 + _tmp56*(-Scalar(2)*_tmp58 - _tmp62 + _tmp63 + _tmp64) + _tmp59) - _tmp43*(-_tmp25 + _tmp34 + _tmp57 - _tmp58);
-    _dg_dx(0, 5) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(-_tmp56*_tmp71 - _tmp69 + _tmp70) + _tmp43*_tmp68;
-    _dg_dx(0, 6) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(_tmp53*(Scalar(2)*_tmp30 + Scalar(2)*_tmp33 + Scalar(2)*_tmp36) + _tmp56*(Scalar(2)*_tmp10*_tmp72 + Scalar(2)*_tmp5*_tmp73 - Scalar(2)*_tmp74 - _tmp75)) - _tmp43*(_tmp10*_tmp72 - _tmp17 + _tmp5*_tmp73 - _tmp74);
-    _dg_dx(0, 7) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(_tmp53*(_tmp54*_tmp77 + _tmp62*_tmp78 - Scalar(2)*_tmp82) + _tmp56*(_tmp51*_tmp77 + _tmp60*_tmp78 - Scalar(2)*_tmp76 + Scalar(2)*_tmp81 - Scalar(2)*_tmp83) + _tmp84*(-Scalar(2)*_tmp16 - Scalar(2)*_tmp79 - Scalar(2)*_tmp80)) - _tmp43*(_tmp19*_tmp78 + _tmp24*_tmp77 - _tmp76 + _tmp81 - _tmp83);
-    _dg_dx(0, 8) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(_tmp53*(Scalar(2)*_tmp90 + Scalar(2)*_tmp91) + _tmp56*(Scalar(2)*_tmp85 + Scalar(2)*_tmp86 + Scalar(2)*_tmp89 - Scalar(2)*_tmp92) + _tmp84*(Scalar(2)*_tmp87 - Scalar(2)*_tmp88)) - _tmp43*(_tmp85 + _tmp86 + _tmp89 - _tmp92);
-    _dg_dx(0, 12) = Scalar(3.141592653589793)*_tmp0*_tmp38*_tmp44*p(5)*v_im*(Scalar(2)*_tmp10*_tmp11*_tmp7 - Scalar(2)*_tmp4 + Scalar(2)*_tmp5*_tmp6*_tmp7 - Scalar(2)*wind(3)) - _tmp14*_tmp43;
-    _dg_dx(0, 13) = Scalar(3.141592653589793)*_tmp0*_tmp38*_tmp44*p(5)*v_im*(-Scalar(2)*_tmp23 - Scalar(2)*_tmp28 - _tmp75 + Scalar(2)*wind(4)) + _tmp29*_tmp43;
+    _dg_dx(0, 3) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (_tmp50 + _tmp52 * _tmp53 + _tmp56 * (-Scalar(2) * _tmp47 + _tmp55)) -
+        _tmp43 * (-_tmp47 + _tmp49);
+    _dg_dx(0, 4) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (_tmp53 * _tmp61 + _tmp56 * (-Scalar(2) * _tmp58 - _tmp62 + _tmp63 + _tmp64) + _tmp59) -
+        _tmp43 * (-_tmp25 + _tmp34 + _tmp57 - _tmp58);
+    _dg_dx(0, 5) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (-_tmp56 * _tmp71 - _tmp69 + _tmp70) +
+        _tmp43 * _tmp68;
+    const Scalar _part0 = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+        (_tmp53 * (Scalar(2) * _tmp30 + Scalar(2) * _tmp33 + Scalar(2) * _tmp36) +
+         _tmp56 *
+             (Scalar(2) * _tmp10 * _tmp72 + Scalar(2) * _tmp5 * _tmp73 - Scalar(2) * _tmp74 -
+              _tmp75));
+    _dg_dx(0, 6) = _part0 - _tmp43 * (_tmp10 * _tmp72 - _tmp17 + _tmp5 * _tmp73 - _tmp74);
+    const Scalar _part1 = _tmp53 * (_tmp54 * _tmp77 + _tmp62 * _tmp78 - Scalar(2) * _tmp82) +
+        _tmp56 *
+            (_tmp51 * _tmp77 + _tmp60 * _tmp78 - Scalar(2) * _tmp76 + Scalar(2) * _tmp81 -
+             Scalar(2) * _tmp83);
+    _dg_dx(0, 7) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (_part1 + _tmp84 * (-Scalar(2) * _tmp16 - Scalar(2) * _tmp79 - Scalar(2) * _tmp80)) -
+        _tmp43 * (_tmp19 * _tmp78 + _tmp24 * _tmp77 - _tmp76 + _tmp81 - _tmp83);
+    const Scalar _part2 = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+        (_tmp53 * (Scalar(2) * _tmp90 + Scalar(2) * _tmp91) +
+         _tmp56 *
+             (Scalar(2) * _tmp85 + Scalar(2) * _tmp86 + Scalar(2) * _tmp89 - Scalar(2) * _tmp92) +
+         _tmp84 * (Scalar(2) * _tmp87 - Scalar(2) * _tmp88));
+    _dg_dx(0, 8) = _part2 - _tmp43 * (_tmp85 + _tmp86 + _tmp89 - _tmp92);
+    _dg_dx(0, 12) = Scalar(3.141592653589793) * _tmp0 * _tmp38 * _tmp44 * p(5) * v_im *
+            (Scalar(2) * _tmp10 * _tmp11 * _tmp7 - Scalar(2) * _tmp4 +
+             Scalar(2) * _tmp5 * _tmp6 * _tmp7 - Scalar(2) * wind(3)) -
+        _tmp14 * _tmp43;
+    _dg_dx(0, 13) = Scalar(3.141592653589793) * _tmp0 * _tmp38 * _tmp44 * p(5) * v_im *
+            (-Scalar(2) * _tmp23 - Scalar(2) * _tmp28 - _tmp75 + Scalar(2) * wind(4)) +
+        _tmp29 * _tmp43;
   }
   if (want_dg_du) {
     Eigen::Matrix<Scalar, 1, 4>& _dg_du = *dg_du;
     _dg_du.setZero();
-    _dg_du(0, 2) = -_tmp93*_tmp97;
+    _dg_du(0, 2) = -_tmp93 * _tmp97;
   }
   if (want_dg_dp) {
     Eigen::Matrix<Scalar, 1, 38>& _dg_dp = *dg_dp;
     _dg_dp.setZero();
-    _dg_dp(0, 5) = -_tmp0*_tmp101*_tmp40 + Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp39*v_im;
-    _dg_dp(0, 6) = -Scalar(1)/Scalar(2)*_tmp100*_tmp95*_tmp99 + Scalar(4)*Scalar(3.141592653589793)*_tmp39*p(5)*p(6)*v_im - _tmp41*_tmp94*_tmp98;
-    _dg_dp(0, 7) = -Scalar(1)/Scalar(4)*_tmp100*_tmp41 - Scalar(1)/Scalar(6)*_tmp96*_tmp98*p(7);
-    _dg_dp(0, 8) = -_tmp102*p(9);
-    _dg_dp(0, 9) = -_tmp102*p(8);
-    _dg_dp(0, 10) = -_tmp1*_tmp101*p(9)*p(8);
-    _dg_dp(0, 11) = -_tmp103*p(12);
-    _dg_dp(0, 12) = -_tmp103*p(11);
+    _dg_dp(0, 5) =
+        -_tmp0 * _tmp101 * _tmp40 + Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp39 * v_im;
+    _dg_dp(0, 6) = -Scalar(1) / Scalar(2) * _tmp100 * _tmp95 * _tmp99 +
+        Scalar(4) * Scalar(3.141592653589793) * _tmp39 * p(5) * p(6) * v_im -
+        _tmp41 * _tmp94 * _tmp98;
+    _dg_dp(0, 7) =
+        -Scalar(1) / Scalar(4) * _tmp100 * _tmp41 - Scalar(1) / Scalar(6) * _tmp96 * _tmp98 * p(7);
+    _dg_dp(0, 8) = -_tmp102 * p(9);
+    _dg_dp(0, 9) = -_tmp102 * p(8);
+    _dg_dp(0, 10) = -_tmp1 * _tmp101 * p(9) * p(8);
+    _dg_dp(0, 11) = -_tmp103 * p(12);
+    _dg_dp(0, 12) = -_tmp103 * p(11);
     _dg_dp(0, 15) = -_tmp97;
   }
   if (want_dg_dwind) {
     Eigen::Matrix<Scalar, 1, 6>& _dg_dwind = *dg_dwind;
-    _dg_dwind(0, 0) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(-_tmp50 - _tmp52*_tmp53 + _tmp56*(-Scalar(2)*_tmp104 - _tmp55)) - _tmp43*(-_tmp104 - _tmp49);
-    _dg_dwind(0, 1) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(-_tmp53*_tmp61 + _tmp56*(-Scalar(2)*_tmp105 + _tmp62 - _tmp63 - _tmp64) - _tmp59) - _tmp43*(-_tmp105 - _tmp35 - _tmp57);
-    _dg_dwind(0, 2) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(_tmp56*_tmp71 + _tmp69 - _tmp70) - _tmp43*_tmp68;
-    _dg_dwind(0, 3) = _tmp43*x(12) + _tmp45*(-_tmp13 - _tmp38*x(12) + _tmp4 - _tmp9 + wind(3));
-    _dg_dwind(0, 4) = Scalar(2)*Scalar(3.141592653589793)*_tmp0*_tmp44*p(5)*v_im*(-_tmp29 + _tmp38*x(13)) - _tmp43*x(13);
+    _dg_dwind(0, 0) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (-_tmp50 - _tmp52 * _tmp53 + _tmp56 * (-Scalar(2) * _tmp104 - _tmp55)) -
+        _tmp43 * (-_tmp104 - _tmp49);
+    _dg_dwind(0, 1) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (-_tmp53 * _tmp61 + _tmp56 * (-Scalar(2) * _tmp105 + _tmp62 - _tmp63 - _tmp64) -
+             _tmp59) -
+        _tmp43 * (-_tmp105 - _tmp35 - _tmp57);
+    _dg_dwind(0, 2) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (_tmp56 * _tmp71 + _tmp69 - _tmp70) -
+        _tmp43 * _tmp68;
+    _dg_dwind(0, 3) =
+        _tmp43 * x(12) + _tmp45 * (-_tmp13 - _tmp38 * x(12) + _tmp4 - _tmp9 + wind(3));
+    _dg_dwind(0, 4) = Scalar(2) * Scalar(3.141592653589793) * _tmp0 * _tmp44 * p(5) * v_im *
+            (-_tmp29 + _tmp38 * x(13)) -
+        _tmp43 * x(13);
     _dg_dwind(0, 5) = _tmp46;
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in helicopter/inflow_residual_jacobians.cc.
+extern template void InflowResidualJacobians<double>(const Eigen::Matrix<double, 17, 1>& x,
+                                                     const Eigen::Matrix<double, 4, 1>& u,
+                                                     const Eigen::Matrix<double, 38, 1>& p,
+                                                     const Eigen::Matrix<double, 6, 1>& wind,
+                                                     const double& v_im,
+                                                     double* const dg_dv_im,
+                                                     Eigen::Matrix<double, 1, 17>* const dg_dx,
+                                                     Eigen::Matrix<double, 1, 4>* const dg_du,
+                                                     Eigen::Matrix<double, 1, 38>* const dg_dp,
+                                                     Eigen::Matrix<double, 1, 6>* const dg_dwind);
 
 }  // namespace helicopter
 }  // namespace gen

@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -22,20 +21,25 @@ namespace helicopter {
  *
  * Arguments:
  *   x: (17x1) state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
- *   u: (4x1) input
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral] u: (4x1) input
  *     [delta_lat, delta_lon, delta_col, delta_ped]
  *   p: (38x1) parameters
- *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed, blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain, lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset, bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant, flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x, fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height, tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- *   wind: (6x1) wind velocity [m/s], NED then body axes
- *     [wind_north, wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z]
- *   v_im: scalar, main-rotor induced velocity [m/s], positive down
- * Outputs (each is computed only when its pointer is non-null):
+ *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed,
+ * blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain,
+ * lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset,
+ * bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant,
+ * flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x,
+ * fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height,
+ * tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain,
+ * yaw_rate_command_gain] wind: (6x1) wind velocity [m/s], NED then body axes [wind_north,
+ * wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z] v_im: scalar, main-rotor induced
+ * velocity [m/s], positive down Outputs (each is computed only when its pointer is non-null):
  *   dg_dv_im: scalar, partial of g w.r.t. v_im
  *   dg_dx: (1x17) partial of g w.r.t. the state
  *   dg_du: (1x4) partial of g w.r.t. the input
  *
- * Total ops after no CSE (benchmark reference only): 3302 (dg_dv_im 372, dg_dx 2919, dg_du 11).
+ * Total ops without CSE: 3302 (dg_dv_im 372, dg_dx 2919, dg_du 11).
  */
 template <typename Scalar>
 void InflowResidualJacobiansNoCse(const Eigen::Matrix<Scalar, 17, 1>& x,
@@ -47,7 +51,9 @@ void InflowResidualJacobiansNoCse(const Eigen::Matrix<Scalar, 17, 1>& x,
                                   Eigen::Matrix<Scalar, 1, 17>* const dg_dx = nullptr,
                                   Eigen::Matrix<Scalar, 1, 4>* const dg_du = nullptr) {
   // Total ops: 3302
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
 
   // Unused inputs
   (void)u;
@@ -60,26 +66,511 @@ void InflowResidualJacobiansNoCse(const Eigen::Matrix<Scalar, 17, 1>& x,
 
   // Output terms (3)
   if (want_dg_dv_im) {
-    *dg_dv_im = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*(x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) - x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + v_im + wind(5) - (x(5) - wind(2))*cos(x(7))*cos(x(6)) - (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06)) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
+    const Scalar _part0 = x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part1 = _part0 -
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) +
+        v_im + wind(5) - (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base2 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base3 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part4 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part5 = _part4 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base6 = _part5 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _base7 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base8 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part9 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part10 = _part9 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base11 = _part10 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part12 =
+        (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7);
+    const Scalar _part13 = _part12 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im *
+            (_part1 -
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) -
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base2 * _base2) + (_base3 * _base3) + (_base6 * _base6) + Scalar(1e-06));
+    *dg_dv_im = _part13 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) *
+            sqrt((_base7 * _base7) + (_base8 * _base8) + (_base11 * _base11) + Scalar(1e-06));
   }
   if (want_dg_dx) {
     Eigen::Matrix<Scalar, 1, 17>& _dg_dx = *dg_dx;
     _dg_dx.setZero();
-    _dg_dx(0, 3) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + x(12)*cos(x(7))*cos(x(8)) + sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*cos(x(8)) - Scalar(2)*sin(x(8))*cos(x(6)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*cos(x(7))*cos(x(8)) + (Scalar(1)/Scalar(2))*(-Scalar(2)*x(13)*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*x(12)*cos(x(7))*cos(x(8)) + Scalar(2)*sin(x(7))*cos(x(6))*cos(x(8)) + Scalar(2)*sin(x(6))*sin(x(8)))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
-    _dg_dx(0, 4) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + x(12)*sin(x(8))*cos(x(7)) + sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*((Scalar(1)/Scalar(2))*(Scalar(2)*sin(x(7))*sin(x(6))*sin(x(8)) + Scalar(2)*cos(x(6))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(8))*cos(x(7)) + (Scalar(1)/Scalar(2))*(-Scalar(2)*x(13)*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + Scalar(2)*x(12)*sin(x(8))*cos(x(7)) + Scalar(2)*sin(x(7))*sin(x(8))*cos(x(6)) - Scalar(2)*sin(x(6))*cos(x(8)))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
-    _dg_dx(0, 5) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*sin(x(6))*cos(x(7)) - x(12)*sin(x(7)) + cos(x(7))*cos(x(6))) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*((Scalar(1)/Scalar(2))*(-Scalar(2)*x(13)*sin(x(6))*cos(x(7)) - Scalar(2)*x(12)*sin(x(7)) + Scalar(2)*cos(x(7))*cos(x(6)))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*sin(x(7)) + (-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*sin(x(6))*cos(x(7)))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
-    _dg_dx(0, 6) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6)))) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(5) - wind(2))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*x(13)*((x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))) - Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) + Scalar(2)*(x(4) - wind(1))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*cos(x(8)) + sin(x(8))*cos(x(6))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
-    _dg_dx(0, 7) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - (x(5) - wind(2))*sin(x(7))*cos(x(6)) + (x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + (x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8))) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*((Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*sin(x(7))*sin(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*(x(5) - wind(2))*sin(x(7))*sin(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8)))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*x(13)*(-(x(5) - wind(2))*sin(x(7))*sin(x(6)) + (x(4) - wind(1))*sin(x(6))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*sin(x(6))*cos(x(7))*cos(x(8))) + Scalar(2)*x(12)*(-(x(5) - wind(2))*cos(x(7)) - (x(4) - wind(1))*sin(x(7))*sin(x(8)) - (x(3) - wind(0))*sin(x(7))*cos(x(8))) - Scalar(2)*(x(5) - wind(2))*sin(x(7))*cos(x(6)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7))*cos(x(6)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(6))*cos(x(8)))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
-    _dg_dx(0, 8) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + (x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8)))) + Scalar(2)*Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*((Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + (Scalar(1)/Scalar(2))*(Scalar(2)*(x(4) - wind(1))*cos(x(7))*cos(x(8)) - Scalar(2)*(x(3) - wind(0))*sin(x(8))*cos(x(7)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + (Scalar(1)/Scalar(2))*(-Scalar(2)*x(13)*((x(4) - wind(1))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))) + (x(3) - wind(0))*(-sin(x(7))*sin(x(6))*sin(x(8)) - cos(x(6))*cos(x(8)))) + Scalar(2)*x(12)*((x(4) - wind(1))*cos(x(7))*cos(x(8)) - (x(3) - wind(0))*sin(x(8))*cos(x(7))) + Scalar(2)*(x(4) - wind(1))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))) + Scalar(2)*(x(3) - wind(0))*(-sin(x(7))*sin(x(8))*cos(x(6)) + sin(x(6))*cos(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8)))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
-    _dg_dx(0, 12) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) + Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*(-Scalar(2)*wind(3) - Scalar(2)*(x(5) - wind(2))*sin(x(7)) + Scalar(2)*(x(4) - wind(1))*sin(x(8))*cos(x(7)) + Scalar(2)*(x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
-    _dg_dx(0, 13) = -Scalar(1)/Scalar(4)*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(wind(4) - (x(5) - wind(2))*sin(x(6))*cos(x(7)) - (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + Scalar(3.141592653589793)*p(5)*(p(6)*p(6))*v_im*(Scalar(2)*wind(4) - Scalar(2)*(x(5) - wind(2))*sin(x(6))*cos(x(7)) - Scalar(2)*(x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) - Scalar(2)*(x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))/sqrt(((-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8)))) + ((-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6))))) + ((-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))*(-x(13)*(-wind(4) + (x(5) - wind(2))*sin(x(6))*cos(x(7)) + (x(4) - wind(1))*(sin(x(7))*sin(x(6))*sin(x(8)) + cos(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*sin(x(6))*cos(x(8)) - sin(x(8))*cos(x(6)))) + x(12)*(-wind(3) - (x(5) - wind(2))*sin(x(7)) + (x(4) - wind(1))*sin(x(8))*cos(x(7)) + (x(3) - wind(0))*cos(x(7))*cos(x(8))) - v_im - wind(5) + (x(5) - wind(2))*cos(x(7))*cos(x(6)) + (x(4) - wind(1))*(sin(x(7))*sin(x(8))*cos(x(6)) - sin(x(6))*cos(x(8))) + (x(3) - wind(0))*(sin(x(7))*cos(x(6))*cos(x(8)) + sin(x(6))*sin(x(8))))) + Scalar(1e-06));
+    const Scalar _part14 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part15 = _part14 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _part16 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * cos(x(8)) - Scalar(2) * sin(x(8)) * cos(x(6))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part17 = _part16 +
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            cos(x(7)) * cos(x(8));
+    const Scalar _part18 = _part17 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+             Scalar(2) * x(12) * cos(x(7)) * cos(x(8)) +
+             Scalar(2) * sin(x(7)) * cos(x(6)) * cos(x(8)) + Scalar(2) * sin(x(6)) * sin(x(8))) *
+            (_part15 +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base19 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base20 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part21 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part22 = _part21 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base23 = _part22 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part24 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         x(12) * cos(x(7)) * cos(x(8)) + sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    _dg_dx(0, 3) = _part24 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im * _part18 /
+            sqrt((_base19 * _base19) + (_base20 * _base20) + (_base23 * _base23) + Scalar(1e-06));
+    const Scalar _part25 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part26 = _part25 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _part27 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * sin(x(7)) * sin(x(6)) * sin(x(8)) + Scalar(2) * cos(x(6)) * cos(x(8))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part28 = _part27 +
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sin(x(8)) * cos(x(7));
+    const Scalar _part29 = _part28 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             Scalar(2) * x(12) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * sin(x(7)) * sin(x(8)) * cos(x(6)) - Scalar(2) * sin(x(6)) * cos(x(8))) *
+            (_part26 +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base30 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base31 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part32 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part33 = _part32 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base34 = _part33 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part35 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-x(13) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         x(12) * sin(x(8)) * cos(x(7)) + sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    _dg_dx(0, 4) = _part35 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im * _part29 /
+            sqrt((_base30 * _base30) + (_base31 * _base31) + (_base34 * _base34) + Scalar(1e-06));
+    const Scalar _part36 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part37 = _part36 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _part38 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * x(13) * sin(x(6)) * cos(x(7)) - Scalar(2) * x(12) * sin(x(7)) +
+         Scalar(2) * cos(x(7)) * cos(x(6))) *
+        (_part37 + (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part39 = _part38 -
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            sin(x(7));
+    const Scalar _part40 = _part39 +
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            sin(x(6)) * cos(x(7));
+    const Scalar _base41 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base42 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part43 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part44 = _part43 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base45 = _part44 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part46 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) * (-x(13) * sin(x(6)) * cos(x(7)) - x(12) * sin(x(7)) + cos(x(7)) * cos(x(6)));
+    _dg_dx(0, 5) = _part46 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im * _part40 /
+            sqrt((_base41 * _base41) + (_base42 * _base42) + (_base45 * _base45) + Scalar(1e-06));
+    const Scalar _part47 = -x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part48 = Scalar(2) * (x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8)));
+    const Scalar _part49 = -Scalar(2) * x(13) *
+        ((x(5) - wind(2)) * cos(x(7)) * cos(x(6)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _part50 = _part49 - Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        Scalar(2) * (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)));
+    const Scalar _part51 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part52 = _part51 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _part53 = (Scalar(1) / Scalar(2)) *
+        (_part48 +
+         Scalar(2) * (x(3) - wind(0)) *
+             (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part54 = _part53 +
+        (Scalar(1) / Scalar(2)) *
+            (_part50 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6)))) *
+            (_part52 +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base55 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base56 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part57 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part58 = _part57 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base59 = _part58 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part60 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part47 - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * cos(x(8)) + sin(x(8)) * cos(x(6))));
+    _dg_dx(0, 6) = _part60 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im * _part54 /
+            sqrt((_base55 * _base55) + (_base56 * _base56) + (_base59 * _base59) + Scalar(1e-06));
+    const Scalar _part61 = -x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part62 = _part61 +
+        x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _part63 = -Scalar(2) * x(13) *
+        (-(x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+         (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part64 = _part63 +
+        Scalar(2) * x(12) *
+            (-(x(5) - wind(2)) * cos(x(7)) - (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+             (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) -
+        Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * cos(x(6));
+    const Scalar _part65 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part66 = _part65 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _part67 = (Scalar(1) / Scalar(2)) *
+        (-Scalar(2) * (x(5) - wind(2)) * cos(x(7)) -
+         Scalar(2) * (x(4) - wind(1)) * sin(x(7)) * sin(x(8)) -
+         Scalar(2) * (x(3) - wind(0)) * sin(x(7)) * cos(x(8))) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part68 = _part67 +
+        (Scalar(1) / Scalar(2)) *
+            (-Scalar(2) * (x(5) - wind(2)) * sin(x(7)) * sin(x(6)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(6)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * sin(x(6)) * cos(x(7)) * cos(x(8))) *
+            (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part69 = _part68 +
+        (Scalar(1) / Scalar(2)) *
+            (_part64 + Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8))) *
+            (_part66 +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base70 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base71 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part72 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part73 = _part72 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base74 = _part73 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part75 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part62 + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) * cos(x(6)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(6)) * cos(x(8)));
+    _dg_dx(0, 7) = _part75 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im * _part69 /
+            sqrt((_base70 * _base70) + (_base71 * _base71) + (_base74 * _base74) + Scalar(1e-06));
+    const Scalar _part76 = -x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part77 = _part76 +
+        x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part78 = -Scalar(2) * x(13) *
+        ((x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         (x(3) - wind(0)) * (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8))));
+    const Scalar _part79 = _part78 +
+        Scalar(2) * x(12) *
+            ((x(4) - wind(1)) * cos(x(7)) * cos(x(8)) - (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) +
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part80 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part81 = _part80 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _part82 = (Scalar(1) / Scalar(2)) *
+        (Scalar(2) * (x(4) - wind(1)) *
+             (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))) +
+         Scalar(2) * (x(3) - wind(0)) *
+             (-sin(x(7)) * sin(x(6)) * sin(x(8)) - cos(x(6)) * cos(x(8)))) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part83 = _part82 +
+        (Scalar(1) / Scalar(2)) *
+            (Scalar(2) * (x(4) - wind(1)) * cos(x(7)) * cos(x(8)) -
+             Scalar(2) * (x(3) - wind(0)) * sin(x(8)) * cos(x(7))) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    const Scalar _part84 = _part83 +
+        (Scalar(1) / Scalar(2)) *
+            (_part79 +
+             Scalar(2) * (x(3) - wind(0)) *
+                 (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8)))) *
+            (_part81 +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8))));
+    const Scalar _base85 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base86 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part87 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part88 = _part87 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base89 = _part88 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part90 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (_part77 + (x(3) - wind(0)) * (-sin(x(7)) * sin(x(8)) * cos(x(6)) + sin(x(6)) * cos(x(8))));
+    _dg_dx(0, 8) = _part90 +
+        Scalar(2) * Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im * _part84 /
+            sqrt((_base85 * _base85) + (_base86 * _base86) + (_base89 * _base89) + Scalar(1e-06));
+    const Scalar _part91 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part92 = _part91 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base93 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base94 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part95 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part96 = _part95 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base97 = _part96 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part98 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+         (x(3) - wind(0)) * cos(x(7)) * cos(x(8)));
+    _dg_dx(0, 12) = _part98 +
+        Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im *
+            (-Scalar(2) * wind(3) - Scalar(2) * (x(5) - wind(2)) * sin(x(7)) +
+             Scalar(2) * (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             Scalar(2) * (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) *
+            (_part92 +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base93 * _base93) + (_base94 * _base94) + (_base97 * _base97) + Scalar(1e-06));
+    const Scalar _part99 = Scalar(2) * wind(4) -
+        Scalar(2) * (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+        Scalar(2) * (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8)));
+    const Scalar _part100 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part101 = _part100 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base102 = -wind(3) - (x(5) - wind(2)) * sin(x(7)) +
+        (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) + (x(3) - wind(0)) * cos(x(7)) * cos(x(8));
+    const Scalar _base103 = -wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)));
+    const Scalar _part104 = -x(13) *
+        (-wind(4) + (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) +
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) +
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    const Scalar _part105 = _part104 +
+        x(12) *
+            (-wind(3) - (x(5) - wind(2)) * sin(x(7)) + (x(4) - wind(1)) * sin(x(8)) * cos(x(7)) +
+             (x(3) - wind(0)) * cos(x(7)) * cos(x(8))) -
+        v_im - wind(5) + (x(5) - wind(2)) * cos(x(7)) * cos(x(6));
+    const Scalar _base106 = _part105 +
+        (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+        (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)));
+    const Scalar _part107 = -Scalar(1) / Scalar(4) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) *
+        p(7) *
+        (wind(4) - (x(5) - wind(2)) * sin(x(6)) * cos(x(7)) -
+         (x(4) - wind(1)) * (sin(x(7)) * sin(x(6)) * sin(x(8)) + cos(x(6)) * cos(x(8))) -
+         (x(3) - wind(0)) * (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6))));
+    _dg_dx(0, 13) = _part107 +
+        Scalar(3.141592653589793) * p(5) * (p(6) * p(6)) * v_im *
+            (_part99 -
+             Scalar(2) * (x(3) - wind(0)) *
+                 (sin(x(7)) * sin(x(6)) * cos(x(8)) - sin(x(8)) * cos(x(6)))) *
+            (_part101 +
+             (x(4) - wind(1)) * (sin(x(7)) * sin(x(8)) * cos(x(6)) - sin(x(6)) * cos(x(8))) +
+             (x(3) - wind(0)) * (sin(x(7)) * cos(x(6)) * cos(x(8)) + sin(x(6)) * sin(x(8)))) /
+            sqrt((_base102 * _base102) + (_base103 * _base103) + (_base106 * _base106) +
+                 Scalar(1e-06));
   }
   if (want_dg_du) {
     Eigen::Matrix<Scalar, 1, 4>& _dg_du = *dg_du;
     _dg_du.setZero();
-    _dg_du(0, 2) = -Scalar(1)/Scalar(6)*p(5)*p(9)*p(8)*p(12)*p(10)*(p(6)*p(6)*p(6))*(p(7)*p(7))*p(11);
+    _dg_du(0, 2) = -Scalar(1) / Scalar(6) * p(5) * p(9) * p(8) * p(12) * p(10) *
+        (p(6) * p(6) * p(6)) * (p(7) * p(7)) * p(11);
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in helicopter/inflow_residual_jacobians_no_cse.cc.
+extern template void InflowResidualJacobiansNoCse<double>(const Eigen::Matrix<double, 17, 1>& x,
+                                                          const Eigen::Matrix<double, 4, 1>& u,
+                                                          const Eigen::Matrix<double, 38, 1>& p,
+                                                          const Eigen::Matrix<double, 6, 1>& wind,
+                                                          const double& v_im,
+                                                          double* const dg_dv_im,
+                                                          Eigen::Matrix<double, 1, 17>* const dg_dx,
+                                                          Eigen::Matrix<double, 1, 4>* const dg_du);
 
 }  // namespace helicopter
 }  // namespace gen

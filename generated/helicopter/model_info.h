@@ -15,7 +15,8 @@ namespace gen {
 namespace helicopter {
 
 inline constexpr const char* kModelName = "helicopter";
-inline constexpr const char* kModelDescription = "Small flybarred helicopter of Zhou et al. 2017 (reconstructed), 17 states.";
+inline constexpr const char* kModelDescription =
+    "Small flybarred helicopter of Zhou et al. 2017 (reconstructed), 17 states.";
 inline constexpr const char* kModelSource = "derivation/models/helicopter.py";
 
 namespace state {
@@ -56,7 +57,8 @@ inline constexpr VariableInfo kInfo[kSize] = {
     {"flap_lat", "rad", "main-rotor lateral tip-path-plane flapping, tilt right positive", "b"},
     {"flybar_lon", "rad", "stabilizer-bar longitudinal flapping, tilt back positive", "c"},
     {"flybar_lat", "rad", "stabilizer-bar lateral flapping, tilt right positive", "d"},
-    {"yaw_gyro_integral", "s", "integrator state of the AVCS heading-hold gyro (normalised input x s)", "delta_ped_int"},
+    {"yaw_gyro_integral", "s",
+     "integrator state of the AVCS heading-hold gyro (normalised input x s)", "delta_ped_int"},
 };
 }  // namespace state
 
@@ -70,9 +72,11 @@ enum Index : int {
 };
 inline constexpr VariableInfo kInfo[kSize] = {
     {"delta_lat", "1", "lateral cyclic, normalised to [-1, 1], positive rolls right", "delta_lat"},
-    {"delta_lon", "1", "longitudinal cyclic, normalised to [-1, 1], positive pitches up", "delta_lon"},
+    {"delta_lon", "1", "longitudinal cyclic, normalised to [-1, 1], positive pitches up",
+     "delta_lon"},
     {"delta_col", "1", "collective, normalised to [-1, 1], positive raises thrust", "delta_col"},
-    {"delta_ped", "1", "pedal: yaw-rate command into the AVCS gyro, normalised to [-1, 1]", "delta_ped"},
+    {"delta_ped", "1", "pedal: yaw-rate command into the AVCS gyro, normalised to [-1, 1]",
+     "delta_ped"},
 };
 }  // namespace input
 
@@ -150,34 +154,60 @@ inline constexpr ParameterInfo kInfo[kSize] = {
     {"rotor_speed", "rad/s", "main-rotor speed (governed)", "Omega", true, 0.0, false, false, 0.0},
     {"blade_count", "1", "number of main-rotor blades", "b_m", true, 0.0, true, false, 0.0},
     {"blade_chord", "m", "main-rotor blade chord", "c_m", true, 0.0, true, false, 0.0},
-    {"lift_curve_slope", "1/rad", "main-rotor blade lift-curve slope", "C_la", true, 0.0, true, false, 0.0},
-    {"servo_gain", "rad", "actuator output angle per unit normalised input", "K_a", true, 0.0, true, false, 0.0},
-    {"collective_linkage_gain", "1", "linkage ratio collective actuator to blade pitch", "K_col", false, 0.0, false, false, 0.0},
-    {"lon_linkage_gain", "1", "linkage ratio elevator actuator to swash-plate tilt", "K_lon", false, 0.0, false, false, 0.0},
-    {"lat_linkage_gain", "1", "linkage ratio aileron actuator to swash-plate tilt", "K_lat", false, 0.0, false, false, 0.0},
-    {"collective_offset", "rad", "blade pitch at zero collective input", "theta_col0", true, -0.5, false, true, 0.5},
-    {"lon_cyclic_offset", "rad", "swash-plate longitudinal tilt at zero input", "theta_lon0", true, -0.5, false, true, 0.5},
-    {"lat_cyclic_offset", "rad", "swash-plate lateral tilt at zero input", "theta_lat0", true, -0.5, false, true, 0.5},
-    {"bell_mixing_gain", "1", "Bell gain: swash plate to main-blade cyclic", "K_bel", false, 0.0, false, false, 0.0},
-    {"hiller_mixing_gain", "1", "Hiller gain: stabilizer-bar flapping to main-blade cyclic", "K_sb", false, 0.0, false, false, 0.0},
-    {"rotor_time_constant", "s", "main-rotor tip-path-plane time constant", "tau_m", true, 0.0, true, false, 0.0},
-    {"flybar_time_constant", "s", "stabilizer-bar flapping time constant", "tau_s", true, 0.0, true, false, 0.0},
-    {"flap_coupling_lon_lat", "1/s", "lateral-to-longitudinal flapping cross-coupling", "A_bs", false, 0.0, false, false, 0.0},
-    {"flap_coupling_lat_lon", "1/s", "longitudinal-to-lateral flapping cross-coupling", "B_as", false, 0.0, false, false, 0.0},
-    {"hub_stiffness", "N*m/rad", "main-rotor hub spring constant", "k_beta", true, 0.0, false, false, 0.0},
-    {"hub_height", "m", "height of the main-rotor hub above the centre of gravity", "H_mr", false, 0.0, false, false, 0.0},
-    {"fuselage_area_x", "m^2", "longitudinal effective fuselage drag area", "S_fux", true, 0.0, false, false, 0.0},
-    {"fuselage_area_y", "m^2", "lateral effective fuselage drag area", "S_fuy", true, 0.0, false, false, 0.0},
-    {"fuselage_area_z", "m^2", "vertical effective fuselage drag area", "S_fuz", true, 0.0, false, false, 0.0},
+    {"lift_curve_slope", "1/rad", "main-rotor blade lift-curve slope", "C_la", true, 0.0, true,
+     false, 0.0},
+    {"servo_gain", "rad", "actuator output angle per unit normalised input", "K_a", true, 0.0, true,
+     false, 0.0},
+    {"collective_linkage_gain", "1", "linkage ratio collective actuator to blade pitch", "K_col",
+     false, 0.0, false, false, 0.0},
+    {"lon_linkage_gain", "1", "linkage ratio elevator actuator to swash-plate tilt", "K_lon", false,
+     0.0, false, false, 0.0},
+    {"lat_linkage_gain", "1", "linkage ratio aileron actuator to swash-plate tilt", "K_lat", false,
+     0.0, false, false, 0.0},
+    {"collective_offset", "rad", "blade pitch at zero collective input", "theta_col0", true, -0.5,
+     false, true, 0.5},
+    {"lon_cyclic_offset", "rad", "swash-plate longitudinal tilt at zero input", "theta_lon0", true,
+     -0.5, false, true, 0.5},
+    {"lat_cyclic_offset", "rad", "swash-plate lateral tilt at zero input", "theta_lat0", true, -0.5,
+     false, true, 0.5},
+    {"bell_mixing_gain", "1", "Bell gain: swash plate to main-blade cyclic", "K_bel", false, 0.0,
+     false, false, 0.0},
+    {"hiller_mixing_gain", "1", "Hiller gain: stabilizer-bar flapping to main-blade cyclic", "K_sb",
+     false, 0.0, false, false, 0.0},
+    {"rotor_time_constant", "s", "main-rotor tip-path-plane time constant", "tau_m", true, 0.0,
+     true, false, 0.0},
+    {"flybar_time_constant", "s", "stabilizer-bar flapping time constant", "tau_s", true, 0.0, true,
+     false, 0.0},
+    {"flap_coupling_lon_lat", "1/s", "lateral-to-longitudinal flapping cross-coupling", "A_bs",
+     false, 0.0, false, false, 0.0},
+    {"flap_coupling_lat_lon", "1/s", "longitudinal-to-lateral flapping cross-coupling", "B_as",
+     false, 0.0, false, false, 0.0},
+    {"hub_stiffness", "N*m/rad", "main-rotor hub spring constant", "k_beta", true, 0.0, false,
+     false, 0.0},
+    {"hub_height", "m", "height of the main-rotor hub above the centre of gravity", "H_mr", false,
+     0.0, false, false, 0.0},
+    {"fuselage_area_x", "m^2", "longitudinal effective fuselage drag area", "S_fux", true, 0.0,
+     false, false, 0.0},
+    {"fuselage_area_y", "m^2", "lateral effective fuselage drag area", "S_fuy", true, 0.0, false,
+     false, 0.0},
+    {"fuselage_area_z", "m^2", "vertical effective fuselage drag area", "S_fuz", true, 0.0, false,
+     false, 0.0},
     {"fin_area", "m^2", "vertical-fin area", "S_vt", true, 0.0, false, false, 0.0},
-    {"fin_lift_slope", "1/rad", "vertical-fin lift-curve slope", "C_lvt", true, 0.0, false, false, 0.0},
-    {"fin_arm", "m", "distance of the vertical fin behind the centre of gravity", "D_vt", false, 0.0, false, false, 0.0},
-    {"fin_height", "m", "height of the vertical fin above the centre of gravity", "H_vt", false, 0.0, false, false, 0.0},
-    {"tail_induced_velocity", "m/s", "tail-rotor induced velocity seen by the fin", "v_it", false, 0.0, false, false, 0.0},
+    {"fin_lift_slope", "1/rad", "vertical-fin lift-curve slope", "C_lvt", true, 0.0, false, false,
+     0.0},
+    {"fin_arm", "m", "distance of the vertical fin behind the centre of gravity", "D_vt", false,
+     0.0, false, false, 0.0},
+    {"fin_height", "m", "height of the vertical fin above the centre of gravity", "H_vt", false,
+     0.0, false, false, 0.0},
+    {"tail_induced_velocity", "m/s", "tail-rotor induced velocity seen by the fin", "v_it", false,
+     0.0, false, false, 0.0},
     {"yaw_damping", "1/s", "identified yaw damping", "N_r", false, 0.0, false, false, 0.0},
-    {"yaw_gyro_proportional", "1/s", "AVCS proportional gain N_1 = N_ped k_P", "N_1", false, 0.0, false, false, 0.0},
-    {"yaw_gyro_integral_gain", "1/s^2", "AVCS integral gain N_2 = N_ped k_I", "N_2", false, 0.0, false, false, 0.0},
-    {"yaw_rate_command_gain", "rad/s", "yaw-rate command per unit pedal input", "K_r", false, 0.0, false, false, 0.0},
+    {"yaw_gyro_proportional", "1/s", "AVCS proportional gain N_1 = N_ped k_P", "N_1", false, 0.0,
+     false, false, 0.0},
+    {"yaw_gyro_integral_gain", "1/s^2", "AVCS integral gain N_2 = N_ped k_I", "N_2", false, 0.0,
+     false, false, 0.0},
+    {"yaw_rate_command_gain", "rad/s", "yaw-rate command per unit pedal input", "K_r", false, 0.0,
+     false, false, 0.0},
 };
 }  // namespace parameter
 
@@ -193,7 +223,8 @@ inline constexpr FunctionInfo kFunctions[] = {
     {"InflowResidualJacobians", "helicopter/inflow_residual_jacobians.h", 445, 106, true},
     {"RotorOutputs", "helicopter/rotor_outputs.h", 63, 16, true},
     {"DynamicsJacobiansNoCse", "helicopter/dynamics_jacobians_no_cse.h", 45286, 0, false},
-    {"InflowResidualJacobiansNoCse", "helicopter/inflow_residual_jacobians_no_cse.h", 3302, 0, false},
+    {"InflowResidualJacobiansNoCse", "helicopter/inflow_residual_jacobians_no_cse.h", 3302, 0,
+     false},
 };
 
 }  // namespace helicopter

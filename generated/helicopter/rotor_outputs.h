@@ -8,9 +8,10 @@
 
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 
-#include <Eigen/Core>
+#include "generated/common/model_info_types.h"
 
 namespace heli {
 namespace gen {
@@ -21,16 +22,21 @@ namespace helicopter {
  *
  * Arguments:
  *   x: (17x1) state
- *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
- *   u: (4x1) input
+ *     [north, east, down, v_north, v_east, v_down, roll, pitch, yaw, roll_rate, pitch_rate,
+ * yaw_rate, flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral] u: (4x1) input
  *     [delta_lat, delta_lon, delta_col, delta_ped]
  *   p: (38x1) parameters
- *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed, blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain, lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset, bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant, flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x, fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height, tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain, yaw_rate_command_gain]
- *   wind: (6x1) wind velocity [m/s], NED then body axes
- *     [wind_north, wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z]
- *   v_im: scalar, main-rotor induced velocity [m/s], positive down
- * Returns:
- *   rotor: (3x1) thrust [N], effective blade velocity w_b [m/s], velocity normal to the tip-path plane w_r [m/s]
+ *     [mass, inertia_xx, inertia_yy, inertia_zz, gravity, air_density, rotor_radius, rotor_speed,
+ * blade_count, blade_chord, lift_curve_slope, servo_gain, collective_linkage_gain,
+ * lon_linkage_gain, lat_linkage_gain, collective_offset, lon_cyclic_offset, lat_cyclic_offset,
+ * bell_mixing_gain, hiller_mixing_gain, rotor_time_constant, flybar_time_constant,
+ * flap_coupling_lon_lat, flap_coupling_lat_lon, hub_stiffness, hub_height, fuselage_area_x,
+ * fuselage_area_y, fuselage_area_z, fin_area, fin_lift_slope, fin_arm, fin_height,
+ * tail_induced_velocity, yaw_damping, yaw_gyro_proportional, yaw_gyro_integral_gain,
+ * yaw_rate_command_gain] wind: (6x1) wind velocity [m/s], NED then body axes [wind_north,
+ * wind_east, wind_down, wind_body_x, wind_body_y, wind_body_z] v_im: scalar, main-rotor induced
+ * velocity [m/s], positive down Returns: rotor: (3x1) thrust [N], effective blade velocity w_b
+ * [m/s], velocity normal to the tip-path plane w_r [m/s]
  *
  * Total ops after CSE: 63 (rotor 63).
  */
@@ -41,33 +47,67 @@ Eigen::Matrix<Scalar, 3, 1> RotorOutputs(const Eigen::Matrix<Scalar, 17, 1>& x,
                                          const Eigen::Matrix<Scalar, 6, 1>& wind,
                                          const Scalar& v_im) {
   // Total ops: 63
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
 
   // Intermediate terms (16)
   const Scalar _tmp0 = cos(x(6));
   const Scalar _tmp1 = x(5) - wind(2);
   const Scalar _tmp2 = cos(x(7));
-  const Scalar _tmp3 = _tmp1*_tmp2;
+  const Scalar _tmp3 = _tmp1 * _tmp2;
   const Scalar _tmp4 = x(3) - wind(0);
   const Scalar _tmp5 = sin(x(6));
   const Scalar _tmp6 = sin(x(8));
-  const Scalar _tmp7 = _tmp5*_tmp6;
+  const Scalar _tmp7 = _tmp5 * _tmp6;
   const Scalar _tmp8 = sin(x(7));
   const Scalar _tmp9 = cos(x(8));
-  const Scalar _tmp10 = _tmp0*_tmp9;
+  const Scalar _tmp10 = _tmp0 * _tmp9;
   const Scalar _tmp11 = x(4) - wind(1);
-  const Scalar _tmp12 = _tmp5*_tmp9;
-  const Scalar _tmp13 = _tmp0*_tmp6;
-  const Scalar _tmp14 = _tmp0*_tmp3 + _tmp11*(-_tmp12 + _tmp13*_tmp8) + _tmp4*(_tmp10*_tmp8 + _tmp7) - x(13)*(_tmp11*(_tmp10 + _tmp7*_tmp8) + _tmp3*_tmp5 + _tmp4*(_tmp12*_tmp8 - _tmp13) - wind(4)) + x(12)*(-_tmp1*_tmp8 + _tmp11*_tmp2*_tmp6 + _tmp2*_tmp4*_tmp9 - wind(3)) - wind(5);
-  const Scalar _tmp15 = _tmp14 + (Scalar(2)/Scalar(3))*p(6)*p(7)*(p(12)*u(2)*p(11) + p(15));
+  const Scalar _tmp12 = _tmp5 * _tmp9;
+  const Scalar _tmp13 = _tmp0 * _tmp6;
+  const Scalar _part0 = _tmp0 * _tmp3 + _tmp11 * (-_tmp12 + _tmp13 * _tmp8) +
+      _tmp4 * (_tmp10 * _tmp8 + _tmp7) -
+      x(13) *
+          (_tmp11 * (_tmp10 + _tmp7 * _tmp8) + _tmp3 * _tmp5 + _tmp4 * (_tmp12 * _tmp8 - _tmp13) -
+           wind(4));
+  const Scalar _tmp14 = _part0 +
+      x(12) * (-_tmp1 * _tmp8 + _tmp11 * _tmp2 * _tmp6 + _tmp2 * _tmp4 * _tmp9 - wind(3)) - wind(5);
+  const Scalar _tmp15 =
+      _tmp14 + (Scalar(2) / Scalar(3)) * p(6) * p(7) * (p(12) * u(2) * p(11) + p(15));
 
   // Output terms (1)
   Eigen::Matrix<Scalar, 3, 1> _rotor;
-  _rotor(0) = (Scalar(1)/Scalar(4))*p(5)*p(9)*p(8)*p(10)*(p(6)*p(6))*p(7)*(_tmp15 - v_im);
+  _rotor(0) =
+      (Scalar(1) / Scalar(4)) * p(5) * p(9) * p(8) * p(10) * (p(6) * p(6)) * p(7) * (_tmp15 - v_im);
   _rotor(1) = _tmp15;
   _rotor(2) = _tmp14;
   return _rotor;
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in helicopter/rotor_outputs.cc.
+extern template Eigen::Matrix<double, 3, 1> RotorOutputs<double>(
+    const Eigen::Matrix<double, 17, 1>& x,
+    const Eigen::Matrix<double, 4, 1>& u,
+    const Eigen::Matrix<double, 38, 1>& p,
+    const Eigen::Matrix<double, 6, 1>& wind,
+    const double& v_im);
+
+// Components of the outputs.
+namespace rotor_outputs {
+namespace rotor {
+inline constexpr int kSize = 3;
+enum Index : int {
+  kThrust = 0,
+  kBladeVelocity = 1,
+  kNormalAirVelocity = 2,
+};
+inline constexpr VariableInfo kInfo[kSize] = {
+    {"thrust", "N", "main-rotor thrust T, positive up along the shaft", "T"},
+    {"blade_velocity", "m/s", "effective blade velocity w_b, eq. (10)", "w_b"},
+    {"normal_air_velocity", "m/s", "air velocity normal to the tip-path plane w_r, eq. (9)", "w_r"},
+};
+}  // namespace rotor
+}  // namespace rotor_outputs
 
 }  // namespace helicopter
 }  // namespace gen

@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -25,9 +24,9 @@ namespace kinematics {
  *   u: (6x1) measured rates and specific forces
  *     [roll_rate, pitch_rate, yaw_rate, accel_x, accel_y, accel_z]
  *   p: (13x1) sensor parameters
- *     [roll_rate_scale, roll_rate_bias, pitch_rate_scale, pitch_rate_bias, yaw_rate_scale, yaw_rate_bias, accel_x_scale, accel_x_bias, accel_y_scale, accel_y_bias, accel_z_scale, accel_z_bias, gravity]
- * Returns:
- *   f: (6x1) state derivative
+ *     [roll_rate_scale, roll_rate_bias, pitch_rate_scale, pitch_rate_bias, yaw_rate_scale,
+ * yaw_rate_bias, accel_x_scale, accel_x_bias, accel_y_scale, accel_y_bias, accel_z_scale,
+ * accel_z_bias, gravity] Returns: f: (6x1) state derivative
  *
  * Total ops after CSE: 65 (f 65).
  */
@@ -36,41 +35,50 @@ Eigen::Matrix<Scalar, 6, 1> Dynamics(const Eigen::Matrix<Scalar, 6, 1>& x,
                                      const Eigen::Matrix<Scalar, 6, 1>& u,
                                      const Eigen::Matrix<Scalar, 13, 1>& p) {
   // Total ops: 65
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::tan;
 
   // Intermediate terms (21)
   const Scalar _tmp0 = tan(x(1));
   const Scalar _tmp1 = sin(x(0));
-  const Scalar _tmp2 = Scalar(1)/(p(2));
+  const Scalar _tmp2 = Scalar(1) / (p(2));
   const Scalar _tmp3 = u(1) - p(3);
-  const Scalar _tmp4 = _tmp1*_tmp2*_tmp3;
+  const Scalar _tmp4 = _tmp1 * _tmp2 * _tmp3;
   const Scalar _tmp5 = cos(x(0));
-  const Scalar _tmp6 = (u(2) - p(5))/p(4);
-  const Scalar _tmp7 = _tmp5*_tmp6;
+  const Scalar _tmp6 = (u(2) - p(5)) / p(4);
+  const Scalar _tmp7 = _tmp5 * _tmp6;
   const Scalar _tmp8 = cos(x(1));
-  const Scalar _tmp9 = Scalar(1)/(_tmp8);
+  const Scalar _tmp9 = Scalar(1) / (_tmp8);
   const Scalar _tmp10 = cos(x(2));
-  const Scalar _tmp11 = (u(3) - p(7))/p(6);
-  const Scalar _tmp12 = _tmp11*_tmp8;
+  const Scalar _tmp11 = (u(3) - p(7)) / p(6);
+  const Scalar _tmp12 = _tmp11 * _tmp8;
   const Scalar _tmp13 = sin(x(2));
-  const Scalar _tmp14 = _tmp1*_tmp13;
+  const Scalar _tmp14 = _tmp1 * _tmp13;
   const Scalar _tmp15 = sin(x(1));
-  const Scalar _tmp16 = _tmp10*_tmp5;
-  const Scalar _tmp17 = (u(5) - p(11))/p(10);
-  const Scalar _tmp18 = _tmp13*_tmp5;
-  const Scalar _tmp19 = _tmp1*_tmp10;
-  const Scalar _tmp20 = (u(4) - p(9))/p(8);
+  const Scalar _tmp16 = _tmp10 * _tmp5;
+  const Scalar _tmp17 = (u(5) - p(11)) / p(10);
+  const Scalar _tmp18 = _tmp13 * _tmp5;
+  const Scalar _tmp19 = _tmp1 * _tmp10;
+  const Scalar _tmp20 = (u(4) - p(9)) / p(8);
 
   // Output terms (1)
   Eigen::Matrix<Scalar, 6, 1> _f;
-  _f(0) = _tmp0*_tmp4 + _tmp0*_tmp7 + (u(0) - p(1))/p(0);
-  _f(1) = -_tmp1*_tmp6 + _tmp2*_tmp3*_tmp5;
-  _f(2) = _tmp4*_tmp9 + _tmp7*_tmp9;
-  _f(3) = _tmp10*_tmp12 + _tmp17*(_tmp14 + _tmp15*_tmp16) + _tmp20*(_tmp15*_tmp19 - _tmp18);
-  _f(4) = _tmp12*_tmp13 + _tmp17*(_tmp15*_tmp18 - _tmp19) + _tmp20*(_tmp14*_tmp15 + _tmp16);
-  _f(5) = _tmp1*_tmp20*_tmp8 - _tmp11*_tmp15 + _tmp17*_tmp5*_tmp8 + p(12);
+  _f(0) = _tmp0 * _tmp4 + _tmp0 * _tmp7 + (u(0) - p(1)) / p(0);
+  _f(1) = -_tmp1 * _tmp6 + _tmp2 * _tmp3 * _tmp5;
+  _f(2) = _tmp4 * _tmp9 + _tmp7 * _tmp9;
+  _f(3) =
+      _tmp10 * _tmp12 + _tmp17 * (_tmp14 + _tmp15 * _tmp16) + _tmp20 * (_tmp15 * _tmp19 - _tmp18);
+  _f(4) =
+      _tmp12 * _tmp13 + _tmp17 * (_tmp15 * _tmp18 - _tmp19) + _tmp20 * (_tmp14 * _tmp15 + _tmp16);
+  _f(5) = _tmp1 * _tmp20 * _tmp8 - _tmp11 * _tmp15 + _tmp17 * _tmp5 * _tmp8 + p(12);
   return _f;
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in kinematics/dynamics.cc.
+extern template Eigen::Matrix<double, 6, 1> Dynamics<double>(const Eigen::Matrix<double, 6, 1>& x,
+                                                             const Eigen::Matrix<double, 6, 1>& u,
+                                                             const Eigen::Matrix<double, 13, 1>& p);
 
 }  // namespace kinematics
 }  // namespace gen

@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -25,12 +24,11 @@ namespace kinematics {
  *   u: (6x1) measured rates and specific forces
  *     [roll_rate, pitch_rate, yaw_rate, accel_x, accel_y, accel_z]
  *   p: (13x1) sensor parameters
- *     [roll_rate_scale, roll_rate_bias, pitch_rate_scale, pitch_rate_bias, yaw_rate_scale, yaw_rate_bias, accel_x_scale, accel_x_bias, accel_y_scale, accel_y_bias, accel_z_scale, accel_z_bias, gravity]
- * Outputs (each is computed only when its pointer is non-null):
- *   f: (6x1) state derivative
- *   df_dx: (6x6) partial of f w.r.t. the state
- *   df_du: (6x6) partial of f w.r.t. the measured signals
- *   df_dp: (6x13) partial of f w.r.t. the sensor parameters
+ *     [roll_rate_scale, roll_rate_bias, pitch_rate_scale, pitch_rate_bias, yaw_rate_scale,
+ * yaw_rate_bias, accel_x_scale, accel_x_bias, accel_y_scale, accel_y_bias, accel_z_scale,
+ * accel_z_bias, gravity] Outputs (each is computed only when its pointer is non-null): f: (6x1)
+ * state derivative df_dx: (6x6) partial of f w.r.t. the state df_du: (6x6) partial of f w.r.t. the
+ * measured signals df_dp: (6x13) partial of f w.r.t. the sensor parameters
  *
  * Total ops after CSE: 202 (f 76, df_dx 108, df_du 48, df_dp 110).
  */
@@ -43,7 +41,9 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 6, 1>& x,
                        Eigen::Matrix<Scalar, 6, 6>* const df_du = nullptr,
                        Eigen::Matrix<Scalar, 6, 13>* const df_dp = nullptr) {
   // Total ops: 202
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
+  using std::cos;
+  using std::sin;
+  using std::tan;
 
   const bool want_f = f != nullptr;
   const bool want_df_dx = df_dx != nullptr;
@@ -53,33 +53,33 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 6, 1>& x,
   // Intermediate terms (70)
   const Scalar _tmp2 = tan(x(1));
   const Scalar _tmp4 = sin(x(0));
-  const Scalar _tmp5 = Scalar(1)/(p(2));
-  const Scalar _tmp6 = _tmp4*_tmp5;
+  const Scalar _tmp5 = Scalar(1) / (p(2));
+  const Scalar _tmp6 = _tmp4 * _tmp5;
   const Scalar _tmp9 = cos(x(0));
-  const Scalar _tmp10 = Scalar(1)/(p(4));
-  const Scalar _tmp11 = _tmp10*_tmp9;
-  const Scalar _tmp13 = _tmp10*_tmp4;
+  const Scalar _tmp10 = Scalar(1) / (p(4));
+  const Scalar _tmp11 = _tmp10 * _tmp9;
+  const Scalar _tmp13 = _tmp10 * _tmp4;
   const Scalar _tmp15 = cos(x(1));
-  const Scalar _tmp16 = Scalar(1)/(_tmp15);
+  const Scalar _tmp16 = Scalar(1) / (_tmp15);
   const Scalar _tmp17 = cos(x(2));
-  const Scalar _tmp19 = Scalar(1)/(p(6));
-  const Scalar _tmp20 = _tmp15*_tmp19;
-  const Scalar _tmp23 = Scalar(1)/(p(10));
+  const Scalar _tmp19 = Scalar(1) / (p(6));
+  const Scalar _tmp20 = _tmp15 * _tmp19;
+  const Scalar _tmp23 = Scalar(1) / (p(10));
   const Scalar _tmp24 = sin(x(2));
-  const Scalar _tmp25 = _tmp24*_tmp4;
+  const Scalar _tmp25 = _tmp24 * _tmp4;
   const Scalar _tmp26 = sin(x(1));
-  const Scalar _tmp27 = _tmp17*_tmp9;
-  const Scalar _tmp28 = _tmp25 + _tmp26*_tmp27;
-  const Scalar _tmp29 = _tmp23*_tmp28;
-  const Scalar _tmp31 = Scalar(1)/(p(8));
-  const Scalar _tmp32 = _tmp24*_tmp9;
-  const Scalar _tmp33 = _tmp17*_tmp4;
-  const Scalar _tmp34 = _tmp26*_tmp33 - _tmp32;
-  const Scalar _tmp35 = _tmp31*_tmp34;
-  const Scalar _tmp38 = _tmp25*_tmp26 + _tmp27;
-  const Scalar _tmp40 = _tmp26*_tmp32 - _tmp33;
-  const Scalar _tmp42 = _tmp19*_tmp26;
-  const Scalar _tmp45 = _tmp15*_tmp4;
+  const Scalar _tmp27 = _tmp17 * _tmp9;
+  const Scalar _tmp28 = _tmp25 + _tmp26 * _tmp27;
+  const Scalar _tmp29 = _tmp23 * _tmp28;
+  const Scalar _tmp31 = Scalar(1) / (p(8));
+  const Scalar _tmp32 = _tmp24 * _tmp9;
+  const Scalar _tmp33 = _tmp17 * _tmp4;
+  const Scalar _tmp34 = _tmp26 * _tmp33 - _tmp32;
+  const Scalar _tmp35 = _tmp31 * _tmp34;
+  const Scalar _tmp38 = _tmp25 * _tmp26 + _tmp27;
+  const Scalar _tmp40 = _tmp26 * _tmp32 - _tmp33;
+  const Scalar _tmp42 = _tmp19 * _tmp26;
+  const Scalar _tmp45 = _tmp15 * _tmp4;
   Scalar _tmp3{}, _tmp8{}, _tmp18{}, _tmp22{}, _tmp30{};
   if (want_f || want_df_dx || want_df_dp) {
     _tmp3 = u(1) - p(3);
@@ -90,22 +90,22 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 6, 1>& x,
   }
   Scalar _tmp0{}, _tmp39{}, _tmp41{}, _tmp47{};
   if (want_f || want_df_du || want_df_dp) {
-    _tmp0 = Scalar(1)/(p(0));
-    _tmp39 = _tmp31*_tmp38;
-    _tmp41 = _tmp23*_tmp40;
-    _tmp47 = _tmp15*_tmp9;
+    _tmp0 = Scalar(1) / (p(0));
+    _tmp39 = _tmp31 * _tmp38;
+    _tmp41 = _tmp23 * _tmp40;
+    _tmp47 = _tmp15 * _tmp9;
   }
   Scalar _tmp7{}, _tmp12{}, _tmp14{}, _tmp21{}, _tmp36{}, _tmp37{}, _tmp43{}, _tmp44{}, _tmp46{};
   if (want_f || want_df_dx) {
-    _tmp7 = _tmp3*_tmp6;
-    _tmp12 = _tmp11*_tmp8;
-    _tmp14 = _tmp13*_tmp8;
-    _tmp21 = _tmp18*_tmp20;
-    _tmp36 = _tmp17*_tmp21 + _tmp22*_tmp29 + _tmp30*_tmp35;
-    _tmp37 = _tmp21*_tmp24;
-    _tmp43 = _tmp18*_tmp42;
-    _tmp44 = _tmp30*_tmp31;
-    _tmp46 = _tmp22*_tmp23;
+    _tmp7 = _tmp3 * _tmp6;
+    _tmp12 = _tmp11 * _tmp8;
+    _tmp14 = _tmp13 * _tmp8;
+    _tmp21 = _tmp18 * _tmp20;
+    _tmp36 = _tmp17 * _tmp21 + _tmp22 * _tmp29 + _tmp30 * _tmp35;
+    _tmp37 = _tmp21 * _tmp24;
+    _tmp43 = _tmp18 * _tmp42;
+    _tmp44 = _tmp30 * _tmp31;
+    _tmp46 = _tmp22 * _tmp23;
   }
   Scalar _tmp1{};
   if (want_f || want_df_dp) {
@@ -113,62 +113,62 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 6, 1>& x,
   }
   Scalar _tmp53{}, _tmp54{}, _tmp55{}, _tmp56{}, _tmp57{}, _tmp58{}, _tmp59{}, _tmp60{}, _tmp61{};
   if (want_df_du || want_df_dp) {
-    _tmp53 = _tmp2*_tmp6;
-    _tmp54 = _tmp11*_tmp2;
-    _tmp55 = _tmp5*_tmp9;
-    _tmp56 = _tmp16*_tmp6;
-    _tmp57 = _tmp11*_tmp16;
-    _tmp58 = _tmp17*_tmp20;
-    _tmp59 = _tmp20*_tmp24;
-    _tmp60 = _tmp31*_tmp45;
-    _tmp61 = _tmp23*_tmp47;
+    _tmp53 = _tmp2 * _tmp6;
+    _tmp54 = _tmp11 * _tmp2;
+    _tmp55 = _tmp5 * _tmp9;
+    _tmp56 = _tmp16 * _tmp6;
+    _tmp57 = _tmp11 * _tmp16;
+    _tmp58 = _tmp17 * _tmp20;
+    _tmp59 = _tmp20 * _tmp24;
+    _tmp60 = _tmp31 * _tmp45;
+    _tmp61 = _tmp23 * _tmp47;
   }
   Scalar _tmp48{}, _tmp49{}, _tmp50{}, _tmp51{}, _tmp52{};
   if (want_df_dx) {
-    _tmp48 = (_tmp2*_tmp2) + Scalar(1);
-    _tmp49 = _tmp26/(_tmp15*_tmp15);
-    _tmp50 = _tmp15*_tmp44;
-    _tmp51 = _tmp15*_tmp46;
+    _tmp48 = (_tmp2 * _tmp2) + Scalar(1);
+    _tmp49 = _tmp26 / (_tmp15 * _tmp15);
+    _tmp50 = _tmp15 * _tmp44;
+    _tmp51 = _tmp15 * _tmp46;
     _tmp52 = -_tmp38;
   }
   Scalar _tmp62{}, _tmp63{}, _tmp64{}, _tmp65{}, _tmp66{}, _tmp67{}, _tmp68{}, _tmp69{};
   if (want_df_dp) {
-    _tmp62 = _tmp3/(p(2)*p(2));
-    _tmp63 = _tmp4*_tmp62;
-    _tmp64 = _tmp8/(p(4)*p(4));
-    _tmp65 = _tmp64*_tmp9;
-    _tmp66 = _tmp18/(p(6)*p(6));
-    _tmp67 = _tmp15*_tmp66;
-    _tmp68 = _tmp30/(p(8)*p(8));
-    _tmp69 = _tmp22/(p(10)*p(10));
+    _tmp62 = _tmp3 / (p(2) * p(2));
+    _tmp63 = _tmp4 * _tmp62;
+    _tmp64 = _tmp8 / (p(4) * p(4));
+    _tmp65 = _tmp64 * _tmp9;
+    _tmp66 = _tmp18 / (p(6) * p(6));
+    _tmp67 = _tmp15 * _tmp66;
+    _tmp68 = _tmp30 / (p(8) * p(8));
+    _tmp69 = _tmp22 / (p(10) * p(10));
   }
 
   // Output terms (4)
   if (want_f) {
     Eigen::Matrix<Scalar, 6, 1>& _f = *f;
-    _f(0) = _tmp0*_tmp1 + _tmp12*_tmp2 + _tmp2*_tmp7;
-    _f(1) = -_tmp14 + _tmp3*_tmp5*_tmp9;
-    _f(2) = _tmp12*_tmp16 + _tmp16*_tmp7;
+    _f(0) = _tmp0 * _tmp1 + _tmp12 * _tmp2 + _tmp2 * _tmp7;
+    _f(1) = -_tmp14 + _tmp3 * _tmp5 * _tmp9;
+    _f(2) = _tmp12 * _tmp16 + _tmp16 * _tmp7;
     _f(3) = _tmp36;
-    _f(4) = _tmp22*_tmp41 + _tmp30*_tmp39 + _tmp37;
-    _f(5) = -_tmp43 + _tmp44*_tmp45 + _tmp46*_tmp47 + p(12);
+    _f(4) = _tmp22 * _tmp41 + _tmp30 * _tmp39 + _tmp37;
+    _f(5) = -_tmp43 + _tmp44 * _tmp45 + _tmp46 * _tmp47 + p(12);
   }
   if (want_df_dx) {
     Eigen::Matrix<Scalar, 6, 6>& _df_dx = *df_dx;
     _df_dx.setZero();
-    _df_dx(0, 0) = -_tmp14*_tmp2 + _tmp2*_tmp3*_tmp5*_tmp9;
-    _df_dx(0, 1) = _tmp12*_tmp48 + _tmp48*_tmp7;
+    _df_dx(0, 0) = -_tmp14 * _tmp2 + _tmp2 * _tmp3 * _tmp5 * _tmp9;
+    _df_dx(0, 1) = _tmp12 * _tmp48 + _tmp48 * _tmp7;
     _df_dx(1, 0) = -_tmp12 - _tmp7;
-    _df_dx(2, 0) = -_tmp14*_tmp16 + _tmp16*_tmp3*_tmp5*_tmp9;
-    _df_dx(2, 1) = _tmp12*_tmp49 + _tmp49*_tmp7;
-    _df_dx(3, 0) = _tmp28*_tmp44 - _tmp34*_tmp46;
-    _df_dx(3, 1) = -_tmp17*_tmp43 + _tmp27*_tmp51 + _tmp33*_tmp50;
-    _df_dx(3, 2) = -_tmp37 - _tmp40*_tmp46 + _tmp44*_tmp52;
-    _df_dx(4, 0) = _tmp40*_tmp44 + _tmp46*_tmp52;
-    _df_dx(4, 1) = -_tmp24*_tmp43 + _tmp25*_tmp50 + _tmp32*_tmp51;
+    _df_dx(2, 0) = -_tmp14 * _tmp16 + _tmp16 * _tmp3 * _tmp5 * _tmp9;
+    _df_dx(2, 1) = _tmp12 * _tmp49 + _tmp49 * _tmp7;
+    _df_dx(3, 0) = _tmp28 * _tmp44 - _tmp34 * _tmp46;
+    _df_dx(3, 1) = -_tmp17 * _tmp43 + _tmp27 * _tmp51 + _tmp33 * _tmp50;
+    _df_dx(3, 2) = -_tmp37 - _tmp40 * _tmp46 + _tmp44 * _tmp52;
+    _df_dx(4, 0) = _tmp40 * _tmp44 + _tmp46 * _tmp52;
+    _df_dx(4, 1) = -_tmp24 * _tmp43 + _tmp25 * _tmp50 + _tmp32 * _tmp51;
     _df_dx(4, 2) = _tmp36;
-    _df_dx(5, 0) = _tmp15*_tmp30*_tmp31*_tmp9 - _tmp45*_tmp46;
-    _df_dx(5, 1) = -_tmp21 - _tmp26*_tmp4*_tmp44 - _tmp26*_tmp46*_tmp9;
+    _df_dx(5, 0) = _tmp15 * _tmp30 * _tmp31 * _tmp9 - _tmp45 * _tmp46;
+    _df_dx(5, 1) = -_tmp21 - _tmp26 * _tmp4 * _tmp44 - _tmp26 * _tmp46 * _tmp9;
   }
   if (want_df_du) {
     Eigen::Matrix<Scalar, 6, 6>& _df_du = *df_du;
@@ -193,41 +193,50 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 6, 1>& x,
   if (want_df_dp) {
     Eigen::Matrix<Scalar, 6, 13>& _df_dp = *df_dp;
     _df_dp.setZero();
-    _df_dp(0, 0) = -_tmp1/(p(0)*p(0));
+    _df_dp(0, 0) = -_tmp1 / (p(0) * p(0));
     _df_dp(0, 1) = -_tmp0;
-    _df_dp(0, 2) = -_tmp2*_tmp63;
+    _df_dp(0, 2) = -_tmp2 * _tmp63;
     _df_dp(0, 3) = -_tmp53;
-    _df_dp(0, 4) = -_tmp2*_tmp65;
+    _df_dp(0, 4) = -_tmp2 * _tmp65;
     _df_dp(0, 5) = -_tmp54;
-    _df_dp(1, 2) = -_tmp62*_tmp9;
+    _df_dp(1, 2) = -_tmp62 * _tmp9;
     _df_dp(1, 3) = -_tmp55;
-    _df_dp(1, 4) = _tmp4*_tmp64;
+    _df_dp(1, 4) = _tmp4 * _tmp64;
     _df_dp(1, 5) = _tmp13;
-    _df_dp(2, 2) = -_tmp16*_tmp63;
+    _df_dp(2, 2) = -_tmp16 * _tmp63;
     _df_dp(2, 3) = -_tmp56;
-    _df_dp(2, 4) = -_tmp16*_tmp65;
+    _df_dp(2, 4) = -_tmp16 * _tmp65;
     _df_dp(2, 5) = -_tmp57;
-    _df_dp(3, 6) = -_tmp17*_tmp67;
+    _df_dp(3, 6) = -_tmp17 * _tmp67;
     _df_dp(3, 7) = -_tmp58;
-    _df_dp(3, 8) = -_tmp34*_tmp68;
+    _df_dp(3, 8) = -_tmp34 * _tmp68;
     _df_dp(3, 9) = -_tmp35;
-    _df_dp(3, 10) = -_tmp28*_tmp69;
+    _df_dp(3, 10) = -_tmp28 * _tmp69;
     _df_dp(3, 11) = -_tmp29;
-    _df_dp(4, 6) = -_tmp24*_tmp67;
+    _df_dp(4, 6) = -_tmp24 * _tmp67;
     _df_dp(4, 7) = -_tmp59;
-    _df_dp(4, 8) = -_tmp38*_tmp68;
+    _df_dp(4, 8) = -_tmp38 * _tmp68;
     _df_dp(4, 9) = -_tmp39;
-    _df_dp(4, 10) = -_tmp40*_tmp69;
+    _df_dp(4, 10) = -_tmp40 * _tmp69;
     _df_dp(4, 11) = -_tmp41;
-    _df_dp(5, 6) = _tmp26*_tmp66;
+    _df_dp(5, 6) = _tmp26 * _tmp66;
     _df_dp(5, 7) = _tmp42;
-    _df_dp(5, 8) = -_tmp45*_tmp68;
+    _df_dp(5, 8) = -_tmp45 * _tmp68;
     _df_dp(5, 9) = -_tmp60;
-    _df_dp(5, 10) = -_tmp47*_tmp69;
+    _df_dp(5, 10) = -_tmp47 * _tmp69;
     _df_dp(5, 11) = -_tmp61;
     _df_dp(5, 12) = Scalar(1);
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in kinematics/dynamics_jacobians.cc.
+extern template void DynamicsJacobians<double>(const Eigen::Matrix<double, 6, 1>& x,
+                                               const Eigen::Matrix<double, 6, 1>& u,
+                                               const Eigen::Matrix<double, 13, 1>& p,
+                                               Eigen::Matrix<double, 6, 1>* const f,
+                                               Eigen::Matrix<double, 6, 6>* const df_dx,
+                                               Eigen::Matrix<double, 6, 6>* const df_du,
+                                               Eigen::Matrix<double, 6, 13>* const df_dp);
 
 }  // namespace kinematics
 }  // namespace gen

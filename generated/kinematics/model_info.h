@@ -15,7 +15,8 @@ namespace gen {
 namespace kinematics {
 
 inline constexpr const char* kModelName = "kinematics";
-inline constexpr const char* kModelDescription = "Flight-path reconstruction (attitude and NED velocity kinematics) for log checks.";
+inline constexpr const char* kModelDescription =
+    "Flight-path reconstruction (attitude and NED velocity kinematics) for log checks.";
 inline constexpr const char* kModelSource = "derivation/models/kinematics.py";
 
 namespace state {
@@ -77,18 +78,30 @@ enum Index : int {
 };
 // {name, unit, description, symbol, has_lower, lower, lower_strict, has_upper, upper}
 inline constexpr ParameterInfo kInfo[kSize] = {
-    {"roll_rate_scale", "1", "scale factor of roll_rate (1 for an ideal sensor)", "k_p_m", false, 0.0, false, false, 0.0},
-    {"roll_rate_bias", "rad/s", "bias of roll_rate (0 for an ideal sensor)", "b_p_m", false, 0.0, false, false, 0.0},
-    {"pitch_rate_scale", "1", "scale factor of pitch_rate (1 for an ideal sensor)", "k_q_m", false, 0.0, false, false, 0.0},
-    {"pitch_rate_bias", "rad/s", "bias of pitch_rate (0 for an ideal sensor)", "b_q_m", false, 0.0, false, false, 0.0},
-    {"yaw_rate_scale", "1", "scale factor of yaw_rate (1 for an ideal sensor)", "k_r_m", false, 0.0, false, false, 0.0},
-    {"yaw_rate_bias", "rad/s", "bias of yaw_rate (0 for an ideal sensor)", "b_r_m", false, 0.0, false, false, 0.0},
-    {"accel_x_scale", "1", "scale factor of accel_x (1 for an ideal sensor)", "k_f_x,m", false, 0.0, false, false, 0.0},
-    {"accel_x_bias", "m/s^2", "bias of accel_x (0 for an ideal sensor)", "b_f_x,m", false, 0.0, false, false, 0.0},
-    {"accel_y_scale", "1", "scale factor of accel_y (1 for an ideal sensor)", "k_f_y,m", false, 0.0, false, false, 0.0},
-    {"accel_y_bias", "m/s^2", "bias of accel_y (0 for an ideal sensor)", "b_f_y,m", false, 0.0, false, false, 0.0},
-    {"accel_z_scale", "1", "scale factor of accel_z (1 for an ideal sensor)", "k_f_z,m", false, 0.0, false, false, 0.0},
-    {"accel_z_bias", "m/s^2", "bias of accel_z (0 for an ideal sensor)", "b_f_z,m", false, 0.0, false, false, 0.0},
+    {"roll_rate_scale", "1", "scale factor of roll_rate (1 for an ideal sensor)", "k_p_m", false,
+     0.0, false, false, 0.0},
+    {"roll_rate_bias", "rad/s", "bias of roll_rate (0 for an ideal sensor)", "b_p_m", false, 0.0,
+     false, false, 0.0},
+    {"pitch_rate_scale", "1", "scale factor of pitch_rate (1 for an ideal sensor)", "k_q_m", false,
+     0.0, false, false, 0.0},
+    {"pitch_rate_bias", "rad/s", "bias of pitch_rate (0 for an ideal sensor)", "b_q_m", false, 0.0,
+     false, false, 0.0},
+    {"yaw_rate_scale", "1", "scale factor of yaw_rate (1 for an ideal sensor)", "k_r_m", false, 0.0,
+     false, false, 0.0},
+    {"yaw_rate_bias", "rad/s", "bias of yaw_rate (0 for an ideal sensor)", "b_r_m", false, 0.0,
+     false, false, 0.0},
+    {"accel_x_scale", "1", "scale factor of accel_x (1 for an ideal sensor)", "k_f_x,m", false, 0.0,
+     false, false, 0.0},
+    {"accel_x_bias", "m/s^2", "bias of accel_x (0 for an ideal sensor)", "b_f_x,m", false, 0.0,
+     false, false, 0.0},
+    {"accel_y_scale", "1", "scale factor of accel_y (1 for an ideal sensor)", "k_f_y,m", false, 0.0,
+     false, false, 0.0},
+    {"accel_y_bias", "m/s^2", "bias of accel_y (0 for an ideal sensor)", "b_f_y,m", false, 0.0,
+     false, false, 0.0},
+    {"accel_z_scale", "1", "scale factor of accel_z (1 for an ideal sensor)", "k_f_z,m", false, 0.0,
+     false, false, 0.0},
+    {"accel_z_bias", "m/s^2", "bias of accel_z (0 for an ideal sensor)", "b_f_z,m", false, 0.0,
+     false, false, 0.0},
     {"gravity", "m/s^2", "gravitational acceleration", "g", true, 0.0, false, false, 0.0},
 };
 }  // namespace parameter

@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -21,13 +20,12 @@ namespace mettler_r50 {
  *
  * Arguments:
  *   x: (13x1) state (perturbations from hover trim)
- *     [u_body, v_body, roll_rate, pitch_rate, roll, pitch, flap_lon, flap_lat, w_body, yaw_rate, yaw_rate_feedback, flybar_lon, flybar_lat]
- *   u: (4x1) input (stick perturbations)
- *     [delta_lat, delta_lon, delta_col, delta_ped]
- *   p: (41x1) parameters
- *     [x_u, x_a, y_v, y_b, l_u, l_v, l_b, l_w, m_u, m_v, m_a, m_w, tau_f, a_b, a_c, b_a, b_d, z_a, z_b, z_w, z_r, n_v, n_p, n_w, n_r, n_rfb, k_r, k_rfb, tau_s, y_ped, m_col, a_lat, a_lon, b_lat, b_lon, z_col, n_ped, n_col, c_lon, d_lat, gravity]
- * Returns:
- *   f: (13x1) state derivative, SI units per state per second
+ *     [u_body, v_body, roll_rate, pitch_rate, roll, pitch, flap_lon, flap_lat, w_body, yaw_rate,
+ * yaw_rate_feedback, flybar_lon, flybar_lat] u: (4x1) input (stick perturbations) [delta_lat,
+ * delta_lon, delta_col, delta_ped] p: (41x1) parameters [x_u, x_a, y_v, y_b, l_u, l_v, l_b, l_w,
+ * m_u, m_v, m_a, m_w, tau_f, a_b, a_c, b_a, b_d, z_a, z_b, z_w, z_r, n_v, n_p, n_w, n_r, n_rfb,
+ * k_r, k_rfb, tau_s, y_ped, m_col, a_lat, a_lon, b_lat, b_lon, z_col, n_ped, n_col, c_lon, d_lat,
+ * gravity] Returns: f: (13x1) state derivative, SI units per state per second
  *
  * Total ops after CSE: 87 (f 87).
  */
@@ -36,29 +34,37 @@ Eigen::Matrix<Scalar, 13, 1> Dynamics(const Eigen::Matrix<Scalar, 13, 1>& x,
                                       const Eigen::Matrix<Scalar, 4, 1>& u,
                                       const Eigen::Matrix<Scalar, 41, 1>& p) {
   // Total ops: 87
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
 
   // Intermediate terms (2)
-  const Scalar _tmp0 = Scalar(1)/(p(12));
-  const Scalar _tmp1 = Scalar(1)/(p(28));
+  const Scalar _tmp0 = Scalar(1) / (p(12));
+  const Scalar _tmp1 = Scalar(1) / (p(28));
 
   // Output terms (1)
   Eigen::Matrix<Scalar, 13, 1> _f;
-  _f(0) = x(6)*p(1) - p(40)*x(5) + x(0)*p(0);
-  _f(1) = u(3)*p(29) + x(7)*p(3) + p(40)*x(4) + x(1)*p(2);
-  _f(2) = x(7)*p(6) + p(4)*x(0) + p(5)*x(1) + p(7)*x(8);
-  _f(3) = u(2)*p(30) + x(6)*p(10) + p(8)*x(0) + p(9)*x(1) + p(11)*x(8);
+  _f(0) = x(6) * p(1) - p(40) * x(5) + x(0) * p(0);
+  _f(1) = u(3) * p(29) + x(7) * p(3) + p(40) * x(4) + x(1) * p(2);
+  _f(2) = x(7) * p(6) + p(4) * x(0) + p(5) * x(1) + p(7) * x(8);
+  _f(3) = u(2) * p(30) + x(6) * p(10) + p(8) * x(0) + p(9) * x(1) + p(11) * x(8);
   _f(4) = x(2);
   _f(5) = x(3);
-  _f(6) = _tmp0*(p(13)*x(7) + p(14)*x(11) + p(31)*u(0) + p(32)*u(1) - x(6) - x(3)*p(12));
-  _f(7) = _tmp0*(p(15)*x(6) + p(16)*x(12) + p(33)*u(0) + p(34)*u(1) - x(7) - x(2)*p(12));
-  _f(8) = u(2)*p(35) + x(7)*p(18) + x(6)*p(17) + x(8)*p(19) + x(9)*p(20);
-  _f(9) = u(2)*p(37) + u(3)*p(36) + p(22)*x(2) + p(24)*x(9) + p(25)*x(10) + p(21)*x(1) + p(23)*x(8);
-  _f(10) = p(26)*x(9) + p(27)*x(10);
-  _f(11) = _tmp1*(p(38)*u(1) - x(11) - x(3)*p(28));
-  _f(12) = _tmp1*(p(39)*u(0) - x(12) - x(2)*p(28));
+  _f(6) =
+      _tmp0 * (p(13) * x(7) + p(14) * x(11) + p(31) * u(0) + p(32) * u(1) - x(6) - x(3) * p(12));
+  _f(7) =
+      _tmp0 * (p(15) * x(6) + p(16) * x(12) + p(33) * u(0) + p(34) * u(1) - x(7) - x(2) * p(12));
+  _f(8) = u(2) * p(35) + x(7) * p(18) + x(6) * p(17) + x(8) * p(19) + x(9) * p(20);
+  _f(9) = u(2) * p(37) + u(3) * p(36) + p(22) * x(2) + p(24) * x(9) + p(25) * x(10) + p(21) * x(1) +
+      p(23) * x(8);
+  _f(10) = p(26) * x(9) + p(27) * x(10);
+  _f(11) = _tmp1 * (p(38) * u(1) - x(11) - x(3) * p(28));
+  _f(12) = _tmp1 * (p(39) * u(0) - x(12) - x(2) * p(28));
   return _f;
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in mettler_r50/dynamics.cc.
+extern template Eigen::Matrix<double, 13, 1> Dynamics<double>(
+    const Eigen::Matrix<double, 13, 1>& x,
+    const Eigen::Matrix<double, 4, 1>& u,
+    const Eigen::Matrix<double, 41, 1>& p);
 
 }  // namespace mettler_r50
 }  // namespace gen

@@ -8,9 +8,8 @@
 
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 namespace heli {
 namespace gen {
@@ -22,13 +21,12 @@ namespace mettler_r50 {
  *
  * Arguments:
  *   x: (13x1) state (perturbations from hover trim)
- *     [u_body, v_body, roll_rate, pitch_rate, roll, pitch, flap_lon, flap_lat, w_body, yaw_rate, yaw_rate_feedback, flybar_lon, flybar_lat]
- *   u: (4x1) input (stick perturbations)
- *     [delta_lat, delta_lon, delta_col, delta_ped]
- *   p: (41x1) parameters
- *     [x_u, x_a, y_v, y_b, l_u, l_v, l_b, l_w, m_u, m_v, m_a, m_w, tau_f, a_b, a_c, b_a, b_d, z_a, z_b, z_w, z_r, n_v, n_p, n_w, n_r, n_rfb, k_r, k_rfb, tau_s, y_ped, m_col, a_lat, a_lon, b_lat, b_lon, z_col, n_ped, n_col, c_lon, d_lat, gravity]
- * Outputs (each is computed only when its pointer is non-null):
- *   f: (13x1) state derivative
+ *     [u_body, v_body, roll_rate, pitch_rate, roll, pitch, flap_lon, flap_lat, w_body, yaw_rate,
+ * yaw_rate_feedback, flybar_lon, flybar_lat] u: (4x1) input (stick perturbations) [delta_lat,
+ * delta_lon, delta_col, delta_ped] p: (41x1) parameters [x_u, x_a, y_v, y_b, l_u, l_v, l_b, l_w,
+ * m_u, m_v, m_a, m_w, tau_f, a_b, a_c, b_a, b_d, z_a, z_b, z_w, z_r, n_v, n_p, n_w, n_r, n_rfb,
+ * k_r, k_rfb, tau_s, y_ped, m_col, a_lat, a_lon, b_lat, b_lon, z_col, n_ped, n_col, c_lon, d_lat,
+ * gravity] Outputs (each is computed only when its pointer is non-null): f: (13x1) state derivative
  *   df_dx: (13x13) system matrix A = df/dx
  *   df_du: (13x4) input matrix B = df/du
  *   df_dp: (13x41) partial of f w.r.t. the parameters
@@ -44,7 +42,6 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
                        Eigen::Matrix<Scalar, 13, 4>* const df_du = nullptr,
                        Eigen::Matrix<Scalar, 13, 41>* const df_dp = nullptr) {
   // Total ops: 133
-  using std::atan2; using std::cos; using std::exp; using std::log; using std::pow; using std::sin; using std::sqrt; using std::tan;
 
   const bool want_f = f != nullptr;
   const bool want_df_dx = df_dx != nullptr;
@@ -52,14 +49,14 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
   const bool want_df_dp = df_dp != nullptr;
 
   // Intermediate terms (12)
-  const Scalar _tmp0 = Scalar(1)/(p(12));
-  const Scalar _tmp3 = Scalar(1)/(p(28));
+  const Scalar _tmp0 = Scalar(1) / (p(12));
+  const Scalar _tmp3 = Scalar(1) / (p(28));
   Scalar _tmp1{}, _tmp2{}, _tmp4{}, _tmp5{};
   if (want_f || want_df_dp) {
-    _tmp1 = p(13)*x(7) + p(14)*x(11) + p(31)*u(0) + p(32)*u(1) - x(6) - x(3)*p(12);
-    _tmp2 = p(15)*x(6) + p(16)*x(12) + p(33)*u(0) + p(34)*u(1) - x(7) - x(2)*p(12);
-    _tmp4 = p(38)*u(1) - x(11) - x(3)*p(28);
-    _tmp5 = p(39)*u(0) - x(12) - x(2)*p(28);
+    _tmp1 = p(13) * x(7) + p(14) * x(11) + p(31) * u(0) + p(32) * u(1) - x(6) - x(3) * p(12);
+    _tmp2 = p(15) * x(6) + p(16) * x(12) + p(33) * u(0) + p(34) * u(1) - x(7) - x(2) * p(12);
+    _tmp4 = p(38) * u(1) - x(11) - x(3) * p(28);
+    _tmp5 = p(39) * u(0) - x(12) - x(2) * p(28);
   }
   Scalar _tmp6{}, _tmp7{};
   if (want_df_dx) {
@@ -68,28 +65,29 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
   }
   Scalar _tmp8{}, _tmp9{}, _tmp10{}, _tmp11{};
   if (want_df_dp) {
-    _tmp8 = Scalar(1)/(p(12)*p(12));
-    _tmp9 = _tmp0*u(0);
-    _tmp10 = _tmp0*u(1);
-    _tmp11 = Scalar(1)/(p(28)*p(28));
+    _tmp8 = Scalar(1) / (p(12) * p(12));
+    _tmp9 = _tmp0 * u(0);
+    _tmp10 = _tmp0 * u(1);
+    _tmp11 = Scalar(1) / (p(28) * p(28));
   }
 
   // Output terms (4)
   if (want_f) {
     Eigen::Matrix<Scalar, 13, 1>& _f = *f;
-    _f(0) = x(6)*p(1) - p(40)*x(5) + x(0)*p(0);
-    _f(1) = u(3)*p(29) + x(7)*p(3) + p(40)*x(4) + x(1)*p(2);
-    _f(2) = x(7)*p(6) + p(4)*x(0) + p(5)*x(1) + p(7)*x(8);
-    _f(3) = u(2)*p(30) + x(6)*p(10) + p(8)*x(0) + p(9)*x(1) + p(11)*x(8);
+    _f(0) = x(6) * p(1) - p(40) * x(5) + x(0) * p(0);
+    _f(1) = u(3) * p(29) + x(7) * p(3) + p(40) * x(4) + x(1) * p(2);
+    _f(2) = x(7) * p(6) + p(4) * x(0) + p(5) * x(1) + p(7) * x(8);
+    _f(3) = u(2) * p(30) + x(6) * p(10) + p(8) * x(0) + p(9) * x(1) + p(11) * x(8);
     _f(4) = x(2);
     _f(5) = x(3);
-    _f(6) = _tmp0*_tmp1;
-    _f(7) = _tmp0*_tmp2;
-    _f(8) = u(2)*p(35) + x(7)*p(18) + x(6)*p(17) + x(8)*p(19) + x(9)*p(20);
-    _f(9) = u(2)*p(37) + u(3)*p(36) + p(22)*x(2) + p(24)*x(9) + p(25)*x(10) + p(21)*x(1) + p(23)*x(8);
-    _f(10) = p(26)*x(9) + p(27)*x(10);
-    _f(11) = _tmp3*_tmp4;
-    _f(12) = _tmp3*_tmp5;
+    _f(6) = _tmp0 * _tmp1;
+    _f(7) = _tmp0 * _tmp2;
+    _f(8) = u(2) * p(35) + x(7) * p(18) + x(6) * p(17) + x(8) * p(19) + x(9) * p(20);
+    _f(9) = u(2) * p(37) + u(3) * p(36) + p(22) * x(2) + p(24) * x(9) + p(25) * x(10) +
+        p(21) * x(1) + p(23) * x(8);
+    _f(10) = p(26) * x(9) + p(27) * x(10);
+    _f(11) = _tmp3 * _tmp4;
+    _f(12) = _tmp3 * _tmp5;
   }
   if (want_df_dx) {
     Eigen::Matrix<Scalar, 13, 13>& _df_dx = *df_dx;
@@ -112,12 +110,12 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
     _df_dx(5, 3) = Scalar(1);
     _df_dx(6, 3) = Scalar(-1);
     _df_dx(6, 6) = _tmp6;
-    _df_dx(6, 7) = _tmp0*p(13);
-    _df_dx(6, 11) = _tmp0*p(14);
+    _df_dx(6, 7) = _tmp0 * p(13);
+    _df_dx(6, 11) = _tmp0 * p(14);
     _df_dx(7, 2) = Scalar(-1);
-    _df_dx(7, 6) = _tmp0*p(15);
+    _df_dx(7, 6) = _tmp0 * p(15);
     _df_dx(7, 7) = _tmp6;
-    _df_dx(7, 12) = _tmp0*p(16);
+    _df_dx(7, 12) = _tmp0 * p(16);
     _df_dx(8, 6) = p(17);
     _df_dx(8, 7) = p(18);
     _df_dx(8, 8) = p(19);
@@ -139,15 +137,15 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
     _df_du.setZero();
     _df_du(1, 3) = p(29);
     _df_du(3, 2) = p(30);
-    _df_du(6, 0) = _tmp0*p(31);
-    _df_du(6, 1) = _tmp0*p(32);
-    _df_du(7, 0) = _tmp0*p(33);
-    _df_du(7, 1) = _tmp0*p(34);
+    _df_du(6, 0) = _tmp0 * p(31);
+    _df_du(6, 1) = _tmp0 * p(32);
+    _df_du(7, 0) = _tmp0 * p(33);
+    _df_du(7, 1) = _tmp0 * p(34);
     _df_du(8, 2) = p(35);
     _df_du(9, 2) = p(37);
     _df_du(9, 3) = p(36);
-    _df_du(11, 1) = _tmp3*p(38);
-    _df_du(12, 0) = _tmp3*p(39);
+    _df_du(11, 1) = _tmp3 * p(38);
+    _df_du(12, 0) = _tmp3 * p(39);
   }
   if (want_df_dp) {
     Eigen::Matrix<Scalar, 13, 41>& _df_dp = *df_dp;
@@ -168,14 +166,14 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
     _df_dp(3, 10) = x(6);
     _df_dp(3, 11) = x(8);
     _df_dp(3, 30) = u(2);
-    _df_dp(6, 12) = -_tmp0*x(3) - _tmp1*_tmp8;
-    _df_dp(6, 13) = _tmp0*x(7);
-    _df_dp(6, 14) = _tmp0*x(11);
+    _df_dp(6, 12) = -_tmp0 * x(3) - _tmp1 * _tmp8;
+    _df_dp(6, 13) = _tmp0 * x(7);
+    _df_dp(6, 14) = _tmp0 * x(11);
     _df_dp(6, 31) = _tmp9;
     _df_dp(6, 32) = _tmp10;
-    _df_dp(7, 12) = -_tmp0*x(2) - _tmp2*_tmp8;
-    _df_dp(7, 15) = _tmp0*x(6);
-    _df_dp(7, 16) = _tmp0*x(12);
+    _df_dp(7, 12) = -_tmp0 * x(2) - _tmp2 * _tmp8;
+    _df_dp(7, 15) = _tmp0 * x(6);
+    _df_dp(7, 16) = _tmp0 * x(12);
     _df_dp(7, 33) = _tmp9;
     _df_dp(7, 34) = _tmp10;
     _df_dp(8, 17) = x(6);
@@ -192,12 +190,21 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
     _df_dp(9, 37) = u(2);
     _df_dp(10, 26) = x(9);
     _df_dp(10, 27) = x(10);
-    _df_dp(11, 28) = -_tmp11*_tmp4 - _tmp3*x(3);
-    _df_dp(11, 38) = _tmp3*u(1);
-    _df_dp(12, 28) = -_tmp11*_tmp5 - _tmp3*x(2);
-    _df_dp(12, 39) = _tmp3*u(0);
+    _df_dp(11, 28) = -_tmp11 * _tmp4 - _tmp3 * x(3);
+    _df_dp(11, 38) = _tmp3 * u(1);
+    _df_dp(12, 28) = -_tmp11 * _tmp5 - _tmp3 * x(2);
+    _df_dp(12, 39) = _tmp3 * u(0);
   }
 }  // NOLINT(readability/fn_size)
+
+// Compiled for double once, in mettler_r50/dynamics_jacobians.cc.
+extern template void DynamicsJacobians<double>(const Eigen::Matrix<double, 13, 1>& x,
+                                               const Eigen::Matrix<double, 4, 1>& u,
+                                               const Eigen::Matrix<double, 41, 1>& p,
+                                               Eigen::Matrix<double, 13, 1>* const f,
+                                               Eigen::Matrix<double, 13, 13>* const df_dx,
+                                               Eigen::Matrix<double, 13, 4>* const df_du,
+                                               Eigen::Matrix<double, 13, 41>* const df_dp);
 
 }  // namespace mettler_r50
 }  // namespace gen
