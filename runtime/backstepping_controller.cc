@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 
 #include "generated/backstepping/design_model_derivatives.h"
+#include "generated/backstepping/design_model_from_plant.h"
 #include "generated/backstepping/given_networks_filter_law.h"
 #include "generated/backstepping/inputs_for_rate_derivatives.h"
 #include "generated/backstepping/least_parameter_analytic_law.h"
@@ -25,14 +26,19 @@ namespace {
 namespace st = plant::state;
 namespace kp = bs::parameter;
 
-constexpr int kNumAdaptive = bs::adaptive::kSize;  // m_hat, Gamma_hat_1..4, d_hat_z
-constexpr int kNumNodes[4] = {7, 7, 7, 5};
-constexpr int kNetworkOutputs[4] = {2, 2, 1, 1};
-// Full-weight layout: m_hat, d_hat_z, then W_1 (7x2), W_2 (7x2), W_3 (7x1), W_4 (5x1), row by row.
-constexpr int kFullHeaveBias = 1;
-constexpr int kWeightOffset[4] = {2, 16, 30, 37};
-constexpr int kNumFullAdaptive = 42;
-constexpr int kNumFilterStates = 10;  // three filters: alpha_V (2 x 2), alpha_R (2 x 2), alpha_psi (2)
+namespace err = bs::error;                               // tracking errors (all three laws)
+namespace lp = bs::inputs_for_rate_derivatives::inputs;  // delta_lat, delta_lon, delta_ped
+
+// Internal states: the adaptive states (least-parameter: bs::adaptive, m_hat,
+// Gamma_hat_1..4, d_hat_z; full weights: m_hat, d_hat_z, every weight, the layout of
+// bs::kFullWeight*), then the command filters.  m_hat comes first in both.
+constexpr int kNumAdaptive = bs::adaptive::kSize;
+constexpr int kMassEstimate = bs::adaptive::kMassEstimate;
+constexpr int kGammaHat = bs::adaptive::kGammaHat1;  // Gamma_hat_1..4 follow
+static_assert(kMassEstimate == bs::kFullWeightMassEstimate && bs::adaptive::kGammaHat4 == kGammaHat + 3,
+              "layout of the internal states");
+// Two states (value, derivative) for each filtered virtual control: alpha_V, alpha_R, alpha_psi.
+constexpr int kNumFilterStates = 2 * bs::filtered::kSize;
 // A near-singular (I - G) of the analytic rate equation falls back to G = 0.
 constexpr double kMinRateSolveDeterminant = 1e-3;
 
@@ -76,7 +82,7 @@ std::string BacksteppingController::name() const {
 }
 
 int BacksteppingController::filter_offset() const {
-  return settings_.networks == NetworkKind::kLeastParameter ? kNumAdaptive : kNumFullAdaptive;
+  return settings_.networks == NetworkKind::kLeastParameter ? kNumAdaptive : bs::kNumFullWeightStates;
 }
 
 int BacksteppingController::num_internal_states() const { return filter_offset() + kNumFilterStates; }
@@ -103,12 +109,14 @@ BacksteppingController::Adaptive BacksteppingController::AdaptiveVector(const In
   // before the projection of the derivative acts.
   Adaptive a = Adaptive::Zero();
   a(bs::adaptive::kMassEstimate) =
-      std::clamp(z(0), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg);
+      std::clamp(z(kMassEstimate), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg);
   if (settings_.networks == NetworkKind::kLeastParameter) {
-    for (int i = 0; i < 4; ++i) a(1 + i) = std::clamp(z(1 + i), 0.0, settings_.max_gamma_hat(i));
+    for (int i = 0; i < bs::kNumNetworks; ++i) {
+      a(kGammaHat + i) = std::clamp(z(kGammaHat + i), 0.0, settings_.max_gamma_hat(i));
+    }
     a(bs::adaptive::kHeaveBias) = z(bs::adaptive::kHeaveBias);
   } else {
-    a(bs::adaptive::kHeaveBias) = z(kFullHeaveBias);
+    a(bs::adaptive::kHeaveBias) = z(bs::kFullWeightHeaveBias);
   }
   return a;
 }
@@ -122,8 +130,10 @@ BacksteppingController::Filtered BacksteppingController::FilteredVector(const In
 
 InternalVector BacksteppingController::InitialInternalState(const StateVector& x0, const ReferenceSample& r0) const {
   InternalVector z = InternalVector::Zero(num_internal_states());
-  z(0) = settings_.initial_mass_estimate_kg;
-  if (settings_.networks == NetworkKind::kLeastParameter) z.segment<4>(1) = settings_.initial_gamma_hat;
+  z(kMassEstimate) = settings_.initial_mass_estimate_kg;
+  if (settings_.networks == NetworkKind::kLeastParameter) {
+    z.segment<bs::kNumNetworks>(kGammaHat) = settings_.initial_gamma_hat;
+  }
   // Filters start at their commands with zero derivative (reference section 3).
   const Evaluation e = Evaluate(x0, z, r0);
   const int f = filter_offset();
@@ -168,8 +178,9 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
       // Saturated channel: its rate derivatives are those its saturated inputs give; the
       // other rows of (I - G) omega_dot = rhs are solved again with them.
       const double limit = settings_.input_limit;
-      const bool cyclic = std::abs(e.lat_lon_ped(0)) > limit || std::abs(e.lat_lon_ped(1)) > limit;
-      const bool pedal = std::abs(e.lat_lon_ped(2)) > limit;
+      const bool cyclic = std::abs(e.lat_lon_ped(lp::kDeltaLat)) > limit ||
+                          std::abs(e.lat_lon_ped(lp::kDeltaLon)) > limit;
+      const bool pedal = std::abs(e.lat_lon_ped(lp::kDeltaPed)) > limit;
       if (cyclic || pedal) {
         const Eigen::Vector3d achievable =
             bs::RateDerivativesForInputs<double>(m, e.thrust, e.lat_lon_ped.cwiseMax(-limit).cwiseMin(limit), k);
@@ -194,16 +205,19 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
     }
   } else {
     // Classical networks: outputs W_hat^T H, every weight adapted.
-    Eigen::Matrix<double, 7, 1> h1, h2, h3;
-    Eigen::Matrix<double, 5, 1> h4;
+    Eigen::Matrix<double, bs::kNumNodes[0], 1> h1;
+    Eigen::Matrix<double, bs::kNumNodes[1], 1> h2;
+    Eigen::Matrix<double, bs::kNumNodes[2], 1> h3;
+    Eigen::Matrix<double, bs::kNumNodes[3], 1> h4;
     bs::NetworkActivations<double>(m, ref, k, &h1, &h2, &h3, &h4);
-    const double* h[4] = {h1.data(), h2.data(), h3.data(), h4.data()};
-    Eigen::Matrix<double, bs::network_output::kSize, 1> outputs = Eigen::Matrix<double, 6, 1>::Zero();
+    const double* h[bs::kNumNetworks] = {h1.data(), h2.data(), h3.data(), h4.data()};
+    Eigen::Matrix<double, bs::network_output::kSize, 1> outputs =
+        Eigen::Matrix<double, bs::network_output::kSize, 1>::Zero();
     int column = 0;
-    for (int i = 0; i < 4; ++i) {
-      for (int o = 0; o < kNetworkOutputs[i]; ++o, ++column) {
-        for (int j = 0; j < kNumNodes[i]; ++j) {
-          outputs(column) += z(kWeightOffset[i] + j * kNetworkOutputs[i] + o) * h[i][j];
+    for (int i = 0; i < bs::kNumNetworks; ++i) {
+      for (int o = 0; o < bs::kNetworkOutputs[i]; ++o, ++column) {
+        for (int j = 0; j < bs::kNumNodes[i]; ++j) {
+          outputs(column) += z(bs::kFullWeightOffsets[i] + j * bs::kNetworkOutputs[i] + o) * h[i][j];
         }
       }
     }
@@ -214,15 +228,18 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
     e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
     e.network_norms << h1.squaredNorm(), h2.squaredNorm(), h3.squaredNorm(), h4.squaredNorm();
     // W_dot = rate (H e^T - leakage W) with e_1 = V_e, e_2 = w_e, e_3 = delta_z, e_4 = r_e.
-    const double network_errors[4][2] = {{e.errors(2), e.errors(3)}, {e.errors(6), e.errors(7)}, {e.errors(9), 0.0},
-                                         {e.errors(10), 0.0}};
-    e.adaptation = InternalVector::Zero(kNumFullAdaptive);
-    e.adaptation(0) = mass_dot;
-    e.adaptation(kFullHeaveBias) = heave_bias_dot;
-    for (int i = 0; i < 4; ++i) {
-      for (int j = 0; j < kNumNodes[i]; ++j) {
-        for (int o = 0; o < kNetworkOutputs[i]; ++o) {
-          const int w = kWeightOffset[i] + j * kNetworkOutputs[i] + o;
+    const double network_errors[bs::kNumNetworks][2] = {
+        {e.errors(err::kErrorVelocityNorth), e.errors(err::kErrorVelocityEast)},
+        {e.errors(err::kErrorRateP), e.errors(err::kErrorRateQ)},
+        {e.errors(err::kErrorHeave), 0.0},
+        {e.errors(err::kErrorYawRate), 0.0}};
+    e.adaptation = InternalVector::Zero(bs::kNumFullWeightStates);
+    e.adaptation(bs::kFullWeightMassEstimate) = mass_dot;
+    e.adaptation(bs::kFullWeightHeaveBias) = heave_bias_dot;
+    for (int i = 0; i < bs::kNumNetworks; ++i) {
+      for (int j = 0; j < bs::kNumNodes[i]; ++j) {
+        for (int o = 0; o < bs::kNetworkOutputs[i]; ++o) {
+          const int w = bs::kFullWeightOffsets[i] + j * bs::kNetworkOutputs[i] + o;
           e.adaptation(w) = settings_.weight_rate(i) * (h[i][j] * network_errors[i][o] - settings_.weight_leakage(i) * z(w));
         }
       }
@@ -232,9 +249,12 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
   auto project = [](double value, double lower, double upper, double* rate) {
     if ((value <= lower && *rate < 0.0) || (value >= upper && *rate > 0.0)) *rate = 0.0;
   };
-  project(z(0), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg, &e.adaptation(0));
+  project(z(kMassEstimate), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg,
+          &e.adaptation(kMassEstimate));
   if (settings_.networks == NetworkKind::kLeastParameter) {
-    for (int i = 0; i < 4; ++i) project(z(1 + i), 0.0, settings_.max_gamma_hat(i), &e.adaptation(1 + i));
+    for (int i = 0; i < bs::kNumNetworks; ++i) {
+      project(z(kGammaHat + i), 0.0, settings_.max_gamma_hat(i), &e.adaptation(kGammaHat + i));
+    }
   }
   return e;
 }
@@ -263,7 +283,6 @@ double BacksteppingController::CollectiveForThrust(double thrust, const Eigen::V
 InputVector BacksteppingController::Output(double, const StateVector& x, const InternalVector& z,
                                            const ReferenceSample& r) const {
   const Evaluation e = Evaluate(x, z, r);
-  const Eigen::Vector3d& lat_lon_ped = e.lat_lon_ped;
   // Body velocity from the measured NED velocity (the wind is not known).
   const double phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) *
@@ -274,7 +293,8 @@ InputVector BacksteppingController::Output(double, const StateVector& x, const I
   InputVector u;
   // The collective follows the raw heave demand: the thrust floor guards only the
   // divisions of the other laws (in an updraft the demand is below it, even negative).
-  u << lat_lon_ped(0), lat_lon_ped(1), CollectiveForThrust(e.thrust_demand, body_velocity), lat_lon_ped(2);
+  u << e.lat_lon_ped(lp::kDeltaLat), e.lat_lon_ped(lp::kDeltaLon),
+      CollectiveForThrust(e.thrust_demand, body_velocity), e.lat_lon_ped(lp::kDeltaPed);
   return u;
 }
 
@@ -296,17 +316,18 @@ void BacksteppingController::InternalRates(const Evaluation& e, const InternalVe
   const bool cyclic = std::abs(applied(in::kDeltaLat)) >= limit || std::abs(applied(in::kDeltaLon)) >= limit;
   const bool collective = std::abs(applied(in::kDeltaCol)) >= limit;
   const bool pedal = std::abs(applied(in::kDeltaPed)) >= limit;
-  const bool frozen[4] = {cyclic, cyclic, collective, pedal};
+  const bool frozen[bs::kNumNetworks] = {cyclic, cyclic, collective, pedal};
   if (collective) {
-    (*z_dot)(0) = std::min((*z_dot)(0), 0.0);
-    (*z_dot)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias} : kFullHeaveBias) = 0.0;
+    (*z_dot)(kMassEstimate) = std::min((*z_dot)(kMassEstimate), 0.0);
+    (*z_dot)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias}
+                                                                : int{bs::kFullWeightHeaveBias}) = 0.0;
   }
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < bs::kNumNetworks; ++i) {
     if (!frozen[i]) continue;
     if (settings_.networks == NetworkKind::kLeastParameter) {
-      (*z_dot)(1 + i) = std::min((*z_dot)(1 + i), 0.0);
+      (*z_dot)(kGammaHat + i) = std::min((*z_dot)(kGammaHat + i), 0.0);
     } else {
-      z_dot->segment(kWeightOffset[i], kNumNodes[i] * kNetworkOutputs[i]).setZero();
+      z_dot->segment(bs::kFullWeightOffsets[i], bs::kNumNodes[i] * bs::kNetworkOutputs[i]).setZero();
     }
   }
   const double inputs[5] = {e.alpha_v(0), e.alpha_v(1), e.alpha_r(0), e.alpha_r(1), e.alpha_psi};
@@ -384,30 +405,22 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   return d;
 }
 
-namespace {
-const char* const kVirtualControls[5] = {"alpha_v_north", "alpha_v_east", "alpha_r_p", "alpha_r_q", "alpha_psi"};
-const char* const kVirtualUnits[5] = {"1", "1", "rad/s", "rad/s", "rad/s"};
-const char* const kVirtualRateUnits[5] = {"1/s", "1/s", "rad/s^2", "rad/s^2", "rad/s^2"};
-const char* const kErrorUnits[11] = {"m", "m", "m/s", "m/s", "1", "1", "rad/s", "rad/s", "m", "m/s", "rad/s"};
-const char* const kErrorNames[11] = {"error_position_north", "error_position_east", "error_velocity_north",
-                                     "error_velocity_east", "error_thrust_direction_north",
-                                     "error_thrust_direction_east", "error_rate_p", "error_rate_q",
-                                     "error_altitude", "error_heave", "error_yaw_rate"};
-}  // namespace
-
 std::vector<LogChannel> BacksteppingController::InternalChannels() const {
   std::vector<LogChannel> c = {{"thrust_command", "N"}, {"thrust_demand", "N"}, {"mass_estimate", "kg"},
                                {"heave_bias", "N"}};
   const bool least = settings_.networks == NetworkKind::kLeastParameter;
-  for (int i = 1; i <= 4; ++i) c.push_back({(least ? "gamma_hat_" : "weight_norm_") + std::to_string(i), "1"});
-  for (int i = 1; i <= 4; ++i) c.push_back({"network_activation_norm_" + std::to_string(i), "1"});
-  for (int i = 0; i < 11; ++i) c.push_back({kErrorNames[i], kErrorUnits[i]});
-  for (int i = 0; i < 5; ++i) {
-    const std::string v = kVirtualControls[i];
-    c.push_back({v, kVirtualUnits[i]});
-    c.push_back({v + "_dot_filter", kVirtualRateUnits[i]});
-    c.push_back({v + "_dot_analytic", kVirtualRateUnits[i]});
-    c.push_back({v + "_dot_exact", kVirtualRateUnits[i]});
+  for (int i = 1; i <= bs::kNumNetworks; ++i) {
+    c.push_back({(least ? "gamma_hat_" : "weight_norm_") + std::to_string(i), "1"});
+  }
+  for (int i = 1; i <= bs::kNumNetworks; ++i) c.push_back({"network_activation_norm_" + std::to_string(i), "1"});
+  for (const gen::VariableInfo& error : bs::error::kInfo) c.push_back({error.name, error.unit});
+  for (int i = 0; i < bs::virtual_control::kSize; ++i) {
+    const std::string v = bs::virtual_control::kInfo[i].name;
+    const char* rate_unit = bs::virtual_control_rate::kInfo[i].unit;
+    c.push_back({v, bs::virtual_control::kInfo[i].unit});
+    c.push_back({v + "_dot_filter", rate_unit});
+    c.push_back({v + "_dot_analytic", rate_unit});
+    c.push_back({v + "_dot_exact", rate_unit});
   }
   c.push_back({"rate_solve_determinant", "1"});
   return c;
@@ -419,20 +432,22 @@ void BacksteppingController::InternalValues(const ControllerSnapshot& s, double*
   int c = 0;
   values[c++] = e.thrust;
   values[c++] = e.thrust_demand;
-  values[c++] = s.internal(0);
+  values[c++] = s.internal(kMassEstimate);
   values[c++] = AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias);
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < bs::kNumNetworks; ++i) {
     if (settings_.networks == NetworkKind::kLeastParameter) {
-      values[c++] = s.internal(1 + i);
+      values[c++] = s.internal(kGammaHat + i);
     } else {
       double norm2 = 0.0;
-      for (int j = 0; j < kNumNodes[i] * kNetworkOutputs[i]; ++j) norm2 += std::pow(s.internal(kWeightOffset[i] + j), 2);
+      for (int j = 0; j < bs::kNumNodes[i] * bs::kNetworkOutputs[i]; ++j) {
+        norm2 += std::pow(s.internal(bs::kFullWeightOffsets[i] + j), 2);
+      }
       values[c++] = std::sqrt(norm2);
     }
   }
-  for (int i = 0; i < 4; ++i) values[c++] = e.network_norms(i);
-  for (int i = 0; i < 11; ++i) values[c++] = e.errors(i);
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < bs::kNumNetworks; ++i) values[c++] = e.network_norms(i);
+  for (int i = 0; i < bs::error::kSize; ++i) values[c++] = e.errors(i);
+  for (int i = 0; i < bs::virtual_control::kSize; ++i) {
     values[c++] = d.value(i);
     values[c++] = d.filter(i);
     values[c++] = d.analytic(i);
@@ -446,7 +461,7 @@ void BacksteppingController::InternalValues(const ControllerSnapshot& s, double*
 namespace {
 
 bool IsDesignModelParameter(int i) {
-  return i >= kp::kGravity;  // the design-model block closes the parameter list
+  return i >= bs::kDesignModelOffset;  // the design-model block closes the parameter list
 }
 
 BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerContext& context, NetworkKind networks) {
@@ -470,36 +485,22 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
     CheckParameterRange(info, k(i), g.Where(name), g.KeyPath(name));
   }
   int centre = kp::kRbf1Centre1;
-  for (int n = 1; n <= 4; ++n) {
-    for (const double c : g.Numbers("rbf_" + std::to_string(n) + "_centres", kNumNodes[n - 1])) k(centre++) = c;
+  for (int n = 1; n <= bs::kNumNetworks; ++n) {
+    for (const double c : g.Numbers("rbf_" + std::to_string(n) + "_centres", bs::kNumNodes[n - 1])) k(centre++) = c;
   }
-  // Design model: the nominal physics of the scenario's parameter set (never the true mass).
-  namespace pp = plant::parameter;
-  const ParameterVector& p = context.parameters;
-  const double bell = p(pp::kBellMixingGain);
-  k(kp::kGravity) = p(pp::kGravity);
-  k(kp::kInertiaXx) = p(pp::kInertiaXx);
-  k(kp::kInertiaYy) = p(pp::kInertiaYy);
-  k(kp::kInertiaZz) = p(pp::kInertiaZz);
-  k(kp::kHubStiffness) = p(pp::kHubStiffness);
-  k(kp::kHubHeight) = p(pp::kHubHeight);
-  k(kp::kFlappingTimeConstant) = p(pp::kRotorTimeConstant);
-  k(kp::kFlappingLonGain) = bell * p(pp::kLonLinkageGain) * p(pp::kServoGain);
-  k(kp::kFlappingLatGain) = bell * p(pp::kLatLinkageGain) * p(pp::kServoGain);
-  k(kp::kFlappingLonOffset) = bell * p(pp::kLonCyclicOffset);
-  k(kp::kFlappingLatOffset) = bell * p(pp::kLatCyclicOffset);
-  k(kp::kFlybarMixingGain) = p(pp::kHillerMixingGain);
-  k(kp::kYawDamping) = p(pp::kYawDamping);
-  k(kp::kYawGyroProportional) = p(pp::kYawGyroProportional);
-  k(kp::kYawGyroIntegralGain) = p(pp::kYawGyroIntegralGain);
-  k(kp::kYawRateCommandGain) = p(pp::kYawRateCommandGain);
-  s.air_density = p(pp::kAirDensity);
-  s.rotor_radius = p(pp::kRotorRadius);
-  s.rotor_speed = p(pp::kRotorSpeed);
-  s.thrust_gain_k1 = p(pp::kAirDensity) * p(pp::kRotorSpeed) * p(pp::kRotorRadius) * p(pp::kRotorRadius) *
-                     p(pp::kLiftCurveSlope) * p(pp::kBladeCount) * p(pp::kBladeChord) / 4.0;
-  s.collective_gain = p(pp::kCollectiveLinkageGain) * p(pp::kServoGain);
-  s.collective_offset = p(pp::kCollectiveOffset);
+  // Design model: the nominal physics of the scenario's parameter set (never the true
+  // mass), mapped from the helicopter model by the generated DesignModelFromPlant.
+  Eigen::Matrix<double, bs::kNumDesignModelParameters, 1> design;
+  Eigen::Matrix<double, bs::design_model_from_plant::collective::kSize, 1> collective;
+  bs::DesignModelFromPlant<double>(context.parameters, &design, &collective);
+  k.segment<bs::kNumDesignModelParameters>(bs::kDesignModelOffset) = design;
+  namespace inversion = bs::design_model_from_plant::collective;
+  s.air_density = collective(inversion::kAirDensity);
+  s.rotor_radius = collective(inversion::kRotorRadius);
+  s.rotor_speed = collective(inversion::kRotorSpeed);
+  s.thrust_gain_k1 = collective(inversion::kThrustGainK1);
+  s.collective_gain = collective(inversion::kCollectiveGain);
+  s.collective_offset = collective(inversion::kCollectiveOffset);
 
   s.input_limit = context.input_limit;
   s.initial_mass_estimate_kg = g.Number("initial_mass_estimate_kg");

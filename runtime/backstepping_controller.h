@@ -95,7 +95,7 @@ class BacksteppingController : public Controller {
     double alpha_psi = 0.0;
     Eigen::Vector3d omega_dot = Eigen::Vector3d::Zero();  // rate derivatives the control produces
     Eigen::Vector3d lat_lon_ped = Eigen::Vector3d::Zero();  // delta_lat, delta_lon, delta_ped (unsaturated)
-    Eigen::Matrix<double, 11, 1> errors = Eigen::Matrix<double, 11, 1>::Zero();
+    Eigen::Matrix<double, bs::error::kSize, 1> errors = Eigen::Matrix<double, bs::error::kSize, 1>::Zero();
     Eigen::Vector4d network_norms = Eigen::Vector4d::Zero();  // ||H_i||^2
     InternalVector adaptation;                                // d/dt of the adaptive states
     // Analytic source only.
@@ -108,9 +108,10 @@ class BacksteppingController : public Controller {
   double CollectiveForThrust(double thrust, const Eigen::Vector3d& body_velocity) const;
 
   // Virtual controls, their derivatives from the filter, the analytic form and the exact
-  // derivative along the trajectory: [alpha_v_n, alpha_v_e, alpha_r_p, alpha_r_q, alpha_psi].
+  // derivative along the trajectory: [alpha_v_n, alpha_v_e, alpha_r_p, alpha_r_q, alpha_psi]
+  // (bs::virtual_control).
   struct DerivativeReport {
-    Eigen::Matrix<double, 5, 1> value, filter, analytic, exact;
+    Eigen::Matrix<double, bs::virtual_control::kSize, 1> value, filter, analytic, exact;
   };
   DerivativeReport Derivatives(const ControllerSnapshot& snapshot) const;
 
