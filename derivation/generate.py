@@ -114,7 +114,7 @@ class Generator:
             files.update(model_files)
             manifest['models'].append(entry)
         files[SOURCES] = emit.generate_sources_list(
-            [f['source'] for m in manifest['models'] for f in m['functions']])
+            [f['source'] for m in manifest['models'] for f in m['functions'] if 'source' in f])
         files[MANIFEST] = json.dumps(manifest, indent=2, sort_keys=False) + '\n'
         return files
 

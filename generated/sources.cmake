@@ -6,25 +6,11 @@
 # -----------------------------------------------------------------------------
 set(HELI_GENERATED_SOURCES
   backstepping/design_model_derivatives.cc
-  backstepping/design_model_from_plant.cc
-  backstepping/given_networks_filter_law.cc
-  backstepping/inputs_for_rate_derivatives.cc
   backstepping/least_parameter_analytic_law.cc
   backstepping/least_parameter_filter_law.cc
-  backstepping/network_activations.cc
-  backstepping/rate_derivatives_for_inputs.cc
   backstepping/virtual_control_jacobians.cc
-  frames/euler_rate_matrix.cc
-  frames/rotation_body_to_ned.cc
-  helicopter/dynamics.cc
   helicopter/dynamics_jacobians.cc
   helicopter/dynamics_jacobians_no_cse.cc
-  helicopter/inflow_residual.cc
   helicopter/inflow_residual_jacobians.cc
   helicopter/inflow_residual_jacobians_no_cse.cc
-  helicopter/rotor_outputs.cc
-  kinematics/dynamics.cc
-  kinematics/dynamics_jacobians.cc
-  mettler_r50/dynamics.cc
-  mettler_r50/dynamics_jacobians.cc
 )

@@ -12,6 +12,7 @@ function(heli_add_test name)
 endfunction()
 
 heli_add_test(generated_jacobians_test)
+heli_add_test(generated_tables_test)
 heli_add_test(inflow_test)
 heli_add_test(physics_test)
 heli_add_test(parameter_set_test)
@@ -30,7 +31,8 @@ add_dependencies(parameter_set_test heli)
 add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_ci_test.sh)
 
 # Tests that read shipped files (scenarios/, params/) get the source tree's path.
-foreach(test simulator_test scenario_test cli_simulation_test backstepping_derivatives_test backstepping_controller_test)
+foreach(test simulator_test scenario_test cli_simulation_test backstepping_derivatives_test backstepping_controller_test
+        generated_tables_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 foreach(test scenario_test cli_simulation_test)

@@ -3,9 +3,11 @@
 Output style follows SymForce's generated code: one header per function, templated on
 `Scalar`, fixed-size Eigen arguments, optional output pointers, a banner that says how
 to regenerate, and the operation count after common-subexpression elimination (CSE).
-Each function also gets a translation unit that instantiates it for double, compiled
-once into heli_generated; the header declares that instantiation `extern`, so that the
-users of the double version do not compile it again.
+A function of INSTANTIATE_MIN_OPS operations or more also gets a translation unit that
+instantiates it for double, compiled once into heli_generated; its header declares that
+instantiation `extern`, so that the users of the double version do not compile it again.
+(A smaller function costs less to instantiate where it is used than a translation unit
+of its own, which parses Eigen again: about 2.5 s each.)
 
 One step further than SymForce: every intermediate term is tagged with the set of
 outputs that need it, and terms that not every output needs are evaluated only when
@@ -16,21 +18,25 @@ from . import render
 from .plan import plan_function
 
 
+INSTANTIATE_MIN_OPS = 400
+
+
 def generate_function(model, spec):
     """Returns ({relative path: text}, manifest entry) for one FunctionSpec."""
     plan = plan_function(spec)
-    context = render.function_context(model, spec, plan)
-    files = {context['header']: render.function_header(model, context),
-             context['instantiation']['source']: render.function_source(model, context)}
-    entry = {
-        'name': spec.name,
-        'header': context['header'],
-        'source': context['instantiation']['source'],
+    instantiate = plan.total_ops >= INSTANTIATE_MIN_OPS
+    context = render.function_context(model, spec, plan, instantiate=instantiate)
+    files = {context['header']: render.function_header(model, context)}
+    entry = {'name': spec.name, 'header': context['header']}
+    if instantiate:
+        files[context['instantiation']['source']] = render.function_source(model, context)
+        entry['source'] = context['instantiation']['source']
+    entry.update({
         'cse': spec.use_cse,
         'ops': plan.total_ops,
         'temporaries': plan.temporaries,
         'outputs': [_output_entry(out, out_plan) for out, out_plan in zip(spec.outputs, plan.outputs)],
-    }
+    })
     return files, entry
 
 

@@ -80,7 +80,7 @@ def plan_function(spec):
 
     used = set()
     for expr in [t.expr for t in terms] + [e.expr for e in entries]:
-        used |= expr.atoms(sp.Symbol)
+        used |= expr.free_symbols
     unused = [a.name for a in spec.arguments if not any(s in used for s in a.symbols)]
 
     return FunctionPlan(blocks=_blocks(spec, terms), outputs=outputs,
@@ -111,7 +111,7 @@ def _users(replacements, entries):
     users = [set() for _ in replacements]
 
     def terms_in(expr):
-        return [position[s] for s in expr.atoms(sp.Symbol) if s in position]
+        return [position[s] for s in expr.free_symbols if s in position]
 
     for entry in entries:
         for n in terms_in(entry.expr):

@@ -31,7 +31,10 @@ from dataclasses import dataclass
 from typing import List, Tuple
 
 import sympy as sp
+from sympy.core.function import _coeff_isneg
+from sympy.core.operations import LatticeOp
 from sympy.printing.c import C99CodePrinter
+from sympy.simplify.radsimp import fraction
 from sympy.printing.precedence import precedence, PRECEDENCE
 
 # Integer powers up to this exponent are printed as repeated products.
@@ -265,9 +268,65 @@ def check_printable(expr):
         pending.extend(node.args)
 
 
+_OPS = {}  # id -> (expression, count): the count of each shared sub-expression, once
+
+
 def count_ops(expr):
-    """Operation count of one expression (SymPy's count_ops, as SymForce reports it)."""
-    return int(sp.count_ops(expr, visual=False))
+    """Operation count of one expression: SymPy's count_ops(expr, visual=False), as
+    SymForce reports it, computed once per shared sub-expression.
+
+    SymPy's count_ops walks the unshared tree (45 000 operations for the Jacobians without
+    CSE); this is its loop written as a recursion over the nodes it visits, each node's
+    count remembered.  The counts are those SymPy gives: the manifest records them and
+    test_symbolic.py compares the two."""
+    entry = _OPS.get(id(expr))
+    if entry is None:
+        entry = (expr, _count_node(expr))
+        _OPS[id(expr)] = entry
+    return entry[1]
+
+
+def _count_node(a):
+    if a.is_Rational:
+        return int(a.p < 0) + int(a.q != 1) if a is not sp.S.One else 0
+    if a.is_Mul:
+        total = 0
+        if _coeff_isneg(a):
+            total += 1  # NEG
+            a = a.as_two_terms()[1] if a.args[0] is sp.S.NegativeOne else -a
+        n, d = fraction(a)
+        if n.is_Integer:
+            return total + 1 + int(bool(n.is_negative)) + count_ops(d)  # DIV (and NEG)
+        if d is not sp.S.One:
+            return total + (0 if d.is_Integer else count_ops(d)) + 1 + count_ops(n)
+        return total + _count_generic(a)
+    if a.is_Add:
+        total, negatives = 0, 0
+        for i, term in enumerate(a.args):
+            if _coeff_isneg(term):
+                negatives += 1
+                term = -term
+            total += count_ops(term) + int(i > 0)  # SUB or ADD
+        # -x - y is NEG + SUB; -x + y counts SUB - ADD more, which is no operation more.
+        return total + int(negatives == len(a.args))
+    return _count_generic(a)
+
+
+def _count_generic(a):
+    if a.is_Pow and a.exp is sp.S.NegativeOne:
+        return 1 + count_ops(a.base)  # DIV
+    if a == sp.S.Exp1:
+        return 1
+    if a.is_Pow and a.base == sp.S.Exp1:
+        return 1 + count_ops(a.exp)
+    total = 0
+    if a.is_Mul or isinstance(a, LatticeOp):
+        total += len(a.args) - 1
+    elif a.args and (a.is_Pow or a.is_Function or isinstance(a, (sp.Derivative, sp.Integral, sp.Sum))):
+        total += 1
+    if not a.is_Symbol:
+        total += sum(count_ops(arg) for arg in a.args)
+    return total
 
 
 __all__ = ['MATH_FUNCTIONS', 'ScalarCxxPrinter', 'Statement', 'check_printable', 'count_ops',

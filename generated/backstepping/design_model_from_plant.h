@@ -82,11 +82,6 @@ void DesignModelFromPlant(const Eigen::Matrix<Scalar, 38, 1>& plant,
   }
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in backstepping/design_model_from_plant.cc.
-extern template void DesignModelFromPlant<double>(const Eigen::Matrix<double, 38, 1>& plant,
-                                                  Eigen::Matrix<double, 16, 1>* const design_model,
-                                                  Eigen::Matrix<double, 6, 1>* const collective);
-
 // Components of the outputs.
 namespace design_model_from_plant {
 namespace design_model {

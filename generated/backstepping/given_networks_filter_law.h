@@ -237,23 +237,6 @@ void GivenNetworksFilterLaw(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in backstepping/given_networks_filter_law.cc.
-extern template void GivenNetworksFilterLaw<double>(const Eigen::Matrix<double, 16, 1>& m,
-                                                    const Eigen::Matrix<double, 19, 1>& ref,
-                                                    const Eigen::Matrix<double, 6, 1>& adapt,
-                                                    const Eigen::Matrix<double, 5, 1>& filtered,
-                                                    const Eigen::Matrix<double, 6, 1>& networks,
-                                                    const Eigen::Matrix<double, 75, 1>& k,
-                                                    double* const thrust,
-                                                    double* const thrust_demand,
-                                                    Eigen::Matrix<double, 2, 1>* const alpha_v,
-                                                    Eigen::Matrix<double, 2, 1>* const alpha_r,
-                                                    double* const alpha_psi,
-                                                    Eigen::Matrix<double, 3, 1>* const rate_command,
-                                                    double* const mass_estimate_dot,
-                                                    double* const heave_bias_dot,
-                                                    Eigen::Matrix<double, 11, 1>* const errors);
-
 // Components of the outputs.
 namespace given_networks_filter_law {
 namespace rate_command = ::heli::gen::backstepping::rate_derivative;

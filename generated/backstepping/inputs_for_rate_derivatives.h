@@ -73,13 +73,6 @@ Eigen::Matrix<Scalar, 3, 1> InputsForRateDerivatives(const Eigen::Matrix<Scalar,
   return _inputs;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in backstepping/inputs_for_rate_derivatives.cc.
-extern template Eigen::Matrix<double, 3, 1> InputsForRateDerivatives<double>(
-    const Eigen::Matrix<double, 16, 1>& m,
-    const double& thrust,
-    const Eigen::Matrix<double, 3, 1>& omega_dot,
-    const Eigen::Matrix<double, 75, 1>& k);
-
 // Components of the outputs.
 namespace inputs_for_rate_derivatives {
 namespace inputs {

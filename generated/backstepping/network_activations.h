@@ -170,15 +170,6 @@ void NetworkActivations(const Eigen::Matrix<Scalar, 16, 1>& m,
   }
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in backstepping/network_activations.cc.
-extern template void NetworkActivations<double>(const Eigen::Matrix<double, 16, 1>& m,
-                                                const Eigen::Matrix<double, 19, 1>& ref,
-                                                const Eigen::Matrix<double, 75, 1>& k,
-                                                Eigen::Matrix<double, 7, 1>* const h1,
-                                                Eigen::Matrix<double, 7, 1>* const h2,
-                                                Eigen::Matrix<double, 7, 1>* const h3,
-                                                Eigen::Matrix<double, 5, 1>* const h4);
-
 }  // namespace backstepping
 }  // namespace gen
 }  // namespace heli

@@ -66,13 +66,6 @@ Eigen::Matrix<Scalar, 3, 1> RateDerivativesForInputs(const Eigen::Matrix<Scalar,
   return _omega_dot;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in backstepping/rate_derivatives_for_inputs.cc.
-extern template Eigen::Matrix<double, 3, 1> RateDerivativesForInputs<double>(
-    const Eigen::Matrix<double, 16, 1>& m,
-    const double& thrust,
-    const Eigen::Matrix<double, 3, 1>& inputs,
-    const Eigen::Matrix<double, 75, 1>& k);
-
 // Components of the outputs.
 namespace rate_derivatives_for_inputs {
 namespace omega_dot = ::heli::gen::backstepping::rate_derivative;

@@ -52,10 +52,6 @@ Eigen::Matrix<Scalar, 3, 3> EulerRateMatrix(const Eigen::Matrix<Scalar, 3, 1>& e
   return _euler_rate_matrix;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in frames/euler_rate_matrix.cc.
-extern template Eigen::Matrix<double, 3, 3> EulerRateMatrix<double>(
-    const Eigen::Matrix<double, 3, 1>& euler);
-
 }  // namespace frames
 }  // namespace gen
 }  // namespace heli

@@ -58,10 +58,6 @@ Eigen::Matrix<Scalar, 3, 3> RotationBodyToNed(const Eigen::Matrix<Scalar, 3, 1>&
   return _rotation;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in frames/rotation_body_to_ned.cc.
-extern template Eigen::Matrix<double, 3, 3> RotationBodyToNed<double>(
-    const Eigen::Matrix<double, 3, 1>& euler);
-
 }  // namespace frames
 }  // namespace gen
 }  // namespace heli

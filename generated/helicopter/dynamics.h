@@ -128,14 +128,6 @@ Eigen::Matrix<Scalar, 17, 1> Dynamics(const Eigen::Matrix<Scalar, 17, 1>& x,
   return _f;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in helicopter/dynamics.cc.
-extern template Eigen::Matrix<double, 17, 1> Dynamics<double>(
-    const Eigen::Matrix<double, 17, 1>& x,
-    const Eigen::Matrix<double, 4, 1>& u,
-    const Eigen::Matrix<double, 38, 1>& p,
-    const Eigen::Matrix<double, 6, 1>& wind,
-    const double& v_im);
-
 }  // namespace helicopter
 }  // namespace gen
 }  // namespace heli

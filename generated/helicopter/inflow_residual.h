@@ -95,15 +95,6 @@ void InflowResidual(const Eigen::Matrix<Scalar, 17, 1>& x,
   }
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in helicopter/inflow_residual.cc.
-extern template void InflowResidual<double>(const Eigen::Matrix<double, 17, 1>& x,
-                                            const Eigen::Matrix<double, 4, 1>& u,
-                                            const Eigen::Matrix<double, 38, 1>& p,
-                                            const Eigen::Matrix<double, 6, 1>& wind,
-                                            const double& v_im,
-                                            double* const g,
-                                            double* const dg_dv_im);
-
 }  // namespace helicopter
 }  // namespace gen
 }  // namespace heli

@@ -84,14 +84,6 @@ Eigen::Matrix<Scalar, 3, 1> RotorOutputs(const Eigen::Matrix<Scalar, 17, 1>& x,
   return _rotor;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in helicopter/rotor_outputs.cc.
-extern template Eigen::Matrix<double, 3, 1> RotorOutputs<double>(
-    const Eigen::Matrix<double, 17, 1>& x,
-    const Eigen::Matrix<double, 4, 1>& u,
-    const Eigen::Matrix<double, 38, 1>& p,
-    const Eigen::Matrix<double, 6, 1>& wind,
-    const double& v_im);
-
 // Components of the outputs.
 namespace rotor_outputs {
 namespace rotor {

@@ -75,11 +75,6 @@ Eigen::Matrix<Scalar, 6, 1> Dynamics(const Eigen::Matrix<Scalar, 6, 1>& x,
   return _f;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in kinematics/dynamics.cc.
-extern template Eigen::Matrix<double, 6, 1> Dynamics<double>(const Eigen::Matrix<double, 6, 1>& x,
-                                                             const Eigen::Matrix<double, 6, 1>& u,
-                                                             const Eigen::Matrix<double, 13, 1>& p);
-
 }  // namespace kinematics
 }  // namespace gen
 }  // namespace heli

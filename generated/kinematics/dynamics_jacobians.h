@@ -229,15 +229,6 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 6, 1>& x,
   }
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in kinematics/dynamics_jacobians.cc.
-extern template void DynamicsJacobians<double>(const Eigen::Matrix<double, 6, 1>& x,
-                                               const Eigen::Matrix<double, 6, 1>& u,
-                                               const Eigen::Matrix<double, 13, 1>& p,
-                                               Eigen::Matrix<double, 6, 1>* const f,
-                                               Eigen::Matrix<double, 6, 6>* const df_dx,
-                                               Eigen::Matrix<double, 6, 6>* const df_du,
-                                               Eigen::Matrix<double, 6, 13>* const df_dp);
-
 }  // namespace kinematics
 }  // namespace gen
 }  // namespace heli

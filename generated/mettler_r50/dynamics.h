@@ -60,12 +60,6 @@ Eigen::Matrix<Scalar, 13, 1> Dynamics(const Eigen::Matrix<Scalar, 13, 1>& x,
   return _f;
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in mettler_r50/dynamics.cc.
-extern template Eigen::Matrix<double, 13, 1> Dynamics<double>(
-    const Eigen::Matrix<double, 13, 1>& x,
-    const Eigen::Matrix<double, 4, 1>& u,
-    const Eigen::Matrix<double, 41, 1>& p);
-
 }  // namespace mettler_r50
 }  // namespace gen
 }  // namespace heli

@@ -197,15 +197,6 @@ void DynamicsJacobians(const Eigen::Matrix<Scalar, 13, 1>& x,
   }
 }  // NOLINT(readability/fn_size)
 
-// Compiled for double once, in mettler_r50/dynamics_jacobians.cc.
-extern template void DynamicsJacobians<double>(const Eigen::Matrix<double, 13, 1>& x,
-                                               const Eigen::Matrix<double, 4, 1>& u,
-                                               const Eigen::Matrix<double, 41, 1>& p,
-                                               Eigen::Matrix<double, 13, 1>* const f,
-                                               Eigen::Matrix<double, 13, 13>* const df_dx,
-                                               Eigen::Matrix<double, 13, 4>* const df_du,
-                                               Eigen::Matrix<double, 13, 41>* const df_dp);
-
 }  // namespace mettler_r50
 }  // namespace gen
 }  // namespace heli
