@@ -13,6 +13,7 @@ add_library(heli_identification
   output_error.cc
   segment_simulator.cc
   signals.cc
+  types.cc
   uncertainty.cc
   uniform_log.cc
   units.cc)

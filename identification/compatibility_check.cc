@@ -143,13 +143,13 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
   }
   for (const Estimate& e : estimates) {
     for (ChannelCheck& ch : result.channels) {
-      if (e.kind == "parameter" && e.name == ch.name + "_scale") {
+      if (e.kind == EstimateKind::kParameter && e.name == ch.name + "_scale") {
         ch.scale = e.estimate;
         ch.scale_std = e.std;
-      } else if (e.kind == "parameter" && e.name == ch.name + "_bias") {
+      } else if (e.kind == EstimateKind::kParameter && e.name == ch.name + "_bias") {
         ch.bias = e.estimate;
         ch.bias_std = e.std;
-      } else if (e.kind == "delay" && e.name == ch.name) {
+      } else if (e.kind == EstimateKind::kDelay && e.name == ch.name) {
         // The model reads u(t - tau): the channel is late by -tau.
         ch.time_shift_s = -e.estimate;
         ch.time_shift_s_std = e.std;

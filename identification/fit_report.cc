@@ -72,7 +72,7 @@ Json UncertaintyJson(const UncertaintyResult& u) {
   Json eigen = Json::array();
   for (const double v : u.information_eigenvalues) eigen.push_back(Number(v));
   return {{"available", u.available},
-          {"method", u.method},
+          {"method", CovarianceMethodToString(u.method)},
           {"corrected_for_coloured_residuals", u.corrected},
           {"pseudo_inverse", u.pseudo_inverse},
           {"residual_variance_factor", Number(u.residual_variance_factor)},
@@ -152,7 +152,6 @@ Json FitJson(const IdentifyReport& report) {
   for (const OutputFit& o : fit.outputs) outputs.push_back(o.name);
   Json windows = Json::array();
   for (const TimeWindow& w : request.log.windows) windows.push_back({w.begin_s, w.end_s});
-  const char* loss[] = {"none", "huber", "cauchy", "soft_l1"};
   j["settings"] = {
       {"simulated_states", fit.simulated_states},
       {"outputs", outputs},
@@ -165,18 +164,17 @@ Json FitJson(const IdentifyReport& report) {
       {"segments", fit.segments.size()},
       {"substeps", request.fit.substeps},
       {"input_interpolation", request.fit.hold_inputs ? "zero_order_hold" : "cubic_hermite"},
-      {"derivatives", request.fit.derivatives == DerivativeMethod::kAnalytic ? "analytic" : "autodiff"},
-      {"loss", loss[static_cast<int>(request.fit.loss)]},
+      {"derivatives", DerivativeMethodToString(request.fit.derivatives)},
+      {"loss", LossKindToString(request.fit.loss)},
       {"loss_scale", request.fit.loss_scale},
       {"continuity_weight", request.fit.continuity_weight},
       {"segment_input_biases", request.fit.segment_bias_inputs}};
   Json parameters = Json::object(), delays = Json::object(), biases = Json::object();
   std::vector<std::string> names;
   for (const Estimate& e : fit.estimates) {
-    if (e.kind == "parameter") parameters[e.name] = EstimateJson(e);
-    if (e.kind == "delay") delays[e.name] = EstimateJson(e);
-    if (e.kind == "output_bias") biases[e.name] = EstimateJson(e);
-    names.push_back(e.kind == "parameter" ? e.name : e.kind + ":" + e.name);
+    Json& group = e.kind == EstimateKind::kParameter ? parameters : e.kind == EstimateKind::kDelay ? delays : biases;
+    group[e.name] = EstimateJson(e);
+    names.push_back(EstimateLabel(e));
   }
   j["parameters"] = parameters;
   j["delays"] = delays;
@@ -193,12 +191,12 @@ Json FitJson(const IdentifyReport& report) {
   j["uncertainty"] = UncertaintyJson(fit.uncertainty);
   j["solver"] = {{"fits", fit.solver.fits},
                  {"iterations", fit.solver.iterations},
-                 {"termination", fit.solver.termination},
+                 {"termination", ceres::TerminationTypeToString(fit.solver.termination)},
                  {"initial_cost", Number(fit.solver.initial_cost)},
                  {"final_cost", Number(fit.solver.final_cost)},
                  {"residuals", fit.solver.num_residuals},
                  {"unknowns", fit.solver.num_unknowns},
-                 {"linear_solver", fit.solver.linear_solver}};
+                 {"linear_solver", ceres::LinearSolverTypeToString(fit.solver.linear_solver)}};
   j["compatibility"] = report.check ? CompatibilityJson(*report.check, report.log) : Json(nullptr);
   std::vector<std::string> warnings;
   if (report.check) {
@@ -228,7 +226,7 @@ std::string ParameterFileYaml(const IdentifyReport& report, const std::string& n
     const std::string pname = model->parameter(i).name;
     std::string source = report.init.sources[i];
     for (const Estimate& e : report.fit.estimates) {
-      if (e.kind != "parameter" || e.name != pname) continue;
+      if (e.kind != EstimateKind::kParameter || e.name != pname) continue;
       std::ostringstream s;
       s.precision(4);
       s << "identified by heli identify from " << report.log.flight.path << ": " << e.estimate << " +- "
@@ -278,11 +276,11 @@ void WriteReport(const std::string& directory, const OutputErrorResult& fit, con
   md << "Model `" << fit.model << "`; simulated states: ";
   for (size_t i = 0; i < fit.simulated_states.size(); ++i) md << (i ? ", " : "") << "`" << fit.simulated_states[i] << "`";
   md << "; " << fit.segments.size() << " segments; " << fit.solver.fits << " fit(s), " << fit.solver.iterations
-     << " iterations, termination " << fit.solver.termination << ".\n\n";
+     << " iterations, termination " << ceres::TerminationTypeToString(fit.solver.termination) << ".\n\n";
   md << "| unknown | estimate | std | CR % | insensitivity % | at bound | unit | initial |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const Estimate& e : fit.estimates) {
-    md << "| " << (e.kind == "parameter" ? e.name : e.kind + ":" + e.name) << " | " << Format(e.estimate, 6) << " | "
+    md << "| " << EstimateLabel(e) << " | " << Format(e.estimate, 6) << " | "
        << Format(e.std, 3) << " | " << Format(e.cr_percent, 3) << " | " << Format(e.insensitivity_percent, 3) << " | "
        << (e.at_bound ? "yes" : "no") << " | " << e.unit << " | " << Format(e.initial, 6) << " |\n";
   }

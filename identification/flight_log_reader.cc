@@ -20,7 +20,7 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 }
 
 LogFormat ResolveFormat(const std::string& log_path, const LogMapping& mapping) {
-  if (mapping.format != LogFormat::kFromExtension) return mapping.format;
+  if (mapping.format) return *mapping.format;
   if (EndsWith(log_path, ".csv")) return LogFormat::kCsv;
   if (EndsWith(log_path, ".mat")) return LogFormat::kMat;
   throw InputError(log_path + ": cannot tell the log format from the file name; set `format: csv` "

@@ -1,28 +1,11 @@
 #include "identification/identify.h"
 
-#include <cmath>
-#include <cstdlib>
-
 #include "runtime/errors.h"
 #include "runtime/parameter_set.h"
 #include "runtime/text.h"
 
 namespace heli {
 namespace ident {
-TimeWindow ParseWindow(const std::string& text) {
-  const size_t colon = text.find(':');
-  TimeWindow w;
-  auto number = [&](const std::string& s, double* value) {
-    char* end = nullptr;
-    *value = std::strtod(s.c_str(), &end);
-    return !s.empty() && *end == '\0' && std::isfinite(*value);
-  };
-  if (colon == std::string::npos || !number(text.substr(0, colon), &w.begin_s) ||
-      !number(text.substr(colon + 1), &w.end_s) || !(w.begin_s < w.end_s)) {
-    throw InputError("--window " + text + ": expected BEGIN:END in seconds with BEGIN < END");
-  }
-  return w;
-}
 
 std::vector<std::string> SimulationPreset(const IdentModel& model, const std::string& name) {
   const std::string m = model.name();
@@ -106,7 +89,8 @@ IdentifyReport RunIdentification(const IdentifyRequest& request) {
     }
   }
 
-  const bool remove_trim = request.remove_trim.value_or(model->perturbation_model());
+  const bool remove_trim = request.remove_trim == TrimRemoval::kAuto ? model->perturbation_model()
+                                                                     : request.remove_trim == TrimRemoval::kOn;
   UniformLog log = report.log.uniform;
   if (remove_trim) {
     std::vector<std::string> names;

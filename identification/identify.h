@@ -13,6 +13,7 @@
 #include "identification/ident_model.h"
 #include "identification/log_mapping.h"
 #include "identification/output_error.h"
+#include "identification/types.h"
 #include "identification/uniform_log.h"
 
 namespace heli {
@@ -43,7 +44,7 @@ struct IdentifyRequest {
   std::string init;                 // parameter file or shipped set; empty: the model's default
   std::vector<std::pair<std::string, double>> set_values;  // start values overriding `init`
   OutputErrorOptions fit;           // initial_parameters and runs are filled in
-  std::optional<bool> remove_trim;  // default: for perturbation models
+  TrimRemoval remove_trim = TrimRemoval::kAuto;  // kAuto: for perturbation models
   bool check = true;                // run the compatibility check first (when possible)
   CompatibilityOptions check_options;
 };
@@ -59,9 +60,6 @@ struct IdentifyReport {
 };
 
 IdentifyReport RunIdentification(const IdentifyRequest& request);
-
-// "t0:t1" (seconds); throws InputError.
-TimeWindow ParseWindow(const std::string& text);
 
 // The states of a named channel of `model` ("rates_flapping", "roll", "pitch", "yaw",
 // "heave", "full"; docs/identification.md), or an empty list when `name` is not a preset.

@@ -31,7 +31,6 @@ SignalSource ReadSource(const std::string& path, const YAML::Node& node, const s
                      "unknown unit '" + source.unit + "' (known: " + KnownUnitList() + ")");
     }
   }
-  if (node["frame"]) source.frame = ReadString(path, node["frame"], key + ".frame");
   if (node["sign"]) {
     source.sign = ReadFiniteDouble(path, node["sign"], key + ".sign");
     if (source.sign != 1.0 && source.sign != -1.0) {
@@ -43,57 +42,57 @@ SignalSource ReadSource(const std::string& path, const YAML::Node& node, const s
     if (source.scale == 0.0) ThrowYamlError(path, node["scale"], key + ".scale", "must not be 0");
   }
   if (node["offset"]) source.offset = ReadFiniteDouble(path, node["offset"], key + ".offset");
-  if (node["optional"]) {
-    const std::string text = ReadString(path, node["optional"], key + ".optional");
-    if (text != "true" && text != "false") {
-      ThrowYamlError(path, node["optional"], key + ".optional", "expected true or false");
-    }
-    source.optional = text == "true";
-  }
+  if (node["optional"]) source.optional = ReadBool(path, node["optional"], key + ".optional");
   return source;
+}
+
+// The text of a `frame:` key ("" when absent).
+std::string FrameText(const std::string& path, const YAML::Node& node, const std::string& key) {
+  return node["frame"] ? ReadString(path, node["frame"], key + ".frame") : std::string();
+}
+
+// The error for a `frame:` that is unknown or does not apply to the signal's axis.
+[[noreturn]] void ThrowFrameMismatch(const std::string& signal, const std::string& frame, const std::string& where) {
+  const SignalInfo* info = FindSignal(signal);
+  const SignalAxis axis = info != nullptr ? info->axis : SignalAxis::kScalar;
+  const char* expected = IsBodyAxis(axis)    ? "frd or flu (body axes)"
+                         : IsEarthAxis(axis) ? "ned or enu (earth axes)"
+                         : IsEulerAngle(axis) ? "frd_ned or flu_enu (Euler angles)"
+                                              : "no frame (this signal has no axis)";
+  throw InputError(where + ": signals." + signal + ".frame: '" + frame +
+                   "' does not apply to this signal; expected " + expected);
 }
 
 }  // namespace
 
-void FrameConversion(const std::string& signal, const std::string& frame, const std::string& where,
+void FrameConversion(const std::string& signal, std::optional<AxisFrame> frame, const std::string& where,
                      double* sign, double* constant) {
   *sign = 1.0;
   *constant = 0.0;
+  if (!frame) return;
   const SignalInfo* info = FindSignal(signal);
   const SignalAxis axis = info != nullptr ? info->axis : SignalAxis::kScalar;
-  const bool body = axis == SignalAxis::kBodyX || axis == SignalAxis::kBodyY ||
-                    axis == SignalAxis::kBodyZ;
-  const bool ned = axis == SignalAxis::kNorth || axis == SignalAxis::kEast ||
-                   axis == SignalAxis::kDown;
-  const bool euler = axis == SignalAxis::kRollAngle || axis == SignalAxis::kPitchAngle ||
-                     axis == SignalAxis::kYawAngle;
-  if (frame.empty()) return;
-  if (body && (frame == "frd" || frame == "flu")) {
+  if (IsBodyAxis(axis) && (*frame == AxisFrame::kFrd || *frame == AxisFrame::kFlu)) {
     // FLU: y left and z up, so the y and z components (and rates about them) flip.
-    if (frame == "flu" && axis != SignalAxis::kBodyX) *sign = -1.0;
+    if (*frame == AxisFrame::kFlu && axis != SignalAxis::kBodyX) *sign = -1.0;
     return;
   }
-  if (ned && (frame == "ned" || frame == "enu")) {
+  if (IsEarthAxis(axis) && (*frame == AxisFrame::kNed || *frame == AxisFrame::kEnu)) {
     // ENU: the column holds the component along the same geographic axis; up = -down.
-    if (frame == "enu" && axis == SignalAxis::kDown) *sign = -1.0;
+    if (*frame == AxisFrame::kEnu && axis == SignalAxis::kDown) *sign = -1.0;
     return;
   }
-  if (euler && (frame == "frd_ned" || frame == "flu_enu")) {
+  if (IsEulerAngle(axis) && (*frame == AxisFrame::kFrdNed || *frame == AxisFrame::kFluEnu)) {
     // FLU body in ENU: roll is the same, pitch is positive nose down, and yaw is measured
     // from east, counter-clockwise seen from above: psi_NED = pi/2 - psi_ENU.
-    if (frame == "flu_enu" && axis == SignalAxis::kPitchAngle) *sign = -1.0;
-    if (frame == "flu_enu" && axis == SignalAxis::kYawAngle) {
+    if (*frame == AxisFrame::kFluEnu && axis == SignalAxis::kPitchAngle) *sign = -1.0;
+    if (*frame == AxisFrame::kFluEnu && axis == SignalAxis::kYawAngle) {
       *sign = -1.0;
       *constant = M_PI / 2.0;
     }
     return;
   }
-  const char* expected = body    ? "frd or flu (body axes)"
-                         : ned   ? "ned or enu (earth axes)"
-                         : euler ? "frd_ned or flu_enu (Euler angles)"
-                                 : "no frame (this signal has no axis)";
-  throw InputError(where + ": signals." + signal + ".frame: '" + frame +
-                   "' does not apply to this signal; expected " + expected);
+  ThrowFrameMismatch(signal, AxisFrameToString(*frame), where);
 }
 
 LogMapping LoadLogMapping(const std::string& path) {
@@ -108,16 +107,14 @@ LogMapping LoadLogMapping(const std::string& path) {
   }
   if (doc.root["format"]) {
     const std::string format = ReadString(path, doc.root["format"], "format");
-    if (format == "csv") {
-      mapping.format = LogFormat::kCsv;
-    } else if (format == "mat") {
-      mapping.format = LogFormat::kMat;
-    } else {
+    LogFormat value;
+    if (!StringToLogFormat(format, &value)) {
       ThrowYamlError(path, doc.root["format"], "format", "expected csv or mat, got '" + format + "'");
     }
+    mapping.format = value;
   }
   mapping.time = ReadSource(path, RequireKey(path, doc.root, "", "time"), "time", "time");
-  if (!mapping.time.frame.empty()) {
+  if (!FrameText(path, doc.root["time"], "time").empty()) {
     ThrowYamlError(path, doc.root["time"], "time.frame", "time has no frame");
   }
   if (!mapping.time.unit.empty()) {
@@ -162,8 +159,14 @@ LogMapping LoadLogMapping(const std::string& path) {
                            info->description + ")");
       }
     }
+    const std::string frame = FrameText(path, item.second, key);
+    if (!frame.empty()) {
+      AxisFrame value;
+      if (!StringToAxisFrame(frame, &value)) ThrowFrameMismatch(name, frame, source.where);
+      source.frame = value;
+    }
     double sign = 1.0, constant = 0.0;
-    FrameConversion(name, source.frame, source.where, &sign, &constant);
+    FrameConversion(name, source.frame, source.where, &sign, &constant);  // throws if it does not apply
     mapping.signals.push_back(source);
   }
   if (doc.root["ignore"]) {

@@ -17,20 +17,21 @@
 // body axes, ENU, FLU/ENU Euler angles) to the project's FRD/NED one.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "identification/types.h"
+
 namespace heli {
 namespace ident {
-
-enum class LogFormat { kFromExtension, kCsv, kMat };
 
 struct SignalSource {
   std::string signal;    // known signal name (signals.h); "time" for the time stamps
   std::string column;    // CSV: column name; MAT: 1-based column number of `variable`
   std::string variable;  // MAT: variable name (struct fields as a.b); empty for CSV
   std::string unit;      // unit of the raw values; empty: take the CSV header's unit
-  std::string frame;     // axis convention; empty: the project's (FRD body, NED)
+  std::optional<AxisFrame> frame;  // axis convention; none: the project's (FRD body, NED)
   double sign = 1.0;
   double scale = 1.0;
   double offset = 0.0;   // SI units, added after scaling
@@ -42,7 +43,7 @@ struct LogMapping {
   std::string path;
   std::string name;
   std::string description;
-  LogFormat format = LogFormat::kFromExtension;
+  std::optional<LogFormat> format;  // none: from the log's extension
   SignalSource time;
   double sample_rate_hz = 0.0;  // resampling rate; 0: from the median time step
   std::vector<SignalSource> signals;
@@ -56,7 +57,7 @@ LogMapping LoadLogMapping(const std::string& path);
 // The sign and the additive constant that convert a value in axis convention `frame` to
 // the project's convention for `signal` (yaw in ENU: psi_NED = pi/2 - psi_ENU); throws
 // InputError "<where>: ..." if the frame does not apply to the signal.
-void FrameConversion(const std::string& signal, const std::string& frame, const std::string& where,
+void FrameConversion(const std::string& signal, std::optional<AxisFrame> frame, const std::string& where,
                      double* sign, double* constant);
 
 }  // namespace ident

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <thread>
 
@@ -389,31 +388,6 @@ double RobustScale(std::vector<double> values) {
 }
 
 }  // namespace
-
-void ParseLoss(const std::string& text, LossKind* kind, double* scale) {
-  const size_t colon = text.find(':');
-  const std::string name = text.substr(0, colon);
-  *scale = 1.0;
-  if (colon != std::string::npos) {
-    char* end = nullptr;
-    const std::string value = text.substr(colon + 1);
-    *scale = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !(*scale > 0.0)) {
-      throw InputError("--loss " + text + ": the scale after ':' must be a positive number");
-    }
-  }
-  if (name == "none") {
-    *kind = LossKind::kNone;
-  } else if (name == "huber") {
-    *kind = LossKind::kHuber;
-  } else if (name == "cauchy") {
-    *kind = LossKind::kCauchy;
-  } else if (name == "soft_l1") {
-    *kind = LossKind::kSoftLOne;
-  } else {
-    throw InputError("--loss " + text + ": expected none, huber, cauchy or soft_l1 (optionally :scale)");
-  }
-}
 
 OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog& log,
                                       const OutputErrorOptions& options) {
@@ -890,7 +864,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     if (nob > 0) ordering->AddElementToGroup(data.out_bias.data(), 1);
     solver_options.linear_solver_ordering = ordering;
   }
-  result.solver.linear_solver = ceres::LinearSolverTypeToString(solver_options.linear_solver_type);
+  result.solver.linear_solver = solver_options.linear_solver_type;
   result.solver.num_residuals = problem.NumResiduals();
   result.solver.num_unknowns = unknowns;
 
@@ -912,7 +886,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     result.solver.iterations += static_cast<int>(summary.iterations.size()) - 1;
     if (fit == 0) result.solver.initial_cost = summary.initial_cost;
     result.solver.final_cost = summary.final_cost;
-    result.solver.termination = ceres::TerminationTypeToString(summary.termination_type);
+    result.solver.termination = summary.termination_type;
     if (summary.termination_type == ceres::FAILURE || !std::isfinite(summary.final_cost)) {
       throw NumericalError("Ceres could not fit the model: " + summary.message);
     }
@@ -947,7 +921,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     Estimate e;
     e.name = model.parameter(index).name;
     e.unit = model.parameter(index).unit;
-    e.kind = "parameter";
+    e.kind = EstimateKind::kParameter;
     e.initial = setup.parameters[index];
     e.estimate = data.theta[l];
     e.lower = lower[l];
@@ -962,7 +936,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     Estimate e;
     e.name = input_names(setup.delayed_inputs[l]);
     e.unit = "s";
-    e.kind = "delay";
+    e.kind = EstimateKind::kDelay;
     e.initial = options.initial_delay_s;
     e.estimate = data.delays[l];
     e.lower = options.delay_lower_s;
@@ -976,7 +950,7 @@ OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog&
     Estimate e;
     e.name = state_names(output_states[o]);
     e.unit = model.state(output_states[o]).unit;
-    e.kind = "output_bias";
+    e.kind = EstimateKind::kOutputBias;
     e.estimate = data.out_bias[b];
     e.scale = data.sigma[o];
     result.estimates.push_back(e);

@@ -24,16 +24,16 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <ceres/types.h>
 
 #include "identification/ident_model.h"
 #include "identification/segment_simulator.h"
+#include "identification/types.h"
 #include "identification/uncertainty.h"
 #include "identification/uniform_log.h"
 
 namespace heli {
 namespace ident {
-
-enum class LossKind { kNone, kHuber, kCauchy, kSoftLOne };
 
 struct Prior {
   double mean = 0.0;
@@ -103,12 +103,13 @@ struct FitTrace {
 struct SolverReport {
   int iterations = 0;
   int fits = 0;               // solves, including the noise-level refits
-  std::string termination;    // CONVERGENCE, NO_CONVERGENCE, ...
+  // Of the last solve; printed with ceres::TerminationTypeToString (CONVERGENCE, ...).
+  ceres::TerminationType termination = ceres::FAILURE;
   double initial_cost = 0.0;
   double final_cost = 0.0;
   int num_residuals = 0;
   int num_unknowns = 0;
-  std::string linear_solver;
+  ceres::LinearSolverType linear_solver = ceres::DENSE_QR;  // ceres::LinearSolverTypeToString
 };
 
 struct OutputErrorResult {
@@ -133,9 +134,6 @@ struct OutputErrorResult {
 // simulation cannot be evaluated at the start point, Ceres reports failure).
 OutputErrorResult IdentifyOutputError(const IdentModel& model, const UniformLog& log,
                                       const OutputErrorOptions& options);
-
-// Parses "none", "huber", "cauchy", "soft_l1" with an optional ":scale"; throws InputError.
-void ParseLoss(const std::string& text, LossKind* kind, double* scale);
 
 }  // namespace ident
 }  // namespace heli

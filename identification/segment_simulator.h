@@ -27,12 +27,11 @@
 #include <ceres/cubic_interpolation.h>
 
 #include "identification/ident_model.h"
+#include "identification/types.h"
 #include "identification/uniform_log.h"
 
 namespace heli {
 namespace ident {
-
-enum class DerivativeMethod { kAnalytic, kAutodiff };
 
 // A logged signal on the uniform grid, interpolated at fractional sample indices.
 class SampledSignal {

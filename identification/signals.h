@@ -25,6 +25,16 @@ enum class SignalAxis {
   kYawAngle,
 };
 
+inline bool IsBodyAxis(SignalAxis a) {
+  return a == SignalAxis::kBodyX || a == SignalAxis::kBodyY || a == SignalAxis::kBodyZ;
+}
+inline bool IsEarthAxis(SignalAxis a) {
+  return a == SignalAxis::kNorth || a == SignalAxis::kEast || a == SignalAxis::kDown;
+}
+inline bool IsEulerAngle(SignalAxis a) {
+  return a == SignalAxis::kRollAngle || a == SignalAxis::kPitchAngle || a == SignalAxis::kYawAngle;
+}
+
 struct SignalInfo {
   const char* name;
   const char* unit;  // SI

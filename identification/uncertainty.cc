@@ -122,6 +122,11 @@ MatrixXd SymmetricInverse(const MatrixXd& m) {
 
 }  // namespace
 
+std::string EstimateLabel(const Estimate& estimate) {
+  if (estimate.kind == EstimateKind::kParameter) return estimate.name;
+  return std::string(EstimateKindToString(estimate.kind)) + ":" + estimate.name;
+}
+
 double ChiSquareSurvival(double x, int k) {
   if (!(x > 0.0)) return 1.0;
   const double a = 0.5 * k, half_x = 0.5 * x;
@@ -291,8 +296,7 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
       for (const auto& [magnitude, k] : order) {
         if (-magnitude < 0.1) break;
         const Estimate& e = est[free_reported[k]];
-        combination.components.emplace_back(e.kind == "parameter" ? e.name : e.kind + ":" + e.name,
-                                            eigen.eigenvectors()(k, i));
+        combination.components.emplace_back(EstimateLabel(e), eigen.eigenvectors()(k, i));
       }
       std::string text;
       for (const auto& [name, coefficient] : combination.components) {
@@ -327,7 +331,8 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
   const double dense_bytes = 8.0 * n_rows * columns.total;
   covariance_options.algorithm_type =
       dense_bytes <= options.dense_covariance_limit_bytes ? ceres::DENSE_SVD : ceres::SPARSE_QR;
-  result.method = covariance_options.algorithm_type == ceres::DENSE_SVD ? "dense_svd" : "sparse_qr";
+  result.method = covariance_options.algorithm_type == ceres::DENSE_SVD ? CovarianceMethod::kDenseSvd
+                                                                        : CovarianceMethod::kSparseQr;
   covariance_options.apply_loss_function = true;
   covariance_options.num_threads = 1;
   // Ceres refuses (and logs) a rank-deficient information matrix unless asked for a
@@ -434,12 +439,12 @@ UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
   }
   for (int i = 0; i < n_reported; ++i) {
     if (at_bound[i]) continue;
-    if (est[i].kind == "parameter" && est[i].cr_percent > options.cr_percent_limit) {
+    if (est[i].kind == EstimateKind::kParameter && est[i].cr_percent > options.cr_percent_limit) {
       result.warnings.push_back(est[i].name + ": Cramer-Rao bound " + FormatNumber(est[i].cr_percent) +
                                 " % of the estimate (CIFER acceptance <= " +
                                 FormatNumber(options.cr_percent_limit) + " %): poorly identified");
     }
-    if (est[i].kind == "parameter" && est[i].insensitivity_percent > options.insensitivity_percent_limit) {
+    if (est[i].kind == EstimateKind::kParameter && est[i].insensitivity_percent > options.insensitivity_percent_limit) {
       result.warnings.push_back(est[i].name + ": insensitivity " + FormatNumber(est[i].insensitivity_percent) +
                                 " % (CIFER acceptance <= " + FormatNumber(options.insensitivity_percent_limit) +
                                 " %): the outputs hardly depend on it");

@@ -28,6 +28,8 @@
 #include <Eigen/Core>
 #include <ceres/problem.h>
 
+#include "identification/types.h"
+
 namespace heli {
 namespace ident {
 
@@ -48,7 +50,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct Estimate {
   std::string name;
   std::string unit;
-  std::string kind;  // "parameter", "delay", "output_bias"
+  EstimateKind kind = EstimateKind::kParameter;
   double initial = 0.0;
   double estimate = 0.0;
   double lower = -std::numeric_limits<double>::infinity();
@@ -62,6 +64,10 @@ struct Estimate {
   double insensitivity_percent = kNaN;  // 100 / (|estimate| sqrt(H_ii)), x0 eliminated
   double scale = 1.0;           // magnitude for relative sensitivities (|estimate| or 1)
 };
+
+// How an estimate is named in tables, correlation lists and warnings: a parameter by its
+// name, the others as kind:name ("delay:delta_lat", "output_bias:roll_rate").
+std::string EstimateLabel(const Estimate& estimate);
 
 struct WhitenessTest {
   int samples = 0;
@@ -81,7 +87,7 @@ struct UncertaintyResult {
   bool available = false;      // a covariance was computed
   bool pseudo_inverse = false; // from a rank-deficient information matrix
   bool corrected = false;      // the coloured-residual correction was applied
-  std::string method;          // "dense_svd" or "sparse_qr"
+  CovarianceMethod method = CovarianceMethod::kNotComputed;
   Eigen::MatrixXd covariance;  // of the estimates, as reported
   Eigen::MatrixXd correlation;
   std::vector<double> information_eigenvalues;  // scaled, reduced; ascending

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -189,6 +190,41 @@ TEST(IdentificationCliTest, BadInputExitsWithStatusTwoAndAClearMessage) {
   EXPECT_NE(err.find("no excitation for lat_linkage_gain"), std::string::npos) << err;
   // Nothing was written by any failed run.
   EXPECT_FALSE(testing::FileExists(fit));
+}
+
+// Option values are checked by the command line before anything is read (exit status 1,
+// a usage error, with a message naming the option and the value), and --help shows the
+// defaults of the library's option structs.
+TEST(IdentificationCliTest, OptionValuesAreValidatedAndDefaultsComeFromTheOptionStructs) {
+  const std::string identify = "identify never_read.csv --mapping never_read.yaml --params rotor_time_constant ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {identify + "--derivatives numeric", "--derivatives: numeric not in {analytic,autodiff}"},
+      {identify + "--loss hubr", "--loss: 'hubr': expected none, huber, cauchy, soft_l1 (optionally :scale)"},
+      {identify + "--loss huber:-1", "--loss: 'huber:-1': the scale after ':' must be a positive number"},
+      {identify + "--segment 0", "--segment: '0' is not a number > 0"},
+      {identify + "--continuity -1", "--continuity: '-1' is not a number >= 0"},
+      {identify + "--remove-trim maybe", "--remove-trim: maybe not in {auto,on,off}"},
+      {identify + "--model helicopterx", "--model: helicopterx not in {helicopter,mettler_r50,kinematics}"},
+      {"check-log never_read.csv --mapping never_read.yaml --threads 0", "--threads: '0' is not a number > 0"}};
+  for (const auto& [args, message] : cases) {
+    std::string err;
+    EXPECT_EQ(RunHeli(args, &err), 1) << args;
+    EXPECT_NE(err.find(message), std::string::npos) << args << "\n" << err;
+  }
+  auto shown = [](double value) {
+    std::ostringstream s;
+    s << value;
+    return s.str();
+  };
+  const ident::OutputErrorOptions fit;
+  std::string help;
+  ASSERT_EQ(RunHeli("identify --help", nullptr, &help), 0);
+  EXPECT_NE(help.find("--segment FLOAT:POSITIVE=" + shown(fit.segment_s)), std::string::npos) << help;
+  EXPECT_NE(help.find("--delay-max FLOAT=" + shown(fit.delay_upper_s)), std::string::npos) << help;
+  EXPECT_NE(help.find("--derivatives TEXT:{analytic,autodiff}=analytic"), std::string::npos) << help;
+  ASSERT_EQ(RunHeli("check-log --help", nullptr, &help), 0);
+  EXPECT_NE(help.find("--segment FLOAT:POSITIVE=" + shown(ident::CompatibilityOptions().segment_s)), std::string::npos)
+      << help;
 }
 
 TEST(IdentificationCliTest, FailedRunLeavesAnExistingOutputUntouched) {

@@ -54,13 +54,13 @@ TEST_F(IdentificationDelayTest, ModelledDelayIsEstimatedAndTheParametersAreUnbia
   const ident::IdentifyReport report = Fit(true);
   const ParameterSet truth = LoadParameterSet(kDefaultParameterSet);
   for (const char* axis : {"delta_lat", "delta_lon"}) {
-    const ident::Estimate& d = testing::FindEstimate(report.fit, axis, "delay");
+    const ident::Estimate& d = testing::FindEstimate(report.fit, axis, ident::EstimateKind::kDelay);
     std::printf("  delay of %s: %.2f +- %.2f ms (truth 20 ms)\n", axis, 1000 * d.estimate, 1000 * d.std);
     EXPECT_LT(std::abs(d.estimate - kDelay), 3 * d.std) << axis;
     EXPECT_LT(d.std, 0.002) << axis;  // a 20 ms delay is resolved to better than 2 ms
   }
   for (const char* n : kNames) {
-    const ident::Estimate& e = testing::FindEstimate(report.fit, n, "parameter");
+    const ident::Estimate& e = testing::FindEstimate(report.fit, n);
     const double t = truth.values(FindParameter(n));
     std::printf("  modelled:   %-20s %.5g +- %.2g (%+.1f %%, %+.2f std)\n", n, e.estimate, e.std,
                 100 * (e.estimate - t) / t, (e.estimate - t) / e.std);
@@ -72,13 +72,13 @@ TEST_F(IdentificationDelayTest, UnmodelledDelayBiasesTheFlappingTimeConstant) {
   const ident::IdentifyReport report = Fit(false);
   const ParameterSet truth = LoadParameterSet(kDefaultParameterSet);
   for (const char* n : kNames) {
-    const ident::Estimate& e = testing::FindEstimate(report.fit, n, "parameter");
+    const ident::Estimate& e = testing::FindEstimate(report.fit, n);
     const double t = truth.values(FindParameter(n));
     std::printf("  unmodelled: %-20s %.5g +- %.2g (%+.1f %%, %+.2f std)\n", n, e.estimate, e.std,
                 100 * (e.estimate - t) / t, (e.estimate - t) / e.std);
   }
   // The delay is absorbed by a slower rotor: tau_m is biased far beyond its std, upwards.
-  const ident::Estimate& tau = testing::FindEstimate(report.fit, "rotor_time_constant", "parameter");
+  const ident::Estimate& tau = testing::FindEstimate(report.fit, "rotor_time_constant");
   const double t = truth.values(FindParameter("rotor_time_constant"));
   EXPECT_GT((tau.estimate - t) / tau.std, 5.0);
   EXPECT_GT((tau.estimate - t) / t, 0.15);

@@ -192,6 +192,17 @@ TEST(IdentificationLogTest, MappingErrorsNameFileLineAndKey) {
                                       "name: m\ntime: {column: t, unit: s}\nsignals:\n  delta_lat: {column: d, frame: flu}\n");
   e = ErrorOf([&] { LoadLogMapping(frame); });
   EXPECT_NE(e.find("does not apply to this signal"), std::string::npos) << e;
+  const std::string unknown_frame = WriteText(
+      "unknown_frame.yaml", "name: m\ntime: {column: t, unit: s}\nsignals:\n  roll_rate: {column: p, frame: fru}\n");
+  e = ErrorOf([&] { LoadLogMapping(unknown_frame); });
+  EXPECT_NE(e.find(unknown_frame + ":4:14: signals.roll_rate.frame: 'fru' does not apply to this signal; expected "
+                   "frd or flu (body axes)"),
+            std::string::npos)
+      << e;
+  const std::string time_frame = WriteText("time_frame.yaml",
+                                           "name: m\ntime: {column: t, frame: frd}\nsignals:\n  roll: {column: a}\n");
+  e = ErrorOf([&] { LoadLogMapping(time_frame); });
+  EXPECT_NE(e.find("time.frame: time has no frame"), std::string::npos) << e;
   const std::string twice = WriteText("twice.yaml",
                                       "name: m\ntime: {column: t}\nsignals:\n  roll: {column: a}\n  roll: {column: b}\n");
   e = ErrorOf([&] { LoadLogMapping(twice); });

@@ -39,7 +39,7 @@ TEST(IdentificationMettlerTest, PublishedParametersAreRecoveredFromSimulatedFlig
   request.log.mapping_path = testing::Mapping("mettler_r50_sim_log.yaml");
   request.model = "mettler_r50";
   request.check = false;
-  request.remove_trim = false;  // the simulation is about an exact trim at zero
+  request.remove_trim = ident::TrimRemoval::kOff;  // the simulation is about an exact trim at zero
   for (size_t i = 0; i < names.size(); ++i) {
     request.fit.free_parameters.push_back(testing::Free(names[i]));
     request.set_values.emplace_back(names[i], published.values[model->FindParameter(names[i])] * (i % 2 ? 0.8 : 1.25));

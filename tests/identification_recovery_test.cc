@@ -58,7 +58,7 @@ ident::OutputErrorOptions Options(const std::vector<std::string>& names, const s
 
 void ExpectRecovered(const ident::OutputErrorResult& fit, const std::vector<std::string>& names) {
   for (const std::string& name : names) {
-    const ident::Estimate& e = testing::FindEstimate(fit, name, "parameter");
+    const ident::Estimate& e = testing::FindEstimate(fit, name);
     const double truth = TrueValue(name);
     ASSERT_TRUE(std::isfinite(e.std)) << name;
     std::printf("  %-24s %.6g +- %.3g (CR %.2f %%), truth %.6g, error %.2f std\n", name.c_str(), e.estimate, e.std,
@@ -78,8 +78,8 @@ TEST(IdentificationRecoveryTest, FlappingParametersWithNoiseAndGyroBias) {
   const ident::OutputErrorResult& fit = report.fit;
   ExpectRecovered(fit, names);
   // The gyro biases of the simulated sensors (TypicalSensors) are found as output biases.
-  EXPECT_NEAR(testing::FindEstimate(fit, "roll_rate", "output_bias").estimate, 0.01, 3 * testing::FindEstimate(fit, "roll_rate", "output_bias").std);
-  EXPECT_NEAR(testing::FindEstimate(fit, "pitch_rate", "output_bias").estimate, -0.008, 3 * testing::FindEstimate(fit, "pitch_rate", "output_bias").std);
+  EXPECT_NEAR(testing::FindEstimate(fit, "roll_rate", ident::EstimateKind::kOutputBias).estimate, 0.01, 3 * testing::FindEstimate(fit, "roll_rate", ident::EstimateKind::kOutputBias).std);
+  EXPECT_NEAR(testing::FindEstimate(fit, "pitch_rate", ident::EstimateKind::kOutputBias).estimate, -0.008, 3 * testing::FindEstimate(fit, "pitch_rate", ident::EstimateKind::kOutputBias).std);
   for (const ident::OutputFit& o : fit.outputs) {
     EXPECT_TRUE(o.whiteness.white) << o.name;
     EXPECT_NEAR(o.noise_std, 0.02, 0.002) << o.name;  // the R update finds the sensor noise
@@ -120,7 +120,7 @@ std::map<std::string, Spread> MonteCarlo(const std::vector<std::string>& names, 
                         Options(names, "rates_flapping", {"roll_rate", "pitch_rate"}));
     *coloured_runs += report.fit.uncertainty.corrected ? 1 : 0;
     for (const std::string& n : names) {
-      const ident::Estimate& e = testing::FindEstimate(report.fit, n, "parameter");
+      const ident::Estimate& e = testing::FindEstimate(report.fit, n);
       estimates[n].push_back(e.estimate);
       stds[n].push_back(e.std);
       crbs[n].push_back(e.std_crb);
@@ -186,18 +186,18 @@ TEST(IdentificationRecoveryTest, BoundsPriorsAndUnidentifiableCombinationsAreRep
   bounded.free_parameters[0].upper = 0.04;
   const ident::IdentifyReport at_bound = testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"),
                                                          "helicopter", {{"rotor_time_constant", 0.035}}, bounded);
-  const ident::Estimate& tau = testing::FindEstimate(at_bound.fit, "rotor_time_constant", "parameter");
+  const ident::Estimate& tau = testing::FindEstimate(at_bound.fit, "rotor_time_constant");
   EXPECT_TRUE(tau.at_bound);
   EXPECT_DOUBLE_EQ(tau.estimate, 0.04);
   EXPECT_TRUE(std::isnan(tau.std));
-  EXPECT_TRUE(std::isfinite(testing::FindEstimate(at_bound.fit, "lat_linkage_gain", "parameter").std));
+  EXPECT_TRUE(std::isfinite(testing::FindEstimate(at_bound.fit, "lat_linkage_gain").std));
 
   // A tight prior dominates a parameter the data barely see; a loose one does not matter.
   ident::OutputErrorOptions prior = Options({"hub_stiffness", "fin_area"}, "rates_flapping", {});
   prior.free_parameters[1].prior = ident::Prior{0.015, 0.001};
   const ident::IdentifyReport with_prior =
       testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", {}, prior);
-  const ident::Estimate& fin = testing::FindEstimate(with_prior.fit, "fin_area", "parameter");
+  const ident::Estimate& fin = testing::FindEstimate(with_prior.fit, "fin_area");
   EXPECT_NEAR(fin.estimate, 0.015, 0.002);  // the truth 0.012 is barely observable
   EXPECT_LT(fin.std, 0.001 * 1.01);
   EXPECT_GT(fin.std, 0.001 * 0.8);
@@ -250,8 +250,8 @@ TEST(IdentificationRecoveryTest, RobustLossResistsGlitches) {
   EXPECT_NEAR(b.fit.outputs[0].noise_std, 0.02, 0.003);
   EXPECT_GT(a.fit.outputs[0].noise_std, 0.035);
   for (const std::string& n : names) {
-    const ident::Estimate& ea = testing::FindEstimate(a.fit, n, "parameter");
-    const ident::Estimate& eb = testing::FindEstimate(b.fit, n, "parameter");
+    const ident::Estimate& ea = testing::FindEstimate(a.fit, n);
+    const ident::Estimate& eb = testing::FindEstimate(b.fit, n);
     std::printf("  %-20s least squares %.5g +- %.2g, Huber %.5g +- %.2g, truth %.5g\n", n.c_str(), ea.estimate, ea.std,
                 eb.estimate, eb.std, TrueValue(n));
     EXPECT_LT(eb.std, ea.std) << n;  // the glitches cost least squares its precision
@@ -267,8 +267,9 @@ TEST(IdentificationRecoveryTest, ContinuityDefectsJoinSegments) {
   options.continuity_weight = 1.0;
   const auto report =
       testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), options);
-  const std::string& solver = report.fit.solver.linear_solver;
-  EXPECT_TRUE(solver == "SPARSE_NORMAL_CHOLESKY" || solver == "DENSE_QR") << solver;
+  const ceres::LinearSolverType solver = report.fit.solver.linear_solver;
+  EXPECT_TRUE(solver == ceres::SPARSE_NORMAL_CHOLESKY || solver == ceres::DENSE_QR)
+      << ceres::LinearSolverTypeToString(solver);
   // Each of the 7 links between the 8 segments adds one residual per simulated state.
   const int samples = 1601, outputs = 2, states = 6;
   EXPECT_EQ(report.fit.solver.num_residuals, samples * outputs + 7 * states);

@@ -64,13 +64,13 @@ inline ident::IdentifyReport FitLog(const std::string& log_path, const std::stri
   return ident::RunIdentification(request);
 }
 
-// The estimate called `name` of kind "parameter", "delay" or "output_bias".
+// The estimate called `name` of the given kind.
 inline const ident::Estimate& FindEstimate(const ident::OutputErrorResult& fit, const std::string& name,
-                                           const std::string& kind) {
+                                           ident::EstimateKind kind = ident::EstimateKind::kParameter) {
   for (const ident::Estimate& e : fit.estimates) {
     if (e.name == name && e.kind == kind) return e;
   }
-  ADD_FAILURE() << "no estimate " << kind << " " << name;
+  ADD_FAILURE() << "no estimate " << ident::EstimateKindToString(kind) << " " << name;
   return fit.estimates.front();
 }
 

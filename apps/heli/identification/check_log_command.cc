@@ -18,17 +18,14 @@ namespace heli {
 namespace cli {
 namespace {
 
+// The command line of `heli check-log`, bound to the fields of the log request and the
+// check's options (so --help shows their defaults); windows are parsed in Run().
 struct CheckLogArgs {
-  std::string log;
-  std::string mapping;
+  ident::LogRequest request;
+  ident::CompatibilityOptions options;
+  std::vector<std::string> windows;
   std::string json;
   std::string report;
-  double sample_rate_hz = 0.0;
-  std::vector<std::string> windows;
-  double lowpass_hz = 0.0;
-  double segment_s = 10.0;
-  bool no_time_shift = false;
-  int threads = 1;
 };
 
 std::string PlusMinus(double value, double std, double factor, int precision) {
@@ -42,22 +39,15 @@ std::string PlusMinus(double value, double std, double factor, int precision) {
 }
 
 void Run(const CheckLogArgs& args) {
-  ident::LogRequest request;
-  request.log_path = args.log;
-  request.mapping_path = args.mapping;
-  request.sample_rate_hz = args.sample_rate_hz;
-  request.lowpass_hz = args.lowpass_hz;
-  for (const std::string& w : args.windows) request.windows.push_back(ident::ParseWindow(w));
+  ident::LogRequest request = args.request;
+  for (const std::string& w : args.windows) request.windows.push_back(ParseWindow(w));
   const ident::PreparedLog log = ident::PrepareLog(request);
-  ident::CompatibilityOptions options;
-  options.segment_s = args.segment_s;
-  options.estimate_time_shifts = !args.no_time_shift;
-  options.threads = args.threads;
-  const ident::CompatibilityResult check = ident::CheckCompatibility(log.uniform, log.runs, options);
+  const ident::CompatibilityResult check = ident::CheckCompatibility(log.uniform, log.runs, args.options);
+  const std::string& log_path = request.log_path;
 
-  std::printf("Compatibility check of %s (mapping %s)\n", args.log.c_str(), args.mapping.c_str());
+  std::printf("Compatibility check of %s (mapping %s)\n", log_path.c_str(), request.mapping_path.c_str());
   std::printf("%d samples at %.6g Hz, %d segments of %.3g s with free initial states\n\n", log.uniform.size,
-              1.0 / log.uniform.dt, static_cast<int>(check.fit.segments.size()), args.segment_s);
+              1.0 / log.uniform.dt, static_cast<int>(check.fit.segments.size()), args.options.segment_s);
   std::printf("%-11s %-22s %-28s %-22s\n", "channel", "scale", "bias", "time shift [ms]");
   for (const ident::ChannelCheck& ch : check.channels) {
     if (!ch.checked) {
@@ -87,11 +77,11 @@ void Run(const CheckLogArgs& args) {
   const ident::Json json = ident::CompatibilityJson(check, log);
   if (!args.json.empty()) WriteFileAtomically(args.json, json.dump(2) + "\n");
   if (!args.report.empty()) {
-    ident::WriteReport(args.report, check.fit, json, "Compatibility check of " + args.log + ": attitude");
+    ident::WriteReport(args.report, check.fit, json, "Compatibility check of " + log_path + ": attitude");
     DrawFitPlots(args.report);
     if (check.velocity_fit) {
       ident::WriteReport(args.report + "/velocity", *check.velocity_fit, json,
-                         "Compatibility check of " + args.log + ": velocity");
+                         "Compatibility check of " + log_path + ": velocity");
       DrawFitPlots(args.report + "/velocity");
     }
   }
@@ -104,17 +94,26 @@ void AddCheckLogCommand(CLI::App& app) {
       "check-log", "Data-compatibility check of a flight log: scale, bias and time shift of the rate and "
                    "acceleration channels against the logged attitude and velocity");
   auto args = std::make_shared<CheckLogArgs>();
-  command->add_option("log", args->log, "flight log (.csv or .mat)")->required();
-  command->add_option("--mapping", args->mapping, "log mapping file (YAML; identification/mappings/)")->required();
+  ident::LogRequest& request = args->request;
+  ident::CompatibilityOptions& options = args->options;
+  command->add_option("log", request.log_path, "flight log (.csv or .mat)")->required();
+  command->add_option("--mapping", request.mapping_path, "log mapping file (YAML; identification/mappings/)")
+      ->required();
   command->add_option("--json", args->json, "write the result as JSON to this file");
   command->add_option("--report", args->report, "write a report directory (CSV, summary, plots)");
-  command->add_option("--sample-rate", args->sample_rate_hz, "resampling rate [Hz] (default: from the log)");
+  command->add_option("--sample-rate", request.sample_rate_hz, "resampling rate [Hz] (0: from the mapping or the log)")
+      ->check(NonNegative());
   command->add_option("--window", args->windows, "time window BEGIN:END [s] to use (repeatable)");
-  command->add_option("--lowpass", args->lowpass_hz, "zero-phase low-pass cutoff [Hz] for every signal");
-  command->add_option("--segment", args->segment_s, "segment length [s] (free initial attitude per segment)")
+  command->add_option("--lowpass", request.lowpass_hz, "zero-phase low-pass cutoff [Hz] for every signal (0: none)")
+      ->check(NonNegative());
+  command->add_option("--segment", options.segment_s, "segment length [s] (free initial attitude per segment)")
+      ->check(Positive())
       ->capture_default_str();
-  command->add_flag("--no-time-shift", args->no_time_shift, "do not estimate time shifts");
-  command->add_option("--threads", args->threads, "threads simulating segments")->capture_default_str();
+  command->add_flag_callback("--no-time-shift", [args] { args->options.estimate_time_shifts = false; },
+                             "do not estimate time shifts");
+  command->add_option("--threads", options.threads, "threads simulating segments")
+      ->check(Positive())
+      ->capture_default_str();
   command->callback([args] { Run(*args); });
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "runtime/errors.h"
+#include "runtime/text.h"
 
 namespace heli {
 namespace cli {
@@ -22,6 +23,19 @@ std::string Value(double v, int precision) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.*g", precision, v);
   return buffer;
+}
+
+// A validator accepting a finite number for which `accept` holds; the message says it
+// must be `what`; --help shows `label`.
+template <typename Accept>
+CLI::Validator NumberValidator(const std::string& what, const std::string& label, const Accept& accept) {
+  return CLI::Validator(
+      [what, accept](std::string& text) {
+        double value = 0.0;
+        if (ParseNumber(text, &value) && accept(value)) return std::string();
+        return "'" + text + "' is not a number " + what;
+      },
+      label);
 }
 
 }  // namespace
@@ -57,10 +71,57 @@ void ParseNamedPair(const std::string& text, const std::string& option, std::str
   *name = text.substr(0, eq);
 }
 
+ident::TimeWindow ParseWindow(const std::string& text) {
+  const size_t colon = text.find(':');
+  ident::TimeWindow w;
+  if (colon == std::string::npos || !ParseNumber(text.substr(0, colon), &w.begin_s) ||
+      !ParseNumber(text.substr(colon + 1), &w.end_s) || !(w.begin_s < w.end_s)) {
+    throw InputError("--window " + text + ": expected BEGIN:END in seconds with BEGIN < END");
+  }
+  return w;
+}
+
+std::string ParseLoss(const std::string& text, ident::LossKind* kind, double* scale) {
+  const size_t colon = text.find(':');
+  const std::string name = text.substr(0, colon);
+  double value = 1.0;
+  if (colon != std::string::npos && !(ParseNumber(text.substr(colon + 1), &value) && value > 0.0)) {
+    return "'" + text + "': the scale after ':' must be a positive number";
+  }
+  if (!ident::StringToLossKind(name, kind)) {
+    return "'" + text + "': expected " + JoinNames(ident::AllNames(ident::LossKindToString)) +
+           " (optionally :scale)";
+  }
+  *scale = value;
+  return "";
+}
+
+std::string LossText(ident::LossKind kind, double scale) {
+  return ident::LossKindToString(kind) + (scale == 1.0 ? std::string() : ":" + FormatNumber(scale));
+}
+
+CLI::Validator Positive() {
+  return NumberValidator("> 0", "POSITIVE", [](double v) { return v > 0.0; });
+}
+
+CLI::Validator NonNegative() {
+  return NumberValidator(">= 0", "NONNEGATIVE", [](double v) { return v >= 0.0; });
+}
+
+CLI::Validator LossValidator() {
+  return CLI::Validator(
+      [](std::string& text) {
+        ident::LossKind kind;
+        double scale;
+        return ParseLoss(text, &kind, &scale);
+      },
+      "NAME[:SCALE]");
+}
+
 void PrintFit(const ident::OutputErrorResult& fit) {
   std::printf("\n%-24s %14s %11s %8s %8s  %-6s %s\n", "unknown", "estimate", "std", "CR %", "I %", "bound", "unit");
   for (const ident::Estimate& e : fit.estimates) {
-    const std::string name = e.kind == "parameter" ? e.name : e.kind + ":" + e.name;
+    const std::string name = ident::EstimateLabel(e);
     std::printf("%-24s %14s %11s %8s %8s  %-6s %s\n", name.c_str(), Value(e.estimate, 7).c_str(),
                 Value(e.std, 3).c_str(), Value(e.cr_percent, 3).c_str(), Value(e.insensitivity_percent, 3).c_str(),
                 e.at_bound ? "AT" : "", e.unit.c_str());
@@ -76,7 +137,8 @@ void PrintFit(const ident::OutputErrorResult& fit) {
   }
   std::printf("\n%d segments, %d fit(s), %d iterations, %s; cost %.6g -> %.6g (%d residuals)\n",
               static_cast<int>(fit.segments.size()), fit.solver.fits, fit.solver.iterations,
-              fit.solver.termination.c_str(), fit.solver.initial_cost, fit.solver.final_cost, fit.solver.num_residuals);
+              ceres::TerminationTypeToString(fit.solver.termination), fit.solver.initial_cost, fit.solver.final_cost,
+              fit.solver.num_residuals);
   for (const std::string& n : fit.notes) std::printf("note: %s\n", n.c_str());
   for (const std::string& w : fit.warnings) std::printf("WARNING: %s\n", w.c_str());
 }

@@ -1,12 +1,18 @@
-// Small helpers shared by the identification subcommands: comma-separated lists and
-// NAME=VALUE pairs from the command line, and the table of estimates printed to stdout.
+// Small helpers shared by the identification subcommands: the command-line syntax of lists,
+// NAME=VALUE pairs, time windows and the robust loss, CLI11 validators whose messages name
+// the value (CLI11 puts the option in front), options bound to the enums of
+// identification/types.h, and the table of estimates printed to stdout.
 #pragma once
 
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "identification/output_error.h"
+#include "identification/types.h"
+#include "identification/uniform_log.h"
 
 namespace heli {
 namespace cli {
@@ -19,6 +25,32 @@ std::pair<std::string, double> ParseNamedValue(const std::string& text, const st
 
 // "name=a:b" -> (name, a, b).
 void ParseNamedPair(const std::string& text, const std::string& option, std::string* name, double* a, double* b);
+
+// "t0:t1" (seconds, t0 < t1) of --window; throws InputError.
+ident::TimeWindow ParseWindow(const std::string& text);
+
+// "NAME[:SCALE]" of --loss: a loss kind and an optional scale > 0 (default 1).  Returns ""
+// or what is wrong with `text`.
+std::string ParseLoss(const std::string& text, ident::LossKind* kind, double* scale);
+// The --loss text of a kind and scale ("none", "huber:2").
+std::string LossText(ident::LossKind kind, double scale);
+
+// Validators for ->check(): a number > 0, a number >= 0, and a --loss text.
+CLI::Validator Positive();
+CLI::Validator NonNegative();
+CLI::Validator LossValidator();
+
+// An option taking one of the names of an enum (identification/types.h) into `value`;
+// --help lists the names and shows the current value of `value` as the default.
+template <typename Enum>
+CLI::Option* AddEnumOption(CLI::App& command, const std::string& name, Enum* value, const std::string& description,
+                           const char* (*to_string)(Enum), bool (*from_string)(const std::string&, Enum*)) {
+  return command
+      .add_option_function<std::string>(
+          name, [value, from_string](const std::string& text) { from_string(text, value); }, description)
+      ->check(CLI::IsMember(ident::AllNames(to_string)))
+      ->default_str(to_string(*value));
+}
 
 // Prints estimates, output fit and warnings as a text table.
 void PrintFit(const ident::OutputErrorResult& fit);
