@@ -4,6 +4,7 @@
 # uncertainties, reports.
 add_library(heli_identification
   compatibility_check.cc
+  fit_data.cc
   fit_report.cc
   flight_log_reader.cc
   ident_model.cc
@@ -11,8 +12,10 @@ add_library(heli_identification
   log_mapping.cc
   mat_file.cc
   output_error.cc
+  segment_costs.cc
   segment_simulator.cc
   signals.cc
+  structure_probe.cc
   types.cc
   uncertainty.cc
   uniform_log.cc

@@ -47,6 +47,7 @@ struct FreeParameter {
 };
 
 struct OutputErrorOptions {
+  // --- what is estimated ---------------------------------------------------------------
   std::vector<double> initial_parameters;      // every model parameter (the --init file)
   std::vector<FreeParameter> free_parameters;  // estimated; all others stay fixed
   std::vector<std::string> simulated_states;   // empty: every state (then pruned)
@@ -59,6 +60,8 @@ struct OutputErrorOptions {
   std::vector<std::string> segment_bias_inputs;  // inputs with a free bias per segment
   std::vector<std::string> output_biases;        // outputs with a free measurement bias
   std::vector<std::pair<std::string, double>> initial_states;  // x0 guesses of unlogged states
+
+  // --- simulation and cost -------------------------------------------------------------
   double segment_s = 2.0;                      // multiple-shooting segment length
   std::vector<std::pair<int, int>> runs;       // selected samples; empty: the whole log
   int substeps = 1;                            // RK4 steps per sample interval
@@ -68,9 +71,37 @@ struct OutputErrorOptions {
   double continuity_weight = 0.0;              // 0: independent segments
   DerivativeMethod derivatives = DerivativeMethod::kAnalytic;
   std::vector<std::pair<std::string, double>> noise_std;  // fixed sigma per output
-  int noise_updates = 4;                       // refits with the residual RMS as sigma
-  int max_iterations = 100;
   int threads = 1;                             // threads simulating segments
+
+  // --- solver ----------------------------------------------------------------------------
+  int noise_updates = 4;                       // refits with the residual RMS as sigma
+  // The refits stop once no output's sigma changes by more than this fraction [1].
+  double noise_update_tolerance = 0.02;
+  int max_iterations = 100;                    // Levenberg-Marquardt iterations per fit
+  // Convergence tolerances of each fit (ceres::Solver::Options), relative [1]: of the
+  // cost change, of the max-norm of the projected gradient, of the step.
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-10;
+
+  // --- guards of the problem set-up ---------------------------------------------------------
+  // A log with fewer residuals than this many per unknown (initial states included) is
+  // refused as too short [1].
+  int min_residuals_per_unknown = 3;
+  // A run of valid samples shorter than the larger of these is not used: too short to
+  // determine its own initial state [samples], [fraction of a segment].
+  int min_run_samples = 10;
+  double min_run_fraction = 0.25;
+  // A strict lower bound (a time constant > 0) becomes the closed bound lower + this
+  // fraction of the distance from the start value to it [1].
+  double strict_bound_margin = 1e-3;
+  // The initial noise level of an output is at least this fraction of its spread (RMS
+  // about its mean): logs without noise (a simulator's) still get a usable weight [1].
+  double min_noise_fraction = 1e-3;
+  // Continuity defects of simulated states that are not outputs are divided by this
+  // (those of outputs by their noise level) [the state's SI unit].
+  double unobserved_defect_scale = 1e-3;
+
   bool compute_uncertainty = true;
   UncertaintyOptions uncertainty;
 };
