@@ -18,13 +18,25 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+// The series and the continued fraction of the incomplete gamma function stop when a term
+// changes the result by less than kGammaTolerance (relative), after kGammaMaxTerms at most.
+constexpr int kGammaMaxTerms = 1000;
+constexpr double kGammaTolerance = 1e-15;
+// Guards a division by a quantity that may be zero.
+constexpr double kTiny = 1e-300;
+// Eigenvalues below this fraction of the largest are zero for a pseudo-inverse (about
+// 500 times the rounding error of an eigen-decomposition).
+constexpr double kPseudoInverseCutoff = 1e-13;
+// The at-bound tolerance is relative to max(|estimate|, |initial|, this) [the unknown's unit].
+constexpr double kMinBoundScale = 1e-9;
+
 // Regularised lower incomplete gamma P(a, x) by its series (x < a + 1).
 double GammaSeries(double a, double x) {
   double term = 1.0 / a, sum = term;
-  for (int n = 1; n < 1000; ++n) {
+  for (int n = 1; n < kGammaMaxTerms; ++n) {
     term *= x / (a + n);
     sum += term;
-    if (std::abs(term) < std::abs(sum) * 1e-15) break;
+    if (std::abs(term) < std::abs(sum) * kGammaTolerance) break;
   }
   return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
 }
@@ -32,9 +44,8 @@ double GammaSeries(double a, double x) {
 // Regularised upper incomplete gamma Q(a, x) by its continued fraction (x >= a + 1),
 // evaluated with the modified Lentz method.
 double GammaContinuedFraction(double a, double x) {
-  constexpr double kTiny = 1e-300;
   double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
-  for (int i = 1; i < 1000; ++i) {
+  for (int i = 1; i < kGammaMaxTerms; ++i) {
     const double an = -i * (i - a);
     b += 2.0;
     d = an * d + b;
@@ -44,7 +55,7 @@ double GammaContinuedFraction(double a, double x) {
     d = 1.0 / d;
     const double delta = d * c;
     h *= delta;
-    if (std::abs(delta - 1.0) < 1e-15) break;
+    if (std::abs(delta - 1.0) < kGammaTolerance) break;
   }
   return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
 }
@@ -114,7 +125,7 @@ MatrixXd SymmetricInverse(const MatrixXd& m) {
   if (m.rows() == 0) return m;
   Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(m);
   const VectorXd& lambda = eigen.eigenvalues();
-  const double threshold = std::max(lambda.cwiseAbs().maxCoeff(), 1e-300) * 1e-13;
+  const double threshold = std::max(lambda.cwiseAbs().maxCoeff(), kTiny) * kPseudoInverseCutoff;
   VectorXd inverse(lambda.size());
   for (int i = 0; i < lambda.size(); ++i) inverse(i) = lambda(i) > threshold ? 1.0 / lambda(i) : 0.0;
   return eigen.eigenvectors() * inverse.asDiagonal() * eigen.eigenvectors().transpose();
@@ -150,315 +161,423 @@ WhitenessTest LjungBoxTest(const std::vector<double>& autocorrelation, int sampl
   return test;
 }
 
-UncertaintyResult ComputeUncertainty(const CovarianceProblem& cp,
-                                     const std::vector<std::string>& output_names,
-                                     const UncertaintyOptions& options,
-                                     std::vector<Estimate>* estimates) {
-  UncertaintyResult result;
-  ceres::Problem& problem = *cp.problem;
-  const Columns columns = LayOut(cp);
-  const int n_out = cp.num_outputs;
-  const int n_reported = columns.reported;
-  std::vector<Estimate>& est = *estimates;
 
-  // --- Jacobian and residuals at the estimate (robustified as in the fit) -------------
+namespace {
+
+// The uncertainty of one fit, stage by stage (Run() calls them in this order): Jacobian
+// and residuals at the estimate; residual autocorrelation, whiteness and the lags of the
+// coloured-residual correction; estimates at a bound; information matrices, insensitivity
+// and unidentifiable combinations; the covariance from Ceres with at-bound estimates held
+// fixed; the correction; standard deviations, correlations and the acceptance warnings.
+class UncertaintyComputation {
+ public:
+  UncertaintyComputation(const CovarianceProblem& cp, const std::vector<std::string>& output_names,
+                         const UncertaintyOptions& options, std::vector<Estimate>* estimates)
+      : cp_(cp),
+        problem_(*cp.problem),
+        output_names_(output_names),
+        options_(options),
+        est_(*estimates),
+        columns_(LayOut(cp)),
+        n_out_(cp.num_outputs),
+        n_reported_(columns_.reported) {}
+
+  UncertaintyResult Run();
+
+ private:
+  bool EvaluateAtEstimate();
+  void ResidualAutocovariance();
+  void TestWhiteness();
+  void FlagEstimatesAtBounds();
+  void InformationMatrices();
+  void FindUnidentifiableCombinations();
+  void HoldAtBoundEstimatesFixed();
+  bool ComputeCovariance();
+  MatrixXd ColouredResidualMiddle() const;
+  void ReportStandardDeviations(const MatrixXd& corrected_full);
+  void WarnAboutPoorEstimates();
+
+  const CovarianceProblem& cp_;
+  ceres::Problem& problem_;
+  const std::vector<std::string>& output_names_;
+  const UncertaintyOptions& options_;
+  std::vector<Estimate>& est_;
+  const Columns columns_;
+  const int n_out_;
+  const int n_reported_;
+  UncertaintyResult result_;
+
+  // At the estimate (robustified as in the fit).
+  std::vector<double> residuals_;
+  ceres::CRSMatrix jacobian_;
+  // Residual rows: sample rows of segment j start at segment_first_row_[j]; the sample
+  // rows end at other_first_row_ (continuity defects and priors follow).
+  std::vector<int> segment_first_row_;
+  int other_first_row_ = 0;
+  int max_segment_ = 0, total_samples_ = 0, max_lag_ = 1;
+  std::vector<std::vector<double>> autocovariance_;  // [output][lag]
+  std::vector<int> correction_lags_;                 // per output
+  bool coloured_ = false;
+  std::vector<char> at_bound_;                       // per reported unknown
+  MatrixXd information_;                             // J^T J over every free column
+  MatrixXd reduced_;                                 // of the reported unknowns, x0 eliminated
+  // The blocks whose covariance Ceres computes, and their first columns.
+  std::vector<const double*> covariance_blocks_;
+  std::vector<int> covariance_offset_;
+  MatrixXd full_;                                    // covariance of every free column
+};
+
+UncertaintyResult UncertaintyComputation::Run() {
+  if (!EvaluateAtEstimate()) return result_;
+  ResidualAutocovariance();
+  TestWhiteness();
+  FlagEstimatesAtBounds();
+  InformationMatrices();
+  FindUnidentifiableCombinations();
+  HoldAtBoundEstimatesFixed();
+  if (!ComputeCovariance()) return result_;
+  const MatrixXd corrected_full = full_ * ColouredResidualMiddle() * full_;
+  ReportStandardDeviations(corrected_full);
+  WarnAboutPoorEstimates();
+  return result_;
+}
+
+bool UncertaintyComputation::EvaluateAtEstimate() {
   ceres::Problem::EvaluateOptions evaluate;
-  evaluate.parameter_blocks = columns.blocks;
-  evaluate.residual_blocks = cp.sample_blocks;
-  evaluate.residual_blocks.insert(evaluate.residual_blocks.end(), cp.other_blocks.begin(),
-                                  cp.other_blocks.end());
+  evaluate.parameter_blocks = columns_.blocks;
+  evaluate.residual_blocks = cp_.sample_blocks;
+  evaluate.residual_blocks.insert(evaluate.residual_blocks.end(), cp_.other_blocks.begin(), cp_.other_blocks.end());
   evaluate.apply_loss_function = true;
   double cost = 0.0;
-  std::vector<double> residuals;
-  ceres::CRSMatrix jacobian;
-  if (!problem.Evaluate(evaluate, &cost, &residuals, nullptr, &jacobian)) {
-    result.warnings.push_back("uncertainty: the problem could not be evaluated at the estimate");
-    return result;
+  if (!problem_.Evaluate(evaluate, &cost, &residuals_, nullptr, &jacobian_)) {
+    result_.warnings.push_back("uncertainty: the problem could not be evaluated at the estimate");
+    return false;
   }
-  const int n_rows = jacobian.num_rows;
-  result.residual_variance_factor =
-      n_rows > columns.total ? 2.0 * cost / (n_rows - columns.total) : kNaN;
+  const int n_rows = jacobian_.num_rows;
+  result_.residual_variance_factor = n_rows > columns_.total ? 2.0 * cost / (n_rows - columns_.total) : kNaN;
+  return true;
+}
 
-  // --- residual autocorrelation per output, within segments ---------------------------
-  std::vector<int> segment_first_row;
-  int max_segment = 0, row = 0, total_samples = 0;
-  for (const int samples : cp.segment_samples) {
-    segment_first_row.push_back(row);
-    row += samples * n_out;
-    max_segment = std::max(max_segment, samples);
-    total_samples += samples;
+// Autocovariance of each output's residuals at lags 0 .. max_lag_, within segments,
+// normalised by the number of samples.
+void UncertaintyComputation::ResidualAutocovariance() {
+  int row = 0;
+  for (const int samples : cp_.segment_samples) {
+    segment_first_row_.push_back(row);
+    row += samples * n_out_;
+    max_segment_ = std::max(max_segment_, samples);
+    total_samples_ += samples;
   }
-  const int max_lag = std::max(1, max_segment - 1);
-  std::vector<std::vector<double>> autocovariance(n_out, std::vector<double>(max_lag + 1, 0.0));
-  for (size_t j = 0; j < cp.segment_samples.size(); ++j) {
-    const int samples = cp.segment_samples[j];
-    for (int o = 0; o < n_out; ++o) {
-      auto r = [&](int k) { return residuals[segment_first_row[j] + k * n_out + o]; };
-      for (int l = 0; l <= max_lag && l < samples; ++l) {
+  other_first_row_ = row;
+  max_lag_ = std::max(1, max_segment_ - 1);
+  autocovariance_.assign(n_out_, std::vector<double>(max_lag_ + 1, 0.0));
+  for (size_t j = 0; j < cp_.segment_samples.size(); ++j) {
+    const int samples = cp_.segment_samples[j];
+    for (int o = 0; o < n_out_; ++o) {
+      auto r = [&](int k) { return residuals_[segment_first_row_[j] + k * n_out_ + o]; };
+      for (int l = 0; l <= max_lag_ && l < samples; ++l) {
         double sum = 0.0;
         for (int k = 0; k + l < samples; ++k) sum += r(k) * r(k + l);
-        autocovariance[o][l] += sum / total_samples;
+        autocovariance_[o][l] += sum / total_samples_;
       }
     }
   }
-  std::vector<int> correction_lags(n_out, 0);
-  bool coloured = false;
-  for (int o = 0; o < n_out; ++o) {
-    std::vector<double> rho(max_lag + 1, 0.0);
-    const double gamma0 = autocovariance[o][0];
-    for (int l = 0; l <= max_lag; ++l) rho[l] = gamma0 > 0.0 ? autocovariance[o][l] / gamma0 : 0.0;
-    const int lags = std::min(options.whiteness_lags, std::max(1, max_segment / 4));
-    WhitenessTest test = LjungBoxTest(rho, total_samples, lags, options.whiteness_alpha);
-    result.whiteness.push_back(test);
+}
+
+// Ljung-Box test per output, and the lags the coloured-residual correction sums over.
+void UncertaintyComputation::TestWhiteness() {
+  correction_lags_.assign(n_out_, 0);
+  const int lags = std::min(options_.whiteness_lags,
+                            std::max(1, static_cast<int>(options_.whiteness_max_lag_fraction * max_segment_)));
+  for (int o = 0; o < n_out_; ++o) {
+    std::vector<double> rho(max_lag_ + 1, 0.0);
+    const double gamma0 = autocovariance_[o][0];
+    for (int l = 0; l <= max_lag_; ++l) rho[l] = gamma0 > 0.0 ? autocovariance_[o][l] / gamma0 : 0.0;
+    WhitenessTest test = LjungBoxTest(rho, total_samples_, lags, options_.whiteness_alpha);
+    result_.whiteness.push_back(test);
     if (!test.white) {
-      coloured = true;
-      result.warnings.push_back(
-          "residuals of " + output_names[o] + " are coloured (Ljung-Box Q = " + FormatNumber(test.ljung_box_q) +
+      coloured_ = true;
+      result_.warnings.push_back(
+          "residuals of " + output_names_[o] + " are coloured (Ljung-Box Q = " + FormatNumber(test.ljung_box_q) +
           " over " + std::to_string(test.lags) + " lags, p = " + FormatNumber(test.p_value) +
           ", lag-1 autocorrelation " + FormatNumber(test.lag1_autocorrelation, 2) +
           "): the white-noise Cramer-Rao bound is optimistic" +
-          (options.correct_coloured ? "; standard deviations are corrected for the autocorrelation"
-                                    : ""));
+          (options_.correct_coloured ? "; standard deviations are corrected for the autocorrelation" : ""));
     }
     // Lags for the correction: until the autocorrelation is lost in its own noise band,
-    // three times over, within a segment.
-    const double band = 2.0 / std::sqrt(static_cast<double>(total_samples));
+    // several times over, within a segment.
+    const double band = options_.correction_band_std / std::sqrt(static_cast<double>(total_samples_));
     int crossing = 1;
-    while (crossing < max_lag && std::abs(rho[crossing]) > band) ++crossing;
-    correction_lags[o] = std::min(max_lag, std::max(5, 3 * crossing));
+    while (crossing < max_lag_ && std::abs(rho[crossing]) > band) ++crossing;
+    correction_lags_[o] =
+        std::min(max_lag_, std::max(options_.correction_min_lags, options_.correction_lag_factor * crossing));
   }
+}
 
-  // --- parameters at a bound: flag, then hold fixed for the covariance ----------------
-  std::vector<char> at_bound(n_reported, 0);
-  for (int i = 0; i < n_reported; ++i) {
-    const double tolerance = 1e-6 * std::max({std::abs(est[i].estimate), std::abs(est[i].initial), 1e-9});
-    if (est[i].estimate - est[i].lower <= tolerance || est[i].upper - est[i].estimate <= tolerance) {
-      at_bound[i] = 1;
-      est[i].at_bound = true;
-      result.warnings.push_back(
-          est[i].name + " ended at its " +
-          (est[i].estimate - est[i].lower <= tolerance ? "lower bound " + FormatNumber(est[i].lower, 6)
-                                                       : "upper bound " + FormatNumber(est[i].upper, 6)) +
-          " " + est[i].unit + ": the data pull it beyond; it is held fixed for the covariance and its "
+// Estimates at a bound are flagged; the covariance holds them fixed.
+void UncertaintyComputation::FlagEstimatesAtBounds() {
+  at_bound_.assign(n_reported_, 0);
+  for (int i = 0; i < n_reported_; ++i) {
+    Estimate& e = est_[i];
+    const double tolerance =
+        options_.at_bound_tolerance * std::max({std::abs(e.estimate), std::abs(e.initial), kMinBoundScale});
+    if (e.estimate - e.lower <= tolerance || e.upper - e.estimate <= tolerance) {
+      at_bound_[i] = 1;
+      e.at_bound = true;
+      result_.warnings.push_back(
+          e.name + " ended at its " +
+          (e.estimate - e.lower <= tolerance ? "lower bound " + FormatNumber(e.lower, 6)
+                                             : "upper bound " + FormatNumber(e.upper, 6)) +
+          " " + e.unit + ": the data pull it beyond; it is held fixed for the covariance and its "
           "standard deviation is not reported");
     }
   }
-  // --- information matrix, and the reduced one of the reported unknowns ---------------
-  MatrixXd information = MatrixXd::Zero(columns.total, columns.total);
-  for (int r = 0; r < n_rows; ++r) {
-    for (int a = jacobian.rows[r]; a < jacobian.rows[r + 1]; ++a) {
-      for (int b = jacobian.rows[r]; b < jacobian.rows[r + 1]; ++b) {
-        information(jacobian.cols[a], jacobian.cols[b]) += jacobian.values[a] * jacobian.values[b];
+}
+
+// The information matrix J^T J, the reduced one of the reported unknowns (initial states
+// and input biases eliminated by the Schur complement), and the insensitivity of each.
+void UncertaintyComputation::InformationMatrices() {
+  information_ = MatrixXd::Zero(columns_.total, columns_.total);
+  for (int r = 0; r < jacobian_.num_rows; ++r) {
+    for (int a = jacobian_.rows[r]; a < jacobian_.rows[r + 1]; ++a) {
+      for (int b = jacobian_.rows[r]; b < jacobian_.rows[r + 1]; ++b) {
+        information_(jacobian_.cols[a], jacobian_.cols[b]) += jacobian_.values[a] * jacobian_.values[b];
       }
     }
   }
-  const int n_local = columns.total - n_reported;
-  MatrixXd reduced = information.topLeftCorner(n_reported, n_reported);
+  const int n_local = columns_.total - n_reported_;
+  reduced_ = information_.topLeftCorner(n_reported_, n_reported_);
   if (n_local > 0) {
-    const MatrixXd h_rl = information.topRightCorner(n_reported, n_local);
-    reduced -= h_rl * SymmetricInverse(information.bottomRightCorner(n_local, n_local)) * h_rl.transpose();
+    const MatrixXd h_rl = information_.topRightCorner(n_reported_, n_local);
+    reduced_ -= h_rl * SymmetricInverse(information_.bottomRightCorner(n_local, n_local)) * h_rl.transpose();
   }
-  VectorXd scale(n_reported);
-  for (int i = 0; i < n_reported; ++i) {
-    scale(i) = est[i].scale;
-    const double h = reduced(i, i);
+  for (int i = 0; i < n_reported_; ++i) {
+    const double h = reduced_(i, i);
     // Percentages of an estimate at zero say nothing (and overflow): not reported.
-    est[i].insensitivity_percent =
-        h > 0.0 && est[i].estimate != 0.0 ? 100.0 / (std::sqrt(h) * std::abs(est[i].estimate)) : kNaN;
+    est_[i].insensitivity_percent =
+        h > 0.0 && est_[i].estimate != 0.0 ? 100.0 / (std::sqrt(h) * std::abs(est_[i].estimate)) : kNaN;
   }
-  // Identifiability of the reported unknowns that are free (not held at a bound).
+}
+
+// Identifiability of the reported unknowns that are free (not held at a bound): the
+// eigenvectors of the scaled reduced information whose relative std exceeds the limit.
+void UncertaintyComputation::FindUnidentifiableCombinations() {
+  VectorXd scale(n_reported_);
+  for (int i = 0; i < n_reported_; ++i) scale(i) = est_[i].scale;
   std::vector<int> free_reported;
-  for (int i = 0; i < n_reported; ++i) {
-    if (!at_bound[i]) free_reported.push_back(i);
+  for (int i = 0; i < n_reported_; ++i) {
+    if (!at_bound_[i]) free_reported.push_back(i);
   }
   const int n_free = static_cast<int>(free_reported.size());
-  if (n_free > 0) {
-    MatrixXd scaled(n_free, n_free);
-    for (int i = 0; i < n_free; ++i) {
-      for (int j = 0; j < n_free; ++j) {
-        scaled(i, j) = scale(free_reported[i]) * reduced(free_reported[i], free_reported[j]) * scale(free_reported[j]);
-      }
-    }
-    Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(scaled);
-    const VectorXd& lambda = eigen.eigenvalues();
-    for (int i = 0; i < lambda.size(); ++i) result.information_eigenvalues.push_back(lambda(i));
-    result.condition_number = lambda(0) > 0.0 ? std::sqrt(lambda(lambda.size() - 1) / lambda(0))
-                                              : std::numeric_limits<double>::infinity();
-    for (int i = 0; i < lambda.size(); ++i) {
-      const double relative_std = lambda(i) > 0.0 ? 1.0 / std::sqrt(lambda(i))
-                                                  : std::numeric_limits<double>::infinity();
-      if (!(relative_std > options.unidentifiable_relative_std)) continue;
-      Combination combination;
-      combination.relative_std = relative_std;
-      std::vector<std::pair<double, int>> order;
-      for (int k = 0; k < n_free; ++k) order.emplace_back(-std::abs(eigen.eigenvectors()(k, i)), k);
-      std::sort(order.begin(), order.end());
-      for (const auto& [magnitude, k] : order) {
-        if (-magnitude < 0.1) break;
-        const Estimate& e = est[free_reported[k]];
-        combination.components.emplace_back(EstimateLabel(e), eigen.eigenvectors()(k, i));
-      }
-      std::string text;
-      for (const auto& [name, coefficient] : combination.components) {
-        text += (text.empty() ? "" : " ") + std::string(coefficient < 0 ? "- " : (text.empty() ? "" : "+ ")) +
-                FormatNumber(std::abs(coefficient), 2) + " " + name;
-      }
-      result.warnings.push_back("unidentifiable combination (relative std " + FormatNumber(relative_std, 2) +
-                                "): " + text + "; fix one of these, add a prior, or excite more");
-      result.unidentifiable.push_back(combination);
+  if (n_free == 0) return;
+  MatrixXd scaled(n_free, n_free);
+  for (int i = 0; i < n_free; ++i) {
+    for (int j = 0; j < n_free; ++j) {
+      scaled(i, j) = scale(free_reported[i]) * reduced_(free_reported[i], free_reported[j]) * scale(free_reported[j]);
     }
   }
-
-  std::vector<const double*> covariance_blocks;
-  std::vector<int> covariance_offset;
-  for (size_t b = 0; b < columns.blocks.size(); ++b) {
-    std::vector<int> fixed;
-    for (int k = 0; k < columns.size[b]; ++k) {
-      const int c = columns.offset[b] + k;
-      if (c < n_reported && at_bound[c]) fixed.push_back(k);
+  Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(scaled);
+  const VectorXd& lambda = eigen.eigenvalues();
+  for (int i = 0; i < lambda.size(); ++i) result_.information_eigenvalues.push_back(lambda(i));
+  result_.condition_number = lambda(0) > 0.0 ? std::sqrt(lambda(lambda.size() - 1) / lambda(0))
+                                             : std::numeric_limits<double>::infinity();
+  for (int i = 0; i < lambda.size(); ++i) {
+    const double relative_std = lambda(i) > 0.0 ? 1.0 / std::sqrt(lambda(i)) : std::numeric_limits<double>::infinity();
+    if (!(relative_std > options_.unidentifiable_relative_std)) continue;
+    Combination combination;
+    combination.relative_std = relative_std;
+    std::vector<std::pair<double, int>> order;
+    for (int k = 0; k < n_free; ++k) order.emplace_back(-std::abs(eigen.eigenvectors()(k, i)), k);
+    std::sort(order.begin(), order.end());
+    for (const auto& [magnitude, k] : order) {
+      if (-magnitude < options_.combination_component_min) break;
+      combination.components.emplace_back(EstimateLabel(est_[free_reported[k]]), eigen.eigenvectors()(k, i));
     }
-    if (static_cast<int>(fixed.size()) == columns.size[b]) {
-      problem.SetParameterBlockConstant(columns.blocks[b]);
+    std::string text;
+    for (const auto& [name, coefficient] : combination.components) {
+      text += (text.empty() ? "" : " ") + std::string(coefficient < 0 ? "- " : (text.empty() ? "" : "+ ")) +
+              FormatNumber(std::abs(coefficient), 2) + " " + name;
+    }
+    result_.warnings.push_back("unidentifiable combination (relative std " + FormatNumber(relative_std, 2) +
+                               "): " + text + "; fix one of these, add a prior, or excite more");
+    result_.unidentifiable.push_back(combination);
+  }
+}
+
+// Entries at a bound are held constant (a whole block, or a ceres::SubsetManifold); the
+// other blocks are the ones Ceres computes the covariance of.
+void UncertaintyComputation::HoldAtBoundEstimatesFixed() {
+  for (size_t b = 0; b < columns_.blocks.size(); ++b) {
+    std::vector<int> fixed;
+    for (int k = 0; k < columns_.size[b]; ++k) {
+      const int c = columns_.offset[b] + k;
+      if (c < n_reported_ && at_bound_[c]) fixed.push_back(k);
+    }
+    if (static_cast<int>(fixed.size()) == columns_.size[b]) {
+      problem_.SetParameterBlockConstant(columns_.blocks[b]);
       continue;
     }
-    if (!fixed.empty()) problem.SetManifold(columns.blocks[b], new ceres::SubsetManifold(columns.size[b], fixed));
-    covariance_blocks.push_back(columns.blocks[b]);
-    covariance_offset.push_back(columns.offset[b]);
+    if (!fixed.empty()) problem_.SetManifold(columns_.blocks[b], new ceres::SubsetManifold(columns_.size[b], fixed));
+    covariance_blocks_.push_back(columns_.blocks[b]);
+    covariance_offset_.push_back(columns_.offset[b]);
   }
+}
 
-  // --- covariance with Ceres ------------------------------------------------------------
+// The covariance of every free column from ceres::Covariance (a pseudo-inverse when the
+// free information is rank deficient); false, with a warning, when it fails.
+bool UncertaintyComputation::ComputeCovariance() {
   ceres::Covariance::Options covariance_options;
-  const double dense_bytes = 8.0 * n_rows * columns.total;
+  const double dense_bytes = static_cast<double>(sizeof(double)) * jacobian_.num_rows * columns_.total;
   covariance_options.algorithm_type =
-      dense_bytes <= options.dense_covariance_limit_bytes ? ceres::DENSE_SVD : ceres::SPARSE_QR;
-  result.method = covariance_options.algorithm_type == ceres::DENSE_SVD ? CovarianceMethod::kDenseSvd
-                                                                        : CovarianceMethod::kSparseQr;
+      dense_bytes <= options_.dense_covariance_limit_bytes ? ceres::DENSE_SVD : ceres::SPARSE_QR;
+  result_.method = covariance_options.algorithm_type == ceres::DENSE_SVD ? CovarianceMethod::kDenseSvd
+                                                                         : CovarianceMethod::kSparseQr;
   covariance_options.apply_loss_function = true;
   covariance_options.num_threads = 1;
   // Ceres refuses (and logs) a rank-deficient information matrix unless asked for a
   // pseudo-inverse; when the free columns are rank deficient by its own criterion, ask
   // for the pseudo-inverse straight away.
   std::vector<int> free_columns;
-  for (size_t b = 0; b < covariance_blocks.size(); ++b) {
-    for (int k = 0; k < problem.ParameterBlockSize(covariance_blocks[b]); ++k) {
-      const int c = covariance_offset[b] + k;
-      if (!(c < n_reported && at_bound[c])) free_columns.push_back(c);
+  for (size_t b = 0; b < covariance_blocks_.size(); ++b) {
+    for (int k = 0; k < problem_.ParameterBlockSize(covariance_blocks_[b]); ++k) {
+      const int c = covariance_offset_[b] + k;
+      if (!(c < n_reported_ && at_bound_[c])) free_columns.push_back(c);
     }
   }
   MatrixXd free_information(free_columns.size(), free_columns.size());
   for (size_t i = 0; i < free_columns.size(); ++i) {
-    for (size_t j = 0; j < free_columns.size(); ++j) free_information(i, j) = information(free_columns[i], free_columns[j]);
+    for (size_t j = 0; j < free_columns.size(); ++j) free_information(i, j) = information_(free_columns[i], free_columns[j]);
   }
   const VectorXd lambda = Eigen::SelfAdjointEigenSolver<MatrixXd>(free_information, Eigen::EigenvaluesOnly).eigenvalues();
-  const bool rank_deficient = lambda.size() > 0 && !(lambda(0) > covariance_options.min_reciprocal_condition_number *
-                                                                     lambda(lambda.size() - 1));
+  const bool rank_deficient =
+      lambda.size() > 0 && !(lambda(0) > covariance_options.min_reciprocal_condition_number * lambda(lambda.size() - 1));
   bool computed = false;
-  MatrixXd full = MatrixXd::Zero(columns.total, columns.total);
+  full_ = MatrixXd::Zero(columns_.total, columns_.total);
   for (int attempt = rank_deficient ? 1 : 0; attempt < 2 && !computed; ++attempt) {
     if (attempt == 1) {
       if (covariance_options.algorithm_type != ceres::DENSE_SVD) break;
       covariance_options.null_space_rank = -1;  // pseudo-inverse: drop the null space
     }
     ceres::Covariance covariance(covariance_options);
-    if (covariance_blocks.empty() || !covariance.Compute(covariance_blocks, &problem)) continue;
+    if (covariance_blocks_.empty() || !covariance.Compute(covariance_blocks_, &problem_)) continue;
     int size = 0;
-    for (const double* b : covariance_blocks) size += problem.ParameterBlockSize(b);
+    for (const double* b : covariance_blocks_) size += problem_.ParameterBlockSize(b);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> packed(size, size);
-    if (!covariance.GetCovarianceMatrix(covariance_blocks, packed.data())) continue;
+    if (!covariance.GetCovarianceMatrix(covariance_blocks_, packed.data())) continue;
     std::vector<int> map;
-    for (size_t b = 0; b < covariance_blocks.size(); ++b) {
-      for (int k = 0; k < problem.ParameterBlockSize(covariance_blocks[b]); ++k) map.push_back(covariance_offset[b] + k);
+    for (size_t b = 0; b < covariance_blocks_.size(); ++b) {
+      for (int k = 0; k < problem_.ParameterBlockSize(covariance_blocks_[b]); ++k) map.push_back(covariance_offset_[b] + k);
     }
     for (int i = 0; i < size; ++i) {
-      for (int j = 0; j < size; ++j) full(map[i], map[j]) = packed(i, j);
+      for (int j = 0; j < size; ++j) full_(map[i], map[j]) = packed(i, j);
     }
-    computed = full.allFinite();
-    result.pseudo_inverse = attempt == 1;
+    computed = full_.allFinite();
+    result_.pseudo_inverse = attempt == 1;
   }
   if (!computed) {
-    result.warnings.push_back(
+    result_.warnings.push_back(
         "covariance could not be computed (ceres::Covariance failed: the information matrix is "
         "singular or not finite); no standard deviations are reported");
-    return result;
+    return false;
   }
-  if (result.pseudo_inverse) {
-    result.warnings.push_back(
+  if (result_.pseudo_inverse) {
+    result_.warnings.push_back(
         "the information matrix is rank deficient: the covariance is a pseudo-inverse and the "
         "standard deviations of the unidentifiable combinations above are meaningless");
   }
-  result.available = true;
+  result_.available = true;
+  return true;
+}
 
-  // --- coloured-residual correction: C (sum_k,l J_k^T gamma(k - l) J_l) C ---------------
-  MatrixXd middle = MatrixXd::Zero(columns.total, columns.total);
-  for (size_t j = 0; j < cp.segment_samples.size(); ++j) {
-    const int samples = cp.segment_samples[j];
-    const DenseRows rows = ExtractRows(jacobian, segment_first_row[j], samples * n_out);
+// The middle of the coloured-residual correction C (sum_k,l J_k^T gamma(k - l) J_l) C:
+// per segment and output the Bartlett-weighted lagged products of the sample rows, plus
+// J^T J of the other residuals (white by construction).
+MatrixXd UncertaintyComputation::ColouredResidualMiddle() const {
+  MatrixXd middle = MatrixXd::Zero(columns_.total, columns_.total);
+  for (size_t j = 0; j < cp_.segment_samples.size(); ++j) {
+    const int samples = cp_.segment_samples[j];
+    const DenseRows rows = ExtractRows(jacobian_, segment_first_row_[j], samples * n_out_);
     MatrixXd local = MatrixXd::Zero(rows.columns.size(), rows.columns.size());
-    for (int o = 0; o < n_out; ++o) {
-      const double gamma0 = autocovariance[o][0];
-      const int lags = std::min(correction_lags[o], samples - 1);
+    for (int o = 0; o < n_out_; ++o) {
+      const double gamma0 = autocovariance_[o][0];
+      const int lags = std::min(correction_lags_[o], samples - 1);
       for (int l = 0; l <= lags; ++l) {
-        const double weight = (1.0 - static_cast<double>(l) / (lags + 1)) * autocovariance[o][l] /
-                              std::max(gamma0, 1e-300);
+        const double weight =
+            (1.0 - static_cast<double>(l) / (lags + 1)) * autocovariance_[o][l] / std::max(gamma0, kTiny);
         // Residuals are normalised, so gamma0 is about 1; dividing by it keeps the white
         // case exactly equal to the Cramer-Rao bound.
         if (weight == 0.0) continue;
         MatrixXd lagged = MatrixXd::Zero(local.rows(), local.cols());
         for (int k = 0; k + l < samples; ++k) {
-          lagged.noalias() += rows.rows.row(k * n_out + o).transpose() * rows.rows.row((k + l) * n_out + o);
+          lagged.noalias() += rows.rows.row(k * n_out_ + o).transpose() * rows.rows.row((k + l) * n_out_ + o);
         }
         local += weight * (l == 0 ? lagged : MatrixXd(lagged + lagged.transpose()));
       }
     }
     Scatter(rows, local, &middle);
   }
-  const int other_first = row;
-  if (n_rows > other_first) {
-    const DenseRows rows = ExtractRows(jacobian, other_first, n_rows - other_first);
+  const int n_rows = jacobian_.num_rows;
+  if (n_rows > other_first_row_) {
+    const DenseRows rows = ExtractRows(jacobian_, other_first_row_, n_rows - other_first_row_);
     Scatter(rows, rows.rows.transpose() * rows.rows, &middle);
   }
-  const MatrixXd corrected_full = full * middle * full;
+  return middle;
+}
 
-  const MatrixXd crb = full.topLeftCorner(n_reported, n_reported);
-  const MatrixXd corrected = corrected_full.topLeftCorner(n_reported, n_reported);
-  result.corrected = coloured && options.correct_coloured;
-  result.covariance = result.corrected ? corrected : crb;
-  result.correlation = MatrixXd::Zero(n_reported, n_reported);
-  for (int i = 0; i < n_reported; ++i) {
-    est[i].std_crb = std::sqrt(std::max(crb(i, i), 0.0));
-    est[i].std_corrected = std::sqrt(std::max(corrected(i, i), 0.0));
-    if (at_bound[i]) continue;
-    est[i].std = result.corrected ? est[i].std_corrected : est[i].std_crb;
-    est[i].cr_percent = est[i].estimate != 0.0 ? 100.0 * est[i].std / std::abs(est[i].estimate) : kNaN;
+// The standard deviations of the reported unknowns (corrected when the residuals are
+// coloured and the correction is on) and their correlations.
+void UncertaintyComputation::ReportStandardDeviations(const MatrixXd& corrected_full) {
+  const MatrixXd crb = full_.topLeftCorner(n_reported_, n_reported_);
+  const MatrixXd corrected = corrected_full.topLeftCorner(n_reported_, n_reported_);
+  result_.corrected = coloured_ && options_.correct_coloured;
+  result_.covariance = result_.corrected ? corrected : crb;
+  result_.correlation = MatrixXd::Zero(n_reported_, n_reported_);
+  for (int i = 0; i < n_reported_; ++i) {
+    Estimate& e = est_[i];
+    e.std_crb = std::sqrt(std::max(crb(i, i), 0.0));
+    e.std_corrected = std::sqrt(std::max(corrected(i, i), 0.0));
+    if (at_bound_[i]) continue;
+    e.std = result_.corrected ? e.std_corrected : e.std_crb;
+    e.cr_percent = e.estimate != 0.0 ? 100.0 * e.std / std::abs(e.estimate) : kNaN;
   }
-  for (int i = 0; i < n_reported; ++i) {
-    for (int j = 0; j < n_reported; ++j) {
-      const double d = std::sqrt(result.covariance(i, i) * result.covariance(j, j));
-      result.correlation(i, j) = d > 0.0 ? result.covariance(i, j) / d : (i == j ? 1.0 : 0.0);
+  for (int i = 0; i < n_reported_; ++i) {
+    for (int j = 0; j < n_reported_; ++j) {
+      const double d = std::sqrt(result_.covariance(i, i) * result_.covariance(j, j));
+      result_.correlation(i, j) = d > 0.0 ? result_.covariance(i, j) / d : (i == j ? 1.0 : 0.0);
     }
   }
-  for (int i = 0; i < n_reported; ++i) {
-    if (at_bound[i]) continue;
-    if (est[i].kind == EstimateKind::kParameter && est[i].cr_percent > options.cr_percent_limit) {
-      result.warnings.push_back(est[i].name + ": Cramer-Rao bound " + FormatNumber(est[i].cr_percent) +
-                                " % of the estimate (CIFER acceptance <= " +
-                                FormatNumber(options.cr_percent_limit) + " %): poorly identified");
+}
+
+// CIFER acceptance (CR%, insensitivity) of the parameters, and high correlations.
+void UncertaintyComputation::WarnAboutPoorEstimates() {
+  for (int i = 0; i < n_reported_; ++i) {
+    if (at_bound_[i]) continue;
+    const Estimate& e = est_[i];
+    if (e.kind == EstimateKind::kParameter && e.cr_percent > options_.cr_percent_limit) {
+      result_.warnings.push_back(e.name + ": Cramer-Rao bound " + FormatNumber(e.cr_percent) +
+                                 " % of the estimate (CIFER acceptance <= " + FormatNumber(options_.cr_percent_limit) +
+                                 " %): poorly identified");
     }
-    if (est[i].kind == EstimateKind::kParameter && est[i].insensitivity_percent > options.insensitivity_percent_limit) {
-      result.warnings.push_back(est[i].name + ": insensitivity " + FormatNumber(est[i].insensitivity_percent) +
-                                " % (CIFER acceptance <= " + FormatNumber(options.insensitivity_percent_limit) +
-                                " %): the outputs hardly depend on it");
+    if (e.kind == EstimateKind::kParameter && e.insensitivity_percent > options_.insensitivity_percent_limit) {
+      result_.warnings.push_back(e.name + ": insensitivity " + FormatNumber(e.insensitivity_percent) +
+                                 " % (CIFER acceptance <= " + FormatNumber(options_.insensitivity_percent_limit) +
+                                 " %): the outputs hardly depend on it");
     }
-    for (int j = i + 1; j < n_reported; ++j) {
-      if (at_bound[j]) continue;
-      if (std::abs(result.correlation(i, j)) > options.correlation_limit) {
-        result.warnings.push_back("correlation " + FormatNumber(result.correlation(i, j), 3) + " between " +
-                                  est[i].name + " and " + est[j].name + " (above " +
-                                  FormatNumber(options.correlation_limit) + ")");
+    for (int j = i + 1; j < n_reported_; ++j) {
+      if (at_bound_[j]) continue;
+      if (std::abs(result_.correlation(i, j)) > options_.correlation_limit) {
+        result_.warnings.push_back("correlation " + FormatNumber(result_.correlation(i, j), 3) + " between " + e.name +
+                                   " and " + est_[j].name + " (above " + FormatNumber(options_.correlation_limit) + ")");
       }
     }
   }
-  return result;
+}
+
+}  // namespace
+
+UncertaintyResult ComputeUncertainty(const CovarianceProblem& problem, const std::vector<std::string>& output_names,
+                                     const UncertaintyOptions& options, std::vector<Estimate>* estimates) {
+  return UncertaintyComputation(problem, output_names, options, estimates).Run();
 }
 
 }  // namespace ident

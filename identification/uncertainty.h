@@ -34,14 +34,29 @@ namespace heli {
 namespace ident {
 
 struct UncertaintyOptions {
-  double whiteness_alpha = 0.01;     // residuals are coloured when the Ljung-Box p < alpha
+  // Residual whiteness: Ljung-Box test over at most whiteness_lags lags, and at most this
+  // fraction of the longest segment [1]; coloured when its p-value is below alpha [1].
+  double whiteness_alpha = 0.01;
   int whiteness_lags = 20;
+  double whiteness_max_lag_fraction = 0.25;
   bool correct_coloured = true;      // apply the coloured-residual correction when coloured
-  double cr_percent_limit = 20.0;    // CIFER acceptance: CR% <= 20
-  double insensitivity_percent_limit = 10.0;  // and insensitivity <= 10 %
-  double correlation_limit = 0.9;
-  double unidentifiable_relative_std = 1.0;   // relative std of a combination above this
-  double dense_covariance_limit_bytes = 512.0 * 1024 * 1024;
+  // Lags of that correction: correction_lag_factor times the first lag at which the
+  // residual autocorrelation is inside its noise band +-correction_band_std / sqrt(samples),
+  // at least correction_min_lags, at most a segment.
+  double correction_band_std = 2.0;
+  int correction_lag_factor = 3;
+  int correction_min_lags = 5;
+  // An estimate closer to a bound than this, relative to max(|estimate|, |initial|), is
+  // at the bound [1].
+  double at_bound_tolerance = 1e-6;
+  double cr_percent_limit = 20.0;    // CIFER acceptance: CR% <= 20 [%]
+  double insensitivity_percent_limit = 10.0;  // and insensitivity <= 10 [%]
+  double correlation_limit = 0.9;    // |correlation| above this is warned about [1]
+  double unidentifiable_relative_std = 1.0;   // relative std of a combination above this [1]
+  // Components of an unidentifiable combination (a unit vector) smaller than this in
+  // magnitude are not listed [1].
+  double combination_component_min = 0.1;
+  double dense_covariance_limit_bytes = 512.0 * 1024 * 1024;  // DENSE_SVD up to this Jacobian size [bytes]
 };
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
