@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "runtime/errors.h"
 #include "identification/ident_model.h"
@@ -10,6 +11,15 @@
 namespace heli {
 namespace ident {
 namespace {
+
+// The channels in the order of CompatibilityResult::channels: rates (their angles
+// alongside), then accelerometers.
+constexpr int kNumRates = 3;
+constexpr const char* kRates[kNumRates] = {"roll_rate", "pitch_rate", "yaw_rate"};
+constexpr const char* kAngles[kNumRates] = {"roll", "pitch", "yaw"};
+constexpr const char* kAccels[] = {"accel_x", "accel_y", "accel_z"};
+// Guards the noise ratio of a noise-free output in a message.
+constexpr double kTinyNoise = 1e-300;
 
 // Correlation of the numerical derivative of `angle` with `rate` over the runs: its sign
 // tells whether the rate channel follows the project's sign convention.
@@ -27,25 +37,20 @@ double DerivativeCorrelation(const UniformLog& log, const std::vector<std::pair<
   return sxx > 0.0 && syy > 0.0 ? sxy / std::sqrt(sxx * syy) : 0.0;
 }
 
-}  // namespace
-
-CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<std::pair<int, int>>& runs,
-                                       const CompatibilityOptions& options) {
-  CompatibilityResult result;
-  const std::unique_ptr<IdentModel> model = MakeIdentModel("kinematics");
-  const ModelParameters sensors = LoadIdentModelParameters(*model, model->default_parameter_set());
+// Which channels the log lets us check, and why not the others; throws InputError when
+// the attitude kinematics cannot be integrated at all.
+std::vector<ChannelCheck> PlanChannels(const UniformLog& log) {
   auto has = [&](const char* name) { return log.Find(name) != nullptr; };
-
   const bool attitude = has("roll") && has("pitch");
   const bool heading = attitude && has("yaw");
   const bool velocity = heading && has("v_north") && has("v_east") && has("v_down");
-  const char* rates[] = {"roll_rate", "pitch_rate", "yaw_rate"};
-  const char* accels[] = {"accel_x", "accel_y", "accel_z"};
-  for (int c = 0; c < 3; ++c) {
+  std::vector<ChannelCheck> channels;
+  for (int c = 0; c < kNumRates; ++c) {
     ChannelCheck ch;
-    ch.name = rates[c];
+    ch.name = kRates[c];
     ch.unit = "rad/s";
-    if (!has(rates[c])) {
+    ch.kind = ChannelKind::kRate;
+    if (!has(kRates[c])) {
       ch.reason = "not in the log";
     } else if (!attitude) {
       ch.reason = "roll and pitch are not both in the log";
@@ -56,22 +61,23 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
     } else {
       ch.checked = true;
     }
-    result.channels.push_back(ch);
+    channels.push_back(ch);
   }
-  for (int c = 0; c < 3; ++c) {
+  for (const char* accel : kAccels) {
     ChannelCheck ch;
-    ch.name = accels[c];
+    ch.name = accel;
     ch.unit = "m/s^2";
-    if (!has(accels[c])) {
+    ch.kind = ChannelKind::kAccelerometer;
+    if (!has(accel)) {
       ch.reason = "not in the log";
     } else if (!velocity) {
       ch.reason = "needs v_north, v_east, v_down and yaw in the log";
     } else {
       ch.checked = true;
     }
-    result.channels.push_back(ch);
+    channels.push_back(ch);
   }
-  if (!result.channels[0].checked && !result.channels[1].checked) {
+  if (!channels[0].checked && !channels[1].checked) {
     throw InputError(log.path + ": nothing to check: the compatibility check needs roll, pitch, roll_rate "
                      "and pitch_rate (and yaw, yaw_rate, velocities and accelerations for the other channels)");
   }
@@ -79,70 +85,63 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
   if (!has("yaw_rate")) {
     throw InputError(log.path + ": the attitude kinematics need yaw_rate as well as roll_rate and pitch_rate");
   }
+  return channels;
+}
 
-  for (const ChannelCheck& ch : result.channels) {
-    if (!ch.checked) result.notes.push_back(ch.name + " not checked: " + ch.reason);
+// Fits scale, bias and (optionally) time shift of the checked channels first .. last - 1
+// with the kinematics model, `simulated` being the integrated outputs.
+OutputErrorResult FitChannels(const IdentModel& model, const std::vector<double>& ideal_sensors, const UniformLog& log,
+                              const std::vector<std::pair<int, int>>& runs, const CompatibilityOptions& options,
+                              const std::vector<ChannelCheck>& channels, int first, int last,
+                              const std::vector<std::string>& simulated) {
+  OutputErrorOptions fit;
+  fit.initial_parameters = ideal_sensors;
+  fit.simulated_states = simulated;
+  fit.outputs = simulated;
+  for (int c = first; c < last; ++c) {
+    const ChannelCheck& ch = channels[c];
+    if (!ch.checked) continue;
+    FreeParameter scale;
+    scale.name = ch.name + "_scale";
+    scale.lower = options.min_scale;
+    scale.upper = options.max_scale;
+    FreeParameter bias;
+    bias.name = ch.name + "_bias";
+    fit.free_parameters.push_back(scale);
+    fit.free_parameters.push_back(bias);
+    if (options.estimate_time_shifts) fit.delayed_inputs.push_back(ch.name);
   }
-  // One fit per kind of channel: the attitude from the rates, then the velocity from the
-  // specific forces rotated with the logged attitude, so that gyro errors integrated into
-  // the attitude do not leak into the accelerometer estimates.
-  auto fit_channels = [&](int first, int last, const std::vector<std::string>& simulated) {
-    OutputErrorOptions fit;
-    fit.initial_parameters = sensors.values;
-    fit.simulated_states = simulated;
-    fit.outputs = simulated;
-    for (int c = first; c < last; ++c) {
-      const ChannelCheck& ch = result.channels[c];
-      if (!ch.checked) continue;
-      // Scale factors are bounded to [0.5, 2]: beyond, a channel is broken rather than
-      // miscalibrated, and without the bound an uninformative channel drifts to infinity
-      // (true = (measured - bias) / scale then switches it off).
-      FreeParameter scale;
-      scale.name = ch.name + "_scale";
-      scale.lower = 0.5;
-      scale.upper = 2.0;
-      FreeParameter bias;
-      bias.name = ch.name + "_bias";
-      fit.free_parameters.push_back(scale);
-      fit.free_parameters.push_back(bias);
-      if (options.estimate_time_shifts) fit.delayed_inputs.push_back(ch.name);
-    }
-    // A rate with the opposite sign convention starts at scale -1 (the fit cannot cross 0).
-    const char* angles[] = {"roll", "pitch", "yaw"};
-    for (int c = first; c < std::min(last, 3); ++c) {
-      if (!result.channels[c].checked) continue;
-      const double correlation = DerivativeCorrelation(log, runs, *log.Find(angles[c]), *log.Find(rates[c]));
-      if (correlation >= -0.3) continue;
-      fit.initial_parameters[model->FindParameter(std::string(rates[c]) + "_scale")] = -1.0;
-      for (FreeParameter& p : fit.free_parameters) {
-        if (p.name == std::string(rates[c]) + "_scale") {
-          p.lower = -2.0;
-          p.upper = -0.5;
-        }
+  // A rate with the opposite sign convention starts at scale -1 (the fit cannot cross 0).
+  for (int c = first; c < std::min(last, kNumRates); ++c) {
+    if (!channels[c].checked) continue;
+    const double correlation = DerivativeCorrelation(log, runs, *log.Find(kAngles[c]), *log.Find(kRates[c]));
+    if (correlation >= options.reversed_sign_correlation) continue;
+    fit.initial_parameters[model.FindParameter(std::string(kRates[c]) + "_scale")] = -1.0;
+    for (FreeParameter& p : fit.free_parameters) {
+      if (p.name == std::string(kRates[c]) + "_scale") {
+        p.lower = -options.max_scale;
+        p.upper = -options.min_scale;
       }
     }
-    fit.initial_delay_s = 0.0;
-    fit.delay_lower_s = -options.max_time_shift_s;
-    fit.delay_upper_s = options.max_time_shift_s;
-    fit.segment_s = options.segment_s;
-    fit.runs = runs;
-    fit.threads = options.threads;
-    fit.derivatives = options.derivatives;
-    return IdentifyOutputError(*model, log, fit);
-  };
-  std::vector<std::string> angles_fitted = {"roll", "pitch"};
-  if (result.channels[2].checked) angles_fitted.push_back("yaw");
-  result.fit = fit_channels(0, 3, angles_fitted);
-  bool any_accel = false;
-  for (int c = 3; c < 6; ++c) any_accel = any_accel || result.channels[c].checked;
-  if (any_accel) result.velocity_fit = fit_channels(3, 6, {"v_north", "v_east", "v_down"});
+  }
+  fit.initial_delay_s = 0.0;
+  fit.delay_lower_s = -options.max_time_shift_s;
+  fit.delay_upper_s = options.max_time_shift_s;
+  fit.segment_s = options.segment_s;
+  fit.runs = runs;
+  fit.threads = options.threads;
+  fit.derivatives = options.derivatives;
+  return IdentifyOutputError(model, log, fit);
+}
 
-  std::vector<Estimate> estimates = result.fit.estimates;
-  if (result.velocity_fit) {
-    estimates.insert(estimates.end(), result.velocity_fit->estimates.begin(), result.velocity_fit->estimates.end());
+// Copies each channel's scale, bias and time shift (with their stds) from the fits.
+void CollectChannelEstimates(CompatibilityResult* result) {
+  std::vector<Estimate> estimates = result->fit.estimates;
+  if (result->velocity_fit) {
+    estimates.insert(estimates.end(), result->velocity_fit->estimates.begin(), result->velocity_fit->estimates.end());
   }
   for (const Estimate& e : estimates) {
-    for (ChannelCheck& ch : result.channels) {
+    for (ChannelCheck& ch : result->channels) {
       if (e.kind == EstimateKind::kParameter && e.name == ch.name + "_scale") {
         ch.scale = e.estimate;
         ch.scale_std = e.std;
@@ -156,69 +155,83 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
       }
     }
   }
-  auto significant = [](double deviation, double std, double tolerance) {
-    return std::abs(deviation) > tolerance && !(std::abs(deviation) <= 3.0 * std);
+}
+
+// Per checked channel: an undetermined scale, a reversed sign, a significant scale error,
+// bias (a note) and time shift.  Returns the rate channels with a significant scale error.
+std::vector<const ChannelCheck*> AssessChannels(const UniformLog& log, const CompatibilityOptions& options,
+                                                CompatibilityResult* result) {
+  auto significant = [&](double deviation, double std, double tolerance) {
+    return std::abs(deviation) > tolerance && !(std::abs(deviation) <= options.significance_std * std);
   };
   std::vector<const ChannelCheck*> scaled_rates;
-  for (const ChannelCheck& ch : result.channels) {
+  for (const ChannelCheck& ch : result->channels) {
     if (!ch.checked) continue;
+    const bool rate = ch.kind == ChannelKind::kRate;
     if (!std::isfinite(ch.scale_std)) {
-      result.warnings.push_back(ch.name + ": the log does not determine its scale factor (it ran to the bound " +
-                                FormatNumber(ch.scale) + "): too little signal on this channel to check it");
+      result->warnings.push_back(ch.name + ": the log does not determine its scale factor (it ran to the bound " +
+                                 FormatNumber(ch.scale) + "): too little signal on this channel to check it");
       continue;
     }
     if (ch.scale < 0.0) {
-      result.consistent = false;
-      result.warnings.push_back(ch.name + " has the opposite sign convention (scale " + FormatNumber(ch.scale) +
-                                "): fix `frame:` or `sign:` in the mapping");
-    } else if (significant(ch.scale - 1.0, ch.scale_std,
-                           ch.unit == "rad/s" ? options.scale_tolerance : options.accel_scale_tolerance)) {
-      result.consistent = false;
-      result.warnings.push_back(ch.name + ": scale factor " + FormatNumber(ch.scale, 4) + " +- " + FormatNumber(ch.scale_std, 2) +
-                                " (ideal 1): the channel and its integral disagree by " +
-                                FormatNumber(100.0 * std::abs(ch.scale - 1.0), 3) + " %");
-      if (ch.unit == "rad/s") scaled_rates.push_back(&ch);
+      result->consistent = false;
+      result->warnings.push_back(ch.name + " has the opposite sign convention (scale " + FormatNumber(ch.scale) +
+                                 "): fix `frame:` or `sign:` in the mapping");
+    } else if (significant(ch.scale - 1.0, ch.scale_std, rate ? options.scale_tolerance : options.accel_scale_tolerance)) {
+      result->consistent = false;
+      result->warnings.push_back(ch.name + ": scale factor " + FormatNumber(ch.scale, 4) + " +- " +
+                                 FormatNumber(ch.scale_std, 2) + " (ideal 1): the channel and its integral disagree by " +
+                                 FormatNumber(100.0 * std::abs(ch.scale - 1.0), 3) + " %");
+      if (rate) scaled_rates.push_back(&ch);
     }
-    const double bias_limit = ch.unit == "rad/s" ? 0.5 * M_PI / 180.0 : 0.1;
+    const double bias_limit = rate ? options.rate_bias_tolerance_rad_s : options.accel_bias_tolerance_m_s2;
     if (significant(ch.bias, ch.bias_std, bias_limit)) {
-      result.notes.push_back(ch.name + ": bias " + FormatNumber(ch.bias, 3) + " +- " + FormatNumber(ch.bias_std, 2) + " " +
-                             ch.unit + " (removed by a bias parameter or an output bias in identification)");
+      result->notes.push_back(ch.name + ": bias " + FormatNumber(ch.bias, 3) + " +- " + FormatNumber(ch.bias_std, 2) +
+                              " " + ch.unit + " (removed by a bias parameter or an output bias in identification)");
     }
-    if (significant(ch.time_shift_s, ch.time_shift_s_std, log.dt)) {
-      result.consistent = false;
-      result.warnings.push_back(ch.name + (ch.time_shift_s > 0 ? " lags" : " leads") + " its integrated reference by " +
-                                FormatNumber(1000.0 * std::abs(ch.time_shift_s), 3) + " ms +- " +
-                                FormatNumber(1000.0 * ch.time_shift_s_std, 2) + " ms: time-align the channels (or model "
-                                "an input delay)");
-    }
-  }
-  // A common scale on every rate channel points at the time base, not at the gyros.
-  const int checked_rates = result.channels[0].checked + result.channels[1].checked + result.channels[2].checked;
-  if (checked_rates >= 2 && static_cast<int>(scaled_rates.size()) == checked_rates) {
-    bool common = true;
-    for (const ChannelCheck* a : scaled_rates) {
-      for (const ChannelCheck* b : scaled_rates) {
-        common = common && std::abs(a->scale - b->scale) <= 3.0 * std::hypot(a->scale_std, b->scale_std) +
-                                                                 0.02 * a->scale;
-      }
-    }
-    if (common) {
-      double mean = 0.0;
-      for (const ChannelCheck* c : scaled_rates) mean += c->scale / scaled_rates.size();
-      result.warnings.push_back(
-          "every rate channel shows the same scale factor (" + FormatNumber(mean, 3) + "): that is the signature of a "
-          "wrong time base rather than of gyro errors: the attitude changes " + FormatNumber(mean, 3) +
-          " times slower per logged second than the rates say, as if the time stamps were stretched by " +
-          FormatNumber(mean, 3) + " (a log labelled " + FormatNumber(1.0 / log.dt, 4) + " Hz would have been sampled at about " +
-          FormatNumber(mean / log.dt, 4) + " Hz); correct the time stamps (mapping `time: {scale: " + FormatNumber(1.0 / mean, 4) +
-          "}`) before identification");
+    if (significant(ch.time_shift_s, ch.time_shift_s_std, options.time_shift_tolerance_samples * log.dt)) {
+      result->consistent = false;
+      result->warnings.push_back(ch.name + (ch.time_shift_s > 0 ? " lags" : " leads") +
+                                 " its integrated reference by " + FormatNumber(1000.0 * std::abs(ch.time_shift_s), 3) +
+                                 " ms +- " + FormatNumber(1000.0 * ch.time_shift_s_std, 2) +
+                                 " ms: time-align the channels (or model an input delay)");
     }
   }
-  // A poor reconstruction is a finding only when its error is well above the signal's own
-  // sample-to-sample noise (a small manoeuvre in noisy data has a low VAF and is fine).
-  std::vector<OutputFit> outputs = result.fit.outputs;
-  if (result.velocity_fit) {
-    outputs.insert(outputs.end(), result.velocity_fit->outputs.begin(), result.velocity_fit->outputs.end());
+  return scaled_rates;
+}
+
+// A common scale on every rate channel points at the time base, not at the gyros.
+void CheckCommonRateScale(const UniformLog& log, const CompatibilityOptions& options,
+                          const std::vector<const ChannelCheck*>& scaled_rates, CompatibilityResult* result) {
+  int checked_rates = 0;
+  for (int c = 0; c < kNumRates; ++c) checked_rates += result->channels[c].checked;
+  if (checked_rates < 2 || static_cast<int>(scaled_rates.size()) != checked_rates) return;
+  bool common = true;
+  for (const ChannelCheck* a : scaled_rates) {
+    for (const ChannelCheck* b : scaled_rates) {
+      common = common && std::abs(a->scale - b->scale) <= options.significance_std * std::hypot(a->scale_std, b->scale_std) +
+                                                             options.common_scale_tolerance * a->scale;
+    }
+  }
+  if (!common) return;
+  double mean = 0.0;
+  for (const ChannelCheck* c : scaled_rates) mean += c->scale / scaled_rates.size();
+  result->warnings.push_back(
+      "every rate channel shows the same scale factor (" + FormatNumber(mean, 3) + "): that is the signature of a "
+      "wrong time base rather than of gyro errors: the attitude changes " + FormatNumber(mean, 3) +
+      " times slower per logged second than the rates say, as if the time stamps were stretched by " +
+      FormatNumber(mean, 3) + " (a log labelled " + FormatNumber(1.0 / log.dt, 4) + " Hz would have been sampled at about " +
+      FormatNumber(mean / log.dt, 4) + " Hz); correct the time stamps (mapping `time: {scale: " + FormatNumber(1.0 / mean, 4) +
+      "}`) before identification");
+}
+
+// A poor reconstruction is a finding only when its error is well above the signal's own
+// sample-to-sample noise (a small manoeuvre in noisy data has a low VAF and is fine).
+void CheckReconstruction(const UniformLog& log, const std::vector<std::pair<int, int>>& runs,
+                         const CompatibilityOptions& options, CompatibilityResult* result) {
+  std::vector<OutputFit> outputs = result->fit.outputs;
+  if (result->velocity_fit) {
+    outputs.insert(outputs.end(), result->velocity_fit->outputs.begin(), result->velocity_fit->outputs.end());
   }
   for (const OutputFit& out : outputs) {
     const std::vector<double>& y = *log.Find(out.name);
@@ -228,14 +241,44 @@ CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<
       for (int k = first + 1; k < first + length; ++k, ++count) sum += (y[k] - y[k - 1]) * (y[k] - y[k - 1]);
     }
     const double noise = std::sqrt(sum / std::max(count, 1) / 2.0);
-    if (out.vaf_percent < options.vaf_limit_percent && out.rms > 3.0 * noise) {
-      result.consistent = false;
-      result.warnings.push_back(out.name + " is not reproduced by integrating the logged signals (variance "
-                                "accounted for " + FormatNumber(out.vaf_percent, 3) + " %, RMS " + FormatNumber(out.rms, 3) + " " +
-                                out.unit + ", " + FormatNumber(out.rms / std::max(noise, 1e-300), 3) +
-                                " times its sample-to-sample noise)");
+    if (out.vaf_percent < options.vaf_limit_percent && out.rms > options.reconstruction_noise_factor * noise) {
+      result->consistent = false;
+      result->warnings.push_back(out.name + " is not reproduced by integrating the logged signals (variance "
+                                 "accounted for " + FormatNumber(out.vaf_percent, 3) + " %, RMS " +
+                                 FormatNumber(out.rms, 3) + " " + out.unit + ", " +
+                                 FormatNumber(out.rms / std::max(noise, kTinyNoise), 3) +
+                                 " times its sample-to-sample noise)");
     }
   }
+}
+
+}  // namespace
+
+CompatibilityResult CheckCompatibility(const UniformLog& log, const std::vector<std::pair<int, int>>& runs,
+                                       const CompatibilityOptions& options) {
+  CompatibilityResult result;
+  result.channels = PlanChannels(log);
+  for (const ChannelCheck& ch : result.channels) {
+    if (!ch.checked) result.notes.push_back(ch.name + " not checked: " + ch.reason);
+  }
+  // One fit per kind of channel: the attitude from the rates, then the velocity from the
+  // specific forces rotated with the logged attitude, so that gyro errors integrated into
+  // the attitude do not leak into the accelerometer estimates.
+  const std::unique_ptr<IdentModel> model = MakeIdentModel("kinematics");
+  const ModelParameters sensors = LoadIdentModelParameters(*model, model->default_parameter_set());
+  std::vector<std::string> angles_fitted = {"roll", "pitch"};
+  if (result.channels[2].checked) angles_fitted.push_back("yaw");
+  result.fit = FitChannels(*model, sensors.values, log, runs, options, result.channels, 0, kNumRates, angles_fitted);
+  bool any_accel = false;
+  for (size_t c = kNumRates; c < result.channels.size(); ++c) any_accel = any_accel || result.channels[c].checked;
+  if (any_accel) {
+    result.velocity_fit = FitChannels(*model, sensors.values, log, runs, options, result.channels, kNumRates,
+                                      static_cast<int>(result.channels.size()), {"v_north", "v_east", "v_down"});
+  }
+  CollectChannelEstimates(&result);
+  const std::vector<const ChannelCheck*> scaled_rates = AssessChannels(log, options, &result);
+  CheckCommonRateScale(log, options, scaled_rates, &result);
+  CheckReconstruction(log, runs, options, &result);
   return result;
 }
 

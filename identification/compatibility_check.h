@@ -25,6 +25,7 @@
 // would remove both; it is not implemented.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
@@ -39,19 +40,43 @@ namespace ident {
 struct CompatibilityOptions {
   double segment_s = 10.0;            // segments with free initial attitude and velocity
   bool estimate_time_shifts = true;
-  double max_time_shift_s = 0.2;
-  double scale_tolerance = 0.05;      // |scale - 1| of a rate beyond this (and 3 std) is a finding
+  double max_time_shift_s = 0.2;      // time shifts are bounded to +- this
+  // Scale factors are bounded to [min_scale, max_scale] (or its mirror image for a channel
+  // of the opposite sign convention): beyond, a channel is broken rather than
+  // miscalibrated, and without the bound an uninformative channel drifts to infinity [1].
+  double min_scale = 0.5;
+  double max_scale = 2.0;
+  // A rate whose correlation with the derivative of its angle is below this has the
+  // opposite sign convention: its fit starts at scale -1 (a fit cannot cross 0) [1].
+  double reversed_sign_correlation = -0.3;
+  // A deviation is a finding when it exceeds its tolerance and this many of its standard
+  // deviations [1].
+  double significance_std = 3.0;
+  double scale_tolerance = 0.05;      // |scale - 1| of a rate beyond this is a finding [1]
   // ... of an accelerometer: hover logs have small horizontal specific forces and an almost
-  // constant vertical one, so their scale factors are weakly determined.
+  // constant vertical one, so their scale factors are weakly determined [1].
   double accel_scale_tolerance = 0.10;
+  double rate_bias_tolerance_rad_s = 0.5 * M_PI / 180.0;  // larger biases are noted
+  double accel_bias_tolerance_m_s2 = 0.1;
+  double time_shift_tolerance_samples = 1.0;  // larger time shifts are findings [samples]
+  // Every rate channel has the same scale factor when each pair agrees within
+  // significance_std combined standard deviations plus this fraction of the scale [1].
+  double common_scale_tolerance = 0.02;
   double vaf_limit_percent = 95.0;    // a worse reconstruction, well above the noise, is a finding
+  // ... "well above": its RMS error exceeds this many times the output's sample-to-sample
+  // noise [1].
+  double reconstruction_noise_factor = 3.0;
   int threads = 1;
   DerivativeMethod derivatives = DerivativeMethod::kAnalytic;
 };
 
+// What a checked channel measures.
+enum class ChannelKind { kRate, kAccelerometer };
+
 struct ChannelCheck {
   std::string name;
   std::string unit;
+  ChannelKind kind = ChannelKind::kRate;
   bool checked = false;
   std::string reason;  // why not, when not checked
   double scale = 1.0, scale_std = kNaN;
