@@ -63,6 +63,41 @@ std::string FrameText(const std::string& path, const YAML::Node& node, const std
                    "' does not apply to this signal; expected " + expected);
 }
 
+// One entry `name: {column: ..., unit: ..., frame: ...}` of `signals:`, checked against
+// the known signals, the entries before it, the signal's unit and its axis.
+SignalSource ReadSignal(const std::string& path, const YAML::Node& name_node, const YAML::Node& node,
+                        const LogMapping& mapping) {
+  const std::string name = name_node.as<std::string>();
+  const std::string key = "signals." + name;
+  const SignalInfo* info = FindSignal(name);
+  if (info == nullptr) {
+    ThrowYamlError(path, name_node, key, "unknown signal (known signals: " + KnownSignalList() + ")");
+  }
+  for (const SignalSource& earlier : mapping.signals) {
+    if (earlier.signal == name) {
+      ThrowYamlError(path, name_node, key, "mapped twice (first at " + earlier.where + ")");
+    }
+  }
+  SignalSource source = ReadSource(path, node, key, name);
+  if (!source.unit.empty()) {
+    UnitConversion conversion;
+    LookupUnit(source.unit, &conversion);
+    if (conversion.si_unit != info->unit) {
+      ThrowYamlError(path, node["unit"], key + ".unit",
+                     "'" + source.unit + "' cannot be converted to " + info->unit + " (" + info->description + ")");
+    }
+  }
+  const std::string frame = FrameText(path, node, key);
+  if (!frame.empty()) {
+    AxisFrame value;
+    if (!StringToAxisFrame(frame, &value)) ThrowFrameMismatch(name, frame, source.where);
+    source.frame = value;
+  }
+  double sign = 1.0, constant = 0.0;
+  FrameConversion(name, source.frame, source.where, &sign, &constant);  // throws if it does not apply
+  return source;
+}
+
 }  // namespace
 
 void FrameConversion(const std::string& signal, std::optional<AxisFrame> frame, const std::string& where,
@@ -136,39 +171,7 @@ LogMapping LoadLogMapping(const std::string& path) {
   if (!signals.IsMap() || signals.size() == 0) {
     ThrowYamlError(path, signals, "signals", "expected a map of signal: {column: ..., unit: ...}");
   }
-  for (const auto& item : signals) {
-    const std::string name = item.first.as<std::string>();
-    const std::string key = "signals." + name;
-    const SignalInfo* info = FindSignal(name);
-    if (info == nullptr) {
-      ThrowYamlError(path, item.first, key,
-                     "unknown signal (known signals: " + KnownSignalList() + ")");
-    }
-    for (const SignalSource& earlier : mapping.signals) {
-      if (earlier.signal == name) {
-        ThrowYamlError(path, item.first, key, "mapped twice (first at " + earlier.where + ")");
-      }
-    }
-    SignalSource source = ReadSource(path, item.second, key, name);
-    if (!source.unit.empty()) {
-      UnitConversion conversion;
-      LookupUnit(source.unit, &conversion);
-      if (conversion.si_unit != info->unit) {
-        ThrowYamlError(path, item.second["unit"], key + ".unit",
-                       "'" + source.unit + "' cannot be converted to " + info->unit + " (" +
-                           info->description + ")");
-      }
-    }
-    const std::string frame = FrameText(path, item.second, key);
-    if (!frame.empty()) {
-      AxisFrame value;
-      if (!StringToAxisFrame(frame, &value)) ThrowFrameMismatch(name, frame, source.where);
-      source.frame = value;
-    }
-    double sign = 1.0, constant = 0.0;
-    FrameConversion(name, source.frame, source.where, &sign, &constant);  // throws if it does not apply
-    mapping.signals.push_back(source);
-  }
+  for (const auto& item : signals) mapping.signals.push_back(ReadSignal(path, item.first, item.second, mapping));
   if (doc.root["ignore"]) {
     const YAML::Node ignore = doc.root["ignore"];
     if (!ignore.IsSequence()) ThrowYamlError(path, ignore, "ignore", "expected a list of column names");

@@ -7,6 +7,21 @@
 
 namespace heli {
 namespace ident {
+namespace {
+
+// A rate from the median step within kRateSnapTolerance (relative) of a multiple of
+// 1 / kRateSnapsPerHz Hz (a micro-hertz) is snapped to it: time stamps printed in decimal
+// make 1/step a hair off a round rate (99.99999999998 Hz), and the grid should fall on the
+// logged stamps.
+constexpr double kRateSnapsPerHz = 1e6;
+constexpr double kRateSnapTolerance = 1e-9;
+// Slack of comparisons of times with the grid (rounding of t0 + k dt) [s] or [samples].
+constexpr double kGridSlack = 1e-9;
+// The low-pass filter's start-up transient decays within a few periods of its cutoff: the
+// ends of a run are padded with this many cutoff periods [1].
+constexpr double kPadCutoffPeriods = 3.0;
+
+}  // namespace
 
 const std::vector<double>* UniformLog::Find(const std::string& name) const {
   for (size_t i = 0; i < names.size(); ++i) {
@@ -29,21 +44,19 @@ UniformLog Resample(const FlightLog& log, const ResampleOptions& options) {
   double rate = options.sample_rate_hz;
   if (rate == 0.0) {
     rate = 1.0 / median_step;
-    // Time stamps printed in decimal make 1/step a hair off a round rate (99.99999999998
-    // Hz); snap to it so that the grid falls on the logged stamps.
-    const double round_rate = std::round(rate * 1e6) / 1e6;
-    if (std::abs(round_rate - rate) <= 1e-9 * rate) rate = round_rate;
+    const double round_rate = std::round(rate * kRateSnapsPerHz) / kRateSnapsPerHz;
+    if (std::abs(round_rate - rate) <= kRateSnapTolerance * rate) rate = round_rate;
   }
   if (!(rate > 0.0) || !std::isfinite(rate)) {
     throw InputError(log.path + ": resampling rate " + std::to_string(rate) + " Hz: must be > 0");
   }
-  const double max_gap = options.max_gap_s > 0.0 ? options.max_gap_s : 5.0 * median_step;
+  const double max_gap = options.max_gap_s > 0.0 ? options.max_gap_s : options.gap_median_steps * median_step;
 
   UniformLog out;
   out.path = log.path;
   out.t0 = t.front();
   out.dt = 1.0 / rate;
-  out.size = static_cast<int>(std::floor((t.back() - t.front()) / out.dt + 1e-9)) + 1;
+  out.size = static_cast<int>(std::floor((t.back() - t.front()) / out.dt + kGridSlack)) + 1;
   out.valid.assign(out.size, 1);
   // Interval of the original stamps that holds each grid time, and its weight.
   std::vector<size_t> interval(out.size);
@@ -75,7 +88,7 @@ std::vector<std::pair<int, int>> SelectRuns(const UniformLog& log, const std::ve
   for (const TimeWindow& w : windows) {
     for (int k = 0; k < log.size; ++k) {
       const double tk = log.time(k);
-      if (tk >= w.begin_s - 1e-9 && tk <= w.end_s + 1e-9) selected[k] = 1;
+      if (tk >= w.begin_s - kGridSlack && tk <= w.end_s + kGridSlack) selected[k] = 1;
     }
   }
   std::vector<std::pair<int, int>> runs;
@@ -117,7 +130,7 @@ void ZeroPhaseLowPass(double dt, double cutoff_hz, std::vector<double>* values,
       v = y;
     }
   };
-  const int pad_wanted = static_cast<int>(std::ceil(3.0 / (cutoff_hz * dt)));
+  const int pad_wanted = static_cast<int>(std::ceil(kPadCutoffPeriods / (cutoff_hz * dt)));
   for (const auto& [first, count] : runs) {
     if (count < 2) continue;
     const int pad = std::min(count - 1, pad_wanted);

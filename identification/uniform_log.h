@@ -28,7 +28,8 @@ struct UniformLog {
 
 struct ResampleOptions {
   double sample_rate_hz = 0.0;  // 0: the inverse of the median time step of the log
-  double max_gap_s = 0.0;       // a longer step between stamps is a gap; 0: 5 median steps
+  double max_gap_s = 0.0;       // a longer step between stamps is a gap; 0: gap_median_steps
+  double gap_median_steps = 5.0;  // ... median time steps of the log [1]
 };
 
 // Linear interpolation of every signal onto t0, t0 + dt, ...; throws InputError on a
