@@ -87,6 +87,35 @@ void Run(const CheckLogArgs& args) {
   }
 }
 
+// The thresholds of the findings (identification/compatibility_check.h).
+void AddThresholdOptions(CLI::App& command, ident::CompatibilityOptions* options) {
+  const std::string group = "Thresholds of the findings";
+  auto add = [&](const std::string& name, auto& field, const std::string& description, const CLI::Validator& check) {
+    command.add_option(name, field, description)->check(check)->capture_default_str()->group(group);
+  };
+  add("--max-time-shift", options->max_time_shift_s, "time shifts are bounded to +- this [s]", Positive());
+  add("--min-scale", options->min_scale, "scale factors are bounded to [min, max] (mirrored when reversed) [1]",
+      Positive());
+  add("--max-scale", options->max_scale, "... [1]", Positive());
+  add("--reversed-sign-correlation", options->reversed_sign_correlation,
+      "a rate correlating with its angle's derivative below this has the opposite sign [1]", InRange(-1.0, 1.0));
+  add("--significance", options->significance_std, "findings must exceed their tolerance and this many stds [1]",
+      NonNegative());
+  add("--scale-tolerance", options->scale_tolerance, "tolerance of |scale - 1| of a rate [1]", NonNegative());
+  add("--accel-scale-tolerance", options->accel_scale_tolerance, "... of an accelerometer [1]", NonNegative());
+  add("--rate-bias-tolerance", options->rate_bias_tolerance_rad_s, "larger rate biases are noted [rad/s]",
+      NonNegative());
+  add("--accel-bias-tolerance", options->accel_bias_tolerance_m_s2, "larger accelerometer biases are noted [m/s^2]",
+      NonNegative());
+  add("--time-shift-tolerance", options->time_shift_tolerance_samples, "tolerance of a time shift [samples]",
+      NonNegative());
+  add("--common-scale-tolerance", options->common_scale_tolerance,
+      "rate scales agree (a time-base error) within the significance plus this fraction [1]", NonNegative());
+  add("--vaf-limit", options->vaf_limit_percent, "a reconstruction with a lower VAF [%] ...", InRange(0.0, 100.0));
+  add("--reconstruction-noise-factor", options->reconstruction_noise_factor,
+      "... and an RMS error above this many times its sample-to-sample noise is a finding [1]", NonNegative());
+}
+
 }  // namespace
 
 void AddCheckLogCommand(CLI::App& app) {
@@ -114,6 +143,7 @@ void AddCheckLogCommand(CLI::App& app) {
   command->add_option("--threads", options.threads, "threads simulating segments")
       ->check(Positive())
       ->capture_default_str();
+  AddThresholdOptions(*command, &args->options);
   command->callback([args] { Run(*args); });
 }
 

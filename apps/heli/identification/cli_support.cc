@@ -108,6 +108,16 @@ CLI::Validator NonNegative() {
   return NumberValidator(">= 0", "NONNEGATIVE", [](double v) { return v >= 0.0; });
 }
 
+CLI::Validator AtLeast(double min) {
+  return NumberValidator(">= " + FormatNumber(min, 17), "AT_LEAST_" + FormatNumber(min, 17),
+                         [min](double v) { return v >= min; });
+}
+
+CLI::Validator InRange(double lo, double hi) {
+  const std::string range = "[" + FormatNumber(lo, 17) + ", " + FormatNumber(hi, 17) + "]";
+  return NumberValidator("in " + range, "IN " + range, [lo, hi](double v) { return v >= lo && v <= hi; });
+}
+
 CLI::Validator LossValidator() {
   return CLI::Validator(
       [](std::string& text) {

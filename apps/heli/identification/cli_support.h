@@ -35,9 +35,11 @@ std::string ParseLoss(const std::string& text, ident::LossKind* kind, double* sc
 // The --loss text of a kind and scale ("none", "huber:2").
 std::string LossText(ident::LossKind kind, double scale);
 
-// Validators for ->check(): a number > 0, a number >= 0, and a --loss text.
+// Validators for ->check(): a number > 0, >= 0, >= `min`, in [lo, hi]; a --loss text.
 CLI::Validator Positive();
 CLI::Validator NonNegative();
+CLI::Validator AtLeast(double min);
+CLI::Validator InRange(double lo, double hi);
 CLI::Validator LossValidator();
 
 // An option taking one of the names of an enum (identification/types.h) into `value`;

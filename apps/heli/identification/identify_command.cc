@@ -181,6 +181,71 @@ void AddSolverOptions(CLI::App& command, IdentifyArgs* args) {
   command.add_option("--max-iterations", fit.max_iterations, "Levenberg-Marquardt iterations per fit")
       ->check(NonNegative())
       ->capture_default_str();
+  command.add_option("--noise-updates", fit.noise_updates, "refits with the residual RMS as noise level (R update)")
+      ->check(NonNegative())
+      ->capture_default_str();
+}
+
+// The tolerances of the fit (identification/output_error.h says what each one does).
+void AddToleranceOptions(CLI::App& command, IdentifyArgs* args) {
+  ident::OutputErrorOptions& fit = args->request.fit;
+  const std::string group = "Tolerances of the fit";
+  auto add = [&](const std::string& name, auto& field, const std::string& description, const CLI::Validator& check) {
+    command.add_option(name, field, description)->check(check)->capture_default_str()->group(group);
+  };
+  add("--noise-tolerance", fit.noise_update_tolerance,
+      "R update: stop when no noise level changes by more than this fraction [1]", NonNegative());
+  add("--function-tolerance", fit.function_tolerance, "Ceres: relative cost change at convergence [1]", NonNegative());
+  add("--gradient-tolerance", fit.gradient_tolerance, "Ceres: relative projected gradient at convergence [1]",
+      NonNegative());
+  add("--parameter-tolerance", fit.parameter_tolerance, "Ceres: relative step at convergence [1]", NonNegative());
+  add("--min-residuals-per-unknown", fit.min_residuals_per_unknown,
+      "refuse data with fewer residuals per unknown (initial states included) [1]", NonNegative());
+  add("--min-run-samples", fit.min_run_samples, "runs of valid samples shorter than this are not used [samples]",
+      AtLeast(2));
+  add("--min-run-fraction", fit.min_run_fraction, "... nor runs shorter than this fraction of a segment [1]",
+      NonNegative());
+  add("--strict-bound-margin", fit.strict_bound_margin,
+      "a strict lower bound (a time constant > 0) moves inside by this fraction of its distance to the start value [1]",
+      InRange(0.0, 1.0));
+  add("--min-noise-fraction", fit.min_noise_fraction,
+      "initial noise level at least this fraction of the output's spread [1]", NonNegative());
+  add("--unobserved-defect-scale", fit.unobserved_defect_scale,
+      "continuity defects of simulated states that are not outputs are divided by this [SI unit of the state]",
+      Positive());
+}
+
+// The tolerances and limits of the uncertainty (identification/uncertainty.h).
+void AddUncertaintyOptions(CLI::App& command, IdentifyArgs* args) {
+  ident::UncertaintyOptions& u = args->request.fit.uncertainty;
+  const std::string group = "Uncertainty";
+  auto add = [&](const std::string& name, auto& field, const std::string& description, const CLI::Validator& check) {
+    command.add_option(name, field, description)->check(check)->capture_default_str()->group(group);
+  };
+  add("--whiteness-alpha", u.whiteness_alpha, "residuals are coloured when the Ljung-Box p-value is below this [1]",
+      InRange(0.0, 1.0));
+  add("--whiteness-lags", u.whiteness_lags, "Ljung-Box lags, at most", Positive());
+  add("--whiteness-max-lag-fraction", u.whiteness_max_lag_fraction, "... and at most this fraction of a segment [1]",
+      Positive());
+  command
+      .add_flag_callback("--no-coloured-correction", [&u] { u.correct_coloured = false; },
+                         "report the white-noise Cramer-Rao bound even when the residuals are coloured")
+      ->group(group);
+  add("--correction-band", u.correction_band_std,
+      "correction lags: until the autocorrelation is inside this many noise stds / sqrt(samples) [1]", Positive());
+  add("--correction-lag-factor", u.correction_lag_factor, "... times this [1]", Positive());
+  add("--correction-min-lags", u.correction_min_lags, "... and at least this many lags", NonNegative());
+  add("--at-bound-tolerance", u.at_bound_tolerance,
+      "an estimate this close to a bound, relative to its magnitude, is at the bound [1]", NonNegative());
+  add("--cr-limit", u.cr_percent_limit, "warn about Cramer-Rao bounds above this [% of the estimate]", Positive());
+  add("--insensitivity-limit", u.insensitivity_percent_limit, "warn about insensitivities above this [%]", Positive());
+  add("--correlation-limit", u.correlation_limit, "warn about |correlations| above this [1]", InRange(0.0, 1.0));
+  add("--unidentifiable-std", u.unidentifiable_relative_std,
+      "a combination with a larger relative std is unidentifiable [1]", Positive());
+  add("--combination-component-min", u.combination_component_min,
+      "smallest component of an unidentifiable combination that is listed [1]", InRange(0.0, 1.0));
+  add("--dense-covariance-limit", u.dense_covariance_limit_bytes,
+      "DENSE_SVD covariance up to this Jacobian size, SPARSE_QR above [bytes]", Positive());
 }
 
 }  // namespace
@@ -193,6 +258,8 @@ void AddIdentifyCommand(CLI::App& app) {
   AddInputOutputOptions(*command, args.get());
   AddModelOptions(*command, args.get());
   AddSolverOptions(*command, args.get());
+  AddToleranceOptions(*command, args.get());
+  AddUncertaintyOptions(*command, args.get());
   command->callback([args] { Run(*args); });
 }
 
