@@ -28,18 +28,35 @@
 #include <Eigen/Core>
 #include <ceres/problem.h>
 
+#include "identification/types.h"
+
 namespace heli {
 namespace ident {
 
 struct UncertaintyOptions {
-  double whiteness_alpha = 0.01;     // residuals are coloured when the Ljung-Box p < alpha
+  // Residual whiteness: Ljung-Box test over at most whiteness_lags lags, and at most this
+  // fraction of the longest segment [1]; coloured when its p-value is below alpha [1].
+  double whiteness_alpha = 0.01;
   int whiteness_lags = 20;
+  double whiteness_max_lag_fraction = 0.25;
   bool correct_coloured = true;      // apply the coloured-residual correction when coloured
-  double cr_percent_limit = 20.0;    // CIFER acceptance: CR% <= 20
-  double insensitivity_percent_limit = 10.0;  // and insensitivity <= 10 %
-  double correlation_limit = 0.9;
-  double unidentifiable_relative_std = 1.0;   // relative std of a combination above this
-  double dense_covariance_limit_bytes = 512.0 * 1024 * 1024;
+  // Lags of that correction: correction_lag_factor times the first lag at which the
+  // residual autocorrelation is inside its noise band +-correction_band_std / sqrt(samples),
+  // at least correction_min_lags, at most a segment.
+  double correction_band_std = 2.0;
+  int correction_lag_factor = 3;
+  int correction_min_lags = 5;
+  // An estimate closer to a bound than this, relative to max(|estimate|, |initial|), is
+  // at the bound [1].
+  double at_bound_tolerance = 1e-6;
+  double cr_percent_limit = 20.0;    // CIFER acceptance: CR% <= 20 [%]
+  double insensitivity_percent_limit = 10.0;  // and insensitivity <= 10 [%]
+  double correlation_limit = 0.9;    // |correlation| above this is warned about [1]
+  double unidentifiable_relative_std = 1.0;   // relative std of a combination above this [1]
+  // Components of an unidentifiable combination (a unit vector) smaller than this in
+  // magnitude are not listed [1].
+  double combination_component_min = 0.1;
+  double dense_covariance_limit_bytes = 512.0 * 1024 * 1024;  // DENSE_SVD up to this Jacobian size [bytes]
 };
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -48,7 +65,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct Estimate {
   std::string name;
   std::string unit;
-  std::string kind;  // "parameter", "delay", "output_bias"
+  EstimateKind kind = EstimateKind::kParameter;
   double initial = 0.0;
   double estimate = 0.0;
   double lower = -std::numeric_limits<double>::infinity();
@@ -62,6 +79,10 @@ struct Estimate {
   double insensitivity_percent = kNaN;  // 100 / (|estimate| sqrt(H_ii)), x0 eliminated
   double scale = 1.0;           // magnitude for relative sensitivities (|estimate| or 1)
 };
+
+// How an estimate is named in tables, correlation lists and warnings: a parameter by its
+// name, the others as kind:name ("delay:delta_lat", "output_bias:roll_rate").
+std::string EstimateLabel(const Estimate& estimate);
 
 struct WhitenessTest {
   int samples = 0;
@@ -81,7 +102,7 @@ struct UncertaintyResult {
   bool available = false;      // a covariance was computed
   bool pseudo_inverse = false; // from a rank-deficient information matrix
   bool corrected = false;      // the coloured-residual correction was applied
-  std::string method;          // "dense_svd" or "sparse_qr"
+  CovarianceMethod method = CovarianceMethod::kNotComputed;
   Eigen::MatrixXd covariance;  // of the estimates, as reported
   Eigen::MatrixXd correlation;
   std::vector<double> information_eigenvalues;  // scaled, reduced; ascending
