@@ -28,8 +28,8 @@ MANIFEST = 'manifest.json'
 
 def model_modules():
     """Every derivation model, in the order their files are written."""
-    from models import backstepping, helicopter, kinematics, mettler_r50
-    return [helicopter, backstepping, mettler_r50, kinematics]
+    from models import backstepping, helicopter, ins_ekf, kinematics, mettler_r50
+    return [helicopter, backstepping, mettler_r50, kinematics, ins_ekf]
 
 
 def render_model(module):

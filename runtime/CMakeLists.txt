@@ -9,6 +9,7 @@ add_library(heli_runtime
   data_directory.cc
   derivative_study.cc
   flight_log_writer.cc
+  ins_ekf.cc
   linear_modes.cc
   nelder_mead.cc
   parameter_set.cc
@@ -17,6 +18,7 @@ add_library(heli_runtime
   plant_model.cc
   reference_trajectory.cc
   scenario.cc
+  sensors.cc
   simulator.cc
   text.cc
   trim.cc
