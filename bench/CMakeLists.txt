@@ -5,6 +5,7 @@ find_package(benchmark REQUIRED)
 add_executable(heli_bench
   closed_loop_benchmark.cc
   controller_benchmark.cc
+  estimator_benchmark.cc
   identification_benchmark.cc
   model_jacobian_benchmark.cc)
 target_compile_definitions(heli_bench PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

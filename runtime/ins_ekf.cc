@@ -12,6 +12,7 @@
 #include "generated/ins_ekf/gnss_velocity.h"
 #include "generated/ins_ekf/heading.h"
 #include "generated/ins_ekf/predict.h"
+#include "generated/ins_ekf/propagate_covariance.h"
 #include "generated/ins_ekf/quaternion_from_euler.h"
 #include "runtime/errors.h"
 #include "runtime/reference_trajectory.h"
@@ -55,7 +56,15 @@ void NormaliseQuaternion(EkfStateVector* x) {
   x->segment<4>(st::kQW) /= norm;
 }
 
-void Symmetrise(EkfCovariance* P) { *P = 0.5 * (*P + P->transpose()).eval(); }
+// P <- (P + P^T) / 2, in place.
+void Symmetrise(EkfCovariance* P) {
+  for (int j = 0; j < kEkfErrorStates; ++j) {
+    for (int i = 0; i < j; ++i) {
+      const double mean = 0.5 * ((*P)(i, j) + (*P)(j, i));
+      (*P)(i, j) = (*P)(j, i) = mean;
+    }
+  }
+}
 
 }  // namespace
 
@@ -285,9 +294,13 @@ void InsEkf::PredictStep(const Step& from, Step* to) const {
                                 options_.accel_bias_random_walk_mps3_sqrt_hz * dt),
       options_.baro_bias_random_walk_m_sqrt_s * options_.baro_bias_random_walk_m_sqrt_s * dt;
   to->x = x_next;
-  to->P.noalias() = F * from.P * F.transpose();
-  to->P.noalias() += G * q.asDiagonal() * G.transpose();
-  Symmetrise(&to->P);
+  // F P F^T + G Q G^T with the sparsity of F and G (generated), about a third of the
+  // dense products' cost.
+  using Flat256 = Eigen::Matrix<double, kEkfErrorStates * kEkfErrorStates, 1>;
+  using FlatG = Eigen::Matrix<double, kEkfErrorStates * kEkfNoise, 1>;
+  // Symmetric by construction: both triangles are written from the same terms.
+  to->P = ekf::PropagateCovariance<double>(Eigen::Map<const Flat256>(F.data()), Eigen::Map<const FlatG>(G.data()),
+                                           Eigen::Map<const Flat256>(from.P.data()), q);
   Check(*to, "prediction");
 }
 
@@ -451,10 +464,12 @@ InnovationReport InsEkf::UpdateWith(Step* step, AidingKind kind, const Eigen::Ma
     report.status = UpdateStatus::kRejectedInvalid;
     return report;
   }
+  // Products of these small fixed sizes are evaluated coefficient-wise (lazyProduct):
+  // Eigen's blocked GEMM path costs more in packing than it saves here.
   const EkfCovariance& P = step->P;
-  const Eigen::Matrix<double, kEkfErrorStates, M> PHt = P * H.transpose();
+  const Eigen::Matrix<double, kEkfErrorStates, M> PHt = P.lazyProduct(H.transpose());
   const MatrixM R = noise_std.cwiseAbs2().asDiagonal();
-  const MatrixM S = H * PHt + R;
+  const MatrixM S = H.lazyProduct(PHt) + R;
   const Eigen::LLT<MatrixM> llt(S);
   if (llt.info() != Eigen::Success || !S.allFinite()) {
     std::ostringstream s;
@@ -474,13 +489,15 @@ InnovationReport InsEkf::UpdateWith(Step* step, AidingKind kind, const Eigen::Ma
   }
   report.status = UpdateStatus::kAccepted;
 
-  // Gain K = P H^T S^-1, error estimate K nu, Joseph-form covariance.
+  // Gain K = P H^T S^-1, error estimate K nu, and the Joseph form
+  // (I - K H) P (I - K H)^T + K R K^T, multiplied out in the order that costs O(n^2 m):
+  // B = (I - K H) P = P - K (P H^T)^T, then B (I - K H)^T = B - (B H^T) K^T.
   const Eigen::Matrix<double, kEkfErrorStates, M> K = llt.solve(PHt.transpose()).transpose();
   const Eigen::Matrix<double, kEkfErrorStates, 1> dx = K * innovation;
-  EkfCovariance A = EkfCovariance::Identity();
-  A.noalias() -= K * H;
-  EkfCovariance P_new = A * P * A.transpose();
-  P_new.noalias() += K * R * K.transpose();
+  const EkfCovariance B = P - K.lazyProduct(PHt.transpose());
+  const Eigen::Matrix<double, kEkfErrorStates, M> BHt = B.lazyProduct(H.transpose());
+  const Eigen::Matrix<double, kEkfErrorStates, M> KR = K * R;
+  EkfCovariance P_new = B - BHt.lazyProduct(K.transpose()) + KR.lazyProduct(K.transpose());
 
   // Inject the error estimate into the nominal state; reset the error to zero.
   EkfStateVector& x = step->x;
@@ -489,11 +506,21 @@ InnovationReport InsEkf::UpdateWith(Step* step, AidingKind kind, const Eigen::Ma
   x.segment<4>(st::kQW) = RotateGlobally(x.segment<4>(st::kQW), d_theta);
   x.segment<7>(st::kGyroBiasX) += dx.segment<7>(es::kDGyroBiasX);
   const Eigen::Matrix3d J = AttitudeResetJacobian(d_theta);
-  P_new.middleRows<3>(es::kDAngleNorth) = (J * P_new.middleRows<3>(es::kDAngleNorth)).eval();
-  P_new.middleCols<3>(es::kDAngleNorth) = (P_new.middleCols<3>(es::kDAngleNorth) * J.transpose()).eval();
+  const Eigen::Matrix<double, 3, kEkfErrorStates> rows = J.lazyProduct(P_new.middleRows<3>(es::kDAngleNorth));
+  P_new.middleRows<3>(es::kDAngleNorth) = rows;
+  const Eigen::Matrix<double, kEkfErrorStates, 3> cols = P_new.middleCols<3>(es::kDAngleNorth).lazyProduct(J.transpose());
+  P_new.middleCols<3>(es::kDAngleNorth) = cols;
   step->P = P_new;
   Symmetrise(&step->P);
   Check(*step, "update");
+  // The Joseph form keeps P positive definite in exact arithmetic; confirm it (a 16 x 16
+  // Cholesky factorisation, about a tenth of an update's cost).
+  if (step->P.llt().info() != Eigen::Success) {
+    std::ostringstream s;
+    s << "estimator: covariance not positive definite after the " << AidingName(kind) << " update at t = "
+      << step->time_s << " s";
+    throw NumericalError(s.str());
+  }
   return report;
 }
 

@@ -14,6 +14,8 @@
 //   fusing in time order; gating, invalid and bad input.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -29,6 +31,7 @@
 #include "generated/ins_ekf/gnss_velocity.h"
 #include "generated/ins_ekf/heading.h"
 #include "generated/ins_ekf/predict.h"
+#include "generated/ins_ekf/propagate_covariance.h"
 #include "generated/ins_ekf/quaternion_from_euler.h"
 #include "runtime/errors.h"
 #include "runtime/ins_ekf.h"
@@ -178,6 +181,29 @@ TEST(InsEkfJacobiansTest, TransitionAndNoiseJacobiansMatchAutodiffAndCentralDiff
     const StepJacobian generated = GeneratedStepJacobian(pt);
     EXPECT_TRUE(ColumnRelativeNear(generated, AutodiffStepJacobian(pt), kAutodiffTolerance));
     EXPECT_TRUE(ColumnRelativeNear(generated, CentralDifferenceStepJacobian(pt), kCentralDifferenceTolerance));
+  }
+}
+
+TEST(InsEkfJacobiansTest, SparseCovariancePropagationEqualsDenseProducts) {
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> normal;
+  for (const Point& pt : RandomPoints(31)) {
+    Eigen::Matrix<double, kEkfErrorStates, kEkfErrorStates> F;
+    Eigen::Matrix<double, kEkfErrorStates, kEkfNoise> G;
+    ekf::Predict<double>(pt.x, pt.u, pt.dt, Gravity(), nullptr, &F, &G);
+    Eigen::Matrix<double, kEkfErrorStates, kEkfErrorStates> A;
+    for (int i = 0; i < A.size(); ++i) A.data()[i] = normal(rng);
+    const EkfCovariance P = A * A.transpose();
+    Eigen::Matrix<double, kEkfNoise, 1> q;
+    for (int i = 0; i < kEkfNoise; ++i) q(i) = std::exp(normal(rng));
+    const EkfCovariance dense = F * P * F.transpose() + G * q.asDiagonal() * G.transpose();
+    Eigen::Matrix<double, kEkfErrorStates * kEkfErrorStates, 1> f, p;
+    Eigen::Matrix<double, kEkfErrorStates * kEkfNoise, 1> g;
+    f = Eigen::Map<const decltype(f)>(F.data());
+    g = Eigen::Map<const decltype(g)>(G.data());
+    p = Eigen::Map<const decltype(p)>(P.data());
+    const EkfCovariance sparse = ekf::PropagateCovariance<double>(f, g, p, q);
+    EXPECT_LT((sparse - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
   }
 }
 
@@ -485,6 +511,251 @@ TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) {
     EXPECT_LT(sum / K, hi) << AidingName(static_cast<AidingKind>(i));
   }
   std::printf("rejected updates: %d\n", rejected);
+}
+
+TEST(InsEkfConvergenceTest, HeadingConvergesFrom30DegreesWithGnssAlone) {
+  // No heading sensor: yaw is observable only through the GNSS velocity while the
+  // helicopter accelerates horizontally (up to 1.5 m/s^2 here).  Typical sensors as
+  // shipped (biases, scale factors), a 30 degree initial heading error and a 0.6 rad
+  // (34 degree) initial sigma; 5 seeds.  Bounds: below 3 degrees from 15 s on, below
+  // 2 degrees from 25 s on.
+  const double deg = M_PI / 180.0;
+  const testing::ManoeuvreTruth flight;
+  double worst_3 = 0.0, worst_2 = 0.0, worst_after_15 = 0.0, worst_after_25 = 0.0;
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    SensorOptions sensors = LoadSensorOptionsFile(TypicalSensorSetPath());
+    sensors.seed = seed;
+    sensors.heading.enabled = false;
+    const InsEkfOptions options = EstimatorOptionsFor(sensors, kGravity);
+    InsEkfInitialState init;
+    const StateVector x0 = flight.At(0.0).x;
+    init.position_ned_m = x0.segment<3>(ps::kNorth);
+    init.velocity_ned_mps = x0.segment<3>(ps::kVNorth);
+    init.euler_rad = x0.segment<3>(ps::kRoll) + Eigen::Vector3d(0.0, 0.0, 30.0 * deg);
+    init.covariance = InitialCovariance(options, Eigen::Vector3d(2.12, 2.12, 4.0), Eigen::Vector3d(0.07, 0.07, 0.1),
+                                        0.05, 0.6);
+    const RunStatistics stats = Fly(sensors, options, init, 60.0, 0.1);
+    for (size_t k = 0; k < stats.yaw_error_rad.size(); ++k) {
+      const double t = 0.1 * k, error = std::abs(stats.yaw_error_rad[k]);
+      if (error >= 3.0 * deg) worst_3 = std::max(worst_3, t);
+      if (error >= 2.0 * deg) worst_2 = std::max(worst_2, t);
+      if (t >= 15.0) worst_after_15 = std::max(worst_after_15, error);
+      if (t >= 25.0) worst_after_25 = std::max(worst_after_25, error);
+    }
+  }
+  std::printf("heading from a 30 deg error, GNSS alone (5 seeds): last above 3 deg at %.1f s, above 2 deg at %.1f s; "
+              "largest error after 15 s %.2f deg, after 25 s %.2f deg\n",
+              worst_3, worst_2, worst_after_15 / deg, worst_after_25 / deg);
+  EXPECT_LT(worst_after_15, 3.0 * deg);
+  EXPECT_LT(worst_after_25, 2.0 * deg);
+}
+
+// Every call's measurements of the typical sensors on the manoeuvre.
+std::vector<std::vector<Measurement>> Record(const SensorOptions& options, double duration_s) {
+  const testing::ManoeuvreTruth flight;
+  SensorSuite sensors(options, kGravity);
+  std::vector<std::vector<Measurement>> calls;
+  for (int k = 0; k <= std::lround(duration_s * 100.0); ++k) {
+    const testing::TruthSample truth = flight.At(k / 100.0);
+    calls.emplace_back();
+    sensors.Sample(k / 100.0, truth.x, truth.x_dot, &calls.back());
+  }
+  return calls;
+}
+
+InsEkfInitialState TruthStart(const InsEkfOptions& options) {
+  const StateVector x0 = testing::ManoeuvreTruth().At(0.0).x;
+  InsEkfInitialState init;
+  init.position_ned_m = x0.segment<3>(ps::kNorth);
+  init.velocity_ned_mps = x0.segment<3>(ps::kVNorth);
+  init.euler_rad = x0.segment<3>(ps::kRoll);
+  init.covariance = InitialCovariance(options, Eigen::Vector3d(2.0, 2.0, 4.0), Eigen::Vector3d::Constant(0.1),
+                                      0.05, 0.1);
+  return init;
+}
+
+TEST(InsEkfLatencyTest, DelayedGnssEqualsFusingInTimeOrder) {
+  // The same measurements twice: as delivered (GNSS 0.2 s late), and with each fix moved
+  // to just after the other measurements of its time of validity.  Fusing at the time of
+  // validity and re-running the steps since must give the in-order result.
+  SensorOptions sensors = LoadSensorOptionsFile(TypicalSensorSetPath());
+  sensors.gnss.latency_s = 0.2;
+  const std::vector<std::vector<Measurement>> calls = Record(sensors, 20.0);
+  const InsEkfOptions options = EstimatorOptionsFor(sensors, kGravity);
+  InsEkf delayed(options), in_order(options);
+  delayed.Initialize(TruthStart(options));
+  in_order.Initialize(TruthStart(options));
+  std::vector<std::vector<Measurement>> reordered(calls.size());
+  for (size_t k = 0; k < calls.size(); ++k) {
+    for (const Measurement& m : calls[k]) {
+      if (std::holds_alternative<GnssMeasurement>(m)) {
+        reordered[std::lround(TimeOfValidity(m) * 100.0)].push_back(m);
+      } else {
+        reordered[k].push_back(m);
+      }
+    }
+  }
+  std::vector<InnovationReport> reports_delayed, reports_in_order;
+  for (size_t k = 0; k < calls.size(); ++k) {
+    for (const Measurement& m : calls[k]) delayed.Process(m, &reports_delayed);
+    for (const Measurement& m : reordered[k]) in_order.Process(m, &reports_in_order);
+  }
+  ASSERT_EQ(reports_delayed.size(), reports_in_order.size());
+  const double state_difference = (delayed.state() - in_order.state()).cwiseAbs().maxCoeff();
+  const double covariance_difference = (delayed.covariance() - in_order.covariance()).cwiseAbs().maxCoeff();
+  std::printf("delayed vs in-order fusion after 20 s: max |state difference| %.3g, max |covariance difference| %.3g\n",
+              state_difference, covariance_difference);
+  EXPECT_LE(state_difference, 1e-12);
+  EXPECT_LE(covariance_difference, 1e-15);
+  // The GNSS innovations are the same (the baro and heading ones within the latency
+  // are reported when they arrive, before the fix that is valid earlier).
+  std::vector<double> nis_delayed, nis_in_order;
+  for (const InnovationReport& r : reports_delayed) {
+    if (r.kind == AidingKind::kGnssPosition || r.kind == AidingKind::kGnssVelocity) nis_delayed.push_back(r.nis);
+  }
+  for (const InnovationReport& r : reports_in_order) {
+    if (r.kind == AidingKind::kGnssPosition || r.kind == AidingKind::kGnssVelocity) nis_in_order.push_back(r.nis);
+  }
+  EXPECT_EQ(nis_delayed, nis_in_order);
+  EXPECT_EQ(nis_delayed.size(), 2u * 100u);  // fixes valid at 0, 0.2, ..., 19.8 s
+}
+
+TEST(InsEkfLatencyTest, MeasurementOlderThanTheHistoryIsRejected) {
+  SensorOptions sensors = LoadSensorOptionsFile(TypicalSensorSetPath());
+  sensors.gnss.latency_s = 0.2;
+  InsEkfOptions options = EstimatorOptionsFor(sensors, kGravity);
+  options.history_length = 10;  // 0.1 s at 100 Hz
+  InsEkf filter(options);
+  filter.Initialize(TruthStart(options));
+  std::vector<InnovationReport> reports;
+  for (const std::vector<Measurement>& call : Record(sensors, 2.0)) {
+    for (const Measurement& m : call) filter.Process(m, &reports);
+  }
+  int too_old = 0, gnss = 0;
+  for (const InnovationReport& r : reports) {
+    if (r.kind == AidingKind::kGnssPosition || r.kind == AidingKind::kGnssVelocity) {
+      ++gnss;
+      too_old += r.status == UpdateStatus::kRejectedTooOld;
+    }
+  }
+  EXPECT_GT(gnss, 0);
+  EXPECT_EQ(too_old, gnss);
+}
+
+TEST(InsEkfInitialisationTest, InitialisesOnTheFirstFixAndTracks) {
+  const SensorOptions sensors = LoadSensorOptionsFile(TypicalSensorSetPath());
+  const InsEkfOptions options = EstimatorOptionsFor(sensors, kGravity);
+  InsEkf filter(options);
+  const testing::ManoeuvreTruth flight;
+  SensorSuite suite(sensors, kGravity);
+  std::vector<Measurement> measurements;
+  std::vector<InnovationReport> reports;
+  double initialised_at = -1.0;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k / 100.0;
+    const testing::TruthSample truth = flight.At(t);
+    measurements.clear();
+    suite.Sample(t, truth.x, truth.x_dot, &measurements);
+    for (const Measurement& m : measurements) filter.Process(m, &reports);
+    if (filter.initialized() && initialised_at < 0.0) initialised_at = t;
+    if (k == 3000) {
+      const InsEkfEstimate e = filter.Estimate();
+      EXPECT_DOUBLE_EQ(e.time_s, t);
+      EXPECT_LT((e.position_ned_m - truth.x.segment<3>(ps::kNorth)).norm(), 2.0);
+      EXPECT_LT((e.velocity_ned_mps - truth.x.segment<3>(ps::kVNorth)).norm(), 0.1);
+      EXPECT_LT(std::abs(WrapAngle(e.euler_rad(2) - truth.x(ps::kYaw))), 0.03);
+      EXPECT_LT((e.euler_rad.head<2>() - truth.x.segment<2>(ps::kRoll)).norm(), 0.01);
+      // Body rates: the last gyro sample minus the estimated bias.
+      const ImuMeasurement& imu = std::get<ImuMeasurement>(measurements[0]);
+      EXPECT_EQ(e.body_rate_rad_s, imu.gyro_rad_s - e.gyro_bias_rad_s);
+      EXPECT_LT((e.body_rate_rad_s - truth.x.segment<3>(ps::kRollRate)).norm(), 0.02);
+      // The Euler covariance is the attitude covariance mapped through the Euler Jacobian.
+      Eigen::Vector3d euler;
+      Eigen::Matrix3d J;
+      ekf::EulerAngles<double>(e.quaternion, &euler, &J);
+      EXPECT_LT((e.euler_covariance - J * e.covariance.block<3, 3>(6, 6) * J.transpose()).norm(), 1e-18);
+      const StateVector plant_state = EstimatedPlantState(e, truth.x);
+      EXPECT_EQ(plant_state.segment<3>(ps::kRoll), e.euler_rad);
+      EXPECT_EQ(plant_state.tail<5>(), truth.x.tail<5>());
+    }
+  }
+  // The first fix, valid at 0 s, arrives after the 0.11 s latency.
+  EXPECT_NEAR(initialised_at, 0.11, 1e-12);
+  EXPECT_EQ(reports.front().status, UpdateStatus::kNotInitialized);
+}
+
+TEST(InsEkfGatingTest, OutlierIsRejectedAndReported) {
+  SensorOptions sensors = LoadSensorOptionsFile(TypicalSensorSetPath());
+  const InsEkfOptions options = EstimatorOptionsFor(sensors, kGravity);
+  InsEkf filter(options);
+  filter.Initialize(TruthStart(options));
+  const std::vector<std::vector<Measurement>> calls = Record(sensors, 5.0);
+  for (const std::vector<Measurement>& call : calls) {
+    for (const Measurement& m : call) filter.Process(m);
+  }
+  const testing::TruthSample truth = testing::ManoeuvreTruth().At(5.0);
+  GnssMeasurement fix;
+  fix.time_s = 5.0;
+  fix.position_ned_m = truth.x.segment<3>(ps::kNorth) + Eigen::Vector3d(50.0, 0.0, 0.0);
+  fix.velocity_ned_mps = truth.x.segment<3>(ps::kVNorth);
+  BaroMeasurement baro;
+  baro.time_s = 5.0;
+  baro.altitude_m = std::numeric_limits<double>::quiet_NaN();
+  const EkfStateVector before = filter.state();
+  std::vector<InnovationReport> reports;
+  filter.Process(baro, &reports);
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].status, UpdateStatus::kRejectedInvalid);
+  EXPECT_EQ(filter.state(), before);
+  filter.Process(fix, &reports);
+  ASSERT_EQ(reports.size(), 3u);
+  EXPECT_EQ(reports[1].kind, AidingKind::kGnssPosition);
+  EXPECT_EQ(reports[1].status, UpdateStatus::kRejectedByGate);
+  EXPECT_GT(reports[1].nis, options.gate_gnss_position);
+  EXPECT_NEAR(reports[1].innovation(0), 50.0, 5.0);
+  EXPECT_EQ(reports[2].status, UpdateStatus::kAccepted);
+  // Only the velocity was fused: the position moved by what the velocity update implies.
+  EXPECT_LT((filter.state().head<3>() - before.head<3>()).norm(), 0.5);
+}
+
+TEST(InsEkfBadInputTest, NumericalTroubleAndBadInputAreErrors) {
+  const InsEkfOptions options;
+  InsEkf filter(options);
+  filter.Initialize(TruthStart(options));
+  ImuMeasurement imu;
+  imu.time_s = 0.0;
+  imu.accel_mps2 = Eigen::Vector3d(0, 0, -kGravity);
+  filter.Process(imu);
+  BaroMeasurement ahead;
+  ahead.time_s = 1.0;
+  EXPECT_THROW(filter.Process(ahead), InputError);
+  imu.time_s = 0.5;
+  EXPECT_THROW(filter.Process(imu), InputError);  // gap longer than max_imu_interval_s
+  imu.time_s = 0.01;
+  imu.gyro_rad_s(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(filter.Process(imu), NumericalError);
+
+  InsEkfInitialState bad = TruthStart(options);
+  bad.covariance(3, 3) = -1.0;
+  EXPECT_THROW(InsEkf(options).Initialize(bad), InputError);
+
+  auto field_error = [](InsEkfOptions o) {
+    try {
+      InsEkf filter(o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  InsEkfOptions o;
+  o.baro_std_m = 0.0;
+  EXPECT_NE(field_error(o).find("baro_std_m: must be > 0"), std::string::npos) << field_error(o);
+  o = InsEkfOptions();
+  o.gyro_noise_density_rad_s_sqrt_hz = -1e-4;
+  EXPECT_NE(field_error(o).find("gyro_noise_density_rad_s_sqrt_hz: must be >= 0"), std::string::npos);
+  o = InsEkfOptions();
+  o.history_length = 1;
+  EXPECT_NE(field_error(o).find("history_length"), std::string::npos);
 }
 
 }  // namespace

@@ -312,6 +312,41 @@ def error_transition():
     return finish(next_state), finish(F), finish(G)
 
 
+def covariance_propagation(F, G):
+    """P' = F P F^T + G diag(q) G^T written with the structure of F and G: their entries
+    are inputs, except those that are structurally zero (not read) or constant (folded),
+    and P is symmetric (its upper triangle is read).  Formed as F (P F^T) so that the
+    partial sums are shared; PX4's EKF2 generates its covariance prediction the same way.
+    Returns (F, G, P, q) as input symbol lists (column-major) and P'."""
+    rows, noise = F.shape[0], G.shape[1]
+
+    def inputs(name, pattern, symmetric=False):
+        """Symbols for the entries of `pattern` (None: a full symmetric matrix)."""
+        shape = pattern.shape if pattern is not None else (rows, rows)
+        matrix, vector = sp.zeros(*shape), []
+        for j in range(shape[1]):
+            for i in range(shape[0]):
+                a, b = (min(i, j), max(i, j)) if symmetric else (i, j)
+                symbol = sp.Symbol('%s_%d_%d' % (name, a, b), real=True)
+                vector.append(symbol)
+                constant = pattern is not None and pattern[i, j].is_Number
+                matrix[i, j] = pattern[i, j] if constant else symbol
+        return matrix, vector
+
+    F_in, F_symbols = inputs('F', F)
+    G_in, G_symbols = inputs('G', G)
+    P_in, P_symbols = inputs('P', None, symmetric=True)
+    q = sp.Matrix([sp.Symbol('q_%d' % k, real=True) for k in range(noise)])
+    PFt = P_in * F_in.T
+    P_next = sp.zeros(rows, rows)
+    for i in range(rows):
+        for j in range(i, rows):
+            value = sum((F_in[i, k] * PFt[k, j] for k in range(rows) if F_in[i, k] != 0), sp.S(0))
+            value += sum((G_in[i, k] * G_in[j, k] * q[k] for k in range(noise)), sp.S(0))
+            P_next[i, j] = P_next[j, i] = value
+    return F_symbols, G_symbols, P_symbols, list(q), P_next
+
+
 def gnss_position(state):
     return state[POS, 0]
 
@@ -389,7 +424,20 @@ def build():
             [Output('x_next', nominal_next, 'nominal state after the step'),
              Output('F', F, 'd(error state after) / d(error state before)'),
              Output('G', G, 'd(error state after) / d(process noise)')]),
-    ] + measurement_functions + [
+    ]
+    F_symbols, G_symbols, P_symbols, q_symbols, P_next = covariance_propagation(F, G)
+    functions.append(FunctionSpec(
+        'PropagateCovariance',
+        'Error-state covariance after a prediction step, F P F^T + G diag(q) G^T, with\n'
+        'the sparsity and the constant entries of Predict\'s F and G (valid for those only).',
+        [Argument('F', F_symbols, 'Predict\'s F, column-major (structural non-zeros read)'),
+         Argument('G', G_symbols, 'Predict\'s G, column-major (structural non-zeros read)'),
+         Argument('P', P_symbols, 'covariance before the step, column-major (upper triangle read)'),
+         Argument('q', q_symbols, 'variances of the process noise over the step',
+                  component_names=[v.name for v in NOISE])],
+        [Output('P_next', P_next, 'covariance after the step (symmetric)')],
+        return_value=True))
+    functions += measurement_functions + [
         FunctionSpec(
             'EulerAngles',
             'Z-Y-X Euler angles of the attitude and their Jacobian with respect to the\n'
