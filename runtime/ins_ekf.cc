@@ -536,7 +536,7 @@ void InsEkf::Check(const Step& step, const char* where) const {
 
 InsEkfEstimate InsEkf::Estimate() const {
   InsEkfEstimate e;
-  if (count_ == 0) return e;
+  if (!initialized_) return e;
   const Step& step = At(count_ - 1);
   const EkfStateVector& x = step.x;
   e.time_s = step.time_s;

@@ -165,7 +165,10 @@ class InsEkf {
   // that go back in time or leave a gap longer than options.max_imu_interval_s.
   void Process(const Measurement& measurement, std::vector<InnovationReport>* reports = nullptr);
 
+  // The latest estimate (a default one before initialisation).
   InsEkfEstimate Estimate() const;
+  // Nominal state, error-state covariance and time of the latest step; only once
+  // initialized().
   const EkfStateVector& state() const;
   const EkfCovariance& covariance() const;
   double time_s() const;
