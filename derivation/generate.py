@@ -20,6 +20,7 @@ import multiprocessing
 import os
 import sys
 import tempfile
+import queue as queue_module
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -43,8 +44,8 @@ FORK = multiprocessing.get_context('fork')
 
 def model_modules():
     """Every derivation model, in the order their files are written."""
-    from models import backstepping, frames, helicopter, kinematics, mettler_r50
-    return [helicopter, backstepping, mettler_r50, kinematics, frames]
+    from models import backstepping, frames, helicopter, ins_ekf, kinematics, mettler_r50
+    return [helicopter, backstepping, mettler_r50, kinematics, frames, ins_ekf]
 
 
 # The model a function worker inherits from its model process (fork), so that the
@@ -104,7 +105,18 @@ class Generator:
         processes = [FORK.Process(target=self._model_process, args=(i, queue)) for i in range(count)]
         for p in processes:
             p.start()
-        results = dict(queue.get() for _ in processes)
+        results = {}
+        while len(results) < count:
+            try:
+                index, result = queue.get(timeout=1.0)
+                results[index] = result
+            except queue_module.Empty:
+                # A model process that died cannot put its result: stop instead of waiting.
+                failed = [p for p in processes if p.exitcode not in (None, 0)]
+                if failed:
+                    for p in processes:
+                        p.terminate()
+                    sys.exit('error: a model process failed (exit code %s)' % failed[0].exitcode)
         for p in processes:
             p.join()
             if p.exitcode != 0:

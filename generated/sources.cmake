@@ -13,4 +13,6 @@ set(HELI_GENERATED_SOURCES
   helicopter/dynamics_jacobians_no_cse.cc
   helicopter/inflow_residual_jacobians.cc
   helicopter/inflow_residual_jacobians_no_cse.cc
+  ins_ekf/predict.cc
+  ins_ekf/propagate_covariance.cc
 )

@@ -11,6 +11,7 @@ add_library(heli_runtime
   data_directory.cc
   derivative_study.cc
   flight_log_writer.cc
+  ins_ekf.cc
   linear_modes.cc
   minimum_snap_spline.cc
   nelder_mead.cc
@@ -22,6 +23,7 @@ add_library(heli_runtime
   rotor_state_observer.cc
   sampled_reference.cc
   scenario.cc
+  sensors.cc
   simulator.cc
   text.cc
   trim.cc
