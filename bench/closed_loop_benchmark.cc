@@ -14,28 +14,47 @@
 namespace heli {
 namespace {
 
-void RunClosedLoop(benchmark::State& state, const std::string& controller_name) {
-  const Scenario scenario = LoadScenario(std::string(HELI_SOURCE_DIR) + "/scenarios/simulation_1.yaml");
+// Items are simulated seconds: items_per_second is the real-time factor on one core.  A
+// realistic run may diverge (the controllers are not tuned to it yet): its cost per
+// simulated second is still measured, over the seconds it flew.
+void RunClosedLoop(benchmark::State& state, const std::string& scenario_file, const std::string& controller_name,
+                   bool divergence_allowed) {
+  const Scenario scenario = LoadScenario(std::string(HELI_SOURCE_DIR) + "/scenarios/" + scenario_file);
   const std::unique_ptr<Controller> controller = MakeScenarioController(scenario, controller_name);
+  double simulated_s = 0.0;
   for (auto _ : state) {
     const SimulationResult result =
         Simulate(PlantModel(scenario.parameters.values), *controller, *scenario.reference,
                  WindField(scenario.wind, scenario.simulation.control_period_s), scenario.initial_state,
                  scenario.simulation);
-    if (result.diverged) {
+    if (result.diverged && !divergence_allowed) {
       state.SkipWithError(("diverged: " + result.divergence_cause).c_str());
       return;
     }
+    simulated_s += result.simulated_s;
     benchmark::DoNotOptimize(result.metrics.rms_position_error_m);
   }
-  state.counters["simulated_s_per_wall_s"] =
-      benchmark::Counter(scenario.simulation.duration_s * state.iterations(), benchmark::Counter::kIsRate);
+  state.SetItemsProcessed(static_cast<int64_t>(simulated_s));
+  state.counters["simulated_s_per_wall_s"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
 
-void BM_ClosedLoopSimPid(benchmark::State& state) { RunClosedLoop(state, "pid"); }
-void BM_ClosedLoopSimBackstepping(benchmark::State& state) { RunClosedLoop(state, "backstepping"); }
+void BM_ClosedLoopSimPid(benchmark::State& state) { RunClosedLoop(state, "simulation_1.yaml", "pid", false); }
+void BM_ClosedLoopSimBackstepping(benchmark::State& state) {
+  RunClosedLoop(state, "simulation_1.yaml", "backstepping", false);
+}
+// Servos, 20 ms delay, typical sensors and the EKF, a wrong design model.
+void BM_ClosedLoopSimRealisticPid(benchmark::State& state) {
+  RunClosedLoop(state, "simulation_1_realistic.yaml", "pid", true);
+}
+void BM_ClosedLoopSimRealisticBackstepping(benchmark::State& state) {
+  RunClosedLoop(state, "simulation_1_realistic.yaml", "backstepping", true);
+}
 BENCHMARK(BM_ClosedLoopSimPid)->Name("BM_ClosedLoopSim/pid")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClosedLoopSimBackstepping)->Name("BM_ClosedLoopSim/backstepping")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopSimRealisticPid)->Name("BM_ClosedLoopSim/realistic_pid")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopSimRealisticBackstepping)
+    ->Name("BM_ClosedLoopSim/realistic_backstepping")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace heli

@@ -24,6 +24,7 @@ add_library(heli_runtime
   sampled_reference.cc
   scenario.cc
   sensors.cc
+  state_estimation.cc
   simulator.cc
   text.cc
   trim.cc

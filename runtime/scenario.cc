@@ -9,7 +9,10 @@
 #include "runtime/actuators.h"
 #include "runtime/controller_registry.h"
 #include "runtime/errors.h"
+#include "runtime/data_directory.h"
 #include "runtime/sampled_reference.h"
+#include "runtime/sensors.h"
+#include "runtime/state_estimation.h"
 #include "runtime/text.h"
 #include "runtime/trim.h"
 #include "runtime/yaml_input.h"
@@ -286,10 +289,56 @@ void LoadDesignParameters(const ScenarioReader& r, const YAML::Node& controller,
   }
 }
 
+// `sensors:` a preset name ("typical_small_helicopter": params/sensors/<name>.yaml), a
+// sensor-set file (relative to the scenario), or a map: either {preset or file, seed}
+// or the inline sensor node of docs/estimator.md.
+SensorOptions LoadScenarioSensors(const ScenarioReader& r, const YAML::Node& node) {
+  const std::string key = "sensors";
+  auto load_set = [&](const YAML::Node& name_node, const std::string& name_key) {
+    const std::string name = ReadString(r.path(), name_node, name_key);
+    const std::string preset = DataPath("params/sensors/" + name + ".yaml");
+    const std::string file = name.find('/') == std::string::npos && name.find(".yaml") == std::string::npos
+                                 ? preset
+                                 : ResolveRelativeTo(r.path(), name);
+    try {
+      return LoadSensorOptionsFile(file);
+    } catch (const InputError& e) {
+      throw InputError(YamlLocation(r.path(), name_node), name_key, "sensor set '" + name + "': " + e.what());
+    }
+  };
+  if (node.IsScalar()) return load_set(node, key);
+  if (node.IsMap() && (node["preset"] || node["file"])) {
+    r.Keys(node, key, {"preset", "file", "seed"});
+    if (node["preset"] && node["file"]) ThrowYamlError(r.path(), node, key, "give either preset or file, not both");
+    const std::string which = node["preset"] ? "preset" : "file";
+    SensorOptions o = load_set(node[which], Join(key, which));
+    if (node["seed"]) o.seed = static_cast<std::uint32_t>(ReadBoundedInt(r.path(), node["seed"], Join(key, "seed"), 0, kMaxSeed));
+    return o;
+  }
+  return LoadSensorOptions(r.path(), node, key);
+}
+
+// `estimator:` {type: truth | ekf, initial_error: {position_m, velocity_mps, attitude_rad}}.
+void LoadEstimator(const ScenarioReader& r, const YAML::Node& node, EstimationOptions* o) {
+  const std::string key = "estimator";
+  r.Keys(node, key, {"type", "initial_error"});
+  if (node["type"]) StringToEstimatorType(r.Choice(node, key, "type", EstimatorTypeNames()), &o->type);
+  if (const YAML::Node e = node["initial_error"]) {
+    const std::string k = Join(key, "initial_error");
+    r.Keys(e, k, {"position_m", "velocity_mps", "attitude_rad"});
+    if (e["position_m"]) o->initial_error.position_m = r.Vector3(e, k, "position_m");
+    if (e["velocity_mps"]) o->initial_error.velocity_mps = r.Vector3(e, k, "velocity_mps");
+    if (e["attitude_rad"]) o->initial_error.attitude_rad = r.Vector3(e, k, "attitude_rad");
+  }
+  if (o->type == EstimatorType::kEkf && !(o->sensors.imu.enabled && o->sensors.gnss.enabled)) {
+    ThrowYamlError(r.path(), node["type"], Join(key, "type"), "ekf needs sensors.imu and sensors.gnss enabled");
+  }
+}
+
 Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
   const ScenarioReader r(path);
   r.Keys(root, "", {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state",
-                    "reference", "events", "wind", "controller", "metrics", "actuators"});
+                    "reference", "events", "wind", "controller", "metrics", "actuators", "sensors", "estimator"});
   Scenario s;
   s.path = path;
   s.overrides = overrides;
@@ -334,10 +383,13 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
 
   if (const YAML::Node n = root["wind"]) LoadWind(r, n, &s.wind);
   if (const YAML::Node n = root["actuators"]) sim.actuators = LoadActuatorOptions(path, n, "actuators");
+  if (const YAML::Node n = root["sensors"]) sim.estimation.sensors = LoadScenarioSensors(r, n);
+  if (const YAML::Node n = root["estimator"]) LoadEstimator(r, n, &sim.estimation);
 
   const YAML::Node controller = r.Child(root, "", "controller");
   r.Keys(controller, "controller", {"name", "derivatives", "gains", "design_parameters", "design_parameter_scale"});
   LoadDesignParameters(r, controller, &s);
+  sim.estimation.observer_parameters = s.design_parameters.values;
   s.controller_name = r.Text(controller, "controller", "name");
   if (controller["derivatives"]) {
     StringToDerivativeSource(r.Choice(controller, "controller", "derivatives", DerivativeSourceNames()), &s.derivatives);

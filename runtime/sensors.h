@@ -17,10 +17,13 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <yaml-cpp/yaml.h>
 
 #include "runtime/controller.h"
 #include "runtime/plant_types.h"
+
+namespace YAML {
+class Node;
+}  // namespace YAML
 
 namespace heli {
 

@@ -1,6 +1,7 @@
 #include "runtime/simulator.h"
 
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <sstream>
 
@@ -110,9 +111,7 @@ class MetricsAccumulator {
       if (std::abs(applied(i)) >= options_.input_limit) ++saturated_by_input_[i];
     }
     if ((applied.array().abs() >= options_.input_limit).any()) ++saturated_;
-    const bool in_window = t >= options_.metrics_start_s - kSampleTimeTolerance_s &&
-                           t <= options_.metrics_end_s + kSampleTimeTolerance_s;
-    if (in_window) {
+    if (InWindow(t)) {
       TrackingMetrics& m = metrics_;
       ++m.samples;
       m.window_end_s = t;
@@ -132,6 +131,11 @@ class MetricsAccumulator {
     }
     previous_applied_ = applied;
     have_previous_ = true;
+  }
+
+  bool InWindow(double t) const {
+    return t >= options_.metrics_start_s - kSampleTimeTolerance_s &&
+           t <= options_.metrics_end_s + kSampleTimeTolerance_s;
   }
 
   void Finish(SimulationResult* result) const {
@@ -189,7 +193,12 @@ class ClosedLoopRun {
     y_.resize(kNumStates + ns_ + nz_);
     y_.head<kNumStates>() = initial_state;
     y_.segment(kNumStates, ns_).setZero();  // set at rest at the first command (first sample)
-    if (nz_ > 0) y_.tail(nz_) = controller_.InitialInternalState(initial_state, reference_.Evaluate(0.0));
+    if (options_.estimation.active()) {
+      estimation_ = std::make_unique<StateEstimation>(options_.estimation, plant_.parameters(), initial_state,
+                                                      options_.control_period_s, options_.plant_substeps);
+    }
+    seen_ = estimation_ ? estimation_->InitialEstimate(initial_state) : initial_state;
+    if (nz_ > 0) y_.tail(nz_) = controller_.InitialInternalState(seen_, reference_.Evaluate(0.0));
     for (long k = 0; k <= steps; ++k) {
       const double t = k * dt;
       ApplyMassChanges(t);
@@ -200,6 +209,7 @@ class ClosedLoopRun {
       if (!Integrate(t, (k + 1) * dt)) break;  // (k + 1) dt: divergence times on the sample grid
     }
     metrics_.Finish(&result_);
+    if (estimation_) result_.estimation = estimation_->Metrics();
     result_.final_state = y_.head<kNumStates>();
     result_.final_internal = y_.tail(nz_);
     return result_;
@@ -243,7 +253,13 @@ class ClosedLoopRun {
     const StateVector x = y_.head<kNumStates>();
     const InternalVector z = y_.tail(nz_);
     const ReferenceSample r = reference_.Evaluate(t);
-    const InputVector command = controller_.Output(t, x, z, r);
+    // The sensors sample before the controller's output, under the inputs acting until
+    // now; at the first sample no input acted yet, so they sample after it (as if the
+    // first command had been held before t = 0) and the controller reads the initial
+    // estimate.
+    if (estimation_ && !first_sample_ && !Estimate(t, x)) return false;
+    const StateVector& seen = estimation_ ? seen_ : x;
+    const InputVector command = controller_.Output(t, seen, z, r);
     if (!command.allFinite()) {
       Diverge(t, "controller " + controller_.name() + " output is not finite");
       return false;
@@ -256,10 +272,30 @@ class ClosedLoopRun {
       if (first_sample_ && ns_ > 0) y_.segment(kNumStates, ns_) = servos_.InitialState(commanded_).head(ns_);
       held_ = servos_.Output(y_.segment(kNumStates, ns_), delay_.Value(t));
     }
+    if (estimation_ && first_sample_ && !Estimate(t, x)) return false;
     first_sample_ = false;
     const TrackingErrors errors = ErrorsAt(x, r);
     metrics_.AddSample(t, errors, commanded_);
+    if (estimation_ && metrics_.InWindow(t)) estimation_->AddToMetrics(x);
     if (recorder_ != nullptr) Record(t, x, z, r, command, errors);
+    return true;
+  }
+
+  // The sensors at t read the true state and its derivative under the inputs held_; the
+  // estimator's result is what the controller reads until the next sample.
+  bool Estimate(double t, const StateVector& x) {
+    try {
+      double inflow = inflow_;  // a copy: sampling the sensors does not move the warm start
+      const StateVector x_dot = plant_.Derivative(x, held_, wind_.At(t), &inflow);
+      seen_ = estimation_->Sample(t, x, x_dot, commanded_);
+    } catch (const NumericalError& e) {
+      Diverge(t, std::string("estimator: ") + e.what());
+      return false;
+    }
+    if (!seen_.allFinite()) {
+      Diverge(t, "estimator: the estimate is not finite");
+      return false;
+    }
     return true;
   }
 
@@ -276,7 +312,7 @@ class ClosedLoopRun {
     s.errors = errors;
     ControllerSnapshot snapshot;
     snapshot.time_s = t;
-    snapshot.state = x;
+    snapshot.state = estimation_ ? seen_ : x;
     // On a copy of the warm start, so that logging does not change the run.
     double inflow = inflow_;
     try {
@@ -292,6 +328,7 @@ class ClosedLoopRun {
 
     LogRow plant_columns = LogRow::Values(&row_);
     AddPlantColumns(s, &plant_columns);
+    if (estimation_) estimation_->AddLogColumns(&plant_columns);
     const size_t plant_values = row_.size();
     if (num_internal_channels_ < 0) num_internal_channels_ = static_cast<int>(controller_.InternalChannels().size());
     row_.resize(plant_values + num_internal_channels_);
@@ -304,6 +341,7 @@ class ClosedLoopRun {
   bool Integrate(double t, double t_next) {
     const double h = options_.control_period_s / options_.plant_substeps;
     InputVector delayed = commanded_;  // the command at the servos (after the delay)
+    const bool reads_estimate = estimation_ && estimation_->estimates();
     auto derivative = [&](double time, const SimVector& state) {
       SimVector dy(kNumStates + ns_ + nz_);
       const StateVector x = state.head<kNumStates>();
@@ -315,8 +353,8 @@ class ClosedLoopRun {
       dy.head<kNumStates>() = plant_.Derivative(x, applied, wind_.At(time), &inflow_);
       if (nz_ > 0) {
         InternalVector z_dot(nz_);
-        controller_.InternalDerivative(time, x, InternalVector(state.tail(nz_)), reference_.Evaluate(time),
-                                       commanded_, &z_dot);
+        controller_.InternalDerivative(time, reads_estimate ? seen_ : x, InternalVector(state.tail(nz_)),
+                                       reference_.Evaluate(time), commanded_, &z_dot);
         dy.tail(nz_) = z_dot;
       }
       return dy;
@@ -381,14 +419,19 @@ class ClosedLoopRun {
   InputVector held_ = InputVector::Zero();       // inputs acting on the plant at the sample
   std::vector<double> row_;
   int num_internal_channels_ = -1;
+  std::unique_ptr<StateEstimation> estimation_;  // null: the controller reads the truth, no sensors
+  StateVector seen_ = StateVector::Zero();         // what the controller read at the last sample
 };
 
 }  // namespace
 
-std::vector<LogChannel> FlightLogColumns(const Controller& controller) {
+std::vector<LogChannel> FlightLogColumns(const Controller& controller, const SimulationOptions& options) {
   std::vector<LogChannel> columns;
   LogRow row = LogRow::Naming(&columns);
   AddPlantColumns(PlantSample{}, &row);
+  if (options.estimation.active()) {
+    for (const LogChannel& c : StateEstimation::LogColumns(options.estimation)) columns.push_back(c);
+  }
   for (const LogChannel& c : controller.InternalChannels()) columns.push_back(c);
   return columns;
 }

@@ -9,6 +9,11 @@
 // commands act directly.  The metrics count what the controller asks for (its saturated
 // commands); the log has both the applied inputs (servo outputs) and the commands.
 //
+// Sensors and the estimator (runtime/state_estimation.h): at each sample the sensors read
+// the truth, the estimator runs, and the controller reads its estimate, held over the
+// period for its internal states too; with the truth estimator (or no sensors) the
+// controller reads the true state.
+//
 // Recording a log does not change the run: what the log needs (the true state derivative,
 // the rotor) is evaluated on a copy of the inflow warm start, so a run with a log and one
 // without give the same results bit for bit.
@@ -16,6 +21,7 @@
 
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +29,7 @@
 #include "runtime/controller.h"
 #include "runtime/plant_model.h"
 #include "runtime/reference_trajectory.h"
+#include "runtime/state_estimation.h"
 #include "runtime/wind_field.h"
 
 namespace heli {
@@ -57,6 +64,9 @@ struct SimulationOptions {
   // Servos, rate limits and per-channel delays between the controller and the plant
   // (runtime/actuators.h); ideal by default.
   ActuatorOptions actuators;
+  // Sensors and what the controller reads (runtime/state_estimation.h); the truth through
+  // no sensors by default.
+  EstimationOptions estimation;
   EnvelopeLimits envelope;
   std::vector<MassChange> mass_changes;
   // Tracking metrics are taken over samples with start <= t <= end.
@@ -88,6 +98,8 @@ struct SimulationResult {
   // and the fraction with each input at its limit (input order).
   double saturated_fraction = 0.0;
   std::array<double, kNumInputs> saturated_fraction_by_input{};
+  // When sensors or an estimator ran: the estimate's error over the metrics window.
+  std::optional<EstimationErrorMetrics> estimation;
   StateVector final_state = StateVector::Zero();
   InternalVector final_internal;
   double wall_time_s = 0.0;
@@ -101,8 +113,9 @@ class FlightRecorder {
 };
 
 // Log columns: time, state, reference, applied and commanded inputs, true mass, wind,
-// rotor thrust and inflow, tracking errors, then the controller's internals.
-std::vector<LogChannel> FlightLogColumns(const Controller& controller);
+// rotor thrust and inflow, tracking errors, then (when options.estimation is active) the
+// measurements and estimates, then the controller's internals.
+std::vector<LogChannel> FlightLogColumns(const Controller& controller, const SimulationOptions& options = {});
 
 // Runs one simulation.  `plant` and `wind` are taken by value: the run changes the
 // plant's mass and advances the turbulence.  Throws InputError on invalid options.

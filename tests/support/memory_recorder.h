@@ -13,7 +13,8 @@ namespace testing {
 
 class MemoryRecorder : public FlightRecorder {
  public:
-  explicit MemoryRecorder(const Controller& controller) : columns(FlightLogColumns(controller)) {}
+  explicit MemoryRecorder(const Controller& controller, const SimulationOptions& options = {})
+      : columns(FlightLogColumns(controller, options)) {}
   void Record(const std::vector<double>& row) override { rows.push_back(row); }
 
   // Index of column `name` (a test failure if there is none).

@@ -34,7 +34,7 @@ void Run(const SimArgs& args) {
   std::unique_ptr<CsvFlightRecorder> recorder;
   if (!args.log.empty()) {
     recorder = std::make_unique<CsvFlightRecorder>(
-        args.log, FlightLogColumns(*controller),
+        args.log, FlightLogColumns(*controller, scenario.simulation),
         std::vector<std::pair<std::string, std::string>>{{"scenario", scenario.name},
                                                          {"scenario_file", scenario.path},
                                                          {"controller", controller->name()},

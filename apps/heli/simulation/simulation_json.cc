@@ -64,6 +64,27 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   Json inputs = Json::array();
   for (const auto& v : plant::input::kInfo) inputs.push_back(v.name);
   out["inputs"] = inputs;
+  const EstimationOptions& estimation = scenario.simulation.estimation;
+  out["estimator"] = EstimatorTypeToString(estimation.type);
+  Json sensors = Json::array();
+  const SensorOptions& so = estimation.sensors;
+  for (const auto& [on, name] : {std::pair<bool, const char*>{so.imu.enabled, "imu"}, {so.gnss.enabled, "gnss"},
+                                 {so.baro.enabled, "baro"}, {so.heading.enabled, "heading"}}) {
+    if (on) sensors.push_back(name);
+  }
+  out["sensors"] = sensors;
+  if (result.estimation) {
+    const EstimationErrorMetrics& e = *result.estimation;
+    out["rms_estimation_error"] = {
+        {"position_m", e.rms_position_m}, {"velocity_mps", e.rms_velocity_mps}, {"attitude_rad", e.rms_attitude_rad}};
+    out["max_estimation_error"] = {
+        {"position_m", e.max_position_m}, {"velocity_mps", e.max_velocity_mps}, {"attitude_rad", e.max_attitude_rad}};
+    out["estimator_updates"] = {{"accepted", e.updates_accepted}, {"rejected", e.updates_rejected}};
+  } else {
+    out["rms_estimation_error"] = nullptr;
+    out["max_estimation_error"] = nullptr;
+    out["estimator_updates"] = nullptr;
+  }
   out["wall_time_s"] = result.wall_time_s;
   out["real_time_factor"] = result.wall_time_s > 0.0 ? result.simulated_s / result.wall_time_s : 0.0;
   out["overrides"] = scenario.overrides;
@@ -96,6 +117,14 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
   std::printf(" %%; rms rate");
   for (int i = 0; i < kNumInputs; ++i) std::printf(" %.3g", m.rms_input_rate_per_s[i]);
   std::printf(" 1/s\n");
+  if (result.estimation) {
+    const EstimationErrorMetrics& e = *result.estimation;
+    std::printf("  controller reads the %s; estimate error rms: position %.3f m, velocity %.3f m/s, attitude %.4f rad "
+                "(max %.3f m, %.3f m/s, %.4f rad); updates accepted %ld, rejected %ld\n",
+                scenario.simulation.estimation.type == EstimatorType::kEkf ? "EKF estimate" : "truth",
+                e.rms_position_m, e.rms_velocity_mps, e.rms_attitude_rad, e.max_position_m, e.max_velocity_mps,
+                e.max_attitude_rad, e.updates_accepted, e.updates_rejected);
+  }
 }
 
 }  // namespace cli

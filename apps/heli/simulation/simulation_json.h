@@ -19,7 +19,10 @@ namespace cli {
 // samples, rms_position_error_m, max_position_error_m, rms_altitude_error_m,
 // max_altitude_error_m, rms_yaw_error_rad, max_yaw_error_rad, rms_input_rate_per_s (4, input
 // order), saturated_fraction, saturated_fraction_by_input (4, input order), inputs (the input
-// names, in that order), wall_time_s, real_time_factor, overrides.
+// names, in that order), estimator (truth, ekf), sensors (the enabled ones: imu, gnss, baro,
+// heading), rms_estimation_error and max_estimation_error {position_m, velocity_mps,
+// attitude_rad} and estimator_updates {accepted, rejected} (null without sensors),
+// wall_time_s, real_time_factor, overrides.
 nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std::string& controller,
                                              const SimulationResult& result);
 

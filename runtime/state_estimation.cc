@@ -1,0 +1,202 @@
+#include "runtime/state_estimation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "runtime/errors.h"
+#include "runtime/reference_trajectory.h"
+
+namespace heli {
+namespace {
+
+namespace st = plant::state;
+
+constexpr EstimatorType kEstimatorTypes[] = {EstimatorType::kTruth, EstimatorType::kEkf};
+
+Eigen::Matrix3d BodyToNed(const Eigen::Vector3d& euler) {
+  return (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// The angle of the rotation that takes the true attitude to the estimated one [rad].
+double AttitudeErrorAngle(const Eigen::Vector3d& estimated, const Eigen::Vector3d& truth) {
+  return Eigen::AngleAxisd(BodyToNed(truth).transpose() * BodyToNed(estimated)).angle();
+}
+
+// Where the filter starts at t = 0: the true state plus the configured error, with
+// standard deviations equal to the error's magnitude, at least the floors below.  (Not
+// the sensors' accuracy: a filter started from a known state with the uncertainty of one
+// GNSS fix jumps towards the first noisy fixes.)
+constexpr double kInitialPositionStdFloor_m = 0.1;
+constexpr double kInitialVelocityStdFloor_mps = 0.05;
+constexpr double kInitialTiltStdFloor_rad = 0.01;
+constexpr double kInitialYawStdFloor_rad = 0.02;
+
+InsEkfInitialState InitialEkfState(const EstimationOptions& o, const InsEkfOptions& ekf, const StateVector& x0) {
+  const InitialEstimateError& e = o.initial_error;
+  InsEkfInitialState s;
+  s.time_s = 0.0;
+  s.position_ned_m = x0.segment<3>(st::kNorth) + e.position_m;
+  s.velocity_ned_mps = x0.segment<3>(st::kVNorth) + e.velocity_mps;
+  s.euler_rad = x0.segment<3>(st::kRoll) + e.attitude_rad;
+  const double tilt_error = std::max(std::abs(e.attitude_rad(0)), std::abs(e.attitude_rad(1)));
+  s.covariance = InitialCovariance(ekf, e.position_m.cwiseAbs().cwiseMax(kInitialPositionStdFloor_m),
+                                   e.velocity_mps.cwiseAbs().cwiseMax(kInitialVelocityStdFloor_mps),
+                                   std::max(kInitialTiltStdFloor_rad, tilt_error),
+                                   std::max(kInitialYawStdFloor_rad, std::abs(e.attitude_rad(2))));
+  return s;
+}
+
+}  // namespace
+
+const char* EstimatorTypeToString(EstimatorType type) {
+  switch (type) {
+    case EstimatorType::kTruth: return "truth";
+    case EstimatorType::kEkf: return "ekf";
+  }
+  return "unknown";
+}
+
+bool StringToEstimatorType(const std::string& name, EstimatorType* type) {
+  for (const EstimatorType candidate : kEstimatorTypes) {
+    if (name == EstimatorTypeToString(candidate)) {
+      *type = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> EstimatorTypeNames() {
+  std::vector<std::string> names;
+  for (const EstimatorType t : kEstimatorTypes) names.push_back(EstimatorTypeToString(t));
+  return names;
+}
+
+void ValidateEstimationOptions(const EstimationOptions& o) {
+  ValidateSensorOptions(o.sensors);
+  if (o.type == EstimatorType::kEkf && !(o.sensors.imu.enabled && o.sensors.gnss.enabled)) {
+    throw InputError("estimator.type: ekf needs sensors.imu and sensors.gnss enabled");
+  }
+  const InitialEstimateError& e = o.initial_error;
+  if (!e.position_m.allFinite() || !e.velocity_mps.allFinite() || !e.attitude_rad.allFinite()) {
+    throw InputError("estimator.initial_error: values must be finite");
+  }
+}
+
+StateEstimation::StateEstimation(const EstimationOptions& options, const ParameterVector& plant,
+                                 const StateVector& initial_state, double control_period_s, int observer_substeps)
+    : options_(options),
+      sensors_((ValidateEstimationOptions(options), options.sensors), plant(plant::parameter::kGravity)),
+      observer_(options.observer_parameters ? *options.observer_parameters : plant, initial_state),
+      dt_(control_period_s),
+      observer_substeps_(observer_substeps),
+      estimate_(initial_state) {
+  if (options_.type == EstimatorType::kEkf) {
+    const InsEkfOptions ekf_options = EstimatorOptionsFor(options_.sensors, plant(plant::parameter::kGravity));
+    ekf_ = std::make_unique<InsEkf>(ekf_options);
+    ekf_->Initialize(InitialEkfState(options_, ekf_options, initial_state));
+  }
+  sensor_values_.resize(sensors_.LogColumns().size());
+}
+
+const StateVector& StateEstimation::Sample(double t, const StateVector& x, const StateVector& x_dot,
+                                           const InputVector& last_command) {
+  measurements_.clear();
+  sensors_.Sample(t, x, x_dot, &measurements_);
+  if (options_.type == EstimatorType::kTruth) {
+    estimate_ = x;
+    return estimate_;
+  }
+  reports_.clear();
+  for (const Measurement& m : measurements_) ekf_->Process(m, &reports_);
+  for (const InnovationReport& r : reports_) {
+    if (r.status == UpdateStatus::kAccepted) ++accepted_;
+    if (r.status == UpdateStatus::kRejectedByGate || r.status == UpdateStatus::kRejectedTooOld) ++rejected_;
+  }
+  ekf_estimate_ = ekf_->Estimate();
+  // The plant's heading is continuous (unwrapped), the filter's in (-pi, pi]: continue it.
+  ekf_estimate_.euler_rad(2) = estimate_(st::kYaw) + WrapAngle(ekf_estimate_.euler_rad(2) - estimate_(st::kYaw));
+  const StateVector navigation = EstimatedPlantState(ekf_estimate_, estimate_);
+  if (!first_sample_) observer_.Advance(navigation, last_command, dt_, observer_substeps_);
+  first_sample_ = false;
+  estimate_ = observer_.Complete(navigation);
+  return estimate_;
+}
+
+StateVector StateEstimation::InitialEstimate(const StateVector& initial_state) const {
+  StateVector x = initial_state;
+  if (estimates()) {
+    x.segment<3>(st::kNorth) += options_.initial_error.position_m;
+    x.segment<3>(st::kVNorth) += options_.initial_error.velocity_mps;
+    x.segment<3>(st::kRoll) += options_.initial_error.attitude_rad;
+  }
+  return x;
+}
+
+void StateEstimation::AddToMetrics(const StateVector& truth) {
+  const double position = (estimate_.segment<3>(st::kNorth) - truth.segment<3>(st::kNorth)).norm();
+  const double velocity = (estimate_.segment<3>(st::kVNorth) - truth.segment<3>(st::kVNorth)).norm();
+  const double attitude = AttitudeErrorAngle(estimate_.segment<3>(st::kRoll), truth.segment<3>(st::kRoll));
+  ++samples_;
+  sum_position_ += position * position;
+  sum_velocity_ += velocity * velocity;
+  sum_attitude_ += attitude * attitude;
+  max_position_ = std::max(max_position_, position);
+  max_velocity_ = std::max(max_velocity_, velocity);
+  max_attitude_ = std::max(max_attitude_, attitude);
+}
+
+EstimationErrorMetrics StateEstimation::Metrics() const {
+  EstimationErrorMetrics m;
+  m.samples = samples_;
+  if (samples_ > 0) {
+    m.rms_position_m = std::sqrt(sum_position_ / samples_);
+    m.rms_velocity_mps = std::sqrt(sum_velocity_ / samples_);
+    m.rms_attitude_rad = std::sqrt(sum_attitude_ / samples_);
+  }
+  m.max_position_m = max_position_;
+  m.max_velocity_mps = max_velocity_;
+  m.max_attitude_rad = max_attitude_;
+  m.updates_accepted = accepted_;
+  m.updates_rejected = rejected_;
+  return m;
+}
+
+void StateEstimation::AddLogColumns(LogRow* row) const {
+  if (!row->naming() && !sensor_values_.empty()) sensors_.LogValues(sensor_values_.data());
+  AddColumns(sensors_, sensor_values_.data(), estimate_, ekf_estimate_, row);
+}
+
+std::vector<LogChannel> StateEstimation::LogColumns(const EstimationOptions& options) {
+  std::vector<LogChannel> columns;
+  LogRow row = LogRow::Naming(&columns);
+  const SensorSuite sensors(options.sensors, 9.80665);  // gravity does not change the names
+  const std::vector<double> values(sensors.LogColumns().size(), 0.0);
+  AddColumns(sensors, values.data(), StateVector::Zero(), InsEkfEstimate{}, &row);
+  return columns;
+}
+
+void StateEstimation::AddColumns(const SensorSuite& sensors, const double* sensor_values, const StateVector& estimate,
+                                 const InsEkfEstimate& ekf_estimate, LogRow* row) {
+  const std::vector<LogChannel> sensor_columns = sensors.LogColumns();
+  for (size_t i = 0; i < sensor_columns.size(); ++i) {
+    row->Add(sensor_columns[i].name, sensor_columns[i].unit, sensor_values[i]);
+  }
+  for (int i = 0; i < kNumStates; ++i) {
+    row->Add(std::string("est_") + plant::state::kInfo[i].name, plant::state::kInfo[i].unit, estimate(i));
+  }
+  const char* const axes[3] = {"x", "y", "z"};
+  const Eigen::Vector3d gyro_bias = sensors.gyro_bias_rad_s(), accel_bias = sensors.accel_bias_mps2();
+  for (int i = 0; i < 3; ++i) row->Add(std::string("est_gyro_bias_") + axes[i], "rad/s", ekf_estimate.gyro_bias_rad_s(i));
+  for (int i = 0; i < 3; ++i) {
+    row->Add(std::string("est_accel_bias_") + axes[i], "m/s^2", ekf_estimate.accel_bias_mps2(i));
+  }
+  for (int i = 0; i < 3; ++i) row->Add(std::string("true_gyro_bias_") + axes[i], "rad/s", gyro_bias(i));
+  for (int i = 0; i < 3; ++i) row->Add(std::string("true_accel_bias_") + axes[i], "m/s^2", accel_bias(i));
+}
+
+}  // namespace heli

@@ -1,0 +1,132 @@
+// The closed loop with sensors and the estimator (runtime/state_estimation.h): sensors
+// with the truth estimator leave the run as it was; with the EKF the controller reads the
+// estimate (which differs from the truth by what the summary reports), starts from the
+// configured initial error, and keeps flying; the realistic presets load and run.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "runtime/scenario.h"
+#include "runtime/simulator.h"
+#include "runtime/state_estimation.h"
+#include "tests/support/memory_recorder.h"
+#include "tests/support/source_paths.h"
+
+namespace heli {
+namespace {
+
+using testing::MemoryRecorder;
+using testing::SourcePath;
+
+SimulationResult Fly(const Scenario& s, const Controller& c, FlightRecorder* recorder = nullptr) {
+  return Simulate(PlantModel(s.parameters.values), c, *s.reference, WindField(s.wind, s.simulation.control_period_s),
+                  s.initial_state, s.simulation, recorder);
+}
+
+// Simulation 1 with the typical sensors and the given estimator, for `duration` seconds.
+Scenario WithSensors(const std::string& estimator, const std::string& duration,
+                     std::vector<std::string> extra = {}) {
+  std::vector<std::string> overrides = {"duration_s=" + duration, "sensors.preset=typical_small_helicopter",
+                                        "estimator.type=" + estimator};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return LoadScenario(SourcePath("scenarios/simulation_1.yaml"), overrides);
+}
+
+TEST(StateEstimationTest, EstimatorTypesHaveNames) {
+  for (const std::string& name : EstimatorTypeNames()) {
+    EstimatorType type;
+    ASSERT_TRUE(StringToEstimatorType(name, &type)) << name;
+    EXPECT_EQ(name, EstimatorTypeToString(type));
+  }
+  EstimatorType type;
+  EXPECT_FALSE(StringToEstimatorType("kalman", &type));
+}
+
+TEST(StateEstimationTest, SensorsWithTheTruthEstimatorLeaveTheRunUnchanged) {
+  // The sensors sample every step and are logged; the controller still reads the truth,
+  // so the run is the one without sensors, bit for bit.
+  const Scenario ideal = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"duration_s=20"});
+  const Scenario sensed = WithSensors("truth", "20");
+  ASSERT_TRUE(sensed.simulation.estimation.active());
+  for (const char* name : {"pid", "backstepping"}) {
+    const std::unique_ptr<Controller> controller = MakeScenarioController(ideal, name);
+    MemoryRecorder log(*controller, sensed.simulation);
+    const SimulationResult a = Fly(ideal, *controller);
+    const SimulationResult b = Fly(sensed, *controller, &log);
+    EXPECT_EQ(a.final_state, b.final_state) << name;
+    EXPECT_EQ(a.metrics.rms_position_error_m, b.metrics.rms_position_error_m) << name;
+    EXPECT_FALSE(a.estimation.has_value());
+    ASSERT_TRUE(b.estimation.has_value());
+    EXPECT_EQ(b.estimation->rms_position_m, 0.0) << "the truth estimator's estimate is the truth";
+    // The accelerometer columns are there: the true specific force (mostly the rotor's
+    // thrust, about -g on z) plus bias (0.08 m/s^2 on z), scale error and noise.
+    const std::vector<double>& row = log.rows[100];
+    EXPECT_LT(row[log.Index("specific_force_z")], -5.0);
+    EXPECT_NEAR(row[log.Index("accel_z")], row[log.Index("specific_force_z")], 0.15);
+    EXPECT_NE(row[log.Index("accel_z")], row[log.Index("specific_force_z")]);
+    EXPECT_NE(row[log.Index("gyro_x")], row[log.Index("roll_rate")]) << "the gyro has bias and noise";
+  }
+}
+
+TEST(StateEstimationTest, ControllersReadTheEkfEstimateAndKeepFlying) {
+  const Scenario s = WithSensors("ekf", "30", {"estimator.initial_error.position_m=[1, 0, 0]"});
+  for (const char* name : {"pid", "backstepping"}) {
+    const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
+    MemoryRecorder log(*controller, s.simulation);
+    const SimulationResult r = Fly(s, *controller, &log);
+    ASSERT_FALSE(r.diverged) << name << ": " << r.divergence_cause;
+    ASSERT_TRUE(r.estimation.has_value());
+    const EstimationErrorMetrics& e = *r.estimation;
+    // GNSS of 2.1 m per fix at 5 Hz, filtered: a few decimetres; attitude within a degree.
+    EXPECT_GT(e.rms_position_m, 0.05) << name;
+    EXPECT_LT(e.rms_position_m, 0.6) << name;
+    EXPECT_LT(e.rms_velocity_mps, 0.15) << name;
+    EXPECT_LT(e.rms_attitude_rad, 0.02) << name;
+    EXPECT_GT(e.updates_accepted, 1000) << name;
+    EXPECT_LT(e.updates_rejected, e.updates_accepted / 50) << name;
+    // The tracking error (of the truth) is about the estimation error, not the ideal 1-10 cm.
+    EXPECT_LT(r.metrics.rms_position_error_m, 0.8) << name;
+    EXPECT_GT(r.metrics.rms_position_error_m, 0.05) << name;
+    // The filter starts at truth + the configured error.
+    EXPECT_DOUBLE_EQ(log.rows[0][log.Index("est_north")], log.rows[0][log.Index("north")] + 1.0);
+    EXPECT_DOUBLE_EQ(log.rows[0][log.Index("est_east")], log.rows[0][log.Index("east")]);
+    // Estimated heading continuous like the plant's (no 2 pi jumps).
+    double worst_jump = 0.0;
+    for (size_t k = 1; k < log.rows.size(); ++k) {
+      worst_jump = std::max(worst_jump, std::abs(log.rows[k][log.Index("est_yaw")] - log.rows[k - 1][log.Index("est_yaw")]));
+    }
+    EXPECT_LT(worst_jump, 0.1) << name;
+  }
+}
+
+TEST(StateEstimationTest, RealisticPresetsLoadAndRunEveryController) {
+  // What the presets are (issue 9): typical servos, 20 ms delay, typical sensors, EKF,
+  // a design model 15-20 % wrong.  Every controller runs (a divergence is a result, with
+  // its time and cause, not an error); 5 s keep the test short.
+  for (const char* file : {"scenarios/simulation_1_realistic.yaml", "scenarios/simulation_2_realistic.yaml"}) {
+    const Scenario s = LoadScenario(SourcePath(file), {"duration_s=5"});
+    EXPECT_EQ(s.simulation.input_delay_s, 0.02);
+    EXPECT_FALSE(s.simulation.actuators.ideal());
+    EXPECT_EQ(s.simulation.estimation.type, EstimatorType::kEkf);
+    EXPECT_TRUE(s.simulation.estimation.sensors.imu.enabled && s.simulation.estimation.sensors.gnss.enabled);
+    EXPECT_EQ(s.design_parameter_scale.size(), 6u);
+    ASSERT_TRUE(s.simulation.estimation.observer_parameters.has_value());
+    EXPECT_EQ(*s.simulation.estimation.observer_parameters, s.design_parameters.values);
+    for (const char* name : {"pid", "backstepping", "backstepping_full_weights"}) {
+      const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
+      const SimulationResult r = Fly(s, *controller);
+      ASSERT_TRUE(r.estimation.has_value()) << file << " " << name;
+      if (r.diverged) EXPECT_FALSE(r.divergence_cause.empty());
+      EXPECT_GT(r.simulated_s, 0.5) << file << " " << name;
+    }
+  }
+}
+
+TEST(StateEstimationTest, AnyInputDelayIsAccepted) {
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"simulation.input_delay_s=0.015"});
+  EXPECT_EQ(s.simulation.input_delay_s, 0.015);
+}
+
+}  // namespace
+}  // namespace heli
