@@ -23,8 +23,8 @@ InsEkf HoveringFilter() {
   InsEkf filter(options);
   InsEkfInitialState init;
   init.position_ned_m = Eigen::Vector3d(0.0, 0.0, -10.0);
-  init.covariance = InitialCovariance(options, Eigen::Vector3d(2.0, 2.0, 4.0), Eigen::Vector3d::Constant(0.1),
-                                      0.05, 0.1);
+  init.covariance =
+      InitialCovariance(options, Eigen::Vector3d(2.0, 2.0, 4.0), Eigen::Vector3d::Constant(0.1), 0.05, 0.1);
   filter.Initialize(init);
   return filter;
 }

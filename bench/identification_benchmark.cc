@@ -8,11 +8,11 @@
 //
 //   build/bin/heli_bench --benchmark_filter=BM_IdentifyFlapping --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
-
-#include <benchmark/benchmark.h>
 
 #include "identification/identify.h"
 #include "runtime/parameter_set.h"

@@ -60,8 +60,8 @@ ModelJacobian Autodiff(const testing::EnvelopePoint& pt, double inflow) {
   Eigen::Matrix<JetXU, kNumInputs, 1> u;
   for (int i = 0; i < kNumStates; ++i) x(i) = JetXU(pt.x(i), i);
   for (int i = 0; i < kNumInputs; ++i) u(i) = JetXU(pt.u(i), kNumStates + i);
-  const Eigen::Matrix<JetXU, kNumStates, 1> f = SolvedDynamics<JetXU>(
-      x, u, pt.p.cast<JetXU>(), pt.wind.cast<JetXU>(), JetXU(inflow));
+  const Eigen::Matrix<JetXU, kNumStates, 1> f =
+      SolvedDynamics<JetXU>(x, u, pt.p.cast<JetXU>(), pt.wind.cast<JetXU>(), JetXU(inflow));
   ModelJacobian J;
   for (int r = 0; r < kNumStates; ++r) {
     J.f(r) = f(r).a;

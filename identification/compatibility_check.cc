@@ -4,8 +4,8 @@
 #include <cmath>
 #include <memory>
 
-#include "runtime/errors.h"
 #include "identification/ident_model.h"
+#include "runtime/errors.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -78,7 +78,8 @@ std::vector<ChannelCheck> PlanChannels(const UniformLog& log) {
     channels.push_back(ch);
   }
   if (!channels[0].checked && !channels[1].checked) {
-    throw InputError(log.path + ": nothing to check: the compatibility check needs roll, pitch, roll_rate "
+    throw InputError(log.path +
+                     ": nothing to check: the compatibility check needs roll, pitch, roll_rate "
                      "and pitch_rate (and yaw, yaw_rate, velocities and accelerations for the other channels)");
   }
   // Both attitude rows need all three rates; an unlogged yaw rate would be a hidden guess.
@@ -177,10 +178,12 @@ std::vector<const ChannelCheck*> AssessChannels(const UniformLog& log, const Com
       result->consistent = false;
       result->warnings.push_back(ch.name + " has the opposite sign convention (scale " + FormatNumber(ch.scale) +
                                  "): fix `frame:` or `sign:` in the mapping");
-    } else if (significant(ch.scale - 1.0, ch.scale_std, rate ? options.scale_tolerance : options.accel_scale_tolerance)) {
+    } else if (significant(ch.scale - 1.0, ch.scale_std,
+                           rate ? options.scale_tolerance : options.accel_scale_tolerance)) {
       result->consistent = false;
       result->warnings.push_back(ch.name + ": scale factor " + FormatNumber(ch.scale, 4) + " +- " +
-                                 FormatNumber(ch.scale_std, 2) + " (ideal 1): the channel and its integral disagree by " +
+                                 FormatNumber(ch.scale_std, 2) +
+                                 " (ideal 1): the channel and its integral disagree by " +
                                  FormatNumber(100.0 * std::abs(ch.scale - 1.0), 3) + " %");
       if (rate) scaled_rates.push_back(&ch);
     }
@@ -209,19 +212,23 @@ void CheckCommonRateScale(const UniformLog& log, const CompatibilityOptions& opt
   bool common = true;
   for (const ChannelCheck* a : scaled_rates) {
     for (const ChannelCheck* b : scaled_rates) {
-      common = common && std::abs(a->scale - b->scale) <= options.significance_std * std::hypot(a->scale_std, b->scale_std) +
-                                                             options.common_scale_tolerance * a->scale;
+      common =
+          common && std::abs(a->scale - b->scale) <= options.significance_std * std::hypot(a->scale_std, b->scale_std) +
+                                                         options.common_scale_tolerance * a->scale;
     }
   }
   if (!common) return;
   double mean = 0.0;
   for (const ChannelCheck* c : scaled_rates) mean += c->scale / scaled_rates.size();
   result->warnings.push_back(
-      "every rate channel shows the same scale factor (" + FormatNumber(mean, 3) + "): that is the signature of a "
-      "wrong time base rather than of gyro errors: the attitude changes " + FormatNumber(mean, 3) +
+      "every rate channel shows the same scale factor (" + FormatNumber(mean, 3) +
+      "): that is the signature of a "
+      "wrong time base rather than of gyro errors: the attitude changes " +
+      FormatNumber(mean, 3) +
       " times slower per logged second than the rates say, as if the time stamps were stretched by " +
-      FormatNumber(mean, 3) + " (a log labelled " + FormatNumber(1.0 / log.dt, 4) + " Hz would have been sampled at about " +
-      FormatNumber(mean / log.dt, 4) + " Hz); correct the time stamps (mapping `time: {scale: " + FormatNumber(1.0 / mean, 4) +
+      FormatNumber(mean, 3) + " (a log labelled " + FormatNumber(1.0 / log.dt, 4) +
+      " Hz would have been sampled at about " + FormatNumber(mean / log.dt, 4) +
+      " Hz); correct the time stamps (mapping `time: {scale: " + FormatNumber(1.0 / mean, 4) +
       "}`) before identification");
 }
 
@@ -243,10 +250,11 @@ void CheckReconstruction(const UniformLog& log, const std::vector<std::pair<int,
     const double noise = std::sqrt(sum / std::max(count, 1) / 2.0);
     if (out.vaf_percent < options.vaf_limit_percent && out.rms > options.reconstruction_noise_factor * noise) {
       result->consistent = false;
-      result->warnings.push_back(out.name + " is not reproduced by integrating the logged signals (variance "
-                                 "accounted for " + FormatNumber(out.vaf_percent, 3) + " %, RMS " +
-                                 FormatNumber(out.rms, 3) + " " + out.unit + ", " +
-                                 FormatNumber(out.rms / std::max(noise, kTinyNoise), 3) +
+      result->warnings.push_back(out.name +
+                                 " is not reproduced by integrating the logged signals (variance "
+                                 "accounted for " +
+                                 FormatNumber(out.vaf_percent, 3) + " %, RMS " + FormatNumber(out.rms, 3) + " " +
+                                 out.unit + ", " + FormatNumber(out.rms / std::max(noise, kTinyNoise), 3) +
                                  " times its sample-to-sample noise)");
     }
   }

@@ -38,9 +38,9 @@ namespace heli {
 namespace ident {
 
 struct CompatibilityOptions {
-  double segment_s = 10.0;            // segments with free initial attitude and velocity
+  double segment_s = 10.0;  // segments with free initial attitude and velocity
   bool estimate_time_shifts = true;
-  double max_time_shift_s = 0.2;      // time shifts are bounded to +- this
+  double max_time_shift_s = 0.2;  // time shifts are bounded to +- this
   // Scale factors are bounded to [min_scale, max_scale] (or its mirror image for a channel
   // of the opposite sign convention): beyond, a channel is broken rather than
   // miscalibrated, and without the bound an uninformative channel drifts to infinity [1].
@@ -52,7 +52,7 @@ struct CompatibilityOptions {
   // A deviation is a finding when it exceeds its tolerance and this many of its standard
   // deviations [1].
   double significance_std = 3.0;
-  double scale_tolerance = 0.05;      // |scale - 1| of a rate beyond this is a finding [1]
+  double scale_tolerance = 0.05;  // |scale - 1| of a rate beyond this is a finding [1]
   // ... of an accelerometer: hover logs have small horizontal specific forces and an almost
   // constant vertical one, so their scale factors are weakly determined [1].
   double accel_scale_tolerance = 0.10;
@@ -62,7 +62,7 @@ struct CompatibilityOptions {
   // Every rate channel has the same scale factor when each pair agrees within
   // significance_std combined standard deviations plus this fraction of the scale [1].
   double common_scale_tolerance = 0.02;
-  double vaf_limit_percent = 95.0;    // a worse reconstruction, well above the noise, is a finding
+  double vaf_limit_percent = 95.0;  // a worse reconstruction, well above the noise, is a finding
   // ... "well above": its RMS error exceeds this many times the output's sample-to-sample
   // noise [1].
   double reconstruction_noise_factor = 3.0;
@@ -89,7 +89,7 @@ struct CompatibilityResult {
   bool consistent = true;
   std::vector<std::string> warnings;
   std::vector<std::string> notes;
-  OutputErrorResult fit;                         // attitude from the rates
+  OutputErrorResult fit;                          // attitude from the rates
   std::optional<OutputErrorResult> velocity_fit;  // velocity from the accelerations, when logged
 };
 

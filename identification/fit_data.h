@@ -4,11 +4,11 @@
 // residual blocks (segment_costs.h).
 #pragma once
 
+#include <ceres/evaluation_callback.h>
+
 #include <cstddef>
 #include <memory>
 #include <vector>
-
-#include <ceres/evaluation_callback.h>
 
 #include "identification/segment_simulator.h"
 #include "identification/types.h"
@@ -38,9 +38,9 @@ class BlockView {
 
 // One multiple-shooting segment and its cached simulation.
 struct Segment {
-  int first = 0;        // first log sample
-  int samples = 0;      // residual samples first .. first + samples - 1
-  bool linked = false;  // continuity defect to the next segment (simulated one step more)
+  int first = 0;                             // first log sample
+  int samples = 0;                           // residual samples first .. first + samples - 1
+  bool linked = false;                       // continuity defect to the next segment (simulated one step more)
   std::vector<double> x0_start, bias_start;  // start values, copied into the views below
   BlockView x0;
   BlockView bias;
@@ -56,14 +56,14 @@ struct FitData {
   const UniformLog* log = nullptr;
   SimulationSetup setup;
   std::vector<std::unique_ptr<SampledSignal>> signals;
-  std::vector<int> outputs;                           // positions in simulated_states
-  std::vector<const std::vector<double>*> measured;   // per output
-  std::vector<double> sigma;                          // per output
-  std::vector<int> output_bias_index;                 // per output: entry of out_bias or -1
+  std::vector<int> outputs;                          // positions in simulated_states
+  std::vector<const std::vector<double>*> measured;  // per output
+  std::vector<double> sigma;                         // per output
+  std::vector<int> output_bias_index;                // per output: entry of out_bias or -1
   std::vector<Segment> segments;
-  std::vector<double> storage;                        // every unknown (see BlockView)
+  std::vector<double> storage;  // every unknown (see BlockView)
   BlockView theta, delays, out_bias;
-  std::vector<double> defect_scale;                   // per simulated state
+  std::vector<double> defect_scale;  // per simulated state
   double continuity_weight = 0.0;
   DerivativeMethod method = DerivativeMethod::kAnalytic;
   int threads = 1;
@@ -73,8 +73,8 @@ struct FitData {
   void Allocate(const std::vector<double>& theta_start, const std::vector<double>& delay_start,
                 size_t num_output_biases);
 
-  static SegmentUnknowns Unknowns(const double* theta_values, const double* delay_values,
-                                  const double* x0_values, const double* bias_values);
+  static SegmentUnknowns Unknowns(const double* theta_values, const double* delay_values, const double* x0_values,
+                                  const double* bias_values);
 
   // The unknowns of segment j as one vector, to tell whether a cached simulation is current.
   static std::vector<double> Pack(const SimulationSetup& setup, const SegmentUnknowns& z);

@@ -1,19 +1,17 @@
 #include "identification/fit_report.h"
 
 #include <sys/stat.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
-
 #include "runtime/atomic_file.h"
 #include "runtime/csv_table.h"
 #include "runtime/errors.h"
 #include "runtime/text.h"
-
 
 namespace heli {
 namespace ident {
@@ -127,15 +125,18 @@ Json CompatibilityJson(const CompatibilityResult& check, const PreparedLog& log)
   j["consistent"] = check.consistent;
   j["channels"] = channels;
   std::vector<OutputFit> outputs = check.fit.outputs;
-  if (check.velocity_fit) outputs.insert(outputs.end(), check.velocity_fit->outputs.begin(), check.velocity_fit->outputs.end());
+  if (check.velocity_fit)
+    outputs.insert(outputs.end(), check.velocity_fit->outputs.begin(), check.velocity_fit->outputs.end());
   j["reconstruction"] = OutputsJson(outputs);
   j["segments"] = check.fit.segments.size();
-  j["uncertainty"] = {{"attitude", UncertaintyJson(check.fit.uncertainty)},
-                      {"velocity", check.velocity_fit ? UncertaintyJson(check.velocity_fit->uncertainty) : Json(nullptr)}};
+  j["uncertainty"] = {
+      {"attitude", UncertaintyJson(check.fit.uncertainty)},
+      {"velocity", check.velocity_fit ? UncertaintyJson(check.velocity_fit->uncertainty) : Json(nullptr)}};
   j["warnings"] = check.warnings;
   std::vector<std::string> notes = check.notes;
   notes.insert(notes.end(), check.fit.warnings.begin(), check.fit.warnings.end());
-  if (check.velocity_fit) notes.insert(notes.end(), check.velocity_fit->warnings.begin(), check.velocity_fit->warnings.end());
+  if (check.velocity_fit)
+    notes.insert(notes.end(), check.velocity_fit->warnings.begin(), check.velocity_fit->warnings.end());
   j["notes"] = notes;
   return j;
 }
@@ -152,23 +153,22 @@ Json FitJson(const IdentifyReport& report) {
   for (const OutputFit& o : fit.outputs) outputs.push_back(o.name);
   Json windows = Json::array();
   for (const TimeWindow& w : request.log.windows) windows.push_back({w.begin_s, w.end_s});
-  j["settings"] = {
-      {"simulated_states", fit.simulated_states},
-      {"outputs", outputs},
-      {"logged_states_used_as_inputs", fit.logged_states},
-      {"constant_states", fit.constant_states},
-      {"sample_interval_s", report.log.uniform.dt},
-      {"windows_s", windows},
-      {"lowpass_hz", request.log.lowpass_hz > 0 ? Json(request.log.lowpass_hz) : Json(nullptr)},
-      {"segment_s", request.fit.segment_s},
-      {"segments", fit.segments.size()},
-      {"substeps", request.fit.substeps},
-      {"input_interpolation", request.fit.hold_inputs ? "zero_order_hold" : "cubic_hermite"},
-      {"derivatives", DerivativeMethodToString(request.fit.derivatives)},
-      {"loss", LossKindToString(request.fit.loss)},
-      {"loss_scale", request.fit.loss_scale},
-      {"continuity_weight", request.fit.continuity_weight},
-      {"segment_input_biases", request.fit.segment_bias_inputs}};
+  j["settings"] = {{"simulated_states", fit.simulated_states},
+                   {"outputs", outputs},
+                   {"logged_states_used_as_inputs", fit.logged_states},
+                   {"constant_states", fit.constant_states},
+                   {"sample_interval_s", report.log.uniform.dt},
+                   {"windows_s", windows},
+                   {"lowpass_hz", request.log.lowpass_hz > 0 ? Json(request.log.lowpass_hz) : Json(nullptr)},
+                   {"segment_s", request.fit.segment_s},
+                   {"segments", fit.segments.size()},
+                   {"substeps", request.fit.substeps},
+                   {"input_interpolation", request.fit.hold_inputs ? "zero_order_hold" : "cubic_hermite"},
+                   {"derivatives", DerivativeMethodToString(request.fit.derivatives)},
+                   {"loss", LossKindToString(request.fit.loss)},
+                   {"loss_scale", request.fit.loss_scale},
+                   {"continuity_weight", request.fit.continuity_weight},
+                   {"segment_input_biases", request.fit.segment_bias_inputs}};
   Json parameters = Json::object(), delays = Json::object(), biases = Json::object();
   std::vector<std::string> names;
   for (const Estimate& e : fit.estimates) {
@@ -219,8 +219,8 @@ std::string ParameterFileYaml(const IdentifyReport& report, const std::string& n
   out << YAML::Key << "name" << YAML::Value << name;
   out << YAML::Key << "model" << YAML::Value << report.fit.model;
   out << YAML::Key << "description" << YAML::Value
-      << "Parameters identified from " + report.log.flight.path + " (model " + report.fit.model +
-             "), starting from " + report.init.path;
+      << "Parameters identified from " + report.log.flight.path + " (model " + report.fit.model + "), starting from " +
+             report.init.path;
   out << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
   for (int i = 0; i < model->num_parameters(); ++i) {
     const std::string pname = model->parameter(i).name;
@@ -256,7 +256,8 @@ void WriteReport(const std::string& directory, const OutputErrorResult& fit, con
     csv.stream() << CsvHeaderField("time", "s") << "," << CsvHeaderField("segment", "1");
     for (const OutputFit& o : fit.outputs) {
       csv.stream() << "," << CsvHeaderField(o.name + "_measured", o.unit) << ","
-                   << CsvHeaderField(o.name + "_simulated", o.unit) << "," << CsvHeaderField(o.name + "_residual", o.unit);
+                   << CsvHeaderField(o.name + "_simulated", o.unit) << ","
+                   << CsvHeaderField(o.name + "_residual", o.unit);
     }
     csv.stream() << "\n";
     for (size_t k = 0; k < fit.trace.time.size(); ++k) {
@@ -274,23 +275,26 @@ void WriteReport(const std::string& directory, const OutputErrorResult& fit, con
   std::ostringstream md;
   md << "# " << title << "\n\n";
   md << "Model `" << fit.model << "`; simulated states: ";
-  for (size_t i = 0; i < fit.simulated_states.size(); ++i) md << (i ? ", " : "") << "`" << fit.simulated_states[i] << "`";
+  for (size_t i = 0; i < fit.simulated_states.size(); ++i)
+    md << (i ? ", " : "") << "`" << fit.simulated_states[i] << "`";
   md << "; " << fit.segments.size() << " segments; " << fit.solver.fits << " fit(s), " << fit.solver.iterations
      << " iterations, termination " << ceres::TerminationTypeToString(fit.solver.termination) << ".\n\n";
   md << "| unknown | estimate | std | CR % | insensitivity % | at bound | unit | initial |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
   for (const Estimate& e : fit.estimates) {
-    md << "| " << EstimateLabel(e) << " | " << Format(e.estimate, 6) << " | "
-       << Format(e.std, 3) << " | " << Format(e.cr_percent, 3) << " | " << Format(e.insensitivity_percent, 3) << " | "
-       << (e.at_bound ? "yes" : "no") << " | " << e.unit << " | " << Format(e.initial, 6) << " |\n";
+    md << "| " << EstimateLabel(e) << " | " << Format(e.estimate, 6) << " | " << Format(e.std, 3) << " | "
+       << Format(e.cr_percent, 3) << " | " << Format(e.insensitivity_percent, 3) << " | " << (e.at_bound ? "yes" : "no")
+       << " | " << e.unit << " | " << Format(e.initial, 6) << " |\n";
   }
-  md << "\nStandard deviations are " << (fit.uncertainty.corrected ? "corrected for coloured residuals" : "Cramer-Rao bounds")
+  md << "\nStandard deviations are "
+     << (fit.uncertainty.corrected ? "corrected for coloured residuals" : "Cramer-Rao bounds")
      << (fit.uncertainty.available ? "" : " (not available: see warnings)") << ".\n\n";
-  md << "| output | RMS | VAF % | noise std | white | Ljung-Box p | lag-1 autocorrelation |\n|---|---|---|---|---|---|---|\n";
+  md << "| output | RMS | VAF % | noise std | white | Ljung-Box p | lag-1 autocorrelation "
+        "|\n|---|---|---|---|---|---|---|\n";
   for (const OutputFit& o : fit.outputs) {
     md << "| " << o.name << " | " << Format(o.rms, 4) << " " << o.unit << " | " << Format(o.vaf_percent, 4) << " | "
-       << Format(o.noise_std, 3) << " | " << (o.whiteness.white ? "yes" : "no") << " | " << Format(o.whiteness.p_value, 3)
-       << " | " << Format(o.whiteness.lag1_autocorrelation, 3) << " |\n";
+       << Format(o.noise_std, 3) << " | " << (o.whiteness.white ? "yes" : "no") << " | "
+       << Format(o.whiteness.p_value, 3) << " | " << Format(o.whiteness.lag1_autocorrelation, 3) << " |\n";
   }
   md << "\nPlots: `outputs.png` (measured and simulated, segment starts marked), `residuals.png` "
         "(residuals and their autocorrelation), `correlation.png` (parameter correlations).  Data: "

@@ -6,10 +6,9 @@
 // Every file is written through AtomicFileWriter: complete or absent.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "identification/compatibility_check.h"
 #include "identification/identify.h"

@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "runtime/csv_table.h"
-#include "runtime/errors.h"
 #include "identification/mat_file.h"
 #include "identification/signals.h"
 #include "identification/units.h"
+#include "runtime/csv_table.h"
+#include "runtime/errors.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -15,29 +15,30 @@ namespace ident {
 namespace {
 
 bool EndsWith(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() &&
-         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 LogFormat ResolveFormat(const std::string& log_path, const LogMapping& mapping) {
   if (mapping.format) return *mapping.format;
   if (EndsWith(log_path, ".csv")) return LogFormat::kCsv;
   if (EndsWith(log_path, ".mat")) return LogFormat::kMat;
-  throw InputError(log_path + ": cannot tell the log format from the file name; set `format: csv` "
-                   "or `format: mat` in the mapping " + mapping.path);
+  throw InputError(log_path +
+                   ": cannot tell the log format from the file name; set `format: csv` "
+                   "or `format: mat` in the mapping " +
+                   mapping.path);
 }
 
 // Raw values of one mapped signal with a description of where each row is.
 struct RawColumn {
   std::vector<double> values;
-  std::string unit;          // the unit the values are in
-  std::string source;        // "column 'y3_p'"
+  std::string unit;                    // the unit the values are in
+  std::string source;                  // "column 'y3_p'"
   std::vector<std::string> row_names;  // "log.csv:57" or "log.mat: variable 'outr' row 57"
   bool found = false;
 };
 
-std::string UnitOrThrow(const std::string& log_path, const SignalSource& source,
-                        const std::string& header_unit, const std::string& column) {
+std::string UnitOrThrow(const std::string& log_path, const SignalSource& source, const std::string& header_unit,
+                        const std::string& column) {
   if (source.unit.empty() && header_unit.empty()) {
     throw InputError(log_path + ": column '" + column + "' (" + source.signal +
                      ") has no unit in its header, and the mapping (" + source.where +
@@ -45,14 +46,13 @@ std::string UnitOrThrow(const std::string& log_path, const SignalSource& source,
   }
   if (!source.unit.empty() && !header_unit.empty() && source.unit != header_unit) {
     throw InputError(log_path + ": column '" + column + "' has unit [" + header_unit +
-                     "] in its header but the mapping (" + source.where + ") says '" +
-                     source.unit + "'");
+                     "] in its header but the mapping (" + source.where + ") says '" + source.unit + "'");
   }
   const std::string unit = source.unit.empty() ? header_unit : source.unit;
   UnitConversion conversion;
   if (!LookupUnit(unit, &conversion)) {
-    throw InputError(log_path + ": column '" + column + "': unknown unit [" + unit + "] (known: " +
-                     KnownUnitList() + ")");
+    throw InputError(log_path + ": column '" + column + "': unknown unit [" + unit + "] (known: " + KnownUnitList() +
+                     ")");
   }
   return unit;
 }
@@ -97,19 +97,19 @@ RawColumn MatColumnFor(const std::string& log_path, const SignalSource& source) 
     char* end = nullptr;
     const long value = std::strtol(source.column.c_str(), &end, 10);
     if (*end != '\0' || value < 1) {
-      throw InputError(source.where + ": signals." + source.signal + ".column: expected a column "
-                       "number (1, 2, ...) of variable '" + source.variable + "', got '" +
-                       source.column + "'");
+      throw InputError(source.where + ": signals." + source.signal +
+                       ".column: expected a column "
+                       "number (1, 2, ...) of variable '" +
+                       source.variable + "', got '" + source.column + "'");
     }
     column = static_cast<int>(value);
   } else if (matrix.cols != 1) {
-    throw InputError(source.where + ": signals." + source.signal + ": variable '" + source.variable +
-                     "' has " + std::to_string(matrix.cols) + " columns; say which with `column:`");
+    throw InputError(source.where + ": signals." + source.signal + ": variable '" + source.variable + "' has " +
+                     std::to_string(matrix.cols) + " columns; say which with `column:`");
   }
   if (column > matrix.cols) {
-    throw InputError(log_path + ": variable '" + source.variable + "' has " +
-                     std::to_string(matrix.cols) + " columns, the mapping (" + source.where +
-                     ") asks for column " + std::to_string(column));
+    throw InputError(log_path + ": variable '" + source.variable + "' has " + std::to_string(matrix.cols) +
+                     " columns, the mapping (" + source.where + ") asks for column " + std::to_string(column));
   }
   if (source.unit.empty()) {
     throw InputError(source.where + ": signals." + source.signal +
@@ -139,8 +139,7 @@ std::vector<double> ToSi(const RawColumn& raw, const SignalSource& source, const
       throw InputError(raw.row_names[i] + ": " + raw.source + " (" + label + "): value is " +
                        (std::isnan(v) ? "NaN" : "infinite") + "; expected a finite number");
     }
-    values[i] = frame_sign * (source.sign * source.scale * conversion.factor * v + source.offset) +
-                frame_constant;
+    values[i] = frame_sign * (source.sign * source.scale * conversion.factor * v + source.offset) + frame_constant;
   }
   return values;
 }
@@ -182,7 +181,8 @@ FlightLog LoadFlightLog(const std::string& log_path, const LogMapping& mapping) 
     }
     if (log.time[i] < log.time[i - 1]) {
       throw InputError(time.row_names[i] + ": time " + FormatNumber(log.time[i], 10) + " s is before " +
-                       FormatNumber(log.time[i - 1], 10) + " s on the previous row (non-monotonic); time must "
+                       FormatNumber(log.time[i - 1], 10) +
+                       " s on the previous row (non-monotonic); time must "
                        "increase");
     }
   }
@@ -192,8 +192,7 @@ FlightLog LoadFlightLog(const std::string& log_path, const LogMapping& mapping) 
     if (!raw.found) continue;
     if (raw.values.size() != n) {
       throw InputError(log_path + ": " + raw.source + " (" + source.signal + ") has " +
-                       std::to_string(raw.values.size()) + " samples, the time stamps " +
-                       std::to_string(n));
+                       std::to_string(raw.values.size()) + " samples, the time stamps " + std::to_string(n));
     }
     LogSignal signal;
     signal.name = source.signal;

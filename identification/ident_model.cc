@@ -1,14 +1,9 @@
 #include "identification/ident_model.h"
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Core>
-
-#include "runtime/errors.h"
-#include "runtime/parameter_set.h"
-#include "runtime/plant_model.h"
-#include "runtime/text.h"
 #include "generated/helicopter/model_info.h"
 #include "generated/kinematics/dynamics.h"
 #include "generated/kinematics/dynamics_jacobians.h"
@@ -16,6 +11,10 @@
 #include "generated/mettler_r50/dynamics.h"
 #include "generated/mettler_r50/dynamics_jacobians.h"
 #include "generated/mettler_r50/model_info.h"
+#include "runtime/errors.h"
+#include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "runtime/text.h"
 
 namespace heli {
 namespace ident {
@@ -50,15 +49,14 @@ class PlainGeneratedModel final : public IdentModel {
   const char* default_parameter_set() const override { return Traits::kDefaultSet; }
   bool perturbation_model() const override { return Traits::kPerturbation; }
 
-  bool Evaluate(const double* x, const double* u, const double* p, const double* /*exo*/,
-                double* /*warm*/, double* f, double* df_dx, double* df_du,
-                double* df_dp) const override {
+  bool Evaluate(const double* x, const double* u, const double* p, const double* /*exo*/, double* /*warm*/, double* f,
+                double* df_dx, double* df_du, double* df_dp) const override {
     Eigen::Matrix<double, N, 1> f_value;
     Eigen::Matrix<double, N, N> a;
     Eigen::Matrix<double, N, M> b;
     Eigen::Matrix<double, N, P> d;
-    Traits::Jacobians(Load<double, N>(x), Load<double, M>(u), Load<double, P>(p), &f_value,
-                      df_dx ? &a : nullptr, df_du ? &b : nullptr, df_dp ? &d : nullptr);
+    Traits::Jacobians(Load<double, N>(x), Load<double, M>(u), Load<double, P>(p), &f_value, df_dx ? &a : nullptr,
+                      df_du ? &b : nullptr, df_dp ? &d : nullptr);
     Store(f_value, f);
     Store(a, df_dx);
     Store(b, df_du);
@@ -66,8 +64,8 @@ class PlainGeneratedModel final : public IdentModel {
     return f_value.allFinite();
   }
 
-  bool EvaluateJet(const Jet* x, const Jet* u, const Jet* p, const double* /*exo*/,
-                   double* /*warm*/, Jet* f) const override {
+  bool EvaluateJet(const Jet* x, const Jet* u, const Jet* p, const double* /*exo*/, double* /*warm*/,
+                   Jet* f) const override {
     const Eigen::Matrix<Jet, N, 1> value =
         Traits::template Dynamics<Jet>(Load<Jet, N>(x), Load<Jet, M>(u), Load<Jet, P>(p));
     Eigen::Map<Eigen::Matrix<Jet, N, 1>> target(f);
@@ -135,9 +133,7 @@ class HelicopterModel final : public IdentModel {
   const gen::VariableInfo& input(int i) const override { return plant::input::kInfo[i]; }
   const gen::ParameterInfo& parameter(int i) const override { return plant::parameter::kInfo[i]; }
   int num_exogenous() const override { return kExogenous; }
-  const char* exogenous_name(int i) const override {
-    return i < kNumWind ? plant::wind::kInfo[i].name : "mass";
-  }
+  const char* exogenous_name(int i) const override { return i < kNumWind ? plant::wind::kInfo[i].name : "mass"; }
   double exogenous_default(int i) const override {
     return i < kNumWind ? 0.0 : std::numeric_limits<double>::quiet_NaN();
   }
@@ -147,8 +143,8 @@ class HelicopterModel final : public IdentModel {
     return HoverInducedVelocity(Load<double, kNumParameters>(p));
   }
 
-  bool Evaluate(const double* x, const double* u, const double* p, const double* exo, double* warm,
-                double* f, double* df_dx, double* df_du, double* df_dp) const override {
+  bool Evaluate(const double* x, const double* u, const double* p, const double* exo, double* warm, double* f,
+                double* df_dx, double* df_du, double* df_dp) const override {
     ParameterVector parameters = Load<double, kNumParameters>(p);
     const bool logged_mass = std::isfinite(exo[kNumWind]);
     if (logged_mass) parameters(plant::parameter::kMass) = exo[kNumWind];
@@ -158,9 +154,8 @@ class HelicopterModel final : public IdentModel {
     StateInputMatrix b;
     StateParameterMatrix d;
     try {
-      model.Linearize(Load<double, kNumStates>(x), Load<double, kNumInputs>(u),
-                      Load<double, kNumWind>(exo), warm, &f_value, df_dx ? &a : nullptr,
-                      df_du ? &b : nullptr, df_dp ? &d : nullptr);
+      model.Linearize(Load<double, kNumStates>(x), Load<double, kNumInputs>(u), Load<double, kNumWind>(exo), warm,
+                      &f_value, df_dx ? &a : nullptr, df_du ? &b : nullptr, df_dp ? &d : nullptr);
     } catch (const NumericalError&) {
       return false;
     }
@@ -172,16 +167,14 @@ class HelicopterModel final : public IdentModel {
     return f_value.allFinite();
   }
 
-  bool EvaluateJet(const Jet* x, const Jet* u, const Jet* p, const double* exo, double* warm,
-                   Jet* f) const override {
+  bool EvaluateJet(const Jet* x, const Jet* u, const Jet* p, const double* exo, double* warm, Jet* f) const override {
     Eigen::Matrix<Jet, kNumParameters, 1> parameters = Load<Jet, kNumParameters>(p);
     if (std::isfinite(exo[kNumWind])) parameters(plant::parameter::kMass) = Jet(exo[kNumWind]);
     const Eigen::Matrix<Jet, kNumWind, 1> wind = Load<double, kNumWind>(exo).cast<Jet>();
     Jet induced_velocity;
     try {
       const Eigen::Matrix<Jet, kNumStates, 1> value = SolvedDynamics<Jet>(
-          Load<Jet, kNumStates>(x), Load<Jet, kNumInputs>(u), parameters, wind, Jet(*warm),
-          &induced_velocity);
+          Load<Jet, kNumStates>(x), Load<Jet, kNumInputs>(u), parameters, wind, Jet(*warm), &induced_velocity);
       Eigen::Map<Eigen::Matrix<Jet, kNumStates, 1>> target(f);
       target = value;
       *warm = induced_velocity.a;
@@ -209,8 +202,7 @@ int IdentModel::FindInput(const std::string& name) const {
   return FindByName(name, num_inputs(), [this](int i) -> const gen::VariableInfo& { return input(i); });
 }
 int IdentModel::FindParameter(const std::string& name) const {
-  return FindByName(name, num_parameters(),
-                    [this](int i) -> const gen::ParameterInfo& { return parameter(i); });
+  return FindByName(name, num_parameters(), [this](int i) -> const gen::ParameterInfo& { return parameter(i); });
 }
 
 std::vector<std::string> IdentModelNames() {

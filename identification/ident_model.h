@@ -10,11 +10,11 @@
 // Adding a model is a regeneration plus one short adapter in ident_model.cc.
 #pragma once
 
+#include <ceres/jet.h>
+
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <ceres/jet.h>
 
 #include "generated/common/model_info_types.h"
 
@@ -53,11 +53,9 @@ class IdentModel {
   // f and, where the pointers are non-null, the column-major partials df/dx (n x n),
   // df/du (n x m), df/dp (n x np).  `warm` carries the model's warm start between calls.
   // Returns false on a numerical failure (for example an inflow that does not converge).
-  virtual bool Evaluate(const double* x, const double* u, const double* p, const double* exo,
-                        double* warm, double* f, double* df_dx, double* df_du,
-                        double* df_dp) const = 0;
-  virtual bool EvaluateJet(const Jet* x, const Jet* u, const Jet* p, const double* exo,
-                           double* warm, Jet* f) const = 0;
+  virtual bool Evaluate(const double* x, const double* u, const double* p, const double* exo, double* warm, double* f,
+                        double* df_dx, double* df_du, double* df_dp) const = 0;
+  virtual bool EvaluateJet(const Jet* x, const Jet* u, const Jet* p, const double* exo, double* warm, Jet* f) const = 0;
 
   // Index of the state / input / parameter called `name`, or -1.
   int FindState(const std::string& name) const;

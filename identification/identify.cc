@@ -44,13 +44,15 @@ PreparedLog PrepareLog(const LogRequest& request) {
   int invalid = 0;
   for (const char v : out.uniform.valid) invalid += !v;
   if (invalid > 0) {
-    out.notes.push_back(std::to_string(invalid) + " resampled points fall into gaps of the time stamps and are "
+    out.notes.push_back(std::to_string(invalid) +
+                        " resampled points fall into gaps of the time stamps and are "
                         "not used");
   }
   out.runs = SelectRuns(out.uniform, request.windows);
   if (out.runs.empty()) {
     throw InputError(request.log_path + ": no valid samples in the selected time windows (the log spans " +
-                     FormatNumber(out.uniform.time(0)) + " to " + FormatNumber(out.uniform.time(out.uniform.size - 1)) + " s)");
+                     FormatNumber(out.uniform.time(0)) + " to " + FormatNumber(out.uniform.time(out.uniform.size - 1)) +
+                     " s)");
   }
   if (request.lowpass_hz > 0.0) {
     for (std::vector<double>& values : out.uniform.values) {
@@ -89,16 +91,17 @@ IdentifyReport RunIdentification(const IdentifyRequest& request) {
     }
   }
 
-  const bool remove_trim = request.remove_trim == TrimRemoval::kAuto ? model->perturbation_model()
-                                                                     : request.remove_trim == TrimRemoval::kOn;
+  const bool remove_trim =
+      request.remove_trim == TrimRemoval::kAuto ? model->perturbation_model() : request.remove_trim == TrimRemoval::kOn;
   UniformLog log = report.log.uniform;
   if (remove_trim) {
     std::vector<std::string> names;
     for (int i = 0; i < model->num_states(); ++i) names.push_back(model->state(i).name);
     for (int j = 0; j < model->num_inputs(); ++j) names.push_back(model->input(j).name);
     RemoveRunMeans(names, report.log.runs, &log);
-    report.notes.push_back("trims removed: the mean of every state and input signal over each selected run is "
-                           "subtracted (perturbation model)");
+    report.notes.push_back(
+        "trims removed: the mean of every state and input signal over each selected run is "
+        "subtracted (perturbation model)");
   }
   OutputErrorOptions fit = request.fit;
   fit.initial_parameters = report.init.values;

@@ -41,11 +41,11 @@ PreparedLog PrepareLog(const LogRequest& request);
 struct IdentifyRequest {
   LogRequest log;
   std::string model = "helicopter";
-  std::string init;                 // parameter file or shipped set; empty: the model's default
+  std::string init;                                        // parameter file or shipped set; empty: the model's default
   std::vector<std::pair<std::string, double>> set_values;  // start values overriding `init`
-  OutputErrorOptions fit;           // initial_parameters and runs are filled in
-  TrimRemoval remove_trim = TrimRemoval::kAuto;  // kAuto: for perturbation models
-  bool check = true;                // run the compatibility check first (when possible)
+  OutputErrorOptions fit;                                  // initial_parameters and runs are filled in
+  TrimRemoval remove_trim = TrimRemoval::kAuto;            // kAuto: for perturbation models
+  bool check = true;                                       // run the compatibility check first (when possible)
   CompatibilityOptions check_options;
 };
 

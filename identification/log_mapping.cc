@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "runtime/errors.h"
 #include "identification/signals.h"
 #include "identification/units.h"
+#include "runtime/errors.h"
 #include "runtime/yaml_input.h"
 
 namespace heli {
@@ -13,8 +13,7 @@ namespace {
 
 SignalSource ReadSource(const std::string& path, const YAML::Node& node, const std::string& key,
                         const std::string& signal) {
-  RequireMapWithKeys(path, node, key,
-                     {"column", "variable", "unit", "frame", "sign", "scale", "offset", "optional"});
+  RequireMapWithKeys(path, node, key, {"column", "variable", "unit", "frame", "sign", "scale", "offset", "optional"});
   SignalSource source;
   source.signal = signal;
   source.where = YamlLocation(path, node);
@@ -55,12 +54,12 @@ std::string FrameText(const std::string& path, const YAML::Node& node, const std
 [[noreturn]] void ThrowFrameMismatch(const std::string& signal, const std::string& frame, const std::string& where) {
   const SignalInfo* info = FindSignal(signal);
   const SignalAxis axis = info != nullptr ? info->axis : SignalAxis::kScalar;
-  const char* expected = IsBodyAxis(axis)    ? "frd or flu (body axes)"
-                         : IsEarthAxis(axis) ? "ned or enu (earth axes)"
+  const char* expected = IsBodyAxis(axis)     ? "frd or flu (body axes)"
+                         : IsEarthAxis(axis)  ? "ned or enu (earth axes)"
                          : IsEulerAngle(axis) ? "frd_ned or flu_enu (Euler angles)"
                                               : "no frame (this signal has no axis)";
-  throw InputError(where + ": signals." + signal + ".frame: '" + frame +
-                   "' does not apply to this signal; expected " + expected);
+  throw InputError(where + ": signals." + signal + ".frame: '" + frame + "' does not apply to this signal; expected " +
+                   expected);
 }
 
 // One entry `name: {column: ..., unit: ..., frame: ...}` of `signals:`, checked against
@@ -100,8 +99,8 @@ SignalSource ReadSignal(const std::string& path, const YAML::Node& name_node, co
 
 }  // namespace
 
-void FrameConversion(const std::string& signal, std::optional<AxisFrame> frame, const std::string& where,
-                     double* sign, double* constant) {
+void FrameConversion(const std::string& signal, std::optional<AxisFrame> frame, const std::string& where, double* sign,
+                     double* constant) {
   *sign = 1.0;
   *constant = 0.0;
   if (!frame) return;
@@ -176,8 +175,7 @@ LogMapping LoadLogMapping(const std::string& path) {
     const YAML::Node ignore = doc.root["ignore"];
     if (!ignore.IsSequence()) ThrowYamlError(path, ignore, "ignore", "expected a list of column names");
     for (size_t i = 0; i < ignore.size(); ++i) {
-      mapping.ignored_columns.push_back(
-          ReadString(path, ignore[i], "ignore[" + std::to_string(i) + "]"));
+      mapping.ignored_columns.push_back(ReadString(path, ignore[i], "ignore[" + std::to_string(i) + "]"));
     }
   }
   return mapping;

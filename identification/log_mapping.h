@@ -27,16 +27,16 @@ namespace heli {
 namespace ident {
 
 struct SignalSource {
-  std::string signal;    // known signal name (signals.h); "time" for the time stamps
-  std::string column;    // CSV: column name; MAT: 1-based column number of `variable`
-  std::string variable;  // MAT: variable name (struct fields as a.b); empty for CSV
-  std::string unit;      // unit of the raw values; empty: take the CSV header's unit
+  std::string signal;              // known signal name (signals.h); "time" for the time stamps
+  std::string column;              // CSV: column name; MAT: 1-based column number of `variable`
+  std::string variable;            // MAT: variable name (struct fields as a.b); empty for CSV
+  std::string unit;                // unit of the raw values; empty: take the CSV header's unit
   std::optional<AxisFrame> frame;  // axis convention; none: the project's (FRD body, NED)
   double sign = 1.0;
   double scale = 1.0;
-  double offset = 0.0;   // SI units, added after scaling
-  bool optional = false; // a missing column is then not an error
-  std::string where;     // "mapping.yaml:12:5", for error messages
+  double offset = 0.0;    // SI units, added after scaling
+  bool optional = false;  // a missing column is then not an error
+  std::string where;      // "mapping.yaml:12:5", for error messages
 };
 
 struct LogMapping {
@@ -57,8 +57,8 @@ LogMapping LoadLogMapping(const std::string& path);
 // The sign and the additive constant that convert a value in axis convention `frame` to
 // the project's convention for `signal` (yaw in ENU: psi_NED = pi/2 - psi_ENU); throws
 // InputError "<where>: ..." if the frame does not apply to the signal.
-void FrameConversion(const std::string& signal, std::optional<AxisFrame> frame, const std::string& where,
-                     double* sign, double* constant);
+void FrameConversion(const std::string& signal, std::optional<AxisFrame> frame, const std::string& where, double* sign,
+                     double* constant);
 
 }  // namespace ident
 }  // namespace heli

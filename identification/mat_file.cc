@@ -20,9 +20,7 @@ std::string& LastMatioMessage() {
   return message;
 }
 
-void RecordMatioMessage(int /*level*/, char* message) {
-  LastMatioMessage() = message != nullptr ? message : "";
-}
+void RecordMatioMessage(int /*level*/, char* message) { LastMatioMessage() = message != nullptr ? message : ""; }
 
 std::mutex& MatioMutex() {
   static std::mutex mutex;

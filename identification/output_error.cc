@@ -1,11 +1,11 @@
 #include "identification/output_error.h"
 
+#include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
-
-#include <ceres/ceres.h>
-#include <ceres/normal_prior.h>
 
 #include "identification/fit_data.h"
 #include "identification/segment_costs.h"
@@ -132,9 +132,7 @@ class OutputErrorProblem {
   std::string InputName(int j) const { return model_.input(j).name; }
   int FindStateOrThrow(const std::string& name, const std::string& what) const;
   int FindInputOrThrow(const std::string& name, const std::string& what) const;
-  bool IsCandidate(int i) const {
-    return std::find(candidates_.begin(), candidates_.end(), i) != candidates_.end();
-  }
+  bool IsCandidate(int i) const { return std::find(candidates_.begin(), candidates_.end(), i) != candidates_.end(); }
   // True if a row of a simulated state of `matrix` (a Dependence) depends on `column`.
   bool SimulatedRowsDependOn(const Eigen::MatrixXd& matrix, int column) const;
   const SampledSignal* AddLoggedSignal(const std::string& name);
@@ -156,9 +154,9 @@ class OutputErrorProblem {
   std::vector<double> assumed_;            // per state: held value, or NaN
   std::vector<int> output_states_;         // model state indices of the outputs
   Dependence dependence_;
-  std::vector<char> keep_;                 // per state: simulated after pruning
+  std::vector<char> keep_;  // per state: simulated after pruning
   int num_output_biases_ = 0;
-  std::vector<char> sigma_fixed_;          // per output: sigma given (--noise)
+  std::vector<char> sigma_fixed_;  // per output: sigma given (--noise)
   int unknowns_ = 0;
 
   FitData data_;
@@ -196,8 +194,8 @@ OutputErrorResult OutputErrorProblem::Run() {
 int OutputErrorProblem::FindStateOrThrow(const std::string& name, const std::string& what) const {
   const int i = model_.FindState(name);
   if (i < 0) {
-    throw InputError(what + " '" + name + "' is not a state of model " + model_.name() + " (states: " +
-                     NameList(model_.num_states(), [this](int k) { return StateName(k); }) + ")");
+    throw InputError(what + " '" + name + "' is not a state of model " + model_.name() +
+                     " (states: " + NameList(model_.num_states(), [this](int k) { return StateName(k); }) + ")");
   }
   return i;
 }
@@ -205,8 +203,8 @@ int OutputErrorProblem::FindStateOrThrow(const std::string& name, const std::str
 int OutputErrorProblem::FindInputOrThrow(const std::string& name, const std::string& what) const {
   const int j = model_.FindInput(name);
   if (j < 0) {
-    throw InputError(what + " '" + name + "' is not an input of model " + model_.name() + " (inputs: " +
-                     NameList(model_.num_inputs(), [this](int k) { return InputName(k); }) + ")");
+    throw InputError(what + " '" + name + "' is not an input of model " + model_.name() +
+                     " (inputs: " + NameList(model_.num_inputs(), [this](int k) { return InputName(k); }) + ")");
   }
   return j;
 }
@@ -239,12 +237,12 @@ void OutputErrorProblem::Validate() {
   if (!(o.segment_s > 0.0)) throw InputError("segment length must be > 0 s");
   if (o.substeps < 1) throw InputError("substeps must be >= 1");
   if (o.hold_inputs && !o.delayed_inputs.empty()) {
-    throw InputError("input delays need interpolated inputs; they cannot be estimated with "
-                     "zero-order-hold inputs");
+    throw InputError(
+        "input delays need interpolated inputs; they cannot be estimated with "
+        "zero-order-hold inputs");
   }
-  if (!o.delayed_inputs.empty() &&
-      !(o.delay_lower_s < o.delay_upper_s && o.delay_lower_s <= o.initial_delay_s &&
-        o.initial_delay_s <= o.delay_upper_s)) {
+  if (!o.delayed_inputs.empty() && !(o.delay_lower_s < o.delay_upper_s && o.delay_lower_s <= o.initial_delay_s &&
+                                     o.initial_delay_s <= o.delay_upper_s)) {
     throw InputError("delays: the start value " + FormatNumber(o.initial_delay_s) + " s must lie in the bounds [" +
                      FormatNumber(o.delay_lower_s) + ", " + FormatNumber(o.delay_upper_s) +
                      "] s, lower below upper (--delay-init, --delay-min, --delay-max)");
@@ -285,14 +283,15 @@ void OutputErrorProblem::ResolveFreeParameters() {
     const double initial = setup.parameters[l];
     double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
     if (info.has_lower) {
-      lo = info.lower_strict
-               ? info.lower + std::max(kMinStrictBoundOffset, options_.strict_bound_margin * std::abs(initial - info.lower))
-               : info.lower;
+      lo = info.lower_strict ? info.lower + std::max(kMinStrictBoundOffset,
+                                                     options_.strict_bound_margin * std::abs(initial - info.lower))
+                             : info.lower;
     }
     if (info.has_upper) hi = info.upper;
     if (fp.lower) lo = std::max(lo, *fp.lower);
     if (fp.upper) hi = std::min(hi, *fp.upper);
-    if (!(lo < hi)) throw InputError("bounds of " + fp.name + ": empty range [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
+    if (!(lo < hi))
+      throw InputError("bounds of " + fp.name + ": empty range [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
     if (initial < lo || initial > hi) {
       throw InputError("initial value " + FormatNumber(initial) + " " + info.unit + " of " + fp.name +
                        " is outside its bounds [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
@@ -332,9 +331,9 @@ void OutputErrorProblem::ResolveStates() {
     for (const std::string& name : options_.outputs) {
       const int i = FindStateOrThrow(name, "--outputs: state");
       if (!IsCandidate(i)) {
-        throw InputError("--outputs: '" + name + "' is not a simulated state (simulated: " +
-                         NameList(static_cast<int>(candidates_.size()), [this](int c) { return StateName(candidates_[c]); }) +
-                         ")");
+        throw InputError(
+            "--outputs: '" + name + "' is not a simulated state (simulated: " +
+            NameList(static_cast<int>(candidates_.size()), [this](int c) { return StateName(candidates_[c]); }) + ")");
       }
       if (log_.Find(name) == nullptr) throw InputError("--outputs: '" + name + "' is not in the log " + log_.path);
       output_states_.push_back(i);
@@ -388,16 +387,20 @@ void OutputErrorProblem::RouteStates() {
     } else if (std::isfinite(assumed_[i])) {
       route.kind = SignalRoute::kConstant;
       route.constant = assumed_[i];
-      result_.constant_states.push_back(StateName(i) + " = " + FormatNumber(assumed_[i]) + " " +
-                                        model_.state(i).unit + " (assumed)");
+      result_.constant_states.push_back(StateName(i) + " = " + FormatNumber(assumed_[i]) + " " + model_.state(i).unit +
+                                        " (assumed)");
     } else if (const SampledSignal* s = AddLoggedSignal(StateName(i))) {
       route.kind = SignalRoute::kLogged;
       route.signal = s;
       if (SimulatedRowsDependOn(dependence_.a, i)) result_.logged_states.push_back(StateName(i));
     } else if (SimulatedRowsDependOn(dependence_.a, i)) {
-      throw InputError("state '" + StateName(i) + "' enters the dynamics of the simulated states but "
-                       "is neither in the log " + log_.path + " nor simulated: add it to --simulate, map "
-                       "it in the log mapping, or hold it with --assume " + StateName(i) + "=VALUE");
+      throw InputError("state '" + StateName(i) +
+                       "' enters the dynamics of the simulated states but "
+                       "is neither in the log " +
+                       log_.path +
+                       " nor simulated: add it to --simulate, map "
+                       "it in the log mapping, or hold it with --assume " +
+                       StateName(i) + "=VALUE");
     } else {
       route.kind = SignalRoute::kConstant;
       route.constant = 0.0;
@@ -416,8 +419,8 @@ void OutputErrorProblem::RouteInputsAndExogenous() {
       route.kind = SignalRoute::kLogged;
       route.signal = s;
     } else if (SimulatedRowsDependOn(dependence_.b, j)) {
-      throw InputError("input '" + InputName(j) + "' drives the simulated states but is not in the log " +
-                       log_.path + " (map it in the log mapping)");
+      throw InputError("input '" + InputName(j) + "' drives the simulated states but is not in the log " + log_.path +
+                       " (map it in the log mapping)");
     } else {
       route.kind = SignalRoute::kConstant;
       route.constant = 0.0;
@@ -443,14 +446,18 @@ void OutputErrorProblem::ResolveInputUnknowns() {
   SimulationSetup& setup = data_.setup;
   for (size_t l = 0; l < setup.free_parameters.size(); ++l) {
     if (!SimulatedRowsDependOn(dependence_.d, setup.free_parameters[l])) {
-      throw InputError("parameter '" + options_.free_parameters[l].name + "' does not enter the dynamics of "
-                       "the simulated states (" + JoinNames(result_.simulated_states) + "): simulate the "
+      throw InputError("parameter '" + options_.free_parameters[l].name +
+                       "' does not enter the dynamics of "
+                       "the simulated states (" +
+                       JoinNames(result_.simulated_states) +
+                       "): simulate the "
                        "states it acts on (--simulate) or do not estimate it");
     }
   }
   for (const std::string& name : options_.delayed_inputs) {
     const int j = FindInputOrThrow(name, "--delays: input");
-    if (setup.inputs[j].kind != SignalRoute::kLogged) throw InputError("--delays: input '" + name + "' is not in the log");
+    if (setup.inputs[j].kind != SignalRoute::kLogged)
+      throw InputError("--delays: input '" + name + "' is not in the log");
     if (!SimulatedRowsDependOn(dependence_.b, j)) {
       throw InputError("--delays: input '" + name + "' does not drive the simulated states");
     }
@@ -529,9 +536,10 @@ void OutputErrorProblem::BuildSegments() {
   if (data_.segments.empty()) {
     double selected = 0.0;
     for (const auto& r : runs_) selected += r.second * log_.dt;
-    throw InputError(log_.path + ": the selected data (" + FormatNumber(selected) + " s) are too short: a segment "
-                     "needs at least " + std::to_string(minimum) + " samples (" + FormatNumber(minimum * log_.dt) +
-                     " s) of valid data");
+    throw InputError(log_.path + ": the selected data (" + FormatNumber(selected) +
+                     " s) are too short: a segment "
+                     "needs at least " +
+                     std::to_string(minimum) + " samples (" + FormatNumber(minimum * log_.dt) + " s) of valid data");
   }
   int total_samples = 0;
   for (const Segment& s : data_.segments) total_samples += s.samples;
@@ -694,12 +702,13 @@ void OutputErrorProblem::CheckExcitation() const {
   }
   for (int c = 0; c < nt + nd; ++c) {
     if (column_norm[c] > 0.0) continue;
-    const std::string name = c < nt ? options_.free_parameters[c].name
-                                    : "the delay of " + InputName(data_.setup.delayed_inputs[c - nt]);
-    throw InputError(log_.path + ": no excitation for " + name + ": the outputs (" +
-                     NameList(static_cast<int>(output_states_.size()), [this](int o) { return StateName(output_states_[o]); }) +
-                     ") do not change with it over the selected data (is the input that drives it constant?); "
-                     "excite that channel, select other data, or fix it");
+    const std::string name =
+        c < nt ? options_.free_parameters[c].name : "the delay of " + InputName(data_.setup.delayed_inputs[c - nt]);
+    throw InputError(
+        log_.path + ": no excitation for " + name + ": the outputs (" +
+        NameList(static_cast<int>(output_states_.size()), [this](int o) { return StateName(output_states_[o]); }) +
+        ") do not change with it over the selected data (is the input that drives it constant?); "
+        "excite that channel, select other data, or fix it");
   }
 }
 
@@ -755,7 +764,8 @@ std::vector<double> OutputErrorProblem::NormalisedResiduals(int o) const {
     for (int k = 0; k < s.samples; ++k) {
       const int b = data_.output_bias_index[o];
       r.push_back(((*data_.measured[o])[s.first + k] - s.trajectory.states(data_.outputs[o], k) -
-                   (b >= 0 ? data_.out_bias[b] : 0.0)) / data_.sigma[o]);
+                   (b >= 0 ? data_.out_bias[b] : 0.0)) /
+                  data_.sigma[o]);
     }
   }
   return r;
@@ -820,7 +830,8 @@ void OutputErrorProblem::CollectEstimates() {
     if (options_.free_parameters[l].prior) {
       e.prior = std::make_pair(options_.free_parameters[l].prior->mean, options_.free_parameters[l].prior->std);
     }
-    e.scale = std::abs(e.estimate) > 0.0 ? std::abs(e.estimate) : (std::abs(e.initial) > 0.0 ? std::abs(e.initial) : 1.0);
+    e.scale =
+        std::abs(e.estimate) > 0.0 ? std::abs(e.estimate) : (std::abs(e.initial) > 0.0 ? std::abs(e.initial) : 1.0);
     result_.estimates.push_back(e);
   }
   for (int l = 0; l < num_delays(); ++l) {

@@ -17,14 +17,14 @@
 // RMS (the output-error R update).  Uncertainties: uncertainty.h.
 #pragma once
 
+#include <ceres/types.h>
+
+#include <Eigen/Core>
 #include <limits>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <ceres/types.h>
 
 #include "identification/ident_model.h"
 #include "identification/segment_simulator.h"
@@ -48,36 +48,36 @@ struct FreeParameter {
 
 struct OutputErrorOptions {
   // --- what is estimated ---------------------------------------------------------------
-  std::vector<double> initial_parameters;      // every model parameter (the --init file)
-  std::vector<FreeParameter> free_parameters;  // estimated; all others stay fixed
-  std::vector<std::string> simulated_states;   // empty: every state (then pruned)
-  std::vector<std::string> outputs;            // empty: simulated states the log has
+  std::vector<double> initial_parameters;                      // every model parameter (the --init file)
+  std::vector<FreeParameter> free_parameters;                  // estimated; all others stay fixed
+  std::vector<std::string> simulated_states;                   // empty: every state (then pruned)
+  std::vector<std::string> outputs;                            // empty: simulated states the log has
   std::vector<std::pair<std::string, double>> assumed_states;  // held at a constant value
-  std::vector<std::string> delayed_inputs;     // inputs u(t - tau) with tau estimated
+  std::vector<std::string> delayed_inputs;                     // inputs u(t - tau) with tau estimated
   double initial_delay_s = 0.0;
   double delay_lower_s = 0.0;
   double delay_upper_s = 0.2;
-  std::vector<std::string> segment_bias_inputs;  // inputs with a free bias per segment
-  std::vector<std::string> output_biases;        // outputs with a free measurement bias
+  std::vector<std::string> segment_bias_inputs;                // inputs with a free bias per segment
+  std::vector<std::string> output_biases;                      // outputs with a free measurement bias
   std::vector<std::pair<std::string, double>> initial_states;  // x0 guesses of unlogged states
 
   // --- simulation and cost -------------------------------------------------------------
-  double segment_s = 2.0;                      // multiple-shooting segment length
-  std::vector<std::pair<int, int>> runs;       // selected samples; empty: the whole log
-  int substeps = 1;                            // RK4 steps per sample interval
-  bool hold_inputs = false;                    // zero-order-hold inputs (no delays then)
+  double segment_s = 2.0;                 // multiple-shooting segment length
+  std::vector<std::pair<int, int>> runs;  // selected samples; empty: the whole log
+  int substeps = 1;                       // RK4 steps per sample interval
+  bool hold_inputs = false;               // zero-order-hold inputs (no delays then)
   LossKind loss = LossKind::kNone;
-  double loss_scale = 1.0;                     // in noise standard deviations
-  double continuity_weight = 0.0;              // 0: independent segments
+  double loss_scale = 1.0;         // in noise standard deviations
+  double continuity_weight = 0.0;  // 0: independent segments
   DerivativeMethod derivatives = DerivativeMethod::kAnalytic;
   std::vector<std::pair<std::string, double>> noise_std;  // fixed sigma per output
-  int threads = 1;                             // threads simulating segments
+  int threads = 1;                                        // threads simulating segments
 
   // --- solver ----------------------------------------------------------------------------
-  int noise_updates = 4;                       // refits with the residual RMS as sigma
+  int noise_updates = 4;  // refits with the residual RMS as sigma
   // The refits stop once no output's sigma changes by more than this fraction [1].
   double noise_update_tolerance = 0.02;
-  int max_iterations = 100;                    // Levenberg-Marquardt iterations per fit
+  int max_iterations = 100;  // Levenberg-Marquardt iterations per fit
   // Convergence tolerances of each fit (ceres::Solver::Options), relative [1]: of the
   // cost change, of the max-norm of the projected gradient, of the step.
   double function_tolerance = 1e-10;
@@ -109,15 +109,15 @@ struct OutputErrorOptions {
 struct OutputFit {
   std::string name;
   std::string unit;
-  double noise_std = 0.0;     // the sigma the residuals were divided by
-  double rms = 0.0;           // RMS of measured - simulated [unit]
-  double vaf_percent = 0.0;   // variance accounted for, 100 (1 - var(e) / var(y))
+  double noise_std = 0.0;    // the sigma the residuals were divided by
+  double rms = 0.0;          // RMS of measured - simulated [unit]
+  double vaf_percent = 0.0;  // variance accounted for, 100 (1 - var(e) / var(y))
   int samples = 0;
   WhitenessTest whiteness;
 };
 
 struct SegmentInfo {
-  int first = 0;     // first log sample
+  int first = 0;  // first log sample
   int samples = 0;
   double begin_s = 0.0;
   double end_s = 0.0;
@@ -133,7 +133,7 @@ struct FitTrace {
 
 struct SolverReport {
   int iterations = 0;
-  int fits = 0;               // solves, including the noise-level refits
+  int fits = 0;  // solves, including the noise-level refits
   // Of the last solve; printed with ceres::TerminationTypeToString (CONVERGENCE, ...).
   ceres::TerminationType termination = ceres::FAILURE;
   double initial_cost = 0.0;
@@ -146,10 +146,10 @@ struct SolverReport {
 struct OutputErrorResult {
   std::string model;
   std::vector<std::string> simulated_states;
-  std::vector<std::string> logged_states;     // measured states used as inputs
-  std::vector<std::string> constant_states;   // assumed, or not needed and not logged
-  std::vector<Estimate> estimates;            // parameters, then delays, then output biases
-  std::vector<double> parameters;             // every model parameter after the fit
+  std::vector<std::string> logged_states;    // measured states used as inputs
+  std::vector<std::string> constant_states;  // assumed, or not needed and not logged
+  std::vector<Estimate> estimates;           // parameters, then delays, then output biases
+  std::vector<double> parameters;            // every model parameter after the fit
   UncertaintyResult uncertainty;
   std::vector<OutputFit> outputs;
   std::vector<SegmentInfo> segments;

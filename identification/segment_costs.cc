@@ -46,8 +46,9 @@ bool SampleCost::Evaluate(double const* const* parameters, double* residuals, do
     residuals[o] = ((*data_->measured[o])[k] - t->states(data_->outputs[o], sample_) - bias) / data_->sigma[o];
   }
   if (jacobians == nullptr) return true;
-  FillShared(*t, jacobians, [&](int o) { return sample_ * ns + data_->outputs[o]; },
-             [&](int o) { return -1.0 / data_->sigma[o]; });
+  FillShared(
+      *t, jacobians, [&](int o) { return sample_ * ns + data_->outputs[o]; },
+      [&](int o) { return -1.0 / data_->sigma[o]; });
   if (own_ >= 0 && jacobians[own_] != nullptr) {
     const size_t size = data_->out_bias.size();
     std::fill(jacobians[own_], jacobians[own_] + n_out * size, 0.0);
@@ -73,7 +74,8 @@ bool DefectCost::Evaluate(double const* const* parameters, double* residuals, do
     residuals[i] = w * (t->states(i, end) - parameters[own_][i]) / data_->defect_scale[i];
   }
   if (jacobians == nullptr) return true;
-  FillShared(*t, jacobians, [&](int i) { return end * ns + i; }, [&](int i) { return w / data_->defect_scale[i]; });
+  FillShared(
+      *t, jacobians, [&](int i) { return end * ns + i; }, [&](int i) { return w / data_->defect_scale[i]; });
   if (jacobians[own_] != nullptr) {
     std::fill(jacobians[own_], jacobians[own_] + ns * ns, 0.0);
     for (int i = 0; i < ns; ++i) jacobians[own_][i * ns + i] = -w / data_->defect_scale[i];

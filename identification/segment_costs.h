@@ -30,7 +30,8 @@ class SegmentCost : public ceres::CostFunction {
     auto fill = [&](int slot, int offset, int size) {
       if (slot < 0 || jacobians[slot] == nullptr) return;
       for (int r = 0; r < num_residuals(); ++r) {
-        for (int c = 0; c < size; ++c) jacobians[slot][r * size + c] = factor(r) * t.sensitivities(row_of(r), offset + c);
+        for (int c = 0; c < size; ++c)
+          jacobians[slot][r * size + c] = factor(r) * t.sensitivities(row_of(r), offset + c);
       }
     };
     fill(theta_, 0, static_cast<int>(s.free_parameters.size()));

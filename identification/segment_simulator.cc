@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "runtime/text.h"
 #include "runtime/rk4.h"
+#include "runtime/text.h"
 
 namespace heli {
 namespace ident {
@@ -25,9 +25,7 @@ std::string FailureMessage(bool model_failed, double failed_at, double t) {
                       : "the simulation diverged " + FormatNumber(t, 6) + " s into the segment";
 }
 
-bool Finite(const VectorXd& x) {
-  return x.allFinite() && x.cwiseAbs().maxCoeff() < kDivergenceBound;
-}
+bool Finite(const VectorXd& x) { return x.allFinite() && x.cwiseAbs().maxCoeff() < kDivergenceBound; }
 
 // Fractional sample index of time t (seconds since the segment's first sample).
 struct Clock {
@@ -48,13 +46,9 @@ double RouteValue(const SignalRoute& route, double s, int held, bool hold) {
 }  // namespace
 
 SampledSignal::SampledSignal(const std::vector<double>& values)
-    : values_(values),
-      grid_(values.data(), 0, static_cast<int>(values.size())),
-      interpolator_(grid_) {}
+    : values_(values), grid_(values.data(), 0, static_cast<int>(values.size())), interpolator_(grid_) {}
 
-void SampledSignal::Evaluate(double s, double* value, double* slope) const {
-  interpolator_.Evaluate(s, value, slope);
-}
+void SampledSignal::Evaluate(double s, double* value, double* slope) const { interpolator_.Evaluate(s, value, slope); }
 
 Jet SampledSignal::Evaluate(const Jet& s) const {
   Jet value;
@@ -253,7 +247,8 @@ class JetDerivative {
     const SimulationSetup& setup = c_.setup;
     const double s = c_.clock.Index(t);
     for (int i = 0; i < c_.n; ++i) {
-      if (setup.states[i].kind != SignalRoute::kSimulated) x_full_[i] = Jet(RouteValue(setup.states[i], s, c_.held, false));
+      if (setup.states[i].kind != SignalRoute::kSimulated)
+        x_full_[i] = Jet(RouteValue(setup.states[i], s, c_.held, false));
     }
     for (int i = 0; i < c_.ns; ++i) x_full_[setup.simulated_states[i]] = x(i);
     for (int j = 0; j < c_.m; ++j) {
@@ -301,7 +296,8 @@ bool SimulateWithJets(SegmentContext* ctx, int count, SegmentTrajectory* out) {
     auto store = [&](int k) {
       for (int i = 0; i < ns; ++i) {
         if (chunk == 0) out->states(i, k) = x(i).a;
-        for (int l = 0; l < width; ++l) out->sensitivities(static_cast<Eigen::Index>(k) * ns + i, begin + l) = x(i).v[l];
+        for (int l = 0; l < width; ++l)
+          out->sensitivities(static_cast<Eigen::Index>(k) * ns + i, begin + l) = x(i).v[l];
       }
     };
     store(0);

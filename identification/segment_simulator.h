@@ -19,12 +19,12 @@
 // (tests/identification_sensitivity_test.cc).
 #pragma once
 
+#include <ceres/cubic_interpolation.h>
+
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <ceres/cubic_interpolation.h>
 
 #include "identification/ident_model.h"
 #include "identification/types.h"
@@ -62,21 +62,21 @@ struct SignalRoute {
 // What the simulation of every segment of a problem shares.
 struct SimulationSetup {
   const IdentModel* model = nullptr;
-  double dt = 0.0;                        // sample interval of the log [s]
-  int substeps = 1;                       // RK4 steps per sample interval
-  bool hold_inputs = false;               // zero-order hold (as a simulator logs them)
-  std::vector<int> simulated_states;      // model state indices, the order of x0
-  std::vector<SignalRoute> states;        // per model state (kSimulated for simulated ones)
-  std::vector<SignalRoute> inputs;        // per model input
-  std::vector<SignalRoute> exogenous;     // per exogenous signal
-  std::vector<double> parameters;         // all parameters; free ones are replaced by theta
-  std::vector<int> free_parameters;       // model parameter indices, the order of theta
-  std::vector<int> delayed_inputs;        // model input indices with an estimated delay
-  std::vector<int> bias_inputs;           // model input indices with a per-segment bias
+  double dt = 0.0;                     // sample interval of the log [s]
+  int substeps = 1;                    // RK4 steps per sample interval
+  bool hold_inputs = false;            // zero-order hold (as a simulator logs them)
+  std::vector<int> simulated_states;   // model state indices, the order of x0
+  std::vector<SignalRoute> states;     // per model state (kSimulated for simulated ones)
+  std::vector<SignalRoute> inputs;     // per model input
+  std::vector<SignalRoute> exogenous;  // per exogenous signal
+  std::vector<double> parameters;      // all parameters; free ones are replaced by theta
+  std::vector<int> free_parameters;    // model parameter indices, the order of theta
+  std::vector<int> delayed_inputs;     // model input indices with an estimated delay
+  std::vector<int> bias_inputs;        // model input indices with a per-segment bias
 
   int num_unknowns() const {
-    return static_cast<int>(free_parameters.size() + delayed_inputs.size() +
-                            simulated_states.size() + bias_inputs.size());
+    return static_cast<int>(free_parameters.size() + delayed_inputs.size() + simulated_states.size() +
+                            bias_inputs.size());
   }
   int delay_offset() const { return static_cast<int>(free_parameters.size()); }
   int state_offset() const { return delay_offset() + static_cast<int>(delayed_inputs.size()); }
@@ -93,8 +93,8 @@ struct SegmentUnknowns {
 
 struct SegmentTrajectory {
   bool ok = false;
-  std::string failure;             // why, when !ok
-  Eigen::MatrixXd states;          // simulated states x (rows) at samples 0..count (cols)
+  std::string failure;     // why, when !ok
+  Eigen::MatrixXd states;  // simulated states x (rows) at samples 0..count (cols)
   // d x_k / d z: rows k * ns .. k * ns + ns - 1 for sample k, one column per unknown.
   Eigen::MatrixXd sensitivities;
   bool has_sensitivities = false;

@@ -13,14 +13,14 @@ namespace ident {
 
 // What a signal is a component of, for axis-convention conversions in log mappings.
 enum class SignalAxis {
-  kScalar,      // no axis (inputs, flapping angles, mass)
-  kBodyX,       // forward component of a body-axis vector (rates, specific forces, ...)
-  kBodyY,       // right component
-  kBodyZ,       // down component
-  kNorth,       // north component of an NED vector (position, velocity, wind)
+  kScalar,  // no axis (inputs, flapping angles, mass)
+  kBodyX,   // forward component of a body-axis vector (rates, specific forces, ...)
+  kBodyY,   // right component
+  kBodyZ,   // down component
+  kNorth,   // north component of an NED vector (position, velocity, wind)
   kEast,
   kDown,
-  kRollAngle,   // Z-Y-X Euler angles of the body in NED
+  kRollAngle,  // Z-Y-X Euler angles of the body in NED
   kPitchAngle,
   kYawAngle,
 };

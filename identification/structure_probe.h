@@ -4,10 +4,9 @@
 // signal the simulated states need, and to refuse unknowns the simulated dynamics ignore.
 #pragma once
 
+#include <Eigen/Core>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "identification/ident_model.h"
 #include "identification/uniform_log.h"

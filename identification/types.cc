@@ -36,23 +36,24 @@ std::vector<Enum> ValuesOf(const NameTable<Enum, N>& table) {
   return values;
 }
 
-constexpr NameTable<LossKind, 4> kLossKinds = {
-    {LossKind::kNone, "none"}, {LossKind::kHuber, "huber"}, {LossKind::kCauchy, "cauchy"},
-    {LossKind::kSoftLOne, "soft_l1"}};
-constexpr NameTable<DerivativeMethod, 2> kDerivativeMethods = {
-    {DerivativeMethod::kAnalytic, "analytic"}, {DerivativeMethod::kAutodiff, "autodiff"}};
-constexpr NameTable<EstimateKind, 3> kEstimateKinds = {
-    {EstimateKind::kParameter, "parameter"}, {EstimateKind::kDelay, "delay"},
-    {EstimateKind::kOutputBias, "output_bias"}};
+constexpr NameTable<LossKind, 4> kLossKinds = {{LossKind::kNone, "none"},
+                                               {LossKind::kHuber, "huber"},
+                                               {LossKind::kCauchy, "cauchy"},
+                                               {LossKind::kSoftLOne, "soft_l1"}};
+constexpr NameTable<DerivativeMethod, 2> kDerivativeMethods = {{DerivativeMethod::kAnalytic, "analytic"},
+                                                               {DerivativeMethod::kAutodiff, "autodiff"}};
+constexpr NameTable<EstimateKind, 3> kEstimateKinds = {{EstimateKind::kParameter, "parameter"},
+                                                       {EstimateKind::kDelay, "delay"},
+                                                       {EstimateKind::kOutputBias, "output_bias"}};
 constexpr NameTable<TrimRemoval, 3> kTrimRemovals = {
     {TrimRemoval::kAuto, "auto"}, {TrimRemoval::kOn, "on"}, {TrimRemoval::kOff, "off"}};
-constexpr NameTable<CovarianceMethod, 3> kCovarianceMethods = {
-    {CovarianceMethod::kNotComputed, ""}, {CovarianceMethod::kDenseSvd, "dense_svd"},
-    {CovarianceMethod::kSparseQr, "sparse_qr"}};
+constexpr NameTable<CovarianceMethod, 3> kCovarianceMethods = {{CovarianceMethod::kNotComputed, ""},
+                                                               {CovarianceMethod::kDenseSvd, "dense_svd"},
+                                                               {CovarianceMethod::kSparseQr, "sparse_qr"}};
 constexpr NameTable<LogFormat, 2> kLogFormats = {{LogFormat::kCsv, "csv"}, {LogFormat::kMat, "mat"}};
-constexpr NameTable<AxisFrame, 6> kAxisFrames = {
-    {AxisFrame::kFrd, "frd"},        {AxisFrame::kFlu, "flu"},       {AxisFrame::kNed, "ned"},
-    {AxisFrame::kEnu, "enu"},        {AxisFrame::kFrdNed, "frd_ned"}, {AxisFrame::kFluEnu, "flu_enu"}};
+constexpr NameTable<AxisFrame, 6> kAxisFrames = {{AxisFrame::kFrd, "frd"},        {AxisFrame::kFlu, "flu"},
+                                                 {AxisFrame::kNed, "ned"},        {AxisFrame::kEnu, "enu"},
+                                                 {AxisFrame::kFrdNed, "frd_ned"}, {AxisFrame::kFluEnu, "flu_enu"}};
 
 }  // namespace
 
@@ -73,9 +74,7 @@ std::vector<DerivativeMethod> AllValues<DerivativeMethod>() {
 }
 
 const char* EstimateKindToString(EstimateKind kind) { return NameOf(kEstimateKinds, kind); }
-bool StringToEstimateKind(const std::string& name, EstimateKind* kind) {
-  return ValueOf(kEstimateKinds, name, kind);
-}
+bool StringToEstimateKind(const std::string& name, EstimateKind* kind) { return ValueOf(kEstimateKinds, name, kind); }
 template <>
 std::vector<EstimateKind> AllValues<EstimateKind>() {
   return ValuesOf(kEstimateKinds);

@@ -27,7 +27,7 @@ const char* EstimateKindToString(EstimateKind kind);  // parameter, delay, outpu
 bool StringToEstimateKind(const std::string& name, EstimateKind* kind);
 
 // Whether run means (trims) are removed from the log before a fit.
-enum class TrimRemoval { kAuto, kOn, kOff };  // kAuto: for perturbation models only
+enum class TrimRemoval { kAuto, kOn, kOff };           // kAuto: for perturbation models only
 const char* TrimRemovalToString(TrimRemoval removal);  // auto, on, off
 bool StringToTrimRemoval(const std::string& name, TrimRemoval* removal);
 
@@ -50,13 +50,20 @@ bool StringToAxisFrame(const std::string& name, AxisFrame* frame);
 // Every value of an enum above, in declaration order (for lists of choices).
 template <typename Enum>
 std::vector<Enum> AllValues();
-template <> std::vector<LossKind> AllValues<LossKind>();
-template <> std::vector<DerivativeMethod> AllValues<DerivativeMethod>();
-template <> std::vector<EstimateKind> AllValues<EstimateKind>();
-template <> std::vector<TrimRemoval> AllValues<TrimRemoval>();
-template <> std::vector<CovarianceMethod> AllValues<CovarianceMethod>();
-template <> std::vector<LogFormat> AllValues<LogFormat>();
-template <> std::vector<AxisFrame> AllValues<AxisFrame>();
+template <>
+std::vector<LossKind> AllValues<LossKind>();
+template <>
+std::vector<DerivativeMethod> AllValues<DerivativeMethod>();
+template <>
+std::vector<EstimateKind> AllValues<EstimateKind>();
+template <>
+std::vector<TrimRemoval> AllValues<TrimRemoval>();
+template <>
+std::vector<CovarianceMethod> AllValues<CovarianceMethod>();
+template <>
+std::vector<LogFormat> AllValues<LogFormat>();
+template <>
+std::vector<AxisFrame> AllValues<AxisFrame>();
 
 // The names of every value of an enum, in declaration order (for "expected one of" lists
 // and command-line validators).

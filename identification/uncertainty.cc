@@ -1,15 +1,16 @@
 #include "identification/uncertainty.h"
-#include "runtime/text.h"
 
+#include <ceres/covariance.h>
+#include <ceres/crs_matrix.h>
+#include <ceres/manifold.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-#include <ceres/covariance.h>
-#include <ceres/crs_matrix.h>
-#include <ceres/manifold.h>
+#include "runtime/text.h"
 
 namespace heli {
 namespace ident {
@@ -145,8 +146,7 @@ double ChiSquareSurvival(double x, int k) {
   return GammaContinuedFraction(a, half_x);
 }
 
-WhitenessTest LjungBoxTest(const std::vector<double>& autocorrelation, int samples, int lags,
-                           double alpha) {
+WhitenessTest LjungBoxTest(const std::vector<double>& autocorrelation, int samples, int lags, double alpha) {
   WhitenessTest test;
   test.samples = samples;
   test.lags = std::min<int>(lags, static_cast<int>(autocorrelation.size()) - 1);
@@ -160,7 +160,6 @@ WhitenessTest LjungBoxTest(const std::vector<double>& autocorrelation, int sampl
   test.white = !(test.p_value < alpha);
   return test;
 }
-
 
 namespace {
 
@@ -218,13 +217,13 @@ class UncertaintyComputation {
   std::vector<std::vector<double>> autocovariance_;  // [output][lag]
   std::vector<int> correction_lags_;                 // per output
   bool coloured_ = false;
-  std::vector<char> at_bound_;                       // per reported unknown
-  MatrixXd information_;                             // J^T J over every free column
-  MatrixXd reduced_;                                 // of the reported unknowns, x0 eliminated
+  std::vector<char> at_bound_;  // per reported unknown
+  MatrixXd information_;        // J^T J over every free column
+  MatrixXd reduced_;            // of the reported unknowns, x0 eliminated
   // The blocks whose covariance Ceres computes, and their first columns.
   std::vector<const double*> covariance_blocks_;
   std::vector<int> covariance_offset_;
-  MatrixXd full_;                                    // covariance of every free column
+  MatrixXd full_;  // covariance of every free column
 };
 
 UncertaintyResult UncertaintyComputation::Run() {
@@ -324,12 +323,12 @@ void UncertaintyComputation::FlagEstimatesAtBounds() {
     if (e.estimate - e.lower <= tolerance || e.upper - e.estimate <= tolerance) {
       at_bound_[i] = 1;
       e.at_bound = true;
-      result_.warnings.push_back(
-          e.name + " ended at its " +
-          (e.estimate - e.lower <= tolerance ? "lower bound " + FormatNumber(e.lower, 6)
-                                             : "upper bound " + FormatNumber(e.upper, 6)) +
-          " " + e.unit + ": the data pull it beyond; it is held fixed for the covariance and its "
-          "standard deviation is not reported");
+      result_.warnings.push_back(e.name + " ended at its " +
+                                 (e.estimate - e.lower <= tolerance ? "lower bound " + FormatNumber(e.lower, 6)
+                                                                    : "upper bound " + FormatNumber(e.upper, 6)) +
+                                 " " + e.unit +
+                                 ": the data pull it beyond; it is held fixed for the covariance and its "
+                                 "standard deviation is not reported");
     }
   }
 }
@@ -379,8 +378,8 @@ void UncertaintyComputation::FindUnidentifiableCombinations() {
   Eigen::SelfAdjointEigenSolver<MatrixXd> eigen(scaled);
   const VectorXd& lambda = eigen.eigenvalues();
   for (int i = 0; i < lambda.size(); ++i) result_.information_eigenvalues.push_back(lambda(i));
-  result_.condition_number = lambda(0) > 0.0 ? std::sqrt(lambda(lambda.size() - 1) / lambda(0))
-                                             : std::numeric_limits<double>::infinity();
+  result_.condition_number =
+      lambda(0) > 0.0 ? std::sqrt(lambda(lambda.size() - 1) / lambda(0)) : std::numeric_limits<double>::infinity();
   for (int i = 0; i < lambda.size(); ++i) {
     const double relative_std = lambda(i) > 0.0 ? 1.0 / std::sqrt(lambda(i)) : std::numeric_limits<double>::infinity();
     if (!(relative_std > options_.unidentifiable_relative_std)) continue;
@@ -430,8 +429,8 @@ bool UncertaintyComputation::ComputeCovariance() {
   const double dense_bytes = static_cast<double>(sizeof(double)) * jacobian_.num_rows * columns_.total;
   covariance_options.algorithm_type =
       dense_bytes <= options_.dense_covariance_limit_bytes ? ceres::DENSE_SVD : ceres::SPARSE_QR;
-  result_.method = covariance_options.algorithm_type == ceres::DENSE_SVD ? CovarianceMethod::kDenseSvd
-                                                                         : CovarianceMethod::kSparseQr;
+  result_.method =
+      covariance_options.algorithm_type == ceres::DENSE_SVD ? CovarianceMethod::kDenseSvd : CovarianceMethod::kSparseQr;
   covariance_options.apply_loss_function = true;
   covariance_options.num_threads = 1;
   // Ceres refuses (and logs) a rank-deficient information matrix unless asked for a
@@ -446,11 +445,13 @@ bool UncertaintyComputation::ComputeCovariance() {
   }
   MatrixXd free_information(free_columns.size(), free_columns.size());
   for (size_t i = 0; i < free_columns.size(); ++i) {
-    for (size_t j = 0; j < free_columns.size(); ++j) free_information(i, j) = information_(free_columns[i], free_columns[j]);
+    for (size_t j = 0; j < free_columns.size(); ++j)
+      free_information(i, j) = information_(free_columns[i], free_columns[j]);
   }
-  const VectorXd lambda = Eigen::SelfAdjointEigenSolver<MatrixXd>(free_information, Eigen::EigenvaluesOnly).eigenvalues();
-  const bool rank_deficient =
-      lambda.size() > 0 && !(lambda(0) > covariance_options.min_reciprocal_condition_number * lambda(lambda.size() - 1));
+  const VectorXd lambda =
+      Eigen::SelfAdjointEigenSolver<MatrixXd>(free_information, Eigen::EigenvaluesOnly).eigenvalues();
+  const bool rank_deficient = lambda.size() > 0 && !(lambda(0) > covariance_options.min_reciprocal_condition_number *
+                                                                     lambda(lambda.size() - 1));
   bool computed = false;
   full_ = MatrixXd::Zero(columns_.total, columns_.total);
   for (int attempt = rank_deficient ? 1 : 0; attempt < 2 && !computed; ++attempt) {
@@ -466,7 +467,8 @@ bool UncertaintyComputation::ComputeCovariance() {
     if (!covariance.GetCovarianceMatrix(covariance_blocks_, packed.data())) continue;
     std::vector<int> map;
     for (size_t b = 0; b < covariance_blocks_.size(); ++b) {
-      for (int k = 0; k < problem_.ParameterBlockSize(covariance_blocks_[b]); ++k) map.push_back(covariance_offset_[b] + k);
+      for (int k = 0; k < problem_.ParameterBlockSize(covariance_blocks_[b]); ++k)
+        map.push_back(covariance_offset_[b] + k);
     }
     for (int i = 0; i < size; ++i) {
       for (int j = 0; j < size; ++j) full_(map[i], map[j]) = packed(i, j);
@@ -567,7 +569,8 @@ void UncertaintyComputation::WarnAboutPoorEstimates() {
       if (at_bound_[j]) continue;
       if (std::abs(result_.correlation(i, j)) > options_.correlation_limit) {
         result_.warnings.push_back("correlation " + FormatNumber(result_.correlation(i, j), 3) + " between " + e.name +
-                                   " and " + est_[j].name + " (above " + FormatNumber(options_.correlation_limit) + ")");
+                                   " and " + est_[j].name + " (above " + FormatNumber(options_.correlation_limit) +
+                                   ")");
       }
     }
   }

@@ -19,14 +19,14 @@
 //    percent) and insensitivity percent.
 #pragma once
 
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
 #include <limits>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <ceres/problem.h>
 
 #include "identification/types.h"
 
@@ -39,7 +39,7 @@ struct UncertaintyOptions {
   double whiteness_alpha = 0.01;
   int whiteness_lags = 20;
   double whiteness_max_lag_fraction = 0.25;
-  bool correct_coloured = true;      // apply the coloured-residual correction when coloured
+  bool correct_coloured = true;  // apply the coloured-residual correction when coloured
   // Lags of that correction: correction_lag_factor times the first lag at which the
   // residual autocorrelation is inside its noise band +-correction_band_std / sqrt(samples),
   // at least correction_min_lags, at most a segment.
@@ -49,9 +49,9 @@ struct UncertaintyOptions {
   // An estimate closer to a bound than this, relative to max(|estimate|, |initial|), is
   // at the bound [1].
   double at_bound_tolerance = 1e-6;
-  double cr_percent_limit = 20.0;    // CIFER acceptance: CR% <= 20 [%]
+  double cr_percent_limit = 20.0;             // CIFER acceptance: CR% <= 20 [%]
   double insensitivity_percent_limit = 10.0;  // and insensitivity <= 10 [%]
-  double correlation_limit = 0.9;    // |correlation| above this is warned about [1]
+  double correlation_limit = 0.9;             // |correlation| above this is warned about [1]
   double unidentifiable_relative_std = 1.0;   // relative std of a combination above this [1]
   // Components of an unidentifiable combination (a unit vector) smaller than this in
   // magnitude are not listed [1].
@@ -72,12 +72,12 @@ struct Estimate {
   double upper = std::numeric_limits<double>::infinity();
   std::optional<std::pair<double, double>> prior;  // (mean, std)
   bool at_bound = false;
-  double std = kNaN;            // reported: corrected when residuals are coloured
-  double std_crb = kNaN;        // Cramer-Rao bound (white-residual covariance)
-  double std_corrected = kNaN;  // coloured-residual corrected
-  double cr_percent = kNaN;     // 100 std / |estimate|
+  double std = kNaN;                    // reported: corrected when residuals are coloured
+  double std_crb = kNaN;                // Cramer-Rao bound (white-residual covariance)
+  double std_corrected = kNaN;          // coloured-residual corrected
+  double cr_percent = kNaN;             // 100 std / |estimate|
   double insensitivity_percent = kNaN;  // 100 / (|estimate| sqrt(H_ii)), x0 eliminated
-  double scale = 1.0;           // magnitude for relative sensitivities (|estimate| or 1)
+  double scale = 1.0;                   // magnitude for relative sensitivities (|estimate| or 1)
 };
 
 // How an estimate is named in tables, correlation lists and warnings: a parameter by its
@@ -94,21 +94,21 @@ struct WhitenessTest {
 };
 
 struct Combination {
-  double relative_std = 0.0;  // of the scaled combination
+  double relative_std = 0.0;                               // of the scaled combination
   std::vector<std::pair<std::string, double>> components;  // unit vector, largest first
 };
 
 struct UncertaintyResult {
-  bool available = false;      // a covariance was computed
-  bool pseudo_inverse = false; // from a rank-deficient information matrix
-  bool corrected = false;      // the coloured-residual correction was applied
+  bool available = false;       // a covariance was computed
+  bool pseudo_inverse = false;  // from a rank-deficient information matrix
+  bool corrected = false;       // the coloured-residual correction was applied
   CovarianceMethod method = CovarianceMethod::kNotComputed;
   Eigen::MatrixXd covariance;  // of the estimates, as reported
   Eigen::MatrixXd correlation;
   std::vector<double> information_eigenvalues;  // scaled, reduced; ascending
   double condition_number = kNaN;
   std::vector<Combination> unidentifiable;
-  std::vector<WhitenessTest> whiteness;  // per output
+  std::vector<WhitenessTest> whiteness;    // per output
   double residual_variance_factor = kNaN;  // 2 cost / (residuals - unknowns)
   std::vector<std::string> warnings;
 };
@@ -131,15 +131,12 @@ struct CovarianceProblem {
 
 // Fills std, std_crb, std_corrected, cr_percent, insensitivity_percent and at_bound of
 // `estimates`.  The problem is left with at-bound entries held constant.
-UncertaintyResult ComputeUncertainty(const CovarianceProblem& problem,
-                                     const std::vector<std::string>& output_names,
-                                     const UncertaintyOptions& options,
-                                     std::vector<Estimate>* estimates);
+UncertaintyResult ComputeUncertainty(const CovarianceProblem& problem, const std::vector<std::string>& output_names,
+                                     const UncertaintyOptions& options, std::vector<Estimate>* estimates);
 
 // Ljung-Box statistic of `lags` autocorrelations from `samples` residuals, with its
 // p-value under white residuals (chi-square with `lags` degrees of freedom).
-WhitenessTest LjungBoxTest(const std::vector<double>& autocorrelation, int samples, int lags,
-                           double alpha);
+WhitenessTest LjungBoxTest(const std::vector<double>& autocorrelation, int samples, int lags, double alpha);
 
 // Upper tail Q(k/2, x/2) of the chi-square distribution with k degrees of freedom.
 double ChiSquareSurvival(double x, int k);

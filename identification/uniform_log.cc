@@ -109,8 +109,10 @@ void ZeroPhaseLowPass(double dt, double cutoff_hz, std::vector<double>* values,
                       const std::vector<std::pair<int, int>>& runs) {
   const double nyquist = 0.5 / dt;
   if (!(cutoff_hz > 0.0 && cutoff_hz < nyquist)) {
-    throw InputError("low-pass cutoff " + std::to_string(cutoff_hz) + " Hz: must be between 0 and "
-                     "the Nyquist frequency " + std::to_string(nyquist) + " Hz");
+    throw InputError("low-pass cutoff " + std::to_string(cutoff_hz) +
+                     " Hz: must be between 0 and "
+                     "the Nyquist frequency " +
+                     std::to_string(nyquist) + " Hz");
   }
   // Bilinear transform with prewarping of the analogue Butterworth prototype.
   const double k = std::tan(M_PI * cutoff_hz * dt);

@@ -18,7 +18,7 @@ struct UniformLog {
   int size = 0;
   std::vector<std::string> names;
   std::vector<std::vector<double>> values;  // values[signal][sample], SI
-  std::vector<char> valid;  // 0 for samples that fall into a gap of the original log
+  std::vector<char> valid;                  // 0 for samples that fall into a gap of the original log
 
   double time(int k) const { return t0 + k * dt; }
   // The samples of signal `name`, or nullptr.
@@ -27,8 +27,8 @@ struct UniformLog {
 };
 
 struct ResampleOptions {
-  double sample_rate_hz = 0.0;  // 0: the inverse of the median time step of the log
-  double max_gap_s = 0.0;       // a longer step between stamps is a gap; 0: gap_median_steps
+  double sample_rate_hz = 0.0;    // 0: the inverse of the median time step of the log
+  double max_gap_s = 0.0;         // a longer step between stamps is a gap; 0: gap_median_steps
   double gap_median_steps = 5.0;  // ... median time steps of the log [1]
 };
 

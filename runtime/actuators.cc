@@ -45,9 +45,11 @@ void ApplyBlock(const std::string& path, const YAML::Node& block, const std::str
   }
   if (block["damping"]) channel->damping = ReadSourcedNumber(path, block["damping"], key + ".damping", 0.0, true);
   if (block["rate_limit_per_s"]) {
-    channel->rate_limit_per_s = ReadSourcedNumber(path, block["rate_limit_per_s"], key + ".rate_limit_per_s", 0.0, true);
+    channel->rate_limit_per_s =
+        ReadSourcedNumber(path, block["rate_limit_per_s"], key + ".rate_limit_per_s", 0.0, true);
   }
-  if (block["delay_s"]) channel->delay_s = ReadSourcedNumber(path, block["delay_s"], key + ".delay_s", 0.0, false, 10.0);
+  if (block["delay_s"])
+    channel->delay_s = ReadSourcedNumber(path, block["delay_s"], key + ".delay_s", 0.0, false, 10.0);
   *origin = {path, block, key};
 }
 

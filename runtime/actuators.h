@@ -21,12 +21,11 @@
 // A channel with neither a servo nor a delay is ideal: the command passes bit for bit.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/plant_types.h"
 

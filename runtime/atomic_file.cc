@@ -1,10 +1,10 @@
 #include "runtime/atomic_file.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "runtime/errors.h"

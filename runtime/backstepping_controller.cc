@@ -1,11 +1,10 @@
 #include "runtime/backstepping_controller.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Geometry>
-#include <Eigen/LU>
 
 #include "generated/backstepping/design_model_derivatives.h"
 #include "generated/backstepping/design_model_from_plant.h"
@@ -59,11 +58,11 @@ BacksteppingController::BacksteppingController(const BacksteppingSettings& setti
           "the design model's pedal authority N_1 K_r must not be zero");
   require(k(kp::kHubHeight) >= 0.0 && k(kp::kHubStiffness) + k(kp::kHubHeight) > 0.0,
           "the hub moment k_beta + T H_mr must stay positive (hub_height >= 0, and k_beta or H_mr > 0)");
-  require(settings_.min_mass_estimate_kg > 0.0 && settings_.initial_mass_estimate_kg >= settings_.min_mass_estimate_kg &&
+  require(settings_.min_mass_estimate_kg > 0.0 &&
+              settings_.initial_mass_estimate_kg >= settings_.min_mass_estimate_kg &&
               settings_.max_mass_estimate_kg >= settings_.initial_mass_estimate_kg,
           "need 0 < min_mass_estimate_kg <= initial_mass_estimate_kg <= max_mass_estimate_kg");
-  require((settings_.max_gamma_hat.array() > 0.0).all() &&
-              (settings_.initial_gamma_hat.array() >= 0.0).all() &&
+  require((settings_.max_gamma_hat.array() > 0.0).all() && (settings_.initial_gamma_hat.array() >= 0.0).all() &&
               (settings_.initial_gamma_hat.array() <= settings_.max_gamma_hat.array()).all(),
           "need 0 <= initial_gamma_hat <= max_gamma_hat, max_gamma_hat > 0");
   require(k(kp::kMinThrustDirectionCosine) < 1.0 && k(kp::kMinThrustFraction) < 1.0,
@@ -146,7 +145,7 @@ InternalVector BacksteppingController::InitialInternalState(const StateVector& x
 }
 
 BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateVector& x, const InternalVector& z,
-                                                                     const ReferenceSample& r) const {
+                                                                    const ReferenceSample& r) const {
   const Measured m = MeasuredVector(x, r);
   const Reference ref = ReferenceVector(r);
   const Adaptive adapt = AdaptiveVector(z);
@@ -164,9 +163,9 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
     } else {
       Eigen::Vector3d offset, feedback;
       Eigen::Matrix3d gain;
-      bs::LeastParameterAnalyticLaw<double>(m, ref, adapt, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
-                                            &e.alpha_v_dot, &e.alpha_r, &e.alpha_psi, &offset, &gain, &feedback,
-                                            &adaptation, &e.errors, &e.network_norms);
+      bs::LeastParameterAnalyticLaw<double>(m, ref, adapt, k, &e.thrust, &e.thrust_demand, &e.alpha_v, &e.alpha_v_dot,
+                                            &e.alpha_r, &e.alpha_psi, &offset, &gain, &feedback, &adaptation, &e.errors,
+                                            &e.network_norms);
       // omega_dot = alpha_dot + feedback with alpha_dot = a0 + G omega_dot.
       const Eigen::Matrix3d system = Eigen::Matrix3d::Identity() - gain;
       const Eigen::Vector3d rhs = offset + feedback;
@@ -178,8 +177,8 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
       // Saturated channel: its rate derivatives are those its saturated inputs give; the
       // other rows of (I - G) omega_dot = rhs are solved again with them.
       const double limit = settings_.input_limit;
-      const bool cyclic = std::abs(e.lat_lon_ped(lp::kDeltaLat)) > limit ||
-                          std::abs(e.lat_lon_ped(lp::kDeltaLon)) > limit;
+      const bool cyclic =
+          std::abs(e.lat_lon_ped(lp::kDeltaLat)) > limit || std::abs(e.lat_lon_ped(lp::kDeltaLon)) > limit;
       const bool pedal = std::abs(e.lat_lon_ped(lp::kDeltaPed)) > limit;
       if (cyclic || pedal) {
         const Eigen::Vector3d achievable =
@@ -189,8 +188,8 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
           e.omega_dot(2) = (rhs(2) + gain(2, 0) * e.omega_dot(0) + gain(2, 1) * e.omega_dot(1)) / system(2, 2);
         } else if (pedal && !cyclic) {
           e.omega_dot(2) = achievable(2);
-          e.omega_dot.head<2>() =
-              system.topLeftCorner<2, 2>().partialPivLu().solve(rhs.head<2>() + gain.topRightCorner<2, 1>() * e.omega_dot(2));
+          e.omega_dot.head<2>() = system.topLeftCorner<2, 2>().partialPivLu().solve(
+              rhs.head<2>() + gain.topRightCorner<2, 1>() * e.omega_dot(2));
         } else {
           e.omega_dot = achievable;
         }
@@ -240,7 +239,8 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
       for (int j = 0; j < bs::kNumNodes[i]; ++j) {
         for (int o = 0; o < bs::kNetworkOutputs[i]; ++o) {
           const int w = bs::kFullWeightOffsets[i] + j * bs::kNetworkOutputs[i] + o;
-          e.adaptation(w) = settings_.weight_rate(i) * (h[i][j] * network_errors[i][o] - settings_.weight_leakage(i) * z(w));
+          e.adaptation(w) =
+              settings_.weight_rate(i) * (h[i][j] * network_errors[i][o] - settings_.weight_leakage(i) * z(w));
         }
       }
     }
@@ -276,7 +276,8 @@ double BacksteppingController::CollectiveForThrust(double thrust, const Eigen::V
     if (std::abs(step) < 1e-12) break;
   }
   // (8), (10), (11): T = k1 (w + (2/3) Omega R theta_col - v_i), theta_col = K_col K_a delta + theta_col0.
-  const double theta = (thrust / settings_.thrust_gain_k1 - w + vi) / (2.0 / 3.0 * settings_.rotor_speed * settings_.rotor_radius);
+  const double theta =
+      (thrust / settings_.thrust_gain_k1 - w + vi) / (2.0 / 3.0 * settings_.rotor_speed * settings_.rotor_radius);
   return (theta - settings_.collective_offset) / settings_.collective_gain;
 }
 
@@ -285,16 +286,16 @@ InputVector BacksteppingController::Output(double, const StateVector& x, const I
   const Evaluation e = Evaluate(x, z, r);
   // Body velocity from the measured NED velocity (the wind is not known).
   const double phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   const Eigen::Vector3d body_velocity = R.transpose() * x.segment<3>(st::kVNorth);
   InputVector u;
   // The collective follows the raw heave demand: the thrust floor guards only the
   // divisions of the other laws (in an updraft the demand is below it, even negative).
-  u << e.lat_lon_ped(lp::kDeltaLat), e.lat_lon_ped(lp::kDeltaLon),
-      CollectiveForThrust(e.thrust_demand, body_velocity), e.lat_lon_ped(lp::kDeltaPed);
+  u << e.lat_lon_ped(lp::kDeltaLat), e.lat_lon_ped(lp::kDeltaLon), CollectiveForThrust(e.thrust_demand, body_velocity),
+      e.lat_lon_ped(lp::kDeltaPed);
   return u;
 }
 
@@ -406,8 +407,8 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
 }
 
 std::vector<LogChannel> BacksteppingController::InternalChannels() const {
-  std::vector<LogChannel> c = {{"thrust_command", "N"}, {"thrust_demand", "N"}, {"mass_estimate", "kg"},
-                               {"heave_bias", "N"}};
+  std::vector<LogChannel> c = {
+      {"thrust_command", "N"}, {"thrust_demand", "N"}, {"mass_estimate", "kg"}, {"heave_bias", "N"}};
   const bool least = settings_.networks == NetworkKind::kLeastParameter;
   for (int i = 1; i <= bs::kNumNetworks; ++i) {
     c.push_back({(least ? "gamma_hat_" : "weight_norm_") + std::to_string(i), "1"});
@@ -539,7 +540,8 @@ std::unique_ptr<Controller> MakeBackstepping(const ControllerGains& gains, const
   return std::make_unique<BacksteppingController>(LoadSettings(gains, context, NetworkKind::kLeastParameter));
 }
 
-std::unique_ptr<Controller> MakeBacksteppingFullWeights(const ControllerGains& gains, const ControllerContext& context) {
+std::unique_ptr<Controller> MakeBacksteppingFullWeights(const ControllerGains& gains,
+                                                        const ControllerContext& context) {
   return std::make_unique<BacksteppingController>(LoadSettings(gains, context, NetworkKind::kFullWeights));
 }
 

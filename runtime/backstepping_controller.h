@@ -2,10 +2,10 @@
 // sections 2-4), on the laws generated from derivation/models/backstepping.py.
 //
 // Per sample: heave law -> T_int (floored, for the other laws) and the raw heave demand ->
-// collective (inverting the design model's blade-element and momentum thrust); position, velocity, thrust-direction and body-rate steps ->
-// cyclic; heading -> pedal.  Internal states, integrated with the plant: the mass estimate
-// and the four network parameters (least-parameter networks) or every weight (full-weight
-// networks), and three second-order command filters on alpha_V, alpha_R, alpha_psi.
+// collective (inverting the design model's blade-element and momentum thrust); position, velocity, thrust-direction and
+// body-rate steps -> cyclic; heading -> pedal.  Internal states, integrated with the plant: the mass estimate and the
+// four network parameters (least-parameter networks) or every weight (full-weight networks), and three second-order
+// command filters on alpha_V, alpha_R, alpha_psi.
 //
 // Virtual-control derivatives come from `derivatives`:
 //   filter    the command filters' derivative estimates (the paper's choice);
@@ -29,10 +29,9 @@
 // estimate and network 3 stop while the thrust is held at its floor.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "generated/backstepping/model_info.h"
 #include "runtime/command_filter.h"
@@ -79,9 +78,8 @@ class BacksteppingController : public Controller {
   InternalVector InitialInternalState(const StateVector& x0, const ReferenceSample& r0) const override;
   InputVector Output(double t, const StateVector& x, const InternalVector& z,
                      const ReferenceSample& reference) const override;
-  void InternalDerivative(double t, const StateVector& x, const InternalVector& z,
-                          const ReferenceSample& reference, const InputVector& applied,
-                          InternalVector* z_dot) const override;
+  void InternalDerivative(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& reference,
+                          const InputVector& applied, InternalVector* z_dot) const override;
   std::vector<LogChannel> InternalChannels() const override;
   void InternalValues(const ControllerSnapshot& snapshot, double* values) const override;
 
@@ -93,7 +91,7 @@ class BacksteppingController : public Controller {
     double thrust_demand = 0.0;  // raw heave demand, for the collective
     Eigen::Vector2d alpha_v = Eigen::Vector2d::Zero(), alpha_r = Eigen::Vector2d::Zero();
     double alpha_psi = 0.0;
-    Eigen::Vector3d omega_dot = Eigen::Vector3d::Zero();  // rate derivatives the control produces
+    Eigen::Vector3d omega_dot = Eigen::Vector3d::Zero();    // rate derivatives the control produces
     Eigen::Vector3d lat_lon_ped = Eigen::Vector3d::Zero();  // delta_lat, delta_lon, delta_ped (unsaturated)
     Eigen::Matrix<double, bs::error::kSize, 1> errors = Eigen::Matrix<double, bs::error::kSize, 1>::Zero();
     Eigen::Vector4d network_norms = Eigen::Vector4d::Zero();  // ||H_i||^2

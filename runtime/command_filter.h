@@ -22,8 +22,8 @@ struct CommandFilterOptions {
 };
 
 // d/dt of the state (q1, q2) for the raw command `input`.
-inline void CommandFilterDerivative(const CommandFilterOptions& o, double input, double q1, double q2,
-                                    double* q1_dot, double* q2_dot) {
+inline void CommandFilterDerivative(const CommandFilterOptions& o, double input, double q1, double q2, double* q1_dot,
+                                    double* q2_dot) {
   const double limited = std::clamp(input, -o.magnitude_limit, o.magnitude_limit);
   const double rate_command =
       std::clamp(o.natural_frequency_rad_s / (2.0 * o.damping) * (limited - q1), -o.rate_limit, o.rate_limit);

@@ -8,10 +8,9 @@
 // in the same Runge-Kutta stages, with the inputs held.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/log_row.h"
 #include "runtime/plant_types.h"

@@ -103,7 +103,8 @@ std::string ControllerGains::KeyPath(const std::string& key) const { return Requ
 
 void ControllerGains::RejectUnused() const {
   for (const auto& [key, entry] : entries_) {
-    if (!used_.count(key)) ThrowYamlError(entry->path, entry->node, entry->key_path, "unknown gain for this controller");
+    if (!used_.count(key))
+      ThrowYamlError(entry->path, entry->node, entry->key_path, "unknown gain for this controller");
   }
 }
 

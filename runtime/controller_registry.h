@@ -43,12 +43,11 @@ class ControllerGains {
   ControllerGains& operator=(const ControllerGains&);
   // `node` may be null (no gains given), a map, or hold `file:`; `key_path` is where it
   // sits in the scenario (e.g. "controller.gains.pid").
-  static ControllerGains Load(const std::string& scenario_path, const YAML::Node& node,
-                              const std::string& key_path);
+  static ControllerGains Load(const std::string& scenario_path, const YAML::Node& node, const std::string& key_path);
 
   bool Has(const std::string& key) const;
-  double Number(const std::string& key) const;                   // required
-  double Number(const std::string& key, double fallback) const;  // optional
+  double Number(const std::string& key) const;                          // required
+  double Number(const std::string& key, double fallback) const;         // optional
   std::vector<double> Numbers(const std::string& key, int size) const;  // a list of `size`
   std::string Text(const std::string& key, const std::string& fallback) const;
   // "file:line:column" and the key path of gain `key` (for range errors).

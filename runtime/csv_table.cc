@@ -84,8 +84,7 @@ CsvTable ReadCsvTable(const std::string& path, const CsvReadOptions& options) {
       char* end = nullptr;
       const double value = std::strtod(text.c_str(), &end);
       if (text.empty() || *end != '\0') {
-        throw InputError(where + ": column '" + table.columns[c].name + "': expected a number, got '" +
-                         text + "'");
+        throw InputError(where + ": column '" + table.columns[c].name + "': expected a number, got '" + text + "'");
       }
       if (std::isnan(value) && !options.allow_nan) {
         throw InputError(where + ": column '" + table.columns[c].name + "': value is NaN");

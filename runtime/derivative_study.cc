@@ -83,8 +83,8 @@ class DerivativeRecorder : public FlightRecorder {
 
 }  // namespace
 
-DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& controller_name,
-                                DerivativeSource derivatives, double frequency_scale, bool keep_series) {
+DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& controller_name, DerivativeSource derivatives,
+                                double frequency_scale, bool keep_series) {
   Scenario scenario = base;
   scenario.derivatives = derivatives;
   const std::unique_ptr<Controller> made = MakeScenarioController(scenario, controller_name);

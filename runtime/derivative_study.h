@@ -37,8 +37,8 @@ struct DerivativeRun {
 };
 
 struct DerivativeStudy {
-  DerivativeRun filter_run;    // flown with the filter source
-  DerivativeRun analytic_run;  // flown with the analytic source
+  DerivativeRun filter_run;                    // flown with the filter source
+  DerivativeRun analytic_run;                  // flown with the analytic source
   std::vector<DerivativeRun> frequency_sweep;  // filter source, natural frequencies scaled
 };
 
@@ -50,7 +50,7 @@ DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& co
                                  const std::vector<double>& frequency_scales, bool keep_series = false);
 
 // One run with derivative source `derivatives` and the filters' natural frequencies scaled.
-DerivativeRun RunDerivativeCase(const Scenario& scenario, const std::string& controller,
-                                DerivativeSource derivatives, double frequency_scale, bool keep_series);
+DerivativeRun RunDerivativeCase(const Scenario& scenario, const std::string& controller, DerivativeSource derivatives,
+                                double frequency_scale, bool keep_series);
 
 }  // namespace heli

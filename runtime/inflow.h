@@ -13,10 +13,9 @@
 // differentiation reference for the implicit-function-theorem Jacobians of the runtime.
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Core>
 
 #include "generated/helicopter/inflow_residual.h"
 #include "runtime/plant_types.h"
@@ -41,8 +40,7 @@ template <typename Scalar>
 InflowSolution<Scalar> SolveInflow(const Eigen::Matrix<Scalar, kNumStates, 1>& x,
                                    const Eigen::Matrix<Scalar, kNumInputs, 1>& u,
                                    const Eigen::Matrix<Scalar, kNumParameters, 1>& p,
-                                   const Eigen::Matrix<Scalar, kNumWind, 1>& wind,
-                                   const Scalar& initial_guess,
+                                   const Eigen::Matrix<Scalar, kNumWind, 1>& wind, const Scalar& initial_guess,
                                    const InflowSolverOptions& options = {}) {
   using std::abs;
   InflowSolution<Scalar> solution;
@@ -110,8 +108,7 @@ InflowSolution<Scalar> SolveInflow(const Eigen::Matrix<Scalar, kNumStates, 1>& x
     const Scalar mid = (lo + hi) * Scalar(0.5);
     residual(mid, &g, &dg);
     ++solution.iterations;
-    if (std::abs(ScalarPart(g)) <= options.residual_tolerance_n ||
-        ScalarPart(hi) - ScalarPart(lo) < 1e-15) {
+    if (std::abs(ScalarPart(g)) <= options.residual_tolerance_n || ScalarPart(hi) - ScalarPart(lo) < 1e-15) {
       // A final Newton step (if the slope allows) converges Jet derivative parts.
       Scalar v_final = mid;
       if (ScalarPart(dg) != 0.0) {

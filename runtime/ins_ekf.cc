@@ -1,10 +1,9 @@
 #include "runtime/ins_ekf.h"
 
-#include <cmath>
-#include <sstream>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
 
 #include "generated/ins_ekf/baro_altitude.h"
 #include "generated/ins_ekf/euler_angles.h"
@@ -151,8 +150,8 @@ EkfCovariance InitialCovariance(const InsEkfOptions& o, const Eigen::Vector3d& p
                                 const Eigen::Vector3d& velocity_std_mps, double tilt_std_rad, double yaw_std_rad) {
   Eigen::Matrix<double, kEkfErrorStates, 1> sigma;
   sigma << position_std_m, velocity_std_mps, tilt_std_rad, tilt_std_rad, yaw_std_rad,
-      Eigen::Vector3d::Constant(o.initial_gyro_bias_std_rad_s), Eigen::Vector3d::Constant(o.initial_accel_bias_std_mps2),
-      o.initial_baro_bias_std_m;
+      Eigen::Vector3d::Constant(o.initial_gyro_bias_std_rad_s),
+      Eigen::Vector3d::Constant(o.initial_accel_bias_std_mps2), o.initial_baro_bias_std_m;
   return sigma.cwiseAbs2().asDiagonal();
 }
 
@@ -286,8 +285,10 @@ void InsEkf::PredictStep(const Step& from, Step* to) const {
   // that the angle and velocity increments have density^2 dt) and the bias random walks.
   const double dt = to->dt;
   NoiseVector q;
-  q << Eigen::Vector3d::Constant(options_.gyro_noise_density_rad_s_sqrt_hz * options_.gyro_noise_density_rad_s_sqrt_hz / dt),
-      Eigen::Vector3d::Constant(options_.accel_noise_density_mps2_sqrt_hz * options_.accel_noise_density_mps2_sqrt_hz / dt),
+  q << Eigen::Vector3d::Constant(options_.gyro_noise_density_rad_s_sqrt_hz * options_.gyro_noise_density_rad_s_sqrt_hz /
+                                 dt),
+      Eigen::Vector3d::Constant(options_.accel_noise_density_mps2_sqrt_hz * options_.accel_noise_density_mps2_sqrt_hz /
+                                dt),
       Eigen::Vector3d::Constant(options_.gyro_bias_random_walk_rad_s2_sqrt_hz *
                                 options_.gyro_bias_random_walk_rad_s2_sqrt_hz * dt),
       Eigen::Vector3d::Constant(options_.accel_bias_random_walk_mps3_sqrt_hz *
@@ -508,7 +509,8 @@ InnovationReport InsEkf::UpdateWith(Step* step, AidingKind kind, const Eigen::Ma
   const Eigen::Matrix3d J = AttitudeResetJacobian(d_theta);
   const Eigen::Matrix<double, 3, kEkfErrorStates> rows = J.lazyProduct(P_new.middleRows<3>(es::kDAngleNorth));
   P_new.middleRows<3>(es::kDAngleNorth) = rows;
-  const Eigen::Matrix<double, kEkfErrorStates, 3> cols = P_new.middleCols<3>(es::kDAngleNorth).lazyProduct(J.transpose());
+  const Eigen::Matrix<double, kEkfErrorStates, 3> cols =
+      P_new.middleCols<3>(es::kDAngleNorth).lazyProduct(J.transpose());
   P_new.middleCols<3>(es::kDAngleNorth) = cols;
   step->P = P_new;
   Symmetrise(&step->P);
@@ -517,8 +519,8 @@ InnovationReport InsEkf::UpdateWith(Step* step, AidingKind kind, const Eigen::Ma
   // Cholesky factorisation, about a tenth of an update's cost).
   if (step->P.llt().info() != Eigen::Success) {
     std::ostringstream s;
-    s << "estimator: covariance not positive definite after the " << AidingName(kind) << " update at t = "
-      << step->time_s << " s";
+    s << "estimator: covariance not positive definite after the " << AidingName(kind)
+      << " update at t = " << step->time_s << " s";
     throw NumericalError(s.str());
   }
   return report;

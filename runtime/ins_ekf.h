@@ -15,11 +15,10 @@
 // in time order; the cost is one prediction per step of latency.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "generated/ins_ekf/model_info.h"
 #include "runtime/plant_types.h"
@@ -29,9 +28,9 @@ namespace heli {
 
 namespace ekf = gen::ins_ekf;
 
-inline constexpr int kEkfStates = ekf::state::kSize;          // 17
+inline constexpr int kEkfStates = ekf::state::kSize;             // 17
 inline constexpr int kEkfErrorStates = ekf::error_state::kSize;  // 16
-inline constexpr int kEkfNoise = ekf::noise::kSize;           // 13
+inline constexpr int kEkfNoise = ekf::noise::kSize;              // 13
 
 using EkfStateVector = Eigen::Matrix<double, kEkfStates, 1>;
 using EkfCovariance = Eigen::Matrix<double, kEkfErrorStates, kEkfErrorStates>;
@@ -55,9 +54,9 @@ struct InsEkfOptions {
   double heading_std_rad = 0.035;
 
   // Initial standard deviations of what the first fix does not give.
-  double initial_tilt_std_rad = 0.05;        // roll and pitch, from the accelerometer
-  double initial_yaw_rad = 0.0;               // used when no heading was measured yet
-  double initial_yaw_std_rad = 0.5;           // ... with this uncertainty
+  double initial_tilt_std_rad = 0.05;  // roll and pitch, from the accelerometer
+  double initial_yaw_rad = 0.0;        // used when no heading was measured yet
+  double initial_yaw_std_rad = 0.5;    // ... with this uncertainty
   double initial_gyro_bias_std_rad_s = 0.005;
   double initial_accel_bias_std_mps2 = 0.1;
   double initial_baro_bias_std_m = 5.0;
@@ -88,10 +87,10 @@ const char* AidingName(AidingKind kind);
 
 enum class UpdateStatus {
   kAccepted,
-  kRejectedByGate,     // NIS above the gate
-  kRejectedInvalid,    // a measured value is not finite
-  kRejectedTooOld,     // valid before the oldest step kept
-  kNotInitialized,     // before initialisation (no IMU sample yet, or not a GNSS fix)
+  kRejectedByGate,   // NIS above the gate
+  kRejectedInvalid,  // a measured value is not finite
+  kRejectedTooOld,   // valid before the oldest step kept
+  kNotInitialized,   // before initialisation (no IMU sample yet, or not a GNSS fix)
 };
 const char* UpdateStatusName(UpdateStatus status);
 
@@ -101,7 +100,7 @@ struct InnovationReport {
   AidingKind kind = AidingKind::kGnssPosition;
   double time_s = 0.0;  // time of validity
   UpdateStatus status = UpdateStatus::kNotInitialized;
-  int size = 0;         // components used of the vectors below
+  int size = 0;  // components used of the vectors below
   Eigen::Vector3d innovation = Eigen::Vector3d::Zero();
   Eigen::Vector3d innovation_std = Eigen::Vector3d::Zero();
   double nis = 0.0;
@@ -119,8 +118,8 @@ struct InsEkfEstimate {
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   double baro_bias_m = 0.0;
-  EkfCovariance covariance = EkfCovariance::Zero();                  // error state
-  Eigen::Matrix3d euler_covariance = Eigen::Matrix3d::Zero();        // of euler_rad
+  EkfCovariance covariance = EkfCovariance::Zero();            // error state
+  Eigen::Matrix3d euler_covariance = Eigen::Matrix3d::Zero();  // of euler_rad
 };
 
 // `unestimated` with the estimated components put in: position, velocity, Euler angles,

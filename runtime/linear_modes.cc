@@ -1,11 +1,10 @@
 #include "runtime/linear_modes.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
 #include <vector>
-#include <Eigen/LU>
 
 #include "runtime/errors.h"
 
@@ -20,8 +19,7 @@ double LinearMode::ParticipationOf(const std::vector<int>& states) const {
 std::vector<std::string> LinearMode::DominantStates(double threshold) const {
   std::vector<int> order(kNumStates);
   for (int i = 0; i < kNumStates; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return participation(a) > participation(b); });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return participation(a) > participation(b); });
   std::vector<std::string> names;
   for (const int i : order) {
     if (participation(i) >= threshold) names.push_back(plant::state::kInfo[i].name);
@@ -79,19 +77,16 @@ std::vector<LinearMode> ModalAnalysis(const StateMatrix& A) {
     mode.eigenvalue = lambda;
     mode.complex_pair = lambda.imag() > 0.0;
     mode.natural_frequency_rad_s = std::abs(lambda);
-    mode.damping_ratio =
-        mode.natural_frequency_rad_s > 0.0 ? -lambda.real() / mode.natural_frequency_rad_s : 0.0;
+    mode.damping_ratio = mode.natural_frequency_rad_s > 0.0 ? -lambda.real() / mode.natural_frequency_rad_s : 0.0;
     for (int i = 0; i < n; ++i) {
-      mode.participation(kept[i]) =
-          diagonalizable ? std::abs(right(i, k) * left(k, i)) : std::abs(right(i, k));
+      mode.participation(kept[i]) = diagonalizable ? std::abs(right(i, k) * left(k, i)) : std::abs(right(i, k));
     }
     const double total = mode.participation.sum();
     if (total > 0.0) mode.participation /= total;
     modes.push_back(mode);
   }
-  std::stable_sort(modes.begin(), modes.end(), [](const LinearMode& a, const LinearMode& b) {
-    return a.eigenvalue.real() < b.eigenvalue.real();
-  });
+  std::stable_sort(modes.begin(), modes.end(),
+                   [](const LinearMode& a, const LinearMode& b) { return a.eigenvalue.real() < b.eigenvalue.real(); });
   return modes;
 }
 

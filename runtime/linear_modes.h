@@ -6,18 +6,17 @@
 // unlike eigenvector magnitudes, so they say fairly which states a mode lives in.
 #pragma once
 
+#include <Eigen/Core>
 #include <complex>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/plant_types.h"
 
 namespace heli {
 
 struct LinearMode {
-  std::complex<double> eigenvalue;   // [1/s]; for a complex pair, the one with Im > 0
+  std::complex<double> eigenvalue;  // [1/s]; for a complex pair, the one with Im > 0
   bool complex_pair = false;
   double natural_frequency_rad_s = 0.0;  // |lambda|
   double damping_ratio = 0.0;            // -Re(lambda)/|lambda| (1 for a real stable mode)

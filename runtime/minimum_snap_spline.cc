@@ -1,11 +1,10 @@
 #include "runtime/minimum_snap_spline.h"
 
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 
 #include "runtime/errors.h"
 
@@ -55,8 +54,7 @@ class SplineSystem {
 
 }  // namespace
 
-MinimumSnapSpline::MinimumSnapSpline(std::vector<double> times, const std::vector<Eigen::MatrixXd>& knots,
-                                     Ends ends)
+MinimumSnapSpline::MinimumSnapSpline(std::vector<double> times, const std::vector<Eigen::MatrixXd>& knots, Ends ends)
     : times_(std::move(times)) {
   const int num_knots = static_cast<int>(times_.size());
   if (num_knots < 1) throw InputError("minimum-snap spline: needs at least one knot");
@@ -72,7 +70,8 @@ MinimumSnapSpline::MinimumSnapSpline(std::vector<double> times, const std::vecto
   }
   for (int i = 1; i < num_knots; ++i) {
     if (!(times_[i] > times_[i - 1]) || !std::isfinite(times_[i])) {
-      throw InputError("minimum-snap spline: knot " + std::to_string(i) + " time must be later than the previous knot's");
+      throw InputError("minimum-snap spline: knot " + std::to_string(i) +
+                       " time must be later than the previous knot's");
     }
   }
   end_values_.resize(2, dims_);
@@ -127,7 +126,8 @@ MinimumSnapSpline::MinimumSnapSpline(std::vector<double> times, const std::vecto
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> solver;
   solver.compute(a);
   if (solver.info() != Eigen::Success) {
-    throw NumericalError("minimum-snap spline: the interpolation system is singular (" + solver.lastErrorMessage() + ")");
+    throw NumericalError("minimum-snap spline: the interpolation system is singular (" + solver.lastErrorMessage() +
+                         ")");
   }
   coefficients_ = solver.solve(system.rhs());
   if (solver.info() != Eigen::Success || !coefficients_.allFinite()) {

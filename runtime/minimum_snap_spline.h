@@ -13,9 +13,8 @@
 // programme solved directly.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace heli {
 

@@ -56,9 +56,8 @@ NelderMeadResult MinimiseNelderMead(const std::function<double(const Eigen::Vect
     }
     // Contraction, outside or inside.
     const bool outside = f_reflected < f[worst];
-    const Eigen::VectorXd contracted =
-        outside ? Eigen::VectorXd(centroid + 0.5 * (reflected - centroid))
-                : Eigen::VectorXd(centroid + 0.5 * (simplex[worst] - centroid));
+    const Eigen::VectorXd contracted = outside ? Eigen::VectorXd(centroid + 0.5 * (reflected - centroid))
+                                               : Eigen::VectorXd(centroid + 0.5 * (simplex[worst] - centroid));
     const double f_contracted = evaluate(contracted);
     if (f_contracted < (outside ? f_reflected : f[worst])) {
       simplex[worst] = contracted;

@@ -3,9 +3,8 @@
 // simulations and are not smooth (PID tuning).  Deterministic.
 #pragma once
 
-#include <functional>
-
 #include <Eigen/Core>
+#include <functional>
 
 namespace heli {
 

@@ -31,11 +31,10 @@ void CheckParameterRange(const gen::ParameterInfo& info, double value, const std
   std::ostringstream problem;
   problem.precision(17);
   if (info.has_lower && (info.lower_strict ? !(value > info.lower) : !(value >= info.lower))) {
-    problem << value << " " << info.unit << " is not physical: must be "
-            << (info.lower_strict ? "> " : ">= ") << info.lower << " " << info.unit;
+    problem << value << " " << info.unit << " is not physical: must be " << (info.lower_strict ? "> " : ">= ")
+            << info.lower << " " << info.unit;
   } else if (info.has_upper && !(value <= info.upper)) {
-    problem << value << " " << info.unit << " is out of range: must be <= " << info.upper
-            << " " << info.unit;
+    problem << value << " " << info.unit << " is out of range: must be <= " << info.upper << " " << info.unit;
   } else {
     return;
   }
@@ -43,8 +42,7 @@ void CheckParameterRange(const gen::ParameterInfo& info, double value, const std
   throw InputError(where, key, problem.str());
 }
 
-ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,
-                                          const std::string& model_name,
+ModelParameterFile LoadModelParameterFile(const std::string& name_or_path, const std::string& model_name,
                                           const gen::ParameterInfo* info, int count) {
   const std::string path = ResolveParameterFile(name_or_path);
   const YamlDocument doc = LoadYamlFile(path);
@@ -57,8 +55,7 @@ ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,
     const std::string model = ReadString(path, doc.root["model"], "model");
     if (model != model_name) {
       ThrowYamlError(path, doc.root["model"], "model",
-                     "this parameter file is for model '" + model + "', expected '" +
-                         model_name + "'");
+                     "this parameter file is for model '" + model + "', expected '" + model_name + "'");
     }
   }
   if (doc.root["description"]) {
@@ -81,8 +78,7 @@ ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,
     const std::string unit = ReadString(path, unit_node, key + ".unit");
     if (unit != info[i].unit) {
       ThrowYamlError(path, unit_node, key + ".unit",
-                     "wrong unit '" + unit + "', expected '" + info[i].unit + "' (" +
-                         info[i].description + ")");
+                     "wrong unit '" + unit + "', expected '" + info[i].unit + "' (" + info[i].description + ")");
     }
     const YAML::Node value_node = RequireKey(path, entry, key, "value");
     const double value = ReadFiniteDouble(path, value_node, key + ".value");
@@ -98,8 +94,8 @@ ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,
 }
 
 ParameterSet LoadParameterSet(const std::string& name_or_path) {
-  const ModelParameterFile file = LoadModelParameterFile(
-      name_or_path, plant::kModelName, plant::parameter::kInfo, kNumParameters);
+  const ModelParameterFile file =
+      LoadModelParameterFile(name_or_path, plant::kModelName, plant::parameter::kInfo, kNumParameters);
   ParameterSet set;
   set.name = file.name;
   set.description = file.description;

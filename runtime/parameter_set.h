@@ -50,14 +50,13 @@ struct ModelParameterFile {
   std::string name;
   std::string description;
   std::string path;
-  std::vector<double> values;         // in the order of the model's parameter table
+  std::vector<double> values;  // in the order of the model's parameter table
   std::vector<std::string> sources;
 };
 
 // Loads and validates a parameter file of model `model_name`, whose parameters are
 // info[0], ..., info[count - 1]; throws InputError naming file, line and key.
-ModelParameterFile LoadModelParameterFile(const std::string& name_or_path,
-                                          const std::string& model_name,
+ModelParameterFile LoadModelParameterFile(const std::string& name_or_path, const std::string& model_name,
                                           const gen::ParameterInfo* info, int count);
 
 // Throws InputError "<where>: <key>: ..." if `value` is outside the range of the

@@ -21,10 +21,10 @@
 namespace heli {
 
 struct PidGains {
-  double collective_trim = 0.0;  // [1] collective feedforward
+  double collective_trim = 0.0;               // [1] collective feedforward
   double kp_z = 0.0, ki_z = 0.0, kd_z = 0.0;  // [1/m], [1/(m s)], [s/m]
   double kp_x = 0.0, ki_x = 0.0, kd_x = 0.0;
-  double k_pitch = 0.0, k_pitch_rate = 0.0;   // [1/rad], [s/rad]
+  double k_pitch = 0.0, k_pitch_rate = 0.0;  // [1/rad], [s/rad]
   double kp_y = 0.0, ki_y = 0.0, kd_y = 0.0;
   double k_roll = 0.0, k_roll_rate = 0.0;
   double kp_yaw = 0.0, ki_yaw = 0.0, kd_yaw = 0.0;  // [1/rad], [1/(rad s)], [s/rad]
@@ -47,9 +47,8 @@ class PidController : public Controller {
   int num_internal_states() const override { return 4; }
   InputVector Output(double t, const StateVector& x, const InternalVector& z,
                      const ReferenceSample& reference) const override;
-  void InternalDerivative(double t, const StateVector& x, const InternalVector& z,
-                          const ReferenceSample& reference, const InputVector& applied,
-                          InternalVector* z_dot) const override;
+  void InternalDerivative(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& reference,
+                          const InputVector& applied, InternalVector* z_dot) const override;
   std::vector<LogChannel> InternalChannels() const override;
   void InternalValues(const ControllerSnapshot& snapshot, double* values) const override;
 

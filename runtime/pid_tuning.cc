@@ -67,10 +67,9 @@ double PidTuningCost(const Scenario& scenario, const PidGains& gains, const PidT
   const PidController controller(gains, scenario.simulation.input_limit);
   InputRateRecorder rates(FlightLogColumns(controller), scenario.simulation.control_period_s,
                           scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s);
-  const SimulationResult result =
-      Simulate(PlantModel(scenario.parameters.values), controller, *scenario.reference,
-               WindField(scenario.wind, scenario.simulation.control_period_s), scenario.initial_state,
-               scenario.simulation, &rates);
+  const SimulationResult result = Simulate(PlantModel(scenario.parameters.values), controller, *scenario.reference,
+                                           WindField(scenario.wind, scenario.simulation.control_period_s),
+                                           scenario.initial_state, scenario.simulation, &rates);
   if (run != nullptr) *run = result;
   if (input_rate_rms != nullptr) *input_rate_rms = rates.Rms();
   double cost = result.metrics.rms_position_error_m + options.yaw_weight_m_per_rad * result.metrics.rms_yaw_error_rad +
@@ -90,11 +89,10 @@ double PidTuningCost(const Scenario& scenario, const PidGains& gains, const PidT
   const PidController high_gain(scaled, scenario.simulation.input_limit);
   SimulationOptions delayed = scenario.simulation;
   delayed.input_delay_s += options.delay_margin_s;
-  const bool gain_margin_met =
-      !Simulate(PlantModel(scenario.parameters.values), high_gain, *scenario.reference,
-                WindField(scenario.wind, scenario.simulation.control_period_s), scenario.initial_state,
-                scenario.simulation)
-           .diverged;
+  const bool gain_margin_met = !Simulate(PlantModel(scenario.parameters.values), high_gain, *scenario.reference,
+                                         WindField(scenario.wind, scenario.simulation.control_period_s),
+                                         scenario.initial_state, scenario.simulation)
+                                    .diverged;
   const bool delay_margin_met =
       !Simulate(PlantModel(scenario.parameters.values), controller, *scenario.reference,
                 WindField(scenario.wind, scenario.simulation.control_period_s), scenario.initial_state, delayed)
@@ -118,9 +116,9 @@ PidTuningResult TunePid(const Scenario& scenario, const PidGains& start, const P
   };
   NelderMeadOptions nm;
   nm.max_evaluations = options.max_evaluations;
-  const NelderMeadResult best = MinimiseNelderMead(
-      [&](const Eigen::VectorXd& v) { return PidTuningCost(scenario, gains_at(v), options); },
-      Eigen::VectorXd::Zero(groups.size()), nm);
+  const NelderMeadResult best =
+      MinimiseNelderMead([&](const Eigen::VectorXd& v) { return PidTuningCost(scenario, gains_at(v), options); },
+                         Eigen::VectorXd::Zero(groups.size()), nm);
 
   PidTuningResult result;
   result.start = start;

@@ -162,11 +162,8 @@ namespace {
 
 std::vector<WaypointReference::Waypoint> SquareCorners(const SquareReference::Options& o) {
   const double down = -o.altitude_m;
-  const Eigen::Vector3d corners[5] = {{0.0, 0.0, down},
-                                      {o.side_m, 0.0, down},
-                                      {o.side_m, o.side_m, down},
-                                      {0.0, o.side_m, down},
-                                      {0.0, 0.0, down}};
+  const Eigen::Vector3d corners[5] = {
+      {0.0, 0.0, down}, {o.side_m, 0.0, down}, {o.side_m, o.side_m, down}, {0.0, o.side_m, down}, {0.0, 0.0, down}};
   std::vector<WaypointReference::Waypoint> points;
   for (int k = 0; k < 5; ++k) points.push_back({o.start_s + k * o.leg_duration_s, corners[k], 0.0});
   return points;
@@ -178,8 +175,9 @@ SquareReference::SquareReference(const Options& options)
     : options_(options), path_(SquareCorners(options), options.profile) {
   if (!(options.side_m > 0.0) || !(options.leg_duration_s > 0.0) || !(options.heading_blend_s >= 0.0) ||
       !(options.heading_blend_s < options.leg_duration_s) || !(options.start_s >= 0.0)) {
-    throw InputError("square reference: need side_m > 0, leg_duration_s > 0, start_s >= 0 and "
-                     "0 <= heading_blend_s < leg_duration_s");
+    throw InputError(
+        "square reference: need side_m > 0, leg_duration_s > 0, start_s >= 0 and "
+        "0 <= heading_blend_s < leg_duration_s");
   }
 }
 
@@ -208,9 +206,8 @@ ReferenceSample SquareReference::Evaluate(double t) const {
 std::string SquareReference::Describe() const {
   std::ostringstream s;
   s << (options_.profile == LegProfile::kMinimumSnap ? "minimum-snap " : "minimum-jerk ") << "square, side "
-    << options_.side_m << " m at " << options_.altitude_m << " m altitude, legs of "
-    << options_.leg_duration_s << " s from t = " << options_.start_s << " s, heading blend "
-    << options_.heading_blend_s << " s";
+    << options_.side_m << " m at " << options_.altitude_m << " m altitude, legs of " << options_.leg_duration_s
+    << " s from t = " << options_.start_s << " s, heading blend " << options_.heading_blend_s << " s";
   return s.str();
 }
 
@@ -237,18 +234,18 @@ ReferenceSample SpiralReference::Evaluate(double t) const {
 
 std::string SpiralReference::Describe() const {
   std::ostringstream s;
-  s << "descending spiral, radius " << options_.radius_m << " m, period " << options_.period_s
-    << " s, from " << options_.start_altitude_m << " m descending at " << options_.descent_rate_mps
-    << " m/s, yaw " << options_.yaw_rad << " rad";
+  s << "descending spiral, radius " << options_.radius_m << " m, period " << options_.period_s << " s, from "
+    << options_.start_altitude_m << " m descending at " << options_.descent_rate_mps << " m/s, yaw " << options_.yaw_rad
+    << " rad";
   return s.str();
 }
 
 FigureEightReference::FigureEightReference(const Options& options) : options_(options) {
-  if (!(options.length_m > 0.0) || !(options.width_m > 0.0) || !(options.period_s > 0.0) ||
-      !(options.ramp_s > 0.0) || !(options.start_s >= 0.0) || !std::isfinite(options.altitude_m) ||
-      !std::isfinite(options.axis_heading_rad)) {
-    throw InputError("figure-eight reference: need length_m > 0, width_m > 0, period_s > 0, ramp_s > 0, "
-                     "start_s >= 0 and a finite altitude and axis heading");
+  if (!(options.length_m > 0.0) || !(options.width_m > 0.0) || !(options.period_s > 0.0) || !(options.ramp_s > 0.0) ||
+      !(options.start_s >= 0.0) || !std::isfinite(options.altitude_m) || !std::isfinite(options.axis_heading_rad)) {
+    throw InputError(
+        "figure-eight reference: need length_m > 0, width_m > 0, period_s > 0, ramp_s > 0, "
+        "start_s >= 0 and a finite altitude and axis heading");
   }
 }
 

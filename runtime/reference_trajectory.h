@@ -7,11 +7,10 @@
 // square); controllers wrap the heading error with WrapAngle.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/minimum_snap_spline.h"
 
@@ -23,10 +22,10 @@ struct ReferenceSample {
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // [m/s^2]
   Eigen::Vector3d jerk = Eigen::Vector3d::Zero();          // [m/s^3]
   Eigen::Vector3d snap = Eigen::Vector3d::Zero();          // [m/s^4]
-  double yaw = 0.0;               // [rad], unwrapped
-  double yaw_rate = 0.0;          // [rad/s]
-  double yaw_acceleration = 0.0;  // [rad/s^2]
-  double yaw_jerk = 0.0;          // [rad/s^3]
+  double yaw = 0.0;                                        // [rad], unwrapped
+  double yaw_rate = 0.0;                                   // [rad/s]
+  double yaw_acceleration = 0.0;                           // [rad/s^2]
+  double yaw_jerk = 0.0;                                   // [rad/s^3]
 };
 
 // Angle wrapped into (-pi, pi].
@@ -112,8 +111,8 @@ class SquareReference : public ReferenceTrajectory {
  public:
   struct Options {
     double side_m = 20.0;
-    double altitude_m = 10.0;        // above the origin (NED down = -altitude)
-    double start_s = 5.0;            // hover before the first leg
+    double altitude_m = 10.0;  // above the origin (NED down = -altitude)
+    double start_s = 5.0;      // hover before the first leg
     double leg_duration_s = 10.0;
     double heading_blend_s = 1.5;
     LegProfile profile = LegProfile::kMinimumJerk;  // legs and heading turns
@@ -166,13 +165,13 @@ class SpiralReference : public ReferenceTrajectory {
 class FigureEightReference : public ReferenceTrajectory {
  public:
   struct Options {
-    double length_m = 24.0;          // extent along the long axis (2 a)
-    double width_m = 12.0;           // extent across (b); length / 2 is Gerono's own shape
-    double altitude_m = 10.0;        // above the origin (NED down = -altitude)
-    double axis_heading_rad = 0.0;   // direction of the long axis, from north
-    double period_s = 30.0;          // one lap at full phase rate
-    double start_s = 5.0;            // hover at the crossing point before the ramp
-    double ramp_s = 10.0;            // ramp-in of the phase rate, > 0
+    double length_m = 24.0;         // extent along the long axis (2 a)
+    double width_m = 12.0;          // extent across (b); length / 2 is Gerono's own shape
+    double altitude_m = 10.0;       // above the origin (NED down = -altitude)
+    double axis_heading_rad = 0.0;  // direction of the long axis, from north
+    double period_s = 30.0;         // one lap at full phase rate
+    double start_s = 5.0;           // hover at the crossing point before the ramp
+    double ramp_s = 10.0;           // ramp-in of the phase rate, > 0
   };
   explicit FigureEightReference(const Options& options);
   ReferenceSample Evaluate(double t) const override;

@@ -66,9 +66,18 @@ struct CsvField {
   const char* unit;
 };
 constexpr CsvField kFields[] = {
-    {"time", "s"},          {"north", "m"},         {"east", "m"},         {"down", "m"},
-    {"yaw", "rad"},         {"v_north", "m/s"},     {"v_east", "m/s"},     {"v_down", "m/s"},
-    {"a_north", "m/s^2"},   {"a_east", "m/s^2"},    {"a_down", "m/s^2"},   {"yaw_rate", "rad/s"},
+    {"time", "s"},
+    {"north", "m"},
+    {"east", "m"},
+    {"down", "m"},
+    {"yaw", "rad"},
+    {"v_north", "m/s"},
+    {"v_east", "m/s"},
+    {"v_down", "m/s"},
+    {"a_north", "m/s^2"},
+    {"a_east", "m/s^2"},
+    {"a_down", "m/s^2"},
+    {"yaw_rate", "rad/s"},
     {"yaw_acceleration", "rad/s^2"},
 };
 
@@ -128,7 +137,8 @@ std::shared_ptr<const SampledReference> LoadCsvReference(const std::string& path
   for (const char* name : {"time", "north", "east", "down", "yaw"}) {
     if (column(name) == nullptr) {
       for (const CsvField& f : kFields) {
-        if (std::string(f.name) == name) throw InputError(header + "missing column '" + CsvHeaderField(name, f.unit) + "'");
+        if (std::string(f.name) == name)
+          throw InputError(header + "missing column '" + CsvHeaderField(name, f.unit) + "'");
       }
     }
   }
@@ -142,7 +152,8 @@ std::shared_ptr<const SampledReference> LoadCsvReference(const std::string& path
   };
   const bool velocity = group("v_north", "v_east", "v_down", "velocity");
   const bool acceleration = group("a_north", "a_east", "a_down", "acceleration");
-  if (acceleration && !velocity) throw InputError(header + "acceleration columns need the velocity columns v_north, v_east, v_down");
+  if (acceleration && !velocity)
+    throw InputError(header + "acceleration columns need the velocity columns v_north, v_east, v_down");
   if (column("yaw_acceleration") != nullptr && column("yaw_rate") == nullptr) {
     throw InputError(header + "column yaw_acceleration needs the column yaw_rate");
   }
@@ -152,7 +163,8 @@ std::shared_ptr<const SampledReference> LoadCsvReference(const std::string& path
   for (const CsvColumn& c : table.columns) {
     for (size_t i = 0; i < rows; ++i) {
       if (!std::isfinite(c.values[i])) {
-        throw InputError(path + ":" + std::to_string(table.line_numbers[i]) + ": column '" + c.name + "': value is not finite");
+        throw InputError(path + ":" + std::to_string(table.line_numbers[i]) + ": column '" + c.name +
+                         "': value is not finite");
       }
     }
   }

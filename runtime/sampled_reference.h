@@ -20,11 +20,10 @@
 // at least two rows, time strictly increasing; any other column is an error.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/minimum_snap_spline.h"
 #include "runtime/reference_trajectory.h"

@@ -8,8 +8,8 @@
 
 #include "runtime/actuators.h"
 #include "runtime/controller_registry.h"
-#include "runtime/errors.h"
 #include "runtime/data_directory.h"
+#include "runtime/errors.h"
 #include "runtime/sampled_reference.h"
 #include "runtime/sensors.h"
 #include "runtime/state_estimation.h"
@@ -41,12 +41,12 @@ class ScenarioReader {
   YAML::Node Child(const YAML::Node& node, const std::string& key, const std::string& name) const {
     return RequireKey(path_, node, key, name);
   }
-  double Number(const YAML::Node& node, const std::string& key, const std::string& name, double min,
-                bool strict, double max = kUnbounded) const {
+  double Number(const YAML::Node& node, const std::string& key, const std::string& name, double min, bool strict,
+                double max = kUnbounded) const {
     return ReadBoundedDouble(path_, Child(node, key, name), Join(key, name), min, strict, max);
   }
-  double NumberOr(const YAML::Node& node, const std::string& key, const std::string& name, double fallback,
-                  double min, bool strict, double max = kUnbounded) const {
+  double NumberOr(const YAML::Node& node, const std::string& key, const std::string& name, double fallback, double min,
+                  bool strict, double max = kUnbounded) const {
     return node[name] ? Number(node, key, name, min, strict, max) : fallback;
   }
   Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& key, const std::string& name) const {
@@ -145,8 +145,8 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
     o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
     o.leg_duration_s = r.Number(node, key, "leg_duration_s", 0.0, true);
-    o.heading_blend_s = r.NumberOr(node, key, "heading_blend_s", o.heading_blend_s, 0.0, false,
-                                   0.999 * o.leg_duration_s);
+    o.heading_blend_s =
+        r.NumberOr(node, key, "heading_blend_s", o.heading_blend_s, 0.0, false, 0.999 * o.leg_duration_s);
     return std::make_shared<SquareReference>(o);
   }
   if (*type == "spiral") {
@@ -160,8 +160,9 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     return std::make_shared<SpiralReference>(o);
   }
   if (*type == "figure_eight") {
-    r.Keys(node, key, {"type", "length_m", "width_m", "altitude_m", "axis_heading_rad", "peak_speed_mps", "period_s",
-                       "start_s", "ramp_s"});
+    r.Keys(node, key,
+           {"type", "length_m", "width_m", "altitude_m", "axis_heading_rad", "peak_speed_mps", "period_s", "start_s",
+            "ramp_s"});
     FigureEightReference::Options o;
     o.length_m = r.Number(node, key, "length_m", 0.0, true);
     o.width_m = r.NumberOr(node, key, "width_m", 0.5 * o.length_m, 0.0, true);
@@ -193,8 +194,9 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
   r.Keys(node, key, {"type", "points", "leg_profile", "through"});
   const bool through = node["through"] && ReadBool(r.path(), node["through"], "reference.through");
   if (through && node["leg_profile"]) {
-    ThrowYamlError(r.path(), node["leg_profile"], "reference.leg_profile",
-                   "applies to rest-to-rest legs; waypoints flown through (through: true) follow one minimum-snap path");
+    ThrowYamlError(
+        r.path(), node["leg_profile"], "reference.leg_profile",
+        "applies to rest-to-rest legs; waypoints flown through (through: true) follow one minimum-snap path");
   }
   const YAML::Node points = r.Child(node, key, "points");
   if (!points.IsSequence() || points.size() == 0) {
@@ -208,7 +210,8 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
     if (!waypoints.empty() && !(time > waypoints.back().time_s)) {
       ThrowYamlError(r.path(), points[i]["time_s"], k + ".time_s", "must be later than the previous waypoint's");
     }
-    waypoints.push_back({time, r.Vector3(points[i], k, "position_m"), r.NumberOr(points[i], k, "yaw_rad", 0.0, -1e6, false)});
+    waypoints.push_back(
+        {time, r.Vector3(points[i], k, "position_m"), r.NumberOr(points[i], k, "yaw_rad", 0.0, -1e6, false)});
   }
   if (through) return std::make_shared<WaypointPathReference>(waypoints);
   return std::make_shared<WaypointReference>(waypoints, profile());
@@ -222,21 +225,25 @@ void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind
     r.Keys(g, key, {"shape", "axes", "start_s", "magnitude", "direction", "duration_s"});
     GustOptions& gust = wind->gust;
     gust.enabled = true;
-    gust.shape = r.Choice(g, key, "shape", {"step", "one_minus_cosine"}) == "step" ? GustOptions::Shape::kStep
-                                                                                  : GustOptions::Shape::kOneMinusCosine;
-    gust.axes = r.Choice(g, key, "axes", {"body", "ned"}) == "body" ? GustOptions::Axes::kBody : GustOptions::Axes::kNed;
+    gust.shape = r.Choice(g, key, "shape", {"step", "one_minus_cosine"}) == "step"
+                     ? GustOptions::Shape::kStep
+                     : GustOptions::Shape::kOneMinusCosine;
+    gust.axes =
+        r.Choice(g, key, "axes", {"body", "ned"}) == "body" ? GustOptions::Axes::kBody : GustOptions::Axes::kNed;
     gust.start_s = r.Number(g, key, "start_s", 0.0, false);
     gust.magnitude_mps = r.Number(g, key, "magnitude", 0.0, false);
     if (g["direction"]) gust.direction = r.Vector3(g, key, "direction");
     const bool cosine = gust.shape == GustOptions::Shape::kOneMinusCosine;
-    gust.duration_s = cosine ? r.Number(g, key, "duration_s", 0.0, true) : r.NumberOr(g, key, "duration_s", 0.0, 0.0, false);
+    gust.duration_s =
+        cosine ? r.Number(g, key, "duration_s", 0.0, true) : r.NumberOr(g, key, "duration_s", 0.0, 0.0, false);
   }
   if (const YAML::Node t = node["turbulence"]) {
     const std::string key = "wind.turbulence";
     r.Keys(t, key, {"seed", "intensity_mps", "scale_length_m", "airspeed_mps"});
     TurbulenceOptions& turb = wind->turbulence;
     turb.enabled = true;
-    turb.seed = static_cast<std::uint32_t>(ReadBoundedInt(r.path(), r.Child(t, key, "seed"), key + ".seed", 0, kMaxSeed));
+    turb.seed =
+        static_cast<std::uint32_t>(ReadBoundedInt(r.path(), r.Child(t, key, "seed"), key + ".seed", 0, kMaxSeed));
     turb.intensity_mps = r.Number(t, key, "intensity_mps", 0.0, false);
     turb.scale_length_m = r.Number(t, key, "scale_length_m", 0.0, true);
     turb.airspeed_mps = r.Number(t, key, "airspeed_mps", 0.0, true);
@@ -312,7 +319,8 @@ SensorOptions LoadScenarioSensors(const ScenarioReader& r, const YAML::Node& nod
     if (node["preset"] && node["file"]) ThrowYamlError(r.path(), node, key, "give either preset or file, not both");
     const std::string which = node["preset"] ? "preset" : "file";
     SensorOptions o = load_set(node[which], Join(key, which));
-    if (node["seed"]) o.seed = static_cast<std::uint32_t>(ReadBoundedInt(r.path(), node["seed"], Join(key, "seed"), 0, kMaxSeed));
+    if (node["seed"])
+      o.seed = static_cast<std::uint32_t>(ReadBoundedInt(r.path(), node["seed"], Join(key, "seed"), 0, kMaxSeed));
     return o;
   }
   return LoadSensorOptions(r.path(), node, key);
@@ -337,8 +345,9 @@ void LoadEstimator(const ScenarioReader& r, const YAML::Node& node, EstimationOp
 
 Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
   const ScenarioReader r(path);
-  r.Keys(root, "", {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state",
-                    "reference", "events", "wind", "controller", "metrics", "actuators", "sensors", "estimator"});
+  r.Keys(root, "",
+         {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state", "reference",
+          "events", "wind", "controller", "metrics", "actuators", "sensors", "estimator"});
   Scenario s;
   s.path = path;
   s.overrides = overrides;
@@ -351,7 +360,8 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
 
   if (const YAML::Node n = root["simulation"]) {
     r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s"});
-    sim.control_period_s = r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true, sim.duration_s);
+    sim.control_period_s =
+        r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true, sim.duration_s);
     if (n["plant_substeps"]) {
       sim.plant_substeps = ReadBoundedInt(path, n["plant_substeps"], "simulation.plant_substeps", 1, 1000);
     }
@@ -377,7 +387,8 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
       const std::string k = "events[" + std::to_string(i) + "]";
       r.Keys(events[i], k, {"type", "time_s", "mass_kg"});
       r.Choice(events[i], k, "type", {"mass_change"});
-      sim.mass_changes.push_back({r.Number(events[i], k, "time_s", 0.0, false), r.Number(events[i], k, "mass_kg", 0.0, true)});
+      sim.mass_changes.push_back(
+          {r.Number(events[i], k, "time_s", 0.0, false), r.Number(events[i], k, "mass_kg", 0.0, true)});
     }
   }
 
@@ -392,7 +403,8 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   sim.estimation.observer_parameters = s.design_parameters.values;
   s.controller_name = r.Text(controller, "controller", "name");
   if (controller["derivatives"]) {
-    StringToDerivativeSource(r.Choice(controller, "controller", "derivatives", DerivativeSourceNames()), &s.derivatives);
+    StringToDerivativeSource(r.Choice(controller, "controller", "derivatives", DerivativeSourceNames()),
+                             &s.derivatives);
   }
   if (const YAML::Node gains = controller["gains"]) {
     std::vector<std::string> names;
@@ -411,8 +423,8 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
     sim.metrics_start_s = r.NumberOr(n, "metrics", "window_start_s", 0.0, 0.0, false);
     // A window reaching past the end of the run is clipped to it (so that shortening a
     // run with --set duration_s=... needs no second override).
-    sim.metrics_end_s = std::min(
-        sim.duration_s, r.NumberOr(n, "metrics", "window_end_s", sim.duration_s, sim.metrics_start_s, false));
+    sim.metrics_end_s =
+        std::min(sim.duration_s, r.NumberOr(n, "metrics", "window_end_s", sim.duration_s, sim.metrics_start_s, false));
   }
 
   // Initial state: trimmed on the reference's start and/or given state by state.

@@ -33,7 +33,7 @@ struct Scenario {
   std::string name;
   std::string description;
   std::vector<std::string> overrides;  // as given, "KEY=VALUE"
-  ParameterSet parameters;         // the plant: the truth, which only the simulator reads
+  ParameterSet parameters;             // the plant: the truth, which only the simulator reads
   // What the controllers believe (controller.design_parameters and
   // controller.design_parameter_scale): values already scaled; `name` and `path` of the set.
   ParameterSet design_parameters;

@@ -1,10 +1,9 @@
 #include "runtime/sensors.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <sstream>
-
-#include <Eigen/Geometry>
 
 #include "generated/ins_ekf/quaternion_from_euler.h"
 #include "runtime/data_directory.h"
@@ -152,8 +151,8 @@ SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
     r.Number(n, key, "rate_hz", 0.0, true, &o.imu.rate_hz);
     if (const YAML::Node g = n["gyro"]) {
       const std::string k = r.Key(key, "gyro");
-      r.Keys(g, k, {"noise_density_rad_s_sqrt_hz", "bias_rad_s", "bias_random_walk_rad_s2_sqrt_hz",
-                    "scale_factor_error"});
+      r.Keys(g, k,
+             {"noise_density_rad_s_sqrt_hz", "bias_rad_s", "bias_random_walk_rad_s2_sqrt_hz", "scale_factor_error"});
       r.Number(g, k, "noise_density_rad_s_sqrt_hz", 0.0, false, &o.imu.gyro_noise_density_rad_s_sqrt_hz);
       r.Vector(g, k, "bias_rad_s", &o.imu.gyro_bias_rad_s);
       r.Number(g, k, "bias_random_walk_rad_s2_sqrt_hz", 0.0, false, &o.imu.gyro_bias_random_walk_rad_s2_sqrt_hz);
@@ -161,8 +160,7 @@ SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
     }
     if (const YAML::Node a = n["accel"]) {
       const std::string k = r.Key(key, "accel");
-      r.Keys(a, k, {"noise_density_mps2_sqrt_hz", "bias_mps2", "bias_random_walk_mps3_sqrt_hz",
-                    "scale_factor_error"});
+      r.Keys(a, k, {"noise_density_mps2_sqrt_hz", "bias_mps2", "bias_random_walk_mps3_sqrt_hz", "scale_factor_error"});
       r.Number(a, k, "noise_density_mps2_sqrt_hz", 0.0, false, &o.imu.accel_noise_density_mps2_sqrt_hz);
       r.Vector(a, k, "bias_mps2", &o.imu.accel_bias_mps2);
       r.Number(a, k, "bias_random_walk_mps3_sqrt_hz", 0.0, false, &o.imu.accel_bias_random_walk_mps3_sqrt_hz);
@@ -171,8 +169,9 @@ SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
   }
   if (const YAML::Node n = node["gnss"]) {
     const std::string key = r.Key(key_path, "gnss");
-    r.Keys(n, key, {"enabled", "rate_hz", "latency_s", "position_std_horizontal_m", "position_std_vertical_m",
-                    "velocity_std_horizontal_mps", "velocity_std_vertical_mps"});
+    r.Keys(n, key,
+           {"enabled", "rate_hz", "latency_s", "position_std_horizontal_m", "position_std_vertical_m",
+            "velocity_std_horizontal_mps", "velocity_std_vertical_mps"});
     o.gnss.enabled = r.Enabled(n, key);
     r.Number(n, key, "rate_hz", 0.0, true, &o.gnss.rate_hz);
     r.Number(n, key, "latency_s", 0.0, false, &o.gnss.latency_s);
@@ -266,8 +265,8 @@ SensorSuite::SensorSuite(const SensorOptions& options, double gravity_mps2)
 
 void SensorSuite::Sample(double t, const StateVector& x, const StateVector& x_dot, std::vector<Measurement>* out) {
   if (!std::isfinite(t) || (have_time_ && !(t > last_time_s_))) {
-    throw InputError("sensor suite: Sample times must be finite and increase (t = " + std::to_string(t) +
-                     " s after " + std::to_string(last_time_s_) + " s)");
+    throw InputError("sensor suite: Sample times must be finite and increase (t = " + std::to_string(t) + " s after " +
+                     std::to_string(last_time_s_) + " s)");
   }
   have_time_ = true;
   last_time_s_ = t;
@@ -285,8 +284,8 @@ void SensorSuite::Sample(double t, const StateVector& x, const StateVector& x_do
     const Eigen::Vector3d rates = x.segment<3>(plant::state::kRollRate);
     ImuMeasurement m;
     m.time_s = t;
-    m.gyro_rad_s = (Eigen::Vector3d::Ones() + imu.gyro_scale_factor_error).cwiseProduct(rates) +
-                   gyro_bias_rad_s() + imu.gyro_noise_density_rad_s_sqrt_hz * root_rate * gyro_noise_.Next3();
+    m.gyro_rad_s = (Eigen::Vector3d::Ones() + imu.gyro_scale_factor_error).cwiseProduct(rates) + gyro_bias_rad_s() +
+                   imu.gyro_noise_density_rad_s_sqrt_hz * root_rate * gyro_noise_.Next3();
     m.accel_mps2 = (Eigen::Vector3d::Ones() + imu.accel_scale_factor_error).cwiseProduct(last_specific_force_) +
                    accel_bias_mps2() + imu.accel_noise_density_mps2_sqrt_hz * root_rate * accel_noise_.Next3();
     last_imu_ = m;

@@ -9,14 +9,13 @@
 // models and the sources of the typical values.
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <variant>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/controller.h"
 #include "runtime/plant_types.h"
@@ -122,8 +121,7 @@ void ValidateSensorOptions(const SensorOptions& options);
 // The `sensors:` node of a YAML document (docs/estimator.md), as strictly as the scenario
 // loader: an unknown key, a wrong type, a negative noise or a zero rate is an InputError
 // naming the file, line and key.  Absent sensors stay disabled.
-SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
-                                const std::string& key_path);
+SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node, const std::string& key_path);
 
 // A sensor-set file: `name`, `description` and a `sensors:` node.
 SensorOptions LoadSensorOptionsFile(const std::string& path);

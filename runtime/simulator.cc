@@ -1,8 +1,8 @@
 #include "runtime/simulator.h"
 
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "runtime/errors.h"
@@ -14,8 +14,8 @@ namespace {
 namespace st = plant::state;
 
 // [plant state | servo states | controller internal states]
-using SimVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor,
-                                kNumStates + 2 * kNumInputs + kMaxControllerStates, 1>;
+using SimVector =
+    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kNumStates + 2 * kNumInputs + kMaxControllerStates, 1>;
 
 // Classical RK4 is stable for h |lambda| up to about 2.8; the servos must stay well inside.
 constexpr double kMaxServoStepProduct = 2.0;
@@ -147,7 +147,8 @@ class MetricsAccumulator {
     }
     for (int i = 0; i < kNumInputs; ++i) {
       m.rms_input_rate_per_s[i] = rate_samples_ > 0 ? std::sqrt(sum_input_rate_[i] / rate_samples_) : 0.0;
-      result->saturated_fraction_by_input[i] = samples_ > 0 ? static_cast<double>(saturated_by_input_[i]) / samples_ : 0.0;
+      result->saturated_fraction_by_input[i] =
+          samples_ > 0 ? static_cast<double>(saturated_by_input_[i]) / samples_ : 0.0;
     }
     result->metrics = m;
     result->saturated_fraction = samples_ > 0 ? static_cast<double>(saturated_) / samples_ : 0.0;
@@ -219,12 +220,11 @@ class ClosedLoopRun {
   void ValidateOptions() const {
     const SimulationOptions& o = options_;
     if (!(o.control_period_s > 0.0) || o.plant_substeps < 1 || !(o.duration_s >= 0.0) || !(o.input_limit > 0.0)) {
-      throw InputError(
-          "simulation: need control_period_s > 0, plant_substeps >= 1, duration_s >= 0, input_limit > 0");
+      throw InputError("simulation: need control_period_s > 0, plant_substeps >= 1, duration_s >= 0, input_limit > 0");
     }
     if (nz_ < 0 || nz_ > kMaxControllerStates) {
-      throw InputError("controller " + controller_.name() + ": " + std::to_string(nz_) +
-                       " internal states, at most " + std::to_string(kMaxControllerStates) + " supported");
+      throw InputError("controller " + controller_.name() + ": " + std::to_string(nz_) + " internal states, at most " +
+                       std::to_string(kMaxControllerStates) + " supported");
     }
     if (!(o.input_delay_s >= 0.0) || !std::isfinite(o.input_delay_s)) {
       throw InputError("simulation: input_delay_s must be a finite number >= 0 s");
@@ -384,7 +384,8 @@ class ClosedLoopRun {
       Diverge(t_next, e.what());
       return false;
     }
-    const std::string violation = EnvelopeViolation(y_.head<kNumStates>(), reference_.Evaluate(t + options_.control_period_s), options_.envelope);
+    const std::string violation =
+        EnvelopeViolation(y_.head<kNumStates>(), reference_.Evaluate(t + options_.control_period_s), options_.envelope);
     if (!violation.empty() || !y_.allFinite()) {
       Diverge(t_next, violation.empty() ? "non-finite controller state" : violation);
       return false;
@@ -406,21 +407,21 @@ class ClosedLoopRun {
   FlightRecorder* recorder_;
   const int nz_;
   ServoBank servos_;
-  const int ns_;                         // servo states
-  const bool ideal_actuators_;           // no servo, no delay: the commands act directly
+  const int ns_;                // servo states
+  const bool ideal_actuators_;  // no servo, no delay: the commands act directly
   TransportDelay delay_;
   MetricsAccumulator metrics_;
   std::vector<bool> mass_applied_;
   SimulationResult result_;
   SimVector y_;
-  double inflow_ = 0.0;                  // warm start of the inflow solve
+  double inflow_ = 0.0;  // warm start of the inflow solve
   bool first_sample_ = true;
   InputVector commanded_ = InputVector::Zero();  // the controller's saturated command
   InputVector held_ = InputVector::Zero();       // inputs acting on the plant at the sample
   std::vector<double> row_;
   int num_internal_channels_ = -1;
   std::unique_ptr<StateEstimation> estimation_;  // null: the controller reads the truth, no sensors
-  StateVector seen_ = StateVector::Zero();         // what the controller read at the last sample
+  StateVector seen_ = StateVector::Zero();       // what the controller read at the last sample
 };
 
 }  // namespace

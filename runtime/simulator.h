@@ -119,9 +119,8 @@ std::vector<LogChannel> FlightLogColumns(const Controller& controller, const Sim
 
 // Runs one simulation.  `plant` and `wind` are taken by value: the run changes the
 // plant's mass and advances the turbulence.  Throws InputError on invalid options.
-SimulationResult Simulate(PlantModel plant, const Controller& controller,
-                          const ReferenceTrajectory& reference, WindField wind,
-                          const StateVector& initial_state, const SimulationOptions& options,
+SimulationResult Simulate(PlantModel plant, const Controller& controller, const ReferenceTrajectory& reference,
+                          WindField wind, const StateVector& initial_state, const SimulationOptions& options,
                           FlightRecorder* recorder = nullptr);
 
 }  // namespace heli

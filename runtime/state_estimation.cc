@@ -1,9 +1,8 @@
 #include "runtime/state_estimation.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "runtime/errors.h"
 #include "runtime/reference_trajectory.h"
@@ -16,8 +15,8 @@ namespace st = plant::state;
 constexpr EstimatorType kEstimatorTypes[] = {EstimatorType::kTruth, EstimatorType::kEkf};
 
 Eigen::Matrix3d BodyToNed(const Eigen::Vector3d& euler) {
-  return (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
+  return (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
 
@@ -191,7 +190,8 @@ void StateEstimation::AddColumns(const SensorSuite& sensors, const double* senso
   }
   const char* const axes[3] = {"x", "y", "z"};
   const Eigen::Vector3d gyro_bias = sensors.gyro_bias_rad_s(), accel_bias = sensors.accel_bias_mps2();
-  for (int i = 0; i < 3; ++i) row->Add(std::string("est_gyro_bias_") + axes[i], "rad/s", ekf_estimate.gyro_bias_rad_s(i));
+  for (int i = 0; i < 3; ++i)
+    row->Add(std::string("est_gyro_bias_") + axes[i], "rad/s", ekf_estimate.gyro_bias_rad_s(i));
   for (int i = 0; i < 3; ++i) {
     row->Add(std::string("est_accel_bias_") + axes[i], "m/s^2", ekf_estimate.accel_bias_mps2(i));
   }

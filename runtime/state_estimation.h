@@ -10,12 +10,11 @@
 // errors in the loop).  docs/estimator.md, docs/scenarios.md.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "runtime/ins_ekf.h"
 #include "runtime/log_row.h"
@@ -35,9 +34,9 @@ std::vector<std::string> EstimatorTypeNames();
 // Errors of the EKF's initial estimate against the true initial state (the filter starts
 // at t = 0 from truth + error, with its initial standard deviations at least these).
 struct InitialEstimateError {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();      // NED
-  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();    // NED
-  Eigen::Vector3d attitude_rad = Eigen::Vector3d::Zero();    // roll, pitch, yaw
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();    // NED
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();  // NED
+  Eigen::Vector3d attitude_rad = Eigen::Vector3d::Zero();  // roll, pitch, yaw
 };
 
 struct EstimationOptions {
@@ -61,9 +60,9 @@ void ValidateEstimationOptions(const EstimationOptions& options);
 // RMS and maximum of the estimate's error against the truth, over the metrics window.
 struct EstimationErrorMetrics {
   int samples = 0;
-  double rms_position_m = 0.0;   // |p_hat - p|
-  double rms_velocity_mps = 0.0; // |v_hat - v|
-  double rms_attitude_rad = 0.0; // angle of the rotation between the estimated and true attitudes
+  double rms_position_m = 0.0;    // |p_hat - p|
+  double rms_velocity_mps = 0.0;  // |v_hat - v|
+  double rms_attitude_rad = 0.0;  // angle of the rotation between the estimated and true attitudes
   double max_position_m = 0.0;
   double max_velocity_mps = 0.0;
   double max_attitude_rad = 0.0;

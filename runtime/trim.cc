@@ -1,10 +1,9 @@
 #include "runtime/trim.h"
 
+#include <Eigen/LU>
 #include <array>
 #include <cmath>
 #include <string>
-
-#include <Eigen/LU>
 
 #include "runtime/errors.h"
 
@@ -17,14 +16,12 @@ using TrimMatrix = Eigen::Matrix<double, kNumTrim, kNumTrim>;
 
 // Unknown states (after the four inputs) and the state rows that must vanish.
 constexpr std::array<int, 7> kTrimStates = {
-    plant::state::kFlapLon, plant::state::kFlapLat, plant::state::kFlybarLon,
-    plant::state::kFlybarLat, plant::state::kRoll, plant::state::kPitch,
-    plant::state::kYawGyroIntegral};
+    plant::state::kFlapLon, plant::state::kFlapLat, plant::state::kFlybarLon,      plant::state::kFlybarLat,
+    plant::state::kRoll,    plant::state::kPitch,   plant::state::kYawGyroIntegral};
 constexpr std::array<int, kNumTrim> kTrimRows = {
-    plant::state::kVNorth,   plant::state::kVEast,     plant::state::kVDown,
-    plant::state::kRollRate, plant::state::kPitchRate, plant::state::kYawRate,
-    plant::state::kFlapLon,  plant::state::kFlapLat,   plant::state::kFlybarLon,
-    plant::state::kFlybarLat, plant::state::kYawGyroIntegral};
+    plant::state::kVNorth,    plant::state::kVEast,     plant::state::kVDown,          plant::state::kRollRate,
+    plant::state::kPitchRate, plant::state::kYawRate,   plant::state::kFlapLon,        plant::state::kFlapLat,
+    plant::state::kFlybarLon, plant::state::kFlybarLat, plant::state::kYawGyroIntegral};
 
 void Unpack(const TrimVector& z, StateVector* x, InputVector* u) {
   *u = z.head<kNumInputs>();
@@ -38,9 +35,8 @@ void Unpack(const TrimVector& z, StateVector* x, InputVector* u) {
 // the thrust, and with it the Jacobian's thrust-tilt columns, vanishes).
 double HoverCollectiveGuess(const ParameterVector& p) {
   namespace pi = plant::parameter;
-  const double k1 = p(pi::kAirDensity) * p(pi::kRotorSpeed) * p(pi::kRotorRadius) *
-                    p(pi::kRotorRadius) * p(pi::kLiftCurveSlope) * p(pi::kBladeCount) *
-                    p(pi::kBladeChord) / 4.0;
+  const double k1 = p(pi::kAirDensity) * p(pi::kRotorSpeed) * p(pi::kRotorRadius) * p(pi::kRotorRadius) *
+                    p(pi::kLiftCurveSlope) * p(pi::kBladeCount) * p(pi::kBladeChord) / 4.0;
   const double tip_speed = p(pi::kRotorSpeed) * p(pi::kRotorRadius);
   const double gain = p(pi::kCollectiveLinkageGain) * p(pi::kServoGain);
   if (!(k1 > 0.0) || !(tip_speed > 0.0) || gain == 0.0) return 0.0;
@@ -52,8 +48,7 @@ double HoverCollectiveGuess(const ParameterVector& p) {
 
 }  // namespace
 
-TrimResult SolveTrim(const PlantModel& model, const TrimCondition& condition,
-                     const TrimOptions& options) {
+TrimResult SolveTrim(const PlantModel& model, const TrimCondition& condition, const TrimOptions& options) {
   StateVector x = StateVector::Zero();
   x(plant::state::kDown) = condition.down_m;
   x.segment<3>(plant::state::kVNorth) = condition.velocity_ned_mps;
@@ -70,8 +65,7 @@ TrimResult SolveTrim(const PlantModel& model, const TrimCondition& condition,
     StateVector f;
     StateMatrix df_dx;
     StateInputMatrix df_du;
-    model.Linearize(xt, ut, condition.wind_mps, v_im, &f, jac ? &df_dx : nullptr,
-                    jac ? &df_du : nullptr);
+    model.Linearize(xt, ut, condition.wind_mps, v_im, &f, jac ? &df_dx : nullptr, jac ? &df_du : nullptr);
     for (int row = 0; row < kNumTrim; ++row) {
       (*r)(row) = f(kTrimRows[row]);
       if (jac == nullptr) continue;
@@ -95,13 +89,12 @@ TrimResult SolveTrim(const PlantModel& model, const TrimCondition& condition,
     if (result.residual <= options.tolerance) break;
     if (it == options.max_iterations) {
       throw NumericalError("trim did not converge in " + std::to_string(it) +
-                           " Newton iterations (max |x_dot| = " + std::to_string(result.residual) +
-                           ")");
+                           " Newton iterations (max |x_dot| = " + std::to_string(result.residual) + ")");
     }
     const Eigen::FullPivLU<TrimMatrix> lu(jac);
     if (lu.rank() < kNumTrim) {
-      throw NumericalError("trim: Jacobian is singular (rank " + std::to_string(lu.rank()) +
-                           " of " + std::to_string(kNumTrim) + ")");
+      throw NumericalError("trim: Jacobian is singular (rank " + std::to_string(lu.rank()) + " of " +
+                           std::to_string(kNumTrim) + ")");
     }
     const TrimVector step = lu.solve(-r);
     // Backtracking: accept the first step length that reduces the residual norm.

@@ -33,12 +33,11 @@ struct TrimResult {
   InputVector input = InputVector::Zero();
   RotorReport rotor;
   int iterations = 0;
-  double residual = 0.0;               // max |x_dot| over the trimmed rows
-  bool inputs_within_limits = false;   // every input in [-1, 1]
+  double residual = 0.0;              // max |x_dot| over the trimmed rows
+  bool inputs_within_limits = false;  // every input in [-1, 1]
 };
 
 // Throws NumericalError if Newton does not converge or its Jacobian is singular.
-TrimResult SolveTrim(const PlantModel& model, const TrimCondition& condition,
-                     const TrimOptions& options = {});
+TrimResult SolveTrim(const PlantModel& model, const TrimCondition& condition, const TrimOptions& options = {});
 
 }  // namespace heli

@@ -9,8 +9,7 @@ namespace heli {
 WindField::WindField(const WindOptions& options, double sample_period_s)
     : options_(options), sample_period_s_(sample_period_s), engine_(options.turbulence.seed) {
   const TurbulenceOptions& turb = options_.turbulence;
-  if (turb.enabled && (!(turb.intensity_mps >= 0.0) || !(turb.scale_length_m > 0.0) ||
-                       !(turb.airspeed_mps > 0.0))) {
+  if (turb.enabled && (!(turb.intensity_mps >= 0.0) || !(turb.scale_length_m > 0.0) || !(turb.airspeed_mps > 0.0))) {
     throw InputError("turbulence: need intensity_mps >= 0, scale_length_m > 0, airspeed_mps > 0");
   }
   if (turb.enabled) {
@@ -43,9 +42,7 @@ void WindField::StepLateral(Eigen::Vector2d* s, double h) {
   (*s)(1) = a * (*s)(1) + (1.0 - a) * 0.5 * (x1_prev + (*s)(0));
 }
 
-double WindField::LateralOutput(const Eigen::Vector2d& s) const {
-  return s(1) + std::sqrt(3.0) * (s(0) - s(1));
-}
+double WindField::LateralOutput(const Eigen::Vector2d& s) const { return s(1) + std::sqrt(3.0) * (s(0) - s(1)); }
 
 void WindField::Advance(double t) {
   if (!options_.turbulence.enabled) return;

@@ -6,10 +6,9 @@
 // Sect. 5.2 ("gusts of 9 m/s along the body frame x-, y- and z-axes").
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
-
-#include <Eigen/Core>
 
 #include "runtime/plant_types.h"
 

@@ -35,16 +35,16 @@ void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::
   throw InputError(YamlLocation(path, node), key, message);
 }
 
-YAML::Node RequireKey(const std::string& path, const YAML::Node& node,
-                      const std::string& key_path, const std::string& name) {
+YAML::Node RequireKey(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                      const std::string& name) {
   const std::string key = key_path.empty() ? name : key_path + "." + name;
   const YAML::Node child = node[name];
   if (!child.IsDefined() || child.IsNull()) ThrowYamlError(path, node, key, "missing");
   return child;
 }
 
-void RequireMapWithKeys(const std::string& path, const YAML::Node& node,
-                        const std::string& key_path, const std::vector<std::string>& allowed) {
+void RequireMapWithKeys(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                        const std::vector<std::string>& allowed) {
   const std::string key = key_path.empty() ? "(top level)" : key_path;
   if (!node.IsMap()) ThrowYamlError(path, node, key, "expected a map of keys");
   for (const auto& item : node) {
@@ -58,8 +58,7 @@ void RequireMapWithKeys(const std::string& path, const YAML::Node& node,
   }
 }
 
-double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
-                        const std::string& key_path) {
+double ReadFiniteDouble(const std::string& path, const YAML::Node& node, const std::string& key_path) {
   if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a number");
   const std::string text = node.Scalar();
   char* end = nullptr;
@@ -73,8 +72,8 @@ double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
   return value;
 }
 
-double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path,
-                         double min, bool strict, double max) {
+double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path, double min,
+                         bool strict, double max) {
   const double value = ReadFiniteDouble(path, node, key_path);
   if (strict ? !(value > min) : !(value >= min)) {
     std::ostringstream s;
@@ -89,13 +88,12 @@ double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const 
   return value;
 }
 
-int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path, int min,
-                   int max) {
+int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path, int min, int max) {
   const double value = ReadFiniteDouble(path, node, key_path);
   if (value != std::floor(value) || value < min || value > max) {
-    ThrowYamlError(path, node, key_path,
-                   "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
-                       node.Scalar());
+    ThrowYamlError(
+        path, node, key_path,
+        "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + node.Scalar());
   }
   return static_cast<int>(value);
 }
@@ -127,8 +125,7 @@ std::string ResolveRelativeTo(const std::string& file, const std::string& path) 
   return (slash == std::string::npos ? std::string(".") : file.substr(0, slash)) + "/" + path;
 }
 
-std::string ReadString(const std::string& path, const YAML::Node& node,
-                       const std::string& key_path) {
+std::string ReadString(const std::string& path, const YAML::Node& node, const std::string& key_path) {
   if (!node.IsScalar()) ThrowYamlError(path, node, key_path, "expected a string");
   return node.Scalar();
 }

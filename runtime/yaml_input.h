@@ -5,11 +5,11 @@
 //   params/foo.yaml:12:9: parameters.mass.value: expected a number, got 'heavy'
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 namespace heli {
 
@@ -26,42 +26,39 @@ YamlDocument LoadYamlFile(const std::string& path);
 std::string YamlLocation(const std::string& path, const YAML::Node& node);
 
 // Throws InputError "path:line:col: key: message" (with the key path kept in the error).
-[[noreturn]] void ThrowYamlError(const std::string& path, const YAML::Node& node,
-                                 const std::string& key, const std::string& message);
+[[noreturn]] void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::string& key,
+                                 const std::string& message);
 
 // Child `name` of map `node`; throws (naming `key_path`.name) if missing or null.
-YAML::Node RequireKey(const std::string& path, const YAML::Node& node,
-                      const std::string& key_path, const std::string& name);
+YAML::Node RequireKey(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                      const std::string& name);
 
 // Throws if `node` is not a map, or has a key that is not in `allowed`.
-void RequireMapWithKeys(const std::string& path, const YAML::Node& node,
-                        const std::string& key_path, const std::vector<std::string>& allowed);
+void RequireMapWithKeys(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                        const std::vector<std::string>& allowed);
 
 // A finite number; throws naming the key and quoting the offending text otherwise.
-double ReadFiniteDouble(const std::string& path, const YAML::Node& node,
-                        const std::string& key_path);
+double ReadFiniteDouble(const std::string& path, const YAML::Node& node, const std::string& key_path);
 
 // A finite number >= min (> min when `strict`), and optionally <= max.
-double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path,
-                         double min, bool strict, double max = std::numeric_limits<double>::infinity());
+double ReadBoundedDouble(const std::string& path, const YAML::Node& node, const std::string& key_path, double min,
+                         bool strict, double max = std::numeric_limits<double>::infinity());
 
 // An integer in [min, max].
-int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path,
-                   int min, int max);
+int ReadBoundedInt(const std::string& path, const YAML::Node& node, const std::string& key_path, int min, int max);
 
 // true/false.
 bool ReadBool(const std::string& path, const YAML::Node& node, const std::string& key_path);
 
 // A list of exactly `size` finite numbers.
-std::vector<double> ReadDoubleList(const std::string& path, const YAML::Node& node,
-                                   const std::string& key_path, int size);
+std::vector<double> ReadDoubleList(const std::string& path, const YAML::Node& node, const std::string& key_path,
+                                   int size);
 
 // `path` as written in `file` (a scenario, a gains file): as is when absolute, else
 // relative to the directory of `file`.
 std::string ResolveRelativeTo(const std::string& file, const std::string& path);
 
 // A scalar string.
-std::string ReadString(const std::string& path, const YAML::Node& node,
-                       const std::string& key_path);
+std::string ReadString(const std::string& path, const YAML::Node& node, const std::string& key_path);
 
 }  // namespace heli

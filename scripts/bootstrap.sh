@@ -28,5 +28,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+# Warnings are errors on the supported platform (Debian 12, GCC 12); elsewhere
+# HELI_WARNINGS_AS_ERRORS=OFF bash scripts/bootstrap.sh builds with warnings shown only.
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DHELI_WARNINGS_AS_ERRORS="${HELI_WARNINGS_AS_ERRORS:-ON}"
 cmake --build build -j "$(nproc)"

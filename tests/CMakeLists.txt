@@ -76,3 +76,6 @@ set_tests_properties(paper_logs_pinned PROPERTIES TIMEOUT 300)
 add_test(NAME downstream_project
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(downstream_project PROPERTIES LABELS install TIMEOUT 600)
+
+# The hand-written C++ follows .clang-format (tests/format_check.sh).
+add_test(NAME format_hand_written COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)

@@ -1,6 +1,10 @@
 // Actuators: the servo against the exact second-order step response (integrated with RK4
 // at the simulator's step), the rate limit and the stop, the transport delay exact at any
 // delay on the simulator's schedule, ideal channels bit for bit, and bad input.
+#include "runtime/actuators.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -8,9 +12,6 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
-#include "runtime/actuators.h"
 #include "runtime/errors.h"
 #include "runtime/rk4.h"
 #include "runtime/yaml_input.h"
@@ -26,7 +27,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 double StepResponse(double w, double zeta, double delta0, double u, double t) {
   if (t <= 0.0) return delta0;
   const double wd = w * std::sqrt(1.0 - zeta * zeta);
-  return u + (delta0 - u) * std::exp(-zeta * w * t) * (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t));
+  return u + (delta0 - u) * std::exp(-zeta * w * t) *
+                 (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t));
 }
 
 ActuatorOptions Servos(double w, double zeta, double rate_limit = kInfinity, double delay = 0.0) {
@@ -45,12 +47,12 @@ struct Trace {
   std::vector<InputVector> applied;   // at the samples
   std::vector<InputVector> integral;  // of the applied inputs, at the samples
   int max_in_flight = 0;
-  int splits = 0;  // RK4 steps split at a switch
+  int splits = 0;                          // RK4 steps split at a switch
   double max_position_state = -kInfinity;  // of the servos, at the samples
 };
 
 Trace RunSchedule(const ActuatorOptions& options, double limit, const std::function<InputVector(double)>& command,
-          double dt, int substeps, double duration, const InputVector& initial, bool split = true) {
+                  double dt, int substeps, double duration, const InputVector& initial, bool split = true) {
   const ServoBank servos(options, limit);
   TransportDelay delay(options.delays_s());
   const int ns = servos.num_states();
@@ -100,8 +102,9 @@ TEST(ActuatorsTest, ServoStepMatchesTheExactSecondOrderResponse) {
   const double w = 2 * M_PI * 8, zeta = 0.7;
   double previous_error = 0.0;
   for (const int substeps : {2, 4}) {  // h = 5 ms (the simulator's), then 2.5 ms
-    const Trace trace = RunSchedule(Servos(w, zeta), 1.0, [](double t) { return Constant(t >= 0.05 ? 0.5 : -0.2); }, 0.01,
-                            substeps, 0.5, Constant(-0.2));
+    const Trace trace = RunSchedule(
+        Servos(w, zeta), 1.0, [](double t) { return Constant(t >= 0.05 ? 0.5 : -0.2); }, 0.01, substeps, 0.5,
+        Constant(-0.2));
     double error = 0.0;
     for (size_t i = 0; i < trace.time.size(); ++i) {
       // The command sampled at t = 0.05 acts from then on.
@@ -123,8 +126,8 @@ TEST(ActuatorsTest, ServoStepMatchesTheExactSecondOrderResponse) {
 TEST(ActuatorsTest, RateLimitCapsTheSlope) {
   const double rate_limit = 16.7;  // 0.08 s per 60 degrees over +-45 degrees
   const double h = 0.005;
-  const Trace trace =
-      RunSchedule(Servos(2 * M_PI * 8, 0.7, rate_limit), 1.0, [](double) { return Constant(0.9); }, h, 1, 0.3, Constant(-0.9));
+  const Trace trace = RunSchedule(
+      Servos(2 * M_PI * 8, 0.7, rate_limit), 1.0, [](double) { return Constant(0.9); }, h, 1, 0.3, Constant(-0.9));
   double max_slope = 0.0;
   for (size_t i = 1; i < trace.time.size(); ++i) {
     const double slope = (trace.applied[i](0) - trace.applied[i - 1](0)) / h;
@@ -133,7 +136,8 @@ TEST(ActuatorsTest, RateLimitCapsTheSlope) {
   }
   EXPECT_NEAR(max_slope, rate_limit, 1e-9 * rate_limit) << "the limit is reached: a ramp at exactly R";
   // The unlimited servo is faster: the limit is what slowed this one.
-  const Trace free = RunSchedule(Servos(2 * M_PI * 8, 0.7), 1.0, [](double) { return Constant(0.9); }, h, 1, 0.3, Constant(-0.9));
+  const Trace free = RunSchedule(
+      Servos(2 * M_PI * 8, 0.7), 1.0, [](double) { return Constant(0.9); }, h, 1, 0.3, Constant(-0.9));
   double free_slope = 0.0;
   for (size_t i = 1; i < free.time.size(); ++i) {
     free_slope = std::max(free_slope, (free.applied[i](0) - free.applied[i - 1](0)) / h);
@@ -146,8 +150,8 @@ TEST(ActuatorsTest, RateLimitCapsTheSlope) {
 TEST(ActuatorsTest, StopHoldsAndTheServoRestsAgainstIt) {
   // Lightly damped: unlimited it would overshoot 1 by 2 exp(-zeta pi / sqrt(1 - zeta^2)) = 0.74.
   const double zeta = 0.3, limit = 1.0;
-  const Trace trace = RunSchedule(Servos(2 * M_PI * 8, zeta), limit, [](double) { return Constant(1.0); }, 0.01, 2, 0.5,
-                          Constant(-1.0));
+  const Trace trace = RunSchedule(
+      Servos(2 * M_PI * 8, zeta), limit, [](double) { return Constant(1.0); }, 0.01, 2, 0.5, Constant(-1.0));
   bool reached = false;
   for (size_t i = 0; i < trace.time.size(); ++i) {
     const double delta = trace.applied[i](0);
@@ -162,8 +166,9 @@ TEST(ActuatorsTest, StopHoldsAndTheServoRestsAgainstIt) {
   // The position state itself stops at the stop, up to one step's over-travel (1.0015).
   EXPECT_LT(trace.max_position_state, limit + 0.01);
   // Released, it leaves the stop and settles on the new command.
-  const Trace back = RunSchedule(Servos(2 * M_PI * 8, zeta), limit, [](double t) { return Constant(t < 0.2 ? 1.0 : 0.5); },
-                         0.01, 2, 1.0, Constant(-1.0));
+  const Trace back = RunSchedule(
+      Servos(2 * M_PI * 8, zeta), limit, [](double t) { return Constant(t < 0.2 ? 1.0 : 0.5); }, 0.01, 2, 1.0,
+      Constant(-1.0));
   EXPECT_NEAR(back.applied.back()(0), 0.5, 1e-4);
   // A command past the stop is clamped to it.
   const ServoBank bank(Servos(50, 0.7), 0.8);
@@ -183,8 +188,9 @@ TEST(ActuatorsTest, DelayIsExactAtAnyDelay) {
   for (const double delay : {0.0, 0.005, 0.02, 0.0123, 0.0371}) {  // 0, h, 4 h, and off the grid
     ActuatorOptions options;
     for (ActuatorChannelOptions& c : options.channels) c.delay_s = delay;
-    const Trace trace = RunSchedule(options, 1.0, [&](double t) { return Constant(t >= step_time - 1e-12 ? 1.0 : 0.0); },
-                            0.01, 2, duration, Constant(0.0));
+    const Trace trace = RunSchedule(
+        options, 1.0, [&](double t) { return Constant(t >= step_time - 1e-12 ? 1.0 : 0.0); }, 0.01, 2, duration,
+        Constant(0.0));
     EXPECT_NEAR(trace.integral.back()(0), duration - step_time - delay, 1e-12) << "delay " << delay;
     for (size_t i = 0; i < trace.time.size(); ++i) {
       EXPECT_EQ(trace.applied[i](0), trace.time[i] >= step_time + delay - 1e-9 ? 1.0 : 0.0)
@@ -197,8 +203,9 @@ TEST(ActuatorsTest, DelayIsExactAtAnyDelay) {
     EXPECT_EQ(trace.splits, on_grid ? 0 : 1) << "delay " << delay;
     if (!on_grid) {
       // Rounding the switch to the RK4 step would be visibly wrong.
-      const Trace rounded = RunSchedule(options, 1.0, [&](double t) { return Constant(t >= step_time - 1e-12 ? 1.0 : 0.0); },
-                                0.01, 2, duration, Constant(0.0), false);
+      const Trace rounded = RunSchedule(
+          options, 1.0, [&](double t) { return Constant(t >= step_time - 1e-12 ? 1.0 : 0.0); }, 0.01, 2, duration,
+          Constant(0.0), false);
       EXPECT_GT(std::abs(rounded.integral.back()(0) - (duration - step_time - delay)), 1e-4) << "delay " << delay;
     }
   }
@@ -206,8 +213,9 @@ TEST(ActuatorsTest, DelayIsExactAtAnyDelay) {
 
 TEST(ActuatorsTest, DelayedServoIsTheShiftedStepResponse) {
   const double w = 2 * M_PI * 8, zeta = 0.7, delay = 0.0123;
-  const Trace trace = RunSchedule(Servos(w, zeta, kInfinity, delay), 1.0,
-                          [](double t) { return Constant(t >= 0.05 - 1e-12 ? 0.5 : 0.0); }, 0.01, 2, 0.4, Constant(0.0));
+  const Trace trace = RunSchedule(
+      Servos(w, zeta, kInfinity, delay), 1.0, [](double t) { return Constant(t >= 0.05 - 1e-12 ? 0.5 : 0.0); }, 0.01, 2,
+      0.4, Constant(0.0));
   for (size_t i = 0; i < trace.time.size(); ++i) {
     EXPECT_NEAR(trace.applied[i](0), StepResponse(w, zeta, 0.0, 0.5, trace.time[i] - 0.05 - delay), 2e-4)
         << "t " << trace.time[i];
@@ -310,9 +318,9 @@ TEST(ActuatorsTest, LoadsAllBlocksInputBlocksAndPresets) {
   EXPECT_EQ(tuned.channels[3].natural_frequency_rad_s, preset.channels[3].natural_frequency_rad_s);
   EXPECT_EQ(tuned.channels[0].delay_s, preset.channels[0].delay_s);
   // A preset by file, relative to the scenario.
-  testing::WriteText("my_servos.yaml",
-                     "name: mine\nactuators:\n  all: {natural_frequency_rad_s: 30, damping: 0.9}\n");
-  const ActuatorOptions file = Load("actuators:\n  preset: " + testing::TempPath("my_servos.yaml") + "\n", "by_file.yaml");
+  testing::WriteText("my_servos.yaml", "name: mine\nactuators:\n  all: {natural_frequency_rad_s: 30, damping: 0.9}\n");
+  const ActuatorOptions file =
+      Load("actuators:\n  preset: " + testing::TempPath("my_servos.yaml") + "\n", "by_file.yaml");
   EXPECT_EQ(file.channels[1].natural_frequency_rad_s, 30.0);
 }
 
@@ -345,7 +353,8 @@ TEST_P(BadActuatorsTest, ErrorNamesFileLineAndKey) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadActuatorsTest,
     ::testing::Values(
-        BadActuators{"unknown_input", "actuators:\n  delta_yaw: {delay_s: 0.01}\n", "actuators.delta_yaw", "unknown key"},
+        BadActuators{"unknown_input", "actuators:\n  delta_yaw: {delay_s: 0.01}\n", "actuators.delta_yaw",
+                     "unknown key"},
         BadActuators{"zero_damping", "actuators:\n  all: {natural_frequency_rad_s: 50, damping: 0}\n",
                      "actuators.all.damping", "must be > 0"},
         BadActuators{"negative_damping", "actuators:\n  delta_lat: {natural_frequency_rad_s: 50, damping: -0.5}\n",
@@ -366,15 +375,13 @@ INSTANTIATE_TEST_SUITE_P(
                      "actuators.delta_lon.natural_frequency_rad_s", "missing"},
         BadActuators{"servo_without_damping", "actuators:\n  delta_lon: {natural_frequency_rad_s: 50}\n",
                      "actuators.delta_lon.damping", "missing"},
-        BadActuators{"all_and_inputs",
-                     "actuators:\n  all: {delay_s: 0.01}\n  delta_lat: {delay_s: 0.02}\n", "actuators.delta_lat",
-                     "not both"},
+        BadActuators{"all_and_inputs", "actuators:\n  all: {delay_s: 0.01}\n  delta_lat: {delay_s: 0.02}\n",
+                     "actuators.delta_lat", "not both"},
         BadActuators{"unknown_field", "actuators:\n  all: {natural_frequency_hz: 8}\n",
                      "actuators.all.natural_frequency_hz", "unknown key"},
         BadActuators{"not_a_number", "actuators:\n  all: {delay_s: soon}\n", "actuators.all.delay_s",
                      "expected a number"},
-        BadActuators{"unknown_preset", "actuators:\n  preset: no_such_servo\n", "actuators.preset",
-                     "cannot open"}),
+        BadActuators{"unknown_preset", "actuators:\n  preset: no_such_servo\n", "actuators.preset", "cannot open"}),
     [](const ::testing::TestParamInfo<BadActuators>& info) { return std::string(info.param.name); });
 
 TEST(ActuatorsTest, OptionsCheckedWhenBuiltInCode) {

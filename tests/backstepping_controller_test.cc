@@ -3,13 +3,14 @@
 // and better than the PID, the command filter's error falls with its bandwidth, the
 // exact derivatives match finite differences along the flight, and the guards hold on
 // crafted singular states.
+#include "runtime/backstepping_controller.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <vector>
 
-#include <gtest/gtest.h>
-
-#include "runtime/backstepping_controller.h"
 #include "runtime/derivative_study.h"
 #include "runtime/errors.h"
 #include "runtime/scenario.h"
@@ -37,7 +38,8 @@ TEST(BacksteppingControllerTest, WithTheTrueMassTrackingErrorsDecayAsDesigned) {
                             {"controller.derivatives=analytic", g + "initial_mass_estimate_kg=7.495", g + "mass_gain=0",
                              g + "zeta_1=0", g + "zeta_2=0", g + "zeta_3=0", g + "zeta_4=0", "duration_s=12"});
   namespace pa = plant::parameter;
-  for (const int i : {pa::kFuselageAreaX, pa::kFuselageAreaY, pa::kFuselageAreaZ, pa::kFinArea}) s.parameters.values(i) = 0.0;
+  for (const int i : {pa::kFuselageAreaX, pa::kFuselageAreaY, pa::kFuselageAreaZ, pa::kFinArea})
+    s.parameters.values(i) = 0.0;
   TrimCondition hover;
   s.initial_state = SolveTrim(PlantModel(s.parameters.values), hover).state;
   const double z0 = 0.5, psi0 = 0.3;
@@ -67,8 +69,8 @@ TEST(BacksteppingControllerTest, WithTheTrueMassTrackingErrorsDecayAsDesigned) {
 
 TEST(BacksteppingControllerTest, MassEstimateConvergesInSimulationOne) {
   for (const char* source : {"filter", "analytic"}) {
-    const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
-                                    {std::string("controller.derivatives=") + source});
+    const Scenario s =
+        LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {std::string("controller.derivatives=") + source});
     const std::unique_ptr<Controller> controller = MakeScenarioController(s, "backstepping");
     MemoryRecorder log(*controller);
     ASSERT_FALSE(Fly(s, *controller, &log).diverged);
@@ -96,7 +98,8 @@ TEST(BacksteppingControllerTest, PaperScenariosFlyWithEveryVariantAndBeatThePid)
       const Scenario sv = LoadScenario(SourcePath(scenario), {"controller.derivatives=" + source});
       const SimulationResult r = Fly(sv, *MakeScenarioController(sv, name));
       EXPECT_FALSE(r.diverged) << scenario << " " << name << " " << source << ": " << r.divergence_cause;
-      EXPECT_LT(r.metrics.rms_position_error_m, pid.metrics.rms_position_error_m) << scenario << " " << name << " " << source;
+      EXPECT_LT(r.metrics.rms_position_error_m, pid.metrics.rms_position_error_m)
+          << scenario << " " << name << " " << source;
     }
   }
 }
@@ -220,9 +223,9 @@ TEST(BacksteppingControllerTest, InvalidSettingsAreRejected) {
   // Bad gains in a scenario name the file and key.
   try {
     Shipped({"controller.gains.backstepping.k_z=-1"});
-    MakeScenarioController(LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
-                                        {"controller.gains.backstepping.k_z=-1"}),
-                           "backstepping");
+    MakeScenarioController(
+        LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"controller.gains.backstepping.k_z=-1"}),
+        "backstepping");
     ADD_FAILURE() << "negative k_z accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.gains.backstepping.k_z"), std::string::npos) << e.what();

@@ -3,11 +3,11 @@
 // field, written here in C++ from the design equations (V_dot = g e3 - T R e3 / m_hat,
 // Euler kinematics, the adaptive laws, the reference's derivatives), at seeded random
 // points; and consistency of the analytic law's a0 + G omega_dot with them.
-#include <cmath>
-#include <random>
+#include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <random>
 
 #include "generated/backstepping/design_model_derivatives.h"
 #include "generated/backstepping/least_parameter_analytic_law.h"
@@ -41,8 +41,8 @@ Eigen::Matrix<double, 5, 1> VirtualControls(const Point& p, const ControllerPara
                                             Adaptive* adaptation) {
   Eigen::Vector2d alpha_v, alpha_r;
   double alpha_psi;
-  bs::LeastParameterFilterLaw<double>(p.m, p.ref, p.adapt, p.filtered, k, thrust, nullptr, &alpha_v, &alpha_r, &alpha_psi,
-                                      nullptr, adaptation);
+  bs::LeastParameterFilterLaw<double>(p.m, p.ref, p.adapt, p.filtered, k, thrust, nullptr, &alpha_v, &alpha_r,
+                                      &alpha_psi, nullptr, adaptation);
   Eigen::Matrix<double, 5, 1> out;
   out << alpha_v, alpha_r, alpha_psi;
   return out;
@@ -54,10 +54,10 @@ Point DesignRates(const Point& p, const ControllerParameterVector& k) {
   Adaptive adaptation;
   VirtualControls(p, k, &thrust, &adaptation);
   const double phi = p.m(bsm::kRoll), theta = p.m(bsm::kPitch), psi = p.m(bsm::kYaw);
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   const double g = k(bs::parameter::kGravity), m_hat = p.adapt(0);
   const double pr = p.m(bsm::kRollRate), qr = p.m(bsm::kPitchRate), rr = p.m(bsm::kYawRate);
   Point d;
@@ -100,8 +100,8 @@ class BacksteppingDerivativesTest : public ::testing::Test {
     auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
     for (int n = 0; n < 60; ++n) {
       Point p;
-      p.m << u(-20, 20), u(-20, 20), u(-15, -5), u(-4, 4), u(-4, 4), u(-1, 1), u(-0.4, 0.4), u(-0.4, 0.4),
-          u(-3, 3), u(-1, 1), u(-1, 1), u(-1, 1), u(-0.05, 0.05), u(-0.05, 0.05), u(-0.2, 0.2), u(-0.5, 0.5);
+      p.m << u(-20, 20), u(-20, 20), u(-15, -5), u(-4, 4), u(-4, 4), u(-1, 1), u(-0.4, 0.4), u(-0.4, 0.4), u(-3, 3),
+          u(-1, 1), u(-1, 1), u(-1, 1), u(-0.05, 0.05), u(-0.05, 0.05), u(-0.2, 0.2), u(-0.5, 0.5);
       for (int i = 0; i < bs::reference::kSize; ++i) p.ref(i) = u(-2, 2);
       p.ref.head<3>() = p.m.head<3>() + Eigen::Vector3d(u(-1, 1), u(-1, 1), u(-1, 1));
       p.adapt << u(3, 9), u(0, 2), u(0, 2), u(0, 20), u(0, 2), u(-5, 5);
@@ -122,13 +122,13 @@ TEST_F(BacksteppingDerivativesTest, AnalyticDerivativesMatchCentralDifferencesAl
     const double h = 1e-6;
     double thrust;
     Adaptive adaptation;
-    const Eigen::Matrix<double, 5, 1> numeric =
-        (VirtualControls(Step(p, rate, h), k_, &thrust, &adaptation) -
-         VirtualControls(Step(p, rate, -h), k_, &thrust, &adaptation)) / (2 * h);
+    const Eigen::Matrix<double, 5, 1> numeric = (VirtualControls(Step(p, rate, h), k_, &thrust, &adaptation) -
+                                                 VirtualControls(Step(p, rate, -h), k_, &thrust, &adaptation)) /
+                                                (2 * h);
     Eigen::Vector2d alpha_v_dot, alpha_v_ddot, alpha_r_dot;
     double alpha_psi_dot;
-    bs::DesignModelDerivatives<double>(p.m, p.ref, p.adapt, p.filtered, p.filtered_dot, p.omega_dot, k_,
-                                       &alpha_v_dot, &alpha_v_ddot, &alpha_r_dot, &alpha_psi_dot);
+    bs::DesignModelDerivatives<double>(p.m, p.ref, p.adapt, p.filtered, p.filtered_dot, p.omega_dot, k_, &alpha_v_dot,
+                                       &alpha_v_ddot, &alpha_r_dot, &alpha_psi_dot);
     Eigen::Matrix<double, 5, 1> analytic;
     analytic << alpha_v_dot, alpha_r_dot, alpha_psi_dot;
     for (int i = 0; i < 5; ++i) {
@@ -155,14 +155,14 @@ TEST_F(BacksteppingDerivativesTest, AnalyticLawIsTheSameDerivativeSplitAsOffsetP
     double alpha_psi;
     Eigen::Vector3d offset, feedback;
     Eigen::Matrix3d gain;
-    bs::LeastParameterAnalyticLaw<double>(p.m, p.ref, p.adapt, k_, &thrust, nullptr, &alpha_v, &alpha_v_dot_law, &alpha_r,
-                                          &alpha_psi, &offset, &gain, &feedback);
+    bs::LeastParameterAnalyticLaw<double>(p.m, p.ref, p.adapt, k_, &thrust, nullptr, &alpha_v, &alpha_v_dot_law,
+                                          &alpha_r, &alpha_psi, &offset, &gain, &feedback);
     // alpha_R of the analytic law is alpha_R built on the analytic alpha_V_dot, whose
     // derivative is the analytic alpha_V_ddot.
     Eigen::Vector2d alpha_v_dot, alpha_v_ddot, alpha_r_dot;
     double alpha_psi_dot;
-    bs::DesignModelDerivatives<double>(p.m, p.ref, p.adapt, p.filtered, p.filtered_dot, p.omega_dot, k_,
-                                       &alpha_v_dot, &alpha_v_ddot, nullptr, &alpha_psi_dot);
+    bs::DesignModelDerivatives<double>(p.m, p.ref, p.adapt, p.filtered, p.filtered_dot, p.omega_dot, k_, &alpha_v_dot,
+                                       &alpha_v_ddot, nullptr, &alpha_psi_dot);
     EXPECT_TRUE(alpha_v_dot.isApprox(alpha_v_dot_law, 1e-12));
     Filtered signal = p.filtered;
     signal.head<2>() = alpha_v_dot;

@@ -1,13 +1,13 @@
 // `heli sim`, `heli gust-sweep` and `heli tune-pid` end to end: the log has one row per
 // control step with names and units, the summary has the documented keys, the sweep is
 // the same on one core as on two, and tuning lowers the cost.
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "runtime/csv_table.h"
 #include "runtime/pid_tuning.h"
@@ -35,19 +35,27 @@ TEST(CliSimulationTest, SimWritesLogAndSummary) {
             0);
   const CsvTable table = ReadCsvTable(log);
   EXPECT_EQ(table.rows(), 1001u);  // 0..10 s at 100 Hz
-  for (const auto& [name, unit] : std::vector<std::pair<std::string, std::string>>{
-           {"time", "s"}, {"north", "m"}, {"yaw_rate", "rad/s"}, {"ref_north", "m"}, {"ref_yaw", "rad"},
-           {"delta_col", "1"}, {"delta_col_cmd", "1"}, {"mass", "kg"}, {"wind_body_x", "m/s"},
-           {"thrust", "N"}, {"position_error", "m"}, {"pid_int_z", "m*s"}}) {
+  for (const auto& [name, unit] : std::vector<std::pair<std::string, std::string>>{{"time", "s"},
+                                                                                   {"north", "m"},
+                                                                                   {"yaw_rate", "rad/s"},
+                                                                                   {"ref_north", "m"},
+                                                                                   {"ref_yaw", "rad"},
+                                                                                   {"delta_col", "1"},
+                                                                                   {"delta_col_cmd", "1"},
+                                                                                   {"mass", "kg"},
+                                                                                   {"wind_body_x", "m/s"},
+                                                                                   {"thrust", "N"},
+                                                                                   {"position_error", "m"},
+                                                                                   {"pid_int_z", "m*s"}}) {
     const int c = table.Find(name);
     ASSERT_GE(c, 0) << name;
     EXPECT_EQ(table.columns[c].unit, unit) << name;
   }
   EXPECT_DOUBLE_EQ(table.columns[table.Find("time")].values[1000], 10.0);
   const nlohmann::json j = ReadJson(summary);
-  for (const char* key : {"scenario", "controller", "duration_s", "diverged", "divergence_time_s", "rms_position_error_m",
-                          "max_position_error_m", "rms_altitude_error_m", "rms_yaw_error_rad", "max_yaw_error_rad",
-                          "wall_time_s", "metrics_window"}) {
+  for (const char* key : {"scenario", "controller", "duration_s", "diverged", "divergence_time_s",
+                          "rms_position_error_m", "max_position_error_m", "rms_altitude_error_m", "rms_yaw_error_rad",
+                          "max_yaw_error_rad", "wall_time_s", "metrics_window"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["scenario"], "simulation_1");
@@ -59,7 +67,8 @@ TEST(CliSimulationTest, SimWritesLogAndSummary) {
 
   // Deterministic: the same run writes the same log, byte for byte.
   const std::string again = TempPath("sim_again.csv");
-  ASSERT_EQ(RunHeli("sim " + SourcePath("scenarios/simulation_1.yaml") + " --log " + again + " --set duration_s=10"), 0);
+  ASSERT_EQ(RunHeli("sim " + SourcePath("scenarios/simulation_1.yaml") + " --log " + again + " --set duration_s=10"),
+            0);
   std::ifstream a(log), b(again);
   std::stringstream sa, sb;
   sa << a.rdbuf();
@@ -114,12 +123,13 @@ TEST(CliSimulationTest, TuningLowersTheCost) {
   const PidTuningResult r = TunePid(s, start, options);
   EXPECT_LT(r.tuned_cost, r.start_cost);
   EXPECT_FALSE(r.tuned_run.diverged);
-  EXPECT_DOUBLE_EQ(r.tuned.collective_trim, start.collective_trim);  // not tuned
+  EXPECT_DOUBLE_EQ(r.tuned.collective_trim, start.collective_trim);        // not tuned
   EXPECT_DOUBLE_EQ(r.tuned.kp_x / start.kp_x, r.tuned.kp_y / start.kp_y);  // tied groups
   // The gains file round-trips through the loader.
   const std::string path = TempPath("tuned_pid.yaml");
   std::ofstream(path) << PidGainsYaml(r.tuned, {"test"});
-  const Scenario reloaded = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"controller.gains.pid.file=" + path});
+  const Scenario reloaded =
+      LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"controller.gains.pid.file=" + path});
   EXPECT_EQ(static_cast<const PidController&>(*MakeScenarioController(reloaded, "pid")).gains().kd_yaw, r.tuned.kd_yaw);
 }
 

@@ -5,10 +5,10 @@
 //   * for the total Jacobians through the implicit inflow (implicit-function theorem in
 //     PlantModel::Linearize): automatic differentiation through the Newton iterations of
 //     the inflow solve, and central differences that re-solve the inflow.
-#include <vector>
-
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "generated/helicopter/dynamics.h"
 #include "generated/helicopter/dynamics_jacobians.h"
@@ -59,8 +59,7 @@ struct Args {
 template <typename T>
 Args<T> Split(const Eigen::Matrix<T, kNumArgs, 1>& z) {
   return {z.template segment<kNumStates>(0), z.template segment<kNumInputs>(kOffsetU),
-          z.template segment<kNumParameters>(kOffsetP), z.template segment<kNumWind>(kOffsetWind),
-          z(kOffsetV)};
+          z.template segment<kNumParameters>(kOffsetP), z.template segment<kNumWind>(kOffsetWind), z(kOffsetV)};
 }
 
 // f and g of all stacked arguments, for differentiation.
@@ -96,8 +95,8 @@ StackedJacobian CentralDifferenceJacobian(const ArgVector& z) {
     const double h = Step(z(i));
     plus(i) += h;
     minus(i) -= h;
-    J.col(i) = (StackedDynamicsAndResidual<double>(plus) - StackedDynamicsAndResidual<double>(minus)) /
-               (plus(i) - minus(i));
+    J.col(i) =
+        (StackedDynamicsAndResidual<double>(plus) - StackedDynamicsAndResidual<double>(minus)) / (plus(i) - minus(i));
   }
   return J;
 }
@@ -110,15 +109,13 @@ StackedJacobian GeneratedJacobian(const ArgVector& z) {
   StateInputMatrix df_du;
   StateParameterMatrix df_dp;
   StateWindMatrix df_dwind;
-  hg::DynamicsJacobians<double>(a.x, a.u, a.p, a.wind, a.v_im, &f, &df_dx, &df_du, &df_dp,
-                                &df_dwind, &df_dv);
+  hg::DynamicsJacobians<double>(a.x, a.u, a.p, a.wind, a.v_im, &f, &df_dx, &df_du, &df_dp, &df_dwind, &df_dv);
   double dg_dv;
   Eigen::Matrix<double, 1, kNumStates> dg_dx;
   Eigen::Matrix<double, 1, kNumInputs> dg_du;
   Eigen::Matrix<double, 1, kNumParameters> dg_dp;
   Eigen::Matrix<double, 1, kNumWind> dg_dwind;
-  hg::InflowResidualJacobians<double>(a.x, a.u, a.p, a.wind, a.v_im, &dg_dv, &dg_dx, &dg_du,
-                                      &dg_dp, &dg_dwind);
+  hg::InflowResidualJacobians<double>(a.x, a.u, a.p, a.wind, a.v_im, &dg_dv, &dg_dx, &dg_du, &dg_dp, &dg_dwind);
   StackedJacobian J;
   J.topRows<kNumStates>() << df_dx, df_du, df_dp, df_dwind, df_dv;
   J.bottomRows<1>() << dg_dx, dg_du, dg_dp, dg_dwind, dg_dv;
@@ -146,16 +143,14 @@ class GeneratedJacobiansTest : public ::testing::Test {
 TEST_F(GeneratedJacobiansTest, PartialsMatchAutomaticDifferentiation) {
   for (int k = 0; k < kNumPoints; ++k) {
     const ArgVector z = Stack(points_[k], inflow_[k]);
-    EXPECT_TRUE(ColumnRelativeNear(GeneratedJacobian(z), AutodiffJacobian(z), kAutodiffTolerance))
-        << "point " << k;
+    EXPECT_TRUE(ColumnRelativeNear(GeneratedJacobian(z), AutodiffJacobian(z), kAutodiffTolerance)) << "point " << k;
   }
 }
 
 TEST_F(GeneratedJacobiansTest, PartialsMatchCentralDifferences) {
   for (int k = 0; k < kNumPoints; ++k) {
     const ArgVector z = Stack(points_[k], inflow_[k]);
-    EXPECT_TRUE(ColumnRelativeNear(GeneratedJacobian(z), CentralDifferenceJacobian(z),
-                                   kCentralDifferenceTolerance))
+    EXPECT_TRUE(ColumnRelativeNear(GeneratedJacobian(z), CentralDifferenceJacobian(z), kCentralDifferenceTolerance))
         << "point " << k;
   }
 }
@@ -174,8 +169,7 @@ TEST_F(GeneratedJacobiansTest, ValuesMatchAcrossFunctionsAndOutputSubsets) {
     StateParameterMatrix dp_all;
     StateWindMatrix dw_all;
     StateVector dv_all, f_all;
-    hg::DynamicsJacobians<double>(pt.x, pt.u, pt.p, pt.wind, v, &f_all, &dx_all, &du_all, &dp_all,
-                                  &dw_all, &dv_all);
+    hg::DynamicsJacobians<double>(pt.x, pt.u, pt.p, pt.wind, v, &f_all, &dx_all, &du_all, &dp_all, &dw_all, &dv_all);
     hg::DynamicsJacobians<double>(pt.x, pt.u, pt.p, pt.wind, v, nullptr, &dx_only);
     hg::DynamicsJacobians<double>(pt.x, pt.u, pt.p, pt.wind, v, nullptr, nullptr, &du_only);
     EXPECT_EQ(dx_only, dx_all);
@@ -218,8 +212,8 @@ template <typename T>
 Eigen::Matrix<T, kNumStates, 1> StackedSolvedDynamics(const Eigen::Matrix<T, kNumTotalArgs, 1>& z,
                                                       double inflow_guess) {
   return SolvedDynamics<T>(z.template segment<kNumStates>(0), z.template segment<kNumInputs>(kOffsetU),
-                           z.template segment<kNumParameters>(kOffsetP),
-                           z.template segment<kNumWind>(kOffsetWind), T(inflow_guess));
+                           z.template segment<kNumParameters>(kOffsetP), z.template segment<kNumWind>(kOffsetWind),
+                           T(inflow_guess));
 }
 
 TotalJacobian RuntimeTotalJacobian(const EnvelopePoint& pt, double inflow_guess) {
@@ -247,8 +241,7 @@ TEST_F(GeneratedJacobiansTest, TotalJacobiansMatchAutodiffThroughTheInflowSolve)
     const auto fj = StackedSolvedDynamics<TotalJet>(zj, HoverInducedVelocity(pt.p));
     TotalJacobian J_ad;
     for (int r = 0; r < kNumStates; ++r) J_ad.row(r) = fj(r).v.transpose();
-    EXPECT_TRUE(ColumnRelativeNear(RuntimeTotalJacobian(pt, inflow_[k]), J_ad, kAutodiffTolerance))
-        << "point " << k;
+    EXPECT_TRUE(ColumnRelativeNear(RuntimeTotalJacobian(pt, inflow_[k]), J_ad, kAutodiffTolerance)) << "point " << k;
   }
 }
 
@@ -263,12 +256,11 @@ TEST_F(GeneratedJacobiansTest, TotalJacobiansMatchCentralDifferencesThroughTheIn
       const double h = Step(z(i));
       plus(i) += h;
       minus(i) -= h;
-      J_cd.col(i) = (StackedSolvedDynamics<double>(plus, inflow_[k]) -
-                     StackedSolvedDynamics<double>(minus, inflow_[k])) /
-                    (plus(i) - minus(i));
+      J_cd.col(i) =
+          (StackedSolvedDynamics<double>(plus, inflow_[k]) - StackedSolvedDynamics<double>(minus, inflow_[k])) /
+          (plus(i) - minus(i));
     }
-    EXPECT_TRUE(ColumnRelativeNear(RuntimeTotalJacobian(pt, inflow_[k]), J_cd,
-                                   kCentralDifferenceTolerance))
+    EXPECT_TRUE(ColumnRelativeNear(RuntimeTotalJacobian(pt, inflow_[k]), J_cd, kCentralDifferenceTolerance))
         << "point " << k;
   }
 }

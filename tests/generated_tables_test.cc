@@ -3,13 +3,13 @@
 // generator from the Python models), the layout they must describe, the former
 // hand-written plant-to-design-model mapping (bit for bit, for every shipped helicopter
 // parameter set), and Eigen's rotations.
-#include <cmath>
-#include <random>
-#include <string>
+#include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <string>
 
 #include "generated/backstepping/design_model_from_plant.h"
 #include "generated/backstepping/given_networks_filter_law.h"
@@ -79,8 +79,7 @@ TEST(GeneratedTablesTest, OutputComponentTablesAreTheManifests) {
   ExpectTable("backstepping", "LeastParameterAnalyticLaw", "alpha_dot_offset",
               bs::least_parameter_analytic_law::alpha_dot_offset::kInfo);
   ExpectTable("backstepping", "InputsForRateDerivatives", "inputs", bs::inputs_for_rate_derivatives::inputs::kInfo);
-  ExpectTable("backstepping", "DesignModelFromPlant", "design_model",
-              bs::design_model_from_plant::design_model::kInfo);
+  ExpectTable("backstepping", "DesignModelFromPlant", "design_model", bs::design_model_from_plant::design_model::kInfo);
   ExpectTable("backstepping", "DesignModelFromPlant", "collective", bs::design_model_from_plant::collective::kInfo);
   ExpectTable("helicopter", "RotorOutputs", "rotor", gen::helicopter::rotor_outputs::rotor::kInfo);
 }
@@ -145,9 +144,9 @@ void HandWrittenMapping(const ParameterVector& p, Eigen::Matrix<double, 16, 1>* 
   const double bell = p(pp::kBellMixingGain);
   *design << p(pp::kGravity), p(pp::kInertiaXx), p(pp::kInertiaYy), p(pp::kInertiaZz), p(pp::kHubStiffness),
       p(pp::kHubHeight), p(pp::kRotorTimeConstant), bell * p(pp::kLonLinkageGain) * p(pp::kServoGain),
-      bell * p(pp::kLatLinkageGain) * p(pp::kServoGain), bell * p(pp::kLonCyclicOffset),
-      bell * p(pp::kLatCyclicOffset), p(pp::kHillerMixingGain), p(pp::kYawDamping), p(pp::kYawGyroProportional),
-      p(pp::kYawGyroIntegralGain), p(pp::kYawRateCommandGain);
+      bell * p(pp::kLatLinkageGain) * p(pp::kServoGain), bell * p(pp::kLonCyclicOffset), bell * p(pp::kLatCyclicOffset),
+      p(pp::kHillerMixingGain), p(pp::kYawDamping), p(pp::kYawGyroProportional), p(pp::kYawGyroIntegralGain),
+      p(pp::kYawRateCommandGain);
   *collective << p(pp::kAirDensity), p(pp::kRotorRadius), p(pp::kRotorSpeed),
       p(pp::kAirDensity) * p(pp::kRotorSpeed) * p(pp::kRotorRadius) * p(pp::kRotorRadius) * p(pp::kLiftCurveSlope) *
           p(pp::kBladeCount) * p(pp::kBladeChord) / 4.0,
@@ -181,10 +180,10 @@ TEST(GeneratedTablesTest, RotationIsEigensZYXRotation) {
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   for (int n = 0; n < 200; ++n) {
     const Eigen::Vector3d euler(angle(rng), angle(rng) / 2, angle(rng));
-    const Eigen::Matrix3d expected = (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) *
-                                      Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) *
-                                      Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
-                                         .toRotationMatrix();
+    const Eigen::Matrix3d expected =
+        (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     EXPECT_LT((gen::frames::RotationBodyToNed<double>(euler) - expected).cwiseAbs().maxCoeff(), 1e-15);
   }
 }

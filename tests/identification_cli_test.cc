@@ -1,16 +1,15 @@
 // `heli check-log` and `heli identify` end to end: the files they write and their keys,
 // bit-for-bit reproducibility, and the exit status and message for each kind of bad
 // input, with no half-written output left behind.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "runtime/atomic_file.h"
 #include "runtime/csv_table.h"
@@ -42,20 +41,19 @@ const std::string& SimLog() {
   return path;
 }
 
-const std::string kFlapping =
-    " --mapping " + Mapping("heli_sim_log_sensors.yaml") +
-    " --params rotor_time_constant,lat_linkage_gain,hub_stiffness --simulate rates_flapping"
-    " --output-bias roll_rate,pitch_rate --set rotor_time_constant=0.06";
+const std::string kFlapping = " --mapping " + Mapping("heli_sim_log_sensors.yaml") +
+                              " --params rotor_time_constant,lat_linkage_gain,hub_stiffness --simulate rates_flapping"
+                              " --output-bias roll_rate,pitch_rate --set rotor_time_constant=0.06";
 
 TEST(IdentificationCliTest, CheckLogWritesPerChannelScaleBiasAndTimeShift) {
   HELI_REQUIRE_SHARED_DATA("trex550_hover.mat");
   const std::string json_path = TempPath("check.json");
   std::remove(json_path.c_str());
   std::string out;
-  ASSERT_EQ(RunHeli("check-log " + SimLog() + " --mapping " + Mapping("heli_sim_log_sensors.yaml") + " --json " +
-                        json_path,
-                    nullptr, &out),
-            0);
+  ASSERT_EQ(
+      RunHeli("check-log " + SimLog() + " --mapping " + Mapping("heli_sim_log_sensors.yaml") + " --json " + json_path,
+              nullptr, &out),
+      0);
   EXPECT_NE(out.find("roll_rate"), std::string::npos) << out;
   const nlohmann::json j = nlohmann::json::parse(ReadText(json_path));
   for (const char* channel : {"roll_rate", "pitch_rate", "yaw_rate"}) {
@@ -78,10 +76,10 @@ TEST(IdentificationCliTest, CheckLogWritesPerChannelScaleBiasAndTimeShift) {
 TEST(IdentificationCliTest, IdentifyWritesFitJsonParameterFileAndReport) {
   const std::string fit = TempPath("fit.json"), params = TempPath("fit_params.yaml"), report = TempPath("report");
   std::string err, out;
-  ASSERT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --out " + fit + " --params-out " + params + " --report " +
-                        report,
-                    &err, &out),
-            0)
+  ASSERT_EQ(
+      RunHeli("identify " + SimLog() + kFlapping + " --out " + fit + " --params-out " + params + " --report " + report,
+              &err, &out),
+      0)
       << err;
   const nlohmann::json j = nlohmann::json::parse(ReadText(fit));
   for (const char* p : {"rotor_time_constant", "lat_linkage_gain", "hub_stiffness"}) {
@@ -160,8 +158,8 @@ TEST(IdentificationCliTest, BadInputExitsWithStatusTwoAndAClearMessage) {
             2);
   EXPECT_NE(err.find("'rotor_time_konstant' is not a parameter of model helicopter"), std::string::npos) << err;
   // A mapping naming an unknown signal.
-  const std::string bad_mapping =
-      testing::WriteText("cli_bad_mapping.yaml", "name: m\ntime: {column: time}\nsignals:\n  roll_speed: {column: roll_rate}\n");
+  const std::string bad_mapping = testing::WriteText(
+      "cli_bad_mapping.yaml", "name: m\ntime: {column: time}\nsignals:\n  roll_speed: {column: roll_rate}\n");
   EXPECT_EQ(RunHeli("check-log " + SimLog() + " --mapping " + bad_mapping, &err), 2);
   EXPECT_NE(err.find(bad_mapping + ":4:3: signals.roll_speed: unknown signal"), std::string::npos) << err;
   // A missing column, a NaN, time going backwards.
@@ -176,9 +174,10 @@ TEST(IdentificationCliTest, BadInputExitsWithStatusTwoAndAClearMessage) {
       "cli_nan.csv", "time[s],p[rad/s],q[rad/s],r[rad/s],phi[rad],theta[rad]\n0,0,0,0,0,0\n0.01,nan,0,0,0,0\n");
   EXPECT_EQ(RunHeli("check-log " + nan + " --mapping " + mapping, &err), 2);
   EXPECT_NE(err.find(nan + ":3: column 'p' (signal roll_rate): value is NaN"), std::string::npos) << err;
-  const std::string backwards = testing::WriteText(
-      "cli_backwards.csv", "time[s],p[rad/s],q[rad/s],r[rad/s],phi[rad],theta[rad]\n0,0,0,0,0,0\n0.02,0,0,0,0,0\n"
-                           "0.01,0,0,0,0,0\n");
+  const std::string backwards =
+      testing::WriteText("cli_backwards.csv",
+                         "time[s],p[rad/s],q[rad/s],r[rad/s],phi[rad],theta[rad]\n0,0,0,0,0,0\n0.02,0,0,0,0,0\n"
+                         "0.01,0,0,0,0,0\n");
   EXPECT_EQ(RunHeli("check-log " + backwards + " --mapping " + mapping, &err), 2);
   EXPECT_NE(err.find(backwards + ":4: time 0.01 s is before 0.02 s"), std::string::npos) << err;
   // A log too short for its segments.

@@ -2,12 +2,12 @@
 // scale factor, biases, a time shift of one rate channel and accelerometer errors are
 // recovered within three reported standard deviations and reported as findings; a clean
 // log is consistent.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "identification/compatibility_check.h"
 #include "identification/identify.h"
@@ -52,12 +52,18 @@ TEST(IdentificationCompatibilityTest, InjectedSensorErrorsAreRecovered) {
   // MEMS-grade gyro and accelerometer noise and a filtered attitude estimate: the check
   // takes rates, accelerations (and, for the velocity, the attitude) as exact inputs, and
   // their low-frequency noise would bias the scale factors (compatibility_check.h).
-  options.sensors = {{"roll_rate", {0.001, 0.02, 1.08, 0.0}},  {"pitch_rate", {0.001, -0.01, 1.0, 0.03}},
-                     {"yaw_rate", {0.001, 0.004, 1.0, 0.0}},   {"roll", {0.0005, 0.0}},
-                     {"pitch", {0.0005, 0.0}},                 {"yaw", {0.0005, 0.0}},
-                     {"accel_x", {0.005, 0.3, 1.0, 0.0}},      {"accel_y", {0.005, 0.0}},
-                     {"accel_z", {0.005, 0.0, 0.85, 0.0}},     {"v_north", {0.02, 0.0}},
-                     {"v_east", {0.02, 0.0}},                  {"v_down", {0.02, 0.0}}};
+  options.sensors = {{"roll_rate", {0.001, 0.02, 1.08, 0.0}},
+                     {"pitch_rate", {0.001, -0.01, 1.0, 0.03}},
+                     {"yaw_rate", {0.001, 0.004, 1.0, 0.0}},
+                     {"roll", {0.0005, 0.0}},
+                     {"pitch", {0.0005, 0.0}},
+                     {"yaw", {0.0005, 0.0}},
+                     {"accel_x", {0.005, 0.3, 1.0, 0.0}},
+                     {"accel_y", {0.005, 0.0}},
+                     {"accel_z", {0.005, 0.0, 0.85, 0.0}},
+                     {"v_north", {0.02, 0.0}},
+                     {"v_east", {0.02, 0.0}},
+                     {"v_down", {0.02, 0.0}}};
   const ident::CompatibilityResult r = Check("compat_errors.csv", options);
   struct Expected {
     const char* name;
@@ -68,8 +74,8 @@ TEST(IdentificationCompatibilityTest, InjectedSensorErrorsAreRecovered) {
                             Expected{"accel_z", 0.85, 0.0, 0.0}}) {
     const ident::ChannelCheck& c = Channel(r, x.name);
     ASSERT_TRUE(c.checked) << x.name << ": " << c.reason;
-    std::printf("  %-10s scale %.4f +- %.4f (%.3g)  bias %+.4f +- %.4f (%+.3g)  shift %+.1f +- %.1f ms (%+.0f)\n", x.name,
-                c.scale, c.scale_std, x.scale, c.bias, c.bias_std, x.bias, 1000 * c.time_shift_s,
+    std::printf("  %-10s scale %.4f +- %.4f (%.3g)  bias %+.4f +- %.4f (%+.3g)  shift %+.1f +- %.1f ms (%+.0f)\n",
+                x.name, c.scale, c.scale_std, x.scale, c.bias, c.bias_std, x.bias, 1000 * c.time_shift_s,
                 1000 * c.time_shift_s_std, 1000 * x.shift);
     // The reported std covers the output noise only; the input noise of the integrated
     // channels adds an error of about 2.5 std (compatibility_check.h): allow for it.
@@ -92,9 +98,9 @@ TEST(IdentificationCompatibilityTest, CleanLogIsConsistent) {
   // MEMS-grade noise (white, 0.001 rad/s and 0.005 m/s^2 at 100 Hz), a filtered attitude
   // estimate, gyro biases as usual.
   options.sensors = {{"roll_rate", {0.001, 0.01}}, {"pitch_rate", {0.001, -0.008}}, {"yaw_rate", {0.001, 0.005}},
-                     {"roll", {0.0005, 0.0}},      {"pitch", {0.0005, 0.0}},       {"yaw", {0.0005, 0.0}},
-                     {"v_north", {0.02, 0.0}},     {"v_east", {0.02, 0.0}},        {"v_down", {0.02, 0.0}},
-                     {"accel_x", {0.005, 0.0}},    {"accel_y", {0.005, 0.0}},      {"accel_z", {0.005, 0.0}}};
+                     {"roll", {0.0005, 0.0}},      {"pitch", {0.0005, 0.0}},        {"yaw", {0.0005, 0.0}},
+                     {"v_north", {0.02, 0.0}},     {"v_east", {0.02, 0.0}},         {"v_down", {0.02, 0.0}},
+                     {"accel_x", {0.005, 0.0}},    {"accel_y", {0.005, 0.0}},       {"accel_z", {0.005, 0.0}}};
   const ident::CompatibilityResult r = Check("compat_clean.csv", options);
   for (const ident::ChannelCheck& c : r.channels) EXPECT_TRUE(c.checked) << c.name << ": " << c.reason;
   std::string all;
@@ -105,8 +111,12 @@ TEST(IdentificationCompatibilityTest, CleanLogIsConsistent) {
 TEST(IdentificationCompatibilityTest, SignFlippedChannelIsNamed) {
   testing::SimulatedFlightOptions options = Flight();
   options.accelerations = false;
-  options.sensors = {{"roll_rate", {0.001, 0.0, -1.0, 0.0}}, {"pitch_rate", {0.001, 0.0}}, {"yaw_rate", {0.001, 0.0}},
-                     {"roll", {0.0005, 0.0}},                  {"pitch", {0.0005, 0.0}},    {"yaw", {0.0005, 0.0}}};
+  options.sensors = {{"roll_rate", {0.001, 0.0, -1.0, 0.0}},
+                     {"pitch_rate", {0.001, 0.0}},
+                     {"yaw_rate", {0.001, 0.0}},
+                     {"roll", {0.0005, 0.0}},
+                     {"pitch", {0.0005, 0.0}},
+                     {"yaw", {0.0005, 0.0}}};
   const ident::CompatibilityResult r = Check("compat_sign.csv", options);
   EXPECT_LT(std::abs(Channel(r, "roll_rate").scale + 1.0), std::max(3 * Channel(r, "roll_rate").scale_std, 0.015));
   std::string all;

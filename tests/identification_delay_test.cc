@@ -1,14 +1,13 @@
 // Validation (b) of issue 5: a 20 ms input delay in the simulated helicopter is estimated
 // when it is modelled (per-axis delays through Ceres' cubic interpolation), and biases the
 // flapping parameters when it is not (the reference prototype saw +40 % on tau_f).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include "identification/identify.h"
 #include "runtime/parameter_set.h"

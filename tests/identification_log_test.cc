@@ -1,11 +1,11 @@
 // Log input of identification: mapping files, CSV and MAT logs (the real TREX 550 flight
 // in both forms), units and axis conventions, resampling, filtering, and every kind of bad
 // input named in issue 5 with the message it must give.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "generated/helicopter/model_info.h"
 #include "identification/flight_log_reader.h"
@@ -46,10 +46,10 @@ TEST(IdentificationLogTest, ConvertsUnitsAndAxisConventionsToSiFrdNed) {
                                     "40,0,0,0,1000,170,2\n");
   const FlightLog flight = LoadFlightLog(log, LoadLogMapping(mapping));
   ASSERT_EQ(flight.time.size(), 3u);
-  EXPECT_DOUBLE_EQ(flight.time[1], 0.02);  // ms -> s
+  EXPECT_DOUBLE_EQ(flight.time[1], 0.02);   // ms -> s
   EXPECT_EQ(flight.Find("mass"), nullptr);  // optional and absent
   EXPECT_NEAR(flight.Find("roll_rate")->values[0], M_PI / 2, 1e-15);
-  EXPECT_DOUBLE_EQ(flight.Find("pitch_rate")->values[0], -0.5);       // FLU: pitch rate flips
+  EXPECT_DOUBLE_EQ(flight.Find("pitch_rate")->values[0], -0.5);      // FLU: pitch rate flips
   EXPECT_DOUBLE_EQ(flight.Find("v_down")->values[0], -10 * 0.3048);  // ENU up -> down, ft -> m
   EXPECT_DOUBLE_EQ(flight.Find("delta_lon")->values[0], 0.0);        // -(1500 * 0.002) + 3
   EXPECT_DOUBLE_EQ(flight.Find("delta_lon")->values[1], -1.0);
@@ -159,8 +159,7 @@ TEST(IdentificationLogTest, ZeroPhaseLowPassKeepsPhaseAndRemovesVibration) {
   double worst = 0.0;
   for (int k = 200; k < 1800; ++k) worst = std::max(worst, std::abs(both[k] - slow[k]));
   EXPECT_LT(worst, 0.01);  // 0.5 Hz kept without delay, 30 Hz gone
-  EXPECT_NE(ErrorOf([&] { ident::ZeroPhaseLowPass(dt, 60.0, &both, {{0, 2000}}); }).find("Nyquist"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ident::ZeroPhaseLowPass(dt, 60.0, &both, {{0, 2000}}); }).find("Nyquist"), std::string::npos);
 }
 
 // ---- bad input ---------------------------------------------------------------------------
@@ -175,40 +174,40 @@ std::string LoadError(const std::string& mapping_text, const std::string& log_te
 const char* kMapping = "name: m\ntime: {column: time}\nsignals:\n  roll_rate: {column: p}\n";
 
 TEST(IdentificationLogTest, MappingErrorsNameFileLineAndKey) {
-  const std::string unknown = WriteText("unknown_signal.yaml",
-                                        "name: m\ntime: {column: t, unit: s}\nsignals:\n  rol_rate: {column: p}\n");
+  const std::string unknown =
+      WriteText("unknown_signal.yaml", "name: m\ntime: {column: t, unit: s}\nsignals:\n  rol_rate: {column: p}\n");
   std::string e = ErrorOf([&] { LoadLogMapping(unknown); });
   EXPECT_NE(e.find(unknown + ":4:3: signals.rol_rate: unknown signal"), std::string::npos) << e;
   EXPECT_NE(e.find("roll_rate"), std::string::npos) << e;  // the known ones are listed
-  const std::string unit = WriteText("unknown_unit.yaml",
-                                     "name: m\ntime: {column: t, unit: s}\nsignals:\n  roll_rate: {column: p, unit: dps}\n");
+  const std::string unit = WriteText(
+      "unknown_unit.yaml", "name: m\ntime: {column: t, unit: s}\nsignals:\n  roll_rate: {column: p, unit: dps}\n");
   e = ErrorOf([&] { LoadLogMapping(unit); });
   EXPECT_NE(e.find("signals.roll_rate.unit: unknown unit 'dps'"), std::string::npos) << e;
-  const std::string dimension = WriteText("wrong_dimension.yaml",
-                                          "name: m\ntime: {column: t, unit: s}\nsignals:\n  roll_rate: {column: p, unit: m/s}\n");
+  const std::string dimension = WriteText(
+      "wrong_dimension.yaml", "name: m\ntime: {column: t, unit: s}\nsignals:\n  roll_rate: {column: p, unit: m/s}\n");
   e = ErrorOf([&] { LoadLogMapping(dimension); });
   EXPECT_NE(e.find("'m/s' cannot be converted to rad/s"), std::string::npos) << e;
-  const std::string frame = WriteText("wrong_frame.yaml",
-                                      "name: m\ntime: {column: t, unit: s}\nsignals:\n  delta_lat: {column: d, frame: flu}\n");
+  const std::string frame = WriteText(
+      "wrong_frame.yaml", "name: m\ntime: {column: t, unit: s}\nsignals:\n  delta_lat: {column: d, frame: flu}\n");
   e = ErrorOf([&] { LoadLogMapping(frame); });
   EXPECT_NE(e.find("does not apply to this signal"), std::string::npos) << e;
   const std::string unknown_frame = WriteText(
       "unknown_frame.yaml", "name: m\ntime: {column: t, unit: s}\nsignals:\n  roll_rate: {column: p, frame: fru}\n");
   e = ErrorOf([&] { LoadLogMapping(unknown_frame); });
   EXPECT_NE(e.find(unknown_frame + ":4:14: signals.roll_rate.frame: 'fru' does not apply to this signal; expected "
-                   "frd or flu (body axes)"),
+                                   "frd or flu (body axes)"),
             std::string::npos)
       << e;
-  const std::string time_frame = WriteText("time_frame.yaml",
-                                           "name: m\ntime: {column: t, frame: frd}\nsignals:\n  roll: {column: a}\n");
+  const std::string time_frame =
+      WriteText("time_frame.yaml", "name: m\ntime: {column: t, frame: frd}\nsignals:\n  roll: {column: a}\n");
   e = ErrorOf([&] { LoadLogMapping(time_frame); });
   EXPECT_NE(e.find("time.frame: time has no frame"), std::string::npos) << e;
-  const std::string twice = WriteText("twice.yaml",
-                                      "name: m\ntime: {column: t}\nsignals:\n  roll: {column: a}\n  roll: {column: b}\n");
+  const std::string twice =
+      WriteText("twice.yaml", "name: m\ntime: {column: t}\nsignals:\n  roll: {column: a}\n  roll: {column: b}\n");
   e = ErrorOf([&] { LoadLogMapping(twice); });
   EXPECT_NE(e.find("signals.roll"), std::string::npos) << e;
-  const std::string key = WriteText("unknown_key.yaml",
-                                    "name: m\ntime: {column: t}\nsignals:\n  roll: {column: a, units: rad}\n");
+  const std::string key =
+      WriteText("unknown_key.yaml", "name: m\ntime: {column: t}\nsignals:\n  roll: {column: a, units: rad}\n");
   e = ErrorOf([&] { LoadLogMapping(key); });
   EXPECT_NE(e.find("signals.roll.units: unknown key"), std::string::npos) << e;
   const std::string no_time = WriteText("no_time.yaml", "name: m\nsignals:\n  roll: {column: a}\n");

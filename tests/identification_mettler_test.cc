@@ -4,12 +4,12 @@
 // B_lat, A_lon, C_lon, D_lat, N_r, N_ped, K_r) from start values 20-30 % off, each within
 // three reported standard deviations.  The model is unstable in hover (+0.31 1/s): the
 // fit uses 2 s multiple-shooting segments.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "identification/identify.h"
 #include "tests/support/identification_support.h"
@@ -49,8 +49,8 @@ TEST(IdentificationMettlerTest, PublishedParametersAreRecoveredFromSimulatedFlig
   EXPECT_EQ(report.fit.outputs.size(), 8u);
   for (const ident::Estimate& e : report.fit.estimates) {
     const double truth = published.values[model->FindParameter(e.name)];
-    std::printf("  %-6s %10.5g +- %-9.3g (CR %5.2f %%)  published %10.5g  error %+.2f std\n", e.name.c_str(), e.estimate,
-                e.std, e.cr_percent, truth, (e.estimate - truth) / e.std);
+    std::printf("  %-6s %10.5g +- %-9.3g (CR %5.2f %%)  published %10.5g  error %+.2f std\n", e.name.c_str(),
+                e.estimate, e.std, e.cr_percent, truth, (e.estimate - truth) / e.std);
     ASSERT_TRUE(std::isfinite(e.std)) << e.name;
     EXPECT_LT(std::abs(e.estimate - truth), 3 * e.std) << e.name;
     EXPECT_LT(e.cr_percent, 10.0) << e.name;

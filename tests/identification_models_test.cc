@@ -3,6 +3,9 @@
 // published feet-based parameter values (../shared/data/mettler_r50_hover_params.csv) for
 // the SI parameter file, and automatic differentiation and central differences for the
 // generated partial derivatives each adapter returns.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -12,9 +15,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
 
 #include "identification/ident_model.h"
 #include "runtime/parameter_set.h"
@@ -44,9 +44,8 @@ double WorstEigenvalueMismatch(const MatrixXd& a, std::vector<std::complex<doubl
   EXPECT_EQ(actual.size(), expected.size());
   double worst = 0.0;
   for (const std::complex<double>& e : expected) {
-    auto nearest = std::min_element(actual.begin(), actual.end(), [&](auto l, auto r) {
-      return std::abs(l - e) < std::abs(r - e);
-    });
+    auto nearest = std::min_element(actual.begin(), actual.end(),
+                                    [&](auto l, auto r) { return std::abs(l - e) < std::abs(r - e); });
     worst = std::max(worst, std::abs(*nearest - e));
     actual.erase(nearest);
   }
@@ -55,7 +54,7 @@ double WorstEigenvalueMismatch(const MatrixXd& a, std::vector<std::complex<doubl
 
 std::vector<std::complex<double>> PublishedMettlerEigenvalues() {
   // identification-anchors.md section 1.2, computed with g = 32.2 ft/s^2.
-  const std::vector<std::complex<double>> upper = {{-20.17, 4.70}, {-2.66, 11.58}, {-1.70, 8.19},
+  const std::vector<std::complex<double>> upper = {{-20.17, 4.70}, {-2.66, 11.58},  {-1.70, 8.19},
                                                    {-6.22, 8.17},  {-0.401, 0.086}, {0.306, 0.094}};
   std::vector<std::complex<double>> all;
   for (const auto& e : upper) {
@@ -116,7 +115,8 @@ TEST(IdentificationModelsTest, SiParameterFileIsThePublishedFeetSetConverted) {
     }
     ASSERT_GE(index, 0) << symbol;
     const double si = feet_value * std::pow(0.3048, LengthExponent(model->parameter(index).unit));
-    EXPECT_NEAR(p.values[index], si, 1e-11 * (1.0 + std::abs(si))) << symbol << " [" << model->parameter(index).unit << "]";
+    EXPECT_NEAR(p.values[index], si, 1e-11 * (1.0 + std::abs(si)))
+        << symbol << " [" << model->parameter(index).unit << "]";
   }
   EXPECT_NEAR(p.values[model->FindParameter("gravity")], 32.2 * 0.3048, 1e-12);
   EXPECT_EQ(LengthExponent("m/(s^2*rad)"), 1);

@@ -3,13 +3,13 @@
 // standard deviations; a small Monte Carlo whose spread matches the reported standard
 // deviations; coloured (AR(1)) noise detected by the whiteness test and corrected; and the
 // machinery of trust: bounds, priors, unidentifiable combinations.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "identification/identify.h"
 #include "runtime/parameter_set.h"
@@ -78,8 +78,10 @@ TEST(IdentificationRecoveryTest, FlappingParametersWithNoiseAndGyroBias) {
   const ident::OutputErrorResult& fit = report.fit;
   ExpectRecovered(fit, names);
   // The gyro biases of the simulated sensors (TypicalSensors) are found as output biases.
-  EXPECT_NEAR(testing::FindEstimate(fit, "roll_rate", ident::EstimateKind::kOutputBias).estimate, 0.01, 3 * testing::FindEstimate(fit, "roll_rate", ident::EstimateKind::kOutputBias).std);
-  EXPECT_NEAR(testing::FindEstimate(fit, "pitch_rate", ident::EstimateKind::kOutputBias).estimate, -0.008, 3 * testing::FindEstimate(fit, "pitch_rate", ident::EstimateKind::kOutputBias).std);
+  EXPECT_NEAR(testing::FindEstimate(fit, "roll_rate", ident::EstimateKind::kOutputBias).estimate, 0.01,
+              3 * testing::FindEstimate(fit, "roll_rate", ident::EstimateKind::kOutputBias).std);
+  EXPECT_NEAR(testing::FindEstimate(fit, "pitch_rate", ident::EstimateKind::kOutputBias).estimate, -0.008,
+              3 * testing::FindEstimate(fit, "pitch_rate", ident::EstimateKind::kOutputBias).std);
   for (const ident::OutputFit& o : fit.outputs) {
     EXPECT_TRUE(o.whiteness.white) << o.name;
     EXPECT_NEAR(o.noise_std, 0.02, 0.002) << o.name;  // the R update finds the sensor noise
@@ -93,8 +95,9 @@ TEST(IdentificationRecoveryTest, YawChannelAndRotorThrust) {
   const std::string log = SimulatedLog("recovery_yaw_thrust.csv", 2, 30.0);
   const std::vector<std::string> yaw = {"yaw_damping", "yaw_gyro_proportional", "yaw_gyro_integral_gain",
                                         "yaw_rate_command_gain"};
-  const ident::IdentifyReport yaw_report = testing::FitLog(
-      log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(yaw), Options(yaw, "yaw", {"yaw_rate"}));
+  const ident::IdentifyReport yaw_report =
+      testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(yaw),
+                      Options(yaw, "yaw", {"yaw_rate"}));
   ExpectRecovered(yaw_report.fit, yaw);
   const std::vector<std::string> thrust = {"collective_linkage_gain", "collective_offset"};
   ident::OutputErrorOptions options = Options({"collective_linkage_gain"}, "heave", {"roll_rate", "pitch_rate"});
@@ -137,10 +140,11 @@ std::map<std::string, Spread> MonteCarlo(const std::vector<std::string>& names, 
     for (int r = 0; r < runs; ++r) s.sample_std += (estimates[n][r] - s.mean) * (estimates[n][r] - s.mean) / (runs - 1);
     s.sample_std = std::sqrt(s.sample_std);
     spread[n] = s;
-    std::printf("  %-20s truth %.6g  mean %.6g  Monte Carlo std %.4g  reported std %.4g (ratio %.2f)  CRB %.4g "
-                "(ratio %.2f)\n",
-                n.c_str(), TrueValue(n), s.mean, s.sample_std, s.mean_reported_std, s.sample_std / s.mean_reported_std,
-                s.mean_crb, s.sample_std / s.mean_crb);
+    std::printf(
+        "  %-20s truth %.6g  mean %.6g  Monte Carlo std %.4g  reported std %.4g (ratio %.2f)  CRB %.4g "
+        "(ratio %.2f)\n",
+        n.c_str(), TrueValue(n), s.mean, s.sample_std, s.mean_reported_std, s.sample_std / s.mean_reported_std,
+        s.mean_crb, s.sample_std / s.mean_crb);
   }
   return spread;
 }
@@ -238,13 +242,16 @@ TEST(IdentificationRecoveryTest, RobustLossResistsGlitches) {
   }
   const std::string log = testing::TempPath("recovery_glitches.csv");
   testing::WriteSimulatedHelicopterLog(log, Truth().values, flight);
-  const std::vector<std::string> names = {"rotor_time_constant", "lat_linkage_gain", "lon_linkage_gain", "hub_stiffness"};
+  const std::vector<std::string> names = {"rotor_time_constant", "lat_linkage_gain", "lon_linkage_gain",
+                                          "hub_stiffness"};
   ident::OutputErrorOptions plain = Options(names, "rates_flapping", {"roll_rate", "pitch_rate"});
   ident::OutputErrorOptions robust = plain;
   robust.loss = ident::LossKind::kHuber;
   robust.loss_scale = 2.0;
-  const auto a = testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), plain);
-  const auto b = testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), robust);
+  const auto a =
+      testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), plain);
+  const auto b =
+      testing::FitLog(log, testing::Mapping("heli_sim_log_sensors.yaml"), "helicopter", Perturbed(names), robust);
   ExpectRecovered(b.fit, names);
   // The robust noise level is the sensor noise; least squares sees the glitches as noise.
   EXPECT_NEAR(b.fit.outputs[0].noise_std, 0.02, 0.003);
@@ -262,7 +269,8 @@ TEST(IdentificationRecoveryTest, RobustLossResistsGlitches) {
 // solver): the same parameters come out.
 TEST(IdentificationRecoveryTest, ContinuityDefectsJoinSegments) {
   const std::string log = SimulatedLog("recovery_continuity.csv", 6, 16.0);
-  const std::vector<std::string> names = {"rotor_time_constant", "lat_linkage_gain", "lon_linkage_gain", "hub_stiffness"};
+  const std::vector<std::string> names = {"rotor_time_constant", "lat_linkage_gain", "lon_linkage_gain",
+                                          "hub_stiffness"};
   ident::OutputErrorOptions options = Options(names, "rates_flapping", {"roll_rate", "pitch_rate"});
   options.continuity_weight = 1.0;
   const auto report =

@@ -2,12 +2,12 @@
 // state, input biases): the analytic route (variational equations with the generated
 // Jacobians) against the automatic-differentiation route (ceres::Jet through RK4 and the
 // model), and both against central differences of the simulation itself.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "identification/flight_log_reader.h"
 #include "identification/ident_model.h"
@@ -46,10 +46,12 @@ struct Fixture {
     setup.states.resize(model->num_states());
     for (int i = 0; i < model->num_states(); ++i) {
       ident::SignalRoute& r = setup.states[i];
-      const bool sim = std::find(setup.simulated_states.begin(), setup.simulated_states.end(), i) !=
-                       setup.simulated_states.end();
+      const bool sim =
+          std::find(setup.simulated_states.begin(), setup.simulated_states.end(), i) != setup.simulated_states.end();
       r.signal = sim ? nullptr : Signal(model->state(i).name);
-      r.kind = sim ? ident::SignalRoute::kSimulated : r.signal ? ident::SignalRoute::kLogged : ident::SignalRoute::kConstant;
+      r.kind = sim        ? ident::SignalRoute::kSimulated
+               : r.signal ? ident::SignalRoute::kLogged
+                          : ident::SignalRoute::kConstant;
     }
     setup.inputs.resize(model->num_inputs());
     for (int j = 0; j < model->num_inputs(); ++j) {
@@ -87,7 +89,8 @@ void CompareRoutes(Fixture* f) {
   const SegmentTrajectory analytic = f->Run(ident::DerivativeMethod::kAnalytic, true);
   const SegmentTrajectory autodiff = f->Run(ident::DerivativeMethod::kAutodiff, true);
   ASSERT_EQ(analytic.sensitivities.cols(), f->setup.num_unknowns());
-  EXPECT_LT((analytic.states - autodiff.states).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + analytic.states.cwiseAbs().maxCoeff()));
+  EXPECT_LT((analytic.states - autodiff.states).cwiseAbs().maxCoeff(),
+            1e-12 * (1.0 + analytic.states.cwiseAbs().maxCoeff()));
   for (int c = 0; c < analytic.sensitivities.cols(); ++c) {
     const double scale = analytic.sensitivities.col(c).cwiseAbs().maxCoeff();
     ASSERT_GT(scale, 0.0) << "unknown " << c << " has no effect";
@@ -115,11 +118,12 @@ TEST(IdentificationSensitivityTest, HelicopterRatesAndFlappingWithDelaysAndBiase
   const std::string path = testing::TempPath("sensitivity_heli.csv");
   const ParameterSet set = LoadParameterSet(kDefaultParameterSet);
   testing::WriteSimulatedHelicopterLog(path, set.values, options);
-  f.log = ident::Resample(ident::LoadFlightLog(path, ident::LoadLogMapping(testing::Mapping("heli_sim_log_sensors.yaml"))));
+  f.log =
+      ident::Resample(ident::LoadFlightLog(path, ident::LoadLogMapping(testing::Mapping("heli_sim_log_sensors.yaml"))));
   f.Route({"roll_rate", "pitch_rate", "flap_lon", "flap_lat", "flybar_lon", "flybar_lat"});
   f.setup.parameters.assign(set.values.data(), set.values.data() + kNumParameters);
-  for (const char* name : {"rotor_time_constant", "lat_linkage_gain", "hub_stiffness", "flybar_time_constant",
-                           "flap_coupling_lat_lon"}) {
+  for (const char* name :
+       {"rotor_time_constant", "lat_linkage_gain", "hub_stiffness", "flybar_time_constant", "flap_coupling_lat_lon"}) {
     f.setup.free_parameters.push_back(f.model->FindParameter(name));
     f.theta.push_back(f.setup.parameters[f.setup.free_parameters.back()] + 0.01);
   }
@@ -139,7 +143,8 @@ void MettlerFixture(const std::string& name, Fixture* f) {
   options.duration_s = 2.5;
   const std::string path = testing::TempPath(name);
   testing::WriteSimulatedMettlerLog(path, p.values, options);
-  f->log = ident::Resample(ident::LoadFlightLog(path, ident::LoadLogMapping(testing::Mapping("mettler_r50_sim_log.yaml"))));
+  f->log =
+      ident::Resample(ident::LoadFlightLog(path, ident::LoadLogMapping(testing::Mapping("mettler_r50_sim_log.yaml"))));
   f->setup.parameters = p.values;
 }
 

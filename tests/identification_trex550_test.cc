@@ -7,11 +7,11 @@
 // uncertainties, a fit that explains most of the pitch-rate and about half of the
 // roll-rate variance, and residuals flagged as coloured.  docs/identification.md reports
 // the numbers.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "identification/compatibility_check.h"
 #include "identification/identify.h"
@@ -94,8 +94,9 @@ TEST(IdentificationTrex550Test, RatesAndFlappingSubsystemIsFittedOnBothForms) {
   for (size_t i = 0; i < csv.fit.estimates.size(); ++i) {
     const ident::Estimate& e = csv.fit.estimates[i];
     const ident::Estimate& m = mat.fit.estimates[i];
-    std::printf("  %-22s %-6s %12.5g +- %-10.3g (CR %6.1f %%)%s\n", e.name.c_str(), e.kind == ident::EstimateKind::kDelay ? "delay" : "",
-                e.estimate, e.std, e.cr_percent, e.at_bound ? "  at bound" : "");
+    std::printf("  %-22s %-6s %12.5g +- %-10.3g (CR %6.1f %%)%s\n", e.name.c_str(),
+                e.kind == ident::EstimateKind::kDelay ? "delay" : "", e.estimate, e.std, e.cr_percent,
+                e.at_bound ? "  at bound" : "");
     EXPECT_TRUE(std::isfinite(e.estimate)) << e.name;
     if (!e.at_bound) {
       EXPECT_TRUE(std::isfinite(e.std)) << e.name;

@@ -1,11 +1,11 @@
 // The enums of identification/types.h: every value prints to a name that parses back to
 // it, unknown names are refused without touching the value, and the names are the ones
 // FIT.json, the command line and the mapping files have always used.
+#include <gtest/gtest.h>
+
 #include <cctype>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "identification/types.h"
 

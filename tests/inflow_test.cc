@@ -1,10 +1,10 @@
 // The implicit inflow solve: converged to its stated tolerance over the envelope,
 // independent of the starting point, consistent with the reference's squared form of
 // momentum theory, robust in the vortex-ring state, and reporting failure.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "generated/helicopter/rotor_outputs.h"
 #include "runtime/parameter_set.h"

@@ -12,18 +12,20 @@
 //   of each measurement type inside their chi-square 95 % bounds.
 // * Convergence from a 30 degree heading error with GNSS alone; latency handling equal to
 //   fusing in time order; gating, invalid and bad input.
+#include "runtime/ins_ekf.h"
+
+#include <ceres/jet.h>
+#include <ceres/rotation.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <random>
 #include <vector>
-
-#include <ceres/jet.h>
-#include <ceres/rotation.h>
-#include <Eigen/Cholesky>
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "generated/ins_ekf/baro_altitude.h"
 #include "generated/ins_ekf/euler_angles.h"
@@ -34,7 +36,6 @@
 #include "generated/ins_ekf/propagate_covariance.h"
 #include "generated/ins_ekf/quaternion_from_euler.h"
 #include "runtime/errors.h"
-#include "runtime/ins_ekf.h"
 #include "runtime/reference_trajectory.h"
 #include "runtime/sensors.h"
 #include "tests/support/manoeuvre_truth.h"
@@ -118,7 +119,8 @@ Error<T> Difference(const State<T>& a, const EkfStateVector& b) {
   ceres::QuaternionProduct(qa, qb, product);
   ceres::QuaternionToAngleAxis(product, angle);
   for (int i = 0; i < 3; ++i) out(es::kDAngleNorth + i) = angle[i];
-  out.template segment<7>(es::kDGyroBiasX) = a.template segment<7>(st::kGyroBiasX) - b.segment<7>(st::kGyroBiasX).cast<T>();
+  out.template segment<7>(es::kDGyroBiasX) =
+      a.template segment<7>(st::kGyroBiasX) - b.segment<7>(st::kGyroBiasX).cast<T>();
   return out;
 }
 
@@ -302,10 +304,10 @@ TEST(InsEkfModelTest, EulerAnglesAndHeadingMatchEigenRotations) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d euler(1.2 * uniform(rng), 1.4 * uniform(rng), 3.1 * uniform(rng));
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     const Eigen::Vector4d q = ekf::QuaternionFromEuler(euler);
     EXPECT_LT((Eigen::Quaterniond(q(0), q(1), q(2), q(3)).toRotationMatrix() - R).norm(), 1e-14);
     Eigen::Vector3d back;
@@ -417,7 +419,7 @@ InsEkfInitialState PerturbedStart(const StateVector& truth, const EkfCovariance&
 }
 
 struct RunStatistics {
-  std::vector<double> nees;  // at every check time
+  std::vector<double> nees;    // at every check time
   std::vector<double> nis[4];  // per AidingKind, every update (accepted or gated)
   std::vector<double> yaw_error_rad;
   int rejected = 0;
@@ -490,9 +492,10 @@ TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) {
   }
   const double nees_average = nees_sum / times;
   const double inside_fraction = static_cast<double>(inside) / times;
-  std::printf("NEES (n = 16, %d runs, %zu times): average %.3f, 95%% bounds of an ensemble average [%.3f, %.3f], "
-              "inside at %.1f %% of the times\n",
-              kRuns, times, nees_average, lower, upper, 100.0 * inside_fraction);
+  std::printf(
+      "NEES (n = 16, %d runs, %zu times): average %.3f, 95%% bounds of an ensemble average [%.3f, %.3f], "
+      "inside at %.1f %% of the times\n",
+      kRuns, times, nees_average, lower, upper, 100.0 * inside_fraction);
   EXPECT_GT(nees_average, lower);
   EXPECT_LT(nees_average, upper);
   EXPECT_GE(inside_fraction, 0.90);
@@ -532,8 +535,8 @@ TEST(InsEkfConvergenceTest, HeadingConvergesFrom30DegreesWithGnssAlone) {
     init.position_ned_m = x0.segment<3>(ps::kNorth);
     init.velocity_ned_mps = x0.segment<3>(ps::kVNorth);
     init.euler_rad = x0.segment<3>(ps::kRoll) + Eigen::Vector3d(0.0, 0.0, 30.0 * deg);
-    init.covariance = InitialCovariance(options, Eigen::Vector3d(2.12, 2.12, 4.0), Eigen::Vector3d(0.07, 0.07, 0.1),
-                                        0.05, 0.6);
+    init.covariance =
+        InitialCovariance(options, Eigen::Vector3d(2.12, 2.12, 4.0), Eigen::Vector3d(0.07, 0.07, 0.1), 0.05, 0.6);
     const RunStatistics stats = Fly(sensors, options, init, 60.0, 0.1);
     for (size_t k = 0; k < stats.yaw_error_rad.size(); ++k) {
       const double t = 0.1 * k, error = std::abs(stats.yaw_error_rad[k]);
@@ -543,9 +546,10 @@ TEST(InsEkfConvergenceTest, HeadingConvergesFrom30DegreesWithGnssAlone) {
       if (t >= 25.0) worst_after_25 = std::max(worst_after_25, error);
     }
   }
-  std::printf("heading from a 30 deg error, GNSS alone (5 seeds): last above 3 deg at %.1f s, above 2 deg at %.1f s; "
-              "largest error after 15 s %.2f deg, after 25 s %.2f deg\n",
-              worst_3, worst_2, worst_after_15 / deg, worst_after_25 / deg);
+  std::printf(
+      "heading from a 30 deg error, GNSS alone (5 seeds): last above 3 deg at %.1f s, above 2 deg at %.1f s; "
+      "largest error after 15 s %.2f deg, after 25 s %.2f deg\n",
+      worst_3, worst_2, worst_after_15 / deg, worst_after_25 / deg);
   EXPECT_LT(worst_after_15, 3.0 * deg);
   EXPECT_LT(worst_after_25, 2.0 * deg);
 }
@@ -569,8 +573,8 @@ InsEkfInitialState TruthStart(const InsEkfOptions& options) {
   init.position_ned_m = x0.segment<3>(ps::kNorth);
   init.velocity_ned_mps = x0.segment<3>(ps::kVNorth);
   init.euler_rad = x0.segment<3>(ps::kRoll);
-  init.covariance = InitialCovariance(options, Eigen::Vector3d(2.0, 2.0, 4.0), Eigen::Vector3d::Constant(0.1),
-                                      0.05, 0.1);
+  init.covariance =
+      InitialCovariance(options, Eigen::Vector3d(2.0, 2.0, 4.0), Eigen::Vector3d::Constant(0.1), 0.05, 0.1);
   return init;
 }
 

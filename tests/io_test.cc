@@ -1,11 +1,11 @@
 // CSV tables and atomic output files.
+#include <dirent.h>
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <dirent.h>
-#include <gtest/gtest.h>
 
 #include "runtime/atomic_file.h"
 #include "runtime/csv_table.h"
@@ -44,8 +44,7 @@ TEST(CsvTableTest, ReadsHeaderWithUnitsCommentsAndBareNames) {
 
 TEST(CsvTableTest, ErrorsNameFileLineAndColumn) {
   const std::string bad_number = Write("bad_number.csv", "time[s],x[m]\n0,1\n0.01,abc\n");
-  EXPECT_NE(ReadError(bad_number).find(bad_number + ":3: column 'x': expected a number, got 'abc'"),
-            std::string::npos);
+  EXPECT_NE(ReadError(bad_number).find(bad_number + ":3: column 'x': expected a number, got 'abc'"), std::string::npos);
   const std::string short_row = Write("short.csv", "time[s],x[m]\n0\n");
   EXPECT_NE(ReadError(short_row).find(":2: 1 fields, expected 2"), std::string::npos);
   const std::string duplicate = Write("dup.csv", "time[s],x[m],x[m]\n");

@@ -2,14 +2,15 @@
 // independently here (monomials in segment time, the snap integral as a Gram matrix, the
 // interpolation and C3 conditions as constraints, solved through its KKT system), and
 // against the rest-to-rest minimum-snap leg; interpolation, continuity, bad input.
+#include "runtime/minimum_snap_spline.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 #include <cmath>
 #include <vector>
 
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
-
 #include "runtime/errors.h"
-#include "runtime/minimum_snap_spline.h"
 #include "runtime/reference_trajectory.h"
 
 namespace heli {
@@ -138,7 +139,8 @@ TEST(MinimumSnapSplineTest, TwoKnotsClampedIsTheMinimumSnapLeg) {
     double d[5], s[5];
     leg.Evaluate(t, 0, d);
     MinimumSnap((t - 1.0) / T, s);
-    for (int r = 0; r < 5; ++r) EXPECT_NEAR(d[r], (r == 0 ? 2.0 : 0.0) + 3.0 * s[r] / std::pow(T, r), 1e-10) << "t " << t << " order " << r;
+    for (int r = 0; r < 5; ++r)
+      EXPECT_NEAR(d[r], (r == 0 ? 2.0 : 0.0) + 3.0 * s[r] / std::pow(T, r), 1e-10) << "t " << t << " order " << r;
   }
 }
 
@@ -158,7 +160,8 @@ TEST(MinimumSnapSplineTest, InterpolatesAndIsContinuousUpToTheSnap) {
           spline.Evaluate(kTimes[i] - 1e-9, dim, before);
           spline.Evaluate(kTimes[i] + 1e-9, dim, after);
           for (int r = 0; r < 5; ++r) {
-            EXPECT_NEAR(before[r], after[r], 1e-6 * (1.0 + std::abs(at[r]))) << "g " << g << " knot " << i << " order " << r;
+            EXPECT_NEAR(before[r], after[r], 1e-6 * (1.0 + std::abs(at[r])))
+                << "g " << g << " knot " << i << " order " << r;
           }
         }
       }

@@ -1,16 +1,17 @@
 // Parameter files: the shipped sets load with a unit and a source for every value; bad
 // files give an error that names the file, the line and the key, and `heli` exits
 // non-zero on them.
+#include "runtime/parameter_set.h"
+
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "runtime/errors.h"
-#include "runtime/parameter_set.h"
 #include "tests/support/test_files.h"
 
 #ifndef HELI_CLI_PATH
@@ -90,21 +91,20 @@ INSTANTIATE_TEST_SUITE_P(
                     "expected 'kg'"},
         BadFileCase{"not_a_number", "{value: 0.80, unit: m,", "{value: eighty, unit: m,",
                     "parameters.rotor_radius.value", "expected a number, got 'eighty'"},
-        BadFileCase{"negative_mass", "{value: 7.495, unit: kg,", "{value: -7.495, unit: kg,",
-                    "parameters.mass.value", "must be > 0 kg"},
-        BadFileCase{"zero_radius", "{value: 0.80, unit: m,", "{value: 0, unit: m,",
-                    "parameters.rotor_radius.value", "must be > 0 m"},
+        BadFileCase{"negative_mass", "{value: 7.495, unit: kg,", "{value: -7.495, unit: kg,", "parameters.mass.value",
+                    "must be > 0 kg"},
+        BadFileCase{"zero_radius", "{value: 0.80, unit: m,", "{value: 0, unit: m,", "parameters.rotor_radius.value",
+                    "must be > 0 m"},
         BadFileCase{"not_finite", "{value: 0.05, unit: s,", "{value: .nan, unit: s,",
                     "parameters.rotor_time_constant.value", "finite"},
         BadFileCase{"unknown_parameter", "  fin_area:", "  fin_areaa: {value: 1, unit: m^2, source: x}\n  fin_area:",
                     "parameters.fin_areaa", "unknown key"},
-        BadFileCase{"missing_source", "unit: 1/rad, source: \"[S] reference sec. 9\"}", "unit: 1/rad}",
-                    "source", "missing"}),
+        BadFileCase{"missing_source", "unit: 1/rad, source: \"[S] reference sec. 9\"}", "unit: 1/rad}", "source",
+                    "missing"}),
     [](const ::testing::TestParamInfo<BadFileCase>& info) { return std::string(info.param.name); });
 
 TEST(ParameterSetTest, UnreadableAndMalformedFilesAreReported) {
-  EXPECT_NE(LoadError("/nonexistent/params.yaml").find("/nonexistent/params.yaml: cannot open"),
-            std::string::npos);
+  EXPECT_NE(LoadError("/nonexistent/params.yaml").find("/nonexistent/params.yaml: cannot open"), std::string::npos);
   const std::string path = testing::WriteText("params_malformed.yaml", "name: x\nparameters: {mass: [1, 2\n");
   const std::string message = LoadError(path);
   EXPECT_NE(message.find(path), std::string::npos) << message;

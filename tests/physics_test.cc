@@ -1,9 +1,9 @@
 // Physical checks of the plant against the reference's sanity figures
 // (plant-model-reconstruction.md section 6.2) for the default parameter set.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "runtime/linear_modes.h"
 #include "runtime/parameter_set.h"
@@ -19,8 +19,7 @@ namespace st = plant::state;
 ParameterVector DefaultParameters() { return LoadParameterSet(kDefaultParameterSet).values; }
 
 double CollectivePitch(const ParameterVector& p, const InputVector& u) {
-  return p(pa::kCollectiveLinkageGain) * p(pa::kServoGain) * u(plant::input::kDeltaCol) +
-         p(pa::kCollectiveOffset);
+  return p(pa::kCollectiveLinkageGain) * p(pa::kServoGain) * u(plant::input::kDeltaCol) + p(pa::kCollectiveOffset);
 }
 
 TEST(PhysicsTest, HoverTrimMatchesTheReferenceSanityFigures) {

@@ -1,13 +1,14 @@
 // Reference trajectories: each analytic derivative against a central difference of the
 // one below it, continuity, the shapes the paper's scenarios need, and heading wrap.
+#include "runtime/reference_trajectory.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "runtime/errors.h"
-#include "runtime/reference_trajectory.h"
 
 namespace heli {
 namespace {
@@ -100,9 +101,8 @@ TEST(ReferenceTrajectoryTest, SpiralMatchesSimulationTwo) {
 }
 
 TEST(ReferenceTrajectoryTest, WaypointsJoinedByMinimumJerkAndTurnTheShortWay) {
-  const WaypointReference path({{0.0, {0, 0, -5}, 0.0},
-                                {4.0, {8, 2, -6}, M_PI - 0.1},
-                                {9.0, {8, 10, -6}, -M_PI + 0.1}});
+  const WaypointReference path(
+      {{0.0, {0, 0, -5}, 0.0}, {4.0, {8, 2, -6}, M_PI - 0.1}, {9.0, {8, 10, -6}, -M_PI + 0.1}});
   ExpectDerivativesConsistent(path, -1.0, 10.0, {0.0, 4.0, 9.0});
   EXPECT_TRUE(path.Evaluate(4.0).position.isApprox(Eigen::Vector3d(8, 2, -6)));
   EXPECT_TRUE(path.Evaluate(-3.0).position.isApprox(Eigen::Vector3d(0, 0, -5)));
@@ -175,10 +175,8 @@ TEST(ReferenceTrajectoryTest, FigureEightDerivativesShapeAndHeading) {
 }
 
 TEST(ReferenceTrajectoryTest, WaypointPathPassesThroughWithContinuousVelocity) {
-  const std::vector<WaypointReference::Waypoint> points = {{2.0, {0, 0, -5}, 0.0},
-                                                           {6.0, {8, 2, -6}, M_PI - 0.1},
-                                                           {9.0, {8, 10, -6}, -M_PI + 0.1},
-                                                           {14.0, {0, 12, -5}, 1.0}};
+  const std::vector<WaypointReference::Waypoint> points = {
+      {2.0, {0, 0, -5}, 0.0}, {6.0, {8, 2, -6}, M_PI - 0.1}, {9.0, {8, 10, -6}, -M_PI + 0.1}, {14.0, {0, 12, -5}, 1.0}};
   const WaypointPathReference path(points);
   ExpectDerivativesConsistent(path, 0.0, 16.0, {2.0, 14.0});
   for (size_t i = 0; i < points.size(); ++i) {

@@ -1,11 +1,11 @@
 // The RK4 step: exact on polynomials up to degree 4 in t, fourth-order convergence on a
 // linear oscillator, and the same code runs with ceres::Jet.
-#include <cmath>
+#include "runtime/rk4.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
-#include "runtime/rk4.h"
+#include <cmath>
 
 namespace heli {
 namespace {

@@ -3,13 +3,14 @@
 // reproduces the true flapping, stabilizer-bar and gyro-integrator states of a flight;
 // with servos and delay (which it does not model) its error stays a fraction of the
 // signal, and it converges from a wrong start at the rotor's own rates.
-#include <cmath>
-#include <random>
+#include "runtime/rotor_state_observer.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "generated/helicopter/dynamics.h"
-#include "runtime/rotor_state_observer.h"
 #include "runtime/scenario.h"
 #include "runtime/simulator.h"
 #include "tests/support/memory_recorder.h"
@@ -33,7 +34,8 @@ TEST(RotorStateObserverTest, RotorRowsDoNotDependOnInflowOrWind) {
     for (int i = 0; i < kNumInputs; ++i) u(i) = unit(random);
     for (int i = 0; i < kNumWind; ++i) w(i) = 5.0 * unit(random);
     const StateVector a = gen::helicopter::Dynamics<double>(x, u, s.parameters.values, WindVector::Zero(), 3.9);
-    const StateVector b = gen::helicopter::Dynamics<double>(x, u, s.parameters.values, w, 1.0 + 5.0 * (unit(random) + 1));
+    const StateVector b =
+        gen::helicopter::Dynamics<double>(x, u, s.parameters.values, w, 1.0 + 5.0 * (unit(random) + 1));
     for (const int i : RotorStateObserver::kPlantIndex) EXPECT_EQ(a(i), b(i)) << i;
   }
 }
@@ -48,9 +50,9 @@ struct ObserverErrors {
 ObserverErrors ObserveFlight(const Scenario& s, double start_offset, double from_s) {
   const std::unique_ptr<Controller> pid = MakeScenarioController(s, "pid");
   MemoryRecorder log(*pid);
-  const SimulationResult r = Simulate(PlantModel(s.parameters.values), *pid, *s.reference,
-                                      WindField(s.wind, s.simulation.control_period_s), s.initial_state, s.simulation,
-                                      &log);
+  const SimulationResult r =
+      Simulate(PlantModel(s.parameters.values), *pid, *s.reference, WindField(s.wind, s.simulation.control_period_s),
+               s.initial_state, s.simulation, &log);
   EXPECT_FALSE(r.diverged);
   const int first_state = log.Index("north");
   auto state_at = [&](size_t k) {
@@ -113,8 +115,8 @@ TEST(RotorStateObserverTest, ErrorStaysBoundedWithServosAndDesignErrors) {
     const ObserverErrors e = ObserveFlight(LoadScenario(path, {unknown}), 0.0, 5.0);
     for (int i = 0; i < 2; ++i) EXPECT_LT(e.rms_error[i], 0.005) << unknown << " flapping " << i;
     for (int i = 2; i < 4; ++i) {
-      EXPECT_LT(e.rms_error[i], 0.5 * e.rms_truth[i]) << unknown << " flybar " << i << ": " << e.rms_error[i]
-                                                      << " of " << e.rms_truth[i];
+      EXPECT_LT(e.rms_error[i], 0.5 * e.rms_truth[i])
+          << unknown << " flybar " << i << ": " << e.rms_error[i] << " of " << e.rms_truth[i];
     }
   }
 }

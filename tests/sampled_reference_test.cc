@@ -1,14 +1,15 @@
 // References from samples (CSV files): the interpolant reproduces its samples and any
 // given velocities, its derivatives agree with central differences, it converges on an
 // analytic trajectory, and bad files are rejected naming the file and the line.
+#include "runtime/sampled_reference.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <sstream>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "runtime/errors.h"
-#include "runtime/sampled_reference.h"
 #include "tests/support/test_files.h"
 
 namespace heli {
@@ -80,8 +81,8 @@ TEST(SampledReferenceTest, ReproducesSamplesAndDerivativesAreConsistent) {
 // the samples get denser, faster with the velocities and accelerations given.
 TEST(SampledReferenceTest, ConvergesOnTheSampledTrajectory) {
   auto error = [](double dt, bool derivatives) {
-    const auto ref = LoadCsvReference(
-        testing::WriteText("conv.csv", CircleCsv(dt, 16.0, derivatives, derivatives, derivatives)));
+    const auto ref =
+        LoadCsvReference(testing::WriteText("conv.csv", CircleCsv(dt, 16.0, derivatives, derivatives, derivatives)));
     double worst = 0.0;
     for (double t = 4.0; t < 12.0; t += 0.0317) {
       const ReferenceSample r = ref->Evaluate(t), exact = Circle(t);
@@ -122,15 +123,16 @@ TEST(SampledReferenceTest, RejectsBadFilesNamingFileAndLine) {
     const char* problem;
   };
   const Case cases[] = {
-      {"backwards", head + "0,0,0,0,0\n1,1,0,0,0\n1,2,0,0,0\n", ".csv:5: ", "time 1 s is not later than the previous sample's 1 s"},
+      {"backwards", head + "0,0,0,0,0\n1,1,0,0,0\n1,2,0,0,0\n",
+       ".csv:5: ", "time 1 s is not later than the previous sample's 1 s"},
       {"missing", "time[s],north[m],east[m],yaw[rad]\n0,0,0,0\n1,1,1,1\n", ".csv:1: ", "missing column 'down[m]'"},
-      {"wrong_unit", "# c\ntime[s],north[ft],east[m],down[m],yaw[rad]\n0,0,0,0,0\n1,1,1,1,1\n", ".csv:2: ",
-       "column 'north': unit [ft], expected [m]"},
-      {"no_unit", "time,north[m],east[m],down[m],yaw[rad]\n0,0,0,0,0\n1,1,1,1,1\n", ".csv:1: ",
-       "column 'time': unit [], expected [s]"},
+      {"wrong_unit", "# c\ntime[s],north[ft],east[m],down[m],yaw[rad]\n0,0,0,0,0\n1,1,1,1,1\n",
+       ".csv:2: ", "column 'north': unit [ft], expected [m]"},
+      {"no_unit", "time,north[m],east[m],down[m],yaw[rad]\n0,0,0,0,0\n1,1,1,1,1\n",
+       ".csv:1: ", "column 'time': unit [], expected [s]"},
       {"degrees", "time[s],north[m],east[m],down[m],yaw[deg]\n0,0,0,0,0\n1,1,1,1,1\n", ".csv:1: ", "expected [rad]"},
-      {"unknown", "time[s],north[m],east[m],down[m],yaw[rad],speed[m/s]\n0,0,0,0,0,0\n1,1,1,1,1,1\n", ".csv:1: ",
-       "column 'speed': unknown"},
+      {"unknown", "time[s],north[m],east[m],down[m],yaw[rad],speed[m/s]\n0,0,0,0,0,0\n1,1,1,1,1,1\n",
+       ".csv:1: ", "column 'speed': unknown"},
       {"partial_velocity", "time[s],north[m],east[m],down[m],yaw[rad],v_north[m/s]\n0,0,0,0,0,0\n1,1,1,1,1,1\n",
        ".csv:1: ", "give all three columns v_north, v_east, v_down or none"},
       {"acceleration_alone",
@@ -143,7 +145,8 @@ TEST(SampledReferenceTest, RejectsBadFilesNamingFileAndLine) {
   };
   for (const Case& c : cases) {
     const std::string message = LoadError(std::string(c.name) + ".csv", c.text);
-    EXPECT_NE(message.find(testing::TempPath(std::string(c.name) + ".csv")), std::string::npos) << c.name << ": " << message;
+    EXPECT_NE(message.find(testing::TempPath(std::string(c.name) + ".csv")), std::string::npos)
+        << c.name << ": " << message;
     EXPECT_NE(message.find(c.where), std::string::npos) << c.name << ": " << message;
     EXPECT_NE(message.find(c.problem), std::string::npos) << c.name << ": " << message;
   }

@@ -1,17 +1,18 @@
 // Scenario files: the shipped scenarios say what the paper's simulations are; --set
 // overrides any field; bad files and bad overrides give errors naming the file, the key
 // and what was expected; and `heli sim` writes no output when its input is bad.
+#include "runtime/scenario.h"
+
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "runtime/errors.h"
 #include "runtime/reference_trajectory.h"
-#include "runtime/scenario.h"
 #include "runtime/simulator.h"
 #include "tests/support/source_paths.h"
 #include "tests/support/test_files.h"
@@ -67,7 +68,8 @@ TEST(ScenarioTest, ShippedFigureEights) {
     EXPECT_EQ(s.reference_type, "figure_eight");
     EXPECT_EQ(s.controller_name, "pid");
     // Peak speed at the crossing, after the ramp-in (5 s hover, 10 s ramp).
-    EXPECT_NEAR(MaxSpeed(*s.reference, 15.0, 15.0 + FigureEightReference::PeriodForPeakSpeed(24, 12, speed)), speed, 1e-4);
+    EXPECT_NEAR(MaxSpeed(*s.reference, 15.0, 15.0 + FigureEightReference::PeriodForPeakSpeed(24, 12, speed)), speed,
+                1e-4);
     EXPECT_EQ(s.simulation.metrics_start_s, 15.0);
     // Started trimmed in hover at the crossing point, facing along the path.
     EXPECT_TRUE(s.initial_state.segment<3>(plant::state::kNorth).isApprox(Eigen::Vector3d(0, 0, -10)));
@@ -75,8 +77,9 @@ TEST(ScenarioTest, ShippedFigureEights) {
     EXPECT_NEAR(s.initial_state.segment<3>(plant::state::kVNorth).norm(), 0.0, 1e-12);
   }
   // Paced by the period instead; the width defaults to Gerono's own, half the length.
-  const Scenario by_period = LoadScenario(SourcePath("scenarios/figure_eight_3mps.yaml"),
-                                          {"reference={type: figure_eight, length_m: 24, altitude_m: 10, period_s: 20}"});
+  const Scenario by_period =
+      LoadScenario(SourcePath("scenarios/figure_eight_3mps.yaml"),
+                   {"reference={type: figure_eight, length_m: 24, altitude_m: 10, period_s: 20}"});
   EXPECT_NEAR(MaxSpeed(*by_period.reference, 20.0, 40.0), 2 * M_PI * std::hypot(12, 12) / 20, 1e-4);
 }
 
@@ -84,7 +87,8 @@ TEST(ScenarioTest, WaypointsFlownThroughAndCsvReferences) {
   const std::string points =
       "points: [{time_s: 0, position_m: [0, 0, -10]}, {time_s: 10, position_m: [10, 0, -10], yaw_rad: 1.0},"
       " {time_s: 20, position_m: [10, 10, -10]}]";
-  const Scenario stops = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: waypoints, " + points + "}"});
+  const Scenario stops =
+      LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: waypoints, " + points + "}"});
   EXPECT_LT(stops.reference->Evaluate(10.0).velocity.norm(), 1e-12);
   const Scenario through = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
                                         {"reference={type: waypoints, through: true, " + points + "}"});
@@ -94,20 +98,23 @@ TEST(ScenarioTest, WaypointsFlownThroughAndCsvReferences) {
   const std::string csv = testing::WriteText("reference.csv",
                                              "time[s],north[m],east[m],down[m],yaw[rad]\n0,0,0,-10,0\n5,2,0,-10,0\n"
                                              "10,4,1,-10,0.5\n20,4,1,-10,0.5\n");
-  const Scenario sampled = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: csv, file: " + csv + "}"});
+  const Scenario sampled =
+      LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: csv, file: " + csv + "}"});
   EXPECT_EQ(sampled.reference_type, "csv");
   EXPECT_TRUE(sampled.reference->Evaluate(10.0).position.isApprox(Eigen::Vector3d(4, 1, -10)));
   // A bad CSV file: the error names the scenario's key and the CSV file's line.
-  const std::string bad = testing::WriteText("bad_reference.csv", "time[s],north[m],east[m],down[m],yaw[rad]\n0,0,0,-10,0\n0,1,0,-10,0\n");
-  const std::string m = LoadError(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: csv, file: " + bad + "}"});
+  const std::string bad =
+      testing::WriteText("bad_reference.csv", "time[s],north[m],east[m],down[m],yaw[rad]\n0,0,0,-10,0\n0,1,0,-10,0\n");
+  const std::string m =
+      LoadError(SourcePath("scenarios/simulation_1.yaml"), {"reference={type: csv, file: " + bad + "}"});
   EXPECT_NE(m.find("reference.file: " + bad + ":3: time 0 s is not later"), std::string::npos) << m;
 }
 
 TEST(ScenarioTest, OverridesReplaceAnyField) {
-  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_2.yaml"),
-                                  {"wind.gust.magnitude=11", "wind.gust.shape=one_minus_cosine",
-                                   "wind.gust.duration_s=3", "controller.derivatives=analytic",
-                                   "controller.gains.pid.kp_z_per_m=0.5", "reference.radius_m=7"});
+  const Scenario s =
+      LoadScenario(SourcePath("scenarios/simulation_2.yaml"),
+                   {"wind.gust.magnitude=11", "wind.gust.shape=one_minus_cosine", "wind.gust.duration_s=3",
+                    "controller.derivatives=analytic", "controller.gains.pid.kp_z_per_m=0.5", "reference.radius_m=7"});
   EXPECT_EQ(s.wind.gust.magnitude_mps, 11.0);
   EXPECT_TRUE(s.wind.gust.shape == GustOptions::Shape::kOneMinusCosine);
   EXPECT_EQ(s.derivatives, DerivativeSource::kAnalytic);
@@ -126,7 +133,8 @@ std::string Variant(const std::string& name, const std::string& from, const std:
   if (at != std::string::npos) text.replace(at, from.size(), to);
   // Keep relative references (gains/) working from the temporary directory.
   const std::string relative = "gains/", absolute = SourcePath("scenarios/gains/");
-  for (size_t gains = text.find(relative); gains != std::string::npos; gains = text.find(relative, gains + absolute.size())) {
+  for (size_t gains = text.find(relative); gains != std::string::npos;
+       gains = text.find(relative, gains + absolute.size())) {
     text.replace(gains, relative.size(), absolute);
   }
   return testing::WriteText("scenario_" + name + ".yaml", text);
@@ -169,44 +177,54 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadScenario{"unknown_key", "duration_s: 50", "duration_s: 50\nduraton_s: 40", "duraton_s", "unknown key"},
         BadScenario{"unknown_nested_key", "  side_m: 20", "  side_mm: 20", "reference.side_mm", "unknown key"},
-        BadScenario{"wrong_type", "duration_s: 50", "duration_s: fifty", "duration_s", "expected a number, got 'fifty'"},
-        BadScenario{"list_expected", "{type: mass_change, time_s: 25, mass_kg: 6.0}", "{type: mass_change, time_s: [25], mass_kg: 6.0}",
-                    "events[0].time_s", "expected a number"},
+        BadScenario{"wrong_type", "duration_s: 50", "duration_s: fifty", "duration_s",
+                    "expected a number, got 'fifty'"},
+        BadScenario{"list_expected", "{type: mass_change, time_s: 25, mass_kg: 6.0}",
+                    "{type: mass_change, time_s: [25], mass_kg: 6.0}", "events[0].time_s", "expected a number"},
         BadScenario{"missing_field", "  leg_duration_s: 10\n", "", "reference.leg_duration_s", "missing"},
         BadScenario{"impossible_mass", "mass_kg: 6.0", "mass_kg: -6.0", "events[0].mass_kg", "must be > 0"},
-        BadScenario{"impossible_period", "  control_period_s: 0.01", "  control_period_s: 0", "simulation.control_period_s",
-                    "must be > 0"},
+        BadScenario{"impossible_period", "  control_period_s: 0.01", "  control_period_s: 0",
+                    "simulation.control_period_s", "must be > 0"},
         BadScenario{"bad_choice", "type: square", "type: circle", "reference.type", "'circle' is not one of"},
         BadScenario{"bad_substeps", "plant_substeps: 2", "plant_substeps: 2.5", "simulation.plant_substeps",
                     "expected an integer"},
-        BadScenario{"figure_eight_pace_twice",
-                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
-                    "type: figure_eight\n  length_m: 20\n  altitude_m: 10\n  peak_speed_mps: 3\n  period_s: 20",
-                    "reference.period_s", "give peak_speed_mps or period_s, not both"},
-        BadScenario{"figure_eight_no_pace",
-                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
-                    "type: figure_eight\n  length_m: 20\n  altitude_m: 10", "reference.peak_speed_mps", "missing"},
-        BadScenario{"figure_eight_zero_ramp",
-                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
-                    "type: figure_eight\n  length_m: 20\n  altitude_m: 10\n  period_s: 20\n  ramp_s: 0", "reference.ramp_s",
-                    "must be > 0"},
-        BadScenario{"through_with_leg_profile",
-                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
-                    "type: waypoints\n  through: true\n  leg_profile: minimum_snap\n  points: [{time_s: 0, position_m: [0, 0, -10]}]",
-                    "reference.leg_profile", "applies to rest-to-rest legs"},
-        BadScenario{"csv_missing_file",
-                    "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
-                    "type: csv\n  file: no_such_reference.csv", "reference.file", "cannot open file"},
+        BadScenario{
+            "figure_eight_pace_twice",
+            "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+            "type: figure_eight\n  length_m: 20\n  altitude_m: 10\n  peak_speed_mps: 3\n  period_s: 20",
+            "reference.period_s", "give peak_speed_mps or period_s, not both"},
+        BadScenario{
+            "figure_eight_no_pace",
+            "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+            "type: figure_eight\n  length_m: 20\n  altitude_m: 10", "reference.peak_speed_mps", "missing"},
+        BadScenario{
+            "figure_eight_zero_ramp",
+            "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+            "type: figure_eight\n  length_m: 20\n  altitude_m: 10\n  period_s: 20\n  ramp_s: 0", "reference.ramp_s",
+            "must be > 0"},
+        BadScenario{
+            "through_with_leg_profile",
+            "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+            "type: waypoints\n  through: true\n  leg_profile: minimum_snap\n  points: [{time_s: 0, position_m: [0, 0, "
+            "-10]}]",
+            "reference.leg_profile", "applies to rest-to-rest legs"},
+        BadScenario{
+            "csv_missing_file",
+            "type: square\n  side_m: 20\n  altitude_m: 10\n  start_s: 5\n  leg_duration_s: 10\n  heading_blend_s: 1.5",
+            "type: csv\n  file: no_such_reference.csv", "reference.file", "cannot open file"},
         BadScenario{"unknown_controller_gains", "    pid: {file:", "    pidd: {file:", "controller.gains.pidd",
                     "unknown key"},
-        BadScenario{"unknown_design_parameter", "  derivatives: filter", "  derivatives: filter\n  design_parameter_scale: {inertia_x: 1.2}",
+        BadScenario{"unknown_design_parameter", "  derivatives: filter",
+                    "  derivatives: filter\n  design_parameter_scale: {inertia_x: 1.2}",
                     "controller.design_parameter_scale.inertia_x", "not a parameter of the helicopter model"},
-        BadScenario{"negative_design_scale", "  derivatives: filter", "  derivatives: filter\n  design_parameter_scale: {inertia_xx: -1}",
+        BadScenario{"negative_design_scale", "  derivatives: filter",
+                    "  derivatives: filter\n  design_parameter_scale: {inertia_xx: -1}",
                     "controller.design_parameter_scale.inertia_xx", "must be > 0"},
-        BadScenario{"unknown_design_set", "  derivatives: filter", "  derivatives: filter\n  design_parameters: no_such_set",
-                    "controller.design_parameters", "no parameter set 'no_such_set'"},
-        BadScenario{"unknown_plant_set", "parameters: zhou2017_reconstructed", "parameters: zhou2017",
-                    "parameters", "no parameter set 'zhou2017'"},
+        BadScenario{"unknown_design_set", "  derivatives: filter",
+                    "  derivatives: filter\n  design_parameters: no_such_set", "controller.design_parameters",
+                    "no parameter set 'no_such_set'"},
+        BadScenario{"unknown_plant_set", "parameters: zhou2017_reconstructed", "parameters: zhou2017", "parameters",
+                    "no parameter set 'zhou2017'"},
         // The realistic loop's keys (issue 9): actuators, sensors, estimator.
         BadScenario{"servo_damping_zero", "events:\n",
                     "actuators:\n  all: {natural_frequency_rad_s: 50, damping: 0}\nevents:\n", "actuators.all.damping",
@@ -242,7 +260,8 @@ TEST(ScenarioTest, DesignModelIsApartFromThePlant) {
   const std::string path = SourcePath("scenarios/simulation_1.yaml");
   const Scenario nominal = LoadScenario(path);
   EXPECT_EQ(nominal.design_parameters.values, nominal.parameters.values);
-  const Scenario wrong = LoadScenario(path, {"controller.design_parameter_scale={inertia_xx: 1.2, rotor_time_constant: 0.8}"});
+  const Scenario wrong =
+      LoadScenario(path, {"controller.design_parameter_scale={inertia_xx: 1.2, rotor_time_constant: 0.8}"});
   EXPECT_EQ(wrong.parameters.values, nominal.parameters.values);
   namespace pp = plant::parameter;
   EXPECT_DOUBLE_EQ(wrong.design_parameters.values(pp::kInertiaXx), 1.2 * nominal.parameters.values(pp::kInertiaXx));
@@ -261,7 +280,8 @@ TEST(ScenarioTest, DesignModelIsApartFromThePlant) {
   // The controller's design model follows: a backstepping controller built on a heavier
   // roll inertia flies differently from the nominal one.
   const Scenario short_nominal = LoadScenario(path, {"duration_s=15"});
-  const Scenario short_wrong = LoadScenario(path, {"duration_s=15", "controller.design_parameter_scale.inertia_xx=1.5"});
+  const Scenario short_wrong =
+      LoadScenario(path, {"duration_s=15", "controller.design_parameter_scale.inertia_xx=1.5"});
   auto fly = [](const Scenario& s) {
     const std::unique_ptr<Controller> c = MakeScenarioController(s, "backstepping");
     return Simulate(PlantModel(s.parameters.values), *c, *s.reference, WindField(s.wind, s.simulation.control_period_s),
@@ -290,7 +310,8 @@ TEST(ScenarioTest, BadOverridesAreNamed) {
     MakeScenarioController(s, "pid");
     ADD_FAILURE() << "no error for an unknown gain";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("controller.gains.pid.kp_zz_per_m: unknown gain"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("controller.gains.pid.kp_zz_per_m: unknown gain"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -299,7 +320,8 @@ TEST(ScenarioTest, HeliSimWritesNoOutputOnBadInput) {
   const std::string outputs = " --log " + log + " --summary " + summary;
   const std::string bad = Variant("cli_bad", "duration_s: 50", "duration_s: -1");
   for (const std::string& args :
-       {"sim " + bad + outputs, "sim " + SourcePath("scenarios/simulation_1.yaml") + " --set wind.gust.magnitud=3" + outputs,
+       {"sim " + bad + outputs,
+        "sim " + SourcePath("scenarios/simulation_1.yaml") + " --set wind.gust.magnitud=3" + outputs,
         "sim " + SourcePath("scenarios/simulation_1.yaml") + " --controller nope" + outputs,
         "gust-sweep " + SourcePath("scenarios/simulation_1.yaml") + " --json " + summary}) {
     std::remove(log.c_str());

@@ -2,17 +2,18 @@
 // stated densities and rates, the specific force against a rotation built from Eigen's
 // angle-axis products, clocks and latency against the call schedule, and the YAML loader
 // against known-bad files.
+#include "runtime/sensors.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
-
 #include "runtime/errors.h"
 #include "runtime/reference_trajectory.h"
-#include "runtime/sensors.h"
 #include "tests/support/manoeuvre_truth.h"
 #include "tests/support/test_files.h"
 
@@ -331,9 +332,9 @@ TEST(SensorsTest, LogColumnsNameTheMeasuredSignals) {
     units.push_back(c.unit);
   }
   const std::vector<std::string> expected = {
-      "gyro_x",     "gyro_y",       "gyro_z",      "accel_x",       "accel_y",          "accel_z",
-      "gnss_north", "gnss_east",    "gnss_down",   "gnss_v_north",  "gnss_v_east",      "gnss_v_down",
-      "baro_altitude", "heading", "specific_force_x", "specific_force_y", "specific_force_z"};
+      "gyro_x",        "gyro_y",    "gyro_z",           "accel_x",          "accel_y",         "accel_z",
+      "gnss_north",    "gnss_east", "gnss_down",        "gnss_v_north",     "gnss_v_east",     "gnss_v_down",
+      "baro_altitude", "heading",   "specific_force_x", "specific_force_y", "specific_force_z"};
   EXPECT_EQ(names, expected);
   EXPECT_EQ(units[0], "rad/s");
   EXPECT_EQ(units[3], "m/s^2");

@@ -1,15 +1,16 @@
 // The closed-loop simulator: integration accuracy against a much finer integration,
 // fourth-order convergence, zero-order hold and saturation, input delay, the airdrop
 // event, and divergence detection with time and cause.
+#include "runtime/simulator.h"
+
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "runtime/pid_controller.h"
 #include "runtime/scenario.h"
-#include "runtime/simulator.h"
 #include "tests/support/memory_recorder.h"
 #include "tests/support/source_paths.h"
 
@@ -20,7 +21,7 @@ using testing::MemoryRecorder;
 using testing::SourcePath;
 
 SimulationResult RunScenario(const Scenario& s, const Controller& c, FlightRecorder* recorder = nullptr,
-                     const SimulationOptions* options = nullptr) {
+                             const SimulationOptions* options = nullptr) {
   return Simulate(PlantModel(s.parameters.values), c, *s.reference, WindField(s.wind, s.simulation.control_period_s),
                   s.initial_state, options ? *options : s.simulation, recorder);
 }
@@ -162,7 +163,8 @@ TEST(SimulatorTest, SubPeriodDelaysAreExact) {
   SimulationOptions common = s.simulation, per_channel = s.simulation;
   common.input_delay_s = 0.02;
   for (auto& channel : per_channel.actuators.channels) channel.delay_s = 0.02;
-  EXPECT_EQ(RunScenario(s, *pid, nullptr, &common).final_state, RunScenario(s, *pid, nullptr, &per_channel).final_state);
+  EXPECT_EQ(RunScenario(s, *pid, nullptr, &common).final_state,
+            RunScenario(s, *pid, nullptr, &per_channel).final_state);
 }
 
 TEST(SimulatorTest, ServosLagAndRateLimitTheAppliedInputs) {

@@ -2,14 +2,15 @@
 // with the truth estimator leave the run as it was; with the EKF the controller reads the
 // estimate (which differs from the truth by what the summary reports), starts from the
 // configured initial error, and keeps flying; the realistic presets load and run.
-#include <cmath>
-#include <vector>
+#include "runtime/state_estimation.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "runtime/scenario.h"
 #include "runtime/simulator.h"
-#include "runtime/state_estimation.h"
 #include "tests/support/memory_recorder.h"
 #include "tests/support/source_paths.h"
 
@@ -25,8 +26,7 @@ SimulationResult Fly(const Scenario& s, const Controller& c, FlightRecorder* rec
 }
 
 // Simulation 1 with the typical sensors and the given estimator, for `duration` seconds.
-Scenario WithSensors(const std::string& estimator, const std::string& duration,
-                     std::vector<std::string> extra = {}) {
+Scenario WithSensors(const std::string& estimator, const std::string& duration, std::vector<std::string> extra = {}) {
   std::vector<std::string> overrides = {"duration_s=" + duration, "sensors.preset=typical_small_helicopter",
                                         "estimator.type=" + estimator};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
@@ -94,7 +94,8 @@ TEST(StateEstimationTest, ControllersReadTheEkfEstimateAndKeepFlying) {
     // Estimated heading continuous like the plant's (no 2 pi jumps).
     double worst_jump = 0.0;
     for (size_t k = 1; k < log.rows.size(); ++k) {
-      worst_jump = std::max(worst_jump, std::abs(log.rows[k][log.Index("est_yaw")] - log.rows[k - 1][log.Index("est_yaw")]));
+      worst_jump =
+          std::max(worst_jump, std::abs(log.rows[k][log.Index("est_yaw")] - log.rows[k - 1][log.Index("est_yaw")]));
     }
     EXPECT_LT(worst_jump, 0.1) << name;
   }
@@ -117,7 +118,9 @@ TEST(StateEstimationTest, RealisticPresetsLoadAndRunEveryController) {
       const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
       const SimulationResult r = Fly(s, *controller);
       ASSERT_TRUE(r.estimation.has_value()) << file << " " << name;
-      if (r.diverged) EXPECT_FALSE(r.divergence_cause.empty());
+      if (r.diverged) {
+        EXPECT_FALSE(r.divergence_cause.empty());
+      }
       EXPECT_GT(r.simulated_s, 0.5) << file << " " << name;
     }
   }

@@ -1,11 +1,12 @@
 // Wind: gust shapes and axes, and the statistics of the Dryden turbulence.
-#include <cmath>
-#include <vector>
+#include "runtime/wind_field.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "runtime/errors.h"
-#include "runtime/wind_field.h"
 
 namespace heli {
 namespace {

@@ -2,10 +2,9 @@
 //
 // Exit status: 0 success, 1 usage error, 2 bad input (file, field or value), 3 numerical
 // failure (no convergence, divergence, singular matrix), 4 any other error.
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 
 #include "apps/heli/commands.h"
 #include "runtime/errors.h"

@@ -34,9 +34,10 @@ void DrawFitPlots(const std::string& report_directory) {
   const std::string script = DataPath("identification/report/plot_fit.py");
   const int status = RunPython(script, report_directory);
   if (status != 0) {
-    std::printf("WARNING: report: the plots were not drawn (%s %s exited with status %d; is python3-matplotlib "
-                "installed?); fit.csv, fit.json and summary.md are complete\n",
-                HELI_PLOT_PYTHON, script.c_str(), status);
+    std::printf(
+        "WARNING: report: the plots were not drawn (%s %s exited with status %d; is python3-matplotlib "
+        "installed?); fit.csv, fit.json and summary.md are complete\n",
+        HELI_PLOT_PYTHON, script.c_str(), status);
   }
 }
 

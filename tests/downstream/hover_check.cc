@@ -15,8 +15,8 @@
 int main() {
   const heli::ParameterSet set = heli::LoadParameterSet(heli::kDefaultParameterSet);
   const heli::TrimResult trim = heli::SolveTrim(heli::PlantModel(set.values), heli::TrimCondition{});
-  std::printf("model %s, %d states; hover collective %.4f\n", heli::gen::helicopter::kModelName,
-              heli::kNumStates, trim.input(heli::plant::input::kDeltaCol));
+  std::printf("model %s, %d states; hover collective %.4f\n", heli::gen::helicopter::kModelName, heli::kNumStates,
+              trim.input(heli::plant::input::kDeltaCol));
 
   heli::Scenario scenario = heli::LoadScenario(heli::DataPath("scenarios/hover.yaml"), {"duration_s=3"});
   const std::unique_ptr<heli::Controller> controller = heli::MakeScenarioController(scenario, "pid");

@@ -22,8 +22,7 @@ class EnvelopeSampler {
  public:
   // Parameters are drawn around `nominal`: x U(0.8, 1.2) for non-zero values, and a
   // small absolute spread for the ones that are zero by default (offsets, couplings).
-  EnvelopeSampler(std::uint32_t seed, const ParameterVector& nominal)
-      : engine_(seed), nominal_(nominal) {}
+  EnvelopeSampler(std::uint32_t seed, const ParameterVector& nominal) : engine_(seed), nominal_(nominal) {}
 
   EnvelopePoint Next() {
     namespace s = plant::state;

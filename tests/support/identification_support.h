@@ -3,15 +3,15 @@
 // log file through the same pipeline as `heli identify`.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
 
-#include <gtest/gtest.h>
-
-#include "runtime/errors.h"
 #include "identification/identify.h"
+#include "runtime/errors.h"
 #include "tests/support/test_files.h"
 
 #ifndef HELI_SHARED_DATA_DIR
@@ -28,11 +28,11 @@ inline std::string SharedData(const std::string& file) { return std::string(HELI
 
 // A test of the real third-party data (read from ../shared/data beside the checkout,
 // never copied into it) is skipped, saying so, when that directory is not there.
-#define HELI_REQUIRE_SHARED_DATA(file)                                                        \
-  do {                                                                                        \
-    if (!::heli::testing::FileExists(::heli::testing::SharedData(file))) {                    \
+#define HELI_REQUIRE_SHARED_DATA(file)                                                          \
+  do {                                                                                          \
+    if (!::heli::testing::FileExists(::heli::testing::SharedData(file))) {                      \
       GTEST_SKIP() << "shared data " << ::heli::testing::SharedData(file) << " is not present"; \
-    }                                                                                         \
+    }                                                                                           \
   } while (0)
 inline std::string Mapping(const std::string& file) { return std::string(HELI_MAPPINGS_DIR) + "/" + file; }
 
@@ -50,8 +50,7 @@ inline std::string ErrorOf(const std::function<void()>& f) {
 
 // Fits `log_path` (read through `mapping`) as `heli identify` would, without the
 // compatibility check.
-inline ident::IdentifyReport FitLog(const std::string& log_path, const std::string& mapping,
-                                    const std::string& model,
+inline ident::IdentifyReport FitLog(const std::string& log_path, const std::string& mapping, const std::string& model,
                                     const std::vector<std::pair<std::string, double>>& start_values,
                                     const ident::OutputErrorOptions& fit) {
   ident::IdentifyRequest request;

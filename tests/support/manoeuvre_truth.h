@@ -7,9 +7,8 @@
 // +-1.2 rad over 30 s.
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 #include "runtime/plant_types.h"
 

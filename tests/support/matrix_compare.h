@@ -3,11 +3,11 @@
 // Scaling by the column makes the check independent of each variable's unit.
 #pragma once
 
-#include <sstream>
-#include <string>
+#include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <gtest/gtest.h>
+#include <sstream>
+#include <string>
 
 namespace heli {
 namespace testing {
@@ -24,8 +24,8 @@ template <typename A, typename B>
       const double error = std::abs(actual(i, j) - expected(i, j));
       if (!(error <= bound)) {
         return ::testing::AssertionFailure()
-               << "entry (" << i << ", " << j << "): actual " << actual(i, j) << ", expected "
-               << expected(i, j) << ", error " << error << " > bound " << bound;
+               << "entry (" << i << ", " << j << "): actual " << actual(i, j) << ", expected " << expected(i, j)
+               << ", error " << error << " > bound " << bound;
       }
     }
   }

@@ -1,10 +1,10 @@
 // A flight recorder that keeps every logged row, for tests that inspect a run.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "runtime/simulator.h"
 

@@ -13,6 +13,9 @@
 // biases; seeded runs are bit-for-bit reproducible.
 #pragma once
 
+#include <ceres/cubic_interpolation.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -20,18 +23,15 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-#include <ceres/cubic_interpolation.h>
-
 #include "generated/helicopter/model_info.h"
+#include "generated/mettler_r50/dynamics.h"
+#include "generated/mettler_r50/model_info.h"
 #include "runtime/atomic_file.h"
 #include "runtime/csv_table.h"
 #include "runtime/parameter_set.h"
 #include "runtime/plant_model.h"
 #include "runtime/rk4.h"
 #include "runtime/trim.h"
-#include "generated/mettler_r50/dynamics.h"
-#include "generated/mettler_r50/model_info.h"
 
 namespace heli {
 namespace testing {
@@ -76,14 +76,14 @@ struct SimulatedFlightOptions {
   double dt = 0.01;
   int substeps = 4;
   std::uint64_t seed = 1;
-  double lat_amplitude = 0.12;   // excitation amplitudes, normalised input
+  double lat_amplitude = 0.12;  // excitation amplitudes, normalised input
   double lon_amplitude = 0.12;
   double col_amplitude = 0.04;
   double ped_amplitude = 0.08;
-  double pulse_s = 0.1;          // unit pulse of the 3-2-1-1 sequences
-  double input_delay_s = 0.0;    // the plant sees u(t - delay) on every axis
-  double ar1 = 0.0;              // AR(1) coefficient of the measurement noise (0: white)
-  bool accelerations = false;    // also log accel_x/y/z (specific force)
+  double pulse_s = 0.1;        // unit pulse of the 3-2-1-1 sequences
+  double input_delay_s = 0.0;  // the plant sees u(t - delay) on every axis
+  double ar1 = 0.0;            // AR(1) coefficient of the measurement noise (0: white)
+  bool accelerations = false;  // also log accel_x/y/z (specific force)
   // Errors per logged signal name (states and accelerations); others are exact.
   std::vector<std::pair<std::string, SensorError>> sensors;
 };
@@ -91,10 +91,10 @@ struct SimulatedFlightOptions {
 // Default measurement noise of a small helicopter's autopilot (rates, attitude, velocity)
 // with gyro biases, as used by the identification tests.
 inline std::vector<std::pair<std::string, SensorError>> TypicalSensors() {
-  return {{"roll_rate", {0.02, 0.01}},   {"pitch_rate", {0.02, -0.008}}, {"yaw_rate", {0.02, 0.005}},
-          {"roll", {0.004, 0.0}},        {"pitch", {0.004, 0.0}},        {"yaw", {0.004, 0.0}},
-          {"v_north", {0.05, 0.0}},      {"v_east", {0.05, 0.0}},        {"v_down", {0.05, 0.0}},
-          {"north", {0.1, 0.0}},         {"east", {0.1, 0.0}},           {"down", {0.1, 0.0}}};
+  return {{"roll_rate", {0.02, 0.01}}, {"pitch_rate", {0.02, -0.008}}, {"yaw_rate", {0.02, 0.005}},
+          {"roll", {0.004, 0.0}},      {"pitch", {0.004, 0.0}},        {"yaw", {0.004, 0.0}},
+          {"v_north", {0.05, 0.0}},    {"v_east", {0.05, 0.0}},        {"v_down", {0.05, 0.0}},
+          {"north", {0.1, 0.0}},       {"east", {0.1, 0.0}},           {"down", {0.1, 0.0}}};
 }
 
 namespace detail {
@@ -118,11 +118,11 @@ inline double Excitation(int axis, double t, const SimulatedFlightOptions& o) {
   const std::vector<int> doublet{1, 1, -1, -1};
   switch (axis) {
     case 0:  // lateral: 3211 at 1 s, doublet at 6.5 s
-      return o.lat_amplitude * sign * (MultiStep(phase - 1.0, o.pulse_s, s3211) +
-                                       0.8 * MultiStep(phase - 6.5, 1.5 * o.pulse_s, doublet));
+      return o.lat_amplitude * sign *
+             (MultiStep(phase - 1.0, o.pulse_s, s3211) + 0.8 * MultiStep(phase - 6.5, 1.5 * o.pulse_s, doublet));
     case 1:  // longitudinal: 3211 at 3.5 s, doublet at 9 s
-      return o.lon_amplitude * sign * (MultiStep(phase - 3.5, o.pulse_s, s3211) +
-                                       0.8 * MultiStep(phase - 9.0, 1.5 * o.pulse_s, doublet));
+      return o.lon_amplitude * sign *
+             (MultiStep(phase - 3.5, o.pulse_s, s3211) + 0.8 * MultiStep(phase - 9.0, 1.5 * o.pulse_s, doublet));
     case 2:  // collective doublet at 5 s
       return o.col_amplitude * sign * MultiStep(phase - 5.0, 3.0 * o.pulse_s, doublet);
     default:  // pedal doublet at 10.5 s
@@ -250,8 +250,10 @@ inline void WriteSimulatedHelicopterLog(const std::string& path, const Parameter
     const double c = std::cos(x(st::kYaw)), s = std::sin(x(st::kYaw));
     const double v_forward = c * x(st::kVNorth) + s * x(st::kVEast);
     const double v_right = -s * x(st::kVNorth) + c * x(st::kVEast);
-    u(0) += -0.35 * x(st::kRoll) - 0.06 * x(st::kRollRate) - 0.04 * v_right - 0.004 * (-s * x(st::kNorth) + c * x(st::kEast));
-    u(1) += -0.35 * x(st::kPitch) - 0.06 * x(st::kPitchRate) + 0.04 * v_forward + 0.004 * (c * x(st::kNorth) + s * x(st::kEast));
+    u(0) += -0.35 * x(st::kRoll) - 0.06 * x(st::kRollRate) - 0.04 * v_right -
+            0.004 * (-s * x(st::kNorth) + c * x(st::kEast));
+    u(1) += -0.35 * x(st::kPitch) - 0.06 * x(st::kPitchRate) + 0.04 * v_forward +
+            0.004 * (c * x(st::kNorth) + s * x(st::kEast));
     u(2) += 0.08 * x(st::kVDown) + 0.02 * x(st::kDown);
     u(3) += -0.3 * x(st::kYaw);
     for (int axis = 0; axis < 4; ++axis) u(axis) += detail::Excitation(axis, t, options);

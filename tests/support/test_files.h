@@ -1,12 +1,12 @@
 // Files of the running test, and running the `heli` executable.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace heli {
 namespace testing {

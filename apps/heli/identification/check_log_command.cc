@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "apps/heli/identification/cli_support.h"
 #include "apps/heli/commands.h"
+#include "apps/heli/identification/cli_support.h"
 #include "apps/heli/plots.h"
-#include "runtime/atomic_file.h"
 #include "identification/compatibility_check.h"
 #include "identification/fit_report.h"
 #include "identification/identify.h"
+#include "runtime/atomic_file.h"
 
 namespace heli {
 namespace cli {
@@ -60,7 +60,8 @@ void Run(const CheckLogArgs& args) {
   }
   std::printf("\nreconstruction of the integrated outputs\n");
   std::vector<ident::OutputFit> outputs = check.fit.outputs;
-  if (check.velocity_fit) outputs.insert(outputs.end(), check.velocity_fit->outputs.begin(), check.velocity_fit->outputs.end());
+  if (check.velocity_fit)
+    outputs.insert(outputs.end(), check.velocity_fit->outputs.begin(), check.velocity_fit->outputs.end());
   for (const ident::OutputFit& o : outputs) {
     std::printf("  %-9s RMS %.4g %s, variance accounted for %.4g %%\n", o.name.c_str(), o.rms, o.unit.c_str(),
                 o.vaf_percent);
@@ -119,9 +120,10 @@ void AddThresholdOptions(CLI::App& command, ident::CompatibilityOptions* options
 }  // namespace
 
 void AddCheckLogCommand(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "check-log", "Data-compatibility check of a flight log: scale, bias and time shift of the rate and "
-                   "acceleration channels against the logged attitude and velocity");
+  auto* command =
+      app.add_subcommand("check-log",
+                         "Data-compatibility check of a flight log: scale, bias and time shift of the rate and "
+                         "acceleration channels against the logged attitude and velocity");
   auto args = std::make_shared<CheckLogArgs>();
   ident::LogRequest& request = args->request;
   ident::CompatibilityOptions& options = args->options;
@@ -138,8 +140,8 @@ void AddCheckLogCommand(CLI::App& app) {
   command->add_option("--segment", options.segment_s, "segment length [s] (free initial attitude per segment)")
       ->check(Positive())
       ->capture_default_str();
-  command->add_flag_callback("--no-time-shift", [args] { args->options.estimate_time_shifts = false; },
-                             "do not estimate time shifts");
+  command->add_flag_callback(
+      "--no-time-shift", [args] { args->options.estimate_time_shifts = false; }, "do not estimate time shifts");
   command->add_option("--threads", options.threads, "threads simulating segments")
       ->check(Positive())
       ->capture_default_str();

@@ -89,8 +89,7 @@ std::string ParseLoss(const std::string& text, ident::LossKind* kind, double* sc
     return "'" + text + "': the scale after ':' must be a positive number";
   }
   if (!ident::StringToLossKind(name, kind)) {
-    return "'" + text + "': expected " + JoinNames(ident::AllNames(ident::LossKindToString)) +
-           " (optionally :scale)";
+    return "'" + text + "': expected " + JoinNames(ident::AllNames(ident::LossKindToString)) + " (optionally :scale)";
   }
   *scale = value;
   return "";
@@ -136,7 +135,7 @@ void PrintFit(const ident::OutputErrorResult& fit) {
                 Value(e.std, 3).c_str(), Value(e.cr_percent, 3).c_str(), Value(e.insensitivity_percent, 3).c_str(),
                 e.at_bound ? "AT" : "", e.unit.c_str());
   }
-  std::printf("(std: %s)\n", !fit.uncertainty.available ? "not available"
+  std::printf("(std: %s)\n", !fit.uncertainty.available  ? "not available"
                              : fit.uncertainty.corrected ? "corrected for coloured residuals"
                                                          : "Cramer-Rao bound, residuals white");
   std::printf("\n%-18s %12s %9s %11s %6s %9s\n", "output", "RMS", "VAF %", "noise std", "white", "lag-1 r");

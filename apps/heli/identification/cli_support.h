@@ -4,11 +4,10 @@
 // identification/types.h, and the table of estimates printed to stdout.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "identification/output_error.h"
 #include "identification/types.h"

@@ -6,14 +6,14 @@
 #include <string>
 #include <vector>
 
-#include "apps/heli/identification/cli_support.h"
 #include "apps/heli/commands.h"
+#include "apps/heli/identification/cli_support.h"
 #include "apps/heli/plots.h"
+#include "identification/fit_report.h"
+#include "identification/identify.h"
 #include "runtime/atomic_file.h"
 #include "runtime/errors.h"
 #include "runtime/text.h"
-#include "identification/fit_report.h"
-#include "identification/identify.h"
 
 namespace heli {
 namespace cli {
@@ -69,7 +69,8 @@ void ParseListOptions(const IdentifyArgs& args, ident::IdentifyRequest* request)
   }
   if (!args.outputs.empty()) fit.outputs = SplitList(args.outputs, "--outputs");
   if (!args.assume.empty()) {
-    for (const std::string& a : SplitList(args.assume, "--assume")) fit.assumed_states.push_back(ParseNamedValue(a, "--assume"));
+    for (const std::string& a : SplitList(args.assume, "--assume"))
+      fit.assumed_states.push_back(ParseNamedValue(a, "--assume"));
   }
   for (const std::string& s : args.initial_states) fit.initial_states.push_back(ParseNamedValue(s, "--initial-state"));
   if (!args.delays.empty()) fit.delayed_inputs = SplitList(args.delays, "--delays");
@@ -123,14 +124,17 @@ void AddInputOutputOptions(CLI::App& command, IdentifyArgs* args) {
   command.add_option("--init", request.init, "parameter file with start and fixed values (default: the model's set)");
   command.add_option("--set", args->set_values, "start value NAME=VALUE overriding --init (repeatable)");
   command.add_option("--window", args->windows, "time window BEGIN:END [s] to use (repeatable)");
-  command.add_option("--lowpass", request.log.lowpass_hz, "zero-phase low-pass cutoff [Hz] applied to every signal (0: none)")
+  command
+      .add_option("--lowpass", request.log.lowpass_hz,
+                  "zero-phase low-pass cutoff [Hz] applied to every signal (0: none)")
       ->check(NonNegative());
-  command.add_option("--sample-rate", request.log.sample_rate_hz, "resampling rate [Hz] (0: from the mapping or the log)")
+  command
+      .add_option("--sample-rate", request.log.sample_rate_hz, "resampling rate [Hz] (0: from the mapping or the log)")
       ->check(NonNegative());
   AddEnumOption(command, "--remove-trim", &request.remove_trim, "subtract run means (auto: for perturbation models)",
                 ident::TrimRemovalToString, ident::StringToTrimRemoval);
-  command.add_flag_callback("--no-check", [args] { args->request.check = false; },
-                            "skip the data-compatibility check");
+  command.add_flag_callback(
+      "--no-check", [args] { args->request.check = false; }, "skip the data-compatibility check");
   command.add_option("--out", args->out, "write FIT.json");
   command.add_option("--params-out", args->params_out, "write a parameter file for heli sim --params");
   command.add_option("--report", args->report, "write a report directory (CSV, summary, plots)");
@@ -147,8 +151,11 @@ void AddModelOptions(CLI::App& command, IdentifyArgs* args) {
   command.add_option("--initial-state", args->initial_states, "start guess NAME=VALUE of an unlogged simulated state");
   command.add_option("--delays", args->delays, "inputs whose delay is estimated, NAME,...");
   command.add_option("--delay-init", fit.initial_delay_s, "start value of the delays [s]")->capture_default_str();
-  command.add_option("--delay-min", fit.delay_lower_s, "lower bound of the delays [s] (negative: the input "
-                     "leads the response, a sign of misaligned channels)")->capture_default_str();
+  command
+      .add_option("--delay-min", fit.delay_lower_s,
+                  "lower bound of the delays [s] (negative: the input "
+                  "leads the response, a sign of misaligned channels)")
+      ->capture_default_str();
   command.add_option("--delay-max", fit.delay_upper_s, "upper bound of the delays [s]")->capture_default_str();
   command.add_option("--output-bias", args->output_bias, "outputs with a measurement bias, NAME,...");
   command.add_option("--segment-input-bias", args->segment_input_bias, "inputs with a free bias per segment");
@@ -162,8 +169,7 @@ void AddSolverOptions(CLI::App& command, IdentifyArgs* args) {
   ident::OutputErrorOptions& fit = args->request.fit;
   command
       .add_option_function<std::string>(
-          "--loss",
-          [&fit](const std::string& text) { ParseLoss(text, &fit.loss, &fit.loss_scale); },
+          "--loss", [&fit](const std::string& text) { ParseLoss(text, &fit.loss, &fit.loss_scale); },
           "robust loss: " + JoinNames(ident::AllNames(ident::LossKindToString)) + " [:scale in noise stds]")
       ->check(LossValidator())
       ->default_str(LossText(fit.loss, fit.loss_scale));
@@ -173,7 +179,9 @@ void AddSolverOptions(CLI::App& command, IdentifyArgs* args) {
   command.add_option("--continuity", fit.continuity_weight, "weight of continuity defects between segments (0: none)")
       ->check(NonNegative())
       ->capture_default_str();
-  command.add_option("--substeps", fit.substeps, "RK4 steps per sample interval")->check(Positive())->capture_default_str();
+  command.add_option("--substeps", fit.substeps, "RK4 steps per sample interval")
+      ->check(Positive())
+      ->capture_default_str();
   command.add_flag("--hold-inputs", fit.hold_inputs, "zero-order-hold inputs (as a simulator holds them)");
   AddEnumOption(command, "--derivatives", &fit.derivatives, "sensitivities", ident::DerivativeMethodToString,
                 ident::StringToDerivativeMethod);
@@ -228,8 +236,9 @@ void AddUncertaintyOptions(CLI::App& command, IdentifyArgs* args) {
   add("--whiteness-max-lag-fraction", u.whiteness_max_lag_fraction, "... and at most this fraction of a segment [1]",
       Positive());
   command
-      .add_flag_callback("--no-coloured-correction", [&u] { u.correct_coloured = false; },
-                         "report the white-noise Cramer-Rao bound even when the residuals are coloured")
+      .add_flag_callback(
+          "--no-coloured-correction", [&u] { u.correct_coloured = false; },
+          "report the white-noise Cramer-Rao bound even when the residuals are coloured")
       ->group(group);
   add("--correction-band", u.correction_band_std,
       "correction lags: until the autocorrelation is inside this many noise stds / sqrt(samples) [1]", Positive());
@@ -252,8 +261,9 @@ void AddUncertaintyOptions(CLI::App& command, IdentifyArgs* args) {
 
 void AddIdentifyCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "identify", "Output-error identification (Ceres, multiple shooting) of model parameters from a flight log, "
-                  "with uncertainties");
+      "identify",
+      "Output-error identification (Ceres, multiple shooting) of model parameters from a flight log, "
+      "with uncertainties");
   auto args = std::make_shared<IdentifyArgs>();
   AddInputOutputOptions(*command, args.get());
   AddModelOptions(*command, args.get());

@@ -6,10 +6,9 @@
 // frequencies, and the closed-loop tracking with each source.
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "apps/heli/commands.h"
 #include "runtime/atomic_file.h"
@@ -78,9 +77,10 @@ void Run(const DerivativeArgs& args) {
   const auto base = MakeScenarioController(scenario, args.controller);
   const auto& settings = static_cast<const BacksteppingController&>(*base).settings();
 
-  std::printf("Virtual-control derivatives of %s: estimates against the exact derivative along the trajectory,\n"
-              "window %.2f-%.2f s (relative = rms error / rms exact derivative)\n",
-              scenario.name.c_str(), scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s);
+  std::printf(
+      "Virtual-control derivatives of %s: estimates against the exact derivative along the trajectory,\n"
+      "window %.2f-%.2f s (relative = rms error / rms exact derivative)\n",
+      scenario.name.c_str(), scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s);
   PrintRun("Flown with the filter source", study.filter_run);
   PrintRun("Flown with the analytic source", study.analytic_run);
   std::printf("\nFilter natural-frequency sweep (filter source; relative error of the filter estimate)\n");
@@ -99,10 +99,11 @@ void Run(const DerivativeArgs& args) {
   Json out;
   out["scenario"] = scenario.name;
   out["controller"] = args.controller;
-  out["metrics_window"] = {{"start_s", scenario.simulation.metrics_start_s}, {"end_s", scenario.simulation.metrics_end_s}};
+  out["metrics_window"] = {{"start_s", scenario.simulation.metrics_start_s},
+                           {"end_s", scenario.simulation.metrics_end_s}};
   out["filter_natural_frequencies_rad_s"] = {{"alpha_v", settings.filter_v.natural_frequency_rad_s},
-                                              {"alpha_r", settings.filter_r.natural_frequency_rad_s},
-                                              {"alpha_psi", settings.filter_psi.natural_frequency_rad_s}};
+                                             {"alpha_r", settings.filter_r.natural_frequency_rad_s},
+                                             {"alpha_psi", settings.filter_psi.natural_frequency_rad_s}};
   out["filter_run"] = RunJson(study.filter_run);
   out["analytic_run"] = RunJson(study.analytic_run);
   Json sweep = Json::array();
@@ -146,8 +147,9 @@ void AddDerivativesCommand(CLI::App& app) {
   command->add_option("--controller", args->controller, "backstepping controller")->capture_default_str();
   command->add_option("--summary", args->summary, "write the results (JSON)");
   command->add_option("--series", args->series, "write the derivative time series (CSV) for plotting");
-  command->add_option("--frequency-scales", args->frequency_scales,
-                      "factors on the filters' natural frequencies for the sweep")
+  command
+      ->add_option("--frequency-scales", args->frequency_scales,
+                   "factors on the filters' natural frequencies for the sweep")
       ->delimiter(',')
       ->capture_default_str();
   command->add_option("--set", args->overrides, "override a scenario field: KEY=VALUE, repeatable");

@@ -10,11 +10,10 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "apps/heli/commands.h"
 #include "apps/heli/simulation/simulation_json.h"
@@ -86,11 +85,10 @@ void RunSweep(const SweepArgs& args) {
       run.passed = !run.result.diverged && m.max_position_error_m <= args.max_position_error_m &&
                    m.max_yaw_error_rad <= args.max_yaw_error_rad;
       const std::lock_guard<std::mutex> lock(output);
-      std::fprintf(stderr, "[%d/%zu] gust %5.2f m/s: %s  position max %.3f m, yaw max %.3f rad%s\n", ++done,
-                   runs.size(), run.magnitude, run.passed ? "meets   " : "fails   ", m.max_position_error_m,
-                   m.max_yaw_error_rad,
-                   run.result.diverged ? ("  DIVERGED at " + std::to_string(run.result.divergence_time_s) + " s").c_str()
-                                       : "");
+      std::fprintf(
+          stderr, "[%d/%zu] gust %5.2f m/s: %s  position max %.3f m, yaw max %.3f rad%s\n", ++done, runs.size(),
+          run.magnitude, run.passed ? "meets   " : "fails   ", m.max_position_error_m, m.max_yaw_error_rad,
+          run.result.diverged ? ("  DIVERGED at " + std::to_string(run.result.divergence_time_s) + " s").c_str() : "");
     }
   };
   std::vector<std::thread> threads;
@@ -111,12 +109,13 @@ void RunSweep(const SweepArgs& args) {
   out["scenario"] = base.name;
   out["controller"] = controller_name;
   out["derivatives"] = DerivativeSourceToString(base.derivatives);
-  out["criterion"] = {{"description", "no divergence, max position error and max yaw error within limits over the "
-                                      "metrics window, for this and every smaller magnitude"},
-                      {"max_position_error_m", args.max_position_error_m},
-                      {"max_yaw_error_rad", args.max_yaw_error_rad},
-                      {"metrics_window", {{"start_s", base.simulation.metrics_start_s},
-                                          {"end_s", base.simulation.metrics_end_s}}}};
+  out["criterion"] = {
+      {"description",
+       "no divergence, max position error and max yaw error within limits over the "
+       "metrics window, for this and every smaller magnitude"},
+      {"max_position_error_m", args.max_position_error_m},
+      {"max_yaw_error_rad", args.max_yaw_error_rad},
+      {"metrics_window", {{"start_s", base.simulation.metrics_start_s}, {"end_s", base.simulation.metrics_end_s}}}};
   out["largest_magnitude_meeting_criterion_mps"] = std::isnan(largest) ? Json(nullptr) : Json(largest);
   Json list = Json::array();
   for (const Run& run : runs) {
@@ -138,8 +137,7 @@ void RunSweep(const SweepArgs& args) {
     char diverged[32] = "-";
     if (run.result.diverged) std::snprintf(diverged, sizeof(diverged), "%.2f", run.result.divergence_time_s);
     std::printf("  %8.2f %9s %12.4f %12.4f %12.4f %14s\n", run.magnitude, run.passed ? "meets" : "fails",
-                m.rms_position_error_m, m.max_position_error_m, m.max_yaw_error_rad,
-                diverged);
+                m.rms_position_error_m, m.max_position_error_m, m.max_yaw_error_rad, diverged);
   }
   if (std::isnan(largest)) {
     std::printf("no magnitude met the criterion (max position error <= %g m, max yaw error <= %g rad)\n",

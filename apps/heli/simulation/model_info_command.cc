@@ -3,9 +3,8 @@
 // generated functions with their operation counts.
 #include <cstdio>
 #include <iostream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "apps/heli/commands.h"
 #include "runtime/parameter_set.h"
@@ -20,8 +19,11 @@ template <int N>
 Json VariablesJson(const gen::VariableInfo (&info)[N]) {
   Json list = Json::array();
   for (int i = 0; i < N; ++i) {
-    list.push_back({{"index", i}, {"name", info[i].name}, {"unit", info[i].unit},
-                    {"description", info[i].description}, {"symbol", info[i].symbol}});
+    list.push_back({{"index", i},
+                    {"name", info[i].name},
+                    {"unit", info[i].unit},
+                    {"description", info[i].description},
+                    {"symbol", info[i].symbol}});
   }
   return list;
 }
@@ -49,15 +51,19 @@ void Run(const std::string& params_name, bool json) {
     Json parameters = Json::array();
     for (int i = 0; i < kNumParameters; ++i) {
       const gen::ParameterInfo& info = plant::parameter::kInfo[i];
-      parameters.push_back({{"index", i}, {"name", info.name}, {"unit", info.unit},
-                            {"value", set.values(i)}, {"source", set.sources[i]},
-                            {"description", info.description}, {"symbol", info.symbol}});
+      parameters.push_back({{"index", i},
+                            {"name", info.name},
+                            {"unit", info.unit},
+                            {"value", set.values(i)},
+                            {"source", set.sources[i]},
+                            {"description", info.description},
+                            {"symbol", info.symbol}});
     }
     out["parameters"] = parameters;
     Json functions = Json::array();
     for (const gen::FunctionInfo& f : plant::kFunctions) {
-      functions.push_back({{"name", f.name}, {"ops", f.ops}, {"temporaries", f.temporaries},
-                           {"cse", f.cse}, {"header", f.header}});
+      functions.push_back(
+          {{"name", f.name}, {"ops", f.ops}, {"temporaries", f.temporaries}, {"cse", f.cse}, {"header", f.header}});
     }
     out["functions"] = functions;
     std::cout << out.dump(2) << "\n";
@@ -73,8 +79,7 @@ void Run(const std::string& params_name, bool json) {
   std::printf("\nParameters (%d)\n", kNumParameters);
   for (int i = 0; i < kNumParameters; ++i) {
     const gen::ParameterInfo& info = plant::parameter::kInfo[i];
-    std::printf("  %2d  %-24s %12.6g %-8s %s\n", i, info.name, set.values(i), info.unit,
-                set.sources[i].c_str());
+    std::printf("  %2d  %-24s %12.6g %-8s %s\n", i, info.name, set.values(i), info.unit, set.sources[i].c_str());
   }
   std::printf("\nGenerated functions (operation counts after common-subexpression elimination)\n");
   for (const gen::FunctionInfo& f : plant::kFunctions) {
@@ -86,12 +91,11 @@ void Run(const std::string& params_name, bool json) {
 }  // namespace
 
 void AddModelInfoCommand(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "model-info", "States, inputs, parameters with units and sources, generated functions");
+  auto* command =
+      app.add_subcommand("model-info", "States, inputs, parameters with units and sources, generated functions");
   auto params = std::make_shared<std::string>(kDefaultParameterSet);
   auto json = std::make_shared<bool>(false);
-  command->add_option("--params", *params,
-                      "parameter set: a YAML file, or the name of a set in params/")
+  command->add_option("--params", *params, "parameter set: a YAML file, or the name of a set in params/")
       ->capture_default_str();
   command->add_flag("--json", *json, "print JSON instead of text");
   command->callback([params, json] { Run(*params, *json); });

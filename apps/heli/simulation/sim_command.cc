@@ -33,15 +33,15 @@ void Run(const SimArgs& args) {
   const std::unique_ptr<Controller> controller = MakeScenarioController(scenario, args.controller);
   std::unique_ptr<CsvFlightRecorder> recorder;
   if (!args.log.empty()) {
-    recorder = std::make_unique<CsvFlightRecorder>(
-        args.log, FlightLogColumns(*controller, scenario.simulation),
-        std::vector<std::pair<std::string, std::string>>{{"scenario", scenario.name},
-                                                         {"scenario_file", scenario.path},
-                                                         {"controller", controller->name()},
-                                                         {"derivatives", DerivativeSourceToString(scenario.derivatives)},
-                                                         {"parameter_set", scenario.parameters.name},
-                                                         {"design_parameter_set", scenario.design_parameters.name},
-                                                         {"reference", scenario.reference->Describe()}});
+    recorder = std::make_unique<CsvFlightRecorder>(args.log, FlightLogColumns(*controller, scenario.simulation),
+                                                   std::vector<std::pair<std::string, std::string>>{
+                                                       {"scenario", scenario.name},
+                                                       {"scenario_file", scenario.path},
+                                                       {"controller", controller->name()},
+                                                       {"derivatives", DerivativeSourceToString(scenario.derivatives)},
+                                                       {"parameter_set", scenario.parameters.name},
+                                                       {"design_parameter_set", scenario.design_parameters.name},
+                                                       {"reference", scenario.reference->Describe()}});
   }
   const SimulationResult result = Simulate(PlantModel(scenario.parameters.values), *controller, *scenario.reference,
                                            WindField(scenario.wind, scenario.simulation.control_period_s),

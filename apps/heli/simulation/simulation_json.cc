@@ -68,8 +68,10 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["estimator"] = EstimatorTypeToString(estimation.type);
   Json sensors = Json::array();
   const SensorOptions& so = estimation.sensors;
-  for (const auto& [on, name] : {std::pair<bool, const char*>{so.imu.enabled, "imu"}, {so.gnss.enabled, "gnss"},
-                                 {so.baro.enabled, "baro"}, {so.heading.enabled, "heading"}}) {
+  for (const auto& [on, name] : {std::pair<bool, const char*>{so.imu.enabled, "imu"},
+                                 {so.gnss.enabled, "gnss"},
+                                 {so.baro.enabled, "baro"},
+                                 {so.heading.enabled, "heading"}}) {
     if (on) sensors.push_back(name);
   }
   out["sensors"] = sensors;
@@ -105,11 +107,12 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
               result.simulated_s, result.wall_time_s,
               result.wall_time_s > 0 ? result.simulated_s / result.wall_time_s : 0.0,
               result.diverged ? ", DIVERGED" : "");
-  std::printf("  window %.2f-%.2f s: position error rms %.4f m, max %.4f m; altitude rms %.4f m; "
-              "yaw rms %.4f rad, max %.4f rad; saturated %.1f %% of samples\n",
-              scenario.simulation.metrics_start_s, EvaluatedWindowEnd(scenario, result), m.rms_position_error_m,
-              m.max_position_error_m, m.rms_altitude_error_m, m.rms_yaw_error_rad, m.max_yaw_error_rad,
-              100.0 * result.saturated_fraction);
+  std::printf(
+      "  window %.2f-%.2f s: position error rms %.4f m, max %.4f m; altitude rms %.4f m; "
+      "yaw rms %.4f rad, max %.4f rad; saturated %.1f %% of samples\n",
+      scenario.simulation.metrics_start_s, EvaluatedWindowEnd(scenario, result), m.rms_position_error_m,
+      m.max_position_error_m, m.rms_altitude_error_m, m.rms_yaw_error_rad, m.max_yaw_error_rad,
+      100.0 * result.saturated_fraction);
   std::printf("  by input (");
   for (int i = 0; i < kNumInputs; ++i) std::printf("%s%s", i ? ", " : "", plant::input::kInfo[i].name);
   std::printf("): saturated");
@@ -119,11 +122,12 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
   std::printf(" 1/s\n");
   if (result.estimation) {
     const EstimationErrorMetrics& e = *result.estimation;
-    std::printf("  controller reads the %s; estimate error rms: position %.3f m, velocity %.3f m/s, attitude %.4f rad "
-                "(max %.3f m, %.3f m/s, %.4f rad); updates accepted %ld, rejected %ld\n",
-                scenario.simulation.estimation.type == EstimatorType::kEkf ? "EKF estimate" : "truth",
-                e.rms_position_m, e.rms_velocity_mps, e.rms_attitude_rad, e.max_position_m, e.max_velocity_mps,
-                e.max_attitude_rad, e.updates_accepted, e.updates_rejected);
+    std::printf(
+        "  controller reads the %s; estimate error rms: position %.3f m, velocity %.3f m/s, attitude %.4f rad "
+        "(max %.3f m, %.3f m/s, %.4f rad); updates accepted %ld, rejected %ld\n",
+        scenario.simulation.estimation.type == EstimatorType::kEkf ? "EKF estimate" : "truth", e.rms_position_m,
+        e.rms_velocity_mps, e.rms_attitude_rad, e.max_position_m, e.max_velocity_mps, e.max_attitude_rad,
+        e.updates_accepted, e.updates_rejected);
   }
 }
 

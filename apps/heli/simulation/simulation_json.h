@@ -2,9 +2,8 @@
 // the one-line console summary of a run.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "runtime/scenario.h"
 #include "runtime/simulator.h"

@@ -4,10 +4,9 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "apps/heli/commands.h"
 #include "runtime/linear_modes.h"
@@ -65,10 +64,9 @@ void Run(const TrimArgs& args) {
     out["thrust_n"] = trim.rotor.thrust_n;
     out["induced_velocity_mps"] = trim.rotor.induced_velocity_mps;
     out["blade_velocity_mps"] = trim.rotor.blade_velocity_mps;
-    out["collective_pitch_rad"] =
-        set.values(plant::parameter::kCollectiveLinkageGain) * set.values(plant::parameter::kServoGain) *
-            trim.input(plant::input::kDeltaCol) +
-        set.values(plant::parameter::kCollectiveOffset);
+    out["collective_pitch_rad"] = set.values(plant::parameter::kCollectiveLinkageGain) *
+                                      set.values(plant::parameter::kServoGain) * trim.input(plant::input::kDeltaCol) +
+                                  set.values(plant::parameter::kCollectiveOffset);
     out["heave_damping_per_s"] = heave_damping;
     Json mode_list = Json::array();
     for (const LinearMode& m : modes) {
@@ -85,21 +83,20 @@ void Run(const TrimArgs& args) {
   }
 
   std::printf("Trim of parameter set %s (%s)\n", set.name.c_str(), set.path.c_str());
-  std::printf("Condition: velocity NED [%g, %g, %g] m/s, yaw %g rad; converged in %d Newton "
-              "iterations, max |x_dot| = %.2e\n",
-              args.velocity[0], args.velocity[1], args.velocity[2], args.yaw, trim.iterations,
-              trim.residual);
+  std::printf(
+      "Condition: velocity NED [%g, %g, %g] m/s, yaw %g rad; converged in %d Newton "
+      "iterations, max |x_dot| = %.2e\n",
+      args.velocity[0], args.velocity[1], args.velocity[2], args.yaw, trim.iterations, trim.residual);
   std::printf("\nInputs (normalised)%s\n", trim.inputs_within_limits ? "" : "  WARNING: outside [-1, 1]");
   for (int i = 0; i < kNumInputs; ++i) {
     std::printf("  %-10s %+.6f\n", plant::input::kInfo[i].name, trim.input(i));
   }
   std::printf("\nAttitude and rotor\n");
-  const int shown[] = {plant::state::kRoll,      plant::state::kPitch,     plant::state::kFlapLon,
-                       plant::state::kFlapLat,   plant::state::kFlybarLon, plant::state::kFlybarLat,
+  const int shown[] = {plant::state::kRoll,           plant::state::kPitch,     plant::state::kFlapLon,
+                       plant::state::kFlapLat,        plant::state::kFlybarLon, plant::state::kFlybarLat,
                        plant::state::kYawGyroIntegral};
   for (const int i : shown) {
-    std::printf("  %-18s %+.6e %s\n", plant::state::kInfo[i].name, trim.state(i),
-                plant::state::kInfo[i].unit);
+    std::printf("  %-18s %+.6e %s\n", plant::state::kInfo[i].name, trim.state(i), plant::state::kInfo[i].unit);
   }
   std::printf("  %-18s %.4f N\n", "thrust", trim.rotor.thrust_n);
   std::printf("  %-18s %.4f m/s\n", "induced velocity", trim.rotor.induced_velocity_mps);
@@ -107,25 +104,21 @@ void Run(const TrimArgs& args) {
   std::printf("  %-18s %.4f 1/s\n", "heave damping Z_w", heave_damping);
 
   std::printf("\nLinearised modes (eigenvalues of the total df/dx through the inflow)\n");
-  std::printf("  %12s %12s %10s %8s  %s\n", "real [1/s]", "imag [rad/s]", "wn [rad/s]", "zeta",
-              "states taking part");
+  std::printf("  %12s %12s %10s %8s  %s\n", "real [1/s]", "imag [rad/s]", "wn [rad/s]", "zeta", "states taking part");
   for (const LinearMode& m : modes) {
-    const std::string zeta =
-        HasFrequency(m) ? std::to_string(m.damping_ratio).substr(0, 6) : std::string("-");
-    std::printf("  %12.4f %12.4f %10.4f %8s  %s\n", m.eigenvalue.real(),
-                m.complex_pair ? m.eigenvalue.imag() : 0.0, m.natural_frequency_rad_s,
-                zeta.c_str(), JoinNames(m.DominantStates()).c_str());
+    const std::string zeta = HasFrequency(m) ? std::to_string(m.damping_ratio).substr(0, 6) : std::string("-");
+    std::printf("  %12.4f %12.4f %10.4f %8s  %s\n", m.eigenvalue.real(), m.complex_pair ? m.eigenvalue.imag() : 0.0,
+                m.natural_frequency_rad_s, zeta.c_str(), JoinNames(m.DominantStates()).c_str());
   }
 }
 
 }  // namespace
 
 void AddTrimCommand(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "trim", "Trim in hover or steady straight flight, and the linearised modes about it");
+  auto* command =
+      app.add_subcommand("trim", "Trim in hover or steady straight flight, and the linearised modes about it");
   auto args = std::make_shared<TrimArgs>();
-  command->add_option("--params", args->params,
-                      "parameter set: a YAML file, or the name of a set in params/")
+  command->add_option("--params", args->params, "parameter set: a YAML file, or the name of a set in params/")
       ->capture_default_str();
   command->add_option("--velocity", args->velocity, "velocity north, east, down [m/s]")
       ->expected(3)

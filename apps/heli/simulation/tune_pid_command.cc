@@ -32,18 +32,18 @@ void Run(const TuneArgs& args) {
   const PidTuningResult r = TunePid(scenario, start, args.options);
   const TrackingMetrics& m = r.tuned_run.metrics;
   std::printf("cost %.6f -> %.6f in %d simulations\n", r.start_cost, r.tuned_cost, r.evaluations);
-  std::printf("tuned: position rms %.4f m (max %.4f m), yaw rms %.4f rad (max %.4f rad), input rate rms %.4f 1/s, "
-              "saturated %.2f %%\n",
-              m.rms_position_error_m, m.max_position_error_m, m.rms_yaw_error_rad, m.max_yaw_error_rad,
-              r.tuned_input_rate_rms, 100.0 * r.tuned_run.saturated_fraction);
+  std::printf(
+      "tuned: position rms %.4f m (max %.4f m), yaw rms %.4f rad (max %.4f rad), input rate rms %.4f 1/s, "
+      "saturated %.2f %%\n",
+      m.rms_position_error_m, m.max_position_error_m, m.rms_yaw_error_rad, m.max_yaw_error_rad, r.tuned_input_rate_rms,
+      100.0 * r.tuned_run.saturated_fraction);
   std::string command = "heli tune-pid " + args.scenario;
   for (const auto& o : args.overrides) command += " --set '" + o + "'";
   command += " --evaluations " + std::to_string(args.options.max_evaluations);
   command += " --input-rate-weight " + std::to_string(args.options.input_rate_weight_s).substr(0, 4);
   command += " --gain-range " + std::to_string(args.options.gain_range).substr(0, 5);
   const std::string text = PidGainsYaml(
-      r.tuned, {"PID baseline gains (normalised input per SI error), tuned once and frozen.",
-                "Produced by: " + command,
+      r.tuned, {"PID baseline gains (normalised input per SI error), tuned once and frozen.", "Produced by: " + command,
                 "Method: Nelder-Mead on log-gains, cost = rms position error [m] + " +
                     std::to_string(args.options.yaw_weight_m_per_rad).substr(0, 4) + " x rms yaw error [rad] + " +
                     std::to_string(args.options.input_rate_weight_s).substr(0, 4) +
@@ -69,11 +69,13 @@ void AddTunePidCommand(CLI::App& app) {
   command->add_option("--evaluations", args->options.max_evaluations, "simulations at most")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  command->add_option("--input-rate-weight", args->options.input_rate_weight_s,
-                      "weight of the rms input rate in the cost [s]")
+  command
+      ->add_option("--input-rate-weight", args->options.input_rate_weight_s,
+                   "weight of the rms input rate in the cost [s]")
       ->capture_default_str();
-  command->add_option("--gain-range", args->options.gain_range,
-                      "each gain group stays within [1/range, range] x its start value")
+  command
+      ->add_option("--gain-range", args->options.gain_range,
+                   "each gain group stays within [1/range, range] x its start value")
       ->capture_default_str();
   command->add_option("--out", args->out, "write the tuned gains file (YAML)");
   command->callback([args] { Run(*args); });
