@@ -406,55 +406,43 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   return d;
 }
 
-std::vector<LogChannel> BacksteppingController::InternalChannels() const {
-  std::vector<LogChannel> c = {
-      {"thrust_command", "N"}, {"thrust_demand", "N"}, {"mass_estimate", "kg"}, {"heave_bias", "N"}};
+void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* row) const {
+  // Naming: no evaluation (the default snapshot has no internal states); values are 0.
+  const bool naming = row->naming();
+  const Evaluation e = naming ? Evaluation{} : Evaluate(s.state, s.internal, s.reference);
+  const DerivativeReport d = naming ? DerivativeReport{} : DerivativesFor(s, e);
+  auto internal = [&](int i) { return naming ? 0.0 : s.internal(i); };
+  row->Add("thrust_command", "N", e.thrust);
+  row->Add("thrust_demand", "N", e.thrust_demand);
+  row->Add("mass_estimate", "kg", internal(kMassEstimate));
+  row->Add("heave_bias", "N", naming ? 0.0 : AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias));
   const bool least = settings_.networks == NetworkKind::kLeastParameter;
-  for (int i = 1; i <= bs::kNumNetworks; ++i) {
-    c.push_back({(least ? "gamma_hat_" : "weight_norm_") + std::to_string(i), "1"});
-  }
-  for (int i = 1; i <= bs::kNumNetworks; ++i) c.push_back({"network_activation_norm_" + std::to_string(i), "1"});
-  for (const gen::VariableInfo& error : bs::error::kInfo) c.push_back({error.name, error.unit});
-  for (int i = 0; i < bs::virtual_control::kSize; ++i) {
-    const std::string v = bs::virtual_control::kInfo[i].name;
-    const char* rate_unit = bs::virtual_control_rate::kInfo[i].unit;
-    c.push_back({v, bs::virtual_control::kInfo[i].unit});
-    c.push_back({v + "_dot_filter", rate_unit});
-    c.push_back({v + "_dot_analytic", rate_unit});
-    c.push_back({v + "_dot_exact", rate_unit});
-  }
-  c.push_back({"rate_solve_determinant", "1"});
-  return c;
-}
-
-void BacksteppingController::InternalValues(const ControllerSnapshot& s, double* values) const {
-  const Evaluation e = Evaluate(s.state, s.internal, s.reference);
-  const DerivativeReport d = DerivativesFor(s, e);
-  int c = 0;
-  values[c++] = e.thrust;
-  values[c++] = e.thrust_demand;
-  values[c++] = s.internal(kMassEstimate);
-  values[c++] = AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias);
   for (int i = 0; i < bs::kNumNetworks; ++i) {
-    if (settings_.networks == NetworkKind::kLeastParameter) {
-      values[c++] = s.internal(kGammaHat + i);
-    } else {
+    double value = 0.0;
+    if (least) {
+      value = internal(kGammaHat + i);
+    } else if (!naming) {
       double norm2 = 0.0;
       for (int j = 0; j < bs::kNumNodes[i] * bs::kNetworkOutputs[i]; ++j) {
         norm2 += std::pow(s.internal(bs::kFullWeightOffsets[i] + j), 2);
       }
-      values[c++] = std::sqrt(norm2);
+      value = std::sqrt(norm2);
     }
+    row->Add((least ? "gamma_hat_" : "weight_norm_") + std::to_string(i + 1), "1", value);
   }
-  for (int i = 0; i < bs::kNumNetworks; ++i) values[c++] = e.network_norms(i);
-  for (int i = 0; i < bs::error::kSize; ++i) values[c++] = e.errors(i);
+  for (int i = 0; i < bs::kNumNetworks; ++i) {
+    row->Add("network_activation_norm_" + std::to_string(i + 1), "1", e.network_norms(i));
+  }
+  for (int i = 0; i < bs::error::kSize; ++i) row->Add(bs::error::kInfo[i].name, bs::error::kInfo[i].unit, e.errors(i));
   for (int i = 0; i < bs::virtual_control::kSize; ++i) {
-    values[c++] = d.value(i);
-    values[c++] = d.filter(i);
-    values[c++] = d.analytic(i);
-    values[c++] = d.exact(i);
+    const std::string v = bs::virtual_control::kInfo[i].name;
+    const char* rate_unit = bs::virtual_control_rate::kInfo[i].unit;
+    row->Add(v, bs::virtual_control::kInfo[i].unit, d.value(i));
+    row->Add(v + "_dot_filter", rate_unit, d.filter(i));
+    row->Add(v + "_dot_analytic", rate_unit, d.analytic(i));
+    row->Add(v + "_dot_exact", rate_unit, d.exact(i));
   }
-  values[c++] = e.rate_solve_determinant;
+  row->Add("rate_solve_determinant", "1", e.rate_solve_determinant);
 }
 
 // --- factories --------------------------------------------------------------------------

@@ -80,8 +80,7 @@ class BacksteppingController : public Controller {
                      const ReferenceSample& reference) const override;
   void InternalDerivative(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& reference,
                           const InputVector& applied, InternalVector* z_dot) const override;
-  std::vector<LogChannel> InternalChannels() const override;
-  void InternalValues(const ControllerSnapshot& snapshot, double* values) const override;
+  void AddLogColumns(const ControllerSnapshot& snapshot, LogRow* row) const override;
 
   const BacksteppingSettings& settings() const { return settings_; }
 
@@ -109,7 +108,8 @@ class BacksteppingController : public Controller {
   // derivative along the trajectory: [alpha_v_n, alpha_v_e, alpha_r_p, alpha_r_q, alpha_psi]
   // (bs::virtual_control).
   struct DerivativeReport {
-    Eigen::Matrix<double, bs::virtual_control::kSize, 1> value, filter, analytic, exact;
+    using Vector = Eigen::Matrix<double, bs::virtual_control::kSize, 1>;
+    Vector value = Vector::Zero(), filter = Vector::Zero(), analytic = Vector::Zero(), exact = Vector::Zero();
   };
   DerivativeReport Derivatives(const ControllerSnapshot& snapshot) const;
 

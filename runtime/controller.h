@@ -57,9 +57,19 @@ class Controller {
     z_dot->setZero(num_internal_states());
   }
 
-  // Log columns and their values at a sample (same order).
-  virtual std::vector<LogChannel> InternalChannels() const { return {}; }
-  virtual void InternalValues(const ControllerSnapshot& /*snapshot*/, double* /*values*/) const {}
+  // The controller's log columns, after the simulator's: each statement names a column
+  // and gives its value at `snapshot`, so names and values cannot drift apart.  When
+  // row->naming(), `snapshot` is a default one and only the names and units count (an
+  // implementation skips any evaluation then).
+  virtual void AddLogColumns(const ControllerSnapshot& /*snapshot*/, LogRow* /*row*/) const {}
+
+  // The names and units of AddLogColumns' columns.
+  std::vector<LogChannel> LogColumns() const {
+    std::vector<LogChannel> columns;
+    LogRow row = LogRow::Naming(&columns);
+    AddLogColumns(ControllerSnapshot{}, &row);
+    return columns;
+  }
 };
 
 }  // namespace heli

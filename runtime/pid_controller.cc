@@ -87,12 +87,12 @@ void PidController::InternalDerivative(double, const StateVector& x, const Inter
   (*z_dot)(kIntYaw) = conditional(e.yaw, applied(in::kDeltaPed), -1.0);
 }
 
-std::vector<LogChannel> PidController::InternalChannels() const {
-  return {{"pid_int_z", "m*s"}, {"pid_int_x", "m*s"}, {"pid_int_y", "m*s"}, {"pid_int_yaw", "rad*s"}};
-}
-
-void PidController::InternalValues(const ControllerSnapshot& snapshot, double* values) const {
-  for (int i = 0; i < 4; ++i) values[i] = snapshot.internal(i);
+void PidController::AddLogColumns(const ControllerSnapshot& snapshot, LogRow* row) const {
+  auto integral = [&](int i) { return row->naming() ? 0.0 : snapshot.internal(i); };
+  row->Add("pid_int_z", "m*s", integral(kIntZ));
+  row->Add("pid_int_x", "m*s", integral(kIntX));
+  row->Add("pid_int_y", "m*s", integral(kIntY));
+  row->Add("pid_int_yaw", "rad*s", integral(kIntYaw));
 }
 
 }  // namespace heli

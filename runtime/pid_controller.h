@@ -49,8 +49,7 @@ class PidController : public Controller {
                      const ReferenceSample& reference) const override;
   void InternalDerivative(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& reference,
                           const InputVector& applied, InternalVector* z_dot) const override;
-  std::vector<LogChannel> InternalChannels() const override;
-  void InternalValues(const ControllerSnapshot& snapshot, double* values) const override;
+  void AddLogColumns(const ControllerSnapshot& snapshot, LogRow* row) const override;
 
   const PidGains& gains() const { return gains_; }
 

@@ -329,10 +329,7 @@ class ClosedLoopRun {
     LogRow plant_columns = LogRow::Values(&row_);
     AddPlantColumns(s, &plant_columns);
     if (estimation_) estimation_->AddLogColumns(&plant_columns);
-    const size_t plant_values = row_.size();
-    if (num_internal_channels_ < 0) num_internal_channels_ = static_cast<int>(controller_.InternalChannels().size());
-    row_.resize(plant_values + num_internal_channels_);
-    if (num_internal_channels_ > 0) controller_.InternalValues(snapshot, &row_[plant_values]);
+    controller_.AddLogColumns(snapshot, &plant_columns);
     recorder_->Record(row_);
   }
 
@@ -419,7 +416,6 @@ class ClosedLoopRun {
   InputVector commanded_ = InputVector::Zero();  // the controller's saturated command
   InputVector held_ = InputVector::Zero();       // inputs acting on the plant at the sample
   std::vector<double> row_;
-  int num_internal_channels_ = -1;
   std::unique_ptr<StateEstimation> estimation_;  // null: the controller reads the truth, no sensors
   StateVector seen_ = StateVector::Zero();       // what the controller read at the last sample
 };
@@ -433,7 +429,7 @@ std::vector<LogChannel> FlightLogColumns(const Controller& controller, const Sim
   if (options.estimation.active()) {
     for (const LogChannel& c : StateEstimation::LogColumns(options.estimation)) columns.push_back(c);
   }
-  for (const LogChannel& c : controller.InternalChannels()) columns.push_back(c);
+  for (const LogChannel& c : controller.LogColumns()) columns.push_back(c);
   return columns;
 }
 
