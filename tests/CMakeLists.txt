@@ -61,6 +61,8 @@ foreach(test identification_log_test identification_models_test identification_s
     HELI_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     HELI_MAPPINGS_DIR="${PROJECT_SOURCE_DIR}/identification/mappings")
 endforeach()
+# Flies the shipped scenarios with sensors to check a closed-loop log.
+target_compile_definitions(identification_compatibility_test PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(identification_cli_test PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
 add_dependencies(identification_cli_test heli)
 

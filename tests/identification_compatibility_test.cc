@@ -11,7 +11,9 @@
 
 #include "identification/compatibility_check.h"
 #include "identification/identify.h"
+#include "runtime/flight_log_writer.h"
 #include "runtime/parameter_set.h"
+#include "runtime/scenario.h"
 #include "tests/support/identification_support.h"
 #include "tests/support/simulated_flight.h"
 
@@ -122,6 +124,41 @@ TEST(IdentificationCompatibilityTest, SignFlippedChannelIsNamed) {
   std::string all;
   for (const std::string& w : r.warnings) all += w + "\n";
   EXPECT_NE(all.find("roll_rate has the opposite sign convention"), std::string::npos) << all;
+}
+
+TEST(IdentificationCompatibilityTest, ClosedLoopFlightWithSensorsGivesTheGyroBiases) {
+  // The realistic loop's log read as a real flight's (heli_sim_log_estimated.yaml: EKF
+  // states, raw IMU samples, commands): the check finds the gyro biases the sensors
+  // model put in (a constant plus a random walk).
+  const Scenario s = LoadScenario(std::string(HELI_SOURCE_DIR) + "/scenarios/simulation_1.yaml",
+                                  {"duration_s=30", "sensors.preset=typical_small_helicopter", "estimator.type=ekf"});
+  const std::unique_ptr<Controller> controller = MakeScenarioController(s, "backstepping");
+  const std::string path = testing::TempPath("compat_closed_loop_sensors.csv");
+  const std::vector<LogChannel> columns = FlightLogColumns(*controller, s.simulation);
+  {
+    CsvFlightRecorder log(path, columns, {});
+    const SimulationResult r =
+        Simulate(PlantModel(s.parameters.values), *controller, *s.reference,
+                 WindField(s.wind, s.simulation.control_period_s), s.initial_state, s.simulation, &log);
+    ASSERT_FALSE(r.diverged) << r.divergence_cause;
+    log.Commit();
+  }
+  ident::LogRequest request;
+  request.log_path = path;
+  request.mapping_path = testing::Mapping("heli_sim_log_estimated.yaml");
+  const ident::PreparedLog log = ident::PrepareLog(request);
+  const ident::CompatibilityResult r = ident::CheckCompatibility(log.uniform, log.runs);
+  const char* rates[3] = {"roll_rate", "pitch_rate", "yaw_rate"};
+  const Eigen::Vector3d constant = s.simulation.estimation.sensors.imu.gyro_bias_rad_s;
+  for (int a = 0; a < 3; ++a) {
+    const ident::ChannelCheck& c = Channel(r, rates[a]);
+    ASSERT_TRUE(c.checked) << rates[a] << ": " << c.reason;
+    std::printf("  %-10s bias %+.5f +- %.5f (constant part %+.5f)\n", rates[a], c.bias, c.bias_std, constant(a));
+    // Random walk of 4e-5 rad/s^2/sqrt(Hz) over 30 s: about 2.2e-4 rad/s; the check's own
+    // error about its standard deviation.
+    EXPECT_LT(std::abs(c.bias - constant(a)), 3 * c.bias_std + 5e-4) << rates[a];
+    EXPECT_LT(std::abs(c.time_shift_s), 0.01) << rates[a];
+  }
 }
 
 }  // namespace
