@@ -150,100 +150,11 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
   const Reference ref = ReferenceVector(r);
   const Adaptive adapt = AdaptiveVector(z);
   const Filtered filtered = FilteredVector(z);
-  const ControllerParameterVector& k = settings_.parameters;
   Evaluation e;
-  Eigen::Vector3d rate_command;
   if (settings_.networks == NetworkKind::kLeastParameter) {
-    Adaptive adaptation;
-    if (settings_.derivatives == DerivativeSource::kFilter) {
-      bs::LeastParameterFilterLaw<double>(m, ref, adapt, filtered, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
-                                          &e.alpha_r, &e.alpha_psi, &rate_command, &adaptation, &e.errors,
-                                          &e.network_norms);
-      e.omega_dot = rate_command;
-    } else {
-      Eigen::Vector3d offset, feedback;
-      Eigen::Matrix3d gain;
-      bs::LeastParameterAnalyticLaw<double>(m, ref, adapt, k, &e.thrust, &e.thrust_demand, &e.alpha_v, &e.alpha_v_dot,
-                                            &e.alpha_r, &e.alpha_psi, &offset, &gain, &feedback, &adaptation, &e.errors,
-                                            &e.network_norms);
-      // omega_dot = alpha_dot + feedback with alpha_dot = a0 + G omega_dot.
-      const Eigen::Matrix3d system = Eigen::Matrix3d::Identity() - gain;
-      const Eigen::Vector3d rhs = offset + feedback;
-      e.rate_solve_determinant = system.determinant();
-      e.omega_dot = std::abs(e.rate_solve_determinant) > kMinRateSolveDeterminant
-                        ? Eigen::Vector3d(system.partialPivLu().solve(rhs))
-                        : rhs;
-      e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
-      // Saturated channel: its rate derivatives are those its saturated inputs give; the
-      // other rows of (I - G) omega_dot = rhs are solved again with them.
-      const double limit = settings_.input_limit;
-      const bool cyclic =
-          std::abs(e.lat_lon_ped(lp::kDeltaLat)) > limit || std::abs(e.lat_lon_ped(lp::kDeltaLon)) > limit;
-      const bool pedal = std::abs(e.lat_lon_ped(lp::kDeltaPed)) > limit;
-      if (cyclic || pedal) {
-        const Eigen::Vector3d achievable =
-            bs::RateDerivativesForInputs<double>(m, e.thrust, e.lat_lon_ped.cwiseMax(-limit).cwiseMin(limit), k);
-        if (cyclic && !pedal) {
-          e.omega_dot.head<2>() = achievable.head<2>();
-          e.omega_dot(2) = (rhs(2) + gain(2, 0) * e.omega_dot(0) + gain(2, 1) * e.omega_dot(1)) / system(2, 2);
-        } else if (pedal && !cyclic) {
-          e.omega_dot(2) = achievable(2);
-          e.omega_dot.head<2>() = system.topLeftCorner<2, 2>().partialPivLu().solve(
-              rhs.head<2>() + gain.topRightCorner<2, 1>() * e.omega_dot(2));
-        } else {
-          e.omega_dot = achievable;
-        }
-        const Eigen::Vector3d resolved = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
-        if (!cyclic) e.lat_lon_ped.head<2>() = resolved.head<2>();
-        if (!pedal) e.lat_lon_ped(2) = resolved(2);
-      }
-    }
-    e.adaptation = adaptation;
-    if (settings_.derivatives == DerivativeSource::kFilter) {
-      e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
-    }
+    EvaluateLeastParameter(m, ref, adapt, filtered, &e);
   } else {
-    // Classical networks: outputs W_hat^T H, every weight adapted.
-    Eigen::Matrix<double, bs::kNumNodes[0], 1> h1;
-    Eigen::Matrix<double, bs::kNumNodes[1], 1> h2;
-    Eigen::Matrix<double, bs::kNumNodes[2], 1> h3;
-    Eigen::Matrix<double, bs::kNumNodes[3], 1> h4;
-    bs::NetworkActivations<double>(m, ref, k, &h1, &h2, &h3, &h4);
-    const double* h[bs::kNumNetworks] = {h1.data(), h2.data(), h3.data(), h4.data()};
-    Eigen::Matrix<double, bs::network_output::kSize, 1> outputs =
-        Eigen::Matrix<double, bs::network_output::kSize, 1>::Zero();
-    int column = 0;
-    for (int i = 0; i < bs::kNumNetworks; ++i) {
-      for (int o = 0; o < bs::kNetworkOutputs[i]; ++o, ++column) {
-        for (int j = 0; j < bs::kNumNodes[i]; ++j) {
-          outputs(column) += z(bs::kFullWeightOffsets[i] + j * bs::kNetworkOutputs[i] + o) * h[i][j];
-        }
-      }
-    }
-    double mass_dot = 0.0, heave_bias_dot = 0.0;
-    bs::GivenNetworksFilterLaw<double>(m, ref, adapt, filtered, outputs, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
-                                       &e.alpha_r, &e.alpha_psi, &rate_command, &mass_dot, &heave_bias_dot, &e.errors);
-    e.omega_dot = rate_command;
-    e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
-    e.network_norms << h1.squaredNorm(), h2.squaredNorm(), h3.squaredNorm(), h4.squaredNorm();
-    // W_dot = rate (H e^T - leakage W) with e_1 = V_e, e_2 = w_e, e_3 = delta_z, e_4 = r_e.
-    const double network_errors[bs::kNumNetworks][2] = {
-        {e.errors(err::kErrorVelocityNorth), e.errors(err::kErrorVelocityEast)},
-        {e.errors(err::kErrorRateP), e.errors(err::kErrorRateQ)},
-        {e.errors(err::kErrorHeave), 0.0},
-        {e.errors(err::kErrorYawRate), 0.0}};
-    e.adaptation = InternalVector::Zero(bs::kNumFullWeightStates);
-    e.adaptation(bs::kFullWeightMassEstimate) = mass_dot;
-    e.adaptation(bs::kFullWeightHeaveBias) = heave_bias_dot;
-    for (int i = 0; i < bs::kNumNetworks; ++i) {
-      for (int j = 0; j < bs::kNumNodes[i]; ++j) {
-        for (int o = 0; o < bs::kNetworkOutputs[i]; ++o) {
-          const int w = bs::kFullWeightOffsets[i] + j * bs::kNetworkOutputs[i] + o;
-          e.adaptation(w) =
-              settings_.weight_rate(i) * (h[i][j] * network_errors[i][o] - settings_.weight_leakage(i) * z(w));
-        }
-      }
-    }
+    EvaluateFullWeights(m, ref, adapt, filtered, z, &e);
   }
   // Projection: the adaptation stops at the bounds.
   auto project = [](double value, double lower, double upper, double* rate) {
@@ -257,6 +168,115 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
     }
   }
   return e;
+}
+
+void BacksteppingController::EvaluateLeastParameter(const Measured& m, const Reference& ref, const Adaptive& adapt,
+                                                    const Filtered& filtered, Evaluation* evaluation) const {
+  const ControllerParameterVector& k = settings_.parameters;
+  Evaluation& e = *evaluation;
+  Eigen::Vector3d rate_command;
+  Adaptive adaptation;
+  if (settings_.derivatives == DerivativeSource::kFilter) {
+    bs::LeastParameterFilterLaw<double>(m, ref, adapt, filtered, k, &e.thrust, &e.thrust_demand, &e.alpha_v, &e.alpha_r,
+                                        &e.alpha_psi, &rate_command, &adaptation, &e.errors, &e.network_norms);
+    e.omega_dot = rate_command;
+  } else {
+    Eigen::Vector3d offset, feedback;
+    Eigen::Matrix3d gain;
+    bs::LeastParameterAnalyticLaw<double>(m, ref, adapt, k, &e.thrust, &e.thrust_demand, &e.alpha_v, &e.alpha_v_dot,
+                                          &e.alpha_r, &e.alpha_psi, &offset, &gain, &feedback, &adaptation, &e.errors,
+                                          &e.network_norms);
+    ResolveAnalyticRates(m, offset, gain, feedback, k, &e);
+  }
+  e.adaptation = adaptation;
+  if (settings_.derivatives == DerivativeSource::kFilter) {
+    e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+  }
+}
+
+void BacksteppingController::ResolveAnalyticRates(const Measured& m, const Eigen::Vector3d& offset,
+                                                  const Eigen::Matrix3d& gain, const Eigen::Vector3d& feedback,
+                                                  const ControllerParameterVector& k, Evaluation* evaluation) const {
+  Evaluation& e = *evaluation;
+  // omega_dot = alpha_dot + feedback with alpha_dot = a0 + G omega_dot.
+  const Eigen::Matrix3d system = Eigen::Matrix3d::Identity() - gain;
+  const Eigen::Vector3d rhs = offset + feedback;
+  e.rate_solve_determinant = system.determinant();
+  e.omega_dot = std::abs(e.rate_solve_determinant) > kMinRateSolveDeterminant
+                    ? Eigen::Vector3d(system.partialPivLu().solve(rhs))
+                    : rhs;
+  e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+  // Saturated channel: its rate derivatives are those its saturated inputs give; the
+  // other rows of (I - G) omega_dot = rhs are solved again with them.
+  const double limit = settings_.input_limit;
+  const bool cyclic = std::abs(e.lat_lon_ped(lp::kDeltaLat)) > limit || std::abs(e.lat_lon_ped(lp::kDeltaLon)) > limit;
+  const bool pedal = std::abs(e.lat_lon_ped(lp::kDeltaPed)) > limit;
+  if (cyclic || pedal) {
+    const Eigen::Vector3d achievable =
+        bs::RateDerivativesForInputs<double>(m, e.thrust, e.lat_lon_ped.cwiseMax(-limit).cwiseMin(limit), k);
+    if (cyclic && !pedal) {
+      e.omega_dot.head<2>() = achievable.head<2>();
+      e.omega_dot(2) = (rhs(2) + gain(2, 0) * e.omega_dot(0) + gain(2, 1) * e.omega_dot(1)) / system(2, 2);
+    } else if (pedal && !cyclic) {
+      e.omega_dot(2) = achievable(2);
+      e.omega_dot.head<2>() = system.topLeftCorner<2, 2>().partialPivLu().solve(
+          rhs.head<2>() + gain.topRightCorner<2, 1>() * e.omega_dot(2));
+    } else {
+      e.omega_dot = achievable;
+    }
+    const Eigen::Vector3d resolved = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+    if (!cyclic) e.lat_lon_ped.head<2>() = resolved.head<2>();
+    if (!pedal) e.lat_lon_ped(2) = resolved(2);
+  }
+}
+
+void BacksteppingController::EvaluateFullWeights(const Measured& m, const Reference& ref, const Adaptive& adapt,
+                                                 const Filtered& filtered, const InternalVector& z,
+                                                 Evaluation* evaluation) const {
+  const ControllerParameterVector& k = settings_.parameters;
+  Evaluation& e = *evaluation;
+  Eigen::Vector3d rate_command;
+  // Classical networks: outputs W_hat^T H, every weight adapted.
+  Eigen::Matrix<double, bs::kNumNodes[0], 1> h1;
+  Eigen::Matrix<double, bs::kNumNodes[1], 1> h2;
+  Eigen::Matrix<double, bs::kNumNodes[2], 1> h3;
+  Eigen::Matrix<double, bs::kNumNodes[3], 1> h4;
+  bs::NetworkActivations<double>(m, ref, k, &h1, &h2, &h3, &h4);
+  const double* h[bs::kNumNetworks] = {h1.data(), h2.data(), h3.data(), h4.data()};
+  Eigen::Matrix<double, bs::network_output::kSize, 1> outputs =
+      Eigen::Matrix<double, bs::network_output::kSize, 1>::Zero();
+  int column = 0;
+  for (int i = 0; i < bs::kNumNetworks; ++i) {
+    for (int o = 0; o < bs::kNetworkOutputs[i]; ++o, ++column) {
+      for (int j = 0; j < bs::kNumNodes[i]; ++j) {
+        outputs(column) += z(bs::kFullWeightOffsets[i] + j * bs::kNetworkOutputs[i] + o) * h[i][j];
+      }
+    }
+  }
+  double mass_dot = 0.0, heave_bias_dot = 0.0;
+  bs::GivenNetworksFilterLaw<double>(m, ref, adapt, filtered, outputs, k, &e.thrust, &e.thrust_demand, &e.alpha_v,
+                                     &e.alpha_r, &e.alpha_psi, &rate_command, &mass_dot, &heave_bias_dot, &e.errors);
+  e.omega_dot = rate_command;
+  e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
+  e.network_norms << h1.squaredNorm(), h2.squaredNorm(), h3.squaredNorm(), h4.squaredNorm();
+  // W_dot = rate (H e^T - leakage W) with e_1 = V_e, e_2 = w_e, e_3 = delta_z, e_4 = r_e.
+  const double network_errors[bs::kNumNetworks][2] = {
+      {e.errors(err::kErrorVelocityNorth), e.errors(err::kErrorVelocityEast)},
+      {e.errors(err::kErrorRateP), e.errors(err::kErrorRateQ)},
+      {e.errors(err::kErrorHeave), 0.0},
+      {e.errors(err::kErrorYawRate), 0.0}};
+  e.adaptation = InternalVector::Zero(bs::kNumFullWeightStates);
+  e.adaptation(bs::kFullWeightMassEstimate) = mass_dot;
+  e.adaptation(bs::kFullWeightHeaveBias) = heave_bias_dot;
+  for (int i = 0; i < bs::kNumNetworks; ++i) {
+    for (int j = 0; j < bs::kNumNodes[i]; ++j) {
+      for (int o = 0; o < bs::kNetworkOutputs[i]; ++o) {
+        const int w = bs::kFullWeightOffsets[i] + j * bs::kNetworkOutputs[i] + o;
+        e.adaptation(w) =
+            settings_.weight_rate(i) * (h[i][j] * network_errors[i][o] - settings_.weight_leakage(i) * z(w));
+      }
+    }
+  }
 }
 
 double BacksteppingController::CollectiveForThrust(double thrust, const Eigen::Vector3d& body_velocity) const {

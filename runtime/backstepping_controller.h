@@ -131,6 +131,16 @@ class BacksteppingController : public Controller {
   Filtered FilteredVector(const InternalVector& z) const;
   int filter_offset() const;
 
+  // The parts of Evaluate: the least-parameter laws (filter or analytic derivatives), the
+  // analytic variant's solve for the rate derivatives (with saturated channels), and the
+  // full-weight networks.
+  void EvaluateLeastParameter(const Measured& m, const Reference& ref, const Adaptive& adapt, const Filtered& filtered,
+                              Evaluation* e) const;
+  void ResolveAnalyticRates(const Measured& m, const Eigen::Vector3d& offset, const Eigen::Matrix3d& gain,
+                            const Eigen::Vector3d& feedback, const ControllerParameterVector& k, Evaluation* e) const;
+  void EvaluateFullWeights(const Measured& m, const Reference& ref, const Adaptive& adapt, const Filtered& filtered,
+                           const InternalVector& z, Evaluation* e) const;
+
   BacksteppingSettings settings_;
 };
 

@@ -122,75 +122,70 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
   }
 }
 
-std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r, const YAML::Node& node,
-                                                         std::string* type) {
-  const std::string key = "reference";
-  *type = r.Choice(node, key, "type", {"hover", "square", "spiral", "waypoints", "figure_eight", "csv"});
-  if (*type == "hover") {
-    r.Keys(node, key, {"type", "position_m", "yaw_rad"});
-    return std::make_shared<HoverReference>(r.Vector3(node, key, "position_m"),
-                                            r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false));
+const char* const kReferenceKey = "reference";
+
+// The leg profile of rest-to-rest legs (`leg_profile`, default minimum jerk).
+LegProfile LoadLegProfile(const ScenarioReader& r, const YAML::Node& node) {
+  const std::string key = kReferenceKey;
+  if (!node["leg_profile"]) return LegProfile::kMinimumJerk;
+  return r.Choice(node, key, "leg_profile", {"minimum_jerk", "minimum_snap"}) == "minimum_snap"
+             ? LegProfile::kMinimumSnap
+             : LegProfile::kMinimumJerk;
+}
+
+std::shared_ptr<const ReferenceTrajectory> LoadSquare(const ScenarioReader& r, const YAML::Node& node) {
+  const std::string key = kReferenceKey;
+  r.Keys(node, key, {"type", "side_m", "altitude_m", "start_s", "leg_duration_s", "heading_blend_s", "leg_profile"});
+  SquareReference::Options o;
+  o.profile = LoadLegProfile(r, node);
+  o.side_m = r.Number(node, key, "side_m", 0.0, true);
+  o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
+  o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
+  o.leg_duration_s = r.Number(node, key, "leg_duration_s", 0.0, true);
+  o.heading_blend_s = r.NumberOr(node, key, "heading_blend_s", o.heading_blend_s, 0.0, false, 0.999 * o.leg_duration_s);
+  return std::make_shared<SquareReference>(o);
+}
+
+std::shared_ptr<const ReferenceTrajectory> LoadSpiral(const ScenarioReader& r, const YAML::Node& node) {
+  const std::string key = kReferenceKey;
+  r.Keys(node, key, {"type", "radius_m", "period_s", "start_altitude_m", "descent_rate_mps", "yaw_rad"});
+  SpiralReference::Options o;
+  o.radius_m = r.Number(node, key, "radius_m", 0.0, true);
+  o.period_s = r.Number(node, key, "period_s", 0.0, true);
+  o.start_altitude_m = r.Number(node, key, "start_altitude_m", -1e6, false);
+  o.descent_rate_mps = r.NumberOr(node, key, "descent_rate_mps", 0.0, -1e6, false);
+  o.yaw_rad = r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false);
+  return std::make_shared<SpiralReference>(o);
+}
+
+std::shared_ptr<const ReferenceTrajectory> LoadFigureEight(const ScenarioReader& r, const YAML::Node& node) {
+  const std::string key = kReferenceKey;
+  r.Keys(node, key,
+         {"type", "length_m", "width_m", "altitude_m", "axis_heading_rad", "peak_speed_mps", "period_s", "start_s",
+          "ramp_s"});
+  FigureEightReference::Options o;
+  o.length_m = r.Number(node, key, "length_m", 0.0, true);
+  o.width_m = r.NumberOr(node, key, "width_m", 0.5 * o.length_m, 0.0, true);
+  o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
+  o.axis_heading_rad = r.NumberOr(node, key, "axis_heading_rad", 0.0, -1e6, false);
+  // The pace: the peak speed or the period of a lap, one of them.
+  if (node["peak_speed_mps"] && node["period_s"]) {
+    ThrowYamlError(r.path(), node["period_s"], "reference.period_s", "give peak_speed_mps or period_s, not both");
   }
-  auto profile = [&]() {
-    if (!node["leg_profile"]) return LegProfile::kMinimumJerk;
-    return r.Choice(node, key, "leg_profile", {"minimum_jerk", "minimum_snap"}) == "minimum_snap"
-               ? LegProfile::kMinimumSnap
-               : LegProfile::kMinimumJerk;
-  };
-  if (*type == "square") {
-    r.Keys(node, key, {"type", "side_m", "altitude_m", "start_s", "leg_duration_s", "heading_blend_s", "leg_profile"});
-    SquareReference::Options o;
-    o.profile = profile();
-    o.side_m = r.Number(node, key, "side_m", 0.0, true);
-    o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
-    o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
-    o.leg_duration_s = r.Number(node, key, "leg_duration_s", 0.0, true);
-    o.heading_blend_s =
-        r.NumberOr(node, key, "heading_blend_s", o.heading_blend_s, 0.0, false, 0.999 * o.leg_duration_s);
-    return std::make_shared<SquareReference>(o);
+  if (!node["peak_speed_mps"] && !node["period_s"]) {
+    ThrowYamlError(r.path(), node, "reference.peak_speed_mps", "missing (give peak_speed_mps or period_s)");
   }
-  if (*type == "spiral") {
-    r.Keys(node, key, {"type", "radius_m", "period_s", "start_altitude_m", "descent_rate_mps", "yaw_rad"});
-    SpiralReference::Options o;
-    o.radius_m = r.Number(node, key, "radius_m", 0.0, true);
-    o.period_s = r.Number(node, key, "period_s", 0.0, true);
-    o.start_altitude_m = r.Number(node, key, "start_altitude_m", -1e6, false);
-    o.descent_rate_mps = r.NumberOr(node, key, "descent_rate_mps", 0.0, -1e6, false);
-    o.yaw_rad = r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false);
-    return std::make_shared<SpiralReference>(o);
-  }
-  if (*type == "figure_eight") {
-    r.Keys(node, key,
-           {"type", "length_m", "width_m", "altitude_m", "axis_heading_rad", "peak_speed_mps", "period_s", "start_s",
-            "ramp_s"});
-    FigureEightReference::Options o;
-    o.length_m = r.Number(node, key, "length_m", 0.0, true);
-    o.width_m = r.NumberOr(node, key, "width_m", 0.5 * o.length_m, 0.0, true);
-    o.altitude_m = r.Number(node, key, "altitude_m", -1e6, false);
-    o.axis_heading_rad = r.NumberOr(node, key, "axis_heading_rad", 0.0, -1e6, false);
-    // The pace: the peak speed or the period of a lap, one of them.
-    if (node["peak_speed_mps"] && node["period_s"]) {
-      ThrowYamlError(r.path(), node["period_s"], "reference.period_s", "give peak_speed_mps or period_s, not both");
-    }
-    if (!node["peak_speed_mps"] && !node["period_s"]) {
-      ThrowYamlError(r.path(), node, "reference.peak_speed_mps", "missing (give peak_speed_mps or period_s)");
-    }
-    o.period_s = node["period_s"] ? r.Number(node, key, "period_s", 0.0, true)
-                                  : FigureEightReference::PeriodForPeakSpeed(
-                                        o.length_m, o.width_m, r.Number(node, key, "peak_speed_mps", 0.0, true));
-    o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
-    o.ramp_s = r.NumberOr(node, key, "ramp_s", o.period_s, 0.0, true);
-    return std::make_shared<FigureEightReference>(o);
-  }
-  if (*type == "csv") {
-    r.Keys(node, key, {"type", "file"});
-    const YAML::Node file = r.Child(node, key, "file");
-    try {
-      return LoadCsvReference(ResolveRelativeTo(r.path(), r.Text(node, key, "file")));
-    } catch (const InputError& e) {
-      ThrowYamlError(r.path(), file, "reference.file", e.what());
-    }
-  }
+  o.period_s = node["period_s"] ? r.Number(node, key, "period_s", 0.0, true)
+                                : FigureEightReference::PeriodForPeakSpeed(
+                                      o.length_m, o.width_m, r.Number(node, key, "peak_speed_mps", 0.0, true));
+  o.start_s = r.NumberOr(node, key, "start_s", o.start_s, 0.0, false);
+  o.ramp_s = r.NumberOr(node, key, "ramp_s", o.period_s, 0.0, true);
+  return std::make_shared<FigureEightReference>(o);
+}
+
+// Waypoints joined by rest-to-rest legs, or flown through on one minimum-snap path.
+std::shared_ptr<const ReferenceTrajectory> LoadWaypoints(const ScenarioReader& r, const YAML::Node& node) {
+  const std::string key = kReferenceKey;
   r.Keys(node, key, {"type", "points", "leg_profile", "through"});
   const bool through = node["through"] && ReadBool(r.path(), node["through"], "reference.through");
   if (through && node["leg_profile"]) {
@@ -214,7 +209,31 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
         {time, r.Vector3(points[i], k, "position_m"), r.NumberOr(points[i], k, "yaw_rad", 0.0, -1e6, false)});
   }
   if (through) return std::make_shared<WaypointPathReference>(waypoints);
-  return std::make_shared<WaypointReference>(waypoints, profile());
+  return std::make_shared<WaypointReference>(waypoints, LoadLegProfile(r, node));
+}
+
+std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r, const YAML::Node& node,
+                                                         std::string* type) {
+  const std::string key = kReferenceKey;
+  *type = r.Choice(node, key, "type", {"hover", "square", "spiral", "waypoints", "figure_eight", "csv"});
+  if (*type == "hover") {
+    r.Keys(node, key, {"type", "position_m", "yaw_rad"});
+    return std::make_shared<HoverReference>(r.Vector3(node, key, "position_m"),
+                                            r.NumberOr(node, key, "yaw_rad", 0.0, -1e6, false));
+  }
+  if (*type == "square") return LoadSquare(r, node);
+  if (*type == "spiral") return LoadSpiral(r, node);
+  if (*type == "figure_eight") return LoadFigureEight(r, node);
+  if (*type == "csv") {
+    r.Keys(node, key, {"type", "file"});
+    const YAML::Node file = r.Child(node, key, "file");
+    try {
+      return LoadCsvReference(ResolveRelativeTo(r.path(), r.Text(node, key, "file")));
+    } catch (const InputError& e) {
+      ThrowYamlError(r.path(), file, "reference.file", e.what());
+    }
+  }
+  return LoadWaypoints(r, node);
 }
 
 void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind) {
@@ -343,21 +362,10 @@ void LoadEstimator(const ScenarioReader& r, const YAML::Node& node, EstimationOp
   }
 }
 
-Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
-  const ScenarioReader r(path);
-  r.Keys(root, "",
-         {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state", "reference",
-          "events", "wind", "controller", "metrics", "actuators", "sensors", "estimator"});
-  Scenario s;
-  s.path = path;
-  s.overrides = overrides;
-  s.name = r.Text(root, "", "name");
-  if (root["description"]) s.description = r.Text(root, "", "description");
-  SimulationOptions& sim = s.simulation;
-  sim.duration_s = r.Number(root, "", "duration_s", 0.0, true, kMaxDuration_s);
-
-  s.parameters = LoadScenarioParameterSet(r, root, "", "parameters");
-
+// `simulation:` and `envelope:` (sim.duration_s already read).
+void LoadSimulationOptions(const ScenarioReader& r, const YAML::Node& root, SimulationOptions* options) {
+  const std::string& path = r.path();
+  SimulationOptions& sim = *options;
   if (const YAML::Node n = root["simulation"]) {
     r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s"});
     sim.control_period_s =
@@ -378,9 +386,12 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
     e.max_position_error_m = r.NumberOr(n, k, "max_position_error_m", e.max_position_error_m, 0.0, true);
     e.max_flapping_rad = r.NumberOr(n, k, "max_flapping_rad", e.max_flapping_rad, 0.0, true);
   }
+}
 
-  s.reference = LoadReference(r, r.Child(root, "", "reference"), &s.reference_type);
-
+// `events:` (mass changes).
+void LoadEvents(const ScenarioReader& r, const YAML::Node& root, SimulationOptions* options) {
+  const std::string& path = r.path();
+  SimulationOptions& sim = *options;
   if (const YAML::Node events = root["events"]) {
     if (!events.IsSequence()) ThrowYamlError(path, events, "events", "expected a list of events");
     for (size_t i = 0; i < events.size(); ++i) {
@@ -391,12 +402,13 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
           {r.Number(events[i], k, "time_s", 0.0, false), r.Number(events[i], k, "mass_kg", 0.0, true)});
     }
   }
+}
 
-  if (const YAML::Node n = root["wind"]) LoadWind(r, n, &s.wind);
-  if (const YAML::Node n = root["actuators"]) sim.actuators = LoadActuatorOptions(path, n, "actuators");
-  if (const YAML::Node n = root["sensors"]) sim.estimation.sensors = LoadScenarioSensors(r, n);
-  if (const YAML::Node n = root["estimator"]) LoadEstimator(r, n, &sim.estimation);
-
+// `controller:`: name, derivative source, design model, gains.
+void LoadController(const ScenarioReader& r, const YAML::Node& root, Scenario* scenario) {
+  const std::string& path = r.path();
+  Scenario& s = *scenario;
+  SimulationOptions& sim = s.simulation;
   const YAML::Node controller = r.Child(root, "", "controller");
   r.Keys(controller, "controller", {"name", "derivatives", "gains", "design_parameters", "design_parameter_scale"});
   LoadDesignParameters(r, controller, &s);
@@ -415,7 +427,11 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
       s.controller_gains[name] = ControllerGains::Load(path, item.second, "controller.gains." + name);
     }
   }
+}
 
+// `metrics:` (the window, clipped to the run).
+void LoadMetricsWindow(const ScenarioReader& r, const YAML::Node& root, SimulationOptions* options) {
+  SimulationOptions& sim = *options;
   sim.metrics_start_s = 0.0;
   sim.metrics_end_s = sim.duration_s;
   if (const YAML::Node n = root["metrics"]) {
@@ -426,8 +442,12 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
     sim.metrics_end_s =
         std::min(sim.duration_s, r.NumberOr(n, "metrics", "window_end_s", sim.duration_s, sim.metrics_start_s, false));
   }
+}
 
-  // Initial state: trimmed on the reference's start and/or given state by state.
+// `initial_state:` trimmed on the reference's start and/or given state by state.
+void LoadInitialState(const ScenarioReader& r, const YAML::Node& root, Scenario* scenario) {
+  const std::string& path = r.path();
+  Scenario& s = *scenario;
   const YAML::Node initial = r.Child(root, "", "initial_state");
   std::vector<std::string> keys = {"trim"};
   for (const auto& v : plant::state::kInfo) keys.push_back(v.name);
@@ -445,6 +465,31 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
     const char* name = plant::state::kInfo[i].name;
     if (initial[name]) s.initial_state(i) = ReadFiniteDouble(path, initial[name], std::string("initial_state.") + name);
   }
+}
+
+Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
+  const ScenarioReader r(path);
+  r.Keys(root, "",
+         {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state", "reference",
+          "events", "wind", "controller", "metrics", "actuators", "sensors", "estimator"});
+  Scenario s;
+  s.path = path;
+  s.overrides = overrides;
+  s.name = r.Text(root, "", "name");
+  if (root["description"]) s.description = r.Text(root, "", "description");
+  SimulationOptions& sim = s.simulation;
+  sim.duration_s = r.Number(root, "", "duration_s", 0.0, true, kMaxDuration_s);
+  s.parameters = LoadScenarioParameterSet(r, root, "", "parameters");
+  LoadSimulationOptions(r, root, &sim);
+  s.reference = LoadReference(r, r.Child(root, "", "reference"), &s.reference_type);
+  LoadEvents(r, root, &sim);
+  if (const YAML::Node n = root["wind"]) LoadWind(r, n, &s.wind);
+  if (const YAML::Node n = root["actuators"]) sim.actuators = LoadActuatorOptions(path, n, "actuators");
+  if (const YAML::Node n = root["sensors"]) sim.estimation.sensors = LoadScenarioSensors(r, n);
+  if (const YAML::Node n = root["estimator"]) LoadEstimator(r, n, &sim.estimation);
+  LoadController(r, root, &s);
+  LoadMetricsWindow(r, root, &sim);
+  LoadInitialState(r, root, &s);
   return s;
 }
 

@@ -44,13 +44,13 @@ struct Run {
   bool passed = false;
 };
 
-void RunSweep(const SweepArgs& args) {
+// Every run of the sweep loaded and validated, before anything is simulated.
+std::vector<Run> PrepareRuns(const SweepArgs& args, Scenario* base) {
   if (!(args.step > 0.0) || !(args.to >= args.from) || !(args.from >= 0.0)) {
     throw InputError("gust-sweep: need 0 <= --from <= --to and --step > 0");
   }
-  // Validate everything, for every magnitude, before simulating anything.
-  const Scenario base = LoadScenario(args.scenario, args.overrides);
-  if (!base.wind.gust.enabled) {
+  *base = LoadScenario(args.scenario, args.overrides);
+  if (!base->wind.gust.enabled) {
     throw InputError(args.scenario + ": wind.gust: missing; gust-sweep varies wind.gust.magnitude");
   }
   std::vector<Run> runs;
@@ -63,8 +63,12 @@ void RunSweep(const SweepArgs& args) {
     run.scenario = LoadScenario(args.scenario, overrides);
     runs.push_back(std::move(run));
   }
-  const std::string controller_name = MakeScenarioController(base, args.controller)->name();
+  return runs;
+}
 
+// Flies the runs on `args.jobs` threads (0: one per core), printing each as it ends.
+void FlyRuns(const SweepArgs& args, std::vector<Run>* sweep) {
+  std::vector<Run>& runs = *sweep;
   const int jobs = args.jobs > 0 ? args.jobs : std::max(1u, std::thread::hardware_concurrency());
   std::atomic<int> next{0}, done{0};
   std::mutex output;
@@ -97,13 +101,21 @@ void RunSweep(const SweepArgs& args) {
   for (size_t i = 0; i < runs.size(); ++i) {
     if (!errors[i].empty()) throw NumericalError("gust " + FormatDouble(runs[i].magnitude) + " m/s: " + errors[i]);
   }
+}
 
+// The largest magnitude up to which every run met the criterion (NaN if none).
+double LargestMeetingCriterion(const std::vector<Run>& runs) {
   // The largest magnitude up to which every run met the criterion.
   double largest = std::nan("");
   for (const Run& run : runs) {
     if (!run.passed) break;
     largest = run.magnitude;
   }
+  return largest;
+}
+
+void WriteSweepJson(const SweepArgs& args, const Scenario& base, const std::string& controller_name,
+                    const std::vector<Run>& runs, double largest) {
   using Json = nlohmann::ordered_json;
   Json out;
   out["scenario"] = base.name;
@@ -126,7 +138,10 @@ void RunSweep(const SweepArgs& args) {
   }
   out["runs"] = list;
   if (!args.json.empty()) WriteFileAtomically(args.json, out.dump(2) + "\n");
+}
 
+void PrintSweepTable(const SweepArgs& args, const Scenario& base, const std::string& controller_name,
+                     const std::vector<Run>& runs, double largest) {
   std::printf("%s, %s, gust %s on %s axes:\n", base.name.c_str(), controller_name.c_str(),
               base.wind.gust.shape == GustOptions::Shape::kStep ? "step" : "1-cos",
               base.wind.gust.axes == GustOptions::Axes::kBody ? "body" : "NED");
@@ -146,6 +161,16 @@ void RunSweep(const SweepArgs& args) {
     std::printf("meets the criterion (max position error <= %g m, max yaw error <= %g rad) up to %g m/s\n",
                 args.max_position_error_m, args.max_yaw_error_rad, largest);
   }
+}
+
+void RunSweep(const SweepArgs& args) {
+  Scenario base;
+  std::vector<Run> runs = PrepareRuns(args, &base);
+  const std::string controller_name = MakeScenarioController(base, args.controller)->name();
+  FlyRuns(args, &runs);
+  const double largest = LargestMeetingCriterion(runs);
+  WriteSweepJson(args, base, controller_name, runs, largest);
+  PrintSweepTable(args, base, controller_name, runs, largest);
 }
 
 }  // namespace
