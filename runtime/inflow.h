@@ -36,6 +36,10 @@ struct InflowSolution {
   bool converged = false;
 };
 
+// One function of about 90 lines on purpose: the Newton iteration and its bisection
+// fallback share the iterate, the residual and its derivative (and, for Jets, the
+// derivative parts that the final Newton step converges); split, each part would take
+// and return all of them.  It is the hot path of every plant evaluation.
 template <typename Scalar>
 InflowSolution<Scalar> SolveInflow(const Eigen::Matrix<Scalar, kNumStates, 1>& x,
                                    const Eigen::Matrix<Scalar, kNumInputs, 1>& u,
