@@ -71,7 +71,7 @@ bool StringToEstimatorType(const std::string& name, EstimatorType* type) {
 
 std::vector<std::string> EstimatorTypeNames() {
   std::vector<std::string> names;
-  for (const EstimatorType t : kEstimatorTypes) names.push_back(EstimatorTypeToString(t));
+  for (const EstimatorType t : kEstimatorTypes) names.emplace_back(EstimatorTypeToString(t));
   return names;
 }
 
