@@ -25,6 +25,9 @@ constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 constexpr double kMaxDuration_s = 86400.0;
 // Longest transport delay a scenario may ask for [s].
 constexpr double kMaxDelay_s = 10.0;
+// Control samples in one run, at most (a day at 100 Hz fits): a tiny control period must
+// be an error, not a run that never ends.
+constexpr double kMaxControlSteps = 1.0e7;
 // Turbulence seeds are 31-bit, so that every seed is also a valid YAML integer everywhere.
 constexpr int kMaxSeed = std::numeric_limits<std::int32_t>::max();
 
@@ -372,6 +375,11 @@ void LoadSimulationOptions(const ScenarioReader& r, const YAML::Node& root, Simu
         r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true, sim.duration_s);
     if (n["plant_substeps"]) {
       sim.plant_substeps = ReadBoundedInt(path, n["plant_substeps"], "simulation.plant_substeps", 1, 1000);
+    }
+    if (sim.duration_s / sim.control_period_s > kMaxControlSteps) {
+      ThrowYamlError(path, n["control_period_s"], "simulation.control_period_s",
+                     "gives " + FormatNumber(sim.duration_s / sim.control_period_s) +
+                         " control steps over duration_s; at most 1e7 (a longer period or a shorter run)");
     }
     sim.input_limit = r.NumberOr(n, "simulation", "input_limit", sim.input_limit, 0.0, true, 1.0);
     sim.input_delay_s = r.NumberOr(n, "simulation", "input_delay_s", 0.0, 0.0, false, kMaxDelay_s);

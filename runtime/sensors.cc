@@ -28,6 +28,12 @@ enum Source : std::uint64_t {
   kHeadingNoise,
 };
 
+// Bounds that keep one bad number from exhausting memory or time: the GNSS fixes waiting
+// out their latency are kept in memory (latency x rate of them), and every rate is a
+// number of samples per control step at most.
+constexpr double kMaxSensorRate_hz = 1.0e4;
+constexpr double kMaxLatency_s = 10.0;
+
 // Body-to-NED rotation of the plant's Z-Y-X Euler angles.
 Eigen::Matrix3d BodyToNed(const StateVector& x) {
   Eigen::Vector3d euler(x(plant::state::kRoll), x(plant::state::kPitch), x(plant::state::kYaw));
@@ -43,6 +49,11 @@ void Require(bool ok, const std::string& key, const std::string& what, double va
 }
 void RequirePositive(double value, const std::string& key) {
   Require(std::isfinite(value) && value > 0.0, key, "must be > 0", value);
+}
+void RequireRate(double value, const std::string& key) {
+  RequirePositive(value, key);
+  Require(value <= kMaxSensorRate_hz, key, "must be <= " + std::to_string(static_cast<int>(kMaxSensorRate_hz)) + " Hz",
+          value);
 }
 void RequireNonNegative(double value, const std::string& key) {
   Require(std::isfinite(value) && value >= 0.0, key, "must be >= 0", value);
@@ -70,8 +81,8 @@ class SensorReader {
   }
   // node[name] if present (bounded), else `value` unchanged.
   void Number(const YAML::Node& node, const std::string& key, const std::string& name, double min, bool strict,
-              double* value) const {
-    if (node[name]) *value = ReadBoundedDouble(path_, node[name], Key(key, name), min, strict);
+              double* value, double max = std::numeric_limits<double>::infinity()) const {
+    if (node[name]) *value = ReadBoundedDouble(path_, node[name], Key(key, name), min, strict, max);
   }
   void Finite(const YAML::Node& node, const std::string& key, const std::string& name, double* value) const {
     if (node[name]) *value = ReadFiniteDouble(path_, node[name], Key(key, name));
@@ -111,7 +122,7 @@ Eigen::Vector3d SpecificForce(const StateVector& x, const StateVector& x_dot, do
 
 void ValidateSensorOptions(const SensorOptions& o) {
   // Disabled sensors are checked too: a bad value is a mistake wherever it is.
-  RequirePositive(o.imu.rate_hz, "imu.rate_hz");
+  RequireRate(o.imu.rate_hz, "imu.rate_hz");
   RequireNonNegative(o.imu.gyro_noise_density_rad_s_sqrt_hz, "imu.gyro.noise_density_rad_s_sqrt_hz");
   RequireNonNegative(o.imu.gyro_bias_random_walk_rad_s2_sqrt_hz, "imu.gyro.bias_random_walk_rad_s2_sqrt_hz");
   RequireFinite(o.imu.gyro_bias_rad_s, "imu.gyro.bias_rad_s");
@@ -121,18 +132,19 @@ void ValidateSensorOptions(const SensorOptions& o) {
   RequireFinite(o.imu.accel_bias_mps2, "imu.accel.bias_mps2");
   RequireScaleFactor(o.imu.accel_scale_factor_error, "imu.accel.scale_factor_error");
 
-  RequirePositive(o.gnss.rate_hz, "gnss.rate_hz");
+  RequireRate(o.gnss.rate_hz, "gnss.rate_hz");
   RequireNonNegative(o.gnss.latency_s, "gnss.latency_s");
+  Require(o.gnss.latency_s <= kMaxLatency_s, "gnss.latency_s", "must be <= 10 s", o.gnss.latency_s);
   RequireNonNegative(o.gnss.position_std_horizontal_m, "gnss.position_std_horizontal_m");
   RequireNonNegative(o.gnss.position_std_vertical_m, "gnss.position_std_vertical_m");
   RequireNonNegative(o.gnss.velocity_std_horizontal_mps, "gnss.velocity_std_horizontal_mps");
   RequireNonNegative(o.gnss.velocity_std_vertical_mps, "gnss.velocity_std_vertical_mps");
 
-  RequirePositive(o.baro.rate_hz, "baro.rate_hz");
+  RequireRate(o.baro.rate_hz, "baro.rate_hz");
   RequireNonNegative(o.baro.noise_std_m, "baro.noise_std_m");
   Require(std::isfinite(o.baro.bias_m), "baro.bias_m", "must be finite", o.baro.bias_m);
 
-  RequirePositive(o.heading.rate_hz, "heading.rate_hz");
+  RequireRate(o.heading.rate_hz, "heading.rate_hz");
   RequireNonNegative(o.heading.noise_std_rad, "heading.noise_std_rad");
   Require(std::isfinite(o.heading.bias_rad), "heading.bias_rad", "must be finite", o.heading.bias_rad);
 }
@@ -148,7 +160,7 @@ SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
     const std::string key = r.Key(key_path, "imu");
     r.Keys(n, key, {"enabled", "rate_hz", "gyro", "accel"});
     o.imu.enabled = r.Enabled(n, key);
-    r.Number(n, key, "rate_hz", 0.0, true, &o.imu.rate_hz);
+    r.Number(n, key, "rate_hz", 0.0, true, &o.imu.rate_hz, kMaxSensorRate_hz);
     if (const YAML::Node g = n["gyro"]) {
       const std::string k = r.Key(key, "gyro");
       r.Keys(g, k,
@@ -173,8 +185,8 @@ SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
            {"enabled", "rate_hz", "latency_s", "position_std_horizontal_m", "position_std_vertical_m",
             "velocity_std_horizontal_mps", "velocity_std_vertical_mps"});
     o.gnss.enabled = r.Enabled(n, key);
-    r.Number(n, key, "rate_hz", 0.0, true, &o.gnss.rate_hz);
-    r.Number(n, key, "latency_s", 0.0, false, &o.gnss.latency_s);
+    r.Number(n, key, "rate_hz", 0.0, true, &o.gnss.rate_hz, kMaxSensorRate_hz);
+    r.Number(n, key, "latency_s", 0.0, false, &o.gnss.latency_s, kMaxLatency_s);
     r.Number(n, key, "position_std_horizontal_m", 0.0, false, &o.gnss.position_std_horizontal_m);
     r.Number(n, key, "position_std_vertical_m", 0.0, false, &o.gnss.position_std_vertical_m);
     r.Number(n, key, "velocity_std_horizontal_mps", 0.0, false, &o.gnss.velocity_std_horizontal_mps);
@@ -184,7 +196,7 @@ SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
     const std::string key = r.Key(key_path, "baro");
     r.Keys(n, key, {"enabled", "rate_hz", "noise_std_m", "bias_m"});
     o.baro.enabled = r.Enabled(n, key);
-    r.Number(n, key, "rate_hz", 0.0, true, &o.baro.rate_hz);
+    r.Number(n, key, "rate_hz", 0.0, true, &o.baro.rate_hz, kMaxSensorRate_hz);
     r.Number(n, key, "noise_std_m", 0.0, false, &o.baro.noise_std_m);
     r.Finite(n, key, "bias_m", &o.baro.bias_m);
   }
@@ -192,7 +204,7 @@ SensorOptions LoadSensorOptions(const std::string& path, const YAML::Node& node,
     const std::string key = r.Key(key_path, "heading");
     r.Keys(n, key, {"enabled", "rate_hz", "noise_std_rad", "bias_rad"});
     o.heading.enabled = r.Enabled(n, key);
-    r.Number(n, key, "rate_hz", 0.0, true, &o.heading.rate_hz);
+    r.Number(n, key, "rate_hz", 0.0, true, &o.heading.rate_hz, kMaxSensorRate_hz);
     r.Number(n, key, "noise_std_rad", 0.0, false, &o.heading.noise_std_rad);
     r.Finite(n, key, "bias_rad", &o.heading.bias_rad);
   }

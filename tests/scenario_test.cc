@@ -252,7 +252,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"initial_error_not_three", "events:\n",
                     "sensors: typical_small_helicopter\nestimator: {type: ekf, initial_error: {position_m: [1, 2]}}\n"
                     "events:\n",
-                    "estimator.initial_error.position_m", "3"}),
+                    "estimator.initial_error.position_m", "3"},
+        // Bounded sizes: one bad number must not exhaust memory or time.
+        BadScenario{"tiny_control_period", "  control_period_s: 0.01", "  control_period_s: 1e-7",
+                    "simulation.control_period_s", "at most 1e7"},
+        BadScenario{"sensor_rate_too_high", "events:\n", "sensors:\n  imu: {enabled: true, rate_hz: 1e9}\nevents:\n",
+                    "sensors.imu.rate_hz", "must be <="},
+        BadScenario{"gnss_latency_too_long", "events:\n",
+                    "sensors:\n  gnss: {enabled: true, latency_s: 1e12}\nevents:\n", "sensors.gnss.latency_s",
+                    "must be <="}),
     [](const ::testing::TestParamInfo<BadScenario>& info) { return std::string(info.param.name); });
 
 TEST(ScenarioTest, DesignModelIsApartFromThePlant) {
