@@ -1,5 +1,6 @@
 #include "identification/flight_log_reader.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
@@ -95,21 +96,23 @@ RawColumn MatColumnFor(const std::string& log_path, const SignalSource& source) 
   int column = 1;
   if (!source.column.empty()) {
     char* end = nullptr;
+    errno = 0;
     const long value = std::strtol(source.column.c_str(), &end, 10);
-    if (*end != '\0' || value < 1) {
+    if (end == source.column.c_str() || *end != '\0' || errno == ERANGE || value < 1) {
       throw InputError(source.where + ": signals." + source.signal +
                        ".column: expected a column "
                        "number (1, 2, ...) of variable '" +
                        source.variable + "', got '" + source.column + "'");
     }
+    // Compared before narrowing: a huge number must not wrap into the range.
+    if (value > matrix.cols) {
+      throw InputError(log_path + ": variable '" + source.variable + "' has " + std::to_string(matrix.cols) +
+                       " columns, the mapping (" + source.where + ") asks for column " + source.column);
+    }
     column = static_cast<int>(value);
   } else if (matrix.cols != 1) {
     throw InputError(source.where + ": signals." + source.signal + ": variable '" + source.variable + "' has " +
                      std::to_string(matrix.cols) + " columns; say which with `column:`");
-  }
-  if (column > matrix.cols) {
-    throw InputError(log_path + ": variable '" + source.variable + "' has " + std::to_string(matrix.cols) +
-                     " columns, the mapping (" + source.where + ") asks for column " + std::to_string(column));
   }
   if (source.unit.empty()) {
     throw InputError(source.where + ": signals." + source.signal +

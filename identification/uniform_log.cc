@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "runtime/errors.h"
 
@@ -132,7 +133,12 @@ void ZeroPhaseLowPass(double dt, double cutoff_hz, std::vector<double>* values,
       v = y;
     }
   };
-  const int pad_wanted = static_cast<int>(std::ceil(kPadCutoffPeriods / (cutoff_hz * dt)));
+  // In double first: for a cutoff far below the sample rate the pad (capped by each run's
+  // length below) exceeds an int.
+  const double pad_periods = std::ceil(kPadCutoffPeriods / (cutoff_hz * dt));
+  const int pad_wanted = pad_periods < static_cast<double>(std::numeric_limits<int>::max())
+                             ? static_cast<int>(pad_periods)
+                             : std::numeric_limits<int>::max();
   for (const auto& [first, count] : runs) {
     if (count < 2) continue;
     const int pad = std::min(count - 1, pad_wanted);

@@ -114,6 +114,16 @@ TEST(CliSimulationTest, GustSweepIsTheSameOnOneCoreAndOnTwo) {
   EXPECT_LT(a["runs"][0]["max_position_error_m"].get<double>(), a["runs"][1]["max_position_error_m"].get<double>());
 }
 
+TEST(CliSimulationTest, GustSweepRefusesAbsurdJobCounts) {
+  // 100000 threads used to abort ("terminate called without an active exception").
+  const std::string out = TempPath("sweep_jobs.json");
+  std::remove(out.c_str());
+  EXPECT_EQ(RunHeli("gust-sweep " + SourcePath("scenarios/simulation_2.yaml") +
+                    " --from 0 --to 1 --step 1 --jobs 100000 --json " + out),
+            1);  // a usage error (CLI11 validator)
+  EXPECT_FALSE(std::ifstream(out).good());
+}
+
 TEST(CliSimulationTest, TuningLowersTheCost) {
   const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
                                   {"events=[]", "duration_s=20", "controller.gains.pid.file=gains/pid_start.yaml"});

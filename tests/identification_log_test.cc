@@ -160,6 +160,11 @@ TEST(IdentificationLogTest, ZeroPhaseLowPassKeepsPhaseAndRemovesVibration) {
   for (int k = 200; k < 1800; ++k) worst = std::max(worst, std::abs(both[k] - slow[k]));
   EXPECT_LT(worst, 0.01);  // 0.5 Hz kept without delay, 30 Hz gone
   EXPECT_NE(ErrorOf([&] { ident::ZeroPhaseLowPass(dt, 60.0, &both, {{0, 2000}}); }).find("Nyquist"), std::string::npos);
+  // A cutoff far below the sample rate: the edge padding (3 cutoff periods, more samples
+  // than an int holds) is capped by the run's length instead of overflowing.
+  std::vector<double> constant(2000, 1.25);
+  ident::ZeroPhaseLowPass(dt, 1e-9, &constant, {{0, 2000}});
+  for (const double v : constant) EXPECT_NEAR(v, 1.25, 1e-9);
 }
 
 // ---- bad input ---------------------------------------------------------------------------
@@ -263,6 +268,19 @@ TEST(IdentificationLogTest, MatErrorsNameTheFileAndTheVariable) {
                                        "name: m\ntime: {variable: t, unit: s}\nsignals:\n"
                                        "  roll_rate: {variable: outr, column: 11, unit: rad/s}\n");
   e = ErrorOf([&] { LoadFlightLog(trex, LoadLogMapping(column)); });
+  EXPECT_NE(e.find("variable 'outr' has 10 columns, the mapping"), std::string::npos) << e;
+  // A column number too large for a long (it used to wrap to -1 and read out of bounds).
+  const std::string huge = WriteText("mat_column_huge.yaml",
+                                     "name: m\ntime: {variable: t, unit: s}\nsignals:\n"
+                                     "  roll_rate: {variable: outr, column: 99999999999999999999, unit: rad/s}\n");
+  e = ErrorOf([&] { LoadFlightLog(trex, LoadLogMapping(huge)); });
+  EXPECT_NE(e.find("expected a column number (1, 2, ...) of variable 'outr', got '99999999999999999999'"),
+            std::string::npos)
+      << e;
+  const std::string large = WriteText("mat_column_large.yaml",
+                                      "name: m\ntime: {variable: t, unit: s}\nsignals:\n"
+                                      "  roll_rate: {variable: outr, column: 4294967297, unit: rad/s}\n");
+  e = ErrorOf([&] { LoadFlightLog(trex, LoadLogMapping(large)); });
   EXPECT_NE(e.find("variable 'outr' has 10 columns, the mapping"), std::string::npos) << e;
   const std::string not_mat = WriteText("not_a_mat.mat", "this is text\n");
   e = ErrorOf([&] { LoadFlightLog(not_mat, LoadLogMapping(missing)); });

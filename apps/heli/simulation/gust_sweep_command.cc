@@ -37,6 +37,9 @@ struct SweepArgs {
   double max_yaw_error_rad = 0.35;
 };
 
+// Threads of a sweep, at most: more cannot help and the system may refuse them.
+constexpr int kMaxJobs = 256;
+
 struct Run {
   double magnitude = 0.0;
   Scenario scenario;
@@ -69,7 +72,8 @@ std::vector<Run> PrepareRuns(const SweepArgs& args, Scenario* base) {
 // Flies the runs on `args.jobs` threads (0: one per core), printing each as it ends.
 void FlyRuns(const SweepArgs& args, std::vector<Run>* sweep) {
   std::vector<Run>& runs = *sweep;
-  const int jobs = args.jobs > 0 ? args.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int wanted = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::max(1, std::min(wanted, static_cast<int>(runs.size())));  // no idle threads
   std::atomic<int> next{0}, done{0};
   std::mutex output;
   std::vector<std::string> errors(runs.size());
@@ -185,7 +189,8 @@ void AddGustSweepCommand(CLI::App& app) {
   command->add_option("--step", args->step, "magnitude step [m/s]")->capture_default_str();
   command->add_option("--json", args->json, "write every run's summary and the result (JSON)");
   command->add_option("--set", args->overrides, "override a scenario field: KEY=VALUE, repeatable");
-  command->add_option("--jobs", args->jobs, "parallel runs (default: every core)");
+  command->add_option("--jobs", args->jobs, "parallel runs (default: every core; at most 256)")
+      ->check(CLI::Range(0, kMaxJobs));
   command->add_option("--max-position-error", args->max_position_error_m, "criterion: max |P - P_ref| [m]")
       ->capture_default_str();
   command->add_option("--max-yaw-error", args->max_yaw_error_rad, "criterion: max |yaw error| [rad]")
