@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "runtime/errors.h"
 
@@ -21,6 +22,23 @@ constexpr double kGridSlack = 1e-9;
 // The low-pass filter's start-up transient decays within a few periods of its cutoff: the
 // ends of a run are padded with this many cutoff periods [1].
 constexpr double kPadCutoffPeriods = 3.0;
+// Bounds on the resampled grid, checked before anything is allocated: at most this many
+// samples, and at most this many per time stamp of the log (a stray stamp far after the
+// others would otherwise make the grid span it: 1e6 s at 100 Hz is 1e8 samples).
+constexpr double kMaxResampledSamples = 2.0e7;
+constexpr double kMaxSamplesPerStamp = 1000.0;
+
+// The largest step between two stamps, for the message about a grid too large.
+std::string LargestStep(const std::vector<double>& t) {
+  size_t worst = 1;
+  for (size_t i = 1; i < t.size(); ++i) {
+    if (t[i] - t[i - 1] > t[worst] - t[worst - 1]) worst = i;
+  }
+  std::ostringstream s;
+  s << "the largest step is between samples " << worst << " and " << worst + 1 << " (time " << t[worst - 1] << " s to "
+    << t[worst] << " s)";
+  return s.str();
+}
 
 }  // namespace
 
@@ -57,7 +75,16 @@ UniformLog Resample(const FlightLog& log, const ResampleOptions& options) {
   out.path = log.path;
   out.t0 = t.front();
   out.dt = 1.0 / rate;
-  out.size = static_cast<int>(std::floor((t.back() - t.front()) / out.dt + kGridSlack)) + 1;
+  const double grid_size = std::floor((t.back() - t.front()) / out.dt + kGridSlack) + 1.0;
+  if (!(grid_size <= kMaxResampledSamples && grid_size <= kMaxSamplesPerStamp * static_cast<double>(t.size()))) {
+    std::ostringstream s;
+    s << log.path << ": resampling " << t.back() - t.front() << " s at " << rate << " Hz would make " << grid_size
+      << " samples from " << t.size() << " time stamps (at most " << kMaxResampledSamples << ", and "
+      << kMaxSamplesPerStamp << " per stamp); " << LargestStep(t)
+      << ": a stray time stamp, or a sample rate too high for this log?";
+    throw InputError(s.str());
+  }
+  out.size = static_cast<int>(grid_size);
   out.valid.assign(out.size, 1);
   // Interval of the original stamps that holds each grid time, and its weight.
   std::vector<size_t> interval(out.size);

@@ -169,6 +169,28 @@ TEST(IdentificationLogTest, ZeroPhaseLowPassKeepsPhaseAndRemovesVibration) {
 
 // ---- bad input ---------------------------------------------------------------------------
 
+TEST(IdentificationLogTest, StrayTimeStampIsNamedNotResampled) {
+  // 50 s at 100 Hz, then one stamp at 1e6 s: resampling would allocate 1e8 samples per
+  // signal; it is refused before allocating, naming the step.
+  ident::FlightLog log;
+  log.path = "stray.csv";
+  for (int k = 0; k < 5000; ++k) log.time.push_back(0.01 * k);
+  log.time.push_back(1e6);
+  ident::LogSignal signal;
+  signal.name = "roll_rate";
+  signal.values.assign(log.time.size(), 0.0);
+  log.signals.push_back(signal);
+  const std::string e = ErrorOf([&] { ident::Resample(log); });
+  EXPECT_NE(e.find("stray.csv: resampling"), std::string::npos) << e;
+  EXPECT_NE(e.find("samples 5000 and 5001 (time 49.99 s to 1e+06 s)"), std::string::npos) << e;
+  EXPECT_NE(e.find("a stray time stamp"), std::string::npos) << e;
+  // A sample rate absurd for the log, the same.
+  log.time.back() = 50.0;
+  ident::ResampleOptions options;
+  options.sample_rate_hz = 1e9;
+  EXPECT_NE(ErrorOf([&] { ident::Resample(log, options); }).find("would make"), std::string::npos);
+}
+
 std::string LoadError(const std::string& mapping_text, const std::string& log_text, std::string* log_path = nullptr) {
   const std::string mapping = WriteText("bad_mapping.yaml", mapping_text);
   const std::string log = WriteText("bad_log.csv", log_text);
