@@ -114,6 +114,27 @@ TEST(CliSimulationTest, GustSweepIsTheSameOnOneCoreAndOnTwo) {
   EXPECT_LT(a["runs"][0]["max_position_error_m"].get<double>(), a["runs"][1]["max_position_error_m"].get<double>());
 }
 
+TEST(CliSimulationTest, SimWritesBothOutputsOrNeitherAndNeverItsInput) {
+  const std::string log = TempPath("both_or_neither.csv");
+  std::remove(log.c_str());
+  // The summary cannot be written: the log must not be left behind.
+  EXPECT_EQ(RunHeli("sim " + SourcePath("scenarios/hover.yaml") + " --set duration_s=1 --log " + log +
+                    " --summary /nonexistent_directory/summary.json"),
+            2);
+  EXPECT_FALSE(std::ifstream(log).good());
+  // An output that is the scenario itself is refused, the scenario untouched.
+  std::string text = testing::ReadText(SourcePath("scenarios/hover.yaml"));
+  const std::string gains = SourcePath("scenarios/gains/");  // the gains files, from the temporary copy
+  for (size_t at = text.find("gains/"); at != std::string::npos; at = text.find("gains/", at + gains.size())) {
+    text.replace(at, 6, gains);
+  }
+  const std::string scenario = testing::WriteText("own_output.yaml", text);
+  ASSERT_EQ(RunHeli("sim " + scenario + " --set duration_s=0.1"), 0) << "test setup: the copy loads";
+  const std::string before = testing::ReadText(scenario);
+  EXPECT_EQ(RunHeli("sim " + scenario + " --set duration_s=1 --log " + scenario), 2);
+  EXPECT_EQ(testing::ReadText(scenario), before);
+}
+
 TEST(CliSimulationTest, GustSweepRefusesAbsurdJobCounts) {
   // 100000 threads used to abort ("terminate called without an active exception").
   const std::string out = TempPath("sweep_jobs.json");

@@ -3,6 +3,7 @@
 // Runs one scenario; prints the tracking summary; writes the flight log and the JSON
 // summary atomically.  A diverged run still writes both, then exits with status 3.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -27,10 +28,28 @@ struct SimArgs {
   std::vector<std::string> overrides;
 };
 
+// Two paths name the same file (both existing): an output must not overwrite an input.
+bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code ea, eb;
+  return std::filesystem::exists(a, ea) && std::filesystem::exists(b, eb) && std::filesystem::equivalent(a, b, ea);
+}
+
 void Run(const SimArgs& args) {
   // Everything that can be wrong with the input is checked before any output is opened.
   const Scenario scenario = LoadScenario(args.scenario, args.overrides);
   const std::unique_ptr<Controller> controller = MakeScenarioController(scenario, args.controller);
+  for (const std::string* output : {&args.log, &args.summary}) {
+    if (!output->empty() && SameFile(*output, args.scenario)) {
+      throw InputError(*output + ": is the scenario file; an output must not overwrite an input");
+    }
+  }
+  if (!args.log.empty() && !args.summary.empty() && args.log == args.summary) {
+    throw InputError(args.log + ": given as both --log and --summary");
+  }
+  // Both outputs are opened (as temporary files) before the run and committed together
+  // after it: either both are written or neither.
+  std::unique_ptr<AtomicFileWriter> summary_file;
+  if (!args.summary.empty()) summary_file = std::make_unique<AtomicFileWriter>(args.summary);
   std::unique_ptr<CsvFlightRecorder> recorder;
   if (!args.log.empty()) {
     recorder = std::make_unique<CsvFlightRecorder>(args.log, FlightLogColumns(*controller, scenario.simulation),
@@ -47,8 +66,9 @@ void Run(const SimArgs& args) {
                                            WindField(scenario.wind, scenario.simulation.control_period_s),
                                            scenario.initial_state, scenario.simulation, recorder.get());
   const auto summary = SimulationSummaryJson(scenario, controller->name(), result);
+  if (summary_file) summary_file->stream() << summary.dump(2) << "\n";
   if (recorder) recorder->Commit();
-  if (!args.summary.empty()) WriteFileAtomically(args.summary, summary.dump(2) + "\n");
+  if (summary_file) summary_file->Commit();
 
   PrintRunSummary(scenario, controller->name(), result);
   if (result.diverged) {
