@@ -235,7 +235,13 @@ void OutputErrorProblem::Validate() {
     throw InputError("nothing to identify: give parameters (--params), delays or output biases");
   }
   if (!(o.segment_s > 0.0)) throw InputError("segment length must be > 0 s");
-  if (o.substeps < 1) throw InputError("substeps must be >= 1");
+  // Each substep is an RK4 step of every segment at every sample, with sensitivities: more
+  // than this is time without accuracy (the log's own sampling limits the fit).
+  constexpr int kMaxSubsteps = 100;
+  if (o.substeps < 1 || o.substeps > kMaxSubsteps) {
+    throw InputError("substeps: " + std::to_string(o.substeps) + ", must be in [1, " + std::to_string(kMaxSubsteps) +
+                     "]");
+  }
   if (o.hold_inputs && !o.delayed_inputs.empty()) {
     throw InputError(
         "input delays need interpolated inputs; they cannot be estimated with "

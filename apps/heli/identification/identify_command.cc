@@ -179,8 +179,8 @@ void AddSolverOptions(CLI::App& command, IdentifyArgs* args) {
   command.add_option("--continuity", fit.continuity_weight, "weight of continuity defects between segments (0: none)")
       ->check(NonNegative())
       ->capture_default_str();
-  command.add_option("--substeps", fit.substeps, "RK4 steps per sample interval")
-      ->check(Positive())
+  command.add_option("--substeps", fit.substeps, "RK4 steps per sample interval (at most 100)")
+      ->check(InRange(1, 100))
       ->capture_default_str();
   command.add_flag("--hold-inputs", fit.hold_inputs, "zero-order-hold inputs (as a simulator holds them)");
   AddEnumOption(command, "--derivatives", &fit.derivatives, "sensitivities", ident::DerivativeMethodToString,
