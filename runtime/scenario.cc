@@ -445,6 +445,13 @@ void LoadMetricsWindow(const ScenarioReader& r, const YAML::Node& root, Simulati
   if (const YAML::Node n = root["metrics"]) {
     r.Keys(n, "metrics", {"window_start_s", "window_end_s"});
     sim.metrics_start_s = r.NumberOr(n, "metrics", "window_start_s", 0.0, 0.0, false);
+    // A window that starts after the run would evaluate no sample and report every error
+    // as 0.
+    if (sim.metrics_start_s > sim.duration_s + kSampleTimeTolerance_s) {
+      ThrowYamlError(r.path(), n["window_start_s"], "metrics.window_start_s",
+                     FormatNumber(sim.metrics_start_s) + " s is after the end of the run (duration_s " +
+                         FormatNumber(sim.duration_s) + " s): the window would hold no sample");
+    }
     // A window reaching past the end of the run is clipped to it (so that shortening a
     // run with --set duration_s=... needs no second override).
     sim.metrics_end_s =

@@ -253,6 +253,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "sensors: typical_small_helicopter\nestimator: {type: ekf, initial_error: {position_m: [1, 2]}}\n"
                     "events:\n",
                     "estimator.initial_error.position_m", "3"},
+        BadScenario{"window_after_the_run", "duration_s: 50", "duration_s: 4", "metrics.window_start_s",
+                    "is after the end of the run"},
         // Bounded sizes: one bad number must not exhaust memory or time.
         BadScenario{"tiny_control_period", "  control_period_s: 0.01", "  control_period_s: 1e-7",
                     "simulation.control_period_s", "at most 1e7"},
