@@ -18,4 +18,8 @@ add_executable(heli
 target_link_libraries(heli PRIVATE heli_runtime heli_identification CLI11::CLI11 nlohmann_json::nlohmann_json
   Threads::Threads)
 heli_warnings(heli)
+# The command line parses options and calls the libraries, which carry the -O3 code; its
+# own translation units are dominated by compiling the header-only CLI11 (about 16 s each
+# at -O3, 9.5 s at -O1, measured), so they are optimised less.
+target_compile_options(heli PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(heli PRIVATE HELI_PLOT_PYTHON="${HELI_PLOT_PYTHON}")
