@@ -23,9 +23,7 @@ void RunClosedLoop(benchmark::State& state, const std::string& scenario_file, co
   const std::unique_ptr<Controller> controller = MakeScenarioController(scenario, controller_name);
   double simulated_s = 0.0;
   for (auto _ : state) {
-    const SimulationResult result = Simulate(PlantModel(scenario.parameters.values), *controller, *scenario.reference,
-                                             WindField(scenario.wind, scenario.simulation.control_period_s),
-                                             scenario.initial_state, scenario.simulation);
+    const SimulationResult result = SimulateScenario(scenario, *controller);
     if (result.diverged && !divergence_allowed) {
       state.SkipWithError(("diverged: " + result.divergence_cause).c_str());
       return;

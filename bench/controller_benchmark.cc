@@ -34,9 +34,7 @@ StepPoint MakePoint(const std::string& name, const std::string& derivatives) {
                                   {"duration_s=10", "controller.derivatives=" + derivatives});
   StepPoint p;
   p.controller = MakeScenarioController(s, name);
-  const SimulationResult run =
-      Simulate(PlantModel(s.parameters.values), *p.controller, *s.reference,
-               WindField(s.wind, s.simulation.control_period_s), s.initial_state, s.simulation);
+  const SimulationResult run = SimulateScenario(s, *p.controller);
   p.x = run.final_state;
   p.z = run.final_internal;
   p.r = s.reference->Evaluate(10.0);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "runtime/data_directory.h"
 #include "runtime/errors.h"
 #include "runtime/parameter_set.h"
 #include "runtime/text.h"
@@ -95,11 +94,6 @@ void CheckMerged(const ActuatorOptions& options, const std::array<ChannelOrigin,
   }
 }
 
-std::string ResolveActuatorFile(const std::string& name_or_path, const std::string& relative_to) {
-  if (IsParameterSetName(name_or_path)) return DataPath("params/actuators/" + name_or_path + ".yaml");
-  return relative_to.empty() ? name_or_path : ResolveRelativeTo(relative_to, name_or_path);
-}
-
 ActuatorOptions LoadFile(const std::string& file, const std::string& preset_name) {
   const YamlDocument doc = LoadYamlFile(file);
   RequireMapWithKeys(file, doc.root, "", {"name", "description", "actuators"});
@@ -169,7 +163,7 @@ ActuatorOptions LoadActuatorOptions(const std::string& path, const YAML::Node& n
   if (node["preset"]) {
     const std::string preset = ReadString(path, node["preset"], key + ".preset");
     try {
-      options = LoadFile(ResolveActuatorFile(preset, path), preset);
+      options = LoadFile(ResolvePresetFile("actuators", preset, path), preset);
     } catch (const InputError& e) {
       ThrowYamlError(path, node["preset"], key + ".preset", e.what());
     }
@@ -181,7 +175,8 @@ ActuatorOptions LoadActuatorOptions(const std::string& path, const YAML::Node& n
 }
 
 ActuatorOptions LoadActuatorFile(const std::string& name_or_path) {
-  return LoadFile(ResolveActuatorFile(name_or_path, ""), IsParameterSetName(name_or_path) ? name_or_path : "");
+  return LoadFile(ResolvePresetFile("actuators", name_or_path, ""),
+                  IsParameterSetName(name_or_path) ? name_or_path : "");
 }
 
 TransportDelay::TransportDelay(const InputVector& delays_s) : delays_(delays_s) {

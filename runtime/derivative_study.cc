@@ -102,9 +102,7 @@ DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& control
   run.filter_frequency_scale = frequency_scale;
   DerivativeRecorder recorder(controller, scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s,
                               keep_series, &run);
-  run.result = Simulate(PlantModel(scenario.parameters.values), controller, *scenario.reference,
-                        WindField(scenario.wind, scenario.simulation.control_period_s), scenario.initial_state,
-                        scenario.simulation, &recorder);
+  run.result = SimulateScenario(scenario, controller, &recorder);
   recorder.Finish();
   return run;
 }

@@ -14,6 +14,12 @@ bool IsParameterSetName(const std::string& name_or_path) {
   return name_or_path.find('/') == std::string::npos && name_or_path.find(".yaml") == std::string::npos;
 }
 
+std::string ResolvePresetFile(const std::string& kind, const std::string& name_or_path,
+                              const std::string& relative_to) {
+  if (IsParameterSetName(name_or_path)) return BuiltinParameterDirectory() + "/" + kind + "/" + name_or_path + ".yaml";
+  return relative_to.empty() ? name_or_path : ResolveRelativeTo(relative_to, name_or_path);
+}
+
 std::string ResolveParameterFile(const std::string& name_or_path) {
   if (IsParameterSetName(name_or_path)) return BuiltinParameterDirectory() + "/" + name_or_path + ".yaml";
   return name_or_path;

@@ -37,6 +37,10 @@ std::string BuiltinParameterDirectory();
 // A bare name (no '/', no ".yaml") names a shipped set.
 bool IsParameterSetName(const std::string& name_or_path);
 
+// The file of a shipped preset of `kind` ("actuators", "sensors": params/<kind>/<name>.yaml)
+// for a bare name; a path otherwise, relative to the file `relative_to` when that is given.
+std::string ResolvePresetFile(const std::string& kind, const std::string& name_or_path, const std::string& relative_to);
+
 // A file path is returned as is; a shipped set's name becomes its file.
 std::string ResolveParameterFile(const std::string& name_or_path);
 

@@ -67,9 +67,7 @@ double PidTuningCost(const Scenario& scenario, const PidGains& gains, const PidT
   const PidController controller(gains, scenario.simulation.input_limit);
   InputRateRecorder rates(FlightLogColumns(controller), scenario.simulation.control_period_s,
                           scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s);
-  const SimulationResult result = Simulate(PlantModel(scenario.parameters.values), controller, *scenario.reference,
-                                           WindField(scenario.wind, scenario.simulation.control_period_s),
-                                           scenario.initial_state, scenario.simulation, &rates);
+  const SimulationResult result = SimulateScenario(scenario, controller, &rates);
   if (run != nullptr) *run = result;
   if (input_rate_rms != nullptr) *input_rate_rms = rates.Rms();
   double cost = result.metrics.rms_position_error_m + options.yaw_weight_m_per_rad * result.metrics.rms_yaw_error_rad +
@@ -89,10 +87,7 @@ double PidTuningCost(const Scenario& scenario, const PidGains& gains, const PidT
   const PidController high_gain(scaled, scenario.simulation.input_limit);
   SimulationOptions delayed = scenario.simulation;
   delayed.input_delay_s += options.delay_margin_s;
-  const bool gain_margin_met = !Simulate(PlantModel(scenario.parameters.values), high_gain, *scenario.reference,
-                                         WindField(scenario.wind, scenario.simulation.control_period_s),
-                                         scenario.initial_state, scenario.simulation)
-                                    .diverged;
+  const bool gain_margin_met = !SimulateScenario(scenario, high_gain).diverged;
   const bool delay_margin_met =
       !Simulate(PlantModel(scenario.parameters.values), controller, *scenario.reference,
                 WindField(scenario.wind, scenario.simulation.control_period_s), scenario.initial_state, delayed)

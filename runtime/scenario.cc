@@ -8,7 +8,6 @@
 
 #include "runtime/actuators.h"
 #include "runtime/controller_registry.h"
-#include "runtime/data_directory.h"
 #include "runtime/errors.h"
 #include "runtime/sampled_reference.h"
 #include "runtime/sensors.h"
@@ -325,12 +324,8 @@ SensorOptions LoadScenarioSensors(const ScenarioReader& r, const YAML::Node& nod
   const std::string key = "sensors";
   auto load_set = [&](const YAML::Node& name_node, const std::string& name_key) {
     const std::string name = ReadString(r.path(), name_node, name_key);
-    const std::string preset = DataPath("params/sensors/" + name + ".yaml");
-    const std::string file = name.find('/') == std::string::npos && name.find(".yaml") == std::string::npos
-                                 ? preset
-                                 : ResolveRelativeTo(r.path(), name);
     try {
-      return LoadSensorOptionsFile(file);
+      return LoadSensorOptionsFile(ResolvePresetFile("sensors", name, r.path()));
     } catch (const InputError& e) {
       throw InputError(YamlLocation(r.path(), name_node), name_key, "sensor set '" + name + "': " + e.what());
     }
@@ -360,9 +355,8 @@ void LoadEstimator(const ScenarioReader& r, const YAML::Node& node, EstimationOp
     if (e["velocity_mps"]) o->initial_error.velocity_mps = r.Vector3(e, k, "velocity_mps");
     if (e["attitude_rad"]) o->initial_error.attitude_rad = r.Vector3(e, k, "attitude_rad");
   }
-  if (o->type == EstimatorType::kEkf && !(o->sensors.imu.enabled && o->sensors.gnss.enabled)) {
-    ThrowYamlError(r.path(), node["type"], Join(key, "type"), "ekf needs sensors.imu and sensors.gnss enabled");
-  }
+  const std::string problem = EstimatorSensorProblem(*o);
+  if (!problem.empty()) ThrowYamlError(r.path(), node["type"], Join(key, "type"), problem);
 }
 
 // `simulation:` and `envelope:` (sim.duration_s already read).
@@ -542,6 +536,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     // The node came from the command line, not from the file: no file position.
     throw InputError("--set " + *cause, e.key_path(), e.detail());
   }
+}
+
+SimulationResult SimulateScenario(const Scenario& scenario, const Controller& controller, FlightRecorder* recorder) {
+  return Simulate(PlantModel(scenario.parameters.values), controller, *scenario.reference,
+                  WindField(scenario.wind, scenario.simulation.control_period_s), scenario.initial_state,
+                  scenario.simulation, recorder);
 }
 
 std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name) {

@@ -53,6 +53,11 @@ struct Scenario {
 // Loads and validates a scenario; `overrides` are "KEY=VALUE" strings.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// Flies `controller` through the scenario as written: its plant, reference, wind,
+// initial state and simulation options.
+SimulationResult SimulateScenario(const Scenario& scenario, const Controller& controller,
+                                  FlightRecorder* recorder = nullptr);
+
 // Builds the scenario's controller, or controller `name` when non-empty, with its gains
 // from controller.gains.<name>.
 std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name = "");

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "generated/frames/rotation_body_to_ned.h"
 #include "runtime/errors.h"
 #include "runtime/reference_trajectory.h"
 
@@ -14,15 +15,11 @@ namespace st = plant::state;
 
 constexpr EstimatorType kEstimatorTypes[] = {EstimatorType::kTruth, EstimatorType::kEkf};
 
-Eigen::Matrix3d BodyToNed(const Eigen::Vector3d& euler) {
-  return (Eigen::AngleAxisd(euler(2), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(euler(1), Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(euler(0), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
 // The angle of the rotation that takes the true attitude to the estimated one [rad].
 double AttitudeErrorAngle(const Eigen::Vector3d& estimated, const Eigen::Vector3d& truth) {
-  return Eigen::AngleAxisd(BodyToNed(truth).transpose() * BodyToNed(estimated)).angle();
+  return Eigen::AngleAxisd(gen::frames::RotationBodyToNed(truth).transpose() *
+                           gen::frames::RotationBodyToNed(estimated))
+      .angle();
 }
 
 // Where the filter starts at t = 0: the true state plus the configured error, with
@@ -34,13 +31,14 @@ constexpr double kInitialVelocityStdFloor_mps = 0.05;
 constexpr double kInitialTiltStdFloor_rad = 0.01;
 constexpr double kInitialYawStdFloor_rad = 0.02;
 
-InsEkfInitialState InitialEkfState(const EstimationOptions& o, const InsEkfOptions& ekf, const StateVector& x0) {
+// `x_hat0`: the initial estimate (StateEstimation::InitialEstimate).
+InsEkfInitialState InitialEkfState(const EstimationOptions& o, const InsEkfOptions& ekf, const StateVector& x_hat0) {
   const InitialEstimateError& e = o.initial_error;
   InsEkfInitialState s;
   s.time_s = 0.0;
-  s.position_ned_m = x0.segment<3>(st::kNorth) + e.position_m;
-  s.velocity_ned_mps = x0.segment<3>(st::kVNorth) + e.velocity_mps;
-  s.euler_rad = x0.segment<3>(st::kRoll) + e.attitude_rad;
+  s.position_ned_m = x_hat0.segment<3>(st::kNorth);
+  s.velocity_ned_mps = x_hat0.segment<3>(st::kVNorth);
+  s.euler_rad = x_hat0.segment<3>(st::kRoll);
   const double tilt_error = std::max(std::abs(e.attitude_rad(0)), std::abs(e.attitude_rad(1)));
   s.covariance = InitialCovariance(ekf, e.position_m.cwiseAbs().cwiseMax(kInitialPositionStdFloor_m),
                                    e.velocity_mps.cwiseAbs().cwiseMax(kInitialVelocityStdFloor_mps),
@@ -75,11 +73,17 @@ std::vector<std::string> EstimatorTypeNames() {
   return names;
 }
 
+std::string EstimatorSensorProblem(const EstimationOptions& o) {
+  if (o.type == EstimatorType::kEkf && !(o.sensors.imu.enabled && o.sensors.gnss.enabled)) {
+    return "ekf needs sensors.imu and sensors.gnss enabled";
+  }
+  return "";
+}
+
 void ValidateEstimationOptions(const EstimationOptions& o) {
   ValidateSensorOptions(o.sensors);
-  if (o.type == EstimatorType::kEkf && !(o.sensors.imu.enabled && o.sensors.gnss.enabled)) {
-    throw InputError("estimator.type: ekf needs sensors.imu and sensors.gnss enabled");
-  }
+  const std::string problem = EstimatorSensorProblem(o);
+  if (!problem.empty()) throw InputError("estimator.type: " + problem);
   const InitialEstimateError& e = o.initial_error;
   if (!e.position_m.allFinite() || !e.velocity_mps.allFinite() || !e.attitude_rad.allFinite()) {
     throw InputError("estimator.initial_error: values must be finite");
@@ -97,9 +101,10 @@ StateEstimation::StateEstimation(const EstimationOptions& options, const Paramet
   if (options_.type == EstimatorType::kEkf) {
     const InsEkfOptions ekf_options = EstimatorOptionsFor(options_.sensors, plant(plant::parameter::kGravity));
     ekf_ = std::make_unique<InsEkf>(ekf_options);
-    ekf_->Initialize(InitialEkfState(options_, ekf_options, initial_state));
+    ekf_->Initialize(InitialEkfState(options_, ekf_options, InitialEstimate(initial_state)));
   }
-  sensor_values_.resize(sensors_.LogColumns().size());
+  sensor_columns_ = sensors_.LogColumns();
+  sensor_values_.resize(sensor_columns_.size());
 }
 
 const StateVector& StateEstimation::Sample(double t, const StateVector& x, const StateVector& x_dot,
@@ -167,21 +172,22 @@ EstimationErrorMetrics StateEstimation::Metrics() const {
 
 void StateEstimation::AddLogColumns(LogRow* row) const {
   if (!row->naming() && !sensor_values_.empty()) sensors_.LogValues(sensor_values_.data());
-  AddColumns(sensors_, sensor_values_.data(), estimate_, ekf_estimate_, row);
+  AddColumns(sensors_, sensor_columns_, sensor_values_.data(), estimate_, ekf_estimate_, row);
 }
 
 std::vector<LogChannel> StateEstimation::LogColumns(const EstimationOptions& options) {
   std::vector<LogChannel> columns;
   LogRow row = LogRow::Naming(&columns);
   const SensorSuite sensors(options.sensors, 9.80665);  // gravity does not change the names
-  const std::vector<double> values(sensors.LogColumns().size(), 0.0);
-  AddColumns(sensors, values.data(), StateVector::Zero(), InsEkfEstimate{}, &row);
+  const std::vector<LogChannel> sensor_columns = sensors.LogColumns();
+  const std::vector<double> values(sensor_columns.size(), 0.0);
+  AddColumns(sensors, sensor_columns, values.data(), StateVector::Zero(), InsEkfEstimate{}, &row);
   return columns;
 }
 
-void StateEstimation::AddColumns(const SensorSuite& sensors, const double* sensor_values, const StateVector& estimate,
+void StateEstimation::AddColumns(const SensorSuite& sensors, const std::vector<LogChannel>& sensor_columns,
+                                 const double* sensor_values, const StateVector& estimate,
                                  const InsEkfEstimate& ekf_estimate, LogRow* row) {
-  const std::vector<LogChannel> sensor_columns = sensors.LogColumns();
   for (size_t i = 0; i < sensor_columns.size(); ++i) {
     row->Add(sensor_columns[i].name, sensor_columns[i].unit, sensor_values[i]);
   }

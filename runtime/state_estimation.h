@@ -54,7 +54,11 @@ struct EstimationOptions {
   bool active() const { return type != EstimatorType::kTruth || any_sensor(); }
 };
 
-// Throws InputError if the EKF is asked for without an IMU and GNSS, or a value is not finite.
+// Why the estimator cannot run on these sensors (the EKF without an IMU and GNSS), or
+// empty: one rule for the scenario loader (which adds the file and line) and the check below.
+std::string EstimatorSensorProblem(const EstimationOptions& options);
+
+// Throws InputError if EstimatorSensorProblem is not empty or a value is not finite.
 void ValidateEstimationOptions(const EstimationOptions& options);
 
 // RMS and maximum of the estimate's error against the truth, over the metrics window.
@@ -105,8 +109,10 @@ class StateEstimation {
 
  private:
   // One list of (name, unit, value) for both AddLogColumns and LogColumns.
-  static void AddColumns(const SensorSuite& sensors, const double* sensor_values, const StateVector& estimate,
-                         const InsEkfEstimate& ekf_estimate, LogRow* row);
+  // `sensor_columns`: sensors.LogColumns(), built once.
+  static void AddColumns(const SensorSuite& sensors, const std::vector<LogChannel>& sensor_columns,
+                         const double* sensor_values, const StateVector& estimate, const InsEkfEstimate& ekf_estimate,
+                         LogRow* row);
 
   EstimationOptions options_;
   SensorSuite sensors_;
@@ -119,6 +125,7 @@ class StateEstimation {
   InsEkfEstimate ekf_estimate_;
   std::vector<Measurement> measurements_;
   std::vector<InnovationReport> reports_;
+  std::vector<LogChannel> sensor_columns_;
   mutable std::vector<double> sensor_values_;  // scratch for the sensors' log values
   // Sums behind Metrics().
   int samples_ = 0;

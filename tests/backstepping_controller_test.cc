@@ -25,8 +25,7 @@ using testing::MemoryRecorder;
 using testing::SourcePath;
 
 SimulationResult Fly(const Scenario& s, const Controller& c, FlightRecorder* recorder = nullptr) {
-  return Simulate(PlantModel(s.parameters.values), c, *s.reference, WindField(s.wind, s.simulation.control_period_s),
-                  s.initial_state, s.simulation, recorder);
+  return SimulateScenario(s, c, recorder);
 }
 
 TEST(BacksteppingControllerTest, WithTheTrueMassTrackingErrorsDecayAsDesigned) {

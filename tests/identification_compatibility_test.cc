@@ -137,9 +137,7 @@ TEST(IdentificationCompatibilityTest, ClosedLoopFlightWithSensorsGivesTheGyroBia
   const std::vector<LogChannel> columns = FlightLogColumns(*controller, s.simulation);
   {
     CsvFlightRecorder log(path, columns, {});
-    const SimulationResult r =
-        Simulate(PlantModel(s.parameters.values), *controller, *s.reference,
-                 WindField(s.wind, s.simulation.control_period_s), s.initial_state, s.simulation, &log);
+    const SimulationResult r = SimulateScenario(s, *controller, &log);
     ASSERT_FALSE(r.diverged) << r.divergence_cause;
     log.Commit();
   }

@@ -50,9 +50,7 @@ struct ObserverErrors {
 ObserverErrors ObserveFlight(const Scenario& s, double start_offset, double from_s) {
   const std::unique_ptr<Controller> pid = MakeScenarioController(s, "pid");
   MemoryRecorder log(*pid);
-  const SimulationResult r =
-      Simulate(PlantModel(s.parameters.values), *pid, *s.reference, WindField(s.wind, s.simulation.control_period_s),
-               s.initial_state, s.simulation, &log);
+  const SimulationResult r = SimulateScenario(s, *pid, &log);
   EXPECT_FALSE(r.diverged);
   const int first_state = log.Index("north");
   auto state_at = [&](size_t k) {

@@ -294,8 +294,7 @@ TEST(ScenarioTest, DesignModelIsApartFromThePlant) {
       LoadScenario(path, {"duration_s=15", "controller.design_parameter_scale.inertia_xx=1.5"});
   auto fly = [](const Scenario& s) {
     const std::unique_ptr<Controller> c = MakeScenarioController(s, "backstepping");
-    return Simulate(PlantModel(s.parameters.values), *c, *s.reference, WindField(s.wind, s.simulation.control_period_s),
-                    s.initial_state, s.simulation);
+    return SimulateScenario(s, *c);
   };
   EXPECT_NE(fly(short_nominal).final_state, fly(short_wrong).final_state);
 }

@@ -20,11 +20,6 @@ namespace {
 using testing::MemoryRecorder;
 using testing::SourcePath;
 
-SimulationResult Fly(const Scenario& s, const Controller& c, FlightRecorder* recorder = nullptr) {
-  return Simulate(PlantModel(s.parameters.values), c, *s.reference, WindField(s.wind, s.simulation.control_period_s),
-                  s.initial_state, s.simulation, recorder);
-}
-
 // Simulation 1 with the typical sensors and the given estimator, for `duration` seconds.
 Scenario WithSensors(const std::string& estimator, const std::string& duration, std::vector<std::string> extra = {}) {
   std::vector<std::string> overrides = {"duration_s=" + duration, "sensors.preset=typical_small_helicopter",
@@ -52,8 +47,8 @@ TEST(StateEstimationTest, SensorsWithTheTruthEstimatorLeaveTheRunUnchanged) {
   for (const char* name : {"pid", "backstepping"}) {
     const std::unique_ptr<Controller> controller = MakeScenarioController(ideal, name);
     MemoryRecorder log(*controller, sensed.simulation);
-    const SimulationResult a = Fly(ideal, *controller);
-    const SimulationResult b = Fly(sensed, *controller, &log);
+    const SimulationResult a = SimulateScenario(ideal, *controller);
+    const SimulationResult b = SimulateScenario(sensed, *controller, &log);
     EXPECT_EQ(a.final_state, b.final_state) << name;
     EXPECT_EQ(a.metrics.rms_position_error_m, b.metrics.rms_position_error_m) << name;
     EXPECT_FALSE(a.estimation.has_value());
@@ -74,7 +69,7 @@ TEST(StateEstimationTest, ControllersReadTheEkfEstimateAndKeepFlying) {
   for (const char* name : {"pid", "backstepping"}) {
     const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
     MemoryRecorder log(*controller, s.simulation);
-    const SimulationResult r = Fly(s, *controller, &log);
+    const SimulationResult r = SimulateScenario(s, *controller, &log);
     ASSERT_FALSE(r.diverged) << name << ": " << r.divergence_cause;
     ASSERT_TRUE(r.estimation.has_value());
     const EstimationErrorMetrics& e = *r.estimation;
@@ -116,7 +111,7 @@ TEST(StateEstimationTest, RealisticPresetsLoadAndRunEveryController) {
     EXPECT_EQ(*s.simulation.estimation.observer_parameters, s.design_parameters.values);
     for (const char* name : {"pid", "backstepping", "backstepping_full_weights"}) {
       const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
-      const SimulationResult r = Fly(s, *controller);
+      const SimulationResult r = SimulateScenario(s, *controller);
       ASSERT_TRUE(r.estimation.has_value()) << file << " " << name;
       if (r.diverged) {
         EXPECT_FALSE(r.divergence_cause.empty());

@@ -82,9 +82,7 @@ void FlyRuns(const SweepArgs& args, std::vector<Run>* sweep) {
       Run& run = runs[i];
       try {
         const std::unique_ptr<Controller> controller = MakeScenarioController(run.scenario, args.controller);
-        run.result = Simulate(PlantModel(run.scenario.parameters.values), *controller, *run.scenario.reference,
-                              WindField(run.scenario.wind, run.scenario.simulation.control_period_s),
-                              run.scenario.initial_state, run.scenario.simulation);
+        run.result = SimulateScenario(run.scenario, *controller);
       } catch (const std::exception& e) {
         errors[i] = e.what();
         continue;

@@ -62,9 +62,7 @@ void Run(const SimArgs& args) {
                                                        {"design_parameter_set", scenario.design_parameters.name},
                                                        {"reference", scenario.reference->Describe()}});
   }
-  const SimulationResult result = Simulate(PlantModel(scenario.parameters.values), *controller, *scenario.reference,
-                                           WindField(scenario.wind, scenario.simulation.control_period_s),
-                                           scenario.initial_state, scenario.simulation, recorder.get());
+  const SimulationResult result = SimulateScenario(scenario, *controller, recorder.get());
   const auto summary = SimulationSummaryJson(scenario, controller->name(), result);
   if (summary_file) summary_file->stream() << summary.dump(2) << "\n";
   if (recorder) recorder->Commit();
