@@ -18,6 +18,7 @@
 #include "generated/helicopter/model_info.h"
 #include "runtime/errors.h"
 #include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
 
 namespace heli {
 namespace {
@@ -38,8 +39,22 @@ static_assert(kMassEstimate == bs::kFullWeightMassEstimate && bs::adaptive::kGam
               "layout of the internal states");
 // Two states (value, derivative) for each filtered virtual control: alpha_V, alpha_R, alpha_psi.
 constexpr int kNumFilterStates = 2 * bs::filtered::kSize;
+// Model source: a disturbance observer on the NED velocity, [v_hat (3), d_hat_a (3)].
+constexpr int kNumObserverStates = 6;
 // A near-singular (I - G) of the analytic rate equation falls back to G = 0.
 constexpr double kMinRateSolveDeterminant = 1e-3;
+// Model source at a sample: passes of (input -> derivatives along f -> laws -> input),
+// started from the filter source's input (docs/backstepping.md).
+constexpr int kModelSourcePasses = 2;
+// Model source: alpha_V_ddot (in alpha_R's derivative) is the central difference of the
+// model's alpha_V_dot along the trajectory over +-this step [s] (the flapping modes are
+// about 50 ms: the truncation error is ~1e-6 relative).
+constexpr double kModelAlphaVDdotStep_s = 1e-4;
+// Model source: the collective is found on the full model by secant iterations from the
+// design model's inversion (first step, tolerance relative to the weight, iteration cap).
+constexpr double kCollectiveSecantStep = 0.01;
+constexpr double kCollectiveForceTolerance = 1e-10;
+constexpr int kMaxCollectiveIterations = 10;
 
 double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -84,7 +99,17 @@ int BacksteppingController::filter_offset() const {
   return settings_.networks == NetworkKind::kLeastParameter ? kNumAdaptive : bs::kNumFullWeightStates;
 }
 
-int BacksteppingController::num_internal_states() const { return filter_offset() + kNumFilterStates; }
+int BacksteppingController::observer_offset() const { return filter_offset() + kNumFilterStates; }
+
+int BacksteppingController::num_internal_states() const {
+  return observer_offset() + (settings_.derivatives == DerivativeSource::kModel ? kNumObserverStates : 0);
+}
+
+BacksteppingController::ModelBelief BacksteppingController::BeliefFrom(const InternalVector& z) const {
+  ModelBelief belief{AdaptiveVector(z), Eigen::Vector3d::Zero()};
+  if (settings_.derivatives == DerivativeSource::kModel) belief.disturbance_mps2 = z.segment<3>(observer_offset() + 3);
+  return belief;
+}
 
 BacksteppingController::Measured BacksteppingController::MeasuredVector(const StateVector& x,
                                                                         const ReferenceSample& r) {
@@ -141,42 +166,172 @@ InternalVector BacksteppingController::InitialInternalState(const StateVector& x
   z(f + 4) = e.alpha_r(0);
   z(f + 6) = e.alpha_r(1);
   z(f + 8) = e.alpha_psi;
+  if (settings_.derivatives == DerivativeSource::kModel) {
+    z.segment<3>(observer_offset()) = x0.segment<3>(st::kVNorth);  // no disturbance seen yet
+  }
   return z;
 }
 
 BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateVector& x, const InternalVector& z,
-                                                                    const ReferenceSample& r) const {
+                                                                    const ReferenceSample& r,
+                                                                    const InputVector* acting) const {
   const Measured m = MeasuredVector(x, r);
   const Reference ref = ReferenceVector(r);
   const Adaptive adapt = AdaptiveVector(z);
   const Filtered filtered = FilteredVector(z);
   Evaluation e;
-  if (settings_.networks == NetworkKind::kLeastParameter) {
-    EvaluateLeastParameter(m, ref, adapt, filtered, &e);
-  } else {
+  e.measured_velocity = x.segment<3>(st::kVNorth);
+  if (settings_.networks == NetworkKind::kFullWeights) {
     EvaluateFullWeights(m, ref, adapt, filtered, z, &e);
+  } else if (settings_.derivatives != DerivativeSource::kModel) {
+    EvaluateLeastParameter(m, ref, adapt, filtered, settings_.derivatives, &e);
+  } else {
+    // The filter source's laws give the adaptation rates the arguments move with and, at a
+    // sample, the first guess of the input that will act.
+    EvaluateLeastParameter(m, ref, adapt, filtered, DerivativeSource::kFilter, &e);
+    const double limit = settings_.input_limit;
+    const ModelBelief belief = BeliefFrom(z);
+    InputVector input = acting != nullptr ? *acting : InputsFor(e, x, belief).cwiseMax(-limit).cwiseMin(limit);
+    const int passes = acting != nullptr ? 1 : kModelSourcePasses;
+    for (int pass = 0; pass < passes; ++pass) {
+      // The adaptive states move as InternalRates moves them: projected, with anti-windup.
+      InternalVector adaptation = e.adaptation;
+      Project(z, &adaptation);
+      StopWindup(input, &adaptation);
+      const Filtered model =
+          ModelDerivatives(x, r, belief, filtered, input, adaptation.head<kNumAdaptive>(), &e.model_state_derivative);
+      EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e);
+      e.model_derivatives = model;
+      input = InputsFor(e, x, belief).cwiseMax(-limit).cwiseMin(limit);
+    }
   }
+  Project(z, &e.adaptation);
+  return e;
+}
+
+void BacksteppingController::Project(const InternalVector& z, InternalVector* adaptation) const {
   // Projection: the adaptation stops at the bounds.
   auto project = [](double value, double lower, double upper, double* rate) {
     if ((value <= lower && *rate < 0.0) || (value >= upper && *rate > 0.0)) *rate = 0.0;
   };
   project(z(kMassEstimate), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg,
-          &e.adaptation(kMassEstimate));
+          &(*adaptation)(kMassEstimate));
   if (settings_.networks == NetworkKind::kLeastParameter) {
     for (int i = 0; i < bs::kNumNetworks; ++i) {
-      project(z(kGammaHat + i), 0.0, settings_.max_gamma_hat(i), &e.adaptation(kGammaHat + i));
+      project(z(kGammaHat + i), 0.0, settings_.max_gamma_hat(i), &(*adaptation)(kGammaHat + i));
     }
   }
-  return e;
+}
+
+BacksteppingController::ArgumentVector BacksteppingController::ArgumentRates(const StateVector& x_dot,
+                                                                             const ReferenceSample& r,
+                                                                             const Adaptive& adaptation_rate) {
+  Measured m_dot;
+  for (int i = 0; i < 12; ++i) m_dot(i) = x_dot(st::kNorth + i);
+  m_dot(bs::measured::kFlybarLon) = x_dot(st::kFlybarLon);
+  m_dot(bs::measured::kFlybarLat) = x_dot(st::kFlybarLat);
+  m_dot(bs::measured::kYawGyroIntegral) = x_dot(st::kYawGyroIntegral);
+  m_dot(bs::measured::kYawError) = x_dot(st::kYaw) - r.yaw_rate;
+  Reference ref_dot;
+  ref_dot << r.velocity, r.acceleration, r.jerk, r.snap, Eigen::Vector3d::Zero(), r.yaw_rate, r.yaw_acceleration,
+      r.yaw_jerk, 0.0;  // nothing depends on the snap or the heading jerk at this depth
+  ArgumentVector rates;
+  rates << m_dot, ref_dot, adaptation_rate;
+  return rates;
+}
+
+BacksteppingController::Filtered BacksteppingController::AlongArguments(
+    const Measured& m, const Reference& ref, const Adaptive& adapt, const Filtered& filtered,
+    const ArgumentVector& rates, const Eigen::Vector2d* used_alpha_v_ddot) const {
+  Eigen::Matrix<double, 2, kNumArguments> d_alpha_v, d_alpha_v_dot;
+  Eigen::Matrix<double, 2, kNumArguments + 2> d_alpha_r;
+  Eigen::Matrix<double, 1, kNumArguments> d_alpha_psi;
+  bs::VirtualControlJacobians<double>(m, ref, adapt, filtered, settings_.parameters, &d_alpha_v,
+                                      used_alpha_v_ddot != nullptr ? nullptr : &d_alpha_v_dot, &d_alpha_r,
+                                      &d_alpha_psi);
+  const Eigen::Vector2d signal_dot = used_alpha_v_ddot != nullptr ? *used_alpha_v_ddot : d_alpha_v_dot * rates;
+  Filtered along;
+  along << d_alpha_v * rates, d_alpha_r.leftCols<kNumArguments>() * rates + d_alpha_r.rightCols<2>() * signal_dot,
+      (d_alpha_psi * rates)(0);
+  return along;
+}
+
+StateVector BacksteppingController::ModelStateDerivative(const StateVector& x, const ModelBelief& belief,
+                                                         const InputVector& input) const {
+  // f(x_hat, u, p_design) with the mass the controller believes, its heave-bias force (down
+  // positive, as in the heave law) and the observed disturbance acceleration, without wind.
+  ParameterVector p = settings_.design_parameters;
+  const double mass = belief.adapt(bs::adaptive::kMassEstimate);
+  p(plant::parameter::kMass) = mass;
+  StateVector x_dot = PlantModel(p).Derivative(x, input, WindVector::Zero());
+  x_dot(st::kVDown) += belief.adapt(bs::adaptive::kHeaveBias) / mass;
+  x_dot.segment<3>(st::kVNorth) += belief.disturbance_mps2;
+  return x_dot;
+}
+
+Eigen::Vector2d BacksteppingController::ModelAlphaVDot(const StateVector& x, const ReferenceSample& r,
+                                                       const ModelBelief& belief, const InputVector& input,
+                                                       const Adaptive& adaptation_rate) const {
+  Eigen::Matrix<double, 2, kNumArguments> d_alpha_v;
+  bs::VirtualControlJacobians<double>(MeasuredVector(x, r), ReferenceVector(r), belief.adapt, Filtered::Zero(),
+                                      settings_.parameters, &d_alpha_v);
+  return d_alpha_v * ArgumentRates(ModelStateDerivative(x, belief, input), r, adaptation_rate);
+}
+
+Eigen::Vector2d BacksteppingController::ModelAlphaVDdot(const StateVector& x, const StateVector& x_dot,
+                                                        const ReferenceSample& r, const ModelBelief& belief,
+                                                        const Filtered& filtered, const InputVector& input,
+                                                        const Adaptive& adaptation_rate) const {
+  auto along = [&](double dt) {
+    ReferenceSample later = r;  // the reference's Taylor expansion to its snap
+    later.position += dt * r.velocity;
+    later.velocity += dt * r.acceleration;
+    later.acceleration += dt * r.jerk;
+    later.jerk += dt * r.snap;
+    later.yaw += dt * r.yaw_rate;
+    later.yaw_rate += dt * r.yaw_acceleration;
+    later.yaw_acceleration += dt * r.yaw_jerk;
+    const ModelBelief moved{belief.adapt + dt * adaptation_rate, belief.disturbance_mps2};
+    const StateVector x_moved = x + dt * x_dot;
+    // The adaptation rates there (they move fast while the mass adapts), as InternalRates
+    // would have them.
+    Evaluation laws;
+    EvaluateLeastParameter(MeasuredVector(x_moved, later), ReferenceVector(later), moved.adapt, filtered,
+                           DerivativeSource::kFilter, &laws);
+    InternalVector rates = laws.adaptation;
+    Project(InternalVector(moved.adapt), &rates);
+    StopWindup(input, &rates);
+    return ModelAlphaVDot(x_moved, later, moved, input, rates.head<kNumAdaptive>());
+  };
+  return (along(kModelAlphaVDdotStep_s) - along(-kModelAlphaVDdotStep_s)) / (2.0 * kModelAlphaVDdotStep_s);
+}
+
+BacksteppingController::Filtered BacksteppingController::ModelDerivatives(
+    const StateVector& x, const ReferenceSample& r, const ModelBelief& belief, const Filtered& filtered,
+    const InputVector& input, const Adaptive& adaptation_rate, StateVector* model_state_derivative) const {
+  const Adaptive& adapt = belief.adapt;
+  const StateVector x_dot = ModelStateDerivative(x, belief, input);
+  if (model_state_derivative != nullptr) *model_state_derivative = x_dot;
+  const ArgumentVector rates = ArgumentRates(x_dot, r, adaptation_rate);
+  const Measured m = MeasuredVector(x, r);
+  const Reference ref = ReferenceVector(r);
+  // alpha_R is built on the model's alpha_V_dot (alpha_V does not depend on `filtered`).
+  Filtered used = Filtered::Zero();
+  Eigen::Matrix<double, 2, kNumArguments> d_alpha_v;
+  bs::VirtualControlJacobians<double>(m, ref, adapt, used, settings_.parameters, &d_alpha_v);
+  used.head<2>() = d_alpha_v * rates;
+  const Eigen::Vector2d alpha_v_ddot = ModelAlphaVDdot(x, x_dot, r, belief, filtered, input, adaptation_rate);
+  return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot);
 }
 
 void BacksteppingController::EvaluateLeastParameter(const Measured& m, const Reference& ref, const Adaptive& adapt,
-                                                    const Filtered& filtered, Evaluation* evaluation) const {
+                                                    const Filtered& filtered, DerivativeSource laws,
+                                                    Evaluation* evaluation) const {
   const ControllerParameterVector& k = settings_.parameters;
   Evaluation& e = *evaluation;
   Eigen::Vector3d rate_command;
   Adaptive adaptation;
-  if (settings_.derivatives == DerivativeSource::kFilter) {
+  if (laws == DerivativeSource::kFilter) {
     bs::LeastParameterFilterLaw<double>(m, ref, adapt, filtered, k, &e.thrust, &e.thrust_demand, &e.alpha_v, &e.alpha_r,
                                         &e.alpha_psi, &rate_command, &adaptation, &e.errors, &e.network_norms);
     e.omega_dot = rate_command;
@@ -189,7 +344,7 @@ void BacksteppingController::EvaluateLeastParameter(const Measured& m, const Ref
     ResolveAnalyticRates(m, offset, gain, feedback, k, &e);
   }
   e.adaptation = adaptation;
-  if (settings_.derivatives == DerivativeSource::kFilter) {
+  if (laws == DerivativeSource::kFilter) {
     e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
   }
 }
@@ -301,9 +456,8 @@ double BacksteppingController::CollectiveForThrust(double thrust, const Eigen::V
   return (theta - settings_.collective_offset) / settings_.collective_gain;
 }
 
-InputVector BacksteppingController::Output(double, const StateVector& x, const InternalVector& z,
-                                           const ReferenceSample& r) const {
-  const Evaluation e = Evaluate(x, z, r);
+InputVector BacksteppingController::InputsFor(const Evaluation& e, const StateVector& x,
+                                              const ModelBelief& belief) const {
   // Body velocity from the measured NED velocity (the wind is not known).
   const double phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
   const Eigen::Matrix3d R =
@@ -316,20 +470,76 @@ InputVector BacksteppingController::Output(double, const StateVector& x, const I
   // divisions of the other laws (in an updraft the demand is below it, even negative).
   u << e.lat_lon_ped(lp::kDeltaLat), e.lat_lon_ped(lp::kDeltaLon), CollectiveForThrust(e.thrust_demand, body_velocity),
       e.lat_lon_ped(lp::kDeltaPed);
+  if (settings_.derivatives == DerivativeSource::kModel) {
+    const double r33 = std::cos(phi) * std::cos(theta);
+    u(plant::input::kDeltaCol) = ModelCollective(e.thrust_demand * r33, x, belief, u);
+  }
   return u;
+}
+
+double BacksteppingController::ModelCollective(double upward_force, const StateVector& x, const ModelBelief& belief,
+                                               InputVector u) const {
+  // Secant iterations on the collective, from the design model's inversion: the full
+  // model's upward force m_hat (g - v_down_dot) + d_hat (rotor thrust, its tilt and every
+  // drag, the heave-bias force and the observed disturbance taken out) equals the heave
+  // law's T R33 (the heave law itself compensates those).
+  const double mass = belief.adapt(bs::adaptive::kMassEstimate), g = settings_.parameters(kp::kGravity);
+  auto residual = [&](double collective) {
+    u(plant::input::kDeltaCol) = collective;
+    const StateVector x_dot = ModelStateDerivative(x, belief, u);
+    return mass * (g - x_dot(st::kVDown) + belief.disturbance_mps2(2)) + belief.adapt(bs::adaptive::kHeaveBias) -
+           upward_force;
+  };
+  double previous = u(plant::input::kDeltaCol), current = previous + kCollectiveSecantStep;
+  double previous_residual = residual(previous), current_residual = residual(current);
+  for (int it = 0; it < kMaxCollectiveIterations; ++it) {
+    const double slope = (current_residual - previous_residual) / (current - previous);
+    if (!(std::abs(slope) > 0.0) || std::abs(current_residual) <= kCollectiveForceTolerance * (mass * g)) break;
+    previous = current;
+    previous_residual = current_residual;
+    current -= current_residual / slope;
+    current_residual = residual(current);
+  }
+  return current;
+}
+
+InputVector BacksteppingController::Output(double, const StateVector& x, const InternalVector& z,
+                                           const ReferenceSample& r) const {
+  return InputsFor(Evaluate(x, z, r), x, BeliefFrom(z));
 }
 
 void BacksteppingController::InternalDerivative(double, const StateVector& x, const InternalVector& z,
                                                 const ReferenceSample& r, const InputVector& applied,
                                                 InternalVector* z_dot) const {
-  InternalRates(Evaluate(x, z, r), z, applied, z_dot);
+  InternalRates(Evaluate(x, z, r, &applied), z, applied, z_dot);
 }
 
 void BacksteppingController::InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
                                            InternalVector* z_dot) const {
   z_dot->resize(num_internal_states());
   const int f = filter_offset();
-  z_dot->head(f) = e.adaptation;
+  InternalVector adaptation = e.adaptation;
+  StopWindup(applied, &adaptation);
+  z_dot->head(f) = adaptation;
+  const double inputs[5] = {e.alpha_v(0), e.alpha_v(1), e.alpha_r(0), e.alpha_r(1), e.alpha_psi};
+  const CommandFilterOptions* options[5] = {&settings_.filter_v, &settings_.filter_v, &settings_.filter_r,
+                                            &settings_.filter_r, &settings_.filter_psi};
+  for (int i = 0; i < 5; ++i) {
+    CommandFilterDerivative(*options[i], inputs[i], z(f + 2 * i), z(f + 2 * i + 1), &(*z_dot)(f + 2 * i),
+                            &(*z_dot)(f + 2 * i + 1));
+  }
+  if (settings_.derivatives == DerivativeSource::kModel) {
+    // v_hat_dot = f_v(x, u) + d_hat_a + 2 w (v - v_hat), d_hat_a_dot = w^2 (v - v_hat): the
+    // disturbance acceleration the model misses (wind), critically damped at w.
+    const int o = observer_offset();
+    const double w = settings_.disturbance_observer_bandwidth_rad_s;
+    const Eigen::Vector3d innovation = e.measured_velocity - z.segment<3>(o);
+    z_dot->segment<3>(o) = e.model_state_derivative.segment<3>(st::kVNorth) + 2.0 * w * innovation;
+    z_dot->segment<3>(o + 3) = w * w * innovation;
+  }
+}
+
+void BacksteppingController::StopWindup(const InputVector& applied, InternalVector* rates) const {
   // Anti-windup: an adaptive state does not grow while the inputs it acts through are
   // saturated (growth there only raises a gain that the actuators cannot follow).
   namespace in = plant::input;
@@ -339,24 +549,17 @@ void BacksteppingController::InternalRates(const Evaluation& e, const InternalVe
   const bool pedal = std::abs(applied(in::kDeltaPed)) >= limit;
   const bool frozen[bs::kNumNetworks] = {cyclic, cyclic, collective, pedal};
   if (collective) {
-    (*z_dot)(kMassEstimate) = std::min((*z_dot)(kMassEstimate), 0.0);
-    (*z_dot)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias}
+    (*rates)(kMassEstimate) = std::min((*rates)(kMassEstimate), 0.0);
+    (*rates)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias}
                                                                 : int{bs::kFullWeightHeaveBias}) = 0.0;
   }
   for (int i = 0; i < bs::kNumNetworks; ++i) {
     if (!frozen[i]) continue;
     if (settings_.networks == NetworkKind::kLeastParameter) {
-      (*z_dot)(kGammaHat + i) = std::min((*z_dot)(kGammaHat + i), 0.0);
+      (*rates)(kGammaHat + i) = std::min((*rates)(kGammaHat + i), 0.0);
     } else {
-      z_dot->segment(bs::kFullWeightOffsets[i], bs::kNumNodes[i] * bs::kNetworkOutputs[i]).setZero();
+      rates->segment(bs::kFullWeightOffsets[i], bs::kNumNodes[i] * bs::kNetworkOutputs[i]).setZero();
     }
-  }
-  const double inputs[5] = {e.alpha_v(0), e.alpha_v(1), e.alpha_r(0), e.alpha_r(1), e.alpha_psi};
-  const CommandFilterOptions* options[5] = {&settings_.filter_v, &settings_.filter_v, &settings_.filter_r,
-                                            &settings_.filter_r, &settings_.filter_psi};
-  for (int i = 0; i < 5; ++i) {
-    CommandFilterDerivative(*options[i], inputs[i], z(f + 2 * i), z(f + 2 * i + 1), &(*z_dot)(f + 2 * i),
-                            &(*z_dot)(f + 2 * i + 1));
   }
 }
 
@@ -375,6 +578,7 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   if (settings_.networks != NetworkKind::kLeastParameter) {
     // The generated analytic derivatives and Jacobians are those of the least-parameter laws.
     d.analytic.setConstant(Nan());
+    d.model.setConstant(Nan());
     d.exact.setConstant(Nan());
     return d;
   }
@@ -382,47 +586,48 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   const Reference ref = ReferenceVector(s.reference);
   const Adaptive adapt = AdaptiveVector(s.internal);
   const ControllerParameterVector& k = settings_.parameters;
+  const Adaptive adaptation_rate = z_dot.head<kNumAdaptive>();
 
   // Analytic, along the design model, with the rate derivatives the control asks for.
-  Filtered filtered = FilteredVector(s.internal);
-  Eigen::Vector2d signal_dot(z_dot(f + 1), z_dot(f + 3));  // d/dt of the alpha_V_dot estimate alpha_R uses
+  const Filtered filtered = FilteredVector(s.internal);
+  const Eigen::Vector2d signal_dot(z_dot(f + 1), z_dot(f + 3));  // d/dt of the filter's alpha_V_dot estimate
   Eigen::Vector2d alpha_v_dot, alpha_v_ddot, alpha_r_dot;
   double alpha_psi_dot = 0.0;
   bs::DesignModelDerivatives<double>(m, ref, adapt, filtered, Eigen::Vector2d::Zero(), e.omega_dot, k, &alpha_v_dot,
                                      &alpha_v_ddot, nullptr, &alpha_psi_dot);
-  if (settings_.derivatives == DerivativeSource::kAnalytic) {
-    filtered.head<2>() = alpha_v_dot;  // alpha_R is built on the analytic alpha_V_dot
-    signal_dot = alpha_v_ddot;
+  // alpha_R is built on the alpha_V_dot the laws used: the filter's estimate (whose
+  // derivative is the filter's), or the analytic or the model's alpha_V_dot (whose
+  // derivative is taken through the design model).
+  const bool analytic = settings_.derivatives == DerivativeSource::kAnalytic;
+  const bool model = settings_.derivatives == DerivativeSource::kModel;
+  Filtered used = filtered;
+  const Eigen::Vector2d* used_signal_dot = &signal_dot;
+  if (analytic || model) {
+    used.head<2>() = analytic ? alpha_v_dot : Eigen::Vector2d(e.model_derivatives.head<2>());
+    used_signal_dot = nullptr;
   }
-  bs::DesignModelDerivatives<double>(m, ref, adapt, filtered, signal_dot, e.omega_dot, k, nullptr, nullptr,
-                                     &alpha_r_dot, nullptr);
+  bs::DesignModelDerivatives<double>(m, ref, adapt, used, analytic || model ? alpha_v_ddot : signal_dot, e.omega_dot, k,
+                                     nullptr, nullptr, &alpha_r_dot, nullptr);
   d.analytic << alpha_v_dot, alpha_r_dot, alpha_psi_dot;
 
-  // Exact: generated Jacobians times the true derivatives of their arguments.
-  constexpr int kArgs = bs::measured::kSize + bs::reference::kSize + bs::adaptive::kSize;
-  Eigen::Matrix<double, kArgs, 1> argument_rates;
-  const StateVector& xd = s.state_derivative;
-  Measured m_dot;
-  for (int i = 0; i < 12; ++i) m_dot(i) = xd(st::kNorth + i);
-  m_dot(bs::measured::kFlybarLon) = xd(st::kFlybarLon);
-  m_dot(bs::measured::kFlybarLat) = xd(st::kFlybarLat);
-  m_dot(bs::measured::kYawGyroIntegral) = xd(st::kYawGyroIntegral);
-  m_dot(bs::measured::kYawError) = xd(st::kYaw) - s.reference.yaw_rate;
-  const ReferenceSample& r = s.reference;
-  Reference ref_dot;
-  ref_dot << r.velocity, r.acceleration, r.jerk, r.snap, Eigen::Vector3d::Zero(), r.yaw_rate, r.yaw_acceleration,
-      r.yaw_jerk, 0.0;  // nothing depends on the snap or the heading jerk at this depth
-  argument_rates << m_dot, ref_dot, z_dot.head<kNumAdaptive>();
-  Eigen::Matrix<double, 2, kArgs> d_alpha_v, d_alpha_v_dot;
-  Eigen::Matrix<double, 2, kArgs + 2> d_alpha_r;
-  Eigen::Matrix<double, 1, kArgs> d_alpha_psi;
-  bs::VirtualControlJacobians<double>(m, ref, adapt, filtered, k, &d_alpha_v, &d_alpha_v_dot, &d_alpha_r, &d_alpha_psi);
-  const Eigen::Vector2d exact_signal_dot = settings_.derivatives == DerivativeSource::kAnalytic
-                                               ? Eigen::Vector2d(d_alpha_v_dot * argument_rates)
-                                               : Eigen::Vector2d(z_dot(f + 1), z_dot(f + 3));
-  d.exact << d_alpha_v * argument_rates,
-      d_alpha_r.leftCols<kArgs>() * argument_rates + d_alpha_r.rightCols<2>() * exact_signal_dot,
-      (d_alpha_psi * argument_rates)(0);
+  // Model and exact: generated Jacobians times the derivatives of their arguments along
+  // the full model (with the input the controller commanded) and along the true
+  // trajectory; with the model source, alpha_R's alpha_V_dot signal differentiated along
+  // the true trajectory too.
+  const Eigen::Vector2d true_alpha_v_ddot =
+      model ? ModelAlphaVDdot(s.state, s.state_derivative, s.reference, BeliefFrom(s.internal), filtered,
+                              s.applied_input, adaptation_rate)
+            : Eigen::Vector2d::Zero();
+  if (model) used_signal_dot = &true_alpha_v_ddot;
+
+  d.model = model ? e.model_derivatives
+                  : AlongArguments(m, ref, adapt, used,
+                                   ArgumentRates(ModelStateDerivative(s.state, BeliefFrom(s.internal), s.applied_input),
+                                                 s.reference, adaptation_rate),
+                                   used_signal_dot);
+  d.exact = AlongArguments(m, ref, adapt, used, ArgumentRates(s.state_derivative, s.reference, adaptation_rate),
+                           used_signal_dot);
+
   return d;
 }
 
@@ -460,6 +665,7 @@ void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* 
     row->Add(v, bs::virtual_control::kInfo[i].unit, d.value(i));
     row->Add(v + "_dot_filter", rate_unit, d.filter(i));
     row->Add(v + "_dot_analytic", rate_unit, d.analytic(i));
+    row->Add(v + "_dot_model", rate_unit, d.model(i));
     row->Add(v + "_dot_exact", rate_unit, d.exact(i));
   }
   row->Add("rate_solve_determinant", "1", e.rate_solve_determinant);
@@ -512,6 +718,9 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
   s.collective_offset = collective(inversion::kCollectiveOffset);
 
   s.input_limit = context.input_limit;
+  s.design_parameters = context.design_parameters;
+  s.disturbance_observer_bandwidth_rad_s =
+      g.Number("disturbance_observer_bandwidth_rad_s", s.disturbance_observer_bandwidth_rad_s);
   s.initial_mass_estimate_kg = g.Number("initial_mass_estimate_kg");
   s.min_mass_estimate_kg = g.Number("min_mass_estimate_kg");
   s.max_mass_estimate_kg = g.Number("max_mass_estimate_kg");

@@ -9,6 +9,17 @@
 //
 // Virtual-control derivatives come from `derivatives`:
 //   filter    the command filters' derivative estimates (the paper's choice);
+//   model     the generated Jacobians of the virtual controls times the derivatives of their
+//             arguments along the full generated plant model f(x_hat, u, p_design): the
+//             mass estimate for the mass, the heave-bias estimate as a vertical force, no wind
+//             (the controller does not know it) but a disturbance observer on the velocity
+//             for what f misses; u the input acting (between samples the held one; at a
+//             sample the output being computed, by two passes from the filter source's);
+//             alpha_R's alpha_V_ddot the central difference of the model's alpha_V_dot along
+//             the model's trajectory.  Drag, rotor tilt and the flapping dynamics, which the
+//             design model leaves out, are in f; the collective is inverted on f too (the
+//             heave law's upward force from every force of f), so that the mass estimate
+//             carries no thrust-model error;
 //   analytic  the generated chain-rule derivatives through the design model: alpha_V_dot
 //             directly, alpha_R_dot and alpha_psi_dot as a0 + G omega_dot with the 3x3
 //             system (I - G) omega_dot = a0 + feedback solved each sample.  When the
@@ -38,6 +49,7 @@
 #include "runtime/controller.h"
 #include "runtime/controller_registry.h"
 #include "runtime/controller_types.h"
+#include "runtime/plant_types.h"
 
 namespace heli {
 
@@ -66,6 +78,12 @@ struct BacksteppingSettings {
   // Plant quantities for the collective inversion (design model).
   double air_density = 1.225, rotor_radius = 0.8, rotor_speed = 167.0, thrust_gain_k1 = 0.0;
   double collective_gain = 0.2, collective_offset = 0.0;
+  // The full plant model the `model` derivative source differentiates along: what the
+  // controller believes the helicopter is (the design parameter set).
+  ParameterVector design_parameters = ParameterVector::Zero();
+  // Model source: bandwidth of the disturbance observer on the velocity [rad/s] (what f
+  // misses, wind first, enters the derivatives through it).
+  double disturbance_observer_bandwidth_rad_s = 2.0;
 };
 
 class BacksteppingController : public Controller {
@@ -97,19 +115,28 @@ class BacksteppingController : public Controller {
     InternalVector adaptation;                                // d/dt of the adaptive states
     // Analytic source only.
     Eigen::Vector2d alpha_v_dot = Eigen::Vector2d::Zero();
+    // Model source only: the derivatives the laws used, [alpha_V_dot, alpha_R_dot, alpha_psi_dot].
+    Eigen::Matrix<double, bs::filtered::kSize, 1> model_derivatives =
+        Eigen::Matrix<double, bs::filtered::kSize, 1>::Zero();
+    StateVector model_state_derivative = StateVector::Zero();  // f along which they were taken
+    Eigen::Vector3d measured_velocity = Eigen::Vector3d::Zero();
     double rate_solve_determinant = 1.0;
   };
-  Evaluation Evaluate(const StateVector& x, const InternalVector& z, const ReferenceSample& r) const;
+  // `acting`: the input acting on the helicopter, for the model source (null: at a sample,
+  // the output the filter source gives).
+  Evaluation Evaluate(const StateVector& x, const InternalVector& z, const ReferenceSample& r,
+                      const InputVector* acting = nullptr) const;
 
   // Collective that gives `thrust` in the design model at body velocity (u, v, w) [m/s].
   double CollectiveForThrust(double thrust, const Eigen::Vector3d& body_velocity) const;
 
-  // Virtual controls, their derivatives from the filter, the analytic form and the exact
-  // derivative along the trajectory: [alpha_v_n, alpha_v_e, alpha_r_p, alpha_r_q, alpha_psi]
-  // (bs::virtual_control).
+  // Virtual controls, their derivatives from the filter, the analytic form, the full model
+  // and the exact derivative along the trajectory: [alpha_v_n, alpha_v_e, alpha_r_p,
+  // alpha_r_q, alpha_psi] (bs::virtual_control).
   struct DerivativeReport {
     using Vector = Eigen::Matrix<double, bs::virtual_control::kSize, 1>;
-    Vector value = Vector::Zero(), filter = Vector::Zero(), analytic = Vector::Zero(), exact = Vector::Zero();
+    Vector value = Vector::Zero(), filter = Vector::Zero(), analytic = Vector::Zero(), model = Vector::Zero(),
+           exact = Vector::Zero();
   };
   DerivativeReport Derivatives(const ControllerSnapshot& snapshot) const;
 
@@ -119,23 +146,67 @@ class BacksteppingController : public Controller {
   void InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
                      InternalVector* z_dot) const;
   DerivativeReport DerivativesFor(const ControllerSnapshot& snapshot, const Evaluation& e) const;
+  // The adaptation's projection onto the bounds, and its anti-windup against `applied`.
+  void Project(const InternalVector& z, InternalVector* adaptation) const;
+  void StopWindup(const InputVector& applied, InternalVector* adaptation) const;
 
   using Measured = Eigen::Matrix<double, bs::measured::kSize, 1>;
   using Reference = Eigen::Matrix<double, bs::reference::kSize, 1>;
   using Adaptive = Eigen::Matrix<double, bs::adaptive::kSize, 1>;
   using Filtered = Eigen::Matrix<double, bs::filtered::kSize, 1>;
+  // The arguments of the generated virtual-control Jacobians, [m, ref, adapt].
+  static constexpr int kNumArguments = bs::measured::kSize + bs::reference::kSize + bs::adaptive::kSize;
+  using ArgumentVector = Eigen::Matrix<double, kNumArguments, 1>;
 
   static Measured MeasuredVector(const StateVector& x, const ReferenceSample& r);
   static Reference ReferenceVector(const ReferenceSample& r);
   Adaptive AdaptiveVector(const InternalVector& z) const;
   Filtered FilteredVector(const InternalVector& z) const;
+  // d/dt of [m, ref, adapt] from the state derivative, the reference and the adaptation rates.
+  static ArgumentVector ArgumentRates(const StateVector& x_dot, const ReferenceSample& r,
+                                      const Adaptive& adaptation_rate);
+  // Generated Jacobians times `rates`: [alpha_V_dot, alpha_R_dot, alpha_psi_dot].  alpha_R is
+  // built on the alpha_V_dot held in `filtered`, whose derivative is `used_alpha_v_ddot`
+  // (null: the design model's alpha_V_dot along `rates`).
+  Filtered AlongArguments(const Measured& m, const Reference& ref, const Adaptive& adapt, const Filtered& filtered,
+                          const ArgumentVector& rates, const Eigen::Vector2d* used_alpha_v_ddot) const;
+  // What the model source's f holds beyond the design set: the adaptive estimates (mass,
+  // heave bias) and the disturbance observer's acceleration estimate [m/s^2, NED].
+  struct ModelBelief {
+    Adaptive adapt;
+    Eigen::Vector3d disturbance_mps2;
+  };
+  ModelBelief BeliefFrom(const InternalVector& z) const;
+  int observer_offset() const;
+  // The full model the model source differentiates along: f(x, u, p_design) with the
+  // belief, no wind.
+  StateVector ModelStateDerivative(const StateVector& x, const ModelBelief& belief, const InputVector& input) const;
+  // alpha_V_dot along the full model, and its derivative along the direction (x_dot, the
+  // reference's own derivatives, adaptation_rate) with `input` held.
+  Eigen::Vector2d ModelAlphaVDot(const StateVector& x, const ReferenceSample& r, const ModelBelief& belief,
+                                 const InputVector& input, const Adaptive& adaptation_rate) const;
+  // (the adaptation rates re-evaluated along it by the filter laws on `filtered`).
+  Eigen::Vector2d ModelAlphaVDdot(const StateVector& x, const StateVector& x_dot, const ReferenceSample& r,
+                                  const ModelBelief& belief, const Filtered& filtered, const InputVector& input,
+                                  const Adaptive& adaptation_rate) const;
+  // The model source's derivatives at x with `input` acting, alpha_R built on the model's
+  // alpha_V_dot; `model_state_derivative` (optional) receives f.
+  Filtered ModelDerivatives(const StateVector& x, const ReferenceSample& r, const ModelBelief& belief,
+                            const Filtered& filtered, const InputVector& input, const Adaptive& adaptation_rate,
+                            StateVector* model_state_derivative = nullptr) const;
+  // The helicopter's inputs for an evaluation at x, before saturation.
+  InputVector InputsFor(const Evaluation& e, const StateVector& x, const ModelBelief& belief) const;
+  // Model source: the collective for which the full model's upward force at x is
+  // `upward_force` [N], the other inputs `u` (its collective the first guess).
+  double ModelCollective(double upward_force, const StateVector& x, const ModelBelief& belief, InputVector u) const;
   int filter_offset() const;
 
   // The parts of Evaluate: the least-parameter laws (filter or analytic derivatives), the
   // analytic variant's solve for the rate derivatives (with saturated channels), and the
   // full-weight networks.
+  // `laws`: the filter laws (on `filtered`) or the analytic laws.
   void EvaluateLeastParameter(const Measured& m, const Reference& ref, const Adaptive& adapt, const Filtered& filtered,
-                              Evaluation* e) const;
+                              DerivativeSource laws, Evaluation* e) const;
   void ResolveAnalyticRates(const Measured& m, const Eigen::Vector3d& offset, const Eigen::Matrix3d& gain,
                             const Eigen::Vector3d& feedback, const ControllerParameterVector& k, Evaluation* e) const;
   void EvaluateFullWeights(const Measured& m, const Reference& ref, const Adaptive& adapt, const Filtered& filtered,

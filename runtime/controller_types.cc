@@ -3,7 +3,8 @@
 namespace heli {
 namespace {
 
-constexpr DerivativeSource kDerivativeSources[] = {DerivativeSource::kFilter, DerivativeSource::kAnalytic};
+constexpr DerivativeSource kDerivativeSources[] = {DerivativeSource::kFilter, DerivativeSource::kAnalytic,
+                                                   DerivativeSource::kModel};
 
 }  // namespace
 
@@ -11,6 +12,7 @@ const char* DerivativeSourceToString(DerivativeSource source) {
   switch (source) {
     case DerivativeSource::kFilter: return "filter";
     case DerivativeSource::kAnalytic: return "analytic";
+    case DerivativeSource::kModel: return "model";
   }
   return "unknown";
 }

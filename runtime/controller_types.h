@@ -10,9 +10,11 @@
 namespace heli {
 
 // Where the backstepping controller takes its virtual-control time derivatives from
-// (docs/backstepping.md): the command filters, or the generated chain-rule derivatives
-// along the paper's design model.
-enum class DerivativeSource { kFilter, kAnalytic };
+// (docs/backstepping.md): the command filters; the generated chain-rule derivatives along
+// the paper's simplified design model; or the generated Jacobians of the virtual controls
+// times the full generated plant model f(x_hat, u, p_design) (what the design model leaves
+// out, drag and rotor tilt among it, included).
+enum class DerivativeSource { kFilter, kAnalytic, kModel };
 
 const char* DerivativeSourceToString(DerivativeSource source);
 bool StringToDerivativeSource(const std::string& name, DerivativeSource* source);

@@ -10,6 +10,11 @@ namespace heli {
 
 const char* const kVirtualControlDerivativeNames[kNumVirtualControlDerivatives] = {
     "alpha_v_north", "alpha_v_east", "alpha_r_p", "alpha_r_q", "alpha_psi"};
+const DerivativeSource kDerivativeSourcesStudied[kNumDerivativeSources] = {
+    DerivativeSource::kFilter, DerivativeSource::kAnalytic, DerivativeSource::kModel};
+static_assert(static_cast<int>(DerivativeSource::kFilter) == 0 && static_cast<int>(DerivativeSource::kAnalytic) == 1 &&
+                  static_cast<int>(DerivativeSource::kModel) == 2,
+              "DerivativeRun::error indexes the estimates by DerivativeSource");
 
 namespace {
 
@@ -28,13 +33,13 @@ class DerivativeRecorder : public FlightRecorder {
     };
     for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
       const std::string base = kVirtualControlDerivativeNames[d];
-      columns_[d][0] = find(base + "_dot_exact");
-      columns_[d][1] = find(base + "_dot_filter");
-      columns_[d][2] = find(base + "_dot_analytic");
+      exact_column_[d] = find(base + "_dot_exact");
+      for (int k = 0; k < kNumDerivativeSources; ++k) {
+        columns_[k][d] = find(base + "_dot_" + DerivativeSourceToString(kDerivativeSourcesStudied[k]));
+      }
     }
     run_->exact.assign(kNumVirtualControlDerivatives, {});
-    run_->filter_series.assign(kNumVirtualControlDerivatives, {});
-    run_->analytic_series.assign(kNumVirtualControlDerivatives, {});
+    for (auto& series : run_->series) series.assign(kNumVirtualControlDerivatives, {});
   }
 
   void Record(const std::vector<double>& row) override {
@@ -43,41 +48,39 @@ class DerivativeRecorder : public FlightRecorder {
     const bool in_window = t >= start_s_ - 1e-9 && t <= end_s_ + 1e-9;
     if (in_window) ++count_;
     for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
-      const double exact = row[columns_[d][0]], filter = row[columns_[d][1]], analytic = row[columns_[d][2]];
-      if (keep_) {
-        run_->exact[d].push_back(exact);
-        run_->filter_series[d].push_back(filter);
-        run_->analytic_series[d].push_back(analytic);
+      const double exact = row[exact_column_[d]];
+      if (keep_) run_->exact[d].push_back(exact);
+      if (in_window) exact2_[d] += exact * exact;
+      for (int k = 0; k < kNumDerivativeSources; ++k) {
+        const double estimate = row[columns_[k][d]];
+        if (keep_) run_->series[k][d].push_back(estimate);
+        if (!in_window) continue;
+        const double error = estimate - exact;
+        sum2_[k][d] += error * error;
+        run_->errors[k][d].max = std::max(run_->errors[k][d].max, std::abs(error));
       }
-      if (!in_window) continue;
-      exact2_[d] += exact * exact;
-      Accumulate(filter - exact, &filter_sum2_[d], &run_->filter[d].max);
-      Accumulate(analytic - exact, &analytic_sum2_[d], &run_->analytic[d].max);
     }
   }
 
   void Finish() {
     for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
       const double exact_rms = count_ > 0 ? std::sqrt(exact2_[d] / count_) : 0.0;
-      for (auto [error, sum2] : {std::pair<DerivativeError*, double>{&run_->filter[d], filter_sum2_[d]},
-                                 {&run_->analytic[d], analytic_sum2_[d]}}) {
-        error->rms = count_ > 0 ? std::sqrt(sum2 / count_) : 0.0;
-        error->relative = exact_rms > 0.0 ? error->rms / exact_rms : 0.0;
+      for (int k = 0; k < kNumDerivativeSources; ++k) {
+        DerivativeError& error = run_->errors[k][d];
+        error.rms = count_ > 0 ? std::sqrt(sum2_[k][d] / count_) : 0.0;
+        error.relative = exact_rms > 0.0 ? error.rms / exact_rms : 0.0;
       }
     }
   }
 
  private:
-  static void Accumulate(double error, double* sum2, double* max) {
-    *sum2 += error * error;
-    *max = std::max(*max, std::abs(error));
-  }
   double start_s_, end_s_;
   bool keep_;
   DerivativeRun* run_;
-  int columns_[kNumVirtualControlDerivatives][3] = {};
-  double exact2_[kNumVirtualControlDerivatives] = {}, filter_sum2_[kNumVirtualControlDerivatives] = {},
-         analytic_sum2_[kNumVirtualControlDerivatives] = {};
+  int exact_column_[kNumVirtualControlDerivatives] = {};
+  int columns_[kNumDerivativeSources][kNumVirtualControlDerivatives] = {};
+  double exact2_[kNumVirtualControlDerivatives] = {};
+  double sum2_[kNumDerivativeSources][kNumVirtualControlDerivatives] = {};
   long count_ = 0;
 };
 
@@ -110,8 +113,9 @@ DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& control
 DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& controller,
                                  const std::vector<double>& frequency_scales, bool keep_series) {
   DerivativeStudy study;
-  study.filter_run = RunDerivativeCase(scenario, controller, DerivativeSource::kFilter, 1.0, keep_series);
-  study.analytic_run = RunDerivativeCase(scenario, controller, DerivativeSource::kAnalytic, 1.0, keep_series);
+  for (int k = 0; k < kNumDerivativeSources; ++k) {
+    study.runs[k] = RunDerivativeCase(scenario, controller, kDerivativeSourcesStudied[k], 1.0, keep_series);
+  }
   for (const double scale : frequency_scales) {
     study.frequency_sweep.push_back(RunDerivativeCase(scenario, controller, DerivativeSource::kFilter, scale, false));
   }

@@ -61,6 +61,7 @@ def main():
         ax.plot(t, series['filter_run_%s_exact' % name], 'k-', lw=1.4, label='exact')
         ax.plot(t, series['filter_run_%s_filter' % name], 'tab:red', lw=0.9, label='command filter')
         ax.plot(t, series['filter_run_%s_analytic' % name], 'tab:blue', lw=0.9, ls='--', label='analytic')
+        ax.plot(t, series['filter_run_%s_model' % name], 'tab:green', lw=0.9, ls=':', label='full model')
         ax.set_ylabel('d %s / dt\n[%s]' % (name, unit), fontsize=8)
         ax.grid(True, alpha=0.3)
     axes[0].legend(loc='best', fontsize=8)
@@ -77,8 +78,9 @@ def main():
         errors = [run['derivative_errors'][name]['filter']['relative'] for run in summary['frequency_sweep']]
         ax.loglog(scales, errors, 'o-', color=colour, label='%s filter' % name)
         ax.axhline(summary['filter_run']['derivative_errors'][name]['analytic']['relative'], color=colour, ls='--', lw=0.8)
+        ax.axhline(summary['filter_run']['derivative_errors'][name]['model']['relative'], color=colour, ls=':', lw=0.8)
     ax.set_xlabel('scale on the filters\' natural frequencies')
-    ax.set_ylabel('relative rms error (dashed: analytic)')
+    ax.set_ylabel('relative rms error (dashed: analytic, dotted: full model)')
     ax.grid(True, which='both', alpha=0.3)
     ax.legend(fontsize=7)
     fig.suptitle('%s: derivative error against filter bandwidth' % summary['scenario'])

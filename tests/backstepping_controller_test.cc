@@ -13,6 +13,8 @@
 
 #include "runtime/derivative_study.h"
 #include "runtime/errors.h"
+#include "runtime/plant_model.h"
+#include "runtime/rk4.h"
 #include "runtime/scenario.h"
 #include "runtime/trim.h"
 #include "tests/support/memory_recorder.h"
@@ -108,24 +110,30 @@ TEST(BacksteppingControllerTest, CommandFilterErrorFallsAsItsNaturalFrequencyRis
   const DerivativeStudy study = StudyDerivatives(s, "backstepping", {0.5, 1.0, 2.0});
   ASSERT_EQ(study.frequency_sweep.size(), 3u);
   for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
-    EXPECT_GT(study.frequency_sweep[0].filter[d].relative, study.frequency_sweep[1].filter[d].relative)
-        << kVirtualControlDerivativeNames[d];
-    EXPECT_GT(study.frequency_sweep[1].filter[d].relative, study.frequency_sweep[2].filter[d].relative)
-        << kVirtualControlDerivativeNames[d];
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_GT(study.frequency_sweep[i].error(DerivativeSource::kFilter, d).relative,
+                study.frequency_sweep[i + 1].error(DerivativeSource::kFilter, d).relative)
+          << kVirtualControlDerivativeNames[d];
+    }
   }
   // The heading virtual control is fast: there the analytic derivative is far better.
-  EXPECT_LT(study.filter_run.analytic[4].relative, 0.01);
-  EXPECT_GT(study.filter_run.filter[4].relative, 0.05);
+  const DerivativeRun& flown = study.run(DerivativeSource::kFilter);
+  EXPECT_LT(flown.error(DerivativeSource::kAnalytic, 4).relative, 0.01);
+  EXPECT_GT(flown.error(DerivativeSource::kFilter, 4).relative, 0.05);
 }
 
 TEST(BacksteppingControllerTest, ExactDerivativesMatchFiniteDifferencesAlongTheFlight) {
-  for (const char* source : {"filter", "analytic"}) {
+  for (const char* source : {"filter", "analytic", "model"}) {
     const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
                                     {std::string("controller.derivatives=") + source, "duration_s=30"});
     const std::unique_ptr<Controller> controller = MakeScenarioController(s, "backstepping");
     MemoryRecorder log(*controller);
     ASSERT_FALSE(Fly(s, *controller, &log).diverged);
     for (const char* name : kVirtualControlDerivativeNames) {
+      // With the model source alpha_R holds the model's alpha_V_dot, a function of the held
+      // input, which steps at every sample: its samples are not a smooth function of time.
+      // (Along the model between samples it is held in ModelDerivativesMatchCentral...)
+      if (std::string(source) == "model" && std::string(name).rfind("alpha_r_", 0) == 0) continue;
       const std::vector<double> value = log.Column(name), exact = log.Column(std::string(name) + "_dot_exact");
       double error2 = 0.0, exact2 = 0.0;
       for (size_t k = 1; k + 1 < value.size(); ++k) {
@@ -139,6 +147,81 @@ TEST(BacksteppingControllerTest, ExactDerivativesMatchFiniteDifferencesAlongTheF
       }
       // Central differences of 10 ms samples: a few per cent where the reference's jerk jumps.
       EXPECT_LT(std::sqrt(error2 / exact2), 0.05) << source << " " << name;
+    }
+  }
+}
+
+// The model source's derivatives are the virtual controls' rates of change along the
+// full plant model: held against central differences of the virtual controls evaluated
+// along a trajectory of that model (RK4, inputs held, the adaptive and filter states moved
+// with their rates), at a state away from trim.
+TEST(BacksteppingControllerTest, ModelDerivativesMatchCentralDifferencesAlongTheFullModel) {
+  for (const char* source : {"filter", "model"}) {
+    const Scenario s =
+        LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {std::string("controller.derivatives=") + source});
+    const auto made = MakeScenarioController(s, "backstepping");
+    const auto& controller = static_cast<const BacksteppingController&>(*made);
+    const double t0 = 11.0;  // mid-leg: the reference moves
+    const ReferenceSample r0 = s.reference->Evaluate(t0);
+    StateVector x0 = StateVector::Zero();
+    x0.segment<3>(plant::state::kNorth) = r0.position + Eigen::Vector3d(0.4, -0.3, 0.2);
+    x0.segment<3>(plant::state::kVNorth) = r0.velocity + Eigen::Vector3d(0.3, 0.2, -0.1);
+    x0.segment<3>(plant::state::kRoll) << 0.04, -0.06, r0.yaw + 0.1;
+    x0.segment<3>(plant::state::kRollRate) << 0.08, -0.05, 0.06;
+    x0(plant::state::kFlapLon) = 0.01;
+    x0(plant::state::kFlapLat) = -0.008;
+    // Adaptive states inside their bounds (the projection clamps them there).
+    InternalVector z0 = controller.InitialInternalState(x0, r0);
+    z0(bs::adaptive::kMassEstimate) = 7.0;
+    z0.segment<bs::kNumNetworks>(bs::adaptive::kGammaHat1).setConstant(0.5);
+    z0(bs::adaptive::kHeaveBias) = 2.0;
+    const InputVector u = controller.Output(t0, x0, z0, r0).cwiseMax(-1.0).cwiseMin(1.0);
+    InternalVector z_dot;
+    controller.InternalDerivative(t0, x0, z0, r0, u, &z_dot);
+    // The model the controller differentiates along: its design set, its mass estimate.
+    ParameterVector p = controller.settings().design_parameters;
+    p(plant::parameter::kMass) = z0(0);
+    const PlantModel model(p);
+    // ... and its heave-disturbance estimate, a downward force.
+    auto f = [&](const StateVector& y) {
+      StateVector y_dot = model.Derivative(y, u, WindVector::Zero());
+      y_dot(plant::state::kVDown) += z0(bs::adaptive::kHeaveBias) / z0(bs::adaptive::kMassEstimate);
+      return y_dot;
+    };
+    ControllerSnapshot snapshot;
+    snapshot.time_s = t0;
+    snapshot.state = x0;
+    snapshot.internal = z0;
+    snapshot.reference = r0;
+    snapshot.applied_input = u;
+    snapshot.state_derivative = f(x0);
+    const BacksteppingController::DerivativeReport report = controller.Derivatives(snapshot);
+
+    const double h = 1e-5;
+    auto virtual_controls = [&](double step) {
+      const StateVector x = Rk4Step([&](double, const StateVector& y) { return f(y); }, t0, x0, step);
+      const InternalVector z = z0 + step * z_dot;
+      const BacksteppingController::Evaluation e = controller.Evaluate(x, z, s.reference->Evaluate(t0 + step), &u);
+      BacksteppingController::DerivativeReport::Vector v;
+      v << e.alpha_v, e.alpha_r, e.alpha_psi;
+      return v;
+    };
+    const BacksteppingController::DerivativeReport::Vector numeric =
+        (virtual_controls(h) - virtual_controls(-h)) / (2.0 * h);
+    // The model source's own derivatives with `u` acting (at a sample it iterates on u).
+    const bool model_source = std::string(source) == "model";
+    const BacksteppingController::DerivativeReport::Vector along_model =
+        model_source
+            ? BacksteppingController::DerivativeReport::Vector(controller.Evaluate(x0, z0, r0, &u).model_derivatives)
+            : report.model;
+    for (int i = 0; i < numeric.size(); ++i) {
+      const double tolerance = 1e-5;
+      EXPECT_NEAR(along_model(i), numeric(i), tolerance * std::max(1.0, std::abs(numeric(i))))
+          << source << " " << kVirtualControlDerivativeNames[i];
+    }
+    // Along the same model, the "exact" column (the true state derivative given) agrees.
+    if (!model_source) {
+      EXPECT_LT((report.exact - report.model).norm(), 1e-9 * std::max(1.0, report.model.norm()));
     }
   }
 }

@@ -1,9 +1,10 @@
 // heli derivatives SCENARIO.yaml [--controller NAME] [--summary FILE.json] [--series FILE.csv]
 //                  [--frequency-scales S,S,...] [--set KEY=VALUE ...]
 // What the command filter costs: for every virtual-control derivative, the error of the
-// command-filter estimate and of the analytic derivative against the exact derivative
-// along the trajectory (runtime/derivative_study.h), over a sweep of filter natural
-// frequencies, and the closed-loop tracking with each source.
+// command-filter estimate, of the analytic (design-model) derivative and of the derivative
+// along the full model against the exact derivative along the trajectory
+// (runtime/derivative_study.h), over a sweep of filter natural frequencies, and the
+// closed-loop tracking flown with each source.
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -45,23 +46,35 @@ Json RunJson(const DerivativeRun& run) {
   j["max_yaw_error_rad"] = run.result.metrics.max_yaw_error_rad;
   Json errors;
   for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
-    errors[kVirtualControlDerivativeNames[d]] = {{"filter", ErrorJson(run.filter[d])},
-                                                 {"analytic", ErrorJson(run.analytic[d])}};
+    Json by_source;
+    for (const DerivativeSource source : kDerivativeSourcesStudied) {
+      by_source[DerivativeSourceToString(source)] = ErrorJson(run.error(source, d));
+    }
+    errors[kVirtualControlDerivativeNames[d]] = by_source;
   }
   j["derivative_errors"] = errors;
   return j;
 }
 
-void PrintRun(const char* title, const DerivativeRun& run) {
-  std::printf("\n%s: position rms %.4f m (max %.4f m), yaw rms %.4f rad%s\n", title,
-              run.result.metrics.rms_position_error_m, run.result.metrics.max_position_error_m,
-              run.result.metrics.rms_yaw_error_rad, run.result.diverged ? "  DIVERGED" : "");
-  std::printf("  %-14s %12s %12s %10s   %12s %12s %10s\n", "derivative", "filter rms", "filter max", "relative",
-              "analytic rms", "analytic max", "relative");
+void PrintRun(const DerivativeRun& run) {
+  std::printf(
+      "\nFlown with the %s source: position rms %.4f m (max %.4f m), yaw rms %.4f rad%s\n",
+      DerivativeSourceToString(run.derivatives), run.result.metrics.rms_position_error_m,
+      run.result.metrics.max_position_error_m, run.result.metrics.rms_yaw_error_rad,
+      run.result.diverged ? ("  DIVERGED at " + FormatDouble(run.result.divergence_time_s) + " s").c_str() : "");
+  std::printf("  %-14s", "derivative");
+  for (const DerivativeSource source : kDerivativeSourcesStudied) {
+    const std::string name = DerivativeSourceToString(source);
+    std::printf(" %12s %12s %9s ", (name + " rms").c_str(), (name + " max").c_str(), "relative");
+  }
+  std::printf("\n");
   for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
-    const DerivativeError &f = run.filter[d], &a = run.analytic[d];
-    std::printf("  %-14s %12.4g %12.4g %10.4f   %12.4g %12.4g %10.4f\n", kVirtualControlDerivativeNames[d], f.rms,
-                f.max, f.relative, a.rms, a.max, a.relative);
+    std::printf("  %-14s", kVirtualControlDerivativeNames[d]);
+    for (const DerivativeSource source : kDerivativeSourcesStudied) {
+      const DerivativeError& e = run.error(source, d);
+      std::printf(" %12.4g %12.4g %9.4f ", e.rms, e.max, e.relative);
+    }
+    std::printf("\n");
   }
 }
 
@@ -72,7 +85,7 @@ void Run(const DerivativeArgs& args) {
   }
   const bool series = !args.series.empty();
   std::fprintf(stderr, "derivative study of %s with %s: %zu runs...\n", scenario.name.c_str(), args.controller.c_str(),
-               2 + args.frequency_scales.size());
+               kNumDerivativeSources + args.frequency_scales.size());
   const DerivativeStudy study = StudyDerivatives(scenario, args.controller, args.frequency_scales, series);
   const auto base = MakeScenarioController(scenario, args.controller);
   const auto& settings = static_cast<const BacksteppingController&>(*base).settings();
@@ -81,8 +94,7 @@ void Run(const DerivativeArgs& args) {
       "Virtual-control derivatives of %s: estimates against the exact derivative along the trajectory,\n"
       "window %.2f-%.2f s (relative = rms error / rms exact derivative)\n",
       scenario.name.c_str(), scenario.simulation.metrics_start_s, scenario.simulation.metrics_end_s);
-  PrintRun("Flown with the filter source", study.filter_run);
-  PrintRun("Flown with the analytic source", study.analytic_run);
+  for (const DerivativeRun& run : study.runs) PrintRun(run);
   std::printf("\nFilter natural-frequency sweep (filter source; relative error of the filter estimate)\n");
   std::printf("  %6s %10s %10s %10s", "scale", "wn_V", "wn_R", "wn_psi");
   for (const char* name : kVirtualControlDerivativeNames) std::printf(" %13s", name);
@@ -91,7 +103,9 @@ void Run(const DerivativeArgs& args) {
     const double s = run.filter_frequency_scale;
     std::printf("  %6.3g %10.4g %10.4g %10.4g", s, s * settings.filter_v.natural_frequency_rad_s,
                 s * settings.filter_r.natural_frequency_rad_s, s * settings.filter_psi.natural_frequency_rad_s);
-    for (int d = 0; d < kNumVirtualControlDerivatives; ++d) std::printf(" %13.4f", run.filter[d].relative);
+    for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
+      std::printf(" %13.4f", run.error(DerivativeSource::kFilter, d).relative);
+    }
     std::printf(" %10.4f %10.4f%s\n", run.result.metrics.rms_position_error_m, run.result.metrics.rms_yaw_error_rad,
                 run.result.diverged ? " DIVERGED" : "");
   }
@@ -104,8 +118,9 @@ void Run(const DerivativeArgs& args) {
   out["filter_natural_frequencies_rad_s"] = {{"alpha_v", settings.filter_v.natural_frequency_rad_s},
                                              {"alpha_r", settings.filter_r.natural_frequency_rad_s},
                                              {"alpha_psi", settings.filter_psi.natural_frequency_rad_s}};
-  out["filter_run"] = RunJson(study.filter_run);
-  out["analytic_run"] = RunJson(study.analytic_run);
+  for (const DerivativeRun& run : study.runs) {
+    out[std::string(DerivativeSourceToString(run.derivatives)) + "_run"] = RunJson(run);
+  }
   Json sweep = Json::array();
   for (const DerivativeRun& run : study.frequency_sweep) sweep.push_back(RunJson(run));
   out["frequency_sweep"] = sweep;
@@ -114,21 +129,25 @@ void Run(const DerivativeArgs& args) {
     AtomicFileWriter writer(args.series);
     std::ostream& s = writer.stream();
     s << "# heli derivative series\n# scenario: " << scenario.name << "\ntime[s]";
-    for (const char* source : {"filter_run", "analytic_run"}) {
+    for (const DerivativeRun& run : study.runs) {
       for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
-        for (const char* kind : {"exact", "filter", "analytic"}) {
-          s << "," << source << "_" << kVirtualControlDerivativeNames[d] << "_" << kind;
+        s << "," << DerivativeSourceToString(run.derivatives) << "_run_" << kVirtualControlDerivativeNames[d]
+          << "_exact";
+        for (const DerivativeSource source : kDerivativeSourcesStudied) {
+          s << "," << DerivativeSourceToString(run.derivatives) << "_run_" << kVirtualControlDerivativeNames[d] << "_"
+            << DerivativeSourceToString(source);
         }
       }
     }
     s << "\n";
-    const size_t n = std::min(study.filter_run.time.size(), study.analytic_run.time.size());
+    size_t n = study.runs[0].time.size();
+    for (const DerivativeRun& run : study.runs) n = std::min(n, run.time.size());
     for (size_t k = 0; k < n; ++k) {
-      s << FormatDouble(study.filter_run.time[k]);
-      for (const DerivativeRun* run : {&study.filter_run, &study.analytic_run}) {
+      s << FormatDouble(study.runs[0].time[k]);
+      for (const DerivativeRun& run : study.runs) {
         for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
-          s << "," << FormatDouble(run->exact[d][k]) << "," << FormatDouble(run->filter_series[d][k]) << ","
-            << FormatDouble(run->analytic_series[d][k]);
+          s << "," << FormatDouble(run.exact[d][k]);
+          for (int e = 0; e < kNumDerivativeSources; ++e) s << "," << FormatDouble(run.series[e][d][k]);
         }
       }
       s << "\n";
@@ -141,7 +160,8 @@ void Run(const DerivativeArgs& args) {
 
 void AddDerivativesCommand(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "derivatives", "Accuracy of command-filter and analytic virtual-control derivatives against the exact ones");
+      "derivatives",
+      "Accuracy of command-filter, analytic and full-model virtual-control derivatives against the exact ones");
   auto args = std::make_shared<DerivativeArgs>();
   command->add_option("scenario", args->scenario, "scenario file (YAML)")->required();
   command->add_option("--controller", args->controller, "backstepping controller")->capture_default_str();
