@@ -48,11 +48,13 @@ void Step(benchmark::State& state, const std::string& name, const std::string& d
 
 void BM_StepLeastFilter(benchmark::State& state) { Step(state, "backstepping", "filter"); }
 void BM_StepLeastAnalytic(benchmark::State& state) { Step(state, "backstepping", "analytic"); }
+void BM_StepLeastModel(benchmark::State& state) { Step(state, "backstepping", "model"); }
 void BM_StepFullFilter(benchmark::State& state) { Step(state, "backstepping_full_weights", "filter"); }
 void BM_StepPid(benchmark::State& state) { Step(state, "pid", "filter"); }
 
 BENCHMARK(BM_StepLeastFilter)->Name("BM_ControllerStep/least_parameters_filter");
 BENCHMARK(BM_StepLeastAnalytic)->Name("BM_ControllerStep/least_parameters_analytic");
+BENCHMARK(BM_StepLeastModel)->Name("BM_ControllerStep/least_parameters_model");
 BENCHMARK(BM_StepFullFilter)->Name("BM_ControllerStep/full_weights_filter");
 BENCHMARK(BM_StepPid)->Name("BM_ControllerStep/pid");
 
