@@ -13,6 +13,7 @@ add_library(heli_runtime
   flight_log_writer.cc
   ins_ekf.cc
   linear_modes.cc
+  mass_estimator.cc
   minimum_snap_spline.cc
   nelder_mead.cc
   parameter_set.cc

@@ -19,6 +19,7 @@
 #include "runtime/errors.h"
 #include "runtime/parameter_set.h"
 #include "runtime/plant_model.h"
+#include "runtime/text.h"
 
 namespace heli {
 namespace {
@@ -55,6 +56,14 @@ constexpr double kModelAlphaVDdotStep_s = 1e-4;
 constexpr double kCollectiveSecantStep = 0.01;
 constexpr double kCollectiveForceTolerance = 1e-10;
 constexpr int kMaxCollectiveIterations = 10;
+// Force-balance mass estimator: dF/dw by central differences over +-this vertical wind [m/s].
+constexpr double kWindSensitivityStep_mps = 0.01;
+
+WindVector VerticalWind(double down_mps) {
+  WindVector wind = WindVector::Zero();
+  wind(plant::wind::kWindDown) = down_mps;
+  return wind;
+}
 
 double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -101,13 +110,23 @@ int BacksteppingController::filter_offset() const {
 
 int BacksteppingController::observer_offset() const { return filter_offset() + kNumFilterStates; }
 
-int BacksteppingController::num_internal_states() const {
+int BacksteppingController::heave_bias_index() const {
+  return settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias}
+                                                            : int{bs::kFullWeightHeaveBias};
+}
+
+int BacksteppingController::mass_estimator_offset() const {
   return observer_offset() + (settings_.derivatives == DerivativeSource::kModel ? kNumObserverStates : 0);
 }
 
+int BacksteppingController::num_internal_states() const {
+  return mass_estimator_offset() + (force_balance() ? ForceBalanceEstimator::kNumStates : 0);
+}
+
 BacksteppingController::ModelBelief BacksteppingController::BeliefFrom(const InternalVector& z) const {
-  ModelBelief belief{AdaptiveVector(z), Eigen::Vector3d::Zero()};
+  ModelBelief belief{AdaptiveVector(z), Eigen::Vector3d::Zero(), 0.0};
   if (settings_.derivatives == DerivativeSource::kModel) belief.disturbance_mps2 = z.segment<3>(observer_offset() + 3);
+  if (force_balance()) belief.vertical_wind_mps = z(mass_estimator_offset() + ForceBalanceEstimator::kWindEstimate);
   return belief;
 }
 
@@ -169,6 +188,16 @@ InternalVector BacksteppingController::InitialInternalState(const StateVector& x
   if (settings_.derivatives == DerivativeSource::kModel) {
     z.segment<3>(observer_offset()) = x0.segment<3>(st::kVNorth);  // no disturbance seen yet
   }
+  if (force_balance()) {  // its filters at rest on the first output
+    const double limit = settings_.input_limit;
+    const InputVector u0 = InputsFor(Evaluate(x0, z, r0), x0, BeliefFrom(z)).cwiseMax(-limit).cwiseMin(limit);
+    const double force = ModelUpwardForce(x0, u0, 0.0);
+    const double sensitivity =
+        (ModelUpwardForce(x0, u0, kWindSensitivityStep_mps) - ModelUpwardForce(x0, u0, -kWindSensitivityStep_mps)) /
+        (2.0 * kWindSensitivityStep_mps);
+    z.segment<ForceBalanceEstimator::kNumStates>(mass_estimator_offset()) =
+        ForceBalanceEstimator(settings_.force_balance).InitialState(x0(st::kVDown), force, sensitivity);
+  }
   return z;
 }
 
@@ -198,6 +227,10 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
       InternalVector adaptation = e.adaptation;
       Project(z, &adaptation);
       StopWindup(input, &adaptation);
+      if (force_balance()) {
+        const ForceBalanceEstimator::Rates mass_rates = ForceBalanceRates(x, z, input, nullptr);
+        adaptation(kMassEstimate) = mass_rates.mass_kg_per_s;
+      }
       const Filtered model =
           ModelDerivatives(x, r, belief, filtered, input, adaptation.head<kNumAdaptive>(), &e.model_state_derivative);
       EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e);
@@ -259,11 +292,12 @@ BacksteppingController::Filtered BacksteppingController::AlongArguments(
 StateVector BacksteppingController::ModelStateDerivative(const StateVector& x, const ModelBelief& belief,
                                                          const InputVector& input) const {
   // f(x_hat, u, p_design) with the mass the controller believes, its heave-bias force (down
-  // positive, as in the heave law) and the observed disturbance acceleration, without wind.
+  // positive, as in the heave law), the observed disturbance acceleration and the estimated
+  // vertical wind (no other wind).
   ParameterVector p = settings_.design_parameters;
   const double mass = belief.adapt(bs::adaptive::kMassEstimate);
   p(plant::parameter::kMass) = mass;
-  StateVector x_dot = PlantModel(p).Derivative(x, input, WindVector::Zero());
+  StateVector x_dot = PlantModel(p).Derivative(x, input, VerticalWind(belief.vertical_wind_mps));
   x_dot(st::kVDown) += belief.adapt(bs::adaptive::kHeaveBias) / mass;
   x_dot.segment<3>(st::kVNorth) += belief.disturbance_mps2;
   return x_dot;
@@ -291,7 +325,7 @@ Eigen::Vector2d BacksteppingController::ModelAlphaVDdot(const StateVector& x, co
     later.yaw += dt * r.yaw_rate;
     later.yaw_rate += dt * r.yaw_acceleration;
     later.yaw_acceleration += dt * r.yaw_jerk;
-    const ModelBelief moved{belief.adapt + dt * adaptation_rate, belief.disturbance_mps2};
+    const ModelBelief moved{belief.adapt + dt * adaptation_rate, belief.disturbance_mps2, belief.vertical_wind_mps};
     const StateVector x_moved = x + dt * x_dot;
     // The adaptation rates there (they move fast while the mass adapts), as InternalRates
     // would have them.
@@ -301,6 +335,9 @@ Eigen::Vector2d BacksteppingController::ModelAlphaVDdot(const StateVector& x, co
     InternalVector rates = laws.adaptation;
     Project(InternalVector(moved.adapt), &rates);
     StopWindup(input, &rates);
+    if (force_balance()) {  // the estimator's rates are held over the difference
+      rates(kMassEstimate) = adaptation_rate(kMassEstimate);
+    }
     return ModelAlphaVDot(x_moved, later, moved, input, rates.head<kNumAdaptive>());
   };
   return (along(kModelAlphaVDdotStep_s) - along(-kModelAlphaVDdotStep_s)) / (2.0 * kModelAlphaVDdotStep_s);
@@ -464,7 +501,10 @@ InputVector BacksteppingController::InputsFor(const Evaluation& e, const StateVe
       (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
-  const Eigen::Vector3d body_velocity = R.transpose() * x.segment<3>(st::kVNorth);
+  // Body air velocity: the measured NED velocity less the estimated vertical wind (the
+  // horizontal wind is not known).
+  const Eigen::Vector3d body_velocity =
+      R.transpose() * (x.segment<3>(st::kVNorth) - Eigen::Vector3d(0.0, 0.0, belief.vertical_wind_mps));
   InputVector u;
   // The collective follows the raw heave demand: the thrust floor guards only the
   // divisions of the other laws (in an updraft the demand is below it, even negative).
@@ -511,11 +551,11 @@ InputVector BacksteppingController::Output(double, const StateVector& x, const I
 void BacksteppingController::InternalDerivative(double, const StateVector& x, const InternalVector& z,
                                                 const ReferenceSample& r, const InputVector& applied,
                                                 InternalVector* z_dot) const {
-  InternalRates(Evaluate(x, z, r, &applied), z, applied, z_dot);
+  InternalRates(Evaluate(x, z, r, &applied), x, z, applied, z_dot);
 }
 
-void BacksteppingController::InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
-                                           InternalVector* z_dot) const {
+void BacksteppingController::InternalRates(const Evaluation& e, const StateVector& x, const InternalVector& z,
+                                           const InputVector& applied, InternalVector* z_dot) const {
   z_dot->resize(num_internal_states());
   const int f = filter_offset();
   InternalVector adaptation = e.adaptation;
@@ -537,6 +577,41 @@ void BacksteppingController::InternalRates(const Evaluation& e, const InternalVe
     z_dot->segment<3>(o) = e.model_state_derivative.segment<3>(st::kVNorth) + 2.0 * w * innovation;
     z_dot->segment<3>(o + 3) = w * w * innovation;
   }
+  if (force_balance()) ForceBalanceRates(x, z, applied, z_dot);
+}
+
+double BacksteppingController::ModelUpwardForce(const StateVector& x, const InputVector& input,
+                                                double vertical_wind_mps) const {
+  // m (g - v_down_dot) of f: every vertical force of the model, independent of the mass.
+  const PlantModel model(settings_.design_parameters);
+  const double mass = settings_.design_parameters(plant::parameter::kMass);
+  return mass *
+         (settings_.parameters(kp::kGravity) - model.Derivative(x, input, VerticalWind(vertical_wind_mps))(st::kVDown));
+}
+
+ForceBalanceEstimator::Rates BacksteppingController::ForceBalanceRates(const StateVector& x, const InternalVector& z,
+                                                                       const InputVector& input,
+                                                                       InternalVector* z_dot) const {
+  const ForceBalanceEstimator estimator(settings_.force_balance);
+  const int o = mass_estimator_offset();
+  ForceBalanceEstimator::State state_dot;
+  const Adaptive adapt = AdaptiveVector(z);
+  const double wind = z(o + ForceBalanceEstimator::kWindEstimate);
+  const double force = ModelUpwardForce(x, input, wind);
+  const double sensitivity = (ModelUpwardForce(x, input, wind + kWindSensitivityStep_mps) -
+                              ModelUpwardForce(x, input, wind - kWindSensitivityStep_mps)) /
+                             (2.0 * kWindSensitivityStep_mps);
+  const ForceBalanceEstimator::Rates rates =
+      estimator.Derivative(z.segment<ForceBalanceEstimator::kNumStates>(o), x(st::kVDown), force, sensitivity,
+                           adapt(kMassEstimate), &state_dot);
+  if (z_dot != nullptr) {
+    z_dot->segment<ForceBalanceEstimator::kNumStates>(o) = state_dot;
+    InternalVector adaptation = z_dot->head(filter_offset());
+    adaptation(kMassEstimate) = rates.mass_kg_per_s;
+    Project(z, &adaptation);  // the mass bounds hold for this estimator too
+    z_dot->head(filter_offset()) = adaptation;
+  }
+  return rates;
 }
 
 void BacksteppingController::StopWindup(const InputVector& applied, InternalVector* rates) const {
@@ -550,8 +625,7 @@ void BacksteppingController::StopWindup(const InputVector& applied, InternalVect
   const bool frozen[bs::kNumNetworks] = {cyclic, cyclic, collective, pedal};
   if (collective) {
     (*rates)(kMassEstimate) = std::min((*rates)(kMassEstimate), 0.0);
-    (*rates)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias}
-                                                                : int{bs::kFullWeightHeaveBias}) = 0.0;
+    (*rates)(heave_bias_index()) = 0.0;
   }
   for (int i = 0; i < bs::kNumNetworks; ++i) {
     if (!frozen[i]) continue;
@@ -570,7 +644,7 @@ BacksteppingController::DerivativeReport BacksteppingController::Derivatives(con
 BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(const ControllerSnapshot& s,
                                                                                 const Evaluation& e) const {
   InternalVector z_dot;
-  InternalRates(e, s.internal, s.applied_input, &z_dot);
+  InternalRates(e, s.state, s.internal, s.applied_input, &z_dot);
   const int f = filter_offset();
   DerivativeReport d;
   d.value << e.alpha_v, e.alpha_r, e.alpha_psi;
@@ -641,6 +715,14 @@ void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* 
   row->Add("thrust_demand", "N", e.thrust_demand);
   row->Add("mass_estimate", "kg", internal(kMassEstimate));
   row->Add("heave_bias", "N", naming ? 0.0 : AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias));
+  // The force-balance estimator's excitation measure and whether the mass adapts (the
+  // Lyapunov law always adapts).
+  const ForceBalanceEstimator::Rates mass_rates =
+      naming || !force_balance() ? ForceBalanceEstimator::Rates{}
+                                 : ForceBalanceRates(s.state, s.internal, s.applied_input, nullptr);
+  row->Add("mass_excitation", "1", mass_rates.excitation);
+  row->Add("vertical_wind_estimate", "m/s", naming ? 0.0 : BeliefFrom(s.internal).vertical_wind_mps);
+  row->Add("mass_adapting", "1", force_balance() ? (mass_rates.adapting ? 1.0 : 0.0) : 1.0);
   const bool least = settings_.networks == NetworkKind::kLeastParameter;
   for (int i = 0; i < bs::kNumNetworks; ++i) {
     double value = 0.0;
@@ -677,6 +759,28 @@ namespace {
 
 bool IsDesignModelParameter(int i) {
   return i >= bs::kDesignModelOffset;  // the design-model block closes the parameter list
+}
+
+// The mass estimator and its options (optional gains; the paper's Lyapunov law by default).
+void LoadMassEstimator(const ControllerGains& g, BacksteppingSettings* s) {
+  const std::string name = g.Text("mass_estimator", MassEstimatorToString(s->mass_estimator));
+  if (!StringToMassEstimator(name, &s->mass_estimator)) {
+    throw InputError(g.Where("mass_estimator") + ": " + g.KeyPath("mass_estimator") + ": unknown mass estimator '" +
+                     name + "'; expected one of " + JoinNames(MassEstimatorNames()));
+  }
+  ForceBalanceOptions& o = s->force_balance;
+  o.filter_time_constant_s = g.Number("mass_filter_time_constant_s", o.filter_time_constant_s);
+  o.excitation_time_constant_s = g.Number("mass_excitation_time_constant_s", o.excitation_time_constant_s);
+  o.excitation_threshold = g.Number("mass_excitation_threshold", o.excitation_threshold);
+  o.forgetting_per_s = g.Number("mass_forgetting_per_s", o.forgetting_per_s);
+  o.force_noise_n = g.Number("mass_force_noise_n", o.force_noise_n);
+  o.adaptation_rate_per_s = g.Number("mass_adaptation_rate_per_s", o.adaptation_rate_per_s);
+  o.wind_gain_per_s = g.Number("vertical_wind_gain_per_s", o.wind_gain_per_s);
+  o.initial_mass_std_kg = g.Number("mass_initial_std_kg", o.initial_mass_std_kg);
+  o.max_mass_std_kg = g.Number("mass_max_std_kg", o.max_mass_std_kg);
+  o.initial_wind_std_mps = g.Number("vertical_wind_initial_std_mps", o.initial_wind_std_mps);
+  o.gravity_mps2 = s->parameters(kp::kGravity);
+  CheckForceBalanceOptions(o);
 }
 
 BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerContext& context, NetworkKind networks) {
@@ -721,6 +825,7 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
   s.design_parameters = context.design_parameters;
   s.disturbance_observer_bandwidth_rad_s =
       g.Number("disturbance_observer_bandwidth_rad_s", s.disturbance_observer_bandwidth_rad_s);
+  LoadMassEstimator(g, &s);
   s.initial_mass_estimate_kg = g.Number("initial_mass_estimate_kg");
   s.min_mass_estimate_kg = g.Number("min_mass_estimate_kg");
   s.max_mass_estimate_kg = g.Number("max_mass_estimate_kg");

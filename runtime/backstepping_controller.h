@@ -49,6 +49,7 @@
 #include "runtime/controller.h"
 #include "runtime/controller_registry.h"
 #include "runtime/controller_types.h"
+#include "runtime/mass_estimator.h"
 #include "runtime/plant_types.h"
 
 namespace heli {
@@ -84,6 +85,11 @@ struct BacksteppingSettings {
   // Model source: bandwidth of the disturbance observer on the velocity [rad/s] (what f
   // misses, wind first, enters the derivatives through it).
   double disturbance_observer_bandwidth_rad_s = 2.0;
+  // The mass estimate: the paper's Lyapunov law, or the force-balance least squares that
+  // keeps a heave disturbance (the heave-bias state) apart and adapts the mass only under
+  // vertical excitation (runtime/mass_estimator.h).
+  MassEstimator mass_estimator = MassEstimator::kLyapunov;
+  ForceBalanceOptions force_balance;
 };
 
 class BacksteppingController : public Controller {
@@ -143,8 +149,17 @@ class BacksteppingController : public Controller {
  private:
   // d/dt of the internal states from an evaluation of the laws at (x, z): the adaptive
   // laws with projection and anti-windup, and the command filters.
-  void InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
+  void InternalRates(const Evaluation& e, const StateVector& x, const InternalVector& z, const InputVector& applied,
                      InternalVector* z_dot) const;
+  // Force-balance mass estimator: its states' offset, the full model's upward force at x
+  // with `input` in a vertical wind [N], and the rates of m_hat and of its states (into
+  // `z_dot` when non-null).
+  int mass_estimator_offset() const;
+  int heave_bias_index() const;  // of the internal states
+  bool force_balance() const { return settings_.mass_estimator == MassEstimator::kForceBalance; }
+  double ModelUpwardForce(const StateVector& x, const InputVector& input, double vertical_wind_mps) const;
+  ForceBalanceEstimator::Rates ForceBalanceRates(const StateVector& x, const InternalVector& z,
+                                                 const InputVector& input, InternalVector* z_dot) const;
   DerivativeReport DerivativesFor(const ControllerSnapshot& snapshot, const Evaluation& e) const;
   // The adaptation's projection onto the bounds, and its anti-windup against `applied`.
   void Project(const InternalVector& z, InternalVector* adaptation) const;
@@ -175,6 +190,7 @@ class BacksteppingController : public Controller {
   struct ModelBelief {
     Adaptive adapt;
     Eigen::Vector3d disturbance_mps2;
+    double vertical_wind_mps;  // force-balance mass estimator's wind estimate, down positive
   };
   ModelBelief BeliefFrom(const InternalVector& z) const;
   int observer_offset() const;

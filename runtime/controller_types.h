@@ -21,4 +21,13 @@ bool StringToDerivativeSource(const std::string& name, DerivativeSource* source)
 // Every name StringToDerivativeSource accepts, in declaration order.
 std::vector<std::string> DerivativeSourceNames();
 
+// How the backstepping controller estimates the mass: the paper's Lyapunov law (the heave
+// and position errors drive m_hat), or the force-balance least squares with a separate heave
+// disturbance, the mass adapted only under vertical excitation (runtime/mass_estimator.h).
+enum class MassEstimator { kLyapunov, kForceBalance };
+
+const char* MassEstimatorToString(MassEstimator estimator);
+bool StringToMassEstimator(const std::string& name, MassEstimator* estimator);
+std::vector<std::string> MassEstimatorNames();
+
 }  // namespace heli
