@@ -6,6 +6,7 @@ add_library(heli_runtime
   atomic_file.cc
   backstepping_controller.cc
   controller_registry.cc
+  controller_tuning.cc
   controller_types.cc
   csv_table.cc
   data_directory.cc
@@ -15,9 +16,9 @@ add_library(heli_runtime
   linear_modes.cc
   minimum_snap_spline.cc
   nelder_mead.cc
+  parallel_for.cc
   parameter_set.cc
   pid_controller.cc
-  pid_tuning.cc
   plant_model.cc
   reference_trajectory.cc
   rotor_state_observer.cc
@@ -34,7 +35,7 @@ add_library(heli::runtime ALIAS heli_runtime)
 set_target_properties(heli_runtime PROPERTIES EXPORT_NAME runtime)
 target_link_libraries(heli_runtime
   PUBLIC heli_generated Eigen3::Eigen
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp Threads::Threads)
 heli_warnings(heli_runtime)
 target_compile_definitions(heli_runtime PRIVATE
   HELI_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"

@@ -55,13 +55,30 @@ class ControllerGains {
   std::string KeyPath(const std::string& key) const;
   // Throws for every gain the controller did not read (a misspelt gain is an error).
   void RejectUnused() const;
+  // The gains files read, in order (resolved paths).
+  const std::vector<std::string>& files() const { return files_; }
+  // A copy with gain `key` set to `value` (a tuner's candidate), replacing any entry; its
+  // messages name `source` as where the value came from.
+  ControllerGains WithNumber(const std::string& key, double value, const std::string& source) const;
 
  private:
   struct Entry;
   const Entry& Require(const std::string& key) const;
   std::string where_;  // for "missing gain" messages
+  std::vector<std::string> files_;
   std::map<std::string, std::shared_ptr<const Entry>> entries_;
   mutable std::map<std::string, bool> used_;
+};
+
+// One free parameter of a controller's tuning (runtime/controller_tuning.h): the gains-file
+// keys it sets (several: a group sharing one value, such as the x and y loops), the bounds
+// of that value in the keys' unit, and whether the search moves on its logarithm (gains
+// spanning decades; bounds > 0) or on the value itself.
+struct TunableGain {
+  std::string name;               // for reports: the first key, or the group's name
+  std::vector<std::string> keys;  // gains-file keys; every one takes the value
+  double lower = 0.0, upper = 0.0;
+  bool log_scale = true;
 };
 
 using ControllerFactory =
@@ -71,11 +88,16 @@ struct ControllerEntry {
   std::string name;
   std::string description;
   ControllerFactory make;
-  bool uses_derivative_source = false;  // reads ControllerContext::derivatives
+  bool uses_derivative_source = false;     // reads ControllerContext::derivatives
+  std::vector<TunableGain> tunable_gains;  // empty: `heli tune` refuses the controller
 };
 
 // Every controller the toolchain ships.
 const std::vector<ControllerEntry>& ControllerCatalog();
+
+// The shipped controller `name`; throws InputError for an unknown name (listing the known
+// ones).
+const ControllerEntry& FindController(const std::string& name);
 
 // True if the shipped controller `name` reads ControllerContext::derivatives.
 bool UsesDerivativeSource(const std::string& name);

@@ -27,6 +27,8 @@ constexpr double kMaxDelay_s = 10.0;
 // Control samples in one run, at most (a day at 100 Hz fits): a tiny control period must
 // be an error, not a run that never ends.
 constexpr double kMaxControlSteps = 1.0e7;
+// Largest broken-loop gain at the plant input a scenario may ask for (20 dB).
+constexpr double kMaxLoopGain = 10.0;
 // Turbulence seeds are 31-bit, so that every seed is also a valid YAML integer everywhere.
 constexpr int kMaxSeed = std::numeric_limits<std::int32_t>::max();
 
@@ -364,7 +366,7 @@ void LoadSimulationOptions(const ScenarioReader& r, const YAML::Node& root, Simu
   const std::string& path = r.path();
   SimulationOptions& sim = *options;
   if (const YAML::Node n = root["simulation"]) {
-    r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s"});
+    r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s", "loop_gain"});
     sim.control_period_s =
         r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true, sim.duration_s);
     if (n["plant_substeps"]) {
@@ -377,6 +379,7 @@ void LoadSimulationOptions(const ScenarioReader& r, const YAML::Node& root, Simu
     }
     sim.input_limit = r.NumberOr(n, "simulation", "input_limit", sim.input_limit, 0.0, true, 1.0);
     sim.input_delay_s = r.NumberOr(n, "simulation", "input_delay_s", 0.0, 0.0, false, kMaxDelay_s);
+    sim.loop_gain = r.NumberOr(n, "simulation", "loop_gain", 1.0, 0.0, true, kMaxLoopGain);
   }
   if (const YAML::Node n = root["envelope"]) {
     const std::string k = "envelope";
@@ -453,6 +456,15 @@ void LoadMetricsWindow(const ScenarioReader& r, const YAML::Node& root, Simulati
   }
 }
 
+// The plant (the truth) trimmed on the reference's velocity and heading at t = 0.
+TrimResult TrimAtReferenceStart(const Scenario& s) {
+  const ReferenceSample r0 = s.reference->Evaluate(0.0);
+  TrimCondition condition;
+  condition.velocity_ned_mps = r0.velocity;
+  condition.yaw_rad = r0.yaw;
+  return SolveTrim(PlantModel(s.parameters.values), condition);
+}
+
 // `initial_state:` trimmed on the reference's start and/or given state by state.
 void LoadInitialState(const ScenarioReader& r, const YAML::Node& root, Scenario* scenario) {
   const std::string& path = r.path();
@@ -463,11 +475,7 @@ void LoadInitialState(const ScenarioReader& r, const YAML::Node& root, Scenario*
   r.Keys(initial, "initial_state", keys);
   const ReferenceSample r0 = s.reference->Evaluate(0.0);
   if (initial["trim"] && ReadBool(path, initial["trim"], "initial_state.trim")) {
-    TrimCondition condition;
-    condition.velocity_ned_mps = r0.velocity;
-    condition.yaw_rad = r0.yaw;
-    const TrimResult trim = SolveTrim(PlantModel(s.parameters.values), condition);
-    s.initial_state = trim.state;
+    s.initial_state = TrimAtReferenceStart(s).state;
   }
   s.initial_state.segment<3>(plant::state::kNorth) = r0.position;
   for (int i = 0; i < kNumStates; ++i) {
@@ -499,6 +507,8 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   LoadController(r, root, &s);
   LoadMetricsWindow(r, root, &sim);
   LoadInitialState(r, root, &s);
+  // The loop gain scales the command's deviation from the trim at the start.
+  if (sim.loop_gain != 1.0) sim.loop_gain_trim_input = TrimAtReferenceStart(s).input;
   return s;
 }
 
@@ -544,20 +554,28 @@ SimulationResult SimulateScenario(const Scenario& scenario, const Controller& co
                   scenario.simulation, recorder);
 }
 
-std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name) {
-  const std::string chosen = name.empty() ? scenario.controller_name : name;
+ControllerGains ScenarioControllerGains(const Scenario& scenario, const std::string& name) {
+  // A copy per controller built: the gains record which keys were read, and a scenario
+  // may build controllers from several threads.
+  const auto found = scenario.controller_gains.find(name);
+  return found != scenario.controller_gains.end()
+             ? found->second
+             : ControllerGains::Load(scenario.path, YAML::Node(), "controller.gains." + name);
+}
+
+std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name,
+                                                   const ControllerGains& gains) {
   ControllerContext context;
   context.control_period_s = scenario.simulation.control_period_s;
   context.input_limit = scenario.simulation.input_limit;
   context.design_parameters = scenario.design_parameters.values;
   context.derivatives = scenario.derivatives;
-  // A copy per controller built: the gains record which keys were read, and a scenario
-  // may build controllers from several threads.
-  const auto found = scenario.controller_gains.find(chosen);
-  const ControllerGains gains = found != scenario.controller_gains.end()
-                                    ? found->second
-                                    : ControllerGains::Load(scenario.path, YAML::Node(), "controller.gains." + chosen);
-  return MakeController(chosen, gains, context);
+  return MakeController(name, gains, context);
+}
+
+std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name) {
+  const std::string chosen = name.empty() ? scenario.controller_name : name;
+  return MakeScenarioController(scenario, chosen, ScenarioControllerGains(scenario, chosen));
 }
 
 }  // namespace heli

@@ -62,4 +62,12 @@ SimulationResult SimulateScenario(const Scenario& scenario, const Controller& co
 // from controller.gains.<name>.
 std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name = "");
 
+// The gains of controller `name` in the scenario (controller.gains.<name>; none given:
+// empty gains, which a controller needing gains reports), a copy.
+ControllerGains ScenarioControllerGains(const Scenario& scenario, const std::string& name);
+
+// Controller `name` built for the scenario with `gains` instead of its own.
+std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name,
+                                                   const ControllerGains& gains);
+
 }  // namespace heli

@@ -229,6 +229,9 @@ class ClosedLoopRun {
     if (!(o.input_delay_s >= 0.0) || !std::isfinite(o.input_delay_s)) {
       throw InputError("simulation: input_delay_s must be a finite number >= 0 s");
     }
+    if (!(o.loop_gain > 0.0) || !std::isfinite(o.loop_gain) || !o.loop_gain_trim_input.allFinite()) {
+      throw InputError("simulation: loop_gain must be a finite number > 0, with a finite trim input");
+    }
     CheckActuatorOptions(o.actuators);
     const double h = o.control_period_s / o.plant_substeps;
     if (h * servos_.fastest_mode_per_s() > kMaxServoStepProduct) {
@@ -265,20 +268,30 @@ class ClosedLoopRun {
       return false;
     }
     commanded_ = command.cwiseMax(-options_.input_limit).cwiseMin(options_.input_limit);
+    actuator_command_ = ThroughLoopGain(commanded_);
     if (ideal_actuators_) {
-      held_ = commanded_;
+      held_ = actuator_command_;
     } else {
-      delay_.Push(t, commanded_);
-      if (first_sample_ && ns_ > 0) y_.segment(kNumStates, ns_) = servos_.InitialState(commanded_).head(ns_);
+      delay_.Push(t, actuator_command_);
+      if (first_sample_ && ns_ > 0) y_.segment(kNumStates, ns_) = servos_.InitialState(actuator_command_).head(ns_);
       held_ = servos_.Output(y_.segment(kNumStates, ns_), delay_.Value(t));
     }
     if (estimation_ && first_sample_ && !Estimate(t, x)) return false;
     first_sample_ = false;
     const TrackingErrors errors = ErrorsAt(x, r);
-    metrics_.AddSample(t, errors, commanded_);
+    metrics_.AddSample(t, errors, actuator_command_);
     if (estimation_ && metrics_.InWindow(t)) estimation_->AddToMetrics(x);
     if (recorder_ != nullptr) Record(t, x, z, r, command, errors);
     return true;
+  }
+
+  // What the actuators receive of the saturated command u: u itself, or with a loop gain k
+  // u_trim + k (u - u_trim), saturated.
+  InputVector ThroughLoopGain(const InputVector& u) const {
+    if (options_.loop_gain == 1.0) return u;
+    const InputVector& trim = options_.loop_gain_trim_input;
+    const InputVector gained = trim + options_.loop_gain * (u - trim);
+    return gained.cwiseMax(-options_.input_limit).cwiseMin(options_.input_limit);
   }
 
   // The sensors at t read the true state and its derivative under the inputs held_; the
@@ -337,7 +350,7 @@ class ClosedLoopRun {
   // run diverged (reported at t_next, the next sample's time).
   bool Integrate(double t, double t_next) {
     const double h = options_.control_period_s / options_.plant_substeps;
-    InputVector delayed = commanded_;  // the command at the servos (after the delay)
+    InputVector delayed = actuator_command_;  // the command at the servos (after the delay)
     const bool reads_estimate = estimation_ && estimation_->estimates();
     auto derivative = [&](double time, const SimVector& state) {
       SimVector dy(kNumStates + ns_ + nz_);
@@ -413,8 +426,9 @@ class ClosedLoopRun {
   SimVector y_;
   double inflow_ = 0.0;  // warm start of the inflow solve
   bool first_sample_ = true;
-  InputVector commanded_ = InputVector::Zero();  // the controller's saturated command
-  InputVector held_ = InputVector::Zero();       // inputs acting on the plant at the sample
+  InputVector commanded_ = InputVector::Zero();         // the controller's saturated command
+  InputVector actuator_command_ = InputVector::Zero();  // what the actuators receive (loop gain)
+  InputVector held_ = InputVector::Zero();              // inputs acting on the plant at the sample
   std::vector<double> row_;
   std::unique_ptr<StateEstimation> estimation_;  // null: the controller reads the truth, no sensors
   StateVector seen_ = StateVector::Zero();       // what the controller read at the last sample

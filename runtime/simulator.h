@@ -61,6 +61,13 @@ struct SimulationOptions {
   // to each channel's own delay (0: the inputs act from the sample at which they are
   // computed).  Exact: an RK4 step is split where a delayed command switches.
   double input_delay_s = 0.0;
+  // Broken-loop gain at the plant input (the classical gain-margin test): the actuators
+  // receive u_trim + loop_gain (u - u_trim), saturated again to the input limit, instead
+  // of the controller's saturated command u; the controller (its integrators, filters and
+  // anti-windup) still sees its own u.  1 (default): u itself, bit for bit.  The metrics
+  // count the input the actuators receive.  docs/simulator.md.
+  double loop_gain = 1.0;
+  InputVector loop_gain_trim_input = InputVector::Zero();  // u_trim [1], e.g. the trim at the start
   // Servos, rate limits and per-channel delays between the controller and the plant
   // (runtime/actuators.h); ideal by default.
   ActuatorOptions actuators;

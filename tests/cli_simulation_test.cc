@@ -1,6 +1,6 @@
-// `heli sim`, `heli gust-sweep` and `heli tune-pid` end to end: the log has one row per
-// control step with names and units, the summary has the documented keys, the sweep is
-// the same on one core as on two, and tuning lowers the cost.
+// `heli sim` and `heli gust-sweep` end to end: the log has one row per control step with
+// names and units, the summary has the documented keys, and the sweep is the same on one
+// core as on two.  (`heli tune`: tests/controller_tuning_test.cc.)
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,7 +10,6 @@
 #include <string>
 
 #include "runtime/csv_table.h"
-#include "runtime/pid_tuning.h"
 #include "runtime/scenario.h"
 #include "tests/support/source_paths.h"
 #include "tests/support/test_files.h"
@@ -143,25 +142,6 @@ TEST(CliSimulationTest, GustSweepRefusesAbsurdJobCounts) {
                     " --from 0 --to 1 --step 1 --jobs 100000 --json " + out),
             1);  // a usage error (CLI11 validator)
   EXPECT_FALSE(std::ifstream(out).good());
-}
-
-TEST(CliSimulationTest, TuningLowersTheCost) {
-  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"),
-                                  {"events=[]", "duration_s=20", "controller.gains.pid.file=gains/pid_start.yaml"});
-  const PidGains start = static_cast<const PidController&>(*MakeScenarioController(s, "pid")).gains();
-  PidTuningOptions options;
-  options.max_evaluations = 40;
-  const PidTuningResult r = TunePid(s, start, options);
-  EXPECT_LT(r.tuned_cost, r.start_cost);
-  EXPECT_FALSE(r.tuned_run.diverged);
-  EXPECT_DOUBLE_EQ(r.tuned.collective_trim, start.collective_trim);        // not tuned
-  EXPECT_DOUBLE_EQ(r.tuned.kp_x / start.kp_x, r.tuned.kp_y / start.kp_y);  // tied groups
-  // The gains file round-trips through the loader.
-  const std::string path = TempPath("tuned_pid.yaml");
-  std::ofstream(path) << PidGainsYaml(r.tuned, {"test"});
-  const Scenario reloaded =
-      LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"controller.gains.pid.file=" + path});
-  EXPECT_EQ(static_cast<const PidController&>(*MakeScenarioController(reloaded, "pid")).gains().kd_yaw, r.tuned.kd_yaw);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ add_executable(heli
   simulation/sim_command.cc
   simulation/simulation_json.cc
   simulation/trim_command.cc
-  simulation/tune_pid_command.cc
+  simulation/tune_command.cc
   identification/check_log_command.cc
   identification/cli_support.cc
   identification/identify_command.cc

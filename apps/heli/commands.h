@@ -14,7 +14,7 @@ void AddSimulationCommands(CLI::App& app);
 void AddModelInfoCommand(CLI::App& app);
 void AddTrimCommand(CLI::App& app);
 void AddSimCommand(CLI::App& app);
-void AddTunePidCommand(CLI::App& app);
+void AddTuneCommand(CLI::App& app);
 void AddGustSweepCommand(CLI::App& app);
 void AddDerivativesCommand(CLI::App& app);
 

@@ -12,7 +12,6 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "apps/heli/commands.h"
@@ -20,6 +19,7 @@
 #include "runtime/atomic_file.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/parallel_for.h"
 #include "runtime/scenario.h"
 
 namespace heli {
@@ -36,9 +36,6 @@ struct SweepArgs {
   double max_position_error_m = 3.0;
   double max_yaw_error_rad = 0.35;
 };
-
-// Threads of a sweep, at most: more cannot help and the system may refuse them.
-constexpr int kMaxJobs = 256;
 
 struct Run {
   double magnitude = 0.0;
@@ -72,37 +69,25 @@ std::vector<Run> PrepareRuns(const SweepArgs& args, Scenario* base) {
 // Flies the runs on `args.jobs` threads (0: one per core), printing each as it ends.
 void FlyRuns(const SweepArgs& args, std::vector<Run>* sweep) {
   std::vector<Run>& runs = *sweep;
-  const int wanted = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = std::max(1, std::min(wanted, static_cast<int>(runs.size())));  // no idle threads
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   std::mutex output;
-  std::vector<std::string> errors(runs.size());
-  auto worker = [&] {
-    for (int i = next++; i < static_cast<int>(runs.size()); i = next++) {
-      Run& run = runs[i];
-      try {
-        const std::unique_ptr<Controller> controller = MakeScenarioController(run.scenario, args.controller);
-        run.result = SimulateScenario(run.scenario, *controller);
-      } catch (const std::exception& e) {
-        errors[i] = e.what();
-        continue;
-      }
-      const TrackingMetrics& m = run.result.metrics;
-      run.passed = !run.result.diverged && m.max_position_error_m <= args.max_position_error_m &&
-                   m.max_yaw_error_rad <= args.max_yaw_error_rad;
-      const std::lock_guard<std::mutex> lock(output);
-      std::fprintf(
-          stderr, "[%d/%zu] gust %5.2f m/s: %s  position max %.3f m, yaw max %.3f rad%s\n", ++done, runs.size(),
-          run.magnitude, run.passed ? "meets   " : "fails   ", m.max_position_error_m, m.max_yaw_error_rad,
-          run.result.diverged ? ("  DIVERGED at " + std::to_string(run.result.divergence_time_s) + " s").c_str() : "");
+  ParallelFor(static_cast<int>(runs.size()), args.jobs, [&](int i) {
+    Run& run = runs[i];
+    try {
+      const std::unique_ptr<Controller> controller = MakeScenarioController(run.scenario, args.controller);
+      run.result = SimulateScenario(run.scenario, *controller);
+    } catch (const std::exception& e) {
+      throw NumericalError("gust " + FormatDouble(run.magnitude) + " m/s: " + e.what());
     }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
-  for (size_t i = 0; i < runs.size(); ++i) {
-    if (!errors[i].empty()) throw NumericalError("gust " + FormatDouble(runs[i].magnitude) + " m/s: " + errors[i]);
-  }
+    const TrackingMetrics& m = run.result.metrics;
+    run.passed = !run.result.diverged && m.max_position_error_m <= args.max_position_error_m &&
+                 m.max_yaw_error_rad <= args.max_yaw_error_rad;
+    const std::lock_guard<std::mutex> lock(output);
+    std::fprintf(
+        stderr, "[%d/%zu] gust %5.2f m/s: %s  position max %.3f m, yaw max %.3f rad%s\n", ++done, runs.size(),
+        run.magnitude, run.passed ? "meets   " : "fails   ", m.max_position_error_m, m.max_yaw_error_rad,
+        run.result.diverged ? ("  DIVERGED at " + std::to_string(run.result.divergence_time_s) + " s").c_str() : "");
+  });
 }
 
 // The largest magnitude up to which every run met the criterion (NaN if none).

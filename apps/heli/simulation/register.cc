@@ -7,7 +7,7 @@ void AddSimulationCommands(CLI::App& app) {
   AddModelInfoCommand(app);
   AddTrimCommand(app);
   AddSimCommand(app);
-  AddTunePidCommand(app);
+  AddTuneCommand(app);
   AddGustSweepCommand(app);
   AddDerivativesCommand(app);
 }
