@@ -49,7 +49,7 @@ controller:
   name: pid
   derivatives: filter
   gains:
-    pid: {file: gains/pid.yaml}
+    pid: {file: [gains/pid.yaml, gains/pid_robust.yaml]}   # retuned under the margins (docs/tuning.md)
     backstepping: {file: gains/backstepping.yaml}
     backstepping_full_weights: {file: [gains/backstepping.yaml, gains/full_weights.yaml]}
 metrics:

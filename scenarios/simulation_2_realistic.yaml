@@ -55,7 +55,7 @@ controller:
   name: pid
   derivatives: filter
   gains:
-    pid: {file: gains/pid.yaml}
+    pid: {file: [gains/pid.yaml, gains/pid_robust.yaml]}   # retuned under the margins (docs/tuning.md)
     backstepping:               # the paper's adaptive constants of simulation 2 (Sect. 5.2)
       file: gains/backstepping.yaml
       epsilon_1: 0.5

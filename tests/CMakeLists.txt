@@ -31,6 +31,7 @@ heli_add_test(state_estimation_test)
 heli_add_test(scenario_test)
 heli_add_test(cli_simulation_test)
 heli_add_test(controller_tuning_test)
+heli_add_test(robust_gains_test)
 heli_add_test(backstepping_derivatives_test)
 heli_add_test(backstepping_controller_test)
 target_compile_definitions(parameter_set_test PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
@@ -39,7 +40,7 @@ add_dependencies(parameter_set_test heli)
 add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_ci_test.sh)
 
 # Tests that read shipped files (scenarios/, params/) get the source tree's path.
-foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test backstepping_derivatives_test
+foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test robust_gains_test backstepping_derivatives_test
         backstepping_controller_test generated_tables_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -131,8 +131,13 @@ std::vector<std::string> GainsFileComment(const TuneArgs& args, const TuningProb
       "J " + FormatNumber(r.start.cost, 6) + " -> " + FormatNumber(r.tuned.cost, 6) + " in " +
           std::to_string(r.evaluations) + " candidates x " + std::to_string(problem.simulations_per_candidate()) +
           " simulations, " + FormatNumber(r.wall_time_s, 3) + " s wall.",
-      "The tuned gains, scenario by scenario and margin case by margin case (position / yaw rms,",
-      "saturated fraction of lat/lon/col/ped, verdict):"};
+      "Margin cases (a case fails if it diverges or saturates more than " +
+          FormatNumber(100 * args.options.margin_max_saturated_fraction) + " % of its samples):"};
+  for (const MarginCase& m : MakeMarginCases(args.margins, args.margin, Scenario{})) {
+    lines.push_back("  " + m.name + ": " + m.description);
+  }
+  lines.push_back("The tuned gains, scenario by scenario and case by case (position / yaw rms,");
+  lines.push_back("saturated fraction of lat/lon/col/ped, verdict):");
   for (const TuningCaseResult& c : r.tuned.cases) {
     const SimulationResult& run = c.run;
     lines.push_back("  " + c.scenario + " " + (c.margin.empty() ? "nominal" : c.margin) + ": " +
