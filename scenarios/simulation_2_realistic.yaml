@@ -1,6 +1,8 @@
 # Simulation 2 of Zhou et al. 2017 in the loop a real helicopter flies (issue 9): the
-# manoeuvre, events and gains of scenarios/simulation_2.yaml, untouched and untuned,
-# with servos, delay, sensors, the EKF and a wrong design model.  docs/scenarios.md and
+# manoeuvre and events of scenarios/simulation_2.yaml with servos, delay, sensors, the EKF
+# and a wrong design model.  The PID flies its robust gains (gains/pid_robust.yaml, retuned
+# under the margins of docs/tuning.md, layered on the paper's gains/pid.yaml); the paper's
+# gains: --set 'controller.gains.pid.file=gains/pid.yaml'.  docs/scenarios.md and
 # docs/estimator.md document every key.
 name: simulation_2_realistic
 description: >-

@@ -136,6 +136,14 @@ std::vector<std::string> GainsFileComment(const TuneArgs& args, const TuningProb
   for (const MarginCase& m : MakeMarginCases(args.margins, args.margin, Scenario{})) {
     lines.push_back("  " + m.name + ": " + m.description);
   }
+  std::vector<std::string> failed;
+  for (const TuningCaseResult& c : r.tuned.cases) {
+    if (!c.passed || c.verdict != "ok") failed.push_back(c.scenario + " " + (c.margin.empty() ? "nominal" : c.margin));
+  }
+  if (!failed.empty()) {
+    lines.push_back("NOT MET: " + std::to_string(failed.size()) + " of " + std::to_string(r.tuned.cases.size()) +
+                    " cases fail or saturate beyond their limit (" + JoinNames(failed) + ").");
+  }
   lines.push_back("The tuned gains, scenario by scenario and case by case (position / yaw rms,");
   lines.push_back("saturated fraction of lat/lon/col/ped, verdict):");
   for (const TuningCaseResult& c : r.tuned.cases) {
