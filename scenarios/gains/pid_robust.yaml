@@ -1,7 +1,13 @@
 # Gains of pid tuned by heli tune (docs/tuning.md); layer this file on scenarios/gains/pid.yaml (only the tuned keys are here).
 # Produced by: heli tune scenarios/simulation_1.yaml scenarios/simulation_2.yaml scenarios/figure_eight_3mps.yaml scenarios/simulation_1_realistic.yaml scenarios/simulation_2_realistic.yaml --controller pid --evaluations 300 --yaw-weight 1 --input-rate-weight 0.1 --saturation-weight 100 --max-saturated-fraction 0.01 --margin-max-saturated-fraction 0.05 --gain-range 5 --margins loop_gain,delay,servos,sensors_ekf,design_model
-# J 3963.1 -> 2.44637 in 300 candidates x 20 simulations, 229 s wall.
-# The tuned gains, scenario by scenario and margin case by margin case (position / yaw rms,
+# J 3963.1 -> 2.44637 in 300 candidates x 20 simulations, 285 s wall.
+# Margin cases (a case fails if it diverges or saturates more than 5 % of its samples):
+#   loop_gain: loop gain x2 at the plant input
+#   delay: +40 ms input delay
+#   servos: servos typical_digital_servo
+#   sensors_ekf: sensors typical_small_helicopter and the EKF
+#   design_model: design model {inertia_xx: 1.15, inertia_yy: 0.85, inertia_zz: 1.1, rotor_time_constant: 0.8, lon_linkage_gain: 1.15, lat_linkage_gain: 0.85}
+# The tuned gains, scenario by scenario and case by case (position / yaw rms,
 # saturated fraction of lat/lon/col/ped, verdict):
 #   simulation_1 nominal: 0.166 m / 0.0692 rad, saturated 0/0/0/0 %, ok
 #   simulation_1 loop_gain: 0.125 m / 0.0335 rad, saturated 0/0/0/0 %, ok
