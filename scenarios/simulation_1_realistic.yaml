@@ -1,8 +1,11 @@
 # Simulation 1 of Zhou et al. 2017 in the loop a real helicopter flies (issue 9): the
 # manoeuvre and events of scenarios/simulation_1.yaml with servos, delay, sensors, the EKF
 # and a wrong design model.  The PID flies its robust gains (gains/pid_robust.yaml, retuned
-# under the margins of docs/tuning.md, layered on the paper's gains/pid.yaml); the paper's
-# gains: --set 'controller.gains.pid.file=gains/pid.yaml'.  docs/scenarios.md and
+# under the margins of docs/tuning.md, layered on the paper's gains/pid.yaml), the
+# backstepping its robust gains with the force-balance mass estimator
+# (gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml); the paper's
+# gains: --set 'controller.gains.pid.file=gains/pid.yaml',
+# --set 'controller.gains.backstepping.file=gains/backstepping.yaml'.  docs/scenarios.md and
 # docs/estimator.md document every key.
 name: simulation_1_realistic
 description: >-
@@ -52,7 +55,7 @@ controller:
   derivatives: filter
   gains:
     pid: {file: [gains/pid.yaml, gains/pid_robust.yaml]}   # retuned under the margins (docs/tuning.md)
-    backstepping: {file: gains/backstepping.yaml}
+    backstepping: {file: [gains/backstepping.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]}
     backstepping_full_weights: {file: [gains/backstepping.yaml, gains/full_weights.yaml]}
 metrics:
   window_start_s: 5           # after the first 5 s of hover (settling of the mass estimate)

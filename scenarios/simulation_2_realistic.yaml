@@ -1,8 +1,11 @@
 # Simulation 2 of Zhou et al. 2017 in the loop a real helicopter flies (issue 9): the
 # manoeuvre and events of scenarios/simulation_2.yaml with servos, delay, sensors, the EKF
 # and a wrong design model.  The PID flies its robust gains (gains/pid_robust.yaml, retuned
-# under the margins of docs/tuning.md, layered on the paper's gains/pid.yaml); the paper's
-# gains: --set 'controller.gains.pid.file=gains/pid.yaml'.  docs/scenarios.md and
+# under the margins of docs/tuning.md, layered on the paper's gains/pid.yaml), the
+# backstepping its robust gains with the force-balance mass estimator
+# (gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml); the paper's
+# gains: --set 'controller.gains.pid.file=gains/pid.yaml',
+# --set 'controller.gains.backstepping.file=gains/backstepping.yaml'.  docs/scenarios.md and
 # docs/estimator.md document every key.
 name: simulation_2_realistic
 description: >-
@@ -59,7 +62,7 @@ controller:
   gains:
     pid: {file: [gains/pid.yaml, gains/pid_robust.yaml]}   # retuned under the margins (docs/tuning.md)
     backstepping:               # the paper's adaptive constants of simulation 2 (Sect. 5.2)
-      file: gains/backstepping.yaml
+      file: [gains/backstepping.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]
       epsilon_1: 0.5
       epsilon_2: 1.5
       zeta_1: 300

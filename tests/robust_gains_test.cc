@@ -73,10 +73,64 @@ INSTANTIATE_TEST_SUITE_P(
         RobustCase{"sim2_realistic", "pid", "duration_s=60", "scenarios/simulation_2_realistic.yaml", {}}),
     [](const ::testing::TestParamInfo<RobustCase>& info) { return std::string(info.param.name); });
 
+const char kBacksteppingRobust[] =
+    "controller.gains.backstepping.file=[gains/backstepping.yaml, gains/backstepping_robust.yaml, "
+    "gains/backstepping_force_balance.yaml]";
+
+// The robust backstepping gains with the force-balance mass estimator, with the filter and
+// the model derivative sources (simulation 2's doubled loop gain is the one margin they do
+// not hold, 10 % saturated; docs/tuning.md).
+INSTANTIATE_TEST_SUITE_P(
+    Backstepping, RobustGainsTest,
+    ::testing::Values(
+        RobustCase{"sim1_delay_40ms",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/simulation_1.yaml",
+                   {"simulation.input_delay_s=0.04"}},
+        RobustCase{"sim1_servos",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/simulation_1.yaml",
+                   {"actuators.preset=typical_digital_servo"}},
+        RobustCase{"sim1_loop_gain_x2",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/simulation_1.yaml",
+                   {"simulation.loop_gain=2"}},
+        RobustCase{"sim2_delay_40ms",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/simulation_2.yaml",
+                   {"simulation.input_delay_s=0.04"}},
+        RobustCase{"sim2_servos",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/simulation_2.yaml",
+                   {"actuators.preset=typical_digital_servo"}},
+        RobustCase{"sim1_realistic", "backstepping", "duration_s=50", "scenarios/simulation_1_realistic.yaml", {}},
+        RobustCase{"sim1_realistic_model",
+                   "backstepping",
+                   "controller.derivatives=model",
+                   "scenarios/simulation_1_realistic.yaml",
+                   {}},
+        RobustCase{"sim1_realistic_model_delay_40ms",
+                   "backstepping",
+                   "controller.derivatives=model",
+                   "scenarios/simulation_1_realistic.yaml",
+                   {"simulation.input_delay_s=0.06"}}),
+    [](const ::testing::TestParamInfo<RobustCase>& info) { return std::string(info.param.name); });
+
 // The paper's gains do not hold these margins: the test above is not vacuous.
 TEST(PaperGainsTest, ThePaperPidGainsFailTheDelayMargin) {
   const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"simulation.input_delay_s=0.04"});
   const SimulationResult r = SimulateScenario(s, *MakeScenarioController(s, "pid"));
+  EXPECT_TRUE(r.diverged || r.saturated_fraction > kMaxSaturatedFraction);
+}
+
+TEST(PaperGainsTest, ThePaperBacksteppingGainsFailTheDelayMargin) {
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"simulation.input_delay_s=0.04"});
+  const SimulationResult r = SimulateScenario(s, *MakeScenarioController(s, "backstepping"));
   EXPECT_TRUE(r.diverged || r.saturated_fraction > kMaxSaturatedFraction);
 }
 
