@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "runtime/errors.h"
+#include "runtime/limit_cycle.h"
 #include "runtime/rk4.h"
 
 namespace heli {
@@ -121,6 +122,7 @@ class MetricsAccumulator {
       m.max_position_error_m = std::max(m.max_position_error_m, e.position_m);
       m.max_altitude_error_m = std::max(m.max_altitude_error_m, std::abs(e.altitude_m));
       m.max_yaw_error_rad = std::max(m.max_yaw_error_rad, std::abs(e.yaw_rad));
+      for (int i = 0; i < kNumInputs; ++i) reversals_[i].Add(t, applied(i));
       if (have_previous_) {
         for (int i = 0; i < kNumInputs; ++i) {
           const double rate = (applied(i) - previous_applied_(i)) / options_.control_period_s;
@@ -147,6 +149,9 @@ class MetricsAccumulator {
     }
     for (int i = 0; i < kNumInputs; ++i) {
       m.rms_input_rate_per_s[i] = rate_samples_ > 0 ? std::sqrt(sum_input_rate_[i] / rate_samples_) : 0.0;
+      m.input_reversal_rate_hz[i] = reversals_[i].rate_hz();
+      m.max_input_reversal_rate_hz[i] = reversals_[i].max_block_rate_hz();
+      m.limit_cycle[i] = reversals_[i].limit_cycle();
       result->saturated_fraction_by_input[i] =
           samples_ > 0 ? static_cast<double>(saturated_by_input_[i]) / samples_ : 0.0;
     }
@@ -161,6 +166,7 @@ class MetricsAccumulator {
   std::array<double, kNumInputs> sum_input_rate_{};
   long samples_ = 0, saturated_ = 0, rate_samples_ = 0;
   std::array<long, kNumInputs> saturated_by_input_{};
+  std::array<ReversalCounter, kNumInputs> reversals_{};
   InputVector previous_applied_ = InputVector::Zero();
   bool have_previous_ = false;
 };

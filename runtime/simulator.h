@@ -19,6 +19,7 @@
 // without give the same results bit for bit.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <optional>
@@ -93,6 +94,14 @@ struct TrackingMetrics {
   double max_yaw_error_rad = 0.0;
   // RMS of (u_k - u_{k-1}) / dt of each applied input, in input order [1/s].
   std::array<double, kNumInputs> rms_input_rate_per_s{};
+  // Limit cycles (runtime/limit_cycle.h): reversals of each applied input per second, over
+  // the window and in its worst 5 s block, and whether that block makes a limit cycle.
+  std::array<double, kNumInputs> input_reversal_rate_hz{};
+  std::array<double, kNumInputs> max_input_reversal_rate_hz{};
+  std::array<bool, kNumInputs> limit_cycle{};
+  bool any_limit_cycle() const {
+    return std::any_of(limit_cycle.begin(), limit_cycle.end(), [](bool b) { return b; });
+  }
 };
 
 struct SimulationResult {

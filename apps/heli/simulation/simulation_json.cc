@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "runtime/controller_registry.h"
+#include "runtime/limit_cycle.h"
 
 namespace heli {
 namespace cli {
@@ -61,6 +62,14 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["rms_input_rate_per_s"] = ByInput(m.rms_input_rate_per_s);
   out["saturated_fraction"] = result.saturated_fraction;
   out["saturated_fraction_by_input"] = ByInput(result.saturated_fraction_by_input);
+  out["input_reversal_rate_hz"] = ByInput(m.input_reversal_rate_hz);
+  out["max_input_reversal_rate_hz"] = ByInput(m.max_input_reversal_rate_hz);
+  out["limit_cycle"] = m.any_limit_cycle();
+  Json cycling = Json::array();
+  for (int i = 0; i < kNumInputs; ++i) {
+    if (m.limit_cycle[i]) cycling.push_back(plant::input::kInfo[i].name);
+  }
+  out["limit_cycle_inputs"] = cycling;
   Json inputs = Json::array();
   for (const auto& v : plant::input::kInfo) inputs.push_back(v.name);
   out["inputs"] = inputs;
@@ -119,7 +128,17 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
   for (int i = 0; i < kNumInputs; ++i) std::printf(" %.1f", 100.0 * result.saturated_fraction_by_input[i]);
   std::printf(" %%; rms rate");
   for (int i = 0; i < kNumInputs; ++i) std::printf(" %.3g", m.rms_input_rate_per_s[i]);
+  std::printf(" 1/s; reversals, worst 5 s");
+  for (int i = 0; i < kNumInputs; ++i) std::printf(" %.2g", m.max_input_reversal_rate_hz[i]);
   std::printf(" 1/s\n");
+  if (m.any_limit_cycle()) {
+    std::printf("  LIMIT CYCLE on");
+    for (int i = 0; i < kNumInputs; ++i) {
+      if (m.limit_cycle[i]) std::printf(" %s", plant::input::kInfo[i].name);
+    }
+    std::printf(" (>= %.3g reversals of >= %.3g per second in a %.3g s block)\n", LimitCycleCriterion{}.rate_hz,
+                LimitCycleCriterion{}.amplitude, LimitCycleCriterion{}.block_s);
+  }
   if (result.estimation) {
     const EstimationErrorMetrics& e = *result.estimation;
     std::printf(
