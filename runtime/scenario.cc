@@ -317,6 +317,28 @@ void LoadDesignParameters(const ScenarioReader& r, const YAML::Node& controller,
   }
 }
 
+// `plant_parameters:` {name: value}: the plant's (the truth's) values replaced by name, each
+// in its physical range; the design model, read before, keeps the set's values.
+void LoadPlantParameters(const ScenarioReader& r, const YAML::Node& node, Scenario* s) {
+  const std::string key = "plant_parameters";
+  if (!node.IsMap()) ThrowYamlError(r.path(), node, key, "expected a map of parameter name: value");
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    const std::string item_key = key + "." + name;
+    const int index = FindParameter(name);
+    if (index < 0) {
+      std::vector<std::string> names;
+      for (const auto& p : plant::parameter::kInfo) names.push_back(p.name);
+      ThrowYamlError(r.path(), item.first, item_key,
+                     "not a parameter of the helicopter model (parameters: " + JoinNames(names) + ")");
+    }
+    const double value = ReadFiniteDouble(r.path(), item.second, item_key);
+    CheckParameterRange(plant::parameter::kInfo[index], value, YamlLocation(r.path(), item.second), item_key);
+    s->parameters.values(index) = value;
+    s->plant_parameters.emplace_back(name, value);
+  }
+}
+
 // `sensors:` a preset name ("typical_small_helicopter": params/sensors/<name>.yaml), a
 // sensor-set file (relative to the scenario), or a map: either {preset or file, seed}
 // or the inline sensor node of docs/estimator.md.
@@ -480,7 +502,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   const ScenarioReader r(path);
   r.Keys(root, "",
          {"name", "description", "duration_s", "parameters", "simulation", "envelope", "initial_state", "reference",
-          "events", "wind", "controller", "metrics", "actuators", "sensors", "estimator"});
+          "events", "wind", "controller", "metrics", "actuators", "sensors", "estimator", "plant_parameters"});
   Scenario s;
   s.path = path;
   s.overrides = overrides;
@@ -497,6 +519,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   if (const YAML::Node n = root["sensors"]) sim.estimation.sensors = LoadScenarioSensors(r, n);
   if (const YAML::Node n = root["estimator"]) LoadEstimator(r, n, &sim.estimation);
   LoadController(r, root, &s);
+  if (const YAML::Node n = root["plant_parameters"]) LoadPlantParameters(r, n, &s);  // after the design model
   LoadMetricsWindow(r, root, &sim);
   LoadInitialState(r, root, &s);
   return s;

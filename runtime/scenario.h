@@ -1,6 +1,7 @@
 // Scenario files: everything one simulation needs, in YAML (format: docs/scenarios.md).
 //
-//   name, description, duration_s, parameters (a set name or file), simulation
+//   name, description, duration_s, parameters (a set name or file), plant_parameters
+//   (the plant's values replaced by name), simulation
 //   (control period, plant substeps, input limit), envelope (divergence limits),
 //   initial_state (trim on the reference and/or explicit states), reference (hover,
 //   square, spiral, waypoints stopped at or flown through, figure-eight, CSV samples),
@@ -34,6 +35,9 @@ struct Scenario {
   std::string description;
   std::vector<std::string> overrides;  // as given, "KEY=VALUE"
   ParameterSet parameters;             // the plant: the truth, which only the simulator reads
+  // plant_parameters: values of the plant replaced by name, as given, in file order (not
+  // of the design model: the controllers keep believing the set).
+  std::vector<std::pair<std::string, double>> plant_parameters;
   // What the controllers believe (controller.design_parameters and
   // controller.design_parameter_scale): values already scaled; `name` and `path` of the set.
   ParameterSet design_parameters;

@@ -9,12 +9,21 @@
 #include "runtime/text.h"
 
 namespace heli {
+namespace {
 
-YamlDocument LoadYamlFile(const std::string& path) {
+// The text of a file; throws InputError if it cannot be read.
+std::string ReadYamlText(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read file");
+  return text.str();
+}
+
+YAML::Node ParseYaml(const std::string& path, const std::string& text) {
   try {
-    return YamlDocument{path, YAML::Load(in)};
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     std::ostringstream message;
     message << path;
@@ -22,6 +31,39 @@ YamlDocument LoadYamlFile(const std::string& path) {
     message << ": invalid YAML: " << e.msg;
     throw InputError(message.str());
   }
+}
+
+// The cache this thread's loads go through (nullptr: none).
+thread_local YamlFileCache* thread_cache = nullptr;
+
+}  // namespace
+
+YamlDocument LoadYamlFile(const std::string& path) {
+  if (thread_cache != nullptr) return thread_cache->Load(path);
+  return YamlDocument{path, ParseYaml(path, ReadYamlText(path))};
+}
+
+YamlFileCache::Scope::Scope(YamlFileCache* cache) : previous_(thread_cache) { thread_cache = cache; }
+YamlFileCache::Scope::~Scope() { thread_cache = previous_; }
+
+std::vector<std::pair<std::string, std::uint64_t>> YamlFileCache::Files() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::pair<std::string, std::uint64_t>> files;
+  for (const std::string& path : order_) files.emplace_back(path, entries_.at(path).hash);
+  return files;
+}
+
+// The first load of a file returns the parse itself (with its line numbers) and keeps a
+// copy; later loads get copies of the copy.
+YamlDocument YamlFileCache::Load(const std::string& path) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = entries_.find(path);
+  if (found != entries_.end()) return YamlDocument{path, YAML::Clone(found->second.tree)};
+  const std::string text = ReadYamlText(path);
+  YAML::Node tree = ParseYaml(path, text);
+  entries_[path] = Entry{YAML::Clone(tree), Fnv1a64(text)};
+  order_.push_back(path);
+  return YamlDocument{path, tree};
 }
 
 std::string YamlLocation(const std::string& path, const YAML::Node& node) {

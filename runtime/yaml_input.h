@@ -7,8 +7,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace heli {
@@ -21,6 +25,47 @@ struct YamlDocument {
 
 // Loads a YAML file; throws InputError if it cannot be read or parsed.
 YamlDocument LoadYamlFile(const std::string& path);
+
+// A cache of parsed YAML files.  While a Scope for it lives on a thread, that thread's
+// LoadYamlFile reads and parses each file once and hands out deep copies of that tree
+// afterwards: a campaign loads one scenario per run from the same few files, where parsing
+// costs ten times the copy, and every run sees the files as they were when first read.
+// The copies carry no line numbers (yaml-cpp's Clone drops them), so a caller that catches
+// an error from a cached load loads again under Scope(nullptr) for the message with the
+// file's line.  Thread-safe.
+class YamlFileCache {
+ public:
+  YamlFileCache() = default;
+  YamlFileCache(const YamlFileCache&) = delete;
+  YamlFileCache& operator=(const YamlFileCache&) = delete;
+
+  // This thread's loads go through `cache` (nullptr: read the files) until destroyed.
+  class Scope {
+   public:
+    explicit Scope(YamlFileCache* cache);
+    ~Scope();
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    YamlFileCache* previous_;
+  };
+
+  // The files read through the cache, in the order first read, with Fnv1a64 of their text.
+  std::vector<std::pair<std::string, std::uint64_t>> Files() const;
+
+ private:
+  friend YamlDocument LoadYamlFile(const std::string& path);
+  YamlDocument Load(const std::string& path);
+
+  struct Entry {
+    YAML::Node tree;
+    std::uint64_t hash = 0;
+  };
+  mutable std::mutex mutex_;  // guards the entries and every tree they hold
+  std::map<std::string, Entry> entries_;
+  std::vector<std::string> order_;
+};
 
 // "path:line:column" of a node (just "path" when the node has no position).
 std::string YamlLocation(const std::string& path, const YAML::Node& node);

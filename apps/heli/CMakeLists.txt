@@ -3,6 +3,7 @@
 add_executable(heli
   main.cc
   plots.cc
+  simulation/campaign_command.cc
   simulation/derivatives_command.cc
   simulation/gust_sweep_command.cc
   simulation/model_info_command.cc
@@ -15,8 +16,11 @@ add_executable(heli
   identification/cli_support.cc
   identification/identify_command.cc
   identification/register.cc)
-target_link_libraries(heli PRIVATE heli_runtime heli_identification CLI11::CLI11 nlohmann_json::nlohmann_json
-  Threads::Threads)
+target_link_libraries(heli PRIVATE heli_runtime heli_campaign heli_identification CLI11::CLI11
+  nlohmann_json::nlohmann_json Threads::Threads)
+if(TARGET heli_campaign_mpi)
+  target_link_libraries(heli PRIVATE heli_campaign_mpi)
+endif()
 heli_warnings(heli)
 # The command line parses options and calls the libraries, which carry the -O3 code; its
 # own translation units are dominated by compiling the header-only CLI11 (about 16 s each

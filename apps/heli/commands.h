@@ -17,6 +17,7 @@ void AddSimCommand(CLI::App& app);
 void AddTunePidCommand(CLI::App& app);
 void AddGustSweepCommand(CLI::App& app);
 void AddDerivativesCommand(CLI::App& app);
+void AddCampaignCommand(CLI::App& app);  // campaign and campaign-merge
 
 // Identification from flight logs (apps/heli/identification/, on the identification library).
 void AddIdentificationCommands(CLI::App& app);

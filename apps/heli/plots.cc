@@ -41,5 +41,19 @@ void DrawFitPlots(const std::string& report_directory) {
   }
 }
 
+void DrawCampaignPlots(const std::string& results_directory) {
+  const std::string script = DataPath("scripts/plot_campaign.py");
+  std::fflush(stdout);  // before the script's own output
+  const int status = RunPython(script, results_directory);
+  if (status != 0) {
+    std::printf(
+        "WARNING: campaign: the figures were not drawn (%s %s exited with status %d; is python3-matplotlib "
+        "installed?); runs.csv and summary.json are complete\n",
+        HELI_PLOT_PYTHON, script.c_str(), status);
+  } else {
+    std::printf("figures: %s/figures/\n", results_directory.c_str());
+  }
+}
+
 }  // namespace cli
 }  // namespace heli

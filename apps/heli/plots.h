@@ -12,5 +12,9 @@ namespace cli {
 // data files stay complete.
 void DrawFitPlots(const std::string& report_directory);
 
+// Draws a campaign's figures (scripts/plot_campaign.py) into DIR/figures from its runs.csv
+// and summary.json; a warning if they cannot be drawn, the results staying complete.
+void DrawCampaignPlots(const std::string& results_directory);
+
 }  // namespace cli
 }  // namespace heli

@@ -1,23 +1,20 @@
 // heli gust-sweep SCENARIO.yaml --controller NAME --from A --to B --step S [--json FILE]
 //                 [--set KEY=VALUE ...] [--jobs N] [--max-position-error M] [--max-yaw-error R]
-// Runs a scenario with its gust (wind.gust) at each magnitude from A to B, on all cores,
-// and reports per magnitude the tracking errors and divergence, and the largest magnitude
-// up to which every run met the tracking criterion: no divergence, max position error <=
-// M and max yaw error <= R over the scenario's metrics window.
-#include <atomic>
+// Runs a scenario with its gust (wind.gust) at each magnitude from A to B, on all cores
+// (a campaign with a grid over wind.gust.magnitude: runtime/campaign.h), and reports per magnitude the tracking errors
+// and divergence, and the largest magnitude up to which every run met the tracking criterion: no divergence, max
+// position error <= M and max yaw error <= R over the scenario's metrics window.
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "apps/heli/commands.h"
 #include "apps/heli/simulation/simulation_json.h"
 #include "runtime/atomic_file.h"
+#include "runtime/campaign.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
 #include "runtime/scenario.h"
@@ -37,9 +34,6 @@ struct SweepArgs {
   double max_yaw_error_rad = 0.35;
 };
 
-// Threads of a sweep, at most: more cannot help and the system may refuse them.
-constexpr int kMaxJobs = 256;
-
 struct Run {
   double magnitude = 0.0;
   Scenario scenario;
@@ -47,62 +41,55 @@ struct Run {
   bool passed = false;
 };
 
-// Every run of the sweep loaded and validated, before anything is simulated.
-std::vector<Run> PrepareRuns(const SweepArgs& args, Scenario* base) {
-  if (!(args.step > 0.0) || !(args.to >= args.from) || !(args.from >= 0.0)) {
-    throw InputError("gust-sweep: need 0 <= --from <= --to and --step > 0");
-  }
-  *base = LoadScenario(args.scenario, args.overrides);
-  if (!base->wind.gust.enabled) {
-    throw InputError(args.scenario + ": wind.gust: missing; gust-sweep varies wind.gust.magnitude");
-  }
-  std::vector<Run> runs;
-  const int count = static_cast<int>(std::floor((args.to - args.from) / args.step + 1e-9)) + 1;
-  for (int i = 0; i < count; ++i) {
-    Run run;
-    run.magnitude = args.from + i * args.step;
-    std::vector<std::string> overrides = args.overrides;
-    overrides.push_back("wind.gust.magnitude=" + FormatDouble(run.magnitude));
-    run.scenario = LoadScenario(args.scenario, overrides);
-    runs.push_back(std::move(run));
-  }
-  return runs;
+// The sweep as a campaign: one sample per grid point of wind.gust.magnitude, the
+// scenario's controller or --controller, --set as the campaign's overrides.
+CampaignSpec SweepCampaign(const SweepArgs& args, const Scenario& base) {
+  CampaignSpec spec;
+  spec.path = "gust-sweep";
+  spec.name = "gust-sweep";
+  spec.scenarios = {args.scenario};
+  spec.scenarios_as_written = {args.scenario};
+  const std::string controller = args.controller.empty() ? base.controller_name : args.controller;
+  spec.controllers = {{controller, controller, {}}};
+  spec.samples = 1;
+  spec.overrides = args.overrides;
+  CampaignDispersion magnitude;
+  magnitude.key = "wind.gust.magnitude";
+  magnitude.location = "gust-sweep --from/--to/--step";
+  magnitude.distribution = MakeGrid(args.from, args.to, args.step, magnitude.location);
+  spec.dispersions = {magnitude};
+  return spec;
 }
 
 // Flies the runs on `args.jobs` threads (0: one per core), printing each as it ends.
-void FlyRuns(const SweepArgs& args, std::vector<Run>* sweep) {
-  std::vector<Run>& runs = *sweep;
-  const int wanted = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int jobs = std::max(1, std::min(wanted, static_cast<int>(runs.size())));  // no idle threads
-  std::atomic<int> next{0}, done{0};
-  std::mutex output;
+std::vector<Run> FlyRuns(const SweepArgs& args, const Campaign& campaign) {
+  std::vector<Run> runs(campaign.runs());
+  const std::vector<double>& magnitudes = campaign.spec().dispersions[0].distribution.numbers;
+  std::vector<std::int64_t> indices;
+  for (std::int64_t i = 0; i < campaign.runs(); ++i) indices.push_back(i);
   std::vector<std::string> errors(runs.size());
-  auto worker = [&] {
-    for (int i = next++; i < static_cast<int>(runs.size()); i = next++) {
-      Run& run = runs[i];
-      try {
-        const std::unique_ptr<Controller> controller = MakeScenarioController(run.scenario, args.controller);
-        run.result = SimulateScenario(run.scenario, *controller);
-      } catch (const std::exception& e) {
-        errors[i] = e.what();
-        continue;
-      }
-      const TrackingMetrics& m = run.result.metrics;
-      run.passed = !run.result.diverged && m.max_position_error_m <= args.max_position_error_m &&
-                   m.max_yaw_error_rad <= args.max_yaw_error_rad;
-      const std::lock_guard<std::mutex> lock(output);
-      std::fprintf(
-          stderr, "[%d/%zu] gust %5.2f m/s: %s  position max %.3f m, yaw max %.3f rad%s\n", ++done, runs.size(),
-          run.magnitude, run.passed ? "meets   " : "fails   ", m.max_position_error_m, m.max_yaw_error_rad,
-          run.result.diverged ? ("  DIVERGED at " + std::to_string(run.result.divergence_time_s) + " s").c_str() : "");
+  int done = 0;
+  heli::FlyRuns(campaign, indices, args.jobs, [&](const RunOutcome& outcome) {
+    Run& run = runs[outcome.record.run];
+    run.magnitude = magnitudes[campaign.Key(outcome.record.run).sample];
+    if (outcome.result == nullptr) {
+      errors[outcome.record.run] = outcome.record.cause;
+      return;
     }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
+    run.scenario = *outcome.scenario;
+    run.result = *outcome.result;
+    const TrackingMetrics& m = run.result.metrics;
+    run.passed = !run.result.diverged && m.max_position_error_m <= args.max_position_error_m &&
+                 m.max_yaw_error_rad <= args.max_yaw_error_rad;
+    std::fprintf(
+        stderr, "[%d/%zu] gust %5.2f m/s: %s  position max %.3f m, yaw max %.3f rad%s\n", ++done, runs.size(),
+        run.magnitude, run.passed ? "meets   " : "fails   ", m.max_position_error_m, m.max_yaw_error_rad,
+        run.result.diverged ? ("  DIVERGED at " + std::to_string(run.result.divergence_time_s) + " s").c_str() : "");
+  });
   for (size_t i = 0; i < runs.size(); ++i) {
     if (!errors[i].empty()) throw NumericalError("gust " + FormatDouble(runs[i].magnitude) + " m/s: " + errors[i]);
   }
+  return runs;
 }
 
 // The largest magnitude up to which every run met the criterion (NaN if none).
@@ -166,10 +153,16 @@ void PrintSweepTable(const SweepArgs& args, const Scenario& base, const std::str
 }
 
 void RunSweep(const SweepArgs& args) {
-  Scenario base;
-  std::vector<Run> runs = PrepareRuns(args, &base);
+  if (!(args.step > 0.0) || !(args.to >= args.from) || !(args.from >= 0.0)) {
+    throw InputError("gust-sweep: need 0 <= --from <= --to and --step > 0");
+  }
+  const Scenario base = LoadScenario(args.scenario, args.overrides);
+  if (!base.wind.gust.enabled) {
+    throw InputError(args.scenario + ": wind.gust: missing; gust-sweep varies wind.gust.magnitude");
+  }
+  const Campaign campaign(SweepCampaign(args, base));
   const std::string controller_name = MakeScenarioController(base, args.controller)->name();
-  FlyRuns(args, &runs);
+  const std::vector<Run> runs = FlyRuns(args, campaign);
   const double largest = LargestMeetingCriterion(runs);
   WriteSweepJson(args, base, controller_name, runs, largest);
   PrintSweepTable(args, base, controller_name, runs, largest);
@@ -188,7 +181,7 @@ void AddGustSweepCommand(CLI::App& app) {
   command->add_option("--json", args->json, "write every run's summary and the result (JSON)");
   command->add_option("--set", args->overrides, "override a scenario field: KEY=VALUE, repeatable");
   command->add_option("--jobs", args->jobs, "parallel runs (default: every core; at most 256)")
-      ->check(CLI::Range(0, kMaxJobs));
+      ->check(CLI::Range(0, kMaxCampaignJobs));
   command->add_option("--max-position-error", args->max_position_error_m, "criterion: max |P - P_ref| [m]")
       ->capture_default_str();
   command->add_option("--max-yaw-error", args->max_yaw_error_rad, "criterion: max |yaw error| [rad]")

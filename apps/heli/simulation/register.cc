@@ -10,6 +10,7 @@ void AddSimulationCommands(CLI::App& app) {
   AddTunePidCommand(app);
   AddGustSweepCommand(app);
   AddDerivativesCommand(app);
+  AddCampaignCommand(app);
 }
 
 }  // namespace cli

@@ -33,6 +33,9 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["controller"] = controller;
   out["derivatives"] = DerivativeSourceToString(scenario.derivatives);
   out["parameter_set"] = scenario.parameters.name;
+  Json plant = Json::object();
+  for (const auto& [name, value] : scenario.plant_parameters) plant[name] = value;
+  out["plant_parameters"] = plant;
   out["design_parameter_set"] = scenario.design_parameters.name;
   Json scale = Json::object();
   for (const auto& [name, factor] : scenario.design_parameter_scale) scale[name] = factor;

@@ -12,11 +12,10 @@ namespace heli {
 namespace cli {
 
 // Keys (docs/cli.md lists them with units): scenario, scenario_file, controller,
-// derivatives, parameter_set, design_parameter_set, design_parameter_scale {name: factor},
-// duration_s, simulated_s, diverged, divergence_time_s (null if
-// not), divergence_cause, metrics_window {start_s, end_s, requested_end_s, description},
-// samples, rms_position_error_m, max_position_error_m, rms_altitude_error_m,
-// max_altitude_error_m, rms_yaw_error_rad, max_yaw_error_rad, rms_input_rate_per_s (4, input
+// derivatives, parameter_set, plant_parameters {name: value}, design_parameter_set, design_parameter_scale {name:
+// factor}, duration_s, simulated_s, diverged, divergence_time_s (null if not), divergence_cause, metrics_window
+// {start_s, end_s, requested_end_s, description}, samples, rms_position_error_m, max_position_error_m,
+// rms_altitude_error_m, max_altitude_error_m, rms_yaw_error_rad, max_yaw_error_rad, rms_input_rate_per_s (4, input
 // order), saturated_fraction, saturated_fraction_by_input (4, input order), inputs (the input
 // names, in that order), estimator (truth, ekf), sensors (the enabled ones: imu, gnss, baro,
 // heading), rms_estimation_error and max_estimation_error {position_m, velocity_mps,
