@@ -130,17 +130,37 @@ std::string OverrideOrigin(const CampaignSpec& spec, const std::string& override
   return spec.path + ": set";
 }
 
-// The campaign's entry behind a scenario error: the override it names ("--set KEY=VALUE: ..."), or the set.
-std::string ErrorOrigin(const CampaignSpec& spec, const std::vector<std::string>& overrides, const InputError& e) {
+// The message of a scenario error, after the campaign's entry behind it.  When the error
+// is at a key, the override for that very key is blamed before one that only contains it
+// ("wind.gust.magnitud=3" before "wind.gust={...}", which the scenario loader names first).
+std::string ScenarioErrorMessage(const CampaignSpec& spec, const std::string& scenario,
+                                 const std::vector<std::string>& overrides, const InputError& e) {
   const std::string what = e.what();
+  const std::string& key = e.key_path();
+  if (!key.empty() && e.location().compare(0, 6, "--set ") == 0) {
+    const std::string* best = nullptr;
+    size_t best_length = 0;
+    for (const std::string& o : overrides) {
+      const std::string o_key = o.substr(0, o.find('='));
+      const bool exact = o_key == key;
+      const bool contains = key.compare(0, o_key.size(), o_key) == 0 && key.size() > o_key.size() &&
+                            (key[o_key.size()] == '.' || key[o_key.size()] == '[');
+      const size_t length = exact ? std::string::npos : contains ? o_key.size() : 0;
+      if (length > 0 && length >= best_length) best = &o, best_length = length;  // the later one applies
+    }
+    if (best != nullptr) {
+      return OverrideOrigin(spec, *best) + ": scenario " + scenario + ": --set " + *best + ": " + key + ": " +
+             e.detail();
+    }
+  }
   if (what.compare(0, 6, "--set ") == 0) {
     for (const std::string& o : overrides) {
       if (what.compare(6, o.size(), o) == 0 && (what.size() == 6 + o.size() || what[6 + o.size()] == ':')) {
-        return OverrideOrigin(spec, o);
+        return OverrideOrigin(spec, o) + ": scenario " + scenario + ": " + what;
       }
     }
   }
-  return spec.path;
+  return spec.path + ": scenario " + scenario + ": " + what;
 }
 
 }  // namespace
@@ -229,7 +249,7 @@ void Campaign::CheckAgainstScenarios() {
         return LoadScenario(spec_.scenarios[s], overrides);
       }
     } catch (const InputError& e) {
-      throw InputError(ErrorOrigin(spec_, overrides, e) + ": scenario " + spec_.scenarios[s] + ": " + e.what());
+      throw InputError(ScenarioErrorMessage(spec_, spec_.scenarios[s], overrides, e));
     }
   };
   for (size_t s = 0; s < spec_.scenarios.size(); ++s) {

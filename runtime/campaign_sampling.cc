@@ -53,7 +53,9 @@ std::uint64_t CounterHash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, 
   return SplitMix64(SplitMix64(SplitMix64(SplitMix64(seed) ^ a) ^ b) ^ c);
 }
 
-double UnitInterval(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1p-53; }
+// 52 bits: (2^52 - 1 + 0.5) 2^-52 = 1 - 2^-53 is the largest double below 1 (with 53 bits
+// the largest value would round to 1).
+double UnitInterval(std::uint64_t bits) { return (static_cast<double>(bits >> 12) + 0.5) * 0x1p-52; }
 
 double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 

@@ -21,7 +21,8 @@ std::uint64_t SplitMix64(std::uint64_t x);
 // The random 64-bit word of counter (seed, a, b, c).
 std::uint64_t CounterHash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c);
 
-// The top 53 bits of `bits` as a uniform number in the open interval (0, 1).
+// The top 52 bits of `bits` as a uniform number in the open interval (0, 1), centred in
+// its 2^-52 cell.
 double UnitInterval(std::uint64_t bits);
 
 // Phi(x), the standard normal CDF, and its inverse on (0, 1) (Acklam's rational

@@ -81,3 +81,19 @@ set_tests_properties(downstream_project PROPERTIES LABELS install TIMEOUT 600)
 
 # The hand-written C++ follows .clang-format (tests/format_check.sh).
 add_test(NAME format_hand_written COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
+
+# Monte Carlo campaigns (docs/campaigns.md): the library, and `heli campaign` end to end
+# (the same results on one thread, two, resumed, sharded and merged; bad input).
+heli_add_test(campaign_test heli_campaign)
+heli_add_test(campaign_cli_test heli_campaign)
+target_compile_definitions(campaign_cli_test PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HELI_CLI_PATH="$<TARGET_FILE:heli>")
+add_dependencies(campaign_cli_test heli)
+# Under MPI (when built with it): mpirun -np 2 gives the single process's files, byte for byte.
+if(TARGET heli_campaign_mpi AND MPIEXEC_EXECUTABLE)
+  add_test(NAME campaign_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_mpi_test.sh $<TARGET_FILE:heli>
+    ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(campaign_mpi PROPERTIES TIMEOUT 300)
+endif()
+add_test(NAME plot_campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_campaign_test.sh $<TARGET_FILE:heli>)
+set_tests_properties(plot_campaign PROPERTIES TIMEOUT 300)
