@@ -15,6 +15,7 @@ PACKAGES=(
   python3 python3-sympy                # derivation (SymPy 1.11.1, run as /usr/bin/python3)
   python3-jinja2 clang-format          # code generation: templates, clang-format 14 layout
   python3-numpy python3-matplotlib     # plots
+  libopenmpi-dev openmpi-bin           # heli campaign under mpirun / srun (optional component)
 )
 
 missing=()
