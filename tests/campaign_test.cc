@@ -17,6 +17,8 @@
 #include "runtime/campaign_spec.h"
 #include "runtime/campaign_statistics.h"
 #include "runtime/errors.h"
+#include "runtime/text.h"
+#include "runtime/yaml_input.h"
 #include "tests/support/test_files.h"
 
 namespace heli {
@@ -279,6 +281,31 @@ TEST(CampaignSpecTest, BadCampaignFilesNameTheLineAndKey) {
     }
   }
   EXPECT_THROW(LoadCampaignSpec(CampaignFile("zero.yaml", "  []\n", "random", 0)), InputError);
+}
+
+TEST(YamlFileCacheTest, ParsesEachFileOnceAndKeepsItAsFirstRead) {
+  const std::string path = testing::WriteText("cached.yaml", "a: 1\nb: [2, 3]\n");
+  YamlFileCache cache;
+  {
+    const YamlFileCache::Scope scope(&cache);
+    YamlDocument first = LoadYamlFile(path);
+    EXPECT_EQ(first.root["a"].as<int>(), 1);
+    EXPECT_EQ(first.root["b"].Mark().line, 1);  // the first load is the parse itself, with its lines
+    first.root["a"] = 5;                        // a caller's changes stay its own
+  }
+  testing::WriteText("cached.yaml", "a: 2\n");
+  {
+    const YamlFileCache::Scope scope(&cache);
+    EXPECT_EQ(LoadYamlFile(path).root["a"].as<int>(), 1);  // as first read
+    const YamlFileCache::Scope direct(nullptr);
+    EXPECT_EQ(LoadYamlFile(path).root["a"].as<int>(), 2);  // from the file
+  }
+  EXPECT_EQ(LoadYamlFile(path).root["a"].as<int>(), 2);  // no scope: from the file
+  ASSERT_EQ(cache.Files().size(), 1u);
+  EXPECT_EQ(cache.Files()[0].first, path);
+  EXPECT_EQ(cache.Files()[0].second, Fnv1a64("a: 1\nb: [2, 3]\n"));
+  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);   // FNV-1a's offset basis
+  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);  // the reference implementation's hash of "a"
 }
 
 }  // namespace

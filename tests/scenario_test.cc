@@ -299,6 +299,38 @@ TEST(ScenarioTest, DesignModelIsApartFromThePlant) {
   EXPECT_NE(fly(short_nominal).final_state, fly(short_wrong).final_state);
 }
 
+TEST(ScenarioTest, PlantParametersChangeThePlantNotTheDesignModel) {
+  const std::string path = SourcePath("scenarios/simulation_1.yaml");
+  const Scenario nominal = LoadScenario(path);
+  const Scenario heavy = LoadScenario(path, {"plant_parameters={mass: 8.5, inertia_zz: 0.5}"});
+  namespace pp = plant::parameter;
+  EXPECT_EQ(heavy.parameters.values(pp::kMass), 8.5);
+  EXPECT_EQ(heavy.parameters.values(pp::kInertiaZz), 0.5);
+  EXPECT_EQ(heavy.design_parameters.values, nominal.parameters.values);  // the controllers still believe the set
+  ASSERT_EQ(heavy.plant_parameters.size(), 2u);
+  EXPECT_EQ(heavy.plant_parameters[0], (std::pair<std::string, double>{"mass", 8.5}));
+  // The simulator flies the true plant: heavier than the PID's collective feedforward
+  // (the set's mass), it sags further below the reference.
+  auto altitude_error = [&](const std::string& mass) {
+    const Scenario s =
+        LoadScenario(path, {"duration_s=5", "metrics.window_start_s=0", "plant_parameters.mass=" + mass});
+    return SimulateScenario(s, *MakeScenarioController(s, "pid")).metrics.max_altitude_error_m;
+  };
+  EXPECT_GT(altitude_error("8.5"), 2.0 * altitude_error("7.495"));
+  // Unknown names and values outside the physical range are errors at the key.
+  for (const auto& [override_text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"plant_parameters.mas=8", "plant_parameters.mas: not a parameter of the helicopter model"},
+           {"plant_parameters.mass=-1", "plant_parameters.mass"},
+           {"plant_parameters=3", "plant_parameters: expected a map"}}) {
+    try {
+      LoadScenario(path, {override_text});
+      ADD_FAILURE() << override_text << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ScenarioTest, BadOverridesAreNamed) {
   const std::string s1 = SourcePath("scenarios/simulation_2.yaml");
   std::string m = LoadError(s1, {"wind.gust.magnitud=11"});
