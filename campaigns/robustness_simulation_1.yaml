@@ -27,7 +27,19 @@ description: >-
 scenarios:
   - ../scenarios/simulation_1.yaml
   - ../scenarios/simulation_1_realistic.yaml
-controllers: [pid, backstepping, backstepping_full_weights]
+# Every controller with the paper's gains, and the PID and backstepping retuned under
+# margins (docs/tuning.md: gains/*_robust.yaml layered on the paper's); each label names
+# its gains explicitly, since the realistic scenario's default PID gains are the robust ones.
+controllers:
+  - {name: pid, label: pid, set: {controller.gains.pid.file: gains/pid.yaml}}
+  - {name: pid, label: pid_robust, set: {controller.gains.pid.file: [gains/pid.yaml, gains/pid_robust.yaml]}}
+  - {name: backstepping, label: backstepping, set: {controller.gains.backstepping.file: gains/backstepping.yaml}}
+  - name: backstepping
+    label: backstepping_robust
+    set: {controller.gains.backstepping.file: [gains/backstepping.yaml, gains/backstepping_robust.yaml]}
+  - name: backstepping_full_weights
+    label: backstepping_full_weights
+    set: {controller.gains.backstepping_full_weights.file: [gains/backstepping.yaml, gains/full_weights.yaml]}
 samples: 200
 seed: 20170610
 sampling: latin_hypercube

@@ -18,6 +18,8 @@
 #include "generated/helicopter/model_info.h"
 #include "runtime/errors.h"
 #include "runtime/parameter_set.h"
+#include "runtime/plant_model.h"
+#include "runtime/text.h"
 
 namespace heli {
 namespace {
@@ -38,8 +40,30 @@ static_assert(kMassEstimate == bs::kFullWeightMassEstimate && bs::adaptive::kGam
               "layout of the internal states");
 // Two states (value, derivative) for each filtered virtual control: alpha_V, alpha_R, alpha_psi.
 constexpr int kNumFilterStates = 2 * bs::filtered::kSize;
+// Model source: a disturbance observer on the NED velocity, [v_hat (3), d_hat_a (3)].
+constexpr int kNumObserverStates = 6;
 // A near-singular (I - G) of the analytic rate equation falls back to G = 0.
 constexpr double kMinRateSolveDeterminant = 1e-3;
+// Model source at a sample: passes of (input -> derivatives along f -> laws -> input),
+// started from the filter source's input (docs/backstepping.md).
+constexpr int kModelSourcePasses = 2;
+// Model source: alpha_V_ddot (in alpha_R's derivative) is the central difference of the
+// model's alpha_V_dot along the trajectory over +-this step [s] (the flapping modes are
+// about 50 ms: the truncation error is ~1e-6 relative).
+constexpr double kModelAlphaVDdotStep_s = 1e-4;
+// Model source: the collective is found on the full model by secant iterations from the
+// design model's inversion (first step, tolerance relative to the weight, iteration cap).
+constexpr double kCollectiveSecantStep = 0.01;
+constexpr double kCollectiveForceTolerance = 1e-10;
+constexpr int kMaxCollectiveIterations = 10;
+// Force-balance mass estimator: dF/dw by central differences over +-this vertical wind [m/s].
+constexpr double kWindSensitivityStep_mps = 0.01;
+
+WindVector VerticalWind(double down_mps) {
+  WindVector wind = WindVector::Zero();
+  wind(plant::wind::kWindDown) = down_mps;
+  return wind;
+}
 
 double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
@@ -84,7 +108,27 @@ int BacksteppingController::filter_offset() const {
   return settings_.networks == NetworkKind::kLeastParameter ? kNumAdaptive : bs::kNumFullWeightStates;
 }
 
-int BacksteppingController::num_internal_states() const { return filter_offset() + kNumFilterStates; }
+int BacksteppingController::observer_offset() const { return filter_offset() + kNumFilterStates; }
+
+int BacksteppingController::heave_bias_index() const {
+  return settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias}
+                                                            : int{bs::kFullWeightHeaveBias};
+}
+
+int BacksteppingController::mass_estimator_offset() const {
+  return observer_offset() + (settings_.derivatives == DerivativeSource::kModel ? kNumObserverStates : 0);
+}
+
+int BacksteppingController::num_internal_states() const {
+  return mass_estimator_offset() + (force_balance() ? ForceBalanceEstimator::kNumStates : 0);
+}
+
+BacksteppingController::ModelBelief BacksteppingController::BeliefFrom(const InternalVector& z) const {
+  ModelBelief belief{AdaptiveVector(z), Eigen::Vector3d::Zero(), 0.0};
+  if (settings_.derivatives == DerivativeSource::kModel) belief.disturbance_mps2 = z.segment<3>(observer_offset() + 3);
+  if (force_balance()) belief.vertical_wind_mps = z(mass_estimator_offset() + ForceBalanceEstimator::kWindEstimate);
+  return belief;
+}
 
 BacksteppingController::Measured BacksteppingController::MeasuredVector(const StateVector& x,
                                                                         const ReferenceSample& r) {
@@ -141,42 +185,190 @@ InternalVector BacksteppingController::InitialInternalState(const StateVector& x
   z(f + 4) = e.alpha_r(0);
   z(f + 6) = e.alpha_r(1);
   z(f + 8) = e.alpha_psi;
+  if (settings_.derivatives == DerivativeSource::kModel) {
+    z.segment<3>(observer_offset()) = x0.segment<3>(st::kVNorth);  // no disturbance seen yet
+  }
+  if (force_balance()) {  // its filters at rest on the first output
+    const double limit = settings_.input_limit;
+    const InputVector u0 = InputsFor(Evaluate(x0, z, r0), x0, BeliefFrom(z)).cwiseMax(-limit).cwiseMin(limit);
+    const double force = ModelUpwardForce(x0, u0, 0.0);
+    const double sensitivity =
+        (ModelUpwardForce(x0, u0, kWindSensitivityStep_mps) - ModelUpwardForce(x0, u0, -kWindSensitivityStep_mps)) /
+        (2.0 * kWindSensitivityStep_mps);
+    z.segment<ForceBalanceEstimator::kNumStates>(mass_estimator_offset()) =
+        ForceBalanceEstimator(settings_.force_balance).InitialState(x0(st::kVDown), force, sensitivity);
+  }
   return z;
 }
 
 BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateVector& x, const InternalVector& z,
-                                                                    const ReferenceSample& r) const {
+                                                                    const ReferenceSample& r,
+                                                                    const InputVector* acting) const {
   const Measured m = MeasuredVector(x, r);
   const Reference ref = ReferenceVector(r);
   const Adaptive adapt = AdaptiveVector(z);
   const Filtered filtered = FilteredVector(z);
   Evaluation e;
-  if (settings_.networks == NetworkKind::kLeastParameter) {
-    EvaluateLeastParameter(m, ref, adapt, filtered, &e);
-  } else {
+  e.measured_velocity = x.segment<3>(st::kVNorth);
+  if (settings_.networks == NetworkKind::kFullWeights) {
     EvaluateFullWeights(m, ref, adapt, filtered, z, &e);
+  } else if (settings_.derivatives != DerivativeSource::kModel) {
+    EvaluateLeastParameter(m, ref, adapt, filtered, settings_.derivatives, &e);
+  } else {
+    // The filter source's laws give the adaptation rates the arguments move with and, at a
+    // sample, the first guess of the input that will act.
+    EvaluateLeastParameter(m, ref, adapt, filtered, DerivativeSource::kFilter, &e);
+    const double limit = settings_.input_limit;
+    const ModelBelief belief = BeliefFrom(z);
+    InputVector input = acting != nullptr ? *acting : InputsFor(e, x, belief).cwiseMax(-limit).cwiseMin(limit);
+    const int passes = acting != nullptr ? 1 : kModelSourcePasses;
+    for (int pass = 0; pass < passes; ++pass) {
+      // The adaptive states move as InternalRates moves them: projected, with anti-windup.
+      InternalVector adaptation = e.adaptation;
+      Project(z, &adaptation);
+      StopWindup(input, &adaptation);
+      if (force_balance()) {
+        const ForceBalanceEstimator::Rates mass_rates = ForceBalanceRates(x, z, input, nullptr);
+        adaptation(kMassEstimate) = mass_rates.mass_kg_per_s;
+      }
+      const Filtered model =
+          ModelDerivatives(x, r, belief, filtered, input, adaptation.head<kNumAdaptive>(), &e.model_state_derivative);
+      EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e);
+      e.model_derivatives = model;
+      input = InputsFor(e, x, belief).cwiseMax(-limit).cwiseMin(limit);
+    }
   }
+  Project(z, &e.adaptation);
+  return e;
+}
+
+void BacksteppingController::Project(const InternalVector& z, InternalVector* adaptation) const {
   // Projection: the adaptation stops at the bounds.
   auto project = [](double value, double lower, double upper, double* rate) {
     if ((value <= lower && *rate < 0.0) || (value >= upper && *rate > 0.0)) *rate = 0.0;
   };
   project(z(kMassEstimate), settings_.min_mass_estimate_kg, settings_.max_mass_estimate_kg,
-          &e.adaptation(kMassEstimate));
+          &(*adaptation)(kMassEstimate));
   if (settings_.networks == NetworkKind::kLeastParameter) {
     for (int i = 0; i < bs::kNumNetworks; ++i) {
-      project(z(kGammaHat + i), 0.0, settings_.max_gamma_hat(i), &e.adaptation(kGammaHat + i));
+      project(z(kGammaHat + i), 0.0, settings_.max_gamma_hat(i), &(*adaptation)(kGammaHat + i));
     }
   }
-  return e;
+}
+
+BacksteppingController::ArgumentVector BacksteppingController::ArgumentRates(const StateVector& x_dot,
+                                                                             const ReferenceSample& r,
+                                                                             const Adaptive& adaptation_rate) {
+  Measured m_dot;
+  for (int i = 0; i < 12; ++i) m_dot(i) = x_dot(st::kNorth + i);
+  m_dot(bs::measured::kFlybarLon) = x_dot(st::kFlybarLon);
+  m_dot(bs::measured::kFlybarLat) = x_dot(st::kFlybarLat);
+  m_dot(bs::measured::kYawGyroIntegral) = x_dot(st::kYawGyroIntegral);
+  m_dot(bs::measured::kYawError) = x_dot(st::kYaw) - r.yaw_rate;
+  Reference ref_dot;
+  ref_dot << r.velocity, r.acceleration, r.jerk, r.snap, Eigen::Vector3d::Zero(), r.yaw_rate, r.yaw_acceleration,
+      r.yaw_jerk, 0.0;  // nothing depends on the snap or the heading jerk at this depth
+  ArgumentVector rates;
+  rates << m_dot, ref_dot, adaptation_rate;
+  return rates;
+}
+
+BacksteppingController::Filtered BacksteppingController::AlongArguments(
+    const Measured& m, const Reference& ref, const Adaptive& adapt, const Filtered& filtered,
+    const ArgumentVector& rates, const Eigen::Vector2d* used_alpha_v_ddot) const {
+  Eigen::Matrix<double, 2, kNumArguments> d_alpha_v, d_alpha_v_dot;
+  Eigen::Matrix<double, 2, kNumArguments + 2> d_alpha_r;
+  Eigen::Matrix<double, 1, kNumArguments> d_alpha_psi;
+  bs::VirtualControlJacobians<double>(m, ref, adapt, filtered, settings_.parameters, &d_alpha_v,
+                                      used_alpha_v_ddot != nullptr ? nullptr : &d_alpha_v_dot, &d_alpha_r,
+                                      &d_alpha_psi);
+  const Eigen::Vector2d signal_dot = used_alpha_v_ddot != nullptr ? *used_alpha_v_ddot : d_alpha_v_dot * rates;
+  Filtered along;
+  along << d_alpha_v * rates, d_alpha_r.leftCols<kNumArguments>() * rates + d_alpha_r.rightCols<2>() * signal_dot,
+      (d_alpha_psi * rates)(0);
+  return along;
+}
+
+StateVector BacksteppingController::ModelStateDerivative(const StateVector& x, const ModelBelief& belief,
+                                                         const InputVector& input) const {
+  // f(x_hat, u, p_design) with the mass the controller believes, its heave-bias force (down
+  // positive, as in the heave law), the observed disturbance acceleration and the estimated
+  // vertical wind (no other wind).
+  ParameterVector p = settings_.design_parameters;
+  const double mass = belief.adapt(bs::adaptive::kMassEstimate);
+  p(plant::parameter::kMass) = mass;
+  StateVector x_dot = PlantModel(p).Derivative(x, input, VerticalWind(belief.vertical_wind_mps));
+  x_dot(st::kVDown) += belief.adapt(bs::adaptive::kHeaveBias) / mass;
+  x_dot.segment<3>(st::kVNorth) += belief.disturbance_mps2;
+  return x_dot;
+}
+
+Eigen::Vector2d BacksteppingController::ModelAlphaVDot(const StateVector& x, const ReferenceSample& r,
+                                                       const ModelBelief& belief, const InputVector& input,
+                                                       const Adaptive& adaptation_rate) const {
+  Eigen::Matrix<double, 2, kNumArguments> d_alpha_v;
+  bs::VirtualControlJacobians<double>(MeasuredVector(x, r), ReferenceVector(r), belief.adapt, Filtered::Zero(),
+                                      settings_.parameters, &d_alpha_v);
+  return d_alpha_v * ArgumentRates(ModelStateDerivative(x, belief, input), r, adaptation_rate);
+}
+
+Eigen::Vector2d BacksteppingController::ModelAlphaVDdot(const StateVector& x, const StateVector& x_dot,
+                                                        const ReferenceSample& r, const ModelBelief& belief,
+                                                        const Filtered& filtered, const InputVector& input,
+                                                        const Adaptive& adaptation_rate) const {
+  auto along = [&](double dt) {
+    ReferenceSample later = r;  // the reference's Taylor expansion to its snap
+    later.position += dt * r.velocity;
+    later.velocity += dt * r.acceleration;
+    later.acceleration += dt * r.jerk;
+    later.jerk += dt * r.snap;
+    later.yaw += dt * r.yaw_rate;
+    later.yaw_rate += dt * r.yaw_acceleration;
+    later.yaw_acceleration += dt * r.yaw_jerk;
+    const ModelBelief moved{belief.adapt + dt * adaptation_rate, belief.disturbance_mps2, belief.vertical_wind_mps};
+    const StateVector x_moved = x + dt * x_dot;
+    // The adaptation rates there (they move fast while the mass adapts), as InternalRates
+    // would have them.
+    Evaluation laws;
+    EvaluateLeastParameter(MeasuredVector(x_moved, later), ReferenceVector(later), moved.adapt, filtered,
+                           DerivativeSource::kFilter, &laws);
+    InternalVector rates = laws.adaptation;
+    Project(InternalVector(moved.adapt), &rates);
+    StopWindup(input, &rates);
+    if (force_balance()) {  // the estimator's rates are held over the difference
+      rates(kMassEstimate) = adaptation_rate(kMassEstimate);
+    }
+    return ModelAlphaVDot(x_moved, later, moved, input, rates.head<kNumAdaptive>());
+  };
+  return (along(kModelAlphaVDdotStep_s) - along(-kModelAlphaVDdotStep_s)) / (2.0 * kModelAlphaVDdotStep_s);
+}
+
+BacksteppingController::Filtered BacksteppingController::ModelDerivatives(
+    const StateVector& x, const ReferenceSample& r, const ModelBelief& belief, const Filtered& filtered,
+    const InputVector& input, const Adaptive& adaptation_rate, StateVector* model_state_derivative) const {
+  const Adaptive& adapt = belief.adapt;
+  const StateVector x_dot = ModelStateDerivative(x, belief, input);
+  if (model_state_derivative != nullptr) *model_state_derivative = x_dot;
+  const ArgumentVector rates = ArgumentRates(x_dot, r, adaptation_rate);
+  const Measured m = MeasuredVector(x, r);
+  const Reference ref = ReferenceVector(r);
+  // alpha_R is built on the model's alpha_V_dot (alpha_V does not depend on `filtered`).
+  Filtered used = Filtered::Zero();
+  Eigen::Matrix<double, 2, kNumArguments> d_alpha_v;
+  bs::VirtualControlJacobians<double>(m, ref, adapt, used, settings_.parameters, &d_alpha_v);
+  used.head<2>() = d_alpha_v * rates;
+  const Eigen::Vector2d alpha_v_ddot = ModelAlphaVDdot(x, x_dot, r, belief, filtered, input, adaptation_rate);
+  return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot);
 }
 
 void BacksteppingController::EvaluateLeastParameter(const Measured& m, const Reference& ref, const Adaptive& adapt,
-                                                    const Filtered& filtered, Evaluation* evaluation) const {
+                                                    const Filtered& filtered, DerivativeSource laws,
+                                                    Evaluation* evaluation) const {
   const ControllerParameterVector& k = settings_.parameters;
   Evaluation& e = *evaluation;
   Eigen::Vector3d rate_command;
   Adaptive adaptation;
-  if (settings_.derivatives == DerivativeSource::kFilter) {
+  if (laws == DerivativeSource::kFilter) {
     bs::LeastParameterFilterLaw<double>(m, ref, adapt, filtered, k, &e.thrust, &e.thrust_demand, &e.alpha_v, &e.alpha_r,
                                         &e.alpha_psi, &rate_command, &adaptation, &e.errors, &e.network_norms);
     e.omega_dot = rate_command;
@@ -189,7 +381,7 @@ void BacksteppingController::EvaluateLeastParameter(const Measured& m, const Ref
     ResolveAnalyticRates(m, offset, gain, feedback, k, &e);
   }
   e.adaptation = adaptation;
-  if (settings_.derivatives == DerivativeSource::kFilter) {
+  if (laws == DerivativeSource::kFilter) {
     e.lat_lon_ped = bs::InputsForRateDerivatives<double>(m, e.thrust, e.omega_dot, k);
   }
 }
@@ -301,35 +493,128 @@ double BacksteppingController::CollectiveForThrust(double thrust, const Eigen::V
   return (theta - settings_.collective_offset) / settings_.collective_gain;
 }
 
-InputVector BacksteppingController::Output(double, const StateVector& x, const InternalVector& z,
-                                           const ReferenceSample& r) const {
-  const Evaluation e = Evaluate(x, z, r);
+InputVector BacksteppingController::InputsFor(const Evaluation& e, const StateVector& x,
+                                              const ModelBelief& belief) const {
   // Body velocity from the measured NED velocity (the wind is not known).
   const double phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
   const Eigen::Matrix3d R =
       (Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
-  const Eigen::Vector3d body_velocity = R.transpose() * x.segment<3>(st::kVNorth);
+  // Body air velocity: the measured NED velocity less the estimated vertical wind (the
+  // horizontal wind is not known).
+  const Eigen::Vector3d body_velocity =
+      R.transpose() * (x.segment<3>(st::kVNorth) - Eigen::Vector3d(0.0, 0.0, belief.vertical_wind_mps));
   InputVector u;
   // The collective follows the raw heave demand: the thrust floor guards only the
   // divisions of the other laws (in an updraft the demand is below it, even negative).
   u << e.lat_lon_ped(lp::kDeltaLat), e.lat_lon_ped(lp::kDeltaLon), CollectiveForThrust(e.thrust_demand, body_velocity),
       e.lat_lon_ped(lp::kDeltaPed);
+  if (settings_.derivatives == DerivativeSource::kModel) {
+    const double r33 = std::cos(phi) * std::cos(theta);
+    u(plant::input::kDeltaCol) = ModelCollective(e.thrust_demand * r33, x, belief, u);
+  }
   return u;
+}
+
+double BacksteppingController::ModelCollective(double upward_force, const StateVector& x, const ModelBelief& belief,
+                                               InputVector u) const {
+  // Secant iterations on the collective, from the design model's inversion: the full
+  // model's upward force m_hat (g - v_down_dot) + d_hat (rotor thrust, its tilt and every
+  // drag, the heave-bias force and the observed disturbance taken out) equals the heave
+  // law's T R33 (the heave law itself compensates those).
+  const double mass = belief.adapt(bs::adaptive::kMassEstimate), g = settings_.parameters(kp::kGravity);
+  auto residual = [&](double collective) {
+    u(plant::input::kDeltaCol) = collective;
+    const StateVector x_dot = ModelStateDerivative(x, belief, u);
+    return mass * (g - x_dot(st::kVDown) + belief.disturbance_mps2(2)) + belief.adapt(bs::adaptive::kHeaveBias) -
+           upward_force;
+  };
+  double previous = u(plant::input::kDeltaCol), current = previous + kCollectiveSecantStep;
+  double previous_residual = residual(previous), current_residual = residual(current);
+  for (int it = 0; it < kMaxCollectiveIterations; ++it) {
+    const double slope = (current_residual - previous_residual) / (current - previous);
+    if (!(std::abs(slope) > 0.0) || std::abs(current_residual) <= kCollectiveForceTolerance * (mass * g)) break;
+    previous = current;
+    previous_residual = current_residual;
+    current -= current_residual / slope;
+    current_residual = residual(current);
+  }
+  return current;
+}
+
+InputVector BacksteppingController::Output(double, const StateVector& x, const InternalVector& z,
+                                           const ReferenceSample& r) const {
+  return InputsFor(Evaluate(x, z, r), x, BeliefFrom(z));
 }
 
 void BacksteppingController::InternalDerivative(double, const StateVector& x, const InternalVector& z,
                                                 const ReferenceSample& r, const InputVector& applied,
                                                 InternalVector* z_dot) const {
-  InternalRates(Evaluate(x, z, r), z, applied, z_dot);
+  InternalRates(Evaluate(x, z, r, &applied), x, z, applied, z_dot);
 }
 
-void BacksteppingController::InternalRates(const Evaluation& e, const InternalVector& z, const InputVector& applied,
-                                           InternalVector* z_dot) const {
+void BacksteppingController::InternalRates(const Evaluation& e, const StateVector& x, const InternalVector& z,
+                                           const InputVector& applied, InternalVector* z_dot) const {
   z_dot->resize(num_internal_states());
   const int f = filter_offset();
-  z_dot->head(f) = e.adaptation;
+  InternalVector adaptation = e.adaptation;
+  StopWindup(applied, &adaptation);
+  z_dot->head(f) = adaptation;
+  const double inputs[5] = {e.alpha_v(0), e.alpha_v(1), e.alpha_r(0), e.alpha_r(1), e.alpha_psi};
+  const CommandFilterOptions* options[5] = {&settings_.filter_v, &settings_.filter_v, &settings_.filter_r,
+                                            &settings_.filter_r, &settings_.filter_psi};
+  for (int i = 0; i < 5; ++i) {
+    CommandFilterDerivative(*options[i], inputs[i], z(f + 2 * i), z(f + 2 * i + 1), &(*z_dot)(f + 2 * i),
+                            &(*z_dot)(f + 2 * i + 1));
+  }
+  if (settings_.derivatives == DerivativeSource::kModel) {
+    // v_hat_dot = f_v(x, u) + d_hat_a + 2 w (v - v_hat), d_hat_a_dot = w^2 (v - v_hat): the
+    // disturbance acceleration the model misses (wind), critically damped at w.
+    const int o = observer_offset();
+    const double w = settings_.disturbance_observer_bandwidth_rad_s;
+    const Eigen::Vector3d innovation = e.measured_velocity - z.segment<3>(o);
+    z_dot->segment<3>(o) = e.model_state_derivative.segment<3>(st::kVNorth) + 2.0 * w * innovation;
+    z_dot->segment<3>(o + 3) = w * w * innovation;
+  }
+  if (force_balance()) ForceBalanceRates(x, z, applied, z_dot);
+}
+
+double BacksteppingController::ModelUpwardForce(const StateVector& x, const InputVector& input,
+                                                double vertical_wind_mps) const {
+  // m (g - v_down_dot) of f: every vertical force of the model, independent of the mass.
+  const PlantModel model(settings_.design_parameters);
+  const double mass = settings_.design_parameters(plant::parameter::kMass);
+  return mass *
+         (settings_.parameters(kp::kGravity) - model.Derivative(x, input, VerticalWind(vertical_wind_mps))(st::kVDown));
+}
+
+ForceBalanceEstimator::Rates BacksteppingController::ForceBalanceRates(const StateVector& x, const InternalVector& z,
+                                                                       const InputVector& input,
+                                                                       InternalVector* z_dot) const {
+  const ForceBalanceEstimator estimator(settings_.force_balance);
+  const int o = mass_estimator_offset();
+  ForceBalanceEstimator::State state_dot;
+  const Adaptive adapt = AdaptiveVector(z);
+  const double wind = z(o + ForceBalanceEstimator::kWindEstimate);
+  const double force = ModelUpwardForce(x, input, wind);
+  const double sensitivity = (ModelUpwardForce(x, input, wind + kWindSensitivityStep_mps) -
+                              ModelUpwardForce(x, input, wind - kWindSensitivityStep_mps)) /
+                             (2.0 * kWindSensitivityStep_mps);
+  const ForceBalanceEstimator::Rates rates =
+      estimator.Derivative(z.segment<ForceBalanceEstimator::kNumStates>(o), x(st::kVDown), force, sensitivity,
+                           adapt(kMassEstimate), &state_dot);
+  if (z_dot != nullptr) {
+    z_dot->segment<ForceBalanceEstimator::kNumStates>(o) = state_dot;
+    InternalVector adaptation = z_dot->head(filter_offset());
+    adaptation(kMassEstimate) = rates.mass_kg_per_s;
+    Project(z, &adaptation);  // the mass bounds hold for this estimator too
+    z_dot->head(filter_offset()) = adaptation;
+  }
+  return rates;
+}
+
+void BacksteppingController::StopWindup(const InputVector& applied, InternalVector* rates) const {
   // Anti-windup: an adaptive state does not grow while the inputs it acts through are
   // saturated (growth there only raises a gain that the actuators cannot follow).
   namespace in = plant::input;
@@ -339,24 +624,16 @@ void BacksteppingController::InternalRates(const Evaluation& e, const InternalVe
   const bool pedal = std::abs(applied(in::kDeltaPed)) >= limit;
   const bool frozen[bs::kNumNetworks] = {cyclic, cyclic, collective, pedal};
   if (collective) {
-    (*z_dot)(kMassEstimate) = std::min((*z_dot)(kMassEstimate), 0.0);
-    (*z_dot)(settings_.networks == NetworkKind::kLeastParameter ? int{bs::adaptive::kHeaveBias}
-                                                                : int{bs::kFullWeightHeaveBias}) = 0.0;
+    (*rates)(kMassEstimate) = std::min((*rates)(kMassEstimate), 0.0);
+    (*rates)(heave_bias_index()) = 0.0;
   }
   for (int i = 0; i < bs::kNumNetworks; ++i) {
     if (!frozen[i]) continue;
     if (settings_.networks == NetworkKind::kLeastParameter) {
-      (*z_dot)(kGammaHat + i) = std::min((*z_dot)(kGammaHat + i), 0.0);
+      (*rates)(kGammaHat + i) = std::min((*rates)(kGammaHat + i), 0.0);
     } else {
-      z_dot->segment(bs::kFullWeightOffsets[i], bs::kNumNodes[i] * bs::kNetworkOutputs[i]).setZero();
+      rates->segment(bs::kFullWeightOffsets[i], bs::kNumNodes[i] * bs::kNetworkOutputs[i]).setZero();
     }
-  }
-  const double inputs[5] = {e.alpha_v(0), e.alpha_v(1), e.alpha_r(0), e.alpha_r(1), e.alpha_psi};
-  const CommandFilterOptions* options[5] = {&settings_.filter_v, &settings_.filter_v, &settings_.filter_r,
-                                            &settings_.filter_r, &settings_.filter_psi};
-  for (int i = 0; i < 5; ++i) {
-    CommandFilterDerivative(*options[i], inputs[i], z(f + 2 * i), z(f + 2 * i + 1), &(*z_dot)(f + 2 * i),
-                            &(*z_dot)(f + 2 * i + 1));
   }
 }
 
@@ -367,7 +644,7 @@ BacksteppingController::DerivativeReport BacksteppingController::Derivatives(con
 BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(const ControllerSnapshot& s,
                                                                                 const Evaluation& e) const {
   InternalVector z_dot;
-  InternalRates(e, s.internal, s.applied_input, &z_dot);
+  InternalRates(e, s.state, s.internal, s.applied_input, &z_dot);
   const int f = filter_offset();
   DerivativeReport d;
   d.value << e.alpha_v, e.alpha_r, e.alpha_psi;
@@ -375,6 +652,7 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   if (settings_.networks != NetworkKind::kLeastParameter) {
     // The generated analytic derivatives and Jacobians are those of the least-parameter laws.
     d.analytic.setConstant(Nan());
+    d.model.setConstant(Nan());
     d.exact.setConstant(Nan());
     return d;
   }
@@ -382,47 +660,48 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   const Reference ref = ReferenceVector(s.reference);
   const Adaptive adapt = AdaptiveVector(s.internal);
   const ControllerParameterVector& k = settings_.parameters;
+  const Adaptive adaptation_rate = z_dot.head<kNumAdaptive>();
 
   // Analytic, along the design model, with the rate derivatives the control asks for.
-  Filtered filtered = FilteredVector(s.internal);
-  Eigen::Vector2d signal_dot(z_dot(f + 1), z_dot(f + 3));  // d/dt of the alpha_V_dot estimate alpha_R uses
+  const Filtered filtered = FilteredVector(s.internal);
+  const Eigen::Vector2d signal_dot(z_dot(f + 1), z_dot(f + 3));  // d/dt of the filter's alpha_V_dot estimate
   Eigen::Vector2d alpha_v_dot, alpha_v_ddot, alpha_r_dot;
   double alpha_psi_dot = 0.0;
   bs::DesignModelDerivatives<double>(m, ref, adapt, filtered, Eigen::Vector2d::Zero(), e.omega_dot, k, &alpha_v_dot,
                                      &alpha_v_ddot, nullptr, &alpha_psi_dot);
-  if (settings_.derivatives == DerivativeSource::kAnalytic) {
-    filtered.head<2>() = alpha_v_dot;  // alpha_R is built on the analytic alpha_V_dot
-    signal_dot = alpha_v_ddot;
+  // alpha_R is built on the alpha_V_dot the laws used: the filter's estimate (whose
+  // derivative is the filter's), or the analytic or the model's alpha_V_dot (whose
+  // derivative is taken through the design model).
+  const bool analytic = settings_.derivatives == DerivativeSource::kAnalytic;
+  const bool model = settings_.derivatives == DerivativeSource::kModel;
+  Filtered used = filtered;
+  const Eigen::Vector2d* used_signal_dot = &signal_dot;
+  if (analytic || model) {
+    used.head<2>() = analytic ? alpha_v_dot : Eigen::Vector2d(e.model_derivatives.head<2>());
+    used_signal_dot = nullptr;
   }
-  bs::DesignModelDerivatives<double>(m, ref, adapt, filtered, signal_dot, e.omega_dot, k, nullptr, nullptr,
-                                     &alpha_r_dot, nullptr);
+  bs::DesignModelDerivatives<double>(m, ref, adapt, used, analytic || model ? alpha_v_ddot : signal_dot, e.omega_dot, k,
+                                     nullptr, nullptr, &alpha_r_dot, nullptr);
   d.analytic << alpha_v_dot, alpha_r_dot, alpha_psi_dot;
 
-  // Exact: generated Jacobians times the true derivatives of their arguments.
-  constexpr int kArgs = bs::measured::kSize + bs::reference::kSize + bs::adaptive::kSize;
-  Eigen::Matrix<double, kArgs, 1> argument_rates;
-  const StateVector& xd = s.state_derivative;
-  Measured m_dot;
-  for (int i = 0; i < 12; ++i) m_dot(i) = xd(st::kNorth + i);
-  m_dot(bs::measured::kFlybarLon) = xd(st::kFlybarLon);
-  m_dot(bs::measured::kFlybarLat) = xd(st::kFlybarLat);
-  m_dot(bs::measured::kYawGyroIntegral) = xd(st::kYawGyroIntegral);
-  m_dot(bs::measured::kYawError) = xd(st::kYaw) - s.reference.yaw_rate;
-  const ReferenceSample& r = s.reference;
-  Reference ref_dot;
-  ref_dot << r.velocity, r.acceleration, r.jerk, r.snap, Eigen::Vector3d::Zero(), r.yaw_rate, r.yaw_acceleration,
-      r.yaw_jerk, 0.0;  // nothing depends on the snap or the heading jerk at this depth
-  argument_rates << m_dot, ref_dot, z_dot.head<kNumAdaptive>();
-  Eigen::Matrix<double, 2, kArgs> d_alpha_v, d_alpha_v_dot;
-  Eigen::Matrix<double, 2, kArgs + 2> d_alpha_r;
-  Eigen::Matrix<double, 1, kArgs> d_alpha_psi;
-  bs::VirtualControlJacobians<double>(m, ref, adapt, filtered, k, &d_alpha_v, &d_alpha_v_dot, &d_alpha_r, &d_alpha_psi);
-  const Eigen::Vector2d exact_signal_dot = settings_.derivatives == DerivativeSource::kAnalytic
-                                               ? Eigen::Vector2d(d_alpha_v_dot * argument_rates)
-                                               : Eigen::Vector2d(z_dot(f + 1), z_dot(f + 3));
-  d.exact << d_alpha_v * argument_rates,
-      d_alpha_r.leftCols<kArgs>() * argument_rates + d_alpha_r.rightCols<2>() * exact_signal_dot,
-      (d_alpha_psi * argument_rates)(0);
+  // Model and exact: generated Jacobians times the derivatives of their arguments along
+  // the full model (with the input the controller commanded) and along the true
+  // trajectory; with the model source, alpha_R's alpha_V_dot signal differentiated along
+  // the true trajectory too.
+  const Eigen::Vector2d true_alpha_v_ddot =
+      model ? ModelAlphaVDdot(s.state, s.state_derivative, s.reference, BeliefFrom(s.internal), filtered,
+                              s.applied_input, adaptation_rate)
+            : Eigen::Vector2d::Zero();
+  if (model) used_signal_dot = &true_alpha_v_ddot;
+
+  d.model = model ? e.model_derivatives
+                  : AlongArguments(m, ref, adapt, used,
+                                   ArgumentRates(ModelStateDerivative(s.state, BeliefFrom(s.internal), s.applied_input),
+                                                 s.reference, adaptation_rate),
+                                   used_signal_dot);
+  d.exact = AlongArguments(m, ref, adapt, used, ArgumentRates(s.state_derivative, s.reference, adaptation_rate),
+                           used_signal_dot);
+
   return d;
 }
 
@@ -436,6 +715,14 @@ void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* 
   row->Add("thrust_demand", "N", e.thrust_demand);
   row->Add("mass_estimate", "kg", internal(kMassEstimate));
   row->Add("heave_bias", "N", naming ? 0.0 : AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias));
+  // The force-balance estimator's excitation measure and whether the mass adapts (the
+  // Lyapunov law always adapts).
+  const ForceBalanceEstimator::Rates mass_rates =
+      naming || !force_balance() ? ForceBalanceEstimator::Rates{}
+                                 : ForceBalanceRates(s.state, s.internal, s.applied_input, nullptr);
+  row->Add("mass_excitation", "1", mass_rates.excitation);
+  row->Add("vertical_wind_estimate", "m/s", naming ? 0.0 : BeliefFrom(s.internal).vertical_wind_mps);
+  row->Add("mass_adapting", "1", force_balance() ? (mass_rates.adapting ? 1.0 : 0.0) : 1.0);
   const bool least = settings_.networks == NetworkKind::kLeastParameter;
   for (int i = 0; i < bs::kNumNetworks; ++i) {
     double value = 0.0;
@@ -460,6 +747,7 @@ void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* 
     row->Add(v, bs::virtual_control::kInfo[i].unit, d.value(i));
     row->Add(v + "_dot_filter", rate_unit, d.filter(i));
     row->Add(v + "_dot_analytic", rate_unit, d.analytic(i));
+    row->Add(v + "_dot_model", rate_unit, d.model(i));
     row->Add(v + "_dot_exact", rate_unit, d.exact(i));
   }
   row->Add("rate_solve_determinant", "1", e.rate_solve_determinant);
@@ -471,6 +759,28 @@ namespace {
 
 bool IsDesignModelParameter(int i) {
   return i >= bs::kDesignModelOffset;  // the design-model block closes the parameter list
+}
+
+// The mass estimator and its options (optional gains; the paper's Lyapunov law by default).
+void LoadMassEstimator(const ControllerGains& g, BacksteppingSettings* s) {
+  const std::string name = g.Text("mass_estimator", MassEstimatorToString(s->mass_estimator));
+  if (!StringToMassEstimator(name, &s->mass_estimator)) {
+    throw InputError(g.Where("mass_estimator") + ": " + g.KeyPath("mass_estimator") + ": unknown mass estimator '" +
+                     name + "'; expected one of " + JoinNames(MassEstimatorNames()));
+  }
+  ForceBalanceOptions& o = s->force_balance;
+  o.filter_time_constant_s = g.Number("mass_filter_time_constant_s", o.filter_time_constant_s);
+  o.excitation_time_constant_s = g.Number("mass_excitation_time_constant_s", o.excitation_time_constant_s);
+  o.excitation_threshold = g.Number("mass_excitation_threshold", o.excitation_threshold);
+  o.forgetting_per_s = g.Number("mass_forgetting_per_s", o.forgetting_per_s);
+  o.force_noise_n = g.Number("mass_force_noise_n", o.force_noise_n);
+  o.adaptation_rate_per_s = g.Number("mass_adaptation_rate_per_s", o.adaptation_rate_per_s);
+  o.wind_gain_per_s = g.Number("vertical_wind_gain_per_s", o.wind_gain_per_s);
+  o.initial_mass_std_kg = g.Number("mass_initial_std_kg", o.initial_mass_std_kg);
+  o.max_mass_std_kg = g.Number("mass_max_std_kg", o.max_mass_std_kg);
+  o.initial_wind_std_mps = g.Number("vertical_wind_initial_std_mps", o.initial_wind_std_mps);
+  o.gravity_mps2 = s->parameters(kp::kGravity);
+  CheckForceBalanceOptions(o);
 }
 
 BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerContext& context, NetworkKind networks) {
@@ -512,6 +822,10 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
   s.collective_offset = collective(inversion::kCollectiveOffset);
 
   s.input_limit = context.input_limit;
+  s.design_parameters = context.design_parameters;
+  s.disturbance_observer_bandwidth_rad_s =
+      g.Number("disturbance_observer_bandwidth_rad_s", s.disturbance_observer_bandwidth_rad_s);
+  LoadMassEstimator(g, &s);
   s.initial_mass_estimate_kg = g.Number("initial_mass_estimate_kg");
   s.min_mass_estimate_kg = g.Number("min_mass_estimate_kg");
   s.max_mass_estimate_kg = g.Number("max_mass_estimate_kg");

@@ -8,11 +8,11 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <thread>
 
 #include "runtime/campaign_metrics.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/parallel_for.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -313,36 +313,25 @@ RunRecord FlyRun(const Campaign& campaign, std::int64_t run, const std::function
   return record;
 }
 
-int ResolveJobs(int jobs) {
-  return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 void FlyRuns(const Campaign& campaign, const std::vector<std::int64_t>& runs, int jobs,
              const std::function<void(const RunOutcome&)>& on_done) {
-  const int threads_wanted = std::min(ResolveJobs(jobs), kMaxCampaignJobs);
-  const int threads_used = static_cast<int>(std::min<size_t>(threads_wanted, runs.size()));  // no idle threads
-  std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex lock;
   std::exception_ptr first_error;
-  auto worker = [&] {
-    const YamlFileCache::Scope cached(campaign.cache());
-    for (size_t i = next++; i < runs.size() && !stop; i = next++) {
-      try {
-        FlyRun(campaign, runs[i], [&](const RunOutcome& outcome) {
-          const std::lock_guard<std::mutex> guard(lock);
-          if (!stop) on_done(outcome);
-        });
-      } catch (...) {
+  ParallelFor(static_cast<int>(runs.size()), jobs, [&](int i) {
+    if (stop) return;  // after an error: hand out no more runs
+    try {
+      const YamlFileCache::Scope cached(campaign.cache());
+      FlyRun(campaign, runs[i], [&](const RunOutcome& outcome) {
         const std::lock_guard<std::mutex> guard(lock);
-        if (!first_error) first_error = std::current_exception();
-        stop = true;
-      }
+        if (!stop) on_done(outcome);
+      });
+    } catch (...) {
+      const std::lock_guard<std::mutex> guard(lock);
+      if (!first_error) first_error = std::current_exception();
+      stop = true;
     }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < threads_used; ++t) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
+  });
   if (first_error) std::rethrow_exception(first_error);
 }
 

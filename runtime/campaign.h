@@ -107,17 +107,12 @@ struct RunOutcome {
 RunRecord FlyRun(const Campaign& campaign, std::int64_t run,
                  const std::function<void(const RunOutcome&)>& observe = nullptr);
 
-// Threads of a campaign on one machine, at most.
-constexpr int kMaxCampaignJobs = 256;
-
-// Flies `runs` on `jobs` threads (0: one per core), handing the indices out in order as
-// threads free up; `on_done` is called for each run, under one lock, in the order they
-// end.  The first exception (a run's InputError, or one from `on_done`) stops the handing
-// out and is rethrown when the threads have finished their runs.
+// Flies `runs` on JobThreads(jobs, runs) threads (runtime/parallel_for.h; 0: one per
+// core), handing the indices out in order as threads free up; `on_done` is called for
+// each run, under one lock, in the order they end.  The first exception (a run's
+// InputError, or one from `on_done`) stops the handing out and is rethrown when the
+// threads have finished their runs.
 void FlyRuns(const Campaign& campaign, const std::vector<std::int64_t>& runs, int jobs,
              const std::function<void(const RunOutcome&)>& on_done);
-
-// The number of threads `jobs` asks for (0: one per core), at least 1.
-int ResolveJobs(int jobs);
 
 }  // namespace heli

@@ -11,6 +11,7 @@
 
 #include "runtime/campaign_results.h"
 #include "runtime/errors.h"
+#include "runtime/parallel_for.h"
 
 namespace heli {
 namespace {
@@ -97,8 +98,8 @@ void FlyRunsMpi(const MpiSession& session, const Campaign& campaign, const std::
       }
     }
   };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < std::max(1, std::min(jobs, kMaxCampaignJobs)); ++t) threads.emplace_back(worker);
+  // `jobs` copies of the worker loop (ParallelFor's threads), beside the main thread.
+  std::thread local([&] { ParallelFor(JobThreads(jobs, kMaxJobs), jobs, [&](int) { worker(); }); });
   // The main thread serves the other ranks until each has been told to stop.
   for (int active = session.size() - 1; active > 0;) {
     int waiting = 0;
@@ -133,7 +134,7 @@ void FlyRunsMpi(const MpiSession& session, const Campaign& campaign, const std::
     if (run < 0) --active;
     Check(MPI_Send(&run, 1, MPI_INT64_T, status.MPI_SOURCE, kTagAssign, MPI_COMM_WORLD), "MPI_Send");
   }
-  for (std::thread& t : threads) t.join();
+  local.join();
   if (first_error) std::rethrow_exception(first_error);
 }
 

@@ -21,6 +21,7 @@
 #include "runtime/campaign_mpi.h"
 #include "runtime/campaign_results.h"
 #include "runtime/errors.h"
+#include "runtime/parallel_for.h"
 
 namespace heli {
 namespace cli {
@@ -155,9 +156,8 @@ void RunOnThreads(const CampaignArgs& args) {
   const std::string directory = OutputDirectory(args, campaign.spec());
   CampaignResults results(campaign, directory, args.resume, shard);
   const std::vector<std::int64_t> runs = results.Remaining();
-  Announce(
-      campaign, results, static_cast<std::int64_t>(runs.size()),
-      "on " + std::to_string(std::min<size_t>(ResolveJobs(args.jobs), std::max<size_t>(1, runs.size()))) + " threads");
+  Announce(campaign, results, static_cast<std::int64_t>(runs.size()),
+           "on " + std::to_string(JobThreads(args.jobs, static_cast<int>(runs.size()))) + " threads");
   ProgressLine progress(static_cast<std::int64_t>(runs.size()));
   FlyRuns(campaign, runs, args.jobs, [&](const RunOutcome& outcome) {
     results.Add(outcome.record);
@@ -261,7 +261,7 @@ void AddCampaignCommand(CLI::App& app) {
   auto args = std::make_shared<CampaignArgs>();
   AddCommonOptions(command, args);
   command->add_option("--jobs", args->jobs, "threads (default: every core; under MPI: 1 per process)")
-      ->check(CLI::Range(0, kMaxCampaignJobs));
+      ->check(CLI::Range(0, kMaxJobs));
   command->add_flag("--resume", args->resume, "continue the results in --out (after an interruption)");
   command->add_option("--shard", args->shard, "fly part K of N (samples with index % N == K), e.g. of a job array");
   command->callback([args] { RunCampaign(*args); });

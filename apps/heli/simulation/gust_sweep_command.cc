@@ -17,6 +17,7 @@
 #include "runtime/campaign.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/parallel_for.h"
 #include "runtime/scenario.h"
 
 namespace heli {
@@ -181,7 +182,7 @@ void AddGustSweepCommand(CLI::App& app) {
   command->add_option("--json", args->json, "write every run's summary and the result (JSON)");
   command->add_option("--set", args->overrides, "override a scenario field: KEY=VALUE, repeatable");
   command->add_option("--jobs", args->jobs, "parallel runs (default: every core; at most 256)")
-      ->check(CLI::Range(0, kMaxCampaignJobs));
+      ->check(CLI::Range(0, kMaxJobs));
   command->add_option("--max-position-error", args->max_position_error_m, "criterion: max |P - P_ref| [m]")
       ->capture_default_str();
   command->add_option("--max-yaw-error", args->max_yaw_error_rad, "criterion: max |yaw error| [rad]")
