@@ -10,6 +10,7 @@ void AddSimulationCommands(CLI::App& app) {
   AddTuneCommand(app);
   AddGustSweepCommand(app);
   AddDerivativesCommand(app);
+  AddCampaignCommand(app);
 }
 
 }  // namespace cli
