@@ -36,7 +36,15 @@ controllers:
   - {name: backstepping, label: backstepping, set: {controller.gains.backstepping.file: gains/backstepping.yaml}}
   - name: backstepping
     label: backstepping_robust
-    set: {controller.gains.backstepping.file: [gains/backstepping.yaml, gains/backstepping_robust.yaml]}
+    set:
+      controller.gains.backstepping.file:
+        [gains/backstepping.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]
+  - name: backstepping
+    label: backstepping_robust_model
+    set:
+      controller.derivatives: model
+      controller.gains.backstepping.file:
+        [gains/backstepping.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]
   - name: backstepping_full_weights
     label: backstepping_full_weights
     set: {controller.gains.backstepping_full_weights.file: [gains/backstepping.yaml, gains/full_weights.yaml]}
