@@ -19,6 +19,13 @@ std::vector<std::string> BuildNames() {
   }
   names.push_back("estimator_updates.accepted");
   names.push_back("estimator_updates.rejected");
+  // Limit cycles (runtime/limit_cycle.h): the worst 5 s block's reversal rate of each input
+  // and whether some input limit-cycles (1) or not (0), so that a campaign can count them
+  // and fail on them (failure: {limit_cycle: 0.5}).
+  for (const auto& input : plant::input::kInfo) {
+    names.push_back(std::string("max_input_reversal_rate_hz.") + input.name);
+  }
+  names.push_back("limit_cycle");
   return names;
 }
 
@@ -45,6 +52,8 @@ std::vector<double> CampaignMetrics(const SimulationResult& result) {
   } else {
     values.insert(values.end(), 8, std::numeric_limits<double>::quiet_NaN());
   }
+  values.insert(values.end(), m.max_input_reversal_rate_hz.begin(), m.max_input_reversal_rate_hz.end());
+  values.push_back(m.any_limit_cycle() ? 1.0 : 0.0);
   return values;
 }
 

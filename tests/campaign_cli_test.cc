@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/campaign_metrics.h"
 #include "tests/support/source_paths.h"
 #include "tests/support/test_files.h"
 
@@ -150,7 +151,10 @@ TEST(CampaignCliTest, ShardsMergeIntoTheWholeCampaign) {
 // The flattened summary key of `heli sim` ("a.b": j[a][b], or j[a][input index]).
 double SummaryValue(const nlohmann::json& j, const std::string& name) {
   const size_t dot = name.find('.');
-  if (dot == std::string::npos) return j.at(name).get<double>();
+  if (dot == std::string::npos) {
+    const nlohmann::json& value = j.at(name);
+    return value.is_boolean() ? (value.get<bool>() ? 1.0 : 0.0) : value.get<double>();
+  }
   const nlohmann::json& parent = j.at(name.substr(0, dot));
   const std::string child = name.substr(dot + 1);
   if (parent.is_array()) {
@@ -200,7 +204,8 @@ TEST(CampaignCliTest, EveryRunIsWhatHeliSimFliesWithItsValues) {
     // Every metric column is the summary's value, to the last bit.
     size_t first = 0;
     while (first < header.size() && header[first] != "simulated_s") ++first;
-    ASSERT_EQ(header.size() - first, 24u + 4u);  // the metrics, then diverged, time, failed, cause
+    ASSERT_EQ(header.size() - first,
+              CampaignMetricNames().size() + 4u);  // the metrics, then diverged, time, failed, cause
     for (size_t i = first; i + 4 < header.size(); ++i) {
       const double sim = SummaryValue(j, header[i]);
       if (f[i].empty()) {
