@@ -3,13 +3,78 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <mutex>
 #include <vector>
 
 #include "runtime/errors.h"
 
 namespace heli {
+namespace {
+
+// The temporary files of the writers alive, for the signal handler: fixed slots (no
+// allocation in the handler), each claimed by one writer; the handler removes every
+// claimed file, then lets the signal end the process as it would have.
+constexpr int kMaxPendingFiles = 64;
+constexpr size_t kMaxPendingPath = 4096;
+struct PendingSlot {
+  std::atomic<bool> used{false};
+  char path[kMaxPendingPath] = {};
+};
+PendingSlot g_pending[kMaxPendingFiles];
+std::mutex g_pending_mutex;
+
+extern "C" void RemovePendingFilesAndReraise(int signal_number) {
+  for (PendingSlot& slot : g_pending) {
+    if (slot.used.load()) unlink(slot.path);  // async-signal-safe
+  }
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
+void InstallSignalCleanupOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) {
+      // Only where the default action is in place: a program that installed its own
+      // handler keeps it.
+      struct sigaction current;
+      if (sigaction(s, nullptr, &current) == 0 && current.sa_handler == SIG_DFL) {
+        struct sigaction action = {};
+        action.sa_handler = RemovePendingFilesAndReraise;
+        sigemptyset(&action.sa_mask);
+        sigaction(s, &action, nullptr);
+      }
+    }
+  });
+}
+
+// The slot holding `path`, or -1 when every slot is taken or the path is too long (the
+// file is then removed on errors but not on a signal).
+int ClaimPendingSlot(const std::string& path) {
+  InstallSignalCleanupOnce();
+  if (path.size() + 1 > kMaxPendingPath) return -1;
+  const std::lock_guard<std::mutex> lock(g_pending_mutex);
+  for (int i = 0; i < kMaxPendingFiles; ++i) {
+    if (g_pending[i].used.load()) continue;
+    std::memcpy(g_pending[i].path, path.c_str(), path.size() + 1);
+    g_pending[i].used.store(true);
+    return i;
+  }
+  return -1;
+}
+
+void ReleasePendingSlot(int slot) {
+  if (slot < 0) return;
+  const std::lock_guard<std::mutex> lock(g_pending_mutex);
+  g_pending[slot].used.store(false);
+}
+
+}  // namespace
 
 AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
   const size_t slash = path.find_last_of('/');
@@ -26,9 +91,11 @@ AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
   fchmod(fd, 0666 & ~mask);
   close(fd);
   temporary_path_ = buffer.data();
+  pending_slot_ = ClaimPendingSlot(temporary_path_);
   out_.open(temporary_path_, std::ios::out | std::ios::trunc);
   if (!out_) {
     std::remove(temporary_path_.c_str());
+    ReleasePendingSlot(pending_slot_);
     throw InputError(path + ": cannot open for writing");
   }
 }
@@ -38,6 +105,7 @@ AtomicFileWriter::~AtomicFileWriter() {
     out_.close();
     std::remove(temporary_path_.c_str());
   }
+  ReleasePendingSlot(pending_slot_);
 }
 
 void AtomicFileWriter::Commit() {
@@ -49,6 +117,8 @@ void AtomicFileWriter::Commit() {
     throw InputError(path_ + ": cannot rename the finished file into place");
   }
   committed_ = true;
+  ReleasePendingSlot(pending_slot_);
+  pending_slot_ = -1;
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {

@@ -1,7 +1,10 @@
 // Writing an output file so that it is either complete or absent: the content goes to a
 // temporary file beside the target, which is renamed over the target on Commit().  If
 // the writer is destroyed without Commit() (an error, an exception), the temporary file
-// is removed and the target is untouched.
+// is removed and the target is untouched; so it is when the process is ended by SIGINT,
+// SIGTERM or SIGHUP while the file is being written (a handler installed with the first
+// writer, where the program has none of its own, removes every pending temporary file and
+// re-raises the signal).
 #pragma once
 
 #include <fstream>
@@ -28,6 +31,7 @@ class AtomicFileWriter {
   std::string temporary_path_;
   std::ofstream out_;
   bool committed_ = false;
+  int pending_slot_ = -1;  // this file's entry for the signal handler
 };
 
 // Writes `content` to `path` atomically.

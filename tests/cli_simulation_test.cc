@@ -2,12 +2,18 @@
 // names and units, the summary has the documented keys, and the sweep is the same on one
 // core as on two.  (`heli tune`: tests/controller_tuning_test.cc.)
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "runtime/csv_table.h"
 #include "runtime/scenario.h"
@@ -142,6 +148,42 @@ TEST(CliSimulationTest, GustSweepRefusesAbsurdJobCounts) {
                     " --from 0 --to 1 --step 1 --jobs 100000 --json " + out),
             1);  // a usage error (CLI11 validator)
   EXPECT_FALSE(std::ifstream(out).good());
+}
+
+// A run ended by SIGINT or SIGTERM while it writes its log leaves neither the log nor a
+// temporary file behind, and ends as the signal ends a process.
+TEST(CliSimulationTest, AnInterruptedRunLeavesNoTemporaryFile) {
+  for (const int signal_number : {SIGINT, SIGTERM}) {
+    const std::filesystem::path dir = TempPath("interrupted_" + std::to_string(signal_number));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string log = (dir / "flight.csv").string();
+    const std::string scenario = SourcePath("scenarios/simulation_1.yaml");
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      std::signal(signal_number, SIG_DFL);  // whatever the test runner's disposition
+      std::freopen("/dev/null", "w", stdout);
+      execl(HELI_CLI_PATH, HELI_CLI_PATH, "sim", scenario.c_str(), "--controller", "backstepping", "--set",
+            "duration_s=20000", "--log", log.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Wait for the temporary file to exist (the run is writing), then interrupt it.
+    bool writing = false;
+    for (int i = 0; i < 500 && !writing; ++i) {
+      for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        writing = writing || entry.path().filename().string().rfind(".flight.csv.tmp-", 0) == 0;
+      }
+      if (!writing) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(writing);
+    kill(child, signal_number);
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal_number) << status;
+    EXPECT_TRUE(std::filesystem::is_empty(dir)) << "left behind in " << dir;
+    std::filesystem::remove_all(dir);
+  }
 }
 
 }  // namespace
