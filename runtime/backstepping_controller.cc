@@ -132,12 +132,16 @@ BacksteppingController::ModelBelief BacksteppingController::BeliefFrom(const Int
 
 BacksteppingController::Measured BacksteppingController::MeasuredVector(const StateVector& x,
                                                                         const ReferenceSample& r) {
+  return PickMeasured(x, WrapAngle(x(st::kYaw) - r.yaw));
+}
+
+BacksteppingController::Measured BacksteppingController::PickMeasured(const StateVector& v, double yaw_error) {
   Measured m;
-  for (int i = 0; i < 12; ++i) m(i) = x(st::kNorth + i);
-  m(bs::measured::kFlybarLon) = x(st::kFlybarLon);
-  m(bs::measured::kFlybarLat) = x(st::kFlybarLat);
-  m(bs::measured::kYawGyroIntegral) = x(st::kYawGyroIntegral);
-  m(bs::measured::kYawError) = WrapAngle(x(st::kYaw) - r.yaw);
+  for (int i = 0; i < 12; ++i) m(i) = v(st::kNorth + i);
+  m(bs::measured::kFlybarLon) = v(st::kFlybarLon);
+  m(bs::measured::kFlybarLat) = v(st::kFlybarLat);
+  m(bs::measured::kYawGyroIntegral) = v(st::kYawGyroIntegral);
+  m(bs::measured::kYawError) = yaw_error;
   return m;
 }
 
@@ -192,9 +196,7 @@ InternalVector BacksteppingController::InitialInternalState(const StateVector& x
     const double limit = settings_.input_limit;
     const InputVector u0 = InputsFor(Evaluate(x0, z, r0), x0, BeliefFrom(z)).cwiseMax(-limit).cwiseMin(limit);
     const double force = ModelUpwardForce(x0, u0, 0.0);
-    const double sensitivity =
-        (ModelUpwardForce(x0, u0, kWindSensitivityStep_mps) - ModelUpwardForce(x0, u0, -kWindSensitivityStep_mps)) /
-        (2.0 * kWindSensitivityStep_mps);
+    const double sensitivity = ModelUpwardForceWindSensitivity(x0, u0, 0.0);
     z.segment<ForceBalanceEstimator::kNumStates>(mass_estimator_offset()) =
         ForceBalanceEstimator(settings_.force_balance).InitialState(x0(st::kVDown), force, sensitivity);
   }
@@ -259,12 +261,7 @@ void BacksteppingController::Project(const InternalVector& z, InternalVector* ad
 BacksteppingController::ArgumentVector BacksteppingController::ArgumentRates(const StateVector& x_dot,
                                                                              const ReferenceSample& r,
                                                                              const Adaptive& adaptation_rate) {
-  Measured m_dot;
-  for (int i = 0; i < 12; ++i) m_dot(i) = x_dot(st::kNorth + i);
-  m_dot(bs::measured::kFlybarLon) = x_dot(st::kFlybarLon);
-  m_dot(bs::measured::kFlybarLat) = x_dot(st::kFlybarLat);
-  m_dot(bs::measured::kYawGyroIntegral) = x_dot(st::kYawGyroIntegral);
-  m_dot(bs::measured::kYawError) = x_dot(st::kYaw) - r.yaw_rate;
+  const Measured m_dot = PickMeasured(x_dot, x_dot(st::kYaw) - r.yaw_rate);
   Reference ref_dot;
   ref_dot << r.velocity, r.acceleration, r.jerk, r.snap, Eigen::Vector3d::Zero(), r.yaw_rate, r.yaw_acceleration,
       r.yaw_jerk, 0.0;  // nothing depends on the snap or the heading jerk at this depth
@@ -306,10 +303,16 @@ StateVector BacksteppingController::ModelStateDerivative(const StateVector& x, c
 Eigen::Vector2d BacksteppingController::ModelAlphaVDot(const StateVector& x, const ReferenceSample& r,
                                                        const ModelBelief& belief, const InputVector& input,
                                                        const Adaptive& adaptation_rate) const {
+  return AlphaVDotAlong(MeasuredVector(x, r), ReferenceVector(r), belief.adapt,
+                        ArgumentRates(ModelStateDerivative(x, belief, input), r, adaptation_rate));
+}
+
+Eigen::Vector2d BacksteppingController::AlphaVDotAlong(const Measured& m, const Reference& ref, const Adaptive& adapt,
+                                                       const ArgumentVector& rates) const {
+  // alpha_V does not depend on `filtered`.
   Eigen::Matrix<double, 2, kNumArguments> d_alpha_v;
-  bs::VirtualControlJacobians<double>(MeasuredVector(x, r), ReferenceVector(r), belief.adapt, Filtered::Zero(),
-                                      settings_.parameters, &d_alpha_v);
-  return d_alpha_v * ArgumentRates(ModelStateDerivative(x, belief, input), r, adaptation_rate);
+  bs::VirtualControlJacobians<double>(m, ref, adapt, Filtered::Zero(), settings_.parameters, &d_alpha_v);
+  return d_alpha_v * rates;
 }
 
 Eigen::Vector2d BacksteppingController::ModelAlphaVDdot(const StateVector& x, const StateVector& x_dot,
@@ -352,11 +355,9 @@ BacksteppingController::Filtered BacksteppingController::ModelDerivatives(
   const ArgumentVector rates = ArgumentRates(x_dot, r, adaptation_rate);
   const Measured m = MeasuredVector(x, r);
   const Reference ref = ReferenceVector(r);
-  // alpha_R is built on the model's alpha_V_dot (alpha_V does not depend on `filtered`).
+  // alpha_R is built on the model's alpha_V_dot.
   Filtered used = Filtered::Zero();
-  Eigen::Matrix<double, 2, kNumArguments> d_alpha_v;
-  bs::VirtualControlJacobians<double>(m, ref, adapt, used, settings_.parameters, &d_alpha_v);
-  used.head<2>() = d_alpha_v * rates;
+  used.head<2>() = AlphaVDotAlong(m, ref, adapt, rates);
   const Eigen::Vector2d alpha_v_ddot = ModelAlphaVDdot(x, x_dot, r, belief, filtered, input, adaptation_rate);
   return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot);
 }
@@ -520,15 +521,13 @@ InputVector BacksteppingController::InputsFor(const Evaluation& e, const StateVe
 double BacksteppingController::ModelCollective(double upward_force, const StateVector& x, const ModelBelief& belief,
                                                InputVector u) const {
   // Secant iterations on the collective, from the design model's inversion: the full
-  // model's upward force m_hat (g - v_down_dot) + d_hat (rotor thrust, its tilt and every
-  // drag, the heave-bias force and the observed disturbance taken out) equals the heave
-  // law's T R33 (the heave law itself compensates those).
+  // model's upward force (rotor thrust, its tilt and every drag, in the estimated vertical
+  // wind; not the heave-bias force or the observed disturbance, which the heave law itself
+  // compensates) equals the heave law's T R33.
   const double mass = belief.adapt(bs::adaptive::kMassEstimate), g = settings_.parameters(kp::kGravity);
   auto residual = [&](double collective) {
     u(plant::input::kDeltaCol) = collective;
-    const StateVector x_dot = ModelStateDerivative(x, belief, u);
-    return mass * (g - x_dot(st::kVDown) + belief.disturbance_mps2(2)) + belief.adapt(bs::adaptive::kHeaveBias) -
-           upward_force;
+    return ModelUpwardForce(x, u, belief.vertical_wind_mps) - upward_force;
   };
   double previous = u(plant::input::kDeltaCol), current = previous + kCollectiveSecantStep;
   double previous_residual = residual(previous), current_residual = residual(current);
@@ -589,6 +588,13 @@ double BacksteppingController::ModelUpwardForce(const StateVector& x, const Inpu
          (settings_.parameters(kp::kGravity) - model.Derivative(x, input, VerticalWind(vertical_wind_mps))(st::kVDown));
 }
 
+double BacksteppingController::ModelUpwardForceWindSensitivity(const StateVector& x, const InputVector& input,
+                                                               double vertical_wind_mps) const {
+  return (ModelUpwardForce(x, input, vertical_wind_mps + kWindSensitivityStep_mps) -
+          ModelUpwardForce(x, input, vertical_wind_mps - kWindSensitivityStep_mps)) /
+         (2.0 * kWindSensitivityStep_mps);
+}
+
 ForceBalanceEstimator::Rates BacksteppingController::ForceBalanceRates(const StateVector& x, const InternalVector& z,
                                                                        const InputVector& input,
                                                                        InternalVector* z_dot) const {
@@ -598,9 +604,7 @@ ForceBalanceEstimator::Rates BacksteppingController::ForceBalanceRates(const Sta
   const Adaptive adapt = AdaptiveVector(z);
   const double wind = z(o + ForceBalanceEstimator::kWindEstimate);
   const double force = ModelUpwardForce(x, input, wind);
-  const double sensitivity = (ModelUpwardForce(x, input, wind + kWindSensitivityStep_mps) -
-                              ModelUpwardForce(x, input, wind - kWindSensitivityStep_mps)) /
-                             (2.0 * kWindSensitivityStep_mps);
+  const double sensitivity = ModelUpwardForceWindSensitivity(x, input, wind);
   const ForceBalanceEstimator::Rates rates =
       estimator.Derivative(z.segment<ForceBalanceEstimator::kNumStates>(o), x(st::kVDown), force, sensitivity,
                            adapt(kMassEstimate), &state_dot);

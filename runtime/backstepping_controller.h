@@ -158,6 +158,8 @@ class BacksteppingController : public Controller {
   int heave_bias_index() const;  // of the internal states
   bool force_balance() const { return settings_.mass_estimator == MassEstimator::kForceBalance; }
   double ModelUpwardForce(const StateVector& x, const InputVector& input, double vertical_wind_mps) const;
+  double ModelUpwardForceWindSensitivity(const StateVector& x, const InputVector& input,
+                                         double vertical_wind_mps) const;  // dF/dw [N s/m]
   ForceBalanceEstimator::Rates ForceBalanceRates(const StateVector& x, const InternalVector& z,
                                                  const InputVector& input, InternalVector* z_dot) const;
   DerivativeReport DerivativesFor(const ControllerSnapshot& snapshot, const Evaluation& e) const;
@@ -174,6 +176,9 @@ class BacksteppingController : public Controller {
   using ArgumentVector = Eigen::Matrix<double, kNumArguments, 1>;
 
   static Measured MeasuredVector(const StateVector& x, const ReferenceSample& r);
+  // The measured entries of a state vector (or of its derivative), with the given yaw error
+  // (or its rate).
+  static Measured PickMeasured(const StateVector& v, double yaw_error);
   static Reference ReferenceVector(const ReferenceSample& r);
   Adaptive AdaptiveVector(const InternalVector& z) const;
   Filtered FilteredVector(const InternalVector& z) const;
@@ -205,6 +210,9 @@ class BacksteppingController : public Controller {
   Eigen::Vector2d ModelAlphaVDdot(const StateVector& x, const StateVector& x_dot, const ReferenceSample& r,
                                   const ModelBelief& belief, const Filtered& filtered, const InputVector& input,
                                   const Adaptive& adaptation_rate) const;
+  // alpha_V_dot along `rates` (generated Jacobians times them).
+  Eigen::Vector2d AlphaVDotAlong(const Measured& m, const Reference& ref, const Adaptive& adapt,
+                                 const ArgumentVector& rates) const;
   // The model source's derivatives at x with `input` acting, alpha_R built on the model's
   // alpha_V_dot; `model_state_derivative` (optional) receives f.
   Filtered ModelDerivatives(const StateVector& x, const ReferenceSample& r, const ModelBelief& belief,

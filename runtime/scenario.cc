@@ -287,6 +287,19 @@ ParameterSet LoadScenarioParameterSet(const ScenarioReader& r, const YAML::Node&
   return LoadParameterSet(file);
 }
 
+// The index of the helicopter-model parameter `name_node` names; an error at `key_path`
+// listing the parameters otherwise.
+int RequireParameter(const ScenarioReader& r, const YAML::Node& name_node, const std::string& key_path) {
+  const int index = FindParameter(name_node.as<std::string>());
+  if (index < 0) {
+    std::vector<std::string> names;
+    for (const auto& p : plant::parameter::kInfo) names.push_back(p.name);
+    ThrowYamlError(r.path(), name_node, key_path,
+                   "not a parameter of the helicopter model (parameters: " + JoinNames(names) + ")");
+  }
+  return index;
+}
+
 // controller.design_parameters (a set name or a file relative to the scenario; default:
 // the plant's set) and controller.design_parameter_scale (name: factor > 0; each scaled
 // value must stay inside the parameter's physical range).
@@ -304,13 +317,7 @@ void LoadDesignParameters(const ScenarioReader& r, const YAML::Node& controller,
   for (const auto& item : scale) {
     const std::string name = item.first.as<std::string>();
     const std::string item_key = scale_key + "." + name;
-    const int index = FindParameter(name);
-    if (index < 0) {
-      std::vector<std::string> names;
-      for (const auto& p : plant::parameter::kInfo) names.push_back(p.name);
-      ThrowYamlError(r.path(), item.first, item_key,
-                     "not a parameter of the helicopter model (parameters: " + JoinNames(names) + ")");
-    }
+    const int index = RequireParameter(r, item.first, item_key);
     const double factor = ReadBoundedDouble(r.path(), item.second, item_key, 0.0, true);
     double& value = s->design_parameters.values(index);
     value *= factor;
@@ -327,13 +334,7 @@ void LoadPlantParameters(const ScenarioReader& r, const YAML::Node& node, Scenar
   for (const auto& item : node) {
     const std::string name = item.first.as<std::string>();
     const std::string item_key = key + "." + name;
-    const int index = FindParameter(name);
-    if (index < 0) {
-      std::vector<std::string> names;
-      for (const auto& p : plant::parameter::kInfo) names.push_back(p.name);
-      ThrowYamlError(r.path(), item.first, item_key,
-                     "not a parameter of the helicopter model (parameters: " + JoinNames(names) + ")");
-    }
+    const int index = RequireParameter(r, item.first, item_key);
     const double value = ReadFiniteDouble(r.path(), item.second, item_key);
     CheckParameterRange(plant::parameter::kInfo[index], value, YamlLocation(r.path(), item.second), item_key);
     s->parameters.values(index) = value;
