@@ -11,6 +11,7 @@
 #include "runtime/atomic_file.h"
 #include "runtime/csv_table.h"
 #include "runtime/errors.h"
+#include "runtime/json_text.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -339,7 +340,7 @@ void WriteReport(const std::string& directory, const OutputErrorResult& fit, con
     }
     csv.Commit();
   }
-  WriteFileAtomically(directory + "/fit.json", json.dump(2) + "\n");
+  WriteFileAtomically(directory + "/fit.json", JsonText(json, 2) + "\n");
 
   std::ostringstream md;
   md << "# " << title << "\n\n";

@@ -105,7 +105,7 @@ std::string FrameText(const std::string& path, const YAML::Node& node, const std
 // the known signals, the entries before it, the signal's unit and its axis.
 SignalSource ReadSignal(const std::string& path, const YAML::Node& name_node, const YAML::Node& node,
                         const LogMapping& mapping) {
-  const std::string name = name_node.as<std::string>();
+  const std::string name = KeyName(path, name_node, "signals");
   const std::string key = "signals." + name;
   const SignalInfo* info = FindSignal(name);
   if (info == nullptr) {

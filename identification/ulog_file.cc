@@ -63,39 +63,11 @@ double Decode(const unsigned char* p, UlogType type) {
 
 bool IsIntegerType(UlogType t) { return t != UlogType::kFloat && t != UlogType::kDouble; }
 
-// The length of the valid UTF-8 sequence at p[0..n), 0 if there is none (overlong forms,
-// surrogates and code points beyond U+10FFFF are invalid, as JSON writers require).
-size_t Utf8Length(const unsigned char* p, size_t n) {
-  const unsigned char c = p[0];
-  if (c < 0x80) return 1;
-  const size_t length = (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
-  if (length == 0 || length > n) return 0;
-  std::uint32_t code = c & (0x7f >> length);
-  for (size_t k = 1; k < length; ++k) {
-    if ((p[k] & 0xc0) != 0x80) return 0;
-    code = (code << 6) | (p[k] & 0x3f);
-  }
-  const std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
-  if (code < least[length] || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff)) return 0;
-  return length;
-}
-
-// Invalid UTF-8 becomes '?', so that every string of the file can go into JSON.
+// Invalid UTF-8 becomes '?', so that every string of the file can go into JSON; strings are
+// not NUL-terminated, but some are padded.
 std::string SanitizedText(const unsigned char* p, size_t n) {
-  while (n > 0 && p[n - 1] == 0) --n;  // strings are not NUL-terminated, but some are padded
-  std::string out;
-  size_t i = 0;
-  while (i < n) {
-    const size_t length = Utf8Length(p + i, n - i);
-    if (length == 0) {
-      out += '?';
-      ++i;
-    } else {
-      out.append(reinterpret_cast<const char*>(p + i), length);
-      i += length;
-    }
-  }
-  return out;
+  while (n > 0 && p[n - 1] == 0) --n;
+  return Utf8Sanitized(std::string(reinterpret_cast<const char*>(p), n));
 }
 
 bool IsIdentifier(const std::string& s) {

@@ -4,6 +4,7 @@
 add_library(heli_runtime
   actuators.cc
   atomic_file.cc
+  command_outputs.cc
   backstepping_controller.cc
   controller_registry.cc
   controller_tuning.cc

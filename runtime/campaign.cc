@@ -12,6 +12,7 @@
 #include "runtime/campaign_metrics.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/json_text.h"
 #include "runtime/parallel_for.h"
 #include "runtime/text.h"
 
@@ -111,7 +112,7 @@ std::string CanonicalSpec(const CampaignSpec& spec) {
   Json failure = Json::object();
   for (const FailureCriterion& c : spec.failure) failure[c.metric] = c.limit;
   out["failure"] = failure;
-  return out.dump();
+  return JsonText(out);
 }
 
 // Which part of the campaign an override comes from, for messages.

@@ -14,6 +14,7 @@
 #include "runtime/campaign_statistics.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/json_text.h"
 
 namespace heli {
 namespace {
@@ -98,7 +99,7 @@ std::string ManifestJson(const Campaign& campaign, const CampaignShard& shard) {
     files.push_back({{"file", std::filesystem::path(path).filename().string()}, {"fnv1a64", Hex(hash)}});
   }
   out["files"] = files;
-  return out.dump(2) + "\n";
+  return JsonText(out, 2) + "\n";
 }
 
 Json ReadJsonFile(const std::string& path) {
@@ -127,7 +128,7 @@ void CheckManifest(const Campaign& campaign, const std::string& path, const Camp
   }
   const Json& s = m["shard"];
   if (!s.is_object() || s.value("index", -1) != shard.index || s.value("count", -1) != shard.count) {
-    throw InputError(path + ": holds shard " + s.dump() + " of this campaign, not " + std::to_string(shard.index) +
+    throw InputError(path + ": holds shard " + JsonText(s) + " of this campaign, not " + std::to_string(shard.index) +
                      "/" + std::to_string(shard.count) + "; nothing was written: choose another --out");
   }
 }
@@ -440,7 +441,7 @@ std::string CampaignSummaryJson(const Campaign& campaign, const std::vector<RunR
     }
   }
   out["groups"] = groups;
-  return out.dump(2) + "\n";
+  return JsonText(out, 2) + "\n";
 }
 
 CampaignResults::CampaignResults(const Campaign& campaign, const std::string& directory, bool resume,

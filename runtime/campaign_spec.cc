@@ -164,7 +164,8 @@ std::vector<CampaignController> LoadControllers(const std::string& path, const Y
       if (item["set"]) {
         const YAML::Node set = item["set"];
         if (!set.IsMap()) ThrowYamlError(path, set, key + ".set", "expected a map of scenario key: value");
-        for (const auto& kv : set) c.overrides.push_back(kv.first.as<std::string>() + "=" + FlowText(kv.second));
+        for (const auto& kv : set)
+          c.overrides.push_back(KeyName(path, kv.first, key + ".set") + "=" + FlowText(kv.second));
       }
     }
     c.label = item.IsMap() && item["label"] ? ReadString(path, item["label"], key + ".label") : c.name;
@@ -183,7 +184,7 @@ std::vector<FailureCriterion> LoadFailure(const std::string& path, const YAML::N
   if (!node.IsMap()) ThrowYamlError(path, node, "failure", "expected a map of metric: limit");
   std::vector<FailureCriterion> criteria;
   for (const auto& kv : node) {
-    const std::string metric = kv.first.as<std::string>();
+    const std::string metric = KeyName(path, kv.first, "failure");
     if (FindCampaignMetric(metric) < 0) {
       ThrowYamlError(path, kv.first, "failure." + metric,
                      "not a metric (metrics: " + JoinNames(CampaignMetricNames()) + ")");
@@ -239,7 +240,7 @@ CampaignSpec LoadCampaignSpec(const std::string& path) {
   }
   if (const YAML::Node set = root["set"]) {
     if (!set.IsMap()) ThrowYamlError(path, set, "set", "expected a map of scenario key: value");
-    for (const auto& kv : set) spec.overrides.push_back(kv.first.as<std::string>() + "=" + FlowText(kv.second));
+    for (const auto& kv : set) spec.overrides.push_back(KeyName(path, kv.first, "set") + "=" + FlowText(kv.second));
   }
   if (const YAML::Node list = root["dispersions"]) {
     if (!list.IsSequence()) ThrowYamlError(path, list, "dispersions", "expected a list of dispersions");

@@ -55,14 +55,14 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
     const YamlDocument doc = LoadYamlFile(path);
     if (!doc.root.IsMap()) ThrowYamlError(path, doc.root, "(top level)", "expected a map of gains");
     for (const auto& item : doc.root) {
-      const std::string key = item.first.as<std::string>();
+      const std::string key = KeyName(path, item.first, "");
       gains.entries_[key] = std::make_shared<const Entry>(Entry{path, key, item.second});
     }
     gains.where_ += " (and " + path + ")";
     gains.files_.push_back(path);
   }
   for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
+    const std::string key = KeyName(scenario_path, item.first, key_path);
     if (key == "file") continue;
     gains.entries_[key] = std::make_shared<const Entry>(Entry{scenario_path, key_path + "." + key, item.second});
   }

@@ -14,10 +14,10 @@ std::string FormatDouble(double value) {
   return std::string(buffer, result.ptr);
 }
 
-CsvFlightRecorder::CsvFlightRecorder(const std::string& path, const std::vector<LogChannel>& columns,
+CsvFlightRecorder::CsvFlightRecorder(std::ostream* out_stream, const std::vector<LogChannel>& columns,
                                      const std::vector<std::pair<std::string, std::string>>& metadata)
-    : writer_(path) {
-  std::ostream& out = writer_.stream();
+    : out_(*out_stream) {
+  std::ostream& out = out_;
   out << "# heli flight log\n";
   for (const auto& [key, value] : metadata) out << "# " << key << ": " << value << "\n";
   for (size_t i = 0; i < columns.size(); ++i) {
@@ -33,7 +33,7 @@ void CsvFlightRecorder::Record(const std::vector<double>& row) {
     line_ += FormatDouble(row[i]);
   }
   line_ += '\n';
-  writer_.stream() << line_;
+  out_ << line_;
 }
 
 }  // namespace heli

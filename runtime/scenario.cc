@@ -89,6 +89,7 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
   } catch (const YAML::Exception& e) {
     throw InputError("--set " + text + ": value is not valid YAML: " + e.msg);
   }
+  if (key.back() == '.') throw InputError("--set " + text + ": empty component in key '" + key + "'");
   std::vector<std::string> parts;
   std::stringstream in(key);
   for (std::string part; std::getline(in, part, '.');) {
@@ -290,7 +291,7 @@ ParameterSet LoadScenarioParameterSet(const ScenarioReader& r, const YAML::Node&
 // The index of the helicopter-model parameter `name_node` names; an error at `key_path`
 // listing the parameters otherwise.
 int RequireParameter(const ScenarioReader& r, const YAML::Node& name_node, const std::string& key_path) {
-  const int index = FindParameter(name_node.as<std::string>());
+  const int index = FindParameter(ReadString(r.path(), name_node, key_path));
   if (index < 0) {
     std::vector<std::string> names;
     for (const auto& p : plant::parameter::kInfo) names.push_back(p.name);
@@ -315,7 +316,7 @@ void LoadDesignParameters(const ScenarioReader& r, const YAML::Node& controller,
   const std::string scale_key = key + ".design_parameter_scale";
   if (!scale.IsMap()) ThrowYamlError(r.path(), scale, scale_key, "expected a map of parameter name: factor");
   for (const auto& item : scale) {
-    const std::string name = item.first.as<std::string>();
+    const std::string name = KeyName(r.path(), item.first, scale_key);
     const std::string item_key = scale_key + "." + name;
     const int index = RequireParameter(r, item.first, item_key);
     const double factor = ReadBoundedDouble(r.path(), item.second, item_key, 0.0, true);
@@ -332,7 +333,7 @@ void LoadPlantParameters(const ScenarioReader& r, const YAML::Node& node, Scenar
   const std::string key = "plant_parameters";
   if (!node.IsMap()) ThrowYamlError(r.path(), node, key, "expected a map of parameter name: value");
   for (const auto& item : node) {
-    const std::string name = item.first.as<std::string>();
+    const std::string name = KeyName(r.path(), item.first, key);
     const std::string item_key = key + "." + name;
     const int index = RequireParameter(r, item.first, item_key);
     const double value = ReadFiniteDouble(r.path(), item.second, item_key);
@@ -451,7 +452,7 @@ void LoadController(const ScenarioReader& r, const YAML::Node& root, Scenario* s
     for (const ControllerEntry& e : ControllerCatalog()) names.push_back(e.name);
     r.Keys(gains, "controller.gains", names);
     for (const auto& item : gains) {
-      const std::string name = item.first.as<std::string>();
+      const std::string name = KeyName(path, item.first, "controller.gains");
       s.controller_gains[name] = ControllerGains::Load(path, item.second, "controller.gains." + name);
     }
   }
@@ -536,7 +537,7 @@ void LoadScenarioExcitation(const ScenarioReader& r, const YAML::Node& root, Sce
   if (!problem.empty()) ThrowYamlError(r.path(), node, key, problem + " (simulation.control_period_s)");
   if (e.mode == ExcitationMode::kOpenLoop) {
     const YAML::Node trim = root["initial_state"]["trim"];
-    if (!trim || !trim.as<bool>()) {
+    if (!trim || !ReadBool(r.path(), trim, "initial_state.trim")) {
       ThrowYamlError(r.path(), node["mode"], key + ".mode",
                      "open_loop flies the trim input plus the excitation: the helicopter must start in trim "
                      "(initial_state.trim: true)");

@@ -1,6 +1,7 @@
 // Small text helpers for messages and reports.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,5 +17,13 @@ std::string FormatNumber(double value, int precision = 4);
 // The 64-bit FNV-1a hash of `text`: fingerprints of inputs (a campaign's files and
 // specification), the same on every machine.
 std::uint64_t Fnv1a64(const std::string& text);
+
+// The byte offset of the first byte of `text` that does not start a valid UTF-8 sequence
+// (overlong forms, surrogates and code points beyond U+10FFFF are invalid, as JSON writers
+// require), or std::string::npos if all of it is valid.
+std::size_t FirstInvalidUtf8(const std::string& text);
+
+// `text` with every byte that is not part of a valid UTF-8 sequence replaced by '?'.
+std::string Utf8Sanitized(const std::string& text);
 
 }  // namespace heli

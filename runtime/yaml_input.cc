@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,8 +13,19 @@
 namespace heli {
 namespace {
 
+// The largest YAML file read [bytes]: parameter sets, scenarios, gains and mappings are a
+// few kilobytes; a larger file is not one of them.
+constexpr std::uintmax_t kMaxYamlFileBytes = 16u << 20;
+
 // The text of a file; throws InputError if it cannot be read.
 std::string ReadYamlText(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a YAML file");
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && size > kMaxYamlFileBytes) {
+    throw InputError(path + ": " + std::to_string(size) + " bytes; a YAML input file may have at most " +
+                     std::to_string(kMaxYamlFileBytes) + " bytes");
+  }
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
   std::ostringstream text;
@@ -70,6 +82,11 @@ YAML::Node ParseYaml(const std::string& path, const std::string& text) {
   if (nul != std::string::npos) {
     throw InputError(path + ":" + TextPosition(text, nul) +
                      ": a NUL byte: not a text file, or a value cut short (\"1.5\\0e-5\" would read as 1.5)");
+  }
+  const size_t invalid = FirstInvalidUtf8(text);
+  if (invalid != std::string::npos) {
+    throw InputError(path + ":" + TextPosition(text, invalid) + ": byte " + std::to_string(invalid) +
+                     " is not UTF-8 text (YAML files are UTF-8)");
   }
   try {
     YAML::Node root = YAML::Load(text);
@@ -131,9 +148,18 @@ void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::
 YAML::Node RequireKey(const std::string& path, const YAML::Node& node, const std::string& key_path,
                       const std::string& name) {
   const std::string key = key_path.empty() ? name : key_path + "." + name;
+  if (!node.IsMap()) ThrowYamlError(path, node, key_path.empty() ? "(top level)" : key_path, "expected a map of keys");
   const YAML::Node child = node[name];
   if (!child.IsDefined() || child.IsNull()) ThrowYamlError(path, node, key, "missing");
   return child;
+}
+
+std::string KeyName(const std::string& path, const YAML::Node& key_node, const std::string& key_path) {
+  if (!key_node.IsScalar()) {
+    ThrowYamlError(path, key_node, key_path.empty() ? "(top level)" : key_path,
+                   "a key must be a name, not a list or a map");
+  }
+  return key_node.Scalar();
 }
 
 void RequireMapWithKeys(const std::string& path, const YAML::Node& node, const std::string& key_path,
@@ -141,7 +167,7 @@ void RequireMapWithKeys(const std::string& path, const YAML::Node& node, const s
   const std::string key = key_path.empty() ? "(top level)" : key_path;
   if (!node.IsMap()) ThrowYamlError(path, node, key, "expected a map of keys");
   for (const auto& item : node) {
-    const std::string name = item.first.as<std::string>();
+    const std::string name = KeyName(path, item.first, key_path);
     bool known = false;
     for (const auto& a : allowed) known = known || a == name;
     if (!known) {

@@ -78,6 +78,10 @@ std::string YamlLocation(const std::string& path, const YAML::Node& node);
 YAML::Node RequireKey(const std::string& path, const YAML::Node& node, const std::string& key_path,
                       const std::string& name);
 
+// The name a map key gives (`key_node`, a map's item.first); throws, naming the map at
+// `key_path`, if the key is a list or a map.
+std::string KeyName(const std::string& path, const YAML::Node& key_node, const std::string& key_path);
+
 // Throws if `node` is not a map, or has a key that is not in `allowed`.
 void RequireMapWithKeys(const std::string& path, const YAML::Node& node, const std::string& key_path,
                         const std::vector<std::string>& allowed);

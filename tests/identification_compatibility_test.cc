@@ -11,6 +11,7 @@
 
 #include "identification/compatibility_check.h"
 #include "identification/identify.h"
+#include "runtime/atomic_file.h"
 #include "runtime/flight_log_writer.h"
 #include "runtime/parameter_set.h"
 #include "runtime/scenario.h"
@@ -161,10 +162,11 @@ TEST(IdentificationCompatibilityTest, ClosedLoopFlightWithSensorsGivesTheGyroBia
   const std::string path = testing::TempPath("compat_closed_loop_sensors.csv");
   const std::vector<LogChannel> columns = FlightLogColumns(*controller, s.simulation);
   {
-    CsvFlightRecorder log(path, columns, {});
+    AtomicFileWriter file(path);
+    CsvFlightRecorder log(&file.stream(), columns, {});
     const SimulationResult r = SimulateScenario(s, *controller, &log);
     ASSERT_FALSE(r.diverged) << r.divergence_cause;
-    log.Commit();
+    file.Commit();
   }
   ident::LogRequest request;
   request.log_path = path;

@@ -12,7 +12,8 @@
 #include "identification/compatibility_check.h"
 #include "identification/fit_report.h"
 #include "identification/identify.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
+#include "runtime/json_text.h"
 
 namespace heli {
 namespace cli {
@@ -41,6 +42,10 @@ std::string PlusMinus(double value, double std, double factor, int precision) {
 void Run(const CheckLogArgs& args) {
   ident::LogRequest request = args.request;
   for (const std::string& w : args.windows) request.windows.push_back(ParseWindow(w));
+  // Every output is checked before the check and written after it, all or none.
+  CommandOutputs output_files({request.log_path, request.mapping_path});
+  std::ostream* json_file = output_files.File("--json", args.json);
+  const bool report_wanted = output_files.Directory("--report", args.report);
   const ident::PreparedLog log = ident::PrepareLog(request);
   const ident::CompatibilityResult check = ident::CheckCompatibility(log.uniform, log.runs, args.options);
   const std::string& log_path = request.log_path;
@@ -87,8 +92,8 @@ void Run(const CheckLogArgs& args) {
   std::printf("\nresult: %s\n", check.consistent ? "consistent" : "INCONSISTENT (see warnings)");
 
   const ident::Json json = ident::CompatibilityJson(check, log);
-  if (!args.json.empty()) WriteFileAtomically(args.json, json.dump(2) + "\n");
-  if (!args.report.empty()) {
+  if (json_file) *json_file << JsonText(json, 2) << "\n";
+  if (report_wanted) {
     ident::WriteReport(args.report, check.fit, json, "Compatibility check of " + log_path + ": attitude");
     DrawFitPlots(args.report);
     if (check.velocity_fit) {
@@ -97,6 +102,7 @@ void Run(const CheckLogArgs& args) {
       DrawFitPlots(args.report + "/velocity");
     }
   }
+  output_files.Commit();
 }
 
 // The thresholds of the findings (identification/compatibility_check.h).

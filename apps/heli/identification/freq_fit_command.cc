@@ -13,8 +13,9 @@
 #include "apps/heli/identification/cli_support.h"
 #include "identification/frequency_domain_fit.h"
 #include "identification/frequency_fit_report.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
 #include "runtime/errors.h"
+#include "runtime/json_text.h"
 #include "runtime/parameter_set.h"
 #include "runtime/text.h"
 
@@ -109,18 +110,17 @@ void Run(const FreqFitArgs& args) {
     double* targets[] = {&run.options.trim.v_north_mps, &run.options.trim.v_east_mps, &run.options.trim.v_down_mps};
     for (int k = 0; k < 3; ++k) *targets[k] = ParseNamedValue("v=" + v[k], "--trim-velocity").second;
   }
+  // Every output is checked before the fit and written after it, all or none.
+  CommandOutputs output_files({args.responses, args.init});
+  std::ostream* params_file = output_files.File("--params-out", args.params_out);
+  std::ostream* json_file = output_files.File("--json", args.json);
   run.result = ident::FitFrequencyResponses(*model, run.set, run.options);
   std::printf("Frequency-domain fit of model %s to %s (start values %s)\n", run.result.model.c_str(),
               args.responses.c_str(), run.init.path.c_str());
   PrintResult(run.result);
-  // Everything is computed before anything is written; each file is complete or absent.
-  const std::string json = ident::FrequencyFitJson(run).dump(2) + "\n";
-  if (!args.params_out.empty()) {
-    std::string name = args.params_out.substr(args.params_out.find_last_of('/') + 1);
-    if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml") name.resize(name.size() - 5);
-    WriteFileAtomically(args.params_out, ident::FrequencyFitParameterFileYaml(run, name));
-  }
-  if (!args.json.empty()) WriteFileAtomically(args.json, json);
+  if (params_file) *params_file << ident::FrequencyFitParameterFileYaml(run, ParameterSetNameOf(args.params_out));
+  if (json_file) *json_file << JsonText(ident::FrequencyFitJson(run), 2) << "\n";
+  output_files.Commit();
 }
 
 void AddOptions(CLI::App& command, FreqFitArgs* args) {

@@ -17,7 +17,9 @@
 #include "identification/signals.h"
 #include "identification/spectral_estimation.h"
 #include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
 #include "runtime/errors.h"
+#include "runtime/json_text.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -147,6 +149,10 @@ Json ResultJson(const ident::SpectralResult& result, const FreqResponseArgs& arg
 
 void Run(const FreqResponseArgs& args) {
   ident::LogRequest request = args.request;
+  // Every output is checked before the estimation and written after it, all or none.
+  CommandOutputs output_files({request.log_path, request.mapping_path});
+  std::ostream* json_file = output_files.File("--json", args.json);
+  const bool report_wanted = output_files.Directory("--report", args.report);
   const ident::PreparedLog prepared = ident::PrepareLog(request);
   ident::UniformLog log = prepared.uniform;
   const std::vector<std::pair<int, int>> runs = SelectTimeRange(log, args.time_range_s);
@@ -196,12 +202,13 @@ void Run(const FreqResponseArgs& args) {
   for (const std::string& w : result.warnings) std::printf("WARNING: %s\n", w.c_str());
 
   const Json json = ResultJson(result, args);
-  if (!args.json.empty()) WriteFileAtomically(args.json, json.dump(1) + "\n");
-  if (!args.report.empty()) {
+  if (json_file) *json_file << JsonText(json, 1) << "\n";
+  if (report_wanted) {
     ident::MakeDirectory(args.report);
-    WriteFileAtomically(args.report + "/frequency_response.json", json.dump(1) + "\n");
+    WriteFileAtomically(args.report + "/frequency_response.json", JsonText(json, 1) + "\n");
     DrawFrequencyResponsePlots(args.report);
   }
+  output_files.Commit();
 }
 
 void AddSpectralOptions(CLI::App& command, ident::SpectralOptions* options) {

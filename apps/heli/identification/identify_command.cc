@@ -12,8 +12,9 @@
 #include "apps/heli/plots.h"
 #include "identification/fit_report.h"
 #include "identification/identify.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
 #include "runtime/errors.h"
+#include "runtime/json_text.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -54,6 +55,14 @@ void Run(const IdentifyArgs& args) {
   ident::IdentifyRequest request = args.request;
   ParseListOptions(args, &request);
   request.check_options.threads = request.fit.threads;
+  // Every output is checked before the fit and written after it, all or none.
+  std::vector<std::string> inputs = args.logs;
+  inputs.push_back(request.log.mapping_path);
+  inputs.push_back(request.init);
+  CommandOutputs output_files(inputs);
+  std::ostream* params_file = output_files.File("--params-out", args.params_out);
+  std::ostream* json_file = output_files.File("--out", args.out);
+  const bool report_wanted = output_files.Directory("--report", args.report);
 
   const ident::IdentifyReport report = ident::RunIdentification(request);
   std::printf("Identification of model %s from %s (mapping %s, start values %s)\n", report.fit.model.c_str(),
@@ -67,19 +76,15 @@ void Run(const IdentifyArgs& args) {
   PrintFit(report.fit);
   if (report.validation) PrintValidation(*report.validation, "held-out data");
 
-  // Everything is computed before anything is written; each file is complete or absent.
   const ident::Json json = ident::FitJson(report);
-  if (!args.params_out.empty()) {
-    std::string name = args.params_out.substr(args.params_out.find_last_of('/') + 1);
-    if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml") name.resize(name.size() - 5);
-    WriteFileAtomically(args.params_out, ident::ParameterFileYaml(report, name));
-  }
-  if (!args.out.empty()) WriteFileAtomically(args.out, json.dump(2) + "\n");
-  if (!args.report.empty()) {
+  if (params_file) *params_file << ident::ParameterFileYaml(report, ParameterSetNameOf(args.params_out));
+  if (json_file) *json_file << JsonText(json, 2) << "\n";
+  if (report_wanted) {
     ident::WriteReport(args.report, report.fit, json,
                        "Identification of " + report.fit.model + " from " + request.log.log_path);
     DrawFitPlots(args.report);
   }
+  output_files.Commit();
 }
 
 // Options of the log, the model and its start values, and the files written.

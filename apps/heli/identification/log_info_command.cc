@@ -10,8 +10,9 @@
 
 #include "apps/heli/commands.h"
 #include "identification/ulog_file.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
 #include "runtime/errors.h"
+#include "runtime/json_text.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -179,9 +180,12 @@ void Print(const ident::UlogFile& file) {
 
 void Run(const LogInfoArgs& args) {
   // A CSV or MAT log fails here as "not a ULog file": those are read through a mapping file.
+  CommandOutputs output_files({args.log});
+  std::ostream* json_file = output_files.File("--json", args.json);
   const ident::UlogFile file = ident::ReadUlogFile(args.log);
   Print(file);
-  if (!args.json.empty()) WriteFileAtomically(args.json, FileJson(file).dump(2) + "\n");
+  if (json_file) *json_file << JsonText(FileJson(file), 2) << "\n";
+  output_files.Commit();
 }
 
 }  // namespace

@@ -12,7 +12,8 @@
 #include "apps/heli/plots.h"
 #include "identification/fit_report.h"
 #include "identification/identify.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
+#include "runtime/json_text.h"
 
 namespace heli {
 namespace cli {
@@ -33,6 +34,13 @@ void Run(const ValidateArgs& args) {
   for (const std::string& d : args.delays) request.delays_s.push_back(ParseNamedValue(d, "--delay"));
   ApplyModelSetup(args.setup, request.model, &request.fit);
   request.fit.compute_uncertainty = false;
+  // Every output is checked before the prediction and written after it, all or none.
+  std::vector<std::string> inputs = args.logs;
+  inputs.push_back(request.log.mapping_path);
+  inputs.push_back(request.parameters);
+  CommandOutputs output_files(inputs);
+  std::ostream* json_file = output_files.File("--json", args.json);
+  const bool report_wanted = output_files.Directory("--report", args.report);
 
   const ident::ValidationReport report = ident::RunValidation(request);
   std::printf("Validation of model %s (parameters %s) on %s (mapping %s)\n", report.result.model.c_str(),
@@ -40,15 +48,15 @@ void Run(const ValidateArgs& args) {
   for (const std::string& n : report.notes) std::printf("note: %s\n", n.c_str());
   PrintValidation(report.result, "the log");
 
-  // Everything is computed before anything is written; each file is complete or absent.
   const ident::Json json = ident::ValidationJson(report);
-  if (!args.json.empty()) WriteFileAtomically(args.json, json.dump(2) + "\n");
-  if (!args.report.empty()) {
+  if (json_file) *json_file << JsonText(json, 2) << "\n";
+  if (report_wanted) {
     ident::WriteReport(
         args.report, report.result, json,
         "Validation of " + report.result.model + " (" + report.parameters.path + ") on " + request.log.log_path);
     DrawFitPlots(args.report);
   }
+  output_files.Commit();
 }
 
 }  // namespace

@@ -12,11 +12,12 @@
 #include <vector>
 
 #include "apps/heli/commands.h"
-#include "runtime/atomic_file.h"
 #include "runtime/backstepping_controller.h"
+#include "runtime/command_outputs.h"
 #include "runtime/derivative_study.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/json_text.h"
 
 namespace heli {
 namespace cli {
@@ -80,6 +81,10 @@ void PrintRun(const DerivativeRun& run) {
 
 void Run(const DerivativeArgs& args) {
   const Scenario scenario = LoadScenario(args.scenario, args.overrides);
+  // Both outputs are checked before the runs and written after them, both or neither.
+  CommandOutputs output_files({args.scenario});
+  std::ostream* summary_file = output_files.File("--summary", args.summary);
+  std::ostream* series_file = output_files.File("--series", args.series);
   for (const double s : args.frequency_scales) {
     if (!(s > 0.0)) throw InputError("--frequency-scales: each scale must be > 0");
   }
@@ -124,10 +129,9 @@ void Run(const DerivativeArgs& args) {
   Json sweep = Json::array();
   for (const DerivativeRun& run : study.frequency_sweep) sweep.push_back(RunJson(run));
   out["frequency_sweep"] = sweep;
-  if (!args.summary.empty()) WriteFileAtomically(args.summary, out.dump(2) + "\n");
-  if (series) {
-    AtomicFileWriter writer(args.series);
-    std::ostream& s = writer.stream();
+  if (summary_file) *summary_file << JsonText(out, 2) << "\n";
+  if (series_file) {
+    std::ostream& s = *series_file;
     s << "# heli derivative series\n# scenario: " << scenario.name << "\ntime[s]";
     for (const DerivativeRun& run : study.runs) {
       for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
@@ -152,8 +156,8 @@ void Run(const DerivativeArgs& args) {
       }
       s << "\n";
     }
-    writer.Commit();
   }
+  output_files.Commit();
 }
 
 }  // namespace

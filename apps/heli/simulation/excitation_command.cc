@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "apps/heli/commands.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
 #include "runtime/csv_table.h"
 #include "runtime/errors.h"
 #include "runtime/excitation.h"
@@ -76,12 +76,8 @@ void Run(const ExcitationArgs& args) {
     throw InputError("--sample-rate-hz " + FormatNumber(args.sample_rate_hz) + ": " + FormatNumber(last + 1) +
                      " rows over " + FormatNumber(excitation.end_s()) + " s; at most 1e7");
   }
-  std::error_code ea, eb;
-  if (std::filesystem::exists(args.out, ea) && std::filesystem::equivalent(args.out, args.spec, eb)) {
-    throw InputError(args.out + ": is the specification file; an output must not overwrite an input");
-  }
-  AtomicFileWriter out(args.out);
-  std::ostream& s = out.stream();
+  CommandOutputs output_files({args.spec});
+  std::ostream& s = *output_files.File("--out", args.out);
   s << "# heli excitation table (docs/scenarios.md#excitation)\n# spec: " << args.spec
     << "\n# mode: " << ExcitationModeToString(excitation.mode)
     << (excitation.mode == ExcitationMode::kOpenLoop ? " (add to the trim input)\n"
@@ -98,7 +94,7 @@ void Run(const ExcitationArgs& args) {
     for (int i = 0; i < kNumInputs; ++i) line += "," + FormatDouble(u(i));
     s << line << "\n";
   }
-  out.Commit();
+  output_files.Commit();
   std::printf("%s: %ld rows at %.6g Hz, 0-%.2f s, %s excitation\n", args.out.c_str(), static_cast<long>(last) + 1,
               args.sample_rate_hz, last * period_s, ExcitationModeToString(excitation.mode).c_str());
   PrintChannelSummaries(excitation, period_s);

@@ -13,10 +13,11 @@
 
 #include "apps/heli/commands.h"
 #include "apps/heli/simulation/simulation_json.h"
-#include "runtime/atomic_file.h"
 #include "runtime/campaign.h"
+#include "runtime/command_outputs.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/json_text.h"
 #include "runtime/parallel_for.h"
 #include "runtime/scenario.h"
 
@@ -105,7 +106,7 @@ double LargestMeetingCriterion(const std::vector<Run>& runs) {
 }
 
 void WriteSweepJson(const SweepArgs& args, const Scenario& base, const std::string& controller_name,
-                    const std::vector<Run>& runs, double largest) {
+                    const std::vector<Run>& runs, double largest, std::ostream* json_file) {
   using Json = nlohmann::ordered_json;
   Json out;
   out["scenario"] = base.name;
@@ -127,7 +128,7 @@ void WriteSweepJson(const SweepArgs& args, const Scenario& base, const std::stri
     list.push_back(item);
   }
   out["runs"] = list;
-  if (!args.json.empty()) WriteFileAtomically(args.json, out.dump(2) + "\n");
+  *json_file << JsonText(out, 2) << "\n";
 }
 
 void PrintSweepTable(const SweepArgs& args, const Scenario& base, const std::string& controller_name,
@@ -162,10 +163,15 @@ void RunSweep(const SweepArgs& args) {
     throw InputError(args.scenario + ": wind.gust: missing; gust-sweep varies wind.gust.magnitude");
   }
   const Campaign campaign(SweepCampaign(args, base));
+  CommandOutputs output_files({args.scenario});
+  std::ostream* json_file = output_files.File("--json", args.json);
   const std::string controller_name = MakeScenarioController(base, args.controller)->name();
   const std::vector<Run> runs = FlyRuns(args, campaign);
   const double largest = LargestMeetingCriterion(runs);
-  WriteSweepJson(args, base, controller_name, runs, largest);
+  if (json_file) {
+    WriteSweepJson(args, base, controller_name, runs, largest, json_file);
+    output_files.Commit();
+  }
   PrintSweepTable(args, base, controller_name, runs, largest);
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "apps/heli/commands.h"
+#include "runtime/json_text.h"
 #include "runtime/parameter_set.h"
 
 namespace heli {
@@ -66,7 +67,7 @@ void Run(const std::string& params_name, bool json) {
           {{"name", f.name}, {"ops", f.ops}, {"temporaries", f.temporaries}, {"cse", f.cse}, {"header", f.header}});
     }
     out["functions"] = functions;
-    std::cout << out.dump(2) << "\n";
+    std::cout << JsonText(out, 2) << "\n";
     return;
   }
   std::printf("Model: %s, %s\n", plant::kModelName, plant::kModelDescription);

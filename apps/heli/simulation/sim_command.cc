@@ -11,9 +11,10 @@
 
 #include "apps/heli/commands.h"
 #include "apps/heli/simulation/simulation_json.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/json_text.h"
 #include "runtime/parameter_set.h"
 #include "runtime/scenario.h"
 #include "runtime/text.h"
@@ -30,12 +31,6 @@ struct SimArgs {
   std::string summary;
   std::vector<std::string> overrides;
 };
-
-// Two paths name the same file (both existing): an output must not overwrite an input.
-bool SameFile(const std::string& a, const std::string& b) {
-  std::error_code ea, eb;
-  return std::filesystem::exists(a, ea) && std::filesystem::exists(b, eb) && std::filesystem::equivalent(a, b, ea);
-}
 
 // `--params SET` as the override `parameters=SET`: a shipped set's name as it is, a file
 // made absolute (relative to the current directory, not to the scenario), double-quoted
@@ -70,20 +65,15 @@ void Run(const SimArgs& args) {
   // Everything that can be wrong with the input is checked before any output is opened.
   const Scenario scenario = LoadScenario(args.scenario, Overrides(args));
   const std::unique_ptr<Controller> controller = MakeScenarioController(scenario, args.controller);
-  for (const std::string* output : {&args.log, &args.summary}) {
-    if (!output->empty() && SameFile(*output, args.scenario)) {
-      throw InputError(*output + ": is the scenario file; an output must not overwrite an input");
-    }
-  }
-  if (!args.log.empty() && !args.summary.empty() && args.log == args.summary) {
-    throw InputError(args.log + ": given as both --log and --summary");
-  }
-  // Both outputs are opened (as temporary files) before the run and committed together
+  // Both outputs are declared (as temporary files) before the run and committed together
   // after it: either both are written or neither.
-  std::unique_ptr<AtomicFileWriter> summary_file;
-  if (!args.summary.empty()) summary_file = std::make_unique<AtomicFileWriter>(args.summary);
+  std::vector<std::string> inputs = {args.scenario};
+  if (!args.params.empty()) inputs.push_back(args.params);
+  CommandOutputs output_files(inputs);
+  std::ostream* log_file = output_files.File("--log", args.log);
+  std::ostream* summary_file = output_files.File("--summary", args.summary);
   std::unique_ptr<CsvFlightRecorder> recorder;
-  if (!args.log.empty()) {
+  if (log_file) {
     std::vector<std::pair<std::string, std::string>> metadata = {
         {"scenario", scenario.name},
         {"scenario_file", scenario.path},
@@ -94,13 +84,12 @@ void Run(const SimArgs& args) {
         {"reference", scenario.reference->Describe()}};
     if (scenario.simulation.excitation.active()) metadata.emplace_back("excitation", ExcitationDescription(scenario));
     recorder =
-        std::make_unique<CsvFlightRecorder>(args.log, FlightLogColumns(*controller, scenario.simulation), metadata);
+        std::make_unique<CsvFlightRecorder>(log_file, FlightLogColumns(*controller, scenario.simulation), metadata);
   }
   const SimulationResult result = SimulateScenario(scenario, *controller, recorder.get());
   const auto summary = SimulationSummaryJson(scenario, controller->name(), result);
-  if (summary_file) summary_file->stream() << summary.dump(2) << "\n";
-  if (recorder) recorder->Commit();
-  if (summary_file) summary_file->Commit();
+  if (summary_file) *summary_file << JsonText(summary, 2) << "\n";
+  output_files.Commit();
 
   PrintRunSummary(scenario, controller->name(), result);
   if (result.diverged) {

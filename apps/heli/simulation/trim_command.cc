@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "apps/heli/commands.h"
+#include "runtime/json_text.h"
 #include "runtime/linear_modes.h"
 #include "runtime/parameter_set.h"
 #include "runtime/plant_model.h"
@@ -78,7 +79,7 @@ void Run(const TrimArgs& args) {
                            {"dominant_states", m.DominantStates()}});
     }
     out["modes"] = mode_list;
-    std::cout << out.dump(2) << "\n";
+    std::cout << JsonText(out, 2) << "\n";
     return;
   }
 

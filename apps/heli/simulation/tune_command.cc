@@ -14,11 +14,12 @@
 #include <vector>
 
 #include "apps/heli/commands.h"
-#include "runtime/atomic_file.h"
+#include "runtime/command_outputs.h"
 #include "runtime/controller_tuning.h"
 #include "runtime/data_directory.h"
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/json_text.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -174,6 +175,12 @@ void Run(const TuneArgs& args_in) {
     args.margin.design_parameter_scale = LoadScenario(args.design_errors_from).design_parameter_scale;
   }
   const TuningProblem problem(args.controller, tunable, TuningScenarios(args), args.margins, args.margin, args.options);
+  // Both outputs are checked before the tuning and written after it, both or neither.
+  std::vector<std::string> inputs = args.scenarios;
+  for (const std::string& f : problem.start_files()) inputs.push_back(f);
+  CommandOutputs output_files(inputs);
+  std::ostream* report_file = output_files.File("--report", args.report);
+  std::ostream* gains_file = output_files.File("--out", args.out);
   std::fprintf(stderr, "tuning %s: %d gains, %d simulations per candidate, %d candidates at most\n",
                args.controller.c_str(), problem.space().size(), problem.simulations_per_candidate(),
                args.options.max_evaluations);
@@ -186,7 +193,7 @@ void Run(const TuneArgs& args_in) {
               r.evaluations, problem.simulations_per_candidate(), r.wall_time_s,
               r.converged ? ", converged" : " (evaluation budget reached)");
   const std::string text = TunedGainsYaml(problem.space(), r.tuned_values, GainsFileComment(args, problem, r));
-  if (!args.report.empty()) {
+  if (report_file) {
     nlohmann::ordered_json j;
     j["controller"] = args.controller;
     j["command"] = CommandLine(args);
@@ -197,10 +204,11 @@ void Run(const TuneArgs& args_in) {
     j["wall_time_s"] = r.wall_time_s;
     j["start"] = EvaluationJson(r.start, problem.space(), r.start_values);
     j["tuned"] = EvaluationJson(r.tuned, problem.space(), r.tuned_values);
-    WriteFileAtomically(args.report, j.dump(2) + "\n");
+    *report_file << JsonText(j, 2) << "\n";
   }
-  if (!args.out.empty()) {
-    WriteFileAtomically(args.out, text);
+  if (gains_file) *gains_file << text;
+  output_files.Commit();
+  if (gains_file) {
     std::printf("wrote %s\n", args.out.c_str());
   } else {
     std::printf("%s", text.c_str());
