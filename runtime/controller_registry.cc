@@ -36,7 +36,8 @@ std::unique_ptr<Controller> MakePid(const ControllerGains& g, const ControllerCo
 ControllerGains ControllerGains::Load(const std::string& scenario_path, const YAML::Node& node,
                                       const std::string& key_path) {
   ControllerGains gains;
-  gains.where_ = scenario_path + ": " + key_path;
+  gains.where_ = scenario_path;
+  gains.key_path_ = key_path;
   if (!node.IsDefined() || node.IsNull()) return gains;
   if (!node.IsMap()) ThrowYamlError(scenario_path, node, key_path, "expected a map of gains (and optionally file:)");
   // `file:` is one gains file or a list of them, merged in order (later ones override).
@@ -71,7 +72,7 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
 
 const ControllerGains::Entry& ControllerGains::Require(const std::string& key) const {
   const auto it = entries_.find(key);
-  if (it == entries_.end()) throw InputError(where_ + ": missing gain '" + key + "'");
+  if (it == entries_.end()) throw InputError(where_, key_path_ + "." + key, "missing gain '" + key + "'");
   used_[key] = true;
   return *it->second;
 }

@@ -64,7 +64,8 @@ class ControllerGains {
  private:
   struct Entry;
   const Entry& Require(const std::string& key) const;
-  std::string where_;  // for "missing gain" messages
+  std::string where_;     // the files, for "missing gain" messages
+  std::string key_path_;  // "controller.gains.NAME"
   std::vector<std::string> files_;
   std::map<std::string, std::shared_ptr<const Entry>> entries_;
   mutable std::map<std::string, bool> used_;

@@ -7,13 +7,6 @@
 
 namespace heli {
 
-std::string FormatDouble(double value) {
-  if (std::isnan(value)) return "nan";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
 CsvFlightRecorder::CsvFlightRecorder(std::ostream* out_stream, const std::vector<LogChannel>& columns,
                                      const std::vector<std::pair<std::string, std::string>>& metadata)
     : out_(*out_stream) {

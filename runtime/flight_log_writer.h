@@ -10,6 +10,7 @@
 
 #include "runtime/controller.h"
 #include "runtime/simulator.h"
+#include "runtime/text.h"  // FormatDouble, for the rows
 
 namespace heli {
 
@@ -24,8 +25,5 @@ class CsvFlightRecorder : public FlightRecorder {
   std::ostream& out_;
   std::string line_;
 };
-
-// Shortest decimal text that reads back to exactly `value` (deterministic).
-std::string FormatDouble(double value);
 
 }  // namespace heli

@@ -4,6 +4,7 @@
 
 #include "runtime/data_directory.h"
 #include "runtime/errors.h"
+#include "runtime/text.h"
 #include "runtime/yaml_input.h"
 
 namespace heli {
@@ -35,12 +36,12 @@ int FindParameter(const std::string& name) {
 void CheckParameterRange(const gen::ParameterInfo& info, double value, const std::string& where,
                          const std::string& key) {
   std::ostringstream problem;
-  problem.precision(17);
   if (info.has_lower && (info.lower_strict ? !(value > info.lower) : !(value >= info.lower))) {
-    problem << value << " " << info.unit << " is not physical: must be " << (info.lower_strict ? "> " : ">= ")
-            << info.lower << " " << info.unit;
+    problem << FormatDouble(value) << " " << info.unit << " is not physical: must be "
+            << (info.lower_strict ? "> " : ">= ") << FormatDouble(info.lower) << " " << info.unit;
   } else if (info.has_upper && !(value <= info.upper)) {
-    problem << value << " " << info.unit << " is out of range: must be <= " << info.upper << " " << info.unit;
+    problem << FormatDouble(value) << " " << info.unit << " is out of range: must be <= " << FormatDouble(info.upper)
+            << " " << info.unit;
   } else {
     return;
   }

@@ -27,6 +27,9 @@ constexpr double kMaxDelay_s = 10.0;
 // Control samples in one run, at most (a day at 100 Hz fits): a tiny control period must
 // be an error, not a run that never ends.
 constexpr double kMaxControlSteps = 1.0e7;
+// Shortest control period [s]: no flight controller, servo or sensor of a small
+// helicopter runs faster than 10 kHz; a shorter period is a typing error.
+constexpr double kMinControlPeriod_s = 1e-4;
 // Largest broken-loop gain at the plant input a scenario may ask for (20 dB).
 constexpr double kMaxLoopGain = 10.0;
 // Turbulence seeds are 31-bit, so that every seed is also a valid YAML integer everywhere.
@@ -392,7 +395,12 @@ void LoadSimulationOptions(const ScenarioReader& r, const YAML::Node& root, Simu
   if (const YAML::Node n = root["simulation"]) {
     r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s", "loop_gain"});
     sim.control_period_s =
-        r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true, sim.duration_s);
+        r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true);
+    if (sim.control_period_s < kMinControlPeriod_s) {
+      ThrowYamlError(path, n["control_period_s"], "simulation.control_period_s",
+                     FormatNumber(sim.control_period_s) + " s is shorter than " + FormatNumber(kMinControlPeriod_s) +
+                         " s (10 kHz): no flight controller runs this fast");
+    }
     if (n["plant_substeps"]) {
       sim.plant_substeps = ReadBoundedInt(path, n["plant_substeps"], "simulation.plant_substeps", 1, 1000);
     }
@@ -404,6 +412,11 @@ void LoadSimulationOptions(const ScenarioReader& r, const YAML::Node& root, Simu
     sim.input_limit = r.NumberOr(n, "simulation", "input_limit", sim.input_limit, 0.0, true, 1.0);
     sim.input_delay_s = r.NumberOr(n, "simulation", "input_delay_s", 0.0, 0.0, false, kMaxDelay_s);
     sim.loop_gain = r.NumberOr(n, "simulation", "loop_gain", 1.0, 0.0, true, kMaxLoopGain);
+  }
+  if (sim.duration_s < sim.control_period_s) {
+    ThrowYamlError(path, root["duration_s"], "duration_s",
+                   FormatNumber(sim.duration_s) + " s is shorter than one control period (" +
+                       FormatNumber(sim.control_period_s) + " s): the run would have no sample");
   }
   if (const YAML::Node n = root["envelope"]) {
     const std::string k = "envelope";
@@ -547,6 +560,22 @@ void LoadScenarioExcitation(const ScenarioReader& r, const YAML::Node& root, Sce
   sim.excitation = std::move(e);
 }
 
+// The gains of every controller the scenario lists are checked, not only those of the one
+// it flies (`--controller` may pick any of them): each controller is built once from its
+// gains, with the command-filter derivatives that every controller accepts (a scenario with
+// `derivatives: analytic` may list a controller that only flies with the filter).
+void CheckListedGains(const Scenario& s) {
+  Scenario with_filter = s;
+  with_filter.derivatives = DerivativeSource::kFilter;
+  for (const auto& [name, gains] : s.controller_gains) {
+    if (name == s.controller_name) {
+      MakeScenarioController(s, name, ControllerGains(gains));
+    } else {
+      MakeScenarioController(with_filter, name, ControllerGains(gains));
+    }
+  }
+}
+
 Scenario LoadValidated(const std::string& path, const YAML::Node& root, const std::vector<std::string>& overrides) {
   const ScenarioReader r(path);
   r.Keys(root, "",
@@ -575,6 +604,7 @@ Scenario LoadValidated(const std::string& path, const YAML::Node& root, const st
   if (root["excitation"]) LoadScenarioExcitation(r, root, &s);
   // The loop gain scales the command's deviation from the trim at the start.
   if (sim.loop_gain != 1.0) sim.loop_gain_trim_input = TrimAtReferenceStart(s).input;
+  CheckListedGains(s);
   return s;
 }
 

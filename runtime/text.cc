@@ -1,5 +1,7 @@
 #include "runtime/text.h"
 
+#include <charconv>
+#include <cmath>
 #include <sstream>
 
 namespace heli {
@@ -8,6 +10,13 @@ std::string JoinNames(const std::vector<std::string>& names) {
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
   return list;
+}
+
+std::string FormatDouble(double value) {
+  if (std::isnan(value)) return "nan";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
 }
 
 std::string FormatNumber(double value, int precision) {

@@ -11,6 +11,9 @@ namespace heli {
 // "a, b, c" (for "expected one of: ..." messages and lists in reports).
 std::string JoinNames(const std::vector<std::string>& names);
 
+// Shortest decimal text that reads back to exactly `value` (deterministic; "nan").
+std::string FormatDouble(double value);
+
 // `value` with `precision` significant digits ("0.0463", "1.2e+03", "nan").
 std::string FormatNumber(double value, int precision = 4);
 

@@ -257,7 +257,9 @@ INSTANTIATE_TEST_SUITE_P(
                     "is after the end of the run"},
         // Bounded sizes: one bad number must not exhaust memory or time.
         BadScenario{"tiny_control_period", "  control_period_s: 0.01", "  control_period_s: 1e-7",
-                    "simulation.control_period_s", "at most 1e7"},
+                    "simulation.control_period_s", "1e-07 s is shorter than 0.0001 s (10 kHz)"},
+        BadScenario{"shorter_than_one_control_step", "duration_s: 50", "duration_s: 0.001", "duration_s",
+                    "shorter than one control period"},
         BadScenario{"sensor_rate_too_high", "events:\n", "sensors:\n  imu: {enabled: true, rate_hz: 1e9}\nevents:\n",
                     "sensors.imu.rate_hz", "must be <="},
         BadScenario{"gnss_latency_too_long", "events:\n",
@@ -345,15 +347,20 @@ TEST(ScenarioTest, BadOverridesAreNamed) {
   EXPECT_FALSE(m.empty());
   m = LoadError(s1, {"no_such_section.value=1"});
   EXPECT_NE(m.find("--set no_such_section.value=1"), std::string::npos) << m;
-  // Gains are checked when the controller is built.
-  const Scenario s = LoadScenario(s1, {"controller.gains.pid.kp_zz_per_m=1"});
-  try {
-    MakeScenarioController(s, "pid");
-    ADD_FAILURE() << "no error for an unknown gain";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("controller.gains.pid.kp_zz_per_m: unknown gain"), std::string::npos)
-        << e.what();
-  }
+  // Gains are checked when the scenario is loaded, those of every controller it lists.
+  m = LoadError(s1, {"controller.gains.pid.kp_zz_per_m=1"});
+  EXPECT_NE(m.find("--set controller.gains.pid.kp_zz_per_m=1: controller.gains.pid.kp_zz_per_m: unknown gain"),
+            std::string::npos)
+      << m;
+  m = LoadError(s1, {"controller.name=pid", "controller.gains.backstepping={k1: 1}"});
+  EXPECT_NE(m.find("--set controller.gains.backstepping={k1: 1}: controller.gains.backstepping."), std::string::npos)
+      << m;
+  EXPECT_NE(m.find("missing gain"), std::string::npos) << m;
+  // A key path that ends in a dot, or an override that puts a number where a map is.
+  m = LoadError(s1, {"duration_s.=1"});
+  EXPECT_NE(m.find("empty component in key 'duration_s.'"), std::string::npos) << m;
+  m = LoadError(s1, {"reference=5"});
+  EXPECT_NE(m.find("--set reference=5: reference: expected a map of keys"), std::string::npos) << m;
 }
 
 TEST(ScenarioTest, HeliSimWritesNoOutputOnBadInput) {

@@ -70,13 +70,17 @@ WIND = [
     Variable('wind_body_z', 'm/s', 'wind velocity along body z', 'w_w'),
 ]
 
+# Where a parameter has a range of validity beyond its sign, it is given: the model is of a
+# small unmanned helicopter (a 0.1 kg micro helicopter to a 1 t unmanned one) flying in the
+# atmosphere (air density from about 12 km altitude to a cold day at sea level), so that a
+# value typed wrong by orders of magnitude is an input error, not a run that fails later.
 PARAMETERS = [
-    Parameter('mass', 'kg', 'total mass', 'm', **POS),
+    Parameter('mass', 'kg', 'total mass', 'm', lower=0.1, upper=1000.0),
     Parameter('inertia_xx', 'kg*m^2', 'roll moment of inertia', 'I_x', **POS),
     Parameter('inertia_yy', 'kg*m^2', 'pitch moment of inertia', 'I_y', **POS),
     Parameter('inertia_zz', 'kg*m^2', 'yaw moment of inertia', 'I_z', **POS),
     Parameter('gravity', 'm/s^2', 'gravitational acceleration', 'g', **NONNEG),
-    Parameter('air_density', 'kg/m^3', 'air density', 'rho', **POS),
+    Parameter('air_density', 'kg/m^3', 'air density', 'rho', lower=0.3, upper=1.6),
     Parameter('rotor_radius', 'm', 'main-rotor radius', 'R', **POS),
     Parameter('rotor_speed', 'rad/s', 'main-rotor speed (governed)', 'Omega', **NONNEG),
     Parameter('blade_count', '1', 'number of main-rotor blades', 'b_m', **POS),

@@ -144,12 +144,12 @@ enum Index : int {
 };
 // {name, unit, description, symbol, has_lower, lower, lower_strict, has_upper, upper}
 inline constexpr ParameterInfo kInfo[kSize] = {
-    {"mass", "kg", "total mass", "m", true, 0.0, true, false, 0.0},
+    {"mass", "kg", "total mass", "m", true, 0.1, false, true, 1000.0},
     {"inertia_xx", "kg*m^2", "roll moment of inertia", "I_x", true, 0.0, true, false, 0.0},
     {"inertia_yy", "kg*m^2", "pitch moment of inertia", "I_y", true, 0.0, true, false, 0.0},
     {"inertia_zz", "kg*m^2", "yaw moment of inertia", "I_z", true, 0.0, true, false, 0.0},
     {"gravity", "m/s^2", "gravitational acceleration", "g", true, 0.0, false, false, 0.0},
-    {"air_density", "kg/m^3", "air density", "rho", true, 0.0, true, false, 0.0},
+    {"air_density", "kg/m^3", "air density", "rho", true, 0.3, false, true, 1.6},
     {"rotor_radius", "m", "main-rotor radius", "R", true, 0.0, true, false, 0.0},
     {"rotor_speed", "rad/s", "main-rotor speed (governed)", "Omega", true, 0.0, false, false, 0.0},
     {"blade_count", "1", "number of main-rotor blades", "b_m", true, 0.0, true, false, 0.0},
