@@ -216,6 +216,16 @@ PreparedLog PrepareLog(const LogRequest& request) {
   }
   if (request.lowpass_hz > 0.0) {
     const std::vector<std::pair<int, int>> runs = out.SelectedRuns();
+    // A cutoff below one cycle over the longest run leaves only the runs' means: the fit
+    // would report "no excitation" for what the filter removed.
+    int longest = 0;
+    for (const auto& run : runs) longest = std::max(longest, run.second);
+    const double lowest_hz = 1.0 / (longest * out.uniform.dt);
+    if (request.lowpass_hz < lowest_hz) {
+      throw InputError("--lowpass " + FormatNumber(request.lowpass_hz) + " Hz: below " + FormatNumber(lowest_hz) +
+                       " Hz, one cycle over the longest selected run (" + FormatNumber(longest * out.uniform.dt) +
+                       " s): the filter would remove every variation the fit needs");
+    }
     for (std::vector<double>& values : out.uniform.values) {
       ZeroPhaseLowPass(out.uniform.dt, request.lowpass_hz, &values, runs);
     }

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "runtime/errors.h"
 #include "runtime/text.h"
@@ -20,7 +22,21 @@ std::string& LastMatioMessage() {
   return message;
 }
 
-void RecordMatioMessage(int /*level*/, char* message) { LastMatioMessage() = message != nullptr ? message : ""; }
+// The last error libmatio reported (a failed decompression, a truncated element): a
+// variable read while one was reported holds values that cannot be trusted.
+std::string& LastMatioError() {
+  static std::string message;
+  return message;
+}
+
+void RecordMatioMessage(int level, char* message) {
+  LastMatioMessage() = message != nullptr ? message : "";
+  if (level == MATIO_LOG_LEVEL_ERROR || level == MATIO_LOG_LEVEL_CRITICAL) LastMatioError() = LastMatioMessage();
+}
+
+// The most elements one variable may have: a flight log of 24 channels at 1 kHz for
+// 12 hours; a larger header is a corrupt file, not a log.
+constexpr double kMaxMatElements = 1e9;
 
 std::mutex& MatioMutex() {
   static std::mutex mutex;
@@ -39,6 +55,7 @@ using VarHandle = std::unique_ptr<matvar_t, VarFreer>;
 MatHandle OpenMat(const std::string& path) {
   Mat_LogInitFunc("heli", RecordMatioMessage);
   LastMatioMessage().clear();
+  LastMatioError().clear();
   MatHandle mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) {
     const std::string detail = LastMatioMessage().empty() ? "" : " (" + LastMatioMessage() + ")";
@@ -78,7 +95,14 @@ MatMatrix ReadMatVariable(const std::string& path, const std::string& name) {
   VarHandle top_var(Mat_VarRead(mat.get(), top.c_str()));
   const std::string where = path + ": variable '" + name + "'";
   if (!top_var) {
-    throw InputError(where + " not found (the file holds: " + JoinNames(VariableNames(mat.get())) + ")");
+    if (!LastMatioError().empty()) throw InputError(where + ": cannot be read (libmatio: " + LastMatioError() + ")");
+    const std::vector<std::string> names = VariableNames(mat.get());
+    throw InputError(where + " not found (" +
+                     (names.empty() ? std::string("the file holds no variable") : "the file holds: " + JoinNames(names)) +
+                     ")");
+  }
+  if (!LastMatioError().empty()) {
+    throw InputError(where + ": corrupt, its values cannot be trusted (libmatio: " + LastMatioError() + ")");
   }
   matvar_t* var = top_var.get();
   std::string rest = dot == std::string::npos ? "" : name.substr(dot + 1);
@@ -94,12 +118,21 @@ MatMatrix ReadMatVariable(const std::string& path, const std::string& name) {
     throw InputError(where + ": has " + std::to_string(var->rank) + " dimensions, expected a matrix");
   }
   if (var->isComplex) throw InputError(where + ": is complex, expected real numbers");
+  const double elements = static_cast<double>(var->dims[0]) * static_cast<double>(var->dims[1]);
+  if (elements > kMaxMatElements) {
+    throw InputError(where + ": " + std::to_string(var->dims[0]) + " x " + std::to_string(var->dims[1]) +
+                     " elements; at most " + FormatNumber(kMaxMatElements) + " (a corrupt header?)");
+  }
   MatMatrix matrix;
   matrix.name = name;
   matrix.rows = static_cast<int>(var->dims[0]);
   matrix.cols = static_cast<int>(var->dims[1]);
   const size_t n = var->dims[0] * var->dims[1];
   if (n > 0 && var->data == nullptr) throw InputError(where + ": holds no data");
+  if (n > 0 && (var->data_size <= 0 || var->nbytes / static_cast<size_t>(var->data_size) < n)) {
+    throw InputError(where + ": holds " + std::to_string(var->nbytes) + " bytes for " + std::to_string(n) +
+                     " elements (a truncated or corrupt file)");
+  }
   switch (var->class_type) {
     case MAT_C_DOUBLE: Convert<double>(var->data, n, &matrix.data); break;
     case MAT_C_SINGLE: Convert<float>(var->data, n, &matrix.data); break;

@@ -531,7 +531,11 @@ void OutputErrorProblem::InitialNoiseLevels() {
 // Cuts the runs into segments and refuses data too short for the unknowns.
 void OutputErrorProblem::BuildSegments() {
   const int ns = num_simulated();
-  const int length = std::max(kMinSegmentSamples, static_cast<int>(std::lround(options_.segment_s / log_.dt)));
+  // In double first: a segment longer than every run (--segment 1e308) is each run whole.
+  int longest_run = 0;
+  for (const auto& r : runs_) longest_run = std::max(longest_run, r.second);
+  const double wanted = std::round(options_.segment_s / log_.dt);
+  const int length = std::max(kMinSegmentSamples, wanted >= longest_run ? longest_run : static_cast<int>(wanted));
   const int minimum = std::max(options_.min_run_samples, static_cast<int>(options_.min_run_fraction * length));
   data_.segments = MakeSegments(runs_, length, minimum, options_.continuity_weight > 0.0, &result_.warnings, log_.dt);
   if (data_.segments.empty()) {

@@ -68,6 +68,8 @@ foreach(test identification_log_test identification_models_test identification_s
     HELI_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     HELI_MAPPINGS_DIR="${PROJECT_SOURCE_DIR}/identification/mappings")
 endforeach()
+# Writes MAT files of its own (a damaged compressed variable).
+target_link_libraries(identification_log_test PRIVATE PkgConfig::MATIO)
 # Flies the shipped scenarios with sensors to check a closed-loop log.
 foreach(test identification_compatibility_test identification_sweep_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,8 +2,11 @@
 // in both forms), units and axis conventions, resampling, filtering, and every kind of bad
 // input named in issue 5 with the message it must give.
 #include <gtest/gtest.h>
+#include <matio.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -11,6 +14,7 @@
 #include "identification/flight_log_reader.h"
 #include "identification/ident_model.h"
 #include "identification/log_mapping.h"
+#include "identification/mat_file.h"
 #include "identification/signals.h"
 #include "identification/uniform_log.h"
 #include "runtime/parameter_set.h"
@@ -309,6 +313,35 @@ TEST(IdentificationLogTest, MatErrorsNameTheFileAndTheVariable) {
   EXPECT_NE(e.find(not_mat + ": cannot open as a MATLAB .mat file"), std::string::npos) << e;
   e = ErrorOf([&] { LoadFlightLog(testing::TempPath("log.bin"), LoadLogMapping(missing)); });
   EXPECT_NE(e.find("cannot tell the log format"), std::string::npos) << e;
+}
+
+// A compressed variable whose zlib stream is damaged: libmatio reports the failure
+// ("inflate returned data error") through its log and hands back what it could; those
+// values must not be used as a log's.
+TEST(IdentificationLogTest, CorruptCompressedMatIsRefusedWithLibmatiosMessage) {
+  const std::string path = testing::TempPath("compressed.mat");
+  std::vector<double> t(5000);
+  for (size_t i = 0; i < t.size(); ++i) t[i] = std::sin(0.01 * i) + 1e-3 * std::cos(0.37 * i * i);
+  {
+    mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+    ASSERT_NE(mat, nullptr);
+    size_t dims[2] = {t.size(), 1};
+    matvar_t* var = Mat_VarCreate("t", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, t.data(), MAT_F_DONT_COPY_DATA);
+    ASSERT_EQ(Mat_VarWrite(mat, var, MAT_COMPRESSION_ZLIB), 0);
+    Mat_VarFree(var);
+    Mat_Close(mat);
+  }
+  ASSERT_EQ(ident::ReadMatVariable(path, "t").data, t);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  for (size_t i = bytes.size() / 2; i < bytes.size() / 2 + 64; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  const std::string e = ErrorOf([&] { ident::ReadMatVariable(path, "t"); });
+  EXPECT_NE(e.find(path + ": variable 't'"), std::string::npos) << e;
+  EXPECT_NE(e.find("libmatio"), std::string::npos) << e;
 }
 
 }  // namespace
