@@ -1,6 +1,7 @@
 #include "identification/frequency_response.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "runtime/errors.h"
@@ -147,7 +148,15 @@ Json FrequencyResponseSetJson(const FrequencyResponseSet& set) {
   return out;
 }
 
+namespace {
+
+FrequencyResponseSet ReadFrequencyResponseSetJson(const std::string& path, const Json& j);
+
+}  // namespace
+
 FrequencyResponseSet ReadFrequencyResponseSet(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a JSON file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
   Json j;
@@ -156,7 +165,19 @@ FrequencyResponseSet ReadFrequencyResponseSet(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not a frequency-response file (invalid JSON: " + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", "") != kFormat) {
+  try {
+    return ReadFrequencyResponseSetJson(path, j);
+  } catch (const nlohmann::json::exception& e) {
+    // A value of another type than the format's where the checks above do not look.
+    throw InputError(path + ": not a frequency-response file (" + e.what() + ")");
+  }
+}
+
+namespace {
+
+FrequencyResponseSet ReadFrequencyResponseSetJson(const std::string& path, const Json& j) {
+  const Json* format = j.is_object() && j.contains("format") ? &j["format"] : nullptr;
+  if (format == nullptr || !format->is_string() || format->get<std::string>() != kFormat) {
     throw InputError(path + ": format: expected \"" + std::string(kFormat) + "\" (written by heli freq-response)");
   }
   FrequencyResponseSet set;
@@ -183,6 +204,8 @@ FrequencyResponseSet ReadFrequencyResponseSet(const std::string& path) {
   }
   return set;
 }
+
+}  // namespace
 
 }  // namespace ident
 }  // namespace heli

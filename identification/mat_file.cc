@@ -97,9 +97,9 @@ MatMatrix ReadMatVariable(const std::string& path, const std::string& name) {
   if (!top_var) {
     if (!LastMatioError().empty()) throw InputError(where + ": cannot be read (libmatio: " + LastMatioError() + ")");
     const std::vector<std::string> names = VariableNames(mat.get());
-    throw InputError(where + " not found (" +
-                     (names.empty() ? std::string("the file holds no variable") : "the file holds: " + JoinNames(names)) +
-                     ")");
+    throw InputError(
+        where + " not found (" +
+        (names.empty() ? std::string("the file holds no variable") : "the file holds: " + JoinNames(names)) + ")");
   }
   if (!LastMatioError().empty()) {
     throw InputError(where + ": corrupt, its values cannot be trusted (libmatio: " + LastMatioError() + ")");

@@ -531,20 +531,19 @@ void OutputErrorProblem::InitialNoiseLevels() {
 // Cuts the runs into segments and refuses data too short for the unknowns.
 void OutputErrorProblem::BuildSegments() {
   const int ns = num_simulated();
-  // In double first: a segment longer than every run (--segment 1e308) is each run whole.
-  int longest_run = 0;
-  for (const auto& r : runs_) longest_run = std::max(longest_run, r.second);
-  const double wanted = std::round(options_.segment_s / log_.dt);
-  const int length = std::max(kMinSegmentSamples, wanted >= longest_run ? longest_run : static_cast<int>(wanted));
+  // In double first (--segment 1e308 overflowed an int into tiny segments); a segment
+  // far longer than any log is refused below as too short.
+  const double wanted = std::min(std::round(options_.segment_s / log_.dt), 1e9);
+  const int length = std::max(kMinSegmentSamples, static_cast<int>(wanted));
   const int minimum = std::max(options_.min_run_samples, static_cast<int>(options_.min_run_fraction * length));
   data_.segments = MakeSegments(runs_, length, minimum, options_.continuity_weight > 0.0, &result_.warnings, log_.dt);
   if (data_.segments.empty()) {
     double selected = 0.0;
     for (const auto& r : runs_) selected += r.second * log_.dt;
     throw InputError(log_.path + ": the selected data (" + FormatNumber(selected) +
-                     " s) are too short: a segment "
-                     "needs at least " +
-                     std::to_string(minimum) + " samples (" + FormatNumber(minimum * log_.dt) + " s) of valid data");
+                     " s) are too short for segments of " + FormatNumber(options_.segment_s) +
+                     " s: a segment needs at least " + std::to_string(minimum) + " samples (" +
+                     FormatNumber(minimum * log_.dt) + " s) of valid data");
   }
   int total_samples = 0;
   for (const Segment& s : data_.segments) total_samples += s.samples;

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "runtime/errors.h"
+#include "runtime/text.h"
 
 namespace heli {
 namespace {
@@ -40,6 +42,8 @@ std::string CsvHeaderField(const std::string& name, const std::string& unit) {
 }
 
 CsvTable ReadCsvTable(const std::string& path, const CsvReadOptions& options) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a CSV file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
   CsvTable table;
@@ -60,6 +64,12 @@ CsvTable ReadCsvTable(const std::string& path, const CsvReadOptions& options) {
     const std::vector<std::string> fields = SplitFields(trimmed);
     const std::string where = path + ":" + std::to_string(line_number);
     if (!have_header) {
+      // Column names go into reports and JSON: text, not bytes.
+      const size_t invalid = FirstInvalidUtf8(trimmed);
+      if (invalid != std::string::npos) {
+        throw InputError(where + ": the header is not UTF-8 text (byte " + std::to_string(invalid + 1) +
+                         " of the line)");
+      }
       for (const std::string& raw : fields) {
         const std::string f = Trim(raw);
         CsvColumn column;

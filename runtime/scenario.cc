@@ -394,8 +394,7 @@ void LoadSimulationOptions(const ScenarioReader& r, const YAML::Node& root, Simu
   SimulationOptions& sim = *options;
   if (const YAML::Node n = root["simulation"]) {
     r.Keys(n, "simulation", {"control_period_s", "plant_substeps", "input_limit", "input_delay_s", "loop_gain"});
-    sim.control_period_s =
-        r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true);
+    sim.control_period_s = r.NumberOr(n, "simulation", "control_period_s", sim.control_period_s, 0.0, true);
     if (sim.control_period_s < kMinControlPeriod_s) {
       ThrowYamlError(path, n["control_period_s"], "simulation.control_period_s",
                      FormatNumber(sim.control_period_s) + " s is shorter than " + FormatNumber(kMinControlPeriod_s) +

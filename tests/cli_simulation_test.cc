@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "runtime/atomic_file.h"
 #include "runtime/csv_table.h"
 #include "runtime/scenario.h"
 #include "tests/support/source_paths.h"
@@ -27,6 +28,7 @@
 namespace heli {
 namespace {
 
+using testing::ReadText;
 using testing::RunHeli;
 using testing::SourcePath;
 using testing::TempPath;
@@ -309,6 +311,41 @@ TEST(CliSimulationTest, SimParamsLoadsAParameterSetLikeTheOverride) {
   EXPECT_NE(err.find("--params"), std::string::npos) << err;
   EXPECT_EQ(RunHeli(hover + "--params /nonexistent/set.yaml", &err), 2);
   EXPECT_NE(err.find("parameters"), std::string::npos) << err;
+}
+
+// Every command checks all its outputs before it works (issue 13): a directory, a path
+// given twice, an input as an output; a scenario file name that is not UTF-8 still gives a
+// valid JSON summary (the bytes replaced), not an exception after the run.
+TEST(CliSimulationTest, OutputsAreCheckedBeforeTheRunAndJsonIsAlwaysUtf8) {
+  const std::string scenario = SourcePath("scenarios/hover.yaml");
+  const std::string summary = TempPath("checked_summary.json"), log = TempPath("checked_log.csv");
+  std::remove(summary.c_str());
+  std::remove(log.c_str());
+  std::string err;
+  EXPECT_EQ(RunHeli("sim " + scenario + " --log /tmp --summary " + summary, &err), 2);
+  EXPECT_NE(err.find("--log /tmp: is a directory; expected a file name"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("sim " + scenario + " --log " + log + " --summary " + log, &err), 2);
+  EXPECT_NE(err.find("--summary " + log + ": given already as --log"), std::string::npos) << err;
+  const std::string gains = SourcePath("scenarios/gains/pid.yaml");
+  EXPECT_EQ(RunHeli("tune " + scenario + " --controller pid --out " + gains, &err), 2);
+  EXPECT_NE(err.find("--out " + gains + ": is an input of this command"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("derivatives " + scenario + " --summary " + summary + " --series /nonexistent_dir/s.csv", &err), 2);
+  EXPECT_NE(err.find("--series /nonexistent_dir/s.csv: cannot create a file"), std::string::npos) << err;
+  EXPECT_FALSE(testing::FileExists(summary));
+  EXPECT_FALSE(testing::FileExists(log));
+
+  const std::string odd_name = TempPath("scenario_\xff\xfe.yaml");
+  std::string text = ReadText(scenario);
+  for (std::size_t at = text.find("gains/"); at != std::string::npos; at = text.find("gains/", at + 1)) {
+    const std::string absolute = SourcePath("scenarios/gains/");
+    text.replace(at, 6, absolute);
+    at += absolute.size() - 1;
+  }
+  text.replace(text.find("duration_s: 30"), 14, "duration_s: 1");
+  WriteFileAtomically(odd_name, text);
+  ASSERT_EQ(RunHeli("sim '" + odd_name + "' --summary " + summary, &err), 0) << err;
+  const nlohmann::json json = nlohmann::json::parse(ReadText(summary));
+  EXPECT_NE(json["scenario_file"].get<std::string>().find("scenario_\xef\xbf\xbd\xef\xbf\xbd.yaml"), std::string::npos);
 }
 
 }  // namespace

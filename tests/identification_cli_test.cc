@@ -236,5 +236,57 @@ TEST(IdentificationCliTest, FailedRunLeavesAnExistingOutputUntouched) {
   EXPECT_EQ(ReadText(fit), "previous\n");
 }
 
+// A command with several outputs writes all or none: a bad second output is found before
+// the work, so the first is not written either; an output that is an input, or given twice,
+// is refused (issue 13).
+TEST(IdentificationCliTest, SeveralOutputsAreWrittenAllOrNone) {
+  const std::string params = TempPath("all_or_none.yaml"), fit = TempPath("all_or_none.json");
+  const std::string a_file = testing::WriteText("all_or_none_file.txt", "a file, not a directory\n");
+  std::remove(params.c_str());
+  std::remove(fit.c_str());
+  std::string err;
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --params-out " + params + " --out /nonexistent_dir/fit.json",
+                    &err),
+            2);
+  EXPECT_NE(err.find("--out /nonexistent_dir/fit.json: cannot create a file in /nonexistent_dir"), std::string::npos)
+      << err;
+  EXPECT_EQ(err.find("iterations"), std::string::npos) << "the fit ran before the outputs were checked:\n" << err;
+  EXPECT_FALSE(testing::FileExists(params));
+  EXPECT_EQ(RunHeli("check-log " + SimLog() + " --mapping " + Mapping("heli_sim_log_sensors.yaml") + " --json " + fit +
+                        " --report " + a_file + "/report",
+                    &err),
+            2);
+  EXPECT_NE(err.find("--report " + a_file + "/report: " + a_file + " is not a directory"), std::string::npos) << err;
+  EXPECT_FALSE(testing::FileExists(fit));
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --out " + SimLog(), &err), 2);
+  EXPECT_NE(err.find("--out " + SimLog() + ": is an input of this command"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --out " + fit + " --params-out " + fit, &err), 2);
+  EXPECT_NE(err.find("--out " + fit + ": given already as --params-out"), std::string::npos) << err;
+  EXPECT_FALSE(testing::FileExists(fit));
+}
+
+// Values that would have given a misleading message or a plausible wrong result.
+TEST(IdentificationCliTest, OutOfDomainValuesAreNamed) {
+  std::string err;
+  // A cutoff far below the data's lowest frequency (it read as "no excitation").
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --lowpass 1e-7", &err), 2);
+  EXPECT_NE(err.find("--lowpass 1e-07 Hz: below 0.06246 Hz, one cycle over the longest selected run (16.01 s)"),
+            std::string::npos)
+      << err;
+  // A segment longer than the data (1e308 overflowed into tiny segments: "too short for
+  // the unknowns").
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --segment 1e308", &err), 2);
+  EXPECT_NE(err.find("are too short for segments of 1e+308 s"), std::string::npos) << err;
+  // Delay bounds the wrong way round.
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --delays delta_lat --delay-min 1 --delay-max 0", &err), 2);
+  EXPECT_NE(err.find("must lie in the bounds [1, 0] s, lower below upper"), std::string::npos) << err;
+  // A YAML mapping that is not UTF-8, and a directory given as a mapping.
+  const std::string latin1 = testing::WriteText("latin1_mapping.yaml", "name: m\xe9\ntime: {column: time}\n");
+  EXPECT_EQ(RunHeli("check-log " + SimLog() + " --mapping " + latin1, &err), 2);
+  EXPECT_NE(err.find(latin1 + ":1:8: byte 7 is not UTF-8 text"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("check-log " + SimLog() + " --mapping /tmp", &err), 2);
+  EXPECT_NE(err.find("/tmp: is a directory, not a YAML file"), std::string::npos) << err;
+}
+
 }  // namespace
 }  // namespace heli
