@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -203,10 +204,15 @@ bool UlogReader::RestIsZero(std::uint64_t from, std::uint64_t end) {
 }
 
 void UlogReader::ReadHeader() {
+  std::error_code error;
+  if (std::filesystem::is_directory(file_.path, error))
+    throw InputError(file_.path + ": is a directory, not a ULog file");
   in_.open(file_.path, std::ios::binary);
   if (!in_) throw InputError(file_.path + ": cannot open the ULog file");
   in_.seekg(0, std::ios::end);
-  file_.file_size = static_cast<std::uint64_t>(in_.tellg());
+  const std::streamoff end = in_.tellg();
+  if (end < 0) throw InputError(file_.path + ": cannot read the ULog file (no size)");
+  file_.file_size = static_cast<std::uint64_t>(end);
   Seek(0);
   if (file_.file_size < kFileHeaderSize || !ReadBytes(kFileHeaderSize)) {
     Fail(0, "the file has " + std::to_string(file_.file_size) + " bytes, fewer than the 16-byte ULog header");

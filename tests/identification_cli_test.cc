@@ -286,6 +286,15 @@ TEST(IdentificationCliTest, OutOfDomainValuesAreNamed) {
   EXPECT_NE(err.find(latin1 + ":1:8: byte 7 is not UTF-8 text"), std::string::npos) << err;
   EXPECT_EQ(RunHeli("check-log " + SimLog() + " --mapping /tmp", &err), 2);
   EXPECT_NE(err.find("/tmp: is a directory, not a YAML file"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("check-log /tmp --mapping " + Mapping("heli_sim_log.yaml"), &err), 2);
+  EXPECT_NE(err.find("/tmp: is a directory, not a CSV file"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("log-info /tmp", &err), 2);
+  EXPECT_NE(err.find("/tmp: is a directory, not a ULog file"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("freq-fit /tmp --params rotor_time_constant", &err), 2);
+  EXPECT_NE(err.find("/tmp: is a directory, not a JSON file"), std::string::npos) << err;
+  const std::string wrong_type = testing::WriteText("fr_wrong_type.json", "{\"format\": 5}\n");
+  EXPECT_EQ(RunHeli("freq-fit " + wrong_type + " --params rotor_time_constant", &err), 2);
+  EXPECT_NE(err.find(wrong_type + ": format: expected \"heli-frequency-responses-1\""), std::string::npos) << err;
 }
 
 }  // namespace
