@@ -333,6 +333,11 @@ TEST(CliSimulationTest, OutputsAreCheckedBeforeTheRunAndJsonIsAlwaysUtf8) {
   EXPECT_NE(err.find("--series /nonexistent_dir/s.csv: cannot create a file"), std::string::npos) << err;
   EXPECT_FALSE(testing::FileExists(summary));
   EXPECT_FALSE(testing::FileExists(log));
+  // Numbers outside their domain are usage errors naming the value (NaN passed CLI11's own checks).
+  EXPECT_EQ(RunHeli("trim --yaw nan", &err), 1);
+  EXPECT_NE(err.find("--yaw: 'nan' is not a number in [-100, 100]"), std::string::npos) << err;
+  EXPECT_EQ(RunHeli("gust-sweep " + scenario + " --max-position-error nan", &err), 1);
+  EXPECT_NE(err.find("--max-position-error: 'nan' is not a number > 0"), std::string::npos) << err;
 
   const std::string odd_name = TempPath("scenario_\xff\xfe.yaml");
   std::string text = ReadText(scenario);

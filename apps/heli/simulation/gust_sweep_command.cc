@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/heli/commands.h"
+#include "apps/heli/identification/cli_support.h"
 #include "apps/heli/simulation/simulation_json.h"
 #include "runtime/campaign.h"
 #include "runtime/command_outputs.h"
@@ -190,8 +191,10 @@ void AddGustSweepCommand(CLI::App& app) {
   command->add_option("--jobs", args->jobs, "parallel runs (default: every core; at most 256)")
       ->check(CLI::Range(0, kMaxJobs));
   command->add_option("--max-position-error", args->max_position_error_m, "criterion: max |P - P_ref| [m]")
+      ->check(Positive())
       ->capture_default_str();
   command->add_option("--max-yaw-error", args->max_yaw_error_rad, "criterion: max |yaw error| [rad]")
+      ->check(Positive())
       ->capture_default_str();
   command->callback([args] { RunSweep(*args); });
 }

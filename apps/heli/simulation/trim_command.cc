@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "apps/heli/commands.h"
+#include "apps/heli/identification/cli_support.h"
 #include "runtime/json_text.h"
 #include "runtime/linear_modes.h"
 #include "runtime/parameter_set.h"
@@ -124,7 +125,7 @@ void AddTrimCommand(CLI::App& app) {
   command->add_option("--velocity", args->velocity, "velocity north, east, down [m/s]")
       ->expected(3)
       ->capture_default_str();
-  command->add_option("--yaw", args->yaw, "heading [rad]")->capture_default_str();
+  command->add_option("--yaw", args->yaw, "heading [rad]")->check(InRange(-100.0, 100.0))->capture_default_str();
   command->add_flag("--json", args->json, "print JSON instead of text");
   command->callback([args] { Run(*args); });
 }
