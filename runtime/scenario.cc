@@ -30,6 +30,11 @@ constexpr double kMaxControlSteps = 1.0e7;
 // Shortest control period [s]: no flight controller, servo or sensor of a small
 // helicopter runs faster than 10 kHz; a shorter period is a typing error.
 constexpr double kMinControlPeriod_s = 1e-4;
+// Fastest wind a scenario may ask for [m/s]: above a hurricane's 70 m/s no small helicopter
+// flies; a larger number is a typing error (or another unit).
+constexpr double kMaxWind_mps = 100.0;
+// Longest turbulence scale length [m] (Dryden's are at most 533 m at altitude).
+constexpr double kMaxScaleLength_m = 1e4;
 // Largest broken-loop gain at the plant input a scenario may ask for (20 dB).
 constexpr double kMaxLoopGain = 10.0;
 // Turbulence seeds are 31-bit, so that every seed is also a valid YAML integer everywhere.
@@ -246,7 +251,14 @@ std::shared_ptr<const ReferenceTrajectory> LoadReference(const ScenarioReader& r
 
 void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind) {
   r.Keys(node, "wind", {"steady_ned_mps", "gust", "turbulence"});
-  if (node["steady_ned_mps"]) wind->steady_ned_mps = r.Vector3(node, "wind", "steady_ned_mps");
+  if (node["steady_ned_mps"]) {
+    wind->steady_ned_mps = r.Vector3(node, "wind", "steady_ned_mps");
+    if (!(wind->steady_ned_mps.norm() <= kMaxWind_mps)) {
+      ThrowYamlError(r.path(), node["steady_ned_mps"], "wind.steady_ned_mps",
+                     FormatNumber(wind->steady_ned_mps.norm()) + " m/s: faster than " + FormatNumber(kMaxWind_mps) +
+                         " m/s, no small helicopter flies in it");
+    }
+  }
   if (const YAML::Node g = node["gust"]) {
     const std::string key = "wind.gust";
     r.Keys(g, key, {"shape", "axes", "start_s", "magnitude", "direction", "duration_s"});
@@ -258,7 +270,7 @@ void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind
     gust.axes =
         r.Choice(g, key, "axes", {"body", "ned"}) == "body" ? GustOptions::Axes::kBody : GustOptions::Axes::kNed;
     gust.start_s = r.Number(g, key, "start_s", 0.0, false);
-    gust.magnitude_mps = r.Number(g, key, "magnitude", 0.0, false);
+    gust.magnitude_mps = r.Number(g, key, "magnitude", 0.0, false, kMaxWind_mps);
     if (g["direction"]) gust.direction = r.Vector3(g, key, "direction");
     const bool cosine = gust.shape == GustOptions::Shape::kOneMinusCosine;
     gust.duration_s =
@@ -271,9 +283,9 @@ void LoadWind(const ScenarioReader& r, const YAML::Node& node, WindOptions* wind
     turb.enabled = true;
     turb.seed =
         static_cast<std::uint32_t>(ReadBoundedInt(r.path(), r.Child(t, key, "seed"), key + ".seed", 0, kMaxSeed));
-    turb.intensity_mps = r.Number(t, key, "intensity_mps", 0.0, false);
-    turb.scale_length_m = r.Number(t, key, "scale_length_m", 0.0, true);
-    turb.airspeed_mps = r.Number(t, key, "airspeed_mps", 0.0, true);
+    turb.intensity_mps = r.Number(t, key, "intensity_mps", 0.0, false, kMaxWind_mps);
+    turb.scale_length_m = r.Number(t, key, "scale_length_m", 0.0, true, kMaxScaleLength_m);
+    turb.airspeed_mps = r.Number(t, key, "airspeed_mps", 0.0, true, kMaxWind_mps);
   }
 }
 

@@ -258,6 +258,9 @@ INSTANTIATE_TEST_SUITE_P(
         // Bounded sizes: one bad number must not exhaust memory or time.
         BadScenario{"tiny_control_period", "  control_period_s: 0.01", "  control_period_s: 1e-7",
                     "simulation.control_period_s", "1e-07 s is shorter than 0.0001 s (10 kHz)"},
+        BadScenario{"gust_in_km_per_h", "events:\n",
+                    "wind:\n  gust: {shape: step, axes: ned, start_s: 1, magnitude: 1e3}\nevents:\n",
+                    "wind.gust.magnitude", "must be <= 100, got 1e3"},
         BadScenario{"shorter_than_one_control_step", "duration_s: 50", "duration_s: 0.001", "duration_s",
                     "shorter than one control period"},
         BadScenario{"sensor_rate_too_high", "events:\n", "sensors:\n  imu: {enabled: true, rate_hz: 1e9}\nevents:\n",
