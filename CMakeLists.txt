@@ -28,6 +28,8 @@ set(HELI_DERIVATION_PYTHON /usr/bin/python3 CACHE FILEPATH "Python that runs der
 # Python with matplotlib that draws figures (identification reports, flight plots).
 set(HELI_PLOT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib that draws figures")
 
+include(cmake/HeliSanitize.cmake)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -70,6 +72,11 @@ if(HELI_BUILD_TESTS)
 endif()
 if(HELI_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+# Fuzz targets of the input readers (fuzz/README.md): libFuzzer binaries in the sanitizer
+# build, and in every build a replay of their corpora and regression inputs under CTest.
+if(HELI_BUILD_TESTS OR HELI_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 include(cmake/HeliInstall.cmake)

@@ -9,7 +9,7 @@ if [ -z "$formatter" ]; then
   echo "clang-format not found (scripts/bootstrap.sh installs it)" >&2
   exit 1
 fi
-mapfile -t files < <(find apps bench identification runtime tests -name '*.h' -o -name '*.cc' | sort)
+mapfile -t files < <(find apps bench fuzz identification runtime tests -name '*.h' -o -name '*.cc' | sort)
 unformatted=()
 for f in "${files[@]}"; do
   if ! "$formatter" --dry-run -Werror "$f" >/dev/null 2>&1; then unformatted+=("$f"); fi

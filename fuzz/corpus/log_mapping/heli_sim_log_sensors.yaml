@@ -1,0 +1,40 @@
+# Log mapping for `heli sim --log` flight logs that reads only what a real helicopter's
+# sensors measure: position, velocity, attitude, body rates, accelerations, and the inputs
+# (plus wind and mass when logged).  The simulator's true flapping, flybar and gyro
+# integrator columns are left out, so that a fit treats them as unmeasured states, as it
+# must for a real flight.  Otherwise as heli_sim_log.yaml.
+name: heli_sim_log_sensors
+description: >-
+  Simulator logs of this project, sensor signals only (no flapping or gyro-integrator states).
+format: csv
+time: {column: time, unit: s}
+# The simulator holds every command over its control step (zero-order hold).
+input_interpolation: hold
+signals:
+  north:             {column: north, unit: "m"}
+  east:              {column: east, unit: "m"}
+  down:              {column: down, unit: "m"}
+  v_north:           {column: v_north, unit: "m/s"}
+  v_east:            {column: v_east, unit: "m/s"}
+  v_down:            {column: v_down, unit: "m/s"}
+  roll:              {column: roll, unit: "rad"}
+  pitch:             {column: pitch, unit: "rad"}
+  yaw:               {column: yaw, unit: "rad"}
+  roll_rate:         {column: roll_rate, unit: "rad/s"}
+  pitch_rate:        {column: pitch_rate, unit: "rad/s"}
+  yaw_rate:          {column: yaw_rate, unit: "rad/s"}
+  delta_lat:         {column: delta_lat, unit: "1"}
+  delta_lon:         {column: delta_lon, unit: "1"}
+  delta_col:         {column: delta_col, unit: "1"}
+  delta_ped:         {column: delta_ped, unit: "1"}
+  wind_north:        {column: wind_north, unit: "m/s", optional: true}
+  wind_east:         {column: wind_east, unit: "m/s", optional: true}
+  wind_down:         {column: wind_down, unit: "m/s", optional: true}
+  wind_body_x:       {column: wind_body_x, unit: "m/s", optional: true}
+  wind_body_y:       {column: wind_body_y, unit: "m/s", optional: true}
+  wind_body_z:       {column: wind_body_z, unit: "m/s", optional: true}
+  mass:              {column: mass, unit: "kg", optional: true}
+  accel_x:           {column: accel_x, unit: "m/s^2", optional: true}
+  accel_y:           {column: accel_y, unit: "m/s^2", optional: true}
+  accel_z:           {column: accel_z, unit: "m/s^2", optional: true}
+ignore: [flap_lon, flap_lat, flybar_lon, flybar_lat, yaw_gyro_integral]
