@@ -23,7 +23,9 @@ class DerivativeRecorder : public FlightRecorder {
  public:
   DerivativeRecorder(const Controller& controller, double start_s, double end_s, bool keep_series, DerivativeRun* run)
       : start_s_(start_s), end_s_(end_s), keep_(keep_series), run_(run) {
-    const std::vector<LogChannel> columns = FlightLogColumns(controller);
+    // SimulationOptions() spelt out: with the default argument `= {}` alone, clang 14 left
+    // std::vector<ExcitationSignal>::vector() undefined (a link error of the sanitizer build).
+    const std::vector<LogChannel> columns = FlightLogColumns(controller, SimulationOptions());
     auto find = [&](const std::string& name) {
       for (size_t i = 0; i < columns.size(); ++i) {
         if (columns[i].name == name) return static_cast<int>(i);

@@ -13,8 +13,11 @@ namespace testing {
 
 class MemoryRecorder : public FlightRecorder {
  public:
-  explicit MemoryRecorder(const Controller& controller, const SimulationOptions& options = {})
+  MemoryRecorder(const Controller& controller, const SimulationOptions& options)
       : columns(FlightLogColumns(controller, options)) {}
+  // Not a default argument `= {}`: with it clang 14 left std::vector<ExcitationSignal>::vector()
+  // undefined (a link error of the sanitizer build).
+  explicit MemoryRecorder(const Controller& controller) : MemoryRecorder(controller, SimulationOptions()) {}
   void Record(const std::vector<double>& row) override { rows.push_back(row); }
 
   // Index of column `name` (a test failure if there is none).
