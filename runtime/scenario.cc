@@ -122,6 +122,10 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
     }
     node[index] = value;
   } else {
+    // A scalar here (the file's top level, or a value) would make yaml-cpp throw its own error.
+    if (!node.IsMap() && !node.IsNull()) {
+      throw InputError("--set " + text + ": '" + parts.back() + "' is inside a value that is not a map");
+    }
     node[parts.back()] = value;
   }
 }

@@ -345,6 +345,11 @@ TEST(ScenarioTest, BadOverridesAreNamed) {
   EXPECT_FALSE(m.empty());
   m = LoadError(s1, {"no_such_section.value=1"});
   EXPECT_NE(m.find("--set no_such_section.value=1"), std::string::npos) << m;
+  // An override into a file whose top level is a scalar (found by fuzz/scenario_fuzz.cc: yaml-cpp's
+  // own exception escaped).
+  const std::string scalar = testing::WriteText("scenario_scalar_top_level.yaml", "just a scalar\n");
+  m = LoadError(scalar, {"duration_s=5"});
+  EXPECT_NE(m.find("--set duration_s=5: 'duration_s' is inside a value that is not a map"), std::string::npos) << m;
   // Gains are checked when the controller is built.
   const Scenario s = LoadScenario(s1, {"controller.gains.pid.kp_zz_per_m=1"});
   try {
