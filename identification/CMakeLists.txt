@@ -2,6 +2,7 @@
 # MATLAB .mat through libmatio) with mapping files, the data-compatibility check,
 # output-error fits in Ceres with analytic or automatic-differentiation sensitivities,
 # uncertainties, reports.
+find_package(ZLIB REQUIRED)  # compressed MAT variables inflated to check their layout (mat_layout.h)
 add_library(heli_identification
   compatibility_check.cc
   fit_data.cc
@@ -16,6 +17,7 @@ add_library(heli_identification
   linear_model_response.cc
   log_mapping.cc
   mat_file.cc
+  mat_layout.cc
   output_error.cc
   segment_costs.cc
   segment_simulator.cc
@@ -32,5 +34,5 @@ add_library(heli::identification ALIAS heli_identification)
 set_target_properties(heli_identification PROPERTIES EXPORT_NAME identification)
 target_link_libraries(heli_identification
   PUBLIC heli_runtime Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::MATIO Threads::Threads yaml-cpp)
+  PRIVATE PkgConfig::MATIO ZLIB::ZLIB Threads::Threads yaml-cpp)
 heli_warnings(heli_identification)

@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 
+#include "identification/mat_layout.h"
 #include "runtime/errors.h"
 #include "runtime/text.h"
 
@@ -37,6 +38,7 @@ using MatHandle = std::unique_ptr<mat_t, MatCloser>;
 using VarHandle = std::unique_ptr<matvar_t, VarFreer>;
 
 MatHandle OpenMat(const std::string& path) {
+  CheckMatLayout(path);  // before libmatio allocates what the file declares
   Mat_LogInitFunc("heli", RecordMatioMessage);
   LastMatioMessage().clear();
   MatHandle mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));

@@ -11,7 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev            # GoogleTest
   libbenchmark-dev                     # Google Benchmark
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev   # parameter files, CLI, JSON
-  libmatio-dev                         # MATLAB .mat flight logs
+  libmatio-dev zlib1g-dev              # MATLAB .mat flight logs (zlib: their layout check)
   python3 python3-sympy                # derivation (SymPy 1.11.1, run as /usr/bin/python3)
   python3-jinja2 clang-format          # code generation: templates, clang-format 14 layout
   python3-numpy python3-matplotlib     # plots

@@ -11,6 +11,7 @@
 #include "identification/flight_log_reader.h"
 #include "identification/ident_model.h"
 #include "identification/log_mapping.h"
+#include "identification/mat_file.h"
 #include "identification/signals.h"
 #include "identification/uniform_log.h"
 #include "runtime/parameter_set.h"
@@ -309,6 +310,38 @@ TEST(IdentificationLogTest, MatErrorsNameTheFileAndTheVariable) {
   EXPECT_NE(e.find(not_mat + ": cannot open as a MATLAB .mat file"), std::string::npos) << e;
   e = ErrorOf([&] { LoadFlightLog(testing::TempPath("log.bin"), LoadLogMapping(missing)); });
   EXPECT_NE(e.find("cannot tell the log format"), std::string::npos) << e;
+}
+
+// A MAT file's declared sizes are checked against the file before libmatio allocates them
+// (fuzz/mat_log_fuzz.cc found a 448-byte file asking libmatio for a 3 GB variable name).
+std::string MatLevel5(const std::vector<std::uint32_t>& words) {
+  std::string bytes = std::string("MATLAB 5.0 MAT-file").append(116 - 19, ' ') + std::string(8, '\0');
+  bytes += std::string("\x00\x01IM", 4);
+  for (const std::uint32_t w : words) {
+    for (int k = 0; k < 4; ++k) bytes += static_cast<char>((w >> (8 * k)) & 0xff);
+  }
+  return bytes;
+}
+
+TEST(IdentificationLogTest, MatDeclaredSizesAreBoundedBeforeReading) {
+  const std::string mapping = WriteText("mat_bounds.yaml",
+                                        "name: m\ntime: {variable: t, unit: s}\nsignals:\n"
+                                        "  roll_rate: {variable: t, unit: rad/s}\n");
+  // miMATRIX of 48 bytes: flags (double), dimensions 1 x 1, then a name of 3157476097 bytes.
+  const std::string name =
+      WriteText("mat_huge_name.mat", MatLevel5({14, 48, 6, 8, 6, 0, 5, 8, 1, 1, 1, 3157476097u, 0, 0}));
+  std::string e = ErrorOf([&] { LoadFlightLog(name, LoadLogMapping(mapping)); });
+  EXPECT_NE(e.find(name + ": byte 168: a data element declares 3157476097 bytes, only 8 follow"), std::string::npos)
+      << e;
+  EXPECT_NE(ErrorOf([&] { ident::MatVariableNames(name); }).find("byte 168"), std::string::npos);
+  // 100000 x 100000 doubles declared in a 64-byte matrix.
+  const std::string elements =
+      WriteText("mat_huge_dims.mat", MatLevel5({14, 64, 6, 8, 6, 0, 5, 8, 100000, 100000, 1, 1, 't', 0, 9, 8, 0, 0}));
+  e = ErrorOf([&] { LoadFlightLog(elements, LoadLogMapping(mapping)); });
+  EXPECT_NE(e.find(elements + ": byte 136: a variable declares more than 134217728 elements in 64 bytes (limit "
+                              "134217728 elements)"),
+            std::string::npos)
+      << e;
 }
 
 }  // namespace
