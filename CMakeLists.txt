@@ -58,6 +58,14 @@ target_include_directories(heli_generated PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/heli>)
 target_link_libraries(heli_generated PUBLIC Eigen3::Eigen)
 heli_warnings(heli_generated)
+if(HELI_SANITIZE)
+  # Fixed-size double arithmetic without input-dependent sizes: AddressSanitizer only.
+  # UndefinedBehaviorSanitizer doubled the compile time of the largest unit
+  # (dynamics_jacobians_no_cse.cc, clang 14 -O1: 59 s with it, 33 s without; docs/testing.md).
+  target_compile_options(heli_generated PRIVATE -fno-sanitize=undefined)
+  # The no-CSE variant serves only a test's comparison and the benchmarks: -O0, 12 s.
+  set_source_files_properties(generated/helicopter/dynamics_jacobians_no_cse.cc PROPERTIES COMPILE_OPTIONS -O0)
+endif()
 
 if(HELI_BUILD_TESTS)
   enable_testing()

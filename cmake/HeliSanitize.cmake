@@ -12,7 +12,7 @@ endif()
 
 if(HELI_SANITIZE)
   # -O1 and line tables only: readable reports at a fraction of the compile time of -O2 -g
-  # (measured in scripts/sanitize.sh's header).  Asserts stay on (no NDEBUG): Eigen's
+  # (docs/testing.md).  Asserts stay on (no NDEBUG): Eigen's
   # bounds checks are findings too.
   add_compile_options(-O1 -gline-tables-only -fno-omit-frame-pointer
                       -fsanitize=address,undefined -fno-sanitize-recover=undefined)
@@ -26,3 +26,13 @@ if(HELI_SANITIZE)
     add_compile_options(-fsanitize=fuzzer-no-link)
   endif()
 endif()
+
+# Targets whose own code is thin (test bodies, the command line's argument handling and
+# output) are compiled at -O0 in the sanitizer build: half the compile time of -O1
+# (tests/ins_ekf_test.cc 24 s instead of 49 s, docs/testing.md); the libraries they call
+# keep -O1.  No effect in other builds.
+function(heli_sanitize_fast_compile target)
+  if(HELI_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()

@@ -28,6 +28,7 @@ foreach(target ${HELI_FUZZ_TARGETS})
     add_executable(${target}_fuzz_replay ${target}_fuzz.cc replay_main.cc)
     target_link_libraries(${target}_fuzz_replay PRIVATE ${libraries})
     heli_warnings(${target}_fuzz_replay)
+    heli_sanitize_fast_compile(${target}_fuzz_replay)
     add_test(NAME fuzz_replay_${target}
       COMMAND ${target}_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
               ${PROJECT_SOURCE_DIR}/tests/fuzz_regressions/${target})

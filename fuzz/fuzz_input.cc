@@ -32,12 +32,14 @@ void RemoveScratchDirectory() {
 }  // namespace
 
 const std::string& ScratchDirectory() {
-  static const std::string dir = [] {
-    std::string made = MakeScratchDirectory();
+  // Never destroyed: the exit handler that removes the directory runs after the static
+  // destructors of the objects constructed after it was registered.
+  static const std::string* const dir = [] {
+    const std::string* made = new std::string(MakeScratchDirectory());
     std::atexit(RemoveScratchDirectory);
     return made;
   }();
-  return dir;
+  return *dir;
 }
 
 std::string WriteScratchFile(const std::string& name, const uint8_t* data, size_t size) {

@@ -28,7 +28,9 @@ inline void LoadAndResample(const std::string& log_path, const std::vector<ident
   for (const ident::LogMapping& mapping : mappings) {
     ExpectInputErrorAtMost(mapping.name.c_str(), [&] {
       const ident::FlightLog log = ident::LoadFlightLog(log_path, mapping);
-      ident::Resample(log);
+      ident::ResampleOptions resample;  // as `heli identify` does: the mapping's rate, or the log's own
+      resample.sample_rate_hz = mapping.sample_rate_hz;
+      ident::Resample(log, resample);
     });
   }
 }

@@ -16,6 +16,7 @@ PACKAGES=(
   python3-jinja2 clang-format          # code generation: templates, clang-format 14 layout
   python3-numpy python3-matplotlib     # plots
   libopenmpi-dev openmpi-bin           # heli campaign under mpirun / srun (optional component)
+  clang libclang-rt-14-dev             # the sanitizer build and libFuzzer (scripts/sanitize.sh)
 )
 
 missing=()

@@ -4,11 +4,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test binaries with tests of more than ~5 s in the release build (minutes under the
+# sanitizers): label slow.  The sanitizer build (scripts/sanitize.sh) neither builds nor
+# runs them (docs/testing.md).
+set(HELI_SLOW_TESTS identification_trex550_test identification_whiteness_test identification_recovery_test
+    identification_compatibility_test)
+
 function(heli_add_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE heli_runtime Ceres::ceres GTest::gtest_main nlohmann_json::nlohmann_json ${ARGN})
   heli_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  heli_sanitize_fast_compile(${name})
+  set(properties TIMEOUT 900)
+  if(name IN_LIST HELI_SLOW_TESTS)
+    if(HELI_SANITIZE)
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL ON)
+      return()
+    endif()
+    list(APPEND properties LABELS slow)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 heli_add_test(generated_jacobians_test)

@@ -32,3 +32,4 @@ heli_warnings(heli)
 # at -O3, 9.5 s at -O1, measured), so they are optimised less.
 target_compile_options(heli PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(heli PRIVATE HELI_PLOT_PYTHON="${HELI_PLOT_PYTHON}")
+heli_sanitize_fast_compile(heli)
