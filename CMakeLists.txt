@@ -28,6 +28,8 @@ set(HELI_DERIVATION_PYTHON /usr/bin/python3 CACHE FILEPATH "Python that runs der
 # Python with matplotlib that draws figures (identification reports, flight plots).
 set(HELI_PLOT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib that draws figures")
 
+include(cmake/HeliSanitize.cmake)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -56,6 +58,14 @@ target_include_directories(heli_generated PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/heli>)
 target_link_libraries(heli_generated PUBLIC Eigen3::Eigen)
 heli_warnings(heli_generated)
+if(HELI_SANITIZE)
+  # Fixed-size double arithmetic without input-dependent sizes: AddressSanitizer only.
+  # UndefinedBehaviorSanitizer doubled the compile time of the largest unit
+  # (dynamics_jacobians_no_cse.cc, clang 14 -O1: 59 s with it, 33 s without; docs/testing.md).
+  target_compile_options(heli_generated PRIVATE -fno-sanitize=undefined)
+  # The no-CSE variant serves only a test's comparison and the benchmarks: -O0, 12 s.
+  set_source_files_properties(generated/helicopter/dynamics_jacobians_no_cse.cc PROPERTIES COMPILE_OPTIONS -O0)
+endif()
 
 if(HELI_BUILD_TESTS)
   enable_testing()
@@ -70,6 +80,11 @@ if(HELI_BUILD_TESTS)
 endif()
 if(HELI_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+# Fuzz targets of the input readers (fuzz/README.md): libFuzzer binaries in the sanitizer
+# build, and in every build a replay of their corpora and regression inputs under CTest.
+if(HELI_BUILD_TESTS OR HELI_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 include(cmake/HeliInstall.cmake)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "identification/mat_layout.h"
 #include "runtime/errors.h"
 #include "runtime/text.h"
 
@@ -34,10 +35,6 @@ void RecordMatioMessage(int level, char* message) {
   if (level == MATIO_LOG_LEVEL_ERROR || level == MATIO_LOG_LEVEL_CRITICAL) LastMatioError() = LastMatioMessage();
 }
 
-// The most elements one variable may have: a flight log of 24 channels at 1 kHz for
-// 12 hours; a larger header is a corrupt file, not a log.
-constexpr double kMaxMatElements = 1e9;
-
 std::mutex& MatioMutex() {
   static std::mutex mutex;
   return mutex;
@@ -53,6 +50,7 @@ using MatHandle = std::unique_ptr<mat_t, MatCloser>;
 using VarHandle = std::unique_ptr<matvar_t, VarFreer>;
 
 MatHandle OpenMat(const std::string& path) {
+  CheckMatLayout(path);  // before libmatio allocates what the file declares
   Mat_LogInitFunc("heli", RecordMatioMessage);
   LastMatioMessage().clear();
   LastMatioError().clear();
@@ -119,9 +117,9 @@ MatMatrix ReadMatVariable(const std::string& path, const std::string& name) {
   }
   if (var->isComplex) throw InputError(where + ": is complex, expected real numbers");
   const double elements = static_cast<double>(var->dims[0]) * static_cast<double>(var->dims[1]);
-  if (elements > kMaxMatElements) {
+  if (elements > static_cast<double>(kMatMaxElements)) {
     throw InputError(where + ": " + std::to_string(var->dims[0]) + " x " + std::to_string(var->dims[1]) +
-                     " elements; at most " + FormatNumber(kMaxMatElements) + " (a corrupt header?)");
+                     " elements; at most " + std::to_string(kMatMaxElements) + " (a corrupt header?)");
   }
   MatMatrix matrix;
   matrix.name = name;

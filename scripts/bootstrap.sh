@@ -11,11 +11,12 @@ PACKAGES=(
   libgtest-dev libgmock-dev            # GoogleTest
   libbenchmark-dev                     # Google Benchmark
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev   # parameter files, CLI, JSON
-  libmatio-dev                         # MATLAB .mat flight logs
+  libmatio-dev zlib1g-dev              # MATLAB .mat flight logs (zlib: their layout check)
   python3 python3-sympy                # derivation (SymPy 1.11.1, run as /usr/bin/python3)
   python3-jinja2 clang-format          # code generation: templates, clang-format 14 layout
   python3-numpy python3-matplotlib     # plots
   libopenmpi-dev openmpi-bin           # heli campaign under mpirun / srun (optional component)
+  clang libclang-rt-14-dev             # the sanitizer build and libFuzzer (scripts/sanitize.sh)
 )
 
 missing=()
