@@ -50,15 +50,19 @@ void RejectDuplicateKeys(const std::string& path, const YAML::Node& root) {
     if (!node.IsMap()) continue;
     std::map<std::string, YAML::Mark> seen;
     for (const auto& item : node) {
-      const std::string key = item.first.IsScalar() ? item.first.Scalar() : "?";
+      // A list or a map as a key ("? [a, b]: 1") would make every reader's key conversion
+      // throw yaml-cpp's own error (found by fuzz/log_mapping_fuzz.cc).
+      if (!item.first.IsScalar()) {
+        throw InputError(YamlLocation(path, item.first), key_path.empty() ? "(top level)" : key_path,
+                         "a key must be a name, not a list or a map");
+      }
+      const std::string key = item.first.Scalar();
       const std::string child = key_path.empty() ? key : key_path + "." + key;
-      if (item.first.IsScalar()) {
-        const auto [where, inserted] = seen.emplace(key, item.first.Mark());
-        if (!inserted) {
-          throw InputError(YamlLocation(path, item.first), child,
-                           "duplicate key '" + key + "' (first at line " + std::to_string(where->second.line + 1) +
-                               "): a value given twice, one of them would be ignored");
-        }
+      const auto [where, inserted] = seen.emplace(key, item.first.Mark());
+      if (!inserted) {
+        throw InputError(YamlLocation(path, item.first), child,
+                         "duplicate key '" + key + "' (first at line " + std::to_string(where->second.line + 1) +
+                             "): a value given twice, one of them would be ignored");
       }
       pending.push_back({item.second, child});
     }

@@ -89,6 +89,12 @@ TEST(YamlInputTest, DuplicateKeysAndNulBytesAreErrors) {
   std::string with_nul = original;
   with_nul.insert(parameters, std::string("\0", 1));
   expect_error(Write("nul_params.yaml", with_nul), ": a NUL byte");
+  // A list or a map as a key (found by fuzz/log_mapping_fuzz.cc: yaml-cpp's conversion error escaped).
+  std::string list_key = original;
+  list_key.insert(parameters + 12, "  ? [mass, g]\n  : {value: 9.0, unit: kg, source: \"a list\"}\n");
+  const std::string list_key_path = Write("list_key_params.yaml", list_key);
+  expect_error(list_key_path, ": parameters: a key must be a name, not a list or a map");
+  expect_error(list_key_path, list_key_path + ":");
 }
 
 int CountTemporaryFiles(const std::string& dir, const std::string& base) {
