@@ -325,7 +325,8 @@ class UlogWriter {
   }
   static std::string Le(std::uint64_t v, int n) {
     std::string s;
-    for (int i = 0; i < n; ++i) s += static_cast<char>((v >> (8 * i)) & 0xff);
+    // Bytes past the 64 bits of `v` are 0 (a shift by 64 or more is undefined: UBSan).
+    for (int i = 0; i < n; ++i) s += static_cast<char>(i < 8 ? (v >> (8 * i)) & 0xff : 0);
     return s;
   }
   static std::string F32(float f) {
