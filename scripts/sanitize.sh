@@ -36,8 +36,31 @@ if [[ $steps == all || $steps == build ]]; then
   cmake --build "$build" -j "$jobs"
 fi
 
+# Tests of more than 10 s under the sanitizers (measured with ctest -j 2 on the 2-core CI
+# machine, 2026-12-18: Ceres fits and Monte Carlo runs are 20-130 times slower than in the
+# release build; the identification tests at 100-260 s).  They run in the release build.
+# campaign_mpi also reports OpenMPI's own never-freed allocations as leaks.
+slow_under_sanitizers=(
+  'Backstepping/RobustGainsTest\.KeepsItsMargin/sim1_realistic_model.*'
+  'CampaignCliTest\.SameBytesOnOneThreadAndOnTwo'
+  'CliSimulationTest\.ExcitedRunLogsTheExcitationAndTheSimLogMappingReadsIt'
+  'ControllerTuningTest\.ShortTuningLowersTheCostTiesGroupsAndIgnoresTheThreadCount'
+  'FrequencyFitTest\.(NoiseFreeResponsesAreFittedExactly|NumericRouteGivesTheSameFit)'
+  'FrequencyFitTest\.(RecoversMettlerParametersAndDelaysFromNoisyResponses|ResidualScaledStdMatchesTheScatterOfTheEstimates)'
+  'IdentificationCliTest\.(CheckLogWritesPerChannelScaleBiasAndTimeShift|IdentifyWritesFitJsonParameterFileAndReport)'
+  'IdentificationCliTest\.SameInputsGiveTheSameBytes'
+  'IdentificationDelayTest\..*' 'IdentificationMettlerTest\..*' 'IdentificationValidationTest\..*'
+  'IdentificationSpectralTest\.(CommandLineWritesTheJsonAndTheReport|LinearlyDependentInputsAreReportedNotNaN)'
+  'IdentificationSweepTest\..*' 'IdentificationUlogTest\.SampleLogGyroIntegratesToTheAttitude'
+  'InsEkfConsistencyTest\.MonteCarloNeesAndNisInsideChiSquareBounds'
+  'InsEkfConvergenceTest\.HeadingConvergesFrom30DegreesWithGnssAlone'
+  'LimitCycleTest\.TheRealisticLoopShowsTheFilterSourcesChatterAndNotTheModelSources'
+  'SensorsTest\.BiasRandomWalkGrowsAsSquareRootOfTime' 'SimulatorTest\.Rk4MatchesAMuchFinerIntegrationOfSimulationOne'
+  'campaign_mpi' 'format_hand_written' 'paper_logs_pinned' 'sim_log_identification'
+)
 if [[ $steps == all || $steps == test ]]; then
-  ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE 'codegen|bench|install|slow'
+  exclude="^($(IFS='|'; echo "${slow_under_sanitizers[*]}"))\$"
+  ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE 'codegen|bench|install|slow' -E "$exclude"
 fi
 
 if [[ $steps == all || $steps == fuzz ]]; then
