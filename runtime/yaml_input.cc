@@ -135,6 +135,11 @@ void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::
 YAML::Node RequireKey(const std::string& path, const YAML::Node& node, const std::string& key_path,
                       const std::string& name) {
   const std::string key = key_path.empty() ? name : key_path + "." + name;
+  // yaml-cpp throws its own error for a key looked up in a scalar or a list (found by
+  // fuzz/scenario_fuzz.cc: "reference: type:hover" is the scalar "type:hover").
+  if (node.IsScalar() || node.IsSequence()) {
+    ThrowYamlError(path, node, key_path.empty() ? "(top level)" : key_path, "expected a map of keys");
+  }
   const YAML::Node child = node[name];
   if (!child.IsDefined() || child.IsNull()) ThrowYamlError(path, node, key, "missing");
   return child;

@@ -350,6 +350,10 @@ TEST(ScenarioTest, BadOverridesAreNamed) {
   const std::string scalar = testing::WriteText("scenario_scalar_top_level.yaml", "just a scalar\n");
   m = LoadError(scalar, {"duration_s=5"});
   EXPECT_NE(m.find("--set duration_s=5: 'duration_s' is inside a value that is not a map"), std::string::npos) << m;
+  // A section that is a scalar ("type:hover" without a space is one string; also fuzz-found).
+  const std::string text = "name: s\nduration_s: 1\nparameters: zhou2017_reconstructed\nreference: type:hover\n";
+  m = LoadError(testing::WriteText("scenario_scalar_reference.yaml", text));
+  EXPECT_NE(m.find(":4:12: reference: expected a map of keys"), std::string::npos) << m;
   // Gains are checked when the controller is built.
   const Scenario s = LoadScenario(s1, {"controller.gains.pid.kp_zz_per_m=1"});
   try {
