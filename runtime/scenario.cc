@@ -97,6 +97,7 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
   } catch (const YAML::Exception& e) {
     throw InputError("--set " + text + ": value is not valid YAML: " + e.msg);
   }
+  RejectBadKeys("--set " + text, value);
   if (key.back() == '.') throw InputError("--set " + text + ": empty component in key '" + key + "'");
   std::vector<std::string> parts;
   std::stringstream in(key);

@@ -48,35 +48,6 @@ std::string TextPosition(const std::string& text, size_t offset) {
   return std::to_string(line) + ":" + std::to_string(column);
 }
 
-// A key given twice in one map: yaml-cpp keeps the first silently, so a file that sets a
-// value twice would be read with one of them ignored.  Iterative (no recursion depth).
-void RejectDuplicateKeys(const std::string& path, const YAML::Node& root) {
-  std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};  // node, its key path
-  while (!pending.empty()) {
-    const auto [node, key_path] = pending.back();
-    pending.pop_back();
-    if (node.IsSequence()) {
-      for (size_t i = 0; i < node.size(); ++i) pending.push_back({node[i], key_path + "[" + std::to_string(i) + "]"});
-      continue;
-    }
-    if (!node.IsMap()) continue;
-    std::map<std::string, YAML::Mark> seen;
-    for (const auto& item : node) {
-      const std::string key = item.first.IsScalar() ? item.first.Scalar() : "?";
-      const std::string child = key_path.empty() ? key : key_path + "." + key;
-      if (item.first.IsScalar()) {
-        const auto [where, inserted] = seen.emplace(key, item.first.Mark());
-        if (!inserted) {
-          throw InputError(YamlLocation(path, item.first), child,
-                           "duplicate key '" + key + "' (first at line " + std::to_string(where->second.line + 1) +
-                               "): a value given twice, one of them would be ignored");
-        }
-      }
-      pending.push_back({item.second, child});
-    }
-  }
-}
-
 YAML::Node ParseYaml(const std::string& path, const std::string& text) {
   const size_t nul = text.find('\0');
   if (nul != std::string::npos) {
@@ -90,7 +61,7 @@ YAML::Node ParseYaml(const std::string& path, const std::string& text) {
   }
   try {
     YAML::Node root = YAML::Load(text);
-    RejectDuplicateKeys(path, root);
+    RejectBadKeys(path, root);
     return root;
   } catch (const YAML::Exception& e) {
     std::ostringstream message;
@@ -105,6 +76,37 @@ YAML::Node ParseYaml(const std::string& path, const std::string& text) {
 thread_local YamlFileCache* thread_cache = nullptr;
 
 }  // namespace
+
+void RejectBadKeys(const std::string& path, const YAML::Node& root) {
+  std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};  // node, its key path
+  while (!pending.empty()) {
+    const auto [node, key_path] = pending.back();
+    pending.pop_back();
+    if (node.IsSequence()) {
+      for (size_t i = 0; i < node.size(); ++i) pending.push_back({node[i], key_path + "[" + std::to_string(i) + "]"});
+      continue;
+    }
+    if (!node.IsMap()) continue;
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& item : node) {
+      // A list or a map as a key ("? [a, b]: 1") would make every reader's key conversion
+      // throw yaml-cpp's own error (found by fuzz/log_mapping_fuzz.cc).
+      if (!item.first.IsScalar()) {
+        throw InputError(YamlLocation(path, item.first), key_path.empty() ? "(top level)" : key_path,
+                         "a key must be a name, not a list or a map");
+      }
+      const std::string key = item.first.Scalar();
+      const std::string child = key_path.empty() ? key : key_path + "." + key;
+      const auto [where, inserted] = seen.emplace(key, item.first.Mark());
+      if (!inserted) {
+        throw InputError(YamlLocation(path, item.first), child,
+                         "duplicate key '" + key + "' (first at line " + std::to_string(where->second.line + 1) +
+                             "): a value given twice, one of them would be ignored");
+      }
+      pending.push_back({item.second, child});
+    }
+  }
+}
 
 YamlDocument LoadYamlFile(const std::string& path) {
   if (thread_cache != nullptr) return thread_cache->Load(path);
@@ -148,7 +150,11 @@ void ThrowYamlError(const std::string& path, const YAML::Node& node, const std::
 YAML::Node RequireKey(const std::string& path, const YAML::Node& node, const std::string& key_path,
                       const std::string& name) {
   const std::string key = key_path.empty() ? name : key_path + "." + name;
-  if (!node.IsMap()) ThrowYamlError(path, node, key_path.empty() ? "(top level)" : key_path, "expected a map of keys");
+  // yaml-cpp throws its own error for a key looked up in a scalar or a list (found by
+  // fuzz/scenario_fuzz.cc: "reference: type:hover" is the scalar "type:hover").
+  if (node.IsScalar() || node.IsSequence()) {
+    ThrowYamlError(path, node, key_path.empty() ? "(top level)" : key_path, "expected a map of keys");
+  }
   const YAML::Node child = node[name];
   if (!child.IsDefined() || child.IsNull()) ThrowYamlError(path, node, key, "missing");
   return child;

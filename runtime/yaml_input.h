@@ -26,6 +26,12 @@ struct YamlDocument {
 // Loads a YAML file; throws InputError if it cannot be read or parsed.
 YamlDocument LoadYamlFile(const std::string& path);
 
+// Throws InputError naming the key path if a map of `root` has a key given twice (yaml-cpp
+// keeps the first silently) or a key that is a list or a map (every reader's key conversion
+// would throw yaml-cpp's own error).  Every file LoadYamlFile reads is checked; call it on
+// YAML parsed elsewhere (a --set value).  Iterative: no recursion depth.
+void RejectBadKeys(const std::string& path, const YAML::Node& root);
+
 // A cache of parsed YAML files.  While a Scope for it lives on a thread, that thread's
 // LoadYamlFile reads and parses each file once and hands out deep copies of that tree
 // afterwards: a campaign loads one scenario per run from the same few files, where parsing
