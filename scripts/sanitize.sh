@@ -89,7 +89,10 @@ if [[ $steps == all || $steps == fuzz ]]; then
       if [ -d "$s" ]; then seeds+=("$s"); else mkdir -p "$work/$target.shared" && ln -sf "$s" "$work/$target.shared/"; fi
     done
     [ -d "$work/$target.shared" ] && seeds+=("$work/$target.shared")
-    if "$build/bin/${target}_fuzz" "$corpus" "${seeds[@]}" -max_total_time="$fuzz_seconds" -timeout=10 \
+    # The target's scratch files go under the run's directory: libFuzzer ends a run with
+    # _Exit (a timeout, a finding, -max_total_time), past the target's own clean-up.
+    mkdir -p "$work/$target.scratch"
+    if TMPDIR="$work/$target.scratch" "$build/bin/${target}_fuzz" "$corpus" "${seeds[@]}" -max_total_time="$fuzz_seconds" -timeout=10 \
          -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$work/$target-" > "$work/$target.log" 2>&1; then
       echo "fuzz $target: ok, $(grep -o 'stat::number_of_executed_units: [0-9]*' "$work/$target.log" | awk '{print $2}') executions in ${fuzz_seconds} s"
     else
