@@ -1,10 +1,10 @@
 #include "identification/frequency_response.h"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 
 #include "runtime/errors.h"
+#include "runtime/input_file.h"
 
 namespace heli {
 namespace ident {
@@ -155,8 +155,7 @@ FrequencyResponseSet ReadFrequencyResponseSetJson(const std::string& path, const
 }  // namespace
 
 FrequencyResponseSet ReadFrequencyResponseSet(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a JSON file");
+  RejectDirectory(path, "JSON");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
   Json j;

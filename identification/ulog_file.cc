@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <utility>
 
 #include "runtime/errors.h"
+#include "runtime/input_file.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -204,9 +204,7 @@ bool UlogReader::RestIsZero(std::uint64_t from, std::uint64_t end) {
 }
 
 void UlogReader::ReadHeader() {
-  std::error_code error;
-  if (std::filesystem::is_directory(file_.path, error))
-    throw InputError(file_.path + ": is a directory, not a ULog file");
+  RejectDirectory(file_.path, "ULog");
   in_.open(file_.path, std::ios::binary);
   if (!in_) throw InputError(file_.path + ": cannot open the ULog file");
   in_.seekg(0, std::ios::end);

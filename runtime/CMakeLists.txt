@@ -14,6 +14,7 @@ add_library(heli_runtime
   derivative_study.cc
   excitation.cc
   flight_log_writer.cc
+  input_file.cc
   ins_ekf.cc
   linear_modes.cc
   mass_estimator.cc

@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "runtime/errors.h"
+#include "runtime/input_file.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -42,8 +42,7 @@ std::string CsvHeaderField(const std::string& name, const std::string& unit) {
 }
 
 CsvTable ReadCsvTable(const std::string& path, const CsvReadOptions& options) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a CSV file");
+  RejectDirectory(path, "CSV");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open file for reading");
   CsvTable table;

@@ -581,14 +581,10 @@ void LoadScenarioExcitation(const ScenarioReader& r, const YAML::Node& root, Sce
 // gains, with the command-filter derivatives that every controller accepts (a scenario with
 // `derivatives: analytic` may list a controller that only flies with the filter).
 void CheckListedGains(const Scenario& s) {
-  Scenario with_filter = s;
-  with_filter.derivatives = DerivativeSource::kFilter;
   for (const auto& [name, gains] : s.controller_gains) {
-    if (name == s.controller_name) {
-      MakeScenarioController(s, name, ControllerGains(gains));
-    } else {
-      MakeScenarioController(with_filter, name, ControllerGains(gains));
-    }
+    ControllerContext context = ScenarioControllerContext(s);
+    if (name != s.controller_name) context.derivatives = DerivativeSource::kFilter;
+    MakeController(name, ControllerGains(gains), context);
   }
 }
 
@@ -691,14 +687,18 @@ ControllerGains ScenarioControllerGains(const Scenario& scenario, const std::str
              : ControllerGains::Load(scenario.path, YAML::Node(), "controller.gains." + name);
 }
 
-std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name,
-                                                   const ControllerGains& gains) {
+ControllerContext ScenarioControllerContext(const Scenario& scenario) {
   ControllerContext context;
   context.control_period_s = scenario.simulation.control_period_s;
   context.input_limit = scenario.simulation.input_limit;
   context.design_parameters = scenario.design_parameters.values;
   context.derivatives = scenario.derivatives;
-  return MakeController(name, gains, context);
+  return context;
+}
+
+std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name,
+                                                   const ControllerGains& gains) {
+  return MakeController(name, gains, ScenarioControllerContext(scenario));
 }
 
 std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name) {

@@ -76,6 +76,10 @@ std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, con
 // empty gains, which a controller needing gains reports), a copy.
 ControllerGains ScenarioControllerGains(const Scenario& scenario, const std::string& name);
 
+// What a controller of `scenario` is built with: its control period, input limit, design
+// model and derivative source.
+ControllerContext ScenarioControllerContext(const Scenario& scenario);
+
 // Controller `name` built for the scenario with `gains` instead of its own.
 std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name,
                                                    const ControllerGains& gains);

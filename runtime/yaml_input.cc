@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "runtime/errors.h"
+#include "runtime/input_file.h"
 #include "runtime/text.h"
 
 namespace heli {
@@ -19,8 +20,8 @@ constexpr std::uintmax_t kMaxYamlFileBytes = 16u << 20;
 
 // The text of a file; throws InputError if it cannot be read.
 std::string ReadYamlText(const std::string& path) {
+  RejectDirectory(path, "YAML");
   std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory, not a YAML file");
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   if (!error && size > kMaxYamlFileBytes) {
     throw InputError(path + ": " + std::to_string(size) + " bytes; a YAML input file may have at most " +
