@@ -48,6 +48,12 @@ controllers:
   - name: backstepping_full_weights
     label: backstepping_full_weights
     set: {controller.gains.backstepping_full_weights.file: [gains/backstepping.yaml, gains/full_weights.yaml]}
+  - name: backstepping_full_weights
+    label: backstepping_full_weights_robust
+    set:
+      controller.gains.backstepping_full_weights.file:
+        [gains/backstepping.yaml, gains/full_weights.yaml, gains/backstepping_robust.yaml,
+         gains/backstepping_force_balance.yaml]
 samples: 200
 seed: 20170610
 sampling: latin_hypercube

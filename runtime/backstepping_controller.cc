@@ -44,9 +44,9 @@ constexpr int kNumFilterStates = 2 * bs::filtered::kSize;
 constexpr int kNumObserverStates = 6;
 // A near-singular (I - G) of the analytic rate equation falls back to G = 0.
 constexpr double kMinRateSolveDeterminant = 1e-3;
-// Model source at a sample: passes of (input -> derivatives along f -> laws -> input),
-// started from the filter source's input (docs/backstepping.md).
-constexpr int kModelSourcePasses = 2;
+// Model source at a sample: at most this many passes of (input -> derivatives along f ->
+// laws -> input) (the gain model_source_passes, docs/backstepping.md).
+constexpr int kMaxModelSourcePasses = 10;
 // Model source: alpha_V_ddot (in alpha_R's derivative) is the central difference of the
 // model's alpha_V_dot along the trajectory over +-this step [s] (the flapping modes are
 // about 50 ms: the truncation error is ~1e-6 relative).
@@ -223,7 +223,7 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
     const double limit = settings_.input_limit;
     const ModelBelief belief = BeliefFrom(z);
     InputVector input = acting != nullptr ? *acting : InputsFor(e, x, belief).cwiseMax(-limit).cwiseMin(limit);
-    const int passes = acting != nullptr ? 1 : kModelSourcePasses;
+    const int passes = acting != nullptr ? 1 : settings_.model_source_passes;
     for (int pass = 0; pass < passes; ++pass) {
       // The adaptive states move as InternalRates moves them: projected, with anti-windup.
       InternalVector adaptation = e.adaptation;
@@ -829,6 +829,13 @@ BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerCont
   s.design_parameters = context.design_parameters;
   s.disturbance_observer_bandwidth_rad_s =
       g.Number("disturbance_observer_bandwidth_rad_s", s.disturbance_observer_bandwidth_rad_s);
+  const double passes = g.Number("model_source_passes", s.model_source_passes);
+  if (!(passes >= 1 && passes <= kMaxModelSourcePasses && passes == std::floor(passes))) {
+    throw InputError(g.Where("model_source_passes") + ": " + g.KeyPath("model_source_passes") + ": " +
+                     FormatNumber(passes) + " is not a whole number of passes in [1, " +
+                     std::to_string(kMaxModelSourcePasses) + "]");
+  }
+  s.model_source_passes = static_cast<int>(passes);
   LoadMassEstimator(g, &s);
   s.initial_mass_estimate_kg = g.Number("initial_mass_estimate_kg");
   s.min_mass_estimate_kg = g.Number("min_mass_estimate_kg");

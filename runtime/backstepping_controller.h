@@ -85,6 +85,14 @@ struct BacksteppingSettings {
   // Model source: bandwidth of the disturbance observer on the velocity [rad/s] (what f
   // misses, wind first, enters the derivatives through it).
   double disturbance_observer_bandwidth_rad_s = 2.0;
+  // Model source at a sample: passes of (input -> derivatives along f -> laws -> input),
+  // from the filter source's input.  The derivatives depend on the input (through the
+  // flapping and the thrust), the input on the derivatives: more passes come closer to the
+  // fixed point (simulation 1, alpha_R_q relative rms error 0.43 with 2, 0.27 with 3, within
+  // 3 % of that with 4 or 6) but feed the sensor noise of the realistic loop through the
+  // flapping's fast feedthrough (simulation_2_realistic: 4.6 / 5.6 cyclic reversals per
+  // second with 2, 15 / 13 with 3).  docs/backstepping.md.
+  int model_source_passes = 2;
   // The mass estimate: the paper's Lyapunov law, or the force-balance least squares that
   // keeps a heave disturbance (the heave-bias state) apart and adapts the mass only under
   // vertical excitation (runtime/mass_estimator.h).

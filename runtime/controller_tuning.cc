@@ -8,6 +8,7 @@
 
 #include "runtime/errors.h"
 #include "runtime/flight_log_writer.h"
+#include "runtime/limit_cycle.h"
 #include "runtime/nelder_mead.h"
 #include "runtime/parallel_for.h"
 #include "runtime/text.h"
@@ -33,6 +34,22 @@ double InputRateRms(const TrackingMetrics& m) {
   double sum = 0.0;
   for (const double r : m.rms_input_rate_per_s) sum += r * r;
   return std::sqrt(sum / kNumInputs);
+}
+
+// Reversals per second above the limit-cycle rate, summed over the inputs [1/s].
+double ReversalRateExcess(const TrackingMetrics& m) {
+  double sum = 0.0;
+  for (const double r : m.max_input_reversal_rate_hz) sum += std::max(0.0, r - LimitCycleCriterion{}.rate_hz);
+  return sum;
+}
+
+// "delta_lat, delta_lon" for the inputs in a limit cycle.
+std::string LimitCycleInputs(const TrackingMetrics& m) {
+  std::vector<std::string> names;
+  for (int i = 0; i < kNumInputs; ++i) {
+    if (m.limit_cycle[i]) names.push_back(plant::input::kInfo[i].name);
+  }
+  return JoinNames(names);
 }
 
 std::string DesignScaleYaml(const std::vector<std::pair<std::string, double>>& scale) {
@@ -97,6 +114,8 @@ void CheckTuningOptions(const TuningOptions& o) {
           "the input-rate weight must be a finite number >= 0 [s], got " + FormatNumber(o.input_rate_weight_s));
   require(std::isfinite(o.saturation_weight) && o.saturation_weight >= 0.0,
           "the saturation weight must be a finite number >= 0, got " + FormatNumber(o.saturation_weight));
+  require(std::isfinite(o.limit_cycle_weight_s) && o.limit_cycle_weight_s >= 0.0,
+          "the limit-cycle weight must be a finite number >= 0 [s], got " + FormatNumber(o.limit_cycle_weight_s));
   require(o.max_saturated_fraction >= 0.0 && o.max_saturated_fraction <= 1.0,
           "the saturated-fraction limit must be in [0, 1], got " + FormatNumber(o.max_saturated_fraction));
   require(
@@ -213,6 +232,9 @@ TuningCaseResult TuningProblem::Score(const Run& run, const SimulationResult& r)
   } else if (r.saturated_fraction > limit) {
     c.verdict = "saturated " + Percent(r.saturated_fraction) + " > " + Percent(limit);
   }
+  if (run.margin.empty() && !r.diverged && r.metrics.any_limit_cycle()) {
+    c.verdict = (c.verdict == "ok" ? "" : c.verdict + "; ") + "limit cycle on " + LimitCycleInputs(r.metrics);
+  }
   if (run.margin.empty()) {
     c.passed = !r.diverged;
     if (r.diverged) {
@@ -221,7 +243,8 @@ TuningCaseResult TuningProblem::Score(const Run& run, const SimulationResult& r)
       const TrackingMetrics& m = r.metrics;
       c.cost = m.rms_position_error_m + options_.yaw_weight_m_per_rad * m.rms_yaw_error_rad +
                options_.input_rate_weight_s * InputRateRms(m) +
-               options_.saturation_weight * std::max(0.0, r.saturated_fraction - limit);
+               options_.saturation_weight * std::max(0.0, r.saturated_fraction - limit) +
+               options_.limit_cycle_weight_s * ReversalRateExcess(m);
     }
   } else {
     c.passed = !r.diverged && r.saturated_fraction <= limit;

@@ -43,7 +43,7 @@ struct ForceBalanceOptions {
   double force_noise_n = 1.0;               // sigma, the scale of e [N]
   double adaptation_rate_per_s = 5.0;       // r
   double wind_gain_per_s = 2.0;             // k_w, while the mass is frozen
-  double initial_mass_std_kg = 1.0;         // P(0) = diag(std_m^2, std_w^2)
+  double initial_mass_std_kg = 0.2;         // P(0) = diag(std_m^2, std_w^2): the take-off mass is weighed
   double initial_wind_std_mps = 2.0;
   double max_mass_std_kg = 1.0;  // forgetting stops when P_mm reaches std^2
   double gravity_mps2 = 9.81;

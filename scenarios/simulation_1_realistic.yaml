@@ -3,7 +3,8 @@
 # and a wrong design model.  The PID flies its robust gains (gains/pid_robust.yaml, retuned
 # under the margins of docs/tuning.md, layered on the paper's gains/pid.yaml), the
 # backstepping its robust gains with the force-balance mass estimator
-# (gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml); the paper's
+# (gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml; the full-weight
+# variant the same, layered on gains/full_weights.yaml); the paper's
 # gains: --set 'controller.gains.pid.file=gains/pid.yaml',
 # --set 'controller.gains.backstepping.file=gains/backstepping.yaml'.  docs/scenarios.md and
 # docs/estimator.md document every key.
@@ -56,7 +57,10 @@ controller:
   gains:
     pid: {file: [gains/pid.yaml, gains/pid_robust.yaml]}   # retuned under the margins (docs/tuning.md)
     backstepping: {file: [gains/backstepping.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]}
-    backstepping_full_weights: {file: [gains/backstepping.yaml, gains/full_weights.yaml]}
+    # The full-weight variant flies the least-parameter variant's robust gains (not tuned by
+    # itself: docs/tuning.md).
+    backstepping_full_weights:
+      file: [gains/backstepping.yaml, gains/full_weights.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]
 metrics:
   window_start_s: 5           # after the first 5 s of hover (settling of the mass estimate)
   window_end_s: 50

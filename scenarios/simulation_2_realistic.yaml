@@ -3,7 +3,8 @@
 # and a wrong design model.  The PID flies its robust gains (gains/pid_robust.yaml, retuned
 # under the margins of docs/tuning.md, layered on the paper's gains/pid.yaml), the
 # backstepping its robust gains with the force-balance mass estimator
-# (gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml); the paper's
+# (gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml; the full-weight
+# variant the same, layered on gains/full_weights.yaml); the paper's
 # gains: --set 'controller.gains.pid.file=gains/pid.yaml',
 # --set 'controller.gains.backstepping.file=gains/backstepping.yaml'.  docs/scenarios.md and
 # docs/estimator.md document every key.
@@ -69,8 +70,10 @@ controller:
       xi_1: 0.1
       xi_3: 0.001
       mass_leakage: 0.001
+    # The full-weight variant flies the least-parameter variant's robust gains (not tuned by
+    # itself: docs/tuning.md).
     backstepping_full_weights:
-      file: [gains/backstepping.yaml, gains/full_weights.yaml]
+      file: [gains/backstepping.yaml, gains/full_weights.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]
       mass_leakage: 0.001
 metrics:
   window_start_s: 5

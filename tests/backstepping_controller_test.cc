@@ -226,6 +226,36 @@ TEST(BacksteppingControllerTest, ModelDerivativesMatchCentralDifferencesAlongThe
   }
 }
 
+// At a sample the model source's output is a fixed point (the derivatives depend on the
+// input through the flapping and the thrust): each pass brings the derivatives the laws
+// used closer to those the output it gives would have.  At a leg start of simulation 1,
+// where the minimum-jerk reference's jerk steps and the output moves most.
+TEST(BacksteppingControllerTest, ModelSourcePassesApproachTheFixedPointOfTheOutput) {
+  const std::vector<std::string> leg_start = {"controller.derivatives=model", "duration_s=15", "events=[]"};
+  const Scenario flown = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), leg_start);
+  const auto pilot = MakeScenarioController(flown, "backstepping");
+  const SimulationResult result = Fly(flown, *pilot);
+  ASSERT_FALSE(result.diverged);
+  const double t = 15.0;
+  std::vector<double> gaps;
+  for (const int passes : {1, 2, 3, 4}) {
+    std::vector<std::string> overrides = leg_start;
+    overrides.push_back("controller.gains.backstepping.model_source_passes=" + std::to_string(passes));
+    const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), overrides);
+    const auto made = MakeScenarioController(s, "backstepping");
+    const auto& controller = static_cast<const BacksteppingController&>(*made);
+    const ReferenceSample r = s.reference->Evaluate(t);
+    const StateVector& x = result.final_state;
+    const InternalVector& z = result.final_internal;
+    const InputVector output = controller.Output(t, x, z, r).cwiseMax(-1.0).cwiseMin(1.0);
+    const auto used = controller.Evaluate(x, z, r).model_derivatives;
+    const auto with_output = controller.Evaluate(x, z, r, &output).model_derivatives;
+    gaps.push_back((used - with_output).norm());
+  }
+  EXPECT_GT(gaps[0], 1e-3);  // one pass: the filter source's output, far from the fixed point
+  for (size_t i = 1; i < gaps.size(); ++i) EXPECT_LT(gaps[i], 0.5 * gaps[i - 1]) << i + 1 << " passes";
+}
+
 // A controller built from the shipped gains, for guard tests.
 std::unique_ptr<BacksteppingController> Shipped(const std::vector<std::string>& overrides = {}) {
   const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), overrides);
@@ -311,6 +341,16 @@ TEST(BacksteppingControllerTest, InvalidSettingsAreRejected) {
     ADD_FAILURE() << "negative k_z accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.gains.backstepping.k_z"), std::string::npos) << e.what();
+  }
+  for (const char* passes : {"0", "2.5", "11"}) {
+    try {
+      Shipped({std::string("controller.gains.backstepping.model_source_passes=") + passes});
+      ADD_FAILURE() << passes << " passes accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("model_source_passes: " + std::string(passes) + " is not a whole number"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 

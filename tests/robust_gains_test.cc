@@ -78,8 +78,7 @@ const char kBacksteppingRobust[] =
     "gains/backstepping_force_balance.yaml]";
 
 // The robust backstepping gains with the force-balance mass estimator, with the filter and
-// the model derivative sources (simulation 2's doubled loop gain is the one margin they do
-// not hold, 10 % saturated; docs/tuning.md).
+// the model derivative sources.
 INSTANTIATE_TEST_SUITE_P(
     Backstepping, RobustGainsTest,
     ::testing::Values(
@@ -108,7 +107,14 @@ INSTANTIATE_TEST_SUITE_P(
                    kBacksteppingRobust,
                    "scenarios/simulation_2.yaml",
                    {"actuators.preset=typical_digital_servo"}},
+        // The margin the previous tuning missed (a 10 Hz limit cycle, 10 % saturated).
+        RobustCase{"sim2_loop_gain_x2",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/simulation_2.yaml",
+                   {"simulation.loop_gain=2"}},
         RobustCase{"sim1_realistic", "backstepping", "duration_s=50", "scenarios/simulation_1_realistic.yaml", {}},
+        RobustCase{"sim2_realistic", "backstepping", "duration_s=60", "scenarios/simulation_2_realistic.yaml", {}},
         RobustCase{"sim1_realistic_model",
                    "backstepping",
                    "controller.derivatives=model",

@@ -1,6 +1,6 @@
 # Gains of pid tuned by heli tune (docs/tuning.md); layer this file on scenarios/gains/pid.yaml (only the tuned keys are here).
-# Produced by: heli tune scenarios/simulation_1.yaml scenarios/simulation_2.yaml scenarios/figure_eight_3mps.yaml scenarios/simulation_1_realistic.yaml scenarios/simulation_2_realistic.yaml --controller pid --evaluations 300 --yaw-weight 1 --input-rate-weight 0.1 --saturation-weight 100 --max-saturated-fraction 0.01 --margin-max-saturated-fraction 0.05 --gain-range 5 --margins loop_gain,delay,servos,sensors_ekf,design_model
-# J 3963.1 -> 2.44637 in 300 candidates x 20 simulations, 285 s wall.
+# Produced by: heli tune scenarios/simulation_1.yaml scenarios/simulation_2.yaml scenarios/figure_eight_3mps.yaml scenarios/simulation_1_realistic.yaml scenarios/simulation_2_realistic.yaml --controller pid --evaluations 300 --yaw-weight 1 --input-rate-weight 0.1 --saturation-weight 100 --limit-cycle-weight 1 --max-saturated-fraction 0.01 --margin-max-saturated-fraction 0.05 --gain-range 5 --margins loop_gain,delay,servos,sensors_ekf,design_model
+# J 3963.1 -> 2.44637 in 300 candidates x 20 simulations, 104 s wall.
 # Margin cases (a case fails if it diverges or saturates more than 5 % of its samples):
 #   loop_gain: loop gain x2 at the plant input
 #   delay: +40 ms input delay
