@@ -90,8 +90,8 @@ struct BacksteppingSettings {
   // flapping and the thrust), the input on the derivatives: more passes come closer to the
   // fixed point (simulation 1, alpha_R_q relative rms error 0.43 with 2, 0.27 with 3, within
   // 3 % of that with 4 or 6) but feed the sensor noise of the realistic loop through the
-  // flapping's fast feedthrough (simulation_2_realistic: 4.6 / 5.6 cyclic reversals per
-  // second with 2, 15 / 13 with 3).  docs/backstepping.md.
+  // flapping's fast feedthrough (simulation_2_realistic: 4.6 / 8 cyclic reversals per
+  // second with 2, 8.4 / 12 with 3).  docs/backstepping.md.
   int model_source_passes = 2;
   // The mass estimate: the paper's Lyapunov law, or the force-balance least squares that
   // keeps a heave disturbance (the heave-bias state) apart and adapts the mass only under

@@ -389,11 +389,14 @@ SensorOptions LoadScenarioSensors(const ScenarioReader& r, const YAML::Node& nod
   return LoadSensorOptions(r.path(), node, key);
 }
 
-// `estimator:` {type: truth | ekf, initial_error: {position_m, velocity_mps, attitude_rad}}.
+// `estimator:` {type: truth | ekf, initial_error: {position_m, velocity_mps, attitude_rad},
+// output_time_constant_s}.
 void LoadEstimator(const ScenarioReader& r, const YAML::Node& node, EstimationOptions* o) {
   const std::string key = "estimator";
-  r.Keys(node, key, {"type", "initial_error"});
+  r.Keys(node, key, {"type", "initial_error", "output_time_constant_s"});
   if (node["type"]) StringToEstimatorType(r.Choice(node, key, "type", EstimatorTypeNames()), &o->type);
+  o->output_time_constant_s =
+      r.NumberOr(node, key, "output_time_constant_s", o->output_time_constant_s, 0.0, false, kMaxOutputTimeConstant_s);
   if (const YAML::Node e = node["initial_error"]) {
     const std::string k = Join(key, "initial_error");
     r.Keys(e, k, {"position_m", "velocity_mps", "attitude_rad"});

@@ -3,10 +3,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "generated/frames/rotation_body_to_ned.h"
 #include "runtime/errors.h"
 #include "runtime/reference_trajectory.h"
+#include "runtime/text.h"
 
 namespace heli {
 namespace {
@@ -88,6 +90,10 @@ void ValidateEstimationOptions(const EstimationOptions& o) {
   if (!e.position_m.allFinite() || !e.velocity_mps.allFinite() || !e.attitude_rad.allFinite()) {
     throw InputError("estimator.initial_error: values must be finite");
   }
+  if (!(o.output_time_constant_s >= 0.0 && o.output_time_constant_s <= kMaxOutputTimeConstant_s)) {
+    throw InputError("estimator.output_time_constant_s: " + FormatNumber(o.output_time_constant_s) +
+                     " s is not in [0, " + FormatNumber(kMaxOutputTimeConstant_s) + "]");
+  }
 }
 
 StateEstimation::StateEstimation(const EstimationOptions& options, const ParameterVector& plant,
@@ -116,7 +122,9 @@ const StateVector& StateEstimation::Sample(double t, const StateVector& x, const
     return estimate_;
   }
   reports_.clear();
-  for (const Measurement& m : measurements_) ekf_->Process(m, &reports_);
+  const double tau = options_.output_time_constant_s;
+  if (tau > 0.0) withheld_correction_ *= std::exp(-dt_ / tau);
+  for (const Measurement& m : measurements_) Process(m);
   for (const InnovationReport& r : reports_) {
     if (r.status == UpdateStatus::kAccepted) ++accepted_;
     if (r.status == UpdateStatus::kRejectedByGate || r.status == UpdateStatus::kRejectedTooOld) ++rejected_;
@@ -124,11 +132,34 @@ const StateVector& StateEstimation::Sample(double t, const StateVector& x, const
   ekf_estimate_ = ekf_->Estimate();
   // The plant's heading is continuous (unwrapped), the filter's in (-pi, pi]: continue it.
   ekf_estimate_.euler_rad(2) = estimate_(st::kYaw) + WrapAngle(ekf_estimate_.euler_rad(2) - estimate_(st::kYaw));
-  const StateVector navigation = EstimatedPlantState(ekf_estimate_, estimate_);
+  InsEkfEstimate output = ekf_estimate_;
+  if (tau > 0.0) {
+    output.position_ned_m -= withheld_correction_.segment<3>(0);
+    output.velocity_ned_mps -= withheld_correction_.segment<3>(3);
+    output.euler_rad -= withheld_correction_.segment<3>(6);
+  }
+  const StateVector navigation = EstimatedPlantState(output, estimate_);
   if (!first_sample_) observer_.Advance(navigation, last_command, dt_, observer_substeps_);
   first_sample_ = false;
   estimate_ = observer_.Complete(navigation);
   return estimate_;
+}
+
+void StateEstimation::Process(const Measurement& m) {
+  if (!(options_.output_time_constant_s > 0.0) || std::holds_alternative<ImuMeasurement>(m)) {
+    ekf_->Process(m, &reports_);
+    return;
+  }
+  // An aiding measurement: the estimate at the filter's time before and after it (a late
+  // fix is replayed up to that time) differ by the update's correction alone.
+  const InsEkfEstimate before = ekf_->Estimate();
+  ekf_->Process(m, &reports_);
+  const InsEkfEstimate after = ekf_->Estimate();
+  withheld_correction_.segment<3>(0) += after.position_ned_m - before.position_ned_m;
+  withheld_correction_.segment<3>(3) += after.velocity_ned_mps - before.velocity_ned_mps;
+  Eigen::Vector3d attitude = after.euler_rad - before.euler_rad;
+  attitude(2) = WrapAngle(attitude(2));
+  withheld_correction_.segment<3>(6) += attitude;
 }
 
 StateVector StateEstimation::InitialEstimate(const StateVector& initial_state) const {

@@ -46,6 +46,12 @@ struct EstimationOptions {
   // The rotor-state observer's model: what the controller believes (the design
   // parameters).  Unset: the plant's parameters.
   std::optional<ParameterVector> observer_parameters;
+  // The output stage [s]: each measurement update's correction of position, velocity and
+  // attitude reaches the controller spread over this time constant instead of as a step at
+  // the fix (a complementary output filter, as PX4 EKF2's EKF2_TAU_POS / EKF2_TAU_VEL, 0.25 s
+  // there).  Between fixes the output moves as the filter's prediction does.  0: the
+  // filter's estimate as it is.
+  double output_time_constant_s = 0.0;
 
   bool any_sensor() const {
     return sensors.imu.enabled || sensors.gnss.enabled || sensors.baro.enabled || sensors.heading.enabled;
@@ -57,6 +63,9 @@ struct EstimationOptions {
 // Why the estimator cannot run on these sensors (the EKF without an IMU and GNSS), or
 // empty: one rule for the scenario loader (which adds the file and line) and the check below.
 std::string EstimatorSensorProblem(const EstimationOptions& options);
+
+// The longest output time constant accepted [s].
+inline constexpr double kMaxOutputTimeConstant_s = 10.0;
 
 // Throws InputError if EstimatorSensorProblem is not empty or a value is not finite.
 void ValidateEstimationOptions(const EstimationOptions& options);
@@ -108,6 +117,9 @@ class StateEstimation {
   bool estimates() const { return options_.type != EstimatorType::kTruth; }
 
  private:
+  // Runs one measurement through the filter; an update's correction is added to
+  // withheld_correction_ when the output stage is on.
+  void Process(const Measurement& measurement);
   // One list of (name, unit, value) for both AddLogColumns and LogColumns.
   // `sensor_columns`: sensors.LogColumns(), built once.
   static void AddColumns(const SensorSuite& sensors, const std::vector<LogChannel>& sensor_columns,
@@ -123,6 +135,9 @@ class StateEstimation {
   bool first_sample_ = true;
   StateVector estimate_ = StateVector::Zero();
   InsEkfEstimate ekf_estimate_;
+  // The output stage: the part of the updates' corrections not yet released to the
+  // controller, [position (3), velocity (3), roll-pitch-yaw (3)].
+  Eigen::Matrix<double, 9, 1> withheld_correction_ = Eigen::Matrix<double, 9, 1>::Zero();
   std::vector<Measurement> measurements_;
   std::vector<InnovationReport> reports_;
   std::vector<LogChannel> sensor_columns_;

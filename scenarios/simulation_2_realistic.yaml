@@ -50,6 +50,8 @@ estimator:
     position_m: [0.5, -0.5, 0.3]
     velocity_mps: [0.05, -0.05, 0.02]
     attitude_rad: [0.01, -0.01, 0.05]
+  output_time_constant_s: 0.25  # each fix's correction reaches the controller over 0.25 s, as
+                                # PX4 EKF2's output filter (EKF2_TAU_POS, EKF2_TAU_VEL)
 controller:
   design_parameter_scale:     # what the controllers believe, against the plant (the truth)
     inertia_xx: 1.15

@@ -43,15 +43,22 @@ TEST(LimitCycleTest, AShortBurstIsFoundInItsBlock) {
   EXPECT_TRUE(counter.limit_cycle());
 }
 
-TEST(LimitCycleTest, TheRealisticLoopShowsTheFilterSourcesChatterAndNotTheModelSources) {
-  for (const char* source : {"filter", "model"}) {
-    const Scenario s = LoadScenario(testing::SourcePath("scenarios/simulation_1_realistic.yaml"),
-                                    {std::string("controller.derivatives=") + source});
-    const SimulationResult r = SimulateScenario(s, *MakeScenarioController(s, "backstepping"));
-    ASSERT_FALSE(r.diverged) << source;
-    const bool cyclic =
-        r.metrics.limit_cycle[plant::input::kDeltaLat] || r.metrics.limit_cycle[plant::input::kDeltaLon];
-    EXPECT_EQ(cyclic, std::string(source) == "filter") << source;
+// With the EKF's raw estimate the command filters differentiate the steps of the 5 Hz GNSS
+// fixes and the filter source's cyclic swings at their rate, the model source's does not;
+// with the preset's output stage (docs/estimator.md) neither does.
+TEST(LimitCycleTest, TheRealisticLoopShowsTheFilterSourcesChatterOnTheRawEstimateOnly) {
+  for (const char* output_time_constant : {"0", "0.25"}) {
+    for (const char* source : {"filter", "model"}) {
+      const Scenario s = LoadScenario(testing::SourcePath("scenarios/simulation_1_realistic.yaml"),
+                                      {std::string("controller.derivatives=") + source,
+                                       std::string("estimator.output_time_constant_s=") + output_time_constant});
+      const SimulationResult r = SimulateScenario(s, *MakeScenarioController(s, "backstepping"));
+      ASSERT_FALSE(r.diverged) << source;
+      const bool cyclic =
+          r.metrics.limit_cycle[plant::input::kDeltaLat] || r.metrics.limit_cycle[plant::input::kDeltaLon];
+      const bool raw = std::string(output_time_constant) == "0";
+      EXPECT_EQ(cyclic, raw && std::string(source) == "filter") << source << ", output stage " << output_time_constant;
+    }
   }
 }
 

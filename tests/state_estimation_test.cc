@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "runtime/errors.h"
 #include "runtime/scenario.h"
 #include "runtime/simulator.h"
 #include "tests/support/memory_recorder.h"
@@ -94,6 +95,43 @@ TEST(StateEstimationTest, ControllersReadTheEkfEstimateAndKeepFlying) {
     }
     EXPECT_LT(worst_jump, 0.1) << name;
   }
+}
+
+// The output stage (estimator.output_time_constant_s): a fix's correction reaches the
+// controller over the time constant instead of as a step.  The velocity the controller
+// reads then changes from sample to sample by what the IMU says, not by the fixes'
+// corrections: its largest change in one 10 ms sample falls several times; the estimate
+// stays as good; the key at 0 is the run without it, bit for bit.
+TEST(StateEstimationTest, TheOutputStageSpreadsEachFixsCorrectionOverItsTimeConstant) {
+  auto flown = [](const std::string& tau, double* largest_step_mps, EstimationErrorMetrics* error) {
+    const Scenario s = WithSensors("ekf", "20", {"estimator.output_time_constant_s=" + tau});
+    const std::unique_ptr<Controller> controller = MakeScenarioController(s, "pid");
+    MemoryRecorder log(*controller, s.simulation);
+    const SimulationResult r = SimulateScenario(s, *controller, &log);
+    EXPECT_FALSE(r.diverged) << tau;
+    *largest_step_mps = 0.0;
+    for (size_t k = 1; k < log.rows.size(); ++k) {
+      for (const char* v : {"est_v_north", "est_v_east"}) {
+        *largest_step_mps =
+            std::max(*largest_step_mps, std::abs(log.rows[k][log.Index(v)] - log.rows[k - 1][log.Index(v)]));
+      }
+    }
+    *error = *r.estimation;
+    return r;
+  };
+  double raw_step = 0.0, smooth_step = 0.0;
+  EstimationErrorMetrics raw, smooth;
+  const SimulationResult as_it_is = flown("0", &raw_step, &raw);
+  flown("0.25", &smooth_step, &smooth);
+  EXPECT_LT(smooth_step, raw_step / 3.0) << raw_step << " m/s at a fix without the output stage";
+  EXPECT_LT(smooth.rms_position_m, 1.1 * raw.rms_position_m);
+  EXPECT_LT(smooth.rms_velocity_mps, 1.2 * raw.rms_velocity_mps);
+  const SimulationResult without =
+      SimulateScenario(WithSensors("ekf", "20"), *MakeScenarioController(WithSensors("ekf", "20"), "pid"));
+  EXPECT_EQ(as_it_is.final_state, without.final_state);
+  // Out of range: a scenario error naming the key.
+  EXPECT_THROW(WithSensors("ekf", "20", {"estimator.output_time_constant_s=-0.1"}), InputError);
+  EXPECT_THROW(WithSensors("ekf", "20", {"estimator.output_time_constant_s=11"}), InputError);
 }
 
 TEST(StateEstimationTest, RealisticPresetsLoadAndRunEveryController) {
