@@ -146,7 +146,7 @@ std::vector<std::string> GainsFileComment(const TuneArgs& args, const TuningProb
   }
   if (!failed.empty()) {
     lines.push_back("NOT MET: " + std::to_string(failed.size()) + " of " + std::to_string(r.tuned.cases.size()) +
-                    " cases fail or saturate beyond their limit (" + JoinNames(failed) + ").");
+                    " cases fail, saturate beyond their limit or limit-cycle (" + JoinNames(failed) + ").");
   }
   lines.push_back("The tuned gains, scenario by scenario and case by case (position / yaw rms,");
   lines.push_back("saturated fraction of lat/lon/col/ped, verdict):");
