@@ -5,6 +5,9 @@
 //                        --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <string>
+#include <vector>
+
 #include "runtime/scenario.h"
 
 #ifndef HELI_SOURCE_DIR
@@ -18,8 +21,8 @@ namespace {
 // realistic run may diverge (the controllers are not tuned to it yet): its cost per
 // simulated second is still measured, over the seconds it flew.
 void RunClosedLoop(benchmark::State& state, const std::string& scenario_file, const std::string& controller_name,
-                   bool divergence_allowed) {
-  const Scenario scenario = LoadScenario(std::string(HELI_SOURCE_DIR) + "/scenarios/" + scenario_file);
+                   bool divergence_allowed, const std::vector<std::string>& overrides = {}) {
+  const Scenario scenario = LoadScenario(std::string(HELI_SOURCE_DIR) + "/scenarios/" + scenario_file, overrides);
   const std::unique_ptr<Controller> controller = MakeScenarioController(scenario, controller_name);
   double simulated_s = 0.0;
   for (auto _ : state) {
@@ -46,11 +49,19 @@ void BM_ClosedLoopSimRealisticPid(benchmark::State& state) {
 void BM_ClosedLoopSimRealisticBackstepping(benchmark::State& state) {
   RunClosedLoop(state, "simulation_1_realistic.yaml", "backstepping", true);
 }
+// The model derivative source with the force-balance mass estimator, as the realistic
+// preset flies it (the robust gains).
+void BM_ClosedLoopSimRealisticBacksteppingModel(benchmark::State& state) {
+  RunClosedLoop(state, "simulation_1_realistic.yaml", "backstepping", true, {"controller.derivatives=model"});
+}
 BENCHMARK(BM_ClosedLoopSimPid)->Name("BM_ClosedLoopSim/pid")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClosedLoopSimBackstepping)->Name("BM_ClosedLoopSim/backstepping")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClosedLoopSimRealisticPid)->Name("BM_ClosedLoopSim/realistic_pid")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ClosedLoopSimRealisticBackstepping)
     ->Name("BM_ClosedLoopSim/realistic_backstepping")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopSimRealisticBacksteppingModel)
+    ->Name("BM_ClosedLoopSim/realistic_backstepping_model")
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -230,8 +230,8 @@ BacksteppingController::Evaluation BacksteppingController::Evaluate(const StateV
       Project(z, &adaptation);
       StopWindup(input, &adaptation);
       if (force_balance()) {
-        const ForceBalanceEstimator::Rates mass_rates = ForceBalanceRates(x, z, input, nullptr);
-        adaptation(kMassEstimate) = mass_rates.mass_kg_per_s;
+        e.force_balance = ForceBalanceStepAt(x, z, input);
+        adaptation(kMassEstimate) = e.force_balance->rates.mass_kg_per_s;
       }
       const Filtered model =
           ModelDerivatives(x, r, belief, filtered, input, adaptation.head<kNumAdaptive>(), &e.model_state_derivative);
@@ -576,7 +576,12 @@ void BacksteppingController::InternalRates(const Evaluation& e, const StateVecto
     z_dot->segment<3>(o) = e.model_state_derivative.segment<3>(st::kVNorth) + 2.0 * w * innovation;
     z_dot->segment<3>(o + 3) = w * w * innovation;
   }
-  if (force_balance()) ForceBalanceRates(x, z, applied, z_dot);
+  if (force_balance()) {
+    // The model source's evaluation holds the step at the input its last pass acted with:
+    // between samples that is `applied`.
+    const bool held = e.force_balance && e.force_balance->input == applied;
+    ApplyForceBalance(held ? *e.force_balance : ForceBalanceStepAt(x, z, applied), z, z_dot);
+  }
 }
 
 double BacksteppingController::ModelUpwardForce(const StateVector& x, const InputVector& input,
@@ -595,27 +600,28 @@ double BacksteppingController::ModelUpwardForceWindSensitivity(const StateVector
          (2.0 * kWindSensitivityStep_mps);
 }
 
-ForceBalanceEstimator::Rates BacksteppingController::ForceBalanceRates(const StateVector& x, const InternalVector& z,
-                                                                       const InputVector& input,
-                                                                       InternalVector* z_dot) const {
+ForceBalanceStep BacksteppingController::ForceBalanceStepAt(const StateVector& x, const InternalVector& z,
+                                                            const InputVector& input) const {
   const ForceBalanceEstimator estimator(settings_.force_balance);
   const int o = mass_estimator_offset();
-  ForceBalanceEstimator::State state_dot;
+  ForceBalanceStep step;
+  step.input = input;
   const Adaptive adapt = AdaptiveVector(z);
   const double wind = z(o + ForceBalanceEstimator::kWindEstimate);
   const double force = ModelUpwardForce(x, input, wind);
   const double sensitivity = ModelUpwardForceWindSensitivity(x, input, wind);
-  const ForceBalanceEstimator::Rates rates =
-      estimator.Derivative(z.segment<ForceBalanceEstimator::kNumStates>(o), x(st::kVDown), force, sensitivity,
-                           adapt(kMassEstimate), &state_dot);
-  if (z_dot != nullptr) {
-    z_dot->segment<ForceBalanceEstimator::kNumStates>(o) = state_dot;
-    InternalVector adaptation = z_dot->head(filter_offset());
-    adaptation(kMassEstimate) = rates.mass_kg_per_s;
-    Project(z, &adaptation);  // the mass bounds hold for this estimator too
-    z_dot->head(filter_offset()) = adaptation;
-  }
-  return rates;
+  step.rates = estimator.Derivative(z.segment<ForceBalanceEstimator::kNumStates>(o), x(st::kVDown), force, sensitivity,
+                                    adapt(kMassEstimate), &step.state_dot);
+  return step;
+}
+
+void BacksteppingController::ApplyForceBalance(const ForceBalanceStep& step, const InternalVector& z,
+                                               InternalVector* z_dot) const {
+  z_dot->segment<ForceBalanceEstimator::kNumStates>(mass_estimator_offset()) = step.state_dot;
+  InternalVector adaptation = z_dot->head(filter_offset());
+  adaptation(kMassEstimate) = step.rates.mass_kg_per_s;
+  Project(z, &adaptation);  // the mass bounds hold for this estimator too
+  z_dot->head(filter_offset()) = adaptation;
 }
 
 void BacksteppingController::StopWindup(const InputVector& applied, InternalVector* rates) const {
@@ -721,9 +727,9 @@ void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* 
   row->Add("heave_bias", "N", naming ? 0.0 : AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias));
   // The force-balance estimator's excitation measure and whether the mass adapts (the
   // Lyapunov law always adapts).
-  const ForceBalanceEstimator::Rates mass_rates =
-      naming || !force_balance() ? ForceBalanceEstimator::Rates{}
-                                 : ForceBalanceRates(s.state, s.internal, s.applied_input, nullptr);
+  const ForceBalanceEstimator::Rates mass_rates = naming || !force_balance()
+                                                      ? ForceBalanceEstimator::Rates{}
+                                                      : ForceBalanceStepAt(s.state, s.internal, s.applied_input).rates;
   row->Add("mass_excitation", "1", mass_rates.excitation);
   row->Add("vertical_wind_estimate", "m/s", naming ? 0.0 : BeliefFrom(s.internal).vertical_wind_mps);
   row->Add("mass_adapting", "1", force_balance() ? (mass_rates.adapting ? 1.0 : 0.0) : 1.0);

@@ -41,6 +41,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,14 @@ struct BacksteppingSettings {
   ForceBalanceOptions force_balance;
 };
 
+// One evaluation of the force-balance mass estimator: the input it was taken with, its
+// rates and the derivatives of its states.
+struct ForceBalanceStep {
+  InputVector input = InputVector::Zero();
+  ForceBalanceEstimator::Rates rates;
+  ForceBalanceEstimator::State state_dot = ForceBalanceEstimator::State::Zero();
+};
+
 class BacksteppingController : public Controller {
  public:
   // Throws InputError for settings that make a law singular (see the guards).
@@ -133,6 +142,9 @@ class BacksteppingController : public Controller {
     Eigen::Matrix<double, bs::filtered::kSize, 1> model_derivatives =
         Eigen::Matrix<double, bs::filtered::kSize, 1>::Zero();
     StateVector model_state_derivative = StateVector::Zero();  // f along which they were taken
+    // Model source with the force-balance estimator: its step at the input the last pass
+    // acted with (InternalRates takes it instead of evaluating the same forces again).
+    std::optional<ForceBalanceStep> force_balance;
     Eigen::Vector3d measured_velocity = Eigen::Vector3d::Zero();
     double rate_solve_determinant = 1.0;
   };
@@ -160,16 +172,17 @@ class BacksteppingController : public Controller {
   void InternalRates(const Evaluation& e, const StateVector& x, const InternalVector& z, const InputVector& applied,
                      InternalVector* z_dot) const;
   // Force-balance mass estimator: its states' offset, the full model's upward force at x
-  // with `input` in a vertical wind [N], and the rates of m_hat and of its states (into
-  // `z_dot` when non-null).
+  // with `input` in a vertical wind [N], and the estimator's step at (x, z) with `input`
+  // acting (the rates of m_hat and of its states).
   int mass_estimator_offset() const;
   int heave_bias_index() const;  // of the internal states
   bool force_balance() const { return settings_.mass_estimator == MassEstimator::kForceBalance; }
   double ModelUpwardForce(const StateVector& x, const InputVector& input, double vertical_wind_mps) const;
   double ModelUpwardForceWindSensitivity(const StateVector& x, const InputVector& input,
                                          double vertical_wind_mps) const;  // dF/dw [N s/m]
-  ForceBalanceEstimator::Rates ForceBalanceRates(const StateVector& x, const InternalVector& z,
-                                                 const InputVector& input, InternalVector* z_dot) const;
+  ForceBalanceStep ForceBalanceStepAt(const StateVector& x, const InternalVector& z, const InputVector& input) const;
+  // A step's rates into z_dot: its states', and the mass estimate's (projected).
+  void ApplyForceBalance(const ForceBalanceStep& step, const InternalVector& z, InternalVector* z_dot) const;
   DerivativeReport DerivativesFor(const ControllerSnapshot& snapshot, const Evaluation& e) const;
   // The adaptation's projection onto the bounds, and its anti-windup against `applied`.
   void Project(const InternalVector& z, InternalVector* adaptation) const;
