@@ -43,15 +43,6 @@ double ReversalRateExcess(const TrackingMetrics& m) {
   return sum;
 }
 
-// "delta_lat, delta_lon" for the inputs in a limit cycle.
-std::string LimitCycleInputs(const TrackingMetrics& m) {
-  std::vector<std::string> names;
-  for (int i = 0; i < kNumInputs; ++i) {
-    if (m.limit_cycle[i]) names.push_back(plant::input::kInfo[i].name);
-  }
-  return JoinNames(names);
-}
-
 std::string DesignScaleYaml(const std::vector<std::pair<std::string, double>>& scale) {
   std::string text = "{";
   for (size_t i = 0; i < scale.size(); ++i) {
@@ -233,7 +224,8 @@ TuningCaseResult TuningProblem::Score(const Run& run, const SimulationResult& r)
     c.verdict = "saturated " + Percent(r.saturated_fraction) + " > " + Percent(limit);
   }
   if (run.margin.empty() && !r.diverged && r.metrics.any_limit_cycle()) {
-    c.verdict = (c.verdict == "ok" ? "" : c.verdict + "; ") + "limit cycle on " + LimitCycleInputs(r.metrics);
+    c.verdict =
+        (c.verdict == "ok" ? "" : c.verdict + "; ") + "limit cycle on " + JoinNames(r.metrics.limit_cycle_inputs());
   }
   if (run.margin.empty()) {
     c.passed = !r.diverged;

@@ -112,6 +112,14 @@ struct TrackingMetrics {
   bool any_limit_cycle() const {
     return std::any_of(limit_cycle.begin(), limit_cycle.end(), [](bool b) { return b; });
   }
+  // The names of the inputs in a limit cycle, in input order.
+  std::vector<std::string> limit_cycle_inputs() const {
+    std::vector<std::string> names;
+    for (int i = 0; i < kNumInputs; ++i) {
+      if (limit_cycle[i]) names.push_back(plant::input::kInfo[i].name);
+    }
+    return names;
+  }
 };
 
 struct SimulationResult {

@@ -126,8 +126,8 @@ TEST(StateEstimationTest, TheOutputStageSpreadsEachFixsCorrectionOverItsTimeCons
   EXPECT_LT(smooth_step, raw_step / 3.0) << raw_step << " m/s at a fix without the output stage";
   EXPECT_LT(smooth.rms_position_m, 1.1 * raw.rms_position_m);
   EXPECT_LT(smooth.rms_velocity_mps, 1.2 * raw.rms_velocity_mps);
-  const SimulationResult without =
-      SimulateScenario(WithSensors("ekf", "20"), *MakeScenarioController(WithSensors("ekf", "20"), "pid"));
+  const Scenario without_key = WithSensors("ekf", "20");
+  const SimulationResult without = SimulateScenario(without_key, *MakeScenarioController(without_key, "pid"));
   EXPECT_EQ(as_it_is.final_state, without.final_state);
   // Out of range: a scenario error naming the key.
   EXPECT_THROW(WithSensors("ekf", "20", {"estimator.output_time_constant_s=-0.1"}), InputError);

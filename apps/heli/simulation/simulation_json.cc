@@ -82,11 +82,7 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["input_reversal_rate_hz"] = ByInput(m.input_reversal_rate_hz);
   out["max_input_reversal_rate_hz"] = ByInput(m.max_input_reversal_rate_hz);
   out["limit_cycle"] = m.any_limit_cycle();
-  Json cycling = Json::array();
-  for (int i = 0; i < kNumInputs; ++i) {
-    if (m.limit_cycle[i]) cycling.push_back(plant::input::kInfo[i].name);
-  }
-  out["limit_cycle_inputs"] = cycling;
+  out["limit_cycle_inputs"] = m.limit_cycle_inputs();
   out["excitation"] = ExcitationJson(scenario.simulation.excitation);
   Json inputs = Json::array();
   for (const auto& v : plant::input::kInfo) inputs.push_back(v.name);
@@ -151,9 +147,7 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
   std::printf(" 1/s\n");
   if (m.any_limit_cycle()) {
     std::printf("  LIMIT CYCLE on");
-    for (int i = 0; i < kNumInputs; ++i) {
-      if (m.limit_cycle[i]) std::printf(" %s", plant::input::kInfo[i].name);
-    }
+    for (const std::string& name : m.limit_cycle_inputs()) std::printf(" %s", name.c_str());
     std::printf(" (>= %.3g reversals of >= %.3g per second in a %.3g s block)\n", LimitCycleCriterion{}.rate_hz,
                 LimitCycleCriterion{}.amplitude, LimitCycleCriterion{}.block_s);
   }
