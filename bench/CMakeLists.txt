@@ -9,6 +9,7 @@ add_executable(heli_bench
   estimator_benchmark.cc
   identification_benchmark.cc
   model_jacobian_benchmark.cc
+  oscillation_benchmark.cc
   spectral_benchmark.cc)
 target_compile_definitions(heli_bench PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HELI_MAPPINGS_DIR="${PROJECT_SOURCE_DIR}/identification/mappings")

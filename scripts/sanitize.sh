@@ -54,7 +54,8 @@ slow_under_sanitizers=(
   'IdentificationSweepTest\..*' 'IdentificationUlogTest\.SampleLogGyroIntegratesToTheAttitude'
   'InsEkfConsistencyTest\.MonteCarloNeesAndNisInsideChiSquareBounds'
   'InsEkfConvergenceTest\.HeadingConvergesFrom30DegreesWithGnssAlone'
-  'LimitCycleTest\.TheRealisticLoopShowsTheFilterSourcesChatterAndNotTheModelSources'
+  'OscillationTest\.(TheDampingOfANoiseDrivenModeIsMeasured|LightlyDampedModesOscillateAndBroadbandInputsDoNot)'
+  'OscillationTest\.TheRobustPidsCyclicSwingIsFlaggedAndFollowingTurbulenceIsNot'
   'SensorsTest\.BiasRandomWalkGrowsAsSquareRootOfTime' 'SimulatorTest\.Rk4MatchesAMuchFinerIntegrationOfSimulationOne'
   'campaign_mpi' 'format_hand_written' 'paper_logs_pinned' 'sim_log_identification'
 )

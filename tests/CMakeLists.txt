@@ -53,7 +53,7 @@ heli_add_test(control/backstepping_derivatives_test)
 heli_add_test(control/backstepping_controller_test)
 heli_add_test(control/backstepping_state_layout_test)
 heli_add_test(control/mass_estimator_test)
-heli_add_test(simulation/limit_cycle_test)
+heli_add_test(simulation/oscillation_test)
 heli_add_test(simulation/excitation_test)
 target_compile_definitions(parameter_set_test PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
 add_dependencies(parameter_set_test heli)
@@ -62,7 +62,7 @@ add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_
 
 # Tests that read shipped files (scenarios/, params/) get the source tree's path.
 foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test robust_gains_test backstepping_derivatives_test
-        backstepping_controller_test mass_estimator_test limit_cycle_test generated_tables_test excitation_test)
+        backstepping_controller_test mass_estimator_test oscillation_test generated_tables_test excitation_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 foreach(test scenario_test cli_simulation_test controller_tuning_test)

@@ -8,7 +8,7 @@ namespace {
 std::vector<std::string> BuildNames() {
   std::vector<std::string> names = {"simulated_s",          "rms_position_error_m", "max_position_error_m",
                                     "rms_altitude_error_m", "max_altitude_error_m", "rms_yaw_error_rad",
-                                    "max_yaw_error_rad"};
+                                    "max_yaw_error_rad",    "rms_control_error_m",  "max_control_error_m"};
   for (const auto& input : plant::input::kInfo) names.push_back(std::string("rms_input_rate_per_s.") + input.name);
   names.push_back("saturated_fraction");
   for (const auto& input : plant::input::kInfo) {
@@ -19,13 +19,13 @@ std::vector<std::string> BuildNames() {
   }
   names.push_back("estimator_updates.accepted");
   names.push_back("estimator_updates.rejected");
-  // Limit cycles (runtime/simulation/limit_cycle.h): the worst 5 s block's reversal rate of each input
-  // and whether some input limit-cycles (1) or not (0), so that a campaign can count them
-  // and fail on them (failure: {limit_cycle: 0.5}).
-  for (const auto& input : plant::input::kInfo) {
-    names.push_back(std::string("max_input_reversal_rate_hz.") + input.name);
+  // Oscillations (runtime/simulation/oscillation.h): each input's dominant oscillation and
+  // whether some input oscillates (1) or not (0), so that a campaign can count them and fail
+  // on them (failure: {oscillating: 0.5}).
+  for (const char* figure : {"oscillation_frequency_hz.", "oscillation_amplitude.", "oscillation_damping_ratio."}) {
+    for (const auto& input : plant::input::kInfo) names.push_back(std::string(figure) + input.name);
   }
-  names.push_back("limit_cycle");
+  names.push_back("oscillating");
   return names;
 }
 
@@ -40,7 +40,7 @@ std::vector<double> CampaignMetrics(const SimulationResult& result) {
   const TrackingMetrics& m = result.metrics;
   std::vector<double> values = {result.simulated_s,     m.rms_position_error_m, m.max_position_error_m,
                                 m.rms_altitude_error_m, m.max_altitude_error_m, m.rms_yaw_error_rad,
-                                m.max_yaw_error_rad};
+                                m.max_yaw_error_rad,    m.rms_control_error_m,  m.max_control_error_m};
   values.insert(values.end(), m.rms_input_rate_per_s.begin(), m.rms_input_rate_per_s.end());
   values.push_back(result.saturated_fraction);
   values.insert(values.end(), result.saturated_fraction_by_input.begin(), result.saturated_fraction_by_input.end());
@@ -52,8 +52,10 @@ std::vector<double> CampaignMetrics(const SimulationResult& result) {
   } else {
     values.insert(values.end(), 8, std::numeric_limits<double>::quiet_NaN());
   }
-  values.insert(values.end(), m.max_input_reversal_rate_hz.begin(), m.max_input_reversal_rate_hz.end());
-  values.push_back(m.any_limit_cycle() ? 1.0 : 0.0);
+  for (const OscillationFigures& f : m.oscillation) values.push_back(f.frequency_hz);
+  for (const OscillationFigures& f : m.oscillation) values.push_back(f.amplitude);
+  for (const OscillationFigures& f : m.oscillation) values.push_back(f.damping_ratio);
+  values.push_back(m.any_oscillation() ? 1.0 : 0.0);
   return values;
 }
 

@@ -7,7 +7,6 @@
 
 #include "runtime/common/errors.h"
 #include "runtime/common/rk4.h"
-#include "runtime/simulation/limit_cycle.h"
 
 namespace heli {
 namespace {
@@ -111,9 +110,12 @@ void AddExcitationColumns(const ExcitationOptions& excitation, const InputVector
 // Sums behind the metrics of a run.
 class MetricsAccumulator {
  public:
-  explicit MetricsAccumulator(const SimulationOptions& options) : options_(options) {}
+  explicit MetricsAccumulator(const SimulationOptions& options) : options_(options) {
+    for (int i = 0; i < kNumInputs; ++i) oscillation_.emplace_back(options.control_period_s);
+  }
 
-  void AddSample(double t, const TrackingErrors& e, const InputVector& applied) {
+  // `control_error_m`: |P_hat - P_ref| of what the controller read.
+  void AddSample(double t, const TrackingErrors& e, double control_error_m, const InputVector& applied) {
     ++samples_;
     for (int i = 0; i < kNumInputs; ++i) {
       if (std::abs(applied(i)) >= options_.input_limit) ++saturated_by_input_[i];
@@ -126,10 +128,12 @@ class MetricsAccumulator {
       sum_position_ += e.position_m * e.position_m;
       sum_altitude_ += e.altitude_m * e.altitude_m;
       sum_yaw_ += e.yaw_rad * e.yaw_rad;
+      sum_control_ += control_error_m * control_error_m;
+      m.max_control_error_m = std::max(m.max_control_error_m, control_error_m);
       m.max_position_error_m = std::max(m.max_position_error_m, e.position_m);
       m.max_altitude_error_m = std::max(m.max_altitude_error_m, std::abs(e.altitude_m));
       m.max_yaw_error_rad = std::max(m.max_yaw_error_rad, std::abs(e.yaw_rad));
-      for (int i = 0; i < kNumInputs; ++i) reversals_[i].Add(t, applied(i));
+      for (int i = 0; i < kNumInputs; ++i) oscillation_[i].Add(t, applied(i));
       if (have_previous_) {
         for (int i = 0; i < kNumInputs; ++i) {
           const double rate = (applied(i) - previous_applied_(i)) / options_.control_period_s;
@@ -147,18 +151,17 @@ class MetricsAccumulator {
            t <= options_.metrics_end_s + kSampleTimeTolerance_s;
   }
 
-  void Finish(SimulationResult* result) const {
+  void Finish(SimulationResult* result) {
     TrackingMetrics m = metrics_;
     if (m.samples > 0) {
       m.rms_position_error_m = std::sqrt(sum_position_ / m.samples);
+      m.rms_control_error_m = std::sqrt(sum_control_ / m.samples);
       m.rms_altitude_error_m = std::sqrt(sum_altitude_ / m.samples);
       m.rms_yaw_error_rad = std::sqrt(sum_yaw_ / m.samples);
     }
     for (int i = 0; i < kNumInputs; ++i) {
       m.rms_input_rate_per_s[i] = rate_samples_ > 0 ? std::sqrt(sum_input_rate_[i] / rate_samples_) : 0.0;
-      m.input_reversal_rate_hz[i] = reversals_[i].rate_hz();
-      m.max_input_reversal_rate_hz[i] = reversals_[i].max_block_rate_hz();
-      m.limit_cycle[i] = reversals_[i].limit_cycle();
+      m.oscillation[i] = oscillation_[i].Finish();
       result->saturated_fraction_by_input[i] =
           samples_ > 0 ? static_cast<double>(saturated_by_input_[i]) / samples_ : 0.0;
     }
@@ -169,11 +172,11 @@ class MetricsAccumulator {
  private:
   const SimulationOptions& options_;
   TrackingMetrics metrics_;
-  double sum_position_ = 0.0, sum_altitude_ = 0.0, sum_yaw_ = 0.0;
+  double sum_position_ = 0.0, sum_altitude_ = 0.0, sum_yaw_ = 0.0, sum_control_ = 0.0;
   std::array<double, kNumInputs> sum_input_rate_{};
   long samples_ = 0, saturated_ = 0, rate_samples_ = 0;
   std::array<long, kNumInputs> saturated_by_input_{};
-  std::array<ReversalCounter, kNumInputs> reversals_{};
+  std::vector<OscillationDetector> oscillation_;  // one per input
   InputVector previous_applied_ = InputVector::Zero();
   bool have_previous_ = false;
 };
@@ -282,6 +285,7 @@ class ClosedLoopRun {
     // estimate.
     if (estimation_ && !first_sample_ && !Estimate(t, x)) return false;
     const StateVector& seen = estimation_ ? seen_ : x;
+    const double control_error_m = (seen.segment<3>(st::kNorth) - r.position).norm();
     // Open loop: the controller is disconnected, the trim input stands for its command.
     const InputVector command =
         open_loop_ ? options_.excitation.open_loop_trim_input : controller_.Output(t, seen, z, r);
@@ -307,7 +311,7 @@ class ClosedLoopRun {
     if (estimation_ && first_sample_ && !Estimate(t, x)) return false;
     first_sample_ = false;
     const TrackingErrors errors = ErrorsAt(x, r);
-    metrics_.AddSample(t, errors, actuator_command_);
+    metrics_.AddSample(t, errors, control_error_m, actuator_command_);
     if (estimation_ && metrics_.InWindow(t)) estimation_->AddToMetrics(x);
     if (recorder_ != nullptr) Record(t, x, z, r, command, errors);
     return true;

@@ -38,6 +38,7 @@
 #include "runtime/model/plant_model.h"
 #include "runtime/simulation/actuators.h"
 #include "runtime/simulation/excitation.h"
+#include "runtime/simulation/oscillation.h"
 #include "runtime/simulation/reference_trajectory.h"
 #include "runtime/simulation/wind_field.h"
 
@@ -96,29 +97,40 @@ struct SimulationOptions {
 struct TrackingMetrics {
   int samples = 0;
   double window_end_s = 0.0;  // time of the last sample in the window (earlier than asked if diverged)
+  // Tracking: the truth against the reference.
   double rms_position_error_m = 0.0;
   double max_position_error_m = 0.0;
   double rms_altitude_error_m = 0.0;
   double max_altitude_error_m = 0.0;
   double rms_yaw_error_rad = 0.0;
   double max_yaw_error_rad = 0.0;
+  // Control: what the controller read (the estimate; the truth in the ideal loop) against the
+  // reference, |P_hat - P_ref| (3-D).  The tracking error is this plus the estimation error
+  // (SimulationResult::estimation), so the two say which one limits the flight.
+  double rms_control_error_m = 0.0;
+  double max_control_error_m = 0.0;
   // RMS of (u_k - u_{k-1}) / dt of each applied input, in input order [1/s].
   std::array<double, kNumInputs> rms_input_rate_per_s{};
-  // Limit cycles (runtime/simulation/limit_cycle.h): reversals of each applied input per second, over
-  // the window and in its worst 5 s block, and whether that block makes a limit cycle.
-  std::array<double, kNumInputs> input_reversal_rate_hz{};
-  std::array<double, kNumInputs> max_input_reversal_rate_hz{};
-  std::array<bool, kNumInputs> limit_cycle{};
-  bool any_limit_cycle() const {
-    return std::any_of(limit_cycle.begin(), limit_cycle.end(), [](bool b) { return b; });
+  // The dominant oscillation of each applied input over sliding windows
+  // (runtime/simulation/oscillation.h), in input order.
+  std::array<OscillationFigures, kNumInputs> oscillation{};
+  bool any_oscillation() const {
+    return std::any_of(oscillation.begin(), oscillation.end(),
+                       [](const OscillationFigures& f) { return f.oscillating; });
   }
-  // The names of the inputs in a limit cycle, in input order.
-  std::vector<std::string> limit_cycle_inputs() const {
+  // The names of the oscillating inputs, in input order.
+  std::vector<std::string> oscillating_inputs() const {
     std::vector<std::string> names;
     for (int i = 0; i < kNumInputs; ++i) {
-      if (limit_cycle[i]) names.push_back(plant::input::kInfo[i].name);
+      if (oscillation[i].oscillating) names.push_back(plant::input::kInfo[i].name);
     }
     return names;
+  }
+  // The sum over the inputs of their worst window's excess (OscillationFigures::excess).
+  double oscillation_excess() const {
+    double sum = 0.0;
+    for (const OscillationFigures& f : oscillation) sum += f.excess;
+    return sum;
   }
 };
 

@@ -10,7 +10,6 @@
 #include "runtime/common/parallel_for.h"
 #include "runtime/common/text.h"
 #include "runtime/simulation/flight_log_writer.h"
-#include "runtime/simulation/limit_cycle.h"
 #include "runtime/tuning/nelder_mead.h"
 
 namespace heli {
@@ -36,11 +35,17 @@ double InputRateRms(const TrackingMetrics& m) {
   return std::sqrt(sum / kNumInputs);
 }
 
-// Reversals per second above the limit-cycle rate, summed over the inputs [1/s].
-double ReversalRateExcess(const TrackingMetrics& m) {
-  double sum = 0.0;
-  for (const double r : m.max_input_reversal_rate_hz) sum += std::max(0.0, r - LimitCycleCriterion{}.rate_hz);
-  return sum;
+// "delta_lat (0.39 Hz, amplitude 0.44, damping 0.03), delta_lon (...)": the oscillating inputs.
+std::string DescribeOscillations(const TrackingMetrics& m) {
+  std::string text;
+  for (int i = 0; i < kNumInputs; ++i) {
+    const OscillationFigures& f = m.oscillation[i];
+    if (!f.oscillating) continue;
+    text += (text.empty() ? "" : ", ") + std::string(plant::input::kInfo[i].name) + " (" +
+            FormatNumber(f.frequency_hz, 2) + " Hz, amplitude " + FormatNumber(f.amplitude, 2) + ", damping " +
+            FormatNumber(f.damping_ratio, 2) + ")";
+  }
+  return text;
 }
 
 std::string DesignScaleYaml(const std::vector<std::pair<std::string, double>>& scale) {
@@ -105,8 +110,8 @@ void CheckTuningOptions(const TuningOptions& o) {
           "the input-rate weight must be a finite number >= 0 [s], got " + FormatNumber(o.input_rate_weight_s));
   require(std::isfinite(o.saturation_weight) && o.saturation_weight >= 0.0,
           "the saturation weight must be a finite number >= 0, got " + FormatNumber(o.saturation_weight));
-  require(std::isfinite(o.limit_cycle_weight_s) && o.limit_cycle_weight_s >= 0.0,
-          "the limit-cycle weight must be a finite number >= 0 [s], got " + FormatNumber(o.limit_cycle_weight_s));
+  require(std::isfinite(o.oscillation_weight_m) && o.oscillation_weight_m >= 0.0,
+          "the oscillation weight must be a finite number >= 0 [m], got " + FormatNumber(o.oscillation_weight_m));
   require(o.max_saturated_fraction >= 0.0 && o.max_saturated_fraction <= 1.0,
           "the saturated-fraction limit must be in [0, 1], got " + FormatNumber(o.max_saturated_fraction));
   require(
@@ -223,9 +228,8 @@ TuningCaseResult TuningProblem::Score(const Run& run, const SimulationResult& r)
   } else if (r.saturated_fraction > limit) {
     c.verdict = "saturated " + Percent(r.saturated_fraction) + " > " + Percent(limit);
   }
-  if (run.margin.empty() && !r.diverged && r.metrics.any_limit_cycle()) {
-    c.verdict =
-        (c.verdict == "ok" ? "" : c.verdict + "; ") + "limit cycle on " + JoinNames(r.metrics.limit_cycle_inputs());
+  if (run.margin.empty() && !r.diverged && r.metrics.any_oscillation()) {
+    c.verdict = (c.verdict == "ok" ? "" : c.verdict + "; ") + "oscillation on " + DescribeOscillations(r.metrics);
   }
   if (run.margin.empty()) {
     c.passed = !r.diverged;
@@ -236,7 +240,7 @@ TuningCaseResult TuningProblem::Score(const Run& run, const SimulationResult& r)
       c.cost = m.rms_position_error_m + options_.yaw_weight_m_per_rad * m.rms_yaw_error_rad +
                options_.input_rate_weight_s * InputRateRms(m) +
                options_.saturation_weight * std::max(0.0, r.saturated_fraction - limit) +
-               options_.limit_cycle_weight_s * ReversalRateExcess(m);
+               options_.oscillation_weight_m * m.oscillation_excess();
     }
   } else {
     c.passed = !r.diverged && r.saturated_fraction <= limit;

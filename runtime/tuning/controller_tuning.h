@@ -4,7 +4,8 @@
 //   J = sum over the tuning scenarios of
 //         rms |P - P_ref| [m] + w_yaw rms |psi error| [rad] + w_rate rms |d u / dt| [1/s]
 //         + w_sat max(0, saturated fraction - limit)
-//         + w_lc sum over the inputs of max(0, worst 5 s reversal rate - limit-cycle rate)
+//         + w_osc sum over the inputs of the worst window's oscillation excess
+//           (A / A_min - 1)+ (1 - zeta / zeta_max)+ (runtime/simulation/oscillation.h)
 //       (a diverged run: 1000 + 1000 x the fraction of the run lost)
 //     + for every margin case that fails (divergence, or more saturation than the margin
 //       limit): 100 + 100 x how badly (the fraction lost, or the saturation over the limit)
@@ -69,9 +70,10 @@ struct TuningOptions {
   double input_rate_weight_s = 0.1;
   double saturation_weight = 100.0;      // per unit of saturated fraction above the limit
   double max_saturated_fraction = 0.01;  // tuning scenarios
-  // Per reversal per second above the limit-cycle rate (runtime/simulation/limit_cycle.h), summed over
-  // the inputs, in the tuning scenarios [s]: a chattering input costs what it shows.
-  double limit_cycle_weight_s = 1.0;
+  // Per unit of oscillation excess (runtime/simulation/oscillation.h), summed over the inputs, in
+  // the tuning scenarios [m]: an oscillating input costs what it shows, more the larger and
+  // the less damped (an amplitude of 0.2 at damping 0 costs as 1 m of rms position error).
+  double oscillation_weight_m = 1.0;
   double margin_max_saturated_fraction = 0.05;  // margin cases: above it the case fails
   double gain_range = 5.0;                      // > 1; log-scale gains stay in [start / r, start r]
   double initial_step = 0.3;                    // Nelder-Mead simplex edge, in coordinates
@@ -120,7 +122,8 @@ struct TuningCaseResult {
   SimulationResult run;
   double cost = 0.0;   // its term of J
   bool passed = true;  // margin cases: no divergence and saturation within the limit
-  // "ok", "diverged at 12.3 s: <cause>", "saturated 7.2 % > 5 %", "limit cycle on delta_lat"
+  // "ok", "diverged at 12.3 s: <cause>", "saturated 7.2 % > 5 %",
+  // "oscillation on delta_lat (0.39 Hz, amplitude 0.44, damping 0.03)"
   // (a nominal run; margin cases fail on divergence and saturation only).
   std::string verdict;
 };

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "runtime/common/errors.h"
+#include "runtime/common/text.h"
 #include "runtime/control/pid_controller.h"
 #include "tests/support/memory_recorder.h"
 #include "tests/support/source_paths.h"
@@ -97,11 +98,14 @@ TEST(ControllerTuningTest, CostIsTheDocumentedSum) {
   ASSERT_FALSE(nominal.diverged);
   double rate = 0.0;
   for (const double r : nominal.metrics.rms_input_rate_per_s) rate += r * r / 4;
-  double reversals = 0.0;
-  for (const double r : nominal.metrics.max_input_reversal_rate_hz) reversals += std::max(0.0, r - 2.0);
+  double oscillation = 0.0;
+  for (const OscillationFigures& f : nominal.metrics.oscillation) {
+    oscillation += std::max(0.0, f.amplitude / 0.1 - 1.0) * std::max(0.0, 1.0 - f.damping_ratio / 0.1) *
+                   (f.swings >= 4 && f.variance_share >= 0.5);
+  }
   const double expected = nominal.metrics.rms_position_error_m + nominal.metrics.rms_yaw_error_rad +
                           0.1 * std::sqrt(rate) + 100.0 * std::max(0.0, nominal.saturated_fraction - 0.01) +
-                          1.0 * reversals;
+                          1.0 * oscillation;
   EXPECT_EQ(e.cases[0].margin, "");
   EXPECT_NEAR(e.cases[0].cost, expected, 1e-12);
   // The delay case is the scenario with 40 ms more delay.
@@ -119,26 +123,28 @@ TEST(ControllerTuningTest, CostIsTheDocumentedSum) {
   EXPECT_EQ(e.cost, sum);
 }
 
-// A chattering input costs what it shows: the paper's backstepping gains behind the typical
-// servos bang the longitudinal cyclic between its limits (5.6 reversals of >= 0.2 per second);
-// the nominal run's cost holds 1 s x (reversal rate - 2/s) per input and its verdict says so.
-TEST(ControllerTuningTest, ALimitCycleIsPricedInTheNominalCostAndNamedInTheVerdict) {
+// An oscillating input costs what it shows: the paper's backstepping gains behind the typical
+// servos bang the longitudinal cyclic between its limits; the nominal run's cost holds 1 m x
+// the oscillation excess (A / 0.1 - 1)(1 - damping / 0.1) per input and its verdict says so.
+TEST(ControllerTuningTest, AnOscillationIsPricedInTheNominalCostAndNamedInTheVerdict) {
   const std::vector<std::string> overrides = {"events=[]", "duration_s=12", "actuators.preset=typical_digital_servo"};
   auto nominal_case = [&](double weight) {
     TuningOptions options;
-    options.limit_cycle_weight_s = weight;
+    options.oscillation_weight_m = weight;
     const TuningProblem problem("backstepping", FindController("backstepping").tunable_gains,
                                 {{SourcePath("scenarios/simulation_1.yaml"), overrides, false}}, {}, MarginOptions{},
                                 options);
     return problem.Evaluate(problem.space().start_values()).cases.at(0);
   };
   const TuningCaseResult priced = nominal_case(1.0), free = nominal_case(0.0);
-  ASSERT_TRUE(priced.run.metrics.limit_cycle[plant::input::kDeltaLon]);
-  double excess = 0.0;
-  for (const double r : priced.run.metrics.max_input_reversal_rate_hz) excess += std::max(0.0, r - 2.0);
+  const OscillationFigures& lon = priced.run.metrics.oscillation[plant::input::kDeltaLon];
+  ASSERT_TRUE(lon.oscillating);
+  const double excess = priced.run.metrics.oscillation_excess();
   EXPECT_GT(excess, 3.0);
   EXPECT_NEAR(priced.cost - free.cost, excess, 1e-12);
-  EXPECT_NE(priced.verdict.find("limit cycle on delta_lon"), std::string::npos) << priced.verdict;
+  EXPECT_NE(priced.verdict.find("oscillation on delta_lon (" + FormatNumber(lon.frequency_hz, 2) + " Hz"),
+            std::string::npos)
+      << priced.verdict;
   EXPECT_TRUE(priced.passed);  // a nominal run fails only by diverging
 }
 
@@ -201,9 +207,9 @@ TEST(ControllerTuningTest, BadInputIsAnInputError) {
   TuningOptions no_range;
   no_range.gain_range = 1.0;
   EXPECT_NE(message(pid, {}, no_range).find("gain range must be a finite number > 1"), std::string::npos);
-  TuningOptions negative_cycles;
-  negative_cycles.limit_cycle_weight_s = -1.0;
-  EXPECT_NE(message(pid, {}, negative_cycles).find("limit-cycle weight must be a finite number >= 0"),
+  TuningOptions negative_oscillation;
+  negative_oscillation.oscillation_weight_m = -1.0;
+  EXPECT_NE(message(pid, {}, negative_oscillation).find("oscillation weight must be a finite number >= 0"),
             std::string::npos);
   EXPECT_THROW(FindController("no_such_controller"), InputError);
 }

@@ -4,7 +4,7 @@
 
 #include "runtime/common/text.h"
 #include "runtime/scenario/controller_registry.h"
-#include "runtime/simulation/limit_cycle.h"
+#include "runtime/simulation/oscillation.h"
 
 namespace heli {
 namespace cli {
@@ -20,6 +20,14 @@ template <typename Array>
 nlohmann::ordered_json ByInput(const Array& values) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const double v : values) list.push_back(v);
+  return list;
+}
+
+// One figure of each input's dominant oscillation, in input order.
+template <typename Figure>
+nlohmann::ordered_json OscillationByInput(const TrackingMetrics& m, Figure figure) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const OscillationFigures& f : m.oscillation) list.push_back(figure(f));
   return list;
 }
 
@@ -76,13 +84,23 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["max_altitude_error_m"] = m.max_altitude_error_m;
   out["rms_yaw_error_rad"] = m.rms_yaw_error_rad;
   out["max_yaw_error_rad"] = m.max_yaw_error_rad;
+  out["rms_control_error_m"] = m.rms_control_error_m;
+  out["max_control_error_m"] = m.max_control_error_m;
   out["rms_input_rate_per_s"] = ByInput(m.rms_input_rate_per_s);
   out["saturated_fraction"] = result.saturated_fraction;
   out["saturated_fraction_by_input"] = ByInput(result.saturated_fraction_by_input);
-  out["input_reversal_rate_hz"] = ByInput(m.input_reversal_rate_hz);
-  out["max_input_reversal_rate_hz"] = ByInput(m.max_input_reversal_rate_hz);
-  out["limit_cycle"] = m.any_limit_cycle();
-  out["limit_cycle_inputs"] = m.limit_cycle_inputs();
+  out["oscillation_frequency_hz"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.frequency_hz; });
+  out["oscillation_amplitude"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.amplitude; });
+  out["oscillation_damping_ratio"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.damping_ratio; });
+  out["oscillation_variance_share"] =
+      OscillationByInput(m, [](const OscillationFigures& f) { return f.variance_share; });
+  out["oscillation_window_start_s"] =
+      OscillationByInput(m, [](const OscillationFigures& f) { return f.window_start_s; });
+  out["oscillatory_windows"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.oscillatory_windows; });
+  out["oscillation_windows"] = m.oscillation[0].windows;
+  out["oscillation_excess"] = m.oscillation_excess();
+  out["oscillating"] = m.any_oscillation();
+  out["oscillating_inputs"] = m.oscillating_inputs();
   out["excitation"] = ExcitationJson(scenario.simulation.excitation);
   Json inputs = Json::array();
   for (const auto& v : plant::input::kInfo) inputs.push_back(v.name);
@@ -124,6 +142,34 @@ std::string RunLabel(const Scenario& scenario, const std::string& controller) {
   return label;
 }
 
+namespace {
+
+// The dominant oscillation of every input, and the oscillating ones.
+void PrintOscillation(const TrackingMetrics& m) {
+  const OscillationCriterion c;
+  std::printf("  dominant oscillation, worst of %d windows of %.3g s:", m.oscillation[0].windows, c.window_s);
+  for (int i = 0; i < kNumInputs; ++i) {
+    const OscillationFigures& f = m.oscillation[i];
+    std::printf("%s %s ", i ? ";" : "", plant::input::kInfo[i].name);
+    if (f.frequency_hz > 0.0) {
+      std::printf("%.2f Hz amplitude %.2f damping %.2f", f.frequency_hz, f.amplitude, f.damping_ratio);
+    } else {
+      std::printf("none");
+    }
+    std::printf(" (%d oscillatory)", f.oscillatory_windows);
+  }
+  std::printf("\n");
+  if (m.any_oscillation()) {
+    std::printf(
+        "  OSCILLATION on %s (amplitude >= %.3g and damping ratio <= %.3g, at least %.3g of the variance, %d "
+        "swings of the autocorrelation, in >= %d windows)\n",
+        JoinNames(m.oscillating_inputs()).c_str(), c.min_amplitude, c.max_damping_ratio, c.min_variance_share,
+        c.min_swings, c.min_windows);
+  }
+}
+
+}  // namespace
+
 void PrintRunSummary(const Scenario& scenario, const std::string& controller, const SimulationResult& result) {
   const TrackingMetrics& m = result.metrics;
   std::printf("%s: %.2f s simulated in %.3f s (%.0fx real time)%s\n", RunLabel(scenario, controller).c_str(),
@@ -142,15 +188,8 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
   for (int i = 0; i < kNumInputs; ++i) std::printf(" %.1f", 100.0 * result.saturated_fraction_by_input[i]);
   std::printf(" %%; rms rate");
   for (int i = 0; i < kNumInputs; ++i) std::printf(" %.3g", m.rms_input_rate_per_s[i]);
-  std::printf(" 1/s; reversals, worst 5 s");
-  for (int i = 0; i < kNumInputs; ++i) std::printf(" %.2g", m.max_input_reversal_rate_hz[i]);
   std::printf(" 1/s\n");
-  if (m.any_limit_cycle()) {
-    std::printf("  LIMIT CYCLE on");
-    for (const std::string& name : m.limit_cycle_inputs()) std::printf(" %s", name.c_str());
-    std::printf(" (>= %.3g reversals of >= %.3g per second in a %.3g s block)\n", LimitCycleCriterion{}.rate_hz,
-                LimitCycleCriterion{}.amplitude, LimitCycleCriterion{}.block_s);
-  }
+  PrintOscillation(m);
   const ExcitationOptions& excitation = scenario.simulation.excitation;
   if (excitation.active()) {
     std::printf("  excitation %s on %s until %.2f s (counted in the saturation)%s\n",
@@ -166,6 +205,10 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
         scenario.simulation.estimation.type == EstimatorType::kEkf ? "EKF estimate" : "truth", e.rms_position_m,
         e.rms_velocity_mps, e.rms_attitude_rad, e.max_position_m, e.max_velocity_mps, e.max_attitude_rad,
         e.updates_accepted, e.updates_rejected);
+    std::printf(
+        "  position: tracking (truth - reference) rms %.4f m; control (estimate - reference) rms %.4f m, max %.4f m; "
+        "estimation (truth - estimate) rms %.4f m\n",
+        m.rms_position_error_m, m.rms_control_error_m, m.max_control_error_m, e.rms_position_m);
   }
 }
 

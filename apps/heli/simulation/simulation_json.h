@@ -15,8 +15,11 @@ namespace cli {
 // derivatives, parameter_set, plant_parameters {name: value}, design_parameter_set, design_parameter_scale {name:
 // factor}, duration_s, simulated_s, diverged, divergence_time_s (null if not), divergence_cause, metrics_window
 // {start_s, end_s, requested_end_s, description}, samples, rms_position_error_m, max_position_error_m,
-// rms_altitude_error_m, max_altitude_error_m, rms_yaw_error_rad, max_yaw_error_rad, rms_input_rate_per_s (4, input
-// order), saturated_fraction, saturated_fraction_by_input (4, input order), inputs (the input
+// rms_altitude_error_m, max_altitude_error_m, rms_yaw_error_rad, max_yaw_error_rad, rms_control_error_m,
+// max_control_error_m, rms_input_rate_per_s (4, input order), saturated_fraction, saturated_fraction_by_input (4,
+// input order), oscillation_frequency_hz, oscillation_amplitude, oscillation_damping_ratio,
+// oscillation_variance_share, oscillation_window_start_s, oscillatory_windows (4 each, input order),
+// oscillation_windows, oscillation_excess, oscillating, oscillating_inputs, excitation, inputs (the input
 // names, in that order), estimator (truth, ekf), sensors (the enabled ones: imu, gnss, baro,
 // heading), rms_estimation_error and max_estimation_error {position_m, velocity_mps,
 // attitude_rad} and estimator_updates {accepted, rejected} (null without sensors),

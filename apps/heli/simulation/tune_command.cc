@@ -101,8 +101,17 @@ nlohmann::ordered_json EvaluationJson(const TuningEvaluation& e, const GainSearc
     k["rms_input_rate_per_s"] = r.metrics.rms_input_rate_per_s;
     k["saturated_fraction"] = r.saturated_fraction;
     k["saturated_fraction_by_input"] = r.saturated_fraction_by_input;
-    k["max_input_reversal_rate_hz"] = r.metrics.max_input_reversal_rate_hz;
-    k["limit_cycle"] = r.metrics.any_limit_cycle();
+    nlohmann::ordered_json frequency = nlohmann::ordered_json::array(), amplitude = frequency, damping = frequency;
+    for (const OscillationFigures& f : r.metrics.oscillation) {
+      frequency.push_back(f.frequency_hz);
+      amplitude.push_back(f.amplitude);
+      damping.push_back(f.damping_ratio);
+    }
+    k["oscillation_frequency_hz"] = frequency;
+    k["oscillation_amplitude"] = amplitude;
+    k["oscillation_damping_ratio"] = damping;
+    k["oscillation_excess"] = r.metrics.oscillation_excess();
+    k["oscillating"] = r.metrics.any_oscillation();
     j["cases"].push_back(k);
   }
   return j;
@@ -116,8 +125,8 @@ std::string CommandLine(const TuneArgs& args) {
   const TuningOptions& o = args.options;
   command += " --evaluations " + std::to_string(o.max_evaluations) + " --yaw-weight " +
              FormatDouble(o.yaw_weight_m_per_rad) + " --input-rate-weight " + FormatDouble(o.input_rate_weight_s) +
-             " --saturation-weight " + FormatDouble(o.saturation_weight) + " --limit-cycle-weight " +
-             FormatDouble(o.limit_cycle_weight_s) + " --max-saturated-fraction " +
+             " --saturation-weight " + FormatDouble(o.saturation_weight) + " --oscillation-weight " +
+             FormatDouble(o.oscillation_weight_m) + " --max-saturated-fraction " +
              FormatDouble(o.max_saturated_fraction) + " --margin-max-saturated-fraction " +
              FormatDouble(o.margin_max_saturated_fraction) + " --gain-range " + FormatDouble(o.gain_range);
   std::string margins;
@@ -240,8 +249,8 @@ void AddTuneCommand(CLI::App& app) {
   command->add_option("--saturation-weight", o.saturation_weight, "per saturated fraction above the limit")
       ->capture_default_str();
   command
-      ->add_option("--limit-cycle-weight", o.limit_cycle_weight_s,
-                   "per reversal per second above the limit-cycle rate, summed over the inputs [s]")
+      ->add_option("--oscillation-weight", o.oscillation_weight_m,
+                   "per unit of oscillation excess (A / 0.1 - 1)(1 - damping / 0.1), summed over the inputs [m]")
       ->capture_default_str();
   command->add_option("--max-saturated-fraction", o.max_saturated_fraction, "tuning scenarios' saturation limit")
       ->capture_default_str();
