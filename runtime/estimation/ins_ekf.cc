@@ -107,8 +107,12 @@ InsEkfOptions EstimatorOptionsFor(const SensorOptions& sensors, double gravity_m
   o.gyro_bias_random_walk_rad_s2_sqrt_hz = imu.gyro_bias_random_walk_rad_s2_sqrt_hz;
   o.accel_bias_random_walk_mps3_sqrt_hz = imu.accel_bias_random_walk_mps3_sqrt_hz;
   const GnssOptions& gnss = sensors.gnss;
-  o.gnss_position_std_horizontal_m = std::max(gnss.position_std_horizontal_m, 0.01);
-  o.gnss_position_std_vertical_m = std::max(gnss.position_std_vertical_m, 0.01);
+  // A fix's whole error, white and correlated, as a receiver reports its accuracy (PX4 EKF2
+  // fuses with the receiver's hAcc / vAcc): the filter does not model the correlated part.
+  o.gnss_position_std_horizontal_m =
+      std::max(std::hypot(gnss.position_std_horizontal_m, gnss.correlated_position_std_horizontal_m), 0.01);
+  o.gnss_position_std_vertical_m =
+      std::max(std::hypot(gnss.position_std_vertical_m, gnss.correlated_position_std_vertical_m), 0.01);
   o.gnss_velocity_std_horizontal_mps = std::max(gnss.velocity_std_horizontal_mps, 0.01);
   o.gnss_velocity_std_vertical_mps = std::max(gnss.velocity_std_vertical_mps, 0.01);
   o.baro_std_m = std::max(sensors.baro.noise_std_m, 0.01);

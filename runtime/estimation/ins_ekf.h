@@ -78,7 +78,8 @@ struct InsEkfOptions {
 void ValidateEstimatorOptions(const InsEkfOptions& options);
 
 // The filter tuned to a sensor suite: its process noise from the IMU's densities and its
-// measurement noise from the sensors' standard deviations (floored, for ideal sensors,
+// measurement noise from the sensors' standard deviations (GNSS position: the white and the
+// correlated part together, hypot(white, correlated); floored, for ideal sensors,
 // at 1e-5 rad/s/sqrt(Hz), 1e-4 m/s^2/sqrt(Hz), 0.01 m, 0.01 m/s, 0.001 rad).
 InsEkfOptions EstimatorOptionsFor(const SensorOptions& sensors, double gravity_mps2);
 

@@ -10,6 +10,8 @@ namespace {
 // number of samples per control step at most.
 constexpr double kMaxSensorRate_hz = 1.0e4;
 constexpr double kMaxLatency_s = 10.0;
+// A correlation time beyond a day is a constant bias for any flight.
+constexpr double kMaxCorrelationTime_s = 86400.0;
 // Physical bounds, an order of magnitude or more above the worst sensor a small
 // helicopter flies (docs/estimator.md): consumer MEMS gyros are about 1e-4..1e-2
 // rad/s/sqrt(Hz), accelerometers 1e-4..1e-2 m/s^2/sqrt(Hz); a standalone GNSS receiver's
@@ -86,13 +88,38 @@ const OptionTable& GnssOptionTable() {
           Number(&O::latency_s, "latency_s", "s", Between(0.0, kMaxLatency_s),
                  "delay from a fix's time of validity to its delivery"),
           Number(&O::position_std_horizontal_m, "position_std_horizontal_m", "m", Between(0.0, kMaxGnssPositionStd_m),
-                 "position noise, north and east each (1 sigma)"),
+                 "white position noise, north and east each (1 sigma)"),
           Number(&O::position_std_vertical_m, "position_std_vertical_m", "m", Between(0.0, kMaxGnssPositionStd_m),
-                 "position noise, down (1 sigma)"),
+                 "white position noise, down (1 sigma)"),
+          Number(&O::correlated_position_std_horizontal_m, "correlated_position_std_horizontal_m", "m",
+                 Between(0.0, kMaxGnssPositionStd_m),
+                 "Gauss-Markov position error, north and east each (stationary 1 sigma; 0 at the first fix)"),
+          Number(&O::correlated_position_std_vertical_m, "correlated_position_std_vertical_m", "m",
+                 Between(0.0, kMaxGnssPositionStd_m), "Gauss-Markov position error, down (stationary 1 sigma)"),
+          Number(&O::correlation_time_horizontal_s, "correlation_time_horizontal_s", "s",
+                 Above(0.0).AtMost(kMaxCorrelationTime_s).OrZero("no correlated part"),
+                 "correlation time of the horizontal Gauss-Markov error"),
+          Number(&O::correlation_time_vertical_s, "correlation_time_vertical_s", "s",
+                 Above(0.0).AtMost(kMaxCorrelationTime_s).OrZero("no correlated part"),
+                 "correlation time of the vertical Gauss-Markov error"),
           Number(&O::velocity_std_horizontal_mps, "velocity_std_horizontal_mps", "m/s",
                  Between(0.0, kMaxGnssVelocityStd_mps), "velocity noise, north and east each (1 sigma)"),
           Number(&O::velocity_std_vertical_mps, "velocity_std_vertical_mps", "m/s",
                  Between(0.0, kMaxGnssVelocityStd_mps), "velocity noise, down (1 sigma)"),
+      },
+      {
+          Check<O>("correlation_time_horizontal_s", "a horizontal correlated error needs its correlation time > 0",
+                   [](const O& g) -> std::string {
+                     return g.correlated_position_std_horizontal_m > 0.0 && !(g.correlation_time_horizontal_s > 0.0)
+                                ? "must be > 0 with correlated_position_std_horizontal_m > 0"
+                                : "";
+                   }),
+          Check<O>("correlation_time_vertical_s", "a vertical correlated error needs its correlation time > 0",
+                   [](const O& g) -> std::string {
+                     return g.correlated_position_std_vertical_m > 0.0 && !(g.correlation_time_vertical_s > 0.0)
+                                ? "must be > 0 with correlated_position_std_vertical_m > 0"
+                                : "";
+                   }),
       });
   return table;
 }

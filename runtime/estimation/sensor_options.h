@@ -31,15 +31,30 @@ struct ImuOptions {
 };
 
 // GNSS position and velocity (NED).  A fix taken at t is delivered at t + latency_s (at
-// the first Sample call at or after it) and carries t as its time of validity.
+// the first Sample call at or after it) and carries t as its time of validity.  The
+// position error of a fix is white noise plus a correlated part, per axis a first-order
+// Gauss-Markov process of stationary standard deviation sigma and correlation time tau,
+// b_{k+1} = phi b_k + sigma sqrt(1 - phi^2) w_k with phi = exp(-dt / tau) over the dt between
+// fixes (exact: variance sigma^2 (1 - exp(-2 t / tau)) from 0, autocorrelation exp(-|lag| / tau)),
+// zero at the first fix: the error that matters in the local frame whose origin the first fix
+// sets.  Standalone receivers' errors are mostly the correlated part (ionosphere, orbit and
+// clock residuals), RTK's centimetres.  docs/estimator.md.
 struct GnssOptions {
   bool enabled = false;
   double rate_hz = 10.0;
   double latency_s = 0.0;
-  double position_std_horizontal_m = 0.0;  // north and east, each
+  double position_std_horizontal_m = 0.0;  // white noise, north and east, each
   double position_std_vertical_m = 0.0;
+  double correlated_position_std_horizontal_m = 0.0;  // Gauss-Markov part, north and east, each
+  double correlated_position_std_vertical_m = 0.0;
+  double correlation_time_horizontal_s = 0.0;  // 0: none (needs > 0 with a correlated part)
+  double correlation_time_vertical_s = 0.0;
   double velocity_std_horizontal_mps = 0.0;
   double velocity_std_vertical_mps = 0.0;
+
+  bool correlated() const {
+    return correlated_position_std_horizontal_m > 0.0 || correlated_position_std_vertical_m > 0.0;
+  }
 };
 
 // Barometric altitude (positive up, zero at the NED origin) = -down + bias + noise.

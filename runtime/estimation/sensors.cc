@@ -24,6 +24,7 @@ enum Source : std::uint64_t {
   kGnssVelocity,
   kBaroNoise,
   kHeadingNoise,
+  kGnssCorrelated,  // appended: the other streams keep their seeds
 };
 
 // Body-to-NED rotation of the plant's Z-Y-X Euler angles.
@@ -86,7 +87,8 @@ SensorSuite::SensorSuite(const SensorOptions& options, double gravity_mps2)
       gnss_position_noise_(options.seed, kGnssPosition),
       gnss_velocity_noise_(options.seed, kGnssVelocity),
       baro_noise_(options.seed, kBaroNoise),
-      heading_noise_(options.seed, kHeadingNoise) {
+      heading_noise_(options.seed, kHeadingNoise),
+      gnss_correlated_noise_(options.seed, kGnssCorrelated) {
   ValidateSensorOptions(options_);
   if (!std::isfinite(gravity_mps2)) throw InputError("sensor suite: gravity must be finite");
   imu_clock_.rate_hz = options_.imu.rate_hz;
@@ -158,6 +160,10 @@ void SensorSuite::Sample(double t, const StateVector& x, const StateVector& x_do
       GnssMeasurement m;
       m.time_s = t;
       m.position_ned_m = x.segment<3>(plant::state::kNorth) + position_std.cwiseProduct(gnss_position_noise_.Next3());
+      if (gnss.correlated()) {
+        AdvanceGnssCorrelatedError(t);
+        m.position_ned_m += gnss_correlated_error_;
+      }
       m.velocity_ned_mps =
           x.segment<3>(plant::state::kVNorth) + velocity_std.cwiseProduct(gnss_velocity_noise_.Next3());
       pending_gnss_.push_back(m);
@@ -173,6 +179,26 @@ void SensorSuite::Sample(double t, const StateVector& x, const StateVector& x_do
     }
     pending_gnss_.erase(pending_gnss_.begin(), pending_gnss_.begin() + static_cast<long>(delivered));
   }
+}
+
+void SensorSuite::AdvanceGnssCorrelatedError(double t) {
+  const GnssOptions& gnss = options_.gnss;
+  const Eigen::Vector3d w = gnss_correlated_noise_.Next3();
+  if (!have_gnss_fix_) {
+    have_gnss_fix_ = true;  // the first fix sets the local origin: no error yet
+  } else {
+    const double dt = t - last_gnss_fix_s_;
+    const double sigma[3] = {gnss.correlated_position_std_horizontal_m, gnss.correlated_position_std_horizontal_m,
+                             gnss.correlated_position_std_vertical_m};
+    const double tau[3] = {gnss.correlation_time_horizontal_s, gnss.correlation_time_horizontal_s,
+                           gnss.correlation_time_vertical_s};
+    for (int i = 0; i < 3; ++i) {
+      if (!(sigma[i] > 0.0)) continue;
+      const double phi = std::exp(-dt / tau[i]);
+      gnss_correlated_error_(i) = phi * gnss_correlated_error_(i) + sigma[i] * std::sqrt(1.0 - phi * phi) * w(i);
+    }
+  }
+  last_gnss_fix_s_ = t;
 }
 
 std::vector<LogChannel> SensorSuite::LogColumns() const {

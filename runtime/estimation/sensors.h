@@ -1,6 +1,6 @@
 // Simulated sensors of a small-helicopter autopilot: an IMU (rate gyro and accelerometer),
-// GNSS position and velocity with latency, a barometric altimeter and a heading sensor,
-// computed from the true plant state and its derivative.
+// GNSS position (white plus Gauss-Markov error) and velocity with latency, a barometric
+// altimeter and a heading sensor, computed from the true plant state and its derivative.
 //
 // One seed per suite; every noise source draws from its own stream (seeded from the
 // suite's seed and the source), so that enabling, disabling or retuning one sensor does
@@ -73,6 +73,8 @@ class SensorSuite {
   // The true sensor errors now (constant bias plus random walk), for tests and logs.
   Eigen::Vector3d gyro_bias_rad_s() const { return options_.imu.gyro_bias_rad_s + gyro_walk_; }
   Eigen::Vector3d accel_bias_mps2() const { return options_.imu.accel_bias_mps2 + accel_walk_; }
+  // The correlated (Gauss-Markov) part of the last fix's position error, NED [m].
+  const Eigen::Vector3d& gnss_correlated_error_m() const { return gnss_correlated_error_; }
 
   // Log columns: the enabled sensors' latest measurements (held between samples; NaN
   // before the first delivery), then the true specific force at the last Sample:
@@ -101,6 +103,9 @@ class SensorSuite {
     std::normal_distribution<double> normal{0.0, 1.0};
   };
 
+  // The Gauss-Markov position error at a fix taken at t (from the previous fix's).
+  void AdvanceGnssCorrelatedError(double t);
+
   SensorOptions options_;
   double gravity_mps2_;
   bool have_time_ = false;
@@ -108,10 +113,13 @@ class SensorSuite {
 
   Clock imu_clock_, gnss_clock_, baro_clock_, heading_clock_;
   Stream gyro_noise_, gyro_walk_noise_, accel_noise_, accel_walk_noise_;
-  Stream gnss_position_noise_, gnss_velocity_noise_, baro_noise_, heading_noise_;
+  Stream gnss_position_noise_, gnss_velocity_noise_, baro_noise_, heading_noise_, gnss_correlated_noise_;
   Eigen::Vector3d gyro_walk_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_walk_ = Eigen::Vector3d::Zero();
   double last_imu_s_ = 0.0;
+  Eigen::Vector3d gnss_correlated_error_ = Eigen::Vector3d::Zero();
+  bool have_gnss_fix_ = false;
+  double last_gnss_fix_s_ = 0.0;
   std::vector<GnssMeasurement> pending_gnss_;  // taken, not yet delivered (oldest first)
 
   // Latest values for the log.

@@ -353,6 +353,88 @@ TEST(SensorsTest, LogColumnsNameTheMeasuredSignals) {
   EXPECT_EQ(values[14], SpecificForce(first.x, first.x_dot, kGravity)(0));
 }
 
+// GNSS fixes at 5 Hz of a receiver at rest at the origin, `fixes` of them: the position errors.
+std::vector<Eigen::Vector3d> GnssErrors(const GnssOptions& gnss, std::uint32_t seed, int fixes,
+                                        std::vector<Eigen::Vector3d>* correlated = nullptr) {
+  SensorOptions o;
+  o.seed = seed;
+  o.gnss = gnss;
+  o.gnss.enabled = true;
+  o.gnss.rate_hz = 5.0;
+  SensorSuite suite(o, kGravity);
+  const StateVector rest = StateVector::Zero();
+  std::vector<Eigen::Vector3d> errors;
+  std::vector<Measurement> out;
+  for (int k = 0; k < fixes; ++k) {
+    out.clear();
+    suite.Sample(0.2 * k, rest, rest, &out);
+    errors.push_back(std::get<GnssMeasurement>(out.at(0)).position_ned_m);
+    if (correlated != nullptr) correlated->push_back(suite.gnss_correlated_error_m());
+  }
+  return errors;
+}
+
+// The correlated GNSS error is a first-order Gauss-Markov process from 0 at the first fix:
+// over 1000 seeded receivers its variance at t is sigma^2 (1 - exp(-2 t / tau)) (standard error
+// of a variance from 1000 samples: 4.5 %), and over one receiver's 20 000 s (1000 tau) its
+// autocorrelation at lag L is exp(-L / tau) and its variance sigma^2.
+TEST(SensorsTest, GnssCorrelatedErrorIsAGaussMarkovProcess) {
+  GnssOptions gnss;
+  gnss.correlated_position_std_horizontal_m = 2.0;
+  gnss.correlation_time_horizontal_s = 20.0;
+  gnss.correlated_position_std_vertical_m = 3.0;
+  gnss.correlation_time_vertical_s = 50.0;
+  const std::vector<int> at = {10, 50, 200};  // fixes: 2, 10 and 40 s
+  std::vector<std::vector<double>> north(at.size()), down(at.size());
+  for (int k = 0; k < 1000; ++k) {
+    const std::vector<Eigen::Vector3d> e = GnssErrors(gnss, 5000 + k, at.back() + 1);
+    EXPECT_EQ(e[0], Eigen::Vector3d::Zero());  // the first fix sets the origin
+    for (size_t i = 0; i < at.size(); ++i) {
+      north[i].push_back(e[at[i]](0));
+      down[i].push_back(e[at[i]](2));
+    }
+  }
+  for (size_t i = 0; i < at.size(); ++i) {
+    const double t = 0.2 * at[i];
+    const double n = StdDev(north[i]), d = StdDev(down[i]);
+    EXPECT_NEAR(n * n / (4.0 * (1.0 - std::exp(-2.0 * t / 20.0))), 1.0, 0.15) << "t = " << t;
+    EXPECT_NEAR(d * d / (9.0 * (1.0 - std::exp(-2.0 * t / 50.0))), 1.0, 0.15) << "t = " << t;
+  }
+
+  const std::vector<Eigen::Vector3d> e = GnssErrors(gnss, 7, 100001);
+  std::vector<double> east;
+  for (size_t k = 500; k < e.size(); ++k) east.push_back(e[k](1));  // stationary after 5 tau
+  const double mean = Mean(east), variance = StdDev(east) * StdDev(east);
+  EXPECT_NEAR(variance / 4.0, 1.0, 0.1);
+  for (const int lag : {25, 100, 200}) {  // 5, 20 and 40 s
+    double sum = 0.0;
+    for (size_t k = 0; k + lag < east.size(); ++k) sum += (east[k] - mean) * (east[k + lag] - mean);
+    const double rho = sum / (east.size() - lag) / variance;
+    const double tau = -0.2 * lag / std::log(rho);
+    EXPECT_NEAR(tau / 20.0, 1.0, 0.1) << "lag " << 0.2 * lag << " s: rho " << rho;
+  }
+}
+
+// White and correlated parts add, each from its own stream: a fix less its correlated part is
+// the fix of the white model alone (to rounding).
+TEST(SensorsTest, GnssWhiteAndCorrelatedPartsAreIndependent) {
+  GnssOptions white;
+  white.position_std_horizontal_m = 0.3;
+  white.position_std_vertical_m = 0.6;
+  GnssOptions both = white;
+  both.correlated_position_std_horizontal_m = 2.1;
+  both.correlation_time_horizontal_s = 1800.0;
+  both.correlated_position_std_vertical_m = 4.0;
+  both.correlation_time_vertical_s = 1800.0;
+  std::vector<Eigen::Vector3d> correlated;
+  const std::vector<Eigen::Vector3d> alone = GnssErrors(white, 3, 500);
+  const std::vector<Eigen::Vector3d> sum = GnssErrors(both, 3, 500, &correlated);
+  for (size_t k = 0; k < alone.size(); ++k) {
+    EXPECT_LT((sum[k] - correlated[k] - alone[k]).norm(), 1e-12) << k;
+  }
+  EXPECT_GT(correlated.back().head<2>().norm(), 0.0);
+}
+
 // ---------------------------------------------------------------------------------------
 // Options and the YAML loader
 // ---------------------------------------------------------------------------------------
@@ -398,6 +480,12 @@ TEST(SensorsTest, BadInputNamesFileLineAndKey) {
   EXPECT_NE(e.find("sensors.imu.accel.bias_mps2: expected a list of 3 numbers"), std::string::npos) << e;
   e = LoadError(head + "  imu:\n    enabled: true\n    accel:\n      scale_factor_error: [0, -1, 0]\n");
   EXPECT_NE(e.find("sensors.imu.accel.scale_factor_error[1]: must be > -1"), std::string::npos) << e;
+  e = LoadError(head + "  gnss:\n    enabled: true\n    correlated_position_std_horizontal_m: 2\n");
+  EXPECT_NE(e.find("sensors.gnss.correlation_time_horizontal_s: must be > 0 with correlated_position_std_horizontal_m"),
+            std::string::npos)
+      << e;
+  e = LoadError(head + "  gnss:\n    enabled: true\n    correlation_time_vertical_s: 0\n");
+  EXPECT_NE(e.find(":5:34: sensors.gnss.correlation_time_vertical_s: must be > 0"), std::string::npos) << e;
   e = LoadError(head + "  lidar: {}\n");
   EXPECT_NE(e.find("sensors.lidar: unknown key"), std::string::npos) << e;
 }
