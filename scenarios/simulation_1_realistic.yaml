@@ -12,9 +12,9 @@ name: simulation_1_realistic
 description: >-
   Square of side 20 m at 10 m altitude, minimum-jerk legs of 10 s from t = 5 s stopping at
   each corner, nose along the leg; 1.495 kg payload dropped at t = 25 s (7.495 -> 6.0 kg).
-  Realistic loop: typical digital servos, 20 ms of extra input delay, typical sensors
-  through the INS/GNSS EKF, and a design model 10-20 % wrong in inertia, rotor time
-  constant and linkage gains.
+  Realistic loop: typical digital servos, 20 ms of extra input delay, typical sensors with
+  a standalone GNSS receiver through the INS/GNSS EKF, and a design model 10-20 % wrong in
+  inertia, rotor time constant and linkage gains.
 duration_s: 50
 parameters: zhou2017_reconstructed
 simulation:
@@ -36,7 +36,11 @@ events:
 actuators:
   preset: typical_digital_servo   # params/actuators/typical_digital_servo.yaml (sources there)
 sensors:
-  preset: typical_small_helicopter  # params/sensors/typical_small_helicopter.yaml (sources there)
+  # A standalone u-blox M8-class receiver, its position error white plus correlated (2.5 m
+  # CEP in all, drifting about 0.5 m per axis over the flight); the RTK variant:
+  # simulation_1_realistic_rtk.yaml.  params/sensors/typical_small_helicopter_standalone.yaml
+  # (sources there).
+  preset: typical_small_helicopter_standalone
   seed: 1
 estimator:
   type: ekf                   # the controllers read the EKF estimate and the rotor-state observer

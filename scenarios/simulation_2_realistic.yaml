@@ -12,9 +12,9 @@ name: simulation_2_realistic
 description: >-
   Descending spiral of radius 5 m, 10 s per revolution, from 20 m altitude at 0.2 m/s,
   heading 0; wind gust of 9 m/s along each of the body x, y and z axes from t = 30 s.
-  Realistic loop: typical digital servos, 20 ms of extra input delay, typical sensors
-  through the INS/GNSS EKF, and a design model 10-20 % wrong in inertia, rotor time
-  constant and linkage gains.
+  Realistic loop: typical digital servos, 20 ms of extra input delay, typical sensors with
+  a standalone GNSS receiver through the INS/GNSS EKF, and a design model 10-20 % wrong in
+  inertia, rotor time constant and linkage gains.
 duration_s: 60
 parameters: zhou2017_reconstructed
 simulation:
@@ -42,7 +42,11 @@ wind:
 actuators:
   preset: typical_digital_servo   # params/actuators/typical_digital_servo.yaml (sources there)
 sensors:
-  preset: typical_small_helicopter  # params/sensors/typical_small_helicopter.yaml (sources there)
+  # A standalone u-blox M8-class receiver, its position error white plus correlated (2.5 m
+  # CEP in all, drifting about 0.5 m per axis over the flight); the RTK variant:
+  # simulation_2_realistic_rtk.yaml.  params/sensors/typical_small_helicopter_standalone.yaml
+  # (sources there).
+  preset: typical_small_helicopter_standalone
   seed: 2
 estimator:
   type: ekf                   # the controllers read the EKF estimate and the rotor-state observer

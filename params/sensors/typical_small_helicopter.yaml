@@ -1,7 +1,11 @@
 # Typical sensors of a small-helicopter autopilot: datasheet-class values of a MEMS IMU
 # (BMI088 / ICM-20689 class), a u-blox M8-class GNSS receiver, an MS5611-class barometer
-# and a magnetometer heading.  The source of every value is in the comment beside it;
-# "assumed" marks values a datasheet does not give.  Loaded with LoadSensorOptionsFile
+# and a magnetometer heading, every error white or a random walk: the models the INS/GNSS
+# EKF assumes (its consistency tests and the tuner's sensors_ekf margin fly it).  The GNSS
+# error as a real receiver's, correlated over minutes: the realistic scenarios fly
+# typical_small_helicopter_standalone.yaml, their RTK variants
+# typical_small_helicopter_rtk.yaml.  The source of every value is in the comment beside
+# it; "assumed" marks values a datasheet does not give.  Loaded with LoadSensorOptionsFile
 # (runtime/estimation/sensors.h); docs/estimator.md describes the models and the units.
 name: typical_small_helicopter
 description: >-

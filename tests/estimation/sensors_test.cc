@@ -9,10 +9,14 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "runtime/common/errors.h"
+#include "runtime/common/option_table.h"
+#include "runtime/io/data_directory.h"
 #include "runtime/scenario/sensor_files.h"
 #include "runtime/simulation/reference_trajectory.h"
 #include "tests/support/manoeuvre_truth.h"
@@ -447,6 +451,72 @@ TEST(SensorsTest, TypicalSetLoads) {
   EXPECT_DOUBLE_EQ(o.imu.accel_bias_mps2(2), 0.08);
   EXPECT_DOUBLE_EQ(o.gnss.latency_s, 0.11);
   EXPECT_DOUBLE_EQ(o.baro.bias_m, 2.0);
+}
+
+// The three suites differ in their receiver alone, and each receiver's white and correlated
+// parts add up to its data sheet's accuracy: u-blox NEO-M8 2.5 m CEP, ZED-F9P RTK
+// 0.01 m + 1 ppm CEP at 1 km (sigma per axis = CEP / 1.1774).
+TEST(SensorsTest, TheSensorPresetsDifferInTheirReceiverAlone) {
+  const SensorOptions white = LoadSensorOptionsFile(TypicalSensorSetPath());
+  const SensorOptions standalone =
+      LoadSensorOptionsFile(DataPath("params/sensors/typical_small_helicopter_standalone.yaml"));
+  const SensorOptions rtk = LoadSensorOptionsFile(DataPath("params/sensors/typical_small_helicopter_rtk.yaml"));
+  // Every option of the two suites as a file writes it, sections walked.
+  std::function<void(const OptionTable&, const void*, const void*, const std::string&)> expect_equal =
+      [&](const OptionTable& table, const void* a, const void* b, const std::string& key) {
+        for (const OptionField& f : table.fields()) {
+          if (f.kind() == OptionField::Kind::kSection) {
+            expect_equal(f.section(), f.Section(a), f.Section(b), key + "." + f.key());
+          } else if (f.kind() != OptionField::Kind::kCustom) {
+            EXPECT_EQ(FormatOptionValue(f, a), FormatOptionValue(f, b)) << key << "." << f.key();
+          }
+        }
+      };
+  for (const SensorOptions* o : {&standalone, &rtk}) {
+    SensorOptions same_receiver = *o;
+    same_receiver.gnss = white.gnss;
+    expect_equal(SensorOptionTable(), &same_receiver, &white, "sensors");
+  }
+  EXPECT_FALSE(white.gnss.correlated());
+  const GnssOptions& m8 = standalone.gnss;
+  EXPECT_NEAR(std::hypot(m8.position_std_horizontal_m, m8.correlated_position_std_horizontal_m), 2.5 / 1.1774, 0.01);
+  EXPECT_EQ(m8.rate_hz, white.gnss.rate_hz);
+  EXPECT_EQ(m8.velocity_std_horizontal_mps, white.gnss.velocity_std_horizontal_mps);
+  const GnssOptions& f9p = rtk.gnss;
+  EXPECT_NEAR(std::hypot(f9p.position_std_horizontal_m, f9p.correlated_position_std_horizontal_m), 0.011 / 1.1774,
+              0.0005);
+  EXPECT_GT(m8.correlation_time_horizontal_s, 0.0);
+  EXPECT_GT(f9p.correlation_time_horizontal_s, 0.0);
+}
+
+// The RTK variants of the realistic scenarios are the realistic scenarios with the RTK
+// receiver: their YAML differs in the name, the comments, the description and the preset.
+TEST(SensorsTest, TheRtkScenariosDifferFromTheRealisticOnesInTheirReceiverAlone) {
+  auto settings = [](const std::string& file) {
+    std::istringstream in(testing::ReadText(DataPath("scenarios/" + file)));
+    std::string line, kept;
+    bool description = false;
+    while (std::getline(in, line)) {
+      const size_t first = line.find_first_not_of(' ');
+      if (first == std::string::npos || line[first] == '#') continue;
+      if (line.rfind("description:", 0) == 0) description = true;
+      if (description && (line.rfind("description:", 0) == 0 || line[0] == ' ')) continue;
+      description = false;
+      if (line.rfind("name:", 0) == 0 || line.find("preset: typical_small_helicopter") != std::string::npos) continue;
+      kept += line.substr(0, line.find(" #")) + "\n";
+    }
+    return kept;
+  };
+  for (const char* n : {"1", "2"}) {
+    const std::string base = std::string("simulation_") + n + "_realistic";
+    EXPECT_EQ(settings(base + ".yaml"), settings(base + "_rtk.yaml")) << base;
+    EXPECT_NE(
+        testing::ReadText(DataPath("scenarios/" + base + "_rtk.yaml")).find("preset: typical_small_helicopter_rtk"),
+        std::string::npos);
+    EXPECT_NE(
+        testing::ReadText(DataPath("scenarios/" + base + ".yaml")).find("preset: typical_small_helicopter_standalone"),
+        std::string::npos);
+  }
 }
 
 // The InputError message of loading `text` as a `sensors:` node.

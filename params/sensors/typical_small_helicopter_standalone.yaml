@@ -1,0 +1,88 @@
+# Typical sensors of a small-helicopter autopilot with its GNSS error as a standalone
+# receiver's is: the suite of typical_small_helicopter.yaml (everything but the GNSS
+# position error equal, tests/estimation/sensors_test.cc holds them together) whose u-blox
+# M8-class receiver (no corrections) errs by white noise plus a correlated part, the two
+# together the data sheet's accuracy.  The realistic scenarios fly it; with an RTK receiver:
+# typical_small_helicopter_rtk.yaml.  The source of every value is in the comment beside
+# it; "assumed" marks values a datasheet does not give.  Loaded with LoadSensorOptionsFile
+# (runtime/estimation/sensors.h); docs/estimator.md describes the models and the units.
+name: typical_small_helicopter_standalone
+description: >-
+  MEMS IMU at 100 Hz, standalone u-blox M8-class GNSS at 5 Hz with 0.11 s latency (white
+  plus correlated position error, 2.5 m CEP in all), MS5611-class barometer at 50 Hz,
+  magnetometer heading at 10 Hz.
+sensors:
+  seed: 1
+  imu:
+    enabled: true
+    # Rate of the samples the estimator receives: PX4's EKF2 predicts at 100 Hz from
+    # the IMU's kHz output integrated over 10 ms (EKF2_PREDICT_US = 10000); the paper's
+    # 0.01 s control period.
+    rate_hz: 100
+    gyro:
+      # BMI088 data sheet: rate noise density 0.014 deg/s/sqrt(Hz) = 2.44e-4 rad/s/sqrt(Hz).
+      noise_density_rad_s_sqrt_hz: 2.44e-4
+      # Residual after the at-rest gyro calibration autopilots run at power-up, about
+      # 0.1 deg/s (the uncalibrated zero-rate offset is +-1 deg/s in the BMI088 data sheet).
+      bias_rad_s: [0.0017, -0.0012, 0.0009]
+      # Assumed: ten times Kalibr's ADIS16448 example (4.0e-6 rad/s^2/sqrt(Hz),
+      # github.com/ethz-asl/kalibr/wiki/yaml-formats) for a consumer MEMS part.
+      bias_random_walk_rad_s2_sqrt_hz: 4.0e-5
+      # Assumed: 0.1-0.3 % residual sensitivity error after calibration.
+      scale_factor_error: [0.002, -0.003, 0.001]
+    accel:
+      # BMI088 data sheet class: about 175 ug/sqrt(Hz) = 1.72e-3 m/s^2/sqrt(Hz)
+      # (ICM-20689: 100 ug/sqrt(Hz)).
+      noise_density_mps2_sqrt_hz: 1.72e-3
+      # Residual after a six-position calibration, a fraction of the +-20 mg (0.2 m/s^2)
+      # zero-g offset of the BMI088 data sheet.
+      bias_mps2: [0.05, -0.04, 0.08]
+      # Assumed: ten times Kalibr's ADIS16448 example (2.0e-4 m/s^3/sqrt(Hz)).
+      bias_random_walk_mps3_sqrt_hz: 2.0e-3
+      # Assumed: 0.1-0.3 % residual sensitivity error after calibration.
+      scale_factor_error: [-0.002, 0.001, 0.003]
+  gnss:
+    enabled: true
+    # u-blox NEO-M8 data sheet: up to 10 Hz with two constellations; 5 Hz is the rate
+    # autopilots commonly configure for M8 receivers.
+    rate_hz: 5
+    # PX4 EKF2_GPS_DELAY default, 110 ms (delivered at the first sample at or after it).
+    latency_s: 0.11
+    # Position error = white + correlated (Gauss-Markov) part, whose sum is the data sheet's
+    # accuracy: u-blox NEO-M8 data sheet, 2.5 m CEP horizontal (GPS + GLONASS), a total
+    # sigma per axis of CEP / 1.1774 = 2.12 m = hypot(0.3, 2.1); vertical assumed about
+    # twice the horizontal (the usual GNSS geometry), 4.0 m = hypot(0.6, 3.95).
+    # Assumed: 0.3 m white, the code noise and fast multipath a carrier-smoothed fix leaves
+    # from fix to fix; vertical twice.
+    position_std_horizontal_m: 0.3
+    position_std_vertical_m: 0.6
+    # The rest is correlated: the ionosphere, troposphere, orbit and clock residuals of an
+    # uncorrected fix, which change over tens of minutes (the first-order Gauss-Markov form
+    # of Rankin, IEEE PLANS 1994).  Assumed: a correlation time of 30 min.  From 0 at the
+    # first fix (the local origin): over a 50 s flight it drifts by about 0.5 m per axis.
+    correlated_position_std_horizontal_m: 2.1
+    correlation_time_horizontal_s: 1800
+    correlated_position_std_vertical_m: 3.95
+    correlation_time_vertical_s: 1800
+    # u-blox NEO-M8 data sheet: velocity accuracy 0.05 m/s (50 %); sigma = 0.05 / 0.6745.
+    velocity_std_horizontal_mps: 0.07
+    # Assumed: vertical velocity about 1.5 times the horizontal.
+    velocity_std_vertical_mps: 0.1
+  baro:
+    enabled: true
+    # MS5611 data sheet: 9.04 ms per conversion at OSR 4096, pressure and temperature
+    # alternately: about 50 Hz.
+    rate_hz: 50
+    # MS5611 data sheet: RMS resolution 0.012 mbar at OSR 4096, about 0.1 m near sea level.
+    noise_std_m: 0.1
+    # Within the MS5611's +-1.5 mbar (about +-12 m) absolute accuracy; an altimeter zeroed
+    # at take-off keeps metres of offset from the GNSS altitude.
+    bias_m: 2.0
+  heading:
+    enabled: true
+    # Assumed: 10 Hz, a magnetometer (HMC5883L: up to 75 Hz) filtered to heading.
+    rate_hz: 10
+    # HMC5883L data sheet: "1 to 2 degree compass heading accuracy"; 1.7 deg.
+    noise_std_rad: 0.03
+    # Assumed: 0.6 deg residual declination and installation error.
+    bias_rad: 0.01
