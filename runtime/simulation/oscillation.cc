@@ -186,8 +186,9 @@ OscillationFigures OscillationAnalyzer::Analyze(const double* samples, int n, do
   OscillationFigures f;
   f.frequency_hz = frequency_hz;
   f.damping_ratio = sigma / std::hypot(sigma, omega);
-  // A swing is the envelope at its lag times (1 + the decay over a half period).
-  f.variance_share = std::clamp(std::exp(log_envelope) / (1.0 + std::exp(-sigma * M_PI / omega)), 0.0, 1.0);
+  // A swing spans the envelope a quarter period before and after its middle lag:
+  // E(tau) (exp(x) + exp(-x)), x = sigma pi / (2 omega).
+  f.variance_share = std::clamp(std::exp(log_envelope) / (2.0 * std::cosh(sigma * M_PI / (2.0 * omega))), 0.0, 1.0);
   f.amplitude = std::min(std::sqrt(2.0 * variance * f.variance_share), 0.5 * (high - low));
   f.swings = swings;
   const OscillationCriterion& c = criterion_;
