@@ -9,10 +9,14 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "runtime/common/errors.h"
+#include "runtime/common/option_table.h"
+#include "runtime/io/data_directory.h"
 #include "runtime/scenario/sensor_files.h"
 #include "runtime/simulation/reference_trajectory.h"
 #include "tests/support/manoeuvre_truth.h"
@@ -353,6 +357,88 @@ TEST(SensorsTest, LogColumnsNameTheMeasuredSignals) {
   EXPECT_EQ(values[14], SpecificForce(first.x, first.x_dot, kGravity)(0));
 }
 
+// GNSS fixes at 5 Hz of a receiver at rest at the origin, `fixes` of them: the position errors.
+std::vector<Eigen::Vector3d> GnssErrors(const GnssOptions& gnss, std::uint32_t seed, int fixes,
+                                        std::vector<Eigen::Vector3d>* correlated = nullptr) {
+  SensorOptions o;
+  o.seed = seed;
+  o.gnss = gnss;
+  o.gnss.enabled = true;
+  o.gnss.rate_hz = 5.0;
+  SensorSuite suite(o, kGravity);
+  const StateVector rest = StateVector::Zero();
+  std::vector<Eigen::Vector3d> errors;
+  std::vector<Measurement> out;
+  for (int k = 0; k < fixes; ++k) {
+    out.clear();
+    suite.Sample(0.2 * k, rest, rest, &out);
+    errors.push_back(std::get<GnssMeasurement>(out.at(0)).position_ned_m);
+    if (correlated != nullptr) correlated->push_back(suite.gnss_correlated_error_m());
+  }
+  return errors;
+}
+
+// The correlated GNSS error is a first-order Gauss-Markov process from 0 at the first fix:
+// over 1000 seeded receivers its variance at t is sigma^2 (1 - exp(-2 t / tau)) (standard error
+// of a variance from 1000 samples: 4.5 %), and over one receiver's 20 000 s (1000 tau) its
+// autocorrelation at lag L is exp(-L / tau) and its variance sigma^2.
+TEST(SensorsTest, GnssCorrelatedErrorIsAGaussMarkovProcess) {
+  GnssOptions gnss;
+  gnss.correlated_position_std_horizontal_m = 2.0;
+  gnss.correlation_time_horizontal_s = 20.0;
+  gnss.correlated_position_std_vertical_m = 3.0;
+  gnss.correlation_time_vertical_s = 50.0;
+  const std::vector<int> at = {10, 50, 200};  // fixes: 2, 10 and 40 s
+  std::vector<std::vector<double>> north(at.size()), down(at.size());
+  for (int k = 0; k < 1000; ++k) {
+    const std::vector<Eigen::Vector3d> e = GnssErrors(gnss, 5000 + k, at.back() + 1);
+    EXPECT_EQ(e[0], Eigen::Vector3d::Zero());  // the first fix sets the origin
+    for (size_t i = 0; i < at.size(); ++i) {
+      north[i].push_back(e[at[i]](0));
+      down[i].push_back(e[at[i]](2));
+    }
+  }
+  for (size_t i = 0; i < at.size(); ++i) {
+    const double t = 0.2 * at[i];
+    const double n = StdDev(north[i]), d = StdDev(down[i]);
+    EXPECT_NEAR(n * n / (4.0 * (1.0 - std::exp(-2.0 * t / 20.0))), 1.0, 0.15) << "t = " << t;
+    EXPECT_NEAR(d * d / (9.0 * (1.0 - std::exp(-2.0 * t / 50.0))), 1.0, 0.15) << "t = " << t;
+  }
+
+  const std::vector<Eigen::Vector3d> e = GnssErrors(gnss, 7, 100001);
+  std::vector<double> east;
+  for (size_t k = 500; k < e.size(); ++k) east.push_back(e[k](1));  // stationary after 5 tau
+  const double mean = Mean(east), variance = StdDev(east) * StdDev(east);
+  EXPECT_NEAR(variance / 4.0, 1.0, 0.1);
+  for (const int lag : {25, 100, 200}) {  // 5, 20 and 40 s
+    double sum = 0.0;
+    for (size_t k = 0; k + lag < east.size(); ++k) sum += (east[k] - mean) * (east[k + lag] - mean);
+    const double rho = sum / (east.size() - lag) / variance;
+    const double tau = -0.2 * lag / std::log(rho);
+    EXPECT_NEAR(tau / 20.0, 1.0, 0.1) << "lag " << 0.2 * lag << " s: rho " << rho;
+  }
+}
+
+// White and correlated parts add, each from its own stream: a fix less its correlated part is
+// the fix of the white model alone (to rounding).
+TEST(SensorsTest, GnssWhiteAndCorrelatedPartsAreIndependent) {
+  GnssOptions white;
+  white.position_std_horizontal_m = 0.3;
+  white.position_std_vertical_m = 0.6;
+  GnssOptions both = white;
+  both.correlated_position_std_horizontal_m = 2.1;
+  both.correlation_time_horizontal_s = 1800.0;
+  both.correlated_position_std_vertical_m = 4.0;
+  both.correlation_time_vertical_s = 1800.0;
+  std::vector<Eigen::Vector3d> correlated;
+  const std::vector<Eigen::Vector3d> alone = GnssErrors(white, 3, 500);
+  const std::vector<Eigen::Vector3d> sum = GnssErrors(both, 3, 500, &correlated);
+  for (size_t k = 0; k < alone.size(); ++k) {
+    EXPECT_LT((sum[k] - correlated[k] - alone[k]).norm(), 1e-12) << k;
+  }
+  EXPECT_GT(correlated.back().head<2>().norm(), 0.0);
+}
+
 // ---------------------------------------------------------------------------------------
 // Options and the YAML loader
 // ---------------------------------------------------------------------------------------
@@ -365,6 +451,72 @@ TEST(SensorsTest, TypicalSetLoads) {
   EXPECT_DOUBLE_EQ(o.imu.accel_bias_mps2(2), 0.08);
   EXPECT_DOUBLE_EQ(o.gnss.latency_s, 0.11);
   EXPECT_DOUBLE_EQ(o.baro.bias_m, 2.0);
+}
+
+// The three suites differ in their receiver alone, and each receiver's white and correlated
+// parts add up to its data sheet's accuracy: u-blox NEO-M8 2.5 m CEP, ZED-F9P RTK
+// 0.01 m + 1 ppm CEP at 1 km (sigma per axis = CEP / 1.1774).
+TEST(SensorsTest, TheSensorPresetsDifferInTheirReceiverAlone) {
+  const SensorOptions white = LoadSensorOptionsFile(TypicalSensorSetPath());
+  const SensorOptions standalone =
+      LoadSensorOptionsFile(DataPath("params/sensors/typical_small_helicopter_standalone.yaml"));
+  const SensorOptions rtk = LoadSensorOptionsFile(DataPath("params/sensors/typical_small_helicopter_rtk.yaml"));
+  // Every option of the two suites as a file writes it, sections walked.
+  std::function<void(const OptionTable&, const void*, const void*, const std::string&)> expect_equal =
+      [&](const OptionTable& table, const void* a, const void* b, const std::string& key) {
+        for (const OptionField& f : table.fields()) {
+          if (f.kind() == OptionField::Kind::kSection) {
+            expect_equal(f.section(), f.Section(a), f.Section(b), key + "." + f.key());
+          } else if (f.kind() != OptionField::Kind::kCustom) {
+            EXPECT_EQ(FormatOptionValue(f, a), FormatOptionValue(f, b)) << key << "." << f.key();
+          }
+        }
+      };
+  for (const SensorOptions* o : {&standalone, &rtk}) {
+    SensorOptions same_receiver = *o;
+    same_receiver.gnss = white.gnss;
+    expect_equal(SensorOptionTable(), &same_receiver, &white, "sensors");
+  }
+  EXPECT_FALSE(white.gnss.correlated());
+  const GnssOptions& m8 = standalone.gnss;
+  EXPECT_NEAR(std::hypot(m8.position_std_horizontal_m, m8.correlated_position_std_horizontal_m), 2.5 / 1.1774, 0.01);
+  EXPECT_EQ(m8.rate_hz, white.gnss.rate_hz);
+  EXPECT_EQ(m8.velocity_std_horizontal_mps, white.gnss.velocity_std_horizontal_mps);
+  const GnssOptions& f9p = rtk.gnss;
+  EXPECT_NEAR(std::hypot(f9p.position_std_horizontal_m, f9p.correlated_position_std_horizontal_m), 0.011 / 1.1774,
+              0.0005);
+  EXPECT_GT(m8.correlation_time_horizontal_s, 0.0);
+  EXPECT_GT(f9p.correlation_time_horizontal_s, 0.0);
+}
+
+// The RTK variants of the realistic scenarios are the realistic scenarios with the RTK
+// receiver: their YAML differs in the name, the comments, the description and the preset.
+TEST(SensorsTest, TheRtkScenariosDifferFromTheRealisticOnesInTheirReceiverAlone) {
+  auto settings = [](const std::string& file) {
+    std::istringstream in(testing::ReadText(DataPath("scenarios/" + file)));
+    std::string line, kept;
+    bool description = false;
+    while (std::getline(in, line)) {
+      const size_t first = line.find_first_not_of(' ');
+      if (first == std::string::npos || line[first] == '#') continue;
+      if (line.rfind("description:", 0) == 0) description = true;
+      if (description && (line.rfind("description:", 0) == 0 || line[0] == ' ')) continue;
+      description = false;
+      if (line.rfind("name:", 0) == 0 || line.find("preset: typical_small_helicopter") != std::string::npos) continue;
+      kept += line.substr(0, line.find(" #")) + "\n";
+    }
+    return kept;
+  };
+  for (const char* n : {"1", "2"}) {
+    const std::string base = std::string("simulation_") + n + "_realistic";
+    EXPECT_EQ(settings(base + ".yaml"), settings(base + "_rtk.yaml")) << base;
+    EXPECT_NE(
+        testing::ReadText(DataPath("scenarios/" + base + "_rtk.yaml")).find("preset: typical_small_helicopter_rtk"),
+        std::string::npos);
+    EXPECT_NE(
+        testing::ReadText(DataPath("scenarios/" + base + ".yaml")).find("preset: typical_small_helicopter_standalone"),
+        std::string::npos);
+  }
 }
 
 // The InputError message of loading `text` as a `sensors:` node.
@@ -398,6 +550,12 @@ TEST(SensorsTest, BadInputNamesFileLineAndKey) {
   EXPECT_NE(e.find("sensors.imu.accel.bias_mps2: expected a list of 3 numbers"), std::string::npos) << e;
   e = LoadError(head + "  imu:\n    enabled: true\n    accel:\n      scale_factor_error: [0, -1, 0]\n");
   EXPECT_NE(e.find("sensors.imu.accel.scale_factor_error[1]: must be > -1"), std::string::npos) << e;
+  e = LoadError(head + "  gnss:\n    enabled: true\n    correlated_position_std_horizontal_m: 2\n");
+  EXPECT_NE(e.find("sensors.gnss.correlation_time_horizontal_s: must be > 0 with correlated_position_std_horizontal_m"),
+            std::string::npos)
+      << e;
+  e = LoadError(head + "  gnss:\n    enabled: true\n    correlation_time_vertical_s: 0\n");
+  EXPECT_NE(e.find(":5:34: sensors.gnss.correlation_time_vertical_s: must be > 0"), std::string::npos) << e;
   e = LoadError(head + "  lidar: {}\n");
   EXPECT_NE(e.find("sensors.lidar: unknown key"), std::string::npos) << e;
 }
