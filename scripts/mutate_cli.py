@@ -44,6 +44,15 @@ def sha(path):
         return hashlib.sha256(f.read()).hexdigest()
 
 
+def is_value_position(text, start, kind):
+    """Whether a number at `start` is a whole value: after a key, a list's bracket or comma."""
+    line_start = text.rfind("\n", 0, start) + 1
+    before = text[line_start:start]
+    if kind == "yaml" and "#" in before:
+        return False
+    return re.search(r"(:\s*|\[\s*|,\s*|^\s*-\s+)$", before) is not None
+
+
 def mutate_text(text, rng, kind):
     """A random mutant of a text file; returns (mutant, invalid_by_construction)."""
     lines = text.split("\n")
@@ -66,8 +75,11 @@ def mutate_text(text, rng, kind):
         if kind == "json" and value in ("nan", ".inf"):
             value = "1e400"
         return text[: m.start()] + value + text[m.end():], False
-    if op == 5 and numbers:  # a NUL inside a value
-        m = rng.choice(numbers)
+    # A NUL is invalid only inside a value: not in a comment, nor inside a plain or quoted
+    # string where the quotes and the backslash are literal characters.
+    values = [m for m in numbers if is_value_position(text, m.start(), kind)]
+    if op == 5 and values:  # a NUL inside a value
+        m = rng.choice(values)
         if kind == "json":
             return text[: m.start()] + '"' + m.group(0) + '\\u0000"' + text[m.end():], True
         return text[: m.start()] + '"' + m.group(0) + '\\0e-5"' + text[m.end():], True
@@ -127,7 +139,7 @@ def copy_scenario_tree(work):
     with open(path) as f:
         text = f.read()
     text = text.replace("preset: typical_digital_servo", "preset: ../params/actuators/typical_digital_servo.yaml")
-    text = text.replace("preset: typical_small_helicopter", "file: ../params/sensors/typical_small_helicopter.yaml")
+    text = re.sub(r"preset: (typical_small_helicopter\w*)", r"file: ../params/sensors/\1.yaml", text)
     with open(path, "w") as f:
         f.write(text)
 
@@ -159,8 +171,8 @@ def surfaces(heli):
                 "scenarios/gains/pid.yaml", "yaml", ["scenarios/hover.yaml", "scenarios/gains/pid.yaml"], ["out.json"]),
         Surface("sensor_preset", copy_scenario_tree,
                 ["sim", "scenarios/simulation_1_realistic.yaml", "--summary", "out.json", "--set", "duration_s=6"],
-                "params/sensors/typical_small_helicopter.yaml", "yaml",
-                ["params/sensors/typical_small_helicopter.yaml"], ["out.json"]),
+                "params/sensors/typical_small_helicopter_standalone.yaml", "yaml",
+                ["params/sensors/typical_small_helicopter_standalone.yaml"], ["out.json"]),
         Surface("actuator_preset", copy_scenario_tree,
                 ["sim", "scenarios/simulation_1_realistic.yaml", "--summary", "out.json", "--set", "duration_s=6"],
                 "params/actuators/typical_digital_servo.yaml", "yaml",
