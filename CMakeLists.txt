@@ -72,6 +72,7 @@ if(HELI_BUILD_TESTS)
 endif()
 
 add_subdirectory(derivation)
+add_subdirectory(flight)
 add_subdirectory(runtime)
 add_subdirectory(identification)
 add_subdirectory(apps/heli)

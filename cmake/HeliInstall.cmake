@@ -1,5 +1,5 @@
 # `cmake --install build [--prefix DIR]` installs the libraries, their headers (one include
-# root, include/heli/: runtime/, identification/, generated/), the shipped data
+# root, include/heli/: flight/, runtime/, identification/, generated/), the shipped data
 # (share/heli/: parameter sets, mapping files, report scripts), the `heli` executable, and
 # an exported CMake package:
 #
@@ -17,7 +17,7 @@ install(TARGETS heli_generated ${HELI_EXPORTED_LIBRARIES} heli_identification EX
 install(TARGETS heli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # yaml_input.h is the runtime's own YAML reading (yaml-cpp is a private dependency).
-foreach(layer runtime identification)
+foreach(layer flight runtime identification)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/heli/${layer}
     FILES_MATCHING PATTERN "*.h" PATTERN "yaml_input.h" EXCLUDE PATTERN "mappings" EXCLUDE PATTERN "report" EXCLUDE)
 endforeach()

@@ -23,29 +23,33 @@ BacksteppingController::DerivativeReport BacksteppingController::Derivatives(con
 
 BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(const ControllerSnapshot& s,
                                                                                 const Evaluation& e) const {
+  const Laws& laws = laws_;
+  const BacksteppingStateLayout& layout = laws.layout();
+  flight::Status status = flight::Status::kOk;
   InternalVector z_dot;
-  InternalRates(e, s.state, s.internal, s.applied_input, &z_dot);
+  laws.InternalRates(e, s.state, s.internal, s.applied_input, &z_dot, &status);
+  ThrowIfFailed(status, name());
   DerivativeReport d;
   d.value << e.alpha_v, e.alpha_r, e.alpha_psi;
-  d.filter << FilteredVector(s.internal);
-  if (settings_.networks != NetworkKind::kLeastParameter) {
+  d.filter << laws.FilteredVector(s.internal);
+  if (settings().networks != NetworkKind::kLeastParameter) {
     // The generated analytic derivatives and Jacobians are those of the least-parameter laws.
     d.analytic.setConstant(Nan());
     d.model.setConstant(Nan());
     d.exact.setConstant(Nan());
     return d;
   }
-  const Measured m = MeasuredVector(s.state, s.reference);
-  const Reference ref = ReferenceVector(s.reference);
-  const Adaptive adapt = AdaptiveVector(s.internal);
-  const ControllerParameterVector& k = settings_.parameters;
-  const Adaptive adaptation_rate = z_dot.head<kNumAdaptive>();
+  const Laws::Measured m = Laws::MeasuredVector(s.state, s.reference);
+  const Laws::ReferenceVector ref = Laws::ReferenceArguments(s.reference);
+  const Laws::Adaptive adapt = laws.AdaptiveVector(s.internal);
+  const ControllerParameterVector& k = settings().parameters;
+  const Laws::Adaptive adaptation_rate = z_dot.head<Laws::kNumAdaptive>();
 
   // Analytic, along the design model, with the rate derivatives the control asks for.
-  const Filtered filtered = FilteredVector(s.internal);
+  const Laws::Filtered filtered = laws.FilteredVector(s.internal);
   // d/dt of the filter's alpha_V_dot estimate.
-  const Eigen::Vector2d signal_dot(z_dot(layout_.filter_derivative(bs::filtered::kAlphaVDotFilteredNorth)),
-                                   z_dot(layout_.filter_derivative(bs::filtered::kAlphaVDotFilteredEast)));
+  const Eigen::Vector2d signal_dot(z_dot(layout.filter_derivative(bs::filtered::kAlphaVDotFilteredNorth)),
+                                   z_dot(layout.filter_derivative(bs::filtered::kAlphaVDotFilteredEast)));
   Eigen::Vector2d alpha_v_dot, alpha_v_ddot, alpha_r_dot;
   double alpha_psi_dot = 0.0;
   bs::DesignModelDerivatives<double>(m, ref, adapt, filtered, Eigen::Vector2d::Zero(), e.omega_dot, k, &alpha_v_dot,
@@ -53,9 +57,9 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   // alpha_R is built on the alpha_V_dot the laws used: the filter's estimate (whose
   // derivative is the filter's), or the analytic or the model's alpha_V_dot (whose
   // derivative is taken through the design model).
-  const bool analytic = settings_.derivatives == DerivativeSource::kAnalytic;
-  const bool model = settings_.derivatives == DerivativeSource::kModel;
-  Filtered used = filtered;
+  const bool analytic = settings().derivatives == DerivativeSource::kAnalytic;
+  const bool model = settings().derivatives == DerivativeSource::kModel;
+  Laws::Filtered used = filtered;
   const Eigen::Vector2d* used_signal_dot = &signal_dot;
   if (analytic || model) {
     used.head<2>() = analytic ? alpha_v_dot : Eigen::Vector2d(e.model_derivatives.head<2>());
@@ -70,19 +74,21 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   // trajectory; with the model source, alpha_R's alpha_V_dot signal differentiated along
   // the true trajectory too.
   const Eigen::Vector2d true_alpha_v_ddot =
-      model ? ModelAlphaVDdot(s.state, s.state_derivative, s.reference, BeliefFrom(s.internal), filtered,
-                              s.applied_input, adaptation_rate)
+      model ? laws.ModelAlphaVDdot(s.state, s.state_derivative, s.reference, laws.BeliefFrom(s.internal), filtered,
+                                   s.applied_input, adaptation_rate, &status)
             : Eigen::Vector2d::Zero();
   if (model) used_signal_dot = &true_alpha_v_ddot;
 
   d.model = model ? e.model_derivatives
-                  : AlongArguments(m, ref, adapt, used,
-                                   ArgumentRates(ModelStateDerivative(s.state, BeliefFrom(s.internal), s.applied_input),
-                                                 s.reference, adaptation_rate),
-                                   used_signal_dot);
-  d.exact = AlongArguments(m, ref, adapt, used, ArgumentRates(s.state_derivative, s.reference, adaptation_rate),
-                           used_signal_dot);
-
+                  : laws.AlongArguments(
+                        m, ref, adapt, used,
+                        Laws::ArgumentRates(
+                            laws.ModelStateDerivative(s.state, laws.BeliefFrom(s.internal), s.applied_input, &status),
+                            s.reference, adaptation_rate),
+                        used_signal_dot);
+  d.exact = laws.AlongArguments(m, ref, adapt, used,
+                                Laws::ArgumentRates(s.state_derivative, s.reference, adaptation_rate), used_signal_dot);
+  ThrowIfFailed(status, name());
   return d;
 }
 
@@ -91,26 +97,30 @@ void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* 
   const bool naming = row->naming();
   const Evaluation e = naming ? Evaluation{} : Evaluate(s.state, s.internal, s.reference);
   const DerivativeReport d = naming ? DerivativeReport{} : DerivativesFor(s, e);
+  const Laws& laws = laws_;
+  const BacksteppingStateLayout& layout = laws.layout();
   auto internal = [&](int i) { return naming ? 0.0 : s.internal(i); };
   row->Add("thrust_command", "N", e.thrust);
   row->Add("thrust_demand", "N", e.thrust_demand);
-  row->Add("mass_estimate", "kg", internal(layout_.mass_estimate()));
-  row->Add("heave_bias", "N", naming ? 0.0 : AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias));
+  row->Add("mass_estimate", "kg", internal(layout.mass_estimate()));
+  row->Add("heave_bias", "N", naming ? 0.0 : laws.AdaptiveVector(s.internal)(bs::adaptive::kHeaveBias));
   // The force-balance estimator's excitation measure and whether the mass adapts (the
   // Lyapunov law always adapts).
-  const ForceBalanceEstimator::Rates mass_rates = naming || !force_balance()
-                                                      ? ForceBalanceEstimator::Rates{}
-                                                      : ForceBalanceStepAt(s.state, s.internal, s.applied_input).rates;
+  flight::Status status = flight::Status::kOk;
+  const ForceBalanceEstimator::Rates mass_rates =
+      naming || !laws.force_balance() ? ForceBalanceEstimator::Rates{}
+                                      : laws.ForceBalanceStepAt(s.state, s.internal, s.applied_input, &status).rates;
+  ThrowIfFailed(status, name());
   row->Add("mass_excitation", "1", mass_rates.excitation);
-  row->Add("vertical_wind_estimate", "m/s", naming ? 0.0 : BeliefFrom(s.internal).vertical_wind_mps);
-  row->Add("mass_adapting", "1", force_balance() ? (mass_rates.adapting ? 1.0 : 0.0) : 1.0);
-  const bool least = settings_.networks == NetworkKind::kLeastParameter;
+  row->Add("vertical_wind_estimate", "m/s", naming ? 0.0 : laws.BeliefFrom(s.internal).vertical_wind_mps);
+  row->Add("mass_adapting", "1", laws.force_balance() ? (mass_rates.adapting ? 1.0 : 0.0) : 1.0);
+  const bool least = settings().networks == NetworkKind::kLeastParameter;
   for (int i = 0; i < bs::kNumNetworks; ++i) {
     double value = 0.0;
     if (least) {
-      value = internal(layout_.gamma_hat(i));
+      value = internal(layout.gamma_hat(i));
     } else if (!naming) {
-      const StateBlock weights = layout_.weights(i);
+      const StateBlock weights = layout.weights(i);
       double norm2 = 0.0;
       for (int j = 0; j < weights.size; ++j) norm2 += std::pow(s.internal(weights.offset + j), 2);
       value = std::sqrt(norm2);

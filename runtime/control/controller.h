@@ -4,24 +4,34 @@
 // measured state (full state feedback) and the reference, and the simulator holds them
 // (zero-order hold, after saturation) until the next sample.  Controllers with internal
 // dynamics (integrators, command filters, adaptive parameters) declare them as internal
-// states z, and the simulator integrates dz/dt = InternalDerivative(...) with the plant,
-// in the same Runge-Kutta stages, with the inputs held.
+// states z.  In the ideal loop (the controller reads the true state) the simulator
+// integrates dz/dt = InternalDerivative(...) with the plant, in the same Runge-Kutta
+// stages, with the inputs held; when the controller reads an estimate, or flies its float
+// build, the simulator flies it as the flight computer does, through MakeSampled
+// (flight/controller_step.h).
+//
+// The shipped controllers are the flight library's laws (flight/pid.h,
+// flight/backstepping.h) behind this interface, which adds what only the ground needs:
+// names as strings, the log columns, exceptions for the flight library's status codes.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "flight/controller.h"
+#include "flight/controller_types.h"
+#include "flight/sampled_controller.h"
 #include "runtime/common/log_row.h"
+#include "runtime/control/controller_types.h"
 #include "runtime/control/reference_sample.h"
 #include "runtime/model/plant_types.h"
 
 namespace heli {
 
-// Largest number of internal states a controller may have (fixed-capacity vectors keep
-// the simulation free of heap allocation).
-inline constexpr int kMaxControllerStates = 96;
-using InternalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxControllerStates, 1>;
+using flight::kMaxControllerStates;
+using InternalVector = flight::InternalState<double>;
 
 // What the controller sees when it reports its internals for the log.
 struct ControllerSnapshot {
@@ -57,6 +67,13 @@ class Controller {
     z_dot->setZero(num_internal_states());
   }
 
+  // The controller as the flight computer runs it, in `precision`: sampled, its internal
+  // states advanced over each period by the flight library.  Null (the default) when the
+  // controller has no flight-library build in that precision: the simulator then
+  // integrates this interface's InternalDerivative with the plant, the estimate held.
+  virtual std::unique_ptr<flight::SampledController> MakeSampled(const flight::StepOptions& options,
+                                                                 Precision precision) const;
+
   // The controller's log columns, after the simulator's: each statement names a column
   // and gives its value at `snapshot`, so names and values cannot drift apart.  When
   // row->naming(), `snapshot` is a default one and only the names and units count (an
@@ -71,5 +88,21 @@ class Controller {
     return columns;
   }
 };
+
+// Throws NumericalError "<controller>: <what the status means>" for a failed status of the
+// flight library (a controller's laws, a step).
+void ThrowIfFailed(flight::Status status, const std::string& controller);
+
+// The laws of a flight-library controller in `precision`, owned by a SampledController:
+// the usual MakeSampled of the shipped controllers (`Laws` is a class template such as
+// flight::Pid, built from `config...`).
+template <template <class> class Laws, class... Config>
+std::unique_ptr<flight::SampledController> MakeSampledLaws(const flight::StepOptions& options, Precision precision,
+                                                           const Config&... config) {
+  if (precision == Precision::kFloat) {
+    return std::make_unique<flight::SampledControllerOf<Laws<float>>>(options, config...);
+  }
+  return std::make_unique<flight::SampledControllerOf<Laws<double>>>(options, config...);
+}
 
 }  // namespace heli

@@ -6,6 +6,7 @@ namespace {
 constexpr DerivativeSource kDerivativeSources[] = {DerivativeSource::kFilter, DerivativeSource::kAnalytic,
                                                    DerivativeSource::kModel};
 constexpr MassEstimator kMassEstimators[] = {MassEstimator::kLyapunov, MassEstimator::kForceBalance};
+constexpr Precision kPrecisions[] = {Precision::kDouble, Precision::kFloat};
 
 }  // namespace
 
@@ -55,6 +56,30 @@ bool StringToMassEstimator(const std::string& name, MassEstimator* estimator) {
 std::vector<std::string> MassEstimatorNames() {
   std::vector<std::string> names;
   for (const MassEstimator m : kMassEstimators) names.push_back(MassEstimatorToString(m));
+  return names;
+}
+
+const char* PrecisionToString(Precision precision) {
+  switch (precision) {
+    case Precision::kDouble: return "double";
+    case Precision::kFloat: return "float";
+  }
+  return "unknown";
+}
+
+bool StringToPrecision(const std::string& name, Precision* precision) {
+  for (const Precision candidate : kPrecisions) {
+    if (name == PrecisionToString(candidate)) {
+      *precision = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> PrecisionNames() {
+  std::vector<std::string> names;
+  for (const Precision p : kPrecisions) names.push_back(PrecisionToString(p));
   return names;
 }
 

@@ -1,21 +1,12 @@
 // What a controller is asked to follow at one instant: position and heading with their
-// time derivatives (runtime/simulation/reference_trajectory.h evaluates them).
+// time derivatives (runtime/simulation/reference_trajectory.h evaluates them); the flight
+// library's reference (flight/reference.h) in double.
 #pragma once
 
-#include <Eigen/Core>
+#include "flight/reference.h"
 
 namespace heli {
 
-struct ReferenceSample {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // NED [m]
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // [m/s]
-  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // [m/s^2]
-  Eigen::Vector3d jerk = Eigen::Vector3d::Zero();          // [m/s^3]
-  Eigen::Vector3d snap = Eigen::Vector3d::Zero();          // [m/s^4]
-  double yaw = 0.0;                                        // [rad], unwrapped
-  double yaw_rate = 0.0;                                   // [rad/s]
-  double yaw_acceleration = 0.0;                           // [rad/s^2]
-  double yaw_jerk = 0.0;                                   // [rad/s^3]
-};
+using ReferenceSample = flight::Reference<double>;
 
 }  // namespace heli

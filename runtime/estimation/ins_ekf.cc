@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "flight/angles.h"
 #include "generated/ins_ekf/baro_altitude.h"
 #include "generated/ins_ekf/euler_angles.h"
 #include "generated/ins_ekf/gnss_position.h"
@@ -13,7 +14,6 @@
 #include "generated/ins_ekf/predict.h"
 #include "generated/ins_ekf/propagate_covariance.h"
 #include "generated/ins_ekf/quaternion_from_euler.h"
-#include "runtime/common/angles.h"
 #include "runtime/common/errors.h"
 
 namespace heli {

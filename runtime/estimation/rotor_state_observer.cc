@@ -1,7 +1,7 @@
 #include "runtime/estimation/rotor_state_observer.h"
 
+#include "flight/rk4.h"
 #include "generated/helicopter/dynamics.h"
-#include "runtime/common/rk4.h"
 #include "runtime/model/plant_model.h"
 
 namespace heli {

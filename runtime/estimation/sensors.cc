@@ -5,8 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "flight/angles.h"
 #include "generated/ins_ekf/quaternion_from_euler.h"
-#include "runtime/common/angles.h"
 #include "runtime/common/errors.h"
 
 namespace heli {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <variant>
 
+#include "flight/angles.h"
 #include "generated/frames/rotation_body_to_ned.h"
-#include "runtime/common/angles.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 

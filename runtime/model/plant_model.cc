@@ -8,12 +8,6 @@
 
 namespace heli {
 
-double HoverInducedVelocity(const ParameterVector& p) {
-  const double disk_area = M_PI * p(plant::parameter::kRotorRadius) * p(plant::parameter::kRotorRadius);
-  const double weight = p(plant::parameter::kMass) * p(plant::parameter::kGravity);
-  return std::sqrt(weight / (2.0 * p(plant::parameter::kAirDensity) * disk_area));
-}
-
 PlantModel::PlantModel(const ParameterVector& parameters, const InflowSolverOptions& options)
     : parameters_(parameters), inflow_options_(options) {}
 

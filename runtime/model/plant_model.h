@@ -11,15 +11,12 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "flight/inflow.h"
 #include "generated/helicopter/dynamics.h"
 #include "runtime/common/errors.h"
-#include "runtime/model/inflow.h"
 #include "runtime/model/plant_types.h"
 
 namespace heli {
-
-// Induced velocity of ideal hover, sqrt(m g / (2 rho pi R^2)) [m/s]: a first guess.
-double HoverInducedVelocity(const ParameterVector& p);
 
 // f(x, u, p, wind) with the inflow solved from `inflow_guess`; the function whose total
 // Jacobians PlantModel::Linearize returns.  Templated so that automatic differentiation

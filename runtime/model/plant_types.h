@@ -1,25 +1,19 @@
-// Fixed-size vector and matrix types of the helicopter plant, sized from the generated
-// model description (generated/helicopter/model_info.h).
+// Fixed-size vector and matrix types of the helicopter plant in double: the flight
+// library's (flight/types.h, sized from generated/helicopter/model_info.h) and the
+// Jacobians' matrices.
 #pragma once
 
 #include <Eigen/Core>
 
-#include "generated/helicopter/model_info.h"
+#include "flight/types.h"
 
 namespace heli {
 
-namespace plant = gen::helicopter;
-
-inline constexpr int kNumStates = plant::state::kSize;
-inline constexpr int kNumInputs = plant::input::kSize;
-inline constexpr int kNumWind = plant::wind::kSize;
-inline constexpr int kNumParameters = plant::parameter::kSize;
-
-using StateVector = Eigen::Matrix<double, kNumStates, 1>;
-using InputVector = Eigen::Matrix<double, kNumInputs, 1>;
+using StateVector = flight::State<double>;
+using InputVector = flight::Input<double>;
 // Wind velocity [m/s]: NED components, then body-axis components (they add).
-using WindVector = Eigen::Matrix<double, kNumWind, 1>;
-using ParameterVector = Eigen::Matrix<double, kNumParameters, 1>;
+using WindVector = flight::Wind<double>;
+using ParameterVector = flight::Parameters<double>;
 
 using StateMatrix = Eigen::Matrix<double, kNumStates, kNumStates>;
 using StateInputMatrix = Eigen::Matrix<double, kNumStates, kNumInputs>;

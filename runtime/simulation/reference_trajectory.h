@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/common/angles.h"
+#include "flight/angles.h"
 #include "runtime/control/reference_sample.h"
 #include "runtime/simulation/minimum_snap_spline.h"
 

@@ -5,8 +5,8 @@
 #include <memory>
 #include <sstream>
 
+#include "flight/rk4.h"
 #include "runtime/common/errors.h"
-#include "runtime/common/rk4.h"
 #include "runtime/simulation/limit_cycle.h"
 
 namespace heli {

@@ -1,6 +1,6 @@
 // The RK4 step: exact on polynomials up to degree 4 in t, fourth-order convergence on a
 // linear oscillator, and the same code runs with ceres::Jet.
-#include "runtime/common/rk4.h"
+#include "flight/rk4.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>

@@ -11,9 +11,9 @@
 #include <memory>
 #include <vector>
 
+#include "flight/rk4.h"
 #include "runtime/campaign/derivative_study.h"
 #include "runtime/common/errors.h"
-#include "runtime/common/rk4.h"
 #include "runtime/model/plant_model.h"
 #include "runtime/model/trim.h"
 #include "runtime/scenario/scenario.h"

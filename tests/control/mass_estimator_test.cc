@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "flight/rk4.h"
 #include "runtime/common/errors.h"
-#include "runtime/common/rk4.h"
 #include "runtime/scenario/scenario.h"
 #include "tests/support/memory_recorder.h"
 #include "tests/support/source_paths.h"

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "flight/rk4.h"
 #include "runtime/common/errors.h"
-#include "runtime/common/rk4.h"
 #include "runtime/io/yaml_input.h"
 #include "tests/support/test_files.h"
 

@@ -1,12 +1,13 @@
-// The backstepping controller's internal-state layout (runtime/control/backstepping_state_layout.h)
+// The backstepping controller's internal-state layout (flight/backstepping_state_layout.h)
 // against the layout written out by hand: the blocks back to back in their order, each of
 // its size or absent, the entries where the laws, the filters, the observer and the
 // force-balance estimator expect them; and computed at compile time.
-#include "runtime/control/backstepping_state_layout.h"
+#include "flight/backstepping_state_layout.h"
 
 #include <gtest/gtest.h>
 
 namespace heli {
+namespace flight {
 namespace {
 
 using Layout = BacksteppingStateLayout;
@@ -44,8 +45,7 @@ TEST(BacksteppingStateLayoutTest, BlocksFollowEachOtherInTheirOrder) {
           EXPECT_EQ(layout.observed_disturbance(), adaptive + filters + 3);
         }
         if (force_balance) {
-          EXPECT_EQ(layout.vertical_wind_estimate(),
-                    layout.mass_estimator().offset + ForceBalanceEstimator::kWindEstimate);
+          EXPECT_EQ(layout.vertical_wind_estimate(), layout.mass_estimator().offset + kForceBalanceWindEstimate);
         }
       }
     }
@@ -66,4 +66,5 @@ TEST(BacksteppingStateLayoutTest, NetworkEntriesAreTheGeneratedOnes) {
 }
 
 }  // namespace
+}  // namespace flight
 }  // namespace heli

@@ -12,7 +12,7 @@
 //   command_filters       2 per filtered virtual control (value,       always
 //                         derivative): alpha_V (2), alpha_R (2), alpha_psi
 //   disturbance_observer  6: v_hat (NED, 3), d_hat_a (3)               derivatives: model
-//   mass_estimator        ForceBalanceEstimator::kNumStates            mass_estimator: force_balance
+//   mass_estimator        kForceBalanceStates                          mass_estimator: force_balance
 //
 // The adaptive block comes first, so that the adaptation rates (the head of dz/dt) index as
 // z does.  Within it the mass estimate comes first for both networks; the least-parameter
@@ -20,15 +20,15 @@
 // full-weight networks the heave bias and every weight at bs::kFullWeight*.
 #pragma once
 
+#include "flight/controller_types.h"
+#include "flight/mass_estimator.h"
 #include "generated/backstepping/model_info.h"
-#include "runtime/control/controller_types.h"
-#include "runtime/control/mass_estimator.h"
 
 namespace heli {
 
 namespace bs = gen::backstepping;
 
-enum class NetworkKind { kLeastParameter, kFullWeights };
+namespace flight {
 
 static_assert(bs::adaptive::kMassEstimate == bs::kFullWeightMassEstimate, "m_hat first in both networks");
 static_assert(bs::adaptive::kGammaHat4 == bs::adaptive::kGammaHat1 + bs::kNumNetworks - 1, "Gamma_hat_1..4 contiguous");
@@ -55,7 +55,7 @@ class BacksteppingStateLayout {
         networks == NetworkKind::kLeastParameter ? bs::adaptive::kSize : bs::kNumFullWeightStates,
         kStatesPerFilter * kNumFilters,
         derivatives == DerivativeSource::kModel ? kNumObserverStates : 0,
-        mass_estimator == MassEstimator::kForceBalance ? ForceBalanceEstimator::kNumStates : 0,
+        mass_estimator == MassEstimator::kForceBalance ? kForceBalanceStates : 0,
     };
     int offset = 0;
     for (int b = 0; b < kNumBlocks; ++b) {
@@ -92,9 +92,7 @@ class BacksteppingStateLayout {
   constexpr int observed_velocity() const { return disturbance_observer().offset; }
   constexpr int observed_disturbance() const { return disturbance_observer().offset + 3; }
   // Force-balance mass estimator: its states (ForceBalanceEstimator::State), w_hat among them.
-  constexpr int vertical_wind_estimate() const {
-    return mass_estimator().offset + ForceBalanceEstimator::kWindEstimate;
-  }
+  constexpr int vertical_wind_estimate() const { return mass_estimator().offset + kForceBalanceWindEstimate; }
 
  private:
   constexpr bool least_parameter() const { return networks_ == NetworkKind::kLeastParameter; }
@@ -104,4 +102,5 @@ class BacksteppingStateLayout {
   int size_ = 0;
 };
 
+}  // namespace flight
 }  // namespace heli

@@ -7,18 +7,22 @@
 // after a simulation step, tests/model/inflow_test.cc), with a backtracking line search and, should Newton fail
 // (vortex-ring state, where g is not monotonic), a bracketing bisection.  Converged means |g| <= residual_tolerance_n.
 //
-// Templated on Scalar so that the same solve runs with ceres::Jet: iterating Newton in
-// Jet arithmetic converges the derivative part too, which gives an automatic-
-// differentiation reference for the implicit-function-theorem Jacobians of the runtime.
+// Templated on Scalar so that the same solve runs in float on a flight computer (the
+// backstepping controller's model derivative source, flight/backstepping.h) and with
+// ceres::Jet: iterating Newton in Jet arithmetic converges the derivative part too, which
+// gives an automatic-differentiation reference for the implicit-function-theorem
+// Jacobians of the runtime.  No allocation, no exceptions: a failed solve is
+// `converged = false`.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
 
+#include "flight/angles.h"
+#include "flight/scalar_traits.h"
+#include "flight/types.h"
 #include "generated/helicopter/inflow_residual.h"
-#include "runtime/common/scalar_traits.h"
-#include "runtime/model/plant_types.h"
 
 namespace heli {
 
@@ -26,6 +30,24 @@ struct InflowSolverOptions {
   double residual_tolerance_n = 1e-9;  // |g| at convergence [N]
   int max_iterations = 60;
 };
+
+// The tolerance a Scalar can reach: 1e-9 N in double; in float (about 7 digits on a
+// thrust of tens of newtons, rounding alone leaves |g| near 1e-5 N) 1e-3 N.
+template <typename Scalar>
+InflowSolverOptions InflowSolverOptionsFor() {
+  InflowSolverOptions options;
+  if (sizeof(Scalar) < sizeof(double)) options.residual_tolerance_n = 1e-3;
+  return options;
+}
+
+// Induced velocity of ideal hover, sqrt(m g / (2 rho pi R^2)) [m/s]: a first guess.
+template <typename Scalar>
+Scalar HoverInducedVelocity(const flight::Parameters<Scalar>& p) {
+  using std::sqrt;
+  const Scalar disk_area = Scalar(kPi) * p(plant::parameter::kRotorRadius) * p(plant::parameter::kRotorRadius);
+  const Scalar weight = p(plant::parameter::kMass) * p(plant::parameter::kGravity);
+  return sqrt(weight / (Scalar(2.0) * p(plant::parameter::kAirDensity) * disk_area));
+}
 
 template <typename Scalar>
 struct InflowSolution {

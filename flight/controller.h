@@ -1,0 +1,74 @@
+// The flight library's controller interface: the laws of a controller with internal
+// dynamics (integrators, command filters, adaptive parameters), in continuous time, in the
+// Scalar it runs in.
+//
+// Output() computes the inputs at a sample from the measured state, the internal states z
+// and the reference; InternalDerivative() gives dz/dt with the held, saturated inputs.
+// The flight computer steps them with ControllerStep (flight/controller_step.h): the output
+// at each sample, then z advanced over the period by RK4.  The simulator's ideal loop, whose
+// controller reads the true state continuously, integrates the same InternalDerivative with
+// the plant instead (runtime/simulation/simulator.h).  No allocation (fixed-capacity
+// vectors), no exceptions: every call returns a Status.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "flight/reference.h"
+#include "flight/status.h"
+#include "flight/types.h"
+
+namespace heli {
+namespace flight {
+
+// Largest number of internal states a controller may have (fixed-capacity vectors keep
+// the flight library and the simulation free of heap allocation).
+inline constexpr int kMaxControllerStates = 96;
+template <typename Scalar>
+using InternalState = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxControllerStates, 1>;
+
+template <typename ScalarType>
+class ControllerLaws {
+ public:
+  using Scalar = ScalarType;
+
+  virtual ~ControllerLaws() = default;
+
+  // A short name for reports ("pid", "backstepping").
+  virtual const char* name() const = 0;
+  virtual int num_internal_states() const { return 0; }
+
+  // z at the start, from the first measurement and reference.
+  virtual Status InitialInternalState(const State<Scalar>& /*x0*/, const Reference<Scalar>& /*r0*/,
+                                      InternalState<Scalar>* z) const {
+    z->setZero(num_internal_states());
+    return Status::kOk;
+  }
+
+  // Inputs at a sample instant, before saturation.
+  virtual Status Output(const State<Scalar>& x, const InternalState<Scalar>& z, const Reference<Scalar>& r,
+                        Input<Scalar>* u) const = 0;
+
+  // dz/dt at any time between samples; `applied` are the held, saturated inputs.
+  virtual Status InternalDerivative(const State<Scalar>& /*x*/, const InternalState<Scalar>& /*z*/,
+                                    const Reference<Scalar>& /*r*/, const Input<Scalar>& /*applied*/,
+                                    InternalState<Scalar>* z_dot) const {
+    z_dot->setZero(num_internal_states());
+    return Status::kOk;
+  }
+
+  // At a sample: the output, and dz/dt there with the output saturated to
+  // [-input_limit, input_limit] and held.  A controller whose laws do not depend on the
+  // acting input evaluates them once for both (the result is the same as the two calls').
+  virtual Status OutputAndDerivative(const State<Scalar>& x, const InternalState<Scalar>& z, const Reference<Scalar>& r,
+                                     Scalar input_limit, Input<Scalar>* u, InternalState<Scalar>* z_dot) const {
+    const Status output = Output(x, z, r, u);
+    if (!Ok(output)) return output;
+    return InternalDerivative(x, z, r, Saturate(*u, input_limit), z_dot);
+  }
+
+  // u saturated to [-limit, limit] (what the actuators receive).
+  static Input<Scalar> Saturate(const Input<Scalar>& u, Scalar limit) { return u.cwiseMax(-limit).cwiseMin(limit); }
+};
+
+}  // namespace flight
+}  // namespace heli
