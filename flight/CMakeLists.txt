@@ -8,7 +8,8 @@
 #   * no iostream, filesystem, YAML, threads or runtime/ headers (tests/flight/flight_rules_test.sh);
 #   * fixed-size storage, errors as status codes and health flags; deterministic.
 add_library(heli_flight STATIC
-  backstepping.cc controller_step.cc mass_estimator.cc pid.cc status.cc)
+  backstepping.cc controller_step.cc ins_ekf.cc mass_estimator.cc pid.cc rotor_state_observer.cc state_estimator.cc
+  status.cc)
 add_library(heli::flight ALIAS heli_flight)
 set_target_properties(heli_flight PROPERTIES EXPORT_NAME flight)
 target_link_libraries(heli_flight PUBLIC heli_generated)

@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "flight/sample_time.h"
 #include "runtime/common/log_row.h"
 #include "runtime/estimation/sensor_options.h"
 #include "runtime/model/plant_types.h"
@@ -47,9 +48,8 @@ using Measurement = std::variant<ImuMeasurement, GnssMeasurement, BaroMeasuremen
 
 double TimeOfValidity(const Measurement& measurement);
 
-// Two sample times closer than this are the same instant: it absorbs the rounding of
-// accumulated control-step times [s].
-inline double SampleTimeTolerance(double t) { return 1e-9 * (std::abs(t) > 1.0 ? std::abs(t) : 1.0); }
+// Two sample times closer than this are the same instant (flight/sample_time.h).
+using flight::SampleTimeTolerance;
 
 // Specific force at the centre of gravity in body axes, f = R^T (v_dot - g e_z) [m/s^2]:
 // about (0, 0, -g) level at rest (derivation/models/kinematics.py's convention).

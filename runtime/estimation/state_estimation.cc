@@ -118,17 +118,31 @@ void ValidateEstimationOptions(const EstimationOptions& o) {
 }
 
 StateEstimation::StateEstimation(const EstimationOptions& options, const ParameterVector& plant,
-                                 const StateVector& initial_state, double control_period_s, int observer_substeps)
+                                 const StateVector& initial_state, double control_period_s, int observer_substeps,
+                                 flight::Precision precision)
     : options_(options),
       sensors_((ValidateEstimationOptions(options), options.sensors), plant(plant::parameter::kGravity)),
-      observer_(options.observer_parameters ? *options.observer_parameters : plant, initial_state),
-      dt_(control_period_s),
-      observer_substeps_(observer_substeps),
       estimate_(initial_state) {
   if (options_.type == EstimatorType::kEkf) {
-    const InsEkfOptions ekf_options = EstimatorOptionsFor(options_.sensors, plant(plant::parameter::kGravity));
-    ekf_ = std::make_unique<InsEkf>(ekf_options);
-    ekf_->Initialize(InitialEkfState(options_, ekf_options, InitialEstimate(initial_state)));
+    flight::StateEstimatorOptions o;
+    o.ekf = EstimatorOptionsFor(options_.sensors, plant(plant::parameter::kGravity));
+    ValidateEstimatorOptions(o.ekf);
+    o.output_time_constant_s = options_.output_time_constant_s;
+    o.observer_parameters = options_.observer_parameters ? *options_.observer_parameters : plant;
+    o.control_period_s = control_period_s;
+    o.observer_substeps = observer_substeps;
+    if (precision == flight::Precision::kFloat) {
+      estimator_ = std::make_unique<flight::SampledEstimatorOf<float>>(o, initial_state);
+    } else {
+      estimator_ = std::make_unique<flight::SampledEstimatorOf<double>>(o, initial_state);
+    }
+    const flight::Status status =
+        estimator_->Initialize(InitialEkfState(options_, o.ekf, InitialEstimate(initial_state)));
+    if (status == flight::Status::kInvalidInput) {
+      throw InputError(
+          "estimator initial state: every value must be finite, the covariance symmetric positive definite");
+    }
+    ThrowIfEstimatorFailed(status, "initial state");
   }
   sensor_columns_ = sensors_.LogColumns();
   sensor_values_.resize(sensor_columns_.size());
@@ -143,44 +157,38 @@ const StateVector& StateEstimation::Sample(double t, const StateVector& x, const
     return estimate_;
   }
   reports_.clear();
-  const double tau = options_.output_time_constant_s;
-  if (tau > 0.0) withheld_correction_ *= std::exp(-dt_ / tau);
+  estimator_->BeginSample();
   for (const Measurement& m : measurements_) Process(m);
   for (const InnovationReport& r : reports_) {
     if (r.status == UpdateStatus::kAccepted) ++accepted_;
     if (r.status == UpdateStatus::kRejectedByGate || r.status == UpdateStatus::kRejectedTooOld) ++rejected_;
   }
-  ekf_estimate_ = ekf_->Estimate();
-  // The plant's heading is continuous (unwrapped), the filter's in (-pi, pi]: continue it.
-  ekf_estimate_.euler_rad(2) = estimate_(st::kYaw) + WrapAngle(ekf_estimate_.euler_rad(2) - estimate_(st::kYaw));
-  InsEkfEstimate output = ekf_estimate_;
-  if (tau > 0.0) {
-    output.position_ned_m -= withheld_correction_.segment<3>(0);
-    output.velocity_ned_mps -= withheld_correction_.segment<3>(3);
-    output.euler_rad -= withheld_correction_.segment<3>(6);
-  }
-  const StateVector navigation = EstimatedPlantState(output, estimate_);
-  if (!first_sample_) observer_.Advance(navigation, last_command, dt_, observer_substeps_);
-  first_sample_ = false;
-  estimate_ = observer_.Complete(navigation);
+  estimator_->EndSample(last_command, &estimate_);
+  ekf_estimate_ = estimator_->ekf_estimate();
   return estimate_;
 }
 
 void StateEstimation::Process(const Measurement& m) {
-  if (!(options_.output_time_constant_s > 0.0) || std::holds_alternative<ImuMeasurement>(m)) {
-    ekf_->Process(m, &reports_);
-    return;
+  flight::InnovationReports<double> out;
+  flight::Status status = flight::Status::kOk;
+  const char* what = "";
+  if (const auto* imu = std::get_if<ImuMeasurement>(&m)) {
+    status = estimator_->ProcessImu(ToImuSample(*imu));
+    what = "IMU sample";
+  } else if (const auto* gnss = std::get_if<GnssMeasurement>(&m)) {
+    status = estimator_->ProcessGnss(ToGnssSample(*gnss), &out);
+    what = "GNSS fix";
+  } else if (const auto* baro = std::get_if<BaroMeasurement>(&m)) {
+    status = estimator_->ProcessBaro(baro->time_s, baro->altitude_m, &out);
+    what = "baro_altitude measurement";
+  } else if (const auto* heading = std::get_if<HeadingMeasurement>(&m)) {
+    status = estimator_->ProcessHeading(heading->time_s, heading->heading_rad, &out);
+    what = "heading measurement";
   }
-  // An aiding measurement: the estimate at the filter's time before and after it (a late
-  // fix is replayed up to that time) differ by the update's correction alone.
-  const InsEkfEstimate before = ekf_->Estimate();
-  ekf_->Process(m, &reports_);
-  const InsEkfEstimate after = ekf_->Estimate();
-  withheld_correction_.segment<3>(0) += after.position_ned_m - before.position_ned_m;
-  withheld_correction_.segment<3>(3) += after.velocity_ned_mps - before.velocity_ned_mps;
-  Eigen::Vector3d attitude = after.euler_rad - before.euler_rad;
-  attitude(2) = WrapAngle(attitude(2));
-  withheld_correction_.segment<3>(6) += attitude;
+  reports_.insert(reports_.end(), out.items, out.items + out.size);
+  if (!flight::Ok(status)) {
+    ThrowIfEstimatorFailed(status, std::string(what) + " at t = " + FormatNumber(TimeOfValidity(m)) + " s");
+  }
 }
 
 StateVector StateEstimation::InitialEstimate(const StateVector& initial_state) const {

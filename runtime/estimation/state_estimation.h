@@ -1,7 +1,8 @@
-// What a controller reads in the closed loop: the truth, or the sensors through the INS/GNSS
-// EKF (runtime/estimation/ins_ekf.h) with the rotor states from the model observer
-// (runtime/estimation/rotor_state_observer.h).  The simulator calls Sample once per control step;
-// the controller's state is the estimate at that sample, held over the period.
+// What a controller reads in the closed loop: the truth, or the sensors through the flight
+// library's state estimator (flight/state_estimator.h: the INS/GNSS EKF with its output
+// stage and the rotor states from the model observer), in double or float
+// (simulation.flight.precision).  The simulator calls Sample once per control step; the
+// controller's state is the estimate at that sample, held over the period.
 //
 // With `estimator.type: truth` and every sensor off nothing here runs, and a run is
 // bit for bit what it was before sensors existed.  With sensors on and the truth
@@ -16,10 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "flight/controller_types.h"
+#include "flight/state_estimator.h"
 #include "runtime/common/log_row.h"
 #include "runtime/common/option_table.h"
 #include "runtime/estimation/ins_ekf.h"
-#include "runtime/estimation/rotor_state_observer.h"
 #include "runtime/estimation/sensors.h"
 #include "runtime/model/plant_types.h"
 
@@ -94,9 +96,11 @@ struct EstimationErrorMetrics {
 class StateEstimation {
  public:
   // `plant` gives gravity (the accelerometer reads the plant's) and, unless
-  // options.observer_parameters is set, the observer's model.  Throws InputError.
+  // options.observer_parameters is set, the observer's model; `precision` the flight
+  // library's build the estimator runs in.  Throws InputError.
   StateEstimation(const EstimationOptions& options, const ParameterVector& plant, const StateVector& initial_state,
-                  double control_period_s, int observer_substeps);
+                  double control_period_s, int observer_substeps,
+                  flight::Precision precision = flight::Precision::kDouble);
 
   // At the control sample t (increasing, one call per sample): samples the sensors from
   // the true state x and its derivative, runs the estimator, and returns what the
@@ -124,8 +128,8 @@ class StateEstimation {
   bool estimates() const { return options_.type != EstimatorType::kTruth; }
 
  private:
-  // Runs one measurement through the filter; an update's correction is added to
-  // withheld_correction_ when the output stage is on.
+  // Runs one measurement through the estimator (its output stage withholds an update's
+  // correction).  Throws as InsEkf::Process.
   void Process(const Measurement& measurement);
   // One list of (name, unit, value) for both AddLogColumns and LogColumns.
   // `sensor_columns`: sensors.LogColumns(), built once.
@@ -135,16 +139,9 @@ class StateEstimation {
 
   EstimationOptions options_;
   SensorSuite sensors_;
-  std::unique_ptr<InsEkf> ekf_;  // only for EstimatorType::kEkf
-  RotorStateObserver observer_;
-  double dt_;
-  int observer_substeps_;
-  bool first_sample_ = true;
+  std::unique_ptr<flight::SampledEstimator> estimator_;  // only for EstimatorType::kEkf
   StateVector estimate_ = StateVector::Zero();
   InsEkfEstimate ekf_estimate_;
-  // The output stage: the part of the updates' corrections not yet released to the
-  // controller, [position (3), velocity (3), roll-pitch-yaw (3)].
-  Eigen::Matrix<double, 9, 1> withheld_correction_ = Eigen::Matrix<double, 9, 1>::Zero();
   std::vector<Measurement> measurements_;
   std::vector<InnovationReport> reports_;
   std::vector<LogChannel> sensor_columns_;

@@ -59,6 +59,8 @@ const OptionTable& SimulationOptionTable() {
                  "transport delay between the controller and every actuator (exact), added to each channel's own"),
           Number(&O::loop_gain, "loop_gain", "", Above(0.0).AtMost(kMaxLoopGain),
                  "broken-loop gain at the plant input, for gain-margin tests (docs/simulator.md)"),
+          Section(&O::flight, "flight", FlightOptionTable,
+                  "the flight library's build the controller and the estimator run in (docs/flight.md)"),
       },
       {
           Check<O>("control_period_s", "at least 1e-4 s (10 kHz)",
@@ -73,6 +75,18 @@ const OptionTable& SimulationOptionTable() {
                      return "gives " + FormatNumber(o.duration_s / o.control_period_s) +
                             " control steps over duration_s; at most 1e7 (a longer period or a shorter run)";
                    }),
+      });
+  return table;
+}
+
+const OptionTable& FlightOptionTable() {
+  using O = FlightOptions;
+  static const OptionTable table = OptionTable::Of<O>(
+      "flight library",
+      {
+          Choice(&O::precision, "precision", EnumChoices(PrecisionNames(), StringToPrecision),
+                 "double, or float: the float build of the controller and the estimator, sampled as on a flight "
+                 "computer"),
       });
   return table;
 }

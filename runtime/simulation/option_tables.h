@@ -32,6 +32,8 @@ inline constexpr double kMaxWind_mps = 100.0;
 
 // simulation.* and envelope.* (SimulationOptions; duration_s is the scenario's top level).
 const OptionTable& SimulationOptionTable();
+// simulation.flight.*: the flight library's build the loop flies.
+const OptionTable& FlightOptionTable();
 const OptionTable& EnvelopeOptionTable();
 // metrics.*: the window of the tracking metrics (SimulationOptions::metrics_*).
 const OptionTable& MetricsOptionTable();

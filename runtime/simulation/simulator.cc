@@ -14,7 +14,7 @@ namespace {
 
 namespace st = plant::state;
 
-// [plant state | servo states | controller internal states]
+// [plant state | servo states | controller internal states integrated with the plant]
 using SimVector =
     Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kNumStates + 2 * kNumInputs + kMaxControllerStates, 1>;
 
@@ -54,6 +54,16 @@ std::string EnvelopeViolation(const StateVector& x, const ReferenceSample& r, co
   if (error > e.max_position_error_m) return Describe("position error", error, "m", e.max_position_error_m);
   return "";
 }
+
+// The scenario's reference as the flight library reads it.
+class TrajectoryReference final : public flight::ReferenceSource {
+ public:
+  explicit TrajectoryReference(const ReferenceTrajectory& reference) : reference_(reference) {}
+  ReferenceSample At(double time_s) const override { return reference_.Evaluate(time_s); }
+
+ private:
+  const ReferenceTrajectory& reference_;
+};
 
 // The tracking errors of one sample.
 struct TrackingErrors {
@@ -187,6 +197,7 @@ class ClosedLoopRun {
       : plant_(std::move(plant)),
         controller_(controller),
         reference_(reference),
+        reference_source_(reference),
         wind_(std::move(wind)),
         options_(options),
         recorder_(recorder),
@@ -206,15 +217,35 @@ class ClosedLoopRun {
   SimulationResult Run(const StateVector& initial_state) {
     const double dt = options_.control_period_s;
     const long steps = std::lround(options_.duration_s / dt);
-    y_.resize(kNumStates + ns_ + nz_);
-    y_.head<kNumStates>() = initial_state;
-    y_.segment(kNumStates, ns_).setZero();  // set at rest at the first command (first sample)
+    const Precision precision = options_.flight.precision;
     if (options_.estimation.active()) {
       estimation_ = std::make_unique<StateEstimation>(options_.estimation, plant_.parameters(), initial_state,
-                                                      options_.control_period_s, options_.plant_substeps);
+                                                      options_.control_period_s, options_.plant_substeps, precision);
     }
+    // The flight computer's controller when it reads an estimate or flies in float;
+    // otherwise (or for a controller without a flight-library build) its internal states
+    // are integrated with the plant.
+    if ((estimation_ && estimation_->estimates()) || precision != Precision::kDouble) {
+      flight::StepOptions step;
+      step.period_s = options_.control_period_s;
+      step.substeps = options_.plant_substeps;
+      step.input_limit = options_.input_limit;
+      sampled_ = controller_.MakeSampled(step, precision);
+      if (!sampled_ && precision != Precision::kDouble) {
+        throw InputError("simulation.flight.precision: controller " + controller_.name() + " has no " +
+                         PrecisionToString(precision) + " build in the flight library");
+      }
+    }
+    nzi_ = sampled_ ? 0 : nz_;
+    y_.resize(kNumStates + ns_ + nzi_);
+    y_.head<kNumStates>() = initial_state;
+    y_.segment(kNumStates, ns_).setZero();  // set at rest at the first command (first sample)
     seen_ = estimation_ ? estimation_->InitialEstimate(initial_state) : initial_state;
-    if (nz_ > 0) y_.tail(nz_) = controller_.InitialInternalState(seen_, reference_.Evaluate(0.0));
+    if (sampled_) {
+      ThrowIfFailed(sampled_->Reset(seen_, reference_.Evaluate(0.0)), controller_.name());
+    } else if (nz_ > 0) {
+      y_.tail(nz_) = controller_.InitialInternalState(seen_, reference_.Evaluate(0.0));
+    }
     for (long k = 0; k <= steps; ++k) {
       const double t = k * dt;
       ApplyMassChanges(t);
@@ -227,7 +258,7 @@ class ClosedLoopRun {
     metrics_.Finish(&result_);
     if (estimation_) result_.estimation = estimation_->Metrics();
     result_.final_state = y_.head<kNumStates>();
-    result_.final_internal = y_.tail(nz_);
+    result_.final_internal = Internal();
     return result_;
   }
 
@@ -274,7 +305,7 @@ class ClosedLoopRun {
   // False if the run ends here (a non-finite controller output).
   bool SampleController(double t) {
     const StateVector x = y_.head<kNumStates>();
-    const InternalVector z = y_.tail(nz_);
+    const InternalVector z = Internal();
     const ReferenceSample r = reference_.Evaluate(t);
     // The sensors sample before the controller's output, under the inputs acting until
     // now; at the first sample no input acted yet, so they sample after it (as if the
@@ -283,8 +314,16 @@ class ClosedLoopRun {
     if (estimation_ && !first_sample_ && !Estimate(t, x)) return false;
     const StateVector& seen = estimation_ ? seen_ : x;
     // Open loop: the controller is disconnected, the trim input stands for its command.
-    const InputVector command =
-        open_loop_ ? options_.excitation.open_loop_trim_input : controller_.Output(t, seen, z, r);
+    InputVector command;
+    if (open_loop_) {
+      command = options_.excitation.open_loop_trim_input;
+    } else if (sampled_) {
+      InputVector saturated;
+      const flight::Status status = sampled_->Output(t, seen, reference_source_, &command, &saturated);
+      if (status != flight::Status::kNotFinite) ThrowIfFailed(status, controller_.name());
+    } else {
+      command = controller_.Output(t, seen, z, r);
+    }
     if (!command.allFinite()) {
       Diverge(t, "controller " + controller_.name() + " output is not finite");
       return false;
@@ -378,6 +417,9 @@ class ClosedLoopRun {
     recorder_->Record(row_);
   }
 
+  // The controller's internal states: the flight computer's, or those integrated with the plant.
+  InternalVector Internal() const { return sampled_ ? sampled_->internal_state() : InternalVector(y_.tail(nz_)); }
+
   // Plant, servo and controller states over [t, t + dt], the commands held.  False if the
   // run diverged (reported at t_next, the next sample's time).
   bool Integrate(double t, double t_next) {
@@ -385,7 +427,7 @@ class ClosedLoopRun {
     InputVector delayed = actuator_command_;  // the command at the servos (after the delay)
     const bool reads_estimate = estimation_ && estimation_->estimates();
     auto derivative = [&](double time, const SimVector& state) {
-      SimVector dy(kNumStates + ns_ + nz_);
+      SimVector dy(kNumStates + ns_ + nzi_);
       const StateVector x = state.head<kNumStates>();
       InputVector applied = held_;
       if (!ideal_actuators_) {
@@ -393,9 +435,9 @@ class ClosedLoopRun {
         if (ns_ > 0) servos_.Derivative(state.segment(kNumStates, ns_), delayed, dy.segment(kNumStates, ns_));
       }
       dy.head<kNumStates>() = plant_.Derivative(x, applied, wind_.At(time), &inflow_);
-      if (nz_ > 0 && open_loop_) {
+      if (nzi_ > 0 && open_loop_) {
         dy.tail(nz_).setZero();  // the controller is disconnected: its states are frozen
-      } else if (nz_ > 0) {
+      } else if (nzi_ > 0) {
         InternalVector z_dot(nz_);
         controller_.InternalDerivative(time, reads_estimate ? seen_ : x, InternalVector(state.tail(nz_)),
                                        reference_.Evaluate(time), commanded_, &z_dot);
@@ -428,9 +470,18 @@ class ClosedLoopRun {
       Diverge(t_next, e.what());
       return false;
     }
+    // The flight computer's controller over the same period (frozen in open loop).
+    if (sampled_ && !open_loop_) {
+      const flight::Status status = sampled_->Advance();
+      if (!flight::Ok(status)) {
+        Diverge(t_next, "controller " + controller_.name() + ": " + flight::StatusName(status));
+        return false;
+      }
+    }
+    const bool internal_finite = !sampled_ || sampled_->internal_state().allFinite();
     const std::string violation =
         EnvelopeViolation(y_.head<kNumStates>(), reference_.Evaluate(t + options_.control_period_s), options_.envelope);
-    if (!violation.empty() || !y_.allFinite()) {
+    if (!violation.empty() || !y_.allFinite() || !internal_finite) {
       Diverge(t_next, violation.empty() ? "non-finite controller state" : violation);
       return false;
     }
@@ -446,10 +497,12 @@ class ClosedLoopRun {
   PlantModel plant_;
   const Controller& controller_;
   const ReferenceTrajectory& reference_;
+  const TrajectoryReference reference_source_;
   WindField wind_;
   const SimulationOptions& options_;
   FlightRecorder* recorder_;
-  const int nz_;
+  const int nz_;  // the controller's internal states
+  int nzi_ = 0;   // ... integrated with the plant (0 when the flight library steps them)
   ServoBank servos_;
   const int ns_;                // servo states
   const bool ideal_actuators_;  // no servo, no delay: the commands act directly
@@ -468,8 +521,9 @@ class ClosedLoopRun {
   InputVector excitation_ = InputVector::Zero();         // the excitation at the sample
   InputVector held_ = InputVector::Zero();               // inputs acting on the plant at the sample
   std::vector<double> row_;
-  std::unique_ptr<StateEstimation> estimation_;  // null: the controller reads the truth, no sensors
-  StateVector seen_ = StateVector::Zero();       // what the controller read at the last sample
+  std::unique_ptr<StateEstimation> estimation_;         // null: the controller reads the truth, no sensors
+  std::unique_ptr<flight::SampledController> sampled_;  // null: internal states integrated with the plant
+  StateVector seen_ = StateVector::Zero();              // what the controller read at the last sample
 };
 
 }  // namespace

@@ -21,6 +21,16 @@
 // period for its internal states too; with the truth estimator (or no sensors) the
 // controller reads the true state.
 //
+// The flight library (flight/, docs/flight.md): a controller that reads an estimate is
+// flown as the flight computer runs it (Controller::MakeSampled: its output at the sample,
+// its internal states advanced by the flight library's own RK4 over the period with the
+// estimate and the command held, plant_substeps steps); in the ideal loop, whose
+// controller reads the true state continuously, its internal states are integrated with
+// the plant in the same Runge-Kutta stages (the paper's continuous-time loop).  With
+// flight.precision: float the controller and the estimator are the flight library's float
+// build, sampled in both loops (the ideal loop's controller then reads the true state at
+// the sample, held over the period).
+//
 // Recording a log does not change the run: what the log needs (the true state derivative,
 // the rotor) is evaluated on a copy of the inflow warm start, so a run with a log and one
 // without give the same results bit for bit.
@@ -34,6 +44,7 @@
 #include <vector>
 
 #include "runtime/control/controller.h"
+#include "runtime/control/controller_types.h"
 #include "runtime/estimation/state_estimation.h"
 #include "runtime/model/plant_model.h"
 #include "runtime/simulation/actuators.h"
@@ -61,6 +72,11 @@ struct MassChange {
 // (an event at 25 s fires at the sample k dt = 25 s although k dt may be 25 - 1e-15).
 inline constexpr double kSampleTimeTolerance_s = 1e-9;
 
+// simulation.flight: the flight library's build the loop flies.
+struct FlightOptions {
+  Precision precision = Precision::kDouble;
+};
+
 struct SimulationOptions {
   double duration_s = 10.0;
   double control_period_s = 0.01;  // the paper's 0.01 s
@@ -85,6 +101,8 @@ struct SimulationOptions {
   // Sensors and what the controller reads (runtime/estimation/state_estimation.h); the truth through
   // no sensors by default.
   EstimationOptions estimation;
+  // The flight library's build the controller and the estimator run in (double by default).
+  FlightOptions flight;
   EnvelopeLimits envelope;
   std::vector<MassChange> mass_changes;
   // Tracking metrics are taken over samples with start <= t <= end.
