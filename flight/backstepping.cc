@@ -46,12 +46,11 @@ constexpr double ForPrecision(double in_double, double in_float) {
 constexpr double kMinRateSolveDeterminant = 1e-3;
 // Model source: alpha_V_ddot (in alpha_R's derivative) is the central difference of the
 // model's alpha_V_dot along the trajectory over +-this step [s] (the flapping modes are
-// about 50 ms: the truncation error is ~1e-6 relative in double; in float rounding
-// dominates below some 1e-3 s, so 2e-3 s balances it against a truncation of ~1e-3).
-template <typename Scalar>
-constexpr double ModelAlphaVDdotStep_s() {
-  return ForPrecision<Scalar>(1e-4, 2e-3);
-}
+// about 50 ms: the truncation error is ~1e-6 relative).  The same step in float: its
+// rounding error (~1e-7 / 1e-4) stays below the truncation of any longer step (measured on
+// simulation_2_realistic: 1e-4 s within 0.1 % of double's position RMS, 1e-3 s 7 % off,
+// 1e-2 s five times the error; docs/flight.md).
+constexpr double kModelAlphaVDdotStep_s = 1e-4;
 // Model source: the collective is found on the full model by secant iterations from the
 // design model's inversion (first step, tolerance relative to the weight, iteration cap).
 constexpr double kCollectiveSecantStep = 0.01;
@@ -391,7 +390,7 @@ typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDdot(
     }
     return ModelAlphaVDot(x_moved, later, moved, input, rates.template head<kNumAdaptive>(), status);
   };
-  const Scalar step(ModelAlphaVDdotStep_s<Scalar>());
+  const Scalar step(kModelAlphaVDdotStep_s);
   return (along(step) - along(-step)) / (Scalar(2) * step);
 }
 

@@ -55,6 +55,10 @@ heli_add_test(flight/backstepping_state_layout_test)
 heli_add_test(control/mass_estimator_test)
 heli_add_test(simulation/limit_cycle_test)
 heli_add_test(simulation/excitation_test)
+heli_add_test(flight/flight_allocation_test)
+if(HELI_SANITIZE)
+  target_compile_definitions(flight_allocation_test PRIVATE HELI_SANITIZE_BUILD)
+endif()
 target_compile_definitions(parameter_set_test PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
 add_dependencies(parameter_set_test heli)
 
@@ -62,7 +66,8 @@ add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_
 
 # Tests that read shipped files (scenarios/, params/) get the source tree's path.
 foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test robust_gains_test backstepping_derivatives_test
-        backstepping_controller_test mass_estimator_test limit_cycle_test generated_tables_test excitation_test)
+        backstepping_controller_test mass_estimator_test limit_cycle_test generated_tables_test excitation_test
+        flight_allocation_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 foreach(test scenario_test cli_simulation_test controller_tuning_test)
@@ -110,6 +115,9 @@ set_tests_properties(paper_logs_pinned PROPERTIES TIMEOUT 300)
 add_test(NAME downstream_project
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(downstream_project PROPERTIES LABELS install TIMEOUT 600)
+
+# The flight library's include and allocation rules (tests/flight/flight_rules_test.sh).
+add_test(NAME flight_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flight/flight_rules_test.sh)
 
 # The hand-written C++ follows .clang-format (tests/format_check.sh).
 add_test(NAME format_hand_written COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)

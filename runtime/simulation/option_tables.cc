@@ -87,6 +87,8 @@ const OptionTable& FlightOptionTable() {
           Choice(&O::precision, "precision", EnumChoices(PrecisionNames(), StringToPrecision),
                  "double, or float: the float build of the controller and the estimator, sampled as on a flight "
                  "computer"),
+          Flag(&O::sampled, "sampled",
+               "the ideal loop's controller sampled as on a flight computer (always with an estimate or in float)"),
       });
   return table;
 }

@@ -225,7 +225,7 @@ class ClosedLoopRun {
     // The flight computer's controller when it reads an estimate or flies in float;
     // otherwise (or for a controller without a flight-library build) its internal states
     // are integrated with the plant.
-    if ((estimation_ && estimation_->estimates()) || precision != Precision::kDouble) {
+    if ((estimation_ && estimation_->estimates()) || precision != Precision::kDouble || options_.flight.sampled) {
       flight::StepOptions step;
       step.period_s = options_.control_period_s;
       step.substeps = options_.plant_substeps;

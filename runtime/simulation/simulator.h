@@ -29,7 +29,7 @@
 // the plant in the same Runge-Kutta stages (the paper's continuous-time loop).  With
 // flight.precision: float the controller and the estimator are the flight library's float
 // build, sampled in both loops (the ideal loop's controller then reads the true state at
-// the sample, held over the period).
+// the sample, held over the period; flight.sampled: true flies the double build so).
 //
 // Recording a log does not change the run: what the log needs (the true state derivative,
 // the rotor) is evaluated on a copy of the inflow warm start, so a run with a log and one
@@ -75,6 +75,11 @@ inline constexpr double kSampleTimeTolerance_s = 1e-9;
 // simulation.flight: the flight library's build the loop flies.
 struct FlightOptions {
   Precision precision = Precision::kDouble;
+  // The ideal loop's controller sampled as on a flight computer (the true state read at
+  // each sample and held) instead of its internal states integrated with the plant.  Always
+  // so when the controller reads an estimate or flies in float; this flies the double
+  // build the same way, for a comparison of the precisions alone.
+  bool sampled = false;
 };
 
 struct SimulationOptions {

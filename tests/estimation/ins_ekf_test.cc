@@ -9,7 +9,9 @@
 //   derivative.
 // * Consistency over a Monte Carlo of seeded runs on an analytic manoeuvre
 //   (tests/support/manoeuvre_truth.h) with the simulated sensors: average NEES and the NIS
-//   of each measurement type inside their chi-square 95 % bounds.
+//   of each measurement type inside their chi-square 95 % bounds, for the flight library's
+//   double and float builds (the float covariance symmetric positive definite at every
+//   step, its NEES of position, velocity and attitude that of the double build).
 // * Convergence from a 30 degree heading error with GNSS alone; latency handling equal to
 //   fusing in time order; gating, invalid and bad input.
 #include "runtime/estimation/ins_ekf.h"
@@ -24,9 +26,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <random>
+#include <variant>
 #include <vector>
 
+#include "flight/ins_ekf.h"
 #include "generated/ins_ekf/baro_altitude.h"
 #include "generated/ins_ekf/euler_angles.h"
 #include "generated/ins_ekf/gnss_position.h"
@@ -368,8 +373,7 @@ Eigen::Quaterniond TrueAttitude(const StateVector& x) {
 }
 
 // true (-) estimate.
-Error<double> TrueError(const StateVector& truth, const SensorSuite& sensors, const InsEkf& filter) {
-  const EkfStateVector& x = filter.state();
+Error<double> TrueError(const StateVector& truth, const SensorSuite& sensors, const EkfStateVector& x) {
   Error<double> e;
   e.segment<3>(es::kDNorth) = truth.segment<3>(ps::kNorth) - x.segment<3>(st::kNorth);
   e.segment<3>(es::kDVNorth) = truth.segment<3>(ps::kVNorth) - x.segment<3>(st::kVNorth);
@@ -420,18 +424,69 @@ InsEkfInitialState PerturbedStart(const StateVector& truth, const EkfCovariance&
 }
 
 struct RunStatistics {
-  std::vector<double> nees;    // at every check time
-  std::vector<double> nis[4];  // per AidingKind, every update (accepted or gated)
+  std::vector<double> nees;      // at every check time
+  std::vector<double> nees_pva;  // ... of position, velocity and attitude (n = 9)
+  std::vector<double> nis[4];    // per AidingKind, every update (accepted or gated)
   std::vector<double> yaw_error_rad;
   int rejected = 0;
+  int not_positive_definite = 0;  // steps whose covariance failed a Cholesky factorisation
+  double max_asymmetry = 0.0;     // max |P - P^T| / max |P| over the checks
 };
 
+// One measurement into the flight library's filter in `Scalar`.
+template <typename Scalar>
+void Process(const Measurement& m, flight::InsEkf<Scalar>* filter, std::vector<InnovationReport>* reports) {
+  flight::InnovationReports<Scalar> out;
+  flight::Status status = flight::Status::kOk;
+  if (const auto* imu = std::get_if<ImuMeasurement>(&m)) {
+    flight::ImuSample<Scalar> s;
+    s.time_s = imu->time_s;
+    s.gyro_rad_s = imu->gyro_rad_s.cast<Scalar>();
+    s.accel_mps2 = imu->accel_mps2.cast<Scalar>();
+    status = filter->ProcessImu(s);
+  } else if (const auto* gnss = std::get_if<GnssMeasurement>(&m)) {
+    flight::GnssSample<Scalar> s;
+    s.time_s = gnss->time_s;
+    s.position_ned_m = gnss->position_ned_m.cast<Scalar>();
+    s.velocity_ned_mps = gnss->velocity_ned_mps.cast<Scalar>();
+    status = filter->ProcessGnss(s, &out);
+  } else if (const auto* baro = std::get_if<BaroMeasurement>(&m)) {
+    status = filter->ProcessBaro(baro->time_s, Scalar(baro->altitude_m), &out);
+  } else if (const auto* heading = std::get_if<HeadingMeasurement>(&m)) {
+    status = filter->ProcessHeading(heading->time_s, Scalar(heading->heading_rad), &out);
+  }
+  ASSERT_TRUE(flight::Ok(status)) << flight::StatusName(status);
+  for (int i = 0; i < out.size; ++i) {
+    InnovationReport r;
+    r.kind = out.items[i].kind;
+    r.status = out.items[i].status;
+    r.nis = out.items[i].nis;
+    reports->push_back(r);
+  }
+}
+
+template <typename Scalar>
+flight::EkfInitialState<Scalar> CastInitial(const InsEkfInitialState& i) {
+  flight::EkfInitialState<Scalar> s;
+  s.time_s = i.time_s;
+  s.position_ned_m = i.position_ned_m.cast<Scalar>();
+  s.velocity_ned_mps = i.velocity_ned_mps.cast<Scalar>();
+  s.euler_rad = i.euler_rad.cast<Scalar>();
+  s.gyro_bias_rad_s = i.gyro_bias_rad_s.cast<Scalar>();
+  s.accel_bias_mps2 = i.accel_bias_mps2.cast<Scalar>();
+  s.baro_bias_m = Scalar(i.baro_bias_m);
+  s.covariance = i.covariance.cast<Scalar>();
+  return s;
+}
+
+// The flight library's filter in `Scalar` over the manoeuvre (checked in double).
+template <typename Scalar>
 RunStatistics Fly(const SensorOptions& sensor_options, const InsEkfOptions& filter_options,
                   const InsEkfInitialState& init, double duration_s, double check_period_s) {
   const testing::ManoeuvreTruth flight;
   SensorSuite sensors(sensor_options, kGravity);
-  InsEkf filter(filter_options);
-  filter.Initialize(init);
+  const auto filter = std::make_unique<flight::InsEkf<Scalar>>(filter_options);
+  EXPECT_TRUE(flight::Ok(filter->Initialize(CastInitial<Scalar>(init))));
   RunStatistics stats;
   std::vector<Measurement> measurements;
   std::vector<InnovationReport> reports;
@@ -443,7 +498,8 @@ RunStatistics Fly(const SensorOptions& sensor_options, const InsEkfOptions& filt
     measurements.clear();
     reports.clear();
     sensors.Sample(t, truth.x, truth.x_dot, &measurements);
-    for (const Measurement& m : measurements) filter.Process(m, &reports);
+    for (const Measurement& m : measurements) Process(m, filter.get(), &reports);
+    if (filter->covariance().llt().info() != Eigen::Success) ++stats.not_positive_definite;
     for (const InnovationReport& r : reports) {
       if (r.status == UpdateStatus::kAccepted || r.status == UpdateStatus::kRejectedByGate) {
         stats.nis[static_cast<int>(r.kind)].push_back(r.nis);
@@ -451,20 +507,37 @@ RunStatistics Fly(const SensorOptions& sensor_options, const InsEkfOptions& filt
       stats.rejected += r.status != UpdateStatus::kAccepted;
     }
     if (k % check_every == 0) {
-      stats.nees.push_back(Nees(TrueError(truth.x, sensors, filter), filter.covariance()));
-      stats.yaw_error_rad.push_back(WrapAngle(filter.Estimate().euler_rad(2) - truth.x(ps::kYaw)));
+      const EkfCovariance P = filter->covariance().template cast<double>();
+      const Error<double> e = TrueError(truth.x, sensors, filter->state().template cast<double>());
+      stats.nees.push_back(Nees(e, P));
+      const Eigen::Matrix<double, 9, 1> pva = e.head<9>();
+      stats.nees_pva.push_back(pva.dot(P.topLeftCorner<9, 9>().llt().solve(pva)));
+      stats.max_asymmetry =
+          std::max(stats.max_asymmetry, (P - P.transpose()).cwiseAbs().maxCoeff() / P.cwiseAbs().maxCoeff());
+      stats.yaw_error_rad.push_back(WrapAngle(double(filter->Estimate().euler_rad(2)) - truth.x(ps::kYaw)));
     }
   }
   return stats;
 }
 
-TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) {
-  constexpr int kRuns = 24;
+// The Monte Carlo of the flight library's filter in `Scalar`: the ensemble averages of the
+// NEES (all 16 error states, and position-velocity-attitude alone) at each check time.
+struct MonteCarloResult {
+  std::vector<double> nees, nees_pva;  // ensemble averages, per check time
+  int not_positive_definite = 0;
+  double max_asymmetry = 0.0;
+};
+
+constexpr int kRuns = 24;
+
+template <typename Scalar>
+MonteCarloResult MonteCarloNees(bool check_nis) {
   constexpr double kDuration = 60.0;
   const testing::ManoeuvreTruth flight;
-  std::vector<std::vector<double>> nees_runs;
+  std::vector<std::vector<double>> nees_runs, pva_runs;
   std::vector<double> nis[4];
   int rejected = 0;
+  MonteCarloResult result;
   for (int run = 0; run < kRuns; ++run) {
     std::mt19937_64 rng(5000 + run);
     const InsEkfOptions base = EstimatorOptionsFor(LoadSensorOptionsFile(TypicalSensorSetPath()), kGravity);
@@ -472,8 +545,12 @@ TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) {
     const InsEkfOptions options = EstimatorOptionsFor(sensors, kGravity);
     const Eigen::Vector3d position_std(2.12, 2.12, 4.0), velocity_std(0.07, 0.07, 0.1);
     const EkfCovariance P0 = InitialCovariance(options, position_std, velocity_std, 0.05, 0.1);
-    const RunStatistics stats = Fly(sensors, options, PerturbedStart(flight.At(0.0).x, P0, &rng), kDuration, 0.5);
+    const RunStatistics stats =
+        Fly<Scalar>(sensors, options, PerturbedStart(flight.At(0.0).x, P0, &rng), kDuration, 0.5);
     nees_runs.push_back(stats.nees);
+    pva_runs.push_back(stats.nees_pva);
+    result.not_positive_definite += stats.not_positive_definite;
+    result.max_asymmetry = std::max(result.max_asymmetry, stats.max_asymmetry);
     for (int i = 0; i < 4; ++i) nis[i].insert(nis[i].end(), stats.nis[i].begin(), stats.nis[i].end());
     rejected += stats.rejected;
   }
@@ -486,8 +563,11 @@ TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) {
   int inside = 0;
   double nees_sum = 0.0;
   for (size_t k = 0; k < times; ++k) {
-    double average = 0.0;
+    double average = 0.0, pva = 0.0;
     for (int run = 0; run < kRuns; ++run) average += nees_runs[run][k] / kRuns;
+    for (int run = 0; run < kRuns; ++run) pva += pva_runs[run][k] / kRuns;
+    result.nees.push_back(average);
+    result.nees_pva.push_back(pva);
     inside += average >= lower && average <= upper;
     nees_sum += average;
   }
@@ -500,6 +580,7 @@ TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) {
   EXPECT_GT(nees_average, lower);
   EXPECT_LT(nees_average, upper);
   EXPECT_GE(inside_fraction, 0.90);
+  if (!check_nis) return result;
   // NIS of each measurement type, averaged over every update of every run (innovations
   // of a consistent filter are white, so the sum is chi-square with K m degrees).
   const int sizes[4] = {3, 3, 1, 1};
@@ -515,6 +596,36 @@ TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) {
     EXPECT_LT(sum / K, hi) << AidingName(static_cast<AidingKind>(i));
   }
   std::printf("rejected updates: %d\n", rejected);
+  return result;
+}
+
+TEST(InsEkfConsistencyTest, MonteCarloNeesAndNisInsideChiSquareBounds) { MonteCarloNees<double>(true); }
+
+TEST(InsEkfConsistencyTest, FloatBuildStaysConsistent) {
+  // The float build on the same runs: NEES inside the same bounds, the covariance
+  // positive definite (Cholesky) after every step and symmetric, and the NEES of
+  // position, velocity and attitude that of the double build within 5 % on average.
+  const MonteCarloResult f = MonteCarloNees<float>(false);
+  const MonteCarloResult d = MonteCarloNees<double>(false);
+  EXPECT_EQ(f.not_positive_definite, 0);
+  EXPECT_LT(f.max_asymmetry, 1e-6);
+  EXPECT_EQ(d.max_asymmetry, 0.0);
+  double ratio = 0.0, worst = 0.0;
+  for (size_t k = 0; k < f.nees_pva.size(); ++k) {
+    ratio += f.nees_pva[k] / d.nees_pva[k] / f.nees_pva.size();
+    worst = std::max(worst, std::abs(f.nees_pva[k] / d.nees_pva[k] - 1.0));
+  }
+  const double pva_lower = ChiSquareQuantile(kRuns * 9.0, -kZ975) / kRuns;
+  const double pva_upper = ChiSquareQuantile(kRuns * 9.0, kZ975) / kRuns;
+  double average = 0.0;
+  for (double v : f.nees_pva) average += v / f.nees_pva.size();
+  std::printf(
+      "float NEES of position, velocity, attitude (n = 9): average %.3f, bounds [%.3f, %.3f]; "
+      "float / double %.4f on average, at worst %.2f %% off; max asymmetry %.2e\n",
+      average, pva_lower, pva_upper, ratio, 100.0 * worst, f.max_asymmetry);
+  EXPECT_GT(average, pva_lower);
+  EXPECT_LT(average, pva_upper);
+  EXPECT_NEAR(ratio, 1.0, 0.05);
 }
 
 TEST(InsEkfConvergenceTest, HeadingConvergesFrom30DegreesWithGnssAlone) {
@@ -538,7 +649,7 @@ TEST(InsEkfConvergenceTest, HeadingConvergesFrom30DegreesWithGnssAlone) {
     init.euler_rad = x0.segment<3>(ps::kRoll) + Eigen::Vector3d(0.0, 0.0, 30.0 * deg);
     init.covariance =
         InitialCovariance(options, Eigen::Vector3d(2.12, 2.12, 4.0), Eigen::Vector3d(0.07, 0.07, 0.1), 0.05, 0.6);
-    const RunStatistics stats = Fly(sensors, options, init, 60.0, 0.1);
+    const RunStatistics stats = Fly<double>(sensors, options, init, 60.0, 0.1);
     for (size_t k = 0; k < stats.yaw_error_rad.size(); ++k) {
       const double t = 0.1 * k, error = std::abs(stats.yaw_error_rad[k]);
       if (error >= 3.0 * deg) worst_3 = std::max(worst_3, t);

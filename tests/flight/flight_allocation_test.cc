@@ -1,0 +1,295 @@
+// The flight library allocates nothing after its initialisation: every heap allocation of
+// this binary is counted (the global operator new and, outside the sanitizer build, malloc
+// itself), and thousands of steps of every controller and of the state estimator, in
+// double and float, must count zero.
+//
+// The inputs are real: the states of a closed-loop flight of simulation 1 and the
+// reference it followed (for the controllers), and the simulated typical sensors on an
+// analytic manoeuvre (for the estimator), all made before the counting starts.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "flight/backstepping.h"
+#include "flight/controller_step.h"
+#include "flight/pid.h"
+#include "flight/state_estimator.h"
+#include "runtime/control/backstepping_controller.h"
+#include "runtime/control/pid_controller.h"
+#include "runtime/estimation/ins_ekf.h"
+#include "runtime/estimation/sensors.h"
+#include "runtime/scenario/scenario.h"
+#include "runtime/scenario/sensor_files.h"
+#include "tests/support/manoeuvre_truth.h"
+#include "tests/support/memory_recorder.h"
+#include "tests/support/source_paths.h"
+
+namespace {
+
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+
+void Count() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+// The replacements below pair malloc with free on purpose (GCC 12 flags the pairing it
+// sees through them).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
+// Every allocation of the program passes here.  The sanitizers intercept malloc
+// themselves: there only operator new is counted.
+#if !defined(HELI_SANITIZE_BUILD)
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void* malloc(std::size_t size) {
+  Count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  Count();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  Count();
+  return __libc_realloc(pointer, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  Count();
+  *out = __libc_memalign(alignment, size);
+  return *out != nullptr ? 0 : 12;  // ENOMEM
+}
+}  // extern "C"
+#endif
+
+void* operator new(std::size_t size) {
+  Count();
+  if (void* p = std::malloc(size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  Count();
+  void* p = nullptr;
+  if (posix_memalign(&p, static_cast<std::size_t>(alignment), size) != 0) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) { return operator new(size, alignment); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace heli {
+namespace {
+
+using testing::SourcePath;
+
+// Counts the allocations of the calls in its lifetime.
+class AllocationCounter {
+ public:
+  AllocationCounter() {
+    allocations = 0;
+    counting = true;
+  }
+  ~AllocationCounter() { counting = false; }
+  long count() const { return allocations.load(); }
+};
+
+class ScenarioReference final : public flight::ReferenceSource {
+ public:
+  explicit ScenarioReference(const ReferenceTrajectory& r) : r_(r) {}
+  ReferenceSample At(double t) const override { return r_.Evaluate(t); }
+
+ private:
+  const ReferenceTrajectory& r_;
+};
+
+// The true states of 20 s of simulation 1 flown by the backstepping controller.
+std::vector<StateVector> FlownStates(const Scenario& s) {
+  const std::unique_ptr<Controller> controller = MakeScenarioController(s, "backstepping");
+  testing::MemoryRecorder recorder(*controller, s.simulation);
+  SimulateScenario(s, *controller, &recorder);
+  std::vector<StateVector> states;
+  for (const std::vector<double>& row : recorder.rows) {
+    StateVector x;
+    for (int i = 0; i < kNumStates; ++i) x(i) = row[1 + i];  // after the time column
+    states.push_back(x);
+  }
+  return states;
+}
+
+template <typename Scalar>
+long StepAllocations(const flight::ControllerLaws<Scalar>& laws, const std::vector<StateVector>& states,
+                     const ReferenceTrajectory& reference, int* steps) {
+  flight::StepOptions options;
+  flight::ControllerStep<Scalar> step(laws, options);
+  const ScenarioReference source(reference);
+  EXPECT_TRUE(flight::Ok(step.Reset(states[0].cast<Scalar>(), reference.Evaluate(0.0).Cast<Scalar>())));
+  flight::Input<Scalar> output, command;
+  AllocationCounter counter;
+  for (size_t k = 0; k < states.size(); ++k) {
+    const flight::Status status = step.Step(k * options.period_s, states[k].cast<Scalar>(), source, &output, &command);
+    if (!flight::Ok(status)) {
+      ADD_FAILURE() << laws.name() << ": " << flight::StatusName(status) << " at step " << k;
+      break;
+    }
+    ++*steps;
+  }
+  return counter.count();
+}
+
+// The force-balance mass estimator flies in the realistic presets' gains.
+struct Variant {
+  std::string controller, derivatives, mass_estimator;
+};
+
+std::string ScenarioFor(const Variant& v) {
+  return v.mass_estimator == "force_balance" ? "scenarios/simulation_1_realistic.yaml" : "scenarios/simulation_1.yaml";
+}
+
+TEST(FlightAllocationTest, ControllerStepsAllocateNothing) {
+  const Scenario flown = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"duration_s=20"});
+  const std::vector<StateVector> states = FlownStates(flown);
+  ASSERT_GE(states.size(), 2000u);
+  const std::vector<Variant> variants = {{"pid", "filter", "lyapunov"},
+                                         {"backstepping", "filter", "lyapunov"},
+                                         {"backstepping", "analytic", "lyapunov"},
+                                         {"backstepping", "model", "lyapunov"},
+                                         {"backstepping", "filter", "force_balance"},
+                                         {"backstepping", "model", "force_balance"},
+                                         {"backstepping_full_weights", "filter", "lyapunov"}};
+  for (const Variant& v : variants) {
+    const Scenario s = LoadScenario(SourcePath(ScenarioFor(v)), {"controller.derivatives=" + v.derivatives});
+    const std::unique_ptr<Controller> made = MakeScenarioController(s, v.controller);
+    int steps = 0;
+    long counted = 0;
+    if (v.controller == "pid") {
+      const auto& pid = static_cast<const PidController&>(*made);
+      counted += StepAllocations(flight::Pid<double>(pid.gains(), 1.0), states, *s.reference, &steps);
+      counted += StepAllocations(flight::Pid<float>(pid.gains(), 1.0), states, *s.reference, &steps);
+    } else {
+      const auto& backstepping = static_cast<const BacksteppingController&>(*made);
+      ASSERT_EQ(backstepping.settings().mass_estimator == MassEstimator::kForceBalance,
+                v.mass_estimator == "force_balance");
+      counted += StepAllocations(flight::Backstepping<double>(backstepping.settings()), states, *s.reference, &steps);
+      counted += StepAllocations(flight::Backstepping<float>(backstepping.settings()), states, *s.reference, &steps);
+    }
+    std::printf("%-26s %-8s %-13s: %ld allocations in %d steps (double and float)\n", v.controller.c_str(),
+                v.derivatives.c_str(), v.mass_estimator.c_str(), counted, steps);
+    EXPECT_EQ(steps, 2 * static_cast<int>(states.size())) << v.controller << " " << v.derivatives;
+    EXPECT_EQ(counted, 0) << v.controller << " " << v.derivatives << " " << v.mass_estimator << ": " << counted
+                          << " allocations in " << steps << " steps";
+  }
+}
+
+template <typename Scalar>
+long EstimatorAllocations(const std::vector<std::vector<Measurement>>& samples, const ParameterVector& design,
+                          const InsEkfOptions& ekf, const StateVector& start, int* steps) {
+  flight::StateEstimatorOptions options;
+  options.ekf = ekf;
+  options.output_time_constant_s = 0.25;
+  options.observer_parameters = design;
+  const auto estimator = std::make_unique<flight::StateEstimator<Scalar>>(options, start.cast<Scalar>());
+  flight::EkfInitialState<Scalar> initial;
+  initial.position_ned_m = start.segment<3>(plant::state::kNorth).cast<Scalar>();
+  initial.velocity_ned_mps = start.segment<3>(plant::state::kVNorth).cast<Scalar>();
+  initial.euler_rad = start.segment<3>(plant::state::kRoll).cast<Scalar>();
+  initial.covariance = InitialCovariance(ekf, Eigen::Vector3d::Constant(0.5), Eigen::Vector3d::Constant(0.1), 0.02,
+                                         0.05)
+                           .cast<Scalar>();
+  EXPECT_TRUE(flight::Ok(estimator->Initialize(initial)));
+  flight::State<Scalar> estimate;
+  flight::InnovationReports<Scalar> reports;
+  const flight::Input<Scalar> command = flight::Input<Scalar>::Zero();
+  AllocationCounter counter;
+  for (const std::vector<Measurement>& sample : samples) {
+    estimator->BeginSample();
+    for (const Measurement& m : sample) {
+      flight::Status status = flight::Status::kOk;
+      if (const auto* imu = std::get_if<ImuMeasurement>(&m)) {
+        flight::ImuSample<Scalar> s;
+        s.time_s = imu->time_s;
+        s.gyro_rad_s = imu->gyro_rad_s.cast<Scalar>();
+        s.accel_mps2 = imu->accel_mps2.cast<Scalar>();
+        status = estimator->ProcessImu(s);
+      } else if (const auto* gnss = std::get_if<GnssMeasurement>(&m)) {
+        flight::GnssSample<Scalar> s;
+        s.time_s = gnss->time_s;
+        s.position_ned_m = gnss->position_ned_m.cast<Scalar>();
+        s.velocity_ned_mps = gnss->velocity_ned_mps.cast<Scalar>();
+        status = estimator->ProcessGnss(s, &reports);
+      } else if (const auto* baro = std::get_if<BaroMeasurement>(&m)) {
+        status = estimator->ProcessBaro(baro->time_s, Scalar(baro->altitude_m), &reports);
+      } else if (const auto* heading = std::get_if<HeadingMeasurement>(&m)) {
+        status = estimator->ProcessHeading(heading->time_s, Scalar(heading->heading_rad), &reports);
+      }
+      if (!flight::Ok(status)) ADD_FAILURE() << flight::StatusName(status);
+    }
+    estimator->EndSample(command, &estimate);
+    ++*steps;
+  }
+  return counter.count();
+}
+
+TEST(FlightAllocationTest, EstimatorStepsAllocateNothing) {
+  const SensorOptions sensors = LoadSensorOptionsFile(SourcePath("params/sensors/typical_small_helicopter.yaml"));
+  const double gravity = 9.80665;
+  SensorSuite suite(sensors, gravity);
+  const testing::ManoeuvreTruth truth;
+  std::vector<std::vector<Measurement>> samples;
+  for (int k = 0; k <= 3000; ++k) {  // 30 s at 100 Hz: 150 GNSS fixes, 1500 baro, 300 heading
+    const testing::TruthSample x = truth.At(k * 0.01);
+    samples.emplace_back();
+    suite.Sample(k * 0.01, x.x, x.x_dot, &samples.back());
+  }
+  const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"));
+  const InsEkfOptions ekf = EstimatorOptionsFor(sensors, gravity);
+  int steps = 0;
+  const long counted = EstimatorAllocations<double>(samples, s.design_parameters.values, ekf, truth.At(0.0).x, &steps) +
+                       EstimatorAllocations<float>(samples, s.design_parameters.values, ekf, truth.At(0.0).x, &steps);
+  std::printf("state estimator (EKF, output stage, rotor observer): %ld allocations in %d samples (double and float)\n",
+              counted, steps);
+  EXPECT_EQ(counted, 0);
+  EXPECT_EQ(steps, 2 * 3001);
+}
+
+TEST(FlightAllocationTest, TheCounterCountsWhatAllocates) {
+  // The check itself: an allocation made while counting is seen.
+  AllocationCounter counter;
+  std::vector<double>* v = new std::vector<double>(1000);
+  Eigen::VectorXd dynamic(100);
+  dynamic.setZero();
+  const long counted = counter.count();
+  delete v;
+  EXPECT_GE(counted, 2);
+}
+
+}  // namespace
+}  // namespace heli
