@@ -34,7 +34,9 @@ heli_add_test(model/inflow_test)
 heli_add_test(model/physics_test)
 heli_add_test(model/parameter_set_test)
 heli_add_test(io/io_test)
+heli_add_test(io/input_limits_test)
 heli_add_test(common/rk4_test)
+heli_add_test(common/option_table_test heli_campaign)
 heli_add_test(simulation/reference_trajectory_test)
 heli_add_test(simulation/minimum_snap_spline_test)
 heli_add_test(simulation/sampled_reference_test)
@@ -53,7 +55,7 @@ heli_add_test(control/backstepping_derivatives_test)
 heli_add_test(control/backstepping_controller_test)
 heli_add_test(flight/backstepping_state_layout_test)
 heli_add_test(control/mass_estimator_test)
-heli_add_test(simulation/limit_cycle_test)
+heli_add_test(simulation/oscillation_test)
 heli_add_test(simulation/excitation_test)
 heli_add_test(flight/flight_allocation_test)
 if(HELI_SANITIZE)
@@ -66,7 +68,7 @@ add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_
 
 # Tests that read shipped files (scenarios/, params/) get the source tree's path.
 foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test robust_gains_test backstepping_derivatives_test
-        backstepping_controller_test mass_estimator_test limit_cycle_test generated_tables_test excitation_test
+        backstepping_controller_test mass_estimator_test oscillation_test generated_tables_test excitation_test
         flight_allocation_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
@@ -137,3 +139,12 @@ if(TARGET heli_campaign_mpi AND MPIEXEC_EXECUTABLE)
 endif()
 add_test(NAME plot_campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign/plot_campaign_test.sh $<TARGET_FILE:heli>)
 set_tests_properties(plot_campaign PROPERTIES TIMEOUT 300)
+
+# The docs' option tables are the declarations (runtime/common/option_table.h):
+# `heli options --docs . --update` rewrites them.
+add_test(NAME option_docs_up_to_date COMMAND heli options --docs ${PROJECT_SOURCE_DIR} --check)
+
+# The layers of docs/architecture.md, one way; control and estimation free of YAML and
+# scenarios, identification of the simulator, even transitively; folders of at most 25 files.
+add_test(NAME architecture COMMAND ${HELI_DERIVATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.py
+  ${PROJECT_SOURCE_DIR})

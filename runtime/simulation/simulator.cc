@@ -7,7 +7,7 @@
 
 #include "flight/rk4.h"
 #include "runtime/common/errors.h"
-#include "runtime/simulation/limit_cycle.h"
+#include "runtime/simulation/option_tables.h"
 
 namespace heli {
 namespace {
@@ -121,9 +121,12 @@ void AddExcitationColumns(const ExcitationOptions& excitation, const InputVector
 // Sums behind the metrics of a run.
 class MetricsAccumulator {
  public:
-  explicit MetricsAccumulator(const SimulationOptions& options) : options_(options) {}
+  explicit MetricsAccumulator(const SimulationOptions& options) : options_(options) {
+    for (int i = 0; i < kNumInputs; ++i) oscillation_.emplace_back(options.control_period_s);
+  }
 
-  void AddSample(double t, const TrackingErrors& e, const InputVector& applied) {
+  // `control_error_m`: |P_hat - P_ref| of what the controller read.
+  void AddSample(double t, const TrackingErrors& e, double control_error_m, const InputVector& applied) {
     ++samples_;
     for (int i = 0; i < kNumInputs; ++i) {
       if (std::abs(applied(i)) >= options_.input_limit) ++saturated_by_input_[i];
@@ -136,10 +139,12 @@ class MetricsAccumulator {
       sum_position_ += e.position_m * e.position_m;
       sum_altitude_ += e.altitude_m * e.altitude_m;
       sum_yaw_ += e.yaw_rad * e.yaw_rad;
+      sum_control_ += control_error_m * control_error_m;
+      m.max_control_error_m = std::max(m.max_control_error_m, control_error_m);
       m.max_position_error_m = std::max(m.max_position_error_m, e.position_m);
       m.max_altitude_error_m = std::max(m.max_altitude_error_m, std::abs(e.altitude_m));
       m.max_yaw_error_rad = std::max(m.max_yaw_error_rad, std::abs(e.yaw_rad));
-      for (int i = 0; i < kNumInputs; ++i) reversals_[i].Add(t, applied(i));
+      for (int i = 0; i < kNumInputs; ++i) oscillation_[i].Add(t, applied(i));
       if (have_previous_) {
         for (int i = 0; i < kNumInputs; ++i) {
           const double rate = (applied(i) - previous_applied_(i)) / options_.control_period_s;
@@ -157,18 +162,17 @@ class MetricsAccumulator {
            t <= options_.metrics_end_s + kSampleTimeTolerance_s;
   }
 
-  void Finish(SimulationResult* result) const {
+  void Finish(SimulationResult* result) {
     TrackingMetrics m = metrics_;
     if (m.samples > 0) {
       m.rms_position_error_m = std::sqrt(sum_position_ / m.samples);
+      m.rms_control_error_m = std::sqrt(sum_control_ / m.samples);
       m.rms_altitude_error_m = std::sqrt(sum_altitude_ / m.samples);
       m.rms_yaw_error_rad = std::sqrt(sum_yaw_ / m.samples);
     }
     for (int i = 0; i < kNumInputs; ++i) {
       m.rms_input_rate_per_s[i] = rate_samples_ > 0 ? std::sqrt(sum_input_rate_[i] / rate_samples_) : 0.0;
-      m.input_reversal_rate_hz[i] = reversals_[i].rate_hz();
-      m.max_input_reversal_rate_hz[i] = reversals_[i].max_block_rate_hz();
-      m.limit_cycle[i] = reversals_[i].limit_cycle();
+      m.oscillation[i] = oscillation_[i].Finish();
       result->saturated_fraction_by_input[i] =
           samples_ > 0 ? static_cast<double>(saturated_by_input_[i]) / samples_ : 0.0;
     }
@@ -179,11 +183,11 @@ class MetricsAccumulator {
  private:
   const SimulationOptions& options_;
   TrackingMetrics metrics_;
-  double sum_position_ = 0.0, sum_altitude_ = 0.0, sum_yaw_ = 0.0;
+  double sum_position_ = 0.0, sum_altitude_ = 0.0, sum_yaw_ = 0.0, sum_control_ = 0.0;
   std::array<double, kNumInputs> sum_input_rate_{};
   long samples_ = 0, saturated_ = 0, rate_samples_ = 0;
   std::array<long, kNumInputs> saturated_by_input_{};
-  std::array<ReversalCounter, kNumInputs> reversals_{};
+  std::vector<OscillationDetector> oscillation_;  // one per input
   InputVector previous_applied_ = InputVector::Zero();
   bool have_previous_ = false;
 };
@@ -265,20 +269,14 @@ class ClosedLoopRun {
  private:
   void ValidateOptions() const {
     const SimulationOptions& o = options_;
-    if (!(o.control_period_s > 0.0) || o.plant_substeps < 1 || !(o.duration_s >= 0.0) || !(o.input_limit > 0.0)) {
-      throw InputError("simulation: need control_period_s > 0, plant_substeps >= 1, duration_s >= 0, input_limit > 0");
-    }
+    // Every option in its declared range (runtime/simulation/option_tables.h), as files are.
+    ValidateSimulationOptions(o);
+    if (!(o.duration_s >= 0.0)) throw InputError("simulation: duration_s must be >= 0");
     if (nz_ < 0 || nz_ > kMaxControllerStates) {
       throw InputError("controller " + controller_.name() + ": " + std::to_string(nz_) + " internal states, at most " +
                        std::to_string(kMaxControllerStates) + " supported");
     }
-    if (!(o.input_delay_s >= 0.0) || !std::isfinite(o.input_delay_s)) {
-      throw InputError("simulation: input_delay_s must be a finite number >= 0 s");
-    }
-    if (!(o.loop_gain > 0.0) || !std::isfinite(o.loop_gain) || !o.loop_gain_trim_input.allFinite()) {
-      throw InputError("simulation: loop_gain must be a finite number > 0, with a finite trim input");
-    }
-    CheckActuatorOptions(o.actuators);
+    if (!o.loop_gain_trim_input.allFinite()) throw InputError("simulation: the loop gain's trim input is not finite");
     if (o.excitation.active()) {
       const std::string problem = ExcitationSamplingProblem(o.excitation, o.control_period_s);
       if (!problem.empty()) throw InputError("simulation.control_period_s: " + problem);
@@ -313,6 +311,7 @@ class ClosedLoopRun {
     // estimate.
     if (estimation_ && !first_sample_ && !Estimate(t, x)) return false;
     const StateVector& seen = estimation_ ? seen_ : x;
+    const double control_error_m = (seen.segment<3>(st::kNorth) - r.position).norm();
     // Open loop: the controller is disconnected, the trim input stands for its command.
     InputVector command;
     if (open_loop_) {
@@ -346,7 +345,7 @@ class ClosedLoopRun {
     if (estimation_ && first_sample_ && !Estimate(t, x)) return false;
     first_sample_ = false;
     const TrackingErrors errors = ErrorsAt(x, r);
-    metrics_.AddSample(t, errors, actuator_command_);
+    metrics_.AddSample(t, errors, control_error_m, actuator_command_);
     if (estimation_ && metrics_.InWindow(t)) estimation_->AddToMetrics(x);
     if (recorder_ != nullptr) Record(t, x, z, r, command, errors);
     return true;
