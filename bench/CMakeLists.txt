@@ -7,6 +7,7 @@ add_executable(heli_bench
   closed_loop_benchmark.cc
   controller_benchmark.cc
   estimator_benchmark.cc
+  flight_benchmark.cc
   identification_benchmark.cc
   model_jacobian_benchmark.cc
   oscillation_benchmark.cc

@@ -221,9 +221,8 @@ long EstimatorAllocations(const std::vector<std::vector<Measurement>>& samples, 
   initial.position_ned_m = start.segment<3>(plant::state::kNorth).cast<Scalar>();
   initial.velocity_ned_mps = start.segment<3>(plant::state::kVNorth).cast<Scalar>();
   initial.euler_rad = start.segment<3>(plant::state::kRoll).cast<Scalar>();
-  initial.covariance = InitialCovariance(ekf, Eigen::Vector3d::Constant(0.5), Eigen::Vector3d::Constant(0.1), 0.02,
-                                         0.05)
-                           .cast<Scalar>();
+  initial.covariance =
+      InitialCovariance(ekf, Eigen::Vector3d::Constant(0.5), Eigen::Vector3d::Constant(0.1), 0.02, 0.05).cast<Scalar>();
   EXPECT_TRUE(flight::Ok(estimator->Initialize(initial)));
   flight::State<Scalar> estimate;
   flight::InnovationReports<Scalar> reports;

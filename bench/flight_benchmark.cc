@@ -1,0 +1,188 @@
+// The flight library's steps (flight/), its double and float builds side by side, against
+// the budgets of issue 22 (docs/flight.md):
+//   BM_FlightControllerStep/<controller>/<precision>  one control sample of
+//       flight::ControllerStep: the output, its saturation and the internal states
+//       advanced over the 10 ms period (2 RK4 steps), over the true states of a 20 s flight
+//       of simulation 1 (each controller from its own reset, cycled through the flight)
+//   BM_FlightEkfPredict/<precision>      one IMU prediction of flight::InsEkf in hover
+//   BM_FlightEkfPredictGnss/<precision>  one prediction plus one GNSS fix (position and
+//       velocity updates), the fix valid now
+//
+//   build/bin/heli_bench --benchmark_filter=BM_Flight --benchmark_repetitions=5
+//                        --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flight/backstepping.h"
+#include "flight/controller_step.h"
+#include "flight/ins_ekf.h"
+#include "flight/pid.h"
+#include "runtime/control/backstepping_controller.h"
+#include "runtime/control/pid_controller.h"
+#include "runtime/scenario/scenario.h"
+
+#ifndef HELI_SOURCE_DIR
+#error "HELI_SOURCE_DIR must name the source tree"
+#endif
+
+namespace heli {
+namespace {
+
+constexpr double kGravity = 9.80665;
+constexpr double kImuStep_s = 0.01;
+
+// The true states of a flight, one per control sample (the log's state columns).
+class StateRecorder : public FlightRecorder {
+ public:
+  void Record(const std::vector<double>& row) override {
+    StateVector x;
+    for (int i = 0; i < kNumStates; ++i) x(i) = row[1 + i];  // after the time column
+    states.push_back(x);
+  }
+  std::vector<StateVector> states;
+};
+
+class ScenarioReference final : public flight::ReferenceSource {
+ public:
+  explicit ScenarioReference(const ReferenceTrajectory& r) : r_(r) {}
+  ReferenceSample At(double t) const override { return r_.Evaluate(t); }
+
+ private:
+  const ReferenceTrajectory& r_;
+};
+
+Scenario Simulation1(const std::string& derivatives) {
+  return LoadScenario(std::string(HELI_SOURCE_DIR) + "/scenarios/simulation_1.yaml",
+                      {"duration_s=20", "controller.derivatives=" + derivatives});
+}
+
+const std::vector<StateVector>& FlownStates() {
+  static const std::vector<StateVector> states = [] {
+    const Scenario s = Simulation1("filter");
+    const std::unique_ptr<Controller> controller = MakeScenarioController(s, "backstepping");
+    StateRecorder recorder;
+    SimulateScenario(s, *controller, &recorder);
+    return recorder.states;
+  }();
+  return states;
+}
+
+template <typename Scalar>
+void StepThroughFlight(benchmark::State& state, const flight::ControllerLaws<Scalar>& laws, const Scenario& s) {
+  const std::vector<StateVector>& flown = FlownStates();
+  std::vector<flight::State<Scalar>> states;
+  for (const StateVector& x : flown) states.push_back(x.cast<Scalar>());
+  const flight::StepOptions options;
+  flight::ControllerStep<Scalar> step(laws, options);
+  const ScenarioReference reference(*s.reference);
+  const flight::Reference<Scalar> r0 = s.reference->Evaluate(0.0).Cast<Scalar>();
+  flight::Input<Scalar> output, command;
+  size_t k = states.size();
+  for (auto _ : state) {
+    if (k == states.size()) {
+      k = 0;
+      step.Reset(states[0], r0);
+    }
+    const flight::Status status = step.Step(k * options.period_s, states[k], reference, &output, &command);
+    if (!flight::Ok(status)) state.SkipWithError(flight::StatusName(status));
+    benchmark::DoNotOptimize(command.data());
+    ++k;
+  }
+}
+
+template <typename Scalar>
+void BM_Backstepping(benchmark::State& state, const std::string& name, const std::string& derivatives) {
+  const Scenario s = Simulation1(derivatives);
+  const std::unique_ptr<Controller> made = MakeScenarioController(s, name);
+  const flight::Backstepping<Scalar> laws(static_cast<const BacksteppingController&>(*made).settings());
+  StepThroughFlight<Scalar>(state, laws, s);
+}
+
+template <typename Scalar>
+void BM_Pid(benchmark::State& state) {
+  const Scenario s = Simulation1("filter");
+  const std::unique_ptr<Controller> made = MakeScenarioController(s, "pid");
+  const flight::Pid<Scalar> laws(static_cast<const PidController&>(*made).gains(), s.simulation.input_limit);
+  StepThroughFlight<Scalar>(state, laws, s);
+}
+
+template <typename Scalar>
+std::unique_ptr<flight::InsEkf<Scalar>> HoveringFilter() {
+  InsEkfOptions options;
+  options.gravity_mps2 = kGravity;
+  auto filter = std::make_unique<flight::InsEkf<Scalar>>(options);
+  flight::EkfInitialState<Scalar> init;
+  init.position_ned_m = flight::Vector3<Scalar>(0, 0, -10);
+  init.covariance =
+      flight::InitialCovariance<Scalar>(options, flight::Vector3<Scalar>(2, 2, 4),
+                                        flight::Vector3<Scalar>::Constant(Scalar(0.1)), Scalar(0.05), Scalar(0.1));
+  filter->Initialize(init);
+  return filter;
+}
+
+template <typename Scalar>
+flight::ImuSample<Scalar> Hover(double t) {
+  flight::ImuSample<Scalar> imu;
+  imu.time_s = t;
+  imu.gyro_rad_s.setZero();
+  imu.accel_mps2 = flight::Vector3<Scalar>(0, 0, Scalar(-kGravity));
+  return imu;
+}
+
+template <typename Scalar>
+void BM_EkfPredict(benchmark::State& state) {
+  const auto filter = HoveringFilter<Scalar>();
+  long long k = 0;
+  for (auto _ : state) {
+    filter->ProcessImu(Hover<Scalar>(++k * kImuStep_s));
+    benchmark::DoNotOptimize(filter->covariance().data());
+  }
+}
+
+template <typename Scalar>
+void BM_EkfPredictGnss(benchmark::State& state) {
+  const auto filter = HoveringFilter<Scalar>();
+  flight::GnssSample<Scalar> fix;
+  fix.position_ned_m = flight::Vector3<Scalar>(0, 0, -10);
+  long long k = 0;
+  for (auto _ : state) {
+    const double t = ++k * kImuStep_s;
+    filter->ProcessImu(Hover<Scalar>(t));
+    fix.time_s = t;
+    filter->ProcessGnss(fix);
+    benchmark::DoNotOptimize(filter->covariance().data());
+  }
+}
+
+// Registered by name (a template cannot go through BENCHMARK_CAPTURE's token pasting),
+// each pair double then float so that they print side by side.
+const bool kRegistered = [] {
+  const struct {
+    const char* name;
+    const char* controller;
+    const char* derivatives;
+  } backstepping[] = {{"backstepping_filter", "backstepping", "filter"},
+                      {"backstepping_analytic", "backstepping", "analytic"},
+                      {"backstepping_model", "backstepping", "model"},
+                      {"full_weights_filter", "backstepping_full_weights", "filter"}};
+  for (const auto& b : backstepping) {
+    const std::string name = std::string("BM_FlightControllerStep/") + b.name;
+    benchmark::RegisterBenchmark((name + "/double").c_str(), BM_Backstepping<double>, std::string(b.controller),
+                                 std::string(b.derivatives));
+    benchmark::RegisterBenchmark((name + "/float").c_str(), BM_Backstepping<float>, std::string(b.controller),
+                                 std::string(b.derivatives));
+  }
+  benchmark::RegisterBenchmark("BM_FlightControllerStep/pid/double", BM_Pid<double>);
+  benchmark::RegisterBenchmark("BM_FlightControllerStep/pid/float", BM_Pid<float>);
+  benchmark::RegisterBenchmark("BM_FlightEkfPredict/double", BM_EkfPredict<double>);
+  benchmark::RegisterBenchmark("BM_FlightEkfPredict/float", BM_EkfPredict<float>);
+  benchmark::RegisterBenchmark("BM_FlightEkfPredictGnss/double", BM_EkfPredictGnss<double>);
+  benchmark::RegisterBenchmark("BM_FlightEkfPredictGnss/float", BM_EkfPredictGnss<float>);
+  return true;
+}();
+
+}  // namespace
+}  // namespace heli
