@@ -1,5 +1,5 @@
 # `cmake --install build [--prefix DIR]` installs the libraries, their headers (one include
-# root, include/heli/: runtime/, identification/, generated/), the shipped data
+# root, include/heli/: flight/, runtime/, identification/, generated/), the shipped data
 # (share/heli/: parameter sets, mapping files, report scripts), the `heli` executable, and
 # an exported CMake package:
 #
@@ -27,7 +27,7 @@ set(HELI_PRIVATE_HEADERS
   runtime/tuning/nelder_mead.h
   identification/time_domain/fit_data.h identification/time_domain/segment_costs.h
   identification/time_domain/structure_probe.h identification/time_domain/output_error_setup.h)
-foreach(layer runtime identification)
+foreach(layer flight runtime identification)
   file(GLOB_RECURSE headers RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${layer}/*.h)
   foreach(header ${headers})
     if(header IN_LIST HELI_PRIVATE_HEADERS)
