@@ -79,9 +79,12 @@ def plan_function(spec):
         outputs.append(OutputPlan(k, [e for e in entries if e.output == k], ops))
 
     used = set()
-    for expr in [t.expr for t in terms] + [e.expr for e in entries]:
+    everything = [t.expr for t in terms] + [e.expr for e in entries]
+    for expr in everything:
         used |= expr.free_symbols
-    unused = [a.name for a in spec.arguments if not any(s in used for s in a.symbols)]
+    unused = [a.name for a in spec.arguments
+              if not (any(e.has(g) for g in a.given for e in everything) if a.given
+                      else any(s in used for s in a.symbols))]
 
     return FunctionPlan(blocks=_blocks(spec, terms), outputs=outputs,
                         total_ops=sum(term_ops) + sum(entry_ops), temporaries=len(terms),

@@ -60,7 +60,8 @@ class ScalarCxxPrinter(C99CodePrinter):
         # keep_product_order: products print in the order of their arguments (an
         # unevaluated product keeps the order it was written in) rather than sorted.
         super().__init__({'order': 'none'} if keep_product_order else {})
-        # Maps input symbols to C++ expressions such as `x(3)`.
+        # Maps input symbols to C++ expressions such as `x(3)`, and the expressions of
+        # given arguments (math calls such as cos(roll)) to the component holding them.
         self._symbol_names = dict(symbol_names or {})
         self._part_limit = part_limit
         self._hoisted = None  # the current statement's temporaries (statement() only)
@@ -183,6 +184,8 @@ class ScalarCxxPrinter(C99CodePrinter):
         return super()._print_Symbol(expr)
 
     def _print_math_call(self, expr):
+        if expr in self._symbol_names:  # a value the caller passes (spec.Argument.given)
+            return self._symbol_names[expr]
         if expr in self.math_macros or self.known_functions.get(type(expr).__name__) != expr.func.__name__:
             return getattr(C99CodePrinter, '_print_%s' % type(expr).__name__)(self, expr)
         return '%s(%s)' % (expr.func.__name__, ', '.join(self._argument(a) for a in expr.args))

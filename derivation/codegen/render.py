@@ -122,7 +122,10 @@ def _doc(spec, plan):
 def _symbol_names(spec):
     names = {}
     for arg in spec.arguments:
-        if arg.scalar:
+        if arg.given:  # expressions the caller computed (spec.Argument.given)
+            for i, expr in enumerate(arg.given):
+                names[expr] = '%s(%d)' % (arg.name, i)
+        elif arg.scalar:
             names[arg.symbols[0]] = arg.name
         else:
             for i, s in enumerate(arg.symbols):

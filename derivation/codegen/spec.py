@@ -36,12 +36,28 @@ class Parameter(Variable):
 
 @dataclass
 class Argument:
-    """An input argument of a generated function: a vector of symbols, or one scalar."""
+    """An input argument of a generated function: a vector of symbols, or one scalar.
+
+    With `given`, the components are the values of these expressions of the other
+    arguments, computed once by the caller and shared between calls (the attitude's
+    sines and cosines across the inflow's Newton iterations): the function reads them
+    where it would evaluate the expressions.  The terms and their order are those of the
+    function without the argument, so the result is the same to the bit when the caller
+    computes each given value as the printed expression would (`std::cos(x(6))`).
+    `symbols` then only sizes the argument."""
     name: str
     symbols: List[sp.Symbol]
     description: str
     scalar: bool = False
     component_names: List[str] = field(default_factory=list)
+    given: List[sp.Expr] = field(default_factory=list)
+
+    @staticmethod
+    def given_values(name, expressions, description, component_names):
+        """An argument holding the values of `expressions` (see `given`)."""
+        symbols = [sp.Symbol('_%s_%d' % (name, i), real=True) for i in range(len(expressions))]
+        return Argument(name, symbols, description, component_names=list(component_names),
+                        given=list(expressions))
 
     @property
     def size(self):

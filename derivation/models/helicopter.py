@@ -306,6 +306,19 @@ def _arguments():
     ]
 
 
+# The attitude's trigonometry, which the inflow's Newton iterations and the dynamics at the
+# solved inflow share: the *Hoisted functions read it from the caller (computed once per
+# state) instead of evaluating it at every call.
+ATTITUDE_TRIG = [sp.cos(x[6]), sp.sin(x[6]), sp.cos(x[7]), sp.sin(x[7]), sp.cos(x[8]), sp.sin(x[8])]
+
+
+def _hoisted_arguments():
+    return _arguments() + [Argument.given_values(
+        'attitude_trig', ATTITUDE_TRIG, 'cos and sin of roll, pitch and yaw: '
+        'cos(x(6)), sin(x(6)), cos(x(7)), sin(x(7)), cos(x(8)), sin(x(8))',
+        ['cos_roll', 'sin_roll', 'cos_pitch', 'sin_pitch', 'cos_yaw', 'sin_yaw'])]
+
+
 def build():
     f = dynamics(x, u, wind)
     g = sp.Matrix([inflow_residual(x, u, wind)])
@@ -348,6 +361,21 @@ def build():
              Output('dg_du', g.jacobian(u), 'partial of g w.r.t. the input'),
              Output('dg_dp', g.jacobian(params), 'partial of g w.r.t. the parameters'),
              Output('dg_dwind', g.jacobian(wind), 'partial of g w.r.t. the wind')]),
+        # The hot path of every plant evaluation: the same terms in the same order as
+        # Dynamics and InflowResidual, the attitude's sines and cosines given.
+        FunctionSpec(
+            'DynamicsHoisted',
+            'As Dynamics, with the attitude trigonometry given (computed once per state and\n'
+            'shared with InflowResidualHoisted): the same value to the bit.',
+            _hoisted_arguments(), [Output('f', f, 'state derivative, SI units per state per second')],
+            return_value=True),
+        FunctionSpec(
+            'InflowResidualHoisted',
+            'As InflowResidual, with the attitude trigonometry given (computed once per state\n'
+            'and shared by the Newton iterations): the same values to the bit.',
+            _hoisted_arguments(),
+            [Output('g', g, 'inflow residual [N]', scalar=True),
+             Output('dg_dv_im', g.jacobian(vim), 'derivative of g w.r.t. v_im [N*s/m]', scalar=True)]),
         FunctionSpec(
             'RotorOutputs',
             'Main-rotor thrust and blade velocities, for reporting.',

@@ -221,6 +221,8 @@ inline constexpr FunctionInfo kFunctions[] = {
     {"DynamicsJacobians", "helicopter/dynamics_jacobians.h", 1825, 392, true},
     {"InflowResidual", "helicopter/inflow_residual.h", 85, 22, true},
     {"InflowResidualJacobians", "helicopter/inflow_residual_jacobians.h", 445, 106, true},
+    {"DynamicsHoisted", "helicopter/dynamics_hoisted.h", 222, 47, true},
+    {"InflowResidualHoisted", "helicopter/inflow_residual_hoisted.h", 85, 22, true},
     {"RotorOutputs", "helicopter/rotor_outputs.h", 63, 16, true},
     {"DynamicsJacobiansNoCse", "helicopter/dynamics_jacobians_no_cse.h", 45286, 0, false},
     {"InflowResidualJacobiansNoCse", "helicopter/inflow_residual_jacobians_no_cse.h", 3302, 0,

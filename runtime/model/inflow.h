@@ -39,17 +39,13 @@ struct InflowSolution {
 // fallback share the iterate, the residual and its derivative (and, for Jets, the
 // derivative parts that the final Newton step converges); split, each part would take
 // and return all of them.  It is the hot path of every plant evaluation.
-template <typename Scalar>
-InflowSolution<Scalar> SolveInflow(const Eigen::Matrix<Scalar, kNumStates, 1>& x,
-                                   const Eigen::Matrix<Scalar, kNumInputs, 1>& u,
-                                   const Eigen::Matrix<Scalar, kNumParameters, 1>& p,
-                                   const Eigen::Matrix<Scalar, kNumWind, 1>& wind, const Scalar& initial_guess,
-                                   const InflowSolverOptions& options = {}) {
+// `residual(v, &g, &dg)` evaluates g and dg/dv_im at v (SolveInflow below: the generated
+// InflowResidual; runtime/model/plant_model.cc: the same with the attitude trigonometry shared).
+template <typename Scalar, typename Residual>
+InflowSolution<Scalar> SolveInflowWith(const Residual& residual, const Scalar& initial_guess,
+                                       const InflowSolverOptions& options = {}) {
   using std::abs;
   InflowSolution<Scalar> solution;
-  auto residual = [&](const Scalar& v, Scalar* g, Scalar* dg) {
-    gen::helicopter::InflowResidual(x, u, p, wind, v, g, dg);
-  };
 
   Scalar v = std::isfinite(ScalarPart(initial_guess)) ? initial_guess : Scalar(0);
   Scalar g, dg;
@@ -135,6 +131,17 @@ InflowSolution<Scalar> SolveInflow(const Eigen::Matrix<Scalar, kNumStates, 1>& x
     }
   }
   return solution;
+}
+
+template <typename Scalar>
+InflowSolution<Scalar> SolveInflow(const Eigen::Matrix<Scalar, kNumStates, 1>& x,
+                                   const Eigen::Matrix<Scalar, kNumInputs, 1>& u,
+                                   const Eigen::Matrix<Scalar, kNumParameters, 1>& p,
+                                   const Eigen::Matrix<Scalar, kNumWind, 1>& wind, const Scalar& initial_guess,
+                                   const InflowSolverOptions& options = {}) {
+  return SolveInflowWith<Scalar>(
+      [&](const Scalar& v, Scalar* g, Scalar* dg) { gen::helicopter::InflowResidual(x, u, p, wind, v, g, dg); },
+      initial_guess, options);
 }
 
 }  // namespace heli

@@ -2,11 +2,20 @@
 
 #include <cmath>
 
+#include "generated/helicopter/dynamics_hoisted.h"
 #include "generated/helicopter/dynamics_jacobians.h"
+#include "generated/helicopter/inflow_residual_hoisted.h"
 #include "generated/helicopter/inflow_residual_jacobians.h"
 #include "generated/helicopter/rotor_outputs.h"
 
 namespace heli {
+
+Eigen::Matrix<double, 6, 1> AttitudeTrig(const StateVector& x) {
+  Eigen::Matrix<double, 6, 1> trig;
+  trig << std::cos(x(plant::state::kRoll)), std::sin(x(plant::state::kRoll)), std::cos(x(plant::state::kPitch)),
+      std::sin(x(plant::state::kPitch)), std::cos(x(plant::state::kYaw)), std::sin(x(plant::state::kYaw));
+  return trig;
+}
 
 double HoverInducedVelocity(const ParameterVector& p) {
   const double disk_area = M_PI * p(plant::parameter::kRotorRadius) * p(plant::parameter::kRotorRadius);
@@ -18,7 +27,18 @@ PlantModel::PlantModel(const ParameterVector& parameters, const InflowSolverOpti
     : parameters_(parameters), inflow_options_(options) {}
 
 double PlantModel::SolveInflow(const StateVector& x, const InputVector& u, const WindVector& wind, double guess) const {
-  const InflowSolution<double> inflow = heli::SolveInflow<double>(x, u, parameters_, wind, guess, inflow_options_);
+  return SolveInflowAt(x, u, wind, AttitudeTrig(x), guess);
+}
+
+double PlantModel::SolveInflowAt(const StateVector& x, const InputVector& u, const WindVector& wind,
+                                 const Eigen::Matrix<double, 6, 1>& attitude_trig, double guess) const {
+  // The attitude does not change between the iterations: its sines and cosines are computed
+  // once (three sincos per call instead of three per iteration), the same values to the bit.
+  const InflowSolution<double> inflow = SolveInflowWith<double>(
+      [&](double v, double* g, double* dg) {
+        gen::helicopter::InflowResidualHoisted<double>(x, u, parameters_, wind, v, attitude_trig, g, dg);
+      },
+      guess, inflow_options_);
   if (!inflow.converged) {
     throw NumericalError("main-rotor inflow did not converge: |g| = " + std::to_string(inflow.residual_n) +
                          " N after " + std::to_string(inflow.iterations) + " iterations (tolerance " +
@@ -30,9 +50,10 @@ double PlantModel::SolveInflow(const StateVector& x, const InputVector& u, const
 StateVector PlantModel::Derivative(const StateVector& x, const InputVector& u, const WindVector& wind,
                                    double* inflow) const {
   const double guess = inflow != nullptr ? *inflow : HoverInducedVelocity(parameters_);
-  const double v_im = SolveInflow(x, u, wind, guess);
+  const Eigen::Matrix<double, 6, 1> trig = AttitudeTrig(x);  // shared by the inflow and the dynamics
+  const double v_im = SolveInflowAt(x, u, wind, trig, guess);
   if (inflow != nullptr) *inflow = v_im;
-  return gen::helicopter::Dynamics<double>(x, u, parameters_, wind, v_im);
+  return gen::helicopter::DynamicsHoisted<double>(x, u, parameters_, wind, v_im, trig);
 }
 
 void PlantModel::Linearize(const StateVector& x, const InputVector& u, const WindVector& wind, double* inflow,

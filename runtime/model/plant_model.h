@@ -18,6 +18,10 @@
 
 namespace heli {
 
+// cos and sin of roll, pitch and yaw, the `attitude_trig` of the generated *Hoisted
+// functions: computed once per state, as the generated functions would compute them.
+Eigen::Matrix<double, 6, 1> AttitudeTrig(const StateVector& x);
+
 // Induced velocity of ideal hover, sqrt(m g / (2 rho pi R^2)) [m/s]: a first guess.
 double HoverInducedVelocity(const ParameterVector& p);
 
@@ -86,6 +90,10 @@ class PlantModel {
   RotorReport Rotor(const StateVector& x, const InputVector& u, const WindVector& wind, double induced_velocity) const;
 
  private:
+  // SolveInflow with the attitude trigonometry of x given (shared by every iteration).
+  double SolveInflowAt(const StateVector& x, const InputVector& u, const WindVector& wind,
+                       const Eigen::Matrix<double, 6, 1>& attitude_trig, double guess) const;
+
   ParameterVector parameters_;
   InflowSolverOptions inflow_options_;
 };
