@@ -282,6 +282,19 @@ YamlDocument LoadYamlFile(const std::string& path) {
   return YamlDocument{path, ParseYaml(path, ReadYamlText(path))};
 }
 
+YamlFileCache* YamlFileCache::Current() { return thread_cache; }
+
+std::shared_ptr<const void> YamlFileCache::FindDerived(const std::string& key) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = derived_.find(key);
+  return found == derived_.end() ? nullptr : found->second;
+}
+
+void YamlFileCache::StoreDerived(const std::string& key, std::shared_ptr<const void> value) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  derived_.emplace(key, std::move(value));  // two threads may build it: the first stays
+}
+
 YamlFileCache::Scope::Scope(YamlFileCache* cache) : previous_(thread_cache) { thread_cache = cache; }
 YamlFileCache::Scope::~Scope() { thread_cache = previous_; }
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -66,7 +67,26 @@ class YamlFileCache {
   // The files read through the cache, in the order first read, with Fnv1a64 of their text.
   std::vector<std::pair<std::string, std::uint64_t>> Files() const;
 
+  // A value built from cached files alone (a parameter set from its file), under `key`:
+  // with a cache in scope on this thread, `make()` runs once per cache and key and later
+  // calls get a copy of its value (a run of a campaign then neither copies nor reads the
+  // file's tree again); without one, `make()` runs every time.  A `make()` that throws
+  // keeps nothing.
+  template <typename T, typename Make>
+  static T Derived(const std::string& key, const Make& make) {
+    YamlFileCache* cache = Current();
+    if (cache == nullptr) return make();
+    if (const std::shared_ptr<const void> found = cache->FindDerived(key)) return *static_cast<const T*>(found.get());
+    auto value = std::make_shared<const T>(make());
+    cache->StoreDerived(key, value);
+    return *value;
+  }
+
  private:
+  static YamlFileCache* Current();
+  std::shared_ptr<const void> FindDerived(const std::string& key) const;
+  void StoreDerived(const std::string& key, std::shared_ptr<const void> value);
+
   friend YamlDocument LoadYamlFile(const std::string& path);
   YamlDocument Load(const std::string& path);
 
@@ -76,6 +96,7 @@ class YamlFileCache {
   };
   mutable std::mutex mutex_;  // guards the entries and every tree they hold
   std::map<std::string, Entry> entries_;
+  std::map<std::string, std::shared_ptr<const void>> derived_;
   std::vector<std::string> order_;
 };
 

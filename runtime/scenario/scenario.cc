@@ -44,12 +44,16 @@ ParameterSet LoadScenarioParameterSet(const std::string& path, const YAML::Node&
                                       const std::string& name) {
   const std::string set = ReadString(path, RequireKey(path, node, key, name), Join(key, name));
   const std::string file = ResolveParameterFile(IsParameterSetName(set) ? set : ResolveRelativeTo(path, set));
-  if (!std::ifstream(file)) {
-    ThrowYamlError(path, node[name], Join(key, name),
-                   "no parameter set '" + set + "' (" + file + " cannot be read; shipped sets are in " +
-                       BuiltinParameterDirectory() + ")");
-  }
-  return LoadParameterSet(file);
+  // In a campaign the set is read once (the file's tree copied and parsed into values once,
+  // not once per run: a third of a run's start-up).
+  return YamlFileCache::Derived<ParameterSet>("parameter set " + file, [&] {
+    if (!std::ifstream(file)) {
+      ThrowYamlError(path, node[name], Join(key, name),
+                     "no parameter set '" + set + "' (" + file + " cannot be read; shipped sets are in " +
+                         BuiltinParameterDirectory() + ")");
+    }
+    return LoadParameterSet(file);
+  });
 }
 
 // The index of the helicopter-model parameter `name_node` names; an error at `key_path`
