@@ -30,15 +30,30 @@ double PlantModel::SolveInflow(const StateVector& x, const InputVector& u, const
   return SolveInflowAt(x, u, wind, AttitudeTrig(x), guess);
 }
 
+namespace {
+
+// The Newton solve with the residual inlined at each of its evaluations (flatten), so that the
+// compiler computes the terms that do not depend on v_im once, outside the iterations: the
+// same operations on the same values, the same bits.
+[[gnu::flatten]] InflowSolution<double> SolveInflowHoisted(const StateVector& x, const InputVector& u,
+                                                           const ParameterVector& p, const WindVector& wind,
+                                                           const Eigen::Matrix<double, 6, 1>& attitude_trig,
+                                                           double guess, const InflowSolverOptions& options) {
+  return SolveInflowWith<double>(
+      [&](double v, double* g, double* dg) {
+        gen::helicopter::InflowResidualHoisted<double>(x, u, p, wind, v, attitude_trig, g, dg);
+      },
+      guess, options);
+}
+
+}  // namespace
+
 double PlantModel::SolveInflowAt(const StateVector& x, const InputVector& u, const WindVector& wind,
                                  const Eigen::Matrix<double, 6, 1>& attitude_trig, double guess) const {
   // The attitude does not change between the iterations: its sines and cosines are computed
   // once (three sincos per call instead of three per iteration), the same values to the bit.
-  const InflowSolution<double> inflow = SolveInflowWith<double>(
-      [&](double v, double* g, double* dg) {
-        gen::helicopter::InflowResidualHoisted<double>(x, u, parameters_, wind, v, attitude_trig, g, dg);
-      },
-      guess, inflow_options_);
+  const InflowSolution<double> inflow =
+      SolveInflowHoisted(x, u, parameters_, wind, attitude_trig, guess, inflow_options_);
   if (!inflow.converged) {
     throw NumericalError("main-rotor inflow did not converge: |g| = " + std::to_string(inflow.residual_n) +
                          " N after " + std::to_string(inflow.iterations) + " iterations (tolerance " +
