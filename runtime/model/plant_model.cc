@@ -2,17 +2,52 @@
 
 #include <cmath>
 
+#include "generated/helicopter/dynamics_hoisted.h"
 #include "generated/helicopter/dynamics_jacobians.h"
+#include "generated/helicopter/inflow_residual_hoisted.h"
 #include "generated/helicopter/inflow_residual_jacobians.h"
 #include "generated/helicopter/rotor_outputs.h"
 
 namespace heli {
 
+Eigen::Matrix<double, 6, 1> AttitudeTrig(const StateVector& x) {
+  Eigen::Matrix<double, 6, 1> trig;
+  trig << std::cos(x(plant::state::kRoll)), std::sin(x(plant::state::kRoll)), std::cos(x(plant::state::kPitch)),
+      std::sin(x(plant::state::kPitch)), std::cos(x(plant::state::kYaw)), std::sin(x(plant::state::kYaw));
+  return trig;
+}
+
 PlantModel::PlantModel(const ParameterVector& parameters, const InflowSolverOptions& options)
     : parameters_(parameters), inflow_options_(options) {}
 
 double PlantModel::SolveInflow(const StateVector& x, const InputVector& u, const WindVector& wind, double guess) const {
-  const InflowSolution<double> inflow = heli::SolveInflow<double>(x, u, parameters_, wind, guess, inflow_options_);
+  return SolveInflowAt(x, u, wind, AttitudeTrig(x), guess);
+}
+
+namespace {
+
+// The Newton solve with the residual inlined at each of its evaluations (flatten), so that the
+// compiler computes the terms that do not depend on v_im once, outside the iterations: the
+// same operations on the same values, the same bits.
+[[gnu::flatten]] InflowSolution<double> SolveInflowHoisted(const StateVector& x, const InputVector& u,
+                                                           const ParameterVector& p, const WindVector& wind,
+                                                           const Eigen::Matrix<double, 6, 1>& attitude_trig,
+                                                           double guess, const InflowSolverOptions& options) {
+  return SolveInflowWith<double>(
+      [&](double v, double* g, double* dg) {
+        gen::helicopter::InflowResidualHoisted<double>(x, u, p, wind, v, attitude_trig, g, dg);
+      },
+      guess, options);
+}
+
+}  // namespace
+
+double PlantModel::SolveInflowAt(const StateVector& x, const InputVector& u, const WindVector& wind,
+                                 const Eigen::Matrix<double, 6, 1>& attitude_trig, double guess) const {
+  // The attitude does not change between the iterations: its sines and cosines are computed
+  // once (three sincos per call instead of three per iteration), the same values to the bit.
+  const InflowSolution<double> inflow =
+      SolveInflowHoisted(x, u, parameters_, wind, attitude_trig, guess, inflow_options_);
   if (!inflow.converged) {
     throw NumericalError("main-rotor inflow did not converge: |g| = " + std::to_string(inflow.residual_n) +
                          " N after " + std::to_string(inflow.iterations) + " iterations (tolerance " +
@@ -24,9 +59,10 @@ double PlantModel::SolveInflow(const StateVector& x, const InputVector& u, const
 StateVector PlantModel::Derivative(const StateVector& x, const InputVector& u, const WindVector& wind,
                                    double* inflow) const {
   const double guess = inflow != nullptr ? *inflow : HoverInducedVelocity(parameters_);
-  const double v_im = SolveInflow(x, u, wind, guess);
+  const Eigen::Matrix<double, 6, 1> trig = AttitudeTrig(x);  // shared by the inflow and the dynamics
+  const double v_im = SolveInflowAt(x, u, wind, trig, guess);
   if (inflow != nullptr) *inflow = v_im;
-  return gen::helicopter::Dynamics<double>(x, u, parameters_, wind, v_im);
+  return gen::helicopter::DynamicsHoisted<double>(x, u, parameters_, wind, v_im, trig);
 }
 
 void PlantModel::Linearize(const StateVector& x, const InputVector& u, const WindVector& wind, double* inflow,
