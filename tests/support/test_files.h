@@ -2,6 +2,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -12,14 +13,15 @@ namespace heli {
 namespace testing {
 
 // A temporary file of the running test: CTest runs the tests of one binary in parallel
-// processes, so every test gets its own names.
+// processes, so every test gets its own names, and the process id keeps apart two builds'
+// suites running at once on one machine (the same test in two checkouts).
 inline std::string TempPath(const std::string& name) {
   const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string owner = test != nullptr ? std::string(test->test_suite_name()) + "." + test->name() + "_" : "";
   for (char& c : owner) {
     if (c == '/') c = '_';  // parameterised tests are named Suite/Test/param
   }
-  return ::testing::TempDir() + "heli_" + owner + name;
+  return ::testing::TempDir() + "heli_" + std::to_string(getpid()) + "_" + owner + name;
 }
 
 inline std::string WriteText(const std::string& name, const std::string& text) {
