@@ -541,6 +541,8 @@ void InsEkf<Scalar, kHistory>::Navigation(Vector3<Scalar>* position, Vector3<Sca
 
 template class InsEkf<double, kDefaultEkfHistory>;
 template class InsEkf<float, kDefaultEkfHistory>;
+template class InsEkf<double, kFlightComputerEkfHistory>;
+template class InsEkf<float, kFlightComputerEkfHistory>;
 
 }  // namespace flight
 }  // namespace heli

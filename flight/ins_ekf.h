@@ -46,6 +46,9 @@ namespace flight {
 
 // IMU steps the ground build keeps for delayed measurements (0.64 s at 100 Hz).
 inline constexpr int kDefaultEkfHistory = 64;
+// IMU steps a flight computer's build keeps (flight/c_api/heli_flight.h): 0.24 s at 100 Hz
+// in about 31 KiB of float, where the default's 83 KiB would not fit a 64 KiB RAM budget.
+inline constexpr int kFlightComputerEkfHistory = 24;
 
 template <typename Scalar>
 using EkfState = Eigen::Matrix<Scalar, kEkfStates, 1>;
@@ -323,6 +326,8 @@ class InsEkf {
 
 extern template class InsEkf<double, kDefaultEkfHistory>;
 extern template class InsEkf<float, kDefaultEkfHistory>;
+extern template class InsEkf<double, kFlightComputerEkfHistory>;
+extern template class InsEkf<float, kFlightComputerEkfHistory>;
 
 }  // namespace flight
 }  // namespace heli

@@ -141,6 +141,8 @@ void StateEstimator<Scalar, kHistory>::EndSample(const Input<Scalar>& last_comma
 
 template class StateEstimator<double, kDefaultEkfHistory>;
 template class StateEstimator<float, kDefaultEkfHistory>;
+template class StateEstimator<double, kFlightComputerEkfHistory>;
+template class StateEstimator<float, kFlightComputerEkfHistory>;
 
 template <typename Scalar>
 Status SampledEstimatorOf<Scalar>::Initialize(const EkfInitialState<double>& i) {

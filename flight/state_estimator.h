@@ -85,6 +85,8 @@ class StateEstimator {
 
 extern template class StateEstimator<double, kDefaultEkfHistory>;
 extern template class StateEstimator<float, kDefaultEkfHistory>;
+extern template class StateEstimator<double, kFlightComputerEkfHistory>;
+extern template class StateEstimator<float, kFlightComputerEkfHistory>;
 
 // A StateEstimator behind one interface in double, whatever Scalar runs inside (exact for
 // double, rounding for float): what the simulator flies.
