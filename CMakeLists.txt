@@ -6,7 +6,7 @@
 # The repository's top directory is the one include root: every project header is
 # included by its path from there ("runtime/simulation/simulator.h", "generated/helicopter/dynamics.h").
 cmake_minimum_required(VERSION 3.20)
-project(heli VERSION 0.2.0 LANGUAGES CXX)
+project(heli VERSION 0.2.0 LANGUAGES C CXX)  # C: the C interface and its test
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -73,9 +73,12 @@ endif()
 
 add_subdirectory(derivation)
 add_subdirectory(flight)
+add_subdirectory(flight/c_api)
 add_subdirectory(runtime)
 add_subdirectory(identification)
 add_subdirectory(apps/heli)
+# The C interface's trace replay on the host and, cross-compiled, on a Cortex-M7 under QEMU.
+add_subdirectory(firmware)
 if(HELI_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

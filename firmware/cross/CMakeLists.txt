@@ -46,6 +46,11 @@ target_include_directories(heli_firmware SYSTEM PRIVATE ${HELI_EIGEN_INCLUDE_DIR
 # no vectorisation (there is none on the M7).  -Wdouble-promotion names every place where
 # float code computes in double (emulated in software on an fpv5-sp-d16 FPU).
 target_compile_definitions(heli_firmware PRIVATE NDEBUG HELI_FLIGHT_NO_HEAP HELI_FLIGHT_FLOAT_ONLY)
+# A sampling profiler in place of the clock (firmware/profile.sh); not for the tests.
+option(HELI_FIRMWARE_PROFILE "Print the PC every 97 SysTick ticks instead of timing" OFF)
+if(HELI_FIRMWARE_PROFILE)
+  target_compile_definitions(heli_firmware PRIVATE HELI_FIRMWARE_PROFILE)
+endif()
 target_compile_options(heli_firmware PRIVATE
   ${HELI_FIRMWARE_OPTIMIZATION} -ffunction-sections -fdata-sections -ffp-contract=off -fno-math-errno
   -Wall -Wextra -Wdouble-promotion

@@ -18,10 +18,35 @@
 
 static volatile uint32_t g_systick_wraps = 0;
 
+#ifdef HELI_FIRMWARE_PROFILE
+/* A sampling profiler instead of the clock (HELI_FIRMWARE_PROFILE=ON in firmware/cross):
+ * SysTick fires every HELI_PROFILE_PERIOD ticks and prints the interrupted PC, which
+ * firmware/profile.sh attributes to functions. */
+#define HELI_PROFILE_PERIOD 97u
+void heli_profile_sample(const uint32_t* frame) {
+  char text[16] = "pc ";
+  const uint32_t pc = frame[6]; /* r0-r3, r12, lr, pc, xpsr */
+  for (int i = 0; i < 8; ++i) text[3 + i] = "0123456789abcdef"[(pc >> (28 - 4 * i)) & 0xfu];
+  text[11] = '\n';
+  text[12] = '\0';
+  heli_semihosting_write0(text);
+}
+__attribute__((naked)) void SysTick_Handler(void) {
+  __asm__ volatile(
+      "tst lr, #4\n"
+      "ite eq\n"
+      "mrseq r0, msp\n"
+      "mrsne r0, psp\n"
+      "b heli_profile_sample\n");
+}
+#define SYST_RELOAD_VALUE HELI_PROFILE_PERIOD
+#else
 void SysTick_Handler(void) { ++g_systick_wraps; }
+#define SYST_RELOAD_VALUE SYST_RELOAD
+#endif
 
 void heli_platform_start_clock(void) {
-  SYST_RVR = SYST_RELOAD;
+  SYST_RVR = SYST_RELOAD_VALUE;
   SYST_CVR = 0;
   SYST_CSR = 0x7u; /* enable, interrupt on wrap, core clock */
 }

@@ -57,9 +57,10 @@ void Reset_Handler(void) {
   const uint32_t* from = __data_load__;
   for (uint32_t* to = __data_start__; to < __data_end__;) *to++ = *from++;
   for (uint32_t* p = __bss_start__; p < __bss_end__;) *p++ = 0u;
-  /* Paint the stack below the frame this function runs in. */
-  uint32_t here;
-  for (uint32_t* p = __stack_limit__; p < &here - 64; ++p) *p = HELI_STACK_PAINT;
+  /* Paint the stack below the frame this function runs in (256 bytes of margin). */
+  uint32_t* sp;
+  __asm__ volatile("mov %0, sp" : "=r"(sp));
+  for (uint32_t* p = __stack_limit__; p < sp - 64; ++p) *p = HELI_STACK_PAINT;
   SCB_CPACR |= (0xFu << 20);
   __asm__ volatile("dsb\n isb" ::: "memory");
   __libc_init_array();

@@ -6,7 +6,10 @@
  *   config <index> <name> <status of create>
  *   s <config> <tick> <status> <health> <4 commands> <position> <velocity> <euler>
  *       every float as the 8 hexadecimal digits of its IEEE bits, exact on both sides;
- *   timing <config> <phase> <count> <sum> <max>   clock ticks (the platform's counter);
+ *   timing <config> <phase> <count> <sum> <max>   clock ticks (the platform's counter) of
+ *       the controller, the EKF prediction (IMU ticks without a fix), the prediction and
+ *       GNSS update (fix ticks), the estimate's output stage, whole ticks with a prediction,
+ *       all ticks;
  *   stack <bytes>, HELI_FIRMWARE_DONE.
  * The platform (replay_platform.h) prints a line, reads a counter and says how deep the
  * stack went. */
@@ -100,6 +103,7 @@ static int ReplayConfig(int index) {
   Phase controller = {"controller", 0, 0, 0};
   Phase predict = {"ekf_predict", 0, 0, 0};           /* a tick with an IMU sample and no GNSS fix */
   Phase predict_gnss = {"ekf_predict_gnss", 0, 0, 0}; /* with a GNSS fix (replays the latency) */
+  Phase estimate = {"estimate_output", 0, 0, 0};      /* output stage, rotor observer, estimate */
   Phase tick_predict = {"tick_controller_ekf_predict", 0, 0, 0};
   Phase tick_all = {"tick_all", 0, 0, 0};
   int failures = 0;
@@ -141,6 +145,7 @@ static int ReplayConfig(int index) {
       heli_flight_timing timing;
       heli_flight_last_timing(flight, &timing);
       Add(&controller, timing.controller);
+      Add(&estimate, timing.estimate);
       if (samples.valid & HELI_FLIGHT_SAMPLE_GNSS) {
         Add(&predict_gnss, timing.imu + timing.aiding);
       } else if (samples.valid & HELI_FLIGHT_SAMPLE_IMU) {
@@ -170,7 +175,7 @@ static int ReplayConfig(int index) {
     for (int i = 0; i < 3; ++i) PutHex(&line, report.euler_rad[i]);
     Emit(&line);
   }
-  const Phase* phases[] = {&controller, &predict, &predict_gnss, &tick_predict, &tick_all};
+  const Phase* phases[] = {&controller, &predict, &predict_gnss, &estimate, &tick_predict, &tick_all};
   for (int p = 0; p < (int)(sizeof phases / sizeof phases[0]); ++p) {
     Put(&line, "timing ");
     Put(&line, kHeliTraceConfigNames[index]);

@@ -43,7 +43,7 @@ extern const heli_trace_gnss kHeliTraceGnss[];
 extern const heli_flight_reference kHeliTraceReference[];
 
 /* The controllers that replay it, in the order of their names. */
-#define HELI_TRACE_NUM_CONFIGS 4
+#define HELI_TRACE_NUM_CONFIGS 8
 extern const char* const kHeliTraceConfigNames[HELI_TRACE_NUM_CONFIGS];
 void heli_trace_config(int index, heli_flight_config* config);
 

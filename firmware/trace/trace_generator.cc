@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/trace/heli_trace.h"
 #include "flight/c_api/heli_flight.h"
 #include "flight/c_api/heli_flight_config.h"
 #include "runtime/control/backstepping_controller.h"
@@ -95,8 +96,8 @@ void WriteConfig(std::FILE* out, const heli_flight_config& c) {
   array("backstepping.max_gamma_hat", b.max_gamma_hat, 4);
   array("backstepping.weight_rate", b.weight_rate, 4);
   array("backstepping.weight_leakage", b.weight_leakage, 4);
-#define HELI_FILTER(f)                                                                             \
-  HELI_FIELD(backstepping.f.natural_frequency_rad_s), HELI_FIELD(backstepping.f.damping),          \
+#define HELI_FILTER(f)                                                                    \
+  HELI_FIELD(backstepping.f.natural_frequency_rad_s), HELI_FIELD(backstepping.f.damping), \
       HELI_FIELD(backstepping.f.magnitude_limit), HELI_FIELD(backstepping.f.rate_limit)
   HELI_FILTER(filter_v);
   HELI_FILTER(filter_r);
@@ -171,8 +172,7 @@ heli_flight_config SharedConfig(const Scenario& s) {
     c.initial.position_std_m[i] = std::max(std::abs(error.position_m(i)), 0.1);
     c.initial.velocity_std_mps[i] = std::max(std::abs(error.velocity_mps(i)), 0.05);
   }
-  c.initial.tilt_std_rad =
-      std::max(0.01, std::max(std::abs(error.attitude_rad(0)), std::abs(error.attitude_rad(1))));
+  c.initial.tilt_std_rad = std::max(0.01, std::max(std::abs(error.attitude_rad(0)), std::abs(error.attitude_rad(1))));
   c.initial.yaw_std_rad = std::max(0.02, std::abs(error.attitude_rad(2)));
   for (int i = 0; i < flight::kRotorObserverStates; ++i) {
     c.initial.rotor_states[i] = x0(flight::kRotorObserverPlantIndex[i]);
@@ -180,13 +180,19 @@ heli_flight_config SharedConfig(const Scenario& s) {
   return c;
 }
 
-heli_flight_config BacksteppingConfig(const Scenario& s, const std::string& name) {
+// `lyapunov`: the paper's mass law instead of the scenario's estimator; `substeps`: the
+// controller's RK4 steps per period (0: the scenario's).
+heli_flight_config BacksteppingConfig(const Scenario& s, const std::string& name, bool lyapunov = false,
+                                      int substeps = 0) {
   heli_flight_config c = SharedConfig(s);
   const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
   const auto* backstepping = dynamic_cast<const BacksteppingController*>(controller.get());
   if (backstepping == nullptr) throw InputError("trace generator: " + name + " is not a backstepping controller");
   c.controller = HELI_FLIGHT_CONTROLLER_BACKSTEPPING;
-  flight::FillConfig(backstepping->settings(), &c);
+  flight::BacksteppingSettings settings = backstepping->settings();
+  if (lyapunov) settings.mass_estimator = flight::MassEstimator::kLyapunov;
+  flight::FillConfig(settings, &c);
+  if (substeps > 0) c.controller_substeps = substeps;
   return c;
 }
 
@@ -198,10 +204,6 @@ heli_flight_config PidConfig(const Scenario& s) {
   c.controller = HELI_FLIGHT_CONTROLLER_PID;
   flight::FillConfig(pid->gains(), &c);
   return c;
-}
-
-void WriteFloats(std::FILE* out, const float* values, int n) {
-  for (int i = 0; i < n; ++i) std::fprintf(out, "%s%s", i > 0 ? ", " : "", HexFloat(values[i]).c_str());
 }
 
 int Run(int argc, char** argv) {
@@ -237,9 +239,9 @@ int Run(int argc, char** argv) {
   const std::vector<LogChannel> columns = FlightLogColumns(*flown, scenario.simulation);
   const std::vector<int> imu = {Column(columns, "gyro_x"),  Column(columns, "gyro_y"),  Column(columns, "gyro_z"),
                                 Column(columns, "accel_x"), Column(columns, "accel_y"), Column(columns, "accel_z")};
-  const std::vector<int> gnss = {Column(columns, "gnss_north"),   Column(columns, "gnss_east"),
-                                 Column(columns, "gnss_down"),    Column(columns, "gnss_v_north"),
-                                 Column(columns, "gnss_v_east"),  Column(columns, "gnss_v_down")};
+  const std::vector<int> gnss = {Column(columns, "gnss_north"),  Column(columns, "gnss_east"),
+                                 Column(columns, "gnss_down"),   Column(columns, "gnss_v_north"),
+                                 Column(columns, "gnss_v_east"), Column(columns, "gnss_v_down")};
   const std::vector<int> baro = {Column(columns, "baro_altitude")};
   const std::vector<int> heading = {Column(columns, "heading")};
   const int time_column = Column(columns, "time");
@@ -329,11 +331,26 @@ int Run(int argc, char** argv) {
   std::fprintf(out, "HELI_TRACE_DATA const heli_flight_reference kHeliTraceReference[] = {\n%s};\n\n",
                reference_text.c_str());
 
-  const char* const names[HELI_TRACE_NUM_CONFIGS] = {"backstepping", "backstepping_full_weights",
-                                                     "backstepping_analytic", "pid"};
-  const heli_flight_config configs[HELI_TRACE_NUM_CONFIGS] = {
-      BacksteppingConfig(scenario, "backstepping"), BacksteppingConfig(scenario, "backstepping_full_weights"),
-      BacksteppingConfig(analytic, "backstepping"), PidConfig(scenario)};
+  // The scenario's controllers (the force-balance mass estimator), then the paper's laws
+  // (Lyapunov mass estimate) with the scenario's 2 RK4 substeps and with 1.
+  const char* const names[] = {"backstepping",
+                               "backstepping_full_weights",
+                               "backstepping_analytic",
+                               "pid",
+                               "backstepping_lyapunov",
+                               "backstepping_full_weights_lyapunov",
+                               "backstepping_lyapunov_1_substep",
+                               "backstepping_full_weights_lyapunov_1_substep"};
+  const heli_flight_config configs[] = {BacksteppingConfig(scenario, "backstepping"),
+                                        BacksteppingConfig(scenario, "backstepping_full_weights"),
+                                        BacksteppingConfig(analytic, "backstepping"),
+                                        PidConfig(scenario),
+                                        BacksteppingConfig(scenario, "backstepping", true),
+                                        BacksteppingConfig(scenario, "backstepping_full_weights", true),
+                                        BacksteppingConfig(scenario, "backstepping", true, 1),
+                                        BacksteppingConfig(scenario, "backstepping_full_weights", true, 1)};
+  static_assert(sizeof(names) / sizeof(names[0]) == HELI_TRACE_NUM_CONFIGS, "heli_trace.h: configs");
+  static_assert(sizeof(configs) / sizeof(configs[0]) == HELI_TRACE_NUM_CONFIGS, "heli_trace.h: configs");
   std::fprintf(out, "const char* const kHeliTraceConfigNames[HELI_TRACE_NUM_CONFIGS] = {");
   for (int i = 0; i < HELI_TRACE_NUM_CONFIGS; ++i) std::fprintf(out, "%s\"%s\"", i > 0 ? ", " : "", names[i]);
   std::fprintf(out, "};\n\n");

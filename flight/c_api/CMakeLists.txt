@@ -2,7 +2,6 @@
 # interface"): the adapter over the library, compiled as the library is (-fno-exceptions
 # -fno-rtti), and the swashplate mixer in C99.  The firmware build (firmware/) compiles the
 # same files for the microcontroller.
-enable_language(C)
 add_library(heli_flight_c STATIC heli_flight.cc heli_flight_swashplate.c)
 add_library(heli::flight_c ALIAS heli_flight_c)
 target_link_libraries(heli_flight_c PUBLIC heli_flight)

@@ -10,14 +10,14 @@
 // build out (a microcontroller without double-precision floating point).
 #include "flight/c_api/heli_flight.h"
 
-#include "flight/c_api/heli_flight_config.h"
-
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <new>
 #include <type_traits>
+
+#include "flight/c_api/heli_flight_config.h"
 #ifndef HELI_FLIGHT_NO_HEAP
 #include <cstdlib>
 #endif
@@ -521,8 +521,8 @@ void FillConfig(const PidGains& p, heli_flight_config* c) {
 
 void FillConfig(const BacksteppingSettings& s, heli_flight_config* c) {
   heli_flight_backstepping_gains& g = c->backstepping;
-  g.networks =
-      s.networks == NetworkKind::kFullWeights ? HELI_FLIGHT_NETWORKS_FULL_WEIGHTS : HELI_FLIGHT_NETWORKS_LEAST_PARAMETER;
+  g.networks = s.networks == NetworkKind::kFullWeights ? HELI_FLIGHT_NETWORKS_FULL_WEIGHTS
+                                                       : HELI_FLIGHT_NETWORKS_LEAST_PARAMETER;
   g.derivatives =
       s.derivatives == DerivativeSource::kAnalytic ? HELI_FLIGHT_DERIVATIVES_ANALYTIC : HELI_FLIGHT_DERIVATIVES_FILTER;
   g.mass_estimator =
@@ -543,10 +543,17 @@ void FillConfig(const BacksteppingSettings& s, heli_flight_config* c) {
   g.air_density = s.air_density, g.rotor_radius = s.rotor_radius, g.rotor_speed = s.rotor_speed;
   g.thrust_gain_k1 = s.thrust_gain_k1, g.collective_gain = s.collective_gain, g.collective_offset = s.collective_offset;
   const ForceBalanceOptions& f = s.force_balance;
-  g.force_balance = {f.filter_time_constant_s, f.excitation_time_constant_s, f.excitation_threshold,
-                     f.forgetting_per_s,       f.force_noise_n,              f.adaptation_rate_per_s,
-                     f.wind_gain_per_s,        f.initial_mass_std_kg,        f.initial_wind_std_mps,
-                     f.max_mass_std_kg,        f.gravity_mps2};
+  g.force_balance = {f.filter_time_constant_s,
+                     f.excitation_time_constant_s,
+                     f.excitation_threshold,
+                     f.forgetting_per_s,
+                     f.force_noise_n,
+                     f.adaptation_rate_per_s,
+                     f.wind_gain_per_s,
+                     f.initial_mass_std_kg,
+                     f.initial_wind_std_mps,
+                     f.max_mass_std_kg,
+                     f.gravity_mps2};
   for (int i = 0; i < HELI_FLIGHT_NUM_PLANT_PARAMETERS; ++i) c->design_parameters[i] = s.design_parameters(i);
 }
 

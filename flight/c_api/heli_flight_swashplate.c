@@ -44,9 +44,10 @@ int heli_flight_swashplate_mix(const heli_flight_swashplate* swashplate, const h
   int clipped = 0;
   for (int i = 0; i < 3; ++i) {
     const double azimuth = swashplate->servo_angle_deg[i] * kDegToRad;
-    double position =
-        swashplate->collective_throw * commands->collective +
-        swashplate->cyclic_throw * (cos(azimuth) * commands->longitudinal - sin(azimuth) * commands->lateral);
+    const double collective = commands->collective, longitudinal = commands->longitudinal;
+    const double lateral = commands->lateral;
+    double position = swashplate->collective_throw * collective +
+                      swashplate->cyclic_throw * (cos(azimuth) * longitudinal - sin(azimuth) * lateral);
     if (swashplate->reverse[i]) position = -position;
     servos[i] = Clip(position, &clipped);
   }
