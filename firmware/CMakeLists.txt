@@ -33,26 +33,12 @@ add_library(heli_trace_data STATIC ${HELI_TRACE_SOURCE})
 target_link_libraries(heli_trace_data PUBLIC heli_flight_c)
 set_target_properties(heli_trace_data PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
 
-# The host's replay: the same sources as the image, compiled as the image compiles them.
-get_target_property(flight_sources heli_flight SOURCES)
-list(TRANSFORM flight_sources PREPEND ${PROJECT_SOURCE_DIR}/flight/)
-add_executable(heli_replay_host replay/heli_replay.c replay/platform_host.c ${flight_sources}
-               ${PROJECT_SOURCE_DIR}/flight/c_api/heli_flight.cc ${PROJECT_SOURCE_DIR}/flight/c_api/heli_flight_swashplate.c)
-target_link_libraries(heli_replay_host PRIVATE heli_trace_data heli_generated)
-set_target_properties(heli_replay_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-target_compile_definitions(heli_replay_host PRIVATE NDEBUG EIGEN_DONT_VECTORIZE HELI_FLIGHT_NO_HEAP HELI_FLIGHT_FLOAT_ONLY)
-target_compile_options(heli_replay_host PRIVATE -O2 -ffp-contract=off -fno-math-errno
-                       $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
-heli_warnings(heli_replay_host)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # GCC 12's false -Warray-bounds in Eigen (flight/CMakeLists.txt).
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/flight/backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
-endif()
-
 find_program(HELI_ARM_GCC arm-none-eabi-gcc)
 find_program(HELI_QEMU_ARM qemu-system-arm)
 find_program(HELI_ARM_SIZE arm-none-eabi-size)
-if(HELI_ARM_GCC AND HELI_QEMU_ARM AND HELI_ARM_SIZE)
+# The sanitizer build leaves it out: the image is not sanitized, and its comparison is with
+# the release-style host replay.
+if(HELI_ARM_GCC AND HELI_QEMU_ARM AND HELI_ARM_SIZE AND NOT HELI_SANITIZE)
   set(firmware_default ON)
 else()
   set(firmware_default OFF)
@@ -62,6 +48,22 @@ set(HELI_FIRMWARE_OPTIMIZATION -O2 CACHE STRING "Optimisation of the firmware im
 set(HELI_FIRMWARE_FPU fpv5-d16 CACHE STRING "FPU of the firmware's Cortex-M7: fpv5-d16 or fpv5-sp-d16")
 
 if(HELI_FIRMWARE)
+  # The host's replay: the same sources as the image, compiled as the image compiles them.
+  get_target_property(flight_sources heli_flight SOURCES)
+  list(TRANSFORM flight_sources PREPEND ${PROJECT_SOURCE_DIR}/flight/)
+  add_executable(heli_replay_host replay/heli_replay.c replay/platform_host.c ${flight_sources}
+                 ${PROJECT_SOURCE_DIR}/flight/c_api/heli_flight.cc ${PROJECT_SOURCE_DIR}/flight/c_api/heli_flight_swashplate.c)
+  target_link_libraries(heli_replay_host PRIVATE heli_trace_data heli_generated)
+  set_target_properties(heli_replay_host PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+  target_compile_definitions(heli_replay_host PRIVATE NDEBUG EIGEN_DONT_VECTORIZE HELI_FLIGHT_NO_HEAP HELI_FLIGHT_FLOAT_ONLY)
+  target_compile_options(heli_replay_host PRIVATE -O2 -ffp-contract=off -fno-math-errno
+                         $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+  heli_warnings(heli_replay_host)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's false -Warray-bounds in Eigen (flight/CMakeLists.txt).
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/flight/backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+  endif()
+
   include(ExternalProject)
   set(firmware_dir ${CMAKE_CURRENT_BINARY_DIR}/cross)
   ExternalProject_Add(heli_firmware_image

@@ -17,6 +17,8 @@ PACKAGES=(
   python3-numpy python3-matplotlib     # plots
   libopenmpi-dev openmpi-bin           # heli campaign under mpirun / srun (optional component)
   clang libclang-rt-14-dev             # the sanitizer build and libFuzzer (scripts/sanitize.sh)
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib   # the Cortex-M7 firmware image
+  qemu-system-arm                      # ... run under QEMU's mps2-an500 (firmware/, docs/flight.md)
 )
 
 missing=()

@@ -31,7 +31,8 @@ if [[ $steps == all || $steps == build ]]; then
   [[ -n ${CCACHE_DIR:-} ]] && command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   # Debug: no NDEBUG, so that asserts (Eigen's bounds checks) stay on; HELI_SANITIZE
   # sets -O1 -gline-tables-only.  No benchmarks (speed is measured in the release build).
-  cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+  # clang for C too: the C interface's test and mixer take the same flags.
+  cmake -S . -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
     -DHELI_SANITIZE=ON -DHELI_FUZZ=ON -DHELI_BUILD_BENCHMARKS=OFF -DHELI_WARNINGS_AS_ERRORS=ON "${launcher[@]}"
   cmake --build "$build" -j "$jobs"
 fi

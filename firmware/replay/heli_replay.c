@@ -3,7 +3,7 @@
  * and on the host, whose outputs firmware/compare_replay.py compares.
  *
  * Output lines (docs/flight.md, "The firmware image"):
- *   config <index> <name> <status of create>
+ *   config <index> <name> <status of create> storage <bytes needed> of <bytes reserved>
  *   s <config> <tick> <status> <health> <4 commands> <position> <velocity> <euler>
  *       every float as the 8 hexadecimal digits of its IEEE bits, exact on both sides;
  *   timing <config> <phase> <count> <sum> <max>   clock ticks (the platform's counter) of
@@ -95,6 +95,10 @@ static int ReplayConfig(int index) {
   Put(&line, kHeliTraceConfigNames[index]);
   Put(&line, " ");
   Put(&line, heli_flight_status_name(created));
+  Put(&line, " storage ");
+  PutUnsigned(&line, (uint32_t)heli_flight_storage_bytes(&config));
+  Put(&line, " of ");
+  PutUnsigned(&line, (uint32_t)sizeof g_storage);
   Emit(&line);
   if (created != HELI_FLIGHT_OK) return 1;
   heli_flight_set_clock(flight, Clock, NULL);

@@ -478,7 +478,7 @@ class Engine final : public EngineBase {
     out->pedal = float(command_(plant::input::kDeltaPed));
   }
 
-  heli_flight_config config_;
+  const heli_flight_config& config_;  // the handle's, which outlives the engine
   Estimator estimator_;
   alignas(kLawsAlignment) unsigned char laws_storage_[kLawsBytes];
   ControllerLaws<Scalar>* laws_;
