@@ -30,6 +30,20 @@ set(HELI_PLOT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib tha
 
 include(cmake/HeliSanitize.cmake)
 
+# The Python module `heli` (python/, docs/python.md): pybind11 bindings of the libraries, on by
+# default where Debian's pybind11 is found, built for Debian's Python (never another python3
+# first on PATH: numpy and pytest are Debian's).
+set(HELI_PYTHON /usr/bin/python3 CACHE FILEPATH "Python the module heli is built for, tested and run with")
+set(Python_EXECUTABLE ${HELI_PYTHON})
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+option(HELI_BUILD_PYTHON "Build the Python module heli (pybind11, python/)" ${pybind11_FOUND})
+if(HELI_BUILD_PYTHON)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  # The static libraries are linked into the module, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -75,6 +89,19 @@ add_subdirectory(derivation)
 add_subdirectory(runtime)
 add_subdirectory(identification)
 add_subdirectory(apps/heli)
+# heli_skipped_test(NAME REASON): a CTest test that says why it cannot run and is counted as
+# skipped, not passed or failed (a part of the suite whose prerequisites are missing).
+function(heli_skipped_test name reason)
+  add_test(NAME ${name} COMMAND sh -c "echo '${reason}'; exit 77")
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction()
+if(HELI_BUILD_PYTHON)
+  add_subdirectory(python)
+elseif(HELI_BUILD_TESTS)
+  foreach(part model simulation identification campaign examples)
+    heli_skipped_test(python_${part} "python_${part} skipped: the Python module is not built (HELI_BUILD_PYTHON=OFF, the default without pybind11: apt-get install pybind11-dev python3-pybind11)")
+  endforeach()
+endif()
 if(HELI_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -27,9 +27,11 @@ add_library(heli_identification
   frequency_domain/frequency_response.cc
   frequency_domain/linear_model_response.cc
   frequency_domain/spectral_estimation.cc
+  pipeline/frequency_pipeline.cc
   pipeline/identify.cc
   report/fit_report.cc
   report/frequency_fit_report.cc
+  report/ulog_summary.cc
   ceres_options.cc
   types.cc)
 add_library(heli::identification ALIAS heli_identification)

@@ -15,6 +15,7 @@ PACKAGES=(
   python3 python3-sympy                # derivation (SymPy 1.11.1, run as /usr/bin/python3)
   python3-jinja2 clang-format          # code generation: templates, clang-format 14 layout
   python3-numpy python3-matplotlib     # plots
+  pybind11-dev python3-pybind11 python3-pytest   # the Python module heli and its tests
   libopenmpi-dev openmpi-bin           # heli campaign under mpirun / srun (optional component)
   clang libclang-rt-14-dev             # the sanitizer build and libFuzzer (scripts/sanitize.sh)
 )
@@ -32,5 +33,8 @@ fi
 
 # Warnings are errors on the supported platform (Debian 12, GCC 12); elsewhere
 # HELI_WARNINGS_AS_ERRORS=OFF bash scripts/bootstrap.sh builds with warnings shown only.
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DHELI_WARNINGS_AS_ERRORS="${HELI_WARNINGS_AS_ERRORS:-ON}"
+# The Python module is built and tested (its packages are installed above): ON, not "where
+# pybind11 is found", so that CI cannot skip its tests.
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DHELI_WARNINGS_AS_ERRORS="${HELI_WARNINGS_AS_ERRORS:-ON}" \
+  -DHELI_BUILD_PYTHON=ON
 cmake --build build -j "$(nproc)"

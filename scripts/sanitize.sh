@@ -31,9 +31,12 @@ if [[ $steps == all || $steps == build ]]; then
   launcher=()  # the compiler cache, when one is configured (CCACHE_DIR), as the release build's
   [[ -n ${CCACHE_DIR:-} ]] && command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   # Debug: no NDEBUG, so that asserts (Eigen's bounds checks) stay on; HELI_SANITIZE
-  # sets -O1 -gline-tables-only.  No benchmarks (speed is measured in the release build).
+  # sets -O1 -gline-tables-only.  No benchmarks (speed is measured in the release build), no
+  # Python module (an instrumented extension needs the sanitizer runtime preloaded into python3;
+  # its tests run in the release build).
   cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
-    -DHELI_SANITIZE=ON -DHELI_FUZZ=ON -DHELI_BUILD_BENCHMARKS=OFF -DHELI_WARNINGS_AS_ERRORS=ON "${launcher[@]}"
+    -DHELI_SANITIZE=ON -DHELI_FUZZ=ON -DHELI_BUILD_BENCHMARKS=OFF -DHELI_BUILD_PYTHON=OFF \
+    -DHELI_WARNINGS_AS_ERRORS=ON "${launcher[@]}"
   cmake --build "$build" -j "$jobs"
 fi
 

@@ -10,8 +10,8 @@ add_executable(heli
   simulation/model_info_command.cc
   simulation/options_command.cc
   simulation/register.cc
+  simulation/run_summary.cc
   simulation/sim_command.cc
-  simulation/simulation_json.cc
   simulation/trim_command.cc
   simulation/tune_command.cc
   identification/check_log_command.cc

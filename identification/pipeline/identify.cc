@@ -243,19 +243,24 @@ PreparedLog PrepareLog(const LogRequest& request) {
   return out;
 }
 
+void SetStartValues(const IdentModel& model, const std::vector<std::pair<std::string, double>>& set_values,
+                    ModelParameters* init) {
+  for (const auto& [name, value] : set_values) {
+    const int i = model.FindParameter(name);
+    if (i < 0) throw InputError("--set: '" + name + "' is not a parameter of model " + model.name());
+    CheckParameterRange(model.parameter(i), value, "--set", name);
+    init->values[i] = value;
+    init->sources[i] = "start value set on the command line (--set " + name + "=" + FormatNumber(value, 10) + ")";
+  }
+}
+
 IdentifyReport RunIdentification(const IdentifyRequest& request) {
   IdentifyReport report;
   report.request = request;
   const std::unique_ptr<IdentModel> model = MakeIdentModel(request.model);
   report.init = LoadIdentModelParameters(*model, request.init.empty() ? model->default_parameter_set() : request.init);
   for (int i = 0; i < model->num_parameters(); ++i) report.parameter_units.push_back(model->parameter(i).unit);
-  for (const auto& [name, value] : request.set_values) {
-    const int i = model->FindParameter(name);
-    if (i < 0) throw InputError("--set: '" + name + "' is not a parameter of model " + request.model);
-    CheckParameterRange(model->parameter(i), value, "--set", name);
-    report.init.values[i] = value;
-    report.init.sources[i] = "start value set on the command line (--set " + name + "=" + FormatNumber(value, 10) + ")";
-  }
+  SetStartValues(*model, request.set_values, &report.init);
   report.log = PrepareLog(request.log);
   report.notes = report.log.notes;
 

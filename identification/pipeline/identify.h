@@ -84,6 +84,12 @@ struct IdentifyReport {
 
 IdentifyReport RunIdentification(const IdentifyRequest& request);
 
+// Sets the start values `set_values` (name, value) of `model`'s parameters in `init`, each
+// checked against the parameter's range, its source recording the --set; throws InputError
+// "--set: ..." for a name that is not a parameter of the model or a value out of range.
+void SetStartValues(const IdentModel& model, const std::vector<std::pair<std::string, double>>& set_values,
+                    ModelParameters* init);
+
 // Validation of a fitted model on a log (heli validate): the log's inputs (and, for the
 // states not simulated, its measured states) drive the model with the parameters and
 // delays held fixed; only each segment's initial state is fitted.  `fit` says what is

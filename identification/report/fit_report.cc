@@ -376,5 +376,11 @@ void WriteReport(const std::string& directory, const OutputErrorResult& fit, con
   WriteFileAtomically(directory + "/summary.md", md.str());
 }
 
+std::string ParameterSetNameOf(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') + 1);
+  if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml") name.resize(name.size() - 5);
+  return name;
+}
+
 }  // namespace ident
 }  // namespace heli

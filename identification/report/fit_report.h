@@ -47,6 +47,10 @@ struct IdentifiedParameters {
 };
 std::string ParameterFileYaml(const IdentifiedParameters& fit, const std::string& name);
 
+// The name of the parameter set a parameter file written to `path` holds (--params-out):
+// its file name without ".yaml".
+std::string ParameterSetNameOf(const std::string& path);
+
 // Writes fit.csv, fit.json and summary.md into `directory` (created if needed); throws
 // InputError if the directory cannot be written.
 void WriteReport(const std::string& directory, const OutputErrorResult& fit, const Json& json,

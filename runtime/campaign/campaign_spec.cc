@@ -369,6 +369,21 @@ CampaignSpec LoadCampaignSpec(const std::string& path) {
   return spec;
 }
 
+CampaignSpec LoadCampaignSpec(const std::string& path, std::optional<std::int64_t> samples,
+                              const std::vector<std::string>& overrides) {
+  CampaignSpec spec = LoadCampaignSpec(path);
+  if (samples) {
+    if (*samples < 1 || *samples > kMaxCampaignRuns) {
+      throw InputError("--samples " + std::to_string(*samples) + ": expected 1 .. " + std::to_string(kMaxCampaignRuns) +
+                       " samples");
+    }
+    spec.samples = *samples;
+    CheckCampaignSize(spec, "--samples " + std::to_string(*samples));
+  }
+  spec.overrides.insert(spec.overrides.end(), overrides.begin(), overrides.end());
+  return spec;
+}
+
 namespace {
 
 // The smallest and largest values a law can draw (each component for a direction).

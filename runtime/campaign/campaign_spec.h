@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,12 @@ std::vector<OptionDocSection> CampaignOptionDocSections();
 
 // Loads and validates a campaign file (not yet against its scenarios).
 CampaignSpec LoadCampaignSpec(const std::string& path);
+
+// The campaign file as `heli campaign --samples N --set KEY=VALUE ...` runs it: `samples`
+// (when given, 1 .. kMaxCampaignRuns) instead of the file's, `overrides` after the file's
+// own `set`.  Throws InputError naming --samples.
+CampaignSpec LoadCampaignSpec(const std::string& path, std::optional<std::int64_t> samples,
+                              const std::vector<std::string>& overrides);
 
 // Throws InputError naming `where` if the campaign has more runs than kMaxCampaignRuns
 // (samples x grid points x scenarios x controllers) or more Latin hypercube strata than

@@ -86,6 +86,31 @@ class DerivativeRecorder : public FlightRecorder {
   long count_ = 0;
 };
 
+using Json = nlohmann::ordered_json;
+
+Json ErrorJson(const DerivativeError& e) { return {{"rms", e.rms}, {"max", e.max}, {"relative", e.relative}}; }
+
+Json RunJson(const DerivativeRun& run) {
+  Json j;
+  j["derivatives"] = DerivativeSourceToString(run.derivatives);
+  j["filter_frequency_scale"] = run.filter_frequency_scale;
+  j["diverged"] = run.result.diverged;
+  j["rms_position_error_m"] = run.result.metrics.rms_position_error_m;
+  j["max_position_error_m"] = run.result.metrics.max_position_error_m;
+  j["rms_yaw_error_rad"] = run.result.metrics.rms_yaw_error_rad;
+  j["max_yaw_error_rad"] = run.result.metrics.max_yaw_error_rad;
+  Json errors;
+  for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
+    Json by_source;
+    for (const DerivativeSource source : kDerivativeSourcesStudied) {
+      by_source[DerivativeSourceToString(source)] = ErrorJson(run.error(source, d));
+    }
+    errors[kVirtualControlDerivativeNames[d]] = by_source;
+  }
+  j["derivative_errors"] = errors;
+  return j;
+}
+
 }  // namespace
 
 DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& controller_name, DerivativeSource derivatives,
@@ -114,6 +139,9 @@ DerivativeRun RunDerivativeCase(const Scenario& base, const std::string& control
 
 DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& controller,
                                  const std::vector<double>& frequency_scales, bool keep_series) {
+  for (const double s : frequency_scales) {
+    if (!(s > 0.0)) throw InputError("--frequency-scales: each scale must be > 0");
+  }
   DerivativeStudy study;
   for (int k = 0; k < kNumDerivativeSources; ++k) {
     study.runs[k] = RunDerivativeCase(scenario, controller, kDerivativeSourcesStudied[k], 1.0, keep_series);
@@ -122,6 +150,30 @@ DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& co
     study.frequency_sweep.push_back(RunDerivativeCase(scenario, controller, DerivativeSource::kFilter, scale, false));
   }
   return study;
+}
+
+Json DerivativeStudyJson(const Scenario& scenario, const std::string& controller, const DerivativeStudy& study) {
+  const std::unique_ptr<Controller> made = MakeScenarioController(scenario, controller);
+  const auto* backstepping = dynamic_cast<const BacksteppingController*>(made.get());
+  if (backstepping == nullptr) {
+    throw InputError("controller " + made->name() + ": the derivative study needs a backstepping controller");
+  }
+  const BacksteppingSettings& settings = backstepping->settings();
+  Json out;
+  out["scenario"] = scenario.name;
+  out["controller"] = controller;
+  out["metrics_window"] = {{"start_s", scenario.simulation.metrics_start_s},
+                           {"end_s", scenario.simulation.metrics_end_s}};
+  out["filter_natural_frequencies_rad_s"] = {{"alpha_v", settings.filter_v.natural_frequency_rad_s},
+                                             {"alpha_r", settings.filter_r.natural_frequency_rad_s},
+                                             {"alpha_psi", settings.filter_psi.natural_frequency_rad_s}};
+  for (const DerivativeRun& run : study.runs) {
+    out[std::string(DerivativeSourceToString(run.derivatives)) + "_run"] = RunJson(run);
+  }
+  Json sweep = Json::array();
+  for (const DerivativeRun& run : study.frequency_sweep) sweep.push_back(RunJson(run));
+  out["frequency_sweep"] = sweep;
+  return out;
 }
 
 }  // namespace heli

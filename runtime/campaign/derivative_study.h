@@ -8,6 +8,7 @@
 // each derivative source.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -53,12 +54,19 @@ struct DerivativeStudy {
 // Runs `scenario` with controller `controller` ("backstepping") flown with every source
 // and for each filter natural-frequency scale factor.  `keep_series` keeps the time
 // series of the runs flown with each source.  Throws InputError if the controller does
-// not expose the derivative channels.
+// not expose the derivative channels, or a scale is not > 0.
 DerivativeStudy StudyDerivatives(const Scenario& scenario, const std::string& controller,
                                  const std::vector<double>& frequency_scales, bool keep_series = false);
 
 // One run with derivative source `derivatives` and the filters' natural frequencies scaled.
 DerivativeRun RunDerivativeCase(const Scenario& scenario, const std::string& controller, DerivativeSource derivatives,
                                 double frequency_scale, bool keep_series);
+
+// The study as `heli derivatives --summary` writes it (docs/cli.md): scenario, controller,
+// metrics_window, filter_natural_frequencies_rad_s (of the unscaled filters), filter_run,
+// analytic_run, model_run and frequency_sweep, each run with its tracking errors and every
+// derivative's error {rms, max, relative} by estimate.
+nlohmann::ordered_json DerivativeStudyJson(const Scenario& scenario, const std::string& controller,
+                                           const DerivativeStudy& study);
 
 }  // namespace heli

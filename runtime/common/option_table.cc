@@ -306,11 +306,11 @@ std::string DescribeOptionType(const OptionField& f) {
 namespace {
 
 void AppendRows(const OptionTable& table, const void* defaults, const std::string& key_path, bool flatten,
-                std::string* out) {
+                std::vector<OptionRow>* rows) {
   for (const OptionField& f : table.fields()) {
     const std::string key = Join(key_path, f.key());
     if (f.kind() == OptionField::Kind::kSection && (flatten || f.is_inline())) {
-      AppendRows(f.section(), f.Section(defaults), key, flatten, out);
+      AppendRows(f.section(), f.Section(defaults), key, flatten, rows);
       continue;
     }
     std::string allowed = DescribeOptionType(f);
@@ -320,14 +320,8 @@ void AppendRows(const OptionTable& table, const void* defaults, const std::strin
       if (range != "any") allowed += ", " + range;
     }
     const bool no_default = f.kind() == OptionField::Kind::kCustom || f.kind() == OptionField::Kind::kSection;
-    const std::string text = no_default ? "" : FormatOptionValue(f, defaults);
-    const std::string value = f.required() ? "required" : text.empty() ? "" : Code(text);
-    std::string keys = Code(key), unit = f.unit();
-    if (!f.alternative_key().empty()) {
-      keys += " or " + Code(Join(key_path, f.alternative_key()));
-      unit += " or " + f.alternative_unit();
-    }
-    *out += "| " + keys + " | " + unit + " | " + value + " | " + allowed + " | " + f.text() + " |\n";
+    const std::string alternative = f.alternative_key().empty() ? "" : Join(key_path, f.alternative_key());
+    rows->push_back({key, alternative, &f, no_default ? "" : FormatOptionValue(f, defaults), allowed});
   }
 }
 
@@ -343,10 +337,25 @@ void AppendRules(const OptionTable& table, const std::string& key_path, bool fla
 
 }  // namespace
 
+std::vector<OptionRow> OptionRows(const OptionTable& table, const std::string& key_path, bool flatten) {
+  const std::shared_ptr<void> defaults = table.MakeDefault();
+  std::vector<OptionRow> rows;
+  AppendRows(table, defaults.get(), key_path, flatten, &rows);
+  return rows;
+}
+
 std::string OptionTableMarkdown(const OptionTable& table, const std::string& key_path, bool flatten) {
   std::string out = "| key | unit | default | allowed | meaning |\n|---|---|---|---|---|\n";
-  const std::shared_ptr<void> defaults = table.MakeDefault();
-  AppendRows(table, defaults.get(), key_path, flatten, &out);
+  for (const OptionRow& row : OptionRows(table, key_path, flatten)) {
+    const OptionField& f = *row.field;
+    const std::string value = f.required() ? "required" : row.default_value.empty() ? "" : Code(row.default_value);
+    std::string keys = Code(row.key), unit = f.unit();
+    if (!row.alternative_key.empty()) {
+      keys += " or " + Code(row.alternative_key);
+      unit += " or " + f.alternative_unit();
+    }
+    out += "| " + keys + " | " + unit + " | " + value + " | " + row.allowed + " | " + f.text() + " |\n";
+  }
   std::string rules;
   AppendRules(table, key_path, flatten, &rules);
   if (!rules.empty()) out += "\n" + rules;

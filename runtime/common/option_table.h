@@ -274,6 +274,21 @@ std::string OptionTableMarkdown(const OptionTable& table, const std::string& key
 // "`a`, `b`").
 std::string DescribeOptionType(const OptionField& field);
 
+// One row of a table as the docs list it: the dotted key (prefixed with the key path) and
+// its alternative ("" for none), the field, its default as a file would write it ("" for
+// none) and what it allows (the type, then the range of a number: "number, > 0").
+struct OptionRow {
+  std::string key;
+  std::string alternative_key;
+  const OptionField* field = nullptr;
+  std::string default_value;
+  std::string allowed;
+};
+
+// The rows of OptionTableMarkdown, in its order: sections flattened into their fields (or
+// one row each with `flatten` false; inline sections always flattened).
+std::vector<OptionRow> OptionRows(const OptionTable& table, const std::string& key_path, bool flatten = true);
+
 // ===== implementation of the templates =====================================================
 
 template <class O>

@@ -40,4 +40,11 @@ std::vector<std::string> InputFilesRead() {
   return record.order;
 }
 
+void ForgetInputFilesRead() {
+  InputFileRecord& record = Record();
+  const std::lock_guard<std::mutex> lock(record.mutex);
+  record.seen.clear();
+  record.order.clear();
+}
+
 }  // namespace heli

@@ -18,4 +18,9 @@ void RejectDirectory(const std::string& path, const std::string& kind);
 // the order first read): the scenario, the files it names, logs, mappings, manifests ...
 std::vector<std::string> InputFilesRead();
 
+// Forgets the files read so far: a process that runs one command after another (a Python
+// session) checks each command's outputs against what that command read, not against
+// every file of the session.
+void ForgetInputFilesRead();
+
 }  // namespace heli

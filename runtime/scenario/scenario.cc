@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -344,6 +345,21 @@ std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, con
 std::unique_ptr<Controller> MakeScenarioController(const Scenario& scenario, const std::string& name) {
   const std::string chosen = name.empty() ? scenario.controller_name : name;
   return MakeScenarioController(scenario, chosen, ScenarioControllerGains(scenario, chosen));
+}
+
+std::vector<std::string> WithParameterSet(const std::string& set, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    if (o.rfind("parameters=", 0) == 0) throw InputError("--params and --set " + o + ": give the plant's set once");
+  }
+  const std::string value = IsParameterSetName(set) ? set : std::filesystem::absolute(set).string();
+  std::string quoted = "\"";
+  for (const char c : value) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  std::vector<std::string> all = {"parameters=" + quoted + "\""};
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  return all;
 }
 
 }  // namespace heli

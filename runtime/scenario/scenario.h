@@ -58,6 +58,12 @@ struct Scenario {
 // Loads and validates a scenario; `overrides` are "KEY=VALUE" strings.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The overrides of `heli sim --params SET --set ...`: `parameters=SET` (a shipped set's name
+// as it is, a file made absolute against the current directory, not the scenario's, and
+// quoted for YAML), then `overrides`; throws InputError if `overrides` set the plant's
+// parameters too.
+std::vector<std::string> WithParameterSet(const std::string& set, const std::vector<std::string>& overrides);
+
 // The `excitation:` section of a YAML file (runtime/simulation/excitation.h), after the overrides:
 // a scenario's, or that of a file holding only that section; nothing else of the file is
 // read.  Errors as for LoadScenario.

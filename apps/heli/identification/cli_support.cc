@@ -106,12 +106,6 @@ std::vector<ident::FreeParameter> ParseFreeParameters(const std::string& params,
   return free;
 }
 
-std::string ParameterSetNameOf(const std::string& path) {
-  std::string name = path.substr(path.find_last_of('/') + 1);
-  if (name.size() > 5 && name.substr(name.size() - 5) == ".yaml") name.resize(name.size() - 5);
-  return name;
-}
-
 ident::TimeWindow ParseWindow(const std::string& text) {
   const size_t colon = text.find(':');
   ident::TimeWindow w;

@@ -34,9 +34,6 @@ ident::FreeParameter* FindFree(std::vector<ident::FreeParameter>* free, const st
 std::vector<ident::FreeParameter> ParseFreeParameters(const std::string& params, const std::vector<std::string>& bounds,
                                                       const std::vector<std::string>& priors);
 
-// The name of the parameter set a --params-out file holds: its file name without ".yaml".
-std::string ParameterSetNameOf(const std::string& path);
-
 // "t0:t1" (seconds, t0 < t1) of --window; throws InputError.
 ident::TimeWindow ParseWindow(const std::string& text);
 

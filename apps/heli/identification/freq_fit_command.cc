@@ -11,13 +11,12 @@
 
 #include "apps/heli/commands.h"
 #include "apps/heli/identification/cli_support.h"
-#include "identification/frequency_domain/frequency_domain_fit.h"
-#include "identification/report/frequency_fit_report.h"
+#include "identification/pipeline/frequency_pipeline.h"
+#include "identification/report/fit_report.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 #include "runtime/io/command_outputs.h"
 #include "runtime/io/json_text.h"
-#include "runtime/model/parameter_set.h"
 
 namespace heli {
 namespace cli {
@@ -86,39 +85,32 @@ void PrintResult(const ident::FrequencyFitResult& fit) {
 }
 
 void Run(const FreqFitArgs& args) {
-  ident::FrequencyFitRun run;
-  run.responses_path = args.responses;
-  run.set = ident::ReadFrequencyResponseSet(args.responses);
-  const std::unique_ptr<ident::IdentModel> model = ident::MakeIdentModel(args.model);
-  run.init = ident::LoadIdentModelParameters(*model, args.init.empty() ? model->default_parameter_set() : args.init);
-  for (const std::string& text : args.set_values) {
-    const auto [name, value] = ParseNamedValue(text, "--set");
-    const int i = model->FindParameter(name);
-    if (i < 0) throw InputError("--set: '" + name + "' is not a parameter of model " + args.model);
-    CheckParameterRange(model->parameter(i), value, "--set", name);
-    run.init.values[i] = value;
-    run.init.sources[i] = "start value set on the command line (--set " + text + ")";
-  }
-  run.options = args.options;
-  run.options.initial_parameters = run.init.values;
-  run.options.free_parameters = ParseFreeParameters(args.params, args.bounds, args.priors);
-  run.options.pairs = ParsePairs(args);
-  if (!args.delays.empty()) run.options.delayed_inputs = SplitList(args.delays, "--delays");
+  ident::FrequencyFitRequest request;
+  request.responses_path = args.responses;
+  request.model = args.model;
+  request.init = args.init;
+  for (const std::string& text : args.set_values) request.set_values.push_back(ParseNamedValue(text, "--set"));
+  request.options = args.options;
+  request.options.free_parameters = ParseFreeParameters(args.params, args.bounds, args.priors);
+  request.options.pairs = ParsePairs(args);
+  if (!args.delays.empty()) request.options.delayed_inputs = SplitList(args.delays, "--delays");
   if (!args.trim_velocity.empty()) {
     const std::vector<std::string> v = SplitList(args.trim_velocity, "--trim-velocity");
     if (v.size() != 3) throw InputError("--trim-velocity " + args.trim_velocity + ": expected VN,VE,VD [m/s]");
-    double* targets[] = {&run.options.trim.v_north_mps, &run.options.trim.v_east_mps, &run.options.trim.v_down_mps};
+    ident::TrimRequest& trim = request.options.trim;
+    double* targets[] = {&trim.v_north_mps, &trim.v_east_mps, &trim.v_down_mps};
     for (int k = 0; k < 3; ++k) *targets[k] = ParseNamedValue("v=" + v[k], "--trim-velocity").second;
   }
   // Every output is checked before the fit and written after it, all or none.
   CommandOutputs output_files({args.responses, args.init});
   std::ostream* params_file = output_files.File("--params-out", args.params_out);
   std::ostream* json_file = output_files.File("--json", args.json);
-  run.result = ident::FitFrequencyResponses(*model, run.set, run.options);
+  const ident::FrequencyFitRun run = ident::RunFrequencyFit(request);
   std::printf("Frequency-domain fit of model %s to %s (start values %s)\n", run.result.model.c_str(),
               args.responses.c_str(), run.init.path.c_str());
   PrintResult(run.result);
-  if (params_file) *params_file << ident::FrequencyFitParameterFileYaml(run, ParameterSetNameOf(args.params_out));
+  if (params_file)
+    *params_file << ident::FrequencyFitParameterFileYaml(run, ident::ParameterSetNameOf(args.params_out));
   if (json_file) *json_file << JsonText(ident::FrequencyFitJson(run), 2) << "\n";
   output_files.Commit();
 }

@@ -12,9 +12,7 @@
 #include "apps/heli/commands.h"
 #include "apps/heli/identification/cli_support.h"
 #include "apps/heli/plots.h"
-#include "identification/frequency_domain/spectral_estimation.h"
-#include "identification/logs/signals.h"
-#include "identification/pipeline/identify.h"
+#include "identification/pipeline/frequency_pipeline.h"
 #include "identification/report/fit_report.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
@@ -39,42 +37,6 @@ struct FreqResponseArgs {
   double coherence_threshold = 0.6;
   std::string json, report;
 };
-
-// The log's signals named in `list` (--inputs or --outputs), with their SI units.
-std::vector<std::string> Signals(const ident::UniformLog& log, const std::string& list, const std::string& option,
-                                 std::vector<std::string>* units) {
-  std::vector<std::string> names = SplitList(list, option);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const std::string& name = names[i];
-    if (std::find(names.begin(), names.begin() + i, name) != names.begin() + i) {
-      throw InputError(option + ": '" + name + "' is listed twice");
-    }
-    const ident::SignalInfo* info = ident::FindSignal(name);
-    if (info == nullptr) {
-      throw InputError(option + ": '" + name + "' is not a known signal (known: " + ident::KnownSignalList() + ")");
-    }
-    if (log.Find(name) == nullptr) {
-      throw InputError(option + ": the log " + log.path + " has no signal '" + name +
-                       "' (it has: " + JoinNames(log.names) + ")");
-    }
-    units->push_back(info->unit);
-  }
-  return names;
-}
-
-std::vector<std::pair<int, int>> SelectTimeRange(const ident::UniformLog& log, const std::vector<double>& range) {
-  if (range.empty()) return ident::SelectRuns(log, {});
-  const double begin = log.time(0), end = log.time(log.size - 1), slack = 0.5 * log.dt;
-  if (range.size() != 2 || !(range[0] < range[1])) {
-    throw InputError("--time-range-s: expected A,B in seconds with A < B");
-  }
-  if (range[0] < begin - slack || range[1] > end + slack) {
-    throw InputError("--time-range-s " + FormatNumber(range[0], 6) + "," + FormatNumber(range[1], 6) +
-                     ": outside the log " + log.path + ", which spans " + FormatNumber(begin, 6) + " to " +
-                     FormatNumber(end, 6) + " s");
-  }
-  return ident::SelectRuns(log, {ident::TimeWindow{range[0], range[1]}});
-}
 
 // Contiguous bands where the coherence reaches the threshold: "0.31-6.2 rad/s (35 points)".
 std::string CoherentBands(const ident::FrequencyResponse& r, double threshold) {
@@ -120,88 +82,38 @@ void PrintPair(const ident::FrequencyResponse& r, const std::vector<double>& mul
   }
 }
 
-Json ResultJson(const ident::SpectralResult& result, const FreqResponseArgs& args) {
-  Json json = ident::FrequencyResponseSetJson(result.set);
-  for (std::size_t p = 0; p < result.set.pairs.size(); ++p) {
-    json["pairs"][p]["multiple_coherence"] = result.multiple_coherence[p];
-    json["pairs"][p]["excluded_frequency_rad_s"] = result.excluded_frequency_rad_s[p];
-  }
-  Json windows = Json::array();
-  for (const ident::SpectralWindow& w : result.windows) {
-    windows.push_back({{"length_s", w.length_s},
-                       {"samples", w.samples},
-                       {"segments", w.segments},
-                       {"independent_averages", w.independent_averages},
-                       {"fft_length", w.fft_length},
-                       {"min_frequency_rad_s", w.min_frequency_rad_s}});
-  }
-  json["settings"] = {{"window", "hann"},
-                      {"overlap", args.options.overlap},
-                      {"composite", "inverse-random-error-variance weighted mean of the windows' spectral matrices"},
-                      {"trim_removal", "mean of each selected run, and of each segment"},
-                      {"time_range_s", args.time_range_s},
-                      {"lowpass_hz", args.request.lowpass_hz},
-                      {"min_reciprocal_condition", args.options.min_reciprocal_condition},
-                      {"windows", windows}};
-  json["warnings"] = result.warnings;
-  return json;
-}
-
 void Run(const FreqResponseArgs& args) {
-  ident::LogRequest request = args.request;
+  ident::FrequencyResponseRequest request;
+  request.log = args.request;
+  request.inputs = SplitList(args.inputs, "--inputs");
+  request.outputs = SplitList(args.outputs, "--outputs");
+  request.options = args.options;
+  request.options.conditioning = args.conditioning == "miso" ? ident::Conditioning::kMiso : ident::Conditioning::kSiso;
+  request.time_range_s = args.time_range_s;
+  request.frequency_range_rad_s = args.frequency_range_rad_s;
   // Every output is checked before the estimation and written after it, all or none.
-  CommandOutputs output_files({request.log_path, request.mapping_path});
+  CommandOutputs output_files({request.log.log_path, request.log.mapping_path});
   std::ostream* json_file = output_files.File("--json", args.json);
   const bool report_wanted = output_files.Directory("--report", args.report);
-  ident::PreparedLog prepared = ident::PrepareLog(request);
-  ident::UniformLog log = std::move(prepared.uniform);  // one copy of the resampled log, not two
-  const std::vector<std::pair<int, int>> runs = SelectTimeRange(log, args.time_range_s);
-  if (runs.empty()) throw InputError("--time-range-s: no valid samples of " + log.path + " in the range");
+  const ident::FrequencyResponseReport report = ident::RunFrequencyResponses(request);
+  const ident::SpectralResult& result = report.result;
 
-  ident::SpectralData data;
-  data.dt = log.dt;
-  data.runs = runs;
-  data.input_names = Signals(log, args.inputs, "--inputs", &data.input_units);
-  data.output_names = Signals(log, args.outputs, "--outputs", &data.output_units);
-  std::vector<std::string> all = data.input_names;
-  all.insert(all.end(), data.output_names.begin(), data.output_names.end());
-  ident::RemoveRunMeans(all, runs, &log);  // trims: each run's mean
-  for (const std::string& n : data.input_names) data.inputs.push_back(log.Find(n));
-  for (const std::string& n : data.output_names) data.outputs.push_back(log.Find(n));
-
-  ident::SpectralOptions options = args.options;
-  options.conditioning = args.conditioning == "miso" ? ident::Conditioning::kMiso : ident::Conditioning::kSiso;
-  if (!args.frequency_range_rad_s.empty()) {
-    const std::vector<double>& f = args.frequency_range_rad_s;
-    if (f.size() != 2 || !(f[0] > 0.0 && f[0] < f[1])) {
-      throw InputError("--frequency-range-rad-s: expected LO,HI in rad/s with 0 < LO < HI");
-    }
-    options.frequency_min_rad_s = f[0];
-    options.frequency_max_rad_s = f[1];
-  }
-  ident::SpectralResult result = ident::EstimateFrequencyResponses(data, options);
-  result.set.log_path = request.log_path;
-  result.set.mapping_path = request.mapping_path;
-  result.set.sample_rate_hz = 1.0 / log.dt;
-
-  int samples = 0;
-  for (const auto& r : runs) samples += r.second;
-  std::printf("Frequency responses of %s (mapping %s), %s conditioning\n", request.log_path.c_str(),
-              request.mapping_path.c_str(), args.conditioning.c_str());
-  std::printf("%d samples at %.6g Hz in %d run(s); Hann windows, %.0f %% overlap, composite of:\n", samples,
-              1.0 / log.dt, static_cast<int>(runs.size()), 100.0 * options.overlap);
+  std::printf("Frequency responses of %s (mapping %s), %s conditioning\n", request.log.log_path.c_str(),
+              request.log.mapping_path.c_str(), args.conditioning.c_str());
+  std::printf("%d samples at %.6g Hz in %d run(s); Hann windows, %.0f %% overlap, composite of:\n", report.samples,
+              1.0 / report.dt, static_cast<int>(report.runs.size()), 100.0 * report.options.overlap);
   for (const ident::SpectralWindow& w : result.windows) {
     std::printf("  window %7.3f s: %4d segments, %6.1f independent averages, used from %.3g rad/s\n", w.length_s,
                 w.segments, w.independent_averages, w.min_frequency_rad_s);
   }
-  const bool miso = options.conditioning == ident::Conditioning::kMiso;
+  const bool miso = report.options.conditioning == ident::Conditioning::kMiso;
   for (std::size_t p = 0; p < result.set.pairs.size(); ++p) {
     PrintPair(result.set.pairs[p], result.multiple_coherence[p], miso, args.coherence_threshold);
   }
-  for (const std::string& n : prepared.notes) std::printf("note: %s\n", n.c_str());
+  for (const std::string& n : report.notes) std::printf("note: %s\n", n.c_str());
   for (const std::string& w : result.warnings) std::printf("WARNING: %s\n", w.c_str());
 
-  const Json json = ResultJson(result, args);
+  const Json json = ident::FrequencyResponseReportJson(report);
   if (json_file) *json_file << JsonText(json, 1) << "\n";
   if (report_wanted) {
     ident::MakeDirectory(args.report);

@@ -77,7 +77,7 @@ void Run(const IdentifyArgs& args) {
   if (report.validation) PrintValidation(*report.validation, "held-out data");
 
   const ident::Json json = ident::FitJson(report);
-  if (params_file) *params_file << ident::ParameterFileYaml(report, ParameterSetNameOf(args.params_out));
+  if (params_file) *params_file << ident::ParameterFileYaml(report, ident::ParameterSetNameOf(args.params_out));
   if (json_file) *json_file << JsonText(json, 2) << "\n";
   if (report_wanted) {
     ident::WriteReport(args.report, report.fit, json,

@@ -4,12 +4,12 @@
 // mapping file (docs/identification.md, "PX4 ULog logs").
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "apps/heli/commands.h"
 #include "identification/logs/ulog_file.h"
+#include "identification/report/ulog_summary.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 #include "runtime/io/command_outputs.h"
@@ -19,20 +19,10 @@ namespace heli {
 namespace cli {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
 struct LogInfoArgs {
   std::string log;
   std::string json;
 };
-
-double Seconds(std::uint64_t us) { return 1e-6 * static_cast<double>(us); }
-
-// Samples per second over the topic's time stamps; 0 when they do not span any time.
-double RateHz(const ident::UlogTopic& t) {
-  if (t.timestamps_us.size() < 2 || t.timestamps_us.back() <= t.timestamps_us.front()) return 0.0;
-  return static_cast<double>(t.timestamps_us.size() - 1) / Seconds(t.timestamps_us.back() - t.timestamps_us.front());
-}
 
 std::string FlagsText(const std::array<std::uint8_t, 8>& flags) {
   std::string s;
@@ -54,74 +44,6 @@ std::string FormatFields(const ident::UlogFile& file, const std::string& name) {
   return JoinNames(fields);
 }
 
-Json ValueJson(const ident::UlogValue& v) { return v.is_number ? Json(v.number) : Json(v.text); }
-
-Json TopicJson(const ident::UlogTopic& t) {
-  Json fields = Json::array();
-  for (const ident::UlogField& f : t.fields)
-    fields.push_back({{"name", f.name}, {"type", ident::UlogTypeToString(f.type)}});
-  const double rate = RateHz(t);
-  Json j = {{"name", t.name}, {"multi_id", t.multi_id}, {"samples", t.samples}};
-  j["rate_hz"] = rate > 0.0 ? Json(rate) : Json(nullptr);  // null: the time stamps do not advance
-  j["first_time_s"] = t.timestamps_us.empty() ? Json(nullptr) : Json(Seconds(t.timestamps_us.front()));
-  j["last_time_s"] = t.timestamps_us.empty() ? Json(nullptr) : Json(Seconds(t.timestamps_us.back()));
-  j["fields"] = fields;
-  return j;
-}
-
-Json FileJson(const ident::UlogFile& file) {
-  Json j;
-  j["file"] = file.path;
-  j["file_size_bytes"] = file.file_size;
-  j["version"] = file.version;
-  j["start_time_s"] = Seconds(file.start_timestamp_us);
-  j["last_time_s"] = Seconds(file.last_timestamp_us);
-  j["compat_flags"] = file.compat_flags;
-  j["incompat_flags"] = file.incompat_flags;
-  j["appended_offsets"] = file.appended_offsets;
-  Json info = Json::object(), multi = Json::object(), parameters = Json::object(), changes = Json::array();
-  for (const ident::UlogValue& v : file.info) info[v.key] = ValueJson(v);
-  for (const ident::UlogMultiInfo& m : file.multi_info) {
-    Json lists = Json::array();
-    for (const auto& list : m.values) {
-      Json values = Json::array();
-      for (const ident::UlogValue& v : list) values.push_back(ValueJson(v));
-      lists.push_back(values);
-    }
-    multi[m.key] = lists;
-  }
-  for (const ident::UlogValue& v : file.parameters) parameters[v.key] = v.number;
-  for (const ident::UlogParameterChange& c : file.parameter_changes) {
-    changes.push_back({{"time_s", Seconds(c.timestamp_us)}, {"name", c.value.key}, {"value", c.value.number}});
-  }
-  j["info"] = info;
-  j["multi_info"] = multi;
-  j["parameters"] = {{"count", file.parameters.size()},
-                     {"changes", changes},
-                     {"defaults", file.default_parameters.size()},
-                     {"values", parameters}};
-  Json topics = Json::array();
-  for (const ident::UlogTopic& t : file.topics) topics.push_back(TopicJson(t));
-  j["topics"] = topics;
-  Json messages = Json::array();
-  for (const ident::UlogText& m : file.messages) {
-    messages.push_back({{"time_s", Seconds(m.timestamp_us)},
-                        {"level", ident::UlogLevelName(m.level)},
-                        {"tag", m.tag < 0 ? Json(nullptr) : Json(m.tag)},
-                        {"text", m.text}});
-  }
-  j["messages"] = messages;
-  Json dropouts = Json::array();
-  for (const ident::UlogDropout& d : file.dropouts) {
-    dropouts.push_back({{"time_s", Seconds(d.timestamp_us)}, {"duration_ms", d.duration_ms}});
-  }
-  j["dropouts"] = {{"count", file.dropouts.size()}, {"total_ms", file.TotalDropoutMs()}, {"list", dropouts}};
-  j["sync_messages"] = file.sync_messages;
-  j["warnings"] = file.warnings;
-  j["notes"] = file.notes;
-  return j;
-}
-
 void PrintTopics(const ident::UlogFile& file) {
   int with_data = 0;
   std::vector<std::string> without_data;
@@ -136,7 +58,7 @@ void PrintTopics(const ident::UlogFile& file) {
   std::printf("  %-36s %8s %8s %9s  fields\n", "name", "multi_id", "samples", "rate [Hz]");
   for (const ident::UlogTopic& t : file.topics) {
     if (t.samples == 0) continue;
-    const double rate = RateHz(t);  // "-": the time stamps do not advance (PX4 logs some topics with 0)
+    const double rate = ident::UlogTopicRateHz(t);  // "-": the time stamps do not advance (PX4 logs some topics with 0)
     std::printf("  %-36s %8d %8zu %9s  %s\n", t.name.c_str(), t.multi_id, t.samples,
                 rate > 0.0 ? FormatNumber(rate, 4).c_str() : "-", FormatFields(file, t.name).c_str());
   }
@@ -146,7 +68,7 @@ void PrintTopics(const ident::UlogFile& file) {
 void Print(const ident::UlogFile& file) {
   std::printf("ULog %s: format version %d, %llu bytes, logging started %.6f s after boot, last data at %.6f s\n",
               file.path.c_str(), file.version, static_cast<unsigned long long>(file.file_size),
-              Seconds(file.start_timestamp_us), Seconds(file.last_timestamp_us));
+              ident::UlogSeconds(file.start_timestamp_us), ident::UlogSeconds(file.last_timestamp_us));
   std::printf("flag bits: compat %s; incompat %s; appended data at: %s\n", FlagsText(file.compat_flags).c_str(),
               FlagsText(file.incompat_flags).c_str(),
               file.appended_offsets.empty() ? "none" : [&] {
@@ -166,12 +88,12 @@ void Print(const ident::UlogFile& file) {
   PrintTopics(file);
   std::printf("\nlogged messages: %zu\n", file.messages.size());
   for (const ident::UlogText& m : file.messages) {
-    std::printf("  %12.6f s  %-9s %s%s\n", Seconds(m.timestamp_us), ident::UlogLevelName(m.level),
+    std::printf("  %12.6f s  %-9s %s%s\n", ident::UlogSeconds(m.timestamp_us), ident::UlogLevelName(m.level),
                 m.tag >= 0 ? ("[tag " + std::to_string(m.tag) + "] ").c_str() : "", m.text.c_str());
   }
   std::printf("\ndropouts: %zu, %d ms in total\n", file.dropouts.size(), file.TotalDropoutMs());
   for (const ident::UlogDropout& d : file.dropouts) {
-    std::printf("  %5d ms after %.6f s\n", d.duration_ms, Seconds(d.timestamp_us));
+    std::printf("  %5d ms after %.6f s\n", d.duration_ms, ident::UlogSeconds(d.timestamp_us));
   }
   std::printf("sync messages: %d\n", file.sync_messages);
   for (const std::string& n : file.notes) std::printf("note: %s\n", n.c_str());
@@ -184,7 +106,7 @@ void Run(const LogInfoArgs& args) {
   std::ostream* json_file = output_files.File("--json", args.json);
   const ident::UlogFile file = ident::ReadUlogFile(args.log);
   Print(file);
-  if (json_file) *json_file << JsonText(FileJson(file), 2) << "\n";
+  if (json_file) *json_file << JsonText(ident::UlogSummaryJson(file), 2) << "\n";
   output_files.Commit();
 }
 

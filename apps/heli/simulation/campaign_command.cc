@@ -83,17 +83,8 @@ class ProgressLine {
 
 // The campaign file with the command line's samples and overrides.
 CampaignSpec LoadSpec(const CampaignArgs& args) {
-  CampaignSpec spec = LoadCampaignSpec(args.campaign);
-  if (args.samples_given) {
-    if (args.samples < 1 || args.samples > kMaxCampaignRuns) {
-      throw InputError("--samples " + std::to_string(args.samples) + ": expected 1 .. " +
-                       std::to_string(kMaxCampaignRuns) + " samples");
-    }
-    spec.samples = args.samples;
-    CheckCampaignSize(spec, "--samples " + std::to_string(args.samples));
-  }
-  spec.overrides.insert(spec.overrides.end(), args.overrides.begin(), args.overrides.end());
-  return spec;
+  return LoadCampaignSpec(args.campaign, args.samples_given ? std::optional<std::int64_t>(args.samples) : std::nullopt,
+                          args.overrides);
 }
 
 std::string OutputDirectory(const CampaignArgs& args, const CampaignSpec& spec) {

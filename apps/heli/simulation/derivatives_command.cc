@@ -7,7 +7,6 @@
 // closed-loop tracking flown with each source.
 #include <cstdio>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -24,8 +23,6 @@ namespace heli {
 namespace cli {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
 struct DerivativeArgs {
   std::string scenario;
   std::string controller = "backstepping";
@@ -34,29 +31,6 @@ struct DerivativeArgs {
   std::vector<double> frequency_scales{0.25, 0.5, 1.0, 2.0};
   std::vector<std::string> overrides;
 };
-
-Json ErrorJson(const DerivativeError& e) { return {{"rms", e.rms}, {"max", e.max}, {"relative", e.relative}}; }
-
-Json RunJson(const DerivativeRun& run) {
-  Json j;
-  j["derivatives"] = DerivativeSourceToString(run.derivatives);
-  j["filter_frequency_scale"] = run.filter_frequency_scale;
-  j["diverged"] = run.result.diverged;
-  j["rms_position_error_m"] = run.result.metrics.rms_position_error_m;
-  j["max_position_error_m"] = run.result.metrics.max_position_error_m;
-  j["rms_yaw_error_rad"] = run.result.metrics.rms_yaw_error_rad;
-  j["max_yaw_error_rad"] = run.result.metrics.max_yaw_error_rad;
-  Json errors;
-  for (int d = 0; d < kNumVirtualControlDerivatives; ++d) {
-    Json by_source;
-    for (const DerivativeSource source : kDerivativeSourcesStudied) {
-      by_source[DerivativeSourceToString(source)] = ErrorJson(run.error(source, d));
-    }
-    errors[kVirtualControlDerivativeNames[d]] = by_source;
-  }
-  j["derivative_errors"] = errors;
-  return j;
-}
 
 void PrintRun(const DerivativeRun& run) {
   std::printf(
@@ -86,9 +60,6 @@ void Run(const DerivativeArgs& args) {
   CommandOutputs output_files({args.scenario});
   std::ostream* summary_file = output_files.File("--summary", args.summary);
   std::ostream* series_file = output_files.File("--series", args.series);
-  for (const double s : args.frequency_scales) {
-    if (!(s > 0.0)) throw InputError("--frequency-scales: each scale must be > 0");
-  }
   const bool series = !args.series.empty();
   std::fprintf(stderr, "derivative study of %s with %s: %zu runs...\n", scenario.name.c_str(), args.controller.c_str(),
                kNumDerivativeSources + args.frequency_scales.size());
@@ -116,21 +87,7 @@ void Run(const DerivativeArgs& args) {
                 run.result.diverged ? " DIVERGED" : "");
   }
 
-  Json out;
-  out["scenario"] = scenario.name;
-  out["controller"] = args.controller;
-  out["metrics_window"] = {{"start_s", scenario.simulation.metrics_start_s},
-                           {"end_s", scenario.simulation.metrics_end_s}};
-  out["filter_natural_frequencies_rad_s"] = {{"alpha_v", settings.filter_v.natural_frequency_rad_s},
-                                             {"alpha_r", settings.filter_r.natural_frequency_rad_s},
-                                             {"alpha_psi", settings.filter_psi.natural_frequency_rad_s}};
-  for (const DerivativeRun& run : study.runs) {
-    out[std::string(DerivativeSourceToString(run.derivatives)) + "_run"] = RunJson(run);
-  }
-  Json sweep = Json::array();
-  for (const DerivativeRun& run : study.frequency_sweep) sweep.push_back(RunJson(run));
-  out["frequency_sweep"] = sweep;
-  if (summary_file) *summary_file << JsonText(out, 2) << "\n";
+  if (summary_file) *summary_file << JsonText(DerivativeStudyJson(scenario, args.controller, study), 2) << "\n";
   if (series_file) {
     std::ostream& s = *series_file;
     s << "# heli derivative series\n# scenario: " << scenario.name << "\ntime[s]";

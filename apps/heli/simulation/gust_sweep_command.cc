@@ -13,7 +13,7 @@
 
 #include "apps/heli/commands.h"
 #include "apps/heli/identification/cli_support.h"
-#include "apps/heli/simulation/simulation_json.h"
+#include "apps/heli/simulation/run_summary.h"
 #include "runtime/campaign/campaign.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/parallel_for.h"
@@ -21,6 +21,7 @@
 #include "runtime/io/command_outputs.h"
 #include "runtime/io/json_text.h"
 #include "runtime/scenario/scenario.h"
+#include "runtime/scenario/simulation_summary.h"
 #include "runtime/simulation/flight_log_writer.h"
 
 namespace heli {

@@ -3,31 +3,15 @@
 // generated functions with their operation counts.
 #include <cstdio>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "apps/heli/commands.h"
 #include "runtime/io/json_text.h"
-#include "runtime/model/parameter_set.h"
+#include "runtime/model/model_report.h"
 
 namespace heli {
 namespace cli {
 namespace {
-
-using Json = nlohmann::ordered_json;
-
-template <int N>
-Json VariablesJson(const gen::VariableInfo (&info)[N]) {
-  Json list = Json::array();
-  for (int i = 0; i < N; ++i) {
-    list.push_back({{"index", i},
-                    {"name", info[i].name},
-                    {"unit", info[i].unit},
-                    {"description", info[i].description},
-                    {"symbol", info[i].symbol}});
-  }
-  return list;
-}
 
 template <int N>
 void PrintVariables(const char* title, const gen::VariableInfo (&info)[N]) {
@@ -40,34 +24,7 @@ void PrintVariables(const char* title, const gen::VariableInfo (&info)[N]) {
 void Run(const std::string& params_name, bool json) {
   const ParameterSet set = LoadParameterSet(params_name);
   if (json) {
-    Json out;
-    out["model"] = {{"name", plant::kModelName},
-                    {"description", plant::kModelDescription},
-                    {"derivation", plant::kModelSource},
-                    {"frames", "NED inertial, forward-right-down body, Z-Y-X Euler angles"}};
-    out["parameter_set"] = {{"name", set.name}, {"path", set.path}, {"description", set.description}};
-    out["states"] = VariablesJson(plant::state::kInfo);
-    out["inputs"] = VariablesJson(plant::input::kInfo);
-    out["wind"] = VariablesJson(plant::wind::kInfo);
-    Json parameters = Json::array();
-    for (int i = 0; i < kNumParameters; ++i) {
-      const gen::ParameterInfo& info = plant::parameter::kInfo[i];
-      parameters.push_back({{"index", i},
-                            {"name", info.name},
-                            {"unit", info.unit},
-                            {"value", set.values(i)},
-                            {"source", set.sources[i]},
-                            {"description", info.description},
-                            {"symbol", info.symbol}});
-    }
-    out["parameters"] = parameters;
-    Json functions = Json::array();
-    for (const gen::FunctionInfo& f : plant::kFunctions) {
-      functions.push_back(
-          {{"name", f.name}, {"ops", f.ops}, {"temporaries", f.temporaries}, {"cse", f.cse}, {"header", f.header}});
-    }
-    out["functions"] = functions;
-    std::cout << JsonText(out, 2) << "\n";
+    std::cout << JsonText(ModelInfoJson(set), 2) << "\n";
     return;
   }
   std::printf("Model: %s, %s\n", plant::kModelName, plant::kModelDescription);

@@ -3,20 +3,20 @@
 // Runs one scenario; prints the tracking summary; writes the flight log and the JSON
 // summary atomically.  A diverged run still writes both, then exits with status 3.
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/heli/commands.h"
-#include "apps/heli/simulation/simulation_json.h"
+#include "apps/heli/simulation/run_summary.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 #include "runtime/io/command_outputs.h"
 #include "runtime/io/json_text.h"
 #include "runtime/model/parameter_set.h"
 #include "runtime/scenario/scenario.h"
+#include "runtime/scenario/simulation_summary.h"
 #include "runtime/simulation/flight_log_writer.h"
 
 namespace heli {
@@ -32,33 +32,8 @@ struct SimArgs {
   std::vector<std::string> overrides;
 };
 
-// `--params SET` as the override `parameters=SET`: a shipped set's name as it is, a file
-// made absolute (relative to the current directory, not to the scenario), double-quoted
-// for YAML.
-std::string ParametersOverride(const std::string& set) {
-  const std::string value = IsParameterSetName(set) ? set : std::filesystem::absolute(set).string();
-  std::string quoted = "\"";
-  for (const char c : value) {
-    if (c == '"' || c == '\\') quoted += '\\';
-    quoted += c;
-  }
-  return "parameters=" + quoted + "\"";
-}
-
 std::vector<std::string> Overrides(const SimArgs& args) {
-  if (args.params.empty()) return args.overrides;
-  for (const std::string& o : args.overrides) {
-    if (o.rfind("parameters=", 0) == 0) throw InputError("--params and --set " + o + ": give the plant's set once");
-  }
-  std::vector<std::string> overrides = {ParametersOverride(args.params)};
-  overrides.insert(overrides.end(), args.overrides.begin(), args.overrides.end());
-  return overrides;
-}
-
-// The log's `# excitation:` line: the mode and the excited inputs.
-std::string ExcitationDescription(const Scenario& scenario) {
-  const ExcitationOptions& e = scenario.simulation.excitation;
-  return ExcitationModeToString(e.mode) + " on " + JoinNames(e.excited_inputs());
+  return args.params.empty() ? args.overrides : WithParameterSet(args.params, args.overrides);
 }
 
 void Run(const SimArgs& args) {
@@ -74,17 +49,8 @@ void Run(const SimArgs& args) {
   std::ostream* summary_file = output_files.File("--summary", args.summary);
   std::unique_ptr<CsvFlightRecorder> recorder;
   if (log_file) {
-    std::vector<std::pair<std::string, std::string>> metadata = {
-        {"scenario", scenario.name},
-        {"scenario_file", scenario.path},
-        {"controller", controller->name()},
-        {"derivatives", DerivativeSourceToString(scenario.derivatives)},
-        {"parameter_set", scenario.parameters.name},
-        {"design_parameter_set", scenario.design_parameters.name},
-        {"reference", scenario.reference->Describe()}};
-    if (scenario.simulation.excitation.active()) metadata.emplace_back("excitation", ExcitationDescription(scenario));
-    recorder =
-        std::make_unique<CsvFlightRecorder>(log_file, FlightLogColumns(*controller, scenario.simulation), metadata);
+    recorder = std::make_unique<CsvFlightRecorder>(log_file, FlightLogColumns(*controller, scenario.simulation),
+                                                   FlightLogMetadata(scenario, *controller));
   }
   const SimulationResult result = SimulateScenario(scenario, *controller, recorder.get());
   const auto summary = SimulationSummaryJson(scenario, controller->name(), result);

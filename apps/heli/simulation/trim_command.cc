@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -12,16 +11,11 @@
 #include "apps/heli/identification/cli_support.h"
 #include "runtime/common/text.h"
 #include "runtime/io/json_text.h"
-#include "runtime/model/linear_modes.h"
-#include "runtime/model/parameter_set.h"
-#include "runtime/model/plant_model.h"
-#include "runtime/model/trim.h"
+#include "runtime/model/model_report.h"
 
 namespace heli {
 namespace cli {
 namespace {
-
-using Json = nlohmann::ordered_json;
 
 struct TrimArgs {
   std::string params = kDefaultParameterSet;
@@ -30,57 +24,18 @@ struct TrimArgs {
   bool json = false;
 };
 
-// Damping is undefined for a mode at the origin (a pure integrator).
-bool HasFrequency(const LinearMode& m) { return m.natural_frequency_rad_s > 1e-9; }
-
 void Run(const TrimArgs& args) {
   const ParameterSet set = LoadParameterSet(args.params);
-  const PlantModel model(set.values);
   TrimCondition condition;
   condition.velocity_ned_mps = Eigen::Vector3d(args.velocity[0], args.velocity[1], args.velocity[2]);
   condition.yaw_rad = args.yaw;
-  const TrimResult trim = SolveTrim(model, condition);
-
-  StateMatrix A;
-  StateInputMatrix B;
-  StateVector f;
-  double inflow = trim.rotor.induced_velocity_mps;
-  model.Linearize(trim.state, trim.input, condition.wind_mps, &inflow, &f, &A, &B);
-  const std::vector<LinearMode> modes = ModalAnalysis(A);
-  const double heave_damping = A(plant::state::kVDown, plant::state::kVDown);
+  const TrimReport report = ReportTrim(set, condition);
+  const TrimResult& trim = report.trim;
+  const std::vector<LinearMode>& modes = report.modes;
+  const double heave_damping = report.heave_damping_per_s;
 
   if (args.json) {
-    Json out;
-    out["parameter_set"] = {{"name", set.name}, {"path", set.path}};
-    out["condition"] = {{"velocity_ned_mps", args.velocity}, {"yaw_rad", args.yaw}};
-    out["converged"] = true;
-    out["iterations"] = trim.iterations;
-    out["residual"] = trim.residual;
-    out["inputs_within_limits"] = trim.inputs_within_limits;
-    Json inputs;
-    for (int i = 0; i < kNumInputs; ++i) inputs[plant::input::kInfo[i].name] = trim.input(i);
-    out["inputs"] = inputs;
-    Json state;
-    for (int i = 0; i < kNumStates; ++i) state[plant::state::kInfo[i].name] = trim.state(i);
-    out["state"] = state;
-    out["thrust_n"] = trim.rotor.thrust_n;
-    out["induced_velocity_mps"] = trim.rotor.induced_velocity_mps;
-    out["blade_velocity_mps"] = trim.rotor.blade_velocity_mps;
-    out["collective_pitch_rad"] = set.values(plant::parameter::kCollectiveLinkageGain) *
-                                      set.values(plant::parameter::kServoGain) * trim.input(plant::input::kDeltaCol) +
-                                  set.values(plant::parameter::kCollectiveOffset);
-    out["heave_damping_per_s"] = heave_damping;
-    Json mode_list = Json::array();
-    for (const LinearMode& m : modes) {
-      mode_list.push_back({{"real_per_s", m.eigenvalue.real()},
-                           {"imag_rad_s", m.eigenvalue.imag()},
-                           {"complex_pair", m.complex_pair},
-                           {"natural_frequency_rad_s", m.natural_frequency_rad_s},
-                           {"damping_ratio", HasFrequency(m) ? Json(m.damping_ratio) : Json(nullptr)},
-                           {"dominant_states", m.DominantStates()}});
-    }
-    out["modes"] = mode_list;
-    std::cout << JsonText(out, 2) << "\n";
+    std::cout << JsonText(TrimReportJson(set, report), 2) << "\n";
     return;
   }
 
@@ -108,7 +63,7 @@ void Run(const TrimArgs& args) {
   std::printf("\nLinearised modes (eigenvalues of the total df/dx through the inflow)\n");
   std::printf("  %12s %12s %10s %8s  %s\n", "real [1/s]", "imag [rad/s]", "wn [rad/s]", "zeta", "states taking part");
   for (const LinearMode& m : modes) {
-    const std::string zeta = HasFrequency(m) ? std::to_string(m.damping_ratio).substr(0, 6) : std::string("-");
+    const std::string zeta = HasNaturalFrequency(m) ? std::to_string(m.damping_ratio).substr(0, 6) : std::string("-");
     std::printf("  %12.4f %12.4f %10.4f %8s  %s\n", m.eigenvalue.real(), m.complex_pair ? m.eigenvalue.imag() : 0.0,
                 m.natural_frequency_rad_s, zeta.c_str(), JoinNames(m.DominantStates()).c_str());
   }
