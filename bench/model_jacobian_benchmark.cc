@@ -149,6 +149,18 @@ void BM_ModelJacobianGeneratedNoCse(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(GeneratedNoCse(model, bp.point, bp.inflow));
 }
 
+// f alone, the inflow solved from the warm start: heli.Model.derivative per point
+// (bench/python_model_benchmark.py runs both side by side).
+void BM_ModelDerivative(benchmark::State& state) {
+  const BenchPoint& bp = Point();
+  const PlantModel model(bp.point.p);
+  for (auto _ : state) {
+    double inflow = bp.inflow;
+    benchmark::DoNotOptimize(model.Derivative(bp.point.x, bp.point.u, bp.point.wind, &inflow));
+  }
+}
+
+BENCHMARK(BM_ModelDerivative)->Name("BM_ModelDerivative/generated");
 BENCHMARK(BM_ModelJacobianGenerated)->Name("BM_ModelJacobian/generated");
 BENCHMARK(BM_ModelJacobianAutodiff)->Name("BM_ModelJacobian/autodiff");
 BENCHMARK(BM_ModelJacobianCentralDifference)->Name("BM_ModelJacobian/central_difference");

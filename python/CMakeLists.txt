@@ -48,4 +48,19 @@ if(HELI_BUILD_TESTS)
     set_tests_properties(python_${part} PROPERTIES ENVIRONMENT "${HELI_PYTHON_TEST_ENVIRONMENT}" TIMEOUT 300
                          LABELS python)
   endforeach()
+  # The examples, shortened (durations, samples) so that each runs in seconds, and the
+  # README's five lines; each in its own temporary directory.
+  set(example_arguments_derivative_sources 20)  # duration [s]
+  set(example_arguments_monte_carlo 6 20)  # samples, duration [s]
+  foreach(example fly_simulation_1 derivative_sources frequency_sweep monte_carlo linear_modes)
+    add_test(NAME python_example_${example}
+             COMMAND ${HELI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_example.py
+                     ${PROJECT_SOURCE_DIR}/examples/${example}.py ${example_arguments_${example}})
+    set_tests_properties(python_example_${example} PROPERTIES ENVIRONMENT "${HELI_PYTHON_TEST_ENVIRONMENT}"
+                         TIMEOUT 300 LABELS python)
+  endforeach()
+  add_test(NAME python_readme_example
+           COMMAND ${HELI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_example.py --readme ${PROJECT_SOURCE_DIR}/README.md)
+  set_tests_properties(python_readme_example PROPERTIES ENVIRONMENT "${HELI_PYTHON_TEST_ENVIRONMENT}" TIMEOUT 300
+                       LABELS python)
 endif()

@@ -11,12 +11,15 @@
 #include "runtime/campaign/derivative_study.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/option_table.h"
+#include "runtime/io/command_outputs.h"
 #include "runtime/io/data_directory.h"
 #include "runtime/io/input_file.h"
+#include "runtime/io/json_text.h"
 #include "runtime/scenario/controller_registry.h"
 #include "runtime/scenario/scenario.h"
 #include "runtime/scenario/scenario_options.h"
 #include "runtime/scenario/simulation_summary.h"
+#include "runtime/simulation/flight_log_writer.h"
 
 namespace heli {
 namespace python {
@@ -60,25 +63,51 @@ Scenario Load(const std::string& path, const py::object& set, const py::object& 
   return LoadScenario(path, overrides);
 }
 
+// Both recorders of a flight: the rows in memory and the CSV log file.
+class TeeRecorder : public FlightRecorder {
+ public:
+  TeeRecorder(FlightRecorder* a, FlightRecorder* b) : a_(a), b_(b) {}
+  void Record(const std::vector<double>& row) override {
+    if (a_) a_->Record(row);
+    if (b_) b_->Record(row);
+  }
+
+ private:
+  FlightRecorder* a_;
+  FlightRecorder* b_;
+};
+
 // (summary, (names, units, values) or None, metadata [(key, value)], controller name).
-py::tuple Fly(const Scenario& scenario, const std::string& controller_name, bool log) {
+// `log_file` and `summary_file` ("" for none) are written as `heli sim --log --summary`
+// writes them: checked before the flight, committed after it (also when it diverged).
+py::tuple Fly(const Scenario& scenario, const std::string& controller_name, bool log, const std::string& log_file,
+              const std::string& summary_file) {
   std::unique_ptr<Controller> controller;
   std::vector<LogChannel> columns;
   std::unique_ptr<RowRecorder> recorder;
   SimulationResult result;
+  nlohmann::ordered_json summary;
   {
     py::gil_scoped_release release;
+    CommandOutputs output_files({scenario.path});
+    std::ostream* log_stream = output_files.File("--log", log_file);
+    std::ostream* summary_stream = output_files.File("--summary", summary_file);
     controller = MakeScenarioController(scenario, controller_name);
-    if (log) {
-      columns = FlightLogColumns(*controller, scenario.simulation);
-      recorder = std::make_unique<RowRecorder>(columns.size());
+    columns = FlightLogColumns(*controller, scenario.simulation);
+    if (log) recorder = std::make_unique<RowRecorder>(columns.size());
+    std::unique_ptr<CsvFlightRecorder> csv;
+    if (log_stream) {
+      csv = std::make_unique<CsvFlightRecorder>(log_stream, columns, FlightLogMetadata(scenario, *controller));
     }
-    result = SimulateScenario(scenario, *controller, recorder.get());
+    TeeRecorder both(recorder.get(), csv.get());
+    result = SimulateScenario(scenario, *controller, recorder || csv ? &both : nullptr);
+    summary = SimulationSummaryJson(scenario, controller->name(), result);
+    if (summary_stream) *summary_stream << JsonText(summary, 2) << "\n";
+    output_files.Commit();
   }
   py::object table = py::none();
   if (recorder) table = ColumnTable(columns, recorder->rows());
-  return py::make_tuple(JsonToPython(SimulationSummaryJson(scenario, controller->name(), result)), table,
-                        FlightLogMetadata(scenario, *controller), controller->name());
+  return py::make_tuple(JsonToPython(summary), table, FlightLogMetadata(scenario, *controller), controller->name());
 }
 
 // The study's summary, and with `series` its time series: time, then per run flown with
@@ -205,7 +234,7 @@ void AddSimulationBindings(py::module_& m) {
           [](const Scenario& s) { return py::make_tuple(s.simulation.metrics_start_s, s.simulation.metrics_end_s); })
       .def_property_readonly("initial_state",
                              [](const Scenario& s) { return Array(s.initial_state.data(), {kNumStates}); })
-      .def("_fly", &Fly, py::arg("controller"), py::arg("log"))
+      .def("_fly", &Fly, py::arg("controller"), py::arg("log"), py::arg("log_file"), py::arg("summary_file"))
       .def("_derivative_study", &StudyDerivatives, py::arg("controller"), py::arg("frequency_scales"),
            py::arg("series"))
       .def("__repr__", [](const Scenario& s) {

@@ -46,8 +46,8 @@ class Flight:
         flags = []
         if s["diverged"]:
             flags.append("DIVERGED at %.2f s: %s" % (s["divergence_time_s"], s["divergence_cause"]))
-        if s["limit_cycle"]:
-            flags.append("LIMIT CYCLE on " + ", ".join(s["limit_cycle_inputs"]))
+        if s["oscillating"]:
+            flags.append("OSCILLATION on " + ", ".join(s["oscillating_inputs"]))
         if s["saturated_fraction"] > 0:
             flags.append("saturated %.1f %% of samples" % (100 * s["saturated_fraction"]))
         return ("<heli.Flight %s with %s: %.2f s, position error rms %.4f m, max %.4f m; yaw rms %.4f rad%s>" %
@@ -68,16 +68,19 @@ def _scenario(scenario, set=None, params=None):
     return _heli.Scenario(os.fspath(scenario), set=set, params=params)
 
 
-def fly(scenario, controller=None, set=None, params=None, log=True):
+def fly(scenario, controller=None, set=None, params=None, log=True, log_file=None, summary_file=None):
     """Flies a scenario as `heli sim SCENARIO --controller NAME --params SET --set KEY=VALUE ...` does.
 
     scenario: a scenario file or a heli.Scenario; controller: any of heli.controllers()
     (default: the scenario's); set: overrides ['KEY=VALUE', ...] or {'KEY': value}; params:
     the plant's parameter set (a shipped name, a file or a heli.ParameterSet read from one);
-    log: keep the flight log.  The GIL is released while flying.  Returns a heli.Flight.
+    log: keep the flight log; log_file, summary_file: also write them as `heli sim --log
+    FILE --summary FILE` does (the CSV identification reads, the JSON).  The GIL is released
+    while flying.  Returns a heli.Flight.
     """
     scenario = _scenario(scenario, set, params)
-    summary, columns, metadata, name = scenario._fly(controller or "", log)
+    summary, columns, metadata, name = scenario._fly(controller or "", log, os.fspath(log_file or ""),
+                                                     os.fspath(summary_file or ""))
     table = Table._from_columns(columns, dict(metadata)) if columns is not None else None
     flight = Flight(scenario, summary, table, name)
     if flight.diverged:

@@ -17,7 +17,7 @@ SPEC = {
     "samples": 3,
     "seed": 7,
     "sampling": "latin_hypercube",
-    "set": {"duration_s": 6, "simulation.metrics_end_s": 6},
+    "set": {"duration_s": 6, "metrics.window_end_s": 6},
     "dispersions": [
         {"key": "plant_parameters.mass", "distribution": "uniform", "min": 6.5, "max": 8.5},
         {"key": "controller.design_parameter_scale.rotor_time_constant", "distribution": "uniform", "min": 0.7,
@@ -53,10 +53,10 @@ def test_campaign_is_heli_campaign_bit_for_bit(cli, tmp_path, campaign_file):
 
 def test_campaign_built_in_python_with_samples_and_overrides(cli, tmp_path, campaign_file):
     out = tmp_path / "cli"
-    cli.run("campaign", campaign_file, "--samples", "2", "--set", "duration_s=4", "--set",
-            "simulation.metrics_end_s=4", "--out", out, "--no-figures")
+    cli.run("campaign", campaign_file, "--samples", "2", "--set", "duration_s=8", "--set",
+            "metrics.window_end_s=8", "--out", out, "--no-figures")
     spec = dict(SPEC)
-    result = heli.campaign(spec, samples=2, set={"duration_s": 4, "simulation.metrics_end_s": 4}, jobs=1,
+    result = heli.campaign(spec, samples=2, set={"duration_s": 8, "metrics.window_end_s": 8}, jobs=1,
                            out=tmp_path / "python")
     assert result.runs_csv == (out / "runs.csv").read_text()
     assert result.summary_json == (out / "summary.json").read_text()

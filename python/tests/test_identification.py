@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import heli
-from conftest import read_csv_log, read_json
+from conftest import read_csv_log, read_json, without
 
 MAPPING = heli.data_path("identification/mappings/heli_sim_log.yaml")
 FIT_PARAMS = ["rotor_time_constant", "flybar_time_constant", "hub_stiffness"]
@@ -30,9 +30,9 @@ def flight_log(cli, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def sweep_log(cli, tmp_path_factory):
-    """The lateral sweep of sysid_hover_sweeps (its first 100 s)."""
+    """The sweeps of sysid_hover_sweeps (lateral from 5 to 95 s, then longitudinal)."""
     path = tmp_path_factory.mktemp("sweep") / "sweep.csv"
-    cli.run("sim", heli.data_path("scenarios/sysid_hover_sweeps.yaml"), "--set", "duration_s=100", "--log", path)
+    cli.run("sim", heli.data_path("scenarios/sysid_hover_sweeps.yaml"), "--log", path)
     return str(path)
 
 
@@ -130,8 +130,9 @@ def test_freq_response_and_freq_fit_are_the_command_lines(cli, tmp_path, sweep_l
 
     fit_json = tmp_path / "ffit.json"
     cli.run("freq-fit", responses, "--params", "lat_linkage_gain", "--json", fit_json)
-    fit = heli.freq_fit(fr, "lat_linkage_gain")
-    assert dict(fit) == read_json(fit_json)
+    fit = heli.freq_fit(fr, "lat_linkage_gain")  # fitted from the file fr was written to
+    assert without(dict(fit), "responses") == without(read_json(fit_json), "responses")
+    assert dict(heli.freq_fit(str(responses), "lat_linkage_gain")) == read_json(fit_json)
     assert fit.estimates.shape == (1,) and fit.pairs[0]["model_magnitude_db"].shape == fit.pairs[0]["coherence"].shape
     with pytest.raises(heli.InputError, match="freq_response result"):
         heli.freq_fit(heli.freq_response(sweep_log, MAPPING, "delta_lat", "roll_rate", time_range_s=(5, 95)),

@@ -1,19 +1,16 @@
 """heli.ParameterSet, heli.Model, heli.trim, heli.modes and the generated tables, against the
 command line (heli model-info, heli trim) and central differences."""
 
+import json
+
 import numpy as np
 import pytest
 
 import heli
-from conftest import read_json
 
 
-def hover():
-    return heli.Model().trim()
-
-
-def test_tables_are_the_generated_ones_as_model_info_lists_them(cli, tmp_path):
-    info = read_json_from(cli, tmp_path, "model-info", "--json")
+def test_tables_are_the_generated_ones_as_model_info_lists_them(cli):
+    info = json.loads(cli.run("model-info", "--json").stdout)
     for python, key in ((heli.STATES, "states"), (heli.INPUTS, "inputs"), (heli.WIND, "wind")):
         assert [(v.name, v.unit, v.description, v.symbol) for v in python] == \
             [(v["name"], v["unit"], v["description"], v["symbol"]) for v in info[key]]
@@ -21,11 +18,6 @@ def test_tables_are_the_generated_ones_as_model_info_lists_them(cli, tmp_path):
     assert [p.unit for p in heli.PARAMETERS] == [p["unit"] for p in info["parameters"]]
     assert len(heli.STATES) == 17 and len(heli.INPUTS) == 4 and len(heli.WIND) == 6
     assert heli.model_info() == info
-
-
-def read_json_from(cli, tmp_path, *args):
-    import json
-    return json.loads(cli.run(*args).stdout)
 
 
 def test_parameter_set_by_name_and_file():
@@ -57,7 +49,6 @@ def test_missing_parameter_set_is_an_input_error_with_the_command_lines_message(
 def test_trim_is_heli_trim_json(cli):
     for velocity, yaw in (((0.0, 0.0, 0.0), 0.0), ((5.0, 0.0, 0.0), 0.3)):
         args = ["trim", "--velocity"] + ["%r" % v for v in velocity] + ["--yaw", repr(yaw), "--json"]
-        import json
         expected = json.loads(cli.run(*args).stdout)
         trim = heli.Model().trim(velocity=velocity, yaw=yaw)
         assert dict(trim) == expected
@@ -87,7 +78,7 @@ def test_derivative_vanishes_at_trim_and_vectorised_equals_pointwise():
     lin = model.linearize(x, u, wind, wrt=["x", "u", "p", "wind"])
     assert lin["df_dx"].shape == (n, 17, 17) and lin["df_du"].shape == (n, 17, 4)
     assert lin["df_dp"].shape == (n, 17, len(heli.PARAMETERS)) and lin["df_dwind"].shape == (n, 17, 6)
-    assert np.array_equal(lin["f"], batched)
+    assert np.allclose(lin["f"], batched, rtol=1e-12, atol=1e-12)  # the Jacobians' code, its own rounding
     one = model.linearize(x[7], u[7], wind[7], wrt=["x", "u", "p", "wind"])
     for key in ("df_dx", "df_du", "df_dp", "df_dwind"):
         assert np.array_equal(lin[key][7], one[key])
@@ -144,8 +135,10 @@ def test_modes_of_one_and_of_many():
     assert len(many) == 2
     for t, modes in zip(trims, many):
         assert [m["eigenvalue"] for m in modes] == [m["eigenvalue"] for m in heli.modes(t.df_dx)]
-        assert np.allclose(sorted(np.linalg.eigvals(t.df_dx).real), sorted(m["real_per_s"] for m in modes),
-                           atol=1e-9)
+        eigenvalues = np.linalg.eigvals(t.df_dx)  # a complex pair is one mode
+        assert sum(2 if m["complex_pair"] else 1 for m in modes) == 17
+        for m in modes:
+            assert np.min(np.abs(eigenvalues - m["eigenvalue"])) < 1e-8 * max(1.0, abs(m["eigenvalue"]))
         assert modes[0]["participation"].shape == (17,)
 
 

@@ -17,7 +17,7 @@ TIMING = ("wall_time_s", "real_time_factor")
 
 @pytest.mark.parametrize("controller", ["pid", "backstepping"])
 def test_fly_gives_the_summary_and_log_of_heli_sim(cli, tmp_path, controller):
-    overrides = ["duration_s=20", "simulation.metrics_end_s=20"]
+    overrides = ["duration_s=20", "metrics.window_end_s=20"]
     summary_path, log_path = tmp_path / "summary.json", tmp_path / "flight.csv"
     args = ["sim", SIMULATION_1, "--controller", controller, "--summary", summary_path, "--log", log_path]
     cli.run(*(args + [a for o in overrides for a in ("--set", o)]))
@@ -39,9 +39,9 @@ def test_fly_gives_the_summary_and_log_of_heli_sim(cli, tmp_path, controller):
 def test_overrides_as_a_dict_and_params_are_those_of_the_command_line(cli, tmp_path):
     summary_path = tmp_path / "summary.json"
     cli.run("sim", SIMULATION_1, "--controller", "pid", "--params", "trex550_assumed", "--set", "duration_s=5",
-            "--set", "simulation.metrics_end_s=5", "--summary", summary_path)
+            "--set", "metrics.window_end_s=5", "--summary", summary_path)
     flight = heli.fly(SIMULATION_1, controller="pid", params="trex550_assumed",
-                      set={"duration_s": 5, "simulation.metrics_end_s": 5}, log=False)
+                      set={"duration_s": 5, "metrics.window_end_s": 5}, log=False)
     assert flight.log is None
     assert without(flight.summary, *TIMING, "overrides") == without(read_json(summary_path), *TIMING, "overrides")
     scenario = heli.Scenario(SIMULATION_1, set={"duration_s": 5}, params="trex550_assumed")
@@ -50,7 +50,7 @@ def test_overrides_as_a_dict_and_params_are_those_of_the_command_line(cli, tmp_p
 
 
 def test_summary_shows_the_control_error_and_oscillation_figures():
-    flight = heli.fly(SIMULATION_1, controller="pid", set=["duration_s=10", "simulation.metrics_end_s=10"], log=False)
+    flight = heli.fly(SIMULATION_1, controller="pid", set=["duration_s=10", "metrics.window_end_s=10"], log=False)
     s = flight.summary
     for key in ("rms_control_error_m", "oscillation_frequency_hz", "oscillation_amplitude", "oscillating"):
         assert key in s, key
@@ -87,7 +87,7 @@ def test_a_bad_line_of_a_scenario_file_is_named(tmp_path):
 
 
 def test_divergence_warns_and_check_raises_numerical_error(cli, tmp_path):
-    overrides = ["duration_s=8", "plant_parameters.mass=40"]
+    overrides = ["duration_s=10", "plant_parameters.mass=80"]
     status, stderr = cli.error("sim", SIMULATION_1, "--controller", "pid", *[a for o in overrides for a in ("--set", o)])
     with pytest.warns(heli.DivergenceWarning):
         flight = heli.fly(SIMULATION_1, controller="pid", set=overrides)
@@ -106,20 +106,23 @@ def test_the_gil_is_released_while_flying():
             ticks.append(time.perf_counter())
             time.sleep(0.001)
 
-    thread = threading.Thread(target=tick)
+    thread = threading.Thread(target=tick, daemon=True)
     thread.start()
     start = time.perf_counter()
-    heli.fly(SIMULATION_1, controller="backstepping", set=["duration_s=20", "simulation.metrics_end_s=20"], log=False)
-    elapsed = time.perf_counter() - start
-    stop.set()
-    thread.join()
+    try:
+        heli.fly(SIMULATION_1, controller="backstepping", set=["duration_s=20", "metrics.window_end_s=20"],
+                 log=False)
+        elapsed = time.perf_counter() - start
+    finally:
+        stop.set()
+        thread.join()
     # The other thread ran throughout the flight, not only before and after it.
     during = [t for t in ticks if start < t < start + elapsed]
     assert len(during) >= 0.2 * elapsed / 0.001 or elapsed < 0.05
 
 
 def test_derivative_study_is_heli_derivatives(cli, tmp_path):
-    overrides = ["duration_s=8", "simulation.metrics_end_s=8"]
+    overrides = ["duration_s=8", "metrics.window_end_s=8"]
     summary_path, series_path = tmp_path / "study.json", tmp_path / "series.csv"
     cli.run("derivatives", SIMULATION_1, "--frequency-scales", "0.5,2", "--summary", summary_path, "--series",
             series_path, *[a for o in overrides for a in ("--set", o)])

@@ -1,6 +1,7 @@
 #include "runtime/scenario/simulation_summary.h"
 
 #include "runtime/common/text.h"
+#include "runtime/simulation/oscillation.h"
 
 namespace heli {
 namespace {
@@ -9,6 +10,14 @@ template <typename Array>
 nlohmann::ordered_json ByInput(const Array& values) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const double v : values) list.push_back(v);
+  return list;
+}
+
+// One figure of each input's dominant oscillation, in input order.
+template <typename Figure>
+nlohmann::ordered_json OscillationByInput(const TrackingMetrics& m, Figure figure) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const OscillationFigures& f : m.oscillation) list.push_back(figure(f));
   return list;
 }
 
@@ -69,13 +78,23 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
   out["max_altitude_error_m"] = m.max_altitude_error_m;
   out["rms_yaw_error_rad"] = m.rms_yaw_error_rad;
   out["max_yaw_error_rad"] = m.max_yaw_error_rad;
+  out["rms_control_error_m"] = m.rms_control_error_m;
+  out["max_control_error_m"] = m.max_control_error_m;
   out["rms_input_rate_per_s"] = ByInput(m.rms_input_rate_per_s);
   out["saturated_fraction"] = result.saturated_fraction;
   out["saturated_fraction_by_input"] = ByInput(result.saturated_fraction_by_input);
-  out["input_reversal_rate_hz"] = ByInput(m.input_reversal_rate_hz);
-  out["max_input_reversal_rate_hz"] = ByInput(m.max_input_reversal_rate_hz);
-  out["limit_cycle"] = m.any_limit_cycle();
-  out["limit_cycle_inputs"] = m.limit_cycle_inputs();
+  out["oscillation_frequency_hz"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.frequency_hz; });
+  out["oscillation_amplitude"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.amplitude; });
+  out["oscillation_damping_ratio"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.damping_ratio; });
+  out["oscillation_variance_share"] =
+      OscillationByInput(m, [](const OscillationFigures& f) { return f.variance_share; });
+  out["oscillation_window_start_s"] =
+      OscillationByInput(m, [](const OscillationFigures& f) { return f.window_start_s; });
+  out["oscillatory_windows"] = OscillationByInput(m, [](const OscillationFigures& f) { return f.oscillatory_windows; });
+  out["oscillation_windows"] = m.oscillation[0].windows;
+  out["oscillation_excess"] = m.oscillation_excess();
+  out["oscillating"] = m.any_oscillation();
+  out["oscillating_inputs"] = m.oscillating_inputs();
   out["excitation"] = ExcitationJson(scenario.simulation.excitation);
   Json inputs = Json::array();
   for (const auto& v : plant::input::kInfo) inputs.push_back(v.name);
