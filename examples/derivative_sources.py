@@ -19,18 +19,18 @@ study = heli.derivative_study(heli.data_path("scenarios/simulation_1.yaml"), ser
                               set={"duration_s": duration, "metrics.window_end_s": duration})
 
 sources = ("filter", "analytic", "model")
-print("%-9s %22s %22s" % ("source", "position rms [m] flown", "alpha_v_x rel. error"))
+print("%-9s %22s %22s" % ("source", "position rms [m] flown", "alpha_v_north rel. error"))
 for source in sources:
     run = study[source + "_run"]
     print("%-9s %22.4f %22.3g" % (source, run["rms_position_error_m"],
-                                  run["derivative_errors"]["alpha_v_x"][source]["relative"]))
+                                  run["derivative_errors"]["alpha_v_north"][source]["relative"]))
 
 series = study.series  # flown with the filter: the exact derivative and every estimate
 fig, ax = plt.subplots(figsize=(9, 4))
-ax.plot(series["time"], series["filter_run_alpha_v_x_exact"], "k", lw=2, label="exact")
+ax.plot(series["time"], series["filter_run_alpha_v_north_exact"], "k", lw=2, label="exact")
 for source in sources:
-    ax.plot(series["time"], series["filter_run_alpha_v_x_" + source], lw=0.9, label=source)
-ax.set(xlabel="time [s]", ylabel="d alpha_v_x / dt [%s]" % series.units["filter_run_alpha_v_x_exact"],
+    ax.plot(series["time"], series["filter_run_alpha_v_north_" + source], lw=0.9, label=source)
+ax.set(xlabel="time [s]", ylabel="d alpha_v_north / dt [%s]" % series.units["filter_run_alpha_v_north_exact"],
        title="virtual-control derivative along simulation 1 (flown with the filter)")
 ax.legend()
 fig.tight_layout()

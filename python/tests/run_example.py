@@ -33,7 +33,7 @@ def main():
                 f.write(readme_block(sys.argv[2]))
             command = [sys.executable, script]
         else:
-            command = [sys.executable, sys.argv[1], out] + sys.argv[2:]
+            command = [sys.executable, os.path.abspath(sys.argv[1]), out] + sys.argv[2:]
         done = subprocess.run(command, cwd=out)
         if done.returncode != 0:
             return done.returncode
