@@ -61,10 +61,10 @@ def main():
     cpp = cpp_times(args.bench, args.repeat)
     rows = []
     for label, name, call, one in (
-            ("f(x, u, wind), inflow solved", "BM_ModelDerivative/generated",
+            ("f, inflow solved", "BM_ModelDerivative/generated",
              lambda: model.derivative(x, u, wind, inflow=inflow),
              lambda: model.derivative(x[0], u[0], wind[0], inflow=inflow[0])),
-            ("f, df/dx, df/du (total)", "BM_ModelJacobian/generated",
+            ("f, df/dx, df/du total", "BM_ModelJacobian/generated",
              lambda: model.linearize(x, u, wind, inflow=inflow, wrt=["x", "u"]),
              lambda: model.linearize(x[0], u[0], wind[0], inflow=inflow[0], wrt=["x", "u"]))):
         vector_ns = best_seconds(call, args.repeat) / n * 1e9
@@ -77,7 +77,7 @@ def main():
                                             "scalar ns/call"))
     for label, c, v, s in rows:
         print("%-30s %12.0f %12.0f %8.2f %12.2f %14.0f" % (label, c, v, v / c, 1e3 / v, s))
-    print("per-call overhead of the scalar form: %s" % ", ".join("%.1f us (%s)" % ((s - c) / 1e3, label.split(",")[0])
+    print("per-call overhead of the scalar form: %s" % "; ".join("%.1f us (%s)" % ((s - c) / 1e3, label)
                                                                  for label, c, _, s in rows))
     return 0
 

@@ -181,11 +181,13 @@ py::dict Linearize(const Model& model, const py::object& x, const py::object& u,
     }
     if (!known) throw InputError("wrt: '" + w + "' is not one of x, u, p, wind");
   }
+  // Only the Jacobians asked for are allocated (df_dp of 10^5 points is half a gigabyte).
+  auto jacobian = [&](bool wanted, int columns) { return wanted ? Output(p, {kNumStates, columns}) : Array(0); };
   Array f = Output(p, {kNumStates});
-  Array dx = Output(p, {kNumStates, kNumStates});
-  Array du = Output(p, {kNumStates, kNumInputs});
-  Array dp = Output(p, {kNumStates, kNumParameters});
-  Array dw = Output(p, {kNumStates, kNumWind});
+  Array dx = jacobian(want[0], kNumStates);
+  Array du = jacobian(want[1], kNumInputs);
+  Array dp = jacobian(want[2], kNumParameters);
+  Array dw = jacobian(want[3], kNumWind);
   std::vector<double> solved(p.n);
   double *f_out = f.mutable_data(), *dx_out = dx.mutable_data(), *du_out = du.mutable_data();
   double *dp_out = dp.mutable_data(), *dw_out = dw.mutable_data();
