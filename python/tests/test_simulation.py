@@ -21,7 +21,11 @@ def test_fly_gives_the_summary_and_log_of_heli_sim(cli, tmp_path, controller):
     summary_path, log_path = tmp_path / "summary.json", tmp_path / "flight.csv"
     args = ["sim", SIMULATION_1, "--controller", controller, "--summary", summary_path, "--log", log_path]
     cli.run(*(args + [a for o in overrides for a in ("--set", o)]))
-    flight = heli.fly(SIMULATION_1, controller=controller, set=overrides)
+    python_log = tmp_path / "python_flight.csv"
+    flight = heli.fly(SIMULATION_1, controller=controller, set=overrides, log_file=python_log,
+                      summary_file=tmp_path / "python_summary.json")
+    assert python_log.read_bytes() == log_path.read_bytes()  # the file `heli sim --log` writes
+    assert without(read_json(tmp_path / "python_summary.json"), *TIMING) == without(read_json(summary_path), *TIMING)
     expected = read_json(summary_path)
     assert without(flight.summary, *TIMING) == without(expected, *TIMING)
     assert list(flight.summary) == list(expected)  # the same keys in the same order
