@@ -15,8 +15,12 @@ if(HELI_SANITIZE)
   # (docs/testing.md).  Asserts stay on (no NDEBUG): Eigen's
   # bounds checks are findings too.
   add_compile_options(-O1 -gline-tables-only -fno-omit-frame-pointer
-                      -fsanitize=address,undefined -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+                      -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      # The vptr check reads a polymorphic class's typeinfo, which the flight
+                      # library (compiled -fno-rtti, flight/CMakeLists.txt) does not emit: every
+                      # program linking it would fail to link.
+                      -fno-sanitize=vptr)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
   # Eigen turns its own aligned allocator on under GCC's -fsanitize=address
   # (__SANITIZE_ADDRESS__, Eigen/src/Core/util/Memory.h): memory that the system's
   # Ceres (built without it) allocates would then be freed by the handmade free, and
