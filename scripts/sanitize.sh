@@ -33,10 +33,11 @@ if [[ $steps == all || $steps == build ]]; then
   # Debug: no NDEBUG, so that asserts (Eigen's bounds checks) stay on; HELI_SANITIZE
   # sets -O1 -gline-tables-only.  No benchmarks (speed is measured in the release build), no
   # Python module (an instrumented extension needs the sanitizer runtime preloaded into python3;
-  # its tests run in the release build).  clang for C too: the C interface's test and mixer
+  # its tests run in the release build), no firmware image (the cross build has no sanitizer;
+  # its QEMU test runs in the release build).  clang for C too: the C interface's test and mixer
   # take the same flags.
   cmake -S . -B "$build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
-    -DHELI_SANITIZE=ON -DHELI_FUZZ=ON -DHELI_BUILD_BENCHMARKS=OFF -DHELI_BUILD_PYTHON=OFF \
+    -DHELI_SANITIZE=ON -DHELI_FUZZ=ON -DHELI_BUILD_BENCHMARKS=OFF -DHELI_BUILD_PYTHON=OFF -DHELI_FIRMWARE=OFF \
     -DHELI_WARNINGS_AS_ERRORS=ON "${launcher[@]}"
   cmake --build "$build" -j "$jobs"
 fi

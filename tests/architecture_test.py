@@ -3,6 +3,7 @@
 
 Reads every #include of the hand-written C++ and the generated code and checks:
   * each layer includes only the layers it may use (one way, no cycles);
+  * the flight library (flight/) includes only the generated code;
   * control and estimation reach no YAML and no scenario header, even transitively (the
     code that flies takes plain option structs);
   * identification reaches no simulator header, even transitively (it depends on I/O and
@@ -20,29 +21,30 @@ import sys
 # yaml-cpp, checked below).  A folder always may include itself.
 ALLOWED = {
     'generated': [],
-    'runtime/common': ['generated'],
-    'runtime/io': ['generated', 'runtime/common'],
-    'runtime/model': ['generated', 'runtime/common', 'runtime/io'],
-    'runtime/control': ['generated', 'runtime/common', 'runtime/model'],
-    'runtime/estimation': ['generated', 'runtime/common', 'runtime/model', 'runtime/control'],
-    'runtime/flight': ['generated', 'runtime/common', 'runtime/model', 'runtime/control', 'runtime/estimation'],
-    'runtime/simulation': ['generated', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
-                           'runtime/estimation', 'runtime/flight'],
-    'runtime/scenario': ['generated', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
-                         'runtime/estimation', 'runtime/flight', 'runtime/simulation'],
-    'runtime/tuning': ['generated', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
-                       'runtime/estimation', 'runtime/flight', 'runtime/simulation', 'runtime/scenario'],
-    'runtime/campaign': ['generated', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
-                         'runtime/estimation', 'runtime/flight', 'runtime/simulation', 'runtime/scenario'],
-    'identification': ['generated', 'runtime/common', 'runtime/io', 'runtime/model'],
+    # The flight library (flight/, its C interface flight/c_api/): the generated code only.
+    'flight': ['generated'],
+    'runtime/common': ['generated', 'flight'],
+    'runtime/io': ['generated', 'flight', 'runtime/common'],
+    'runtime/model': ['generated', 'flight', 'runtime/common', 'runtime/io'],
+    'runtime/control': ['generated', 'flight', 'runtime/common', 'runtime/model'],
+    'runtime/estimation': ['generated', 'flight', 'runtime/common', 'runtime/model', 'runtime/control'],
+    'runtime/simulation': ['generated', 'flight', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
+                           'runtime/estimation'],
+    'runtime/scenario': ['generated', 'flight', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
+                         'runtime/estimation', 'runtime/simulation'],
+    'runtime/tuning': ['generated', 'flight', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
+                       'runtime/estimation', 'runtime/simulation', 'runtime/scenario'],
+    'runtime/campaign': ['generated', 'flight', 'runtime/common', 'runtime/io', 'runtime/model', 'runtime/control',
+                         'runtime/estimation', 'runtime/simulation', 'runtime/scenario'],
+    'identification': ['generated', 'flight', 'runtime/common', 'runtime/io', 'runtime/model'],
 }
 # Folders whose code flies: no YAML, no scenario, nothing that reads files, transitively.
-FLIGHT_SIDE = ['runtime/control', 'runtime/estimation']
+FLIGHT_SIDE = ['flight', 'runtime/control', 'runtime/estimation']
 FORBIDDEN_FOR_FLIGHT = re.compile(r'^(yaml-cpp/|runtime/io/|runtime/scenario/|runtime/simulation/)')
 # Identification must not reach the simulated world.
 FORBIDDEN_FOR_IDENTIFICATION = re.compile(r'^(runtime/simulation/|runtime/scenario/|runtime/campaign/|runtime/tuning/)')
 MAX_FILES_PER_FOLDER = 25
-HAND_WRITTEN_ROOTS = ['runtime', 'identification', 'apps', 'tests', 'bench', 'fuzz']
+HAND_WRITTEN_ROOTS = ['flight', 'runtime', 'identification', 'apps', 'tests', 'bench', 'fuzz', 'firmware', 'python']
 NOT_CODE = {'corpus', 'golden', 'fuzz_regressions', 'mappings', 'report', 'downstream', '__pycache__'}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
@@ -53,7 +55,7 @@ def folder_of(path):
     parts = path.split('/')
     if parts[0] == 'runtime' and len(parts) > 2:
         return 'runtime/' + parts[1]
-    if parts[0] in ('identification', 'generated'):
+    if parts[0] in ('identification', 'generated', 'flight'):
         return parts[0]
     return None
 
@@ -61,7 +63,7 @@ def folder_of(path):
 def main():
     root = os.path.abspath(sys.argv[1])
     includes = {}
-    for top in ['generated', 'runtime', 'identification']:
+    for top in ['generated', 'flight', 'runtime', 'identification']:
         for folder, _, files in os.walk(os.path.join(root, top)):
             for name in files:
                 if not name.endswith(('.h', '.cc')):

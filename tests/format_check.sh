@@ -11,10 +11,10 @@ if [ -z "$formatter" ]; then
   exit 1
 fi
 mapfile -t files < <(find apps bench firmware flight fuzz identification python runtime tests \( -name '*.h' -o -name '*.cc' -o -name '*.c' \) | sort)
-unformatted=()
-for f in "${files[@]}"; do
-  if ! "$formatter" --dry-run -Werror "$f" >/dev/null 2>&1; then unformatted+=("$f"); fi
-done
+# One clang-format process per 64 files, two at a time (a process per file spent most of
+# the check's 47 s starting up): a file that is not laid out gets "FILE:LINE:COL: error".
+mapfile -t unformatted < <(printf '%s\0' "${files[@]}" |
+  xargs -0 -n 64 -P 2 "$formatter" --dry-run -Werror 2>&1 | grep -oP '^[^:\s]+(?=:\d+:\d+: error)' | sort -u || true)
 if [ ${#unformatted[@]} -gt 0 ]; then
   echo "not laid out as .clang-format says (fix: $formatter -i FILE):" >&2
   printf '  %s\n' "${unformatted[@]}" >&2
