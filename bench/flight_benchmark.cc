@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "flight/backstepping.h"
-#include "flight/controller_step.h"
-#include "flight/ins_ekf.h"
-#include "flight/pid.h"
+#include "flight/control/backstepping.h"
+#include "flight/control/controller_step.h"
+#include "flight/estimation/ins_ekf.h"
+#include "flight/control/pid.h"
 #include "runtime/control/backstepping_controller.h"
 #include "runtime/control/pid_controller.h"
 #include "runtime/scenario/scenario.h"

@@ -61,7 +61,7 @@ if(HELI_FIRMWARE)
   heli_warnings(heli_replay_host)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12's false -Warray-bounds in Eigen (flight/CMakeLists.txt).
-    set_source_files_properties(${PROJECT_SOURCE_DIR}/flight/backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/flight/control/backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
   endif()
 
   include(ExternalProject)

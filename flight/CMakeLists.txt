@@ -8,7 +8,8 @@
 #   * no iostream, filesystem, YAML, threads or runtime/ headers (tests/flight/flight_rules_test.sh);
 #   * fixed-size storage, errors as status codes and health flags; deterministic.
 add_library(heli_flight STATIC
-  backstepping.cc controller_step.cc ins_ekf.cc mass_estimator.cc pid.cc rotor_state_observer.cc state_estimator.cc
+  control/backstepping.cc control/controller_step.cc control/mass_estimator.cc control/pid.cc
+  estimation/ins_ekf.cc estimation/rotor_state_observer.cc estimation/state_estimator.cc
   status.cc)
 add_library(heli::flight ALIAS heli_flight)
 set_target_properties(heli_flight PROPERTIES EXPORT_NAME flight)
@@ -19,5 +20,5 @@ set_property(GLOBAL APPEND PROPERTY HELI_EXPORTED_LIBRARIES heli_flight)
 # GCC 12 reports a false -Warray-bounds in Eigen's SSE path for products into 2-vectors of
 # float (the packet branch it analyses is not taken for 2 floats; Eigen issue 2506).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+  set_source_files_properties(control/backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 endif()

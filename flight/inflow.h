@@ -8,7 +8,7 @@
 // (vortex-ring state, where g is not monotonic), a bracketing bisection.  Converged means |g| <= residual_tolerance_n.
 //
 // Templated on Scalar so that the same solve runs in float on a flight computer (the
-// backstepping controller's model derivative source, flight/backstepping.h) and with
+// backstepping controller's model derivative source, flight/control/backstepping.h) and with
 // ceres::Jet: iterating Newton in Jet arithmetic converges the derivative part too, which
 // gives an automatic-differentiation reference for the implicit-function-theorem
 // Jacobians of the runtime.  No allocation, no exceptions: a failed solve is

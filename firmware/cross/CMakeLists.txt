@@ -56,7 +56,7 @@ target_compile_options(heli_firmware PRIVATE
   -Wall -Wextra -Wdouble-promotion
   $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit>)
 # GCC 12's false -Warray-bounds in Eigen (flight/CMakeLists.txt).
-set_source_files_properties(${HELI_SOURCE_DIR}/flight/backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+set_source_files_properties(${HELI_SOURCE_DIR}/flight/control/backstepping.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 target_link_options(heli_firmware PRIVATE
   -nostartfiles -T ${mcu}/mps2_an500.ld -Wl,--defsym=__stack_size__=${HELI_FIRMWARE_STACK_BYTES}
   -Wl,--gc-sections -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/heli_firmware.map -Wl,--print-memory-usage)

@@ -22,11 +22,11 @@
 #include <cstdlib>
 #endif
 
-#include "flight/backstepping.h"
-#include "flight/controller_step.h"
-#include "flight/pid.h"
-#include "flight/rotor_state_observer.h"
-#include "flight/state_estimator.h"
+#include "flight/control/backstepping.h"
+#include "flight/control/controller_step.h"
+#include "flight/control/pid.h"
+#include "flight/estimation/rotor_state_observer.h"
+#include "flight/estimation/state_estimator.h"
 #include "generated/backstepping/model_info.h"
 #include "generated/helicopter/model_info.h"
 

@@ -1,8 +1,8 @@
 /* The flight library's C interface for autopilots (docs/flight.md, "C interface").
  *
  * One handle runs what the flight computer runs every control period: the INS/GNSS EKF
- * with its output stage and rotor observer (flight/state_estimator.h), then a controller
- * (the PID or the adaptive backstepping controller, flight/controller_step.h) on the
+ * with its output stage and rotor observer (flight/estimation/state_estimator.h), then a controller
+ * (the PID or the adaptive backstepping controller, flight/control/controller_step.h) on the
  * estimate.  C99, usable from C and C++; implemented in C++ over the flight library
  * (flight/c_api/heli_flight.cc, compiled -fno-exceptions -fno-rtti).
  *
@@ -83,7 +83,7 @@ typedef enum { HELI_FLIGHT_NETWORKS_LEAST_PARAMETER = 0, HELI_FLIGHT_NETWORKS_FU
 typedef enum { HELI_FLIGHT_MASS_LYAPUNOV = 0, HELI_FLIGHT_MASS_FORCE_BALANCE = 1 } heli_flight_mass_estimator;
 typedef enum { HELI_FLIGHT_PRECISION_FLOAT = 0, HELI_FLIGHT_PRECISION_DOUBLE = 1 } heli_flight_precision;
 
-/* flight/pid.h PidGains. */
+/* flight/control/pid.h PidGains. */
 typedef struct {
   double collective_trim;
   double kp_z, ki_z, kd_z;
@@ -94,18 +94,18 @@ typedef struct {
   double kp_yaw, ki_yaw, kd_yaw;
 } heli_flight_pid_gains;
 
-/* flight/command_filter.h CommandFilterOptions (limits: INFINITY for none). */
+/* flight/control/command_filter.h CommandFilterOptions (limits: INFINITY for none). */
 typedef struct {
   double natural_frequency_rad_s, damping, magnitude_limit, rate_limit;
 } heli_flight_command_filter;
 
-/* flight/mass_estimator.h ForceBalanceOptions. */
+/* flight/control/mass_estimator.h ForceBalanceOptions. */
 typedef struct {
   double filter_time_constant_s, excitation_time_constant_s, excitation_threshold, forgetting_per_s, force_noise_n,
       adaptation_rate_per_s, wind_gain_per_s, initial_mass_std_kg, initial_wind_std_mps, max_mass_std_kg, gravity_mps2;
 } heli_flight_force_balance;
 
-/* flight/backstepping.h BacksteppingSettings (the design model is config.design_parameters). */
+/* flight/control/backstepping.h BacksteppingSettings (the design model is config.design_parameters). */
 typedef struct {
   heli_flight_networks networks;
   heli_flight_derivative_source derivatives;
@@ -118,8 +118,8 @@ typedef struct {
   heli_flight_force_balance force_balance;
 } heli_flight_backstepping_gains;
 
-/* flight/ins_ekf.h InsEkfOptions (the history is HELI_FLIGHT_EKF_HISTORY) and the output
- * stage of flight/state_estimator.h. */
+/* flight/estimation/ins_ekf.h InsEkfOptions (the history is HELI_FLIGHT_EKF_HISTORY) and the output
+ * stage of flight/estimation/state_estimator.h. */
 typedef struct {
   double gravity_mps2;
   double gyro_noise_density_rad_s_sqrt_hz, accel_noise_density_mps2_sqrt_hz;

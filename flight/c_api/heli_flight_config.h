@@ -3,11 +3,11 @@
 // inverse of the adapter's conversions, kept beside them in heli_flight.cc.  C++ only.
 #pragma once
 
-#include "flight/backstepping.h"
+#include "flight/control/backstepping.h"
 #include "flight/c_api/heli_flight.h"
-#include "flight/controller_step.h"
-#include "flight/pid.h"
-#include "flight/state_estimator.h"
+#include "flight/control/controller_step.h"
+#include "flight/control/pid.h"
+#include "flight/estimation/state_estimator.h"
 
 namespace heli {
 namespace flight {

@@ -1,5 +1,5 @@
 // The adaptive backstepping controller of Zhou et al. 2017 on the ground side: the laws
-// are the flight library's (flight/backstepping.h, which documents them, their derivative
+// are the flight library's (flight/control/backstepping.h, which documents them, their derivative
 // sources and guards); here the Controller interface the simulator and the tuner use,
 // exceptions for the flight library's status codes, the log columns and the report of
 // the virtual-control derivatives of every source side by side
@@ -10,8 +10,8 @@
 #include <memory>
 #include <string>
 
-#include "flight/backstepping.h"
-#include "flight/backstepping_state_layout.h"
+#include "flight/control/backstepping.h"
+#include "flight/control/backstepping_state_layout.h"
 #include "generated/backstepping/model_info.h"
 #include "runtime/control/controller.h"
 #include "runtime/control/controller_types.h"
@@ -49,7 +49,7 @@ class BacksteppingController : public Controller {
   void AddLogColumns(const ControllerSnapshot& snapshot, LogRow* row) const override;
 
   const BacksteppingSettings& settings() const { return laws_.settings(); }
-  // Where each internal state sits (flight/backstepping_state_layout.h).
+  // Where each internal state sits (flight/control/backstepping_state_layout.h).
   const BacksteppingStateLayout& layout() const { return laws_.layout(); }
   // The flight library's laws in double.
   const Laws& laws() const { return laws_; }

@@ -8,10 +8,10 @@
 // integrates dz/dt = InternalDerivative(...) with the plant, in the same Runge-Kutta
 // stages, with the inputs held; when the controller reads an estimate, or flies its float
 // build, the simulator flies it as the flight computer does, through MakeSampled
-// (flight/controller_step.h).
+// (flight/control/controller_step.h).
 //
-// The shipped controllers are the flight library's laws (flight/pid.h,
-// flight/backstepping.h) behind this interface, which adds what only the ground needs:
+// The shipped controllers are the flight library's laws (flight/control/pid.h,
+// flight/control/backstepping.h) behind this interface, which adds what only the ground needs:
 // names as strings, the log columns, exceptions for the flight library's status codes.
 #pragma once
 
@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "flight/controller.h"
-#include "flight/controller_types.h"
-#include "flight/sampled_controller.h"
+#include "flight/control/controller.h"
+#include "flight/control/controller_types.h"
+#include "flight/control/sampled_controller.h"
 #include "runtime/common/log_row.h"
 #include "runtime/control/controller_types.h"
 #include "runtime/control/reference_sample.h"

@@ -2,13 +2,13 @@
 // line, JSON), each with a pair of functions in the style of Ceres' types.h:
 // XToString gives the name used in files; StringToX parses it and returns false for an
 // unknown name (the caller reports it with the file, line and key and the list of names).
-// The enumerations themselves are the flight library's (flight/controller_types.h).
+// The enumerations themselves are the flight library's (flight/control/controller_types.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "flight/controller_types.h"
+#include "flight/control/controller_types.h"
 
 namespace heli {
 

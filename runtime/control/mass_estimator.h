@@ -1,9 +1,9 @@
 // The force-balance mass estimator's options on the ground side: the estimator itself is
-// the flight library's (flight/mass_estimator.h); here its gains table (the keys of a
+// the flight library's (flight/control/mass_estimator.h); here its gains table (the keys of a
 // backstepping controller's gains file) and their validation.
 #pragma once
 
-#include "flight/mass_estimator.h"
+#include "flight/control/mass_estimator.h"
 #include "runtime/common/option_table.h"
 
 namespace heli {

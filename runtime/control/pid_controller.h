@@ -1,12 +1,12 @@
 // The four-loop PID baseline of Zhou et al. on the ground side: the laws are the flight
-// library's (flight/pid.h, which documents them); here the gains' table, the log columns
+// library's (flight/control/pid.h, which documents them); here the gains' table, the log columns
 // and the Controller interface the simulator and the tuner use.
 #pragma once
 
 #include <memory>
 #include <string>
 
-#include "flight/pid.h"
+#include "flight/control/pid.h"
 #include "runtime/common/option_table.h"
 #include "runtime/control/controller.h"
 

@@ -1,9 +1,9 @@
 // What a controller is asked to follow at one instant: position and heading with their
 // time derivatives (runtime/simulation/reference_trajectory.h evaluates them); the flight
-// library's reference (flight/reference.h) in double.
+// library's reference (flight/control/reference.h) in double.
 #pragma once
 
-#include "flight/reference.h"
+#include "flight/control/reference.h"
 
 namespace heli {
 

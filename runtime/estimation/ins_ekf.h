@@ -1,5 +1,5 @@
 // The strapdown INS/GNSS error-state EKF on the ground side: the filter is the flight
-// library's (flight/ins_ekf.h, which documents it); here its options' validation with
+// library's (flight/estimation/ins_ekf.h, which documents it); here its options' validation with
 // messages, its tuning from a sensor suite, and an InsEkf that takes the simulated
 // sensors' measurements and turns the flight library's status codes into InputError and
 // NumericalError.
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "flight/ins_ekf.h"
+#include "flight/estimation/ins_ekf.h"
 #include "runtime/estimation/sensors.h"
 #include "runtime/model/plant_types.h"
 

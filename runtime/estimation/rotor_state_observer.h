@@ -1,8 +1,8 @@
-// The rotor-state observer in double: the flight library's (flight/rotor_state_observer.h,
+// The rotor-state observer in double: the flight library's (flight/estimation/rotor_state_observer.h,
 // which documents it).
 #pragma once
 
-#include "flight/rotor_state_observer.h"
+#include "flight/estimation/rotor_state_observer.h"
 
 namespace heli {
 

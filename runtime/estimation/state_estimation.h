@@ -1,5 +1,5 @@
 // What a controller reads in the closed loop: the truth, or the sensors through the flight
-// library's state estimator (flight/state_estimator.h: the INS/GNSS EKF with its output
+// library's state estimator (flight/estimation/state_estimator.h: the INS/GNSS EKF with its output
 // stage and the rotor states from the model observer), in double or float
 // (simulation.flight.precision).  The simulator calls Sample once per control step; the
 // controller's state is the estimate at that sample, held over the period.
@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "flight/controller_types.h"
-#include "flight/state_estimator.h"
+#include "flight/control/controller_types.h"
+#include "flight/estimation/state_estimator.h"
 #include "runtime/common/log_row.h"
 #include "runtime/common/option_table.h"
 #include "runtime/estimation/ins_ekf.h"

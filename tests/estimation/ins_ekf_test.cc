@@ -31,7 +31,7 @@
 #include <variant>
 #include <vector>
 
-#include "flight/ins_ekf.h"
+#include "flight/estimation/ins_ekf.h"
 #include "generated/ins_ekf/baro_altitude.h"
 #include "generated/ins_ekf/euler_angles.h"
 #include "generated/ins_ekf/gnss_position.h"

@@ -1,8 +1,8 @@
-// The backstepping controller's internal-state layout (flight/backstepping_state_layout.h)
+// The backstepping controller's internal-state layout (flight/control/backstepping_state_layout.h)
 // against the layout written out by hand: the blocks back to back in their order, each of
 // its size or absent, the entries where the laws, the filters, the observer and the
 // force-balance estimator expect them; and computed at compile time.
-#include "flight/backstepping_state_layout.h"
+#include "flight/control/backstepping_state_layout.h"
 
 #include <gtest/gtest.h>
 

@@ -17,10 +17,10 @@
 #include <variant>
 #include <vector>
 
-#include "flight/backstepping.h"
-#include "flight/controller_step.h"
-#include "flight/pid.h"
-#include "flight/state_estimator.h"
+#include "flight/control/backstepping.h"
+#include "flight/control/controller_step.h"
+#include "flight/control/pid.h"
+#include "flight/estimation/state_estimator.h"
 #include "runtime/control/backstepping_controller.h"
 #include "runtime/control/pid_controller.h"
 #include "runtime/estimation/ins_ekf.h"

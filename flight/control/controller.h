@@ -4,7 +4,7 @@
 //
 // Output() computes the inputs at a sample from the measured state, the internal states z
 // and the reference; InternalDerivative() gives dz/dt with the held, saturated inputs.
-// The flight computer steps them with ControllerStep (flight/controller_step.h): the output
+// The flight computer steps them with ControllerStep (flight/control/controller_step.h): the output
 // at each sample, then z advanced over the period by RK4.  The simulator's ideal loop, whose
 // controller reads the true state continuously, integrates the same InternalDerivative with
 // the plant instead (runtime/simulation/simulator.h).  No allocation (fixed-capacity
@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "flight/reference.h"
+#include "flight/control/reference.h"
 #include "flight/status.h"
 #include "flight/types.h"
 

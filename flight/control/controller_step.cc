@@ -1,4 +1,4 @@
-#include "flight/controller_step.h"
+#include "flight/control/controller_step.h"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
-// What the controller reads on the flight computer: the INS/GNSS EKF (flight/ins_ekf.h)
+// What the controller reads on the flight computer: the INS/GNSS EKF (flight/estimation/ins_ekf.h)
 // with its output stage, and the rotor states from the model observer
-// (flight/rotor_state_observer.h).  Once per control sample: BeginSample, the
+// (flight/estimation/rotor_state_observer.h).  Once per control sample: BeginSample, the
 // measurements that came in, EndSample -> the estimate of the plant state.
 //
 // The output stage (output_time_constant_s > 0, as PX4 EKF2's EKF2_TAU_POS / EKF2_TAU_VEL):
@@ -13,9 +13,9 @@
 // SampledEstimator puts either build behind one double interface for the simulator.
 #pragma once
 
-#include "flight/controller_types.h"
-#include "flight/ins_ekf.h"
-#include "flight/rotor_state_observer.h"
+#include "flight/control/controller_types.h"
+#include "flight/estimation/ins_ekf.h"
+#include "flight/estimation/rotor_state_observer.h"
 #include "flight/status.h"
 #include "flight/types.h"
 

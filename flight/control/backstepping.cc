@@ -1,4 +1,4 @@
-#include "flight/backstepping.h"
+#include "flight/control/backstepping.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>

@@ -1,4 +1,4 @@
-#include "flight/mass_estimator.h"
+#include "flight/control/mass_estimator.h"
 
 #include <algorithm>
 #include <cmath>

@@ -20,8 +20,8 @@
 // full-weight networks the heave bias and every weight at bs::kFullWeight*.
 #pragma once
 
-#include "flight/controller_types.h"
-#include "flight/mass_estimator.h"
+#include "flight/control/controller_types.h"
+#include "flight/control/mass_estimator.h"
 #include "generated/backstepping/model_info.h"
 
 namespace heli {

@@ -17,7 +17,7 @@
 // (gains-file keys, units) is on the ground side (runtime/control/pid_controller.h).
 #pragma once
 
-#include "flight/controller.h"
+#include "flight/control/controller.h"
 
 namespace heli {
 namespace flight {

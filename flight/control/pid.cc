@@ -1,4 +1,4 @@
-#include "flight/pid.h"
+#include "flight/control/pid.h"
 
 #include <cmath>
 

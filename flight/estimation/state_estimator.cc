@@ -1,4 +1,4 @@
-#include "flight/state_estimator.h"
+#include "flight/estimation/state_estimator.h"
 
 #include <cmath>
 

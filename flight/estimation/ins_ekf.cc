@@ -1,4 +1,4 @@
-#include "flight/ins_ekf.h"
+#include "flight/estimation/ins_ekf.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>

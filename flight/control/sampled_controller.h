@@ -1,4 +1,4 @@
-// A controller as the flight computer runs it (ControllerStep, flight/controller_step.h)
+// A controller as the flight computer runs it (ControllerStep, flight/control/controller_step.h)
 // behind one interface in double whatever Scalar runs inside: the simulator flies either
 // build through it (simulation.flight.precision), and a replay feeds it a log.  The
 // conversions at the boundary are exact for double (the double build is bit for bit the
@@ -7,8 +7,8 @@
 
 #include <utility>
 
-#include "flight/controller_step.h"
-#include "flight/controller_types.h"
+#include "flight/control/controller_step.h"
+#include "flight/control/controller_types.h"
 
 namespace heli {
 namespace flight {

@@ -15,7 +15,7 @@ enum class DerivativeSource { kFilter, kAnalytic, kModel };
 
 // How the backstepping controller estimates the mass: the paper's Lyapunov law (the heave
 // and position errors drive m_hat), or the force-balance least squares with a separate heave
-// disturbance, the mass adapted only under vertical excitation (flight/mass_estimator.h).
+// disturbance, the mass adapted only under vertical excitation (flight/control/mass_estimator.h).
 enum class MassEstimator { kLyapunov, kForceBalance };
 
 // The networks: the paper's least-parameter laws (one adaptive norm per network) or the

@@ -50,12 +50,12 @@
 #include <Eigen/Core>
 #include <optional>
 
-#include "flight/backstepping_state_layout.h"
-#include "flight/command_filter.h"
-#include "flight/controller.h"
-#include "flight/controller_types.h"
+#include "flight/control/backstepping_state_layout.h"
+#include "flight/control/command_filter.h"
+#include "flight/control/controller.h"
+#include "flight/control/controller_types.h"
 #include "flight/inflow.h"
-#include "flight/mass_estimator.h"
+#include "flight/control/mass_estimator.h"
 #include "generated/backstepping/model_info.h"
 
 namespace heli {
@@ -103,7 +103,7 @@ struct BacksteppingSettings {
   int model_source_passes = 2;
   // The mass estimate: the paper's Lyapunov law, or the force-balance least squares that
   // keeps a heave disturbance (the heave-bias state) apart and adapts the mass only under
-  // vertical excitation (flight/mass_estimator.h).
+  // vertical excitation (flight/control/mass_estimator.h).
   MassEstimator mass_estimator = MassEstimator::kLyapunov;
   ForceBalanceOptions force_balance;
 };

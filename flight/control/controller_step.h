@@ -1,4 +1,4 @@
-// How the flight computer runs a controller (flight/controller.h): sampled every control
+// How the flight computer runs a controller (flight/control/controller.h): sampled every control
 // period, its output saturated and held, its internal states advanced over the period.
 //
 // At the sample t: u = Output(x, z(t), r(t)) and the command c = saturate(u).  Then z goes
@@ -16,8 +16,8 @@
 // reported at the same time as the plant's.  No allocation, no exceptions.
 #pragma once
 
-#include "flight/controller.h"
-#include "flight/reference.h"
+#include "flight/control/controller.h"
+#include "flight/control/reference.h"
 #include "flight/status.h"
 
 namespace heli {

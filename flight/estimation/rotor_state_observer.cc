@@ -1,4 +1,4 @@
-#include "flight/rotor_state_observer.h"
+#include "flight/estimation/rotor_state_observer.h"
 
 #include "flight/inflow.h"
 #include "flight/rk4.h"
