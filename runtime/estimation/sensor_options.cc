@@ -152,16 +152,46 @@ const OptionTable& HeadingOptionTable() {
   return table;
 }
 
+const OptionTable& SensorFaultOptionTable() {
+  using O = SensorFaultOptions;
+  // A fault within a day of flight, counts of at most a million samples.
+  const OptionRange time = Between(0.0, kMaxCorrelationTime_s);
+  const OptionRange count = Between(0, 1000000);
+  static const OptionTable table = OptionTable::Of<O>(
+      "sensor faults",
+      {
+          Number(&O::gnss_outage_start_s, "gnss_outage_start_s", "s", time, "start of a GNSS outage"),
+          Number(&O::gnss_outage_duration_s, "gnss_outage_duration_s", "s", time,
+                 "GNSS outage: fixes taken in it are not delivered (0: none)"),
+          Number(&O::imu_dropout_start_s, "imu_dropout_start_s", "s", time, "start of an IMU dropout"),
+          Integer(&O::imu_dropout_samples, "imu_dropout_samples", count,
+                  "IMU samples not delivered from the start (0: none)"),
+          Number(&O::imu_not_finite_start_s, "imu_not_finite_start_s", "s", time, "first non-finite IMU sample"),
+          Integer(&O::imu_not_finite_samples, "imu_not_finite_samples", count,
+                  "IMU samples reading NaN gyro and infinite accelerometer (0: none)"),
+          Number(&O::gnss_not_finite_start_s, "gnss_not_finite_start_s", "s", time, "first non-finite GNSS fix"),
+          Integer(&O::gnss_not_finite_fixes, "gnss_not_finite_fixes", count,
+                  "GNSS fixes reading NaN position and infinite velocity (0: none)"),
+          Number(&O::gnss_jump_start_s, "gnss_jump_start_s", "s", time, "start of a GNSS position jump"),
+          Number(&O::gnss_jump_duration_s, "gnss_jump_duration_s", "s", time,
+                 "GNSS jump: fixes taken in it are off by gnss_jump_m (0: none)"),
+          Vector(&O::gnss_jump_m, "gnss_jump_m", "m", Between(-1e4, 1e4), "the jump, north, east, down"),
+      });
+  return table;
+}
+
 const OptionTable& SensorOptionTable() {
   using O = SensorOptions;
-  static const OptionTable table =
-      OptionTable::Of<O>("sensors", {
-                                        Integer(&O::seed, "seed", Between(0, 2147483647), "seed of every noise stream"),
-                                        Section(&O::imu, "imu", ImuOptionTable, "rate gyro and accelerometer"),
-                                        Section(&O::gnss, "gnss", GnssOptionTable, "GNSS position and velocity"),
-                                        Section(&O::baro, "baro", BaroOptionTable, "barometric altitude"),
-                                        Section(&O::heading, "heading", HeadingOptionTable, "magnetometer heading"),
-                                    });
+  static const OptionTable table = OptionTable::Of<O>(
+      "sensors",
+      {
+          Integer(&O::seed, "seed", Between(0, 2147483647), "seed of every noise stream"),
+          Section(&O::imu, "imu", ImuOptionTable, "rate gyro and accelerometer"),
+          Section(&O::gnss, "gnss", GnssOptionTable, "GNSS position and velocity"),
+          Section(&O::baro, "baro", BaroOptionTable, "barometric altitude"),
+          Section(&O::heading, "heading", HeadingOptionTable, "magnetometer heading"),
+          Section(&O::faults, "faults", SensorFaultOptionTable, "faults injected into the delivered samples"),
+      });
   return table;
 }
 

@@ -74,12 +74,36 @@ struct HeadingOptions {
   double bias_rad = 0.0;
 };
 
+// Faults injected into what the sensors deliver (what a flight computer's drivers would
+// hand it), to test the flight library's handling of them (docs/flight.md, "Faults").
+// Each is off at its default (a zero duration or count).  The noise streams draw as
+// without faults, so that a fault changes nothing but itself.
+struct SensorFaultOptions {
+  // GNSS fixes taken in [start, start + duration) are never delivered.
+  double gnss_outage_start_s = 0.0;
+  double gnss_outage_duration_s = 0.0;
+  // The first imu_dropout_samples IMU samples at or after the start are not delivered.
+  double imu_dropout_start_s = 0.0;
+  int imu_dropout_samples = 0;
+  // From the start, this many IMU samples read NaN (gyro) and +infinity (accelerometer).
+  double imu_not_finite_start_s = 0.0;
+  int imu_not_finite_samples = 0;
+  // From the start, this many GNSS fixes read NaN (position) and +infinity (velocity).
+  double gnss_not_finite_start_s = 0.0;
+  int gnss_not_finite_fixes = 0;
+  // GNSS fixes taken in [start, start + duration) are off by gnss_jump_m (NED).
+  double gnss_jump_start_s = 0.0;
+  double gnss_jump_duration_s = 0.0;
+  Eigen::Vector3d gnss_jump_m = Eigen::Vector3d::Zero();
+};
+
 struct SensorOptions {
   std::uint32_t seed = 1;
   ImuOptions imu;
   GnssOptions gnss;
   BaroOptions baro;
   HeadingOptions heading;
+  SensorFaultOptions faults;
 };
 
 // The tables: sensors (seed, imu, gnss, baro, heading) and each sensor's.
@@ -90,6 +114,7 @@ const OptionTable& AccelOptionTable();  // imu.accel.*
 const OptionTable& GnssOptionTable();
 const OptionTable& BaroOptionTable();
 const OptionTable& HeadingOptionTable();
+const OptionTable& SensorFaultOptionTable();
 
 // Throws InputError naming the field ("sensors.imu.rate_hz: must be > 0, got 0") for a
 // value outside its declared range (disabled sensors too: a bad value is a mistake

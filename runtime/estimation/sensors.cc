@@ -125,9 +125,20 @@ void SensorSuite::Sample(double t, const StateVector& x, const StateVector& x_do
                    imu.gyro_noise_density_rad_s_sqrt_hz * root_rate * gyro_noise_.Next3();
     m.accel_mps2 = (Eigen::Vector3d::Ones() + imu.accel_scale_factor_error).cwiseProduct(last_specific_force_) +
                    accel_bias_mps2() + imu.accel_noise_density_mps2_sqrt_hz * root_rate * accel_noise_.Next3();
-    last_imu_ = m;
-    have_imu_ = true;
-    out->push_back(m);
+    const SensorFaultOptions& faults = options_.faults;
+    if (imu_dropped_ < faults.imu_dropout_samples && t + SampleTimeTolerance(t) >= faults.imu_dropout_start_s) {
+      ++imu_dropped_;  // never delivered
+    } else {
+      if (imu_corrupted_ < faults.imu_not_finite_samples &&
+          t + SampleTimeTolerance(t) >= faults.imu_not_finite_start_s) {
+        ++imu_corrupted_;
+        m.gyro_rad_s.setConstant(kNaN);
+        m.accel_mps2.setConstant(std::numeric_limits<double>::infinity());
+      }
+      last_imu_ = m;
+      have_imu_ = true;
+      out->push_back(m);
+    }
   }
 
   const BaroOptions& baro = options_.baro;
@@ -166,7 +177,18 @@ void SensorSuite::Sample(double t, const StateVector& x, const StateVector& x_do
       }
       m.velocity_ned_mps =
           x.segment<3>(plant::state::kVNorth) + velocity_std.cwiseProduct(gnss_velocity_noise_.Next3());
-      pending_gnss_.push_back(m);
+      const SensorFaultOptions& faults = options_.faults;
+      const double tol = SampleTimeTolerance(t);
+      auto in = [&](double start_s, double duration_s) {
+        return duration_s > 0.0 && t + tol >= start_s && t + tol < start_s + duration_s;
+      };
+      if (in(faults.gnss_jump_start_s, faults.gnss_jump_duration_s)) m.position_ned_m += faults.gnss_jump_m;
+      if (gnss_corrupted_ < faults.gnss_not_finite_fixes && t + tol >= faults.gnss_not_finite_start_s) {
+        ++gnss_corrupted_;
+        m.position_ned_m.setConstant(kNaN);
+        m.velocity_ned_mps.setConstant(std::numeric_limits<double>::infinity());
+      }
+      if (!in(faults.gnss_outage_start_s, faults.gnss_outage_duration_s)) pending_gnss_.push_back(m);
     }
     size_t delivered = 0;
     while (delivered < pending_gnss_.size() &&

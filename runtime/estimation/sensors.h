@@ -64,7 +64,7 @@ class SensorSuite {
   // Called at every control step with increasing t, the true state x and its derivative.
   // Appends to `out` (not cleared) what is due, in this order: the IMU sample, the baro
   // and heading measurements valid at t, then the GNSS fixes whose latency has elapsed
-  // (each with its time of validity).  A sensor emits when its own clock is due, at most
+  // (each with its time of validity), with options.faults applied.  A sensor emits when its own clock is due, at most
   // once per call, valid at t; a rate faster than the calls is an InputError.
   void Sample(double t, const StateVector& x, const StateVector& x_dot, std::vector<Measurement>* out);
 
@@ -121,6 +121,8 @@ class SensorSuite {
   bool have_gnss_fix_ = false;
   double last_gnss_fix_s_ = 0.0;
   std::vector<GnssMeasurement> pending_gnss_;  // taken, not yet delivered (oldest first)
+  // Samples the faults (options_.faults) dropped or corrupted so far.
+  int imu_dropped_ = 0, imu_corrupted_ = 0, gnss_corrupted_ = 0;
 
   // Latest values for the log.
   ImuMeasurement last_imu_;

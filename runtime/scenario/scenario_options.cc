@@ -144,9 +144,10 @@ const OptionTable& ScenarioOptionTable() {
                        "window of the tracking metrics"),
           SectionAt<O>([](O& s) -> void* { return &s.simulation.actuators; }, "actuators", ActuatorSectionTable,
                        "servos, rate limits and delays per input; ideal by default"),
-          SectionAt<O>([](O& s) -> void* { return &s.simulation.estimation.sensors; }, "sensors", SensorOptionTable,
-                       "a preset name or sensor-set file, {preset or file, seed}, or the inline sensors; all off by "
-                       "default (docs/estimator.md)"),
+          SectionAt<O>(
+              [](O& s) -> void* { return &s.simulation.estimation.sensors; }, "sensors", SensorOptionTable,
+              "a preset name or sensor-set file, {preset or file, seed, faults}, or the inline sensors; all off by "
+              "default (docs/estimator.md)"),
           SectionAt<O>([](O& s) -> void* { return &s.simulation.estimation; }, "estimator", EstimationOptionTable,
                        "what the controllers read: the truth, or the EKF's estimate (docs/estimator.md)"),
           SectionAt<O>([](O& s) -> void* { return &s.simulation.excitation; }, "excitation", ExcitationOptionTable,

@@ -35,11 +35,13 @@ SensorOptions LoadScenarioSensors(const std::string& path, const YAML::Node& nod
   };
   if (node.IsScalar()) return load_set(node, key);
   if (node.IsMap() && (node["preset"] || node["file"])) {
-    RequireMapWithKeys(path, node, key, {"preset", "file", "seed"});
+    RequireMapWithKeys(path, node, key, {"preset", "file", "seed", "faults"});
     if (node["preset"] && node["file"]) ThrowYamlError(path, node, key, "give either preset or file, not both");
     const std::string which = node["preset"] ? "preset" : "file";
     SensorOptions o = load_set(node[which], key + "." + which);
     if (node["seed"]) ReadOptionField(path, node["seed"], key + ".seed", *SensorOptionTable().Find("seed"), &o);
+    // Faults are the scenario's, never a sensor set's: a preset flies with them.
+    if (node["faults"]) ReadOptions(path, node["faults"], key + ".faults", SensorFaultOptionTable(), &o.faults);
     return o;
   }
   return LoadSensorOptions(path, node, key);
