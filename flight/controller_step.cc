@@ -16,6 +16,7 @@ Status CheckStepOptions(const StepOptions& o, int num_internal_states) {
 template <typename Scalar>
 Status ControllerStep<Scalar>::Reset(const State<Scalar>& x0, const Reference<Scalar>& r0) {
   have_sample_ = false;
+  have_command_ = false;
   have_cached_ = false;
   health_ = kHealthy;
   const Status options = CheckStepOptions(options_, laws_.num_internal_states());
@@ -56,10 +57,15 @@ Status ControllerStep<Scalar>::Output(double t, const State<Scalar>& measured, c
     return status;
   }
   if (!output->allFinite()) {
+    // Never a command: the last good one is held (zero before any), for the caller to send
+    // while it decides.
     health_ |= kOutputNotFinite;
+    if (have_command_) health_ |= kCommandHeld;
+    *command = command_;
     return Status::kNotFinite;
   }
   command_ = ControllerLaws<Scalar>::Saturate(*output, limit);
+  have_command_ = true;
   *command = command_;
   have_sample_ = true;
   return Status::kOk;

@@ -46,7 +46,8 @@ class ControllerStep {
               Input<Scalar>* command);
 
   // The output at the sample t (before saturation) and the saturated command.
-  // kNotFinite when the output is not finite (the command is then not valid).
+  // kNotFinite when the output is not finite: the command is then the last good one held
+  // (zero before any; health kOutputNotFinite, and kCommandHeld when one was held).
   Status Output(double t, const State<Scalar>& measured, const ReferenceSource& reference, Input<Scalar>* output,
                 Input<Scalar>* command);
   // z advanced from the last Output's sample to the next, with its measurement and command
@@ -72,6 +73,7 @@ class ControllerStep {
   Input<Scalar> command_ = Input<Scalar>::Zero();
   InternalState<Scalar> z_dot_at_sample_;
   bool have_sample_ = false;
+  bool have_command_ = false;  // command_ holds a good (finite) command
   double cached_time_s_ = 0.0;
   bool have_cached_ = false;
   Reference<Scalar> cached_reference_;

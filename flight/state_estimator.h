@@ -9,6 +9,15 @@
 // between fixes the output moves as the filter's prediction does.  The plant's heading is
 // continuous (unwrapped), the filter's in (-pi, pi]: the estimate continues it.
 //
+// Faults (docs/flight.md, "Faults"): a non-finite sample never reaches the filter (an
+// IMU sample is replaced by the last good one, kSensorNotFinite); missing IMU samples are
+// predicted over (held input across a gap longer than the filter takes, kImuGap); no GNSS
+// position accepted for aiding_timeout_s is dead reckoning (kDeadReckoning); a filter
+// whose GNSS position fails the gate reset_after_rejections times in a row is reset on
+// the fix, and one whose state or covariance fails its check is reset from the last good
+// estimate with its covariance inflated (kEstimatorReset).  The test ratios (NIS / gate,
+// as PX4's estimator_status) of the latest update of each aiding kind are kept.
+//
 // Flight library: templated on Scalar and the EKF's history, no allocation, no exceptions.
 // SampledEstimator puts either build behind one double interface for the simulator.
 #pragma once
@@ -30,7 +39,20 @@ struct StateEstimatorOptions {
   Parameters<double> observer_parameters = Parameters<double>::Zero();
   double control_period_s = 0.01;  // between samples [s]
   int observer_substeps = 2;       // RK4 steps of the observer per period
+  // The IMU's sample interval [s]: an interval above 1.5 times it is a gap (kImuGap);
+  // 0: not checked.
+  double nominal_imu_interval_s = 0.0;
+  // No GNSS position accepted for this long [s] (time of validity): dead reckoning.
+  double aiding_timeout_s = 1.0;
+  // GNSS positions rejected by the gate in a row before the filter is reset on the fix
+  // (PX4 EKF2 resets to GNSS when its checks fail for a timeout); 0: never.
+  int reset_after_rejections = 10;
+  // The factor on the last good covariance when the filter is reset from it.
+  double reset_covariance_inflation = 4.0;
 };
+
+// The test ratio of each aiding kind, indexed by AidingKind.
+inline constexpr int kNumAidingKinds = 4;
 
 template <typename Scalar, int kHistory = kDefaultEkfHistory>
 class StateEstimator {
@@ -40,7 +62,7 @@ class StateEstimator {
   Status status() const { return ekf_.status(); }
 
   // Starts the filter at `initial` (InsEkf::Initialize).
-  Status Initialize(const EkfInitialState<Scalar>& initial) { return ekf_.Initialize(initial); }
+  Status Initialize(const EkfInitialState<Scalar>& initial);
 
   // The start of a control sample: the output stage's withheld correction decays over the
   // period.
@@ -59,8 +81,13 @@ class StateEstimator {
   const EkfEstimate<Scalar>& ekf_estimate() const { return ekf_estimate_; }
   const State<Scalar>& estimate() const { return estimate_; }
   const InsEkf<Scalar, kHistory>& ekf() const { return ekf_; }
-  // kAidingRejected, kEstimatorFailed: what the sample met.
+  // kAidingRejected, kEstimatorFailed, kSensorNotFinite, kImuGap, kDeadReckoning,
+  // kEstimatorReset: what the sample met.
   HealthFlags health() const { return health_; }
+  // NIS / gate of the latest update of each aiding kind (> 1: rejected); 0 before any.
+  const Vector4<Scalar>& test_ratios() const { return test_ratios_; }
+  // Resets of the divergence detector so far.
+  int resets() const { return resets_; }
 
  private:
   // An aiding measurement through the output stage: the estimate at the filter's time
@@ -69,6 +96,14 @@ class StateEstimator {
   template <class Process>
   Status Aiding(const Process& process, InnovationReports<Scalar>* reports);
   Status Note(Status status, const InnovationReports<Scalar>* reports);
+  // Starts the filter again at `state` (through the output stage, as an update).
+  Status Reset(const EkfInitialState<Scalar>& state);
+  // A failed filter (kNotFinite, kNotPositiveDefinite) reset from last_good_: kOk if it was.
+  Status Recover(Status status);
+  // True (flagged) for a measurement valid after the latest IMU sample: dropped.
+  bool AfterLatestImu(double time_s);
+  // The current estimate with its covariance, as a state to start from.
+  EkfInitialState<Scalar> CurrentState() const;
 
   StateEstimatorOptions options_;
   InsEkf<Scalar, kHistory> ekf_;
@@ -81,6 +116,14 @@ class StateEstimator {
   // controller, [position (3), velocity (3), roll-pitch-yaw (3)].
   Eigen::Matrix<Scalar, 9, 1> withheld_correction_ = Eigen::Matrix<Scalar, 9, 1>::Zero();
   HealthFlags health_ = kHealthy;
+  Vector4<Scalar> test_ratios_ = Vector4<Scalar>::Zero();
+  ImuSample<Scalar> last_good_imu_;
+  bool have_good_imu_ = false;
+  double last_gnss_accepted_s_ = 0.0;  // time of validity of the last GNSS position accepted
+  int consecutive_rejections_ = 0;     // GNSS positions rejected by the gate in a row
+  int resets_ = 0;
+  EkfInitialState<Scalar> last_good_;  // at the last healthy EndSample
+  bool have_last_good_ = false;
 };
 
 extern template class StateEstimator<double, kDefaultEkfHistory>;
@@ -104,6 +147,8 @@ class SampledEstimator {
   virtual void EndSample(const Input<double>& last_command, State<double>* estimate) = 0;
   virtual EkfEstimate<double> ekf_estimate() const = 0;
   virtual HealthFlags health() const = 0;
+  virtual Vector4<double> test_ratios() const = 0;
+  virtual int resets() const = 0;
 };
 
 template <typename Scalar>
@@ -125,6 +170,8 @@ class SampledEstimatorOf final : public SampledEstimator {
   void EndSample(const Input<double>& last_command, State<double>* estimate) override;
   EkfEstimate<double> ekf_estimate() const override;
   HealthFlags health() const override { return estimator_.health(); }
+  Vector4<double> test_ratios() const override { return estimator_.test_ratios().template cast<double>(); }
+  int resets() const override { return estimator_.resets(); }
 
   const StateEstimator<Scalar>& estimator() const { return estimator_; }
 

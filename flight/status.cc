@@ -16,5 +16,23 @@ const char* StatusName(Status status) {
   return "unknown status";
 }
 
+const char* HealthFlagName(int bit) {
+  switch (bit) {
+    case 0: return "inflow_failed";
+    case 1: return "output_not_finite";
+    case 2: return "internal_state_not_finite";
+    case 3: return "aiding_rejected";
+    case 4: return "estimator_failed";
+    case 5: return "sensor_not_finite";
+    case 6: return "imu_gap";
+    case 7: return "dead_reckoning";
+    case 8: return "saturated";
+    case 9: return "no_reference";
+    case 10: return "estimator_reset";
+    case 11: return "command_held";
+  }
+  return "";
+}
+
 }  // namespace flight
 }  // namespace heli

@@ -33,7 +33,17 @@ enum HealthFlag : std::uint32_t {
   kInternalStateNotFinite = 1u << 2,  // the controller's internal states stopped being finite
   kAidingRejected = 1u << 3,          // the estimator rejected a measurement (gate, invalid, too old)
   kEstimatorFailed = 1u << 4,         // the estimator's state or covariance failed a check
+  kSensorNotFinite = 1u << 5,         // a non-finite sensor sample was rejected (the IMU's last good one held)
+  kImuGap = 1u << 6,                  // IMU samples were missing: the filter predicted over the gap
+  kDeadReckoning = 1u << 7,           // no GNSS fix accepted within the aiding timeout: inertial only
+  kEstimatorReset = 1u << 10,         // the divergence detector reset the filter
+  kCommandHeld = 1u << 11,            // a non-finite controller output: the last good command held
 };
+// Bits 8 and 9 are the C API's own (HELI_FLIGHT_HEALTH_SATURATED, _NO_REFERENCE).
+// Bits 0 .. kNumHealthFlags - 1 may be set.
+inline constexpr int kNumHealthFlags = 12;
+// The flag's name ("sensor_not_finite"), for logs and summaries; "" past the last bit.
+const char* HealthFlagName(int bit);
 using HealthFlags = std::uint32_t;
 
 }  // namespace flight

@@ -43,7 +43,11 @@ static_assert(HELI_FLIGHT_HEALTH_INFLOW_FAILED == kInflowFailed &&
                   HELI_FLIGHT_HEALTH_OUTPUT_NOT_FINITE == kOutputNotFinite &&
                   HELI_FLIGHT_HEALTH_INTERNAL_STATE_NOT_FINITE == kInternalStateNotFinite &&
                   HELI_FLIGHT_HEALTH_AIDING_REJECTED == kAidingRejected &&
-                  HELI_FLIGHT_HEALTH_ESTIMATOR_FAILED == kEstimatorFailed,
+                  HELI_FLIGHT_HEALTH_ESTIMATOR_FAILED == kEstimatorFailed &&
+                  HELI_FLIGHT_HEALTH_SENSOR_NOT_FINITE == kSensorNotFinite && HELI_FLIGHT_HEALTH_IMU_GAP == kImuGap &&
+                  HELI_FLIGHT_HEALTH_DEAD_RECKONING == kDeadReckoning &&
+                  HELI_FLIGHT_HEALTH_ESTIMATOR_RESET == kEstimatorReset &&
+                  HELI_FLIGHT_HEALTH_COMMAND_HELD == kCommandHeld,
               "heli_flight.h: health flags are flight/status.h's");
 // The commands' fields in the plant's input order.
 static_assert(plant::input::kDeltaLat == 0 && plant::input::kDeltaLon == 1 && plant::input::kDeltaCol == 2 &&

@@ -73,8 +73,13 @@ const char* heli_flight_status_name(heli_flight_status status);
 #define HELI_FLIGHT_HEALTH_INTERNAL_STATE_NOT_FINITE (1u << 2)
 #define HELI_FLIGHT_HEALTH_AIDING_REJECTED (1u << 3) /* a measurement gated out, too old or out of order */
 #define HELI_FLIGHT_HEALTH_ESTIMATOR_FAILED (1u << 4)
-#define HELI_FLIGHT_HEALTH_SATURATED (1u << 8)    /* a command is at its limit */
-#define HELI_FLIGHT_HEALTH_NO_REFERENCE (1u << 9) /* stepped without a reference: hold position */
+#define HELI_FLIGHT_HEALTH_SENSOR_NOT_FINITE (1u << 5) /* a non-finite sample rejected, the last good IMU held */
+#define HELI_FLIGHT_HEALTH_IMU_GAP (1u << 6)           /* IMU samples missing: predicted over the gap */
+#define HELI_FLIGHT_HEALTH_DEAD_RECKONING (1u << 7)    /* no GNSS fix accepted within the timeout */
+#define HELI_FLIGHT_HEALTH_SATURATED (1u << 8)         /* a command is at its limit */
+#define HELI_FLIGHT_HEALTH_NO_REFERENCE (1u << 9)      /* stepped without a reference: hold position */
+#define HELI_FLIGHT_HEALTH_ESTIMATOR_RESET (1u << 10)  /* the divergence detector reset the filter */
+#define HELI_FLIGHT_HEALTH_COMMAND_HELD (1u << 11)     /* a non-finite output: the last good command held */
 
 typedef enum { HELI_FLIGHT_CONTROLLER_PID = 0, HELI_FLIGHT_CONTROLLER_BACKSTEPPING = 1 } heli_flight_controller_kind;
 /* Where the backstepping controller takes the virtual controls' derivatives from. */
