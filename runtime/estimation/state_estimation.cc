@@ -150,6 +150,7 @@ StateEstimation::StateEstimation(const EstimationOptions& options, const Paramet
     o.observer_parameters = options_.observer_parameters ? *options_.observer_parameters : plant;
     o.control_period_s = control_period_s;
     o.observer_substeps = observer_substeps;
+    o.nominal_imu_interval_s = 1.0 / options_.sensors.imu.rate_hz;
     if (precision == flight::Precision::kFloat) {
       estimator_ = std::make_unique<flight::SampledEstimatorOf<float>>(o, initial_state);
     } else {
@@ -184,6 +185,15 @@ const StateVector& StateEstimation::Sample(double t, const StateVector& x, const
   }
   estimator_->EndSample(last_command, &estimate_);
   ekf_estimate_ = estimator_->ekf_estimate();
+  health_ = estimator_->health();
+  test_ratios_ = estimator_->test_ratios();
+  for (int bit = 0; bit < flight::kNumHealthFlags; ++bit) {
+    if (health_ & (1u << bit)) ++flag_samples_[static_cast<size_t>(bit)];
+  }
+  if (health_ & flight::kDeadReckoning) {
+    max_dead_reckoning_position_m_ =
+        std::max(max_dead_reckoning_position_m_, (estimate_.segment<3>(st::kNorth) - x.segment<3>(st::kNorth)).norm());
+  }
   return estimate_;
 }
 
@@ -246,12 +256,15 @@ EstimationErrorMetrics StateEstimation::Metrics() const {
   m.max_attitude_rad = max_attitude_;
   m.updates_accepted = accepted_;
   m.updates_rejected = rejected_;
+  m.flag_samples = flag_samples_;
+  m.resets = estimator_ ? estimator_->resets() : 0;
+  m.max_dead_reckoning_position_m = max_dead_reckoning_position_m_;
   return m;
 }
 
 void StateEstimation::AddLogColumns(LogRow* row) const {
   if (!row->naming() && !sensor_values_.empty()) sensors_.LogValues(sensor_values_.data());
-  AddColumns(sensors_, sensor_columns_, sensor_values_.data(), estimate_, ekf_estimate_, row);
+  AddColumns(sensors_, sensor_columns_, sensor_values_.data(), estimate_, ekf_estimate_, health_, test_ratios_, row);
 }
 
 std::vector<LogChannel> StateEstimation::LogColumns(const EstimationOptions& options) {
@@ -260,13 +273,15 @@ std::vector<LogChannel> StateEstimation::LogColumns(const EstimationOptions& opt
   const SensorSuite sensors(options.sensors, 9.80665);  // gravity does not change the names
   const std::vector<LogChannel> sensor_columns = sensors.LogColumns();
   const std::vector<double> values(sensor_columns.size(), 0.0);
-  AddColumns(sensors, sensor_columns, values.data(), StateVector::Zero(), InsEkfEstimate{}, &row);
+  AddColumns(sensors, sensor_columns, values.data(), StateVector::Zero(), InsEkfEstimate{}, flight::kHealthy,
+             Eigen::Vector4d::Zero(), &row);
   return columns;
 }
 
 void StateEstimation::AddColumns(const SensorSuite& sensors, const std::vector<LogChannel>& sensor_columns,
                                  const double* sensor_values, const StateVector& estimate,
-                                 const InsEkfEstimate& ekf_estimate, LogRow* row) {
+                                 const InsEkfEstimate& ekf_estimate, flight::HealthFlags health,
+                                 const Eigen::Vector4d& test_ratios, LogRow* row) {
   for (size_t i = 0; i < sensor_columns.size(); ++i) {
     row->Add(sensor_columns[i].name, sensor_columns[i].unit, sensor_values[i]);
   }
@@ -282,6 +297,21 @@ void StateEstimation::AddColumns(const SensorSuite& sensors, const std::vector<L
   }
   for (int i = 0; i < 3; ++i) row->Add(std::string("true_gyro_bias_") + axes[i], "rad/s", gyro_bias(i));
   for (int i = 0; i < 3; ++i) row->Add(std::string("true_accel_bias_") + axes[i], "m/s^2", accel_bias(i));
+  // The estimator's health (PX4's estimator_status): flags, 1-sigma, test ratios.
+  row->Add("est_health_flags", "", static_cast<double>(health));
+  const char* const ned[3] = {"north", "east", "down"};
+  const char* const euler[3] = {"roll", "pitch", "yaw"};
+  auto sigma = [](double variance) { return std::sqrt(std::max(variance, 0.0)); };
+  for (int i = 0; i < 3; ++i) row->Add(std::string("est_std_") + ned[i], "m", sigma(ekf_estimate.covariance(i, i)));
+  for (int i = 0; i < 3; ++i) {
+    row->Add(std::string("est_std_v_") + ned[i], "m/s", sigma(ekf_estimate.covariance(3 + i, 3 + i)));
+  }
+  for (int i = 0; i < 3; ++i) {
+    row->Add(std::string("est_std_") + euler[i], "rad", sigma(ekf_estimate.euler_covariance(i, i)));
+  }
+  const char* const aiding[flight::kNumAidingKinds] = {"gnss_position", "gnss_velocity", "baro", "heading"};
+  for (int i = 0; i < flight::kNumAidingKinds; ++i)
+    row->Add(std::string("test_ratio_") + aiding[i], "1", test_ratios(i));
 }
 
 }  // namespace heli

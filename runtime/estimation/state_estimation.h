@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -91,6 +92,12 @@ struct EstimationErrorMetrics {
   // Measurement updates over the whole run: accepted and rejected (by gate or as too old).
   long updates_accepted = 0;
   long updates_rejected = 0;
+  // Health over the whole run (flight/status.h): the control samples with each flag set
+  // (index = bit), the divergence detector's resets, and the largest position error
+  // while dead reckoning [m] (0 if never).
+  std::array<long, flight::kNumHealthFlags> flag_samples{};
+  int resets = 0;
+  double max_dead_reckoning_position_m = 0.0;
 };
 
 class StateEstimation {
@@ -118,7 +125,12 @@ class StateEstimation {
 
   // Log columns (after the simulator's own): the sensors' measurements and the true
   // specific force (runtime/estimation/sensors.h), then est_<state> for every plant state and the
-  // estimated gyro and accelerometer biases, with the true ones beside them.
+  // estimated gyro and accelerometer biases, with the true ones beside them; then the
+  // estimator's health as PX4's estimator_status gives it: est_health_flags (the
+  // flight::HealthFlag bit field of the sample, docs/flight.md), the filter's 1-sigma
+  // standard deviations est_std_{north,east,down} [m], est_std_v_{north,east,down} [m/s],
+  // est_std_{roll,pitch,yaw} [rad], and the test ratios (NIS / gate, > 1 rejected) of the
+  // latest update of each aiding kind, test_ratio_{gnss_position,gnss_velocity,baro,heading}.
   void AddLogColumns(LogRow* row) const;
   // The names and units of those columns for `options`, before any run.
   static std::vector<LogChannel> LogColumns(const EstimationOptions& options);
@@ -135,7 +147,7 @@ class StateEstimation {
   // `sensor_columns`: sensors.LogColumns(), built once.
   static void AddColumns(const SensorSuite& sensors, const std::vector<LogChannel>& sensor_columns,
                          const double* sensor_values, const StateVector& estimate, const InsEkfEstimate& ekf_estimate,
-                         LogRow* row);
+                         flight::HealthFlags health, const Eigen::Vector4d& test_ratios, LogRow* row);
 
   EstimationOptions options_;
   SensorSuite sensors_;
@@ -151,6 +163,10 @@ class StateEstimation {
   double sum_position_ = 0.0, sum_velocity_ = 0.0, sum_attitude_ = 0.0;
   double max_position_ = 0.0, max_velocity_ = 0.0, max_attitude_ = 0.0;
   long accepted_ = 0, rejected_ = 0;
+  flight::HealthFlags health_ = flight::kHealthy;  // of the last Sample
+  Eigen::Vector4d test_ratios_ = Eigen::Vector4d::Zero();
+  std::array<long, flight::kNumHealthFlags> flag_samples_{};
+  double max_dead_reckoning_position_m_ = 0.0;
 };
 
 }  // namespace heli

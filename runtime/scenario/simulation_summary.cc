@@ -1,5 +1,6 @@
 #include "runtime/scenario/simulation_summary.h"
 
+#include "flight/status.h"
 #include "runtime/common/text.h"
 #include "runtime/simulation/oscillation.h"
 
@@ -117,10 +118,20 @@ nlohmann::ordered_json SimulationSummaryJson(const Scenario& scenario, const std
     out["max_estimation_error"] = {
         {"position_m", e.max_position_m}, {"velocity_mps", e.max_velocity_mps}, {"attitude_rad", e.max_attitude_rad}};
     out["estimator_updates"] = {{"accepted", e.updates_accepted}, {"rejected", e.updates_rejected}};
+    // Control samples with each health flag set (every flag, 0 included), as a log's
+    // est_health_flags column counts them.
+    Json flags = Json::object();
+    for (int bit = 0; bit < flight::kNumHealthFlags; ++bit) {
+      flags[flight::HealthFlagName(bit)] = e.flag_samples[static_cast<size_t>(bit)];
+    }
+    out["estimator_health"] = {{"flag_samples", flags},
+                               {"resets", e.resets},
+                               {"max_dead_reckoning_position_error_m", e.max_dead_reckoning_position_m}};
   } else {
     out["rms_estimation_error"] = nullptr;
     out["max_estimation_error"] = nullptr;
     out["estimator_updates"] = nullptr;
+    out["estimator_health"] = nullptr;
   }
   out["wall_time_s"] = result.wall_time_s;
   out["real_time_factor"] = result.wall_time_s > 0.0 ? result.simulated_s / result.wall_time_s : 0.0;

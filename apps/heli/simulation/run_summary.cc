@@ -1,7 +1,9 @@
 #include "apps/heli/simulation/run_summary.h"
 
 #include <cstdio>
+#include <string>
 
+#include "flight/status.h"
 #include "runtime/common/text.h"
 #include "runtime/scenario/controller_registry.h"
 #include "runtime/scenario/simulation_summary.h"
@@ -85,6 +87,14 @@ void PrintRunSummary(const Scenario& scenario, const std::string& controller, co
         "  position: tracking (truth - reference) rms %.4f m; control (estimate - reference) rms %.4f m, max %.4f m; "
         "estimation (truth - estimate) rms %.4f m\n",
         m.rms_position_error_m, m.rms_control_error_m, m.max_control_error_m, e.rms_position_m);
+    std::string flags;
+    for (int bit = 0; bit < flight::kNumHealthFlags; ++bit) {
+      const long n = e.flag_samples[static_cast<size_t>(bit)];
+      if (n > 0)
+        flags += std::string(flags.empty() ? "" : ", ") + flight::HealthFlagName(bit) + " " + std::to_string(n);
+    }
+    std::printf("  estimator health (samples flagged): %s; resets %d; max position error dead reckoning %.3f m\n",
+                flags.empty() ? "none" : flags.c_str(), e.resets, e.max_dead_reckoning_position_m);
   }
 }
 
