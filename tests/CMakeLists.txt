@@ -47,6 +47,7 @@ heli_add_test(estimation/ins_ekf_test)
 heli_add_test(simulation/simulator_test)
 heli_add_test(estimation/rotor_state_observer_test)
 heli_add_test(estimation/state_estimation_test)
+heli_add_test(simulation/faults_test)
 heli_add_test(scenario/scenario_test)
 heli_add_test(scenario/cli_simulation_test)
 heli_add_test(tuning/controller_tuning_test)
@@ -75,7 +76,7 @@ add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_
 # Tests that read shipped files (scenarios/, params/) get the source tree's path.
 foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test robust_gains_test backstepping_derivatives_test
         backstepping_controller_test mass_estimator_test oscillation_test generated_tables_test excitation_test
-        flight_allocation_test)
+        flight_allocation_test faults_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 foreach(test scenario_test cli_simulation_test controller_tuning_test)
