@@ -172,19 +172,16 @@ static void TestStepErrors(void) {
   CHECK_STATUS(HELI_FLIGHT_ERROR_INVALID_ARGUMENT, heli_flight_step(flight, &samples, 0.0, &commands));
   CHECK_STATUS(HELI_FLIGHT_OK, heli_flight_step(flight, &samples, kHeliTracePeriod_s, &commands));
   CHECK(InsideLimits(&commands, config.input_limit));
-  /* A non-finite IMU sample makes the estimate fail: sticky until reset, the commands held. */
-  const heli_flight_commands held = commands;
+  /* A non-finite IMU sample never reaches the filter: rejected, flagged, the last good one
+   * held; the step succeeds with finite commands inside their limits. */
   samples = Samples(2, &cursor);
   samples.valid |= HELI_FLIGHT_SAMPLE_IMU;
   samples.imu_time_s = 2 * kHeliTracePeriod_s;
   samples.gyro_rad_s[1] = NAN;
-  const heli_flight_status failed = heli_flight_step(flight, &samples, 2 * kHeliTracePeriod_s, &commands);
-  CHECK(failed != HELI_FLIGHT_OK);
-  CHECK(memcmp(&held, &commands, sizeof held) == 0);
-  samples.gyro_rad_s[1] = 0.0f;
-  if (failed != HELI_FLIGHT_ERROR_INVALID_INPUT) {
-    CHECK_STATUS(HELI_FLIGHT_ERROR_FAILED, heli_flight_step(flight, &samples, 3 * kHeliTracePeriod_s, &commands));
-  }
+  CHECK_STATUS(HELI_FLIGHT_OK, heli_flight_step(flight, &samples, 2 * kHeliTracePeriod_s, &commands));
+  heli_flight_read_report(flight, &report);
+  CHECK((report.health & HELI_FLIGHT_HEALTH_SENSOR_NOT_FINITE) != 0);
+  CHECK(InsideLimits(&commands, config.input_limit));
   CHECK_STATUS(HELI_FLIGHT_OK, heli_flight_reset(flight));
   cursor.imu = cursor.gnss = cursor.baro = cursor.heading = 0;
   samples = Samples(0, &cursor);
