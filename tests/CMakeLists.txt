@@ -93,7 +93,7 @@ foreach(test identification_log_test identification_models_test identification_s
              identification_trex550_test identification_compatibility_test identification_cli_test
              identification_types_test frequency_response_test identification_whiteness_test
              identification_validation_test identification_spectral_test identification_frequency_fit_test
-             identification_ulog_test identification_sweep_test ceres_options_test)
+             identification_ulog_test identification_sweep_test ceres_options_test replay_test)
   heli_add_test(identification/${test} heli_identification)
   target_compile_definitions(${test} PRIVATE
     HELI_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
@@ -102,11 +102,11 @@ endforeach()
 # Writes MAT files of its own (a damaged compressed variable).
 target_link_libraries(identification_log_test PRIVATE PkgConfig::MATIO)
 # Flies the shipped scenarios with sensors to check a closed-loop log.
-foreach(test identification_compatibility_test identification_sweep_test)
+foreach(test identification_compatibility_test identification_sweep_test replay_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 foreach(test identification_cli_test identification_spectral_test identification_frequency_fit_test
-             identification_ulog_test identification_sweep_test)
+             identification_ulog_test identification_sweep_test replay_test)
   target_compile_definitions(${test} PRIVATE HELI_CLI_PATH="$<TARGET_FILE:heli>")
   add_dependencies(${test} heli)
 endforeach()

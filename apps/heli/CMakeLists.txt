@@ -21,6 +21,7 @@ add_executable(heli
   identification/identify_command.cc
   identification/log_info_command.cc
   identification/register.cc
+  identification/replay_command.cc
   identification/validate_command.cc)
 target_link_libraries(heli PRIVATE heli_runtime heli_campaign heli_identification CLI11::CLI11
   nlohmann_json::nlohmann_json Threads::Threads)

@@ -29,6 +29,7 @@ void AddValidateCommand(CLI::App& app);
 void AddFreqResponseCommand(CLI::App& app);
 void AddFreqFitCommand(CLI::App& app);
 void AddLogInfoCommand(CLI::App& app);
+void AddReplayCommand(CLI::App& app);
 
 }  // namespace cli
 }  // namespace heli

@@ -164,12 +164,17 @@ RawColumn MatColumnFor(const std::string& log_path, const SignalSource& source) 
   return raw;
 }
 
-// Converts to SI and the project's axes; rejects NaN and infinite values.
+// Converts to SI and the project's axes; rejects NaN (unless the source is a held sensor
+// sample, NaN before its first) and infinite values.
 std::vector<double> ToSi(const RawColumn& raw, const SignalSource& source, const std::string& label) {
   const SiConversion to_si = SourceToSi(source, raw.unit);
   std::vector<double> values(raw.values.size());
   for (size_t i = 0; i < raw.values.size(); ++i) {
     const double v = raw.values[i];
+    if (source.held && std::isnan(v)) {
+      values[i] = v;
+      continue;
+    }
     if (!std::isfinite(v)) {
       throw InputError(raw.row_names[i] + ": " + raw.source + " (" + label + "): value is " +
                        (std::isnan(v) ? "NaN" : "infinite") + "; expected a finite number");

@@ -45,7 +45,7 @@ SignalSource ReadSource(const std::string& path, const YAML::Node& node, const s
                         const std::string& signal) {
   RequireMapWithKeys(path, node, key,
                      {"column", "variable", "topic", "instance", "field", "quaternion", "unit", "frame", "sign",
-                      "scale", "offset", "optional"});
+                      "scale", "offset", "optional", "held"});
   SignalSource source;
   source.signal = signal;
   source.where = YamlLocation(path, node);
@@ -81,6 +81,7 @@ SignalSource ReadSource(const std::string& path, const YAML::Node& node, const s
   }
   if (node["offset"]) source.offset = ReadFiniteDouble(path, node["offset"], key + ".offset");
   if (node["optional"]) source.optional = ReadBool(path, node["optional"], key + ".optional");
+  if (node["held"]) source.held = ReadBool(path, node["held"], key + ".held");
   return source;
 }
 

@@ -52,6 +52,7 @@ struct SignalSource {
   double scale = 1.0;
   double offset = 0.0;    // SI units, added after scaling
   bool optional = false;  // a missing column is then not an error
+  bool held = false;      // a sensor's latest sample, held between samples: NaN (before the first) is accepted
   std::string where;      // "mapping.yaml:12:5", for error messages
 };
 

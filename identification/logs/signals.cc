@@ -43,6 +43,17 @@ const std::vector<SignalInfo>& KnownSignals() {
       {"wind_body_y", "m/s", "wind velocity along body y", A::kBodyY},
       {"wind_body_z", "m/s", "wind velocity along body z", A::kBodyZ},
       {"mass", "kg", "total mass (time-varying, for example an airdrop)", A::kScalar},
+      // Sensor samples as delivered to an estimator (`heli replay`): each holds its latest
+      // sample between samples, NaN before the first (`held: true` in a mapping).
+      {"gnss_north", "m", "GNSS position fix north (NED)", A::kNorth},
+      {"gnss_east", "m", "GNSS position fix east (NED)", A::kEast},
+      {"gnss_down", "m", "GNSS position fix down (NED)", A::kDown},
+      {"gnss_v_north", "m/s", "GNSS velocity fix north (NED)", A::kNorth},
+      {"gnss_v_east", "m/s", "GNSS velocity fix east (NED)", A::kEast},
+      {"gnss_v_down", "m/s", "GNSS velocity fix down (NED)", A::kDown},
+      {"gnss_time", "s", "time of validity of the GNSS fix", A::kScalar},
+      {"baro_altitude", "m", "barometric altitude (up)", A::kScalar},
+      {"heading", "rad", "heading measurement (magnetometer or dual-antenna GNSS)", A::kScalar},
   };
   return signals;
 }

@@ -210,6 +210,7 @@ std::vector<LogChannel> SensorSuite::LogColumns() const {
   if (options_.gnss.enabled) {
     for (const char* name : {"gnss_north", "gnss_east", "gnss_down"}) columns.push_back({name, "m"});
     for (const char* name : {"gnss_v_north", "gnss_v_east", "gnss_v_down"}) columns.push_back({name, "m/s"});
+    columns.push_back({"gnss_time", "s"});  // the fix's time of validity: what a replay needs to fuse it
   }
   if (options_.baro.enabled) columns.push_back({"baro_altitude", "m"});
   if (options_.heading.enabled) columns.push_back({"heading", "rad"});
@@ -231,6 +232,7 @@ void SensorSuite::LogValues(double* values) const {
   if (options_.gnss.enabled) {
     put3(have_gnss_, last_gnss_.position_ned_m);
     put3(have_gnss_, last_gnss_.velocity_ned_mps);
+    values[k++] = have_gnss_ ? last_gnss_.time_s : kNaN;
   }
   if (options_.baro.enabled) values[k++] = have_baro_ ? last_baro_.altitude_m : kNaN;
   if (options_.heading.enabled) values[k++] = have_heading_ ? last_heading_.heading_rad : kNaN;

@@ -79,7 +79,8 @@ class SensorSuite {
   // Log columns: the enabled sensors' latest measurements (held between samples; NaN
   // before the first delivery), then the true specific force at the last Sample:
   //   gyro_x/y/z [rad/s], accel_x/y/z [m/s^2], gnss_north/east/down [m],
-  //   gnss_v_north/east/down [m/s], baro_altitude [m], heading [rad],
+  //   gnss_v_north/east/down [m/s], gnss_time [s] (the fix's time of validity),
+  //   baro_altitude [m], heading [rad],
   //   specific_force_x/y/z [m/s^2].
   std::vector<LogChannel> LogColumns() const;
   // Values of LogColumns(), same order, into values[0 .. LogColumns().size()).

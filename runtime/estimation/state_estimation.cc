@@ -175,9 +175,15 @@ const StateVector& StateEstimation::Sample(double t, const StateVector& x, const
     estimate_ = x;
     return estimate_;
   }
+  return Estimate(measurements_, last_command);
+}
+
+const StateVector& StateEstimation::Estimate(const std::vector<Measurement>& measurements,
+                                             const InputVector& last_command) {
+  if (!estimator_) throw InputError("estimator: measurements need estimator.type ekf");
   reports_.clear();
   estimator_->BeginSample();
-  for (const Measurement& m : measurements_) Process(m);
+  for (const Measurement& m : measurements) Process(m);
   for (const InnovationReport& r : reports_) {
     if (r.status == UpdateStatus::kAccepted) ++accepted_;
     if (r.status == UpdateStatus::kRejectedByGate || r.status == UpdateStatus::kRejectedTooOld) ++rejected_;

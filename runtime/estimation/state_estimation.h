@@ -108,6 +108,14 @@ class StateEstimation {
   // (drives the rotor observer).  Throws NumericalError if the filter fails.
   const StateVector& Sample(double t, const StateVector& x, const StateVector& x_dot, const InputVector& last_command);
 
+  // The estimator's part of Sample, on measurements from elsewhere (a logged flight's,
+  // `heli replay`): one control sample's measurements in the order SensorSuite::Sample
+  // gives them.  Returns what the controller reads (the EKF's estimate; the EKF only).
+  // Throws NumericalError if the filter fails.
+  const StateVector& Estimate(const std::vector<Measurement>& measurements, const InputVector& last_command);
+  // The estimator's health flags (flight/status.h); healthy without the EKF.
+  flight::HealthFlags health() const { return estimator_ ? estimator_->health() : flight::kHealthy; }
+
   // What the controller reads before the first sample (to start its internal states):
   // the true state, plus the initial error for the EKF.
   StateVector InitialEstimate(const StateVector& initial_state) const;

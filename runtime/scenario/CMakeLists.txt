@@ -2,6 +2,6 @@
 # ground side that fills the plain option structs of the layers above.
 heli_add_library(scenario
   SOURCES backstepping_gains.cc controller_registry.cc scenario.cc scenario_options.cc sensor_files.cc
-          simulation_summary.cc
+          simulation_summary.cc replay.cc
   PUBLIC heli_simulation heli_io
   PRIVATE yaml-cpp)

@@ -10,6 +10,7 @@ void AddIdentificationCommands(CLI::App& app) {
   AddFreqResponseCommand(app);
   AddFreqFitCommand(app);
   AddLogInfoCommand(app);
+  AddReplayCommand(app);
 }
 
 }  // namespace cli

@@ -1,0 +1,66 @@
+// Replay, as PX4's ekf2 replay: a logged flight's sensor samples go through the flight
+// library offline, the estimator (and the controller, with the scenario's gains and
+// reference) built on the ground side from the scenario exactly as the simulator builds
+// them, stepped sample by sample in the simulator's order.  Replaying a `heli sim --log`
+// log reproduces the in-loop estimates and commands bit for bit in double.
+//
+// The log is given as columns (read through a mapping by the command line,
+// identification/logs): each sensor's latest sample per row, held between samples and
+// NaN before the first, as `heli sim --log` writes them.  docs/flight.md, "Replay".
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "flight/status.h"
+#include "runtime/common/log_row.h"
+#include "runtime/model/plant_types.h"
+#include "runtime/scenario/scenario.h"
+#include "runtime/simulation/simulator.h"
+
+namespace heli {
+
+// A logged flight, one row per control sample.  An empty column: the sensor is not in the log.
+struct ReplayLog {
+  std::vector<double> time_s;  // strictly increasing
+  // IMU: a new sample at a row when its values change (every real sample carries noise, as
+  // firmware/trace reads a sim log), valid at the row's time.
+  std::array<std::vector<double>, 3> gyro_rad_s, accel_mps2;
+  // GNSS: a new fix when gnss_time_s changes (its time of validity, before the delivery).
+  std::array<std::vector<double>, 3> gnss_position_ned_m, gnss_velocity_ned_mps;
+  std::vector<double> gnss_time_s;
+  // Barometer and heading: new when their value changes, valid at the row's time.
+  std::vector<double> baro_altitude_m, heading_rad;
+};
+
+struct ReplayOptions {
+  // False: the estimator alone (a log whose commands are not this controller's); the
+  // rotor observer then reads zero commands.
+  bool controller = true;
+};
+
+// What a replay counted, for the summary.
+struct ReplayResult {
+  std::string controller;  // empty without the controller
+  long rows = 0;
+  long imu_samples = 0, gnss_fixes = 0, baro_samples = 0, heading_samples = 0;
+  flight::HealthFlags estimator_health = flight::kHealthy;   // OR over the rows
+  flight::HealthFlags controller_health = flight::kHealthy;  // OR over the rows
+  long rows_saturated = 0;                                   // rows where any command was clipped to the input limit
+};
+
+// The columns of a replay's output log: time [s], est_<state> for every plant state, the
+// estimator's health flags, then (with the controller) <input>_cmd (the controller's
+// output) and <input> (saturated, what is sent) and the controller's health flags.
+std::vector<LogChannel> ReplayColumns(const ReplayOptions& options);
+
+// Replays `log` through the estimator the scenario configures (`estimator.type: ekf`), from
+// the scenario's initial estimate, and records every row (ReplayColumns' order) in
+// `recorder` (may be null).  Throws InputError (a scenario without the EKF, a log without
+// IMU samples, time that does not increase, columns of unequal length) or NumericalError
+// (the filter or the controller failed).
+ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const ReplayOptions& options,
+                    FlightRecorder* recorder);
+
+}  // namespace heli
