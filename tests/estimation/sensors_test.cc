@@ -337,15 +337,16 @@ TEST(SensorsTest, LogColumnsNameTheMeasuredSignals) {
     units.push_back(c.unit);
   }
   const std::vector<std::string> expected = {
-      "gyro_x",        "gyro_y",    "gyro_z",           "accel_x",          "accel_y",         "accel_z",
-      "gnss_north",    "gnss_east", "gnss_down",        "gnss_v_north",     "gnss_v_east",     "gnss_v_down",
-      "baro_altitude", "heading",   "specific_force_x", "specific_force_y", "specific_force_z"};
+      "gyro_x",     "gyro_y",        "gyro_z",    "accel_x",          "accel_y",          "accel_z",
+      "gnss_north", "gnss_east",     "gnss_down", "gnss_v_north",     "gnss_v_east",      "gnss_v_down",
+      "gnss_time",  "baro_altitude", "heading",   "specific_force_x", "specific_force_y", "specific_force_z"};
   EXPECT_EQ(names, expected);
   EXPECT_EQ(units[0], "rad/s");
   EXPECT_EQ(units[3], "m/s^2");
   EXPECT_EQ(units[6], "m");
   EXPECT_EQ(units[9], "m/s");
-  EXPECT_EQ(units[13], "rad");
+  EXPECT_EQ(units[12], "s");
+  EXPECT_EQ(units[14], "rad");
   // Before the first GNSS delivery its columns are NaN; the true specific force is there.
   std::vector<double> values(names.size());
   std::vector<Measurement> out;
@@ -353,8 +354,9 @@ TEST(SensorsTest, LogColumnsNameTheMeasuredSignals) {
   suite.Sample(0.0, first.x, first.x_dot, &out);
   suite.LogValues(values.data());
   EXPECT_TRUE(std::isnan(values[6]));
+  EXPECT_TRUE(std::isnan(values[12]));
   EXPECT_TRUE(std::isfinite(values[0]));
-  EXPECT_EQ(values[14], SpecificForce(first.x, first.x_dot, kGravity)(0));
+  EXPECT_EQ(values[15], SpecificForce(first.x, first.x_dot, kGravity)(0));
 }
 
 // GNSS fixes at 5 Hz of a receiver at rest at the origin, `fixes` of them: the position errors.
