@@ -1,8 +1,10 @@
 #include "runtime/scenario/replay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
+#include "flight/sample_time.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 #include "runtime/control/controller.h"
@@ -52,28 +54,45 @@ void CheckLength(const std::vector<double>& column, size_t n, const char* what) 
 }
 
 // One list of (name, unit, value) for ReplayColumns and every row.
-void AddColumns(const ReplayOptions& options, double t, const StateVector& estimate, flight::HealthFlags estimator,
-                const InputVector& command, const InputVector& sent, flight::HealthFlags controller, LogRow* row) {
+void AddColumns(const ReplayOptions& options, bool log_attitude, double t, const StateVector& estimate,
+                flight::HealthFlags estimator, const InputVector& command, const InputVector& sent,
+                flight::HealthFlags controller, const Eigen::Vector3d& log_euler, LogRow* row) {
   row->Add("time", "s", t);
   for (int i = 0; i < kNumStates; ++i) {
     row->Add(std::string("est_") + plant::state::kInfo[i].name, plant::state::kInfo[i].unit, estimate(i));
   }
   row->Add("estimator_health", "1", static_cast<double>(estimator));
-  if (!options.controller) return;
-  for (int i = 0; i < kNumInputs; ++i) {
-    row->Add(std::string(plant::input::kInfo[i].name) + "_cmd", plant::input::kInfo[i].unit, command(i));
+  if (options.controller) {
+    for (int i = 0; i < kNumInputs; ++i) {
+      row->Add(std::string(plant::input::kInfo[i].name) + "_cmd", plant::input::kInfo[i].unit, command(i));
+    }
+    for (int i = 0; i < kNumInputs; ++i) row->Add(plant::input::kInfo[i].name, plant::input::kInfo[i].unit, sent(i));
+    row->Add("controller_health", "1", static_cast<double>(controller));
   }
-  for (int i = 0; i < kNumInputs; ++i) row->Add(plant::input::kInfo[i].name, plant::input::kInfo[i].unit, sent(i));
-  row->Add("controller_health", "1", static_cast<double>(controller));
+  if (log_attitude) {
+    row->Add("log_roll", "rad", log_euler(0));
+    row->Add("log_pitch", "rad", log_euler(1));
+    row->Add("log_yaw", "rad", log_euler(2));
+  }
+}
+
+// Roll and pitch of the attitude in which the mean specific force of the first `align_s`
+// seconds is gravity's reaction: f = R^T (0, 0, -g).
+Eigen::Vector2d LevelFromAccelerometer(const ReplayLog& log, double align_s) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < log.time_s.size() && log.time_s[k] - log.time_s[0] <= align_s; ++k) {
+    if (std::isfinite(log.accel_mps2[0][k])) sum += At(log.accel_mps2, k);
+  }
+  return Eigen::Vector2d(std::atan2(-sum(1), -sum(2)), std::atan2(sum(0), std::hypot(sum(1), sum(2))));
 }
 
 }  // namespace
 
-std::vector<LogChannel> ReplayColumns(const ReplayOptions& options) {
+std::vector<LogChannel> ReplayColumns(const ReplayOptions& options, bool log_attitude) {
   std::vector<LogChannel> columns;
   LogRow row = LogRow::Naming(&columns);
-  AddColumns(options, 0.0, StateVector::Zero(), flight::kHealthy, InputVector::Zero(), InputVector::Zero(),
-             flight::kHealthy, &row);
+  AddColumns(options, log_attitude, 0.0, StateVector::Zero(), flight::kHealthy, InputVector::Zero(),
+             InputVector::Zero(), flight::kHealthy, Eigen::Vector3d::Zero(), &row);
   return columns;
 }
 
@@ -95,6 +114,12 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
   }
   CheckLength(log.gnss_time_s, n, "gnss_time"), CheckLength(log.baro_altitude_m, n, "baro_altitude");
   CheckLength(log.heading_rad, n, "heading");
+  for (int i = 0; i < 3; ++i) CheckLength(log.log_euler_rad[i], n, "the log's attitude");
+  const bool log_attitude = Present(log.log_euler_rad);
+  if (!(options.hold_position_hz >= 0.0) || !(options.align_s >= 0.0)) {
+    throw InputError("replay: hold_position_hz and align_s must be >= 0");
+  }
+  if (n == 0) throw InputError("replay: the log has no rows");
   const bool gnss = Present(log.gnss_position_ned_m) && Present(log.gnss_velocity_ned_mps);
   if (gnss && !Present(log.gnss_time_s)) throw InputError("replay: GNSS fixes need their time of validity (gnss_time)");
   for (size_t k = 1; k < n; ++k) {
@@ -105,12 +130,20 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
   }
 
   // The estimator and the controller as the simulator builds them (runtime/simulation/simulator.cc).
-  StateEstimation estimation(o.estimation, scenario.parameters.values, scenario.initial_state, o.control_period_s,
+  // Aligned with the log: its first accelerometer samples' level and its own first yaw.
+  StateVector initial_state = scenario.initial_state;
+  if (options.align_s > 0.0) {
+    const Eigen::Vector2d level = LevelFromAccelerometer(log, options.align_s);
+    initial_state(plant::state::kRoll) = level(0);
+    initial_state(plant::state::kPitch) = level(1);
+    if (log_attitude) initial_state(plant::state::kYaw) = log.log_euler_rad[2][0];
+  }
+  StateEstimation estimation(o.estimation, scenario.parameters.values, initial_state, o.control_period_s,
                              o.plant_substeps, o.flight.precision);
   std::unique_ptr<Controller> controller;
   std::unique_ptr<flight::SampledController> sampled;
   const TrajectoryReference reference(*scenario.reference);
-  StateVector seen = estimation.InitialEstimate(scenario.initial_state);
+  StateVector seen = estimation.InitialEstimate(initial_state);
   ReplayResult result;
   if (options.controller) {
     controller = MakeScenarioController(scenario);
@@ -132,8 +165,11 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
   InputVector command = InputVector::Zero(), sent = InputVector::Zero();
   std::vector<double> values;
   // The sensors' samples of row k in SensorSuite::Sample's order: IMU, baro, heading, GNSS.
+  long held_fixes = 0;  // of hold_position_hz
+  // The filter starts at t = 0: times from the log's first row.
+  const double t0 = log.time_s[0];
   auto estimate = [&](size_t k) {
-    const double t = log.time_s[k];
+    const double t = log.time_s[k] - t0;
     measurements.clear();
     if (NewSample(imu, k)) {
       ImuMeasurement m;
@@ -160,13 +196,24 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
       measurements.push_back(m);
       ++result.gnss_fixes;
     }
+    if (options.hold_position_hz > 0.0 &&
+        t + flight::SampleTimeTolerance(t) >= static_cast<double>(held_fixes) / options.hold_position_hz) {
+      GnssMeasurement m;
+      m.time_s = t;
+      m.delivery_time_s = t;
+      measurements.push_back(m);
+      ++held_fixes;
+      ++result.gnss_fixes;
+    }
     seen = estimation.Estimate(measurements, sent);
     if (!seen.allFinite()) {
       throw NumericalError("replay: the estimate is not finite at t = " + FormatNumber(t, 17) + " s");
     }
   };
+  double sum_squares[3] = {0.0, 0.0, 0.0};
+  AttitudeDifference& difference = result.attitude_difference;
   for (size_t k = 0; k < n; ++k) {
-    const double t = log.time_s[k];
+    const double t = log.time_s[k] - t0;
     // As in the loop: the sensors of a sample before the controller's output, except at the
     // first, where the controller reads the initial estimate and the sensors follow.
     if (k > 0 || !options.controller) estimate(k);
@@ -186,9 +233,22 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
     }
     result.estimator_health |= estimation.health();
     result.controller_health |= controller_health;
+    Eigen::Vector3d log_euler = Eigen::Vector3d::Zero();
+    if (log_attitude) {
+      log_euler = At(log.log_euler_rad, k);
+      if (t + flight::SampleTimeTolerance(t) >= options.compare_after_s) {
+        ++difference.rows;
+        for (int i = 0; i < 3; ++i) {
+          const double e = std::abs(WrapAngle(seen(plant::state::kRoll + i) - log_euler(i)));
+          sum_squares[i] += e * e;
+          difference.max_rad[i] = std::max(difference.max_rad[i], e);
+        }
+      }
+    }
     if (recorder != nullptr) {
       LogRow row = LogRow::Values(&values);
-      AddColumns(options, t, seen, estimation.health(), command, sent, controller_health, &row);
+      AddColumns(options, log_attitude, t, seen, estimation.health(), command, sent, controller_health, log_euler,
+                 &row);
       recorder->Record(values);
     }
     if (options.controller) {
@@ -199,6 +259,9 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
       }
     }
     ++result.rows;
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (difference.rows > 0) difference.rms_rad[i] = std::sqrt(sum_squares[i] / static_cast<double>(difference.rows));
   }
   return result;
 }

@@ -32,12 +32,31 @@ struct ReplayLog {
   std::vector<double> gnss_time_s;
   // Barometer and heading: new when their value changes, valid at the row's time.
   std::vector<double> baro_altitude_m, heading_rad;
+  // The log's own attitude estimate (roll, pitch, yaw), for the comparison only.
+  std::array<std::vector<double>, 3> log_euler_rad;
 };
 
 struct ReplayOptions {
   // False: the estimator alone (a log whose commands are not this controller's); the
   // rotor observer then reads zero commands.
   bool controller = true;
+  // A log without GNSS: fuse a fix of zero position and velocity every 1 / hold_position_hz
+  // seconds instead (the vehicle held about its start, as PX4's EKF2 fuses a fake position
+  // when it has no aiding), with the scenario's GNSS accuracies.  0: off.
+  double hold_position_hz = 0.0;
+  // > 0: start the filter aligned with the log: roll and pitch from the mean accelerometer
+  // sample over the first align_s seconds (gravity), yaw the log's own at the first row
+  // (without heading aiding a replay cannot find north: its yaw then shows the drift).
+  double align_s = 0.0;
+  // The attitude comparison with the log's own estimate starts here [s].
+  double compare_after_s = 0.0;
+};
+
+// The replayed attitude against the log's own estimate, over the rows from compare_after_s.
+struct AttitudeDifference {
+  long rows = 0;
+  double rms_rad[3] = {0.0, 0.0, 0.0};  // roll, pitch, yaw (wrapped)
+  double max_rad[3] = {0.0, 0.0, 0.0};
 };
 
 // What a replay counted, for the summary.
@@ -48,12 +67,14 @@ struct ReplayResult {
   flight::HealthFlags estimator_health = flight::kHealthy;   // OR over the rows
   flight::HealthFlags controller_health = flight::kHealthy;  // OR over the rows
   long rows_saturated = 0;                                   // rows where any command was clipped to the input limit
+  AttitudeDifference attitude_difference;                    // when the log has its own attitude
 };
 
-// The columns of a replay's output log: time [s], est_<state> for every plant state, the
-// estimator's health flags, then (with the controller) <input>_cmd (the controller's
-// output) and <input> (saturated, what is sent) and the controller's health flags.
-std::vector<LogChannel> ReplayColumns(const ReplayOptions& options);
+// The columns of a replay's output log: time [s] (from the log's first row), est_<state>
+// for every plant state, the estimator's health flags, then (with the controller)
+// <input>_cmd (the controller's output) and <input> (saturated, what is sent) and the
+// controller's health flags; log_roll, log_pitch, log_yaw when the log has its attitude.
+std::vector<LogChannel> ReplayColumns(const ReplayOptions& options, bool log_attitude = false);
 
 // Replays `log` through the estimator the scenario configures (`estimator.type: ekf`), from
 // the scenario's initial estimate, and records every row (ReplayColumns' order) in

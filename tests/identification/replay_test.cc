@@ -5,7 +5,9 @@
 // values are the flown ones exactly); and bad input is an input error with nothing written.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "runtime/io/csv_table.h"
@@ -138,6 +140,38 @@ TEST_F(ReplayTest, AScenarioWithoutTheEkfIsAnInputError) {
   EXPECT_EQ(status, 2) << err;
   EXPECT_NE(err.find("estimator.type"), std::string::npos) << err;
   EXPECT_FALSE(testing::FileExists(out));
+}
+
+// The real PX4 log (../shared/data/px4/sample.ulg, no GNSS, no barometer): the EKF from its
+// IMU alone, aided by a held position, against PX4's own attitude (vehicle_attitude).  The
+// bounds are the measured differences (docs/flight.md, "Replay") with a margin.
+// Measured (docs/flight.md): roll / pitch RMS 0.11 / 0.16 deg, max 1.12 / 0.81 deg (in the
+// hand-held motion of 2-6 s); yaw RMS 6.96 deg, a drift of about 0.17 deg/s that no heading
+// aiding corrects (PX4 fuses its magnetometer).
+constexpr double kRollPitchRmsBound_deg = 0.5;
+constexpr double kRollPitchMaxBound_deg = 2.5;
+constexpr double kYawRmsBound_deg = 12.0;
+
+TEST(ReplayPx4Test, TheEkfsAttitudeFromTheLogsImuAgreesWithPx4s) {
+  TestDirectory directory("replay_px4");
+  const std::string summary = directory / "px4.json";
+  std::string err;
+  const int status = RunHeli("replay " + std::string(HELI_SHARED_DATA_DIR) + "/px4/sample.ulg --mapping " +
+                                 SourcePath("identification/mappings/px4_sample_replay.yaml") + " --config " +
+                                 SourcePath("scenarios/px4_sample_replay.yaml") +
+                                 " --estimator-only --hold-position-hz 5 --align-s 1 --compare-after-s 1 --out " +
+                                 (directory / "px4.csv") + " --summary " + summary,
+                             &err);
+  ASSERT_EQ(status, 0) << err;
+  const nlohmann::json json = nlohmann::json::parse(testing::ReadText(summary));
+  const nlohmann::json& d = json.at("attitude_minus_log");
+  EXPECT_GT(d.at("rows").get<long>(), 15000);
+  const double deg = M_PI / 180.0;
+  EXPECT_LT(d.at("rms_roll_rad").get<double>(), kRollPitchRmsBound_deg * deg);
+  EXPECT_LT(d.at("rms_pitch_rad").get<double>(), kRollPitchRmsBound_deg * deg);
+  EXPECT_LT(d.at("max_roll_rad").get<double>(), kRollPitchMaxBound_deg * deg);
+  EXPECT_LT(d.at("max_pitch_rad").get<double>(), kRollPitchMaxBound_deg * deg);
+  EXPECT_LT(d.at("rms_yaw_rad").get<double>(), kYawRmsBound_deg * deg);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // [--estimator-only] [--set KEY=VALUE ...]: a logged flight's sensor samples through the
 // flight library offline (runtime/scenario/replay.h), as PX4's ekf2 replay; writes the
 // estimates, commands and health flags per sample.  docs/flight.md, "Replay".
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -25,6 +26,7 @@ struct ReplayArgs {
   std::string scenario;
   std::string out;
   std::string summary;
+  ReplayOptions options;
   bool estimator_only = false;
   std::vector<std::string> overrides;
 };
@@ -49,6 +51,8 @@ ReplayLog ReplayLogOf(const ident::FlightLog& log) {
   take("gnss_time", &r.gnss_time_s);
   take("baro_altitude", &r.baro_altitude_m);
   take("heading", &r.heading_rad);
+  const char* const euler[3] = {"roll", "pitch", "yaw"};
+  for (int i = 0; i < 3; ++i) take(euler[i], &r.log_euler_rad[i]);
   return r;
 }
 
@@ -57,14 +61,17 @@ void Run(const ReplayArgs& args) {
   const ident::LogMapping mapping = ident::LoadLogMapping(args.mapping);
   const ident::FlightLog log = ident::LoadFlightLog(args.log, mapping);
   const Scenario scenario = LoadScenario(args.scenario, args.overrides);
-  ReplayOptions options;
+  ReplayOptions options = args.options;
   options.controller = !args.estimator_only;
+  const ReplayLog replay_log = ReplayLogOf(log);
+  const bool log_attitude = !replay_log.log_euler_rad[0].empty();
   CommandOutputs output_files({args.log, args.mapping, args.scenario});
   std::ostream* out_file = output_files.File("--out", args.out);
   std::ostream* summary_file = output_files.File("--summary", args.summary);
-  CsvFlightRecorder recorder(out_file, ReplayColumns(options),
+  CsvFlightRecorder recorder(out_file, ReplayColumns(options, log_attitude),
                              {{"replay of", args.log}, {"mapping", args.mapping}, {"scenario", args.scenario}});
-  const ReplayResult result = Replay(scenario, ReplayLogOf(log), options, &recorder);
+  const ReplayResult result = Replay(scenario, replay_log, options, &recorder);
+  const AttitudeDifference& d = result.attitude_difference;
   if (summary_file) {
     nlohmann::ordered_json json;
     json["log"] = args.log;
@@ -78,12 +85,29 @@ void Run(const ReplayArgs& args) {
     json["rows_saturated"] = result.rows_saturated;
     json["estimator_health"] = result.estimator_health;
     json["controller_health"] = result.controller_health;
+    if (log_attitude) {
+      nlohmann::ordered_json a;
+      a["from_s"] = options.compare_after_s;
+      a["rows"] = d.rows;
+      const char* const names[3] = {"roll", "pitch", "yaw"};
+      for (int i = 0; i < 3; ++i) a[std::string("rms_") + names[i] + "_rad"] = d.rms_rad[i];
+      for (int i = 0; i < 3; ++i) a[std::string("max_") + names[i] + "_rad"] = d.max_rad[i];
+      json["attitude_minus_log"] = a;
+    }
     *summary_file << JsonText(json, 2) << "\n";
   }
   output_files.Commit();
   std::printf("replay: %ld rows (%ld IMU, %ld GNSS, %ld baro, %ld heading samples)%s%s -> %s\n", result.rows,
               result.imu_samples, result.gnss_fixes, result.baro_samples, result.heading_samples,
               result.controller.empty() ? "" : ", controller ", result.controller.c_str(), args.out.c_str());
+  if (log_attitude) {
+    const double deg = 180.0 / M_PI;
+    std::printf(
+        "replay: attitude - the log's from %g s: roll RMS %.2f max %.2f, pitch RMS %.2f max %.2f, yaw RMS %.2f max "
+        "%.2f deg\n",
+        options.compare_after_s, d.rms_rad[0] * deg, d.max_rad[0] * deg, d.rms_rad[1] * deg, d.max_rad[1] * deg,
+        d.rms_rad[2] * deg, d.max_rad[2] * deg);
+  }
   if (result.rows_saturated > 0) {
     std::printf("replay: SATURATED: the commands hit the input limit on %ld of %ld rows\n", result.rows_saturated,
                 result.rows);
@@ -108,6 +132,20 @@ void AddReplayCommand(CLI::App& app) {
   command->add_option("--summary", args->summary, "write the summary (JSON)");
   command->add_flag("--estimator-only", args->estimator_only,
                     "run the estimator alone (the log's commands are not this controller's)");
+  command
+      ->add_option("--hold-position-hz", args->options.hold_position_hz,
+                   "a log without GNSS: fuse a zero position and velocity fix at this rate (the vehicle held "
+                   "about its start, with the scenario's GNSS accuracies; 0: off)")
+      ->capture_default_str();
+  command
+      ->add_option("--align-s", args->options.align_s,
+                   "start level with the log's mean accelerometer over these first seconds, yaw the log's own "
+                   "(0: the scenario's initial estimate)")
+      ->capture_default_str();
+  command
+      ->add_option("--compare-after-s", args->options.compare_after_s,
+                   "compare the attitude with the log's own (mapped roll, pitch, yaw) from this time on")
+      ->capture_default_str();
   command->add_option("--set", args->overrides, "override a scenario field: KEY=VALUE (dotted key), repeatable");
   command->callback([args] { Run(*args); });
 }
