@@ -18,8 +18,8 @@
 
 #include "flight/control/backstepping.h"
 #include "flight/control/controller_step.h"
-#include "flight/estimation/ins_ekf.h"
 #include "flight/control/pid.h"
+#include "flight/estimation/ins_ekf.h"
 #include "runtime/control/backstepping_controller.h"
 #include "runtime/control/pid_controller.h"
 #include "runtime/scenario/scenario.h"

@@ -3,8 +3,8 @@
 // inverse of the adapter's conversions, kept beside them in heli_flight.cc.  C++ only.
 #pragma once
 
-#include "flight/control/backstepping.h"
 #include "flight/c_api/heli_flight.h"
+#include "flight/control/backstepping.h"
 #include "flight/control/controller_step.h"
 #include "flight/control/pid.h"
 #include "flight/estimation/state_estimator.h"

@@ -54,8 +54,8 @@
 #include "flight/control/command_filter.h"
 #include "flight/control/controller.h"
 #include "flight/control/controller_types.h"
-#include "flight/inflow.h"
 #include "flight/control/mass_estimator.h"
+#include "flight/inflow.h"
 #include "generated/backstepping/model_info.h"
 
 namespace heli {

@@ -176,7 +176,13 @@ const StateVector& StateEstimation::Sample(double t, const StateVector& x, const
     estimate_ = x;
     return estimate_;
   }
-  return Estimate(measurements_, last_command);
+  Estimate(measurements_, last_command);
+  // The error while dead reckoning needs the truth: here, not in Estimate (a replay has none).
+  if (health_ & flight::kDeadReckoning) {
+    max_dead_reckoning_position_m_ =
+        std::max(max_dead_reckoning_position_m_, (estimate_.segment<3>(st::kNorth) - x.segment<3>(st::kNorth)).norm());
+  }
+  return estimate_;
 }
 
 const StateVector& StateEstimation::Estimate(const std::vector<Measurement>& measurements,
@@ -195,10 +201,6 @@ const StateVector& StateEstimation::Estimate(const std::vector<Measurement>& mea
   test_ratios_ = estimator_->test_ratios();
   for (int bit = 0; bit < flight::kNumHealthFlags; ++bit) {
     if (health_ & (1u << bit)) ++flag_samples_[static_cast<size_t>(bit)];
-  }
-  if (health_ & flight::kDeadReckoning) {
-    max_dead_reckoning_position_m_ =
-        std::max(max_dead_reckoning_position_m_, (estimate_.segment<3>(st::kNorth) - x.segment<3>(st::kNorth)).norm());
   }
   return estimate_;
 }
