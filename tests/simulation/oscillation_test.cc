@@ -91,7 +91,9 @@ OscillationFigures Detected(const std::vector<double>& x) {
 TEST(OscillationTest, ASinusoidsFrequencyAndAmplitudeAreMeasuredAndItDoesNotDecay) {
   std::mt19937_64 rng(1);
   std::normal_distribution<double> noise(0.0, 0.02);
-  for (const auto& [f_hz, amplitude] : std::vector<std::pair<double, double>>{{0.37, 0.5}, {3.3, 0.8}, {10.0, 0.2}}) {
+  for (const auto& case_ : std::vector<std::pair<double, double>>{{0.37, 0.5}, {3.3, 0.8}, {10.0, 0.2}}) {
+    // Plain copies: clang 14 (the sanitizer build) does not capture structured bindings.
+    const double f_hz = case_.first, amplitude = case_.second;
     const OscillationFigures f = OneWindow(Sampled(20.0, [&](double t) {
       return 0.1 + 0.01 * t + amplitude * std::sin(2 * M_PI * f_hz * t + 0.3) + noise(rng);  // on a trend
     }));
