@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <type_traits>
@@ -183,15 +184,30 @@ StepOptions ToStepOptions(const heli_flight_config& c) {
   return s;
 }
 
+// A C enum field as the integer the caller stored: C lets any int be stored in it, while in
+// C++ loading a value outside the enumerators' range is undefined (UBSan's enum check), so an
+// unvalidated configuration is read through this.
+template <typename Enum>
+int StoredValue(const Enum& field) {
+  std::underlying_type_t<Enum> value;
+  std::memcpy(&value, &field, sizeof value);
+  return static_cast<int>(value);
+}
+
 // What the settings cannot be, beyond the library's own checks (those run when the engine
 // is built).
 bool ConfigShapeOk(const heli_flight_config& c) {
-  if (c.controller != HELI_FLIGHT_CONTROLLER_PID && c.controller != HELI_FLIGHT_CONTROLLER_BACKSTEPPING) return false;
+  if (StoredValue(c.controller) != HELI_FLIGHT_CONTROLLER_PID &&
+      StoredValue(c.controller) != HELI_FLIGHT_CONTROLLER_BACKSTEPPING)
+    return false;
   const heli_flight_backstepping_gains& b = c.backstepping;
   if (c.controller == HELI_FLIGHT_CONTROLLER_BACKSTEPPING &&
-      ((b.networks != HELI_FLIGHT_NETWORKS_LEAST_PARAMETER && b.networks != HELI_FLIGHT_NETWORKS_FULL_WEIGHTS) ||
-       (b.derivatives != HELI_FLIGHT_DERIVATIVES_FILTER && b.derivatives != HELI_FLIGHT_DERIVATIVES_ANALYTIC) ||
-       (b.mass_estimator != HELI_FLIGHT_MASS_LYAPUNOV && b.mass_estimator != HELI_FLIGHT_MASS_FORCE_BALANCE) ||
+      ((StoredValue(b.networks) != HELI_FLIGHT_NETWORKS_LEAST_PARAMETER &&
+        StoredValue(b.networks) != HELI_FLIGHT_NETWORKS_FULL_WEIGHTS) ||
+       (StoredValue(b.derivatives) != HELI_FLIGHT_DERIVATIVES_FILTER &&
+        StoredValue(b.derivatives) != HELI_FLIGHT_DERIVATIVES_ANALYTIC) ||
+       (StoredValue(b.mass_estimator) != HELI_FLIGHT_MASS_LYAPUNOV &&
+        StoredValue(b.mass_estimator) != HELI_FLIGHT_MASS_FORCE_BALANCE) ||
        !Finite(b.parameters, HELI_FLIGHT_NUM_BACKSTEPPING_PARAMETERS))) {
     return false;
   }
@@ -618,7 +634,7 @@ unsigned char* AlignUp(void* p, std::size_t alignment) {
   return reinterpret_cast<unsigned char*>((a + alignment - 1) / alignment * alignment);
 }
 
-bool PrecisionAvailable(heli_flight_precision precision) {
+bool PrecisionAvailable(int precision) {
 #ifdef HELI_FLIGHT_FLOAT_ONLY
   return precision == HELI_FLIGHT_PRECISION_FLOAT;
 #else
@@ -643,7 +659,7 @@ heli_flight_status CreateIn(const heli_flight_config* config, void* storage, std
                             heli_flight** out) {
   if (config == nullptr || storage == nullptr || out == nullptr) return HELI_FLIGHT_ERROR_INVALID_ARGUMENT;
   *out = nullptr;
-  if (!PrecisionAvailable(config->precision) || !heli::flight::ConfigShapeOk(*config)) {
+  if (!PrecisionAvailable(StoredValue(config->precision)) || !heli::flight::ConfigShapeOk(*config)) {
     return HELI_FLIGHT_ERROR_INVALID_CONFIG;
   }
   if (bytes < heli_flight_storage_bytes(config)) return HELI_FLIGHT_ERROR_INVALID_ARGUMENT;
@@ -702,9 +718,9 @@ void heli_flight_default_config(heli_flight_config* config) {
 
 size_t heli_flight_storage_bytes(const heli_flight_config* config) {
   if (config == nullptr) return 0;
-  if (config->precision == HELI_FLIGHT_PRECISION_FLOAT) return kHandleBytes + EngineBytes<float>();
+  if (StoredValue(config->precision) == HELI_FLIGHT_PRECISION_FLOAT) return kHandleBytes + EngineBytes<float>();
 #ifndef HELI_FLIGHT_FLOAT_ONLY
-  if (config->precision == HELI_FLIGHT_PRECISION_DOUBLE) return kHandleBytes + EngineBytes<double>();
+  if (StoredValue(config->precision) == HELI_FLIGHT_PRECISION_DOUBLE) return kHandleBytes + EngineBytes<double>();
 #endif
   return 0;
 }
