@@ -659,7 +659,7 @@ heli_flight_status CreateIn(const heli_flight_config* config, void* storage, std
                             heli_flight** out) {
   if (config == nullptr || storage == nullptr || out == nullptr) return HELI_FLIGHT_ERROR_INVALID_ARGUMENT;
   *out = nullptr;
-  if (!PrecisionAvailable(StoredValue(config->precision)) || !heli::flight::ConfigShapeOk(*config)) {
+  if (!PrecisionAvailable(heli::flight::StoredValue(config->precision)) || !heli::flight::ConfigShapeOk(*config)) {
     return HELI_FLIGHT_ERROR_INVALID_CONFIG;
   }
   if (bytes < heli_flight_storage_bytes(config)) return HELI_FLIGHT_ERROR_INVALID_ARGUMENT;
@@ -718,9 +718,11 @@ void heli_flight_default_config(heli_flight_config* config) {
 
 size_t heli_flight_storage_bytes(const heli_flight_config* config) {
   if (config == nullptr) return 0;
-  if (StoredValue(config->precision) == HELI_FLIGHT_PRECISION_FLOAT) return kHandleBytes + EngineBytes<float>();
+  if (heli::flight::StoredValue(config->precision) == HELI_FLIGHT_PRECISION_FLOAT)
+    return kHandleBytes + EngineBytes<float>();
 #ifndef HELI_FLIGHT_FLOAT_ONLY
-  if (StoredValue(config->precision) == HELI_FLIGHT_PRECISION_DOUBLE) return kHandleBytes + EngineBytes<double>();
+  if (heli::flight::StoredValue(config->precision) == HELI_FLIGHT_PRECISION_DOUBLE)
+    return kHandleBytes + EngineBytes<double>();
 #endif
   return 0;
 }
