@@ -39,6 +39,14 @@ controllers:
     set:
       controller.gains.backstepping.file:
         [gains/backstepping.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]
+  # The same gains with the paper's velocity law (no disturbance feedforward): what the
+  # compensation buys (docs/backstepping.md).
+  - name: backstepping
+    label: backstepping_robust_no_compensation
+    set:
+      controller.gains.backstepping.file:
+        [gains/backstepping.yaml, gains/backstepping_robust.yaml, gains/backstepping_force_balance.yaml]
+      controller.gains.backstepping.disturbance_compensation: false
   - name: backstepping
     label: backstepping_robust_model
     set:

@@ -8,7 +8,7 @@ include(GoogleTest)
 # sanitizers): label slow.  The sanitizer build (scripts/sanitize.sh) neither builds nor
 # runs them (docs/testing.md).
 set(HELI_SLOW_TESTS identification_trex550_test identification_whiteness_test identification_recovery_test
-    identification_compatibility_test)
+    identification_compatibility_test frozen_gains_goals_test)
 
 # heli_add_test(FOLDER/NAME [libraries...]): the test binary NAME from FOLDER/NAME.cc.
 function(heli_add_test path)
@@ -52,8 +52,10 @@ heli_add_test(scenario/scenario_test)
 heli_add_test(scenario/cli_simulation_test)
 heli_add_test(tuning/controller_tuning_test)
 heli_add_test(tuning/robust_gains_test)
+heli_add_test(tuning/frozen_gains_goals_test)
 heli_add_test(control/backstepping_derivatives_test)
 heli_add_test(control/backstepping_controller_test)
+heli_add_test(control/disturbance_compensation_test)
 heli_add_test(flight/backstepping_state_layout_test)
 # The C interface from C (flight/c_api/heli_flight.h): a C99 program, not GoogleTest.
 add_executable(heli_flight_c_api_test flight/heli_flight_c_api_test.c)
@@ -74,8 +76,8 @@ add_dependencies(parameter_set_test heli)
 add_test(NAME readme_ci_command COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_ci_test.sh)
 
 # Tests that read shipped files (scenarios/, params/) get the source tree's path.
-foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test robust_gains_test backstepping_derivatives_test
-        backstepping_controller_test mass_estimator_test oscillation_test generated_tables_test excitation_test
+foreach(test simulator_test rotor_state_observer_test state_estimation_test scenario_test cli_simulation_test controller_tuning_test robust_gains_test frozen_gains_goals_test backstepping_derivatives_test
+        backstepping_controller_test disturbance_compensation_test mass_estimator_test oscillation_test generated_tables_test excitation_test
         flight_allocation_test faults_test)
   target_compile_definitions(${test} PRIVATE HELI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -117,6 +117,9 @@ void WriteConfig(std::FILE* out, const heli_flight_config& c) {
   HELI_FIELD(backstepping.force_balance.initial_wind_std_mps);
   HELI_FIELD(backstepping.force_balance.max_mass_std_kg);
   HELI_FIELD(backstepping.force_balance.gravity_mps2);
+  integer("backstepping.disturbance_compensation", "int", b.disturbance_compensation);
+  HELI_FIELD(backstepping.disturbance_observer_bandwidth_rad_s);
+  HELI_FIELD(backstepping.disturbance_compensation_limit_mps2);
   array("design_parameters", c.design_parameters, HELI_FLIGHT_NUM_PLANT_PARAMETERS);
   HELI_FIELD(ekf.gravity_mps2);
   HELI_FIELD(ekf.gyro_noise_density_rad_s_sqrt_hz), HELI_FIELD(ekf.accel_noise_density_mps2_sqrt_hz);

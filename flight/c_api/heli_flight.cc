@@ -141,6 +141,9 @@ BacksteppingSettings ToBacksteppingSettings(const heli_flight_config& c) {
   o.wind_gain_per_s = f.wind_gain_per_s, o.initial_mass_std_kg = f.initial_mass_std_kg;
   o.initial_wind_std_mps = f.initial_wind_std_mps, o.max_mass_std_kg = f.max_mass_std_kg;
   o.gravity_mps2 = f.gravity_mps2;
+  s.disturbance_compensation = g.disturbance_compensation != 0;
+  s.disturbance_observer_bandwidth_rad_s = g.disturbance_observer_bandwidth_rad_s;
+  s.disturbance_compensation_limit_mps2 = g.disturbance_compensation_limit_mps2;
   return s;
 }
 
@@ -208,6 +211,7 @@ bool ConfigShapeOk(const heli_flight_config& c) {
         StoredValue(b.derivatives) != HELI_FLIGHT_DERIVATIVES_ANALYTIC) ||
        (StoredValue(b.mass_estimator) != HELI_FLIGHT_MASS_LYAPUNOV &&
         StoredValue(b.mass_estimator) != HELI_FLIGHT_MASS_FORCE_BALANCE) ||
+       (b.disturbance_compensation != 0 && b.disturbance_compensation != 1) ||
        !Finite(b.parameters, HELI_FLIGHT_NUM_BACKSTEPPING_PARAMETERS))) {
     return false;
   }
@@ -574,6 +578,9 @@ void FillConfig(const BacksteppingSettings& s, heli_flight_config* c) {
                      f.initial_wind_std_mps,
                      f.max_mass_std_kg,
                      f.gravity_mps2};
+  g.disturbance_compensation = s.disturbance_compensation ? 1 : 0;
+  g.disturbance_observer_bandwidth_rad_s = s.disturbance_observer_bandwidth_rad_s;
+  g.disturbance_compensation_limit_mps2 = s.disturbance_compensation_limit_mps2;
   for (int i = 0; i < HELI_FLIGHT_NUM_PLANT_PARAMETERS; ++i) c->design_parameters[i] = s.design_parameters(i);
 }
 

@@ -121,6 +121,9 @@ typedef struct {
   heli_flight_command_filter filter_v, filter_r, filter_psi;
   double air_density, rotor_radius, rotor_speed, thrust_gain_k1, collective_gain, collective_offset;
   heli_flight_force_balance force_balance;
+  /* Velocity disturbance observer fed forward into the velocity law (0: the paper's law, 1: on). */
+  int disturbance_compensation;
+  double disturbance_observer_bandwidth_rad_s, disturbance_compensation_limit_mps2;
 } heli_flight_backstepping_gains;
 
 /* flight/estimation/ins_ekf.h InsEkfOptions (the history is HELI_FLIGHT_EKF_HISTORY) and the output

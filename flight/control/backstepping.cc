@@ -107,6 +107,13 @@ const char* BacksteppingSettingsProblem(const BacksteppingSettings& s) {
   if (!(s.thrust_gain_k1 > 0.0 && s.rotor_speed * s.rotor_radius > 0.0 && s.collective_gain != 0.0)) {
     return "the design model needs a turning rotor and a collective linkage";
   }
+  if ((s.derivatives == DerivativeSource::kModel || s.disturbance_compensation) &&
+      !(s.disturbance_observer_bandwidth_rad_s > 0.0 && s.disturbance_observer_bandwidth_rad_s <= 1e3)) {
+    return "disturbance_observer_bandwidth_rad_s must be in (0, 1000]";
+  }
+  if (!(s.disturbance_compensation_limit_mps2 >= 0.0 && s.disturbance_compensation_limit_mps2 <= 100.0)) {
+    return "disturbance_compensation_limit_mps2 must be in [0, 100]";
+  }
   if (!(s.model_source_passes >= 1 && s.model_source_passes <= kMaxModelSourcePasses)) {
     return "model_source_passes must be in [1, 10]";
   }
@@ -116,7 +123,7 @@ const char* BacksteppingSettingsProblem(const BacksteppingSettings& s) {
 template <typename Scalar>
 Backstepping<Scalar>::Backstepping(const BacksteppingSettings& settings)
     : settings_(settings),
-      layout_(settings.networks, settings.derivatives, settings.mass_estimator),
+      layout_(settings.networks, settings.derivatives, settings.mass_estimator, settings.disturbance_compensation),
       k_(settings.parameters.cast<Scalar>()),
       design_parameters_(settings.design_parameters.cast<Scalar>()),
       min_mass_(settings.min_mass_estimate_kg),
@@ -140,8 +147,7 @@ const char* Backstepping<Scalar>::name() const {
 template <typename Scalar>
 typename Backstepping<Scalar>::ModelBelief Backstepping<Scalar>::BeliefFrom(const Internal& z) const {
   ModelBelief belief{AdaptiveVector(z), Vector3::Zero(), Scalar(0)};
-  if (settings_.derivatives == DerivativeSource::kModel)
-    belief.disturbance_mps2 = z.template segment<3>(layout_.observed_disturbance());
+  if (disturbance_observer()) belief.disturbance_mps2 = z.template segment<3>(layout_.observed_disturbance());
   if (force_balance()) belief.vertical_wind_mps = z(layout_.vertical_wind_estimate());
   return belief;
 }
@@ -211,7 +217,7 @@ Status Backstepping<Scalar>::InitialInternalState(const StateVector& x0, const R
   z(layout_.filter_value(vc::kAlphaRP)) = e.alpha_r(0);
   z(layout_.filter_value(vc::kAlphaRQ)) = e.alpha_r(1);
   z(layout_.filter_value(vc::kAlphaPsi)) = e.alpha_psi;
-  if (settings_.derivatives == DerivativeSource::kModel) {
+  if (disturbance_observer()) {
     z.template segment<3>(layout_.observed_velocity()) = x0.template segment<3>(st::kVNorth);  // no disturbance yet
   }
   if (force_balance()) {  // its filters at rest on the first output
@@ -228,8 +234,9 @@ Status Backstepping<Scalar>::InitialInternalState(const StateVector& x0, const R
 
 template <typename Scalar>
 typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const StateVector& x, const Internal& z,
-                                                                         const ReferenceSample& r,
+                                                                         const ReferenceSample& reference,
                                                                          const InputVector* acting) const {
+  const ReferenceSample r = LawReference(x, z, reference);
   const Measured m = MeasuredVector(x, r);
   const ReferenceVector ref = ReferenceArguments(r);
   const Adaptive adapt = AdaptiveVector(z);
@@ -265,6 +272,30 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const S
   }
   Project(z, &e.adaptation);
   return e;
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReference(const StateVector& x,
+                                                                                  const Internal& z,
+                                                                                  const ReferenceSample& r) const {
+  if (!settings_.disturbance_compensation) return r;
+  // a_ref - d_hat: alpha_V's -m_hat alpha_P_dot then carries +m_hat d_hat.  d_hat_dot is
+  // the observer's own rate, w^2 (v - v_hat); its second derivative (the snap's share) is
+  // left out: it would need the measured acceleration.
+  // The feedforward is bounded (disturbance_compensation_limit_mps2): beyond it, a
+  // transient of the estimate (a gust front, an estimator's error) would ask for a tilt the
+  // rotor's cyclic cannot give; there its rate is not fed forward either.
+  using std::sqrt;
+  const Vector2 d_hat = z.template segment<2>(layout_.observed_disturbance());
+  const Scalar limit(settings_.disturbance_compensation_limit_mps2), norm = sqrt(d_hat.squaredNorm());
+  ReferenceSample compensated = r;
+  if (norm <= limit) {
+    compensated.acceleration.template head<2>() -= d_hat;
+    compensated.jerk.template head<2>() -= DisturbanceEstimateRate(x, z, ThrustAxis(x)).template head<2>();
+  } else {
+    compensated.acceleration.template head<2>() -= (limit / norm) * d_hat;
+  }
+  return compensated;
 }
 
 template <typename Scalar>
@@ -652,15 +683,30 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
     const int value = layout_.filter_value(i), derivative = layout_.filter_derivative(i);
     filters[i]->Derivative(inputs[i], z(value), z(derivative), &(*z_dot)(value), &(*z_dot)(derivative));
   }
-  if (settings_.derivatives == DerivativeSource::kModel) {
-    // v_hat_dot = f_v(x, u) + d_hat_a + 2 w (v - v_hat), d_hat_a_dot = w^2 (v - v_hat): the
-    // disturbance acceleration the model misses (wind), critically damped at w.
-    const int v_hat = layout_.observed_velocity();
+  if (disturbance_observer()) {
+    // v_hat_dot = f_v(x, u) + D d_hat + 2 w (v - v_hat), d_hat_dot = w^2 D^-1 (v - v_hat):
+    // the disturbance the model misses (wind first), critically damped at w.  With the model
+    // source f_v is the full model's (its f holds d_hat already) and D = I: d_hat is the
+    // NED acceleration.  Otherwise f_v is the design model's translational dynamics at the
+    // collective acting and D = [e_north, e_east, -thrust axis]: d_hat is the horizontal
+    // acceleration and a specific-force error along the thrust axis, so that the thrust
+    // the design model misses (a vertical gust through the rotor) is not taken, tilted, for
+    // a horizontal disturbance.
+    const int v_hat = layout_.observed_velocity(), d_hat = layout_.observed_disturbance();
     const Scalar w(settings_.disturbance_observer_bandwidth_rad_s);
     const Vector3 innovation = e.measured_velocity - z.template segment<3>(v_hat);
-    z_dot->template segment<3>(v_hat) =
-        e.model_state_derivative.template segment<3>(st::kVNorth) + Scalar(2) * w * innovation;
-    z_dot->template segment<3>(layout_.observed_disturbance()) = w * w * innovation;
+    if (settings_.derivatives == DerivativeSource::kModel) {
+      z_dot->template segment<3>(v_hat) =
+          e.model_state_derivative.template segment<3>(st::kVNorth) + Scalar(2) * w * innovation;
+    } else {
+      const Vector3 axis = ThrustAxis(x);
+      const Vector3 estimate = z.template segment<3>(d_hat);
+      const Vector3 disturbance(estimate(0) - estimate(2) * axis(0), estimate(1) - estimate(2) * axis(1),
+                                -estimate(2) * axis(2));
+      z_dot->template segment<3>(v_hat) =
+          DesignModelAcceleration(x, z, applied, axis) + disturbance + Scalar(2) * w * innovation;
+    }
+    z_dot->template segment<3>(d_hat) = DisturbanceEstimateRate(x, z, ThrustAxis(x));
   }
   if (force_balance()) {
     // The model source's evaluation holds the step at the input its last pass acted with:
@@ -668,6 +714,79 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
     const bool held = e.force_balance && e.force_balance->input == applied;
     ApplyForceBalance(held ? *e.force_balance : ForceBalanceStepAt(x, z, applied, status), z, z_dot);
   }
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::Vector3 Backstepping<Scalar>::ThrustAxis(const StateVector& x) {
+  using std::cos;
+  using std::sin;
+  const Scalar phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
+  return Vector3(cos(phi) * sin(theta) * cos(psi) + sin(phi) * sin(psi),
+                 cos(phi) * sin(theta) * sin(psi) - sin(phi) * cos(psi), cos(phi) * cos(theta));
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::Vector3 Backstepping<Scalar>::DisturbanceEstimateRate(const StateVector& x,
+                                                                                     const Internal& z,
+                                                                                     const Vector3& axis) const {
+  using std::max;
+  // w^2 D^-1 (v - v_hat): with D = I for the model source, else D = [e_north, e_east, -axis]
+  // (its inverse from the last row; R33 guarded as in the laws).
+  const Scalar w(settings_.disturbance_observer_bandwidth_rad_s);
+  const Vector3 innovation = x.template segment<3>(st::kVNorth) - z.template segment<3>(layout_.observed_velocity());
+  if (settings_.derivatives == DerivativeSource::kModel) return w * w * innovation;
+  const Scalar along = -innovation(2) / max(axis(2), Scalar(k_(kp::kMinThrustDirectionCosine)));
+  return w * w * Vector3(innovation(0) + along * axis(0), innovation(1) + along * axis(1), along);
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::Vector3 Backstepping<Scalar>::DesignModelAcceleration(const StateVector& x,
+                                                                                     const Internal& z,
+                                                                                     const InputVector& applied,
+                                                                                     const Vector3& axis) const {
+  // g e3 - (T / m_hat) R e3 + heave bias / m_hat (down positive, as the heave law has it),
+  // with T the design model's thrust at the collective acting: the heave law's demand
+  // while the collective is free, less when it is at its stop.
+  const Adaptive adapt = AdaptiveVector(z);
+  const Scalar mass = adapt(bs::adaptive::kMassEstimate);
+  const Scalar vertical_wind = force_balance() ? z(layout_.vertical_wind_estimate()) : Scalar(0);
+  // Body velocity: only its vertical part and its horizontal magnitude enter the thrust.
+  const Vector3 air_velocity = x.template segment<3>(st::kVNorth) - Vector3(Scalar(0), Scalar(0), vertical_wind);
+  const Scalar w_body = axis.dot(air_velocity);
+  using std::max;
+  using std::sqrt;
+  const Scalar horizontal = sqrt(max(air_velocity.squaredNorm() - w_body * w_body, Scalar(0)));
+  const Scalar thrust = ThrustForCollective(applied(plant::input::kDeltaCol), Vector3(horizontal, Scalar(0), w_body));
+  Vector3 a = -(thrust / mass) * axis;
+  a(2) += k_(kp::kGravity) + adapt(bs::adaptive::kHeaveBias) / mass;
+  return a;
+}
+
+template <typename Scalar>
+Scalar Backstepping<Scalar>::ThrustForCollective(Scalar collective, const Vector3& body_velocity) const {
+  using std::abs;
+  using std::sqrt;
+  // CollectiveForThrust's model forward: T = k1 (w + (2/3) Omega R theta_col - v_i) and
+  // T = 2 rho A v_i sqrt(u^2 + v^2 + (w - v_i)^2 + eps^2), by Newton on v_i.
+  const Scalar radius(settings_.rotor_radius);
+  const Scalar c = Scalar(2) * Scalar(settings_.air_density) * Scalar(kPi) * radius * radius;
+  const Scalar eps2(gen::helicopter::kAirspeedSmoothing * gen::helicopter::kAirspeedSmoothing);
+  const Scalar u = body_velocity(0), v = body_velocity(1), w = body_velocity(2);
+  const Scalar k1(settings_.thrust_gain_k1);
+  const Scalar theta = Scalar(settings_.collective_gain) * collective + Scalar(settings_.collective_offset);
+  const Scalar blade = w + Scalar(2.0 / 3.0) * Scalar(settings_.rotor_speed) * radius * theta;
+  const Scalar tolerance(InflowStepTolerance_mps<Scalar>());
+  Scalar vi = sqrt(abs(k1 * blade) / c);
+  for (int it = 0; it < 30; ++it) {
+    const Scalar s = sqrt(u * u + v * v + (w - vi) * (w - vi) + eps2);
+    const Scalar residual = k1 * (blade - vi) - c * vi * s;
+    const Scalar slope = -k1 - c * (s - vi * (w - vi) / s);
+    if (!(slope < Scalar(0))) break;
+    const Scalar step = residual / slope;
+    vi -= step;
+    if (abs(step) < tolerance) break;
+  }
+  return k1 * (blade - vi);
 }
 
 template <typename Scalar>

@@ -27,6 +27,9 @@
 //             they are replaced by those the saturated inputs give in the design model and
 //             the other rows are solved again, so that the derivatives (alpha_psi_dot
 //             holds -tan(phi) q_dot) follow what the helicopter can do.
+// Disturbance compensation (settings.disturbance_compensation, off in the paper's law): the
+// velocity disturbance observer's horizontal estimate fed forward into the velocity law
+// through the reference acceleration the laws see (LawReference), for every source.
 // The filters run in both modes, so the log always holds both estimates and the exact
 // derivative along the trajectory (generated Jacobians times the true state derivative).
 //
@@ -90,9 +93,21 @@ struct BacksteppingSettings {
   // The full plant model the `model` derivative source differentiates along: what the
   // controller believes the helicopter is (the design parameter set).
   Parameters<double> design_parameters = Parameters<double>::Zero();
-  // Model source: bandwidth of the disturbance observer on the velocity [rad/s] (what f
-  // misses, wind first, enters the derivatives through it).
+  // Bandwidth of the disturbance observer on the velocity [rad/s]: with the model source,
+  // what f misses (wind first) enters the derivatives through it.
   double disturbance_observer_bandwidth_rad_s = 2.0;
+  // Disturbance compensation (not the paper's law; off by default, which is the paper's):
+  // the observer runs for every derivative source (the filter and analytic sources predict
+  // the velocity with the design model's translational dynamics, g e3 - (T/m_hat) R e3)
+  // and its horizontal estimate d_hat enters the velocity law as feedforward, through the
+  // reference acceleration the laws see: a_ref - d_hat (and the jerk - d_hat_dot), so that
+  // alpha_V carries + m_hat d_hat / T and the Lyapunov mass law's regressor alpha_P_dot
+  // becomes the acceleration really demanded (LawReference, docs/backstepping.md).  The
+  // vertical axis keeps the heave-bias estimate.
+  bool disturbance_compensation = false;
+  // The largest horizontal disturbance acceleration fed forward [m/s^2] (the estimate's
+  // direction kept).
+  double disturbance_compensation_limit_mps2 = 5.0;
   // Model source at a sample: passes of (input -> derivatives along f -> laws -> input),
   // from the filter source's input.  The derivatives depend on the input (through the
   // flapping and the thrust), the input on the derivatives: more passes come closer to the
@@ -203,6 +218,11 @@ class Backstepping final : public ControllerLaws<ScalarType> {
     Scalar vertical_wind_mps;  // force-balance mass estimator's wind estimate, down positive
   };
 
+  // The reference the laws see at (x, z): r itself, or with disturbance compensation the
+  // horizontal acceleration less the observer's estimate (and the jerk less its rate).
+  ReferenceSample LawReference(const StateVector& x, const Internal& z, const ReferenceSample& r) const;
+  bool disturbance_observer() const { return layout_.disturbance_observer().present(); }
+
   // --- parts of the laws, public for the ground side's reports and the tests ---------
   // (runtime/control/backstepping_reports.cc).  Functions that evaluate the full model
   // record an inflow failure in *status (never reset it to kOk).
@@ -233,6 +253,18 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   Vector2 ModelAlphaVDdot(const StateVector& x, const StateVector& x_dot, const ReferenceSample& r,
                           const ModelBelief& belief, const Filtered& filtered, const InputVector& input,
                           const Adaptive& adaptation_rate, Status* status) const;
+  // The design model's translational acceleration at x with the collective of `applied`
+  // acting (NED) [m/s^2], given the thrust axis R e3: what the disturbance observer
+  // predicts for the filter and analytic sources.
+  Vector3 DesignModelAcceleration(const StateVector& x, const Internal& z, const InputVector& applied,
+                                  const Vector3& thrust_axis) const;
+  // R e3 at x: the thrust axis (NED, the rotor's thrust acts along -R e3).
+  static Vector3 ThrustAxis(const StateVector& x);
+  // The disturbance estimate's rate at (x, z) (the observer's, InternalRates).
+  Vector3 DisturbanceEstimateRate(const StateVector& x, const Internal& z, const Vector3& thrust_axis) const;
+  // The design model's thrust at `collective` and body velocity (u, v, w) [N]: the inverse
+  // of CollectiveForThrust.
+  Scalar ThrustForCollective(Scalar collective, const Vector3& body_velocity) const;
   // The force-balance estimator's step at (x, z) with `input` acting.
   ForceBalanceStep ForceBalanceStepAt(const StateVector& x, const Internal& z, const InputVector& input,
                                       Status* status) const;

@@ -11,7 +11,8 @@
 //                         bs::kNumFullWeightStates (full weights)
 //   command_filters       2 per filtered virtual control (value,       always
 //                         derivative): alpha_V (2), alpha_R (2), alpha_psi
-//   disturbance_observer  6: v_hat (NED, 3), d_hat_a (3)               derivatives: model
+//   disturbance_observer  6: v_hat (NED, 3), d_hat_a (3)               derivatives: model, or
+//                                                                      disturbance_compensation
 //   mass_estimator        kForceBalanceStates                          mass_estimator: force_balance
 //
 // The adaptive block comes first, so that the adaptation rates (the head of dz/dt) index as
@@ -49,12 +50,13 @@ class BacksteppingStateLayout {
   static constexpr int kNumFilters = bs::virtual_control::kSize;
   static constexpr int kNumObserverStates = 6;
 
-  constexpr BacksteppingStateLayout(NetworkKind networks, DerivativeSource derivatives, MassEstimator mass_estimator)
+  constexpr BacksteppingStateLayout(NetworkKind networks, DerivativeSource derivatives, MassEstimator mass_estimator,
+                                    bool disturbance_compensation = false)
       : networks_(networks) {
     const int sizes[kNumBlocks] = {
         networks == NetworkKind::kLeastParameter ? bs::adaptive::kSize : bs::kNumFullWeightStates,
         kStatesPerFilter * kNumFilters,
-        derivatives == DerivativeSource::kModel ? kNumObserverStates : 0,
+        derivatives == DerivativeSource::kModel || disturbance_compensation ? kNumObserverStates : 0,
         mass_estimator == MassEstimator::kForceBalance ? kForceBalanceStates : 0,
     };
     int offset = 0;

@@ -62,7 +62,13 @@ std::vector<OptionField> Fields(NetworkKind networks) {
     centre += bs::kNumNodes[n - 1];
   }
   fields.push_back(Number(&S::disturbance_observer_bandwidth_rad_s, "disturbance_observer_bandwidth_rad_s", "rad/s",
-                          Above(0.0).AtMost(1e3), "model source: bandwidth of the disturbance observer"));
+                          Above(0.0).AtMost(1e3),
+                          "bandwidth of the velocity disturbance observer (model source, disturbance_compensation)"));
+  fields.push_back(Flag(&S::disturbance_compensation, "disturbance_compensation",
+                        "feed the observer's horizontal disturbance forward into the velocity law (not the paper's)"));
+  fields.push_back(Number(&S::disturbance_compensation_limit_mps2, "disturbance_compensation_limit_mps2", "m/s^2",
+                          AtLeast(0.0).AtMost(100.0),
+                          "disturbance_compensation: the largest acceleration fed forward"));
   fields.push_back(Integer(&S::model_source_passes, "model_source_passes", Between(1, kMaxModelSourcePasses),
                            "model source: passes of input -> derivatives -> laws at a sample")
                        .Counting("passes"));

@@ -39,8 +39,10 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
     d.exact.setConstant(Nan());
     return d;
   }
-  const Laws::Measured m = Laws::MeasuredVector(s.state, s.reference);
-  const Laws::ReferenceVector ref = Laws::ReferenceArguments(s.reference);
+  // The reference the laws saw (with disturbance compensation, less the observer's estimate).
+  const Laws::ReferenceSample reference = laws.LawReference(s.state, s.internal, s.reference);
+  const Laws::Measured m = Laws::MeasuredVector(s.state, reference);
+  const Laws::ReferenceVector ref = Laws::ReferenceArguments(reference);
   const Laws::Adaptive adapt = laws.AdaptiveVector(s.internal);
   const ControllerParameterVector& k = settings().parameters;
   const Laws::Adaptive adaptation_rate = z_dot.head<Laws::kNumAdaptive>();
@@ -74,7 +76,7 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
   // trajectory; with the model source, alpha_R's alpha_V_dot signal differentiated along
   // the true trajectory too.
   const Eigen::Vector2d true_alpha_v_ddot =
-      model ? laws.ModelAlphaVDdot(s.state, s.state_derivative, s.reference, laws.BeliefFrom(s.internal), filtered,
+      model ? laws.ModelAlphaVDdot(s.state, s.state_derivative, reference, laws.BeliefFrom(s.internal), filtered,
                                    s.applied_input, adaptation_rate, &status)
             : Eigen::Vector2d::Zero();
   if (model) used_signal_dot = &true_alpha_v_ddot;
@@ -84,10 +86,10 @@ BacksteppingController::DerivativeReport BacksteppingController::DerivativesFor(
                         m, ref, adapt, used,
                         Laws::ArgumentRates(
                             laws.ModelStateDerivative(s.state, laws.BeliefFrom(s.internal), s.applied_input, &status),
-                            s.reference, adaptation_rate),
+                            reference, adaptation_rate),
                         used_signal_dot);
   d.exact = laws.AlongArguments(m, ref, adapt, used,
-                                Laws::ArgumentRates(s.state_derivative, s.reference, adaptation_rate), used_signal_dot);
+                                Laws::ArgumentRates(s.state_derivative, reference, adaptation_rate), used_signal_dot);
   ThrowIfFailed(status, name());
   return d;
 }
@@ -114,6 +116,14 @@ void BacksteppingController::AddLogColumns(const ControllerSnapshot& s, LogRow* 
   row->Add("mass_excitation", "1", mass_rates.excitation);
   row->Add("vertical_wind_estimate", "m/s", naming ? 0.0 : laws.BeliefFrom(s.internal).vertical_wind_mps);
   row->Add("mass_adapting", "1", laws.force_balance() ? (mass_rates.adapting ? 1.0 : 0.0) : 1.0);
+  if (laws.disturbance_observer()) {  // its acceleration estimate (the paper's law has none)
+    // NED with the model source; else north, east and along the thrust axis (backstepping.cc).
+    const bool ned = settings().derivatives == DerivativeSource::kModel;
+    const char* const kAxes[3] = {"north", "east", ned ? "down" : "thrust_axis"};
+    for (int i = 0; i < 3; ++i) {
+      row->Add(std::string("disturbance_estimate_") + kAxes[i], "m/s^2", internal(layout.observed_disturbance() + i));
+    }
+  }
   const bool least = settings().networks == NetworkKind::kLeastParameter;
   for (int i = 0; i < bs::kNumNetworks; ++i) {
     double value = 0.0;

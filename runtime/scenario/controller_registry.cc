@@ -194,7 +194,9 @@ std::vector<TunableGain> BacksteppingTunableGains() {
           {"cross_term_weight", {"cross_term_weight"}, 0.0, 1.0, false},
           {"filter_v_natural_frequency_rad_s", {"filter_v_natural_frequency_rad_s"}, 5.0, 200.0},
           {"filter_r_natural_frequency_rad_s", {"filter_r_natural_frequency_rad_s"}, 10.0, 400.0},
-          {"filter_psi_natural_frequency_rad_s", {"filter_psi_natural_frequency_rad_s"}, 5.0, 200.0}};
+          {"filter_psi_natural_frequency_rad_s", {"filter_psi_natural_frequency_rad_s"}, 5.0, 200.0},
+          // Acts with disturbance_compensation or the model source (otherwise a flat direction).
+          {"disturbance_observer_bandwidth_rad_s", {"disturbance_observer_bandwidth_rad_s"}, 0.1, 10.0}};
 }
 
 }  // namespace

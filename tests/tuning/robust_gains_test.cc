@@ -68,6 +68,17 @@ INSTANTIATE_TEST_SUITE_P(
                    "scenarios/simulation_2.yaml",
                    {"actuators.preset=typical_digital_servo"}},
         RobustCase{"sim2_loop_gain_x2", "pid", kPidRobust, "scenarios/simulation_2.yaml", {"simulation.loop_gain=2"}},
+        // The disturbance-rejection case of the tuning set (issue 23): turbulence and an updraft.
+        RobustCase{"turbulence_delay_40ms",
+                   "pid",
+                   kPidRobust,
+                   "scenarios/hover_turbulence_updraft.yaml",
+                   {"simulation.input_delay_s=0.04"}},
+        RobustCase{"turbulence_servos",
+                   "pid",
+                   kPidRobust,
+                   "scenarios/hover_turbulence_updraft.yaml",
+                   {"actuators.preset=typical_digital_servo"}},
         // The realistic presets fly the robust gains as shipped.
         RobustCase{"sim1_realistic", "pid", "duration_s=50", "scenarios/simulation_1_realistic.yaml", {}},
         RobustCase{"sim2_realistic", "pid", "duration_s=60", "scenarios/simulation_2_realistic.yaml", {}}),
@@ -113,6 +124,19 @@ INSTANTIATE_TEST_SUITE_P(
                    kBacksteppingRobust,
                    "scenarios/simulation_2.yaml",
                    {"simulation.loop_gain=2"}},
+        // Turbulence with 40 ms more delay: the third version of the robust gains limit-cycled
+        // here (25 % of the longitudinal cyclic saturated); the disturbance compensation and the
+        // heave network's leakage hold it (scenarios/gains/backstepping_robust.yaml).
+        RobustCase{"turbulence_delay_40ms",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/hover_turbulence_updraft.yaml",
+                   {"simulation.input_delay_s=0.04"}},
+        RobustCase{"turbulence_servos",
+                   "backstepping",
+                   kBacksteppingRobust,
+                   "scenarios/hover_turbulence_updraft.yaml",
+                   {"actuators.preset=typical_digital_servo"}},
         RobustCase{"sim1_realistic", "backstepping", "duration_s=50", "scenarios/simulation_1_realistic.yaml", {}},
         RobustCase{"sim2_realistic", "backstepping", "duration_s=60", "scenarios/simulation_2_realistic.yaml", {}},
         RobustCase{"sim1_realistic_model",
@@ -123,17 +147,21 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<RobustCase>& info) { return std::string(info.param.name); });
 
 // The realistic presets with 40 ms more delay (60 ms in all, on top of the servos): the
-// robust backstepping does not diverge and keeps the helicopter within 3 m, with the filter
-// and with the model source (its cyclic saturates more often there: 10-42 % of the samples,
-// docs/tuning.md, so the margin test's 5 % is not asked).
+// robust backstepping does not diverge, with the filter and with the model source (its cyclic
+// saturates often there: 15-50 % of the samples, so the margin test's 5 % is not asked).  In
+// simulation 1 it stays within 3 m.  In simulation 2 (the 15.6 m/s body-axis gust step) the
+// fourth version of the gains comes within 5.6 m (filter) and 3.2 m (model), the third within
+// 2.1 and 2.8 m: the price of the turbulence margin it holds and the third did not
+// (docs/tuning.md).  The bound asked there is 6 m.
 TEST(RealisticLoopTest, FortyMillisecondsMoreDelayDoNotMakeTheRobustBacksteppingDiverge) {
   for (const char* scenario : {"scenarios/simulation_1_realistic.yaml", "scenarios/simulation_2_realistic.yaml"}) {
+    const double bound = std::string(scenario).find("simulation_1") != std::string::npos ? 3.0 : 6.0;
     for (const char* derivatives : {"filter", "model"}) {
       const Scenario s = LoadScenario(SourcePath(scenario), {std::string("controller.derivatives=") + derivatives,
                                                              "simulation.input_delay_s=0.06"});
       const SimulationResult r = SimulateScenario(s, *MakeScenarioController(s, "backstepping"));
       EXPECT_FALSE(r.diverged) << scenario << " " << derivatives << ": " << r.divergence_cause;
-      EXPECT_LT(r.metrics.max_position_error_m, 3.0) << scenario << " " << derivatives;
+      EXPECT_LT(r.metrics.max_position_error_m, bound) << scenario << " " << derivatives;
     }
   }
 }
