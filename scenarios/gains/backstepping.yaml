@@ -31,6 +31,8 @@ xi_4: 0.5
 mass_gain: 10.0                # gamma [kg^2/(N*m)]
 mass_leakage: 0.005            # eta, Sect. 5.1
 heave_bias_gain: 0.0           # not in the paper: heave-disturbance estimator gain [N/m]; 0 = the paper
+disturbance_observer_bandwidth_rad_s: 2.0   # velocity disturbance observer [rad/s]: the model source, and
+                                            # disturbance_compensation (off here: the paper's law)
 initial_mass_estimate_kg: 0.5  # Sect. 5.1
 min_mass_estimate_kg: 0.2      # guard: projection keeps m_hat in [min, max]
 max_mass_estimate_kg: 30.0

@@ -225,12 +225,16 @@ TEST(OscillationTest, TheExcessGrowsWithAmplitudeAndFallsWithDamping) {
   EXPECT_NEAR(excess(0.5), 4.0, 0.08);
 }
 
-// The robust PID (gains/pid_robust.yaml) swings its cyclic by about +-0.4 at 0.37 Hz for the
-// whole of simulation_1_realistic (scripts/plot_flight.py shows it); the robust backstepping
-// follows the EKF's noise and the turbulence without a resonance.
+// The robust PID with the attitude gain of its first version (k_pitch, k_roll 1.028, the
+// second pid_robust.yaml has 1.5 to clear this) swings its cyclic by about +-0.35 at 0.37 Hz
+// for the whole of simulation_1_realistic (scripts/plot_flight.py shows it); the robust
+// backstepping follows the EKF's noise and the turbulence without a resonance.
 TEST(OscillationTest, TheRobustPidsCyclicSwingIsFlaggedAndFollowingTurbulenceIsNot) {
   const Scenario realistic = LoadScenario(testing::SourcePath("scenarios/simulation_1_realistic.yaml"));
-  const SimulationResult pid = SimulateScenario(realistic, *MakeScenarioController(realistic, "pid"));
+  const Scenario swinging =
+      LoadScenario(testing::SourcePath("scenarios/simulation_1_realistic.yaml"),
+                   {"controller.gains.pid.k_pitch_per_rad=1.028", "controller.gains.pid.k_roll_per_rad=1.028"});
+  const SimulationResult pid = SimulateScenario(swinging, *MakeScenarioController(swinging, "pid"));
   ASSERT_FALSE(pid.diverged);
   for (const int i : {plant::input::kDeltaLat, plant::input::kDeltaLon}) {
     const OscillationFigures& f = pid.metrics.oscillation[i];
