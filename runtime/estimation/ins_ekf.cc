@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <sstream>
-#include <variant>
 
 #include "runtime/common/errors.h"
+#include "runtime/estimation/flight_samples.h"
 
 namespace heli {
 namespace {
@@ -99,22 +99,6 @@ void ThrowIfEstimatorFailed(flight::Status status, const std::string& what) {
   }
 }
 
-flight::ImuSample<double> ToImuSample(const ImuMeasurement& imu) {
-  flight::ImuSample<double> s;
-  s.time_s = imu.time_s;
-  s.gyro_rad_s = imu.gyro_rad_s;
-  s.accel_mps2 = imu.accel_mps2;
-  return s;
-}
-
-flight::GnssSample<double> ToGnssSample(const GnssMeasurement& fix) {
-  flight::GnssSample<double> s;
-  s.time_s = fix.time_s;
-  s.position_ned_m = fix.position_ned_m;
-  s.velocity_ned_mps = fix.velocity_ned_mps;
-  return s;
-}
-
 InsEkf::InsEkf(const InsEkfOptions& options) {
   ValidateEstimatorOptions(options);
   filter_ = std::make_unique<flight::InsEkf<double>>(options);
@@ -130,23 +114,11 @@ void InsEkf::Initialize(const InsEkfInitialState& initial) {
 
 void InsEkf::Process(const Measurement& measurement, std::vector<InnovationReport>* reports) {
   flight::InnovationReports<double> out;
-  flight::Status status = flight::Status::kOk;
-  std::string what;
-  if (const auto* imu = std::get_if<ImuMeasurement>(&measurement)) {
-    status = filter_->ProcessImu(ToImuSample(*imu));
-    what = "IMU sample";
-  } else if (const auto* gnss = std::get_if<GnssMeasurement>(&measurement)) {
-    status = filter_->ProcessGnss(ToGnssSample(*gnss), &out);
-    what = "GNSS fix";
-  } else if (const auto* baro = std::get_if<BaroMeasurement>(&measurement)) {
-    status = filter_->ProcessBaro(baro->time_s, baro->altitude_m, &out);
-    what = "baro_altitude measurement";
-  } else if (const auto* heading = std::get_if<HeadingMeasurement>(&measurement)) {
-    status = filter_->ProcessHeading(heading->time_s, heading->heading_rad, &out);
-    what = "heading measurement";
-  }
+  const flight::Status status = ProcessMeasurement(measurement, filter_.get(), &out);
   if (reports != nullptr) reports->insert(reports->end(), out.items, out.items + out.size);
-  if (!flight::Ok(status)) ThrowIfEstimatorFailed(status, At(what.c_str(), TimeOfValidity(measurement)));
+  if (!flight::Ok(status)) {
+    ThrowIfEstimatorFailed(status, At(MeasurementName(measurement), TimeOfValidity(measurement)));
+  }
 }
 
 }  // namespace heli

@@ -47,10 +47,6 @@ EkfCovariance InitialCovariance(const InsEkfOptions& options, const Eigen::Vecto
 // at which time.
 void ThrowIfEstimatorFailed(flight::Status status, const std::string& what);
 
-// The flight library's measurement types from the simulated sensors'.
-flight::ImuSample<double> ToImuSample(const ImuMeasurement& imu);
-flight::GnssSample<double> ToGnssSample(const GnssMeasurement& fix);
-
 class InsEkf {
  public:
   // Throws InputError on invalid options.

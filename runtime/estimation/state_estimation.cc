@@ -3,12 +3,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <variant>
 
 #include "flight/angles.h"
 #include "generated/frames/rotation_body_to_ned.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
+#include "runtime/estimation/flight_samples.h"
 
 namespace heli {
 namespace {
@@ -207,24 +207,11 @@ const StateVector& StateEstimation::Estimate(const std::vector<Measurement>& mea
 
 void StateEstimation::Process(const Measurement& m) {
   flight::InnovationReports<double> out;
-  flight::Status status = flight::Status::kOk;
-  const char* what = "";
-  if (const auto* imu = std::get_if<ImuMeasurement>(&m)) {
-    status = estimator_->ProcessImu(ToImuSample(*imu));
-    what = "IMU sample";
-  } else if (const auto* gnss = std::get_if<GnssMeasurement>(&m)) {
-    status = estimator_->ProcessGnss(ToGnssSample(*gnss), &out);
-    what = "GNSS fix";
-  } else if (const auto* baro = std::get_if<BaroMeasurement>(&m)) {
-    status = estimator_->ProcessBaro(baro->time_s, baro->altitude_m, &out);
-    what = "baro_altitude measurement";
-  } else if (const auto* heading = std::get_if<HeadingMeasurement>(&m)) {
-    status = estimator_->ProcessHeading(heading->time_s, heading->heading_rad, &out);
-    what = "heading measurement";
-  }
+  const flight::Status status = ProcessMeasurement(m, estimator_.get(), &out);
   reports_.insert(reports_.end(), out.items, out.items + out.size);
   if (!flight::Ok(status)) {
-    ThrowIfEstimatorFailed(status, std::string(what) + " at t = " + FormatNumber(TimeOfValidity(m)) + " s");
+    ThrowIfEstimatorFailed(status,
+                           std::string(MeasurementName(m)) + " at t = " + FormatNumber(TimeOfValidity(m)) + " s");
   }
 }
 

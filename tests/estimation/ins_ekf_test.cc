@@ -41,6 +41,7 @@
 #include "generated/ins_ekf/propagate_covariance.h"
 #include "generated/ins_ekf/quaternion_from_euler.h"
 #include "runtime/common/errors.h"
+#include "runtime/estimation/flight_samples.h"
 #include "runtime/estimation/sensors.h"
 #include "runtime/scenario/sensor_files.h"
 #include "runtime/simulation/reference_trajectory.h"
@@ -437,24 +438,7 @@ struct RunStatistics {
 template <typename Scalar>
 void Process(const Measurement& m, flight::InsEkf<Scalar>* filter, std::vector<InnovationReport>* reports) {
   flight::InnovationReports<Scalar> out;
-  flight::Status status = flight::Status::kOk;
-  if (const auto* imu = std::get_if<ImuMeasurement>(&m)) {
-    flight::ImuSample<Scalar> s;
-    s.time_s = imu->time_s;
-    s.gyro_rad_s = imu->gyro_rad_s.cast<Scalar>();
-    s.accel_mps2 = imu->accel_mps2.cast<Scalar>();
-    status = filter->ProcessImu(s);
-  } else if (const auto* gnss = std::get_if<GnssMeasurement>(&m)) {
-    flight::GnssSample<Scalar> s;
-    s.time_s = gnss->time_s;
-    s.position_ned_m = gnss->position_ned_m.cast<Scalar>();
-    s.velocity_ned_mps = gnss->velocity_ned_mps.cast<Scalar>();
-    status = filter->ProcessGnss(s, &out);
-  } else if (const auto* baro = std::get_if<BaroMeasurement>(&m)) {
-    status = filter->ProcessBaro(baro->time_s, Scalar(baro->altitude_m), &out);
-  } else if (const auto* heading = std::get_if<HeadingMeasurement>(&m)) {
-    status = filter->ProcessHeading(heading->time_s, Scalar(heading->heading_rad), &out);
-  }
+  const flight::Status status = ProcessMeasurement(m, filter, &out);
   ASSERT_TRUE(flight::Ok(status)) << flight::StatusName(status);
   for (int i = 0; i < out.size; ++i) {
     InnovationReport r;

@@ -14,7 +14,6 @@
 #include <memory>
 #include <new>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "flight/control/backstepping.h"
@@ -23,6 +22,7 @@
 #include "flight/estimation/state_estimator.h"
 #include "runtime/control/backstepping_controller.h"
 #include "runtime/control/pid_controller.h"
+#include "runtime/estimation/flight_samples.h"
 #include "runtime/estimation/ins_ekf.h"
 #include "runtime/estimation/sensors.h"
 #include "runtime/scenario/scenario.h"
@@ -231,24 +231,7 @@ long EstimatorAllocations(const std::vector<std::vector<Measurement>>& samples, 
   for (const std::vector<Measurement>& sample : samples) {
     estimator->BeginSample();
     for (const Measurement& m : sample) {
-      flight::Status status = flight::Status::kOk;
-      if (const auto* imu = std::get_if<ImuMeasurement>(&m)) {
-        flight::ImuSample<Scalar> s;
-        s.time_s = imu->time_s;
-        s.gyro_rad_s = imu->gyro_rad_s.cast<Scalar>();
-        s.accel_mps2 = imu->accel_mps2.cast<Scalar>();
-        status = estimator->ProcessImu(s);
-      } else if (const auto* gnss = std::get_if<GnssMeasurement>(&m)) {
-        flight::GnssSample<Scalar> s;
-        s.time_s = gnss->time_s;
-        s.position_ned_m = gnss->position_ned_m.cast<Scalar>();
-        s.velocity_ned_mps = gnss->velocity_ned_mps.cast<Scalar>();
-        status = estimator->ProcessGnss(s, &reports);
-      } else if (const auto* baro = std::get_if<BaroMeasurement>(&m)) {
-        status = estimator->ProcessBaro(baro->time_s, Scalar(baro->altitude_m), &reports);
-      } else if (const auto* heading = std::get_if<HeadingMeasurement>(&m)) {
-        status = estimator->ProcessHeading(heading->time_s, Scalar(heading->heading_rad), &reports);
-      }
+      const flight::Status status = ProcessMeasurement(m, estimator.get(), &reports);
       if (!flight::Ok(status)) ADD_FAILURE() << flight::StatusName(status);
     }
     estimator->EndSample(command, &estimate);
