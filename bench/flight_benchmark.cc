@@ -3,7 +3,8 @@
 //   BM_FlightControllerStep/<controller>/<precision>  one control sample of
 //       flight::ControllerStep: the output, its saturation and the internal states
 //       advanced over the 10 ms period (2 RK4 steps), over the true states of a 20 s flight
-//       of simulation 1 (each controller from its own reset, cycled through the flight)
+//       of simulation 1 (each controller from its own reset, cycled through the flight);
+//       the controllers are tests/support/flight_laws.h's variants, as the allocation test's
 //   BM_FlightEkfPredict/<precision>      one IMU prediction of flight::InsEkf in hover
 //   BM_FlightEkfPredictGnss/<precision>  one prediction plus one GNSS fix (position and
 //       velocity updates), the fix valid now
@@ -16,17 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "flight/control/backstepping.h"
 #include "flight/control/controller_step.h"
-#include "flight/control/pid.h"
 #include "flight/estimation/ins_ekf.h"
-#include "runtime/control/backstepping_controller.h"
-#include "runtime/control/pid_controller.h"
 #include "runtime/scenario/scenario.h"
-
-#ifndef HELI_SOURCE_DIR
-#error "HELI_SOURCE_DIR must name the source tree"
-#endif
+#include "tests/support/flight_laws.h"
 
 namespace heli {
 namespace {
@@ -34,50 +28,17 @@ namespace {
 constexpr double kGravity = 9.80665;
 constexpr double kImuStep_s = 0.01;
 
-// The true states of a flight, one per control sample (the log's state columns).
-class StateRecorder : public FlightRecorder {
- public:
-  void Record(const std::vector<double>& row) override {
-    StateVector x;
-    for (int i = 0; i < kNumStates; ++i) x(i) = row[1 + i];  // after the time column
-    states.push_back(x);
-  }
-  std::vector<StateVector> states;
-};
-
-class ScenarioReference final : public flight::ReferenceSource {
- public:
-  explicit ScenarioReference(const ReferenceTrajectory& r) : r_(r) {}
-  ReferenceSample At(double t) const override { return r_.Evaluate(t); }
-
- private:
-  const ReferenceTrajectory& r_;
-};
-
-Scenario Simulation1(const std::string& derivatives) {
-  return LoadScenario(std::string(HELI_SOURCE_DIR) + "/scenarios/simulation_1.yaml",
-                      {"duration_s=20", "controller.derivatives=" + derivatives});
-}
-
-const std::vector<StateVector>& FlownStates() {
-  static const std::vector<StateVector> states = [] {
-    const Scenario s = Simulation1("filter");
-    const std::unique_ptr<Controller> controller = MakeScenarioController(s, "backstepping");
-    StateRecorder recorder;
-    SimulateScenario(s, *controller, &recorder);
-    return recorder.states;
-  }();
-  return states;
-}
-
+// One control sample after another of the variant's laws over the states of the flight,
+// from the reset again at its end.
 template <typename Scalar>
-void StepThroughFlight(benchmark::State& state, const flight::ControllerLaws<Scalar>& laws, const Scenario& s) {
-  const std::vector<StateVector>& flown = FlownStates();
+void BM_ControllerStep(benchmark::State& state, const testing::FlightLawsVariant& v) {
+  const Scenario s = testing::VariantScenario(v);
+  const std::unique_ptr<flight::ControllerLaws<Scalar>> laws = testing::MakeFlightLaws<Scalar>(s, v);
   std::vector<flight::State<Scalar>> states;
-  for (const StateVector& x : flown) states.push_back(x.cast<Scalar>());
+  for (const StateVector& x : testing::Simulation1FlownStates()) states.push_back(x.cast<Scalar>());
   const flight::StepOptions options;
-  flight::ControllerStep<Scalar> step(laws, options);
-  const ScenarioReference reference(*s.reference);
+  flight::ControllerStep<Scalar> step(*laws, options);
+  const testing::ScenarioReference reference(*s.reference);
   const flight::Reference<Scalar> r0 = s.reference->Evaluate(0.0).Cast<Scalar>();
   flight::Input<Scalar> output, command;
   size_t k = states.size();
@@ -91,22 +52,6 @@ void StepThroughFlight(benchmark::State& state, const flight::ControllerLaws<Sca
     benchmark::DoNotOptimize(command.data());
     ++k;
   }
-}
-
-template <typename Scalar>
-void BM_Backstepping(benchmark::State& state, const std::string& name, const std::string& derivatives) {
-  const Scenario s = Simulation1(derivatives);
-  const std::unique_ptr<Controller> made = MakeScenarioController(s, name);
-  const flight::Backstepping<Scalar> laws(static_cast<const BacksteppingController&>(*made).settings());
-  StepThroughFlight<Scalar>(state, laws, s);
-}
-
-template <typename Scalar>
-void BM_Pid(benchmark::State& state) {
-  const Scenario s = Simulation1("filter");
-  const std::unique_ptr<Controller> made = MakeScenarioController(s, "pid");
-  const flight::Pid<Scalar> laws(static_cast<const PidController&>(*made).gains(), s.simulation.input_limit);
-  StepThroughFlight<Scalar>(state, laws, s);
 }
 
 template <typename Scalar>
@@ -160,23 +105,11 @@ void BM_EkfPredictGnss(benchmark::State& state) {
 // Registered by name (a template cannot go through BENCHMARK_CAPTURE's token pasting),
 // each pair double then float so that they print side by side.
 const bool kRegistered = [] {
-  const struct {
-    const char* name;
-    const char* controller;
-    const char* derivatives;
-  } backstepping[] = {{"backstepping_filter", "backstepping", "filter"},
-                      {"backstepping_analytic", "backstepping", "analytic"},
-                      {"backstepping_model", "backstepping", "model"},
-                      {"full_weights_filter", "backstepping_full_weights", "filter"}};
-  for (const auto& b : backstepping) {
-    const std::string name = std::string("BM_FlightControllerStep/") + b.name;
-    benchmark::RegisterBenchmark((name + "/double").c_str(), BM_Backstepping<double>, std::string(b.controller),
-                                 std::string(b.derivatives));
-    benchmark::RegisterBenchmark((name + "/float").c_str(), BM_Backstepping<float>, std::string(b.controller),
-                                 std::string(b.derivatives));
+  for (const testing::FlightLawsVariant& v : testing::FlightLawsVariants()) {
+    const std::string name = "BM_FlightControllerStep/" + v.Name();
+    benchmark::RegisterBenchmark((name + "/double").c_str(), BM_ControllerStep<double>, v);
+    benchmark::RegisterBenchmark((name + "/float").c_str(), BM_ControllerStep<float>, v);
   }
-  benchmark::RegisterBenchmark("BM_FlightControllerStep/pid/double", BM_Pid<double>);
-  benchmark::RegisterBenchmark("BM_FlightControllerStep/pid/float", BM_Pid<float>);
   benchmark::RegisterBenchmark("BM_FlightEkfPredict/double", BM_EkfPredict<double>);
   benchmark::RegisterBenchmark("BM_FlightEkfPredict/float", BM_EkfPredict<float>);
   benchmark::RegisterBenchmark("BM_FlightEkfPredictGnss/double", BM_EkfPredictGnss<double>);

@@ -1,7 +1,7 @@
 // The flight library allocates nothing after its initialisation: every heap allocation of
 // this binary is counted (the global operator new and, outside the sanitizer build, malloc
-// itself), and thousands of steps of every controller and of the state estimator, in
-// double and float, must count zero.
+// itself), and thousands of steps of every controller (tests/support/flight_laws.h's
+// variants) and of the state estimator, in double and float, must count zero.
 //
 // The inputs are real: the states of a closed-loop flight of simulation 1 and the
 // reference it followed (for the controllers), and the simulated typical sensors on an
@@ -16,19 +16,15 @@
 #include <string>
 #include <vector>
 
-#include "flight/control/backstepping.h"
 #include "flight/control/controller_step.h"
-#include "flight/control/pid.h"
 #include "flight/estimation/state_estimator.h"
-#include "runtime/control/backstepping_controller.h"
-#include "runtime/control/pid_controller.h"
 #include "runtime/estimation/flight_samples.h"
 #include "runtime/estimation/ins_ekf.h"
 #include "runtime/estimation/sensors.h"
 #include "runtime/scenario/scenario.h"
 #include "runtime/scenario/sensor_files.h"
+#include "tests/support/flight_laws.h"
 #include "tests/support/manoeuvre_truth.h"
-#include "tests/support/memory_recorder.h"
 #include "tests/support/source_paths.h"
 
 namespace {
@@ -122,35 +118,12 @@ class AllocationCounter {
   long count() const { return allocations.load(); }
 };
 
-class ScenarioReference final : public flight::ReferenceSource {
- public:
-  explicit ScenarioReference(const ReferenceTrajectory& r) : r_(r) {}
-  ReferenceSample At(double t) const override { return r_.Evaluate(t); }
-
- private:
-  const ReferenceTrajectory& r_;
-};
-
-// The true states of 20 s of simulation 1 flown by the backstepping controller.
-std::vector<StateVector> FlownStates(const Scenario& s) {
-  const std::unique_ptr<Controller> controller = MakeScenarioController(s, "backstepping");
-  testing::MemoryRecorder recorder(*controller, s.simulation);
-  SimulateScenario(s, *controller, &recorder);
-  std::vector<StateVector> states;
-  for (const std::vector<double>& row : recorder.rows) {
-    StateVector x;
-    for (int i = 0; i < kNumStates; ++i) x(i) = row[1 + i];  // after the time column
-    states.push_back(x);
-  }
-  return states;
-}
-
 template <typename Scalar>
 long StepAllocations(const flight::ControllerLaws<Scalar>& laws, const std::vector<StateVector>& states,
                      const ReferenceTrajectory& reference, int* steps) {
   flight::StepOptions options;
   flight::ControllerStep<Scalar> step(laws, options);
-  const ScenarioReference source(reference);
+  const testing::ScenarioReference source(reference);
   EXPECT_TRUE(flight::Ok(step.Reset(states[0].cast<Scalar>(), reference.Evaluate(0.0).Cast<Scalar>())));
   flight::Input<Scalar> output, command;
   AllocationCounter counter;
@@ -165,47 +138,17 @@ long StepAllocations(const flight::ControllerLaws<Scalar>& laws, const std::vect
   return counter.count();
 }
 
-// The force-balance mass estimator flies in the realistic presets' gains.
-struct Variant {
-  std::string controller, derivatives, mass_estimator;
-};
-
-std::string ScenarioFor(const Variant& v) {
-  return v.mass_estimator == "force_balance" ? "scenarios/simulation_1_realistic.yaml" : "scenarios/simulation_1.yaml";
-}
-
 TEST(FlightAllocationTest, ControllerStepsAllocateNothing) {
-  const Scenario flown = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"duration_s=20"});
-  const std::vector<StateVector> states = FlownStates(flown);
+  const std::vector<StateVector>& states = testing::Simulation1FlownStates();
   ASSERT_GE(states.size(), 2000u);
-  const std::vector<Variant> variants = {{"pid", "filter", "lyapunov"},
-                                         {"backstepping", "filter", "lyapunov"},
-                                         {"backstepping", "analytic", "lyapunov"},
-                                         {"backstepping", "model", "lyapunov"},
-                                         {"backstepping", "filter", "force_balance"},
-                                         {"backstepping", "model", "force_balance"},
-                                         {"backstepping_full_weights", "filter", "lyapunov"}};
-  for (const Variant& v : variants) {
-    const Scenario s = LoadScenario(SourcePath(ScenarioFor(v)), {"controller.derivatives=" + v.derivatives});
-    const std::unique_ptr<Controller> made = MakeScenarioController(s, v.controller);
+  for (const testing::FlightLawsVariant& v : testing::FlightLawsVariants()) {
+    const Scenario s = testing::VariantScenario(v);
     int steps = 0;
-    long counted = 0;
-    if (v.controller == "pid") {
-      const auto& pid = static_cast<const PidController&>(*made);
-      counted += StepAllocations(flight::Pid<double>(pid.gains(), 1.0), states, *s.reference, &steps);
-      counted += StepAllocations(flight::Pid<float>(pid.gains(), 1.0), states, *s.reference, &steps);
-    } else {
-      const auto& backstepping = static_cast<const BacksteppingController&>(*made);
-      ASSERT_EQ(backstepping.settings().mass_estimator == MassEstimator::kForceBalance,
-                v.mass_estimator == "force_balance");
-      counted += StepAllocations(flight::Backstepping<double>(backstepping.settings()), states, *s.reference, &steps);
-      counted += StepAllocations(flight::Backstepping<float>(backstepping.settings()), states, *s.reference, &steps);
-    }
-    std::printf("%-26s %-8s %-13s: %ld allocations in %d steps (double and float)\n", v.controller.c_str(),
-                v.derivatives.c_str(), v.mass_estimator.c_str(), counted, steps);
-    EXPECT_EQ(steps, 2 * static_cast<int>(states.size())) << v.controller << " " << v.derivatives;
-    EXPECT_EQ(counted, 0) << v.controller << " " << v.derivatives << " " << v.mass_estimator << ": " << counted
-                          << " allocations in " << steps << " steps";
+    const long counted = StepAllocations(*testing::MakeFlightLaws<double>(s, v), states, *s.reference, &steps) +
+                         StepAllocations(*testing::MakeFlightLaws<float>(s, v), states, *s.reference, &steps);
+    std::printf("%-34s: %ld allocations in %d steps (double and float)\n", v.Name().c_str(), counted, steps);
+    EXPECT_EQ(steps, 2 * static_cast<int>(states.size())) << v.Name();
+    EXPECT_EQ(counted, 0) << v.Name() << ": " << counted << " allocations in " << steps << " steps";
   }
 }
 
