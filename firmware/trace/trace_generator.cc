@@ -6,8 +6,9 @@
 //   heli_trace_generator SCENARIO OUT.c [--duration S] [--set KEY=VALUE ...]
 //
 // The samples are read back from the log the simulator writes (its sensor columns hold the
-// latest measurement of each sensor): a sensor has a new sample at a tick when its columns
-// change; a GNSS fix is valid `latency_s` before its delivery, on its clock's grid.
+// latest measurement of each sensor) by the replay's rule (runtime/scenario/replay.h
+// NewSamplesAt: a sensor has a new sample at a tick when its columns change); a GNSS fix is
+// valid `latency_s` before its delivery, on its clock's grid.
 // Deterministic: the same scenario gives the same file, byte for byte (hexadecimal floats).
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,7 @@
 #include "runtime/control/backstepping_controller.h"
 #include "runtime/control/pid_controller.h"
 #include "runtime/estimation/ins_ekf.h"
+#include "runtime/scenario/replay.h"
 #include "runtime/scenario/scenario.h"
 #include "runtime/simulation/simulator.h"
 
@@ -43,15 +45,27 @@ int Column(const std::vector<LogChannel>& columns, const std::string& name) {
   throw InputError("trace generator: the log has no column " + name);
 }
 
-// True when a sensor's columns hold a new sample at row k (their first finite values, or
-// values that changed: every sample carries noise).
-bool NewSample(const std::vector<std::vector<double>>& rows, size_t k, const std::vector<int>& columns) {
-  bool finite = true, changed = k == 0;
-  for (int c : columns) {
-    if (!std::isfinite(rows[k][c])) finite = false;
-    if (k > 0 && !(rows[k][c] == rows[k - 1][c])) changed = true;
+// The sim log's sensor columns as a replay reads them (runtime/scenario/replay.h), so that
+// the trace takes a sensor's new samples by the replay's rule.
+ReplayLog SensorColumns(const std::vector<LogChannel>& columns, const std::vector<std::vector<double>>& rows) {
+  ReplayLog log;
+  auto take = [&](const std::string& name, std::vector<double>* values) {
+    const int c = Column(columns, name);
+    for (const std::vector<double>& row : rows) values->push_back(row[c]);
+  };
+  take("time", &log.time_s);
+  const char* const axes[3] = {"x", "y", "z"};
+  const char* const ned[3] = {"north", "east", "down"};
+  for (int i = 0; i < 3; ++i) {
+    take(std::string("gyro_") + axes[i], &log.gyro_rad_s[i]);
+    take(std::string("accel_") + axes[i], &log.accel_mps2[i]);
+    take(std::string("gnss_") + ned[i], &log.gnss_position_ned_m[i]);
+    take(std::string("gnss_v_") + ned[i], &log.gnss_velocity_ned_mps[i]);
   }
-  return finite && changed;
+  take("gnss_time", &log.gnss_time_s);
+  take("baro_altitude", &log.baro_altitude_m);
+  take("heading", &log.heading_rad);
+  return log;
 }
 
 std::string Hex(double value) {
@@ -237,14 +251,7 @@ int Run(int argc, char** argv) {
   const SimulationResult result = SimulateScenario(scenario, *flown, &recorder);
   if (result.diverged) throw NumericalError("trace generator: the flight diverged: " + result.divergence_cause);
   const std::vector<LogChannel> columns = FlightLogColumns(*flown, scenario.simulation);
-  const std::vector<int> imu = {Column(columns, "gyro_x"),  Column(columns, "gyro_y"),  Column(columns, "gyro_z"),
-                                Column(columns, "accel_x"), Column(columns, "accel_y"), Column(columns, "accel_z")};
-  const std::vector<int> gnss = {Column(columns, "gnss_north"),  Column(columns, "gnss_east"),
-                                 Column(columns, "gnss_down"),   Column(columns, "gnss_v_north"),
-                                 Column(columns, "gnss_v_east"), Column(columns, "gnss_v_down")};
-  const std::vector<int> baro = {Column(columns, "baro_altitude")};
-  const std::vector<int> heading = {Column(columns, "heading")};
-  const int time_column = Column(columns, "time");
+  const ReplayLog log = SensorColumns(columns, recorder.rows);
   const double period = scenario.simulation.control_period_s;
   const GnssOptions& gnss_options = scenario.simulation.estimation.sensors.gnss;
   const int ticks = static_cast<int>(std::lround(duration_s / period));
@@ -263,39 +270,40 @@ int Run(int argc, char** argv) {
   std::string imu_text, gnss_text, baro_text, heading_text, reference_text;
   int counts[4] = {0, 0, 0, 0};
   for (int k = 0; k < ticks; ++k) {
-    const std::vector<double>& row = recorder.rows[k];
     const double t = k * period;
-    if (std::abs(row[time_column] - t) > 1e-9) throw NumericalError("trace generator: log rows off the tick grid");
+    if (std::abs(log.time_s[k] - t) > 1e-9) throw NumericalError("trace generator: log rows off the tick grid");
+    const RowSamples samples = NewSamplesAt(log, k);
     unsigned bits = 0;
     char buffer[512];
-    if (NewSample(recorder.rows, k, imu)) {
+    if (samples.imu) {
       bits |= HELI_FLIGHT_SAMPLE_IMU;
-      float v[6];
-      for (int i = 0; i < 6; ++i) v[i] = static_cast<float>(row[imu[i]]);
-      std::snprintf(buffer, sizeof(buffer), "    {{%s, %s, %s}, {%s, %s, %s}},\n", HexFloat(v[0]).c_str(),
-                    HexFloat(v[1]).c_str(), HexFloat(v[2]).c_str(), HexFloat(v[3]).c_str(), HexFloat(v[4]).c_str(),
-                    HexFloat(v[5]).c_str());
+      std::snprintf(buffer, sizeof(buffer), "    {{%s, %s, %s}, {%s, %s, %s}},\n",
+                    HexFloat(log.gyro_rad_s[0][k]).c_str(), HexFloat(log.gyro_rad_s[1][k]).c_str(),
+                    HexFloat(log.gyro_rad_s[2][k]).c_str(), HexFloat(log.accel_mps2[0][k]).c_str(),
+                    HexFloat(log.accel_mps2[1][k]).c_str(), HexFloat(log.accel_mps2[2][k]).c_str());
       imu_text += buffer;
       ++counts[0];
     }
-    if (NewSample(recorder.rows, k, gnss)) {
+    if (samples.gnss) {
       bits |= HELI_FLIGHT_SAMPLE_GNSS;
       const double valid_s =
           std::floor((t - gnss_options.latency_s + 1e-9) * gnss_options.rate_hz) / gnss_options.rate_hz;
+      const auto& p = log.gnss_position_ned_m;
+      const auto& v = log.gnss_velocity_ned_mps;
       std::snprintf(buffer, sizeof(buffer), "    {%s, {%s, %s, %s}, {%s, %s, %s}},\n", Hex(valid_s).c_str(),
-                    HexFloat(row[gnss[0]]).c_str(), HexFloat(row[gnss[1]]).c_str(), HexFloat(row[gnss[2]]).c_str(),
-                    HexFloat(row[gnss[3]]).c_str(), HexFloat(row[gnss[4]]).c_str(), HexFloat(row[gnss[5]]).c_str());
+                    HexFloat(p[0][k]).c_str(), HexFloat(p[1][k]).c_str(), HexFloat(p[2][k]).c_str(),
+                    HexFloat(v[0][k]).c_str(), HexFloat(v[1][k]).c_str(), HexFloat(v[2][k]).c_str());
       gnss_text += buffer;
       ++counts[1];
     }
-    if (NewSample(recorder.rows, k, baro)) {
+    if (samples.baro) {
       bits |= HELI_FLIGHT_SAMPLE_BARO;
-      baro_text += "    " + HexFloat(row[baro[0]]) + ",\n";
+      baro_text += "    " + HexFloat(log.baro_altitude_m[k]) + ",\n";
       ++counts[2];
     }
-    if (NewSample(recorder.rows, k, heading)) {
+    if (samples.heading) {
       bits |= HELI_FLIGHT_SAMPLE_HEADING;
-      heading_text += "    " + HexFloat(row[heading[0]]) + ",\n";
+      heading_text += "    " + HexFloat(log.heading_rad[k]) + ",\n";
       ++counts[3];
     }
     valid += (k % 32 == 0 ? "\n    " : " ") + std::to_string(bits) + ",";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <memory>
 
 #include "flight/sample_time.h"
@@ -27,19 +28,14 @@ bool Present(const std::vector<double>& column) { return !column.empty(); }
 bool Present(const std::array<std::vector<double>, 3>& columns) { return !columns[0].empty(); }
 
 // True when a sensor's columns hold a new sample at row k: their first finite values, or
-// values that changed (every real sample carries noise).  The rule firmware/trace uses.
-bool NewSample(const std::vector<const std::vector<double>*>& columns, size_t k) {
+// values that changed (every real sample carries noise).
+bool NewSample(std::initializer_list<const std::vector<double>*> columns, size_t k) {
   bool finite = true, changed = k == 0;
   for (const std::vector<double>* c : columns) {
     if (!std::isfinite((*c)[k])) finite = false;
     if (k > 0 && !((*c)[k] == (*c)[k - 1])) changed = true;
   }
   return finite && changed;
-}
-
-std::vector<const std::vector<double>*> Pointers(const std::array<std::vector<double>, 3>& a,
-                                                 const std::array<std::vector<double>, 3>& b) {
-  return {&a[0], &a[1], &a[2], &b[0], &b[1], &b[2]};
 }
 
 Eigen::Vector3d At(const std::array<std::vector<double>, 3>& columns, size_t k) {
@@ -87,6 +83,18 @@ Eigen::Vector2d LevelFromAccelerometer(const ReplayLog& log, double align_s) {
 }
 
 }  // namespace
+
+RowSamples NewSamplesAt(const ReplayLog& log, size_t k) {
+  RowSamples s;
+  const auto& g = log.gyro_rad_s;
+  const auto& a = log.accel_mps2;
+  s.imu = Present(g) && Present(a) && NewSample({&g[0], &g[1], &g[2], &a[0], &a[1], &a[2]}, k);
+  s.gnss = Present(log.gnss_position_ned_m) && Present(log.gnss_velocity_ned_mps) && Present(log.gnss_time_s) &&
+           NewSample({&log.gnss_time_s}, k);
+  s.baro = Present(log.baro_altitude_m) && NewSample({&log.baro_altitude_m}, k);
+  s.heading = Present(log.heading_rad) && NewSample({&log.heading_rad}, k);
+  return s;
+}
 
 std::vector<LogChannel> ReplayColumns(const ReplayOptions& options, bool log_attitude) {
   std::vector<LogChannel> columns;
@@ -157,10 +165,6 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
     result.controller = controller->name();
   }
 
-  const std::vector<const std::vector<double>*> imu = Pointers(log.gyro_rad_s, log.accel_mps2);
-  const std::vector<const std::vector<double>*> gnss_time = {&log.gnss_time_s};
-  const std::vector<const std::vector<double>*> baro = {&log.baro_altitude_m};
-  const std::vector<const std::vector<double>*> heading = {&log.heading_rad};
   std::vector<Measurement> measurements;
   InputVector command = InputVector::Zero(), sent = InputVector::Zero();
   std::vector<double> values;
@@ -171,7 +175,8 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
   auto estimate = [&](size_t k) {
     const double t = log.time_s[k] - t0;
     measurements.clear();
-    if (NewSample(imu, k)) {
+    const RowSamples samples = NewSamplesAt(log, k);
+    if (samples.imu) {
       ImuMeasurement m;
       m.time_s = t;
       m.gyro_rad_s = At(log.gyro_rad_s, k);
@@ -179,15 +184,15 @@ ReplayResult Replay(const Scenario& scenario, const ReplayLog& log, const Replay
       measurements.push_back(m);
       ++result.imu_samples;
     }
-    if (Present(log.baro_altitude_m) && NewSample(baro, k)) {
+    if (samples.baro) {
       measurements.push_back(BaroMeasurement{t, log.baro_altitude_m[k]});
       ++result.baro_samples;
     }
-    if (Present(log.heading_rad) && NewSample(heading, k)) {
+    if (samples.heading) {
       measurements.push_back(HeadingMeasurement{t, log.heading_rad[k]});
       ++result.heading_samples;
     }
-    if (gnss && NewSample(gnss_time, k)) {
+    if (samples.gnss) {
       GnssMeasurement m;
       m.time_s = log.gnss_time_s[k];
       m.delivery_time_s = t;

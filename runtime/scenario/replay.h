@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,15 @@ struct ReplayLog {
   // The log's own attitude estimate (roll, pitch, yaw), for the comparison only.
   std::array<std::vector<double>, 3> log_euler_rad;
 };
+
+// The sensors whose new samples row k of `log` carries.  A sensor's columns hold a new
+// sample when they are finite and, past the first row, changed (every real sample carries
+// noise); a GNSS fix when its time of validity (gnss_time) changes.  A sensor not in the log
+// has none.  The replay reads a log by this rule, and firmware/trace a sim log.
+struct RowSamples {
+  bool imu = false, gnss = false, baro = false, heading = false;
+};
+RowSamples NewSamplesAt(const ReplayLog& log, size_t k);
 
 struct ReplayOptions {
   // False: the estimator alone (a log whose commands are not this controller's); the
