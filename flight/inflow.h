@@ -23,6 +23,7 @@
 #include "flight/scalar_traits.h"
 #include "flight/types.h"
 #include "generated/helicopter/inflow_residual.h"
+#include "generated/helicopter/inflow_residual_hoisted.h"
 
 namespace heli {
 
@@ -153,6 +154,38 @@ InflowSolution<Scalar> SolveInflowWith(const Residual& residual, const Scalar& i
     }
   }
   return solution;
+}
+
+// cos and sin of roll, pitch and yaw, the `attitude_trig` of the generated *Hoisted
+// functions (InflowResidualHoisted, DynamicsHoisted): computed once per state, as the
+// generated InflowResidual and Dynamics compute them (the same values to the bit).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 6, 1> AttitudeTrig(const Eigen::Matrix<Scalar, kNumStates, 1>& x) {
+  using std::cos;
+  using std::sin;
+  Eigen::Matrix<Scalar, 6, 1> trig;
+  trig << cos(x(plant::state::kRoll)), sin(x(plant::state::kRoll)), cos(x(plant::state::kPitch)),
+      sin(x(plant::state::kPitch)), cos(x(plant::state::kYaw)), sin(x(plant::state::kYaw));
+  return trig;
+}
+
+// SolveInflow with the attitude's trigonometry given (three sincos per solve instead of
+// three per residual) and the residual inlined at each of its evaluations (flatten), so
+// that the compiler computes the terms that do not depend on v_im once, outside the
+// iterations: the same operations on the same values as SolveInflow, the same bits.
+template <typename Scalar>
+[[gnu::flatten]] InflowSolution<Scalar> SolveInflowHoisted(const Eigen::Matrix<Scalar, kNumStates, 1>& x,
+                                                           const Eigen::Matrix<Scalar, kNumInputs, 1>& u,
+                                                           const Eigen::Matrix<Scalar, kNumParameters, 1>& p,
+                                                           const Eigen::Matrix<Scalar, kNumWind, 1>& wind,
+                                                           const Eigen::Matrix<Scalar, 6, 1>& attitude_trig,
+                                                           const Scalar& initial_guess,
+                                                           const InflowSolverOptions& options = {}) {
+  return SolveInflowWith<Scalar>(
+      [&](const Scalar& v, Scalar* g, Scalar* dg) {
+        gen::helicopter::InflowResidualHoisted<Scalar>(x, u, p, wind, v, attitude_trig, g, dg);
+      },
+      initial_guess, options);
 }
 
 template <typename Scalar>

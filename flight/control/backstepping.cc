@@ -13,7 +13,7 @@
 #include "generated/backstepping/network_activations.h"
 #include "generated/backstepping/rate_derivatives_for_inputs.h"
 #include "generated/backstepping/virtual_control_jacobians.h"
-#include "generated/helicopter/dynamics.h"
+#include "generated/helicopter/dynamics_hoisted.h"
 #include "generated/helicopter/model_info.h"
 
 namespace heli {
@@ -316,28 +316,34 @@ typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::AlongArguments(
 
 template <typename Scalar>
 typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::SolvedModel(const Parameters<Scalar>& p,
-                                                                             const StateVector& x, const InputVector& u,
+                                                                             ModelPoint* point, const InputVector& u,
                                                                              Scalar vertical_wind_mps,
                                                                              Status* status) const {
   Wind<Scalar> wind = Wind<Scalar>::Zero();
   wind(plant::wind::kWindDown) = vertical_wind_mps;
-  const InflowSolution<Scalar> inflow = SolveInflow<Scalar>(x, u, p, wind, HoverInducedVelocity(p), inflow_options_);
-  if (!inflow.converged) Fail(status, Status::kInflowNotConverged);
-  return gen::helicopter::Dynamics<Scalar>(x, u, p, wind, inflow.induced_velocity);
+  const InflowSolution<Scalar> inflow =
+      SolveInflowHoisted<Scalar>(point->x, u, p, wind, point->trig, point->inflow, inflow_options_);
+  if (inflow.converged) {
+    point->inflow = inflow.induced_velocity;
+  } else {
+    Fail(status, Status::kInflowNotConverged);
+  }
+  return gen::helicopter::DynamicsHoisted<Scalar>(point->x, u, p, wind, inflow.induced_velocity, point->trig);
 }
 
 template <typename Scalar>
-typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::ModelStateDerivative(const StateVector& x,
-                                                                                      const ModelBelief& belief,
-                                                                                      const InputVector& input,
-                                                                                      Status* status) const {
+typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::ModelStateDerivative(
+    const StateVector& x, const ModelBelief& belief, const InputVector& input, Status* status,
+    const Scalar* inflow_start, Scalar* inflow) const {
   // f(x_hat, u, p_design) with the mass the controller believes, its heave-bias force (down
   // positive, as in the heave law), the observed disturbance acceleration and the estimated
   // vertical wind (no other wind).
   Parameters<Scalar> p = design_parameters_;
   const Scalar mass = belief.adapt(bs::adaptive::kMassEstimate);
   p(plant::parameter::kMass) = mass;
-  StateVector x_dot = SolvedModel(p, x, input, belief.vertical_wind_mps, status);
+  ModelPoint point(x, inflow_start != nullptr ? *inflow_start : HoverInducedVelocity(p));
+  StateVector x_dot = SolvedModel(p, &point, input, belief.vertical_wind_mps, status);
+  if (inflow != nullptr) *inflow = point.inflow;
   x_dot(st::kVDown) += belief.adapt(bs::adaptive::kHeaveBias) / mass;
   x_dot.template segment<3>(st::kVNorth) += belief.disturbance_mps2;
   return x_dot;
@@ -346,9 +352,10 @@ typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::ModelStateDeriv
 template <typename Scalar>
 typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDot(
     const StateVector& x, const ReferenceSample& r, const ModelBelief& belief, const InputVector& input,
-    const Adaptive& adaptation_rate, Status* status) const {
-  return AlphaVDotAlong(MeasuredVector(x, r), ReferenceArguments(r), belief.adapt,
-                        ArgumentRates(ModelStateDerivative(x, belief, input, status), r, adaptation_rate));
+    const Adaptive& adaptation_rate, Status* status, const Scalar* inflow_start) const {
+  return AlphaVDotAlong(
+      MeasuredVector(x, r), ReferenceArguments(r), belief.adapt,
+      ArgumentRates(ModelStateDerivative(x, belief, input, status, inflow_start), r, adaptation_rate));
 }
 
 template <typename Scalar>
@@ -365,7 +372,8 @@ typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::AlphaVDotAlong(cons
 template <typename Scalar>
 typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDdot(
     const StateVector& x, const StateVector& x_dot, const ReferenceSample& r, const ModelBelief& belief,
-    const Filtered& filtered, const InputVector& input, const Adaptive& adaptation_rate, Status* status) const {
+    const Filtered& filtered, const InputVector& input, const Adaptive& adaptation_rate, Status* status,
+    const Scalar* inflow_at_x) const {
   auto along = [&](Scalar dt) {
     ReferenceSample later = r;  // the reference's Taylor expansion to its snap
     later.position += dt * r.velocity;
@@ -388,10 +396,12 @@ typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDdot(
     if (force_balance()) {  // the estimator's rates are held over the difference
       rates(layout_.mass_estimate()) = adaptation_rate(bs::adaptive::kMassEstimate);
     }
-    return ModelAlphaVDot(x_moved, later, moved, input, rates.template head<kNumAdaptive>(), status);
+    // The inflow there differs from x's by dt times its rate: x's solution is the start.
+    return ModelAlphaVDot(x_moved, later, moved, input, rates.template head<kNumAdaptive>(), status, inflow_at_x);
   };
   const Scalar step(kModelAlphaVDdotStep_s);
-  return (along(step) - along(-step)) / (Scalar(2) * step);
+  const Vector2 ahead = along(step), behind = along(-step);
+  return (ahead - behind) / (Scalar(2) * step);
 }
 
 template <typename Scalar>
@@ -400,7 +410,8 @@ typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::ModelDerivatives(
     const InputVector& input, const Adaptive& adaptation_rate, StateVector* model_state_derivative,
     Status* status) const {
   const Adaptive& adapt = belief.adapt;
-  const StateVector x_dot = ModelStateDerivative(x, belief, input, status);
+  Scalar inflow;  // x's, the start of the solves at its neighbours
+  const StateVector x_dot = ModelStateDerivative(x, belief, input, status, nullptr, &inflow);
   if (model_state_derivative != nullptr) *model_state_derivative = x_dot;
   const ArgumentVector rates = ArgumentRates(x_dot, r, adaptation_rate);
   const Measured m = MeasuredVector(x, r);
@@ -408,7 +419,7 @@ typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::ModelDerivatives(
   // alpha_R is built on the model's alpha_V_dot.
   Filtered used = Filtered::Zero();
   used.template head<2>() = AlphaVDotAlong(m, ref, adapt, rates);
-  const Vector2 alpha_v_ddot = ModelAlphaVDdot(x, x_dot, r, belief, filtered, input, adaptation_rate, status);
+  const Vector2 alpha_v_ddot = ModelAlphaVDdot(x, x_dot, r, belief, filtered, input, adaptation_rate, status, &inflow);
   return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot);
 }
 
@@ -586,19 +597,28 @@ Scalar Backstepping<Scalar>::ModelCollective(Scalar upward_force, const StateVec
   // wind; not the heave-bias force or the observed disturbance, which the heave law itself
   // compensates) equals the heave law's T R33.
   const Scalar mass = belief.adapt(bs::adaptive::kMassEstimate), g = k_(kp::kGravity);
+  ModelPoint point = DesignPoint(x);  // each iteration's inflow starts from the last one's
   auto residual = [&](Scalar collective) {
     u(plant::input::kDeltaCol) = collective;
-    return ModelUpwardForce(x, u, belief.vertical_wind_mps, status) - upward_force;
+    return ModelUpwardForce(&point, u, belief.vertical_wind_mps, status) - upward_force;
   };
   const Scalar tolerance(CollectiveForceTolerance<Scalar>());
   Scalar previous = u(plant::input::kDeltaCol), current = previous + Scalar(kCollectiveSecantStep);
-  Scalar previous_residual = residual(previous), current_residual = residual(current);
+  Scalar previous_residual = residual(previous);
+  Scalar previous_inflow = point.inflow;
+  Scalar current_residual = residual(current);
   for (int it = 0; it < kMaxCollectiveIterations; ++it) {
     const Scalar slope = (current_residual - previous_residual) / (current - previous);
     if (!(abs(slope) > Scalar(0)) || abs(current_residual) <= tolerance * (mass * g)) break;
+    const Scalar next = current - current_residual / slope;
+    // The inflow is nearly linear in the collective over a secant step: the line through
+    // the last two solutions starts the next solve.
+    const Scalar current_inflow = point.inflow;
+    point.inflow = current_inflow + (current_inflow - previous_inflow) * ((next - current) / (current - previous));
     previous = current;
     previous_residual = current_residual;
-    current -= current_residual / slope;
+    previous_inflow = current_inflow;
+    current = next;
     current_residual = residual(current);
   }
   return current;
@@ -673,18 +693,37 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
 template <typename Scalar>
 Scalar Backstepping<Scalar>::ModelUpwardForce(const StateVector& x, const InputVector& input, Scalar vertical_wind_mps,
                                               Status* status) const {
+  ModelPoint point = DesignPoint(x);
+  return ModelUpwardForce(&point, input, vertical_wind_mps, status);
+}
+
+template <typename Scalar>
+Scalar Backstepping<Scalar>::ModelUpwardForce(ModelPoint* point, const InputVector& input, Scalar vertical_wind_mps,
+                                              Status* status) const {
   // m (g - v_down_dot) of f: every vertical force of the model, independent of the mass.
   const Scalar mass = design_parameters_(plant::parameter::kMass);
-  return mass * (k_(kp::kGravity) - SolvedModel(design_parameters_, x, input, vertical_wind_mps, status)(st::kVDown));
+  return mass *
+         (k_(kp::kGravity) - SolvedModel(design_parameters_, point, input, vertical_wind_mps, status)(st::kVDown));
 }
 
 template <typename Scalar>
 Scalar Backstepping<Scalar>::ModelUpwardForceWindSensitivity(const StateVector& x, const InputVector& input,
                                                              Scalar vertical_wind_mps, Status* status) const {
+  ModelPoint point = DesignPoint(x);
+  return ModelUpwardForceWindSensitivity(&point, input, vertical_wind_mps, status);
+}
+
+template <typename Scalar>
+Scalar Backstepping<Scalar>::ModelUpwardForceWindSensitivity(ModelPoint* point, const InputVector& input,
+                                                             Scalar vertical_wind_mps, Status* status) const {
   const Scalar step(kWindSensitivityStep_mps);
-  return (ModelUpwardForce(x, input, vertical_wind_mps + step, status) -
-          ModelUpwardForce(x, input, vertical_wind_mps - step, status)) /
-         Scalar(2.0 * kWindSensitivityStep_mps);
+  const Scalar inflow = point->inflow;  // at the wind itself (ForceBalanceStepAt's force), or the start
+  const Scalar above = ModelUpwardForce(point, input, vertical_wind_mps + step, status);
+  // The inflow is nearly linear in the wind: the solve below starts from the mirror image
+  // of the one above.
+  point->inflow = Scalar(2) * inflow - point->inflow;
+  const Scalar below = ModelUpwardForce(point, input, vertical_wind_mps - step, status);
+  return (above - below) / Scalar(2.0 * kWindSensitivityStep_mps);
 }
 
 template <typename Scalar>
@@ -697,8 +736,9 @@ typename Backstepping<Scalar>::ForceBalanceStep Backstepping<Scalar>::ForceBalan
   step.input = input;
   const Adaptive adapt = AdaptiveVector(z);
   const Scalar wind = z(layout_.vertical_wind_estimate());
-  const Scalar force = ModelUpwardForce(x, input, wind, status);
-  const Scalar sensitivity = ModelUpwardForceWindSensitivity(x, input, wind, status);
+  ModelPoint point = DesignPoint(x);  // the sensitivity's solves start from the force's
+  const Scalar force = ModelUpwardForce(&point, input, wind, status);
+  const Scalar sensitivity = ModelUpwardForceWindSensitivity(&point, input, wind, status);
   step.rates =
       estimator.Derivative(z.template segment<ForceBalance::kNumStates>(layout_.mass_estimator().offset), x(st::kVDown),
                            force, sensitivity, adapt(bs::adaptive::kMassEstimate), &step.state_dot);

@@ -226,26 +226,45 @@ class Backstepping final : public ControllerLaws<ScalarType> {
                           const Filtered& filtered, const ArgumentVector& rates,
                           const Vector2* used_alpha_v_ddot) const;
   // The full model the model source differentiates along: f(x, u, p_design) with the
-  // belief, no wind.
+  // belief, no wind; its inflow solved from `inflow_start` (null: the hover value) into
+  // `inflow` (optional).
   StateVector ModelStateDerivative(const StateVector& x, const ModelBelief& belief, const InputVector& input,
-                                   Status* status) const;
+                                   Status* status, const Scalar* inflow_start = nullptr,
+                                   Scalar* inflow = nullptr) const;
   // (the adaptation rates re-evaluated along it by the filter laws on `filtered`).
+  // `inflow_at_x` (optional): the inflow at x, where the solves at the neighbouring states
+  // start (null: the hover value).
   Vector2 ModelAlphaVDdot(const StateVector& x, const StateVector& x_dot, const ReferenceSample& r,
                           const ModelBelief& belief, const Filtered& filtered, const InputVector& input,
-                          const Adaptive& adaptation_rate, Status* status) const;
+                          const Adaptive& adaptation_rate, Status* status, const Scalar* inflow_at_x = nullptr) const;
   // The force-balance estimator's step at (x, z) with `input` acting.
   ForceBalanceStep ForceBalanceStepAt(const StateVector& x, const Internal& z, const InputVector& input,
                                       Status* status) const;
 
  private:
+  // The full model at one state x, evaluated there several times (the collective's secant
+  // iterations, a force and its wind sensitivity's differences): the attitude's
+  // trigonometry computed once, and each inflow solve started from the last one's solution
+  // there (the first from the hover value of the design set).
+  struct ModelPoint {
+    ModelPoint(const StateVector& state, Scalar initial_inflow)
+        : x(state), trig(AttitudeTrig<Scalar>(state)), inflow(initial_inflow) {}
+    const StateVector& x;
+    Eigen::Matrix<Scalar, 6, 1> trig;
+    Scalar inflow;  // the next solve's start [m/s]
+  };
+  ModelPoint DesignPoint(const StateVector& x) const { return ModelPoint(x, HoverInducedVelocity(design_parameters_)); }
   // Force-balance mass estimator: the full model's upward force at x with `input` in a
   // vertical wind [N], and its wind sensitivity dF/dw [N s/m].
   Scalar ModelUpwardForce(const StateVector& x, const InputVector& input, Scalar vertical_wind_mps,
                           Status* status) const;
+  Scalar ModelUpwardForce(ModelPoint* point, const InputVector& input, Scalar vertical_wind_mps, Status* status) const;
   Scalar ModelUpwardForceWindSensitivity(const StateVector& x, const InputVector& input, Scalar vertical_wind_mps,
                                          Status* status) const;
-  // f(x, u, p) with the inflow solved from the hover guess of p.
-  StateVector SolvedModel(const Parameters<Scalar>& p, const StateVector& x, const InputVector& u,
+  Scalar ModelUpwardForceWindSensitivity(ModelPoint* point, const InputVector& input, Scalar vertical_wind_mps,
+                                         Status* status) const;
+  // f(x, u, p) at the point, its inflow solved from the point's last solution.
+  StateVector SolvedModel(const Parameters<Scalar>& p, ModelPoint* point, const InputVector& u,
                           Scalar vertical_wind_mps, Status* status) const;
   // A step's rates into z_dot: its states', and the mass estimate's (projected).
   void ApplyForceBalance(const ForceBalanceStep& step, const Internal& z, Internal* z_dot) const;
@@ -258,7 +277,8 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   // alpha_V_dot along the full model, and its derivative along the direction (x_dot, the
   // reference's own derivatives, adaptation_rate) with `input` held.
   Vector2 ModelAlphaVDot(const StateVector& x, const ReferenceSample& r, const ModelBelief& belief,
-                         const InputVector& input, const Adaptive& adaptation_rate, Status* status) const;
+                         const InputVector& input, const Adaptive& adaptation_rate, Status* status,
+                         const Scalar* inflow_start) const;
   // alpha_V_dot along `rates` (generated Jacobians times them).
   Vector2 AlphaVDotAlong(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
                          const ArgumentVector& rates) const;

@@ -4,18 +4,10 @@
 
 #include "generated/helicopter/dynamics_hoisted.h"
 #include "generated/helicopter/dynamics_jacobians.h"
-#include "generated/helicopter/inflow_residual_hoisted.h"
 #include "generated/helicopter/inflow_residual_jacobians.h"
 #include "generated/helicopter/rotor_outputs.h"
 
 namespace heli {
-
-Eigen::Matrix<double, 6, 1> AttitudeTrig(const StateVector& x) {
-  Eigen::Matrix<double, 6, 1> trig;
-  trig << std::cos(x(plant::state::kRoll)), std::sin(x(plant::state::kRoll)), std::cos(x(plant::state::kPitch)),
-      std::sin(x(plant::state::kPitch)), std::cos(x(plant::state::kYaw)), std::sin(x(plant::state::kYaw));
-  return trig;
-}
 
 PlantModel::PlantModel(const ParameterVector& parameters, const InflowSolverOptions& options)
     : parameters_(parameters), inflow_options_(options) {}
@@ -23,24 +15,6 @@ PlantModel::PlantModel(const ParameterVector& parameters, const InflowSolverOpti
 double PlantModel::SolveInflow(const StateVector& x, const InputVector& u, const WindVector& wind, double guess) const {
   return SolveInflowAt(x, u, wind, AttitudeTrig(x), guess);
 }
-
-namespace {
-
-// The Newton solve with the residual inlined at each of its evaluations (flatten), so that the
-// compiler computes the terms that do not depend on v_im once, outside the iterations: the
-// same operations on the same values, the same bits.
-[[gnu::flatten]] InflowSolution<double> SolveInflowHoisted(const StateVector& x, const InputVector& u,
-                                                           const ParameterVector& p, const WindVector& wind,
-                                                           const Eigen::Matrix<double, 6, 1>& attitude_trig,
-                                                           double guess, const InflowSolverOptions& options) {
-  return SolveInflowWith<double>(
-      [&](double v, double* g, double* dg) {
-        gen::helicopter::InflowResidualHoisted<double>(x, u, p, wind, v, attitude_trig, g, dg);
-      },
-      guess, options);
-}
-
-}  // namespace
 
 double PlantModel::SolveInflowAt(const StateVector& x, const InputVector& u, const WindVector& wind,
                                  const Eigen::Matrix<double, 6, 1>& attitude_trig, double guess) const {

@@ -18,10 +18,6 @@
 
 namespace heli {
 
-// cos and sin of roll, pitch and yaw, the `attitude_trig` of the generated *Hoisted
-// functions: computed once per state, as the generated functions would compute them.
-Eigen::Matrix<double, 6, 1> AttitudeTrig(const StateVector& x);
-
 // f(x, u, p, wind) with the inflow solved from `inflow_guess`; the function whose total
 // Jacobians PlantModel::Linearize returns.  Templated so that automatic differentiation
 // through it is an independent reference.  Throws NumericalError if the inflow fails.
