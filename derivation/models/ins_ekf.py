@@ -312,16 +312,41 @@ def error_transition():
     return finish(next_state), finish(F), finish(G)
 
 
+def check_position_rows(F, G):
+    """p' = p + (v + v') dt / 2, so the position rows of F and G are the velocity rows'
+    scaled by dt / 2, with the identity and dt / 2 on the velocity added:
+        F_p = [I, dt/2 I, 0, ...] + dt/2 F_v,   G_p = dt/2 G_v.
+    Checked numerically at a fixed random point (simplifying the trees would be slow)."""
+    values = {s: sp.Rational(k % 17 - 8, 11) for k, s in enumerate(sorted(
+        (F.free_symbols | G.free_symbols) - {dt}, key=lambda s: s.name))}
+    values[dt] = sp.Rational(1, 100)
+    Fn, Gn = F.xreplace(values).evalf(), G.xreplace(values).evalf()
+    half = values[dt] / 2
+    for i, v in zip(range(F.shape[0])[D_POS], range(F.shape[0])[D_VEL]):
+        for j in range(F.shape[1]):
+            identity = (1 if j == i else 0) + (half if j == v else 0)
+            assert abs(Fn[i, j] - identity - half * Fn[v, j]) < 1e-12, (i, j)
+        for k in range(G.shape[1]):
+            assert abs(Gn[i, k] - half * Gn[v, k]) < 1e-12, (i, k)
+
+
 def covariance_propagation(F, G):
     """P' = F P F^T + G diag(q) G^T written with the structure of F and G: their entries
     are inputs, except those that are structurally zero (not read) or constant (folded),
-    and P is symmetric (its upper triangle is read).  Formed as F (P F^T) so that the
-    partial sums are shared; PX4's EKF2 generates its covariance prediction the same way.
-    Returns (F, G, P, q) as input symbol lists (column-major) and P'."""
+    and P is symmetric (its upper triangle is read).  The position rows are the velocity
+    rows' (check_position_rows): their sums are shared and F's and G's position rows are
+    not read.  Formed as (F P) F^T so that the partial sums are shared; PX4's EKF2
+    generates its covariance prediction the same way.  Returns (F, G, P, q) as input
+    symbol lists (column-major) and P'."""
+    check_position_rows(F, G)
     rows, noise = F.shape[0], G.shape[1]
+    position = list(range(rows)[D_POS])
+    velocity_of = dict(zip(position, range(rows)[D_VEL]))
+    half = dt / 2
 
     def inputs(name, pattern, symmetric=False):
-        """Symbols for the entries of `pattern` (None: a full symmetric matrix)."""
+        """Symbols for the entries of `pattern` (None: a full symmetric matrix); the
+        position rows of a pattern are left zero (not read)."""
         shape = pattern.shape if pattern is not None else (rows, rows)
         matrix, vector = sp.zeros(*shape), []
         for j in range(shape[1]):
@@ -329,6 +354,8 @@ def covariance_propagation(F, G):
                 a, b = (min(i, j), max(i, j)) if symmetric else (i, j)
                 symbol = sp.Symbol('%s_%d_%d' % (name, a, b), real=True)
                 vector.append(symbol)
+                if pattern is not None and i in velocity_of:
+                    continue
                 constant = pattern is not None and pattern[i, j].is_Number
                 matrix[i, j] = pattern[i, j] if constant else symbol
         return matrix, vector
@@ -337,13 +364,47 @@ def covariance_propagation(F, G):
     G_in, G_symbols = inputs('G', G)
     P_in, P_symbols = inputs('P', None, symmetric=True)
     q = sp.Matrix([sp.Symbol('q_%d' % k, real=True) for k in range(noise)])
-    PFt = P_in * F_in.T
+
+    def along_row(i, column):
+        """F's row i (a velocity row: without its identity entry) times `column`."""
+        velocity = i in velocity_of.values()
+        return sum((F_in[i, k] * column[k] for k in range(rows)
+                    if F_in[i, k] != 0 and not (velocity and k == i)), sp.S(0))
+
+    FP = sp.zeros(rows, rows)
+    for j in range(rows):
+        column = P_in[:, j]
+        for i in range(rows):
+            if i not in velocity_of and i not in velocity_of.values():
+                FP[i, j] = along_row(i, column)
+        for i, v in velocity_of.items():
+            part = along_row(v, column)
+            FP[v, j] = P_in[v, j] + part
+            FP[i, j] = P_in[i, j] + dt * P_in[v, j] + half * part
+
+    def noise_term(i, j):
+        a, b = velocity_of.get(i, i), velocity_of.get(j, j)
+        value = sum((G_in[a, k] * G_in[b, k] * q[k] for k in range(noise)), sp.S(0))
+        scale = (half if i in velocity_of else 1) * (half if j in velocity_of else 1)
+        return scale * value
+
     P_next = sp.zeros(rows, rows)
     for i in range(rows):
+        row = FP[i, :]
         for j in range(i, rows):
-            value = sum((F_in[i, k] * PFt[k, j] for k in range(rows) if F_in[i, k] != 0), sp.S(0))
-            value += sum((G_in[i, k] * G_in[j, k] * q[k] for k in range(noise)), sp.S(0))
-            P_next[i, j] = P_next[j, i] = value
+            if j in velocity_of:
+                continue  # with its velocity column below
+            if j in velocity_of.values():
+                part = along_row(j, row)
+                P_next[i, j] = FP[i, j] + part
+                p = [k for k, v in velocity_of.items() if v == j][0]
+                if p >= i:
+                    P_next[i, p] = FP[i, p] + dt * FP[i, j] + half * part
+            else:
+                P_next[i, j] = along_row(j, row)
+    for i in range(rows):
+        for j in range(i, rows):
+            P_next[i, j] = P_next[j, i] = P_next[i, j] + noise_term(i, j)
     return F_symbols, G_symbols, P_symbols, list(q), P_next
 
 
@@ -428,13 +489,17 @@ def build():
     F_symbols, G_symbols, P_symbols, q_symbols, P_next = covariance_propagation(F, G)
     functions.append(FunctionSpec(
         'PropagateCovariance',
-        'Error-state covariance after a prediction step, F P F^T + G diag(q) G^T, with\n'
-        'the sparsity and the constant entries of Predict\'s F and G (valid for those only).',
-        [Argument('F', F_symbols, 'Predict\'s F, column-major (structural non-zeros read)'),
-         Argument('G', G_symbols, 'Predict\'s G, column-major (structural non-zeros read)'),
+        'Error-state covariance after a prediction step of dt, F P F^T + G diag(q) G^T,\n'
+        'with the sparsity and the constant entries of Predict\'s F and G and their position\n'
+        'rows formed from the velocity rows (valid for those only).',
+        [Argument('F', F_symbols, 'Predict\'s F, column-major (structural non-zeros of the '
+                  'velocity and later rows read)'),
+         Argument('G', G_symbols, 'Predict\'s G, column-major (structural non-zeros of the '
+                  'velocity and later rows read)'),
          Argument('P', P_symbols, 'covariance before the step, column-major (upper triangle read)'),
          Argument('q', q_symbols, 'variances of the process noise over the step',
-                  component_names=[v.name for v in NOISE])],
+                  component_names=[v.name for v in NOISE]),
+         Argument('dt', [dt], 'step [s]', scalar=True)],
         [Output('P_next', P_next, 'covariance after the step (symmetric)')],
         return_value=True))
     functions += measurement_functions + [

@@ -47,6 +47,41 @@ void NormaliseQuaternion(EkfState<Scalar>* x) {
   x->template segment<4>(st::kQW) /= norm;
 }
 
+// A H^T for a measurement Jacobian H, over the states H reads: the generated Jacobians are
+// selections (GNSS position and velocity: one state per row, the barometer: two) or read
+// the attitude alone (heading), so all but one to three of the 16 columns are zeros.  Each
+// read column adds its outer product; for one or two of them that is the dense product to
+// the bit (the zeros add nothing).
+template <typename Scalar, int R, int M>
+Eigen::Matrix<Scalar, R, M> TimesTransposedJacobian(const Eigen::Matrix<Scalar, R, kEkfErrorStates>& A,
+                                                    const Eigen::Matrix<Scalar, M, kEkfErrorStates>& H) {
+  Eigen::Matrix<Scalar, R, M> product = Eigen::Matrix<Scalar, R, M>::Zero();
+  for (int k = 0; k < kEkfErrorStates; ++k) {
+    if ((H.col(k).array() == Scalar(0)).all()) continue;
+    product.noalias() += A.col(k).lazyProduct(H.col(k).transpose());
+  }
+  return product;
+}
+
+// Whether the symmetric P is positive definite: the pivots of its Cholesky factorisation
+// (on a copy of the lower triangle) are all positive, as Eigen's LLT reports it, in
+// fixed-size loops (Eigen's general path costs several times as much at 16 x 16).
+template <typename Scalar>
+bool PositiveDefinite(EkfCovariance<Scalar> L) {
+  using std::sqrt;
+  for (int j = 0; j < kEkfErrorStates; ++j) {
+    const Scalar pivot = L(j, j) - L.row(j).head(j).squaredNorm();
+    if (pivot <= Scalar(0)) return false;
+    const Scalar diagonal = sqrt(pivot);
+    for (int i = j + 1; i < kEkfErrorStates; ++i) {
+      Scalar value = L(i, j);
+      for (int k = 0; k < j; ++k) value -= L(i, k) * L(j, k);
+      L(i, j) = value / diagonal;
+    }
+  }
+  return true;
+}
+
 // P <- (P + P^T) / 2, in place.
 template <typename Scalar>
 void Symmetrise(EkfCovariance<Scalar>* P) {
@@ -144,7 +179,7 @@ Status InsEkf<Scalar, kHistory>::Initialize(const EkfInitialState<Scalar>& initi
                       std::isfinite(initial.baro_bias_m) && P.allFinite();
   if (!finite) return Status::kInvalidInput;
   const Scalar tolerance = Scalar(sizeof(Scalar) < sizeof(double) ? 1e-6 : 1e-12);
-  if (!(P - P.transpose()).isZero(tolerance * P.cwiseAbs().maxCoeff()) || P.llt().info() != Eigen::Success) {
+  if (!(P - P.transpose()).isZero(tolerance * P.cwiseAbs().maxCoeff()) || !PositiveDefinite(P)) {
     return Status::kInvalidInput;
   }
   first_ = 0;
@@ -247,13 +282,14 @@ Status InsEkf<Scalar, kHistory>::PredictStep(const Step& from, Step* to) const {
           Scalar(o.accel_bias_random_walk_mps3_sqrt_hz * o.accel_bias_random_walk_mps3_sqrt_hz * dt)),
       Scalar(o.baro_bias_random_walk_m_sqrt_s * o.baro_bias_random_walk_m_sqrt_s * dt);
   to->x = x_next;
-  // F P F^T + G Q G^T with the sparsity of F and G (generated), about a third of the
-  // dense products' cost.
+  // F P F^T + G Q G^T with the structure of F and G (generated: their zeros and ones, and
+  // the position rows formed from the velocity rows), 2131 operations against about 23 000
+  // for the dense products.
   using Flat256 = Eigen::Matrix<Scalar, kEkfErrorStates * kEkfErrorStates, 1>;
   using FlatG = Eigen::Matrix<Scalar, kEkfErrorStates * kEkfNoise, 1>;
   // Symmetric by construction: both triangles are written from the same terms.
   to->P = ekf::PropagateCovariance<Scalar>(Eigen::Map<const Flat256>(F.data()), Eigen::Map<const FlatG>(G.data()),
-                                           Eigen::Map<const Flat256>(from.P.data()), q);
+                                           Eigen::Map<const Flat256>(from.P.data()), q, dt_scalar);
   return Check(to);
 }
 
@@ -434,11 +470,12 @@ InnovationReport<Scalar> InsEkf<Scalar, kHistory>::UpdateWith(Step* step, Aiding
     return report;
   }
   // Products of these small fixed sizes are evaluated coefficient-wise (lazyProduct):
-  // Eigen's blocked GEMM path costs more in packing than it saves here.
+  // Eigen's blocked GEMM path costs more in packing than it saves here; those with H
+  // skip the states it does not read.
   const Covariance& P = step->P;
-  const Eigen::Matrix<Scalar, kEkfErrorStates, M> PHt = P.lazyProduct(H.transpose());
+  const Eigen::Matrix<Scalar, kEkfErrorStates, M> PHt = TimesTransposedJacobian(P, H);
   const MatrixM R = noise_std.cwiseAbs2().asDiagonal();
-  const MatrixM S = H.lazyProduct(PHt) + R;
+  const MatrixM S = MatrixM(TimesTransposedJacobian<Scalar, M, M>(PHt.transpose(), H).transpose()) + R;
   const Eigen::LLT<MatrixM> llt(S);
   if (llt.info() != Eigen::Success || !S.allFinite()) {
     *status = Status::kNotPositiveDefinite;  // the innovation covariance
@@ -459,11 +496,11 @@ InnovationReport<Scalar> InsEkf<Scalar, kHistory>::UpdateWith(Step* step, Aiding
 
   // Gain K = P H^T S^-1, error estimate K nu, and the Joseph form
   // (I - K H) P (I - K H)^T + K R K^T, multiplied out in the order that costs O(n^2 m):
-  // B = (I - K H) P = P - K (P H^T)^T, then B (I - K H)^T = B - (B H^T) K^T.
+  // B = (I - K H) P = P - K (P H^T)^T, then B (I - K H)^T + K R K^T = B - (B H^T - K R) K^T.
   const Eigen::Matrix<Scalar, kEkfErrorStates, M> K = llt.solve(PHt.transpose()).transpose();
   const Eigen::Matrix<Scalar, kEkfErrorStates, 1> dx = K * innovation;
   const Covariance B = P - K.lazyProduct(PHt.transpose());
-  const Eigen::Matrix<Scalar, kEkfErrorStates, M> BHt = B.lazyProduct(H.transpose());
+  const Eigen::Matrix<Scalar, kEkfErrorStates, M> BHt = TimesTransposedJacobian(B, H);
   const Eigen::Matrix<Scalar, kEkfErrorStates, M> KR = K * R;
   Covariance P_new = B - BHt.lazyProduct(K.transpose()) + KR.lazyProduct(K.transpose());
 
@@ -484,8 +521,8 @@ InnovationReport<Scalar> InsEkf<Scalar, kHistory>::UpdateWith(Step* step, Aiding
   *status = Check(step);
   if (!Ok(*status)) return report;
   // The Joseph form keeps P positive definite in exact arithmetic; confirm it (a 16 x 16
-  // Cholesky factorisation, about a tenth of an update's cost).
-  if (step->P.llt().info() != Eigen::Success) *status = Status::kNotPositiveDefinite;
+  // Cholesky factorisation, about a fifth of an update's cost).
+  if (!PositiveDefinite(step->P)) *status = Status::kNotPositiveDefinite;
   return report;
 }
 

@@ -183,7 +183,7 @@ inline constexpr ParameterInfo kInfo[kSize] = {
 // Generated functions and their operation counts after CSE.
 inline constexpr FunctionInfo kFunctions[] = {
     {"Predict", "ins_ekf/predict.h", 875, 226, true},
-    {"PropagateCovariance", "ins_ekf/propagate_covariance.h", 3535, 171, true},
+    {"PropagateCovariance", "ins_ekf/propagate_covariance.h", 2131, 209, true},
     {"GnssPosition", "ins_ekf/gnss_position.h", 0, 0, true},
     {"GnssVelocity", "ins_ekf/gnss_velocity.h", 0, 0, true},
     {"BaroAltitude", "ins_ekf/baro_altitude.h", 2, 0, true},

@@ -16,7 +16,8 @@ template Eigen::Matrix<double, 16, 16> PropagateCovariance<double>(
     const Eigen::Matrix<double, 256, 1>& F,
     const Eigen::Matrix<double, 208, 1>& G,
     const Eigen::Matrix<double, 256, 1>& P,
-    const Eigen::Matrix<double, 13, 1>& q);
+    const Eigen::Matrix<double, 13, 1>& q,
+    const double& dt);
 
 }  // namespace ins_ekf
 }  // namespace gen

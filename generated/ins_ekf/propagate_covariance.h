@@ -16,761 +16,574 @@ namespace gen {
 namespace ins_ekf {
 
 /**
- * Error-state covariance after a prediction step, F P F^T + G diag(q) G^T, with
- * the sparsity and the constant entries of Predict's F and G (valid for those only).
+ * Error-state covariance after a prediction step of dt, F P F^T + G diag(q) G^T,
+ * with the sparsity and the constant entries of Predict's F and G and their position
+ * rows formed from the velocity rows (valid for those only).
  *
  * Arguments:
- *   F: (256x1) Predict's F, column-major (structural non-zeros read)
- *   G: (208x1) Predict's G, column-major (structural non-zeros read)
+ *   F: (256x1) Predict's F, column-major (structural non-zeros of the velocity and later rows read)
+ *   G: (208x1) Predict's G, column-major (structural non-zeros of the velocity and later rows read)
  *   P: (256x1) covariance before the step, column-major (upper triangle read)
  *   q: (13x1) variances of the process noise over the step
  *     [gyro_noise_x, gyro_noise_y, gyro_noise_z, accel_noise_x, accel_noise_y, accel_noise_z,
  *      gyro_bias_walk_x, gyro_bias_walk_y, gyro_bias_walk_z, accel_bias_walk_x, accel_bias_walk_y,
  *      accel_bias_walk_z, baro_bias_walk]
+ *   dt: scalar, step [s]
  * Returns:
  *   P_next: (16x16) covariance after the step (symmetric)
  *
- * Total ops after CSE: 3535 (P_next 3535).
+ * Total ops after CSE: 2131 (P_next 2131).
  */
 template <typename Scalar>
 Eigen::Matrix<Scalar, 16, 16> PropagateCovariance(const Eigen::Matrix<Scalar, 256, 1>& F,
                                                   const Eigen::Matrix<Scalar, 208, 1>& G,
                                                   const Eigen::Matrix<Scalar, 256, 1>& P,
-                                                  const Eigen::Matrix<Scalar, 13, 1>& q) {
-  // Total ops: 3535
+                                                  const Eigen::Matrix<Scalar, 13, 1>& q,
+                                                  const Scalar& dt) {
+  // Total ops: 2131
 
-  // Intermediate terms (171)
-  const Scalar _tmp0 = F(160) * P(170) + F(176) * P(186) + F(192) * P(202) + F(208) * P(218) +
-      F(224) * P(234) + F(48) * P(163) + F(96) * P(166) + F(112) * P(167) + F(128) * P(168) +
-      F(144) * P(169) + P(160);
-  const Scalar _tmp1 = F(160) * P(186) + F(176) * P(187) + F(192) * P(203) + F(208) * P(219) +
-      F(224) * P(235) + F(48) * P(179) + F(96) * P(182) + F(112) * P(183) + F(128) * P(184) +
-      F(144) * P(185) + P(176);
-  const Scalar _tmp2 = F(160) * P(202) + F(176) * P(203) + F(192) * P(204) + F(208) * P(220) +
-      F(224) * P(236) + F(48) * P(195) + F(96) * P(198) + F(112) * P(199) + F(128) * P(200) +
-      F(144) * P(201) + P(192);
-  const Scalar _tmp3 = F(160) * P(218) + F(176) * P(219) + F(192) * P(220) + F(208) * P(221) +
-      F(224) * P(237) + F(48) * P(211) + F(96) * P(214) + F(112) * P(215) + F(128) * P(216) +
-      F(144) * P(217) + P(208);
-  const Scalar _tmp4 = F(160) * P(234) + F(176) * P(235) + F(192) * P(236) + F(208) * P(237) +
-      F(224) * P(238) + F(48) * P(227) + F(96) * P(230) + F(112) * P(231) + F(128) * P(232) +
-      F(144) * P(233) + P(224);
-  const Scalar _tmp5 = F(160) * P(169) + F(176) * P(185) + F(192) * P(201) + F(208) * P(217) +
-      F(224) * P(233) + F(48) * P(147) + F(96) * P(150) + F(112) * P(151) + F(128) * P(152) +
-      F(144) * P(153) + P(144);
-  const Scalar _tmp6 = G(0) * q(0);
-  const Scalar _tmp7 = G(16) * q(1);
-  const Scalar _tmp8 = G(32) * q(2);
-  const Scalar _tmp9 = G(48) * q(3);
-  const Scalar _tmp10 = G(64) * q(4);
-  const Scalar _tmp11 = G(80) * q(5);
-  const Scalar _tmp12 = F(161) * P(170) + F(177) * P(186) + F(193) * P(202) + F(209) * P(218) +
-      F(225) * P(234) + F(65) * P(164) + F(97) * P(166) + F(113) * P(167) + F(129) * P(168) +
-      F(145) * P(169) + P(161);
-  const Scalar _tmp13 = F(161) * P(186) + F(177) * P(187) + F(193) * P(203) + F(209) * P(219) +
-      F(225) * P(235) + F(65) * P(180) + F(97) * P(182) + F(113) * P(183) + F(129) * P(184) +
-      F(145) * P(185) + P(177);
-  const Scalar _tmp14 = F(161) * P(202) + F(177) * P(203) + F(193) * P(204) + F(209) * P(220) +
-      F(225) * P(236) + F(65) * P(196) + F(97) * P(198) + F(113) * P(199) + F(129) * P(200) +
-      F(145) * P(201) + P(193);
-  const Scalar _tmp15 = F(161) * P(218) + F(177) * P(219) + F(193) * P(220) + F(209) * P(221) +
-      F(225) * P(237) + F(65) * P(212) + F(97) * P(214) + F(113) * P(215) + F(129) * P(216) +
-      F(145) * P(217) + P(209);
-  const Scalar _tmp16 = F(161) * P(234) + F(177) * P(235) + F(193) * P(236) + F(209) * P(237) +
-      F(225) * P(238) + F(65) * P(228) + F(97) * P(230) + F(113) * P(231) + F(129) * P(232) +
-      F(145) * P(233) + P(225);
-  const Scalar _tmp17 = F(161) * P(166) + F(177) * P(182) + F(193) * P(198) + F(209) * P(214) +
-      F(225) * P(230) + F(65) * P(100) + F(97) * P(102) + F(113) * P(118) + F(129) * P(134) +
-      F(145) * P(150) + P(97);
-  const Scalar _tmp18 = F(161) * P(167) + F(177) * P(183) + F(193) * P(199) + F(209) * P(215) +
-      F(225) * P(231) + F(65) * P(116) + F(97) * P(118) + F(113) * P(119) + F(129) * P(135) +
-      F(145) * P(151) + P(113);
-  const Scalar _tmp19 = F(161) * P(168) + F(177) * P(184) + F(193) * P(200) + F(209) * P(216) +
-      F(225) * P(232) + F(65) * P(132) + F(97) * P(134) + F(113) * P(135) + F(129) * P(136) +
-      F(145) * P(152) + P(129);
-  const Scalar _tmp20 = F(161) * P(169) + F(177) * P(185) + F(193) * P(201) + F(209) * P(217) +
-      F(225) * P(233) + F(65) * P(148) + F(97) * P(150) + F(113) * P(151) + F(129) * P(152) +
-      F(145) * P(153) + P(145);
-  const Scalar _part0 =
-      F(160) * _tmp12 + F(176) * _tmp13 + F(192) * _tmp14 + F(208) * _tmp15 + F(224) * _tmp16;
-  const Scalar _part1 = _part0 +
-      F(48) *
-          (F(161) * P(163) + F(177) * P(179) + F(193) * P(195) + F(209) * P(211) + F(225) * P(227) +
-           F(65) * P(67) + F(97) * P(99) + F(113) * P(115) + F(129) * P(131) + F(145) * P(147) +
-           P(49)) +
-      F(96) * _tmp17;
-  const Scalar _part2 = _part1 + F(112) * _tmp18 + F(128) * _tmp19 + F(144) * _tmp20 +
-      F(161) * P(160) + F(177) * P(176) + F(193) * P(192) + F(209) * P(208) + F(225) * P(224) +
-      F(65) * P(64) + F(97) * P(96) + F(113) * P(112) + F(129) * P(128);
-  const Scalar _tmp21 = _part2 + F(145) * P(144) + G(1) * _tmp6 + G(17) * _tmp7 + G(33) * _tmp8 +
-      G(49) * _tmp9 + G(65) * _tmp10 + G(81) * _tmp11 + P(16);
-  const Scalar _tmp22 = F(162) * P(170) + F(178) * P(186) + F(194) * P(202) + F(210) * P(218) +
-      F(226) * P(234) + F(82) * P(165) + F(98) * P(166) + F(114) * P(167) + F(130) * P(168) +
-      F(146) * P(169) + P(162);
-  const Scalar _tmp23 = F(162) * P(186) + F(178) * P(187) + F(194) * P(203) + F(210) * P(219) +
-      F(226) * P(235) + F(82) * P(181) + F(98) * P(182) + F(114) * P(183) + F(130) * P(184) +
-      F(146) * P(185) + P(178);
-  const Scalar _tmp24 = F(162) * P(202) + F(178) * P(203) + F(194) * P(204) + F(210) * P(220) +
-      F(226) * P(236) + F(82) * P(197) + F(98) * P(198) + F(114) * P(199) + F(130) * P(200) +
-      F(146) * P(201) + P(194);
-  const Scalar _tmp25 = F(162) * P(218) + F(178) * P(219) + F(194) * P(220) + F(210) * P(221) +
-      F(226) * P(237) + F(82) * P(213) + F(98) * P(214) + F(114) * P(215) + F(130) * P(216) +
-      F(146) * P(217) + P(210);
-  const Scalar _tmp26 = F(162) * P(234) + F(178) * P(235) + F(194) * P(236) + F(210) * P(237) +
-      F(226) * P(238) + F(82) * P(229) + F(98) * P(230) + F(114) * P(231) + F(130) * P(232) +
-      F(146) * P(233) + P(226);
-  const Scalar _tmp27 = F(162) * P(166) + F(178) * P(182) + F(194) * P(198) + F(210) * P(214) +
-      F(226) * P(230) + F(82) * P(101) + F(98) * P(102) + F(114) * P(118) + F(130) * P(134) +
-      F(146) * P(150) + P(98);
-  const Scalar _tmp28 = F(162) * P(167) + F(178) * P(183) + F(194) * P(199) + F(210) * P(215) +
-      F(226) * P(231) + F(82) * P(117) + F(98) * P(118) + F(114) * P(119) + F(130) * P(135) +
-      F(146) * P(151) + P(114);
-  const Scalar _tmp29 = F(162) * P(168) + F(178) * P(184) + F(194) * P(200) + F(210) * P(216) +
-      F(226) * P(232) + F(82) * P(133) + F(98) * P(134) + F(114) * P(135) + F(130) * P(136) +
-      F(146) * P(152) + P(130);
-  const Scalar _tmp30 = F(162) * P(169) + F(178) * P(185) + F(194) * P(201) + F(210) * P(217) +
-      F(226) * P(233) + F(82) * P(149) + F(98) * P(150) + F(114) * P(151) + F(130) * P(152) +
-      F(146) * P(153) + P(146);
-  const Scalar _part3 =
-      F(160) * _tmp22 + F(176) * _tmp23 + F(192) * _tmp24 + F(208) * _tmp25 + F(224) * _tmp26;
-  const Scalar _part4 = _part3 +
-      F(48) *
-          (F(162) * P(163) + F(178) * P(179) + F(194) * P(195) + F(210) * P(211) + F(226) * P(227) +
-           F(82) * P(83) + F(98) * P(99) + F(114) * P(115) + F(130) * P(131) + F(146) * P(147) +
-           P(50)) +
-      F(96) * _tmp27;
-  const Scalar _part5 = _part4 + F(112) * _tmp28 + F(128) * _tmp29 + F(144) * _tmp30 +
-      F(162) * P(160) + F(178) * P(176) + F(194) * P(192) + F(210) * P(208) + F(226) * P(224) +
-      F(82) * P(80) + F(98) * P(96) + F(114) * P(112) + F(130) * P(128);
-  const Scalar _tmp31 = _part5 + F(146) * P(144) + G(2) * _tmp6 + G(18) * _tmp7 + G(34) * _tmp8 +
-      G(50) * _tmp9 + G(66) * _tmp10 + G(82) * _tmp11 + P(32);
-  const Scalar _tmp32 = F(163) * P(170) + F(179) * P(186) + F(195) * P(202) + F(211) * P(218) +
-      F(227) * P(234) + F(99) * P(166) + F(115) * P(167) + F(131) * P(168) + F(147) * P(169) +
-      P(163);
-  const Scalar _tmp33 = F(163) * P(186) + F(179) * P(187) + F(195) * P(203) + F(211) * P(219) +
-      F(227) * P(235) + F(99) * P(182) + F(115) * P(183) + F(131) * P(184) + F(147) * P(185) +
-      P(179);
-  const Scalar _tmp34 = F(163) * P(202) + F(179) * P(203) + F(195) * P(204) + F(211) * P(220) +
-      F(227) * P(236) + F(99) * P(198) + F(115) * P(199) + F(131) * P(200) + F(147) * P(201) +
-      P(195);
-  const Scalar _tmp35 = F(163) * P(218) + F(179) * P(219) + F(195) * P(220) + F(211) * P(221) +
-      F(227) * P(237) + F(99) * P(214) + F(115) * P(215) + F(131) * P(216) + F(147) * P(217) +
-      P(211);
-  const Scalar _tmp36 = F(163) * P(234) + F(179) * P(235) + F(195) * P(236) + F(211) * P(237) +
-      F(227) * P(238) + F(99) * P(230) + F(115) * P(231) + F(131) * P(232) + F(147) * P(233) +
-      P(227);
-  const Scalar _tmp37 = F(163) * P(163) + F(179) * P(179) + F(195) * P(195) + F(211) * P(211) +
-      F(227) * P(227) + F(99) * P(99) + F(115) * P(115) + F(131) * P(131) + F(147) * P(147) + P(51);
-  const Scalar _tmp38 = F(163) * P(166) + F(179) * P(182) + F(195) * P(198) + F(211) * P(214) +
-      F(227) * P(230) + F(99) * P(102) + F(115) * P(118) + F(131) * P(134) + F(147) * P(150) +
-      P(99);
-  const Scalar _tmp39 = F(163) * P(167) + F(179) * P(183) + F(195) * P(199) + F(211) * P(215) +
-      F(227) * P(231) + F(99) * P(118) + F(115) * P(119) + F(131) * P(135) + F(147) * P(151) +
-      P(115);
-  const Scalar _tmp40 = F(163) * P(168) + F(179) * P(184) + F(195) * P(200) + F(211) * P(216) +
-      F(227) * P(232) + F(99) * P(134) + F(115) * P(135) + F(131) * P(136) + F(147) * P(152) +
-      P(131);
-  const Scalar _tmp41 = F(163) * P(169) + F(179) * P(185) + F(195) * P(201) + F(211) * P(217) +
-      F(227) * P(233) + F(99) * P(150) + F(115) * P(151) + F(131) * P(152) + F(147) * P(153) +
-      P(147);
-  const Scalar _part6 = F(160) * _tmp32 + F(176) * _tmp33 + F(192) * _tmp34 + F(208) * _tmp35 +
-      F(224) * _tmp36 + F(48) * _tmp37 + F(96) * _tmp38 + F(112) * _tmp39 + F(128) * _tmp40 +
-      F(144) * _tmp41 + F(163) * P(160) + F(179) * P(176) + F(195) * P(192);
-  const Scalar _tmp42 = _part6 + F(211) * P(208) + F(227) * P(224) + F(99) * P(96) +
-      F(115) * P(112) + F(131) * P(128) + F(147) * P(144) + G(3) * _tmp6 + G(19) * _tmp7 +
-      G(35) * _tmp8 + G(51) * _tmp9 + G(67) * _tmp10 + G(83) * _tmp11 + P(48);
-  const Scalar _tmp43 = F(164) * P(170) + F(180) * P(186) + F(196) * P(202) + F(212) * P(218) +
-      F(228) * P(234) + F(100) * P(166) + F(116) * P(167) + F(132) * P(168) + F(148) * P(169) +
-      P(164);
-  const Scalar _tmp44 = F(164) * P(186) + F(180) * P(187) + F(196) * P(203) + F(212) * P(219) +
-      F(228) * P(235) + F(100) * P(182) + F(116) * P(183) + F(132) * P(184) + F(148) * P(185) +
-      P(180);
-  const Scalar _tmp45 = F(164) * P(202) + F(180) * P(203) + F(196) * P(204) + F(212) * P(220) +
-      F(228) * P(236) + F(100) * P(198) + F(116) * P(199) + F(132) * P(200) + F(148) * P(201) +
-      P(196);
-  const Scalar _tmp46 = F(164) * P(218) + F(180) * P(219) + F(196) * P(220) + F(212) * P(221) +
-      F(228) * P(237) + F(100) * P(214) + F(116) * P(215) + F(132) * P(216) + F(148) * P(217) +
-      P(212);
-  const Scalar _tmp47 = F(164) * P(234) + F(180) * P(235) + F(196) * P(236) + F(212) * P(237) +
-      F(228) * P(238) + F(100) * P(230) + F(116) * P(231) + F(132) * P(232) + F(148) * P(233) +
-      P(228);
-  const Scalar _tmp48 = F(164) * P(163) + F(180) * P(179) + F(196) * P(195) + F(212) * P(211) +
-      F(228) * P(227) + F(100) * P(99) + F(116) * P(115) + F(132) * P(131) + F(148) * P(147) +
-      P(67);
-  const Scalar _tmp49 = F(164) * P(166) + F(180) * P(182) + F(196) * P(198) + F(212) * P(214) +
-      F(228) * P(230) + F(100) * P(102) + F(116) * P(118) + F(132) * P(134) + F(148) * P(150) +
-      P(100);
-  const Scalar _tmp50 = F(164) * P(167) + F(180) * P(183) + F(196) * P(199) + F(212) * P(215) +
-      F(228) * P(231) + F(100) * P(118) + F(116) * P(119) + F(132) * P(135) + F(148) * P(151) +
-      P(116);
-  const Scalar _tmp51 = F(164) * P(168) + F(180) * P(184) + F(196) * P(200) + F(212) * P(216) +
-      F(228) * P(232) + F(100) * P(134) + F(116) * P(135) + F(132) * P(136) + F(148) * P(152) +
-      P(132);
-  const Scalar _tmp52 = F(164) * P(169) + F(180) * P(185) + F(196) * P(201) + F(212) * P(217) +
-      F(228) * P(233) + F(100) * P(150) + F(116) * P(151) + F(132) * P(152) + F(148) * P(153) +
-      P(148);
-  const Scalar _part7 = F(160) * _tmp43 + F(176) * _tmp44 + F(192) * _tmp45 + F(208) * _tmp46 +
-      F(224) * _tmp47 + F(48) * _tmp48 + F(96) * _tmp49 + F(112) * _tmp50 + F(128) * _tmp51 +
-      F(144) * _tmp52 + F(164) * P(160) + F(180) * P(176) + F(196) * P(192);
-  const Scalar _tmp53 = _part7 + F(212) * P(208) + F(228) * P(224) + F(100) * P(96) +
-      F(116) * P(112) + F(132) * P(128) + F(148) * P(144) + G(4) * _tmp6 + G(20) * _tmp7 +
-      G(36) * _tmp8 + G(52) * _tmp9 + G(68) * _tmp10 + G(84) * _tmp11 + P(64);
-  const Scalar _tmp54 = F(165) * P(170) + F(181) * P(186) + F(197) * P(202) + F(213) * P(218) +
-      F(229) * P(234) + F(101) * P(166) + F(117) * P(167) + F(133) * P(168) + F(149) * P(169) +
-      P(165);
-  const Scalar _tmp55 = F(165) * P(186) + F(181) * P(187) + F(197) * P(203) + F(213) * P(219) +
-      F(229) * P(235) + F(101) * P(182) + F(117) * P(183) + F(133) * P(184) + F(149) * P(185) +
-      P(181);
-  const Scalar _tmp56 = F(165) * P(202) + F(181) * P(203) + F(197) * P(204) + F(213) * P(220) +
-      F(229) * P(236) + F(101) * P(198) + F(117) * P(199) + F(133) * P(200) + F(149) * P(201) +
-      P(197);
-  const Scalar _tmp57 = F(165) * P(218) + F(181) * P(219) + F(197) * P(220) + F(213) * P(221) +
-      F(229) * P(237) + F(101) * P(214) + F(117) * P(215) + F(133) * P(216) + F(149) * P(217) +
-      P(213);
-  const Scalar _tmp58 = F(165) * P(234) + F(181) * P(235) + F(197) * P(236) + F(213) * P(237) +
-      F(229) * P(238) + F(101) * P(230) + F(117) * P(231) + F(133) * P(232) + F(149) * P(233) +
-      P(229);
-  const Scalar _tmp59 = F(165) * P(163) + F(181) * P(179) + F(197) * P(195) + F(213) * P(211) +
-      F(229) * P(227) + F(101) * P(99) + F(117) * P(115) + F(133) * P(131) + F(149) * P(147) +
-      P(83);
-  const Scalar _tmp60 = F(165) * P(166) + F(181) * P(182) + F(197) * P(198) + F(213) * P(214) +
-      F(229) * P(230) + F(101) * P(102) + F(117) * P(118) + F(133) * P(134) + F(149) * P(150) +
-      P(101);
-  const Scalar _tmp61 = F(165) * P(167) + F(181) * P(183) + F(197) * P(199) + F(213) * P(215) +
-      F(229) * P(231) + F(101) * P(118) + F(117) * P(119) + F(133) * P(135) + F(149) * P(151) +
-      P(117);
-  const Scalar _tmp62 = F(165) * P(168) + F(181) * P(184) + F(197) * P(200) + F(213) * P(216) +
-      F(229) * P(232) + F(101) * P(134) + F(117) * P(135) + F(133) * P(136) + F(149) * P(152) +
-      P(133);
-  const Scalar _tmp63 = F(165) * P(169) + F(181) * P(185) + F(197) * P(201) + F(213) * P(217) +
-      F(229) * P(233) + F(101) * P(150) + F(117) * P(151) + F(133) * P(152) + F(149) * P(153) +
-      P(149);
-  const Scalar _part8 = F(160) * _tmp54 + F(176) * _tmp55 + F(192) * _tmp56 + F(208) * _tmp57 +
-      F(224) * _tmp58 + F(48) * _tmp59 + F(96) * _tmp60 + F(112) * _tmp61 + F(128) * _tmp62 +
-      F(144) * _tmp63 + F(165) * P(160) + F(181) * P(176) + F(197) * P(192);
-  const Scalar _tmp64 = _part8 + F(213) * P(208) + F(229) * P(224) + F(101) * P(96) +
-      F(117) * P(112) + F(133) * P(128) + F(149) * P(144) + G(5) * _tmp6 + G(21) * _tmp7 +
-      G(37) * _tmp8 + G(53) * _tmp9 + G(69) * _tmp10 + G(85) * _tmp11 + P(80);
-  const Scalar _tmp65 = F(166) * P(170) + F(182) * P(186) + F(102) * P(166) + F(118) * P(167) +
+  // Intermediate terms (209)
+  const Scalar _tmp0 = (Scalar(1) / Scalar(2)) * dt;
+  const Scalar _tmp1 = (G(3) * G(3)) * q(0) + (G(19) * G(19)) * q(1) + (G(35) * G(35)) * q(2) +
+      (G(51) * G(51)) * q(3) + (G(67) * G(67)) * q(4) + (G(83) * G(83)) * q(5);
+  const Scalar _tmp2 = (Scalar(1) / Scalar(4)) * (dt * dt);
+  const Scalar _tmp3 = F(163) * P(163) + F(179) * P(179) + F(195) * P(195) + F(211) * P(211) +
+      F(227) * P(227) + F(99) * P(99) + F(115) * P(115) + F(131) * P(131) + F(147) * P(147);
+  const Scalar _tmp4 = P(48) + P(51) * dt + _tmp0 * _tmp3;
+  const Scalar _tmp5 = F(163) * P(170) + F(179) * P(186) + F(195) * P(202) + F(211) * P(218) +
+      F(227) * P(234) + F(99) * P(166) + F(115) * P(167) + F(131) * P(168) + F(147) * P(169);
+  const Scalar _tmp6 = P(160) + P(163) * dt + _tmp0 * _tmp5;
+  const Scalar _tmp7 = F(163) * P(186) + F(179) * P(187) + F(195) * P(203) + F(211) * P(219) +
+      F(227) * P(235) + F(99) * P(182) + F(115) * P(183) + F(131) * P(184) + F(147) * P(185);
+  const Scalar _tmp8 = P(176) + P(179) * dt + _tmp0 * _tmp7;
+  const Scalar _tmp9 = F(163) * P(202) + F(179) * P(203) + F(195) * P(204) + F(211) * P(220) +
+      F(227) * P(236) + F(99) * P(198) + F(115) * P(199) + F(131) * P(200) + F(147) * P(201);
+  const Scalar _tmp10 = P(192) + P(195) * dt + _tmp0 * _tmp9;
+  const Scalar _tmp11 = F(163) * P(218) + F(179) * P(219) + F(195) * P(220) + F(211) * P(221) +
+      F(227) * P(237) + F(99) * P(214) + F(115) * P(215) + F(131) * P(216) + F(147) * P(217);
+  const Scalar _tmp12 = P(208) + P(211) * dt + _tmp0 * _tmp11;
+  const Scalar _tmp13 = F(163) * P(234) + F(179) * P(235) + F(195) * P(236) + F(211) * P(237) +
+      F(227) * P(238) + F(99) * P(230) + F(115) * P(231) + F(131) * P(232) + F(147) * P(233);
+  const Scalar _tmp14 = P(224) + P(227) * dt + _tmp0 * _tmp13;
+  const Scalar _tmp15 = F(163) * P(166) + F(179) * P(182) + F(195) * P(198) + F(211) * P(214) +
+      F(227) * P(230) + F(99) * P(102) + F(115) * P(118) + F(131) * P(134) + F(147) * P(150);
+  const Scalar _tmp16 = P(96) + P(99) * dt + _tmp0 * _tmp15;
+  const Scalar _tmp17 = F(163) * P(167) + F(179) * P(183) + F(195) * P(199) + F(211) * P(215) +
+      F(227) * P(231) + F(99) * P(118) + F(115) * P(119) + F(131) * P(135) + F(147) * P(151);
+  const Scalar _tmp18 = P(112) + P(115) * dt + _tmp0 * _tmp17;
+  const Scalar _tmp19 = F(163) * P(168) + F(179) * P(184) + F(195) * P(200) + F(211) * P(216) +
+      F(227) * P(232) + F(99) * P(134) + F(115) * P(135) + F(131) * P(136) + F(147) * P(152);
+  const Scalar _tmp20 = P(128) + P(131) * dt + _tmp0 * _tmp19;
+  const Scalar _tmp21 = F(163) * P(169) + F(179) * P(185) + F(195) * P(201) + F(211) * P(217) +
+      F(227) * P(233) + F(99) * P(150) + F(115) * P(151) + F(131) * P(152) + F(147) * P(153);
+  const Scalar _tmp22 = P(144) + P(147) * dt + _tmp0 * _tmp21;
+  const Scalar _tmp23 = F(163) * _tmp6 + F(179) * _tmp8 + F(195) * _tmp10 + F(211) * _tmp12 +
+      F(227) * _tmp14 + F(99) * _tmp16 + F(115) * _tmp18 + F(131) * _tmp20 + F(147) * _tmp22;
+  const Scalar _tmp24 = G(3) * q(0);
+  const Scalar _tmp25 = G(19) * q(1);
+  const Scalar _tmp26 = G(35) * q(2);
+  const Scalar _tmp27 = G(51) * q(3);
+  const Scalar _tmp28 = G(67) * q(4);
+  const Scalar _tmp29 = G(83) * q(5);
+  const Scalar _tmp30 = G(4) * _tmp24 + G(20) * _tmp25 + G(36) * _tmp26 + G(52) * _tmp27 +
+      G(68) * _tmp28 + G(84) * _tmp29;
+  const Scalar _tmp31 = P(67) * dt;
+  const Scalar _tmp32 = F(163) * P(164) + F(179) * P(180) + F(195) * P(196) + F(211) * P(212) +
+      F(227) * P(228) + F(99) * P(100) + F(115) * P(116) + F(131) * P(132) + F(147) * P(148);
+  const Scalar _tmp33 = P(64) + _tmp0 * _tmp32 + _tmp31;
+  const Scalar _tmp34 = F(164) * _tmp6 + F(180) * _tmp8 + F(196) * _tmp10 + F(212) * _tmp12 +
+      F(228) * _tmp14 + F(100) * _tmp16 + F(116) * _tmp18 + F(132) * _tmp20 + F(148) * _tmp22;
+  const Scalar _part0 = P(16) + P(49) * dt + _tmp0 * _tmp34 +
+      _tmp0 *
+          (F(163) * P(161) + F(179) * P(177) + F(195) * P(193) + F(211) * P(209) + F(227) * P(225) +
+           F(99) * P(97) + F(115) * P(113) + F(131) * P(129) + F(147) * P(145)) +
+      _tmp2 * _tmp30;
+  const Scalar _tmp35 = _part0 + _tmp33 * dt;
+  const Scalar _tmp36 = G(5) * _tmp24 + G(21) * _tmp25 + G(37) * _tmp26 + G(53) * _tmp27 +
+      G(69) * _tmp28 + G(85) * _tmp29;
+  const Scalar _tmp37 = P(83) * dt;
+  const Scalar _tmp38 = F(163) * P(165) + F(179) * P(181) + F(195) * P(197) + F(211) * P(213) +
+      F(227) * P(229) + F(99) * P(101) + F(115) * P(117) + F(131) * P(133) + F(147) * P(149);
+  const Scalar _tmp39 = P(80) + _tmp0 * _tmp38 + _tmp37;
+  const Scalar _tmp40 = F(165) * _tmp6 + F(181) * _tmp8 + F(197) * _tmp10 + F(213) * _tmp12 +
+      F(229) * _tmp14 + F(101) * _tmp16 + F(117) * _tmp18 + F(133) * _tmp20 + F(149) * _tmp22;
+  const Scalar _part1 = P(32) + P(50) * dt + _tmp0 * _tmp40 +
+      _tmp0 *
+          (F(163) * P(162) + F(179) * P(178) + F(195) * P(194) + F(211) * P(210) + F(227) * P(226) +
+           F(99) * P(98) + F(115) * P(114) + F(131) * P(130) + F(147) * P(146)) +
+      _tmp2 * _tmp36;
+  const Scalar _tmp41 = _part1 + _tmp39 * dt;
+  const Scalar _tmp42 = _tmp0 * _tmp1 + _tmp23 + _tmp4;
+  const Scalar _tmp43 = _tmp0 * _tmp30;
+  const Scalar _tmp44 = _tmp33 + _tmp34 + _tmp43;
+  const Scalar _tmp45 = _tmp0 * _tmp36;
+  const Scalar _tmp46 = _tmp39 + _tmp40 + _tmp45;
+  const Scalar _tmp47 = G(6) * _tmp24 + G(22) * _tmp25 + G(38) * _tmp26;
+  const Scalar _tmp48 = F(166) * _tmp6 + F(182) * _tmp8 + F(102) * _tmp16 + F(118) * _tmp18 +
+      F(134) * _tmp20 + F(150) * _tmp22 + _tmp0 * _tmp47;
+  const Scalar _tmp49 = G(7) * _tmp24 + G(23) * _tmp25 + G(39) * _tmp26;
+  const Scalar _tmp50 = F(167) * _tmp6 + F(183) * _tmp8 + F(103) * _tmp16 + F(119) * _tmp18 +
+      F(135) * _tmp20 + F(151) * _tmp22 + _tmp0 * _tmp49;
+  const Scalar _tmp51 = G(8) * _tmp24 + G(24) * _tmp25 + G(40) * _tmp26;
+  const Scalar _tmp52 = F(168) * _tmp6 + F(184) * _tmp8 + F(104) * _tmp16 + F(120) * _tmp18 +
+      F(136) * _tmp20 + F(152) * _tmp22 + _tmp0 * _tmp51;
+  const Scalar _tmp53 = F(163) * P(250) + F(179) * P(251) + F(195) * P(252) + F(211) * P(253) +
+      F(227) * P(254) + F(99) * P(246) + F(115) * P(247) + F(131) * P(248) + F(147) * P(249);
+  const Scalar _tmp54 = P(240) + P(243) * dt + _tmp0 * _tmp53;
+  const Scalar _tmp55 = (G(4) * G(4)) * q(0) + (G(20) * G(20)) * q(1) + (G(36) * G(36)) * q(2) +
+      (G(52) * G(52)) * q(3) + (G(68) * G(68)) * q(4) + (G(84) * G(84)) * q(5);
+  const Scalar _tmp56 = F(164) * P(164) + F(180) * P(180) + F(196) * P(196) + F(212) * P(212) +
+      F(228) * P(228) + F(100) * P(100) + F(116) * P(116) + F(132) * P(132) + F(148) * P(148);
+  const Scalar _tmp57 = P(65) + P(68) * dt + _tmp0 * _tmp56;
+  const Scalar _tmp58 = F(164) * P(170) + F(180) * P(186) + F(196) * P(202) + F(212) * P(218) +
+      F(228) * P(234) + F(100) * P(166) + F(116) * P(167) + F(132) * P(168) + F(148) * P(169);
+  const Scalar _tmp59 = P(161) + P(164) * dt + _tmp0 * _tmp58;
+  const Scalar _tmp60 = F(164) * P(186) + F(180) * P(187) + F(196) * P(203) + F(212) * P(219) +
+      F(228) * P(235) + F(100) * P(182) + F(116) * P(183) + F(132) * P(184) + F(148) * P(185);
+  const Scalar _tmp61 = P(177) + P(180) * dt + _tmp0 * _tmp60;
+  const Scalar _tmp62 = F(164) * P(202) + F(180) * P(203) + F(196) * P(204) + F(212) * P(220) +
+      F(228) * P(236) + F(100) * P(198) + F(116) * P(199) + F(132) * P(200) + F(148) * P(201);
+  const Scalar _tmp63 = P(193) + P(196) * dt + _tmp0 * _tmp62;
+  const Scalar _tmp64 = F(164) * P(218) + F(180) * P(219) + F(196) * P(220) + F(212) * P(221) +
+      F(228) * P(237) + F(100) * P(214) + F(116) * P(215) + F(132) * P(216) + F(148) * P(217);
+  const Scalar _tmp65 = P(209) + P(212) * dt + _tmp0 * _tmp64;
+  const Scalar _tmp66 = F(164) * P(234) + F(180) * P(235) + F(196) * P(236) + F(212) * P(237) +
+      F(228) * P(238) + F(100) * P(230) + F(116) * P(231) + F(132) * P(232) + F(148) * P(233);
+  const Scalar _tmp67 = P(225) + P(228) * dt + _tmp0 * _tmp66;
+  const Scalar _tmp68 = F(164) * P(166) + F(180) * P(182) + F(196) * P(198) + F(212) * P(214) +
+      F(228) * P(230) + F(100) * P(102) + F(116) * P(118) + F(132) * P(134) + F(148) * P(150);
+  const Scalar _tmp69 = P(97) + P(100) * dt + _tmp0 * _tmp68;
+  const Scalar _tmp70 = F(164) * P(167) + F(180) * P(183) + F(196) * P(199) + F(212) * P(215) +
+      F(228) * P(231) + F(100) * P(118) + F(116) * P(119) + F(132) * P(135) + F(148) * P(151);
+  const Scalar _tmp71 = P(113) + P(116) * dt + _tmp0 * _tmp70;
+  const Scalar _tmp72 = F(164) * P(168) + F(180) * P(184) + F(196) * P(200) + F(212) * P(216) +
+      F(228) * P(232) + F(100) * P(134) + F(116) * P(135) + F(132) * P(136) + F(148) * P(152);
+  const Scalar _tmp73 = P(129) + P(132) * dt + _tmp0 * _tmp72;
+  const Scalar _tmp74 = F(164) * P(169) + F(180) * P(185) + F(196) * P(201) + F(212) * P(217) +
+      F(228) * P(233) + F(100) * P(150) + F(116) * P(151) + F(132) * P(152) + F(148) * P(153);
+  const Scalar _tmp75 = P(145) + P(148) * dt + _tmp0 * _tmp74;
+  const Scalar _tmp76 = F(164) * _tmp59 + F(180) * _tmp61 + F(196) * _tmp63 + F(212) * _tmp65 +
+      F(228) * _tmp67 + F(100) * _tmp69 + F(116) * _tmp71 + F(132) * _tmp73 + F(148) * _tmp75;
+  const Scalar _tmp77 = G(4) * q(0);
+  const Scalar _tmp78 = G(20) * q(1);
+  const Scalar _tmp79 = G(36) * q(2);
+  const Scalar _tmp80 = G(52) * G(53) * q(3) + G(68) * G(69) * q(4) + G(84) * G(85) * q(5) +
+      G(5) * _tmp77 + G(21) * _tmp78 + G(37) * _tmp79;
+  const Scalar _tmp81 = P(84) * dt;
+  const Scalar _tmp82 = F(164) * P(165) + F(180) * P(181) + F(196) * P(197) + F(212) * P(213) +
+      F(228) * P(229) + F(100) * P(101) + F(116) * P(117) + F(132) * P(133) + F(148) * P(149);
+  const Scalar _tmp83 = P(81) + _tmp0 * _tmp82 + _tmp81;
+  const Scalar _tmp84 = F(165) * _tmp59 + F(181) * _tmp61 + F(197) * _tmp63 + F(213) * _tmp65 +
+      F(229) * _tmp67 + F(101) * _tmp69 + F(117) * _tmp71 + F(133) * _tmp73 + F(149) * _tmp75;
+  const Scalar _part2 = P(33) + P(66) * dt + _tmp0 * _tmp84 +
+      _tmp0 *
+          (F(164) * P(162) + F(180) * P(178) + F(196) * P(194) + F(212) * P(210) + F(228) * P(226) +
+           F(100) * P(98) + F(116) * P(114) + F(132) * P(130) + F(148) * P(146)) +
+      _tmp2 * _tmp80;
+  const Scalar _tmp85 = _part2 + _tmp83 * dt;
+  const Scalar _part3 = F(163) * _tmp59 + F(179) * _tmp61 + F(195) * _tmp63 + F(211) * _tmp65 +
+      F(227) * _tmp67 + F(99) * _tmp69 + F(115) * _tmp71 + F(131) * _tmp73 + F(147) * _tmp75 +
+      P(49);
+  const Scalar _tmp86 = _part3 +
+      _tmp0 *
+          (F(164) * P(163) + F(180) * P(179) + F(196) * P(195) + F(212) * P(211) + F(228) * P(227) +
+           F(100) * P(99) + F(116) * P(115) + F(132) * P(131) + F(148) * P(147)) +
+      _tmp31 + _tmp43;
+  const Scalar _tmp87 = _tmp0 * _tmp55 + _tmp57 + _tmp76;
+  const Scalar _tmp88 = _tmp0 * _tmp80;
+  const Scalar _tmp89 = _tmp83 + _tmp84 + _tmp88;
+  const Scalar _tmp90 = G(6) * _tmp77 + G(22) * _tmp78 + G(38) * _tmp79;
+  const Scalar _tmp91 = F(166) * _tmp59 + F(182) * _tmp61 + F(102) * _tmp69 + F(118) * _tmp71 +
+      F(134) * _tmp73 + F(150) * _tmp75 + _tmp0 * _tmp90;
+  const Scalar _tmp92 = G(7) * _tmp77 + G(23) * _tmp78 + G(39) * _tmp79;
+  const Scalar _tmp93 = F(167) * _tmp59 + F(183) * _tmp61 + F(103) * _tmp69 + F(119) * _tmp71 +
+      F(135) * _tmp73 + F(151) * _tmp75 + _tmp0 * _tmp92;
+  const Scalar _tmp94 = G(8) * _tmp77 + G(24) * _tmp78 + G(40) * _tmp79;
+  const Scalar _tmp95 = F(168) * _tmp59 + F(184) * _tmp61 + F(104) * _tmp69 + F(120) * _tmp71 +
+      F(136) * _tmp73 + F(152) * _tmp75 + _tmp0 * _tmp94;
+  const Scalar _tmp96 = F(164) * P(250) + F(180) * P(251) + F(196) * P(252) + F(212) * P(253) +
+      F(228) * P(254) + F(100) * P(246) + F(116) * P(247) + F(132) * P(248) + F(148) * P(249);
+  const Scalar _tmp97 = P(241) + P(244) * dt + _tmp0 * _tmp96;
+  const Scalar _tmp98 = (G(5) * G(5)) * q(0) + (G(21) * G(21)) * q(1) + (G(37) * G(37)) * q(2) +
+      (G(53) * G(53)) * q(3) + (G(69) * G(69)) * q(4) + (G(85) * G(85)) * q(5);
+  const Scalar _tmp99 = F(165) * P(165) + F(181) * P(181) + F(197) * P(197) + F(213) * P(213) +
+      F(229) * P(229) + F(101) * P(101) + F(117) * P(117) + F(133) * P(133) + F(149) * P(149);
+  const Scalar _tmp100 = P(82) + P(85) * dt + _tmp0 * _tmp99;
+  const Scalar _tmp101 = F(165) * P(170) + F(181) * P(186) + F(197) * P(202) + F(213) * P(218) +
+      F(229) * P(234) + F(101) * P(166) + F(117) * P(167) + F(133) * P(168) + F(149) * P(169);
+  const Scalar _tmp102 = P(162) + P(165) * dt + _tmp0 * _tmp101;
+  const Scalar _tmp103 = F(165) * P(186) + F(181) * P(187) + F(197) * P(203) + F(213) * P(219) +
+      F(229) * P(235) + F(101) * P(182) + F(117) * P(183) + F(133) * P(184) + F(149) * P(185);
+  const Scalar _tmp104 = P(178) + P(181) * dt + _tmp0 * _tmp103;
+  const Scalar _tmp105 = F(165) * P(202) + F(181) * P(203) + F(197) * P(204) + F(213) * P(220) +
+      F(229) * P(236) + F(101) * P(198) + F(117) * P(199) + F(133) * P(200) + F(149) * P(201);
+  const Scalar _tmp106 = P(194) + P(197) * dt + _tmp0 * _tmp105;
+  const Scalar _tmp107 = F(165) * P(218) + F(181) * P(219) + F(197) * P(220) + F(213) * P(221) +
+      F(229) * P(237) + F(101) * P(214) + F(117) * P(215) + F(133) * P(216) + F(149) * P(217);
+  const Scalar _tmp108 = P(210) + P(213) * dt + _tmp0 * _tmp107;
+  const Scalar _tmp109 = F(165) * P(234) + F(181) * P(235) + F(197) * P(236) + F(213) * P(237) +
+      F(229) * P(238) + F(101) * P(230) + F(117) * P(231) + F(133) * P(232) + F(149) * P(233);
+  const Scalar _tmp110 = P(226) + P(229) * dt + _tmp0 * _tmp109;
+  const Scalar _tmp111 = F(165) * P(166) + F(181) * P(182) + F(197) * P(198) + F(213) * P(214) +
+      F(229) * P(230) + F(101) * P(102) + F(117) * P(118) + F(133) * P(134) + F(149) * P(150);
+  const Scalar _tmp112 = P(98) + P(101) * dt + _tmp0 * _tmp111;
+  const Scalar _tmp113 = F(165) * P(167) + F(181) * P(183) + F(197) * P(199) + F(213) * P(215) +
+      F(229) * P(231) + F(101) * P(118) + F(117) * P(119) + F(133) * P(135) + F(149) * P(151);
+  const Scalar _tmp114 = P(114) + P(117) * dt + _tmp0 * _tmp113;
+  const Scalar _tmp115 = F(165) * P(168) + F(181) * P(184) + F(197) * P(200) + F(213) * P(216) +
+      F(229) * P(232) + F(101) * P(134) + F(117) * P(135) + F(133) * P(136) + F(149) * P(152);
+  const Scalar _tmp116 = P(130) + P(133) * dt + _tmp0 * _tmp115;
+  const Scalar _tmp117 = F(165) * P(169) + F(181) * P(185) + F(197) * P(201) + F(213) * P(217) +
+      F(229) * P(233) + F(101) * P(150) + F(117) * P(151) + F(133) * P(152) + F(149) * P(153);
+  const Scalar _tmp118 = P(146) + P(149) * dt + _tmp0 * _tmp117;
+  const Scalar _tmp119 = F(165) * _tmp102 + F(181) * _tmp104 + F(197) * _tmp106 + F(213) * _tmp108 +
+      F(229) * _tmp110 + F(101) * _tmp112 + F(117) * _tmp114 + F(133) * _tmp116 + F(149) * _tmp118;
+  const Scalar _part4 = F(163) * _tmp102 + F(179) * _tmp104 + F(195) * _tmp106 + F(211) * _tmp108 +
+      F(227) * _tmp110 + F(99) * _tmp112 + F(115) * _tmp114 + F(131) * _tmp116 + F(147) * _tmp118 +
+      P(50);
+  const Scalar _tmp120 = _part4 +
+      _tmp0 *
+          (F(165) * P(163) + F(181) * P(179) + F(197) * P(195) + F(213) * P(211) + F(229) * P(227) +
+           F(101) * P(99) + F(117) * P(115) + F(133) * P(131) + F(149) * P(147)) +
+      _tmp37 + _tmp45;
+  const Scalar _part5 = F(164) * _tmp102 + F(180) * _tmp104 + F(196) * _tmp106 + F(212) * _tmp108 +
+      F(228) * _tmp110 + F(100) * _tmp112 + F(116) * _tmp114 + F(132) * _tmp116 + F(148) * _tmp118 +
+      P(66);
+  const Scalar _tmp121 = _part5 +
+      _tmp0 *
+          (F(165) * P(164) + F(181) * P(180) + F(197) * P(196) + F(213) * P(212) + F(229) * P(228) +
+           F(101) * P(100) + F(117) * P(116) + F(133) * P(132) + F(149) * P(148)) +
+      _tmp81 + _tmp88;
+  const Scalar _tmp122 = _tmp0 * _tmp98 + _tmp100 + _tmp119;
+  const Scalar _tmp123 = G(5) * q(0);
+  const Scalar _tmp124 = G(21) * q(1);
+  const Scalar _tmp125 = G(37) * q(2);
+  const Scalar _tmp126 = G(6) * _tmp123 + G(22) * _tmp124 + G(38) * _tmp125;
+  const Scalar _tmp127 = F(166) * _tmp102 + F(182) * _tmp104 + F(102) * _tmp112 + F(118) * _tmp114 +
+      F(134) * _tmp116 + F(150) * _tmp118 + _tmp0 * _tmp126;
+  const Scalar _tmp128 = G(7) * _tmp123 + G(23) * _tmp124 + G(39) * _tmp125;
+  const Scalar _tmp129 = F(167) * _tmp102 + F(183) * _tmp104 + F(103) * _tmp112 + F(119) * _tmp114 +
+      F(135) * _tmp116 + F(151) * _tmp118 + _tmp0 * _tmp128;
+  const Scalar _tmp130 = G(8) * _tmp123 + G(24) * _tmp124 + G(40) * _tmp125;
+  const Scalar _tmp131 = F(168) * _tmp102 + F(184) * _tmp104 + F(104) * _tmp112 + F(120) * _tmp114 +
+      F(136) * _tmp116 + F(152) * _tmp118 + _tmp0 * _tmp130;
+  const Scalar _tmp132 = F(165) * P(250) + F(181) * P(251) + F(197) * P(252) + F(213) * P(253) +
+      F(229) * P(254) + F(101) * P(246) + F(117) * P(247) + F(133) * P(248) + F(149) * P(249);
+  const Scalar _tmp133 = P(242) + P(245) * dt + _tmp0 * _tmp132;
+  const Scalar _tmp134 = P(163) + _tmp5;
+  const Scalar _tmp135 = P(179) + _tmp7;
+  const Scalar _tmp136 = P(195) + _tmp9;
+  const Scalar _tmp137 = P(211) + _tmp11;
+  const Scalar _tmp138 = P(227) + _tmp13;
+  const Scalar _tmp139 = P(99) + _tmp15;
+  const Scalar _tmp140 = P(115) + _tmp17;
+  const Scalar _tmp141 = P(131) + _tmp19;
+  const Scalar _tmp142 = P(147) + _tmp21;
+  const Scalar _tmp143 = F(164) * _tmp134 + F(180) * _tmp135 + F(196) * _tmp136 + F(212) * _tmp137 +
+      F(228) * _tmp138 + F(100) * _tmp139 + F(116) * _tmp140 + F(132) * _tmp141 + F(148) * _tmp142 +
+      P(67) + _tmp30 + _tmp32;
+  const Scalar _tmp144 = F(165) * _tmp134 + F(181) * _tmp135 + F(197) * _tmp136 + F(213) * _tmp137 +
+      F(229) * _tmp138 + F(101) * _tmp139 + F(117) * _tmp140 + F(133) * _tmp141 + F(149) * _tmp142 +
+      P(83) + _tmp36 + _tmp38;
+  const Scalar _tmp145 = F(166) * _tmp134 + F(182) * _tmp135 + F(102) * _tmp139 + F(118) * _tmp140 +
+      F(134) * _tmp141 + F(150) * _tmp142 + _tmp47;
+  const Scalar _tmp146 = F(167) * _tmp134 + F(183) * _tmp135 + F(103) * _tmp139 + F(119) * _tmp140 +
+      F(135) * _tmp141 + F(151) * _tmp142 + _tmp49;
+  const Scalar _tmp147 = F(168) * _tmp134 + F(184) * _tmp135 + F(104) * _tmp139 + F(120) * _tmp140 +
+      F(136) * _tmp141 + F(152) * _tmp142 + _tmp51;
+  const Scalar _tmp148 = P(243) + _tmp53;
+  const Scalar _tmp149 = P(164) + _tmp58;
+  const Scalar _tmp150 = P(180) + _tmp60;
+  const Scalar _tmp151 = P(196) + _tmp62;
+  const Scalar _tmp152 = P(212) + _tmp64;
+  const Scalar _tmp153 = P(228) + _tmp66;
+  const Scalar _tmp154 = P(100) + _tmp68;
+  const Scalar _tmp155 = P(116) + _tmp70;
+  const Scalar _tmp156 = P(132) + _tmp72;
+  const Scalar _tmp157 = P(148) + _tmp74;
+  const Scalar _tmp158 = F(165) * _tmp149 + F(181) * _tmp150 + F(197) * _tmp151 + F(213) * _tmp152 +
+      F(229) * _tmp153 + F(101) * _tmp154 + F(117) * _tmp155 + F(133) * _tmp156 + F(149) * _tmp157 +
+      P(84) + _tmp80 + _tmp82;
+  const Scalar _tmp159 = F(166) * _tmp149 + F(182) * _tmp150 + F(102) * _tmp154 + F(118) * _tmp155 +
+      F(134) * _tmp156 + F(150) * _tmp157 + _tmp90;
+  const Scalar _tmp160 = F(167) * _tmp149 + F(183) * _tmp150 + F(103) * _tmp154 + F(119) * _tmp155 +
+      F(135) * _tmp156 + F(151) * _tmp157 + _tmp92;
+  const Scalar _tmp161 = F(168) * _tmp149 + F(184) * _tmp150 + F(104) * _tmp154 + F(120) * _tmp155 +
+      F(136) * _tmp156 + F(152) * _tmp157 + _tmp94;
+  const Scalar _tmp162 = P(244) + _tmp96;
+  const Scalar _tmp163 = P(165) + _tmp101;
+  const Scalar _tmp164 = P(181) + _tmp103;
+  const Scalar _tmp165 = P(197) + _tmp105;
+  const Scalar _tmp166 = P(213) + _tmp107;
+  const Scalar _tmp167 = P(229) + _tmp109;
+  const Scalar _tmp168 = P(101) + _tmp111;
+  const Scalar _tmp169 = P(117) + _tmp113;
+  const Scalar _tmp170 = P(133) + _tmp115;
+  const Scalar _tmp171 = P(149) + _tmp117;
+  const Scalar _tmp172 = F(166) * _tmp163 + F(182) * _tmp164 + F(102) * _tmp168 + F(118) * _tmp169 +
+      F(134) * _tmp170 + F(150) * _tmp171 + _tmp126;
+  const Scalar _tmp173 = F(167) * _tmp163 + F(183) * _tmp164 + F(103) * _tmp168 + F(119) * _tmp169 +
+      F(135) * _tmp170 + F(151) * _tmp171 + _tmp128;
+  const Scalar _tmp174 = F(168) * _tmp163 + F(184) * _tmp164 + F(104) * _tmp168 + F(120) * _tmp169 +
+      F(136) * _tmp170 + F(152) * _tmp171 + _tmp130;
+  const Scalar _tmp175 = P(245) + _tmp132;
+  const Scalar _tmp176 = F(166) * P(170) + F(182) * P(186) + F(102) * P(166) + F(118) * P(167) +
       F(134) * P(168) + F(150) * P(169);
-  const Scalar _tmp66 = F(166) * P(186) + F(182) * P(187) + F(102) * P(182) + F(118) * P(183) +
+  const Scalar _tmp177 = F(166) * P(186) + F(182) * P(187) + F(102) * P(182) + F(118) * P(183) +
       F(134) * P(184) + F(150) * P(185);
-  const Scalar _tmp67 = F(166) * P(202) + F(182) * P(203) + F(102) * P(198) + F(118) * P(199) +
-      F(134) * P(200) + F(150) * P(201);
-  const Scalar _tmp68 = F(166) * P(218) + F(182) * P(219) + F(102) * P(214) + F(118) * P(215) +
-      F(134) * P(216) + F(150) * P(217);
-  const Scalar _tmp69 = F(166) * P(234) + F(182) * P(235) + F(102) * P(230) + F(118) * P(231) +
-      F(134) * P(232) + F(150) * P(233);
-  const Scalar _tmp70 = F(166) * P(163) + F(182) * P(179) + F(102) * P(99) + F(118) * P(115) +
-      F(134) * P(131) + F(150) * P(147);
-  const Scalar _tmp71 = F(166) * P(166) + F(182) * P(182) + F(102) * P(102) + F(118) * P(118) +
+  const Scalar _tmp178 = F(166) * P(166) + F(182) * P(182) + F(102) * P(102) + F(118) * P(118) +
       F(134) * P(134) + F(150) * P(150);
-  const Scalar _tmp72 = F(166) * P(167) + F(182) * P(183) + F(102) * P(118) + F(118) * P(119) +
+  const Scalar _tmp179 = F(166) * P(167) + F(182) * P(183) + F(102) * P(118) + F(118) * P(119) +
       F(134) * P(135) + F(150) * P(151);
-  const Scalar _tmp73 = F(166) * P(168) + F(182) * P(184) + F(102) * P(134) + F(118) * P(135) +
+  const Scalar _tmp180 = F(166) * P(168) + F(182) * P(184) + F(102) * P(134) + F(118) * P(135) +
       F(134) * P(136) + F(150) * P(152);
-  const Scalar _tmp74 = F(166) * P(169) + F(182) * P(185) + F(102) * P(150) + F(118) * P(151) +
+  const Scalar _tmp181 = F(166) * P(169) + F(182) * P(185) + F(102) * P(150) + F(118) * P(151) +
       F(134) * P(152) + F(150) * P(153);
-  const Scalar _part9 = F(160) * _tmp65 + F(176) * _tmp66 + F(192) * _tmp67 + F(208) * _tmp68 +
-      F(224) * _tmp69 + F(48) * _tmp70 + F(96) * _tmp71 + F(112) * _tmp72 + F(128) * _tmp73 +
-      F(144) * _tmp74 + F(166) * P(160) + F(182) * P(176) + F(102) * P(96);
-  const Scalar _tmp75 = _part9 + F(118) * P(112) + F(134) * P(128) + F(150) * P(144) +
-      G(6) * _tmp6 + G(22) * _tmp7 + G(38) * _tmp8;
-  const Scalar _tmp76 = F(167) * P(170) + F(183) * P(186) + F(103) * P(166) + F(119) * P(167) +
-      F(135) * P(168) + F(151) * P(169);
-  const Scalar _tmp77 = F(167) * P(186) + F(183) * P(187) + F(103) * P(182) + F(119) * P(183) +
-      F(135) * P(184) + F(151) * P(185);
-  const Scalar _tmp78 = F(167) * P(202) + F(183) * P(203) + F(103) * P(198) + F(119) * P(199) +
-      F(135) * P(200) + F(151) * P(201);
-  const Scalar _tmp79 = F(167) * P(218) + F(183) * P(219) + F(103) * P(214) + F(119) * P(215) +
-      F(135) * P(216) + F(151) * P(217);
-  const Scalar _tmp80 = F(167) * P(234) + F(183) * P(235) + F(103) * P(230) + F(119) * P(231) +
-      F(135) * P(232) + F(151) * P(233);
-  const Scalar _tmp81 = F(167) * P(163) + F(183) * P(179) + F(103) * P(99) + F(119) * P(115) +
-      F(135) * P(131) + F(151) * P(147);
-  const Scalar _tmp82 = F(167) * P(166) + F(183) * P(182) + F(103) * P(102) + F(119) * P(118) +
-      F(135) * P(134) + F(151) * P(150);
-  const Scalar _tmp83 = F(167) * P(167) + F(183) * P(183) + F(103) * P(118) + F(119) * P(119) +
-      F(135) * P(135) + F(151) * P(151);
-  const Scalar _tmp84 = F(167) * P(168) + F(183) * P(184) + F(103) * P(134) + F(119) * P(135) +
-      F(135) * P(136) + F(151) * P(152);
-  const Scalar _tmp85 = F(167) * P(169) + F(183) * P(185) + F(103) * P(150) + F(119) * P(151) +
-      F(135) * P(152) + F(151) * P(153);
-  const Scalar _part10 = F(160) * _tmp76 + F(176) * _tmp77 + F(192) * _tmp78 + F(208) * _tmp79 +
-      F(224) * _tmp80 + F(48) * _tmp81 + F(96) * _tmp82 + F(112) * _tmp83 + F(128) * _tmp84 +
-      F(144) * _tmp85 + F(167) * P(160) + F(183) * P(176) + F(103) * P(96);
-  const Scalar _tmp86 = _part10 + F(119) * P(112) + F(135) * P(128) + F(151) * P(144) +
-      G(7) * _tmp6 + G(23) * _tmp7 + G(39) * _tmp8;
-  const Scalar _tmp87 = F(168) * P(170) + F(184) * P(186) + F(104) * P(166) + F(120) * P(167) +
-      F(136) * P(168) + F(152) * P(169);
-  const Scalar _tmp88 = F(168) * P(186) + F(184) * P(187) + F(104) * P(182) + F(120) * P(183) +
-      F(136) * P(184) + F(152) * P(185);
-  const Scalar _tmp89 = F(168) * P(202) + F(184) * P(203) + F(104) * P(198) + F(120) * P(199) +
-      F(136) * P(200) + F(152) * P(201);
-  const Scalar _tmp90 = F(168) * P(218) + F(184) * P(219) + F(104) * P(214) + F(120) * P(215) +
-      F(136) * P(216) + F(152) * P(217);
-  const Scalar _tmp91 = F(168) * P(234) + F(184) * P(235) + F(104) * P(230) + F(120) * P(231) +
-      F(136) * P(232) + F(152) * P(233);
-  const Scalar _tmp92 = F(168) * P(163) + F(184) * P(179) + F(104) * P(99) + F(120) * P(115) +
-      F(136) * P(131) + F(152) * P(147);
-  const Scalar _tmp93 = F(168) * P(166) + F(184) * P(182) + F(104) * P(102) + F(120) * P(118) +
-      F(136) * P(134) + F(152) * P(150);
-  const Scalar _tmp94 = F(168) * P(167) + F(184) * P(183) + F(104) * P(118) + F(120) * P(119) +
-      F(136) * P(135) + F(152) * P(151);
-  const Scalar _tmp95 = F(168) * P(168) + F(184) * P(184) + F(104) * P(134) + F(120) * P(135) +
-      F(136) * P(136) + F(152) * P(152);
-  const Scalar _tmp96 = F(168) * P(169) + F(184) * P(185) + F(104) * P(150) + F(120) * P(151) +
-      F(136) * P(152) + F(152) * P(153);
-  const Scalar _part11 = F(160) * _tmp87 + F(176) * _tmp88 + F(192) * _tmp89 + F(208) * _tmp90 +
-      F(224) * _tmp91 + F(48) * _tmp92 + F(96) * _tmp93 + F(112) * _tmp94 + F(128) * _tmp95 +
-      F(144) * _tmp96 + F(168) * P(160) + F(184) * P(176) + F(104) * P(96);
-  const Scalar _tmp97 = _part11 + F(120) * P(112) + F(136) * P(128) + F(152) * P(144) +
-      G(8) * _tmp6 + G(24) * _tmp7 + G(40) * _tmp8;
-  const Scalar _tmp98 = F(160) * P(250) + F(176) * P(251) + F(192) * P(252) + F(208) * P(253) +
-      F(224) * P(254) + F(48) * P(243) + F(96) * P(246) + F(112) * P(247) + F(128) * P(248) +
-      F(144) * P(249) + P(240);
-  const Scalar _tmp99 = G(1) * q(0);
-  const Scalar _tmp100 = G(17) * q(1);
-  const Scalar _tmp101 = G(33) * q(2);
-  const Scalar _tmp102 = G(49) * q(3);
-  const Scalar _tmp103 = G(65) * q(4);
-  const Scalar _tmp104 = G(81) * q(5);
-  const Scalar _part12 =
-      F(161) * _tmp22 + F(177) * _tmp23 + F(193) * _tmp24 + F(209) * _tmp25 + F(225) * _tmp26;
-  const Scalar _part13 = _part12 +
-      F(65) *
-          (F(162) * P(164) + F(178) * P(180) + F(194) * P(196) + F(210) * P(212) + F(226) * P(228) +
-           F(82) * P(84) + F(98) * P(100) + F(114) * P(116) + F(130) * P(132) + F(146) * P(148) +
-           P(66)) +
-      F(97) * _tmp27;
-  const Scalar _part14 = _part13 + F(113) * _tmp28 + F(129) * _tmp29 + F(145) * _tmp30 +
-      F(162) * P(161) + F(178) * P(177) + F(194) * P(193) + F(210) * P(209) + F(226) * P(225) +
-      F(82) * P(81) + F(98) * P(97) + F(114) * P(113) + F(130) * P(129);
-  const Scalar _tmp105 = _part14 + F(146) * P(145) + G(2) * _tmp99 + G(18) * _tmp100 +
-      G(34) * _tmp101 + G(50) * _tmp102 + G(66) * _tmp103 + G(82) * _tmp104 + P(33);
-  const Scalar _part15 =
-      F(161) * _tmp32 + F(177) * _tmp33 + F(193) * _tmp34 + F(209) * _tmp35 + F(225) * _tmp36;
-  const Scalar _part16 = _part15 +
-      F(65) *
-          (F(163) * P(164) + F(179) * P(180) + F(195) * P(196) + F(211) * P(212) + F(227) * P(228) +
-           F(99) * P(100) + F(115) * P(116) + F(131) * P(132) + F(147) * P(148) + P(67)) +
-      F(97) * _tmp38 + F(113) * _tmp39;
-  const Scalar _part17 = _part16 + F(129) * _tmp40 + F(145) * _tmp41 + F(163) * P(161) +
-      F(179) * P(177) + F(195) * P(193) + F(211) * P(209) + F(227) * P(225) + F(99) * P(97) +
-      F(115) * P(113) + F(131) * P(129) + F(147) * P(145) + G(3) * _tmp99;
-  const Scalar _tmp106 = _part17 + G(19) * _tmp100 + G(35) * _tmp101 + G(51) * _tmp102 +
-      G(67) * _tmp103 + G(83) * _tmp104 + P(49);
-  const Scalar _tmp107 = F(164) * P(164) + F(180) * P(180) + F(196) * P(196) + F(212) * P(212) +
-      F(228) * P(228) + F(100) * P(100) + F(116) * P(116) + F(132) * P(132) + F(148) * P(148) +
-      P(68);
-  const Scalar _part18 = F(161) * _tmp43 + F(177) * _tmp44 + F(193) * _tmp45 + F(209) * _tmp46 +
-      F(225) * _tmp47 + F(65) * _tmp107 + F(97) * _tmp49 + F(113) * _tmp50 + F(129) * _tmp51 +
-      F(145) * _tmp52 + F(164) * P(161) + F(180) * P(177);
-  const Scalar _part19 = _part18 + F(196) * P(193) + F(212) * P(209) + F(228) * P(225) +
-      F(100) * P(97) + F(116) * P(113) + F(132) * P(129) + F(148) * P(145) + G(4) * _tmp99 +
-      G(20) * _tmp100 + G(36) * _tmp101 + G(52) * _tmp102 + G(68) * _tmp103;
-  const Scalar _tmp108 = _part19 + G(84) * _tmp104 + P(65);
-  const Scalar _tmp109 = F(165) * P(164) + F(181) * P(180) + F(197) * P(196) + F(213) * P(212) +
-      F(229) * P(228) + F(101) * P(100) + F(117) * P(116) + F(133) * P(132) + F(149) * P(148) +
-      P(84);
-  const Scalar _part20 = F(161) * _tmp54 + F(177) * _tmp55 + F(193) * _tmp56 + F(209) * _tmp57 +
-      F(225) * _tmp58 + F(65) * _tmp109 + F(97) * _tmp60 + F(113) * _tmp61 + F(129) * _tmp62 +
-      F(145) * _tmp63 + F(165) * P(161) + F(181) * P(177);
-  const Scalar _part21 = _part20 + F(197) * P(193) + F(213) * P(209) + F(229) * P(225) +
-      F(101) * P(97) + F(117) * P(113) + F(133) * P(129) + F(149) * P(145) + G(5) * _tmp99 +
-      G(21) * _tmp100 + G(37) * _tmp101 + G(53) * _tmp102 + G(69) * _tmp103;
-  const Scalar _tmp110 = _part21 + G(85) * _tmp104 + P(81);
-  const Scalar _tmp111 = F(166) * P(164) + F(182) * P(180) + F(102) * P(100) + F(118) * P(116) +
-      F(134) * P(132) + F(150) * P(148);
-  const Scalar _part22 = F(161) * _tmp65 + F(177) * _tmp66 + F(193) * _tmp67 + F(209) * _tmp68 +
-      F(225) * _tmp69 + F(65) * _tmp111 + F(97) * _tmp71 + F(113) * _tmp72 + F(129) * _tmp73 +
-      F(145) * _tmp74 + F(166) * P(161) + F(182) * P(177) + F(102) * P(97);
-  const Scalar _tmp112 = _part22 + F(118) * P(113) + F(134) * P(129) + F(150) * P(145) +
-      G(6) * _tmp99 + G(22) * _tmp100 + G(38) * _tmp101;
-  const Scalar _tmp113 = F(167) * P(164) + F(183) * P(180) + F(103) * P(100) + F(119) * P(116) +
-      F(135) * P(132) + F(151) * P(148);
-  const Scalar _part23 = F(161) * _tmp76 + F(177) * _tmp77 + F(193) * _tmp78 + F(209) * _tmp79 +
-      F(225) * _tmp80 + F(65) * _tmp113 + F(97) * _tmp82 + F(113) * _tmp83 + F(129) * _tmp84 +
-      F(145) * _tmp85 + F(167) * P(161) + F(183) * P(177) + F(103) * P(97);
-  const Scalar _tmp114 = _part23 + F(119) * P(113) + F(135) * P(129) + F(151) * P(145) +
-      G(7) * _tmp99 + G(23) * _tmp100 + G(39) * _tmp101;
-  const Scalar _tmp115 = F(168) * P(164) + F(184) * P(180) + F(104) * P(100) + F(120) * P(116) +
-      F(136) * P(132) + F(152) * P(148);
-  const Scalar _part24 = F(161) * _tmp87 + F(177) * _tmp88 + F(193) * _tmp89 + F(209) * _tmp90 +
-      F(225) * _tmp91 + F(65) * _tmp115 + F(97) * _tmp93 + F(113) * _tmp94 + F(129) * _tmp95 +
-      F(145) * _tmp96 + F(168) * P(161) + F(184) * P(177) + F(104) * P(97);
-  const Scalar _tmp116 = _part24 + F(120) * P(113) + F(136) * P(129) + F(152) * P(145) +
-      G(8) * _tmp99 + G(24) * _tmp100 + G(40) * _tmp101;
-  const Scalar _tmp117 = F(161) * P(250) + F(177) * P(251) + F(193) * P(252) + F(209) * P(253) +
-      F(225) * P(254) + F(65) * P(244) + F(97) * P(246) + F(113) * P(247) + F(129) * P(248) +
-      F(145) * P(249) + P(241);
-  const Scalar _tmp118 = G(2) * q(0);
-  const Scalar _tmp119 = G(18) * q(1);
-  const Scalar _tmp120 = G(34) * q(2);
-  const Scalar _tmp121 = G(50) * q(3);
-  const Scalar _tmp122 = G(66) * q(4);
-  const Scalar _tmp123 = G(82) * q(5);
-  const Scalar _part25 =
-      F(162) * _tmp32 + F(178) * _tmp33 + F(194) * _tmp34 + F(210) * _tmp35 + F(226) * _tmp36;
-  const Scalar _part26 = _part25 +
-      F(82) *
-          (F(163) * P(165) + F(179) * P(181) + F(195) * P(197) + F(211) * P(213) + F(227) * P(229) +
-           F(99) * P(101) + F(115) * P(117) + F(131) * P(133) + F(147) * P(149) + P(83)) +
-      F(98) * _tmp38 + F(114) * _tmp39;
-  const Scalar _part27 = _part26 + F(130) * _tmp40 + F(146) * _tmp41 + F(163) * P(162) +
-      F(179) * P(178) + F(195) * P(194) + F(211) * P(210) + F(227) * P(226) + F(99) * P(98) +
-      F(115) * P(114) + F(131) * P(130) + F(147) * P(146) + G(3) * _tmp118;
-  const Scalar _tmp124 = _part27 + G(19) * _tmp119 + G(35) * _tmp120 + G(51) * _tmp121 +
-      G(67) * _tmp122 + G(83) * _tmp123 + P(50);
-  const Scalar _part28 =
-      F(162) * _tmp43 + F(178) * _tmp44 + F(194) * _tmp45 + F(210) * _tmp46 + F(226) * _tmp47;
-  const Scalar _part29 = _part28 +
-      F(82) *
-          (F(164) * P(165) + F(180) * P(181) + F(196) * P(197) + F(212) * P(213) + F(228) * P(229) +
-           F(100) * P(101) + F(116) * P(117) + F(132) * P(133) + F(148) * P(149) + P(84)) +
-      F(98) * _tmp49 + F(114) * _tmp50;
-  const Scalar _part30 = _part29 + F(130) * _tmp51 + F(146) * _tmp52 + F(164) * P(162) +
-      F(180) * P(178) + F(196) * P(194) + F(212) * P(210) + F(228) * P(226) + F(100) * P(98) +
-      F(116) * P(114) + F(132) * P(130) + F(148) * P(146) + G(4) * _tmp118;
-  const Scalar _tmp125 = _part30 + G(20) * _tmp119 + G(36) * _tmp120 + G(52) * _tmp121 +
-      G(68) * _tmp122 + G(84) * _tmp123 + P(66);
-  const Scalar _tmp126 = F(165) * P(165) + F(181) * P(181) + F(197) * P(197) + F(213) * P(213) +
-      F(229) * P(229) + F(101) * P(101) + F(117) * P(117) + F(133) * P(133) + F(149) * P(149) +
-      P(85);
-  const Scalar _part31 = F(162) * _tmp54 + F(178) * _tmp55 + F(194) * _tmp56 + F(210) * _tmp57 +
-      F(226) * _tmp58 + F(82) * _tmp126 + F(98) * _tmp60 + F(114) * _tmp61 + F(130) * _tmp62 +
-      F(146) * _tmp63 + F(165) * P(162) + F(181) * P(178);
-  const Scalar _part32 = _part31 + F(197) * P(194) + F(213) * P(210) + F(229) * P(226) +
-      F(101) * P(98) + F(117) * P(114) + F(133) * P(130) + F(149) * P(146) + G(5) * _tmp118 +
-      G(21) * _tmp119 + G(37) * _tmp120 + G(53) * _tmp121 + G(69) * _tmp122;
-  const Scalar _tmp127 = _part32 + G(85) * _tmp123 + P(82);
-  const Scalar _tmp128 = F(166) * P(165) + F(182) * P(181) + F(102) * P(101) + F(118) * P(117) +
-      F(134) * P(133) + F(150) * P(149);
-  const Scalar _part33 = F(162) * _tmp65 + F(178) * _tmp66 + F(194) * _tmp67 + F(210) * _tmp68 +
-      F(226) * _tmp69 + F(82) * _tmp128 + F(98) * _tmp71 + F(114) * _tmp72 + F(130) * _tmp73 +
-      F(146) * _tmp74 + F(166) * P(162) + F(182) * P(178) + F(102) * P(98);
-  const Scalar _tmp129 = _part33 + F(118) * P(114) + F(134) * P(130) + F(150) * P(146) +
-      G(6) * _tmp118 + G(22) * _tmp119 + G(38) * _tmp120;
-  const Scalar _tmp130 = F(167) * P(165) + F(183) * P(181) + F(103) * P(101) + F(119) * P(117) +
-      F(135) * P(133) + F(151) * P(149);
-  const Scalar _part34 = F(162) * _tmp76 + F(178) * _tmp77 + F(194) * _tmp78 + F(210) * _tmp79 +
-      F(226) * _tmp80 + F(82) * _tmp130 + F(98) * _tmp82 + F(114) * _tmp83 + F(130) * _tmp84 +
-      F(146) * _tmp85 + F(167) * P(162) + F(183) * P(178) + F(103) * P(98);
-  const Scalar _tmp131 = _part34 + F(119) * P(114) + F(135) * P(130) + F(151) * P(146) +
-      G(7) * _tmp118 + G(23) * _tmp119 + G(39) * _tmp120;
-  const Scalar _tmp132 = F(168) * P(165) + F(184) * P(181) + F(104) * P(101) + F(120) * P(117) +
-      F(136) * P(133) + F(152) * P(149);
-  const Scalar _part35 = F(162) * _tmp87 + F(178) * _tmp88 + F(194) * _tmp89 + F(210) * _tmp90 +
-      F(226) * _tmp91 + F(82) * _tmp132 + F(98) * _tmp93 + F(114) * _tmp94 + F(130) * _tmp95 +
-      F(146) * _tmp96 + F(168) * P(162) + F(184) * P(178) + F(104) * P(98);
-  const Scalar _tmp133 = _part35 + F(120) * P(114) + F(136) * P(130) + F(152) * P(146) +
-      G(8) * _tmp118 + G(24) * _tmp119 + G(40) * _tmp120;
-  const Scalar _tmp134 = F(162) * P(250) + F(178) * P(251) + F(194) * P(252) + F(210) * P(253) +
-      F(226) * P(254) + F(82) * P(245) + F(98) * P(246) + F(114) * P(247) + F(130) * P(248) +
-      F(146) * P(249) + P(242);
-  const Scalar _tmp135 = G(3) * q(0);
-  const Scalar _tmp136 = G(19) * q(1);
-  const Scalar _tmp137 = G(35) * q(2);
-  const Scalar _tmp138 = G(51) * q(3);
-  const Scalar _tmp139 = G(67) * q(4);
-  const Scalar _tmp140 = G(83) * q(5);
-  const Scalar _part36 = F(163) * _tmp43 + F(179) * _tmp44 + F(195) * _tmp45 + F(211) * _tmp46 +
-      F(227) * _tmp47 + F(99) * _tmp49 + F(115) * _tmp50 + F(131) * _tmp51 + F(147) * _tmp52 +
-      G(4) * _tmp135 + G(20) * _tmp136 + G(36) * _tmp137 + G(52) * _tmp138;
-  const Scalar _tmp141 = _part36 + G(68) * _tmp139 + G(84) * _tmp140 + _tmp48;
-  const Scalar _part37 = F(163) * _tmp54 + F(179) * _tmp55 + F(195) * _tmp56 + F(211) * _tmp57 +
-      F(227) * _tmp58 + F(99) * _tmp60 + F(115) * _tmp61 + F(131) * _tmp62 + F(147) * _tmp63 +
-      G(5) * _tmp135 + G(21) * _tmp136 + G(37) * _tmp137 + G(53) * _tmp138;
-  const Scalar _tmp142 = _part37 + G(69) * _tmp139 + G(85) * _tmp140 + _tmp59;
-  const Scalar _tmp143 = F(163) * _tmp65 + F(179) * _tmp66 + F(195) * _tmp67 + F(211) * _tmp68 +
-      F(227) * _tmp69 + F(99) * _tmp71 + F(115) * _tmp72 + F(131) * _tmp73 + F(147) * _tmp74 +
-      G(6) * _tmp135 + G(22) * _tmp136 + G(38) * _tmp137 + _tmp70;
-  const Scalar _tmp144 = F(163) * _tmp76 + F(179) * _tmp77 + F(195) * _tmp78 + F(211) * _tmp79 +
-      F(227) * _tmp80 + F(99) * _tmp82 + F(115) * _tmp83 + F(131) * _tmp84 + F(147) * _tmp85 +
-      G(7) * _tmp135 + G(23) * _tmp136 + G(39) * _tmp137 + _tmp81;
-  const Scalar _tmp145 = F(163) * _tmp87 + F(179) * _tmp88 + F(195) * _tmp89 + F(211) * _tmp90 +
-      F(227) * _tmp91 + F(99) * _tmp93 + F(115) * _tmp94 + F(131) * _tmp95 + F(147) * _tmp96 +
-      G(8) * _tmp135 + G(24) * _tmp136 + G(40) * _tmp137 + _tmp92;
-  const Scalar _tmp146 = F(163) * P(250) + F(179) * P(251) + F(195) * P(252) + F(211) * P(253) +
-      F(227) * P(254) + F(99) * P(246) + F(115) * P(247) + F(131) * P(248) + F(147) * P(249) +
-      P(243);
-  const Scalar _tmp147 = G(4) * q(0);
-  const Scalar _tmp148 = G(20) * q(1);
-  const Scalar _tmp149 = G(36) * q(2);
-  const Scalar _part38 = F(164) * _tmp54 + F(180) * _tmp55 + F(196) * _tmp56 + F(212) * _tmp57 +
-      F(228) * _tmp58 + F(100) * _tmp60 + F(116) * _tmp61 + F(132) * _tmp62 + F(148) * _tmp63 +
-      G(52) * G(53) * q(3) + G(68) * G(69) * q(4) + G(84) * G(85) * q(5);
-  const Scalar _tmp150 = _part38 + G(5) * _tmp147 + G(21) * _tmp148 + G(37) * _tmp149 + _tmp109;
-  const Scalar _tmp151 = F(164) * _tmp65 + F(180) * _tmp66 + F(196) * _tmp67 + F(212) * _tmp68 +
-      F(228) * _tmp69 + F(100) * _tmp71 + F(116) * _tmp72 + F(132) * _tmp73 + F(148) * _tmp74 +
-      G(6) * _tmp147 + G(22) * _tmp148 + G(38) * _tmp149 + _tmp111;
-  const Scalar _tmp152 = F(164) * _tmp76 + F(180) * _tmp77 + F(196) * _tmp78 + F(212) * _tmp79 +
-      F(228) * _tmp80 + F(100) * _tmp82 + F(116) * _tmp83 + F(132) * _tmp84 + F(148) * _tmp85 +
-      G(7) * _tmp147 + G(23) * _tmp148 + G(39) * _tmp149 + _tmp113;
-  const Scalar _tmp153 = F(164) * _tmp87 + F(180) * _tmp88 + F(196) * _tmp89 + F(212) * _tmp90 +
-      F(228) * _tmp91 + F(100) * _tmp93 + F(116) * _tmp94 + F(132) * _tmp95 + F(148) * _tmp96 +
-      G(8) * _tmp147 + G(24) * _tmp148 + G(40) * _tmp149 + _tmp115;
-  const Scalar _tmp154 = F(164) * P(250) + F(180) * P(251) + F(196) * P(252) + F(212) * P(253) +
-      F(228) * P(254) + F(100) * P(246) + F(116) * P(247) + F(132) * P(248) + F(148) * P(249) +
-      P(244);
-  const Scalar _tmp155 = G(5) * q(0);
-  const Scalar _tmp156 = G(21) * q(1);
-  const Scalar _tmp157 = G(37) * q(2);
-  const Scalar _tmp158 = F(165) * _tmp65 + F(181) * _tmp66 + F(197) * _tmp67 + F(213) * _tmp68 +
-      F(229) * _tmp69 + F(101) * _tmp71 + F(117) * _tmp72 + F(133) * _tmp73 + F(149) * _tmp74 +
-      G(6) * _tmp155 + G(22) * _tmp156 + G(38) * _tmp157 + _tmp128;
-  const Scalar _tmp159 = F(165) * _tmp76 + F(181) * _tmp77 + F(197) * _tmp78 + F(213) * _tmp79 +
-      F(229) * _tmp80 + F(101) * _tmp82 + F(117) * _tmp83 + F(133) * _tmp84 + F(149) * _tmp85 +
-      G(7) * _tmp155 + G(23) * _tmp156 + G(39) * _tmp157 + _tmp130;
-  const Scalar _tmp160 = F(165) * _tmp87 + F(181) * _tmp88 + F(197) * _tmp89 + F(213) * _tmp90 +
-      F(229) * _tmp91 + F(101) * _tmp93 + F(117) * _tmp94 + F(133) * _tmp95 + F(149) * _tmp96 +
-      G(8) * _tmp155 + G(24) * _tmp156 + G(40) * _tmp157 + _tmp132;
-  const Scalar _tmp161 = F(165) * P(250) + F(181) * P(251) + F(197) * P(252) + F(213) * P(253) +
-      F(229) * P(254) + F(101) * P(246) + F(117) * P(247) + F(133) * P(248) + F(149) * P(249) +
-      P(245);
-  const Scalar _tmp162 = G(6) * q(0);
-  const Scalar _tmp163 = G(22) * q(1);
-  const Scalar _tmp164 = G(38) * q(2);
-  const Scalar _tmp165 = F(166) * _tmp76 + F(182) * _tmp77 + F(102) * _tmp82 + F(118) * _tmp83 +
-      F(134) * _tmp84 + F(150) * _tmp85 + G(7) * _tmp162 + G(23) * _tmp163 + G(39) * _tmp164;
-  const Scalar _tmp166 = F(166) * _tmp87 + F(182) * _tmp88 + F(102) * _tmp93 + F(118) * _tmp94 +
-      F(134) * _tmp95 + F(150) * _tmp96 + G(8) * _tmp162 + G(24) * _tmp163 + G(40) * _tmp164;
-  const Scalar _tmp167 = F(166) * P(250) + F(182) * P(251) + F(102) * P(246) + F(118) * P(247) +
+  const Scalar _tmp182 = G(6) * q(0);
+  const Scalar _tmp183 = G(22) * q(1);
+  const Scalar _tmp184 = G(38) * q(2);
+  const Scalar _tmp185 = F(167) * _tmp176 + F(183) * _tmp177 + F(103) * _tmp178 + F(119) * _tmp179 +
+      F(135) * _tmp180 + F(151) * _tmp181 + G(7) * _tmp182 + G(23) * _tmp183 + G(39) * _tmp184;
+  const Scalar _tmp186 = F(168) * _tmp176 + F(184) * _tmp177 + F(104) * _tmp178 + F(120) * _tmp179 +
+      F(136) * _tmp180 + F(152) * _tmp181 + G(8) * _tmp182 + G(24) * _tmp183 + G(40) * _tmp184;
+  const Scalar _tmp187 = F(166) * P(202) + F(182) * P(203) + F(102) * P(198) + F(118) * P(199) +
+      F(134) * P(200) + F(150) * P(201);
+  const Scalar _tmp188 = F(166) * P(218) + F(182) * P(219) + F(102) * P(214) + F(118) * P(215) +
+      F(134) * P(216) + F(150) * P(217);
+  const Scalar _tmp189 = F(166) * P(234) + F(182) * P(235) + F(102) * P(230) + F(118) * P(231) +
+      F(134) * P(232) + F(150) * P(233);
+  const Scalar _tmp190 = F(166) * P(250) + F(182) * P(251) + F(102) * P(246) + F(118) * P(247) +
       F(134) * P(248) + F(150) * P(249);
-  const Scalar _tmp168 = F(167) * _tmp87 + F(183) * _tmp88 + F(103) * _tmp93 + F(119) * _tmp94 +
-      F(135) * _tmp95 + F(151) * _tmp96 + G(7) * G(8) * q(0) + G(23) * G(24) * q(1) +
+  const Scalar _tmp191 = F(167) * P(170) + F(183) * P(186) + F(103) * P(166) + F(119) * P(167) +
+      F(135) * P(168) + F(151) * P(169);
+  const Scalar _tmp192 = F(167) * P(186) + F(183) * P(187) + F(103) * P(182) + F(119) * P(183) +
+      F(135) * P(184) + F(151) * P(185);
+  const Scalar _tmp193 = F(167) * P(166) + F(183) * P(182) + F(103) * P(102) + F(119) * P(118) +
+      F(135) * P(134) + F(151) * P(150);
+  const Scalar _tmp194 = F(167) * P(167) + F(183) * P(183) + F(103) * P(118) + F(119) * P(119) +
+      F(135) * P(135) + F(151) * P(151);
+  const Scalar _tmp195 = F(167) * P(168) + F(183) * P(184) + F(103) * P(134) + F(119) * P(135) +
+      F(135) * P(136) + F(151) * P(152);
+  const Scalar _tmp196 = F(167) * P(169) + F(183) * P(185) + F(103) * P(150) + F(119) * P(151) +
+      F(135) * P(152) + F(151) * P(153);
+  const Scalar _tmp197 = F(168) * _tmp191 + F(184) * _tmp192 + F(104) * _tmp193 + F(120) * _tmp194 +
+      F(136) * _tmp195 + F(152) * _tmp196 + G(7) * G(8) * q(0) + G(23) * G(24) * q(1) +
       G(39) * G(40) * q(2);
-  const Scalar _tmp169 = F(167) * P(250) + F(183) * P(251) + F(103) * P(246) + F(119) * P(247) +
+  const Scalar _tmp198 = F(167) * P(202) + F(183) * P(203) + F(103) * P(198) + F(119) * P(199) +
+      F(135) * P(200) + F(151) * P(201);
+  const Scalar _tmp199 = F(167) * P(218) + F(183) * P(219) + F(103) * P(214) + F(119) * P(215) +
+      F(135) * P(216) + F(151) * P(217);
+  const Scalar _tmp200 = F(167) * P(234) + F(183) * P(235) + F(103) * P(230) + F(119) * P(231) +
+      F(135) * P(232) + F(151) * P(233);
+  const Scalar _tmp201 = F(167) * P(250) + F(183) * P(251) + F(103) * P(246) + F(119) * P(247) +
       F(135) * P(248) + F(151) * P(249);
-  const Scalar _tmp170 = F(168) * P(250) + F(184) * P(251) + F(104) * P(246) + F(120) * P(247) +
+  const Scalar _tmp202 = F(168) * P(170) + F(184) * P(186) + F(104) * P(166) + F(120) * P(167) +
+      F(136) * P(168) + F(152) * P(169);
+  const Scalar _tmp203 = F(168) * P(186) + F(184) * P(187) + F(104) * P(182) + F(120) * P(183) +
+      F(136) * P(184) + F(152) * P(185);
+  const Scalar _tmp204 = F(168) * P(169) + F(184) * P(185) + F(104) * P(150) + F(120) * P(151) +
+      F(136) * P(152) + F(152) * P(153);
+  const Scalar _tmp205 = F(168) * P(202) + F(184) * P(203) + F(104) * P(198) + F(120) * P(199) +
+      F(136) * P(200) + F(152) * P(201);
+  const Scalar _tmp206 = F(168) * P(218) + F(184) * P(219) + F(104) * P(214) + F(120) * P(215) +
+      F(136) * P(216) + F(152) * P(217);
+  const Scalar _tmp207 = F(168) * P(234) + F(184) * P(235) + F(104) * P(230) + F(120) * P(231) +
+      F(136) * P(232) + F(152) * P(233);
+  const Scalar _tmp208 = F(168) * P(250) + F(184) * P(251) + F(104) * P(246) + F(120) * P(247) +
       F(136) * P(248) + F(152) * P(249);
 
   // Output terms (1)
   Eigen::Matrix<Scalar, 16, 16> _P_next;
-  const Scalar _part39 = F(160) * P(160) + F(160) * _tmp0 + F(176) * P(176) + F(176) * _tmp1 +
-      F(192) * P(192) + F(192) * _tmp2 + F(208) * P(208) + F(208) * _tmp3 + F(224) * P(224) +
-      F(224) * _tmp4 + F(48) * P(48);
-  const Scalar _part40 = _part39 +
-      F(48) *
-          (F(160) * P(163) + F(176) * P(179) + F(192) * P(195) + F(208) * P(211) + F(224) * P(227) +
-           F(48) * P(51) + F(96) * P(99) + F(112) * P(115) + F(128) * P(131) + F(144) * P(147) +
-           P(48)) +
-      F(96) * P(96);
-  const Scalar _part41 = _part40 +
-      F(96) *
-          (F(160) * P(166) + F(176) * P(182) + F(192) * P(198) + F(208) * P(214) + F(224) * P(230) +
-           F(48) * P(99) + F(96) * P(102) + F(112) * P(118) + F(128) * P(134) + F(144) * P(150) +
-           P(96)) +
-      F(112) * P(112);
-  const Scalar _part42 = _part41 +
-      F(112) *
-          (F(160) * P(167) + F(176) * P(183) + F(192) * P(199) + F(208) * P(215) + F(224) * P(231) +
-           F(48) * P(115) + F(96) * P(118) + F(112) * P(119) + F(128) * P(135) + F(144) * P(151) +
-           P(112)) +
-      F(128) * P(128);
-  const Scalar _part43 = _part42 +
-      F(128) *
-          (F(160) * P(168) + F(176) * P(184) + F(192) * P(200) + F(208) * P(216) + F(224) * P(232) +
-           F(48) * P(131) + F(96) * P(134) + F(112) * P(135) + F(128) * P(136) + F(144) * P(152) +
-           P(128)) +
-      F(144) * P(144);
-  _P_next(0, 0) = _part43 + F(144) * _tmp5 + (G(0) * G(0)) * q(0) + (G(16) * G(16)) * q(1) +
-      (G(32) * G(32)) * q(2) + (G(48) * G(48)) * q(3) + (G(64) * G(64)) * q(4) +
-      (G(80) * G(80)) * q(5) + P(0);
-  _P_next(0, 1) = _tmp21;
-  _P_next(0, 2) = _tmp31;
+  const Scalar _part6 = P(0) + P(48) * dt + _tmp0 * _tmp23 +
+      _tmp0 *
+          (F(163) * P(160) + F(179) * P(176) + F(195) * P(192) + F(211) * P(208) + F(227) * P(224) +
+           F(99) * P(96) + F(115) * P(112) + F(131) * P(128) + F(147) * P(144)) +
+      _tmp1 * _tmp2;
+  _P_next(0, 0) = _part6 + _tmp4 * dt;
+  _P_next(0, 1) = _tmp35;
+  _P_next(0, 2) = _tmp41;
   _P_next(0, 3) = _tmp42;
-  _P_next(0, 4) = _tmp53;
-  _P_next(0, 5) = _tmp64;
-  _P_next(0, 6) = _tmp75;
-  _P_next(0, 7) = _tmp86;
-  _P_next(0, 8) = _tmp97;
-  _P_next(0, 9) = _tmp5;
-  _P_next(0, 10) = _tmp0;
-  _P_next(0, 11) = _tmp1;
-  _P_next(0, 12) = _tmp2;
-  _P_next(0, 13) = _tmp3;
-  _P_next(0, 14) = _tmp4;
-  _P_next(0, 15) = _tmp98;
-  _P_next(1, 0) = _tmp21;
-  const Scalar _part44 = F(161) * P(161) + F(161) * _tmp12 + F(177) * P(177) + F(177) * _tmp13 +
-      F(193) * P(193) + F(193) * _tmp14 + F(209) * P(209) + F(209) * _tmp15 + F(225) * P(225) +
-      F(225) * _tmp16 + F(65) * P(65);
-  const Scalar _part45 = _part44 +
-      F(65) *
-          (F(161) * P(164) + F(177) * P(180) + F(193) * P(196) + F(209) * P(212) + F(225) * P(228) +
-           F(65) * P(68) + F(97) * P(100) + F(113) * P(116) + F(129) * P(132) + F(145) * P(148) +
-           P(65)) +
-      F(97) * P(97);
-  const Scalar _part46 = _part45 + F(97) * _tmp17 + F(113) * P(113) + F(113) * _tmp18 +
-      F(129) * P(129) + F(129) * _tmp19 + F(145) * P(145) + F(145) * _tmp20 + (G(1) * G(1)) * q(0) +
-      (G(17) * G(17)) * q(1) + (G(33) * G(33)) * q(2) + (G(49) * G(49)) * q(3);
-  _P_next(1, 1) = _part46 + (G(65) * G(65)) * q(4) + (G(81) * G(81)) * q(5) + P(17);
-  _P_next(1, 2) = _tmp105;
-  _P_next(1, 3) = _tmp106;
-  _P_next(1, 4) = _tmp108;
-  _P_next(1, 5) = _tmp110;
-  _P_next(1, 6) = _tmp112;
-  _P_next(1, 7) = _tmp114;
-  _P_next(1, 8) = _tmp116;
-  _P_next(1, 9) = _tmp20;
-  _P_next(1, 10) = _tmp12;
-  _P_next(1, 11) = _tmp13;
-  _P_next(1, 12) = _tmp14;
-  _P_next(1, 13) = _tmp15;
-  _P_next(1, 14) = _tmp16;
-  _P_next(1, 15) = _tmp117;
-  _P_next(2, 0) = _tmp31;
-  _P_next(2, 1) = _tmp105;
-  const Scalar _part47 = F(162) * P(162) + F(162) * _tmp22 + F(178) * P(178) + F(178) * _tmp23 +
-      F(194) * P(194) + F(194) * _tmp24 + F(210) * P(210) + F(210) * _tmp25 + F(226) * P(226) +
-      F(226) * _tmp26 + F(82) * P(82);
-  const Scalar _part48 = _part47 +
-      F(82) *
-          (F(162) * P(165) + F(178) * P(181) + F(194) * P(197) + F(210) * P(213) + F(226) * P(229) +
-           F(82) * P(85) + F(98) * P(101) + F(114) * P(117) + F(130) * P(133) + F(146) * P(149) +
-           P(82)) +
-      F(98) * P(98);
-  const Scalar _part49 = _part48 + F(98) * _tmp27 + F(114) * P(114) + F(114) * _tmp28 +
-      F(130) * P(130) + F(130) * _tmp29 + F(146) * P(146) + F(146) * _tmp30 + (G(2) * G(2)) * q(0) +
-      (G(18) * G(18)) * q(1) + (G(34) * G(34)) * q(2) + (G(50) * G(50)) * q(3);
-  _P_next(2, 2) = _part49 + (G(66) * G(66)) * q(4) + (G(82) * G(82)) * q(5) + P(34);
-  _P_next(2, 3) = _tmp124;
-  _P_next(2, 4) = _tmp125;
-  _P_next(2, 5) = _tmp127;
-  _P_next(2, 6) = _tmp129;
-  _P_next(2, 7) = _tmp131;
-  _P_next(2, 8) = _tmp133;
-  _P_next(2, 9) = _tmp30;
-  _P_next(2, 10) = _tmp22;
-  _P_next(2, 11) = _tmp23;
-  _P_next(2, 12) = _tmp24;
-  _P_next(2, 13) = _tmp25;
-  _P_next(2, 14) = _tmp26;
-  _P_next(2, 15) = _tmp134;
+  _P_next(0, 4) = _tmp44;
+  _P_next(0, 5) = _tmp46;
+  _P_next(0, 6) = _tmp48;
+  _P_next(0, 7) = _tmp50;
+  _P_next(0, 8) = _tmp52;
+  _P_next(0, 9) = _tmp22;
+  _P_next(0, 10) = _tmp6;
+  _P_next(0, 11) = _tmp8;
+  _P_next(0, 12) = _tmp10;
+  _P_next(0, 13) = _tmp12;
+  _P_next(0, 14) = _tmp14;
+  _P_next(0, 15) = _tmp54;
+  _P_next(1, 0) = _tmp35;
+  const Scalar _part7 = P(17) + P(65) * dt + _tmp0 * _tmp76 +
+      _tmp0 *
+          (F(164) * P(161) + F(180) * P(177) + F(196) * P(193) + F(212) * P(209) + F(228) * P(225) +
+           F(100) * P(97) + F(116) * P(113) + F(132) * P(129) + F(148) * P(145)) +
+      _tmp2 * _tmp55;
+  _P_next(1, 1) = _part7 + _tmp57 * dt;
+  _P_next(1, 2) = _tmp85;
+  _P_next(1, 3) = _tmp86;
+  _P_next(1, 4) = _tmp87;
+  _P_next(1, 5) = _tmp89;
+  _P_next(1, 6) = _tmp91;
+  _P_next(1, 7) = _tmp93;
+  _P_next(1, 8) = _tmp95;
+  _P_next(1, 9) = _tmp75;
+  _P_next(1, 10) = _tmp59;
+  _P_next(1, 11) = _tmp61;
+  _P_next(1, 12) = _tmp63;
+  _P_next(1, 13) = _tmp65;
+  _P_next(1, 14) = _tmp67;
+  _P_next(1, 15) = _tmp97;
+  _P_next(2, 0) = _tmp41;
+  _P_next(2, 1) = _tmp85;
+  const Scalar _part8 = P(34) + P(82) * dt + _tmp0 * _tmp119 +
+      _tmp0 *
+          (F(165) * P(162) + F(181) * P(178) + F(197) * P(194) + F(213) * P(210) + F(229) * P(226) +
+           F(101) * P(98) + F(117) * P(114) + F(133) * P(130) + F(149) * P(146)) +
+      _tmp100 * dt;
+  _P_next(2, 2) = _part8 + _tmp2 * _tmp98;
+  _P_next(2, 3) = _tmp120;
+  _P_next(2, 4) = _tmp121;
+  _P_next(2, 5) = _tmp122;
+  _P_next(2, 6) = _tmp127;
+  _P_next(2, 7) = _tmp129;
+  _P_next(2, 8) = _tmp131;
+  _P_next(2, 9) = _tmp118;
+  _P_next(2, 10) = _tmp102;
+  _P_next(2, 11) = _tmp104;
+  _P_next(2, 12) = _tmp106;
+  _P_next(2, 13) = _tmp108;
+  _P_next(2, 14) = _tmp110;
+  _P_next(2, 15) = _tmp133;
   _P_next(3, 0) = _tmp42;
-  _P_next(3, 1) = _tmp106;
-  _P_next(3, 2) = _tmp124;
-  const Scalar _part50 = F(163) * _tmp32 + F(179) * _tmp33 + F(195) * _tmp34 + F(211) * _tmp35 +
-      F(227) * _tmp36 + F(99) * _tmp38 + F(115) * _tmp39 + F(131) * _tmp40 + F(147) * _tmp41 +
-      (G(3) * G(3)) * q(0) + (G(19) * G(19)) * q(1) + (G(35) * G(35)) * q(2);
-  _P_next(3, 3) =
-      _part50 + (G(51) * G(51)) * q(3) + (G(67) * G(67)) * q(4) + (G(83) * G(83)) * q(5) + _tmp37;
-  _P_next(3, 4) = _tmp141;
-  _P_next(3, 5) = _tmp142;
-  _P_next(3, 6) = _tmp143;
-  _P_next(3, 7) = _tmp144;
-  _P_next(3, 8) = _tmp145;
-  _P_next(3, 9) = _tmp41;
-  _P_next(3, 10) = _tmp32;
-  _P_next(3, 11) = _tmp33;
-  _P_next(3, 12) = _tmp34;
-  _P_next(3, 13) = _tmp35;
-  _P_next(3, 14) = _tmp36;
-  _P_next(3, 15) = _tmp146;
-  _P_next(4, 0) = _tmp53;
-  _P_next(4, 1) = _tmp108;
-  _P_next(4, 2) = _tmp125;
-  _P_next(4, 3) = _tmp141;
-  const Scalar _part51 = F(164) * _tmp43 + F(180) * _tmp44 + F(196) * _tmp45 + F(212) * _tmp46 +
-      F(228) * _tmp47 + F(100) * _tmp49 + F(116) * _tmp50 + F(132) * _tmp51 + F(148) * _tmp52 +
-      (G(4) * G(4)) * q(0) + (G(20) * G(20)) * q(1) + (G(36) * G(36)) * q(2);
-  _P_next(4, 4) =
-      _part51 + (G(52) * G(52)) * q(3) + (G(68) * G(68)) * q(4) + (G(84) * G(84)) * q(5) + _tmp107;
-  _P_next(4, 5) = _tmp150;
-  _P_next(4, 6) = _tmp151;
-  _P_next(4, 7) = _tmp152;
-  _P_next(4, 8) = _tmp153;
-  _P_next(4, 9) = _tmp52;
-  _P_next(4, 10) = _tmp43;
-  _P_next(4, 11) = _tmp44;
-  _P_next(4, 12) = _tmp45;
-  _P_next(4, 13) = _tmp46;
-  _P_next(4, 14) = _tmp47;
-  _P_next(4, 15) = _tmp154;
-  _P_next(5, 0) = _tmp64;
-  _P_next(5, 1) = _tmp110;
-  _P_next(5, 2) = _tmp127;
-  _P_next(5, 3) = _tmp142;
-  _P_next(5, 4) = _tmp150;
-  const Scalar _part52 = F(165) * _tmp54 + F(181) * _tmp55 + F(197) * _tmp56 + F(213) * _tmp57 +
-      F(229) * _tmp58 + F(101) * _tmp60 + F(117) * _tmp61 + F(133) * _tmp62 + F(149) * _tmp63 +
-      (G(5) * G(5)) * q(0) + (G(21) * G(21)) * q(1) + (G(37) * G(37)) * q(2);
-  _P_next(5, 5) =
-      _part52 + (G(53) * G(53)) * q(3) + (G(69) * G(69)) * q(4) + (G(85) * G(85)) * q(5) + _tmp126;
-  _P_next(5, 6) = _tmp158;
-  _P_next(5, 7) = _tmp159;
-  _P_next(5, 8) = _tmp160;
-  _P_next(5, 9) = _tmp63;
-  _P_next(5, 10) = _tmp54;
-  _P_next(5, 11) = _tmp55;
-  _P_next(5, 12) = _tmp56;
-  _P_next(5, 13) = _tmp57;
-  _P_next(5, 14) = _tmp58;
-  _P_next(5, 15) = _tmp161;
-  _P_next(6, 0) = _tmp75;
-  _P_next(6, 1) = _tmp112;
-  _P_next(6, 2) = _tmp129;
-  _P_next(6, 3) = _tmp143;
-  _P_next(6, 4) = _tmp151;
-  _P_next(6, 5) = _tmp158;
-  _P_next(6, 6) = F(166) * _tmp65 + F(182) * _tmp66 + F(102) * _tmp71 + F(118) * _tmp72 +
-      F(134) * _tmp73 + F(150) * _tmp74 + (G(6) * G(6)) * q(0) + (G(22) * G(22)) * q(1) +
+  _P_next(3, 1) = _tmp86;
+  _P_next(3, 2) = _tmp120;
+  _P_next(3, 3) = F(163) * _tmp134 + F(179) * _tmp135 + F(195) * _tmp136 + F(211) * _tmp137 +
+      F(227) * _tmp138 + F(99) * _tmp139 + F(115) * _tmp140 + F(131) * _tmp141 + F(147) * _tmp142 +
+      P(51) + _tmp1 + _tmp3;
+  _P_next(3, 4) = _tmp143;
+  _P_next(3, 5) = _tmp144;
+  _P_next(3, 6) = _tmp145;
+  _P_next(3, 7) = _tmp146;
+  _P_next(3, 8) = _tmp147;
+  _P_next(3, 9) = _tmp142;
+  _P_next(3, 10) = _tmp134;
+  _P_next(3, 11) = _tmp135;
+  _P_next(3, 12) = _tmp136;
+  _P_next(3, 13) = _tmp137;
+  _P_next(3, 14) = _tmp138;
+  _P_next(3, 15) = _tmp148;
+  _P_next(4, 0) = _tmp44;
+  _P_next(4, 1) = _tmp87;
+  _P_next(4, 2) = _tmp121;
+  _P_next(4, 3) = _tmp143;
+  _P_next(4, 4) = F(164) * _tmp149 + F(180) * _tmp150 + F(196) * _tmp151 + F(212) * _tmp152 +
+      F(228) * _tmp153 + F(100) * _tmp154 + F(116) * _tmp155 + F(132) * _tmp156 + F(148) * _tmp157 +
+      P(68) + _tmp55 + _tmp56;
+  _P_next(4, 5) = _tmp158;
+  _P_next(4, 6) = _tmp159;
+  _P_next(4, 7) = _tmp160;
+  _P_next(4, 8) = _tmp161;
+  _P_next(4, 9) = _tmp157;
+  _P_next(4, 10) = _tmp149;
+  _P_next(4, 11) = _tmp150;
+  _P_next(4, 12) = _tmp151;
+  _P_next(4, 13) = _tmp152;
+  _P_next(4, 14) = _tmp153;
+  _P_next(4, 15) = _tmp162;
+  _P_next(5, 0) = _tmp46;
+  _P_next(5, 1) = _tmp89;
+  _P_next(5, 2) = _tmp122;
+  _P_next(5, 3) = _tmp144;
+  _P_next(5, 4) = _tmp158;
+  _P_next(5, 5) = F(165) * _tmp163 + F(181) * _tmp164 + F(197) * _tmp165 + F(213) * _tmp166 +
+      F(229) * _tmp167 + F(101) * _tmp168 + F(117) * _tmp169 + F(133) * _tmp170 + F(149) * _tmp171 +
+      P(85) + _tmp98 + _tmp99;
+  _P_next(5, 6) = _tmp172;
+  _P_next(5, 7) = _tmp173;
+  _P_next(5, 8) = _tmp174;
+  _P_next(5, 9) = _tmp171;
+  _P_next(5, 10) = _tmp163;
+  _P_next(5, 11) = _tmp164;
+  _P_next(5, 12) = _tmp165;
+  _P_next(5, 13) = _tmp166;
+  _P_next(5, 14) = _tmp167;
+  _P_next(5, 15) = _tmp175;
+  _P_next(6, 0) = _tmp48;
+  _P_next(6, 1) = _tmp91;
+  _P_next(6, 2) = _tmp127;
+  _P_next(6, 3) = _tmp145;
+  _P_next(6, 4) = _tmp159;
+  _P_next(6, 5) = _tmp172;
+  _P_next(6, 6) = F(166) * _tmp176 + F(182) * _tmp177 + F(102) * _tmp178 + F(118) * _tmp179 +
+      F(134) * _tmp180 + F(150) * _tmp181 + (G(6) * G(6)) * q(0) + (G(22) * G(22)) * q(1) +
       (G(38) * G(38)) * q(2);
-  _P_next(6, 7) = _tmp165;
-  _P_next(6, 8) = _tmp166;
-  _P_next(6, 9) = _tmp74;
-  _P_next(6, 10) = _tmp65;
-  _P_next(6, 11) = _tmp66;
-  _P_next(6, 12) = _tmp67;
-  _P_next(6, 13) = _tmp68;
-  _P_next(6, 14) = _tmp69;
-  _P_next(6, 15) = _tmp167;
-  _P_next(7, 0) = _tmp86;
-  _P_next(7, 1) = _tmp114;
-  _P_next(7, 2) = _tmp131;
-  _P_next(7, 3) = _tmp144;
-  _P_next(7, 4) = _tmp152;
-  _P_next(7, 5) = _tmp159;
-  _P_next(7, 6) = _tmp165;
-  _P_next(7, 7) = F(167) * _tmp76 + F(183) * _tmp77 + F(103) * _tmp82 + F(119) * _tmp83 +
-      F(135) * _tmp84 + F(151) * _tmp85 + (G(7) * G(7)) * q(0) + (G(23) * G(23)) * q(1) +
+  _P_next(6, 7) = _tmp185;
+  _P_next(6, 8) = _tmp186;
+  _P_next(6, 9) = _tmp181;
+  _P_next(6, 10) = _tmp176;
+  _P_next(6, 11) = _tmp177;
+  _P_next(6, 12) = _tmp187;
+  _P_next(6, 13) = _tmp188;
+  _P_next(6, 14) = _tmp189;
+  _P_next(6, 15) = _tmp190;
+  _P_next(7, 0) = _tmp50;
+  _P_next(7, 1) = _tmp93;
+  _P_next(7, 2) = _tmp129;
+  _P_next(7, 3) = _tmp146;
+  _P_next(7, 4) = _tmp160;
+  _P_next(7, 5) = _tmp173;
+  _P_next(7, 6) = _tmp185;
+  _P_next(7, 7) = F(167) * _tmp191 + F(183) * _tmp192 + F(103) * _tmp193 + F(119) * _tmp194 +
+      F(135) * _tmp195 + F(151) * _tmp196 + (G(7) * G(7)) * q(0) + (G(23) * G(23)) * q(1) +
       (G(39) * G(39)) * q(2);
-  _P_next(7, 8) = _tmp168;
-  _P_next(7, 9) = _tmp85;
-  _P_next(7, 10) = _tmp76;
-  _P_next(7, 11) = _tmp77;
-  _P_next(7, 12) = _tmp78;
-  _P_next(7, 13) = _tmp79;
-  _P_next(7, 14) = _tmp80;
-  _P_next(7, 15) = _tmp169;
-  _P_next(8, 0) = _tmp97;
-  _P_next(8, 1) = _tmp116;
-  _P_next(8, 2) = _tmp133;
-  _P_next(8, 3) = _tmp145;
-  _P_next(8, 4) = _tmp153;
-  _P_next(8, 5) = _tmp160;
-  _P_next(8, 6) = _tmp166;
-  _P_next(8, 7) = _tmp168;
-  _P_next(8, 8) = F(168) * _tmp87 + F(184) * _tmp88 + F(104) * _tmp93 + F(120) * _tmp94 +
-      F(136) * _tmp95 + F(152) * _tmp96 + (G(8) * G(8)) * q(0) + (G(24) * G(24)) * q(1) +
-      (G(40) * G(40)) * q(2);
-  _P_next(8, 9) = _tmp96;
-  _P_next(8, 10) = _tmp87;
-  _P_next(8, 11) = _tmp88;
-  _P_next(8, 12) = _tmp89;
-  _P_next(8, 13) = _tmp90;
-  _P_next(8, 14) = _tmp91;
-  _P_next(8, 15) = _tmp170;
-  _P_next(9, 0) = _tmp5;
-  _P_next(9, 1) = _tmp20;
-  _P_next(9, 2) = _tmp30;
-  _P_next(9, 3) = _tmp41;
-  _P_next(9, 4) = _tmp52;
-  _P_next(9, 5) = _tmp63;
-  _P_next(9, 6) = _tmp74;
-  _P_next(9, 7) = _tmp85;
-  _P_next(9, 8) = _tmp96;
+  _P_next(7, 8) = _tmp197;
+  _P_next(7, 9) = _tmp196;
+  _P_next(7, 10) = _tmp191;
+  _P_next(7, 11) = _tmp192;
+  _P_next(7, 12) = _tmp198;
+  _P_next(7, 13) = _tmp199;
+  _P_next(7, 14) = _tmp200;
+  _P_next(7, 15) = _tmp201;
+  _P_next(8, 0) = _tmp52;
+  _P_next(8, 1) = _tmp95;
+  _P_next(8, 2) = _tmp131;
+  _P_next(8, 3) = _tmp147;
+  _P_next(8, 4) = _tmp161;
+  _P_next(8, 5) = _tmp174;
+  _P_next(8, 6) = _tmp186;
+  _P_next(8, 7) = _tmp197;
+  const Scalar _part9 = F(168) * _tmp202 + F(184) * _tmp203 +
+      F(104) *
+          (F(168) * P(166) + F(184) * P(182) + F(104) * P(102) + F(120) * P(118) + F(136) * P(134) +
+           F(152) * P(150));
+  const Scalar _part10 = _part9 +
+      F(120) *
+          (F(168) * P(167) + F(184) * P(183) + F(104) * P(118) + F(120) * P(119) + F(136) * P(135) +
+           F(152) * P(151));
+  _P_next(8, 8) = _part10 +
+      F(136) *
+          (F(168) * P(168) + F(184) * P(184) + F(104) * P(134) + F(120) * P(135) + F(136) * P(136) +
+           F(152) * P(152)) +
+      F(152) * _tmp204 + (G(8) * G(8)) * q(0) + (G(24) * G(24)) * q(1) + (G(40) * G(40)) * q(2);
+  _P_next(8, 9) = _tmp204;
+  _P_next(8, 10) = _tmp202;
+  _P_next(8, 11) = _tmp203;
+  _P_next(8, 12) = _tmp205;
+  _P_next(8, 13) = _tmp206;
+  _P_next(8, 14) = _tmp207;
+  _P_next(8, 15) = _tmp208;
+  _P_next(9, 0) = _tmp22;
+  _P_next(9, 1) = _tmp75;
+  _P_next(9, 2) = _tmp118;
+  _P_next(9, 3) = _tmp142;
+  _P_next(9, 4) = _tmp157;
+  _P_next(9, 5) = _tmp171;
+  _P_next(9, 6) = _tmp181;
+  _P_next(9, 7) = _tmp196;
+  _P_next(9, 8) = _tmp204;
   _P_next(9, 9) = P(153) + q(6);
   _P_next(9, 10) = P(169);
   _P_next(9, 11) = P(185);
@@ -778,15 +591,15 @@ Eigen::Matrix<Scalar, 16, 16> PropagateCovariance(const Eigen::Matrix<Scalar, 25
   _P_next(9, 13) = P(217);
   _P_next(9, 14) = P(233);
   _P_next(9, 15) = P(249);
-  _P_next(10, 0) = _tmp0;
-  _P_next(10, 1) = _tmp12;
-  _P_next(10, 2) = _tmp22;
-  _P_next(10, 3) = _tmp32;
-  _P_next(10, 4) = _tmp43;
-  _P_next(10, 5) = _tmp54;
-  _P_next(10, 6) = _tmp65;
-  _P_next(10, 7) = _tmp76;
-  _P_next(10, 8) = _tmp87;
+  _P_next(10, 0) = _tmp6;
+  _P_next(10, 1) = _tmp59;
+  _P_next(10, 2) = _tmp102;
+  _P_next(10, 3) = _tmp134;
+  _P_next(10, 4) = _tmp149;
+  _P_next(10, 5) = _tmp163;
+  _P_next(10, 6) = _tmp176;
+  _P_next(10, 7) = _tmp191;
+  _P_next(10, 8) = _tmp202;
   _P_next(10, 9) = P(169);
   _P_next(10, 10) = P(170) + q(7);
   _P_next(10, 11) = P(186);
@@ -794,15 +607,15 @@ Eigen::Matrix<Scalar, 16, 16> PropagateCovariance(const Eigen::Matrix<Scalar, 25
   _P_next(10, 13) = P(218);
   _P_next(10, 14) = P(234);
   _P_next(10, 15) = P(250);
-  _P_next(11, 0) = _tmp1;
-  _P_next(11, 1) = _tmp13;
-  _P_next(11, 2) = _tmp23;
-  _P_next(11, 3) = _tmp33;
-  _P_next(11, 4) = _tmp44;
-  _P_next(11, 5) = _tmp55;
-  _P_next(11, 6) = _tmp66;
-  _P_next(11, 7) = _tmp77;
-  _P_next(11, 8) = _tmp88;
+  _P_next(11, 0) = _tmp8;
+  _P_next(11, 1) = _tmp61;
+  _P_next(11, 2) = _tmp104;
+  _P_next(11, 3) = _tmp135;
+  _P_next(11, 4) = _tmp150;
+  _P_next(11, 5) = _tmp164;
+  _P_next(11, 6) = _tmp177;
+  _P_next(11, 7) = _tmp192;
+  _P_next(11, 8) = _tmp203;
   _P_next(11, 9) = P(185);
   _P_next(11, 10) = P(186);
   _P_next(11, 11) = P(187) + q(8);
@@ -810,15 +623,15 @@ Eigen::Matrix<Scalar, 16, 16> PropagateCovariance(const Eigen::Matrix<Scalar, 25
   _P_next(11, 13) = P(219);
   _P_next(11, 14) = P(235);
   _P_next(11, 15) = P(251);
-  _P_next(12, 0) = _tmp2;
-  _P_next(12, 1) = _tmp14;
-  _P_next(12, 2) = _tmp24;
-  _P_next(12, 3) = _tmp34;
-  _P_next(12, 4) = _tmp45;
-  _P_next(12, 5) = _tmp56;
-  _P_next(12, 6) = _tmp67;
-  _P_next(12, 7) = _tmp78;
-  _P_next(12, 8) = _tmp89;
+  _P_next(12, 0) = _tmp10;
+  _P_next(12, 1) = _tmp63;
+  _P_next(12, 2) = _tmp106;
+  _P_next(12, 3) = _tmp136;
+  _P_next(12, 4) = _tmp151;
+  _P_next(12, 5) = _tmp165;
+  _P_next(12, 6) = _tmp187;
+  _P_next(12, 7) = _tmp198;
+  _P_next(12, 8) = _tmp205;
   _P_next(12, 9) = P(201);
   _P_next(12, 10) = P(202);
   _P_next(12, 11) = P(203);
@@ -826,15 +639,15 @@ Eigen::Matrix<Scalar, 16, 16> PropagateCovariance(const Eigen::Matrix<Scalar, 25
   _P_next(12, 13) = P(220);
   _P_next(12, 14) = P(236);
   _P_next(12, 15) = P(252);
-  _P_next(13, 0) = _tmp3;
-  _P_next(13, 1) = _tmp15;
-  _P_next(13, 2) = _tmp25;
-  _P_next(13, 3) = _tmp35;
-  _P_next(13, 4) = _tmp46;
-  _P_next(13, 5) = _tmp57;
-  _P_next(13, 6) = _tmp68;
-  _P_next(13, 7) = _tmp79;
-  _P_next(13, 8) = _tmp90;
+  _P_next(13, 0) = _tmp12;
+  _P_next(13, 1) = _tmp65;
+  _P_next(13, 2) = _tmp108;
+  _P_next(13, 3) = _tmp137;
+  _P_next(13, 4) = _tmp152;
+  _P_next(13, 5) = _tmp166;
+  _P_next(13, 6) = _tmp188;
+  _P_next(13, 7) = _tmp199;
+  _P_next(13, 8) = _tmp206;
   _P_next(13, 9) = P(217);
   _P_next(13, 10) = P(218);
   _P_next(13, 11) = P(219);
@@ -842,15 +655,15 @@ Eigen::Matrix<Scalar, 16, 16> PropagateCovariance(const Eigen::Matrix<Scalar, 25
   _P_next(13, 13) = P(221) + q(10);
   _P_next(13, 14) = P(237);
   _P_next(13, 15) = P(253);
-  _P_next(14, 0) = _tmp4;
-  _P_next(14, 1) = _tmp16;
-  _P_next(14, 2) = _tmp26;
-  _P_next(14, 3) = _tmp36;
-  _P_next(14, 4) = _tmp47;
-  _P_next(14, 5) = _tmp58;
-  _P_next(14, 6) = _tmp69;
-  _P_next(14, 7) = _tmp80;
-  _P_next(14, 8) = _tmp91;
+  _P_next(14, 0) = _tmp14;
+  _P_next(14, 1) = _tmp67;
+  _P_next(14, 2) = _tmp110;
+  _P_next(14, 3) = _tmp138;
+  _P_next(14, 4) = _tmp153;
+  _P_next(14, 5) = _tmp167;
+  _P_next(14, 6) = _tmp189;
+  _P_next(14, 7) = _tmp200;
+  _P_next(14, 8) = _tmp207;
   _P_next(14, 9) = P(233);
   _P_next(14, 10) = P(234);
   _P_next(14, 11) = P(235);
@@ -858,15 +671,15 @@ Eigen::Matrix<Scalar, 16, 16> PropagateCovariance(const Eigen::Matrix<Scalar, 25
   _P_next(14, 13) = P(237);
   _P_next(14, 14) = P(238) + q(11);
   _P_next(14, 15) = P(254);
-  _P_next(15, 0) = _tmp98;
-  _P_next(15, 1) = _tmp117;
-  _P_next(15, 2) = _tmp134;
-  _P_next(15, 3) = _tmp146;
-  _P_next(15, 4) = _tmp154;
-  _P_next(15, 5) = _tmp161;
-  _P_next(15, 6) = _tmp167;
-  _P_next(15, 7) = _tmp169;
-  _P_next(15, 8) = _tmp170;
+  _P_next(15, 0) = _tmp54;
+  _P_next(15, 1) = _tmp97;
+  _P_next(15, 2) = _tmp133;
+  _P_next(15, 3) = _tmp148;
+  _P_next(15, 4) = _tmp162;
+  _P_next(15, 5) = _tmp175;
+  _P_next(15, 6) = _tmp190;
+  _P_next(15, 7) = _tmp201;
+  _P_next(15, 8) = _tmp208;
   _P_next(15, 9) = P(249);
   _P_next(15, 10) = P(250);
   _P_next(15, 11) = P(251);
@@ -882,7 +695,8 @@ extern template Eigen::Matrix<double, 16, 16> PropagateCovariance<double>(
     const Eigen::Matrix<double, 256, 1>& F,
     const Eigen::Matrix<double, 208, 1>& G,
     const Eigen::Matrix<double, 256, 1>& P,
-    const Eigen::Matrix<double, 13, 1>& q);
+    const Eigen::Matrix<double, 13, 1>& q,
+    const double& dt);
 
 }  // namespace ins_ekf
 }  // namespace gen

@@ -210,7 +210,7 @@ TEST(InsEkfJacobiansTest, SparseCovariancePropagationEqualsDenseProducts) {
     f = Eigen::Map<const decltype(f)>(F.data());
     g = Eigen::Map<const decltype(g)>(G.data());
     p = Eigen::Map<const decltype(p)>(P.data());
-    const EkfCovariance sparse = ekf::PropagateCovariance<double>(f, g, p, q);
+    const EkfCovariance sparse = ekf::PropagateCovariance<double>(f, g, p, q, pt.dt);
     EXPECT_LT((sparse - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
   }
 }
