@@ -47,6 +47,7 @@
 #include "runtime/simulation/reference_trajectory.h"
 #include "tests/support/manoeuvre_truth.h"
 #include "tests/support/matrix_compare.h"
+#include "tests/support/sanitizer_build.h"
 
 namespace heli {
 namespace {
@@ -512,11 +513,14 @@ struct MonteCarloResult {
   double max_asymmetry = 0.0;
 };
 
-constexpr int kRuns = 24;
+// 24 runs of 60 s.  The sanitizer build, where the filter runs about 200 times slower, flies
+// 6 runs of 30 s: the same checks, against the bounds of its own ensemble (chi-square of
+// 6 n degrees), with less power.
+constexpr int kRuns = testing::kSanitizerBuild ? 6 : 24;
+constexpr double kMonteCarloDuration_s = testing::kSanitizerBuild ? 30.0 : 60.0;
 
 template <typename Scalar>
 MonteCarloResult MonteCarloNees(bool check_nis) {
-  constexpr double kDuration = 60.0;
   const testing::ManoeuvreTruth flight;
   std::vector<std::vector<double>> nees_runs, pva_runs;
   std::vector<double> nis[4];
@@ -530,7 +534,7 @@ MonteCarloResult MonteCarloNees(bool check_nis) {
     const Eigen::Vector3d position_std(2.12, 2.12, 4.0), velocity_std(0.07, 0.07, 0.1);
     const EkfCovariance P0 = InitialCovariance(options, position_std, velocity_std, 0.05, 0.1);
     const RunStatistics stats =
-        Fly<Scalar>(sensors, options, PerturbedStart(flight.At(0.0).x, P0, &rng), kDuration, 0.5);
+        Fly<Scalar>(sensors, options, PerturbedStart(flight.At(0.0).x, P0, &rng), kMonteCarloDuration_s, 0.5);
     nees_runs.push_back(stats.nees);
     pva_runs.push_back(stats.nees_pva);
     result.not_positive_definite += stats.not_positive_definite;

@@ -25,6 +25,7 @@
 #include "runtime/scenario/sensor_files.h"
 #include "tests/support/flight_laws.h"
 #include "tests/support/manoeuvre_truth.h"
+#include "tests/support/sanitizer_build.h"
 #include "tests/support/source_paths.h"
 
 namespace {
@@ -139,8 +140,11 @@ long StepAllocations(const flight::ControllerLaws<Scalar>& laws, const std::vect
 }
 
 TEST(FlightAllocationTest, ControllerStepsAllocateNothing) {
-  const std::vector<StateVector>& states = testing::Simulation1FlownStates();
-  ASSERT_GE(states.size(), 2000u);
+  const std::vector<StateVector>& flown = testing::Simulation1FlownStates();
+  ASSERT_GE(flown.size(), 2000u);
+  // The sanitizer build, where a step of the model source's laws takes milliseconds, steps
+  // the first 5 s of the flight.
+  const std::vector<StateVector> states(flown.begin(), testing::kSanitizerBuild ? flown.begin() + 500 : flown.end());
   for (const testing::FlightLawsVariant& v : testing::FlightLawsVariants()) {
     const Scenario s = testing::VariantScenario(v);
     int steps = 0;

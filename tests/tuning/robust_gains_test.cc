@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "runtime/scenario/scenario.h"
+#include "tests/support/sanitizer_build.h"
 #include "tests/support/source_paths.h"
 
 namespace heli {
@@ -125,10 +126,15 @@ INSTANTIATE_TEST_SUITE_P(
 // The realistic presets with 40 ms more delay (60 ms in all, on top of the servos): the
 // robust backstepping does not diverge and keeps the helicopter within 3 m, with the filter
 // and with the model source (its cyclic saturates more often there: 10-42 % of the samples,
-// docs/tuning.md, so the margin test's 5 % is not asked).
+// docs/tuning.md, so the margin test's 5 % is not asked).  The sanitizer build flies the
+// filter alone: the model source's realistic flights are the slowest there (as
+// Backstepping/RobustGainsTest.KeepsItsMargin/sim1_realistic_model, scripts/sanitize.sh),
+// and its code is sanitized by BacksteppingControllerTest's flights.
 TEST(RealisticLoopTest, FortyMillisecondsMoreDelayDoNotMakeTheRobustBacksteppingDiverge) {
+  const std::vector<const char*> sources =
+      testing::kSanitizerBuild ? std::vector<const char*>{"filter"} : std::vector<const char*>{"filter", "model"};
   for (const char* scenario : {"scenarios/simulation_1_realistic.yaml", "scenarios/simulation_2_realistic.yaml"}) {
-    for (const char* derivatives : {"filter", "model"}) {
+    for (const char* derivatives : sources) {
       const Scenario s = LoadScenario(SourcePath(scenario), {std::string("controller.derivatives=") + derivatives,
                                                              "simulation.input_delay_s=0.06"});
       const SimulationResult r = SimulateScenario(s, *MakeScenarioController(s, "backstepping"));
