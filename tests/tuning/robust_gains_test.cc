@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "runtime/scenario/scenario.h"
+#include "tests/support/sanitizer_build.h"
 #include "tests/support/source_paths.h"
 
 namespace heli {
@@ -152,11 +153,15 @@ INSTANTIATE_TEST_SUITE_P(
 // simulation 1 it stays within 3 m.  In simulation 2 (the 15.6 m/s body-axis gust step) the
 // fourth version of the gains comes within 5.6 m (filter) and 3.2 m (model), the third within
 // 2.1 and 2.8 m: the price of the turbulence margin it holds and the third did not
-// (docs/tuning.md).  The bound asked there is 6 m.
+// (docs/tuning.md).  The bound asked there is 6 m.  The sanitizer build flies the filter
+// alone: the model source's realistic flights are the slowest there, and its code is
+// sanitized by BacksteppingControllerTest's flights.
 TEST(RealisticLoopTest, FortyMillisecondsMoreDelayDoNotMakeTheRobustBacksteppingDiverge) {
+  const std::vector<const char*> sources =
+      testing::kSanitizerBuild ? std::vector<const char*>{"filter"} : std::vector<const char*>{"filter", "model"};
   for (const char* scenario : {"scenarios/simulation_1_realistic.yaml", "scenarios/simulation_2_realistic.yaml"}) {
     const double bound = std::string(scenario).find("simulation_1") != std::string::npos ? 3.0 : 6.0;
-    for (const char* derivatives : {"filter", "model"}) {
+    for (const char* derivatives : sources) {
       const Scenario s = LoadScenario(SourcePath(scenario), {std::string("controller.derivatives=") + derivatives,
                                                              "simulation.input_delay_s=0.06"});
       const SimulationResult r = SimulateScenario(s, *MakeScenarioController(s, "backstepping"));
