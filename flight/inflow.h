@@ -158,9 +158,11 @@ InflowSolution<Scalar> SolveInflowWith(const Residual& residual, const Scalar& i
 
 // cos and sin of roll, pitch and yaw, the `attitude_trig` of the generated *Hoisted
 // functions (InflowResidualHoisted, DynamicsHoisted): computed once per state, as the
-// generated InflowResidual and Dynamics compute them (the same values to the bit).
+// generated InflowResidual and Dynamics compute them (the same values to the bit).  Out
+// of line: inlined into PlantModel::Derivative (GCC then calls sincos) the ideal PID loop
+// measured 4 % slower (BM_ClosedLoopSim/pid).
 template <typename Scalar>
-Eigen::Matrix<Scalar, 6, 1> AttitudeTrig(const Eigen::Matrix<Scalar, kNumStates, 1>& x) {
+[[gnu::noinline]] Eigen::Matrix<Scalar, 6, 1> AttitudeTrig(const Eigen::Matrix<Scalar, kNumStates, 1>& x) {
   using std::cos;
   using std::sin;
   Eigen::Matrix<Scalar, 6, 1> trig;
