@@ -37,6 +37,16 @@ void BacksteppingController::InternalDerivative(double, const StateVector& x, co
   ThrowIfFailed(laws_.InternalDerivative(x, z, r, applied, z_dot), name());
 }
 
+bool BacksteppingController::OutputAndDerivative(double t, const StateVector& x, const InternalVector& z,
+                                                 const ReferenceSample& r, double input_limit, InputVector* u,
+                                                 InternalVector* z_dot) const {
+  if (flight::Ok(laws_.OutputAndDerivative(x, z, r, input_limit, u, z_dot))) return true;
+  // A failure is reported where the two calls report it: the output's here, the
+  // derivative's when the simulator evaluates it.
+  *u = Output(t, x, z, r);
+  return false;
+}
+
 std::unique_ptr<flight::SampledController> BacksteppingController::MakeSampled(const flight::StepOptions& options,
                                                                                Precision precision) const {
   return MakeSampledLaws<flight::Backstepping>(options, precision, laws_.settings());

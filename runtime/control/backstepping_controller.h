@@ -44,6 +44,10 @@ class BacksteppingController : public Controller {
                      const ReferenceSample& reference) const override;
   void InternalDerivative(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& reference,
                           const InputVector& applied, InternalVector* z_dot) const override;
+  // One evaluation of the laws for both where the derivative source allows it (not the
+  // model source, whose laws depend on the input acting).
+  bool OutputAndDerivative(double t, const StateVector& x, const InternalVector& z, const ReferenceSample& reference,
+                           double input_limit, InputVector* u, InternalVector* z_dot) const override;
   std::unique_ptr<flight::SampledController> MakeSampled(const flight::StepOptions& options,
                                                          Precision precision) const override;
   void AddLogColumns(const ControllerSnapshot& snapshot, LogRow* row) const override;

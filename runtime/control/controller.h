@@ -67,6 +67,17 @@ class Controller {
     z_dot->setZero(num_internal_states());
   }
 
+  // At a sample t: the output (as Output) and, when the laws give both from one evaluation,
+  // dz/dt there with the output saturated to [-input_limit, input_limit] and held (as
+  // InternalDerivative gives it at the same arguments: the simulator's first RK4 stage of
+  // the period).  Returns whether z_dot was set; the default gives the output alone.
+  virtual bool OutputAndDerivative(double t, const StateVector& x, const InternalVector& z,
+                                   const ReferenceSample& reference, double /*input_limit*/, InputVector* u,
+                                   InternalVector* /*z_dot*/) const {
+    *u = Output(t, x, z, reference);
+    return false;
+  }
+
   // The controller as the flight computer runs it, in `precision`: sampled, its internal
   // states advanced over each period by the flight library.  Null (the default) when the
   // controller has no flight-library build in that precision: the simulator then

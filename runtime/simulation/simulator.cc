@@ -302,6 +302,7 @@ class ClosedLoopRun {
   // The controller's sample at t: saturated command into the delay line, metrics, log.
   // False if the run ends here (a non-finite controller output).
   bool SampleController(double t) {
+    first_stage_ = FirstStage();
     const StateVector x = y_.head<kNumStates>();
     const InternalVector z = Internal();
     const ReferenceSample r = reference_.Evaluate(t);
@@ -320,6 +321,12 @@ class ClosedLoopRun {
       InputVector saturated;
       const flight::Status status = sampled_->Output(t, seen, reference_source_, &command, &saturated);
       if (status != flight::Status::kNotFinite) ThrowIfFailed(status, controller_.name());
+    } else if (nzi_ > 0) {
+      // Its internal states are integrated with the plant from (t, x, z) with the command
+      // held: the first RK4 stage's dz/dt comes with the output where the laws give both
+      // (`seen` is x here: a controller reading an estimate is sampled).
+      first_stage_.has_internal_derivative = controller_.OutputAndDerivative(
+          t, seen, z, r, options_.input_limit, &command, &first_stage_.internal_derivative);
     } else {
       command = controller_.Output(t, seen, z, r);
     }
@@ -399,6 +406,10 @@ class ClosedLoopRun {
     double inflow = inflow_;
     try {
       snapshot.state_derivative = plant_.Derivative(x, held_, s.wind, &inflow);
+      // The same arguments as the period's first RK4 stage (held_ is what acts from t).
+      first_stage_.has_plant_derivative = true;
+      first_stage_.plant_derivative = snapshot.state_derivative;
+      first_stage_.inflow = inflow;
     } catch (const NumericalError&) {
       snapshot.state_derivative.setConstant(std::numeric_limits<double>::quiet_NaN());
     }
@@ -425,7 +436,10 @@ class ClosedLoopRun {
     const double h = options_.control_period_s / options_.plant_substeps;
     InputVector delayed = actuator_command_;  // the command at the servos (after the delay)
     const bool reads_estimate = estimation_ && estimation_->estimates();
+    bool at_sample = true;  // the first evaluation is the first stage, at (t, y_)
     auto derivative = [&](double time, const SimVector& state) {
+      const bool sample_stage = at_sample;
+      at_sample = false;
       SimVector dy(kNumStates + ns_ + nzi_);
       const StateVector x = state.head<kNumStates>();
       InputVector applied = held_;
@@ -433,9 +447,16 @@ class ClosedLoopRun {
         applied = servos_.Output(state.segment(kNumStates, ns_), delayed);
         if (ns_ > 0) servos_.Derivative(state.segment(kNumStates, ns_), delayed, dy.segment(kNumStates, ns_));
       }
-      dy.head<kNumStates>() = plant_.Derivative(x, applied, wind_.At(time), &inflow_);
+      if (sample_stage && first_stage_.has_plant_derivative) {
+        dy.head<kNumStates>() = first_stage_.plant_derivative;
+        inflow_ = first_stage_.inflow;
+      } else {
+        dy.head<kNumStates>() = plant_.Derivative(x, applied, wind_.At(time), &inflow_);
+      }
       if (nzi_ > 0 && open_loop_) {
         dy.tail(nz_).setZero();  // the controller is disconnected: its states are frozen
+      } else if (nzi_ > 0 && sample_stage && first_stage_.has_internal_derivative) {
+        dy.tail(nz_) = first_stage_.internal_derivative;
       } else if (nzi_ > 0) {
         InternalVector z_dot(nz_);
         controller_.InternalDerivative(time, reads_estimate ? seen_ : x, InternalVector(state.tail(nz_)),
@@ -523,6 +544,16 @@ class ClosedLoopRun {
   std::unique_ptr<StateEstimation> estimation_;         // null: the controller reads the truth, no sensors
   std::unique_ptr<flight::SampledController> sampled_;  // null: internal states integrated with the plant
   StateVector seen_ = StateVector::Zero();              // what the controller read at the last sample
+  // What the sample computed at the period's first RK4 stage (t, y_, the command held): the
+  // controller's dz/dt with its output, the plant's derivative with the log row.  The
+  // same values as evaluating them again there, computed once.
+  struct FirstStage {
+    bool has_internal_derivative = false;
+    InternalVector internal_derivative;
+    bool has_plant_derivative = false;
+    StateVector plant_derivative = StateVector::Zero();
+    double inflow = 0.0;  // the plant derivative's solved inflow
+  } first_stage_;
 };
 
 }  // namespace

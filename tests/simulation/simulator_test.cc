@@ -38,17 +38,28 @@ double MaxStateDifference(const MemoryRecorder& a, const MemoryRecorder& b, int 
 
 TEST(SimulatorTest, RecordingALogDoesNotChangeTheRun) {
   // The log's extra evaluations (true state derivative, rotor) must not touch the state of
-  // the run (the inflow warm start): with and without a recorder, the same bits.
-  for (const char* name : {"pid", "backstepping"}) {
-    const Scenario s = LoadScenario(SourcePath("scenarios/simulation_1.yaml"), {"duration_s=30"});
-    const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
-    MemoryRecorder log(*controller);
-    const SimulationResult with = RunScenario(s, *controller, &log);
-    const SimulationResult without = RunScenario(s, *controller);
-    EXPECT_EQ(with.final_state, without.final_state) << name;
-    EXPECT_EQ(with.metrics.rms_position_error_m, without.metrics.rms_position_error_m) << name;
-    EXPECT_EQ(with.metrics.rms_yaw_error_rad, without.metrics.rms_yaw_error_rad) << name;
-    EXPECT_EQ(log.rows.size(), static_cast<size_t>(with.metrics.samples + 500)) << name;  // window from 5 s
+  // the run (the inflow warm start), and the derivative it takes serves the period's first
+  // RK4 stage as that stage's own would: with and without a recorder, the same bits, in the
+  // ideal loop and in the realistic one (servos, delay, the EKF, the flight computer's
+  // controller).
+  const struct {
+    const char* scenario;
+    const char* duration;
+  } runs[] = {{"scenarios/simulation_1.yaml", "duration_s=30"},
+              {"scenarios/simulation_1_realistic.yaml", "duration_s=10"}};
+  for (const auto& run : runs) {
+    for (const char* name : {"pid", "backstepping"}) {
+      const Scenario s = LoadScenario(SourcePath(run.scenario), {run.duration});
+      const std::unique_ptr<Controller> controller = MakeScenarioController(s, name);
+      MemoryRecorder log(*controller);
+      const SimulationResult with = RunScenario(s, *controller, &log);
+      const SimulationResult without = RunScenario(s, *controller);
+      EXPECT_EQ(with.final_state, without.final_state) << run.scenario << " " << name;
+      EXPECT_EQ(with.metrics.rms_position_error_m, without.metrics.rms_position_error_m) << run.scenario << " " << name;
+      EXPECT_EQ(with.metrics.rms_yaw_error_rad, without.metrics.rms_yaw_error_rad) << run.scenario << " " << name;
+      // window from 5 s
+      EXPECT_EQ(log.rows.size(), static_cast<size_t>(with.metrics.samples + 500)) << run.scenario << " " << name;
+    }
   }
 }
 
