@@ -295,6 +295,25 @@ void YamlFileCache::StoreDerived(const std::string& key, std::shared_ptr<const v
   derived_.emplace(key, std::move(value));  // two threads may build it: the first stays
 }
 
+bool YamlFileCache::FindParsed(const std::string& key, YAML::Node* copy) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto found = parsed_.find(key);
+  if (found == parsed_.end()) return false;
+  *copy = YAML::Clone(found->second);
+  return true;
+}
+
+void YamlFileCache::StoreParsed(const std::string& key, const YAML::Node& tree) {
+  YAML::Node copy = YAML::Clone(tree);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!parsed_.emplace(key, std::move(copy)).second) return;  // two threads may parse it: the first stays
+  parsed_order_.push_back(key);
+  if (parsed_order_.size() > kMaxParsedTrees) {
+    parsed_.erase(parsed_order_.front());
+    parsed_order_.pop_front();
+  }
+}
+
 YamlFileCache::Scope::Scope(YamlFileCache* cache) : previous_(thread_cache) { thread_cache = cache; }
 YamlFileCache::Scope::~Scope() { thread_cache = previous_; }
 

@@ -7,7 +7,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <map>
 #include <memory>
@@ -67,6 +69,24 @@ class YamlFileCache {
   // The files read through the cache, in the order first read, with Fnv1a64 of their text.
   std::vector<std::pair<std::string, std::uint64_t>> Files() const;
 
+  // A tree parsed from text under `key` (a --set value): with a cache in scope on this
+  // thread, `parse()` runs once per cache and key and later calls get a deep copy of its
+  // tree (without positions, as the files' copies); without one, `parse()` runs every time.
+  // A campaign applies its `set:` and its controllers' overrides to every run, and each
+  // sample's values to every scenario and controller: the last kMaxParsedTrees keys are
+  // kept.  A `parse()` that throws keeps nothing.
+  template <typename Parse>
+  static YAML::Node Parsed(const std::string& key, const Parse& parse) {
+    YamlFileCache* cache = Current();
+    if (cache == nullptr) return parse();
+    YAML::Node copy;
+    if (cache->FindParsed(key, &copy)) return copy;
+    YAML::Node tree = parse();
+    cache->StoreParsed(key, tree);
+    return tree;
+  }
+  static constexpr std::size_t kMaxParsedTrees = 4096;
+
   // A value built from cached files alone (a parameter set from its file), under `key`:
   // with a cache in scope on this thread, `make()` runs once per cache and key and later
   // calls get a copy of its value (a run of a campaign then neither copies nor reads the
@@ -86,6 +106,8 @@ class YamlFileCache {
   static YamlFileCache* Current();
   std::shared_ptr<const void> FindDerived(const std::string& key) const;
   void StoreDerived(const std::string& key, std::shared_ptr<const void> value);
+  bool FindParsed(const std::string& key, YAML::Node* copy) const;
+  void StoreParsed(const std::string& key, const YAML::Node& tree);
 
   friend YamlDocument LoadYamlFile(const std::string& path);
   YamlDocument Load(const std::string& path);
@@ -98,6 +120,8 @@ class YamlFileCache {
   std::map<std::string, Entry> entries_;
   std::map<std::string, std::shared_ptr<const void>> derived_;
   std::vector<std::string> order_;
+  std::map<std::string, YAML::Node> parsed_;  // the trees Parsed keeps, first in first out:
+  std::deque<std::string> parsed_order_;      // ... their keys in the order stored
 };
 
 // "path:line:column" of a node (just "path" when the node has no position).

@@ -2,8 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdlib>
-#include <sstream>
 
 #include "runtime/io/yaml_input.h"
 
@@ -16,26 +16,31 @@ void ApplyOverride(YAML::Node root, const std::string& text) {
     throw InputError("--set " + text + ": expected KEY=VALUE with a dotted key, e.g. wind.gust.magnitude=11");
   }
   const std::string key = text.substr(0, eq);
-  YAML::Node value;
-  try {
-    value = YAML::Load(text.substr(eq + 1));
-  } catch (const YAML::Exception& e) {
-    throw InputError("--set " + text + ": value is not valid YAML: " + e.msg);
-  }
-  try {
-    RejectBadKeys("--set " + text, value);
-  } catch (const InputError& e) {
-    if (e.detail().empty()) throw;
-    // The value's own position (1:1 of a one-line text) says nothing; its key does.
-    const std::string inner = e.key_path() == "(top level)" ? "" : e.key_path();
-    throw InputError("--set " + text, inner.empty() ? key : key + "." + inner, e.detail());
-  }
+  // Parsed and checked once per campaign (which applies the same overrides to many runs).
+  YAML::Node value = YamlFileCache::Parsed("--set " + text, [&] {
+    YAML::Node parsed;
+    try {
+      parsed = YAML::Load(text.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw InputError("--set " + text + ": value is not valid YAML: " + e.msg);
+    }
+    try {
+      RejectBadKeys("--set " + text, parsed);
+    } catch (const InputError& e) {
+      if (e.detail().empty()) throw;
+      // The value's own position (1:1 of a one-line text) says nothing; its key does.
+      const std::string inner = e.key_path() == "(top level)" ? "" : e.key_path();
+      throw InputError("--set " + text, inner.empty() ? key : key + "." + inner, e.detail());
+    }
+    return parsed;
+  });
   if (key.back() == '.') throw InputError("--set " + text + ": empty component in key '" + key + "'");
   std::vector<std::string> parts;
-  std::stringstream in(key);
-  for (std::string part; std::getline(in, part, '.');) {
-    if (part.empty()) throw InputError("--set " + text + ": empty component in key '" + key + "'");
-    parts.push_back(part);
+  for (size_t start = 0; start < key.size();) {
+    const size_t dot = std::min(key.find('.', start), key.size());
+    if (dot == start) throw InputError("--set " + text + ": empty component in key '" + key + "'");
+    parts.push_back(key.substr(start, dot - start));
+    start = dot + 1;
   }
   YAML::Node node;
   node.reset(root);

@@ -54,12 +54,20 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
   }
   for (const std::string& file : files) {
     const std::string path = ResolveRelativeTo(scenario_path, file);
-    const YamlDocument doc = LoadYamlFile(path);
-    if (!doc.root.IsMap()) ThrowYamlError(path, doc.root, "(top level)", "expected a map of gains");
-    for (const auto& item : doc.root) {
-      const std::string key = KeyName(path, item.first, "");
-      gains.entries_[key] = std::make_shared<const Entry>(Entry{path, key, item.second});
-    }
+    // In a campaign each gains file is read into entries once (its tree was copied and read
+    // for every controller of every run's scenario: a quarter of a run's start-up).
+    using FileEntries = std::vector<std::pair<std::string, std::shared_ptr<const Entry>>>;
+    const FileEntries read = YamlFileCache::Derived<FileEntries>("gains file " + path, [&] {
+      const YamlDocument doc = LoadYamlFile(path);
+      if (!doc.root.IsMap()) ThrowYamlError(path, doc.root, "(top level)", "expected a map of gains");
+      FileEntries entries;
+      for (const auto& item : doc.root) {
+        const std::string key = KeyName(path, item.first, "");
+        entries.emplace_back(key, std::make_shared<const Entry>(Entry{path, key, item.second}));
+      }
+      return entries;
+    });
+    for (const auto& [key, entry] : read) gains.entries_[key] = entry;
     gains.where_ += " (and " + path + ")";
     gains.files_.push_back(path);
   }

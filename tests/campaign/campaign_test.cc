@@ -20,6 +20,7 @@
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 #include "runtime/io/yaml_input.h"
+#include "runtime/io/yaml_overrides.h"
 #include "tests/support/test_files.h"
 
 namespace heli {
@@ -338,6 +339,36 @@ TEST(YamlFileCacheTest, ParsesEachFileOnceAndKeepsItAsFirstRead) {
   EXPECT_EQ(cache.Files()[0].second, Fnv1a64("a: 1\nb: [2, 3]\n"));
   EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);   // FNV-1a's offset basis
   EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);  // the reference implementation's hash of "a"
+}
+
+TEST(YamlFileCacheTest, ParsesEachOverrideOnceAndHandsOutCopies) {
+  YamlFileCache cache;
+  const YamlFileCache::Scope scope(&cache);
+  int parses = 0;
+  const auto parse = [&] {
+    ++parses;
+    return YAML::Load("{magnitude: 1, axes: ned}");
+  };
+  YAML::Node first = YamlFileCache::Parsed("gust", parse);
+  first["magnitude"] = 7;  // a caller's changes stay its own
+  EXPECT_EQ(YamlFileCache::Parsed("gust", parse)["magnitude"].as<int>(), 1);
+  EXPECT_EQ(parses, 1);
+  // A campaign's fixed override, then a sample's value inside it, on two runs' documents.
+  for (int run = 0; run < 2; ++run) {
+    YAML::Node root = YAML::Load("wind: {}");
+    ApplyOverride(root, "wind.gust={shape: one_minus_cosine, magnitude: 0}");
+    EXPECT_EQ(root["wind"]["gust"]["magnitude"].as<double>(), 0.0) << run;
+    ApplyOverride(root, "wind.gust.magnitude=" + std::to_string(5 + run));
+    EXPECT_EQ(root["wind"]["gust"]["magnitude"].as<double>(), 5.0 + run) << run;
+  }
+  EXPECT_THROW(YamlFileCache::Parsed("bad", []() -> YAML::Node { throw InputError("bad"); }), InputError);
+  EXPECT_EQ(YamlFileCache::Parsed("bad", [] { return YAML::Node(2); }).as<int>(), 2);  // the throw kept nothing
+  // The oldest keys go first once more are kept than kMaxParsedTrees.
+  for (std::size_t k = 0; k < YamlFileCache::kMaxParsedTrees; ++k) {
+    YamlFileCache::Parsed("key " + std::to_string(k), [&] { return YAML::Node(k); });
+  }
+  YamlFileCache::Parsed("gust", parse);
+  EXPECT_EQ(parses, 2);
 }
 
 }  // namespace
