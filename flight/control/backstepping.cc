@@ -715,18 +715,19 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
     const int v_hat = layout_.observed_velocity(), d_hat = layout_.observed_disturbance();
     const Scalar w(settings_.disturbance_observer_bandwidth_rad_s);
     const Vector3 innovation = e.measured_velocity - z.template segment<3>(v_hat);
-    if (settings_.derivatives == DerivativeSource::kModel) {
+    const bool ned = settings_.derivatives == DerivativeSource::kModel;
+    const Vector3 axis = ned ? Vector3(Vector3::UnitZ()) : ThrustAxis(x);  // D = I needs no axis
+    if (ned) {
       z_dot->template segment<3>(v_hat) =
           e.model_state_derivative.template segment<3>(st::kVNorth) + Scalar(2) * w * innovation;
     } else {
-      const Vector3 axis = ThrustAxis(x);
       const Vector3 estimate = z.template segment<3>(d_hat);
       const Vector3 disturbance(estimate(0) - estimate(2) * axis(0), estimate(1) - estimate(2) * axis(1),
                                 -estimate(2) * axis(2));
       z_dot->template segment<3>(v_hat) =
           DesignModelAcceleration(x, z, applied, axis) + disturbance + Scalar(2) * w * innovation;
     }
-    z_dot->template segment<3>(d_hat) = DisturbanceEstimateRate(x, z, ThrustAxis(x));
+    z_dot->template segment<3>(d_hat) = DisturbanceEstimateRate(x, z, axis);
   }
   if (force_balance()) {
     // The model source's evaluation holds the step at the input its last pass acted with:
