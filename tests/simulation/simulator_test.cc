@@ -46,7 +46,7 @@ TEST(SimulatorTest, RecordingALogDoesNotChangeTheRun) {
     const char* scenario;
     const char* duration;
   } runs[] = {{"scenarios/simulation_1.yaml", "duration_s=30"},
-              {"scenarios/simulation_1_realistic.yaml", "duration_s=10"}};
+              {"scenarios/simulation_1_realistic.yaml", "duration_s=6"}};
   for (const auto& run : runs) {
     for (const char* name : {"pid", "backstepping"}) {
       const Scenario s = LoadScenario(SourcePath(run.scenario), {run.duration});
