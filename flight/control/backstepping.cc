@@ -267,7 +267,9 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const S
                                               &e.model_state_derivative, &e.status);
       EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e);
       e.model_derivatives = model;
-      input = SaturatedInput(InputsFor(e, x, belief, &e.status));
+      // The last pass's input is the caller's to compute (Output does, from e): between
+      // samples none is needed.
+      if (pass + 1 < passes) input = SaturatedInput(InputsFor(e, x, belief, &e.status));
     }
   }
   Project(z, &e.adaptation);
