@@ -11,15 +11,12 @@
 #include "runtime/io/atomic_file.h"
 #include "runtime/io/csv_table.h"
 #include "runtime/model/parameter_set.h"
+#include "tests/support/test_files.h"
 
 namespace heli {
 namespace {
 
-std::string Write(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "heli_io_" + name;
-  std::ofstream(path) << text;
-  return path;
-}
+std::string Write(const std::string& name, const std::string& text) { return testing::WriteText(name, text); }
 
 std::string ReadError(const std::string& path, const CsvReadOptions& options = {}) {
   try {
@@ -108,16 +105,15 @@ int CountTemporaryFiles(const std::string& dir, const std::string& base) {
 }
 
 TEST(AtomicFileTest, TargetAppearsOnlyOnCommit) {
-  const std::string dir = ::testing::TempDir();
-  const std::string path = dir + "heli_atomic_target.txt";
-  std::remove(path.c_str());
+  const testing::TestDirectory dir;
+  const std::string path = dir / "target.txt";
   {
     AtomicFileWriter writer(path);
     writer.stream() << "half written";
     // Destroyed without Commit(): as when an error interrupts a run.
   }
   EXPECT_FALSE(std::ifstream(path).good());
-  EXPECT_EQ(CountTemporaryFiles(dir, "heli_atomic_target.txt"), 0);
+  EXPECT_EQ(CountTemporaryFiles(dir.path(), "target.txt"), 0);
   WriteFileAtomically(path, "complete\n");
   std::ifstream in(path);
   std::string text;

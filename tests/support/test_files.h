@@ -24,6 +24,29 @@ inline std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "heli_" + std::to_string(getpid()) + "_" + owner + name;
 }
 
+namespace internal {
+
+// Removes, when the test program ends, every file and directory that TempPath named for
+// this process ("heli_<pid>_..."): a test's files outlive the test (a suite's tests may
+// share a cached log), not its process.
+class TempFileRemover : public ::testing::EmptyTestEventListener {
+ public:
+  void OnTestProgramEnd(const ::testing::UnitTest&) override {
+    const std::string prefix = "heli_" + std::to_string(getpid()) + "_";
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(::testing::TempDir(), error)) {
+      if (entry.path().filename().string().rfind(prefix, 0) == 0) std::filesystem::remove_all(entry.path(), error);
+    }
+  }
+};
+
+inline const bool kTempFileRemoverRegistered = [] {
+  ::testing::UnitTest::GetInstance()->listeners().Append(new TempFileRemover);  // gtest owns it
+  return true;
+}();
+
+}  // namespace internal
+
 inline std::string WriteText(const std::string& name, const std::string& text) {
   const std::string path = TempPath(name);
   std::ofstream(path) << text;
