@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "identification/logs/input_interpolation.h"
+#include "identification/time_domain/output_error_setup.h"
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 #include "runtime/model/parameter_set.h"
@@ -264,6 +265,20 @@ IdentifyReport RunIdentification(const IdentifyRequest& request) {
   report.log = PrepareLog(request.log);
   report.notes = report.log.notes;
 
+  const UniformLog log = ModelLog(*model, report.log, request.remove_trim, &report.notes);
+  std::vector<std::string> warnings;
+  ResolveInputInterpolation(*model, report.log, request.input_interpolation, &report.request.fit, &report.notes,
+                            &warnings);
+  OutputErrorOptions fit = report.request.fit;
+  fit.initial_parameters = report.init.values;
+  fit.runs = report.log.runs;
+  {
+    // The fit's set-up refuses a bad option (InputError naming it) before the
+    // compatibility check's minutes on a long log, not after them; the fit sets up again.
+    internal::FitData scratch;
+    OutputErrorResult scratch_result;
+    internal::SetUpOutputError(*model, log, fit, &scratch, &scratch_result);
+  }
   if (request.check) {
     const bool checkable = report.log.uniform.Find("roll") && report.log.uniform.Find("pitch") &&
                            report.log.uniform.Find("roll_rate") && report.log.uniform.Find("pitch_rate") &&
@@ -275,13 +290,6 @@ IdentifyReport RunIdentification(const IdentifyRequest& request) {
     }
   }
 
-  const UniformLog log = ModelLog(*model, report.log, request.remove_trim, &report.notes);
-  std::vector<std::string> warnings;
-  ResolveInputInterpolation(*model, report.log, request.input_interpolation, &report.request.fit, &report.notes,
-                            &warnings);
-  OutputErrorOptions fit = report.request.fit;
-  fit.initial_parameters = report.init.values;
-  fit.runs = report.log.runs;
   report.fit = IdentifyOutputError(*model, log, fit);
   report.fit.warnings.insert(report.fit.warnings.begin(), warnings.begin(), warnings.end());
   if (!report.log.held_out_runs.empty()) {

@@ -45,10 +45,6 @@ const std::string kFlapping = " --mapping " + Mapping("heli_sim_log_sensors.yaml
                               " --output-bias roll_rate,pitch_rate --set rotor_time_constant=0.06"
                               // The test's simulated flight applies the cubic spline through its inputs.
                               " --input-interpolation cubic";
-// Cases whose error the fit finds in its own options: without the data-compatibility check,
-// which comes first (identification/pipeline/identify.cc) and is the whole cost of the run
-// (about 40 s of the sanitizer build each); the message is the same.
-const std::string kUnchecked = " --no-check";
 
 TEST(IdentificationCliTest, CheckLogWritesPerChannelScaleBiasAndTimeShift) {
   HELI_REQUIRE_SHARED_DATA("trex550_hover.mat");
@@ -158,7 +154,7 @@ TEST(IdentificationCliTest, BadInputExitsWithStatusTwoAndAClearMessage) {
   std::string err;
   // An unknown parameter name.
   EXPECT_EQ(RunHeli("identify " + SimLog() + " --mapping " + Mapping("heli_sim_log_sensors.yaml") +
-                        " --params rotor_time_konstant --out " + fit + kUnchecked,
+                        " --params rotor_time_konstant --out " + fit,
                     &err),
             2);
   EXPECT_NE(err.find("'rotor_time_konstant' is not a parameter of model helicopter"), std::string::npos) << err;
@@ -278,12 +274,10 @@ TEST(IdentificationCliTest, OutOfDomainValuesAreNamed) {
       << err;
   // A segment longer than the data (1e308 overflowed into tiny segments: "too short for
   // the unknowns").
-  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + kUnchecked + " --segment 1e308", &err), 2);
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --segment 1e308", &err), 2);
   EXPECT_NE(err.find("are too short for segments of 1e+308 s"), std::string::npos) << err;
   // Delay bounds the wrong way round.
-  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + kUnchecked + " --delays delta_lat --delay-min 1 --delay-max 0",
-                    &err),
-            2);
+  EXPECT_EQ(RunHeli("identify " + SimLog() + kFlapping + " --delays delta_lat --delay-min 1 --delay-max 0", &err), 2);
   EXPECT_NE(err.find("must lie in the bounds [1, 0] s, lower below upper"), std::string::npos) << err;
   // A YAML mapping that is not UTF-8, and a directory given as a mapping.
   const std::string latin1 = testing::WriteText("latin1_mapping.yaml", "name: m\xe9\ntime: {column: time}\n");
