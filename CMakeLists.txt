@@ -52,6 +52,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)  # the oscillation figures' real FFTs
 
 # Warnings for the project's own targets (dependencies come in as system headers).
 function(heli_warnings target)

@@ -12,6 +12,7 @@ PACKAGES=(
   libbenchmark-dev                     # Google Benchmark
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev   # parameter files, CLI, JSON
   libmatio-dev zlib1g-dev              # MATLAB .mat flight logs (zlib: their layout check)
+  libfftw3-dev                         # real FFTs of the oscillation figures
   python3 python3-sympy                # derivation (SymPy 1.11.1, run as /usr/bin/python3)
   python3-jinja2 clang-format          # code generation: templates, clang-format 14 layout
   python3-numpy python3-matplotlib     # plots

@@ -1,9 +1,12 @@
 #include "runtime/simulation/oscillation.h"
 
+#include <fftw3.h>
+
 #include <algorithm>
 #include <cmath>
-#include <complex>
-#include <unsupported/Eigen/FFT>
+#include <map>
+#include <mutex>
+#include <string>
 
 #include "runtime/common/errors.h"
 
@@ -42,6 +45,57 @@ void FitLine(const std::vector<double>& x, const std::vector<double>& y, const s
   *intercept = my - *slope * mx;
 }
 
+// Arrays aligned as FFTW's SIMD code wants them (a plan runs on arrays aligned as those it
+// was made with: all come from fftw_malloc).
+struct FftwFree {
+  void operator()(void* p) const { fftw_free(p); }
+};
+using RealArray = std::unique_ptr<double[], FftwFree>;
+using ComplexArray = std::unique_ptr<fftw_complex[], FftwFree>;
+
+// What every record of `n` samples needs that does not depend on its values, made once per
+// length for the whole process (every detector of every run of a campaign analyses
+// records of the same length): the transforms' sizes, their FFTW plans and the Hann lag
+// window.  FFTW_ESTIMATE plans measure nothing: the same plan, and so the same figures, on
+// every run.
+struct RecordTransforms {
+  int max_lag = 0;
+  int nfft = 0;                  // the autocorrelation's transforms, zero-padded: the lags do not wrap
+  int nspec = 0;                 // the smoothed periodogram's
+  fftw_plan forward = nullptr;   // real nfft -> half spectrum
+  fftw_plan inverse = nullptr;   // half spectrum -> real nfft (unscaled)
+  fftw_plan spectrum = nullptr;  // real nspec -> half spectrum
+  std::vector<double> hann;      // the lag window, lags 0..max_lag
+};
+
+// The transforms of records of `n` samples (n >= 8).  FFTW's planner is not thread-safe
+// (campaigns analyse on several threads): plans are made under a lock; executing them on
+// other arrays (the new-array interface) is thread-safe.  Never freed: the plans live
+// as long as the process.
+const RecordTransforms& TransformsFor(int n) {
+  static std::mutex mutex;
+  static auto* made = new std::map<int, std::unique_ptr<const RecordTransforms>>;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<const RecordTransforms>& found = (*made)[n];
+  if (found) return *found;
+  auto t = std::make_unique<RecordTransforms>();
+  t->max_lag = n / 2;
+  t->nfft = PowerOfTwoAtLeast(2 * n);
+  t->nspec = PowerOfTwoAtLeast(2 * t->max_lag);
+  const RealArray real(fftw_alloc_real(t->nfft));
+  const ComplexArray half(fftw_alloc_complex(t->nfft / 2 + 1));
+  t->forward = fftw_plan_dft_r2c_1d(t->nfft, real.get(), half.get(), FFTW_ESTIMATE);
+  t->inverse = fftw_plan_dft_c2r_1d(t->nfft, half.get(), real.get(), FFTW_ESTIMATE);
+  t->spectrum = fftw_plan_dft_r2c_1d(t->nspec, real.get(), half.get(), FFTW_ESTIMATE);
+  if (t->forward == nullptr || t->inverse == nullptr || t->spectrum == nullptr) {
+    throw NumericalError("oscillation figures: FFTW made no plan for " + std::to_string(t->nfft) + " points");
+  }
+  t->hann.resize(t->max_lag + 1);
+  for (int k = 0; k <= t->max_lag; ++k) t->hann[k] = 0.5 * (1.0 + std::cos(M_PI * k / t->max_lag));
+  found = std::move(t);
+  return *found;
+}
+
 // The window to show of an input: oscillatory ones first, by excess; then by amplitude x
 // (1 - damping), the most oscillation-like.
 bool Worse(const OscillationFigures& a, const OscillationFigures& b) {
@@ -53,13 +107,34 @@ bool Worse(const OscillationFigures& a, const OscillationFigures& b) {
 }  // namespace
 
 struct OscillationAnalyzer::Buffers {
-  Eigen::FFT<double> fft;
-  std::vector<double> real;                     // detrended samples, zero-padded; then lag sums
-  std::vector<std::complex<double>> transform;  // their half spectrum, then its power
-  std::vector<double> rho;                      // autocorrelation, lags 0..n/2
-  std::vector<double> lagged;                   // rho x the Hann lag window, made even
-  std::vector<std::complex<double>> spectrum;   // the smoothed periodogram (real)
-  Buffers() { fft.SetFlag(Eigen::FFT<double>::HalfSpectrum); }
+  int n = 0;  // the record length `transforms` are of
+  const RecordTransforms* transforms = nullptr;
+  int capacity_nfft = 0, capacity_nspec = 0;  // sizes the arrays hold
+  RealArray real;                             // detrended samples, zero-padded; then lag sums x nfft
+  ComplexArray transform;                     // their half spectrum, then its power
+  RealArray lagged;                           // rho x the Hann lag window, made even
+  ComplexArray spectrum;                      // the smoothed periodogram (real)
+  std::vector<double> rho;                    // autocorrelation, lags 0..n/2
+
+  // The transforms of records of `length` samples, and arrays that hold them.
+  const RecordTransforms& For(int length) {
+    if (length != n) {
+      transforms = &TransformsFor(length);
+      n = length;
+    }
+    const RecordTransforms& t = *transforms;
+    if (t.nfft > capacity_nfft) {
+      real.reset(fftw_alloc_real(t.nfft));
+      transform.reset(fftw_alloc_complex(t.nfft / 2 + 1));
+      capacity_nfft = t.nfft;
+    }
+    if (t.nspec > capacity_nspec) {
+      lagged.reset(fftw_alloc_real(t.nspec));
+      spectrum.reset(fftw_alloc_complex(t.nspec / 2 + 1));
+      capacity_nspec = t.nspec;
+    }
+    return t;
+  }
 };
 
 OscillationAnalyzer::OscillationAnalyzer(const OscillationCriterion& criterion)
@@ -85,12 +160,14 @@ OscillationFigures OscillationAnalyzer::Analyze(const double* samples, int n, do
     stt += (i - centre) * (i - centre);
   }
   const double slope = sty / stt;
-  const int nfft = PowerOfTwoAtLeast(2 * n);  // zero-padded: the lags do not wrap
-  b.real.assign(nfft, 0.0);
+  const RecordTransforms& t = b.For(n);
+  const int nfft = t.nfft;
+  double* real = b.real.get();
+  std::fill(real + n, real + nfft, 0.0);
   double low = 0.0, high = 0.0;
   for (int i = 0; i < n; ++i) {
     const double y = samples[i] - mean - slope * (i - centre);
-    b.real[i] = y;
+    real[i] = y;
     low = std::min(low, y);
     high = std::max(high, y);
   }
@@ -98,37 +175,42 @@ OscillationFigures OscillationAnalyzer::Analyze(const double* samples, int n, do
 
   // Autocorrelation (unbiased: a sustained oscillation's does not decay) through the
   // power spectrum.
-  b.transform.resize(nfft / 2 + 1);
-  b.fft.fwd(b.transform.data(), b.real.data(), nfft);
-  for (std::complex<double>& c : b.transform) c = std::norm(c);
-  b.fft.inv(b.real.data(), b.transform.data(), nfft);
-  const double variance = b.real[0] / n;
+  // power spectrum (FFTW's inverse is unscaled: 1 / nfft, a power of two, scales exactly).
+  fftw_complex* transform = b.transform.get();
+  fftw_execute_dft_r2c(t.forward, real, transform);
+  for (int k = 0; k <= nfft / 2; ++k) {
+    transform[k][0] = transform[k][0] * transform[k][0] + transform[k][1] * transform[k][1];
+    transform[k][1] = 0.0;
+  }
+  fftw_execute_dft_c2r(t.inverse, transform, real);
+  const double unscale = 1.0 / nfft;
+  const double variance = real[0] * unscale / n;
   if (!(variance > 0.0) || !std::isfinite(variance)) return none;
   b.rho.resize(max_lag + 1);
-  for (int k = 0; k <= max_lag; ++k) b.rho[k] = b.real[k] / (n - k) / variance;
+  for (int k = 0; k <= max_lag; ++k) b.rho[k] = real[k] * unscale / (n - k) / variance;
   const std::vector<double>& rho = b.rho;
 
   // Dominant frequency: the periodogram smoothed by a Hann lag window over the lags kept
   // (Blackman-Tukey), between two periods in the lags and the Nyquist frequency.
-  const int nspec = PowerOfTwoAtLeast(2 * max_lag);
-  b.lagged.assign(nspec, 0.0);
+  const int nspec = t.nspec;
+  double* lagged = b.lagged.get();
+  std::fill(lagged + max_lag + 1, lagged + std::max(max_lag + 1, nspec - max_lag), 0.0);
   for (int k = 0; k <= max_lag; ++k) {
-    const double w = 0.5 * (1.0 + std::cos(M_PI * k / max_lag));
-    b.lagged[k] = rho[k] * w;
-    if (k > 0) b.lagged[nspec - k] = rho[k] * w;
+    lagged[k] = rho[k] * t.hann[k];
+    if (k > 0) lagged[nspec - k] = lagged[k];
   }
-  b.spectrum.resize(nspec / 2 + 1);
-  b.fft.fwd(b.spectrum.data(), b.lagged.data(), nspec);
+  fftw_execute_dft_r2c(t.spectrum, lagged, b.spectrum.get());
+  const fftw_complex* spectrum = b.spectrum.get();
   const int first_bin = static_cast<int>(std::ceil(2.0 * nspec / max_lag));
   const int last_bin = nspec / 2;
   if (first_bin > last_bin) return none;
   int peak = first_bin;
   for (int k = first_bin; k <= last_bin; ++k) {
-    if (b.spectrum[k].real() > b.spectrum[peak].real()) peak = k;
+    if (spectrum[k][0] > spectrum[peak][0]) peak = k;
   }
   double offset = 0.0;
   if (peak > first_bin && peak < last_bin) {
-    const double a = b.spectrum[peak - 1].real(), c = b.spectrum[peak].real(), d = b.spectrum[peak + 1].real();
+    const double a = spectrum[peak - 1][0], c = spectrum[peak][0], d = spectrum[peak + 1][0];
     const double curvature = a - 2.0 * c + d;
     if (curvature < 0.0) offset = std::clamp(0.5 * (a - d) / curvature, -0.5, 0.5);
   }
