@@ -8,6 +8,7 @@
 #include "runtime/common/errors.h"
 #include "runtime/common/text.h"
 #include "runtime/control/backstepping_gain_table.h"
+#include "runtime/io/yaml_input.h"
 
 namespace heli {
 
@@ -19,8 +20,16 @@ namespace kp = gen::backstepping::parameter;
 // model (what the controller believes, never the true mass), mapped from the helicopter
 // model by the generated DesignModelFromPlant, and the loop's input limit.
 BacksteppingSettings LoadSettings(const ControllerGains& g, const ControllerContext& context, NetworkKind networks) {
-  BacksteppingSettings s = BacksteppingGainDefaults(networks);
-  g.Read(BacksteppingGainTable(networks), &s);
+  // In a campaign, gains of the same values are read once (reading them was a fifth of a
+  // run's start-up: every run builds each controller its scenario lists); what the context
+  // gives, and the settings' check, are done for every build.
+  const std::string key = std::string(networks == NetworkKind::kLeastParameter ? "backstepping" : "full weights") +
+                          " gains read: " + g.ValuesText();
+  BacksteppingSettings s = YamlFileCache::Derived<BacksteppingSettings>(key, [&] {
+    BacksteppingSettings read = BacksteppingGainDefaults(networks);
+    g.Read(BacksteppingGainTable(networks), &read);
+    return read;
+  });
   s.derivatives = context.derivatives;
   Eigen::Matrix<double, bs::kNumDesignModelParameters, 1> design;
   Eigen::Matrix<double, bs::design_model_from_plant::collective::kSize, 1> collective;

@@ -11,10 +11,50 @@
 
 namespace heli {
 
+namespace {
+
+void AppendSize(size_t size, std::string* text) { text->append(reinterpret_cast<const char*>(&size), sizeof size); }
+
+// A YAML value as text that tells its kind and every scalar apart (sizes before contents).
+void AppendValueText(const YAML::Node& node, std::string* text) {
+  if (node.IsScalar()) {
+    const std::string& scalar = node.Scalar();
+    text->push_back('s');
+    AppendSize(scalar.size(), text);
+    text->append(scalar);
+  } else if (node.IsSequence()) {
+    text->push_back('q');
+    AppendSize(node.size(), text);
+    for (const auto& item : node) AppendValueText(item, text);
+  } else if (node.IsMap()) {
+    text->push_back('m');
+    AppendSize(node.size(), text);
+    for (const auto& item : node) {
+      AppendValueText(item.first, text);
+      AppendValueText(item.second, text);
+    }
+  } else {
+    text->push_back('n');
+    text->push_back(static_cast<char>(node.Type()));
+  }
+}
+
+}  // namespace
+
 struct ControllerGains::Entry {
   std::string path;      // file it came from
   std::string key_path;  // its key path there
   YAML::Node node;
+  std::string value_text;  // the value, told apart from every other (ValuesText)
+
+  // With its value's text made once (a campaign's cached gains files hand the same entries
+  // to every run).
+  static std::shared_ptr<const Entry> Make(std::string path, std::string key_path, YAML::Node node) {
+    std::string value_text;
+    AppendValueText(node, &value_text);
+    return std::make_shared<const Entry>(
+        Entry{std::move(path), std::move(key_path), std::move(node), std::move(value_text)});
+  }
 };
 
 ControllerGains::ControllerGains() = default;
@@ -27,8 +67,12 @@ bool ControllerGains::Has(const std::string& key) const { return entries_.count(
 namespace {
 
 std::unique_ptr<Controller> MakePid(const ControllerGains& g, const ControllerContext& context) {
-  PidGains gains;
-  g.Read(PidGainTable(), &gains);
+  // In a campaign, gains of the same values are read once (as the backstepping's).
+  const PidGains gains = YamlFileCache::Derived<PidGains>("pid gains read: " + g.ValuesText(), [&] {
+    PidGains read;
+    g.Read(PidGainTable(), &read);
+    return read;
+  });
   return std::make_unique<PidController>(gains, context.input_limit);
 }
 
@@ -63,7 +107,7 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
       FileEntries entries;
       for (const auto& item : doc.root) {
         const std::string key = KeyName(path, item.first, "");
-        entries.emplace_back(key, std::make_shared<const Entry>(Entry{path, key, item.second}));
+        entries.emplace_back(key, Entry::Make(path, key, item.second));
       }
       return entries;
     });
@@ -74,7 +118,7 @@ ControllerGains ControllerGains::Load(const std::string& scenario_path, const YA
   for (const auto& item : node) {
     const std::string key = KeyName(scenario_path, item.first, key_path);
     if (key == "file") continue;
-    gains.entries_[key] = std::make_shared<const Entry>(Entry{scenario_path, key_path + "." + key, item.second});
+    gains.entries_[key] = Entry::Make(scenario_path, key_path + "." + key, item.second);
   }
   return gains;
 }
@@ -157,9 +201,22 @@ void ControllerGains::Read(const OptionTable& table, void* settings) const {
   RunChecks(table, settings);
 }
 
+std::string ControllerGains::ValuesText() const {
+  size_t size = 0;
+  for (const auto& [key, entry] : entries_) size += sizeof(size_t) + key.size() + entry->value_text.size();
+  std::string text;
+  text.reserve(size);
+  for (const auto& [key, entry] : entries_) {
+    AppendSize(key.size(), &text);
+    text.append(key);
+    text.append(entry->value_text);
+  }
+  return text;
+}
+
 ControllerGains ControllerGains::WithNumber(const std::string& key, double value, const std::string& source) const {
   ControllerGains copy = *this;
-  copy.entries_[key] = std::make_shared<const Entry>(Entry{source, key, YAML::Node(FormatDouble(value))});
+  copy.entries_[key] = Entry::Make(source, key, YAML::Node(FormatDouble(value)));
   copy.used_.erase(key);
   return copy;
 }

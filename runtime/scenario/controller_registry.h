@@ -69,6 +69,9 @@ class ControllerGains {
   }
   // The gains files read, in order (resolved paths).
   const std::vector<std::string>& files() const { return files_; }
+  // Every gain's key and YAML value, not where it came from: gains of the same values
+  // build the same controller in the same context (a campaign checks them once).
+  std::string ValuesText() const;
   // A copy with gain `key` set to `value` (a tuner's candidate), replacing any entry; its
   // messages name `source` as where the value came from.
   ControllerGains WithNumber(const std::string& key, double value, const std::string& source) const;
