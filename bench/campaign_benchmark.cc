@@ -18,6 +18,7 @@
 
 #include "runtime/campaign/campaign.h"
 #include "runtime/campaign/campaign_spec.h"
+#include "runtime/io/yaml_input.h"
 #include "runtime/scenario/scenario.h"
 
 #ifndef HELI_SOURCE_DIR
@@ -158,6 +159,25 @@ void BM_CampaignRunStartupUncached(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CampaignRunStartupUncached)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace heli
+
+namespace heli {
+namespace {
+
+// The start-up as FlyRuns does it: the controller too is built with the campaign's cache in
+// scope (the gains of the same values read once per campaign), not only the scenario.
+void BM_CampaignRunStartupAsFlown(benchmark::State& state) {
+  const std::unique_ptr<Campaign> campaign = RobustnessCampaign("backstepping");
+  const YamlFileCache::Scope cached(campaign->cache());
+  std::int64_t run = 0;
+  for (auto _ : state) {
+    const Scenario scenario = campaign->LoadRunScenario(run++ % 64);
+    benchmark::DoNotOptimize(MakeScenarioController(scenario, "backstepping"));
+  }
+}
+BENCHMARK(BM_CampaignRunStartupAsFlown)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace heli
