@@ -104,7 +104,11 @@ Status StateEstimator<Scalar, kHistory>::Note(Status status, const InnovationRep
 
 template <typename Scalar, int kHistory>
 EkfInitialState<Scalar> StateEstimator<Scalar, kHistory>::CurrentState() const {
-  const EkfEstimate<Scalar> e = ekf_.Estimate();
+  return StateOf(ekf_.Estimate());
+}
+
+template <typename Scalar, int kHistory>
+EkfInitialState<Scalar> StateEstimator<Scalar, kHistory>::StateOf(const EkfEstimate<Scalar>& e) const {
   EkfInitialState<Scalar> s;
   s.time_s = ekf_.time_s();
   s.position_ned_m = e.position_ned_m;
@@ -271,15 +275,15 @@ Status StateEstimator<Scalar, kHistory>::ProcessHeading(double time_s, Scalar he
 template <typename Scalar, int kHistory>
 void StateEstimator<Scalar, kHistory>::EndSample(const Input<Scalar>& last_command, State<Scalar>* estimate) {
   ekf_estimate_ = ekf_.Estimate();
-  ekf_estimate_.euler_rad(2) =
-      estimate_(st::kYaw) + WrapAngle(Scalar(ekf_estimate_.euler_rad(2) - estimate_(st::kYaw)));
   if (ekf_.initialized() && ekf_.time_s() - last_gnss_accepted_s_ > options_.aiding_timeout_s) {
     health_ |= kDeadReckoning;
   }
   if (ekf_.initialized() && !(health_ & kEstimatorFailed)) {
-    last_good_ = CurrentState();
+    last_good_ = StateOf(ekf_estimate_);  // before the yaw is unwrapped below, as CurrentState() gives it
     have_last_good_ = true;
   }
+  ekf_estimate_.euler_rad(2) =
+      estimate_(st::kYaw) + WrapAngle(Scalar(ekf_estimate_.euler_rad(2) - estimate_(st::kYaw)));
   EkfEstimate<Scalar> output = ekf_estimate_;
   if (options_.output_time_constant_s > 0.0) {
     output.position_ned_m -= withheld_correction_.template segment<3>(0);

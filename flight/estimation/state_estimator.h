@@ -104,6 +104,8 @@ class StateEstimator {
   bool AfterLatestImu(double time_s);
   // The current estimate with its covariance, as a state to start from.
   EkfInitialState<Scalar> CurrentState() const;
+  // `e` (an estimate of the filter's latest step) as a state to start from.
+  EkfInitialState<Scalar> StateOf(const EkfEstimate<Scalar>& e) const;
 
   StateEstimatorOptions options_;
   InsEkf<Scalar, kHistory> ekf_;
