@@ -2,7 +2,7 @@
 
 #include "flight/inflow.h"
 #include "flight/rk4.h"
-#include "generated/helicopter/dynamics.h"
+#include "generated/helicopter/dynamics_hoisted.h"
 
 namespace heli {
 namespace flight {
@@ -29,10 +29,14 @@ void RotorStateObserver<Scalar>::Advance(const State<Scalar>& estimate, const In
   const Wind<Scalar> calm = Wind<Scalar>::Zero();  // the rotor-state rows do not depend on the wind either
   State<Scalar> x = Complete(estimate);
   const Vector3<Scalar> rates_now = estimate.template segment<3>(st::kRollRate), rates_then = last_rates_;
+  // The attitude is held over the stages (only the rates and rotor states move): its
+  // trigonometry once per advance, the values Dynamics computes at every stage.
+  const Eigen::Matrix<Scalar, 6, 1> attitude_trig = AttitudeTrig<Scalar>(x);
   auto derivative = [&](double t, const Vector& s) {
     x.template segment<3>(st::kRollRate) = rates_then + (rates_now - rates_then) * Scalar(t / dt);
     for (int i = 0; i < kNumStates; ++i) x(kPlantIndex[i]) = s(i);
-    const State<Scalar> f = gen::helicopter::Dynamics<Scalar>(x, command, design_, calm, induced_velocity_);
+    const State<Scalar> f =
+        gen::helicopter::DynamicsHoisted<Scalar>(x, command, design_, calm, induced_velocity_, attitude_trig);
     Vector s_dot;
     for (int i = 0; i < kNumStates; ++i) s_dot(i) = f(kPlantIndex[i]);
     return s_dot;
