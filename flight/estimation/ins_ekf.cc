@@ -82,6 +82,15 @@ bool PositiveDefinite(EkfCovariance<Scalar> L) {
   return true;
 }
 
+// Whether every entry of m is finite, without a branch per entry: m * 0 is zero for
+// finite entries and NaN for infinite or NaN ones, so the sum is zero exactly when all are
+// finite (what allFinite() says).
+template <typename Derived>
+bool AllFinite(const Eigen::MatrixBase<Derived>& m) {
+  using Scalar = typename Derived::Scalar;
+  return (m.array() * Scalar(0)).sum() == Scalar(0);
+}
+
 // P <- (P + P^T) / 2, in place.
 template <typename Scalar>
 void Symmetrise(EkfCovariance<Scalar>* P) {
@@ -533,7 +542,7 @@ Status InsEkf<Scalar, kHistory>::Check(Step* step) const {
       if (step->P(i, i) < variance_floor_(i)) step->P(i, i) = variance_floor_(i);
     }
   }
-  const bool finite = step->x.allFinite() && step->P.allFinite();
+  const bool finite = AllFinite(step->x) && AllFinite(step->P);
   if (!finite) return Status::kNotFinite;
   return (step->P.diagonal().array() > Scalar(0)).all() ? Status::kOk : Status::kNotPositiveDefinite;
 }
