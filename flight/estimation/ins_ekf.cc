@@ -65,7 +65,10 @@ Eigen::Matrix<Scalar, R, M> TimesTransposedJacobian(const Eigen::Matrix<Scalar, 
 
 // Whether the symmetric P is positive definite: the pivots of its Cholesky factorisation
 // (on a copy of the lower triangle) are all positive, as Eigen's LLT reports it, in
-// fixed-size loops (Eigen's general path costs several times as much at 16 x 16).
+// fixed-size loops (Eigen's general path costs several times as much at 16 x 16).  The
+// entries of a column below the diagonal are formed two rows at a time: two independent
+// chains of the same operations in the same order (k = 0, 1, ..., j - 1) as one row at a
+// time, the same bits, about a quarter faster.
 template <typename Scalar>
 bool PositiveDefinite(EkfCovariance<Scalar> L) {
   using std::sqrt;
@@ -73,7 +76,17 @@ bool PositiveDefinite(EkfCovariance<Scalar> L) {
     const Scalar pivot = L(j, j) - L.row(j).head(j).squaredNorm();
     if (pivot <= Scalar(0)) return false;
     const Scalar diagonal = sqrt(pivot);
-    for (int i = j + 1; i < kEkfErrorStates; ++i) {
+    int i = j + 1;
+    for (; i + 1 < kEkfErrorStates; i += 2) {
+      Scalar upper = L(i, j), lower = L(i + 1, j);
+      for (int k = 0; k < j; ++k) {
+        upper -= L(i, k) * L(j, k);
+        lower -= L(i + 1, k) * L(j, k);
+      }
+      L(i, j) = upper / diagonal;
+      L(i + 1, j) = lower / diagonal;
+    }
+    for (; i < kEkfErrorStates; ++i) {
       Scalar value = L(i, j);
       for (int k = 0; k < j; ++k) value -= L(i, k) * L(j, k);
       L(i, j) = value / diagonal;
