@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
@@ -860,6 +861,51 @@ TEST(InsEkfBadInputTest, NumericalTroubleAndBadInputAreErrors) {
   o = InsEkfOptions();
   o.history_length = 1;
   EXPECT_NE(field_error(o).find("history_length"), std::string::npos);
+}
+
+// Initialize accepts a covariance exactly when it is positive definite: dense symmetric
+// matrices whose smallest eigenvalue (Eigen's eigensolver, the reference) is just above or
+// just below zero, and one indefinite 2 x 2 block at each pair of neighbouring states.
+TEST(InsEkfBadInputTest, PositiveDefinitenessAgreesWithTheEigenvalues) {
+  const InsEkfOptions options;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix<double, kEkfErrorStates, kEkfErrorStates> A;
+    for (int i = 0; i < A.size(); ++i) A(i) = uniform(rng);
+    const Eigen::Matrix<double, kEkfErrorStates, kEkfErrorStates> S = A * A.transpose();
+    const double smallest = Eigen::SelfAdjointEigenSolver<decltype(A)>(S).eigenvalues()(0);
+    const double target = trial % 2 == 0 ? 0.05 : -0.05;
+    InsEkfInitialState initial = TruthStart(options);
+    initial.covariance = S;
+    initial.covariance.diagonal().array() += target - smallest;
+    ASSERT_NEAR(Eigen::SelfAdjointEigenSolver<decltype(A)>(initial.covariance).eigenvalues()(0), target, 1e-9);
+    if (target > 0.0) {
+      EXPECT_NO_THROW(InsEkf(options).Initialize(initial)) << trial;
+    } else {
+      EXPECT_THROW(InsEkf(options).Initialize(initial), InputError) << trial;
+    }
+  }
+  for (int j = 1; j < kEkfErrorStates; ++j) {
+    InsEkfInitialState initial = TruthStart(options);
+    initial.covariance.setIdentity();
+    initial.covariance(j, j - 1) = initial.covariance(j - 1, j) = 0.9;
+    EXPECT_NO_THROW(InsEkf(options).Initialize(initial)) << j;
+    initial.covariance(j, j - 1) = initial.covariance(j - 1, j) = 1.1;  // eigenvalue -0.1
+    EXPECT_THROW(InsEkf(options).Initialize(initial), InputError) << j;
+  }
+}
+
+TEST(InsEkfBadInputTest, InfiniteImuSampleIsANumericalError) {
+  const InsEkfOptions options;
+  InsEkf filter(options);
+  filter.Initialize(TruthStart(options));
+  ImuMeasurement imu;
+  imu.accel_mps2 = Eigen::Vector3d(0, 0, -kGravity);
+  filter.Process(imu);
+  imu.time_s = 0.01;
+  imu.accel_mps2(1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(filter.Process(imu), NumericalError);
 }
 
 }  // namespace
