@@ -236,7 +236,15 @@ template <typename Scalar>
 typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const StateVector& x, const Internal& z,
                                                                          const ReferenceSample& reference,
                                                                          const InputVector* acting) const {
-  const ReferenceSample r = LawReference(x, z, reference);
+  return EvaluateHeld(x, nullptr, z, reference, acting);
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(const StateVector& x,
+                                                                             const HeldState* held, const Internal& z,
+                                                                             const ReferenceSample& reference,
+                                                                             const InputVector* acting) const {
+  const ReferenceSample r = LawReferenceHeld(x, held, z, reference);
   const Measured m = MeasuredVector(x, r);
   const ReferenceVector ref = ReferenceArguments(r);
   const Adaptive adapt = AdaptiveVector(z);
@@ -260,7 +268,7 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const S
       Project(z, &adaptation);
       StopWindup(input, &adaptation);
       if (force_balance()) {
-        e.force_balance = ForceBalanceStepAt(x, z, input, &e.status);
+        e.force_balance = ForceBalanceStepHeld(x, held, z, input, &e.status);
         adaptation(layout_.mass_estimate()) = e.force_balance->rates.mass_kg_per_s;
       }
       const Filtered model = ModelDerivatives(x, r, belief, filtered, input, adaptation.template head<kNumAdaptive>(),
@@ -280,6 +288,14 @@ template <typename Scalar>
 typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReference(const StateVector& x,
                                                                                   const Internal& z,
                                                                                   const ReferenceSample& r) const {
+  return LawReferenceHeld(x, nullptr, z, r);
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReferenceHeld(const StateVector& x,
+                                                                                      const HeldState* held,
+                                                                                      const Internal& z,
+                                                                                      const ReferenceSample& r) const {
   if (!settings_.disturbance_compensation) return r;
   // a_ref - d_hat: alpha_V's -m_hat alpha_P_dot then carries +m_hat d_hat.  d_hat_dot is
   // the observer's own rate, w^2 (v - v_hat); its second derivative (the snap's share) is
@@ -293,7 +309,8 @@ typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReferenc
   ReferenceSample compensated = r;
   if (norm <= limit) {
     compensated.acceleration.template head<2>() -= d_hat;
-    compensated.jerk.template head<2>() -= DisturbanceEstimateRate(x, z, ThrustAxis(x)).template head<2>();
+    compensated.jerk.template head<2>() -=
+        DisturbanceEstimateRate(x, z, held != nullptr ? held->thrust_axis : ThrustAxis(x)).template head<2>();
   } else {
     compensated.acceleration.template head<2>() -= (limit / norm) * d_hat;
   }
@@ -678,6 +695,19 @@ Status Backstepping<Scalar>::InternalDerivative(const StateVector& x, const Inte
 }
 
 template <typename Scalar>
+Status Backstepping<Scalar>::InternalDerivativeInPeriod(const StateVector& x, const Internal& z,
+                                                        const ReferenceSample& r, const InputVector& applied,
+                                                        PeriodMemory<Scalar>* memory, Internal* z_dot) const {
+  if (!Ok(status_)) return status_;
+  const HeldState held = memory->filled ? HeldState(*memory) : HeldState(x);
+  if (!memory->filled) held.Store(memory);
+  const Evaluation e = EvaluateHeld(x, &held, z, r, &applied);
+  Status status = e.status;
+  InternalRatesHeld(e, x, &held, z, applied, z_dot, &status);
+  return status;
+}
+
+template <typename Scalar>
 Status Backstepping<Scalar>::OutputAndDerivative(const StateVector& x, const Internal& z, const ReferenceSample& r,
                                                  Scalar input_limit, InputVector* u, Internal* z_dot) const {
   // The model source's laws depend on the input acting; the other sources' do not, and
@@ -695,6 +725,13 @@ Status Backstepping<Scalar>::OutputAndDerivative(const StateVector& x, const Int
 template <typename Scalar>
 void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector& x, const Internal& z,
                                          const InputVector& applied, Internal* z_dot, Status* status) const {
+  InternalRatesHeld(e, x, nullptr, z, applied, z_dot, status);
+}
+
+template <typename Scalar>
+void Backstepping<Scalar>::InternalRatesHeld(const Evaluation& e, const StateVector& x, const HeldState* held,
+                                             const Internal& z, const InputVector& applied, Internal* z_dot,
+                                             Status* status) const {
   z_dot->resize(layout_.size());
   Internal adaptation = e.adaptation;
   StopWindup(applied, &adaptation);
@@ -718,7 +755,9 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
     const Scalar w(settings_.disturbance_observer_bandwidth_rad_s);
     const Vector3 innovation = e.measured_velocity - z.template segment<3>(v_hat);
     const bool ned = settings_.derivatives == DerivativeSource::kModel;
-    const Vector3 axis = ned ? Vector3(Vector3::UnitZ()) : ThrustAxis(x);  // D = I needs no axis
+    const Vector3 axis = ned               ? Vector3(Vector3::UnitZ())
+                         : held != nullptr ? held->thrust_axis
+                                           : ThrustAxis(x);  // D = I needs no axis
     if (ned) {
       z_dot->template segment<3>(v_hat) =
           e.model_state_derivative.template segment<3>(st::kVNorth) + Scalar(2) * w * innovation;
@@ -734,18 +773,38 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
   if (force_balance()) {
     // The model source's evaluation holds the step at the input its last pass acted with:
     // between samples that is `applied`.
-    const bool held = e.force_balance && e.force_balance->input == applied;
-    ApplyForceBalance(held ? *e.force_balance : ForceBalanceStepAt(x, z, applied, status), z, z_dot);
+    const bool evaluated = e.force_balance && e.force_balance->input == applied;
+    ApplyForceBalance(evaluated ? *e.force_balance : ForceBalanceStepHeld(x, held, z, applied, status), z, z_dot);
   }
 }
 
 template <typename Scalar>
 typename Backstepping<Scalar>::Vector3 Backstepping<Scalar>::ThrustAxis(const StateVector& x) {
-  using std::cos;
-  using std::sin;
-  const Scalar phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
-  return Vector3(cos(phi) * sin(theta) * cos(psi) + sin(phi) * sin(psi),
-                 cos(phi) * sin(theta) * sin(psi) - sin(phi) * cos(psi), cos(phi) * cos(theta));
+  return ThrustAxisFrom(AttitudeTrig<Scalar>(x));
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::Vector3 Backstepping<Scalar>::ThrustAxisFrom(const Eigen::Matrix<Scalar, 6, 1>& trig) {
+  const Scalar cos_phi = trig(0), sin_phi = trig(1), cos_theta = trig(2), sin_theta = trig(3), cos_psi = trig(4),
+               sin_psi = trig(5);
+  return Vector3(cos_phi * sin_theta * cos_psi + sin_phi * sin_psi, cos_phi * sin_theta * sin_psi - sin_phi * cos_psi,
+                 cos_phi * cos_theta);
+}
+
+template <typename Scalar>
+Backstepping<Scalar>::HeldState::HeldState(const StateVector& x)
+    : trig(AttitudeTrig<Scalar>(x)), thrust_axis(ThrustAxisFrom(trig)) {}
+
+// PeriodMemory's values: [trig (6), thrust axis (3)].
+template <typename Scalar>
+Backstepping<Scalar>::HeldState::HeldState(const PeriodMemory<Scalar>& memory)
+    : trig(memory.values.template head<6>()), thrust_axis(memory.values.template segment<3>(6)) {}
+
+template <typename Scalar>
+void Backstepping<Scalar>::HeldState::Store(PeriodMemory<Scalar>* memory) const {
+  memory->values.template head<6>() = trig;
+  memory->values.template segment<3>(6) = thrust_axis;
+  memory->filled = true;
 }
 
 template <typename Scalar>
@@ -853,12 +912,20 @@ typename Backstepping<Scalar>::ForceBalanceStep Backstepping<Scalar>::ForceBalan
                                                                                          const Internal& z,
                                                                                          const InputVector& input,
                                                                                          Status* status) const {
+  return ForceBalanceStepHeld(x, nullptr, z, input, status);
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::ForceBalanceStep Backstepping<Scalar>::ForceBalanceStepHeld(
+    const StateVector& x, const HeldState* held, const Internal& z, const InputVector& input, Status* status) const {
   const ForceBalance estimator(settings_.force_balance);
   ForceBalanceStep step;
   step.input = input;
   const Adaptive adapt = AdaptiveVector(z);
   const Scalar wind = z(layout_.vertical_wind_estimate());
-  ModelPoint point = DesignPoint(x);  // the sensitivity's solves start from the force's
+  // The sensitivity's solves start from the force's.
+  ModelPoint point =
+      held != nullptr ? ModelPoint(x, held->trig, HoverInducedVelocity(design_parameters_)) : DesignPoint(x);
   const Scalar force = ModelUpwardForce(&point, input, wind, status);
   const Scalar sensitivity = ModelUpwardForceWindSensitivity(&point, input, wind, status);
   step.rates =

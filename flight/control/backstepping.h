@@ -164,6 +164,10 @@ class Backstepping final : public ControllerLaws<ScalarType> {
                             const InputVector& applied, Internal* z_dot) const override;
   Status OutputAndDerivative(const StateVector& x, const Internal& z, const ReferenceSample& r, Scalar input_limit,
                              InputVector* u, Internal* z_dot) const override;
+  // InternalDerivative with what the period's stages share kept in `memory` (HeldState).
+  Status InternalDerivativeInPeriod(const StateVector& x, const Internal& z, const ReferenceSample& r,
+                                    const InputVector& applied, PeriodMemory<Scalar>* memory,
+                                    Internal* z_dot) const override;
 
   const BacksteppingSettings& settings() const { return settings_; }
   // Where each internal state sits (backstepping_state_layout.h).
@@ -281,11 +285,34 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   struct ModelPoint {
     ModelPoint(const StateVector& state, Scalar initial_inflow)
         : x(state), trig(AttitudeTrig<Scalar>(state)), inflow(initial_inflow) {}
+    ModelPoint(const StateVector& state, const Eigen::Matrix<Scalar, 6, 1>& state_trig, Scalar initial_inflow)
+        : x(state), trig(state_trig), inflow(initial_inflow) {}
     const StateVector& x;
     Eigen::Matrix<Scalar, 6, 1> trig;
     Scalar inflow;  // the next solve's start [m/s]
   };
   ModelPoint DesignPoint(const StateVector& x) const { return ModelPoint(x, HoverInducedVelocity(design_parameters_)); }
+  // What every evaluation at a state x shares, computed once per x: the attitude's
+  // trigonometry (AttitudeTrig) and the thrust axis R e3 from it.  Over a control period x is
+  // held: the period's stages keep one in their PeriodMemory.
+  struct HeldState {
+    explicit HeldState(const StateVector& x);
+    explicit HeldState(const PeriodMemory<Scalar>& memory);
+    void Store(PeriodMemory<Scalar>* memory) const;
+    Eigen::Matrix<Scalar, 6, 1> trig;
+    Vector3 thrust_axis;
+  };
+  static Vector3 ThrustAxisFrom(const Eigen::Matrix<Scalar, 6, 1>& trig);
+  // Evaluate, LawReference, InternalRates and ForceBalanceStepAt at x with `held` its HeldState
+  // (null: computed where needed).
+  Evaluation EvaluateHeld(const StateVector& x, const HeldState* held, const Internal& z, const ReferenceSample& r,
+                          const InputVector* acting) const;
+  ReferenceSample LawReferenceHeld(const StateVector& x, const HeldState* held, const Internal& z,
+                                   const ReferenceSample& r) const;
+  void InternalRatesHeld(const Evaluation& e, const StateVector& x, const HeldState* held, const Internal& z,
+                         const InputVector& applied, Internal* z_dot, Status* status) const;
+  ForceBalanceStep ForceBalanceStepHeld(const StateVector& x, const HeldState* held, const Internal& z,
+                                        const InputVector& input, Status* status) const;
   // Force-balance mass estimator: the full model's upward force at x with `input` in a
   // vertical wind [N], and its wind sensitivity dF/dw [N s/m].
   Scalar ModelUpwardForce(const StateVector& x, const InputVector& input, Scalar vertical_wind_mps,

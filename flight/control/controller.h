@@ -26,6 +26,18 @@ inline constexpr int kMaxControllerStates = 96;
 template <typename Scalar>
 using InternalState = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxControllerStates, 1>;
 
+// What a controller's laws keep over the stages of one control period, in which the
+// measured state and the applied input are held (ControllerStep::Advance): what depends on
+// them alone, computed at the first stage, and the last solutions of iterative solves as
+// the next stage's starts.  ControllerStep owns one and empties it at each period, so that
+// a period's results depend on that period's stages alone.  Fixed size, no allocation.
+template <typename Scalar>
+struct PeriodMemory {
+  static constexpr int kCapacity = 16;
+  bool filled = false;  // the laws' values below are this period's
+  Eigen::Matrix<Scalar, kCapacity, 1> values = Eigen::Matrix<Scalar, kCapacity, 1>::Zero();
+};
+
 template <typename ScalarType>
 class ControllerLaws {
  public:
@@ -54,6 +66,15 @@ class ControllerLaws {
                                     InternalState<Scalar>* z_dot) const {
     z_dot->setZero(num_internal_states());
     return Status::kOk;
+  }
+
+  // InternalDerivative at a stage of the period `memory` belongs to (x and `applied` that
+  // period's): laws that would repeat work from stage to stage keep it there.  The default
+  // keeps nothing.
+  virtual Status InternalDerivativeInPeriod(const State<Scalar>& x, const InternalState<Scalar>& z,
+                                            const Reference<Scalar>& r, const Input<Scalar>& applied,
+                                            PeriodMemory<Scalar>* /*memory*/, InternalState<Scalar>* z_dot) const {
+    return InternalDerivative(x, z, r, applied, z_dot);
   }
 
   // At a sample: the output, and dz/dt there with the output saturated to

@@ -80,6 +80,7 @@ Status ControllerStep<Scalar>::Advance() {
   // The first stage of the first substep is the sample itself: its derivative came with
   // the output.
   bool at_sample = true;
+  period_memory_.filled = false;
   Status status = Status::kOk;
   auto derivative = [&](double time_s, const InternalState<Scalar>& z) {
     if (at_sample) {
@@ -87,7 +88,8 @@ Status ControllerStep<Scalar>::Advance() {
       return z_dot_at_sample_;
     }
     InternalState<Scalar> z_dot(n);
-    status = FirstFailure(status, laws_.InternalDerivative(measured_, z, ReferenceAt(time_s), command_, &z_dot));
+    status = FirstFailure(
+        status, laws_.InternalDerivativeInPeriod(measured_, z, ReferenceAt(time_s), command_, &period_memory_, &z_dot));
     return z_dot;
   };
   const double h = options_.period_s / options_.substeps;

@@ -72,6 +72,7 @@ class ControllerStep {
   State<Scalar> measured_ = State<Scalar>::Zero();
   Input<Scalar> command_ = Input<Scalar>::Zero();
   InternalState<Scalar> z_dot_at_sample_;
+  PeriodMemory<Scalar> period_memory_;  // the laws', over one Advance
   bool have_sample_ = false;
   bool have_command_ = false;  // command_ holds a good (finite) command
   double cached_time_s_ = 0.0;
