@@ -240,8 +240,8 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const S
 }
 
 template <typename Scalar>
-typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(const StateVector& x,
-                                                                             const HeldState* held, const Internal& z,
+typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(const StateVector& x, HeldState* held,
+                                                                             const Internal& z,
                                                                              const ReferenceSample& reference,
                                                                              const InputVector* acting) const {
   const ReferenceSample r = LawReferenceHeld(x, held, z, reference);
@@ -272,7 +272,7 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(con
         adaptation(layout_.mass_estimate()) = e.force_balance->rates.mass_kg_per_s;
       }
       const Filtered model = ModelDerivatives(x, r, belief, filtered, input, adaptation.template head<kNumAdaptive>(),
-                                              &e.model_state_derivative, &e.status);
+                                              &e.model_state_derivative, &e.status, held);
       EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e);
       e.model_derivatives = model;
       // The last pass's input is the caller's to compute (Output does, from e): between
@@ -293,7 +293,7 @@ typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReferenc
 
 template <typename Scalar>
 typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReferenceHeld(const StateVector& x,
-                                                                                      const HeldState* held,
+                                                                                      HeldState* held,
                                                                                       const Internal& z,
                                                                                       const ReferenceSample& r) const {
   if (!settings_.disturbance_compensation) return r;
@@ -384,14 +384,15 @@ typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::SolvedModel(con
 template <typename Scalar>
 typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::ModelStateDerivative(
     const StateVector& x, const ModelBelief& belief, const InputVector& input, Status* status,
-    const Scalar* inflow_start, Scalar* inflow) const {
+    const Scalar* inflow_start, Scalar* inflow, const Eigen::Matrix<Scalar, 6, 1>* trig) const {
   // f(x_hat, u, p_design) with the mass the controller believes, its heave-bias force (down
   // positive, as in the heave law), the observed disturbance acceleration and the estimated
   // vertical wind (no other wind).
   Parameters<Scalar> p = design_parameters_;
   const Scalar mass = belief.adapt(bs::adaptive::kMassEstimate);
   p(plant::parameter::kMass) = mass;
-  ModelPoint point(x, inflow_start != nullptr ? *inflow_start : HoverInducedVelocity(p));
+  const Scalar start = inflow_start != nullptr ? *inflow_start : HoverInducedVelocity(p);
+  ModelPoint point = trig != nullptr ? ModelPoint(x, *trig, start) : ModelPoint(x, start);
   StateVector x_dot = SolvedModel(p, &point, input, belief.vertical_wind_mps, status);
   if (inflow != nullptr) *inflow = point.inflow;
   x_dot(st::kVDown) += belief.adapt(bs::adaptive::kHeaveBias) / mass;
@@ -457,11 +458,20 @@ typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDdot(
 template <typename Scalar>
 typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::ModelDerivatives(
     const StateVector& x, const ReferenceSample& r, const ModelBelief& belief, const Filtered& filtered,
-    const InputVector& input, const Adaptive& adaptation_rate, StateVector* model_state_derivative,
-    Status* status) const {
+    const InputVector& input, const Adaptive& adaptation_rate, StateVector* model_state_derivative, Status* status,
+    HeldState* held) const {
   const Adaptive& adapt = belief.adapt;
   Scalar inflow;  // x's, the start of the solves at its neighbours
-  const StateVector x_dot = ModelStateDerivative(x, belief, input, status, nullptr, &inflow);
+  // Over a period (held) the solve at x starts from its last stage's solution.
+  const StateVector x_dot =
+      held != nullptr
+          ? ModelStateDerivative(x, belief, input, status, held->have_model_inflow ? &held->model_inflow : nullptr,
+                                 &inflow, &held->trig)
+          : ModelStateDerivative(x, belief, input, status, nullptr, &inflow);
+  if (held != nullptr) {
+    held->model_inflow = inflow;
+    held->have_model_inflow = true;
+  }
   if (model_state_derivative != nullptr) *model_state_derivative = x_dot;
   const ArgumentVector rates = ArgumentRates(x_dot, r, adaptation_rate);
   const Measured m = MeasuredVector(x, r);
@@ -699,11 +709,11 @@ Status Backstepping<Scalar>::InternalDerivativeInPeriod(const StateVector& x, co
                                                         const ReferenceSample& r, const InputVector& applied,
                                                         PeriodMemory<Scalar>* memory, Internal* z_dot) const {
   if (!Ok(status_)) return status_;
-  const HeldState held = memory->filled ? HeldState(*memory) : HeldState(x);
-  if (!memory->filled) held.Store(memory);
+  HeldState held = memory->filled ? HeldState(*memory) : HeldState(x);
   const Evaluation e = EvaluateHeld(x, &held, z, r, &applied);
   Status status = e.status;
   InternalRatesHeld(e, x, &held, z, applied, z_dot, &status);
+  held.Store(memory);
   return status;
 }
 
@@ -729,7 +739,7 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
 }
 
 template <typename Scalar>
-void Backstepping<Scalar>::InternalRatesHeld(const Evaluation& e, const StateVector& x, const HeldState* held,
+void Backstepping<Scalar>::InternalRatesHeld(const Evaluation& e, const StateVector& x, HeldState* held,
                                              const Internal& z, const InputVector& applied, Internal* z_dot,
                                              Status* status) const {
   z_dot->resize(layout_.size());
@@ -795,15 +805,26 @@ template <typename Scalar>
 Backstepping<Scalar>::HeldState::HeldState(const StateVector& x)
     : trig(AttitudeTrig<Scalar>(x)), thrust_axis(ThrustAxisFrom(trig)) {}
 
-// PeriodMemory's values: [trig (6), thrust axis (3)].
+// PeriodMemory's values: [trig (6), thrust axis (3), force inflows (3), model inflow, which
+// inflows are there (2)].
 template <typename Scalar>
 Backstepping<Scalar>::HeldState::HeldState(const PeriodMemory<Scalar>& memory)
-    : trig(memory.values.template head<6>()), thrust_axis(memory.values.template segment<3>(6)) {}
+    : trig(memory.values.template head<6>()),
+      thrust_axis(memory.values.template segment<3>(6)),
+      have_force_inflows(memory.values(13) != Scalar(0)),
+      force_inflows{memory.values(9), memory.values(10), memory.values(11)},
+      have_model_inflow(memory.values(14) != Scalar(0)),
+      model_inflow(memory.values(12)) {}
 
 template <typename Scalar>
 void Backstepping<Scalar>::HeldState::Store(PeriodMemory<Scalar>* memory) const {
+  static_assert(PeriodMemory<Scalar>::kCapacity >= 15, "a HeldState fits a PeriodMemory");
   memory->values.template head<6>() = trig;
   memory->values.template segment<3>(6) = thrust_axis;
+  memory->values.template segment<3>(9) << force_inflows[0], force_inflows[1], force_inflows[2];
+  memory->values(12) = model_inflow;
+  memory->values(13) = Scalar(have_force_inflows ? 1 : 0);
+  memory->values(14) = Scalar(have_model_inflow ? 1 : 0);
   memory->filled = true;
 }
 
@@ -896,14 +917,22 @@ Scalar Backstepping<Scalar>::ModelUpwardForceWindSensitivity(const StateVector& 
 
 template <typename Scalar>
 Scalar Backstepping<Scalar>::ModelUpwardForceWindSensitivity(ModelPoint* point, const InputVector& input,
-                                                             Scalar vertical_wind_mps, Status* status) const {
+                                                             Scalar vertical_wind_mps, Status* status,
+                                                             Scalar* above_below) const {
   const Scalar step(kWindSensitivityStep_mps);
   const Scalar inflow = point->inflow;  // at the wind itself (ForceBalanceStepAt's force), or the start
+  if (above_below != nullptr) point->inflow = above_below[0];
   const Scalar above = ModelUpwardForce(point, input, vertical_wind_mps + step, status);
-  // The inflow is nearly linear in the wind: the solve below starts from the mirror image
-  // of the one above.
-  point->inflow = Scalar(2) * inflow - point->inflow;
+  if (above_below != nullptr) {
+    above_below[0] = point->inflow;
+    point->inflow = above_below[1];
+  } else {
+    // The inflow is nearly linear in the wind: the solve below starts from the mirror image
+    // of the one above.
+    point->inflow = Scalar(2) * inflow - point->inflow;
+  }
   const Scalar below = ModelUpwardForce(point, input, vertical_wind_mps - step, status);
+  if (above_below != nullptr) above_below[1] = point->inflow;
   return (above - below) / Scalar(2.0 * kWindSensitivityStep_mps);
 }
 
@@ -917,17 +946,28 @@ typename Backstepping<Scalar>::ForceBalanceStep Backstepping<Scalar>::ForceBalan
 
 template <typename Scalar>
 typename Backstepping<Scalar>::ForceBalanceStep Backstepping<Scalar>::ForceBalanceStepHeld(
-    const StateVector& x, const HeldState* held, const Internal& z, const InputVector& input, Status* status) const {
+    const StateVector& x, HeldState* held, const Internal& z, const InputVector& input, Status* status) const {
   const ForceBalance estimator(settings_.force_balance);
   ForceBalanceStep step;
   step.input = input;
   const Adaptive adapt = AdaptiveVector(z);
   const Scalar wind = z(layout_.vertical_wind_estimate());
-  // The sensitivity's solves start from the force's.
+  // Over a period only the wind estimate moves (little): each solve starts from its solution
+  // at the period's last stage (at the first, the sensitivity's from the force's).
+  const bool warm = held != nullptr && held->have_force_inflows;
   ModelPoint point =
-      held != nullptr ? ModelPoint(x, held->trig, HoverInducedVelocity(design_parameters_)) : DesignPoint(x);
+      held != nullptr
+          ? ModelPoint(x, held->trig, warm ? held->force_inflows[0] : HoverInducedVelocity(design_parameters_))
+          : DesignPoint(x);
   const Scalar force = ModelUpwardForce(&point, input, wind, status);
-  const Scalar sensitivity = ModelUpwardForceWindSensitivity(&point, input, wind, status);
+  Scalar* above_below = nullptr;
+  if (held != nullptr) {
+    if (!warm) held->force_inflows[1] = held->force_inflows[2] = point.inflow;
+    held->force_inflows[0] = point.inflow;
+    held->have_force_inflows = true;
+    above_below = &held->force_inflows[1];
+  }
+  const Scalar sensitivity = ModelUpwardForceWindSensitivity(&point, input, wind, status, above_below);
   step.rates =
       estimator.Derivative(z.template segment<ForceBalance::kNumStates>(layout_.mass_estimator().offset), x(st::kVDown),
                            force, sensitivity, adapt(bs::adaptive::kMassEstimate), &step.state_dot);

@@ -251,10 +251,10 @@ class Backstepping final : public ControllerLaws<ScalarType> {
                           const Vector2* used_alpha_v_ddot) const;
   // The full model the model source differentiates along: f(x, u, p_design) with the
   // belief, no wind; its inflow solved from `inflow_start` (null: the hover value) into
-  // `inflow` (optional).
+  // `inflow` (optional); `trig` (optional) x's AttitudeTrig.
   StateVector ModelStateDerivative(const StateVector& x, const ModelBelief& belief, const InputVector& input,
-                                   Status* status, const Scalar* inflow_start = nullptr,
-                                   Scalar* inflow = nullptr) const;
+                                   Status* status, const Scalar* inflow_start = nullptr, Scalar* inflow = nullptr,
+                                   const Eigen::Matrix<Scalar, 6, 1>* trig = nullptr) const;
   // (the adaptation rates re-evaluated along it by the filter laws on `filtered`).
   // `inflow_at_x` (optional): the inflow at x, where the solves at the neighbouring states
   // start (null: the hover value).
@@ -293,25 +293,32 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   };
   ModelPoint DesignPoint(const StateVector& x) const { return ModelPoint(x, HoverInducedVelocity(design_parameters_)); }
   // What every evaluation at a state x shares, computed once per x: the attitude's
-  // trigonometry (AttitudeTrig) and the thrust axis R e3 from it.  Over a control period x is
-  // held: the period's stages keep one in their PeriodMemory.
+  // trigonometry (AttitudeTrig) and the thrust axis R e3 from it; and, as the next
+  // evaluation's starts, the last inflow solutions of the full model there (the force-balance
+  // estimator's force and its wind sensitivity's solves above and below, the model source's
+  // f).  Over a control period x and the input are held, only z moves: the period's stages
+  // keep one in their PeriodMemory.
   struct HeldState {
     explicit HeldState(const StateVector& x);
     explicit HeldState(const PeriodMemory<Scalar>& memory);
     void Store(PeriodMemory<Scalar>* memory) const;
     Eigen::Matrix<Scalar, 6, 1> trig;
     Vector3 thrust_axis;
+    bool have_force_inflows = false;
+    Scalar force_inflows[3] = {};  // [at the wind estimate, above, below] [m/s]
+    bool have_model_inflow = false;
+    Scalar model_inflow = Scalar(0);  // [m/s]
   };
   static Vector3 ThrustAxisFrom(const Eigen::Matrix<Scalar, 6, 1>& trig);
   // Evaluate, LawReference, InternalRates and ForceBalanceStepAt at x with `held` its HeldState
   // (null: computed where needed).
-  Evaluation EvaluateHeld(const StateVector& x, const HeldState* held, const Internal& z, const ReferenceSample& r,
+  Evaluation EvaluateHeld(const StateVector& x, HeldState* held, const Internal& z, const ReferenceSample& r,
                           const InputVector* acting) const;
-  ReferenceSample LawReferenceHeld(const StateVector& x, const HeldState* held, const Internal& z,
+  ReferenceSample LawReferenceHeld(const StateVector& x, HeldState* held, const Internal& z,
                                    const ReferenceSample& r) const;
-  void InternalRatesHeld(const Evaluation& e, const StateVector& x, const HeldState* held, const Internal& z,
+  void InternalRatesHeld(const Evaluation& e, const StateVector& x, HeldState* held, const Internal& z,
                          const InputVector& applied, Internal* z_dot, Status* status) const;
-  ForceBalanceStep ForceBalanceStepHeld(const StateVector& x, const HeldState* held, const Internal& z,
+  ForceBalanceStep ForceBalanceStepHeld(const StateVector& x, HeldState* held, const Internal& z,
                                         const InputVector& input, Status* status) const;
   // Force-balance mass estimator: the full model's upward force at x with `input` in a
   // vertical wind [N], and its wind sensitivity dF/dw [N s/m].
@@ -320,8 +327,10 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   Scalar ModelUpwardForce(ModelPoint* point, const InputVector& input, Scalar vertical_wind_mps, Status* status) const;
   Scalar ModelUpwardForceWindSensitivity(const StateVector& x, const InputVector& input, Scalar vertical_wind_mps,
                                          Status* status) const;
+  // `above_below` (optional): the starts of the solves above and below the wind, which
+  // receive their solutions (null: the point's, and its mirror image below).
   Scalar ModelUpwardForceWindSensitivity(ModelPoint* point, const InputVector& input, Scalar vertical_wind_mps,
-                                         Status* status) const;
+                                         Status* status, Scalar* above_below = nullptr) const;
   // f(x, u, p) at the point, its inflow solved from the point's last solution.
   StateVector SolvedModel(const Parameters<Scalar>& p, ModelPoint* point, const InputVector& u,
                           Scalar vertical_wind_mps, Status* status) const;
@@ -345,7 +354,7 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   // alpha_V_dot; `model_state_derivative` (optional) receives f.
   Filtered ModelDerivatives(const StateVector& x, const ReferenceSample& r, const ModelBelief& belief,
                             const Filtered& filtered, const InputVector& input, const Adaptive& adaptation_rate,
-                            StateVector* model_state_derivative, Status* status) const;
+                            StateVector* model_state_derivative, Status* status, HeldState* held = nullptr) const;
   // The helicopter's inputs for an evaluation at x, before saturation.
   InputVector InputsFor(const Evaluation& e, const StateVector& x, const ModelBelief& belief, Status* status) const;
   // Model source: the collective for which the full model's upward force at x is
