@@ -349,16 +349,16 @@ typename Backstepping<Scalar>::ArgumentVector Backstepping<Scalar>::ArgumentRate
 template <typename Scalar>
 typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::AlongArguments(
     const Measured& m, const ReferenceVector& ref, const Adaptive& adapt, const Filtered& filtered,
-    const ArgumentVector& rates, const Vector2* used_alpha_v_ddot) const {
+    const ArgumentVector& rates, const Vector2* used_alpha_v_ddot, const Vector2* alpha_v_dot) const {
   Eigen::Matrix<Scalar, 2, kNumArguments> d_alpha_v, d_alpha_v_dot;
   Eigen::Matrix<Scalar, 2, kNumArguments + 2> d_alpha_r;
   Eigen::Matrix<Scalar, 1, kNumArguments> d_alpha_psi;
-  bs::VirtualControlJacobians<Scalar>(m, ref, adapt, filtered, k_, &d_alpha_v,
+  bs::VirtualControlJacobians<Scalar>(m, ref, adapt, filtered, k_, alpha_v_dot != nullptr ? nullptr : &d_alpha_v,
                                       used_alpha_v_ddot != nullptr ? nullptr : &d_alpha_v_dot, &d_alpha_r,
                                       &d_alpha_psi);
   const Vector2 signal_dot = used_alpha_v_ddot != nullptr ? *used_alpha_v_ddot : Vector2(d_alpha_v_dot * rates);
   Filtered along;
-  along << d_alpha_v * rates,
+  along << (alpha_v_dot != nullptr ? *alpha_v_dot : Vector2(d_alpha_v * rates)),
       d_alpha_r.template leftCols<kNumArguments>() * rates + d_alpha_r.template rightCols<2>() * signal_dot,
       (d_alpha_psi * rates)(0);
   return along;
@@ -477,10 +477,11 @@ typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::ModelDerivatives(
   const Measured m = MeasuredVector(x, r);
   const ReferenceVector ref = ReferenceArguments(r);
   // alpha_R is built on the model's alpha_V_dot.
+  const Vector2 alpha_v_dot = AlphaVDotAlong(m, ref, adapt, rates);
   Filtered used = Filtered::Zero();
-  used.template head<2>() = AlphaVDotAlong(m, ref, adapt, rates);
+  used.template head<2>() = alpha_v_dot;
   const Vector2 alpha_v_ddot = ModelAlphaVDdot(x, x_dot, r, belief, filtered, input, adaptation_rate, status, &inflow);
-  return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot);
+  return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot, &alpha_v_dot);
 }
 
 template <typename Scalar>

@@ -245,10 +245,11 @@ class Backstepping final : public ControllerLaws<ScalarType> {
                                       const Adaptive& adaptation_rate);
   // Generated Jacobians times `rates`: [alpha_V_dot, alpha_R_dot, alpha_psi_dot].  alpha_R is
   // built on the alpha_V_dot held in `filtered`, whose derivative is `used_alpha_v_ddot`
-  // (null: the design model's alpha_V_dot along `rates`).
+  // (null: the design model's alpha_V_dot along `rates`).  `alpha_v_dot` (optional): alpha_V's
+  // Jacobian times `rates`, when the caller has it (AlphaVDotAlong at the same arguments).
   Filtered AlongArguments(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
-                          const Filtered& filtered, const ArgumentVector& rates,
-                          const Vector2* used_alpha_v_ddot) const;
+                          const Filtered& filtered, const ArgumentVector& rates, const Vector2* used_alpha_v_ddot,
+                          const Vector2* alpha_v_dot = nullptr) const;
   // The full model the model source differentiates along: f(x, u, p_design) with the
   // belief, no wind; its inflow solved from `inflow_start` (null: the hover value) into
   // `inflow` (optional); `trig` (optional) x's AttitudeTrig.
