@@ -243,7 +243,8 @@ template <typename Scalar>
 typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(const StateVector& x, HeldState* held,
                                                                              const Internal& z,
                                                                              const ReferenceSample& reference,
-                                                                             const InputVector* acting) const {
+                                                                             const InputVector* acting,
+                                                                             bool rates_only) const {
   const ReferenceSample r = LawReferenceHeld(x, held, z, reference);
   const Measured m = MeasuredVector(x, r);
   const ReferenceVector ref = ReferenceArguments(r);
@@ -254,11 +255,11 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(con
   if (settings_.networks == NetworkKind::kFullWeights) {
     EvaluateFullWeights(m, ref, adapt, filtered, z, &e);
   } else if (settings_.derivatives != DerivativeSource::kModel) {
-    EvaluateLeastParameter(m, ref, adapt, filtered, settings_.derivatives, &e);
+    EvaluateLeastParameter(m, ref, adapt, filtered, settings_.derivatives, &e, rates_only);
   } else {
     // The filter source's laws give the adaptation rates the arguments move with and, at a
     // sample, the first guess of the input that will act.
-    EvaluateLeastParameter(m, ref, adapt, filtered, DerivativeSource::kFilter, &e);
+    EvaluateLeastParameter(m, ref, adapt, filtered, DerivativeSource::kFilter, &e, rates_only);
     const ModelBelief belief = BeliefFrom(z);
     InputVector input = acting != nullptr ? *acting : SaturatedInput(InputsFor(e, x, belief, &e.status));
     const int passes = acting != nullptr ? 1 : settings_.model_source_passes;
@@ -273,7 +274,7 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(con
       }
       const Filtered model = ModelDerivatives(x, r, belief, filtered, input, adaptation.template head<kNumAdaptive>(),
                                               &e.model_state_derivative, &e.status, held);
-      EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e);
+      EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e, rates_only);
       e.model_derivatives = model;
       // The last pass's input is the caller's to compute (Output does, from e): between
       // samples none is needed.
@@ -440,7 +441,7 @@ typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDdot(
     // would have them.
     Evaluation laws;
     EvaluateLeastParameter(MeasuredVector(x_moved, later), ReferenceArguments(later), moved.adapt, filtered,
-                           DerivativeSource::kFilter, &laws);
+                           DerivativeSource::kFilter, &laws, /*rates_only=*/true);
     Internal rates = laws.adaptation;
     Project(Internal(moved.adapt), &rates);
     StopWindup(input, &rates);
@@ -487,11 +488,17 @@ typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::ModelDerivatives(
 template <typename Scalar>
 void Backstepping<Scalar>::EvaluateLeastParameter(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
                                                   const Filtered& filtered, DerivativeSource laws,
-                                                  Evaluation* evaluation) const {
+                                                  Evaluation* evaluation, bool rates_only) const {
   Evaluation& e = *evaluation;
   Vector3 rate_command;
   Adaptive adaptation;
   if (laws == DerivativeSource::kFilter) {
+    if (rates_only) {
+      bs::LeastParameterFilterLaw<Scalar>(m, ref, adapt, filtered, k_, nullptr, nullptr, &e.alpha_v, &e.alpha_r,
+                                          &e.alpha_psi, nullptr, &adaptation);
+      e.adaptation = adaptation;
+      return;
+    }
     bs::LeastParameterFilterLaw<Scalar>(m, ref, adapt, filtered, k_, &e.thrust, &e.thrust_demand, &e.alpha_v,
                                         &e.alpha_r, &e.alpha_psi, &rate_command, &adaptation, &e.errors,
                                         &e.network_norms);
@@ -699,7 +706,7 @@ template <typename Scalar>
 Status Backstepping<Scalar>::InternalDerivative(const StateVector& x, const Internal& z, const ReferenceSample& r,
                                                 const InputVector& applied, Internal* z_dot) const {
   if (!Ok(status_)) return status_;
-  const Evaluation e = Evaluate(x, z, r, &applied);
+  const Evaluation e = EvaluateHeld(x, nullptr, z, r, &applied, /*rates_only=*/true);
   Status status = e.status;
   InternalRates(e, x, z, applied, z_dot, &status);
   return status;
@@ -711,7 +718,7 @@ Status Backstepping<Scalar>::InternalDerivativeInPeriod(const StateVector& x, co
                                                         PeriodMemory<Scalar>* memory, Internal* z_dot) const {
   if (!Ok(status_)) return status_;
   HeldState held = memory->filled ? HeldState(*memory) : HeldState(x);
-  const Evaluation e = EvaluateHeld(x, &held, z, r, &applied);
+  const Evaluation e = EvaluateHeld(x, &held, z, r, &applied, /*rates_only=*/true);
   Status status = e.status;
   InternalRatesHeld(e, x, &held, z, applied, z_dot, &status);
   held.Store(memory);

@@ -312,9 +312,10 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   };
   static Vector3 ThrustAxisFrom(const Eigen::Matrix<Scalar, 6, 1>& trig);
   // Evaluate, LawReference, InternalRates and ForceBalanceStepAt at x with `held` its HeldState
-  // (null: computed where needed).
+  // (null: computed where needed).  `rates_only`: only what InternalRates reads (the
+  // virtual controls, the adaptation rates, the model source's f and force-balance step).
   Evaluation EvaluateHeld(const StateVector& x, HeldState* held, const Internal& z, const ReferenceSample& r,
-                          const InputVector* acting) const;
+                          const InputVector* acting, bool rates_only = false) const;
   ReferenceSample LawReferenceHeld(const StateVector& x, HeldState* held, const Internal& z,
                                    const ReferenceSample& r) const;
   void InternalRatesHeld(const Evaluation& e, const StateVector& x, HeldState* held, const Internal& z,
@@ -367,9 +368,12 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   // The parts of Evaluate: the least-parameter laws (filter or analytic derivatives), the
   // analytic variant's solve for the rate derivatives (with saturated channels), and the
   // full-weight networks.
-  // `laws`: the filter laws (on `filtered`) or the analytic laws.
+  // `laws`: the filter laws (on `filtered`) or the analytic laws.  `rates_only` (filter laws):
+  // the virtual controls and the adaptation rates, not the rate derivatives, the inputs
+  // for them, the errors or the network norms.
   void EvaluateLeastParameter(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
-                              const Filtered& filtered, DerivativeSource laws, Evaluation* e) const;
+                              const Filtered& filtered, DerivativeSource laws, Evaluation* e,
+                              bool rates_only = false) const;
   void ResolveAnalyticRates(const Measured& m, const Vector3& offset, const Matrix3& gain, const Vector3& feedback,
                             Evaluation* e) const;
   void EvaluateFullWeights(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
