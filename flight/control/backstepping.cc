@@ -236,7 +236,16 @@ template <typename Scalar>
 typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const StateVector& x, const Internal& z,
                                                                          const ReferenceSample& reference,
                                                                          const InputVector* acting) const {
-  const ReferenceSample r = LawReference(x, z, reference);
+  return EvaluateHeld(x, nullptr, z, reference, acting);
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::EvaluateHeld(const StateVector& x, HeldState* held,
+                                                                             const Internal& z,
+                                                                             const ReferenceSample& reference,
+                                                                             const InputVector* acting,
+                                                                             bool rates_only) const {
+  const ReferenceSample r = LawReferenceHeld(x, held, z, reference);
   const Measured m = MeasuredVector(x, r);
   const ReferenceVector ref = ReferenceArguments(r);
   const Adaptive adapt = AdaptiveVector(z);
@@ -246,11 +255,11 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const S
   if (settings_.networks == NetworkKind::kFullWeights) {
     EvaluateFullWeights(m, ref, adapt, filtered, z, &e);
   } else if (settings_.derivatives != DerivativeSource::kModel) {
-    EvaluateLeastParameter(m, ref, adapt, filtered, settings_.derivatives, &e);
+    EvaluateLeastParameter(m, ref, adapt, filtered, settings_.derivatives, &e, rates_only);
   } else {
     // The filter source's laws give the adaptation rates the arguments move with and, at a
     // sample, the first guess of the input that will act.
-    EvaluateLeastParameter(m, ref, adapt, filtered, DerivativeSource::kFilter, &e);
+    EvaluateLeastParameter(m, ref, adapt, filtered, DerivativeSource::kFilter, &e, rates_only);
     const ModelBelief belief = BeliefFrom(z);
     InputVector input = acting != nullptr ? *acting : SaturatedInput(InputsFor(e, x, belief, &e.status));
     const int passes = acting != nullptr ? 1 : settings_.model_source_passes;
@@ -260,12 +269,12 @@ typename Backstepping<Scalar>::Evaluation Backstepping<Scalar>::Evaluate(const S
       Project(z, &adaptation);
       StopWindup(input, &adaptation);
       if (force_balance()) {
-        e.force_balance = ForceBalanceStepAt(x, z, input, &e.status);
+        e.force_balance = ForceBalanceStepHeld(x, held, z, input, &e.status);
         adaptation(layout_.mass_estimate()) = e.force_balance->rates.mass_kg_per_s;
       }
       const Filtered model = ModelDerivatives(x, r, belief, filtered, input, adaptation.template head<kNumAdaptive>(),
-                                              &e.model_state_derivative, &e.status);
-      EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e);
+                                              &e.model_state_derivative, &e.status, held);
+      EvaluateLeastParameter(m, ref, adapt, model, DerivativeSource::kFilter, &e, rates_only);
       e.model_derivatives = model;
       // The last pass's input is the caller's to compute (Output does, from e): between
       // samples none is needed.
@@ -280,6 +289,14 @@ template <typename Scalar>
 typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReference(const StateVector& x,
                                                                                   const Internal& z,
                                                                                   const ReferenceSample& r) const {
+  return LawReferenceHeld(x, nullptr, z, r);
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReferenceHeld(const StateVector& x,
+                                                                                      HeldState* held,
+                                                                                      const Internal& z,
+                                                                                      const ReferenceSample& r) const {
   if (!settings_.disturbance_compensation) return r;
   // a_ref - d_hat: alpha_V's -m_hat alpha_P_dot then carries +m_hat d_hat.  d_hat_dot is
   // the observer's own rate, w^2 (v - v_hat); its second derivative (the snap's share) is
@@ -293,7 +310,8 @@ typename Backstepping<Scalar>::ReferenceSample Backstepping<Scalar>::LawReferenc
   ReferenceSample compensated = r;
   if (norm <= limit) {
     compensated.acceleration.template head<2>() -= d_hat;
-    compensated.jerk.template head<2>() -= DisturbanceEstimateRate(x, z, ThrustAxis(x)).template head<2>();
+    compensated.jerk.template head<2>() -=
+        DisturbanceEstimateRate(x, z, held != nullptr ? held->thrust_axis : ThrustAxis(x)).template head<2>();
   } else {
     compensated.acceleration.template head<2>() -= (limit / norm) * d_hat;
   }
@@ -332,16 +350,16 @@ typename Backstepping<Scalar>::ArgumentVector Backstepping<Scalar>::ArgumentRate
 template <typename Scalar>
 typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::AlongArguments(
     const Measured& m, const ReferenceVector& ref, const Adaptive& adapt, const Filtered& filtered,
-    const ArgumentVector& rates, const Vector2* used_alpha_v_ddot) const {
+    const ArgumentVector& rates, const Vector2* used_alpha_v_ddot, const Vector2* alpha_v_dot) const {
   Eigen::Matrix<Scalar, 2, kNumArguments> d_alpha_v, d_alpha_v_dot;
   Eigen::Matrix<Scalar, 2, kNumArguments + 2> d_alpha_r;
   Eigen::Matrix<Scalar, 1, kNumArguments> d_alpha_psi;
-  bs::VirtualControlJacobians<Scalar>(m, ref, adapt, filtered, k_, &d_alpha_v,
+  bs::VirtualControlJacobians<Scalar>(m, ref, adapt, filtered, k_, alpha_v_dot != nullptr ? nullptr : &d_alpha_v,
                                       used_alpha_v_ddot != nullptr ? nullptr : &d_alpha_v_dot, &d_alpha_r,
                                       &d_alpha_psi);
   const Vector2 signal_dot = used_alpha_v_ddot != nullptr ? *used_alpha_v_ddot : Vector2(d_alpha_v_dot * rates);
   Filtered along;
-  along << d_alpha_v * rates,
+  along << (alpha_v_dot != nullptr ? *alpha_v_dot : Vector2(d_alpha_v * rates)),
       d_alpha_r.template leftCols<kNumArguments>() * rates + d_alpha_r.template rightCols<2>() * signal_dot,
       (d_alpha_psi * rates)(0);
   return along;
@@ -367,14 +385,15 @@ typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::SolvedModel(con
 template <typename Scalar>
 typename Backstepping<Scalar>::StateVector Backstepping<Scalar>::ModelStateDerivative(
     const StateVector& x, const ModelBelief& belief, const InputVector& input, Status* status,
-    const Scalar* inflow_start, Scalar* inflow) const {
+    const Scalar* inflow_start, Scalar* inflow, const Eigen::Matrix<Scalar, 6, 1>* trig) const {
   // f(x_hat, u, p_design) with the mass the controller believes, its heave-bias force (down
   // positive, as in the heave law), the observed disturbance acceleration and the estimated
   // vertical wind (no other wind).
   Parameters<Scalar> p = design_parameters_;
   const Scalar mass = belief.adapt(bs::adaptive::kMassEstimate);
   p(plant::parameter::kMass) = mass;
-  ModelPoint point(x, inflow_start != nullptr ? *inflow_start : HoverInducedVelocity(p));
+  const Scalar start = inflow_start != nullptr ? *inflow_start : HoverInducedVelocity(p);
+  ModelPoint point = trig != nullptr ? ModelPoint(x, *trig, start) : ModelPoint(x, start);
   StateVector x_dot = SolvedModel(p, &point, input, belief.vertical_wind_mps, status);
   if (inflow != nullptr) *inflow = point.inflow;
   x_dot(st::kVDown) += belief.adapt(bs::adaptive::kHeaveBias) / mass;
@@ -422,7 +441,7 @@ typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDdot(
     // would have them.
     Evaluation laws;
     EvaluateLeastParameter(MeasuredVector(x_moved, later), ReferenceArguments(later), moved.adapt, filtered,
-                           DerivativeSource::kFilter, &laws);
+                           DerivativeSource::kFilter, &laws, /*rates_only=*/true);
     Internal rates = laws.adaptation;
     Project(Internal(moved.adapt), &rates);
     StopWindup(input, &rates);
@@ -440,30 +459,46 @@ typename Backstepping<Scalar>::Vector2 Backstepping<Scalar>::ModelAlphaVDdot(
 template <typename Scalar>
 typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::ModelDerivatives(
     const StateVector& x, const ReferenceSample& r, const ModelBelief& belief, const Filtered& filtered,
-    const InputVector& input, const Adaptive& adaptation_rate, StateVector* model_state_derivative,
-    Status* status) const {
+    const InputVector& input, const Adaptive& adaptation_rate, StateVector* model_state_derivative, Status* status,
+    HeldState* held) const {
   const Adaptive& adapt = belief.adapt;
   Scalar inflow;  // x's, the start of the solves at its neighbours
-  const StateVector x_dot = ModelStateDerivative(x, belief, input, status, nullptr, &inflow);
+  // Over a period (held) the solve at x starts from its last stage's solution.
+  const StateVector x_dot =
+      held != nullptr
+          ? ModelStateDerivative(x, belief, input, status, held->have_model_inflow ? &held->model_inflow : nullptr,
+                                 &inflow, &held->trig)
+          : ModelStateDerivative(x, belief, input, status, nullptr, &inflow);
+  if (held != nullptr) {
+    held->model_inflow = inflow;
+    held->have_model_inflow = true;
+  }
   if (model_state_derivative != nullptr) *model_state_derivative = x_dot;
   const ArgumentVector rates = ArgumentRates(x_dot, r, adaptation_rate);
   const Measured m = MeasuredVector(x, r);
   const ReferenceVector ref = ReferenceArguments(r);
   // alpha_R is built on the model's alpha_V_dot.
+  const Vector2 alpha_v_dot = AlphaVDotAlong(m, ref, adapt, rates);
   Filtered used = Filtered::Zero();
-  used.template head<2>() = AlphaVDotAlong(m, ref, adapt, rates);
+  used.template head<2>() = alpha_v_dot;
   const Vector2 alpha_v_ddot = ModelAlphaVDdot(x, x_dot, r, belief, filtered, input, adaptation_rate, status, &inflow);
-  return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot);
+  return AlongArguments(m, ref, adapt, used, rates, &alpha_v_ddot, &alpha_v_dot);
 }
 
 template <typename Scalar>
 void Backstepping<Scalar>::EvaluateLeastParameter(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
                                                   const Filtered& filtered, DerivativeSource laws,
-                                                  Evaluation* evaluation) const {
+                                                  Evaluation* evaluation, bool rates_only) const {
   Evaluation& e = *evaluation;
   Vector3 rate_command;
   Adaptive adaptation;
   if (laws == DerivativeSource::kFilter) {
+    if (rates_only) {
+      bs::LeastParameterFilterLaw<Scalar>(m, ref, adapt, filtered, k_, nullptr, nullptr, &e.alpha_v, &e.alpha_r,
+                                          &e.alpha_psi, nullptr, &adaptation);
+      e.adaptation = adaptation;
+      return;
+    }
     bs::LeastParameterFilterLaw<Scalar>(m, ref, adapt, filtered, k_, &e.thrust, &e.thrust_demand, &e.alpha_v,
                                         &e.alpha_r, &e.alpha_psi, &rate_command, &adaptation, &e.errors,
                                         &e.network_norms);
@@ -671,9 +706,22 @@ template <typename Scalar>
 Status Backstepping<Scalar>::InternalDerivative(const StateVector& x, const Internal& z, const ReferenceSample& r,
                                                 const InputVector& applied, Internal* z_dot) const {
   if (!Ok(status_)) return status_;
-  const Evaluation e = Evaluate(x, z, r, &applied);
+  const Evaluation e = EvaluateHeld(x, nullptr, z, r, &applied, /*rates_only=*/true);
   Status status = e.status;
   InternalRates(e, x, z, applied, z_dot, &status);
+  return status;
+}
+
+template <typename Scalar>
+Status Backstepping<Scalar>::InternalDerivativeInPeriod(const StateVector& x, const Internal& z,
+                                                        const ReferenceSample& r, const InputVector& applied,
+                                                        PeriodMemory<Scalar>* memory, Internal* z_dot) const {
+  if (!Ok(status_)) return status_;
+  HeldState held = memory->filled ? HeldState(*memory) : HeldState(x);
+  const Evaluation e = EvaluateHeld(x, &held, z, r, &applied, /*rates_only=*/true);
+  Status status = e.status;
+  InternalRatesHeld(e, x, &held, z, applied, z_dot, &status);
+  held.Store(memory);
   return status;
 }
 
@@ -695,6 +743,13 @@ Status Backstepping<Scalar>::OutputAndDerivative(const StateVector& x, const Int
 template <typename Scalar>
 void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector& x, const Internal& z,
                                          const InputVector& applied, Internal* z_dot, Status* status) const {
+  InternalRatesHeld(e, x, nullptr, z, applied, z_dot, status);
+}
+
+template <typename Scalar>
+void Backstepping<Scalar>::InternalRatesHeld(const Evaluation& e, const StateVector& x, HeldState* held,
+                                             const Internal& z, const InputVector& applied, Internal* z_dot,
+                                             Status* status) const {
   z_dot->resize(layout_.size());
   Internal adaptation = e.adaptation;
   StopWindup(applied, &adaptation);
@@ -718,7 +773,9 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
     const Scalar w(settings_.disturbance_observer_bandwidth_rad_s);
     const Vector3 innovation = e.measured_velocity - z.template segment<3>(v_hat);
     const bool ned = settings_.derivatives == DerivativeSource::kModel;
-    const Vector3 axis = ned ? Vector3(Vector3::UnitZ()) : ThrustAxis(x);  // D = I needs no axis
+    const Vector3 axis = ned               ? Vector3(Vector3::UnitZ())
+                         : held != nullptr ? held->thrust_axis
+                                           : ThrustAxis(x);  // D = I needs no axis
     if (ned) {
       z_dot->template segment<3>(v_hat) =
           e.model_state_derivative.template segment<3>(st::kVNorth) + Scalar(2) * w * innovation;
@@ -734,18 +791,49 @@ void Backstepping<Scalar>::InternalRates(const Evaluation& e, const StateVector&
   if (force_balance()) {
     // The model source's evaluation holds the step at the input its last pass acted with:
     // between samples that is `applied`.
-    const bool held = e.force_balance && e.force_balance->input == applied;
-    ApplyForceBalance(held ? *e.force_balance : ForceBalanceStepAt(x, z, applied, status), z, z_dot);
+    const bool evaluated = e.force_balance && e.force_balance->input == applied;
+    ApplyForceBalance(evaluated ? *e.force_balance : ForceBalanceStepHeld(x, held, z, applied, status), z, z_dot);
   }
 }
 
 template <typename Scalar>
 typename Backstepping<Scalar>::Vector3 Backstepping<Scalar>::ThrustAxis(const StateVector& x) {
-  using std::cos;
-  using std::sin;
-  const Scalar phi = x(st::kRoll), theta = x(st::kPitch), psi = x(st::kYaw);
-  return Vector3(cos(phi) * sin(theta) * cos(psi) + sin(phi) * sin(psi),
-                 cos(phi) * sin(theta) * sin(psi) - sin(phi) * cos(psi), cos(phi) * cos(theta));
+  return ThrustAxisFrom(AttitudeTrig<Scalar>(x));
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::Vector3 Backstepping<Scalar>::ThrustAxisFrom(const Eigen::Matrix<Scalar, 6, 1>& trig) {
+  const Scalar cos_phi = trig(0), sin_phi = trig(1), cos_theta = trig(2), sin_theta = trig(3), cos_psi = trig(4),
+               sin_psi = trig(5);
+  return Vector3(cos_phi * sin_theta * cos_psi + sin_phi * sin_psi, cos_phi * sin_theta * sin_psi - sin_phi * cos_psi,
+                 cos_phi * cos_theta);
+}
+
+template <typename Scalar>
+Backstepping<Scalar>::HeldState::HeldState(const StateVector& x)
+    : trig(AttitudeTrig<Scalar>(x)), thrust_axis(ThrustAxisFrom(trig)) {}
+
+// PeriodMemory's values: [trig (6), thrust axis (3), force inflows (3), model inflow, which
+// inflows are there (2)].
+template <typename Scalar>
+Backstepping<Scalar>::HeldState::HeldState(const PeriodMemory<Scalar>& memory)
+    : trig(memory.values.template head<6>()),
+      thrust_axis(memory.values.template segment<3>(6)),
+      have_force_inflows(memory.values(13) != Scalar(0)),
+      force_inflows{memory.values(9), memory.values(10), memory.values(11)},
+      have_model_inflow(memory.values(14) != Scalar(0)),
+      model_inflow(memory.values(12)) {}
+
+template <typename Scalar>
+void Backstepping<Scalar>::HeldState::Store(PeriodMemory<Scalar>* memory) const {
+  static_assert(PeriodMemory<Scalar>::kCapacity >= 15, "a HeldState fits a PeriodMemory");
+  memory->values.template head<6>() = trig;
+  memory->values.template segment<3>(6) = thrust_axis;
+  memory->values.template segment<3>(9) << force_inflows[0], force_inflows[1], force_inflows[2];
+  memory->values(12) = model_inflow;
+  memory->values(13) = Scalar(have_force_inflows ? 1 : 0);
+  memory->values(14) = Scalar(have_model_inflow ? 1 : 0);
+  memory->filled = true;
 }
 
 template <typename Scalar>
@@ -837,14 +925,22 @@ Scalar Backstepping<Scalar>::ModelUpwardForceWindSensitivity(const StateVector& 
 
 template <typename Scalar>
 Scalar Backstepping<Scalar>::ModelUpwardForceWindSensitivity(ModelPoint* point, const InputVector& input,
-                                                             Scalar vertical_wind_mps, Status* status) const {
+                                                             Scalar vertical_wind_mps, Status* status,
+                                                             Scalar* above_below) const {
   const Scalar step(kWindSensitivityStep_mps);
   const Scalar inflow = point->inflow;  // at the wind itself (ForceBalanceStepAt's force), or the start
+  if (above_below != nullptr) point->inflow = above_below[0];
   const Scalar above = ModelUpwardForce(point, input, vertical_wind_mps + step, status);
-  // The inflow is nearly linear in the wind: the solve below starts from the mirror image
-  // of the one above.
-  point->inflow = Scalar(2) * inflow - point->inflow;
+  if (above_below != nullptr) {
+    above_below[0] = point->inflow;
+    point->inflow = above_below[1];
+  } else {
+    // The inflow is nearly linear in the wind: the solve below starts from the mirror image
+    // of the one above.
+    point->inflow = Scalar(2) * inflow - point->inflow;
+  }
   const Scalar below = ModelUpwardForce(point, input, vertical_wind_mps - step, status);
+  if (above_below != nullptr) above_below[1] = point->inflow;
   return (above - below) / Scalar(2.0 * kWindSensitivityStep_mps);
 }
 
@@ -853,14 +949,33 @@ typename Backstepping<Scalar>::ForceBalanceStep Backstepping<Scalar>::ForceBalan
                                                                                          const Internal& z,
                                                                                          const InputVector& input,
                                                                                          Status* status) const {
+  return ForceBalanceStepHeld(x, nullptr, z, input, status);
+}
+
+template <typename Scalar>
+typename Backstepping<Scalar>::ForceBalanceStep Backstepping<Scalar>::ForceBalanceStepHeld(
+    const StateVector& x, HeldState* held, const Internal& z, const InputVector& input, Status* status) const {
   const ForceBalance estimator(settings_.force_balance);
   ForceBalanceStep step;
   step.input = input;
   const Adaptive adapt = AdaptiveVector(z);
   const Scalar wind = z(layout_.vertical_wind_estimate());
-  ModelPoint point = DesignPoint(x);  // the sensitivity's solves start from the force's
+  // Over a period only the wind estimate moves (little): each solve starts from its solution
+  // at the period's last stage (at the first, the sensitivity's from the force's).
+  const bool warm = held != nullptr && held->have_force_inflows;
+  ModelPoint point =
+      held != nullptr
+          ? ModelPoint(x, held->trig, warm ? held->force_inflows[0] : HoverInducedVelocity(design_parameters_))
+          : DesignPoint(x);
   const Scalar force = ModelUpwardForce(&point, input, wind, status);
-  const Scalar sensitivity = ModelUpwardForceWindSensitivity(&point, input, wind, status);
+  Scalar* above_below = nullptr;
+  if (held != nullptr) {
+    if (!warm) held->force_inflows[1] = held->force_inflows[2] = point.inflow;
+    held->force_inflows[0] = point.inflow;
+    held->have_force_inflows = true;
+    above_below = &held->force_inflows[1];
+  }
+  const Scalar sensitivity = ModelUpwardForceWindSensitivity(&point, input, wind, status, above_below);
   step.rates =
       estimator.Derivative(z.template segment<ForceBalance::kNumStates>(layout_.mass_estimator().offset), x(st::kVDown),
                            force, sensitivity, adapt(bs::adaptive::kMassEstimate), &step.state_dot);

@@ -164,6 +164,10 @@ class Backstepping final : public ControllerLaws<ScalarType> {
                             const InputVector& applied, Internal* z_dot) const override;
   Status OutputAndDerivative(const StateVector& x, const Internal& z, const ReferenceSample& r, Scalar input_limit,
                              InputVector* u, Internal* z_dot) const override;
+  // InternalDerivative with what the period's stages share kept in `memory` (HeldState).
+  Status InternalDerivativeInPeriod(const StateVector& x, const Internal& z, const ReferenceSample& r,
+                                    const InputVector& applied, PeriodMemory<Scalar>* memory,
+                                    Internal* z_dot) const override;
 
   const BacksteppingSettings& settings() const { return settings_; }
   // Where each internal state sits (backstepping_state_layout.h).
@@ -241,16 +245,17 @@ class Backstepping final : public ControllerLaws<ScalarType> {
                                       const Adaptive& adaptation_rate);
   // Generated Jacobians times `rates`: [alpha_V_dot, alpha_R_dot, alpha_psi_dot].  alpha_R is
   // built on the alpha_V_dot held in `filtered`, whose derivative is `used_alpha_v_ddot`
-  // (null: the design model's alpha_V_dot along `rates`).
+  // (null: the design model's alpha_V_dot along `rates`).  `alpha_v_dot` (optional): alpha_V's
+  // Jacobian times `rates`, when the caller has it (AlphaVDotAlong at the same arguments).
   Filtered AlongArguments(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
-                          const Filtered& filtered, const ArgumentVector& rates,
-                          const Vector2* used_alpha_v_ddot) const;
+                          const Filtered& filtered, const ArgumentVector& rates, const Vector2* used_alpha_v_ddot,
+                          const Vector2* alpha_v_dot = nullptr) const;
   // The full model the model source differentiates along: f(x, u, p_design) with the
   // belief, no wind; its inflow solved from `inflow_start` (null: the hover value) into
-  // `inflow` (optional).
+  // `inflow` (optional); `trig` (optional) x's AttitudeTrig.
   StateVector ModelStateDerivative(const StateVector& x, const ModelBelief& belief, const InputVector& input,
-                                   Status* status, const Scalar* inflow_start = nullptr,
-                                   Scalar* inflow = nullptr) const;
+                                   Status* status, const Scalar* inflow_start = nullptr, Scalar* inflow = nullptr,
+                                   const Eigen::Matrix<Scalar, 6, 1>* trig = nullptr) const;
   // (the adaptation rates re-evaluated along it by the filter laws on `filtered`).
   // `inflow_at_x` (optional): the inflow at x, where the solves at the neighbouring states
   // start (null: the hover value).
@@ -281,11 +286,42 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   struct ModelPoint {
     ModelPoint(const StateVector& state, Scalar initial_inflow)
         : x(state), trig(AttitudeTrig<Scalar>(state)), inflow(initial_inflow) {}
+    ModelPoint(const StateVector& state, const Eigen::Matrix<Scalar, 6, 1>& state_trig, Scalar initial_inflow)
+        : x(state), trig(state_trig), inflow(initial_inflow) {}
     const StateVector& x;
     Eigen::Matrix<Scalar, 6, 1> trig;
     Scalar inflow;  // the next solve's start [m/s]
   };
   ModelPoint DesignPoint(const StateVector& x) const { return ModelPoint(x, HoverInducedVelocity(design_parameters_)); }
+  // What every evaluation at a state x shares, computed once per x: the attitude's
+  // trigonometry (AttitudeTrig) and the thrust axis R e3 from it; and, as the next
+  // evaluation's starts, the last inflow solutions of the full model there (the force-balance
+  // estimator's force and its wind sensitivity's solves above and below, the model source's
+  // f).  Over a control period x and the input are held, only z moves: the period's stages
+  // keep one in their PeriodMemory.
+  struct HeldState {
+    explicit HeldState(const StateVector& x);
+    explicit HeldState(const PeriodMemory<Scalar>& memory);
+    void Store(PeriodMemory<Scalar>* memory) const;
+    Eigen::Matrix<Scalar, 6, 1> trig;
+    Vector3 thrust_axis;
+    bool have_force_inflows = false;
+    Scalar force_inflows[3] = {};  // [at the wind estimate, above, below] [m/s]
+    bool have_model_inflow = false;
+    Scalar model_inflow = Scalar(0);  // [m/s]
+  };
+  static Vector3 ThrustAxisFrom(const Eigen::Matrix<Scalar, 6, 1>& trig);
+  // Evaluate, LawReference, InternalRates and ForceBalanceStepAt at x with `held` its HeldState
+  // (null: computed where needed).  `rates_only`: only what InternalRates reads (the
+  // virtual controls, the adaptation rates, the model source's f and force-balance step).
+  Evaluation EvaluateHeld(const StateVector& x, HeldState* held, const Internal& z, const ReferenceSample& r,
+                          const InputVector* acting, bool rates_only = false) const;
+  ReferenceSample LawReferenceHeld(const StateVector& x, HeldState* held, const Internal& z,
+                                   const ReferenceSample& r) const;
+  void InternalRatesHeld(const Evaluation& e, const StateVector& x, HeldState* held, const Internal& z,
+                         const InputVector& applied, Internal* z_dot, Status* status) const;
+  ForceBalanceStep ForceBalanceStepHeld(const StateVector& x, HeldState* held, const Internal& z,
+                                        const InputVector& input, Status* status) const;
   // Force-balance mass estimator: the full model's upward force at x with `input` in a
   // vertical wind [N], and its wind sensitivity dF/dw [N s/m].
   Scalar ModelUpwardForce(const StateVector& x, const InputVector& input, Scalar vertical_wind_mps,
@@ -293,8 +329,10 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   Scalar ModelUpwardForce(ModelPoint* point, const InputVector& input, Scalar vertical_wind_mps, Status* status) const;
   Scalar ModelUpwardForceWindSensitivity(const StateVector& x, const InputVector& input, Scalar vertical_wind_mps,
                                          Status* status) const;
+  // `above_below` (optional): the starts of the solves above and below the wind, which
+  // receive their solutions (null: the point's, and its mirror image below).
   Scalar ModelUpwardForceWindSensitivity(ModelPoint* point, const InputVector& input, Scalar vertical_wind_mps,
-                                         Status* status) const;
+                                         Status* status, Scalar* above_below = nullptr) const;
   // f(x, u, p) at the point, its inflow solved from the point's last solution.
   StateVector SolvedModel(const Parameters<Scalar>& p, ModelPoint* point, const InputVector& u,
                           Scalar vertical_wind_mps, Status* status) const;
@@ -318,7 +356,7 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   // alpha_V_dot; `model_state_derivative` (optional) receives f.
   Filtered ModelDerivatives(const StateVector& x, const ReferenceSample& r, const ModelBelief& belief,
                             const Filtered& filtered, const InputVector& input, const Adaptive& adaptation_rate,
-                            StateVector* model_state_derivative, Status* status) const;
+                            StateVector* model_state_derivative, Status* status, HeldState* held = nullptr) const;
   // The helicopter's inputs for an evaluation at x, before saturation.
   InputVector InputsFor(const Evaluation& e, const StateVector& x, const ModelBelief& belief, Status* status) const;
   // Model source: the collective for which the full model's upward force at x is
@@ -330,9 +368,12 @@ class Backstepping final : public ControllerLaws<ScalarType> {
   // The parts of Evaluate: the least-parameter laws (filter or analytic derivatives), the
   // analytic variant's solve for the rate derivatives (with saturated channels), and the
   // full-weight networks.
-  // `laws`: the filter laws (on `filtered`) or the analytic laws.
+  // `laws`: the filter laws (on `filtered`) or the analytic laws.  `rates_only` (filter laws):
+  // the virtual controls and the adaptation rates, not the rate derivatives, the inputs
+  // for them, the errors or the network norms.
   void EvaluateLeastParameter(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
-                              const Filtered& filtered, DerivativeSource laws, Evaluation* e) const;
+                              const Filtered& filtered, DerivativeSource laws, Evaluation* e,
+                              bool rates_only = false) const;
   void ResolveAnalyticRates(const Measured& m, const Vector3& offset, const Matrix3& gain, const Vector3& feedback,
                             Evaluation* e) const;
   void EvaluateFullWeights(const Measured& m, const ReferenceVector& ref, const Adaptive& adapt,
