@@ -305,7 +305,7 @@ class ClosedLoopRun {
     first_stage_ = FirstStage();
     const StateVector x = y_.head<kNumStates>();
     const InternalVector z = Internal();
-    const ReferenceSample r = reference_.Evaluate(t);
+    const ReferenceSample r = ReferenceAt(t);
     // The sensors sample before the controller's output, under the inputs acting until
     // now; at the first sample no input acted yet, so they sample after it (as if the
     // first command had been held before t = 0) and the controller reads the initial
@@ -460,7 +460,7 @@ class ClosedLoopRun {
       } else if (nzi_ > 0) {
         InternalVector z_dot(nz_);
         controller_.InternalDerivative(time, reads_estimate ? seen_ : x, InternalVector(state.tail(nz_)),
-                                       reference_.Evaluate(time), commanded_, &z_dot);
+                                       ReferenceAt(time), commanded_, &z_dot);
         dy.tail(nz_) = z_dot;
       }
       return dy;
@@ -500,12 +500,24 @@ class ClosedLoopRun {
     }
     const bool internal_finite = !sampled_ || sampled_->internal_state().allFinite();
     const std::string violation =
-        EnvelopeViolation(y_.head<kNumStates>(), reference_.Evaluate(t + options_.control_period_s), options_.envelope);
+        EnvelopeViolation(y_.head<kNumStates>(), ReferenceAt(t + options_.control_period_s), options_.envelope);
     if (!violation.empty() || !y_.allFinite() || !internal_finite) {
       Diverge(t_next, violation.empty() ? "non-finite controller state" : violation);
       return false;
     }
     return true;
+  }
+
+  // The reference at t.  It is a function of t alone, and the RK4 stages ask for it twice
+  // at a time (k2 and k3 at t + h/2; a substep's k1 at the previous one's k4), the
+  // envelope check and the next sample again: the last value is kept, the same sample.
+  const ReferenceSample& ReferenceAt(double t) {
+    if (!has_last_reference_ || t != last_reference_time_s_) {
+      last_reference_ = reference_.Evaluate(t);
+      last_reference_time_s_ = t;
+      has_last_reference_ = true;
+    }
+    return last_reference_;
   }
 
   void Diverge(double t, const std::string& cause) {
@@ -533,7 +545,10 @@ class ClosedLoopRun {
   std::vector<bool> mass_applied_;
   SimulationResult result_;
   SimVector y_;
-  double inflow_ = 0.0;  // warm start of the inflow solve
+  double inflow_ = 0.0;              // warm start of the inflow solve
+  bool has_last_reference_ = false;  // ReferenceAt's last evaluation
+  double last_reference_time_s_ = 0.0;
+  ReferenceSample last_reference_;
   bool first_sample_ = true;
   InputVector commanded_ = InputVector::Zero();          // the controller's saturated command
   InputVector actuator_command_ = InputVector::Zero();   // what the actuators receive (loop gain, excitation)
