@@ -33,21 +33,23 @@ Pid<Scalar>::Pid(const PidGains& gains, double input_limit)
       input_limit_(input_limit) {}
 
 template <typename Scalar>
-typename Pid<Scalar>::Errors Pid<Scalar>::TrackingErrors(const State<Scalar>& x, const Reference<Scalar>& r) {
+typename Pid<Scalar>::Errors Pid<Scalar>::TrackingErrors(const State<Scalar>& x, const Reference<Scalar>& r,
+                                                         bool with_rates) {
   using std::cos;
   using std::sin;
   const Scalar psi = x(st::kYaw);
   const Scalar c = cos(psi), s = sin(psi);
   const Vector3<Scalar> e = x.template segment<3>(st::kNorth) - r.position;
-  const Vector3<Scalar> e_rate = x.template segment<3>(st::kVNorth) - r.velocity;
-  Errors err;
+  Errors err{};
   err.x = c * e(0) + s * e(1);
   err.y = -s * e(0) + c * e(1);
+  err.z = e(2);
+  err.yaw = WrapAngle(Scalar(psi - r.yaw));
+  if (!with_rates) return err;
+  const Vector3<Scalar> e_rate = x.template segment<3>(st::kVNorth) - r.velocity;
   err.x_rate = c * e_rate(0) + s * e_rate(1);
   err.y_rate = -s * e_rate(0) + c * e_rate(1);
-  err.z = e(2);
   err.z_rate = e_rate(2);
-  err.yaw = WrapAngle(Scalar(psi - r.yaw));
   // psi_dot from the Euler kinematics (3).
   const Scalar phi = x(st::kRoll), theta = x(st::kPitch);
   const Scalar psi_dot = (sin(phi) * x(st::kPitchRate) + cos(phi) * x(st::kYawRate)) / cos(theta);
@@ -73,7 +75,8 @@ Status Pid<Scalar>::Output(const State<Scalar>& x, const InternalState<Scalar>& 
 template <typename Scalar>
 Status Pid<Scalar>::InternalDerivative(const State<Scalar>& x, const InternalState<Scalar>&, const Reference<Scalar>& r,
                                        const Input<Scalar>& applied, InternalState<Scalar>* z_dot) const {
-  const Errors e = TrackingErrors(x, r);
+  // The integrals read the errors, not their rates (the roll's and pitch's trigonometry).
+  const Errors e = TrackingErrors(x, r, /*with_rates=*/false);
   // d(input)/d(integral) has the sign +, +, -, - for collective, lon, lat, pedal; stop
   // integrating when that would push a saturated input further.
   const Scalar limit = input_limit_;

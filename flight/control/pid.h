@@ -54,7 +54,8 @@ class Pid final : public ControllerLaws<Scalar> {
   struct Errors {
     Scalar z, z_rate, x, x_rate, y, y_rate, yaw, yaw_rate;
   };
-  static Errors TrackingErrors(const State<Scalar>& x, const Reference<Scalar>& r);
+  // The errors in the heading frame; their rates only `with_rates` (else zero).
+  static Errors TrackingErrors(const State<Scalar>& x, const Reference<Scalar>& r, bool with_rates = true);
 
   PidGains gains_;
   // The gains in Scalar, in PidGains' order.
