@@ -9,8 +9,10 @@
 //   build/bin/heli_bench --benchmark_filter=BM_IdentifyFlapping --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -32,12 +34,17 @@ struct FlappingCase {
     testing::SimulatedFlightOptions options;
     options.duration_s = 60.0;
     options.sensors = testing::TypicalSensors();
-    const std::string path = "/tmp/heli_bench_identify_flapping.csv";
+    // The log goes through a file as a user's would, read once, then removed (the process
+    // id keeps two benchmark runs apart).
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("heli_bench_" + std::to_string(getpid()) + "_identify_flapping.csv"))
+            .string();
     testing::WriteSimulatedHelicopterLog(path, LoadParameterSet(kDefaultParameterSet).values, options);
     ident::LogRequest request;
     request.log_path = path;
     request.mapping_path = std::string(HELI_MAPPINGS_DIR) + "/heli_sim_log_sensors.yaml";
     log = ident::PrepareLog(request);
+    std::filesystem::remove(path);
     model = ident::MakeIdentModel("helicopter");
     ParameterVector start = LoadParameterSet(kDefaultParameterSet).values;
     for (const char* name : {"rotor_time_constant", "flybar_time_constant", "lat_linkage_gain", "lon_linkage_gain",
