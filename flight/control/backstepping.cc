@@ -464,11 +464,9 @@ typename Backstepping<Scalar>::Filtered Backstepping<Scalar>::ModelDerivatives(
   const Adaptive& adapt = belief.adapt;
   Scalar inflow;  // x's, the start of the solves at its neighbours
   // Over a period (held) the solve at x starts from its last stage's solution.
+  const Scalar* start = held != nullptr && held->have_model_inflow ? &held->model_inflow : nullptr;
   const StateVector x_dot =
-      held != nullptr
-          ? ModelStateDerivative(x, belief, input, status, held->have_model_inflow ? &held->model_inflow : nullptr,
-                                 &inflow, &held->trig)
-          : ModelStateDerivative(x, belief, input, status, nullptr, &inflow);
+      ModelStateDerivative(x, belief, input, status, start, &inflow, held != nullptr ? &held->trig : nullptr);
   if (held != nullptr) {
     held->model_inflow = inflow;
     held->have_model_inflow = true;
@@ -928,7 +926,7 @@ Scalar Backstepping<Scalar>::ModelUpwardForceWindSensitivity(ModelPoint* point, 
                                                              Scalar vertical_wind_mps, Status* status,
                                                              Scalar* above_below) const {
   const Scalar step(kWindSensitivityStep_mps);
-  const Scalar inflow = point->inflow;  // at the wind itself (ForceBalanceStepAt's force), or the start
+  const Scalar inflow = point->inflow;  // at the wind itself (ForceBalanceStepHeld's force), or the start
   if (above_below != nullptr) point->inflow = above_below[0];
   const Scalar above = ModelUpwardForce(point, input, vertical_wind_mps + step, status);
   if (above_below != nullptr) {

@@ -174,7 +174,6 @@ OscillationFigures OscillationAnalyzer::Analyze(const double* samples, int n, do
   if (!std::isfinite(high - low) || high - low <= 0.0) return none;
 
   // Autocorrelation (unbiased: a sustained oscillation's does not decay) through the
-  // power spectrum.
   // power spectrum (FFTW's inverse is unscaled: 1 / nfft, a power of two, scales exactly).
   fftw_complex* transform = b.transform.get();
   fftw_execute_dft_r2c(t.forward, real, transform);
